@@ -1,1 +1,11 @@
-//! x
+//! Rollout physics: aircraft data, tire forces and derivatives, the linear
+//! small-perturbation model, and the configuration loaders they share.
+//!
+//! Units: feet, slugs, pounds, seconds; radians inside, degrees only in files and reports.
+#![deny(missing_docs)]
+
+pub mod aircraft;
+pub mod config;
+pub mod linear;
+pub mod tire;
+pub mod units;

@@ -1,0 +1,431 @@
+//! Aircraft data: mass, wing, aerodynamic derivatives and the landing-gear list.
+//!
+//! Loaded from `configs/aircraft/*.toml` with strict checking (see [`crate::config`]).
+//! Units are in the key names; angles are given in degrees in files and held in
+//! radians in memory.
+
+use std::path::Path;
+
+use serde::Deserialize;
+
+use crate::config::{self, ConfigError, Field, Kind, Schema, num, opt, req};
+
+/// The most wheels and skids an aircraft may have (matches the wire format).
+pub const MAX_GEAR: usize = 8;
+
+/// Where a gear unit sits on the airframe, used by the load-split rules.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum GearRole {
+    /// A main-gear wheel (the one the paper varies).
+    Main,
+    /// A nose wheel or nose skid.
+    Nose,
+    /// A tail wheel or tail skid.
+    Tail,
+    /// A wingtip skid or outrigger.
+    Wingtip,
+}
+
+/// How a wheel is held in yaw.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum GearKind {
+    /// Fixed in yaw (noncastering, nonsteering): paper Eq. 6.
+    Fixed,
+    /// Free to caster about a vertical pivot, with its own dynamics and stops: Eq. 8.
+    Castering,
+    /// Steered by command within a limit; at zero steer it acts as a fixed wheel.
+    Steerable,
+    /// A skid: sliding friction only.
+    Skid,
+}
+
+/// One wheel or skid as written in the file (angles in degrees).
+#[derive(Debug, Clone, PartialEq, Deserialize, serde::Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct GearFile {
+    /// A short name for reports (`main`, `nose`, `tail`, ...).
+    pub name: String,
+    /// Where the unit sits (main, nose, tail, wingtip).
+    pub role: GearRole,
+    /// How the wheel is held in yaw.
+    pub kind: GearKind,
+    /// Contact point ahead of the c.g., ft (paper XN).
+    pub xn_ft: f64,
+    /// Contact point right of the c.g., ft (paper YN).
+    pub yn_ft: f64,
+    /// Contact point below the c.g. with the strut extended, ft (paper ZN).
+    pub zn_ft: f64,
+    /// Side-force slope d(Fy/Fz)/d(alpha), per rad (paper y_alpha).
+    pub y_alpha_per_rad: f64,
+    /// Slip angle at which the side force stops growing, deg (paper: 10).
+    pub alpha_max_deg: f64,
+    /// Rolling (or, for a skid, sliding) friction ratio -Fx/Fz (paper mu).
+    pub mu: f64,
+    /// Self-aligning torque slope -d(Mz/Fz)/d(alpha), ft per rad (paper n_alpha).
+    pub n_alpha_ft_per_rad: f64,
+    /// Camber-thrust slope d(Fy/Fz)/d(gamma), per rad (paper y_gamma).
+    pub y_gamma_per_rad: f64,
+    /// Strut spring rate, lbf/ft.
+    pub strut_stiffness_lbf_per_ft: f64,
+    /// Strut damping, lbf s/ft.
+    pub strut_damping_lbf_s_per_ft: f64,
+    /// Castering natural frequency, rad/s (castering wheels only).
+    pub caster_omega_rad_per_s: Option<f64>,
+    /// Castering damping ratio (castering wheels only).
+    pub caster_zeta: Option<f64>,
+    /// Castering stop, +/- deg (castering wheels only).
+    pub caster_stop_deg: Option<f64>,
+    /// Steering limit, +/- deg (steerable wheels only).
+    pub steer_max_deg: Option<f64>,
+}
+
+/// The wing and the lateral-directional derivatives of Table 1, as written in the file.
+#[derive(Debug, Clone, PartialEq, Deserialize, serde::Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct AeroFile {
+    /// Wing span, ft (b_w).
+    pub span_ft: f64,
+    /// Wing area, ft^2 (S_w).
+    pub wing_area_ft2: f64,
+    /// Lift coefficient in the rollout attitude (C_L).
+    pub cl: f64,
+    /// Yawing moment due to sideslip, per rad (C_n_beta).
+    pub cn_beta_per_rad: f64,
+    /// Yawing moment due to yaw rate, per rad (C_n_r, rate made dimensionless by b/2U).
+    pub cn_r_per_rad: f64,
+    /// Side force due to sideslip, per rad (C_y_beta).
+    pub cy_beta_per_rad: f64,
+    /// Side force due to yaw rate, per rad (C_y_r, rate made dimensionless by b/2U).
+    pub cy_r_per_rad: f64,
+}
+
+/// Mass properties as written in the file.
+#[derive(Debug, Clone, PartialEq, Deserialize, serde::Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct MassFile {
+    /// Aircraft mass, slug.
+    pub mass_slug: f64,
+    /// Yaw moment of inertia, slug ft^2 (I_z).
+    pub izz_slug_ft2: f64,
+}
+
+/// A whole aircraft file.
+#[derive(Debug, Clone, PartialEq, Deserialize, serde::Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct AircraftFile {
+    /// The aircraft's name.
+    pub name: String,
+    /// Where the data comes from.
+    pub source: String,
+    /// Mass properties.
+    pub mass: MassFile,
+    /// Wing and aerodynamic derivatives.
+    pub aero: AeroFile,
+    /// The wheels and skids.
+    pub gear: Vec<GearFile>,
+}
+
+const ROLES: &[&str] = &["main", "nose", "tail", "wingtip"];
+const KINDS: &[&str] = &["fixed", "castering", "steerable", "skid"];
+
+/// Schema of one `[[gear]]` entry.
+pub static GEAR_SCHEMA: Schema = Schema {
+    fields: &[
+        req("name", Kind::Str { choices: &[] }),
+        req("role", Kind::Str { choices: ROLES }),
+        req("kind", Kind::Str { choices: KINDS }),
+        req("xn_ft", num(-500.0, 500.0, "ft")),
+        req("yn_ft", num(-500.0, 500.0, "ft")),
+        req("zn_ft", num(-50.0, 50.0, "ft")),
+        req("y_alpha_per_rad", num(0.0, 50.0, "per rad")),
+        req("alpha_max_deg", num(0.1, 90.0, "deg")),
+        req("mu", num(0.0, 2.0, "")),
+        req("n_alpha_ft_per_rad", num(-10.0, 10.0, "ft per rad")),
+        req("y_gamma_per_rad", num(-10.0, 10.0, "per rad")),
+        req("strut_stiffness_lbf_per_ft", num(1e-3, 1e9, "lbf/ft")),
+        req("strut_damping_lbf_s_per_ft", num(0.0, 1e9, "lbf s/ft")),
+        opt("caster_omega_rad_per_s", num(0.1, 1000.0, "rad/s")),
+        opt("caster_zeta", num(0.0, 10.0, "")),
+        opt("caster_stop_deg", num(0.0, 180.0, "deg")),
+        opt("steer_max_deg", num(0.0, 90.0, "deg")),
+    ],
+};
+
+static MASS_SCHEMA: Schema = Schema {
+    fields: &[
+        req("mass_slug", num(1e-3, 1e7, "slug")),
+        req("izz_slug_ft2", num(1e-4, 1e10, "slug ft^2")),
+    ],
+};
+
+static AERO_SCHEMA: Schema = Schema {
+    fields: &[
+        req("span_ft", num(0.1, 1000.0, "ft")),
+        req("wing_area_ft2", num(0.01, 1e5, "ft^2")),
+        req("cl", num(-2.0, 4.0, "")),
+        req("cn_beta_per_rad", num(-5.0, 5.0, "per rad")),
+        req("cn_r_per_rad", num(-5.0, 5.0, "per rad")),
+        req("cy_beta_per_rad", num(-10.0, 10.0, "per rad")),
+        req("cy_r_per_rad", num(-10.0, 10.0, "per rad")),
+    ],
+};
+
+/// Schema of a whole aircraft file.
+pub static AIRCRAFT_SCHEMA: Schema = Schema {
+    fields: &[
+        req("name", Kind::Str { choices: &[] }),
+        req("source", Kind::Str { choices: &[] }),
+        req("mass", Kind::Table(&MASS_SCHEMA)),
+        req("aero", Kind::Table(&AERO_SCHEMA)),
+        req(
+            "gear",
+            Kind::TableArray {
+                schema: &GEAR_SCHEMA,
+                min_len: 1,
+                max_len: MAX_GEAR,
+            },
+        ),
+    ],
+};
+
+/// A castering wheel's own dynamics.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Caster {
+    /// Natural frequency, rad/s.
+    pub omega_rad_per_s: f64,
+    /// Damping ratio.
+    pub zeta: f64,
+    /// Stop, +/- rad.
+    pub stop_rad: f64,
+}
+
+/// How one wheel is held in yaw, with its parameters (radians).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Mount {
+    /// Fixed in yaw.
+    Fixed,
+    /// Castering with second-order dynamics and stops.
+    Castering(Caster),
+    /// Steered within +/- `max_rad`.
+    Steerable {
+        /// Steering limit, rad.
+        max_rad: f64,
+    },
+    /// A skid with sliding friction.
+    Skid,
+}
+
+/// One checked wheel or skid (radians inside).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Gear {
+    /// Name for reports.
+    pub name: String,
+    /// Where the unit sits.
+    pub role: GearRole,
+    /// How it is held in yaw.
+    pub mount: Mount,
+    /// Contact point ahead of the c.g., ft.
+    pub xn_ft: f64,
+    /// Contact point right of the c.g., ft.
+    pub yn_ft: f64,
+    /// Contact point below the c.g. with the strut extended, ft.
+    pub zn_ft: f64,
+    /// Side-force slope, per rad.
+    pub y_alpha_per_rad: f64,
+    /// Side-force truncation slip angle, rad.
+    pub alpha_max_rad: f64,
+    /// Rolling (or sliding) friction ratio.
+    pub mu: f64,
+    /// Self-aligning torque slope, ft per rad.
+    pub n_alpha_ft_per_rad: f64,
+    /// Camber-thrust slope, per rad.
+    pub y_gamma_per_rad: f64,
+    /// Strut spring rate, lbf/ft.
+    pub strut_stiffness_lbf_per_ft: f64,
+    /// Strut damping, lbf s/ft.
+    pub strut_damping_lbf_s_per_ft: f64,
+}
+
+/// A checked aircraft (radians inside).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Aircraft {
+    /// The aircraft's name.
+    pub name: String,
+    /// Mass, slug.
+    pub mass_slug: f64,
+    /// Yaw moment of inertia, slug ft^2.
+    pub izz_slug_ft2: f64,
+    /// Wing span, ft.
+    pub span_ft: f64,
+    /// Wing area, ft^2.
+    pub wing_area_ft2: f64,
+    /// Rollout lift coefficient.
+    pub cl: f64,
+    /// C_n_beta, per rad.
+    pub cn_beta_per_rad: f64,
+    /// C_n_r, per rad.
+    pub cn_r_per_rad: f64,
+    /// C_y_beta, per rad.
+    pub cy_beta_per_rad: f64,
+    /// C_y_r, per rad.
+    pub cy_r_per_rad: f64,
+    /// Wheels and skids.
+    pub gear: Vec<Gear>,
+}
+
+impl Aircraft {
+    /// Loads and checks an aircraft file.
+    pub fn load(path: &Path) -> Result<Self, ConfigError> {
+        Self::from_table(path, config::read_table(path)?)
+    }
+
+    /// Loads an aircraft file with `KEY=VALUE` overrides applied before checking.
+    pub fn load_with(path: &Path, overrides: &[String]) -> Result<Self, ConfigError> {
+        let mut table = config::read_table(path)?;
+        for text in overrides {
+            let (k, v) = config::split_override(text)?;
+            config::apply_override(&mut table, &AIRCRAFT_SCHEMA, k, v, text)?;
+        }
+        Self::from_table(path, table)
+    }
+
+    /// Parses TOML text (attributed to `path` in messages).
+    pub fn from_toml_str(path: &Path, text: &str) -> Result<Self, ConfigError> {
+        Self::from_table(path, config::parse_table(path, text)?)
+    }
+
+    /// Checks a raw table and builds the aircraft.
+    pub fn from_table(path: &Path, table: toml::Table) -> Result<Self, ConfigError> {
+        let file: AircraftFile = config::from_table(path, table, &AIRCRAFT_SCHEMA)?;
+        Self::from_file(path, file)
+    }
+
+    /// Cross-checks a deserialized file (fields that depend on each other) and converts units.
+    pub fn from_file(path: &Path, f: AircraftFile) -> Result<Self, ConfigError> {
+        let mut gear = Vec::with_capacity(f.gear.len());
+        for (i, g) in f.gear.iter().enumerate() {
+            gear.push(check_gear(path, i, g)?);
+        }
+        Ok(Aircraft {
+            name: f.name,
+            mass_slug: f.mass.mass_slug,
+            izz_slug_ft2: f.mass.izz_slug_ft2,
+            span_ft: f.aero.span_ft,
+            wing_area_ft2: f.aero.wing_area_ft2,
+            cl: f.aero.cl,
+            cn_beta_per_rad: f.aero.cn_beta_per_rad,
+            cn_r_per_rad: f.aero.cn_r_per_rad,
+            cy_beta_per_rad: f.aero.cy_beta_per_rad,
+            cy_r_per_rad: f.aero.cy_r_per_rad,
+            gear,
+        })
+    }
+
+    /// Indices of the main-gear wheels.
+    pub fn main_gear(&self) -> impl Iterator<Item = usize> + '_ {
+        self.gear
+            .iter()
+            .enumerate()
+            .filter(|(_, g)| g.role == GearRole::Main)
+            .map(|(i, _)| i)
+    }
+
+    /// Sets the XN of every main-gear wheel (the paper's varied parameter).
+    pub fn set_main_xn_ft(&mut self, xn_ft: f64) {
+        for g in self.gear.iter_mut().filter(|g| g.role == GearRole::Main) {
+            g.xn_ft = xn_ft;
+        }
+    }
+
+    /// The XN of the main gear (mean over main wheels), or `None` without one.
+    pub fn main_xn_ft(&self) -> Option<f64> {
+        let xs: Vec<f64> = self.main_gear().map(|i| self.gear[i].xn_ft).collect();
+        (!xs.is_empty()).then(|| xs.iter().sum::<f64>() / xs.len() as f64)
+    }
+}
+
+fn check_gear(path: &Path, i: usize, g: &GearFile) -> Result<Gear, ConfigError> {
+    let key = |k: &str| format!("gear[{i}].{k}");
+    let field_kind = |k: &str| {
+        GEAR_SCHEMA
+            .field(k)
+            .map(|f: &Field| f.kind.allowed())
+            .unwrap_or_default()
+    };
+    let need = |k: &str, v: Option<f64>| {
+        v.ok_or_else(|| {
+            ConfigError::key(
+                path,
+                key(k),
+                format!(
+                    "missing; required for kind = \"{}\", must be {}",
+                    kind_name(g.kind),
+                    field_kind(k)
+                ),
+            )
+        })
+    };
+    let forbid = |k: &str, v: Option<f64>| match v {
+        Some(_) => Err(ConfigError::key(
+            path,
+            key(k),
+            format!("not allowed for kind = \"{}\"", kind_name(g.kind)),
+        )),
+        None => Ok(()),
+    };
+    let mount = match g.kind {
+        GearKind::Castering => {
+            forbid("steer_max_deg", g.steer_max_deg)?;
+            Mount::Castering(Caster {
+                omega_rad_per_s: need("caster_omega_rad_per_s", g.caster_omega_rad_per_s)?,
+                zeta: need("caster_zeta", g.caster_zeta)?,
+                stop_rad: need("caster_stop_deg", g.caster_stop_deg)?.to_radians(),
+            })
+        }
+        GearKind::Steerable => {
+            forbid("caster_omega_rad_per_s", g.caster_omega_rad_per_s)?;
+            forbid("caster_zeta", g.caster_zeta)?;
+            forbid("caster_stop_deg", g.caster_stop_deg)?;
+            Mount::Steerable {
+                max_rad: need("steer_max_deg", g.steer_max_deg)?.to_radians(),
+            }
+        }
+        GearKind::Fixed | GearKind::Skid => {
+            forbid("caster_omega_rad_per_s", g.caster_omega_rad_per_s)?;
+            forbid("caster_zeta", g.caster_zeta)?;
+            forbid("caster_stop_deg", g.caster_stop_deg)?;
+            forbid("steer_max_deg", g.steer_max_deg)?;
+            if g.kind == GearKind::Fixed {
+                Mount::Fixed
+            } else {
+                Mount::Skid
+            }
+        }
+    };
+    Ok(Gear {
+        name: g.name.clone(),
+        role: g.role,
+        mount,
+        xn_ft: g.xn_ft,
+        yn_ft: g.yn_ft,
+        zn_ft: g.zn_ft,
+        y_alpha_per_rad: g.y_alpha_per_rad,
+        alpha_max_rad: g.alpha_max_deg.to_radians(),
+        mu: g.mu,
+        n_alpha_ft_per_rad: g.n_alpha_ft_per_rad,
+        y_gamma_per_rad: g.y_gamma_per_rad,
+        strut_stiffness_lbf_per_ft: g.strut_stiffness_lbf_per_ft,
+        strut_damping_lbf_s_per_ft: g.strut_damping_lbf_s_per_ft,
+    })
+}
+
+fn kind_name(k: GearKind) -> &'static str {
+    match k {
+        GearKind::Fixed => "fixed",
+        GearKind::Castering => "castering",
+        GearKind::Steerable => "steerable",
+        GearKind::Skid => "skid",
+    }
+}
