@@ -1,1 +1,166 @@
-fn main(){}
+//! `rollout`: the command line of the landing-rollout simulator.
+//!
+//! Analysis (`roots`, `sweep`, `figures`) of the small-perturbation model. Exit code 2
+//! means bad input (a config or argument error); 1 any other failure.
+
+mod analysis;
+mod plot;
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use anyhow::Result;
+use clap::{Parser, Subcommand, ValueEnum};
+use plant::config::ConfigError;
+use plant::linear::{LoadSplit, SweepVar};
+
+#[derive(Parser)]
+#[command(name = "rollout", version, about = "Landing-rollout directional stability and control")]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum Var {
+    /// Main-gear XN, ft.
+    Xn,
+    /// Ground speed, ft/s.
+    Speed,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Tire and aero derivatives, the A matrix and the roots at one condition.
+    Roots {
+        /// Aircraft file (configs/aircraft/*.toml).
+        #[arg(long)]
+        aircraft: PathBuf,
+        /// Ground speed = airspeed, ft/s.
+        #[arg(long)]
+        speed_fps: f64,
+        /// Move the main gear to this XN, ft (positive ahead of the c.g.).
+        #[arg(long, allow_negative_numbers = true)]
+        xn_main_ft: Option<f64>,
+        /// Load split: main-only, balanced or nose-fraction=F.
+        #[arg(long, default_value = "main-only")]
+        load: LoadSplit,
+        /// Print one JSON object on one line.
+        #[arg(long)]
+        json: bool,
+    },
+    /// The same over a range of main-gear XN or of speed.
+    Sweep {
+        /// What to vary.
+        var: Var,
+        /// Aircraft file.
+        #[arg(long)]
+        aircraft: PathBuf,
+        /// Ground speed for an XN sweep, ft/s.
+        #[arg(long)]
+        speed_fps: Option<f64>,
+        /// Main-gear XN for a speed sweep, ft.
+        #[arg(long, allow_negative_numbers = true)]
+        xn_main_ft: Option<f64>,
+        /// Load split: main-only, balanced or nose-fraction=F.
+        #[arg(long, default_value = "main-only")]
+        load: LoadSplit,
+        /// First value (ft or ft/s).
+        #[arg(long, allow_negative_numbers = true)]
+        from: f64,
+        /// Last value (ft or ft/s).
+        #[arg(long, allow_negative_numbers = true)]
+        to: f64,
+        /// Step (ft or ft/s).
+        #[arg(long)]
+        step: f64,
+        /// One JSON object per line.
+        #[arg(long, conflicts_with = "csv")]
+        json: bool,
+        /// CSV with a header.
+        #[arg(long)]
+        csv: bool,
+        /// Also draw the root locus to this .svg or .png file.
+        #[arg(long)]
+        plot: Option<PathBuf>,
+    },
+    /// Regenerate the paper's root-locus Figs. 7, 8 and 9 (SVG and PNG).
+    Figures {
+        /// Output directory.
+        #[arg(long)]
+        out: PathBuf,
+        /// The configs directory holding aircraft/.
+        #[arg(long, default_value = "configs")]
+        configs: PathBuf,
+    },
+}
+
+fn run(cli: Cli) -> Result<()> {
+    match cli.command {
+        Command::Roots {
+            aircraft,
+            speed_fps,
+            xn_main_ft,
+            load,
+            json,
+        } => analysis::roots(&aircraft, speed_fps, xn_main_ft, load, json),
+        Command::Sweep {
+            var,
+            aircraft,
+            speed_fps,
+            xn_main_ft,
+            load,
+            from,
+            to,
+            step,
+            json,
+            csv,
+            plot,
+        } => analysis::sweep(&analysis::SweepArgs {
+            var: match var {
+                Var::Xn => SweepVar::Xn,
+                Var::Speed => SweepVar::Speed,
+            },
+            aircraft,
+            speed_fps,
+            xn_main_ft,
+            load,
+            from,
+            to,
+            step,
+            format: if json {
+                analysis::SweepFormat::Json
+            } else if csv {
+                analysis::SweepFormat::Csv
+            } else {
+                analysis::SweepFormat::Text
+            },
+            plot,
+        }),
+        Command::Figures { out, configs } => analysis::figures(&configs, &out),
+    }
+}
+
+fn main() -> ExitCode {
+    // Die quietly on a closed pipe (`rollout sweep ... | head`), as command-line tools do.
+    // SAFETY: restoring the default disposition of SIGPIPE before any thread starts.
+    unsafe {
+        libc::signal(libc::SIGPIPE, libc::SIG_DFL);
+    }
+    tracing_subscriber::fmt()
+        .with_env_filter(tracing_subscriber::EnvFilter::from_default_env())
+        .with_writer(std::io::stderr)
+        .init();
+    let cli = Cli::parse();
+    match run(cli) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("rollout: error: {e:#}");
+            if e.chain().any(|c| c.is::<ConfigError>()) {
+                ExitCode::from(2)
+            } else {
+                ExitCode::FAILURE
+            }
+        }
+    }
+}

@@ -211,13 +211,19 @@ pub struct WheelContribution {
     pub steering: Option<SteeringDerivatives>,
 }
 
-/// A root of the characteristic equation, with its mode description.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+/// A root of the characteristic equation. Serialized as the pair `[re, im]`.
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Root {
     /// Real part, 1/s.
     pub re: f64,
     /// Imaginary part, rad/s.
     pub im: f64,
+}
+
+impl Serialize for Root {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        [self.re, self.im].serialize(s)
+    }
 }
 
 impl Root {

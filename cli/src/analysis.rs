@@ -1,0 +1,310 @@
+//! `rollout roots`, `rollout sweep` and `rollout figures`: the small-perturbation analysis.
+
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+
+use anyhow::{Context, Result};
+use plant::aircraft::Aircraft;
+use plant::linear::{self, LoadSplit, Mode, RolloutModel, SweepVar};
+
+use crate::plot::{self, LocusSeries, RootLocus};
+
+/// Loads an aircraft and optionally moves its main gear.
+pub fn load_aircraft(path: &Path, xn_main_ft: Option<f64>) -> Result<Aircraft> {
+    let mut ac = Aircraft::load(path)?;
+    if let Some(x) = xn_main_ft {
+        anyhow::ensure!(x.is_finite() && x.abs() <= 500.0, "--xn-main-ft must be finite, within +/-500 ft (got {x})");
+        ac.set_main_xn_ft(x);
+    }
+    Ok(ac)
+}
+
+/// The human-readable report of one condition.
+pub fn report(ac: &Aircraft, m: &RolloutModel) -> String {
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        "{} at {:.2} ft/s, main gear XN {:+.3} ft, load {}",
+        ac.name, m.speed_fps, m.xn_main_ft, m.load
+    );
+    let _ = writeln!(
+        s,
+        "dynamic pressure {:.4} lbf/ft^2, total tire load {:.1} lbf",
+        m.dynamic_pressure_psf, m.total_tire_load_lbf
+    );
+    let a = &m.aero;
+    let _ = writeln!(
+        s,
+        "aero:        Yv {:+.5e} 1/s   Yr {:+.5e} ft/s   Nv {:+.5e} 1/(ft s)   Nr {:+.5e} 1/s",
+        a.yv, a.yr, a.nv, a.nr
+    );
+    for w in &m.wheels {
+        let d = &w.derivatives;
+        let _ = writeln!(
+            s,
+            "tire {:<8} ({}, Fz {:.1} lbf, XN {:+.2} ft): dYv {:+.5e}  dYr {:+.5e}  dNv {:+.5e}  dNr {:+.5e}",
+            w.name, w.formula, w.fz_lbf, w.xn_ft, d.dyv, d.dyr, d.dnv, d.dnr
+        );
+        if let Some(st) = &w.steering {
+            let _ = writeln!(
+                s,
+                "     steering (Eq. 9): dY/dPS {:+.5e} ft/s^2/rad  dN/dPS {:+.5e} 1/s^2/rad",
+                st.dy_delta, st.dn_delta
+            );
+        }
+    }
+    let _ = writeln!(s, "A = [{:+.6e} {:+.6e}]", m.a[0][0], m.a[0][1]);
+    let _ = writeln!(s, "    [{:+.6e} {:+.6e}]", m.a[1][0], m.a[1][1]);
+    for r in &m.roots {
+        let _ = writeln!(s, "root {:+.6} {:+.6}i", r.re, r.im);
+    }
+    for mode in &m.modes {
+        let _ = match mode {
+            Mode::Real { root, time_constant_s } if *root < 0.0 => {
+                writeln!(s, "real root {root:+.5} 1/s: subsides, time constant {time_constant_s:.4} s")
+            }
+            Mode::Real { root, .. } => writeln!(
+                s,
+                "real root {root:+.5} 1/s: DIVERGES, time to double {:.4} s",
+                std::f64::consts::LN_2 / root
+            ),
+            Mode::Oscillatory {
+                natural_frequency_rad_s,
+                damping_ratio,
+            } => writeln!(
+                s,
+                "oscillatory pair: natural frequency {natural_frequency_rad_s:.5} rad/s, damping ratio {damping_ratio:.5}"
+            ),
+        };
+    }
+    let _ = writeln!(s, "{}", if m.stable { "STABLE" } else { "UNSTABLE" });
+    s
+}
+
+/// Prints one condition.
+pub fn roots(aircraft: &Path, speed_fps: f64, xn: Option<f64>, load: LoadSplit, json: bool) -> Result<()> {
+    let ac = load_aircraft(aircraft, xn)?;
+    let m = linear::rollout_model(&ac, speed_fps, load)?;
+    if json {
+        println!("{}", serde_json::to_string(&m)?);
+    } else {
+        print!("{}", report(&ac, &m));
+    }
+    Ok(())
+}
+
+/// Output format of a sweep.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum SweepFormat {
+    /// A line of text per point.
+    Text,
+    /// One JSON object per line.
+    Json,
+    /// CSV with a header.
+    Csv,
+}
+
+/// The options of `rollout sweep`.
+pub struct SweepArgs {
+    /// What is varied.
+    pub var: SweepVar,
+    /// The aircraft file.
+    pub aircraft: PathBuf,
+    /// Speed (for an XN sweep), ft/s.
+    pub speed_fps: Option<f64>,
+    /// Main-gear XN (for a speed sweep), ft.
+    pub xn_main_ft: Option<f64>,
+    /// Load split.
+    pub load: LoadSplit,
+    /// First value.
+    pub from: f64,
+    /// Last value.
+    pub to: f64,
+    /// Step.
+    pub step: f64,
+    /// Output format.
+    pub format: SweepFormat,
+    /// Optional root-locus plot file (.svg or .png).
+    pub plot: Option<PathBuf>,
+}
+
+/// Runs a sweep, printing each point and optionally plotting the locus.
+pub fn sweep(args: &SweepArgs) -> Result<()> {
+    let speed = match args.var {
+        SweepVar::Xn => args
+            .speed_fps
+            .context("an XN sweep needs --speed-fps")?,
+        SweepVar::Speed => {
+            anyhow::ensure!(args.speed_fps.is_none(), "a speed sweep takes no --speed-fps");
+            0.0
+        }
+    };
+    if args.var == SweepVar::Xn {
+        anyhow::ensure!(args.xn_main_ft.is_none(), "an XN sweep takes no --xn-main-ft");
+    }
+    let ac = load_aircraft(&args.aircraft, args.xn_main_ft)?;
+    let values = linear::sweep_values(args.from, args.to, args.step).map_err(anyhow::Error::msg)?;
+    let results = linear::sweep(&ac, args.var, &values, speed, args.load);
+    if args.format == SweepFormat::Csv {
+        println!("speed_fps,xn_main_ft,a11,a12,a21,a22,root1_re,root1_im,root2_re,root2_im,stable");
+    }
+    let mut points = Vec::new();
+    for (x, r) in values.iter().zip(results) {
+        match r {
+            Ok(m) => {
+                match args.format {
+                    SweepFormat::Json => println!("{}", serde_json::to_string(&m)?),
+                    SweepFormat::Csv => println!(
+                        "{},{},{},{},{},{},{},{},{},{},{}",
+                        m.speed_fps,
+                        m.xn_main_ft,
+                        m.a[0][0],
+                        m.a[0][1],
+                        m.a[1][0],
+                        m.a[1][1],
+                        m.roots[0].re,
+                        m.roots[0].im,
+                        m.roots[1].re,
+                        m.roots[1].im,
+                        m.stable
+                    ),
+                    SweepFormat::Text => println!(
+                        "U {:8.3} ft/s  XN {:+8.3} ft  roots {:+.5}{:+.5}i  {:+.5}{:+.5}i  {}",
+                        m.speed_fps,
+                        m.xn_main_ft,
+                        m.roots[0].re,
+                        m.roots[0].im,
+                        m.roots[1].re,
+                        m.roots[1].im,
+                        if m.stable { "stable" } else { "UNSTABLE" }
+                    ),
+                }
+                points.push((*x, m.roots));
+            }
+            Err(e) => eprintln!("skipped {x}: {e}"),
+        }
+    }
+    if let Some(file) = &args.plot {
+        let (param, title) = match args.var {
+            SweepVar::Xn => (("XN", " ft"), format!("{}: main gear XN swept at {} ft/s ({})", ac.name, speed, args.load)),
+            SweepVar::Speed => (("U", " fps"), format!("{}: speed swept ({})", ac.name, args.load)),
+        };
+        let label_at = nice_labels(&values);
+        let fig = RootLocus {
+            title,
+            series: vec![LocusSeries {
+                name: title_of(args.var, speed, args.load),
+                param,
+                points,
+                label_at,
+            }],
+        };
+        plot::save_root_locus_as(&fig, file)?;
+    }
+    Ok(())
+}
+
+fn title_of(var: SweepVar, speed: f64, load: LoadSplit) -> String {
+    match var {
+        SweepVar::Xn => format!("{speed} ft/s"),
+        SweepVar::Speed => format!("{load}"),
+    }
+}
+
+/// About six evenly spaced values of a sweep to label on a plot.
+fn nice_labels(values: &[f64]) -> Vec<f64> {
+    let n = values.len();
+    if n == 0 {
+        return vec![];
+    }
+    let every = n.div_ceil(6).max(1);
+    values.iter().copied().step_by(every).chain(values.last().copied()).collect()
+}
+
+/// Regenerates the paper's Figs. 7, 8 and 9 into `out` as SVG, PNG and CSV.
+pub fn figures(configs: &Path, out: &Path) -> Result<()> {
+    std::fs::create_dir_all(out).with_context(|| format!("creating {}", out.display()))?;
+    let air = configs.join("aircraft");
+    let locus = |ac: &Aircraft, var: SweepVar, values: &[f64], speed: f64, load: LoadSplit| -> Result<Vec<(f64, [linear::Root; 2])>> {
+        values
+            .iter()
+            .zip(linear::sweep(ac, var, values, speed, load))
+            .map(|(x, m)| Ok((*x, m?.roots)))
+            .collect()
+    };
+    let mut csv = String::from("figure,series,param,root1_re,root1_im,root2_re,root2_im\n");
+    let mut add_csv = |fig: &str, s: &LocusSeries| {
+        for (x, r) in &s.points {
+            let _ = writeln!(csv, "{fig},{},{x},{},{},{},{}", s.name, r[0].re, r[0].im, r[1].re, r[1].im);
+        }
+    };
+
+    // Fig. 7: SGS 1-34 at 40 fps, main-gear XN swept.
+    let sgs = Aircraft::load(&air.join("sgs_1_34.toml"))?;
+    let xs = linear::sweep_values(-1.5, 1.5, 0.05).map_err(anyhow::Error::msg)?;
+    let s7 = LocusSeries {
+        name: "40 ft/s, XN -1.5 to +1.5 ft".into(),
+        param: ("XN", " ft"),
+        points: locus(&sgs, SweepVar::Xn, &xs, 40.0, LoadSplit::MainOnly)?,
+        label_at: vec![-1.5, -1.0, -0.5, 0.0, 0.5, 0.7, 1.0, 1.5],
+    };
+    add_csv("fig7", &s7);
+    let xc = linear::divergence_xn(&sgs, 40.0, LoadSplit::MainOnly, 0.0, 1.5);
+    plot::save_root_locus(
+        &RootLocus {
+            title: format!(
+                "Fig. 7  SGS 1-34 at 40 ft/s: effect of main gear location (divergent for XN > {:.2} ft)",
+                xc.unwrap_or(f64::NAN)
+            ),
+            series: vec![s7],
+        },
+        &out.join("fig7_sgs_1_34_xn"),
+    )?;
+
+    // Fig. 8: Cessna 182 at 20, 40, 60 fps, XN swept.
+    let c182 = Aircraft::load(&air.join("cessna_182.toml"))?;
+    let xs = linear::sweep_values(-2.5, 1.0, 0.05).map_err(anyhow::Error::msg)?;
+    let mut series = Vec::new();
+    for u in [20.0, 40.0, 60.0] {
+        let s = LocusSeries {
+            name: format!("{u} ft/s"),
+            param: ("XN", ""),
+            points: locus(&c182, SweepVar::Xn, &xs, u, LoadSplit::MainOnly)?,
+            label_at: vec![-2.5, -1.3, 0.0, 0.5, 1.0],
+        };
+        add_csv("fig8", &s);
+        series.push(s);
+    }
+    plot::save_root_locus(
+        &RootLocus {
+            title: "Fig. 8  Cessna 182: main gear XN swept (ft; actual XN = -1.3), nose unloaded".into(),
+            series,
+        },
+        &out.join("fig8_cessna_182_xn"),
+    )?;
+
+    // Fig. 9: Boeing 747-100 vs airspeed, balanced and main-only loads.
+    let b747 = Aircraft::load(&air.join("boeing_747_100.toml"))?;
+    let us = linear::sweep_values(20.0, 250.0, 10.0).map_err(anyhow::Error::msg)?;
+    let mut series = Vec::new();
+    for load in [LoadSplit::Balanced, LoadSplit::MainOnly] {
+        let s = LocusSeries {
+            name: format!("{load} loads"),
+            param: ("U", ""),
+            points: locus(&b747, SweepVar::Speed, &us, 0.0, load)?,
+            label_at: vec![20.0, 50.0, 100.0, 150.0, 200.0, 250.0],
+        };
+        add_csv("fig9", &s);
+        series.push(s);
+    }
+    plot::save_root_locus(
+        &RootLocus {
+            title: "Fig. 9  Boeing 747-100: airspeed swept (U in ft/s)".into(),
+            series,
+        },
+        &out.join("fig9_boeing_747_speed"),
+    )?;
+    std::fs::write(out.join("figures.csv"), csv)?;
+    println!("wrote Figs. 7, 8, 9 (SVG, PNG) and figures.csv to {}", out.display());
+    Ok(())
+}
