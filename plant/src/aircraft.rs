@@ -79,6 +79,8 @@ pub struct GearFile {
     pub caster_stop_deg: Option<f64>,
     /// Steering limit, +/- deg (steerable wheels only).
     pub steer_max_deg: Option<f64>,
+    /// Extra friction ratio at full brake (braked fixed or steerable wheels only).
+    pub brake_mu_max: Option<f64>,
 }
 
 /// The wing and the lateral-directional derivatives of Table 1, as written in the file.
@@ -99,6 +101,50 @@ pub struct AeroFile {
     pub cy_beta_per_rad: f64,
     /// Side force due to yaw rate, per rad (C_y_r, rate made dimensionless by b/2U).
     pub cy_r_per_rad: f64,
+    /// Mean aerodynamic chord, ft.
+    pub chord_ft: f64,
+    /// Lift-curve slope, per rad of body angle of attack.
+    pub cl_alpha_per_rad: f64,
+    /// Drag coefficient at zero lift.
+    pub cd0: f64,
+    /// Induced-drag factor k in `CD = cd0 + k CL^2`.
+    pub cd_k: f64,
+    /// Pitching moment at zero angle of attack and elevator.
+    pub cm0: f64,
+    /// Pitching moment due to angle of attack, per rad.
+    pub cm_alpha_per_rad: f64,
+    /// Pitch damping, per rad (pitch rate made dimensionless by c/2V).
+    pub cm_q_per_rad: f64,
+    /// Pitching moment due to elevator, per rad (positive elevator is trailing edge down).
+    pub cm_de_per_rad: f64,
+    /// Rolling moment due to sideslip, per rad (C_l_beta, dihedral effect).
+    pub croll_beta_per_rad: f64,
+    /// Roll damping, per rad (roll rate made dimensionless by b/2V).
+    pub croll_p_per_rad: f64,
+    /// Rolling moment due to yaw rate, per rad.
+    pub croll_r_per_rad: f64,
+    /// Rolling moment due to aileron, per rad (positive aileron rolls right).
+    pub croll_da_per_rad: f64,
+    /// Yawing moment due to roll rate, per rad.
+    pub cn_p_per_rad: f64,
+    /// Yawing moment due to aileron (adverse yaw), per rad.
+    pub cn_da_per_rad: f64,
+    /// Yawing moment due to rudder, per rad (positive rudder yaws left: trailing edge left).
+    pub cn_dr_per_rad: f64,
+    /// Side force due to rudder, per rad.
+    pub cy_dr_per_rad: f64,
+}
+
+/// Control-surface limits as written in the file.
+#[derive(Debug, Clone, PartialEq, Deserialize, serde::Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct ControlsFile {
+    /// Rudder limit, +/- deg.
+    pub rudder_max_deg: f64,
+    /// Aileron limit, +/- deg.
+    pub aileron_max_deg: f64,
+    /// Elevator limit, +/- deg.
+    pub elevator_max_deg: f64,
 }
 
 /// Mass properties as written in the file.
@@ -109,6 +155,12 @@ pub struct MassFile {
     pub mass_slug: f64,
     /// Yaw moment of inertia, slug ft^2 (I_z).
     pub izz_slug_ft2: f64,
+    /// Roll moment of inertia, slug ft^2.
+    pub ixx_slug_ft2: f64,
+    /// Pitch moment of inertia, slug ft^2.
+    pub iyy_slug_ft2: f64,
+    /// Product of inertia I_xz, slug ft^2.
+    pub ixz_slug_ft2: f64,
 }
 
 /// A whole aircraft file.
@@ -123,6 +175,8 @@ pub struct AircraftFile {
     pub mass: MassFile,
     /// Wing and aerodynamic derivatives.
     pub aero: AeroFile,
+    /// Control-surface limits.
+    pub controls: ControlsFile,
     /// The wheels and skids.
     pub gear: Vec<GearFile>,
 }
@@ -150,6 +204,7 @@ pub static GEAR_SCHEMA: Schema = Schema {
         opt("caster_zeta", num(0.0, 10.0, "")),
         opt("caster_stop_deg", num(0.0, 180.0, "deg")),
         opt("steer_max_deg", num(0.0, 90.0, "deg")),
+        opt("brake_mu_max", num(0.0, 2.0, "")),
     ],
 };
 
@@ -157,18 +212,45 @@ static MASS_SCHEMA: Schema = Schema {
     fields: &[
         req("mass_slug", num(1e-3, 1e7, "slug")),
         req("izz_slug_ft2", num(1e-4, 1e10, "slug ft^2")),
+        req("ixx_slug_ft2", num(1e-4, 1e10, "slug ft^2")),
+        req("iyy_slug_ft2", num(1e-4, 1e10, "slug ft^2")),
+        req("ixz_slug_ft2", num(-1e9, 1e9, "slug ft^2")),
     ],
 };
 
 static AERO_SCHEMA: Schema = Schema {
     fields: &[
-        req("span_ft", num(0.1, 1000.0, "ft")),
-        req("wing_area_ft2", num(0.01, 1e5, "ft^2")),
+        req("span_ft", num(0.0, 1000.0, "ft")),
+        req("wing_area_ft2", num(0.0, 1e5, "ft^2")),
         req("cl", num(-2.0, 4.0, "")),
         req("cn_beta_per_rad", num(-5.0, 5.0, "per rad")),
         req("cn_r_per_rad", num(-5.0, 5.0, "per rad")),
         req("cy_beta_per_rad", num(-10.0, 10.0, "per rad")),
         req("cy_r_per_rad", num(-10.0, 10.0, "per rad")),
+        req("chord_ft", num(0.0, 200.0, "ft")),
+        req("cl_alpha_per_rad", num(0.0, 10.0, "per rad")),
+        req("cd0", num(0.0, 1.0, "")),
+        req("cd_k", num(0.0, 1.0, "")),
+        req("cm0", num(-1.0, 1.0, "")),
+        req("cm_alpha_per_rad", num(-10.0, 10.0, "per rad")),
+        req("cm_q_per_rad", num(-100.0, 0.0, "per rad")),
+        req("cm_de_per_rad", num(-10.0, 10.0, "per rad")),
+        req("croll_beta_per_rad", num(-5.0, 5.0, "per rad")),
+        req("croll_p_per_rad", num(-5.0, 0.0, "per rad")),
+        req("croll_r_per_rad", num(-5.0, 5.0, "per rad")),
+        req("croll_da_per_rad", num(-5.0, 5.0, "per rad")),
+        req("cn_p_per_rad", num(-5.0, 5.0, "per rad")),
+        req("cn_da_per_rad", num(-5.0, 5.0, "per rad")),
+        req("cn_dr_per_rad", num(-5.0, 5.0, "per rad")),
+        req("cy_dr_per_rad", num(-5.0, 5.0, "per rad")),
+    ],
+};
+
+static CONTROLS_SCHEMA: Schema = Schema {
+    fields: &[
+        req("rudder_max_deg", num(0.0, 60.0, "deg")),
+        req("aileron_max_deg", num(0.0, 60.0, "deg")),
+        req("elevator_max_deg", num(0.0, 60.0, "deg")),
     ],
 };
 
@@ -179,6 +261,7 @@ pub static AIRCRAFT_SCHEMA: Schema = Schema {
         req("source", Kind::Str { choices: &[] }),
         req("mass", Kind::Table(&MASS_SCHEMA)),
         req("aero", Kind::Table(&AERO_SCHEMA)),
+        req("controls", Kind::Table(&CONTROLS_SCHEMA)),
         req(
             "gear",
             Kind::TableArray {
@@ -246,6 +329,56 @@ pub struct Gear {
     pub strut_stiffness_lbf_per_ft: f64,
     /// Strut damping, lbf s/ft.
     pub strut_damping_lbf_s_per_ft: f64,
+    /// Extra friction ratio at full brake (0 for an unbraked wheel).
+    pub brake_mu_max: f64,
+}
+
+/// The 6-DOF aerodynamic model beyond Table 1 (per rad; rates dimensionless by b/2V or c/2V).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Aero6 {
+    /// Mean aerodynamic chord, ft.
+    pub chord_ft: f64,
+    /// Lift-curve slope, per rad.
+    pub cl_alpha: f64,
+    /// Zero-lift drag coefficient.
+    pub cd0: f64,
+    /// Induced-drag factor.
+    pub cd_k: f64,
+    /// Pitching moment at zero alpha and elevator.
+    pub cm0: f64,
+    /// Pitch stiffness, per rad.
+    pub cm_alpha: f64,
+    /// Pitch damping, per rad.
+    pub cm_q: f64,
+    /// Elevator power, per rad.
+    pub cm_de: f64,
+    /// Dihedral effect, per rad.
+    pub croll_beta: f64,
+    /// Roll damping, per rad.
+    pub croll_p: f64,
+    /// Roll due to yaw rate, per rad.
+    pub croll_r: f64,
+    /// Aileron power, per rad.
+    pub croll_da: f64,
+    /// Yaw due to roll rate, per rad.
+    pub cn_p: f64,
+    /// Adverse yaw, per rad.
+    pub cn_da: f64,
+    /// Rudder power, per rad.
+    pub cn_dr: f64,
+    /// Side force due to rudder, per rad.
+    pub cy_dr: f64,
+}
+
+/// Control-surface limits, rad.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ControlLimits {
+    /// Rudder, +/- rad.
+    pub rudder_max_rad: f64,
+    /// Aileron, +/- rad.
+    pub aileron_max_rad: f64,
+    /// Elevator, +/- rad.
+    pub elevator_max_rad: f64,
 }
 
 /// A checked aircraft (radians inside).
@@ -271,6 +404,16 @@ pub struct Aircraft {
     pub cy_beta_per_rad: f64,
     /// C_y_r, per rad.
     pub cy_r_per_rad: f64,
+    /// Roll inertia, slug ft^2.
+    pub ixx_slug_ft2: f64,
+    /// Pitch inertia, slug ft^2.
+    pub iyy_slug_ft2: f64,
+    /// Product of inertia I_xz, slug ft^2.
+    pub ixz_slug_ft2: f64,
+    /// The rest of the 6-DOF aerodynamic model.
+    pub aero6: Aero6,
+    /// Control-surface limits.
+    pub limits: ControlLimits,
     /// Wheels and skids.
     pub gear: Vec<Gear>,
 }
@@ -319,6 +462,32 @@ impl Aircraft {
             cn_r_per_rad: f.aero.cn_r_per_rad,
             cy_beta_per_rad: f.aero.cy_beta_per_rad,
             cy_r_per_rad: f.aero.cy_r_per_rad,
+            ixx_slug_ft2: f.mass.ixx_slug_ft2,
+            iyy_slug_ft2: f.mass.iyy_slug_ft2,
+            ixz_slug_ft2: f.mass.ixz_slug_ft2,
+            aero6: Aero6 {
+                chord_ft: f.aero.chord_ft,
+                cl_alpha: f.aero.cl_alpha_per_rad,
+                cd0: f.aero.cd0,
+                cd_k: f.aero.cd_k,
+                cm0: f.aero.cm0,
+                cm_alpha: f.aero.cm_alpha_per_rad,
+                cm_q: f.aero.cm_q_per_rad,
+                cm_de: f.aero.cm_de_per_rad,
+                croll_beta: f.aero.croll_beta_per_rad,
+                croll_p: f.aero.croll_p_per_rad,
+                croll_r: f.aero.croll_r_per_rad,
+                croll_da: f.aero.croll_da_per_rad,
+                cn_p: f.aero.cn_p_per_rad,
+                cn_da: f.aero.cn_da_per_rad,
+                cn_dr: f.aero.cn_dr_per_rad,
+                cy_dr: f.aero.cy_dr_per_rad,
+            },
+            limits: ControlLimits {
+                rudder_max_rad: f.controls.rudder_max_deg.to_radians(),
+                aileron_max_rad: f.controls.aileron_max_deg.to_radians(),
+                elevator_max_rad: f.controls.elevator_max_deg.to_radians(),
+            },
             gear,
         })
     }
@@ -375,6 +544,9 @@ fn check_gear(path: &Path, i: usize, g: &GearFile) -> Result<Gear, ConfigError> 
         )),
         None => Ok(()),
     };
+    if matches!(g.kind, GearKind::Castering | GearKind::Skid) {
+        forbid("brake_mu_max", g.brake_mu_max)?;
+    }
     let mount = match g.kind {
         GearKind::Castering => {
             forbid("steer_max_deg", g.steer_max_deg)?;
@@ -418,6 +590,7 @@ fn check_gear(path: &Path, i: usize, g: &GearFile) -> Result<Gear, ConfigError> 
         y_gamma_per_rad: g.y_gamma_per_rad,
         strut_stiffness_lbf_per_ft: g.strut_stiffness_lbf_per_ft,
         strut_damping_lbf_s_per_ft: g.strut_damping_lbf_s_per_ft,
+        brake_mu_max: g.brake_mu_max.unwrap_or(0.0),
     })
 }
 

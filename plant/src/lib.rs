@@ -9,3 +9,5 @@ pub mod config;
 pub mod linear;
 pub mod tire;
 pub mod units;
+pub mod aero;
+pub mod dynamics;

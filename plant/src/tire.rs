@@ -103,6 +103,58 @@ pub fn steering(
     }
 }
 
+/// Speed below which slip and friction are regularized, ft/s: below it the slip angle is
+/// `v / V_REG` and the friction direction blends smoothly through zero, so that a slow or
+/// stopped wheel behaves like a stiff viscous contact instead of chattering.
+pub const V_REG_FPS: f64 = 0.5;
+
+/// The forces of one rolling tire in its own ground-plane axes.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct TireForce {
+    /// Force along the wheel heading on the airframe, lbf (rolling friction and brakes).
+    pub fx_lbf: f64,
+    /// Force across the wheel, positive to the wheel's right, on the airframe, lbf.
+    pub fy_lbf: f64,
+    /// Yawing moment on the airframe about the vertical, positive nose right, ft lbf.
+    pub mz_ft_lbf: f64,
+    /// Slip angle, rad (before truncation).
+    pub slip_rad: f64,
+}
+
+/// Parameters of the nonlinear tire model.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TireModel {
+    /// Side-force slope, per rad.
+    pub y_alpha_per_rad: f64,
+    /// Slip angle where the side force stops growing, rad.
+    pub alpha_max_rad: f64,
+    /// Rolling friction ratio.
+    pub mu: f64,
+    /// Self-aligning torque slope, ft per rad.
+    pub n_alpha_ft_per_rad: f64,
+    /// Camber-thrust slope, per rad.
+    pub y_gamma_per_rad: f64,
+}
+
+impl TireModel {
+    /// Forces of a tire with vertical load `fz_lbf` whose contact point moves at
+    /// `u_fps` along and `v_fps` across (to the right of) the wheel heading, cambered by
+    /// `gamma_rad`, with `brake_mu` extra friction. Signs follow the paper's Eqs. (5):
+    /// side force `-Fz (y_alpha alpha + y_gamma gamma)` with alpha truncated at
+    /// +/- `alpha_max_rad`, friction `-mu Fz` against the rolling direction, and
+    /// self-aligning moment `-n_alpha Fz alpha` on the airframe.
+    pub fn forces(&self, fz_lbf: f64, u_fps: f64, v_fps: f64, gamma_rad: f64, brake_mu: f64) -> TireForce {
+        let slip = v_fps.atan2(u_fps.abs().max(V_REG_FPS));
+        let alpha = slip.clamp(-self.alpha_max_rad, self.alpha_max_rad);
+        TireForce {
+            fx_lbf: -(self.mu + brake_mu) * fz_lbf * (u_fps / V_REG_FPS).tanh(),
+            fy_lbf: -fz_lbf * (self.y_alpha_per_rad * alpha + self.y_gamma_per_rad * gamma_rad),
+            mz_ft_lbf: -self.n_alpha_ft_per_rad * fz_lbf * alpha,
+            slip_rad: slip,
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -159,6 +211,27 @@ mod tests {
         let s = steering(&cond(), 7.2, 0.02, 0.07);
         assert!((s.dy_delta - (7.18 * 800.0 / 26.0)).abs() < 1e-12);
         assert!((s.dn_delta - (7.18 * 800.0 * 0.5 / 2600.0 + 0.07 * 800.0 / 2600.0)).abs() < 1e-12);
+    }
+
+    #[test]
+    fn side_force_is_linear_then_truncated_at_alpha_max() {
+        let t = TireModel {
+            y_alpha_per_rad: 7.2,
+            alpha_max_rad: 10f64.to_radians(),
+            mu: 0.1,
+            n_alpha_ft_per_rad: 0.0,
+            y_gamma_per_rad: 0.0,
+        };
+        let small = t.forces(10.0, 20.0, 20.0 * 0.01f64.tan(), 0.0, 0.0);
+        assert!((small.fy_lbf - (-7.2 * 10.0 * 0.01)).abs() < 1e-9);
+        assert!((small.fx_lbf + 0.1 * 10.0).abs() < 1e-6, "friction opposes rolling");
+        let big = t.forces(10.0, 20.0, 20.0 * 0.5f64.tan(), 0.0, 0.0);
+        assert!((big.fy_lbf - (-7.2 * 10.0 * 10f64.to_radians())).abs() < 1e-9);
+        assert!((big.slip_rad - 0.5).abs() < 1e-12);
+        let back = t.forces(10.0, -20.0, 1.0, 0.0, 0.0);
+        assert!(back.fy_lbf < 0.0 && back.fx_lbf > 0.0, "rolling backward still resists");
+        let stopped = t.forces(10.0, 0.0, 0.0, 0.0, 0.0);
+        assert_eq!((stopped.fx_lbf, stopped.fy_lbf), (0.0, 0.0));
     }
 
     #[test]

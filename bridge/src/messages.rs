@@ -1,0 +1,604 @@
+//! Message types exchanged over iceoryx2 shared memory.
+//!
+//! Every type is `#[repr(C)]`, 8-byte aligned, built from `f64`/`u64`/`u32` and fixed-size
+//! arrays only, and carries a versioned iceoryx2 type name. Angles are radians, distances
+//! feet, velocities ft/s, rates rad/s. Byte layouts are documented in `docs/wire.md` and
+//! checked against these structs by unit tests.
+
+use core::mem::{align_of, size_of};
+
+use iceoryx2::prelude::ZeroCopySend;
+use thiserror::Error;
+
+/// Maximum number of wheels (gear contact points) carried in [`PlantState::wheels`].
+pub const MAX_WHEELS: usize = 8;
+
+/// Tick value meaning "none yet" in [`PlantState::command_tick`] and [`PlantState::wind_tick`].
+pub const NO_TICK: u64 = u64::MAX;
+
+/// Bit flags of [`PlantState::flags`].
+pub mod state_flags {
+    /// The aircraft has left the runway surface.
+    pub const OFF_RUNWAY: u32 = 1 << 0;
+    /// No fresh command was available and the plant applied its fallback controls this tick.
+    pub const FALLBACK_ACTIVE: u32 = 1 << 1;
+    /// The applied rudder was clamped to its deflection limit this tick.
+    pub const RUDDER_SATURATED: u32 = 1 << 2;
+    /// The run is over: the plant publishes no further state after this sample.
+    pub const FINISHED: u32 = 1 << 3;
+    /// Union of every defined flag; other bits are reserved and zero.
+    pub const ALL: u32 = OFF_RUNWAY | FALLBACK_ACTIVE | RUDDER_SATURATED | FINISHED;
+}
+
+/// Forces and angles of one wheel in the plant's state sample.
+#[repr(C)]
+#[derive(Debug, Clone, Copy, Default, PartialEq, ZeroCopySend)]
+#[type_name("rollout::WheelState::v1")]
+pub struct WheelState {
+    /// Vertical (normal) tire force, positive pushing the aircraft up, lbf.
+    pub fz_lbf: f64,
+    /// Lateral tire force along the wheel axle, positive to the right, lbf.
+    pub fy_lbf: f64,
+    /// Longitudinal tire force along the wheel heading, positive forward, lbf.
+    pub fx_lbf: f64,
+    /// Tire slip angle, rad.
+    pub slip_rad: f64,
+    /// Steering (nose wheel) or castering angle of the wheel relative to the body x axis, rad.
+    pub steer_rad: f64,
+}
+
+/// Plant state at tick `tick`, i.e. at simulated time `tick * dt`. Published once per tick.
+///
+/// Runway frame: x along the centerline, y to the right, z down, all in ft.
+#[repr(C)]
+#[derive(Debug, Clone, Copy, PartialEq, ZeroCopySend)]
+#[type_name("rollout::PlantState::v1")]
+pub struct PlantState {
+    /// Plant tick `k`; this sample is the state at time `k * dt`.
+    pub tick: u64,
+    /// Simulated time `k * dt`, s.
+    pub time_s: f64,
+    /// Runway-frame position along the centerline, ft.
+    pub x_ft: f64,
+    /// Runway-frame position to the right of the centerline, ft.
+    pub y_ft: f64,
+    /// Runway-frame position down (negative above the runway), ft.
+    pub z_ft: f64,
+    /// Body-axis forward velocity, ft/s.
+    pub u_fps: f64,
+    /// Body-axis rightward velocity, ft/s.
+    pub v_fps: f64,
+    /// Body-axis downward velocity, ft/s.
+    pub w_fps: f64,
+    /// Body roll rate, rad/s.
+    pub p_rps: f64,
+    /// Body pitch rate, rad/s.
+    pub q_rps: f64,
+    /// Body yaw rate, rad/s.
+    pub r_rps: f64,
+    /// Scalar part of the body-to-runway attitude quaternion.
+    pub quat_w: f64,
+    /// x part of the body-to-runway attitude quaternion.
+    pub quat_x: f64,
+    /// y part of the body-to-runway attitude quaternion.
+    pub quat_y: f64,
+    /// z part of the body-to-runway attitude quaternion.
+    pub quat_z: f64,
+    /// Bank (roll) Euler angle, rad.
+    pub bank_rad: f64,
+    /// Pitch Euler angle, rad.
+    pub pitch_rad: f64,
+    /// Heading relative to the runway centerline, unwrapped (continuous, not limited to ±π), rad.
+    pub heading_rad: f64,
+    /// Horizontal speed over the runway, ft/s.
+    pub ground_speed_fps: f64,
+    /// True airspeed, ft/s.
+    pub airspeed_fps: f64,
+    /// Aerodynamic sideslip angle, rad.
+    pub sideslip_rad: f64,
+    /// Rudder deflection actually applied this tick, rad.
+    pub rudder_rad: f64,
+    /// Aileron deflection actually applied this tick, rad.
+    pub aileron_rad: f64,
+    /// Elevator deflection actually applied this tick, rad.
+    pub elevator_rad: f64,
+    /// Nose-wheel steering angle command actually applied this tick, rad.
+    pub nose_steer_rad: f64,
+    /// Brake command actually applied this tick, 0 (released) to 1 (full).
+    pub brake: f64,
+    /// Runway-frame wind applied this tick, x component, ft/s.
+    pub wind_x_fps: f64,
+    /// Runway-frame wind applied this tick, y component, ft/s.
+    pub wind_y_fps: f64,
+    /// Runway-frame wind applied this tick, z component, ft/s.
+    pub wind_z_fps: f64,
+    /// `tick` echoed by the command applied this tick, or [`NO_TICK`] if none yet.
+    pub command_tick: u64,
+    /// `tick` echoed by the wind sample applied this tick, or [`NO_TICK`] if none yet.
+    pub wind_tick: u64,
+    /// Bit set of [`state_flags`].
+    pub flags: u32,
+    /// Number of valid entries at the front of `wheels` (at most [`MAX_WHEELS`]).
+    pub wheel_count: u32,
+    /// Per-wheel forces and angles; entries at and after `wheel_count` are zero.
+    pub wheels: [WheelState; MAX_WHEELS],
+    /// Count of commands refused so far because a field was not finite.
+    pub rejected_commands: u64,
+}
+
+impl Default for PlantState {
+    /// All zero except identity attitude and [`NO_TICK`] echoes.
+    fn default() -> Self {
+        Self {
+            tick: 0,
+            time_s: 0.0,
+            x_ft: 0.0,
+            y_ft: 0.0,
+            z_ft: 0.0,
+            u_fps: 0.0,
+            v_fps: 0.0,
+            w_fps: 0.0,
+            p_rps: 0.0,
+            q_rps: 0.0,
+            r_rps: 0.0,
+            quat_w: 1.0,
+            quat_x: 0.0,
+            quat_y: 0.0,
+            quat_z: 0.0,
+            bank_rad: 0.0,
+            pitch_rad: 0.0,
+            heading_rad: 0.0,
+            ground_speed_fps: 0.0,
+            airspeed_fps: 0.0,
+            sideslip_rad: 0.0,
+            rudder_rad: 0.0,
+            aileron_rad: 0.0,
+            elevator_rad: 0.0,
+            nose_steer_rad: 0.0,
+            brake: 0.0,
+            wind_x_fps: 0.0,
+            wind_y_fps: 0.0,
+            wind_z_fps: 0.0,
+            command_tick: NO_TICK,
+            wind_tick: NO_TICK,
+            flags: 0,
+            wheel_count: 0,
+            wheels: [WheelState::default(); MAX_WHEELS],
+            rejected_commands: 0,
+        }
+    }
+}
+
+impl PlantState {
+    /// The valid wheels, `wheels[..wheel_count]` (clamped to [`MAX_WHEELS`]).
+    pub fn active_wheels(&self) -> &[WheelState] {
+        &self.wheels[..(self.wheel_count as usize).min(MAX_WHEELS)]
+    }
+
+    /// True if every bit of `flag` (see [`state_flags`]) is set.
+    pub fn has_flag(&self, flag: u32) -> bool {
+        self.flags & flag == flag
+    }
+}
+
+/// Pilot controls answering one plant state sample.
+#[repr(C)]
+#[derive(Debug, Clone, Copy, Default, PartialEq, ZeroCopySend)]
+#[type_name("rollout::PilotCommand::v1")]
+pub struct PilotCommand {
+    /// The [`PlantState::tick`] this command answers.
+    pub tick: u64,
+    /// The pilot's own message counter, starting at 0 and incremented by 1 per command sent.
+    pub seq: u64,
+    /// Rudder deflection command, rad.
+    pub rudder_rad: f64,
+    /// Aileron deflection command, rad.
+    pub aileron_rad: f64,
+    /// Elevator deflection command, rad.
+    pub elevator_rad: f64,
+    /// Nose-wheel steering angle command, rad.
+    pub nose_steer_rad: f64,
+    /// Brake command, 0 (released) to 1 (full).
+    pub brake: f64,
+    /// OS process id of the sending pilot.
+    pub pilot_pid: u32,
+    /// Reserved, zero.
+    pub pad: u32,
+}
+
+/// Wind (gust) sample answering one plant state sample.
+#[repr(C)]
+#[derive(Debug, Clone, Copy, Default, PartialEq, ZeroCopySend)]
+#[type_name("rollout::WindSample::v1")]
+pub struct WindSample {
+    /// The [`PlantState::tick`] this sample answers.
+    pub tick: u64,
+    /// The gust process's own message counter, starting at 0.
+    pub seq: u64,
+    /// Runway-frame wind, x component, ft/s.
+    pub wind_x_fps: f64,
+    /// Runway-frame wind, y component, ft/s.
+    pub wind_y_fps: f64,
+    /// Runway-frame wind, z component, ft/s.
+    pub wind_z_fps: f64,
+}
+
+const _: () = assert!(size_of::<WheelState>() == 40 && align_of::<WheelState>() == 8);
+const _: () = assert!(size_of::<PlantState>() == 584 && align_of::<PlantState>() == 8);
+const _: () = assert!(size_of::<PilotCommand>() == 64 && align_of::<PilotCommand>() == 8);
+const _: () = assert!(size_of::<WindSample>() == 40 && align_of::<WindSample>() == 8);
+
+/// Symmetric deflection limits a command is clamped to (brake is always clamped to 0..=1).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ControlLimits {
+    /// Maximum rudder deflection magnitude, rad.
+    pub rudder_max_rad: f64,
+    /// Maximum aileron deflection magnitude, rad.
+    pub aileron_max_rad: f64,
+    /// Maximum elevator deflection magnitude, rad.
+    pub elevator_max_rad: f64,
+    /// Maximum nose-wheel steering angle magnitude, rad.
+    pub nose_steer_max_rad: f64,
+}
+
+/// Bit set naming the fields that [`PilotCommand::validate`] clamped.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct ClampedFields(u32);
+
+impl ClampedFields {
+    /// `rudder_rad` was clamped.
+    pub const RUDDER: Self = Self(1 << 0);
+    /// `aileron_rad` was clamped.
+    pub const AILERON: Self = Self(1 << 1);
+    /// `elevator_rad` was clamped.
+    pub const ELEVATOR: Self = Self(1 << 2);
+    /// `nose_steer_rad` was clamped.
+    pub const NOSE_STEER: Self = Self(1 << 3);
+    /// `brake` was clamped.
+    pub const BRAKE: Self = Self(1 << 4);
+
+    const NAMES: [(Self, &'static str); 5] = [
+        (Self::RUDDER, "rudder_rad"),
+        (Self::AILERON, "aileron_rad"),
+        (Self::ELEVATOR, "elevator_rad"),
+        (Self::NOSE_STEER, "nose_steer_rad"),
+        (Self::BRAKE, "brake"),
+    ];
+
+    /// True if no field was clamped.
+    pub fn is_empty(self) -> bool {
+        self.0 == 0
+    }
+
+    /// True if every field in `other` was clamped.
+    pub fn contains(self, other: Self) -> bool {
+        self.0 & other.0 == other.0
+    }
+
+    /// Names of the clamped fields, in struct order.
+    pub fn names(self) -> impl Iterator<Item = &'static str> {
+        Self::NAMES
+            .into_iter()
+            .filter(move |(f, _)| self.contains(*f))
+            .map(|(_, n)| n)
+    }
+}
+
+/// A command that passed [`PilotCommand::validate`], possibly clamped.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ValidatedCommand {
+    /// The command with every control inside its limits.
+    pub command: PilotCommand,
+    /// Which fields were out of range and clamped.
+    pub clamped: ClampedFields,
+}
+
+/// Why a command was refused by [`PilotCommand::validate`].
+#[derive(Debug, Clone, Copy, PartialEq, Error)]
+pub enum CommandRejection {
+    /// A control field is NaN or infinite.
+    #[error("pilot command field `{field}` is not finite ({value})")]
+    NonFinite {
+        /// Name of the offending field.
+        field: &'static str,
+        /// The offending value.
+        value: f64,
+    },
+}
+
+impl PilotCommand {
+    /// Refuses a command with any non-finite control; clamps finite out-of-range controls
+    /// to `limits` (brake to 0..=1) and reports which were clamped.
+    pub fn validate(&self, limits: &ControlLimits) -> Result<ValidatedCommand, CommandRejection> {
+        let fields = [
+            ("rudder_rad", self.rudder_rad),
+            ("aileron_rad", self.aileron_rad),
+            ("elevator_rad", self.elevator_rad),
+            ("nose_steer_rad", self.nose_steer_rad),
+            ("brake", self.brake),
+        ];
+        if let Some(&(field, value)) = fields.iter().find(|(_, v)| !v.is_finite()) {
+            return Err(CommandRejection::NonFinite { field, value });
+        }
+
+        let mut clamped = ClampedFields::default();
+        let mut clamp = |value: f64, lo: f64, hi: f64, flag: ClampedFields| {
+            let c = value.clamp(lo, hi);
+            if c != value {
+                clamped.0 |= flag.0;
+            }
+            c
+        };
+        let sym = |max: f64| (-max.abs(), max.abs());
+        let mut command = *self;
+        let (lo, hi) = sym(limits.rudder_max_rad);
+        command.rudder_rad = clamp(self.rudder_rad, lo, hi, ClampedFields::RUDDER);
+        let (lo, hi) = sym(limits.aileron_max_rad);
+        command.aileron_rad = clamp(self.aileron_rad, lo, hi, ClampedFields::AILERON);
+        let (lo, hi) = sym(limits.elevator_max_rad);
+        command.elevator_rad = clamp(self.elevator_rad, lo, hi, ClampedFields::ELEVATOR);
+        let (lo, hi) = sym(limits.nose_steer_max_rad);
+        command.nose_steer_rad = clamp(self.nose_steer_rad, lo, hi, ClampedFields::NOSE_STEER);
+        command.brake = clamp(self.brake, 0.0, 1.0, ClampedFields::BRAKE);
+        Ok(ValidatedCommand { command, clamped })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use core::mem::{offset_of, size_of_val};
+    use iceoryx2::prelude::ZeroCopySend;
+
+    const LIMITS: ControlLimits = ControlLimits {
+        rudder_max_rad: 0.5,
+        aileron_max_rad: 0.4,
+        elevator_max_rad: 0.3,
+        nose_steer_max_rad: 1.2,
+    };
+
+    /// `(field, offset, size)` of every field, in declaration order.
+    macro_rules! layout {
+        ($t:ty; $($f:ident),* $(,)?) => {{
+            let v = <$t>::default();
+            vec![$((stringify!($f), offset_of!($t, $f), size_of_val(&v.$f))),*]
+        }};
+    }
+
+    fn wheel_layout() -> Vec<(&'static str, usize, usize)> {
+        layout!(WheelState; fz_lbf, fy_lbf, fx_lbf, slip_rad, steer_rad)
+    }
+
+    fn state_layout() -> Vec<(&'static str, usize, usize)> {
+        layout!(PlantState;
+            tick, time_s, x_ft, y_ft, z_ft, u_fps, v_fps, w_fps, p_rps, q_rps, r_rps,
+            quat_w, quat_x, quat_y, quat_z, bank_rad, pitch_rad, heading_rad,
+            ground_speed_fps, airspeed_fps, sideslip_rad, rudder_rad, aileron_rad,
+            elevator_rad, nose_steer_rad, brake, wind_x_fps, wind_y_fps, wind_z_fps,
+            command_tick, wind_tick, flags, wheel_count, wheels, rejected_commands)
+    }
+
+    fn command_layout() -> Vec<(&'static str, usize, usize)> {
+        layout!(PilotCommand; tick, seq, rudder_rad, aileron_rad, elevator_rad,
+            nose_steer_rad, brake, pilot_pid, pad)
+    }
+
+    fn wind_layout() -> Vec<(&'static str, usize, usize)> {
+        layout!(WindSample; tick, seq, wind_x_fps, wind_y_fps, wind_z_fps)
+    }
+
+    #[test]
+    fn offsets_are_the_documented_ones() {
+        let off = |l: &[(&str, usize, usize)], name: &str| {
+            l.iter().find(|(n, _, _)| *n == name).map(|e| e.1).unwrap()
+        };
+        let s = state_layout();
+        assert_eq!(off(&s, "tick"), 0);
+        assert_eq!(off(&s, "quat_w"), 88);
+        assert_eq!(off(&s, "heading_rad"), 136);
+        assert_eq!(off(&s, "rudder_rad"), 168);
+        assert_eq!(off(&s, "brake"), 200);
+        assert_eq!(off(&s, "command_tick"), 232);
+        assert_eq!(off(&s, "wind_tick"), 240);
+        assert_eq!(off(&s, "flags"), 248);
+        assert_eq!(off(&s, "wheel_count"), 252);
+        assert_eq!(off(&s, "wheels"), 256);
+        assert_eq!(off(&s, "rejected_commands"), 576);
+        assert_eq!(size_of::<WheelState>(), 40, "wheels stride");
+        let c = command_layout();
+        assert_eq!(off(&c, "brake"), 48);
+        assert_eq!(off(&c, "pilot_pid"), 56);
+        assert_eq!(off(&c, "pad"), 60);
+        assert_eq!(off(&wind_layout(), "wind_z_fps"), 32);
+        // No implicit padding anywhere: fields tile the struct exactly.
+        for (l, size) in [
+            (wheel_layout(), size_of::<WheelState>()),
+            (s, size_of::<PlantState>()),
+            (c, size_of::<PilotCommand>()),
+            (wind_layout(), size_of::<WindSample>()),
+        ] {
+            let mut end = 0;
+            for (name, o, sz) in &l {
+                assert_eq!(*o, end, "gap before {name}");
+                end = o + sz;
+            }
+            assert_eq!(end, size);
+        }
+    }
+
+    /// Rows `| offset | size | type | field | ... |` of the table under `### <title>`.
+    fn doc_table(doc: &str, title: &str) -> Vec<(String, usize, usize)> {
+        let start = doc
+            .find(&format!("### {title}"))
+            .unwrap_or_else(|| panic!("docs/wire.md has no section {title}"));
+        let section = &doc[start + 4..];
+        let section = &section[..section.find("\n### ").unwrap_or(section.len())];
+        section
+            .lines()
+            .filter_map(|line| {
+                let cells: Vec<&str> = line.split('|').map(str::trim).collect();
+                let offset = cells.get(1)?.parse().ok()?;
+                let size = cells.get(2)?.parse().ok()?;
+                let field = cells.get(4)?.trim_matches('`').to_string();
+                Some((field, offset, size))
+            })
+            .collect()
+    }
+
+    #[test]
+    fn wire_doc_tables_match_structs() {
+        let doc = include_str!("../../docs/wire.md");
+        for (title, rust, type_name, size) in [
+            (
+                "WheelState",
+                wheel_layout(),
+                unsafe { <WheelState as ZeroCopySend>::type_name() },
+                size_of::<WheelState>(),
+            ),
+            (
+                "PlantState",
+                state_layout(),
+                unsafe { <PlantState as ZeroCopySend>::type_name() },
+                size_of::<PlantState>(),
+            ),
+            (
+                "PilotCommand",
+                command_layout(),
+                unsafe { <PilotCommand as ZeroCopySend>::type_name() },
+                size_of::<PilotCommand>(),
+            ),
+            (
+                "WindSample",
+                wind_layout(),
+                unsafe { <WindSample as ZeroCopySend>::type_name() },
+                size_of::<WindSample>(),
+            ),
+        ] {
+            let documented = doc_table(doc, title);
+            let rust: Vec<(String, usize, usize)> = rust
+                .into_iter()
+                .map(|(n, o, s)| (n.to_string(), o, s))
+                .collect();
+            assert_eq!(documented, rust, "docs/wire.md table for {title}");
+            let header = format!("`{type_name}`, {size} bytes, alignment 8");
+            assert!(doc.contains(&header), "docs/wire.md lacks {header:?}");
+        }
+    }
+
+    #[test]
+    fn type_names_are_versioned() {
+        assert_eq!(
+            unsafe { <PlantState as ZeroCopySend>::type_name() },
+            "rollout::PlantState::v1"
+        );
+        assert_eq!(
+            unsafe { <PilotCommand as ZeroCopySend>::type_name() },
+            "rollout::PilotCommand::v1"
+        );
+        assert_eq!(
+            unsafe { <WindSample as ZeroCopySend>::type_name() },
+            "rollout::WindSample::v1"
+        );
+    }
+
+    #[test]
+    fn default_state_has_no_echoes_and_identity_attitude() {
+        let s = PlantState::default();
+        assert_eq!(s.command_tick, NO_TICK);
+        assert_eq!(s.wind_tick, NO_TICK);
+        assert_eq!(s.quat_w, 1.0);
+        assert!(s.active_wheels().is_empty());
+        let s = PlantState {
+            wheel_count: 99,
+            flags: state_flags::FINISHED | state_flags::OFF_RUNWAY,
+            ..s
+        };
+        assert_eq!(s.active_wheels().len(), MAX_WHEELS);
+        assert!(s.has_flag(state_flags::FINISHED));
+        assert!(!s.has_flag(state_flags::FALLBACK_ACTIVE | state_flags::FINISHED));
+    }
+
+    #[test]
+    fn validate_passes_in_range_command_unchanged() {
+        let cmd = PilotCommand {
+            rudder_rad: -0.5,
+            aileron_rad: 0.1,
+            elevator_rad: 0.3,
+            nose_steer_rad: 0.0,
+            brake: 1.0,
+            ..Default::default()
+        };
+        let v = cmd.validate(&LIMITS).unwrap();
+        assert_eq!(v.command, cmd);
+        assert!(v.clamped.is_empty());
+    }
+
+    #[test]
+    fn validate_rejects_non_finite_naming_the_field() {
+        for (cmd, field) in [
+            (
+                PilotCommand {
+                    rudder_rad: f64::NAN,
+                    ..Default::default()
+                },
+                "rudder_rad",
+            ),
+            (
+                PilotCommand {
+                    elevator_rad: f64::INFINITY,
+                    ..Default::default()
+                },
+                "elevator_rad",
+            ),
+            (
+                PilotCommand {
+                    brake: f64::NEG_INFINITY,
+                    ..Default::default()
+                },
+                "brake",
+            ),
+        ] {
+            let err = cmd.validate(&LIMITS).unwrap_err();
+            let CommandRejection::NonFinite { field: f, .. } = err;
+            assert_eq!(f, field);
+            assert!(err.to_string().contains(field), "{err}");
+        }
+    }
+
+    #[test]
+    fn validate_clamps_out_of_range_and_reports_it() {
+        let cmd = PilotCommand {
+            tick: 7,
+            seq: 3,
+            rudder_rad: 2.0,
+            aileron_rad: -1.0,
+            elevator_rad: 0.2,
+            nose_steer_rad: -1.3,
+            brake: 1.5,
+            pilot_pid: 42,
+            pad: 0,
+        };
+        let v = cmd.validate(&LIMITS).unwrap();
+        assert_eq!(v.command.rudder_rad, 0.5);
+        assert_eq!(v.command.aileron_rad, -0.4);
+        assert_eq!(v.command.elevator_rad, 0.2);
+        assert_eq!(v.command.nose_steer_rad, -1.2);
+        assert_eq!(v.command.brake, 1.0);
+        assert_eq!(
+            (v.command.tick, v.command.seq, v.command.pilot_pid),
+            (7, 3, 42)
+        );
+        assert_eq!(
+            v.clamped.names().collect::<Vec<_>>(),
+            ["rudder_rad", "aileron_rad", "nose_steer_rad", "brake"]
+        );
+        assert!(!v.clamped.contains(ClampedFields::ELEVATOR));
+        let negative_brake = PilotCommand {
+            brake: -0.1,
+            ..Default::default()
+        };
+        let v = negative_brake.validate(&LIMITS).unwrap();
+        assert_eq!(v.command.brake, 0.0);
+        assert_eq!(v.clamped, ClampedFields::BRAKE);
+    }
+}

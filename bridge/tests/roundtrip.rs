@@ -1,0 +1,324 @@
+//! Two nodes in one process: plant publishes state with notify, a pilot thread wakes on a
+//! WaitSet and answers each tick with a command; plus refusal of mismatched services.
+//!
+//! The tests run in a private iceoryx2 domain (own root directory and shared-memory prefix),
+//! so they never touch `/tmp/iceoryx2` or a live run, and the domain is removed completely when
+//! the last test of the process ends.
+
+use std::fs;
+use std::path::PathBuf;
+use std::sync::atomic::{AtomicU32, Ordering};
+use std::sync::{Mutex, Once, mpsc};
+use std::thread;
+use std::time::{Duration, Instant, SystemTime, UNIX_EPOCH};
+
+use bridge::clock::now_ns;
+use bridge::iceoryx2::prelude::*;
+use bridge::messages::{NO_TICK, PilotCommand, PlantState, state_flags};
+use bridge::services::{
+    self, BridgeError, Channel, DeliveryMode, Role, RunNamespace, open_command_publisher,
+    open_command_subscriber, open_state_publisher, open_state_subscriber,
+};
+use bridge::stats::{LatencyStats, SeqTracker};
+
+const TICKS: u64 = 200;
+const TIMEOUT: Duration = Duration::from_secs(10);
+
+fn domain_root() -> PathBuf {
+    PathBuf::from(format!("/tmp/rollout-bridge-test-{}/", std::process::id()))
+}
+
+/// Membership in this process's private iceoryx2 domain; the last member to leave removes it.
+struct TestDomain;
+
+static ACTIVE_TESTS: Mutex<usize> = Mutex::new(0);
+
+impl TestDomain {
+    fn enter() -> Self {
+        static SETUP: Once = Once::new();
+        let mut active = ACTIVE_TESTS.lock().unwrap_or_else(|e| e.into_inner());
+        SETUP.call_once(|| {
+            let root = domain_root();
+            fs::create_dir_all(&root).unwrap();
+            let file = root.join("iceoryx2.toml");
+            let prefix = format!("rbt{}_", std::process::id());
+            let toml = format!(
+                "[global]\nroot-path = \"{}\"\nprefix = \"{prefix}\"\n",
+                root.display()
+            );
+            fs::write(&file, toml).unwrap();
+            let path = FilePath::new(file.to_str().unwrap().as_bytes()).unwrap();
+            let config = Config::setup_global_config_from_file(&path).unwrap();
+            assert_eq!(config.global.prefix.as_bytes(), prefix.as_bytes());
+        });
+        *active += 1;
+        TestDomain
+    }
+}
+
+impl Drop for TestDomain {
+    fn drop(&mut self) {
+        let mut active = ACTIVE_TESTS.lock().unwrap_or_else(|e| e.into_inner());
+        *active -= 1;
+        if *active == 0 {
+            // What iceoryx2 keeps by design after every node is gone: the node-id counter segment
+            // in /dev/shm and the empty `nodes/` and `services/` directories under the root.
+            // SAFETY: the domain is private to this process and no node of it exists any more.
+            let _ = unsafe {
+                bridge::iceoryx2::testing::remove_global_mgmt_segment::<ipc::Service>(
+                    Config::global_config(),
+                )
+            };
+            let _ = fs::remove_dir_all(domain_root());
+        }
+    }
+}
+
+/// A run id unique across processes and tests running in parallel.
+fn unique_ns() -> RunNamespace {
+    static COUNTER: AtomicU32 = AtomicU32::new(0);
+    let nanos = SystemTime::now()
+        .duration_since(UNIX_EPOCH)
+        .unwrap()
+        .as_nanos() as u64;
+    let id = format!(
+        "t{:x}-{:x}-{}",
+        std::process::id(),
+        nanos & 0xff_ffff_ffff,
+        COUNTER.fetch_add(1, Ordering::Relaxed)
+    );
+    RunNamespace::new(&id).unwrap()
+}
+
+/// Asserts that nothing of `ns` is left: no node, no data or event service.
+fn assert_all_removed(ns: &RunNamespace) {
+    assert_eq!(
+        services::list_nodes(ns).unwrap(),
+        vec![],
+        "nodes left behind"
+    );
+    let config = Config::global_config();
+    for c in Channel::ALL {
+        for (name, pattern) in [
+            (ns.service_name(c), MessagingPattern::PublishSubscribe),
+            (ns.event_name(c), MessagingPattern::Event),
+        ] {
+            let sn = ServiceName::new(&name).unwrap();
+            assert!(
+                !ipc::Service::does_exist(&sn, config, pattern).unwrap(),
+                "service {name} left behind"
+            );
+        }
+    }
+}
+
+/// The pilot side: wakes on the state listener via a WaitSet, answers every state tick.
+fn run_pilot(ns: RunNamespace, ready: mpsc::Sender<()>) -> Result<u64, String> {
+    let node = services::create_node(&ns, Role::Pilot).map_err(|e| e.to_string())?;
+    let state_rx = open_state_subscriber(&node, &ns).map_err(|e| e.to_string())?;
+    let cmd_tx =
+        open_command_publisher(&node, &ns, DeliveryMode::Lockstep).map_err(|e| e.to_string())?;
+    let waitset = WaitSetBuilder::new()
+        .create::<ipc::Service>()
+        .map_err(|e| e.to_string())?;
+    let guard = waitset
+        .attach_deadline(state_rx.listener(), TIMEOUT)
+        .map_err(|e| e.to_string())?;
+    ready.send(()).map_err(|e| e.to_string())?;
+
+    let mut seq = 0u64;
+    let mut finished = false;
+    let mut failure = None;
+    while !finished && failure.is_none() {
+        waitset
+            .wait_and_process_once(|id| {
+                if id.has_event_from(&guard) {
+                    let mut step = || -> Result<bool, BridgeError> {
+                        state_rx.drain_events()?;
+                        let mut finished = false;
+                        while let Some(state) = state_rx.try_recv()? {
+                            let cmd = PilotCommand {
+                                tick: state.tick,
+                                seq,
+                                rudder_rad: state.tick as f64 * 1e-3,
+                                brake: 0.5,
+                                pilot_pid: std::process::id(),
+                                ..Default::default()
+                            };
+                            cmd_tx.send(&cmd)?;
+                            seq += 1;
+                            finished |= state.has_flag(state_flags::FINISHED);
+                        }
+                        Ok(finished)
+                    };
+                    match step() {
+                        Ok(f) => finished = f,
+                        Err(e) => failure = Some(e.to_string()),
+                    }
+                } else if id.has_missed_deadline(&guard) {
+                    failure = Some("no state within the deadline".to_string());
+                }
+                CallbackProgression::Continue
+            })
+            .map_err(|e| e.to_string())?;
+    }
+    failure.map_or(Ok(seq), Err)
+}
+
+#[test]
+fn lockstep_state_command_roundtrip() {
+    let _domain = TestDomain::enter();
+    let ns = unique_ns();
+    let plant = services::create_node(&ns, Role::Plant).unwrap();
+    let state_tx = open_state_publisher(&plant, &ns, DeliveryMode::Lockstep).unwrap();
+    let cmd_rx = open_command_subscriber(&plant, &ns).unwrap();
+
+    let (ready_tx, ready_rx) = mpsc::channel();
+    let pilot_ns = ns.clone();
+    let pilot = thread::spawn(move || run_pilot(pilot_ns, ready_tx));
+    ready_rx.recv_timeout(TIMEOUT).expect("pilot ready");
+    assert!(services::peer_alive(&ns, Role::Pilot).unwrap());
+    assert_eq!(state_tx.subscriber_count(), 1);
+    assert_eq!(state_tx.listener_count(), 1);
+    assert_eq!(cmd_rx.publisher_count(), 1);
+
+    let mut seqs = SeqTracker::new();
+    let mut rtt = LatencyStats::new();
+    let mut last = PilotCommand::default();
+    let mut command_tick = NO_TICK;
+    let mut peers_left = 0;
+    for k in 0..TICKS {
+        let state = PlantState {
+            tick: k,
+            time_s: k as f64 * 1e-3,
+            x_ft: k as f64,
+            command_tick,
+            flags: if k + 1 == TICKS {
+                state_flags::FINISHED
+            } else {
+                0
+            },
+            ..Default::default()
+        };
+        let sent_ns = now_ns();
+        assert_eq!(state_tx.send(&state).unwrap(), 1, "delivered to the pilot");
+
+        // Lockstep: wait for the command answering tick k.
+        let deadline = Instant::now() + TIMEOUT;
+        loop {
+            if let Some(cmd) = cmd_rx.try_recv().unwrap() {
+                seqs.record(cmd.seq);
+                assert_eq!(cmd.tick, k, "command echoes the state tick");
+                last = cmd;
+                break;
+            }
+            assert!(Instant::now() < deadline, "no command for tick {k}");
+            peers_left += cmd_rx
+                .wait_events(Duration::from_millis(100))
+                .unwrap()
+                .peers_left;
+        }
+        rtt.record_ns(now_ns() - sent_ns);
+        command_tick = last.tick;
+    }
+
+    let sent = pilot.join().unwrap().unwrap();
+    assert_eq!(sent, TICKS);
+    let report = seqs.report();
+    assert_eq!(
+        (
+            report.received,
+            report.lost,
+            report.duplicates,
+            report.highest
+        ),
+        (TICKS, 0, 0, Some(TICKS - 1))
+    );
+    assert_eq!(last.rudder_rad, (TICKS - 1) as f64 * 1e-3);
+    assert_eq!(last.pilot_pid, std::process::id());
+    assert_eq!(rtt.summary().count, TICKS);
+    // The pilot's node is gone once its thread ended; its notifier's drop was announced.
+    assert!(!services::peer_alive(&ns, Role::Pilot).unwrap());
+    peers_left += cmd_rx.drain_events().unwrap().peers_left;
+    assert_eq!(peers_left, 1, "the pilot's notifier drop is announced once");
+    eprintln!("round trip over {TICKS} ticks: {:?}", rtt.summary());
+
+    drop((state_tx, cmd_rx, plant));
+    assert_all_removed(&ns);
+}
+
+/// An older build's state type: other name, size and layout.
+#[repr(C)]
+#[derive(Debug, Clone, Copy, ZeroCopySend)]
+#[type_name("rollout::PlantState::v0")]
+struct OldPlantState {
+    tick: u64,
+    x_ft: f64,
+}
+
+#[test]
+fn wrong_type_on_state_service_is_refused() {
+    let _domain = TestDomain::enter();
+    let ns = unique_ns();
+    let old_node = NodeBuilder::new().create::<ipc::Service>().unwrap();
+    let old_service = old_node
+        .service_builder(&ServiceName::new(&ns.service_name(Channel::State)).unwrap())
+        .publish_subscribe::<OldPlantState>()
+        .open_or_create()
+        .unwrap();
+
+    let node = services::create_node(&ns, Role::Monitor).unwrap();
+    let err = open_state_subscriber(&node, &ns).unwrap_err();
+    match &err {
+        BridgeError::IncompatibleType {
+            service,
+            expected,
+            expected_size,
+            found,
+        } => {
+            assert_eq!(service, &ns.service_name(Channel::State));
+            assert_eq!(*expected, "rollout::PlantState::v1");
+            assert_eq!(*expected_size, 584);
+            assert!(found.contains("rollout::PlantState::v0"), "{found}");
+        }
+        other => panic!("expected IncompatibleType, got {other:?}"),
+    }
+    let msg = err.to_string();
+    assert!(msg.contains(&ns.service_name(Channel::State)), "{msg}");
+    eprintln!("refused as expected: {msg}");
+
+    drop((node, old_service, old_node));
+    assert_all_removed(&ns);
+}
+
+#[test]
+fn foreign_qos_and_second_launch_are_refused() {
+    let _domain = TestDomain::enter();
+    let ns = unique_ns();
+    // A client that created the command service with iceoryx2 defaults (safe overflow on).
+    let foreign = NodeBuilder::new().create::<ipc::Service>().unwrap();
+    let foreign_service = foreign
+        .service_builder(&ServiceName::new(&ns.service_name(Channel::Command)).unwrap())
+        .publish_subscribe::<PilotCommand>()
+        .enable_safe_overflow(true)
+        .open_or_create()
+        .unwrap();
+
+    let plant = services::create_node(&ns, Role::Plant).unwrap();
+    let err = open_command_subscriber(&plant, &ns).unwrap_err();
+    assert!(
+        matches!(&err, BridgeError::IncompatibleQos { service, .. } if *service == ns.service_name(Channel::Command)),
+        "{err:?}"
+    );
+
+    eprintln!("refused as expected: {err}");
+    let again = services::create_node(&ns, Role::Plant).unwrap_err();
+    assert!(
+        matches!(&again, BridgeError::AlreadyRunning { name, pid }
+            if *name == ns.node_name(Role::Plant) && *pid == std::process::id() as i32),
+        "{again:?}"
+    );
+
+    drop((plant, foreign_service, foreign));
+    assert_all_removed(&ns);
+}

@@ -1,0 +1,75 @@
+//! Aerodynamic forces and moments from stability derivatives about the relative wind.
+
+use glam::DVec3;
+
+use crate::aircraft::Aircraft;
+use crate::units::RHO_SL_SLUG_PER_FT3;
+
+/// Control-surface deflections and wheel commands, rad (brake 0..1).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Controls {
+    /// Rudder, rad; positive trailing edge left, yawing the nose left.
+    pub rudder_rad: f64,
+    /// Aileron, rad; positive rolls right.
+    pub aileron_rad: f64,
+    /// Elevator, rad; positive trailing edge down, pitching the nose down.
+    pub elevator_rad: f64,
+    /// Nose-wheel steering command, rad; positive steers right.
+    pub nose_steer_rad: f64,
+    /// Brake, 0 (off) to 1 (full).
+    pub brake: f64,
+}
+
+/// Airspeed below which aerodynamic forces are taken as zero, ft/s.
+pub const MIN_AIRSPEED_FPS: f64 = 1.0;
+
+/// Angle-of-attack range of the linear lift model, rad (+/- 20 deg): beyond it the
+/// lift coefficient is held, a crude stall that keeps a ground-looping model finite.
+pub const ALPHA_LIMIT_RAD: f64 = 0.349_065_850_398_865_9;
+
+/// Aerodynamic force and moment in body axes.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct AeroLoads {
+    /// Force, lbf, body axes.
+    pub force_lbf: DVec3,
+    /// Moment about the c.g., ft lbf, body axes.
+    pub moment_ft_lbf: DVec3,
+}
+
+/// Aerodynamic loads for air velocity `v_air` (body axes, ft/s: body velocity minus
+/// wind) and body rates `omega` (rad/s).
+pub fn loads(ac: &Aircraft, v_air: DVec3, omega: DVec3, c: &Controls) -> AeroLoads {
+    let speed = v_air.length();
+    if speed < MIN_AIRSPEED_FPS || ac.wing_area_ft2 == 0.0 {
+        return AeroLoads::default();
+    }
+    let a = &ac.aero6;
+    let alpha = v_air.z.atan2(v_air.x).clamp(-ALPHA_LIMIT_RAD, ALPHA_LIMIT_RAD);
+    let beta = (v_air.y / speed).clamp(-1.0, 1.0).asin();
+    let qbar = 0.5 * RHO_SL_SLUG_PER_FT3 * speed * speed;
+    let (s, b, cbar) = (ac.wing_area_ft2, ac.span_ft, a.chord_ft);
+    let (ph, qh, rh) = (
+        omega.x * b / (2.0 * speed),
+        omega.y * cbar / (2.0 * speed),
+        omega.z * b / (2.0 * speed),
+    );
+    let cl = ac.cl + a.cl_alpha * alpha;
+    let cd = a.cd0 + a.cd_k * cl * cl;
+    let cy = ac.cy_beta_per_rad * beta + ac.cy_r_per_rad * rh + a.cy_dr * c.rudder_rad;
+    let croll = a.croll_beta * beta + a.croll_p * ph + a.croll_r * rh + a.croll_da * c.aileron_rad;
+    let cm = a.cm0 + a.cm_alpha * alpha + a.cm_q * qh + a.cm_de * c.elevator_rad;
+    let cn = ac.cn_beta_per_rad * beta
+        + ac.cn_r_per_rad * rh
+        + a.cn_p * ph
+        + a.cn_da * c.aileron_rad
+        + a.cn_dr * c.rudder_rad;
+    let qs = qbar * s;
+    // Drag along the relative wind, lift normal to it in the plane of symmetry.
+    let v_hat = v_air / speed;
+    let lift_dir = DVec3::new(alpha.sin(), 0.0, -alpha.cos());
+    let force = -qs * cd * v_hat + qs * cl * lift_dir + DVec3::new(0.0, qs * cy, 0.0);
+    AeroLoads {
+        force_lbf: force,
+        moment_ft_lbf: DVec3::new(qs * b * croll, qs * cbar * cm, qs * b * cn),
+    }
+}

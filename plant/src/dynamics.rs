@@ -1,0 +1,466 @@
+//! The nonlinear 6-DOF airframe on its wheels: state, derivative and fixed-step RK4.
+//!
+//! Pure and deterministic: no I/O, no clock, no allocation in [`Plant::step`].
+//! Axes: runway frame x along the centerline, y right, z down (ground at z = 0); body X
+//! forward, Y right, Z down, origin at the c.g.
+
+use glam::{DMat3, DQuat, DVec3, EulerRot};
+
+use crate::aero::{self, Controls};
+use crate::aircraft::{Aircraft, MAX_GEAR, Mount};
+use crate::tire::{TireModel, V_REG_FPS};
+use crate::units::G_FPS2;
+
+/// The integrated state.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct State {
+    /// C.g. position in the runway frame, ft (z down; negative is above the runway).
+    pub pos_ft: DVec3,
+    /// Attitude, body to runway.
+    pub att: DQuat,
+    /// Body-axis velocity (u, v, w), ft/s.
+    pub vel_fps: DVec3,
+    /// Body rates (p, q, r), rad/s.
+    pub omega_rps: DVec3,
+    /// Castering angle of each wheel (0 for others), rad, positive nose-right.
+    pub caster_rad: [f64; MAX_GEAR],
+    /// Castering angle rate of each wheel, rad/s.
+    pub caster_rate_rps: [f64; MAX_GEAR],
+}
+
+impl State {
+    fn axpy(&self, k: f64, d: &State) -> State {
+        let mut s = *self;
+        s.pos_ft += k * d.pos_ft;
+        s.att = self.att + d.att * k;
+        s.vel_fps += k * d.vel_fps;
+        s.omega_rps += k * d.omega_rps;
+        for i in 0..MAX_GEAR {
+            s.caster_rad[i] += k * d.caster_rad[i];
+            s.caster_rate_rps[i] += k * d.caster_rate_rps[i];
+        }
+        s
+    }
+}
+
+/// What one wheel or skid is doing.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct WheelOutput {
+    /// Vertical load, lbf (>= 0).
+    pub fz_lbf: f64,
+    /// Side force on the airframe across the wheel, lbf, positive to the wheel's right.
+    pub fy_lbf: f64,
+    /// Force on the airframe along the wheel, lbf (friction and brakes; negative retards).
+    pub fx_lbf: f64,
+    /// Slip angle, rad.
+    pub slip_rad: f64,
+    /// Steering or castering angle relative to the body, rad.
+    pub steer_rad: f64,
+}
+
+/// Why a plant cannot be built.
+#[derive(Debug, thiserror::Error, PartialEq)]
+pub enum PlantError {
+    /// The aircraft has more wheels than the plant supports.
+    #[error("{0} gear units; at most {MAX_GEAR} are supported")]
+    TooManyGear(usize),
+    /// No height puts the aircraft in vertical equilibrium on its wheels.
+    #[error("no wheel reaches the runway at the initial attitude, or lift exceeds weight")]
+    NoEquilibrium,
+    /// A non-finite initial condition.
+    #[error("initial condition `{0}` is not finite")]
+    NotFinite(&'static str),
+}
+
+/// Initial condition of a run (radians inside).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Initial {
+    /// Ground speed of the c.g., ft/s.
+    pub speed_fps: f64,
+    /// Direction of motion over the runway, rad (0 = along the centerline).
+    pub track_rad: f64,
+    /// Body heading, rad (heading minus track is the launch yaw angle).
+    pub heading_rad: f64,
+    /// Lateral offset from the centerline, ft (positive right).
+    pub y_ft: f64,
+    /// Bank, rad.
+    pub bank_rad: f64,
+    /// Pitch, rad.
+    pub pitch_rad: f64,
+}
+
+#[derive(Debug, Clone, Copy)]
+struct GearData {
+    pos: DVec3,
+    tire: TireModel,
+    mount: Mount,
+    k: f64,
+    c: f64,
+    brake_mu_max: f64,
+}
+
+/// The plant: aircraft model, state, clock and inputs.
+#[derive(Debug, Clone)]
+pub struct Plant {
+    ac: Aircraft,
+    gear: [Option<GearData>; MAX_GEAR],
+    n_gear: usize,
+    inertia: DMat3,
+    inertia_inv: DMat3,
+    /// The integrated state.
+    pub state: State,
+    /// Simulated time, s.
+    pub time_s: f64,
+    /// Steps taken.
+    pub tick: u64,
+    heading_unwrapped: f64,
+    heading_wrapped: f64,
+    controls: Controls,
+    wind_fps: DVec3,
+}
+
+fn wrap_pi(a: f64) -> f64 {
+    let t = std::f64::consts::TAU;
+    a - t * ((a + std::f64::consts::PI) / t).floor()
+}
+
+impl Plant {
+    /// Builds a plant at an initial condition, settling the c.g. height so that the
+    /// struts carry weight minus lift, castering wheels aligned with their motion.
+    pub fn new(ac: &Aircraft, ic: &Initial) -> Result<Self, PlantError> {
+        if ac.gear.len() > MAX_GEAR {
+            return Err(PlantError::TooManyGear(ac.gear.len()));
+        }
+        for (name, v) in [
+            ("speed_fps", ic.speed_fps),
+            ("track", ic.track_rad),
+            ("heading", ic.heading_rad),
+            ("y_ft", ic.y_ft),
+            ("bank", ic.bank_rad),
+            ("pitch", ic.pitch_rad),
+        ] {
+            if !v.is_finite() {
+                return Err(PlantError::NotFinite(name));
+            }
+        }
+        let mut gear = [None; MAX_GEAR];
+        for (slot, g) in gear.iter_mut().zip(&ac.gear) {
+            *slot = Some(GearData {
+                pos: DVec3::new(g.xn_ft, g.yn_ft, g.zn_ft),
+                tire: TireModel {
+                    y_alpha_per_rad: g.y_alpha_per_rad,
+                    alpha_max_rad: g.alpha_max_rad,
+                    mu: g.mu,
+                    n_alpha_ft_per_rad: g.n_alpha_ft_per_rad,
+                    y_gamma_per_rad: g.y_gamma_per_rad,
+                },
+                mount: g.mount,
+                k: g.strut_stiffness_lbf_per_ft,
+                c: g.strut_damping_lbf_s_per_ft,
+                brake_mu_max: g.brake_mu_max,
+            });
+        }
+        let inertia = DMat3::from_cols(
+            DVec3::new(ac.ixx_slug_ft2, 0.0, -ac.ixz_slug_ft2),
+            DVec3::new(0.0, ac.iyy_slug_ft2, 0.0),
+            DVec3::new(-ac.ixz_slug_ft2, 0.0, ac.izz_slug_ft2),
+        );
+        let att = DQuat::from_euler(EulerRot::ZYX, ic.heading_rad, ic.pitch_rad, ic.bank_rad);
+        let v_runway = DVec3::new(ic.track_rad.cos(), ic.track_rad.sin(), 0.0) * ic.speed_fps;
+        let vel = att.inverse() * v_runway;
+        let mut plant = Plant {
+            ac: ac.clone(),
+            gear,
+            n_gear: ac.gear.len(),
+            inertia,
+            inertia_inv: inertia.inverse(),
+            state: State {
+                pos_ft: DVec3::new(0.0, ic.y_ft, 0.0),
+                att,
+                vel_fps: vel,
+                omega_rps: DVec3::ZERO,
+                caster_rad: [0.0; MAX_GEAR],
+                caster_rate_rps: [0.0; MAX_GEAR],
+            },
+            time_s: 0.0,
+            tick: 0,
+            heading_unwrapped: ic.heading_rad,
+            heading_wrapped: wrap_pi(ic.heading_rad),
+            controls: Controls::default(),
+            wind_fps: DVec3::ZERO,
+        };
+        for i in 0..plant.n_gear {
+            if let Some(GearData {
+                pos,
+                mount: Mount::Castering(c),
+                ..
+            }) = plant.gear[i]
+            {
+                let vp = vel + DVec3::ZERO.cross(pos);
+                plant.state.caster_rad[i] = vp.y.atan2(vp.x).clamp(-c.stop_rad, c.stop_rad);
+            }
+        }
+        plant.settle()?;
+        Ok(plant)
+    }
+
+    /// Finds the c.g. height where the static strut forces carry weight minus lift.
+    fn settle(&mut self) -> Result<(), PlantError> {
+        let lift = {
+            let v_air = self.state.vel_fps;
+            -aero::loads(&self.ac, v_air, DVec3::ZERO, &self.controls).force_lbf.z
+        };
+        let need = self.ac.mass_slug * G_FPS2 - lift;
+        let rot = self.state.att;
+        let support = |z: f64| -> f64 {
+            self.gear[..self.n_gear]
+                .iter()
+                .flatten()
+                .map(|g| g.k * (z + (rot * g.pos).z).max(0.0))
+                .sum()
+        };
+        let deepest = self.gear[..self.n_gear]
+            .iter()
+            .flatten()
+            .map(|g| (rot * g.pos).z)
+            .fold(f64::NEG_INFINITY, f64::max);
+        if !(need > 0.0) || !deepest.is_finite() {
+            return Err(PlantError::NoEquilibrium);
+        }
+        let (mut lo, mut hi) = (-deepest, -deepest + 1.0);
+        while support(hi) < need {
+            hi = -deepest + 2.0 * (hi + deepest);
+            if hi > 1e6 {
+                return Err(PlantError::NoEquilibrium);
+            }
+        }
+        for _ in 0..200 {
+            let mid = 0.5 * (lo + hi);
+            if support(mid) < need {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+        }
+        self.state.pos_ft.z = 0.5 * (lo + hi);
+        Ok(())
+    }
+
+    /// The aircraft the plant flies.
+    pub fn aircraft(&self) -> &Aircraft {
+        &self.ac
+    }
+
+    /// Sets the controls applied from now on, clamped to the aircraft's limits; returns
+    /// what is applied.
+    pub fn set_controls(&mut self, c: Controls) -> Controls {
+        let l = &self.ac.limits;
+        let steer_max = self
+            .ac
+            .gear
+            .iter()
+            .find_map(|g| match g.mount {
+                Mount::Steerable { max_rad } => Some(max_rad),
+                _ => None,
+            })
+            .unwrap_or(0.0);
+        self.controls = Controls {
+            rudder_rad: c.rudder_rad.clamp(-l.rudder_max_rad, l.rudder_max_rad),
+            aileron_rad: c.aileron_rad.clamp(-l.aileron_max_rad, l.aileron_max_rad),
+            elevator_rad: c.elevator_rad.clamp(-l.elevator_max_rad, l.elevator_max_rad),
+            nose_steer_rad: c.nose_steer_rad.clamp(-steer_max, steer_max),
+            brake: c.brake.clamp(0.0, 1.0),
+        };
+        self.controls
+    }
+
+    /// The controls being applied.
+    pub fn controls(&self) -> Controls {
+        self.controls
+    }
+
+    /// Sets the runway-frame wind (ft/s, z down) applied from now on.
+    pub fn set_wind(&mut self, wind_fps: DVec3) {
+        self.wind_fps = wind_fps;
+    }
+
+    /// The wind being applied, runway frame, ft/s.
+    pub fn wind(&self) -> DVec3 {
+        self.wind_fps
+    }
+
+    /// Advances one fixed RK4 step of `dt_s`.
+    pub fn step(&mut self, dt_s: f64) {
+        let x = self.state;
+        let k1 = self.derivative(&x, None);
+        let k2 = self.derivative(&x.axpy(0.5 * dt_s, &k1), None);
+        let k3 = self.derivative(&x.axpy(0.5 * dt_s, &k2), None);
+        let k4 = self.derivative(&x.axpy(dt_s, &k3), None);
+        let mut n = x;
+        n.pos_ft += dt_s / 6.0 * (k1.pos_ft + 2.0 * k2.pos_ft + 2.0 * k3.pos_ft + k4.pos_ft);
+        n.att = (x.att + (k1.att + k2.att * 2.0 + k3.att * 2.0 + k4.att) * (dt_s / 6.0)).normalize();
+        n.vel_fps += dt_s / 6.0 * (k1.vel_fps + 2.0 * k2.vel_fps + 2.0 * k3.vel_fps + k4.vel_fps);
+        n.omega_rps += dt_s / 6.0 * (k1.omega_rps + 2.0 * k2.omega_rps + 2.0 * k3.omega_rps + k4.omega_rps);
+        for i in 0..self.n_gear {
+            n.caster_rad[i] += dt_s / 6.0
+                * (k1.caster_rad[i] + 2.0 * k2.caster_rad[i] + 2.0 * k3.caster_rad[i] + k4.caster_rad[i]);
+            n.caster_rate_rps[i] += dt_s / 6.0
+                * (k1.caster_rate_rps[i]
+                    + 2.0 * k2.caster_rate_rps[i]
+                    + 2.0 * k3.caster_rate_rps[i]
+                    + k4.caster_rate_rps[i]);
+            if let Some(GearData {
+                mount: Mount::Castering(c),
+                ..
+            }) = self.gear[i]
+            {
+                // Hard stop: the wheel stays at the stop and loses its outward rate.
+                if n.caster_rad[i] > c.stop_rad {
+                    n.caster_rad[i] = c.stop_rad;
+                    n.caster_rate_rps[i] = n.caster_rate_rps[i].min(0.0);
+                } else if n.caster_rad[i] < -c.stop_rad {
+                    n.caster_rad[i] = -c.stop_rad;
+                    n.caster_rate_rps[i] = n.caster_rate_rps[i].max(0.0);
+                }
+            }
+        }
+        self.state = n;
+        self.time_s = (self.tick + 1) as f64 * dt_s;
+        self.tick += 1;
+        let (yaw, _, _) = n.att.to_euler(EulerRot::ZYX);
+        self.heading_unwrapped += wrap_pi(yaw - self.heading_wrapped);
+        self.heading_wrapped = yaw;
+    }
+
+    /// The state derivative at `x`; also fills `out` with each wheel's forces when given.
+    pub fn derivative(&self, x: &State, mut out: Option<&mut [WheelOutput; MAX_GEAR]>) -> State {
+        let ac = &self.ac;
+        let rot = x.att;
+        let rot_inv = rot.inverse();
+        let c = &self.controls;
+        let v_air = x.vel_fps - rot_inv * self.wind_fps;
+        let air = aero::loads(ac, v_air, x.omega_rps, c);
+        let mut force = air.force_lbf + rot_inv * DVec3::new(0.0, 0.0, ac.mass_slug * G_FPS2);
+        let mut moment = air.moment_ft_lbf;
+        let (_, _, bank) = rot.to_euler(EulerRot::ZYX);
+        let mut d = State {
+            pos_ft: rot * x.vel_fps,
+            att: x.att * DQuat::from_xyzw(x.omega_rps.x, x.omega_rps.y, x.omega_rps.z, 0.0) * 0.5,
+            vel_fps: DVec3::ZERO,
+            omega_rps: DVec3::ZERO,
+            caster_rad: [0.0; MAX_GEAR],
+            caster_rate_rps: [0.0; MAX_GEAR],
+        };
+        for i in 0..self.n_gear {
+            let Some(g) = self.gear[i] else { continue };
+            let vp_body = x.vel_fps + x.omega_rps.cross(g.pos);
+            let steer = match g.mount {
+                Mount::Castering(cs) => {
+                    let (psi, rate) = (x.caster_rad[i], x.caster_rate_rps[i]);
+                    let sp = vp_body.truncate().length();
+                    let eq = vp_body.y.atan2(vp_body.x);
+                    let s = sp / (sp + V_REG_FPS);
+                    let mut acc =
+                        s * cs.omega_rad_per_s.powi(2) * wrap_pi(eq - psi) - 2.0 * cs.zeta * cs.omega_rad_per_s * rate;
+                    let mut rate_eff = rate;
+                    if (psi >= cs.stop_rad && acc > 0.0 && rate >= 0.0) || (psi <= -cs.stop_rad && acc < 0.0 && rate <= 0.0) {
+                        acc = 0.0;
+                        rate_eff = 0.0;
+                    }
+                    d.caster_rad[i] = rate_eff;
+                    d.caster_rate_rps[i] = acc;
+                    psi
+                }
+                Mount::Steerable { .. } => c.nose_steer_rad,
+                Mount::Fixed | Mount::Skid => 0.0,
+            };
+            let p = x.pos_ft + rot * g.pos;
+            let pen = p.z;
+            if pen <= 0.0 {
+                if let Some(o) = out.as_deref_mut() {
+                    o[i] = WheelOutput {
+                        steer_rad: steer,
+                        ..WheelOutput::default()
+                    };
+                }
+                continue;
+            }
+            let vp = rot * vp_body;
+            let fz = (g.k * pen + g.c * vp.z).max(0.0);
+            let heading = rot * DVec3::new(steer.cos(), steer.sin(), 0.0);
+            let fwd_len = heading.truncate().length();
+            let (f_runway, fx, fy, mz, slip) = if matches!(g.mount, Mount::Skid) || fwd_len < 1e-6 {
+                let vh = DVec3::new(vp.x, vp.y, 0.0);
+                let f = -g.tire.mu * fz * vh / vh.length().max(V_REG_FPS);
+                (f, f.length(), 0.0, 0.0, 0.0)
+            } else {
+                let fwd = DVec3::new(heading.x, heading.y, 0.0) / fwd_len;
+                let right = DVec3::new(-fwd.y, fwd.x, 0.0);
+                let tf = g
+                    .tire
+                    .forces(fz, vp.dot(fwd), vp.dot(right), bank, c.brake * g.brake_mu_max);
+                (fwd * tf.fx_lbf + right * tf.fy_lbf, tf.fx_lbf, tf.fy_lbf, tf.mz_ft_lbf, tf.slip_rad)
+            };
+            let f_body = rot_inv * (f_runway + DVec3::new(0.0, 0.0, -fz));
+            let contact = g.pos - rot_inv * DVec3::new(0.0, 0.0, pen);
+            force += f_body;
+            moment += contact.cross(f_body) + rot_inv * DVec3::new(0.0, 0.0, mz);
+            if let Some(o) = out.as_deref_mut() {
+                o[i] = WheelOutput {
+                    fz_lbf: fz,
+                    fy_lbf: fy,
+                    fx_lbf: fx,
+                    slip_rad: slip,
+                    steer_rad: steer,
+                };
+            }
+        }
+        d.vel_fps = force / ac.mass_slug - x.omega_rps.cross(x.vel_fps);
+        d.omega_rps = self.inertia_inv * (moment - x.omega_rps.cross(self.inertia * x.omega_rps));
+        d
+    }
+
+    /// Each wheel's forces at the current state (one derivative evaluation).
+    pub fn wheel_outputs(&self) -> [WheelOutput; MAX_GEAR] {
+        let mut out = [WheelOutput::default(); MAX_GEAR];
+        self.derivative(&self.state, Some(&mut out));
+        out
+    }
+
+    /// Number of wheels and skids.
+    pub fn gear_count(&self) -> usize {
+        self.n_gear
+    }
+
+    /// Heading, unwrapped (continuous through +/-180 deg), rad.
+    pub fn heading_rad(&self) -> f64 {
+        self.heading_unwrapped
+    }
+
+    /// (bank, pitch) in rad.
+    pub fn bank_pitch_rad(&self) -> (f64, f64) {
+        let (_, pitch, bank) = self.state.att.to_euler(EulerRot::ZYX);
+        (bank, pitch)
+    }
+
+    /// Velocity of the c.g. over the runway, ft/s.
+    pub fn ground_velocity_fps(&self) -> DVec3 {
+        self.state.att * self.state.vel_fps
+    }
+
+    /// Air velocity in body axes, ft/s.
+    pub fn air_velocity_body_fps(&self) -> DVec3 {
+        self.state.vel_fps - self.state.att.inverse() * self.wind_fps
+    }
+
+    /// Sideslip of the body over the ground, rad: the angle from the body heading to the
+    /// horizontal direction of motion (zero when stopped).
+    pub fn ground_sideslip_rad(&self) -> f64 {
+        let v = self.ground_velocity_fps();
+        let sp = v.truncate().length();
+        if sp < V_REG_FPS {
+            return 0.0;
+        }
+        wrap_pi(v.y.atan2(v.x) - self.heading_unwrapped)
+    }
+}
