@@ -13,7 +13,10 @@ use crate::plot::{self, LocusSeries, RootLocus};
 pub fn load_aircraft(path: &Path, xn_main_ft: Option<f64>) -> Result<Aircraft> {
     let mut ac = Aircraft::load(path)?;
     if let Some(x) = xn_main_ft {
-        anyhow::ensure!(x.is_finite() && x.abs() <= 500.0, "--xn-main-ft must be finite, within +/-500 ft (got {x})");
+        anyhow::ensure!(
+            x.is_finite() && x.abs() <= 500.0,
+            "--xn-main-ft must be finite, within +/-500 ft (got {x})"
+        );
         ac.set_main_xn_ft(x);
     }
     Ok(ac)
@@ -60,8 +63,14 @@ pub fn report(ac: &Aircraft, m: &RolloutModel) -> String {
     }
     for mode in &m.modes {
         let _ = match mode {
-            Mode::Real { root, time_constant_s } if *root < 0.0 => {
-                writeln!(s, "real root {root:+.5} 1/s: subsides, time constant {time_constant_s:.4} s")
+            Mode::Real {
+                root,
+                time_constant_s,
+            } if *root < 0.0 => {
+                writeln!(
+                    s,
+                    "real root {root:+.5} 1/s: subsides, time constant {time_constant_s:.4} s"
+                )
             }
             Mode::Real { root, .. } => writeln!(
                 s,
@@ -82,7 +91,13 @@ pub fn report(ac: &Aircraft, m: &RolloutModel) -> String {
 }
 
 /// Prints one condition.
-pub fn roots(aircraft: &Path, speed_fps: f64, xn: Option<f64>, load: LoadSplit, json: bool) -> Result<()> {
+pub fn roots(
+    aircraft: &Path,
+    speed_fps: f64,
+    xn: Option<f64>,
+    load: LoadSplit,
+    json: bool,
+) -> Result<()> {
     let ac = load_aircraft(aircraft, xn)?;
     let m = linear::rollout_model(&ac, speed_fps, load)?;
     if json {
@@ -131,16 +146,20 @@ pub struct SweepArgs {
 /// Runs a sweep, printing each point and optionally plotting the locus.
 pub fn sweep(args: &SweepArgs) -> Result<()> {
     let speed = match args.var {
-        SweepVar::Xn => args
-            .speed_fps
-            .context("an XN sweep needs --speed-fps")?,
+        SweepVar::Xn => args.speed_fps.context("an XN sweep needs --speed-fps")?,
         SweepVar::Speed => {
-            anyhow::ensure!(args.speed_fps.is_none(), "a speed sweep takes no --speed-fps");
+            anyhow::ensure!(
+                args.speed_fps.is_none(),
+                "a speed sweep takes no --speed-fps"
+            );
             0.0
         }
     };
     if args.var == SweepVar::Xn {
-        anyhow::ensure!(args.xn_main_ft.is_none(), "an XN sweep takes no --xn-main-ft");
+        anyhow::ensure!(
+            args.xn_main_ft.is_none(),
+            "an XN sweep takes no --xn-main-ft"
+        );
     }
     let ac = load_aircraft(&args.aircraft, args.xn_main_ft)?;
     let values = linear::sweep_values(args.from, args.to, args.step).map_err(anyhow::Error::msg)?;
@@ -186,8 +205,17 @@ pub fn sweep(args: &SweepArgs) -> Result<()> {
     }
     if let Some(file) = &args.plot {
         let (param, title) = match args.var {
-            SweepVar::Xn => (("XN", " ft"), format!("{}: main gear XN swept at {} ft/s ({})", ac.name, speed, args.load)),
-            SweepVar::Speed => (("U", " fps"), format!("{}: speed swept ({})", ac.name, args.load)),
+            SweepVar::Xn => (
+                ("XN", " ft"),
+                format!(
+                    "{}: main gear XN swept at {} ft/s ({})",
+                    ac.name, speed, args.load
+                ),
+            ),
+            SweepVar::Speed => (
+                ("U", " fps"),
+                format!("{}: speed swept ({})", ac.name, args.load),
+            ),
         };
         let label_at = nice_labels(&values);
         let fig = RootLocus {
@@ -218,14 +246,24 @@ fn nice_labels(values: &[f64]) -> Vec<f64> {
         return vec![];
     }
     let every = n.div_ceil(6).max(1);
-    values.iter().copied().step_by(every).chain(values.last().copied()).collect()
+    values
+        .iter()
+        .copied()
+        .step_by(every)
+        .chain(values.last().copied())
+        .collect()
 }
 
 /// Regenerates the paper's Figs. 7, 8 and 9 into `out` as SVG, PNG and CSV.
 pub fn figures(configs: &Path, out: &Path) -> Result<()> {
     std::fs::create_dir_all(out).with_context(|| format!("creating {}", out.display()))?;
     let air = configs.join("aircraft");
-    let locus = |ac: &Aircraft, var: SweepVar, values: &[f64], speed: f64, load: LoadSplit| -> Result<Vec<(f64, [linear::Root; 2])>> {
+    let locus = |ac: &Aircraft,
+                 var: SweepVar,
+                 values: &[f64],
+                 speed: f64,
+                 load: LoadSplit|
+     -> Result<Vec<(f64, [linear::Root; 2])>> {
         values
             .iter()
             .zip(linear::sweep(ac, var, values, speed, load))
@@ -235,7 +273,11 @@ pub fn figures(configs: &Path, out: &Path) -> Result<()> {
     let mut csv = String::from("figure,series,param,root1_re,root1_im,root2_re,root2_im\n");
     let mut add_csv = |fig: &str, s: &LocusSeries| {
         for (x, r) in &s.points {
-            let _ = writeln!(csv, "{fig},{},{x},{},{},{},{}", s.name, r[0].re, r[0].im, r[1].re, r[1].im);
+            let _ = writeln!(
+                csv,
+                "{fig},{},{x},{},{},{},{}",
+                s.name, r[0].re, r[0].im, r[1].re, r[1].im
+            );
         }
     };
 
@@ -277,7 +319,8 @@ pub fn figures(configs: &Path, out: &Path) -> Result<()> {
     }
     plot::save_root_locus(
         &RootLocus {
-            title: "Fig. 8  Cessna 182: main gear XN swept (ft; actual XN = -1.3), nose unloaded".into(),
+            title: "Fig. 8  Cessna 182: main gear XN swept (ft; actual XN = -1.3), nose unloaded"
+                .into(),
             series,
         },
         &out.join("fig8_cessna_182_xn"),
@@ -305,6 +348,9 @@ pub fn figures(configs: &Path, out: &Path) -> Result<()> {
         &out.join("fig9_boeing_747_speed"),
     )?;
     std::fs::write(out.join("figures.csv"), csv)?;
-    println!("wrote Figs. 7, 8, 9 (SVG, PNG) and figures.csv to {}", out.display());
+    println!(
+        "wrote Figs. 7, 8, 9 (SVG, PNG) and figures.csv to {}",
+        out.display()
+    );
     Ok(())
 }

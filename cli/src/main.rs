@@ -3,8 +3,7 @@
 //! Analysis (`roots`, `sweep`, `figures`) of the small-perturbation model. Exit code 2
 //! means bad input (a config or argument error); 1 any other failure.
 
-mod analysis;
-mod plot;
+use rollout::{analysis, simulate};
 
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -15,7 +14,11 @@ use plant::config::ConfigError;
 use plant::linear::{LoadSplit, SweepVar};
 
 #[derive(Parser)]
-#[command(name = "rollout", version, about = "Landing-rollout directional stability and control")]
+#[command(
+    name = "rollout",
+    version,
+    about = "Landing-rollout directional stability and control"
+)]
 struct Cli {
     #[command(subcommand)]
     command: Command,
@@ -84,6 +87,17 @@ enum Command {
         #[arg(long)]
         plot: Option<PathBuf>,
     },
+    /// Run a scenario in this process: timeseries.csv, summary.json and plots.
+    Simulate {
+        /// Scenario file (configs/scenarios/*.toml).
+        scenario: PathBuf,
+        /// Override a value: KEY=VALUE (scenario key, `aircraft.KEY` or `pilot.KEY`).
+        #[arg(long = "set", value_name = "KEY=VALUE")]
+        set: Vec<String>,
+        /// Output directory.
+        #[arg(long)]
+        out: PathBuf,
+    },
     /// Regenerate the paper's root-locus Figs. 7, 8 and 9 (SVG and PNG).
     Figures {
         /// Output directory.
@@ -138,6 +152,7 @@ fn run(cli: Cli) -> Result<()> {
             plot,
         }),
         Command::Figures { out, configs } => analysis::figures(&configs, &out),
+        Command::Simulate { scenario, set, out } => simulate::simulate(&scenario, &set, &out),
     }
 }
 

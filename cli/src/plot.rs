@@ -84,7 +84,12 @@ where
             let area = BitMapBackend::new(file, size).into_drawing_area();
             draw(&Area(area))?;
         }
-        _ => return Err(anyhow!("{}: plot files must end in .svg or .png", file.display())),
+        _ => {
+            return Err(anyhow!(
+                "{}: plot files must end in .svg or .png",
+                file.display()
+            ));
+        }
     }
     Ok(())
 }
@@ -123,11 +128,17 @@ fn padded(lo: f64, hi: f64) -> (f64, f64) {
     (lo - 0.08 * span, hi + 0.08 * span)
 }
 
-fn render_locus<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, fig: &RootLocus) -> Drawn<DB::ErrorType> {
+fn render_locus<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    fig: &RootLocus,
+) -> Drawn<DB::ErrorType> {
     area.fill(&WHITE)?;
     let area = area.titled(&fig.title, ("sans-serif", 22))?;
     let (top, bottom) = area.split_vertically(area.dim_in_pixel().1 * 64 / 100);
-    let all = fig.series.iter().flat_map(|s| s.points.iter().flat_map(|(_, r)| r.iter()));
+    let all = fig
+        .series
+        .iter()
+        .flat_map(|s| s.points.iter().flat_map(|(_, r)| r.iter()));
     let (mut x0, mut x1, mut y1) = (0.0f64, 0.0f64, 0.0f64);
     for r in all {
         x0 = x0.min(r.re);
@@ -155,20 +166,35 @@ fn render_locus<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, fig: &RootLoc
         .axis_desc_style(("sans-serif", 17))
         .light_line_style(RGBColor(235, 235, 235))
         .draw()?;
-    chart.draw_series(LineSeries::new([(0.0, y0), (0.0, y1)], BLACK.stroke_width(2)))?;
+    chart.draw_series(LineSeries::new(
+        [(0.0, y0), (0.0, y1)],
+        BLACK.stroke_width(2),
+    ))?;
     let corner = |x: f64, text: &'static str, color: RGBColor| {
-        Text::new(text, (x, y1 - 0.07 * (y1 - y0)), ("sans-serif", 17).into_font().color(&color))
+        Text::new(
+            text,
+            (x, y1 - 0.07 * (y1 - y0)),
+            ("sans-serif", 17).into_font().color(&color),
+        )
     };
-    chart.draw_series([corner(0.02 * (x1 - x0), "unstable", RED), corner(x0 + 0.02 * (x1 - x0), "stable", BLUE)])?;
+    chart.draw_series([
+        corner(0.02 * (x1 - x0), "unstable", RED),
+        corner(x0 + 0.02 * (x1 - x0), "stable", BLUE),
+    ])?;
     let mut label_slot = 0usize;
     for (k, s) in fig.series.iter().enumerate() {
         let color = Palette99::pick(k).to_rgba();
         for branch in 0..2 {
-            let pts: Vec<(f64, f64)> = s.points.iter().map(|(_, r)| (r[branch].re, r[branch].im)).collect();
+            let pts: Vec<(f64, f64)> = s
+                .points
+                .iter()
+                .map(|(_, r)| (r[branch].re, r[branch].im))
+                .collect();
             let line = chart.draw_series(LineSeries::new(pts.clone(), color.stroke_width(2)))?;
             if branch == 0 {
-                line.label(s.name.clone())
-                    .legend(move |(x, y)| PathElement::new([(x, y), (x + 20, y)], color.stroke_width(3)));
+                line.label(s.name.clone()).legend(move |(x, y)| {
+                    PathElement::new([(x, y), (x + 20, y)], color.stroke_width(3))
+                });
             }
             chart.draw_series(pts.iter().map(|&p| Circle::new(p, 2, color.filled())))?;
         }
@@ -181,7 +207,10 @@ fn render_locus<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, fig: &RootLoc
                 let at = if root.im == 0.0 {
                     label_slot += 1;
                     let h = (0.12 + 0.11 * (label_slot % 6) as f64) * (y1 - y0) / 2.0;
-                    chart.draw_series(LineSeries::new([(root.re, 0.0), (root.re, h)], color.mix(0.5)))?;
+                    chart.draw_series(LineSeries::new(
+                        [(root.re, 0.0), (root.re, h)],
+                        color.mix(0.5),
+                    ))?;
                     (root.re, h)
                 } else {
                     (root.re, root.im)
@@ -208,28 +237,55 @@ fn render_locus<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, fig: &RootLoc
 
     // Below: the real part of each root against the swept parameter.
     let params = fig.series.iter().flat_map(|s| s.points.iter().map(|p| p.0));
-    let (p0, p1) = params.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), p| (a.min(p), b.max(p)));
-    let (p0, p1) = if p0.is_finite() { (p0, p1.max(p0 + 1e-9)) } else { (0.0, 1.0) };
+    let (p0, p1) = params.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), p| {
+        (a.min(p), b.max(p))
+    });
+    let (p0, p1) = if p0.is_finite() {
+        (p0, p1.max(p0 + 1e-9))
+    } else {
+        (0.0, 1.0)
+    };
     let mut lower = ChartBuilder::on(&bottom)
         .margin(12)
         .x_label_area_size(44)
         .y_label_area_size(70)
         .build_cartesian_2d(p0..p1, x0..x1)?;
-    let param = fig.series.first().map(|s| s.param).unwrap_or(("parameter", ""));
+    let param = fig
+        .series
+        .first()
+        .map(|s| s.param)
+        .unwrap_or(("parameter", ""));
     lower
         .configure_mesh()
-        .x_desc(format!("{}{}", param.0, if param.1.is_empty() { String::new() } else { format!(",{}", param.1) }))
+        .x_desc(format!(
+            "{}{}",
+            param.0,
+            if param.1.is_empty() {
+                String::new()
+            } else {
+                format!(",{}", param.1)
+            }
+        ))
         .y_desc("Real part, 1/s")
         .label_style(("sans-serif", 15))
         .axis_desc_style(("sans-serif", 17))
         .light_line_style(RGBColor(235, 235, 235))
         .draw()?;
-    lower.draw_series(std::iter::once(Rectangle::new([(p0, 0.0), (p1, x1)], RGBColor(255, 225, 225).filled())))?;
-    lower.draw_series(LineSeries::new([(p0, 0.0), (p1, 0.0)], BLACK.stroke_width(2)))?;
+    lower.draw_series(std::iter::once(Rectangle::new(
+        [(p0, 0.0), (p1, x1)],
+        RGBColor(255, 225, 225).filled(),
+    )))?;
+    lower.draw_series(LineSeries::new(
+        [(p0, 0.0), (p1, 0.0)],
+        BLACK.stroke_width(2),
+    ))?;
     for (k, s) in fig.series.iter().enumerate() {
         let color = Palette99::pick(k).to_rgba();
         for branch in 0..2 {
-            lower.draw_series(LineSeries::new(s.points.iter().map(|(p, r)| (*p, r[branch].re)), color.stroke_width(2)))?;
+            lower.draw_series(LineSeries::new(
+                s.points.iter().map(|(p, r)| (*p, r[branch].re)),
+                color.stroke_width(2),
+            ))?;
         }
     }
     Ok(())
@@ -262,7 +318,10 @@ pub fn save_time_history(fig: &TimeHistory, stem: &Path) -> Result<()> {
     save_both(stem, |area| area.time_history(fig))
 }
 
-fn render_history<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, fig: &TimeHistory) -> Drawn<DB::ErrorType> {
+fn render_history<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    fig: &TimeHistory,
+) -> Drawn<DB::ErrorType> {
     area.fill(&WHITE)?;
     let area = area.titled(&fig.title, ("sans-serif", 24))?;
     let n = fig.panels.len().max(1);
@@ -303,7 +362,9 @@ fn render_history<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, fig: &TimeH
             chart
                 .draw_series(LineSeries::new(line.iter().copied(), color.stroke_width(2)))?
                 .label(name.clone())
-                .legend(move |(x, y)| PathElement::new([(x, y), (x + 20, y)], color.stroke_width(3)));
+                .legend(move |(x, y)| {
+                    PathElement::new([(x, y), (x + 20, y)], color.stroke_width(3))
+                });
         }
         if panel.lines.len() > 1 || !panel.lines.iter().all(|(n, _)| n.is_empty()) {
             chart

@@ -1,1 +1,20 @@
-//! x
+//! Pilot control laws as pure, reusable code: the same structs run inside the in-process
+//! batch simulation and inside the pilot processes.
+//!
+//! - elevator holds a pitch attitude,
+//! - aileron holds a bank command (wings level by default),
+//! - rudder is locked or closed on the runway centerline (offset, heading, yaw rate),
+//! - bank-into-swerve: once the rudder has saturated and the aircraft swerves, bank into
+//!   the swerve when the main gear is ahead of the c.g. and away from it when behind,
+//!   limited by the ground-clearance bank angle.
+//!
+//! Sign conventions are the plant's: positive rudder yaws the nose left, positive aileron
+//! rolls right, positive elevator pitches the nose down; heading positive nose right,
+//! lateral offset positive right of the centerline.
+#![deny(missing_docs)]
+
+pub mod config;
+pub mod laws;
+
+pub use config::PilotConfig;
+pub use laws::{Pilot, PilotContext};

@@ -14,15 +14,27 @@ fn sgs() -> Aircraft {
 
 fn bench(c: &mut Criterion) {
     let ac = sgs();
-    let a = linear::rollout_model(&ac, 40.0, LoadSplit::MainOnly).expect("model").a;
-    c.bench_function("eigenvalues_2x2", |b| b.iter(|| linear::eigenvalues(black_box(&a))));
+    let a = linear::rollout_model(&ac, 40.0, LoadSplit::MainOnly)
+        .expect("model")
+        .a;
+    c.bench_function("eigenvalues_2x2", |b| {
+        b.iter(|| linear::eigenvalues(black_box(&a)))
+    });
     c.bench_function("rollout_model_one_condition", |b| {
         b.iter(|| linear::rollout_model(black_box(&ac), black_box(40.0), LoadSplit::MainOnly))
     });
     let xs = linear::sweep_values(-1.5, 1.5, 3.0 / 9_999.0).expect("values");
     assert_eq!(xs.len(), 10_000);
     c.bench_function("sweep_xn_10000_points", |b| {
-        b.iter(|| linear::sweep(black_box(&ac), SweepVar::Xn, black_box(&xs), 40.0, LoadSplit::MainOnly))
+        b.iter(|| {
+            linear::sweep(
+                black_box(&ac),
+                SweepVar::Xn,
+                black_box(&xs),
+                40.0,
+                LoadSplit::MainOnly,
+            )
+        })
     });
 }
 

@@ -44,7 +44,10 @@ pub fn loads(ac: &Aircraft, v_air: DVec3, omega: DVec3, c: &Controls) -> AeroLoa
         return AeroLoads::default();
     }
     let a = &ac.aero6;
-    let alpha = v_air.z.atan2(v_air.x).clamp(-ALPHA_LIMIT_RAD, ALPHA_LIMIT_RAD);
+    let alpha = v_air
+        .z
+        .atan2(v_air.x)
+        .clamp(-ALPHA_LIMIT_RAD, ALPHA_LIMIT_RAD);
     let beta = (v_air.y / speed).clamp(-1.0, 1.0).asin();
     let qbar = 0.5 * RHO_SL_SLUG_PER_FT3 * speed * speed;
     let (s, b, cbar) = (ac.wing_area_ft2, ac.span_ft, a.chord_ft);

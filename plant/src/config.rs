@@ -86,6 +86,8 @@ pub enum Kind {
         /// The allowed strings; empty means any.
         choices: &'static [&'static str],
     },
+    /// An array of strings.
+    StrList,
     /// A sub-table checked against another schema.
     Table(&'static Schema),
     /// An array of tables, each checked against another schema, with a length range.
@@ -113,8 +115,9 @@ impl Kind {
             }
             Kind::Int { min, max } => format!("an integer in [{min}, {max}]"),
             Kind::Bool => "true or false".to_string(),
-            Kind::Str { choices } if choices.is_empty() => "a string".to_string(),
+            Kind::Str { choices: [] } => "a string".to_string(),
             Kind::Str { choices } => format!("one of {}", choices.join(", ")),
+            Kind::StrList => "an array of strings".to_string(),
             Kind::Table(_) => "a table".to_string(),
             Kind::TableArray {
                 min_len, max_len, ..
@@ -242,6 +245,11 @@ fn check_value(
         (Kind::Str { choices }, toml::Value::String(s)) => {
             if !choices.is_empty() && !choices.contains(&s.as_str()) {
                 return Err(bad(format!("\"{s}\"")));
+            }
+        }
+        (Kind::StrList, toml::Value::Array(items)) => {
+            if let Some(bad_item) = items.iter().find(|i| !i.is_str()) {
+                return Err(bad(format!("{bad_item}")));
             }
         }
         (Kind::Table(schema), toml::Value::Table(t)) => check_table(file, path, t, schema)?,

@@ -208,7 +208,9 @@ impl Plant {
     fn settle(&mut self) -> Result<(), PlantError> {
         let lift = {
             let v_air = self.state.vel_fps;
-            -aero::loads(&self.ac, v_air, DVec3::ZERO, &self.controls).force_lbf.z
+            -aero::loads(&self.ac, v_air, DVec3::ZERO, &self.controls)
+                .force_lbf
+                .z
         };
         let need = self.ac.mass_slug * G_FPS2 - lift;
         let rot = self.state.att;
@@ -224,7 +226,7 @@ impl Plant {
             .flatten()
             .map(|g| (rot * g.pos).z)
             .fold(f64::NEG_INFINITY, f64::max);
-        if !(need > 0.0) || !deepest.is_finite() {
+        if need.is_nan() || need <= 0.0 || !deepest.is_finite() {
             return Err(PlantError::NoEquilibrium);
         }
         let (mut lo, mut hi) = (-deepest, -deepest + 1.0);
@@ -267,7 +269,9 @@ impl Plant {
         self.controls = Controls {
             rudder_rad: c.rudder_rad.clamp(-l.rudder_max_rad, l.rudder_max_rad),
             aileron_rad: c.aileron_rad.clamp(-l.aileron_max_rad, l.aileron_max_rad),
-            elevator_rad: c.elevator_rad.clamp(-l.elevator_max_rad, l.elevator_max_rad),
+            elevator_rad: c
+                .elevator_rad
+                .clamp(-l.elevator_max_rad, l.elevator_max_rad),
             nose_steer_rad: c.nose_steer_rad.clamp(-steer_max, steer_max),
             brake: c.brake.clamp(0.0, 1.0),
         };
@@ -298,12 +302,17 @@ impl Plant {
         let k4 = self.derivative(&x.axpy(dt_s, &k3), None);
         let mut n = x;
         n.pos_ft += dt_s / 6.0 * (k1.pos_ft + 2.0 * k2.pos_ft + 2.0 * k3.pos_ft + k4.pos_ft);
-        n.att = (x.att + (k1.att + k2.att * 2.0 + k3.att * 2.0 + k4.att) * (dt_s / 6.0)).normalize();
+        n.att =
+            (x.att + (k1.att + k2.att * 2.0 + k3.att * 2.0 + k4.att) * (dt_s / 6.0)).normalize();
         n.vel_fps += dt_s / 6.0 * (k1.vel_fps + 2.0 * k2.vel_fps + 2.0 * k3.vel_fps + k4.vel_fps);
-        n.omega_rps += dt_s / 6.0 * (k1.omega_rps + 2.0 * k2.omega_rps + 2.0 * k3.omega_rps + k4.omega_rps);
+        n.omega_rps +=
+            dt_s / 6.0 * (k1.omega_rps + 2.0 * k2.omega_rps + 2.0 * k3.omega_rps + k4.omega_rps);
         for i in 0..self.n_gear {
             n.caster_rad[i] += dt_s / 6.0
-                * (k1.caster_rad[i] + 2.0 * k2.caster_rad[i] + 2.0 * k3.caster_rad[i] + k4.caster_rad[i]);
+                * (k1.caster_rad[i]
+                    + 2.0 * k2.caster_rad[i]
+                    + 2.0 * k3.caster_rad[i]
+                    + k4.caster_rad[i]);
             n.caster_rate_rps[i] += dt_s / 6.0
                 * (k1.caster_rate_rps[i]
                     + 2.0 * k2.caster_rate_rps[i]
@@ -360,10 +369,12 @@ impl Plant {
                     let sp = vp_body.truncate().length();
                     let eq = vp_body.y.atan2(vp_body.x);
                     let s = sp / (sp + V_REG_FPS);
-                    let mut acc =
-                        s * cs.omega_rad_per_s.powi(2) * wrap_pi(eq - psi) - 2.0 * cs.zeta * cs.omega_rad_per_s * rate;
+                    let mut acc = s * cs.omega_rad_per_s.powi(2) * wrap_pi(eq - psi)
+                        - 2.0 * cs.zeta * cs.omega_rad_per_s * rate;
                     let mut rate_eff = rate;
-                    if (psi >= cs.stop_rad && acc > 0.0 && rate >= 0.0) || (psi <= -cs.stop_rad && acc < 0.0 && rate <= 0.0) {
+                    if (psi >= cs.stop_rad && acc > 0.0 && rate >= 0.0)
+                        || (psi <= -cs.stop_rad && acc < 0.0 && rate <= 0.0)
+                    {
                         acc = 0.0;
                         rate_eff = 0.0;
                     }
@@ -396,10 +407,20 @@ impl Plant {
             } else {
                 let fwd = DVec3::new(heading.x, heading.y, 0.0) / fwd_len;
                 let right = DVec3::new(-fwd.y, fwd.x, 0.0);
-                let tf = g
-                    .tire
-                    .forces(fz, vp.dot(fwd), vp.dot(right), bank, c.brake * g.brake_mu_max);
-                (fwd * tf.fx_lbf + right * tf.fy_lbf, tf.fx_lbf, tf.fy_lbf, tf.mz_ft_lbf, tf.slip_rad)
+                let tf = g.tire.forces(
+                    fz,
+                    vp.dot(fwd),
+                    vp.dot(right),
+                    bank,
+                    c.brake * g.brake_mu_max,
+                );
+                (
+                    fwd * tf.fx_lbf + right * tf.fy_lbf,
+                    tf.fx_lbf,
+                    tf.fy_lbf,
+                    tf.mz_ft_lbf,
+                    tf.slip_rad,
+                )
             };
             let f_body = rot_inv * (f_runway + DVec3::new(0.0, 0.0, -fz));
             let contact = g.pos - rot_inv * DVec3::new(0.0, 0.0, pen);

@@ -4,10 +4,14 @@
 //! Units: feet, slugs, pounds, seconds; radians inside, degrees only in files and reports.
 #![deny(missing_docs)]
 
+pub mod aero;
 pub mod aircraft;
 pub mod config;
+pub mod dynamics;
 pub mod linear;
+pub mod record;
+pub mod run;
+pub mod scenario;
 pub mod tire;
 pub mod units;
-pub mod aero;
-pub mod dynamics;
+pub mod wind;

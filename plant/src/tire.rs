@@ -143,7 +143,14 @@ impl TireModel {
     /// side force `-Fz (y_alpha alpha + y_gamma gamma)` with alpha truncated at
     /// +/- `alpha_max_rad`, friction `-mu Fz` against the rolling direction, and
     /// self-aligning moment `-n_alpha Fz alpha` on the airframe.
-    pub fn forces(&self, fz_lbf: f64, u_fps: f64, v_fps: f64, gamma_rad: f64, brake_mu: f64) -> TireForce {
+    pub fn forces(
+        &self,
+        fz_lbf: f64,
+        u_fps: f64,
+        v_fps: f64,
+        gamma_rad: f64,
+        brake_mu: f64,
+    ) -> TireForce {
         let slip = v_fps.atan2(u_fps.abs().max(V_REG_FPS));
         let alpha = slip.clamp(-self.alpha_max_rad, self.alpha_max_rad);
         TireForce {
@@ -224,12 +231,18 @@ mod tests {
         };
         let small = t.forces(10.0, 20.0, 20.0 * 0.01f64.tan(), 0.0, 0.0);
         assert!((small.fy_lbf - (-7.2 * 10.0 * 0.01)).abs() < 1e-9);
-        assert!((small.fx_lbf + 0.1 * 10.0).abs() < 1e-6, "friction opposes rolling");
+        assert!(
+            (small.fx_lbf + 0.1 * 10.0).abs() < 1e-6,
+            "friction opposes rolling"
+        );
         let big = t.forces(10.0, 20.0, 20.0 * 0.5f64.tan(), 0.0, 0.0);
         assert!((big.fy_lbf - (-7.2 * 10.0 * 10f64.to_radians())).abs() < 1e-9);
         assert!((big.slip_rad - 0.5).abs() < 1e-12);
         let back = t.forces(10.0, -20.0, 1.0, 0.0, 0.0);
-        assert!(back.fy_lbf < 0.0 && back.fx_lbf > 0.0, "rolling backward still resists");
+        assert!(
+            back.fy_lbf < 0.0 && back.fx_lbf > 0.0,
+            "rolling backward still resists"
+        );
         let stopped = t.forces(10.0, 0.0, 0.0, 0.0, 0.0);
         assert_eq!((stopped.fx_lbf, stopped.fy_lbf), (0.0, 0.0));
     }

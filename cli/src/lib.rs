@@ -1,0 +1,7 @@
+//! The `rollout` command line as a library: analysis, batch simulation, plots.
+#![deny(missing_docs)]
+
+pub mod analysis;
+pub mod batch;
+pub mod plot;
+pub mod simulate;

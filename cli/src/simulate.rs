@@ -1,0 +1,93 @@
+//! `rollout simulate`: one scenario in one process, writing CSV, summary and plots.
+
+use std::path::Path;
+
+use anyhow::{Context, Result};
+
+use crate::batch::{self, BatchResult};
+use crate::plot::{self, Panel, TimeHistory};
+
+/// Runs a scenario and writes `timeseries.csv`, `summary.json` and the plots into `out`.
+pub fn simulate(scenario: &Path, overrides: &[String], out: &Path) -> Result<()> {
+    let (sc, pilot) = batch::load(scenario, overrides)?;
+    let r = batch::run(&sc, &pilot)?;
+    std::fs::create_dir_all(out).with_context(|| format!("creating {}", out.display()))?;
+    std::fs::write(out.join("timeseries.csv"), &r.csv)?;
+    std::fs::write(
+        out.join("summary.json"),
+        serde_json::to_string_pretty(&r.summary)? + "\n",
+    )?;
+    plot_run(
+        &sc.name,
+        &sc.aircraft
+            .gear
+            .iter()
+            .map(|g| g.name.clone())
+            .collect::<Vec<_>>(),
+        &r,
+        out,
+    )?;
+    println!("{}", serde_json::to_string(&r.summary)?);
+    Ok(())
+}
+
+/// Plots a run in the style of the paper's time histories.
+pub fn plot_run(name: &str, wheel_names: &[String], r: &BatchResult, out: &Path) -> Result<()> {
+    let series = |f: &dyn Fn(&bridge::messages::PlantState) -> f64| -> Vec<(f64, f64)> {
+        r.states.iter().map(|s| (s.time_s, f(s))).collect()
+    };
+    let mut steer = Vec::new();
+    for (k, n) in wheel_names.iter().enumerate() {
+        let pts = series(&|s| s.wheels[k].steer_rad.to_degrees());
+        if pts.iter().any(|p| p.1 != 0.0) {
+            steer.push((format!("{n} wheel angle"), pts));
+        }
+    }
+    let mut panels = vec![
+        Panel {
+            y_label: "Heading, deg".into(),
+            lines: vec![
+                ("heading".into(), series(&|s| s.heading_rad.to_degrees())),
+                (
+                    "sideslip over ground".into(),
+                    series(&|s| s.sideslip_rad.to_degrees()),
+                ),
+            ],
+        },
+        Panel {
+            y_label: "Lateral offset, ft".into(),
+            lines: vec![("c.g. offset from centerline".into(), series(&|s| s.y_ft))],
+        },
+        Panel {
+            y_label: "Angle, deg".into(),
+            lines: vec![
+                ("rudder".into(), series(&|s| s.rudder_rad.to_degrees())),
+                ("bank".into(), series(&|s| s.bank_rad.to_degrees())),
+                ("pitch".into(), series(&|s| s.pitch_rad.to_degrees())),
+            ],
+        },
+    ];
+    if !steer.is_empty() {
+        panels.insert(
+            1,
+            Panel {
+                y_label: "Wheel angle, deg".into(),
+                lines: steer,
+            },
+        );
+    }
+    panels.push(Panel {
+        y_label: "Speed, ft/s; wind, ft/s".into(),
+        lines: vec![
+            ("ground speed".into(), series(&|s| s.ground_speed_fps)),
+            ("crosswind".into(), series(&|s| s.wind_y_fps)),
+        ],
+    });
+    plot::save_time_history(
+        &TimeHistory {
+            title: format!("{name}: time history"),
+            panels,
+        },
+        &out.join("timeseries"),
+    )
+}

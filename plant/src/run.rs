@@ -1,0 +1,324 @@
+//! One run of a scenario, tick by tick: the code that both the in-process batch mode
+//! and the plant process step, so that the two give the same numbers bit for bit.
+//!
+//! Per tick `k`: [`Runner::state_message`] is what the plant publishes (the state at
+//! `k`, with the controls and wind applied during the previous step); the pilot's command
+//! and the wind sample for `k` are then applied ([`Runner::apply_command`],
+//! [`Runner::apply_wind`]); a CSV row is taken if due; [`Runner::advance`] steps to `k+1`.
+
+use bridge::messages::{
+    ClampedFields, CommandRejection, ControlLimits, MAX_WHEELS, NO_TICK, PilotCommand, PlantState,
+    WheelState, WindSample, state_flags,
+};
+use glam::DVec3;
+use serde::Serialize;
+
+use crate::aero::Controls;
+use crate::aircraft::Mount;
+use crate::dynamics::{Plant, PlantError};
+use crate::scenario::Scenario;
+
+/// What a finished (or running) scenario did.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Summary {
+    /// Scenario name.
+    pub scenario: String,
+    /// Simulated time, s.
+    pub duration_s: f64,
+    /// Ticks run.
+    pub ticks: u64,
+    /// Largest |heading| seen, deg, with its sign.
+    pub peak_heading_deg: f64,
+    /// Heading at the end, deg (unwrapped).
+    pub final_heading_deg: f64,
+    /// Largest |lateral offset| of the c.g., ft, with its sign.
+    pub peak_lateral_offset_ft: f64,
+    /// Lateral offset at the end, ft.
+    pub final_lateral_offset_ft: f64,
+    /// Ground speed at the end, ft/s.
+    pub final_speed_fps: f64,
+    /// Whether the c.g. went farther than half the runway width from the centerline.
+    pub left_runway: bool,
+    /// When it first did, s.
+    pub left_runway_time_s: Option<f64>,
+    /// When the rudder first reached its stop, s.
+    pub rudder_saturation_time_s: Option<f64>,
+    /// Total time the rudder spent at its stop, s.
+    pub rudder_saturated_s: f64,
+    /// Largest |bank|, deg, with its sign.
+    pub peak_bank_deg: f64,
+    /// Commands refused for non-finite values.
+    pub rejected_commands: u64,
+    /// Commands with a value clamped to its limit.
+    pub clamped_commands: u64,
+}
+
+/// Fraction of the rudder limit at which the rudder counts as saturated.
+pub const RUDDER_SATURATION_FRACTION: f64 = 0.98;
+
+/// A scenario being run.
+#[derive(Debug, Clone)]
+pub struct Runner {
+    /// The plant.
+    pub plant: Plant,
+    name: String,
+    dt_s: f64,
+    steps: u64,
+    every: u64,
+    half_width_ft: f64,
+    limits: ControlLimits,
+    command_tick: u64,
+    wind_tick: u64,
+    fallback: bool,
+    rejected: u64,
+    clamped: u64,
+    summary: Summary,
+}
+
+impl Runner {
+    /// Sets up the plant of a scenario at its initial condition.
+    pub fn new(sc: &Scenario) -> Result<Self, PlantError> {
+        let plant = Plant::new(&sc.aircraft, &sc.initial)?;
+        let l = &sc.aircraft.limits;
+        let steer = sc
+            .aircraft
+            .gear
+            .iter()
+            .find_map(|g| match g.mount {
+                Mount::Steerable { max_rad } => Some(max_rad),
+                _ => None,
+            })
+            .unwrap_or(0.0);
+        Ok(Runner {
+            plant,
+            name: sc.name.clone(),
+            dt_s: sc.dt_s,
+            steps: sc.steps(),
+            every: sc.output_every_steps,
+            half_width_ft: 0.5 * sc.runway_width_ft,
+            limits: ControlLimits {
+                rudder_max_rad: l.rudder_max_rad,
+                aileron_max_rad: l.aileron_max_rad,
+                elevator_max_rad: l.elevator_max_rad,
+                nose_steer_max_rad: steer,
+            },
+            command_tick: NO_TICK,
+            wind_tick: NO_TICK,
+            fallback: false,
+            rejected: 0,
+            clamped: 0,
+            summary: Summary {
+                scenario: sc.name.clone(),
+                duration_s: 0.0,
+                ticks: 0,
+                peak_heading_deg: 0.0,
+                final_heading_deg: 0.0,
+                peak_lateral_offset_ft: 0.0,
+                final_lateral_offset_ft: 0.0,
+                final_speed_fps: 0.0,
+                left_runway: false,
+                left_runway_time_s: None,
+                rudder_saturation_time_s: None,
+                rudder_saturated_s: 0.0,
+                peak_bank_deg: 0.0,
+                rejected_commands: 0,
+                clamped_commands: 0,
+            },
+        })
+    }
+
+    /// The current tick.
+    pub fn tick(&self) -> u64 {
+        self.plant.tick
+    }
+
+    /// Whether the scenario's duration has been run.
+    pub fn done(&self) -> bool {
+        self.plant.tick >= self.steps
+    }
+
+    /// Ticks in the whole run.
+    pub fn steps(&self) -> u64 {
+        self.steps
+    }
+
+    /// The integration step, s.
+    pub fn dt_s(&self) -> f64 {
+        self.dt_s
+    }
+
+    /// The control limits commands are clamped to.
+    pub fn limits(&self) -> ControlLimits {
+        self.limits
+    }
+
+    /// Whether a CSV row is due at the current tick.
+    pub fn record_due(&self) -> bool {
+        self.plant.tick.is_multiple_of(self.every)
+    }
+
+    /// Marks whether the controls now come from a fallback rather than the pilot.
+    pub fn set_fallback(&mut self, active: bool) {
+        self.fallback = active;
+    }
+
+    /// Validates and applies a pilot command: a non-finite one is refused, counted and
+    /// the previous controls held; out-of-range values are clamped and counted.
+    pub fn apply_command(&mut self, cmd: &PilotCommand) -> Result<ClampedFields, CommandRejection> {
+        match cmd.validate(&self.limits) {
+            Ok(v) => {
+                let c = v.command;
+                self.plant.set_controls(Controls {
+                    rudder_rad: c.rudder_rad,
+                    aileron_rad: c.aileron_rad,
+                    elevator_rad: c.elevator_rad,
+                    nose_steer_rad: c.nose_steer_rad,
+                    brake: c.brake,
+                });
+                if !v.clamped.is_empty() {
+                    self.clamped += 1;
+                }
+                self.command_tick = c.tick;
+                Ok(v.clamped)
+            }
+            Err(e) => {
+                self.rejected += 1;
+                Err(e)
+            }
+        }
+    }
+
+    /// Applies fallback controls directly (no pilot command behind them).
+    pub fn apply_fallback_controls(&mut self, c: Controls) {
+        self.plant.set_controls(c);
+    }
+
+    /// Applies a wind sample.
+    pub fn apply_wind(&mut self, w: &WindSample) {
+        if w.wind_x_fps.is_finite() && w.wind_y_fps.is_finite() && w.wind_z_fps.is_finite() {
+            self.plant
+                .set_wind(DVec3::new(w.wind_x_fps, w.wind_y_fps, w.wind_z_fps));
+            self.wind_tick = w.tick;
+        }
+    }
+
+    fn rudder_saturated(&self) -> bool {
+        self.limits.rudder_max_rad > 0.0
+            && self.plant.controls().rudder_rad.abs()
+                >= RUDDER_SATURATION_FRACTION * self.limits.rudder_max_rad
+    }
+
+    /// The state message of the current tick.
+    pub fn state_message(&self) -> PlantState {
+        let p = &self.plant;
+        let s = &p.state;
+        let (bank, pitch) = p.bank_pitch_rad();
+        let c = p.controls();
+        let w = p.wind();
+        let vg = p.ground_velocity_fps();
+        let outs = p.wheel_outputs();
+        let mut wheels = [WheelState::default(); MAX_WHEELS];
+        for (dst, o) in wheels.iter_mut().zip(outs.iter()).take(p.gear_count()) {
+            *dst = WheelState {
+                fz_lbf: o.fz_lbf,
+                fy_lbf: o.fy_lbf,
+                fx_lbf: o.fx_lbf,
+                slip_rad: o.slip_rad,
+                steer_rad: o.steer_rad,
+            };
+        }
+        let mut flags = 0;
+        if s.pos_ft.y.abs() > self.half_width_ft {
+            flags |= state_flags::OFF_RUNWAY;
+        }
+        if self.fallback {
+            flags |= state_flags::FALLBACK_ACTIVE;
+        }
+        if self.rudder_saturated() {
+            flags |= state_flags::RUDDER_SATURATED;
+        }
+        if self.done() {
+            flags |= state_flags::FINISHED;
+        }
+        PlantState {
+            tick: p.tick,
+            time_s: p.time_s,
+            x_ft: s.pos_ft.x,
+            y_ft: s.pos_ft.y,
+            z_ft: s.pos_ft.z,
+            u_fps: s.vel_fps.x,
+            v_fps: s.vel_fps.y,
+            w_fps: s.vel_fps.z,
+            p_rps: s.omega_rps.x,
+            q_rps: s.omega_rps.y,
+            r_rps: s.omega_rps.z,
+            quat_w: s.att.w,
+            quat_x: s.att.x,
+            quat_y: s.att.y,
+            quat_z: s.att.z,
+            bank_rad: bank,
+            pitch_rad: pitch,
+            heading_rad: p.heading_rad(),
+            ground_speed_fps: vg.truncate().length(),
+            airspeed_fps: p.air_velocity_body_fps().length(),
+            sideslip_rad: p.ground_sideslip_rad(),
+            rudder_rad: c.rudder_rad,
+            aileron_rad: c.aileron_rad,
+            elevator_rad: c.elevator_rad,
+            nose_steer_rad: c.nose_steer_rad,
+            brake: c.brake,
+            wind_x_fps: w.x,
+            wind_y_fps: w.y,
+            wind_z_fps: w.z,
+            command_tick: self.command_tick,
+            wind_tick: self.wind_tick,
+            flags,
+            wheel_count: p.gear_count() as u32,
+            wheels,
+            rejected_commands: self.rejected,
+        }
+    }
+
+    /// Steps the plant to the next tick and updates the summary.
+    pub fn advance(&mut self) {
+        let t = self.plant.time_s;
+        let y = self.plant.state.pos_ft.y;
+        let psi = self.plant.heading_rad().to_degrees();
+        let (bank, _) = self.plant.bank_pitch_rad();
+        let sm = &mut self.summary;
+        if psi.abs() > sm.peak_heading_deg.abs() {
+            sm.peak_heading_deg = psi;
+        }
+        if y.abs() > sm.peak_lateral_offset_ft.abs() {
+            sm.peak_lateral_offset_ft = y;
+        }
+        if bank.to_degrees().abs() > sm.peak_bank_deg.abs() {
+            sm.peak_bank_deg = bank.to_degrees();
+        }
+        if y.abs() > self.half_width_ft && !sm.left_runway {
+            sm.left_runway = true;
+            sm.left_runway_time_s = Some(t);
+        }
+        let sat = self.rudder_saturated();
+        let sm = &mut self.summary;
+        if sat {
+            sm.rudder_saturation_time_s.get_or_insert(t);
+            sm.rudder_saturated_s += self.dt_s;
+        }
+        self.plant.step(self.dt_s);
+    }
+
+    /// The summary so far.
+    pub fn summary(&self) -> Summary {
+        let mut s = self.summary.clone();
+        s.duration_s = self.plant.time_s;
+        s.ticks = self.plant.tick;
+        s.final_heading_deg = self.plant.heading_rad().to_degrees();
+        s.final_lateral_offset_ft = self.plant.state.pos_ft.y;
+        s.final_speed_fps = self.plant.ground_velocity_fps().truncate().length();
+        s.rejected_commands = self.rejected;
+        s.clamped_commands = self.clamped;
+        s.scenario = self.name.clone();
+        s
+    }
+}

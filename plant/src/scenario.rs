@@ -1,0 +1,231 @@
+//! Scenario files (`configs/scenarios/*.toml`): aircraft, initial condition, step,
+//! duration, wind, pilot and the process table.
+
+use std::path::{Path, PathBuf};
+
+use serde::Deserialize;
+
+use crate::aircraft::Aircraft;
+use crate::config::{self, ConfigError, Kind, Schema, num, req};
+use crate::dynamics::Initial;
+use crate::wind::WindProfile;
+
+/// Initial condition as written (degrees).
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct InitialFile {
+    /// Ground speed, ft/s.
+    pub speed_fps: f64,
+    /// Direction of motion, deg from the centerline.
+    pub track_deg: f64,
+    /// Body heading, deg from the centerline.
+    pub heading_deg: f64,
+    /// Lateral offset, ft (positive right).
+    pub y_ft: f64,
+    /// Bank, deg.
+    pub bank_deg: f64,
+    /// Pitch, deg.
+    pub pitch_deg: f64,
+}
+
+/// The processes a launch starts.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ProcessTable {
+    /// The pilot-model binary (e.g. `pilot-centerline`).
+    pub pilot: String,
+    /// The crosswind-gust binary.
+    pub gust: String,
+}
+
+/// A scenario file as written.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct ScenarioFile {
+    name: String,
+    description: String,
+    aircraft: String,
+    aircraft_set: Vec<String>,
+    pilot: String,
+    dt_s: f64,
+    duration_s: f64,
+    output_every_steps: i64,
+    runway_width_ft: f64,
+    initial: InitialFile,
+    wind: WindProfile,
+    processes: ProcessTable,
+}
+
+static INITIAL_SCHEMA: Schema = Schema {
+    fields: &[
+        req("speed_fps", num(0.0, 1000.0, "ft/s")),
+        req("track_deg", num(-180.0, 180.0, "deg")),
+        req("heading_deg", num(-180.0, 180.0, "deg")),
+        req("y_ft", num(-1000.0, 1000.0, "ft")),
+        req("bank_deg", num(-30.0, 30.0, "deg")),
+        req("pitch_deg", num(-30.0, 30.0, "deg")),
+    ],
+};
+
+static WIND_SCHEMA: Schema = Schema {
+    fields: &[
+        req("crosswind_fps", num(-200.0, 200.0, "ft/s")),
+        req("crosswind_ramp_s", num(0.0, 3600.0, "s")),
+        req("doublet_fps", num(-200.0, 200.0, "ft/s")),
+        req("doublet_start_s", num(0.0, 3600.0, "s")),
+        req("doublet_end_s", num(0.0, 3600.0, "s")),
+        req("gust_fps", num(-200.0, 200.0, "ft/s")),
+        req("gust_start_s", num(0.0, 3600.0, "s")),
+        req("gust_length_s", num(0.0, 3600.0, "s")),
+        req("turbulence_sigma_fps", num(0.0, 100.0, "ft/s")),
+        req("turbulence_time_constant_s", num(0.0, 100.0, "s")),
+        req(
+            "turbulence_seed",
+            Kind::Int {
+                min: 0,
+                max: i64::MAX,
+            },
+        ),
+    ],
+};
+
+static PROCESS_SCHEMA: Schema = Schema {
+    fields: &[
+        req("pilot", Kind::Str { choices: &[] }),
+        req("gust", Kind::Str { choices: &[] }),
+    ],
+};
+
+/// Schema of a scenario file.
+pub static SCENARIO_SCHEMA: Schema = Schema {
+    fields: &[
+        req("name", Kind::Str { choices: &[] }),
+        req("description", Kind::Str { choices: &[] }),
+        req("aircraft", Kind::Str { choices: &[] }),
+        req("aircraft_set", Kind::StrList),
+        req("pilot", Kind::Str { choices: &[] }),
+        // 10 us to 50 ms: a plant rate from 20 Hz to 100 kHz.
+        req("dt_s", num(1e-5, 0.05, "s")),
+        req("duration_s", num(0.0, 86_400.0, "s")),
+        req(
+            "output_every_steps",
+            Kind::Int {
+                min: 1,
+                max: 1_000_000,
+            },
+        ),
+        req("runway_width_ft", num(1.0, 1000.0, "ft")),
+        req("initial", Kind::Table(&INITIAL_SCHEMA)),
+        req("wind", Kind::Table(&WIND_SCHEMA)),
+        req("processes", Kind::Table(&PROCESS_SCHEMA)),
+    ],
+};
+
+/// A checked scenario with its aircraft loaded.
+#[derive(Debug, Clone)]
+pub struct Scenario {
+    /// Scenario name.
+    pub name: String,
+    /// What it shows.
+    pub description: String,
+    /// The scenario file.
+    pub path: PathBuf,
+    /// The aircraft (with `aircraft.` overrides applied).
+    pub aircraft: Aircraft,
+    /// The aircraft file.
+    pub aircraft_path: PathBuf,
+    /// The pilot config file.
+    pub pilot_path: PathBuf,
+    /// Overrides for the pilot config (`pilot.` prefix stripped).
+    pub pilot_overrides: Vec<String>,
+    /// Integration step, s.
+    pub dt_s: f64,
+    /// Run length, s.
+    pub duration_s: f64,
+    /// A CSV row every this many steps.
+    pub output_every_steps: u64,
+    /// Runway width, ft; the aircraft has left the runway when its c.g. is farther than
+    /// half of it from the centerline.
+    pub runway_width_ft: f64,
+    /// Initial condition (radians).
+    pub initial: Initial,
+    /// Wind.
+    pub wind: WindProfile,
+    /// The process table.
+    pub processes: ProcessTable,
+}
+
+impl Scenario {
+    /// Loads a scenario with `KEY=VALUE` overrides: `aircraft.KEY` goes to the aircraft
+    /// file, `pilot.KEY` to the pilot file, anything else to the scenario itself.
+    pub fn load(path: &Path, overrides: &[String]) -> Result<Self, ConfigError> {
+        let mut table = config::read_table(path)?;
+        let mut ac_over = Vec::new();
+        let mut pilot_overrides = Vec::new();
+        for text in overrides {
+            let (k, v) = config::split_override(text)?;
+            if let Some(rest) = k.strip_prefix("aircraft.") {
+                // Checked against the aircraft schema when the aircraft file is loaded.
+                ac_over.push(format!("{rest}={v}"));
+            } else if let Some(rest) = k.strip_prefix("pilot.") {
+                pilot_overrides.push(format!("{rest}={v}"));
+            } else {
+                config::apply_override(&mut table, &SCENARIO_SCHEMA, k, v, text)?;
+            }
+        }
+        let f: ScenarioFile = config::from_table(path, table, &SCENARIO_SCHEMA)?;
+        let base = path.parent().unwrap_or(Path::new("."));
+        let aircraft_path = base.join(&f.aircraft);
+        let pilot_path = base.join(&f.pilot);
+        // The scenario's own aircraft changes first, then the command line's.
+        let ac_over: Vec<String> = f.aircraft_set.iter().cloned().chain(ac_over).collect();
+        let aircraft = Aircraft::load_with(&aircraft_path, &ac_over)?;
+        let w = &f.wind;
+        if w.doublet_end_s < w.doublet_start_s {
+            return Err(ConfigError::key(
+                path,
+                "wind.doublet_end_s",
+                format!(
+                    "must not be before wind.doublet_start_s ({})",
+                    w.doublet_start_s
+                ),
+            ));
+        }
+        if w.turbulence_sigma_fps > 0.0 && w.turbulence_time_constant_s <= 0.0 {
+            return Err(ConfigError::key(
+                path,
+                "wind.turbulence_time_constant_s",
+                "must be positive when wind.turbulence_sigma_fps is set",
+            ));
+        }
+        let i = f.initial;
+        Ok(Scenario {
+            name: f.name,
+            description: f.description,
+            path: path.to_path_buf(),
+            aircraft,
+            aircraft_path,
+            pilot_path,
+            pilot_overrides,
+            dt_s: f.dt_s,
+            duration_s: f.duration_s,
+            output_every_steps: f.output_every_steps as u64,
+            runway_width_ft: f.runway_width_ft,
+            initial: Initial {
+                speed_fps: i.speed_fps,
+                track_rad: i.track_deg.to_radians(),
+                heading_rad: i.heading_deg.to_radians(),
+                y_ft: i.y_ft,
+                bank_rad: i.bank_deg.to_radians(),
+                pitch_rad: i.pitch_deg.to_radians(),
+            },
+            wind: f.wind,
+            processes: f.processes,
+        })
+    }
+
+    /// Number of plant steps in the run.
+    pub fn steps(&self) -> u64 {
+        (self.duration_s / self.dt_s).round() as u64
+    }
+}
