@@ -1,0 +1,169 @@
+//! The paper's transient results from the nonlinear 6-DOF plant, run in process.
+
+use std::path::PathBuf;
+
+use rollout::batch;
+
+fn scenario(name: &str) -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("../configs/scenarios")
+        .join(format!("{name}.toml"))
+}
+
+fn run(name: &str, set: &[&str]) -> batch::BatchResult {
+    let set: Vec<String> = set.iter().map(|s| s.to_string()).collect();
+    let (sc, pilot) = batch::load(&scenario(name), &set).unwrap_or_else(|e| panic!("{e:#}"));
+    batch::run(&sc, &pilot).unwrap_or_else(|e| panic!("{e:#}"))
+}
+
+#[test]
+fn weick_tricycle_damps_its_launch_yaw_within_2_s_and_rolls_straight() {
+    let r = run("weick_tricycle", &[]);
+    let first = &r.states[0];
+    assert!(
+        (first.sideslip_rad.to_degrees() + 10.0).abs() < 0.01,
+        "launched 10 deg yawed"
+    );
+    for s in r.states.iter().filter(|s| s.time_s >= 2.0) {
+        assert!(
+            s.sideslip_rad.to_degrees().abs() < 0.5,
+            "sideslip {} at {}",
+            s.sideslip_rad.to_degrees(),
+            s.time_s
+        );
+        assert!(
+            s.r_rps.to_degrees().abs() < 2.0,
+            "yaw rate {} at {}",
+            s.r_rps.to_degrees(),
+            s.time_s
+        );
+    }
+    let last = r.states.last().unwrap();
+    assert!(last.ground_speed_fps > 1.0, "still rolling");
+    assert!(r.summary.peak_heading_deg.abs() < 25.0, "no ground loop");
+}
+
+#[test]
+fn weick_tailwheel_hits_its_caster_stop_and_ground_loops_through_180_deg_in_about_1_s() {
+    let r = run("weick_tailwheel", &[]);
+    // The castering tail wheel (gear 0) runs to its negative 30 deg stop.
+    let min_caster = r
+        .states
+        .iter()
+        .map(|s| s.wheels[0].steer_rad.to_degrees())
+        .fold(0.0, f64::min);
+    assert!(
+        (min_caster + 30.0).abs() < 0.01,
+        "caster reached {min_caster}"
+    );
+    // It diverges to the right and passes 180 deg of heading within about a second.
+    let t180 = r
+        .states
+        .iter()
+        .find(|s| s.heading_rad.to_degrees() >= 180.0)
+        .map(|s| s.time_s);
+    let t180 = t180.expect("the model never turned through 180 deg");
+    assert!(t180 < 1.2, "180 deg reached at {t180} s");
+    // And it ends stable: heading steady, turned round, moving back along the runway.
+    let last = r.states.last().unwrap();
+    assert!(last.r_rps.abs() < 0.01 && last.heading_rad.to_degrees() > 180.0);
+    let reversing = r
+        .states
+        .iter()
+        .filter(|s| s.time_s > t180 + 0.1 && s.ground_speed_fps > 0.3);
+    for s in reversing {
+        let track = (s.heading_rad + s.sideslip_rad).to_degrees();
+        assert!(
+            track > 150.0,
+            "moving back up the runway after the loop, track {track}"
+        );
+    }
+}
+
+/// Heading departure after the doublet: (peak |heading|, final |heading|, time |heading| > 90 deg).
+fn doublet(xn: f64) -> (f64, f64, Option<f64>) {
+    let set = format!("aircraft.gear[0].xn_ft={xn}");
+    let r = run("sgs_1_34_doublet", &[&set]);
+    let t90 = r
+        .states
+        .iter()
+        .find(|s| s.heading_rad.to_degrees().abs() > 90.0)
+        .map(|s| s.time_s);
+    (
+        r.summary.peak_heading_deg.abs(),
+        r.summary.final_heading_deg.abs(),
+        t90,
+    )
+}
+
+#[test]
+fn sailplane_doublet_aft_gear_stable_forward_gear_divergent() {
+    for xn in [-0.49, 0.49] {
+        let (peak, fin, t90) = doublet(xn);
+        assert!(
+            fin < 0.1 * peak,
+            "XN {xn}: heading {peak} -> {fin} should recover"
+        );
+        assert!(t90.is_none());
+    }
+    // +1.0 ft sits on the linear boundary at 56-70 ft/s (slow root about 0): the heading
+    // leaves with the doublet and never comes back.
+    let (peak1, fin1, _) = doublet(1.0);
+    assert!(
+        peak1 > 20.0 && fin1 > 0.9 * peak1,
+        "XN 1.0: {peak1} -> {fin1}"
+    );
+    // +1.5 ft ground-loops: faster and further.
+    let (peak15, _, t90) = doublet(1.5);
+    assert!(
+        peak15 > 180.0 && t90.is_some_and(|t| t < 12.0),
+        "XN 1.5: peak {peak15}, 90 deg at {t90:?}"
+    );
+}
+
+#[test]
+fn centerline_rudder_loop_prevents_divergence_at_every_gear_position() {
+    for xn in [-0.49, 0.49, 1.0, 1.5] {
+        let set = format!("aircraft.gear[0].xn_ft={xn}");
+        let r = run("sgs_1_34_centerline", &[&set]);
+        let s = &r.summary;
+        assert!(
+            s.rudder_saturation_time_s.is_none(),
+            "XN {xn}: rudder saturated"
+        );
+        assert!(!s.left_runway, "XN {xn}: left the runway");
+        assert!(
+            s.peak_heading_deg.abs() < 10.0 && s.final_heading_deg.abs() < 1.0,
+            "XN {xn}: {s:?}"
+        );
+    }
+}
+
+#[test]
+fn simulate_refuses_unknown_override_keys() {
+    let e = batch::load(
+        &scenario("sgs_1_34_doublet"),
+        &["aircraft.gear[0].xn_in=1".into()],
+    )
+    .err()
+    .unwrap();
+    assert!(format!("{e:#}").contains("unknown key `xn_in`"), "{e:#}");
+    let e = batch::load(&scenario("sgs_1_34_doublet"), &["duration=3".into()])
+        .err()
+        .unwrap();
+    assert!(format!("{e:#}").contains("unknown key `duration`"), "{e:#}");
+    let e = batch::load(&scenario("sgs_1_34_doublet"), &["dt_s=0".into()])
+        .err()
+        .unwrap();
+    assert!(
+        format!("{e:#}").contains("dt_s") && format!("{e:#}").contains("[0.00001, 0.05]"),
+        "{e:#}"
+    );
+}
+
+#[test]
+fn batch_runs_are_deterministic() {
+    let a = run("sgs_1_34_centerline", &["duration_s=3"]);
+    let b = run("sgs_1_34_centerline", &["duration_s=3"]);
+    assert_eq!(a.csv, b.csv);
+}
