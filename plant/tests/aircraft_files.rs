@@ -66,7 +66,13 @@ fn out_of_range_and_non_finite_values_are_refused() {
 
 #[test]
 fn gear_kind_fields_are_cross_checked() {
-    let e = err_of(&sgs_text().replacen("kind = \"fixed\"", "kind = \"castering\"", 1));
+    let castering = sgs_text().replacen("kind = \"fixed\"", "kind = \"castering\"", 1);
+    let e = err_of(&castering);
+    assert!(
+        e.contains("gear[0].brake_mu_max") && e.contains("not allowed"),
+        "{e}"
+    );
+    let e = err_of(&castering.replacen("brake_mu_max = 0.3", "", 1));
     assert!(
         e.contains("gear[0].caster_omega_rad_per_s") && e.contains("missing"),
         "{e}"
