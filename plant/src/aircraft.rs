@@ -508,6 +508,17 @@ impl Aircraft {
         }
     }
 
+    /// The steering limit of the steerable wheel, rad (0 when no wheel steers).
+    pub fn nose_steer_max_rad(&self) -> f64 {
+        self.gear
+            .iter()
+            .find_map(|g| match g.mount {
+                Mount::Steerable { max_rad } => Some(max_rad),
+                _ => None,
+            })
+            .unwrap_or(0.0)
+    }
+
     /// The XN of the main gear (mean over main wheels), or `None` without one.
     pub fn main_xn_ft(&self) -> Option<f64> {
         let xs: Vec<f64> = self.main_gear().map(|i| self.gear[i].xn_ft).collect();

@@ -257,15 +257,7 @@ impl Plant {
     /// what is applied.
     pub fn set_controls(&mut self, c: Controls) -> Controls {
         let l = &self.ac.limits;
-        let steer_max = self
-            .ac
-            .gear
-            .iter()
-            .find_map(|g| match g.mount {
-                Mount::Steerable { max_rad } => Some(max_rad),
-                _ => None,
-            })
-            .unwrap_or(0.0);
+        let steer_max = self.ac.nose_steer_max_rad();
         self.controls = Controls {
             rudder_rad: c.rudder_rad.clamp(-l.rudder_max_rad, l.rudder_max_rad),
             aileron_rad: c.aileron_rad.clamp(-l.aileron_max_rad, l.aileron_max_rad),

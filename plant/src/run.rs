@@ -14,7 +14,7 @@ use glam::DVec3;
 use serde::Serialize;
 
 use crate::aero::Controls;
-use crate::aircraft::Mount;
+
 use crate::dynamics::{Plant, PlantError};
 use crate::scenario::Scenario;
 
@@ -80,15 +80,7 @@ impl Runner {
     pub fn new(sc: &Scenario) -> Result<Self, PlantError> {
         let plant = Plant::new(&sc.aircraft, &sc.initial)?;
         let l = &sc.aircraft.limits;
-        let steer = sc
-            .aircraft
-            .gear
-            .iter()
-            .find_map(|g| match g.mount {
-                Mount::Steerable { max_rad } => Some(max_rad),
-                _ => None,
-            })
-            .unwrap_or(0.0);
+        let steer = sc.aircraft.nose_steer_max_rad();
         Ok(Runner {
             plant,
             name: sc.name.clone(),
