@@ -12,8 +12,8 @@
 //! # fn main() -> Result<(), Box<dyn std::error::Error>> {
 //! let ns = RunNamespace::new("demo")?;
 //! let node = services::create_node(&ns, Role::Plant)?;
-//! let state = services::open_state_publisher(&node, &ns, DeliveryMode::RealTime)?;
-//! let commands = services::open_command_subscriber(&node, &ns)?;
+//! let state = services::StateSender::open(&node, &ns, DeliveryMode::RealTime)?;
+//! let commands = services::CommandReceiver::open(&node, &ns)?;
 //! state.send(&PlantState::default())?; // publishes, then notifies the state event service
 //! if let Some(latest) = commands.recv_latest()? {
 //!     println!("newest command answers tick {}", latest.sample.tick);

@@ -1003,57 +1003,6 @@ pub type WindSender = Sender<WindSample>;
 /// Receiver of [`WindSample`].
 pub type WindReceiver = Receiver<WindSample>;
 
-/// Opens the state publisher (plant).
-pub fn open_state_publisher(
-    node: &Node<ipc::Service>,
-    ns: &RunNamespace,
-    mode: DeliveryMode,
-) -> Result<StateSender, BridgeError> {
-    Sender::open(node, ns, mode)
-}
-
-/// Opens a state subscriber (pilot, gust, monitors).
-pub fn open_state_subscriber(
-    node: &Node<ipc::Service>,
-    ns: &RunNamespace,
-) -> Result<StateReceiver, BridgeError> {
-    Receiver::open(node, ns)
-}
-
-/// Opens the command publisher (pilot).
-pub fn open_command_publisher(
-    node: &Node<ipc::Service>,
-    ns: &RunNamespace,
-    mode: DeliveryMode,
-) -> Result<CommandSender, BridgeError> {
-    Sender::open(node, ns, mode)
-}
-
-/// Opens a command subscriber (plant, monitors).
-pub fn open_command_subscriber(
-    node: &Node<ipc::Service>,
-    ns: &RunNamespace,
-) -> Result<CommandReceiver, BridgeError> {
-    Receiver::open(node, ns)
-}
-
-/// Opens the wind publisher (gust).
-pub fn open_wind_publisher(
-    node: &Node<ipc::Service>,
-    ns: &RunNamespace,
-    mode: DeliveryMode,
-) -> Result<WindSender, BridgeError> {
-    Sender::open(node, ns, mode)
-}
-
-/// Opens a wind subscriber (plant, monitors).
-pub fn open_wind_subscriber(
-    node: &Node<ipc::Service>,
-    ns: &RunNamespace,
-) -> Result<WindReceiver, BridgeError> {
-    Receiver::open(node, ns)
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -16,8 +16,8 @@ use bridge::clock::now_ns;
 use bridge::iceoryx2::prelude::*;
 use bridge::messages::{NO_TICK, PilotCommand, PlantState, state_flags};
 use bridge::services::{
-    self, BridgeError, Channel, DeliveryMode, Role, RunNamespace, open_command_publisher,
-    open_command_subscriber, open_state_publisher, open_state_subscriber,
+    self, BridgeError, Channel, CommandReceiver, CommandSender, DeliveryMode, Role, RunNamespace,
+    StateReceiver, StateSender,
 };
 use bridge::stats::{LatencyStats, SeqTracker};
 
@@ -115,9 +115,9 @@ fn assert_all_removed(ns: &RunNamespace) {
 /// The pilot side: wakes on the state listener via a WaitSet, answers every state tick.
 fn run_pilot(ns: RunNamespace, ready: mpsc::Sender<()>) -> Result<u64, String> {
     let node = services::create_node(&ns, Role::Pilot).map_err(|e| e.to_string())?;
-    let state_rx = open_state_subscriber(&node, &ns).map_err(|e| e.to_string())?;
+    let state_rx = StateReceiver::open(&node, &ns).map_err(|e| e.to_string())?;
     let cmd_tx =
-        open_command_publisher(&node, &ns, DeliveryMode::Lockstep).map_err(|e| e.to_string())?;
+        CommandSender::open(&node, &ns, DeliveryMode::Lockstep).map_err(|e| e.to_string())?;
     let waitset = WaitSetBuilder::new()
         .create::<ipc::Service>()
         .map_err(|e| e.to_string())?;
@@ -170,8 +170,8 @@ fn lockstep_state_command_roundtrip() {
     let _domain = TestDomain::enter();
     let ns = unique_ns();
     let plant = services::create_node(&ns, Role::Plant).unwrap();
-    let state_tx = open_state_publisher(&plant, &ns, DeliveryMode::Lockstep).unwrap();
-    let cmd_rx = open_command_subscriber(&plant, &ns).unwrap();
+    let state_tx = StateSender::open(&plant, &ns, DeliveryMode::Lockstep).unwrap();
+    let cmd_rx = CommandReceiver::open(&plant, &ns).unwrap();
 
     let (ready_tx, ready_rx) = mpsc::channel();
     let pilot_ns = ns.clone();
@@ -268,7 +268,7 @@ fn wrong_type_on_state_service_is_refused() {
         .unwrap();
 
     let node = services::create_node(&ns, Role::Monitor).unwrap();
-    let err = open_state_subscriber(&node, &ns).unwrap_err();
+    let err = StateReceiver::open(&node, &ns).unwrap_err();
     match &err {
         BridgeError::IncompatibleType {
             service,
@@ -305,7 +305,7 @@ fn foreign_qos_and_second_launch_are_refused() {
         .unwrap();
 
     let plant = services::create_node(&ns, Role::Plant).unwrap();
-    let err = open_command_subscriber(&plant, &ns).unwrap_err();
+    let err = CommandReceiver::open(&plant, &ns).unwrap_err();
     assert!(
         matches!(&err, BridgeError::IncompatibleQos { service, .. } if *service == ns.service_name(Channel::Command)),
         "{err:?}"
