@@ -40,32 +40,36 @@ pub struct AeroLoads {
 /// wind) and body rates `omega` (rad/s).
 pub fn loads(ac: &Aircraft, v_air: DVec3, omega: DVec3, c: &Controls) -> AeroLoads {
     let speed = v_air.length();
-    if speed < MIN_AIRSPEED_FPS || ac.wing_area_ft2 == 0.0 {
+    if speed < MIN_AIRSPEED_FPS || ac.aero.wing_area_ft2 == 0.0 {
         return AeroLoads::default();
     }
-    let a = &ac.aero6;
+    let a = &ac.aero;
     let alpha = v_air
         .z
         .atan2(v_air.x)
         .clamp(-ALPHA_LIMIT_RAD, ALPHA_LIMIT_RAD);
     let beta = (v_air.y / speed).clamp(-1.0, 1.0).asin();
     let qbar = 0.5 * RHO_SL_SLUG_PER_FT3 * speed * speed;
-    let (s, b, cbar) = (ac.wing_area_ft2, ac.span_ft, a.chord_ft);
+    let (s, b, cbar) = (ac.aero.wing_area_ft2, ac.aero.span_ft, a.chord_ft);
     let (ph, qh, rh) = (
         omega.x * b / (2.0 * speed),
         omega.y * cbar / (2.0 * speed),
         omega.z * b / (2.0 * speed),
     );
-    let cl = ac.cl + a.cl_alpha * alpha;
+    let cl = a.cl + a.cl_alpha_per_rad * alpha;
     let cd = a.cd0 + a.cd_k * cl * cl;
-    let cy = ac.cy_beta_per_rad * beta + ac.cy_r_per_rad * rh + a.cy_dr * c.rudder_rad;
-    let croll = a.croll_beta * beta + a.croll_p * ph + a.croll_r * rh + a.croll_da * c.aileron_rad;
-    let cm = a.cm0 + a.cm_alpha * alpha + a.cm_q * qh + a.cm_de * c.elevator_rad;
-    let cn = ac.cn_beta_per_rad * beta
-        + ac.cn_r_per_rad * rh
-        + a.cn_p * ph
-        + a.cn_da * c.aileron_rad
-        + a.cn_dr * c.rudder_rad;
+    let cy = a.cy_beta_per_rad * beta + a.cy_r_per_rad * rh + a.cy_dr_per_rad * c.rudder_rad;
+    let croll = a.croll_beta_per_rad * beta
+        + a.croll_p_per_rad * ph
+        + a.croll_r_per_rad * rh
+        + a.croll_da_per_rad * c.aileron_rad;
+    let cm =
+        a.cm0 + a.cm_alpha_per_rad * alpha + a.cm_q_per_rad * qh + a.cm_de_per_rad * c.elevator_rad;
+    let cn = a.cn_beta_per_rad * beta
+        + a.cn_r_per_rad * rh
+        + a.cn_p_per_rad * ph
+        + a.cn_da_per_rad * c.aileron_rad
+        + a.cn_dr_per_rad * c.rudder_rad;
     let qs = qbar * s;
     // Drag along the relative wind, lift normal to it in the plane of symmetry.
     let v_hat = v_air / speed;

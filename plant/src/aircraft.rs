@@ -83,10 +83,11 @@ pub struct GearFile {
     pub brake_mu_max: Option<f64>,
 }
 
-/// The wing and the lateral-directional derivatives of Table 1, as written in the file.
+/// The wing and the aerodynamic derivatives (Table 1 and the 6-DOF extras), per rad;
+/// rates are made dimensionless by b/2V (roll, yaw) or c/2V (pitch).
 #[derive(Debug, Clone, PartialEq, Deserialize, serde::Serialize)]
 #[serde(deny_unknown_fields)]
-pub struct AeroFile {
+pub struct Aero {
     /// Wing span, ft (b_w).
     pub span_ft: f64,
     /// Wing area, ft^2 (S_w).
@@ -147,10 +148,10 @@ pub struct ControlsFile {
     pub elevator_max_deg: f64,
 }
 
-/// Mass properties as written in the file.
+/// Mass properties.
 #[derive(Debug, Clone, PartialEq, Deserialize, serde::Serialize)]
 #[serde(deny_unknown_fields)]
-pub struct MassFile {
+pub struct Mass {
     /// Aircraft mass, slug.
     pub mass_slug: f64,
     /// Yaw moment of inertia, slug ft^2 (I_z).
@@ -172,9 +173,9 @@ pub struct AircraftFile {
     /// Where the data comes from.
     pub source: String,
     /// Mass properties.
-    pub mass: MassFile,
+    pub mass: Mass,
     /// Wing and aerodynamic derivatives.
-    pub aero: AeroFile,
+    pub aero: Aero,
     /// Control-surface limits.
     pub controls: ControlsFile,
     /// The wheels and skids.
@@ -333,43 +334,6 @@ pub struct Gear {
     pub brake_mu_max: f64,
 }
 
-/// The 6-DOF aerodynamic model beyond Table 1 (per rad; rates dimensionless by b/2V or c/2V).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Aero6 {
-    /// Mean aerodynamic chord, ft.
-    pub chord_ft: f64,
-    /// Lift-curve slope, per rad.
-    pub cl_alpha: f64,
-    /// Zero-lift drag coefficient.
-    pub cd0: f64,
-    /// Induced-drag factor.
-    pub cd_k: f64,
-    /// Pitching moment at zero alpha and elevator.
-    pub cm0: f64,
-    /// Pitch stiffness, per rad.
-    pub cm_alpha: f64,
-    /// Pitch damping, per rad.
-    pub cm_q: f64,
-    /// Elevator power, per rad.
-    pub cm_de: f64,
-    /// Dihedral effect, per rad.
-    pub croll_beta: f64,
-    /// Roll damping, per rad.
-    pub croll_p: f64,
-    /// Roll due to yaw rate, per rad.
-    pub croll_r: f64,
-    /// Aileron power, per rad.
-    pub croll_da: f64,
-    /// Yaw due to roll rate, per rad.
-    pub cn_p: f64,
-    /// Adverse yaw, per rad.
-    pub cn_da: f64,
-    /// Rudder power, per rad.
-    pub cn_dr: f64,
-    /// Side force due to rudder, per rad.
-    pub cy_dr: f64,
-}
-
 /// Control-surface limits, rad.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ControlLimits {
@@ -386,32 +350,10 @@ pub struct ControlLimits {
 pub struct Aircraft {
     /// The aircraft's name.
     pub name: String,
-    /// Mass, slug.
-    pub mass_slug: f64,
-    /// Yaw moment of inertia, slug ft^2.
-    pub izz_slug_ft2: f64,
-    /// Wing span, ft.
-    pub span_ft: f64,
-    /// Wing area, ft^2.
-    pub wing_area_ft2: f64,
-    /// Rollout lift coefficient.
-    pub cl: f64,
-    /// C_n_beta, per rad.
-    pub cn_beta_per_rad: f64,
-    /// C_n_r, per rad.
-    pub cn_r_per_rad: f64,
-    /// C_y_beta, per rad.
-    pub cy_beta_per_rad: f64,
-    /// C_y_r, per rad.
-    pub cy_r_per_rad: f64,
-    /// Roll inertia, slug ft^2.
-    pub ixx_slug_ft2: f64,
-    /// Pitch inertia, slug ft^2.
-    pub iyy_slug_ft2: f64,
-    /// Product of inertia I_xz, slug ft^2.
-    pub ixz_slug_ft2: f64,
-    /// The rest of the 6-DOF aerodynamic model.
-    pub aero6: Aero6,
+    /// Mass properties.
+    pub mass: Mass,
+    /// Wing and aerodynamic derivatives.
+    pub aero: Aero,
     /// Control-surface limits.
     pub limits: ControlLimits,
     /// Wheels and skids.
@@ -453,36 +395,8 @@ impl Aircraft {
         }
         Ok(Aircraft {
             name: f.name,
-            mass_slug: f.mass.mass_slug,
-            izz_slug_ft2: f.mass.izz_slug_ft2,
-            span_ft: f.aero.span_ft,
-            wing_area_ft2: f.aero.wing_area_ft2,
-            cl: f.aero.cl,
-            cn_beta_per_rad: f.aero.cn_beta_per_rad,
-            cn_r_per_rad: f.aero.cn_r_per_rad,
-            cy_beta_per_rad: f.aero.cy_beta_per_rad,
-            cy_r_per_rad: f.aero.cy_r_per_rad,
-            ixx_slug_ft2: f.mass.ixx_slug_ft2,
-            iyy_slug_ft2: f.mass.iyy_slug_ft2,
-            ixz_slug_ft2: f.mass.ixz_slug_ft2,
-            aero6: Aero6 {
-                chord_ft: f.aero.chord_ft,
-                cl_alpha: f.aero.cl_alpha_per_rad,
-                cd0: f.aero.cd0,
-                cd_k: f.aero.cd_k,
-                cm0: f.aero.cm0,
-                cm_alpha: f.aero.cm_alpha_per_rad,
-                cm_q: f.aero.cm_q_per_rad,
-                cm_de: f.aero.cm_de_per_rad,
-                croll_beta: f.aero.croll_beta_per_rad,
-                croll_p: f.aero.croll_p_per_rad,
-                croll_r: f.aero.croll_r_per_rad,
-                croll_da: f.aero.croll_da_per_rad,
-                cn_p: f.aero.cn_p_per_rad,
-                cn_da: f.aero.cn_da_per_rad,
-                cn_dr: f.aero.cn_dr_per_rad,
-                cy_dr: f.aero.cy_dr_per_rad,
-            },
+            mass: f.mass,
+            aero: f.aero,
             limits: ControlLimits {
                 rudder_max_rad: f.controls.rudder_max_deg.to_radians(),
                 aileron_max_rad: f.controls.aileron_max_deg.to_radians(),

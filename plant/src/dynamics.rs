@@ -161,9 +161,9 @@ impl Plant {
             });
         }
         let inertia = DMat3::from_cols(
-            DVec3::new(ac.ixx_slug_ft2, 0.0, -ac.ixz_slug_ft2),
-            DVec3::new(0.0, ac.iyy_slug_ft2, 0.0),
-            DVec3::new(-ac.ixz_slug_ft2, 0.0, ac.izz_slug_ft2),
+            DVec3::new(ac.mass.ixx_slug_ft2, 0.0, -ac.mass.ixz_slug_ft2),
+            DVec3::new(0.0, ac.mass.iyy_slug_ft2, 0.0),
+            DVec3::new(-ac.mass.ixz_slug_ft2, 0.0, ac.mass.izz_slug_ft2),
         );
         let att = DQuat::from_euler(EulerRot::ZYX, ic.heading_rad, ic.pitch_rad, ic.bank_rad);
         let v_runway = DVec3::new(ic.track_rad.cos(), ic.track_rad.sin(), 0.0) * ic.speed_fps;
@@ -212,7 +212,7 @@ impl Plant {
                 .force_lbf
                 .z
         };
-        let need = self.ac.mass_slug * G_FPS2 - lift;
+        let need = self.ac.mass.mass_slug * G_FPS2 - lift;
         let rot = self.state.att;
         let support = |z: f64| -> f64 {
             self.gear[..self.n_gear]
@@ -341,7 +341,7 @@ impl Plant {
         let c = &self.controls;
         let v_air = x.vel_fps - rot_inv * self.wind_fps;
         let air = aero::loads(ac, v_air, x.omega_rps, c);
-        let mut force = air.force_lbf + rot_inv * DVec3::new(0.0, 0.0, ac.mass_slug * G_FPS2);
+        let mut force = air.force_lbf + rot_inv * DVec3::new(0.0, 0.0, ac.mass.mass_slug * G_FPS2);
         let mut moment = air.moment_ft_lbf;
         let (_, _, bank) = rot.to_euler(EulerRot::ZYX);
         let mut d = State {
@@ -428,7 +428,7 @@ impl Plant {
                 };
             }
         }
-        d.vel_fps = force / ac.mass_slug - x.omega_rps.cross(x.vel_fps);
+        d.vel_fps = force / ac.mass.mass_slug - x.omega_rps.cross(x.vel_fps);
         d.omega_rps = self.inertia_inv * (moment - x.omega_rps.cross(self.inertia * x.omega_rps));
         d
     }

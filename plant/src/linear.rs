@@ -109,19 +109,25 @@ pub struct AeroDerivatives {
 
 /// The aerodynamic dimensional derivatives at `speed_fps`.
 pub fn aero_derivatives(ac: &Aircraft, speed_fps: f64) -> AeroDerivatives {
-    let qs = dynamic_pressure_psf(speed_fps) * ac.wing_area_ft2;
-    let (m, iz, u, b) = (ac.mass_slug, ac.izz_slug_ft2, speed_fps, ac.span_ft);
+    let qs = dynamic_pressure_psf(speed_fps) * ac.aero.wing_area_ft2;
+    let (m, iz, u, b) = (
+        ac.mass.mass_slug,
+        ac.mass.izz_slug_ft2,
+        speed_fps,
+        ac.aero.span_ft,
+    );
     AeroDerivatives {
-        yv: qs * ac.cy_beta_per_rad / (m * u),
-        yr: qs * b * ac.cy_r_per_rad / (2.0 * m * u),
-        nv: qs * b * ac.cn_beta_per_rad / (iz * u),
-        nr: qs * b * b * ac.cn_r_per_rad / (2.0 * iz * u),
+        yv: qs * ac.aero.cy_beta_per_rad / (m * u),
+        yr: qs * b * ac.aero.cy_r_per_rad / (2.0 * m * u),
+        nv: qs * b * ac.aero.cn_beta_per_rad / (iz * u),
+        nr: qs * b * b * ac.aero.cn_r_per_rad / (2.0 * iz * u),
     }
 }
 
 /// Total tire load `m g - q S C_L`, lbf.
 pub fn total_tire_load_lbf(ac: &Aircraft, speed_fps: f64) -> f64 {
-    ac.mass_slug * G_FPS2 - dynamic_pressure_psf(speed_fps) * ac.wing_area_ft2 * ac.cl
+    ac.mass.mass_slug * G_FPS2
+        - dynamic_pressure_psf(speed_fps) * ac.aero.wing_area_ft2 * ac.aero.cl
 }
 
 /// The vertical load on each wheel (lbf, in gear order) under a load split.
@@ -137,8 +143,8 @@ pub fn wheel_loads(
     if total <= 0.0 {
         return Err(LinearError::Airborne {
             speed_fps,
-            lift_lbf: ac.mass_slug * G_FPS2 - total,
-            weight_lbf: ac.mass_slug * G_FPS2,
+            lift_lbf: ac.mass.mass_slug * G_FPS2 - total,
+            weight_lbf: ac.mass.mass_slug * G_FPS2,
         });
     }
     let main: Vec<usize> = ac.main_gear().collect();
@@ -301,8 +307,8 @@ pub fn rollout_model(
             fz_lbf: fz,
             xn_ft: g.xn_ft,
             speed_fps,
-            mass_slug: ac.mass_slug,
-            izz_slug_ft2: ac.izz_slug_ft2,
+            mass_slug: ac.mass.mass_slug,
+            izz_slug_ft2: ac.mass.izz_slug_ft2,
         };
         let (formula, derivatives) = match g.mount {
             Mount::Fixed | Mount::Steerable { .. } => (

@@ -117,7 +117,7 @@ fn overrides_change_values_and_refuse_unknown_keys() {
     )
     .unwrap();
     assert_eq!(ac.gear[0].xn_ft, 1.5);
-    assert_eq!(ac.mass_slug, 30.0);
+    assert_eq!(ac.mass.mass_slug, 30.0);
     let ac = Aircraft::load_with(&p, &["gear.0.xn_ft=-1".into()]).unwrap();
     assert_eq!(ac.gear[0].xn_ft, -1.0);
     let e = Aircraft::load_with(&p, &["mass.weight=3".into()])

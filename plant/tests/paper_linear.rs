@@ -122,7 +122,7 @@ fn boeing_747_balanced_loads_cancel_the_tire_static_stability() {
     let expected: f64 = m
         .wheels
         .iter()
-        .map(|w| -0.15 * w.fz_lbf / (50.0 * ac.izz_slug_ft2))
+        .map(|w| -0.15 * w.fz_lbf / (50.0 * ac.mass.izz_slug_ft2))
         .sum();
     assert!((m.tire_total.dnv - expected).abs() < 1e-12 * expected.abs());
 }
@@ -153,8 +153,8 @@ fn castering_derivatives_are_about_two_orders_below_noncastering() {
         fz_lbf: 500.0,
         xn_ft: nose.xn_ft,
         speed_fps: 40.0,
-        mass_slug: ac.mass_slug,
-        izz_slug_ft2: ac.izz_slug_ft2,
+        mass_slug: ac.mass.mass_slug,
+        izz_slug_ft2: ac.mass.izz_slug_ft2,
     };
     let fixed = tire::noncastering(&c, nose.y_alpha_per_rad, nose.n_alpha_ft_per_rad);
     let cast = tire::castering(&c, nose.mu);
