@@ -119,33 +119,75 @@ pub enum SweepFormat {
     Csv,
 }
 
+/// What `rollout sweep` varies, as typed on the command line.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum Var {
+    /// Main-gear XN, ft.
+    Xn,
+    /// Ground speed, ft/s.
+    Speed,
+}
+
 /// The options of `rollout sweep`.
+#[derive(Debug, clap::Args)]
 pub struct SweepArgs {
-    /// What is varied.
-    pub var: SweepVar,
-    /// The aircraft file.
+    /// What to vary.
+    pub var: Var,
+    /// Aircraft file.
+    #[arg(long)]
     pub aircraft: PathBuf,
-    /// Speed (for an XN sweep), ft/s.
+    /// Ground speed for an XN sweep, ft/s.
+    #[arg(long)]
     pub speed_fps: Option<f64>,
-    /// Main-gear XN (for a speed sweep), ft.
+    /// Main-gear XN for a speed sweep, ft.
+    #[arg(long, allow_negative_numbers = true)]
     pub xn_main_ft: Option<f64>,
-    /// Load split.
+    /// Load split: main-only, balanced or nose-fraction=F.
+    #[arg(long, default_value = "main-only")]
     pub load: LoadSplit,
-    /// First value.
+    /// First value (ft or ft/s).
+    #[arg(long, allow_negative_numbers = true)]
     pub from: f64,
-    /// Last value.
+    /// Last value (ft or ft/s).
+    #[arg(long, allow_negative_numbers = true)]
     pub to: f64,
-    /// Step.
+    /// Step (ft or ft/s).
+    #[arg(long)]
     pub step: f64,
-    /// Output format.
-    pub format: SweepFormat,
-    /// Optional root-locus plot file (.svg or .png).
+    /// One JSON object per line.
+    #[arg(long, conflicts_with = "csv")]
+    pub json: bool,
+    /// CSV with a header.
+    #[arg(long)]
+    pub csv: bool,
+    /// Also draw the root locus to this .svg or .png file.
+    #[arg(long)]
     pub plot: Option<PathBuf>,
+}
+
+impl SweepArgs {
+    fn sweep_var(&self) -> SweepVar {
+        match self.var {
+            Var::Xn => SweepVar::Xn,
+            Var::Speed => SweepVar::Speed,
+        }
+    }
+
+    fn format(&self) -> SweepFormat {
+        if self.json {
+            SweepFormat::Json
+        } else if self.csv {
+            SweepFormat::Csv
+        } else {
+            SweepFormat::Text
+        }
+    }
 }
 
 /// Runs a sweep, printing each point and optionally plotting the locus.
 pub fn sweep(args: &SweepArgs) -> Result<()> {
-    let speed = match args.var {
+    let (var, format) = (args.sweep_var(), args.format());
+    let speed = match var {
         SweepVar::Xn => args.speed_fps.context("an XN sweep needs --speed-fps")?,
         SweepVar::Speed => {
             anyhow::ensure!(
@@ -155,7 +197,7 @@ pub fn sweep(args: &SweepArgs) -> Result<()> {
             0.0
         }
     };
-    if args.var == SweepVar::Xn {
+    if var == SweepVar::Xn {
         anyhow::ensure!(
             args.xn_main_ft.is_none(),
             "an XN sweep takes no --xn-main-ft"
@@ -163,15 +205,15 @@ pub fn sweep(args: &SweepArgs) -> Result<()> {
     }
     let ac = load_aircraft(&args.aircraft, args.xn_main_ft)?;
     let values = linear::sweep_values(args.from, args.to, args.step).map_err(anyhow::Error::msg)?;
-    let results = linear::sweep(&ac, args.var, &values, speed, args.load);
-    if args.format == SweepFormat::Csv {
+    let results = linear::sweep(&ac, var, &values, speed, args.load);
+    if format == SweepFormat::Csv {
         println!("speed_fps,xn_main_ft,a11,a12,a21,a22,root1_re,root1_im,root2_re,root2_im,stable");
     }
     let mut points = Vec::new();
     for (x, r) in values.iter().zip(results) {
         match r {
             Ok(m) => {
-                match args.format {
+                match format {
                     SweepFormat::Json => println!("{}", serde_json::to_string(&m)?),
                     SweepFormat::Csv => println!(
                         "{},{},{},{},{},{},{},{},{},{},{}",
@@ -204,7 +246,7 @@ pub fn sweep(args: &SweepArgs) -> Result<()> {
         }
     }
     if let Some(file) = &args.plot {
-        let (param, title) = match args.var {
+        let (param, title) = match var {
             SweepVar::Xn => (
                 ("XN", " ft"),
                 format!(
@@ -221,7 +263,7 @@ pub fn sweep(args: &SweepArgs) -> Result<()> {
         let fig = RootLocus {
             title,
             series: vec![LocusSeries {
-                name: title_of(args.var, speed, args.load),
+                name: title_of(var, speed, args.load),
                 param,
                 points,
                 label_at,

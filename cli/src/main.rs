@@ -9,9 +9,9 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 use anyhow::Result;
-use clap::{Parser, Subcommand, ValueEnum};
+use clap::{Parser, Subcommand};
 use plant::config::ConfigError;
-use plant::linear::{LoadSplit, SweepVar};
+use plant::linear::LoadSplit;
 
 #[derive(Parser)]
 #[command(
@@ -22,14 +22,6 @@ use plant::linear::{LoadSplit, SweepVar};
 struct Cli {
     #[command(subcommand)]
     command: Command,
-}
-
-#[derive(Clone, Copy, ValueEnum)]
-enum Var {
-    /// Main-gear XN, ft.
-    Xn,
-    /// Ground speed, ft/s.
-    Speed,
 }
 
 #[derive(Subcommand)]
@@ -53,40 +45,7 @@ enum Command {
         json: bool,
     },
     /// The same over a range of main-gear XN or of speed.
-    Sweep {
-        /// What to vary.
-        var: Var,
-        /// Aircraft file.
-        #[arg(long)]
-        aircraft: PathBuf,
-        /// Ground speed for an XN sweep, ft/s.
-        #[arg(long)]
-        speed_fps: Option<f64>,
-        /// Main-gear XN for a speed sweep, ft.
-        #[arg(long, allow_negative_numbers = true)]
-        xn_main_ft: Option<f64>,
-        /// Load split: main-only, balanced or nose-fraction=F.
-        #[arg(long, default_value = "main-only")]
-        load: LoadSplit,
-        /// First value (ft or ft/s).
-        #[arg(long, allow_negative_numbers = true)]
-        from: f64,
-        /// Last value (ft or ft/s).
-        #[arg(long, allow_negative_numbers = true)]
-        to: f64,
-        /// Step (ft or ft/s).
-        #[arg(long)]
-        step: f64,
-        /// One JSON object per line.
-        #[arg(long, conflicts_with = "csv")]
-        json: bool,
-        /// CSV with a header.
-        #[arg(long)]
-        csv: bool,
-        /// Also draw the root locus to this .svg or .png file.
-        #[arg(long)]
-        plot: Option<PathBuf>,
-    },
+    Sweep(analysis::SweepArgs),
     /// Run a scenario in this process: timeseries.csv, summary.json and plots.
     Simulate {
         /// Scenario file (configs/scenarios/*.toml).
@@ -118,39 +77,7 @@ fn run(cli: Cli) -> Result<()> {
             load,
             json,
         } => analysis::roots(&aircraft, speed_fps, xn_main_ft, load, json),
-        Command::Sweep {
-            var,
-            aircraft,
-            speed_fps,
-            xn_main_ft,
-            load,
-            from,
-            to,
-            step,
-            json,
-            csv,
-            plot,
-        } => analysis::sweep(&analysis::SweepArgs {
-            var: match var {
-                Var::Xn => SweepVar::Xn,
-                Var::Speed => SweepVar::Speed,
-            },
-            aircraft,
-            speed_fps,
-            xn_main_ft,
-            load,
-            from,
-            to,
-            step,
-            format: if json {
-                analysis::SweepFormat::Json
-            } else if csv {
-                analysis::SweepFormat::Csv
-            } else {
-                analysis::SweepFormat::Text
-            },
-            plot,
-        }),
+        Command::Sweep(args) => analysis::sweep(&args),
         Command::Figures { out, configs } => analysis::figures(&configs, &out),
         Command::Simulate { scenario, set, out } => simulate::simulate(&scenario, &set, &out),
     }
