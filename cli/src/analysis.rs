@@ -396,3 +396,53 @@ pub fn figures(configs: &Path, out: &Path) -> Result<()> {
     );
     Ok(())
 }
+
+/// `rollout linearize`: the nonlinear plant of a scenario linearized about a steady roll
+/// at `speed_fps`, beside the analytic 2-DOF model of the same aircraft (main-only loads).
+pub fn linearize(scenario: &Path, overrides: &[String], speed_fps: f64, json: bool) -> Result<()> {
+    let sc = plant::scenario::Scenario::load(scenario, overrides)?;
+    let lin = plant::linearize::linearize(&sc.aircraft, speed_fps, sc.initial.pitch_rad)?;
+    let ana = linear::rollout_model(&sc.aircraft, speed_fps, LoadSplit::MainOnly)?;
+    let rel: Vec<f64> = lin
+        .roots
+        .iter()
+        .zip(ana.roots.iter())
+        .map(|(n, a)| (n.re - a.re).hypot(n.im - a.im) / a.re.hypot(a.im))
+        .collect();
+    if json {
+        let v = serde_json::json!({
+            "speed_fps": lin.speed_fps,
+            "xn_main_ft": lin.xn_main_ft,
+            "a": lin.a,
+            "roots": lin.roots,
+            "analytic_a": ana.a,
+            "analytic_roots": ana.roots,
+            "relative_difference": rel,
+        });
+        println!("{v}");
+    } else {
+        println!(
+            "{} at {speed_fps} ft/s, main gear XN {:+.3} ft",
+            sc.aircraft.name, lin.xn_main_ft
+        );
+        for (name, a, r) in [
+            ("nonlinear plant", lin.a, lin.roots),
+            ("analytic 2-DOF", ana.a, ana.roots),
+        ] {
+            println!(
+                "{name}: A = [[{:+.6e}, {:+.6e}], [{:+.6e}, {:+.6e}]]",
+                a[0][0], a[0][1], a[1][0], a[1][1]
+            );
+            println!(
+                "    roots {:+.6}{:+.6}i  {:+.6}{:+.6}i",
+                r[0].re, r[0].im, r[1].re, r[1].im
+            );
+        }
+        println!(
+            "relative difference of the roots: {:.4} %, {:.4} %",
+            100.0 * rel[0],
+            100.0 * rel[1]
+        );
+    }
+    Ok(())
+}

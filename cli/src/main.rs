@@ -57,6 +57,21 @@ enum Command {
         #[arg(long)]
         out: PathBuf,
     },
+    /// Linearize the nonlinear plant of a scenario about a steady roll and compare its
+    /// lateral roots with the analytic 2-DOF model.
+    Linearize {
+        /// Scenario file.
+        scenario: PathBuf,
+        /// Reference speed, ft/s.
+        #[arg(long)]
+        speed_fps: f64,
+        /// Override a value: KEY=VALUE (as for simulate).
+        #[arg(long = "set", value_name = "KEY=VALUE")]
+        set: Vec<String>,
+        /// Print one JSON object.
+        #[arg(long)]
+        json: bool,
+    },
     /// Regenerate the paper's root-locus Figs. 7, 8 and 9 (SVG and PNG).
     Figures {
         /// Output directory.
@@ -79,6 +94,12 @@ fn run(cli: Cli) -> Result<()> {
         } => analysis::roots(&aircraft, speed_fps, xn_main_ft, load, json),
         Command::Sweep(args) => analysis::sweep(&args),
         Command::Figures { out, configs } => analysis::figures(&configs, &out),
+        Command::Linearize {
+            scenario,
+            speed_fps,
+            set,
+            json,
+        } => analysis::linearize(&scenario, &set, speed_fps, json),
         Command::Simulate { scenario, set, out } => simulate::simulate(&scenario, &set, &out),
     }
 }

@@ -9,6 +9,7 @@ pub mod aircraft;
 pub mod config;
 pub mod dynamics;
 pub mod linear;
+pub mod linearize;
 pub mod record;
 pub mod run;
 pub mod scenario;
