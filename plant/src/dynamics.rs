@@ -35,9 +35,11 @@ impl State {
         s.att = self.att + d.att * k;
         s.vel_fps += k * d.vel_fps;
         s.omega_rps += k * d.omega_rps;
-        for i in 0..MAX_GEAR {
-            s.caster_rad[i] += k * d.caster_rad[i];
-            s.caster_rate_rps[i] += k * d.caster_rate_rps[i];
+        for (x, dx) in s.caster_rad.iter_mut().zip(&d.caster_rad) {
+            *x += k * dx;
+        }
+        for (x, dx) in s.caster_rate_rps.iter_mut().zip(&d.caster_rate_rps) {
+            *x += k * dx;
         }
         s
     }
@@ -115,6 +117,7 @@ pub struct Plant {
     pub tick: u64,
     heading_unwrapped: f64,
     heading_wrapped: f64,
+    camber: bool,
     controls: Controls,
     wind_fps: DVec3,
 }
@@ -186,6 +189,7 @@ impl Plant {
             tick: 0,
             heading_unwrapped: ic.heading_rad,
             heading_wrapped: wrap_pi(ic.heading_rad),
+            camber: ac.gear.iter().any(|g| g.y_gamma_per_rad != 0.0),
             controls: Controls::default(),
             wind_fps: DVec3::ZERO,
         };
@@ -328,7 +332,8 @@ impl Plant {
         self.state = n;
         self.time_s = (self.tick + 1) as f64 * dt_s;
         self.tick += 1;
-        let (yaw, _, _) = n.att.to_euler(EulerRot::ZYX);
+        let q = n.att;
+        let yaw = (2.0 * (q.w * q.z + q.x * q.y)).atan2(1.0 - 2.0 * (q.y * q.y + q.z * q.z));
         self.heading_unwrapped += wrap_pi(yaw - self.heading_wrapped);
         self.heading_wrapped = yaw;
     }
@@ -336,16 +341,23 @@ impl Plant {
     /// The state derivative at `x`; also fills `out` with each wheel's forces when given.
     pub fn derivative(&self, x: &State, mut out: Option<&mut [WheelOutput; MAX_GEAR]>) -> State {
         let ac = &self.ac;
-        let rot = x.att;
-        let rot_inv = rot.inverse();
+        // One rotation matrix per evaluation: cheaper than rotating by the quaternion
+        // a dozen times.
+        let m = DMat3::from_quat(x.att);
+        let mt = m.transpose();
         let c = &self.controls;
-        let v_air = x.vel_fps - rot_inv * self.wind_fps;
+        let v_air = x.vel_fps - mt * self.wind_fps;
         let air = aero::loads(ac, v_air, x.omega_rps, c);
-        let mut force = air.force_lbf + rot_inv * DVec3::new(0.0, 0.0, ac.mass.mass_slug * G_FPS2);
+        let mut force = air.force_lbf + mt * DVec3::new(0.0, 0.0, ac.mass.mass_slug * G_FPS2);
         let mut moment = air.moment_ft_lbf;
-        let (_, _, bank) = rot.to_euler(EulerRot::ZYX);
+        let q = x.att;
+        let bank = if self.camber {
+            (2.0 * (q.w * q.x + q.y * q.z)).atan2(1.0 - 2.0 * (q.x * q.x + q.y * q.y))
+        } else {
+            0.0
+        };
         let mut d = State {
-            pos_ft: rot * x.vel_fps,
+            pos_ft: m * x.vel_fps,
             att: x.att * DQuat::from_xyzw(x.omega_rps.x, x.omega_rps.y, x.omega_rps.z, 0.0) * 0.5,
             vel_fps: DVec3::ZERO,
             omega_rps: DVec3::ZERO,
@@ -353,7 +365,22 @@ impl Plant {
             caster_rate_rps: [0.0; MAX_GEAR],
         };
         for i in 0..self.n_gear {
-            let Some(g) = self.gear[i] else { continue };
+            let Some(g) = &self.gear[i] else { continue };
+            let pen = x.pos_ft.z + m.row(2).dot(g.pos);
+            let castering = matches!(g.mount, Mount::Castering(_));
+            if pen <= 0.0 && !castering {
+                if let Some(o) = out.as_deref_mut() {
+                    o[i] = WheelOutput {
+                        steer_rad: if matches!(g.mount, Mount::Steerable { .. }) {
+                            c.nose_steer_rad
+                        } else {
+                            0.0
+                        },
+                        ..WheelOutput::default()
+                    };
+                }
+                continue;
+            }
             let vp_body = x.vel_fps + x.omega_rps.cross(g.pos);
             let steer = match g.mount {
                 Mount::Castering(cs) => {
@@ -377,8 +404,6 @@ impl Plant {
                 Mount::Steerable { .. } => c.nose_steer_rad,
                 Mount::Fixed | Mount::Skid => 0.0,
             };
-            let p = x.pos_ft + rot * g.pos;
-            let pen = p.z;
             if pen <= 0.0 {
                 if let Some(o) = out.as_deref_mut() {
                     o[i] = WheelOutput {
@@ -388,9 +413,14 @@ impl Plant {
                 }
                 continue;
             }
-            let vp = rot * vp_body;
+            let vp = m * vp_body;
             let fz = (g.k * pen + g.c * vp.z).max(0.0);
-            let heading = rot * DVec3::new(steer.cos(), steer.sin(), 0.0);
+            let heading = if steer == 0.0 {
+                m.x_axis
+            } else {
+                let (sn, cs) = steer.sin_cos();
+                m * DVec3::new(cs, sn, 0.0)
+            };
             let fwd_len = heading.truncate().length();
             let (f_runway, fx, fy, mz, slip) = if matches!(g.mount, Mount::Skid) || fwd_len < 1e-6 {
                 let vh = DVec3::new(vp.x, vp.y, 0.0);
@@ -414,10 +444,12 @@ impl Plant {
                     tf.slip_rad,
                 )
             };
-            let f_body = rot_inv * (f_runway + DVec3::new(0.0, 0.0, -fz));
-            let contact = g.pos - rot_inv * DVec3::new(0.0, 0.0, pen);
+            let f_body = mt * (f_runway + DVec3::new(0.0, 0.0, -fz));
+            // Runway-frame vertical expressed in body axes.
+            let down = mt.z_axis;
+            let contact = g.pos - pen * down;
             force += f_body;
-            moment += contact.cross(f_body) + rot_inv * DVec3::new(0.0, 0.0, mz);
+            moment += contact.cross(f_body) + mz * down;
             if let Some(o) = out.as_deref_mut() {
                 o[i] = WheelOutput {
                     fz_lbf: fz,
