@@ -30,13 +30,18 @@ pub fn load(path: &Path, overrides: &[String]) -> Result<(Scenario, PilotConfig)
 
 /// Runs a scenario to its end in this process.
 pub fn run(sc: &Scenario, pilot_cfg: &PilotConfig) -> Result<BatchResult> {
+    run_with_context(sc, pilot_cfg, PilotContext::from_scenario(sc))
+}
+
+/// As [`run`], with the pilot told `ctx` about the aircraft instead of the truth (e.g. to
+/// show what a pilot who believes the main gear is on the other side of the c.g. does).
+pub fn run_with_context(
+    sc: &Scenario,
+    pilot_cfg: &PilotConfig,
+    ctx: PilotContext,
+) -> Result<BatchResult> {
     let mut runner = Runner::new(sc).with_context(|| format!("setting up {}", sc.name))?;
-    let mut pilot = Pilot::new(
-        pilot_cfg.clone(),
-        PilotContext::from_scenario(sc),
-        sc.dt_s,
-        0,
-    );
+    let mut pilot = Pilot::new(pilot_cfg.clone(), ctx, sc.dt_s, 0);
     let mut wind = WindGenerator::new(sc.wind, sc.dt_s);
     let mut csv = record::header(runner.plant.gear_count());
     let mut states = Vec::new();

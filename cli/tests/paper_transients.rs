@@ -167,3 +167,75 @@ fn batch_runs_are_deterministic() {
     let b = run("sgs_1_34_centerline", &["duration_s=3"]);
     assert_eq!(a.csv, b.csv);
 }
+
+fn swerve(set: &[&str], believed_xn_ft: Option<f64>) -> batch::BatchResult {
+    let set: Vec<String> = set.iter().map(|s| s.to_string()).collect();
+    let (sc, pilot) = batch::load(&scenario("sgs_1_34_bank_into_swerve"), &set).unwrap();
+    let mut ctx = pilot_model::PilotContext::from_scenario(&sc);
+    if let Some(x) = believed_xn_ft {
+        ctx.main_xn_ft = x;
+    }
+    batch::run_with_context(&sc, &pilot, ctx).unwrap()
+}
+
+/// The bank commanded while the swerve is left (heading negative) and the rudder saturated.
+fn bank_during_swerve(r: &batch::BatchResult) -> f64 {
+    let banks: Vec<f64> = r
+        .states
+        .iter()
+        .filter(|s| {
+            s.flags & bridge::messages::state_flags::RUDDER_SATURATED != 0
+                && s.heading_rad < 0.0
+                && s.ground_speed_fps > 10.0
+        })
+        .map(|s| s.bank_rad.to_degrees())
+        .collect();
+    assert!(!banks.is_empty(), "no saturated left swerve");
+    banks.iter().sum::<f64>() / banks.len() as f64
+}
+
+#[test]
+fn bank_into_swerve_keeps_a_forward_gear_sailplane_on_the_runway() {
+    let with = swerve(&[], None);
+    let s = &with.summary;
+    assert!(
+        s.rudder_saturation_time_s.is_some(),
+        "the rudder must saturate: {s:?}"
+    );
+    assert!(!s.left_runway, "with the bank it stays on: {s:?}");
+    assert!(
+        bank_during_swerve(&with) < -3.0,
+        "left bank into the left swerve"
+    );
+    assert!(
+        s.peak_bank_deg.abs() <= 10.5,
+        "bank limited by ground clearance"
+    );
+    let without = swerve(&["pilot.swerve.enabled=false"], None);
+    assert!(
+        without.summary.left_runway,
+        "without the bank it leaves: {:?}",
+        without.summary
+    );
+}
+
+#[test]
+fn for_an_aft_main_gear_the_bank_reverses_and_banking_into_the_swerve_is_worse() {
+    let aft = ["aircraft.gear[0].xn_ft=-0.49"];
+    let right = swerve(&aft, None);
+    assert!(!right.summary.left_runway, "{:?}", right.summary);
+    assert!(
+        bank_during_swerve(&right) > 3.0,
+        "bank away from the (left) swerve"
+    );
+    // A pilot who banks into the swerve as if the wheel were ahead does worse.
+    let wrong = swerve(&aft, Some(0.49));
+    assert!(bank_during_swerve(&wrong) < -3.0);
+    let dy = |r: &batch::BatchResult| r.summary.peak_lateral_offset_ft.abs();
+    assert!(
+        dy(&wrong) > dy(&right),
+        "into the swerve {} ft vs away {} ft",
+        dy(&wrong),
+        dy(&right)
+    );
+}

@@ -12,10 +12,17 @@ struct Counting;
 
 static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
 
+thread_local! {
+    // Only the test's own thread is counted: the harness may allocate on others.
+    static COUNTING: std::cell::Cell<bool> = const { std::cell::Cell::new(false) };
+}
+
 // SAFETY: forwards to the system allocator, only counting calls.
 unsafe impl GlobalAlloc for Counting {
     unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
+        if COUNTING.with(|c| c.get()) {
+            ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
+        }
         // SAFETY: same contract as the caller's.
         unsafe { System.alloc(layout) }
     }
@@ -44,6 +51,7 @@ fn stepping_the_plant_does_not_allocate() {
         };
         let mut plant = Plant::new(&ac, &ic).unwrap();
         let before = ALLOCATIONS.load(Ordering::SeqCst);
+        COUNTING.with(|c| c.set(true));
         for k in 0..2000 {
             plant.set_controls(Controls {
                 rudder_rad: 0.01 * (k as f64 * 0.01).sin(),
@@ -52,6 +60,7 @@ fn stepping_the_plant_does_not_allocate() {
             plant.step(0.001);
             std::hint::black_box(plant.wheel_outputs());
         }
+        COUNTING.with(|c| c.set(false));
         let after = ALLOCATIONS.load(Ordering::SeqCst);
         assert_eq!(
             after,
