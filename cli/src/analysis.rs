@@ -296,7 +296,8 @@ fn nice_labels(values: &[f64]) -> Vec<f64> {
         .collect()
 }
 
-/// Regenerates the paper's Figs. 7, 8 and 9 into `out` as SVG, PNG and CSV.
+/// Regenerates the paper's Figs. 7, 8 and 9 (root loci) and 10 (the doublet transient)
+/// into `out` as SVG, PNG and CSV.
 pub fn figures(configs: &Path, out: &Path) -> Result<()> {
     std::fs::create_dir_all(out).with_context(|| format!("creating {}", out.display()))?;
     let air = configs.join("aircraft");
@@ -390,8 +391,31 @@ pub fn figures(configs: &Path, out: &Path) -> Result<()> {
         &out.join("fig9_boeing_747_speed"),
     )?;
     std::fs::write(out.join("figures.csv"), csv)?;
+
+    // Fig. 10: the sailplane doublet, heading for four main-gear positions.
+    let doublet = configs.join("scenarios").join("sgs_1_34_doublet.toml");
+    let mut lines = Vec::new();
+    for xn in [-0.49, 0.49, 1.0, 1.5] {
+        let (sc, pilot) = crate::batch::load(&doublet, &[format!("aircraft.gear[0].xn_ft={xn}")])?;
+        let r = crate::batch::run(&sc, &pilot)?;
+        let pts = r
+            .states
+            .iter()
+            .map(|s| (s.time_s, s.heading_rad.to_degrees().clamp(-90.0, 90.0)));
+        lines.push((format!("XN = {xn:+.2} ft"), pts.collect()));
+    }
+    plot::save_time_history(
+        &plot::TimeHistory {
+            title: "Fig. 10  SGS 1-34 doublet, rudder locked (heading clipped at 90 deg)".into(),
+            panels: vec![plot::Panel {
+                y_label: "Heading, deg".into(),
+                lines,
+            }],
+        },
+        &out.join("fig10_sgs_1_34_doublet"),
+    )?;
     println!(
-        "wrote Figs. 7, 8, 9 (SVG, PNG) and figures.csv to {}",
+        "wrote Figs. 7 to 10 (SVG, PNG) and figures.csv to {}",
         out.display()
     );
     Ok(())
