@@ -124,6 +124,8 @@ pub struct PlantState {
     pub wheels: [WheelState; MAX_WHEELS],
     /// Count of commands refused so far because a field was not finite.
     pub rejected_commands: u64,
+    /// `CLOCK_MONOTONIC` time of publication, ns (0 in the in-process batch mode).
+    pub publish_ns: u64,
 }
 
 impl Default for PlantState {
@@ -165,6 +167,7 @@ impl Default for PlantState {
             wheel_count: 0,
             wheels: [WheelState::default(); MAX_WHEELS],
             rejected_commands: 0,
+            publish_ns: 0,
         }
     }
 }
@@ -204,6 +207,10 @@ pub struct PilotCommand {
     pub pilot_pid: u32,
     /// Reserved, zero.
     pub pad: u32,
+    /// The answered state's [`PlantState::publish_ns`], echoed, ns.
+    pub state_publish_ns: u64,
+    /// `CLOCK_MONOTONIC` time at which the pilot sent this command, ns.
+    pub sent_ns: u64,
 }
 
 /// Wind (gust) sample answering one plant state sample.
@@ -221,12 +228,16 @@ pub struct WindSample {
     pub wind_y_fps: f64,
     /// Runway-frame wind, z component, ft/s.
     pub wind_z_fps: f64,
+    /// The answered state's [`PlantState::publish_ns`], echoed, ns.
+    pub state_publish_ns: u64,
+    /// `CLOCK_MONOTONIC` time at which the gust process sent this sample, ns.
+    pub sent_ns: u64,
 }
 
 const _: () = assert!(size_of::<WheelState>() == 40 && align_of::<WheelState>() == 8);
-const _: () = assert!(size_of::<PlantState>() == 584 && align_of::<PlantState>() == 8);
-const _: () = assert!(size_of::<PilotCommand>() == 64 && align_of::<PilotCommand>() == 8);
-const _: () = assert!(size_of::<WindSample>() == 40 && align_of::<WindSample>() == 8);
+const _: () = assert!(size_of::<PlantState>() == 592 && align_of::<PlantState>() == 8);
+const _: () = assert!(size_of::<PilotCommand>() == 80 && align_of::<PilotCommand>() == 8);
+const _: () = assert!(size_of::<WindSample>() == 56 && align_of::<WindSample>() == 8);
 
 /// Symmetric deflection limits a command is clamped to (brake is always clamped to 0..=1).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -375,16 +386,16 @@ mod tests {
             quat_w, quat_x, quat_y, quat_z, bank_rad, pitch_rad, heading_rad,
             ground_speed_fps, airspeed_fps, sideslip_rad, rudder_rad, aileron_rad,
             elevator_rad, nose_steer_rad, brake, wind_x_fps, wind_y_fps, wind_z_fps,
-            command_tick, wind_tick, flags, wheel_count, wheels, rejected_commands)
+            command_tick, wind_tick, flags, wheel_count, wheels, rejected_commands, publish_ns)
     }
 
     fn command_layout() -> Vec<(&'static str, usize, usize)> {
         layout!(PilotCommand; tick, seq, rudder_rad, aileron_rad, elevator_rad,
-            nose_steer_rad, brake, pilot_pid, pad)
+            nose_steer_rad, brake, pilot_pid, pad, state_publish_ns, sent_ns)
     }
 
     fn wind_layout() -> Vec<(&'static str, usize, usize)> {
-        layout!(WindSample; tick, seq, wind_x_fps, wind_y_fps, wind_z_fps)
+        layout!(WindSample; tick, seq, wind_x_fps, wind_y_fps, wind_z_fps, state_publish_ns, sent_ns)
     }
 
     #[test]
@@ -404,12 +415,16 @@ mod tests {
         assert_eq!(off(&s, "wheel_count"), 252);
         assert_eq!(off(&s, "wheels"), 256);
         assert_eq!(off(&s, "rejected_commands"), 576);
+        assert_eq!(off(&s, "publish_ns"), 584);
         assert_eq!(size_of::<WheelState>(), 40, "wheels stride");
         let c = command_layout();
         assert_eq!(off(&c, "brake"), 48);
         assert_eq!(off(&c, "pilot_pid"), 56);
         assert_eq!(off(&c, "pad"), 60);
+        assert_eq!(off(&c, "state_publish_ns"), 64);
+        assert_eq!(off(&c, "sent_ns"), 72);
         assert_eq!(off(&wind_layout(), "wind_z_fps"), 32);
+        assert_eq!(off(&wind_layout(), "sent_ns"), 48);
         // No implicit padding anywhere: fields tile the struct exactly.
         for (l, size) in [
             (wheel_layout(), size_of::<WheelState>()),

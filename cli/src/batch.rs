@@ -56,6 +56,7 @@ pub fn run_with_context(
             wind_x_fps: w.x,
             wind_y_fps: w.y,
             wind_z_fps: w.z,
+            ..WindSample::default()
         });
         // A refused command leaves the previous controls in place; it is counted.
         let _ = runner.apply_command(&cmd);

@@ -268,6 +268,7 @@ impl Runner {
             wheel_count: p.gear_count() as u32,
             wheels,
             rejected_commands: self.rejected,
+            publish_ns: 0,
         }
     }
 
