@@ -1082,3 +1082,9 @@ mod tests {
         );
     }
 }
+
+/// Sets iceoryx2's own log level to errors only, unless `IOX2_LOG_LEVEL` says otherwise
+/// (its "no config file, using defaults" warning is expected here: the defaults are used).
+pub fn quiet_transport_logs() {
+    set_log_level_from_env_or(LogLevel::Error);
+}

@@ -387,3 +387,87 @@ mod tests {
         assert_eq!(a.summary().max_us, LATENCY_MAX_NS as f64 / 1_000.0);
     }
 }
+
+/// CPU time this process has used so far (user + system), s, and its peak resident set, KiB.
+pub fn process_usage() -> (f64, u64) {
+    // SAFETY: getrusage writes into the zeroed struct we pass and reads nothing else.
+    let mut ru: libc::rusage = unsafe { std::mem::zeroed() };
+    // SAFETY: RUSAGE_SELF with a valid pointer.
+    let rc = unsafe { libc::getrusage(libc::RUSAGE_SELF, &mut ru) };
+    if rc != 0 {
+        return (0.0, 0);
+    }
+    let t = |tv: libc::timeval| tv.tv_sec as f64 + tv.tv_usec as f64 * 1e-6;
+    (t(ru.ru_utime) + t(ru.ru_stime), ru.ru_maxrss.max(0) as u64)
+}
+
+/// Timing report of a process that answers plant states (pilot or gust), written by it as
+/// `timing_<role>.json` and merged into the run's `timing.json`.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+pub struct PeerTiming {
+    /// `pilot` or `gust`.
+    pub role: String,
+    /// The binary that ran.
+    pub binary: String,
+    /// States answered.
+    pub answered: u64,
+    /// States drained without an answer because a newer one was waiting.
+    pub skipped_states: u64,
+    /// Time to compute an answer, us.
+    pub compute_us: LatencySummary,
+    /// From the plant's publication of a state to this process holding it, us.
+    pub wake_latency_us: LatencySummary,
+    /// Wall time from start to exit, s.
+    pub wall_s: f64,
+    /// CPU time / wall time.
+    pub cpu_share: f64,
+    /// Peak resident memory, KiB.
+    pub max_rss_kib: u64,
+}
+
+/// Timing report of the plant process, written as `timing_plant.json`.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+pub struct PlantTiming {
+    /// `realtime` or `lockstep`.
+    pub mode: String,
+    /// Plant rate, Hz.
+    pub rate_hz: f64,
+    /// Ticks stepped.
+    pub ticks: u64,
+    /// How late each tick woke against its absolute deadline, us (real-time mode).
+    pub tick_lateness_us: LatencySummary,
+    /// Time to apply inputs, build and publish the state and step the plant, us.
+    pub step_compute_us: LatencySummary,
+    /// State published -> the pilot's answering command sent, us.
+    pub loop_latency_us: LatencySummary,
+    /// State published -> the gust's answering wind sample sent, us.
+    pub wind_latency_us: LatencySummary,
+    /// Ticks stepped with a command answering the previous (or this) tick.
+    pub ticks_fresh_command: u64,
+    /// Ticks stepped holding an older command (a late command).
+    pub ticks_late_command: u64,
+    /// Ticks stepped before any command had arrived.
+    pub ticks_without_command: u64,
+    /// Deadlines skipped after host stalls (real-time mode).
+    pub missed_ticks: u64,
+    /// Wakes that had to skip and re-anchor.
+    pub overruns: u64,
+    /// Sequence accounting of the pilot's commands.
+    pub commands: SeqReport,
+    /// Sequence accounting of the gust's wind samples.
+    pub winds: SeqReport,
+    /// Rows written to `timeseries.csv`.
+    pub rows_recorded: u64,
+    /// Rows the recorder could not take in time (real-time mode never blocks on it).
+    pub rows_dropped: u64,
+    /// Commands refused as non-finite.
+    pub rejected_commands: u64,
+    /// Time spent in the tick loop (after the peers connected), s.
+    pub loop_s: f64,
+    /// Wall time, s.
+    pub wall_s: f64,
+    /// CPU time / wall time.
+    pub cpu_share: f64,
+    /// Peak resident memory, KiB.
+    pub max_rss_kib: u64,
+}

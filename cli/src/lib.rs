@@ -3,5 +3,6 @@
 
 pub mod analysis;
 pub mod batch;
+pub mod ops;
 pub mod plot;
 pub mod simulate;

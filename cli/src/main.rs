@@ -3,7 +3,7 @@
 //! Analysis (`roots`, `sweep`, `figures`) of the small-perturbation model. Exit code 2
 //! means bad input (a config or argument error); 1 any other failure.
 
-use rollout::{analysis, simulate};
+use rollout::{analysis, ops, simulate};
 
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -72,6 +72,22 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// Print a scenario's process table (`pilot=BIN`, `gust=BIN`), for the launcher.
+    Processes {
+        /// Scenario file.
+        scenario: PathBuf,
+        /// Overrides, KEY=VALUE.
+        #[arg(long = "set", value_name = "KEY=VALUE")]
+        set: Vec<String>,
+    },
+    /// Remove iceoryx2 resources left behind by killed rollout processes.
+    Cleanup,
+    /// Merge a run's timing_<process>.json files into timing.json and print a digest.
+    Timing {
+        /// The run's output directory.
+        #[arg(long)]
+        out: PathBuf,
+    },
     /// Regenerate the paper's root-locus Figs. 7, 8 and 9 (SVG and PNG).
     Figures {
         /// Output directory.
@@ -94,6 +110,9 @@ fn run(cli: Cli) -> Result<()> {
         } => analysis::roots(&aircraft, speed_fps, xn_main_ft, load, json),
         Command::Sweep(args) => analysis::sweep(&args),
         Command::Figures { out, configs } => analysis::figures(&configs, &out),
+        Command::Processes { scenario, set } => ops::processes(&scenario, &set),
+        Command::Cleanup => ops::cleanup(),
+        Command::Timing { out } => ops::merge_timing(&out).map(|_| ()),
         Command::Linearize {
             scenario,
             speed_fps,

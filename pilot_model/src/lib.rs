@@ -18,3 +18,4 @@ pub mod laws;
 
 pub use config::PilotConfig;
 pub use laws::{Pilot, PilotContext};
+pub mod process;

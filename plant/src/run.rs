@@ -144,6 +144,11 @@ impl Runner {
         self.limits
     }
 
+    /// The tick echoed by the command being applied ([`NO_TICK`] before the first).
+    pub fn command_tick(&self) -> u64 {
+        self.command_tick
+    }
+
     /// Whether a CSV row is due at the current tick.
     pub fn record_due(&self) -> bool {
         self.plant.tick.is_multiple_of(self.every)

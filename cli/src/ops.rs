@@ -1,0 +1,110 @@
+//! Small commands the launcher scripts use: the process table, stale-resource clean-up,
+//! and merging the per-process timing reports.
+
+use std::path::Path;
+
+use anyhow::{Context, Result};
+use bridge::stats::{PeerTiming, PlantTiming};
+use plant::scenario::Scenario;
+use serde::{Deserialize, Serialize};
+
+/// Prints the scenario's process table as `pilot=<bin>` and `gust=<bin>` lines.
+pub fn processes(scenario: &Path, overrides: &[String]) -> Result<()> {
+    let sc = Scenario::load(scenario, overrides)?;
+    println!("pilot={}", sc.processes.pilot);
+    println!("gust={}", sc.processes.gust);
+    Ok(())
+}
+
+/// Removes the shared-memory and file resources left by dead rollout processes.
+pub fn cleanup() -> Result<()> {
+    bridge::services::quiet_transport_logs();
+    let r = bridge::services::cleanup_dead_nodes()?;
+    for n in &r.removed {
+        println!("removed stale resources of dead node {n}");
+    }
+    for (n, why) in &r.failed {
+        eprintln!("could not clean dead node {n}: {why}");
+    }
+    anyhow::ensure!(
+        r.failed.is_empty(),
+        "{} dead nodes could not be cleaned",
+        r.failed.len()
+    );
+    Ok(())
+}
+
+/// The merged timing report of one run.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct RunTiming {
+    /// The plant process.
+    pub plant: PlantTiming,
+    /// The pilot process.
+    pub pilot: Option<PeerTiming>,
+    /// The gust process.
+    pub gust: Option<PeerTiming>,
+}
+
+fn read<T: for<'de> Deserialize<'de>>(path: &Path) -> Result<T> {
+    let text =
+        std::fs::read_to_string(path).with_context(|| format!("reading {}", path.display()))?;
+    serde_json::from_str(&text).with_context(|| format!("parsing {}", path.display()))
+}
+
+/// Merges `timing_plant.json`, `timing_pilot.json` and `timing_gust.json` in `out` into
+/// `timing.json`, and prints a one-screen digest.
+pub fn merge_timing(out: &Path) -> Result<RunTiming> {
+    let plant: PlantTiming = read(&out.join("timing_plant.json"))?;
+    let peer =
+        |role: &str| -> Option<PeerTiming> { read(&out.join(format!("timing_{role}.json"))).ok() };
+    let t = RunTiming {
+        plant,
+        pilot: peer("pilot"),
+        gust: peer("gust"),
+    };
+    std::fs::write(
+        out.join("timing.json"),
+        serde_json::to_string_pretty(&t)? + "\n",
+    )?;
+    let p = &t.plant;
+    let pct = |s: &bridge::stats::LatencySummary| {
+        format!(
+            "p50 {:.1} / p99 {:.1} / p99.9 {:.1} / max {:.1} us",
+            s.p50_us, s.p99_us, s.p999_us, s.max_us
+        )
+    };
+    println!(
+        "{} run: {} ticks at {} Hz in {:.2} s ({:.0} ticks/s)",
+        p.mode,
+        p.ticks,
+        p.rate_hz,
+        p.loop_s,
+        p.ticks as f64 / p.loop_s.max(1e-9)
+    );
+    println!("  tick lateness   {}", pct(&p.tick_lateness_us));
+    println!("  step compute    {}", pct(&p.step_compute_us));
+    println!("  loop latency    {}", pct(&p.loop_latency_us));
+    println!(
+        "  commands: fresh {} late {} none {}; missed ticks {}, overruns {}; lost commands {}, lost wind {}; rows {} dropped {}",
+        p.ticks_fresh_command,
+        p.ticks_late_command,
+        p.ticks_without_command,
+        p.missed_ticks,
+        p.overruns,
+        p.commands.lost,
+        p.winds.lost,
+        p.rows_recorded,
+        p.rows_dropped
+    );
+    let share = |x: &Option<PeerTiming>| {
+        x.as_ref()
+            .map_or("-".to_string(), |x| format!("{:.1} %", 100.0 * x.cpu_share))
+    };
+    println!(
+        "  CPU share: plant {:.1} %, pilot {}, gust {}",
+        100.0 * p.cpu_share,
+        share(&t.pilot),
+        share(&t.gust)
+    );
+    Ok(t)
+}

@@ -1,0 +1,178 @@
+//! The loop shared by the pilot and gust processes: sleep in a `WaitSet` on the plant's
+//! state listener, answer the newest state, notice a silent plant.
+
+use std::path::{Path, PathBuf};
+use std::time::Duration;
+
+use bridge::clock::now_ns;
+use bridge::iceoryx2::prelude::*;
+use bridge::messages::{PlantState, state_flags};
+use bridge::services::{
+    self, BridgeError, DeliveryMode, Receiver, Role, RunNamespace, Sender, WireMessage,
+};
+use bridge::stats::{LatencyStats, PeerTiming, process_usage};
+
+/// Why a peer process stopped with an error.
+#[derive(Debug, thiserror::Error)]
+pub enum PeerError {
+    /// A transport error.
+    #[error(transparent)]
+    Bridge(#[from] BridgeError),
+    /// The run id is not valid.
+    #[error(transparent)]
+    Namespace(#[from] services::NamespaceError),
+    /// The plant published nothing within the timeout.
+    #[error(
+        "no plant state for {timeout_ms} ms after tick {last_tick:?}: the plant is dead or stalled"
+    )]
+    PlantSilent {
+        /// The timeout, ms.
+        timeout_ms: u64,
+        /// The last tick seen, if any.
+        last_tick: Option<u64>,
+    },
+    /// The plant's node disappeared.
+    #[error("the plant process of run `{0}` is gone")]
+    PlantGone(String),
+    /// The WaitSet failed.
+    #[error("waitset: {0}")]
+    WaitSet(String),
+    /// The timing report could not be written.
+    #[error("writing {path}: {source}")]
+    Report {
+        /// The file.
+        path: PathBuf,
+        /// The error.
+        source: std::io::Error,
+    },
+}
+
+/// How a peer process runs.
+#[derive(Debug, Clone)]
+pub struct PeerOptions {
+    /// The run id (namespace).
+    pub run_id: String,
+    /// Lockstep (block while the plant's buffer is full) or real-time (never block).
+    pub mode: DeliveryMode,
+    /// Silence from the plant longer than this is a fault.
+    pub timeout: Duration,
+    /// Where to write `timing_<role>.json` (none: not written).
+    pub out: Option<PathBuf>,
+    /// Binary name, for the report.
+    pub binary: String,
+}
+
+/// Answers plant states until the plant marks the run finished: each wake drains the
+/// state buffer, answers the newest state with `answer(state)`, stamps the echo and send
+/// times, and publishes it. Returns the timing report (also written to `out`).
+pub fn answer_states<T, F>(
+    role: Role,
+    opts: &PeerOptions,
+    mut answer: F,
+) -> Result<PeerTiming, PeerError>
+where
+    T: WireMessage + Stamped,
+    F: FnMut(&PlantState) -> T,
+{
+    let start_ns = now_ns();
+    let (cpu0, _) = process_usage();
+    let ns = RunNamespace::new(&opts.run_id)?;
+    let node = services::create_node(&ns, role)?;
+    let states: Receiver<PlantState> = Receiver::open(&node, &ns)?;
+    let sender: Sender<T> = Sender::open(&node, &ns, opts.mode)?;
+    let waitset = WaitSetBuilder::new()
+        .create::<ipc::Service>()
+        .map_err(|e| PeerError::WaitSet(format!("{e:?}")))?;
+    let guard = waitset
+        .attach_deadline(states.listener(), opts.timeout)
+        .map_err(|e| PeerError::WaitSet(format!("{e:?}")))?;
+    let (mut compute, mut wake) = (LatencyStats::new(), LatencyStats::new());
+    let (mut answered, mut skipped) = (0u64, 0u64);
+    let mut last_tick = None;
+    let mut outcome: Option<Result<(), PeerError>> = None;
+    while outcome.is_none() {
+        let r = waitset.wait_and_process_once(|id| {
+            if id.has_event_from(&guard) {
+                let mut step = || -> Result<bool, PeerError> {
+                    let ev = states.drain_events()?;
+                    if ev.peers_dead > 0 {
+                        return Err(PeerError::PlantGone(opts.run_id.clone()));
+                    }
+                    let Some(latest) = states.recv_latest()? else {
+                        return Ok(false);
+                    };
+                    let s = latest.sample;
+                    let t0 = now_ns();
+                    if s.publish_ns > 0 {
+                        wake.record_ns(t0.saturating_sub(s.publish_ns));
+                    }
+                    skipped += latest.drained as u64 - 1;
+                    let mut msg = answer(&s);
+                    msg.stamp(s.publish_ns, now_ns());
+                    compute.record_ns(now_ns().saturating_sub(t0));
+                    sender.send(&msg)?;
+                    answered += 1;
+                    last_tick = Some(s.tick);
+                    Ok(s.flags & state_flags::FINISHED != 0)
+                };
+                match step() {
+                    Ok(true) => outcome = Some(Ok(())),
+                    Ok(false) => {}
+                    Err(e) => outcome = Some(Err(e)),
+                }
+            } else if id.has_missed_deadline(&guard) {
+                outcome = Some(Err(PeerError::PlantSilent {
+                    timeout_ms: opts.timeout.as_millis() as u64,
+                    last_tick,
+                }));
+            }
+            CallbackProgression::Continue
+        });
+        if let Err(e) = r {
+            outcome = Some(Err(PeerError::WaitSet(format!("{e:?}"))));
+        }
+    }
+    let wall_s = (now_ns() - start_ns) as f64 * 1e-9;
+    let (cpu1, rss) = process_usage();
+    let report = PeerTiming {
+        role: role.as_str().to_string(),
+        binary: opts.binary.clone(),
+        answered,
+        skipped_states: skipped,
+        compute_us: compute.summary(),
+        wake_latency_us: wake.summary(),
+        wall_s,
+        cpu_share: (cpu1 - cpu0) / wall_s.max(1e-9),
+        max_rss_kib: rss,
+    };
+    if let Some(dir) = &opts.out {
+        write_report(dir, &report)?;
+    }
+    outcome.unwrap_or(Ok(())).map(|()| report)
+}
+
+fn write_report(dir: &Path, r: &PeerTiming) -> Result<(), PeerError> {
+    let path = dir.join(format!("timing_{}.json", r.role));
+    let text = serde_json::to_string_pretty(r).unwrap_or_default();
+    std::fs::write(&path, text + "\n").map_err(|source| PeerError::Report { path, source })
+}
+
+/// An answer message that echoes the state's publication time and carries its send time.
+pub trait Stamped {
+    /// Sets the echo and send times, ns.
+    fn stamp(&mut self, state_publish_ns: u64, sent_ns: u64);
+}
+
+impl Stamped for bridge::messages::PilotCommand {
+    fn stamp(&mut self, state_publish_ns: u64, sent_ns: u64) {
+        self.state_publish_ns = state_publish_ns;
+        self.sent_ns = sent_ns;
+    }
+}
+
+impl Stamped for bridge::messages::WindSample {
+    fn stamp(&mut self, state_publish_ns: u64, sent_ns: u64) {
+        self.state_publish_ns = state_publish_ns;
+        self.sent_ns = sent_ns;
+    }
+}

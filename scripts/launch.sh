@@ -1,0 +1,110 @@
+#!/usr/bin/env bash
+# Launch a scenario as separate processes: plant, pilot and gust over iceoryx2.
+#
+#   scripts/launch.sh SCENARIO [--mode realtime|lockstep] [--pilot BIN] [--duration-s S]
+#                     [--out DIR] [--set KEY=VALUE]... [--run-id ID] [--cpus LIST]
+#
+# Builds what is missing, removes iceoryx2 resources left by killed runs, starts the
+# processes of the scenario's [processes] table (or --pilot), waits, and stops everything on
+# Ctrl-C/SIGTERM or on the first failure, exiting non-zero with the failing process named.
+# Writes OUT/timeseries.csv, OUT/summary.json and OUT/timing.json.
+# --cpus pins every process to those CPUs (taskset); lockstep runs default to CPU 0, where
+# the three processes hand the CPU to each other without cross-core wake-ups.
+set -uo pipefail
+
+usage() { sed -n '2,12p' "$0" | sed 's/^# \{0,1\}//'; exit 2; }
+die() { echo "launch: $*" >&2; exit 2; }
+
+root="$(cd "$(dirname "$0")/.." && pwd)"
+[ $# -ge 1 ] || usage
+scenario="$1"; shift
+[ -f "$scenario" ] || die "no scenario file $scenario"
+mode=realtime pilot="" out="" run_id="" cpus="" sets=()
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --mode) mode="${2:-}"; shift 2 ;;
+    --pilot) pilot="${2:-}"; shift 2 ;;
+    --duration-s) sets+=(--set "duration_s=${2:-}"); shift 2 ;;
+    --out) out="${2:-}"; shift 2 ;;
+    --set) sets+=(--set "${2:-}"); shift 2 ;;
+    --run-id) run_id="${2:-}"; shift 2 ;;
+    --cpus) cpus="${2:-}"; shift 2 ;;
+    -h|--help) usage ;;
+    *) die "unknown option $1" ;;
+  esac
+done
+case "$mode" in realtime|lockstep) ;; *) die "--mode must be realtime or lockstep" ;; esac
+[ -n "$run_id" ] || run_id="run$$"
+[ -n "$out" ] || out="out/$(basename "$scenario" .toml)-$mode"
+[ -n "$cpus" ] || { [ "$mode" = lockstep ] && cpus=0; }
+mkdir -p "$out" || die "cannot create $out"
+rm -f "$out"/timing*.json "$out"/summary.json "$out"/timeseries.csv
+
+bin="$root/target/release"
+if [ -z "${ROLLOUT_NO_BUILD:-}" ]; then
+  (cd "$root" && cargo build --release --quiet --bins) || die "build failed"
+fi
+"$bin/rollout" cleanup >/dev/null || die "could not clean stale iceoryx2 resources"
+
+table="$("$bin/rollout" processes "$scenario" "${sets[@]}")" || exit 2
+[ -n "$pilot" ] || pilot="$(sed -n 's/^pilot=//p' <<<"$table")"
+gust="$(sed -n 's/^gust=//p' <<<"$table")"
+for b in rollout-plant "$pilot" "$gust"; do
+  [ -x "$bin/$b" ] || die "no such process binary: $b (in $bin)"
+done
+
+pin=()
+[ -n "$cpus" ] && pin=(taskset -c "$cpus")
+common=(--scenario "$scenario" --run-id "$run_id" --mode "$mode" --out "$out" "${sets[@]}")
+
+declare -A name_of=()
+pids=()
+start() {
+  local name="$1"; shift
+  "${pin[@]}" "$@" &
+  local pid=$!
+  pids+=("$pid")
+  name_of[$pid]="$name"
+}
+
+stopping=0
+stop_all() {
+  for p in "${pids[@]}"; do kill -TERM "$p" 2>/dev/null; done
+  for p in "${pids[@]}"; do wait "$p" 2>/dev/null; done
+  "$bin/rollout" cleanup >/dev/null 2>&1
+}
+on_signal() {
+  stopping=1
+  echo "launch: stopping run $run_id" >&2
+  stop_all
+  exit 130
+}
+trap on_signal INT TERM
+
+start rollout-plant "$bin/rollout-plant" "${common[@]}"
+start "$pilot" "$bin/$pilot" "${common[@]}"
+start "$gust" "$bin/$gust" "${common[@]}"
+
+status=0
+remaining=("${pids[@]}")
+while [ "${#remaining[@]}" -gt 0 ]; do
+  done_pid=""
+  wait -n -p done_pid "${remaining[@]}"
+  rc=$?
+  [ "$stopping" = 1 ] && break
+  keep=()
+  for p in "${remaining[@]}"; do [ "$p" = "$done_pid" ] || keep+=("$p"); done
+  remaining=("${keep[@]}")
+  if [ "$rc" -ne 0 ]; then
+    echo "launch: process ${name_of[$done_pid]:-?} (pid $done_pid) failed with exit code $rc; stopping the run" >&2
+    status=1
+    stop_all
+    break
+  fi
+done
+trap - INT TERM
+if [ "$status" -ne 0 ]; then
+  exit "$status"
+fi
+"$bin/rollout" timing --out "$out" || exit 1
+echo "launch: run $run_id finished; results in $out"
