@@ -1088,3 +1088,9 @@ mod tests {
 pub fn quiet_transport_logs() {
     set_log_level_from_env_or(LogLevel::Error);
 }
+
+/// True once SIGINT or SIGTERM has reached this process. iceoryx2 catches both for nodes
+/// created with its default signal handling, so loops must poll this to stop cleanly.
+pub fn termination_requested(node: &Node<ipc::Service>) -> bool {
+    node.wait(Duration::ZERO).is_err()
+}

@@ -6,6 +6,7 @@ use std::time::Duration;
 
 use bridge::clock::now_ns;
 use bridge::iceoryx2::prelude::*;
+use bridge::iceoryx2::waitset::WaitSetRunResult;
 use bridge::messages::{PlantState, state_flags};
 use bridge::services::{
     self, BridgeError, DeliveryMode, Receiver, Role, RunNamespace, Sender, WireMessage,
@@ -128,8 +129,13 @@ where
             }
             CallbackProgression::Continue
         });
-        if let Err(e) = r {
-            outcome = Some(Err(PeerError::WaitSet(format!("{e:?}"))));
+        match r {
+            Ok(WaitSetRunResult::TerminationRequest | WaitSetRunResult::Interrupt) => {
+                tracing::info!("{}: stopped by signal", opts.binary);
+                outcome = Some(Ok(()));
+            }
+            Ok(_) => {}
+            Err(e) => outcome = Some(Err(PeerError::WaitSet(format!("{e:?}")))),
         }
     }
     let wall_s = (now_ns() - start_ns) as f64 * 1e-9;

@@ -19,6 +19,7 @@ use bridge::services::{
     self, CommandReceiver, DeliveryMode, Role, RunNamespace, StateSender, WindReceiver,
 };
 use bridge::stats::{LatencyStats, PlantTiming, SeqTracker, process_usage};
+use bridge::iceoryx2::prelude::{Node, ipc};
 use clap::{Parser, ValueEnum};
 use plant::record;
 use plant::run::Runner;
@@ -198,8 +199,8 @@ fn run(cli: &Cli) -> Result<()> {
     let timeout = Duration::from_millis(cli.peer_timeout_ms);
     let loop_start = Instant::now();
     let result = match cli.mode {
-        Mode::Lockstep => lockstep(&mut runner, &io, &recorder, &mut books, timeout, &ns),
-        Mode::Realtime => realtime(&mut runner, &io, &recorder, &mut books, timeout, &ns),
+        Mode::Lockstep => lockstep(&mut runner, &io, &recorder, &mut books, timeout, &ns, &node),
+        Mode::Realtime => realtime(&mut runner, &io, &recorder, &mut books, timeout, &ns, &node),
     };
     // Tell the peers the run is over, whatever happened.
     let mut last = runner.state_message();
@@ -321,9 +322,14 @@ fn lockstep(
     books: &mut Books,
     timeout: Duration,
     ns: &RunNamespace,
+    node: &Node<ipc::Service>,
 ) -> Result<(u64, u64)> {
     while !runner.done() {
         let k = runner.tick();
+        if k % 256 == 0 && services::termination_requested(node) {
+            tracing::info!("stopped by signal at tick {k}");
+            break;
+        }
         publish(runner, io)?;
         let t_wait = Instant::now();
         let (mut cmd, mut wind): (Option<PilotCommand>, Option<WindSample>) = (None, None);
@@ -380,6 +386,7 @@ fn realtime(
     books: &mut Books,
     timeout: Duration,
     ns: &RunNamespace,
+    node: &Node<ipc::Service>,
 ) -> Result<(u64, u64)> {
     let mut clock = FixedRateClock::new(Duration::from_secs_f64(runner.dt_s()))?;
     let (mut last_cmd, mut last_wind) = (Instant::now(), Instant::now());
@@ -387,6 +394,10 @@ fn realtime(
         let wake = clock.wait_next();
         books.lateness.record_ns(wake.lateness_ns);
         let k = runner.tick();
+        if services::termination_requested(node) {
+            tracing::info!("stopped by signal at tick {k}");
+            break;
+        }
         let t0 = now_ns();
         let mut newest: Option<PilotCommand> = None;
         while let Some(c) = io.commands.try_recv()? {
