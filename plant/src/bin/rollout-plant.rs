@@ -14,12 +14,12 @@ use std::time::{Duration, Instant};
 
 use anyhow::{Context, Result, anyhow, bail};
 use bridge::clock::{FixedRateClock, now_ns};
+use bridge::iceoryx2::prelude::{Node, ipc};
 use bridge::messages::{NO_TICK, PilotCommand, PlantState, WindSample};
 use bridge::services::{
     self, CommandReceiver, DeliveryMode, Role, RunNamespace, StateSender, WindReceiver,
 };
 use bridge::stats::{LatencyStats, PlantTiming, SeqTracker, process_usage};
-use bridge::iceoryx2::prelude::{Node, ipc};
 use clap::{Parser, ValueEnum};
 use plant::record;
 use plant::run::Runner;

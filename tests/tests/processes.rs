@@ -1,0 +1,260 @@
+//! The real-time system as its users run it: `scripts/launch.sh` starting the plant, pilot and
+//! gust processes. Every test uses its own run id (iceoryx2 namespace), so they run side by side.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output, Stdio};
+use std::sync::Once;
+use std::sync::atomic::{AtomicU32, Ordering};
+use std::time::{Duration, Instant};
+
+use bridge::services::{self, RunNamespace};
+
+fn root() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("..")
+}
+
+static BUILD: Once = Once::new();
+
+/// Builds the process binaries once for all tests (the launcher then skips its own build).
+fn build() {
+    BUILD.call_once(|| {
+        let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
+        let st = Command::new(cargo)
+            .args(["build", "--release", "--quiet", "--bins"])
+            .current_dir(root())
+            .status()
+            .expect("cargo runs");
+        assert!(st.success(), "building the binaries failed");
+    });
+}
+
+fn run_id(tag: &str) -> String {
+    static N: AtomicU32 = AtomicU32::new(0);
+    format!(
+        "{tag}{}x{}",
+        std::process::id(),
+        N.fetch_add(1, Ordering::SeqCst)
+    )
+}
+
+fn out_dir(id: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("rollout-test-{id}"));
+    let _ = std::fs::remove_dir_all(&d);
+    d
+}
+
+fn launch_cmd(scenario: &str, id: &str, out: &Path, args: &[&str]) -> Command {
+    build();
+    let mut c = Command::new(root().join("scripts/launch.sh"));
+    c.arg(
+        root()
+            .join("configs/scenarios")
+            .join(format!("{scenario}.toml")),
+    )
+    .args(["--run-id", id, "--out"])
+    .arg(out)
+    .args(args)
+    .env("ROLLOUT_NO_BUILD", "1")
+    .env("RUST_LOG", "warn")
+    .current_dir(root());
+    c
+}
+
+fn launch(scenario: &str, tag: &str, args: &[&str]) -> (PathBuf, Output) {
+    let id = run_id(tag);
+    let out = out_dir(&id);
+    let o = launch_cmd(scenario, &id, &out, args)
+        .output()
+        .expect("launcher runs");
+    (out, o)
+}
+
+fn ok(o: &Output) {
+    assert!(
+        o.status.success(),
+        "launcher failed: {:?}\nstdout:\n{}\nstderr:\n{}",
+        o.status,
+        String::from_utf8_lossy(&o.stdout),
+        String::from_utf8_lossy(&o.stderr)
+    );
+}
+
+fn json(path: &Path) -> serde_json::Value {
+    let t = std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    serde_json::from_str(&t).unwrap()
+}
+
+#[test]
+fn lockstep_three_processes_write_the_same_bytes_as_the_in_process_run() {
+    let (out, o) = launch("sgs_1_34_bank_into_swerve", "ls", &["--mode", "lockstep"]);
+    ok(&o);
+    let scenario = root().join("configs/scenarios/sgs_1_34_bank_into_swerve.toml");
+    let (sc, pilot) = rollout::batch::load(&scenario, &[]).unwrap();
+    let batch = rollout::batch::run(&sc, &pilot).unwrap();
+    let multi = std::fs::read_to_string(out.join("timeseries.csv")).unwrap();
+    assert!(multi.lines().count() > 4000);
+    assert!(
+        multi == batch.csv,
+        "lockstep CSV differs from the in-process CSV"
+    );
+    let t = json(&out.join("timing.json"));
+    assert_eq!(t["plant"]["commands"]["lost"], 0);
+    assert_eq!(t["plant"]["winds"]["lost"], 0);
+}
+
+#[test]
+fn swapping_the_pilot_binary_turns_a_divergent_run_into_one_that_stays_on() {
+    let set = ["--mode", "lockstep", "--set", "aircraft.gear[0].xn_ft=1.5"];
+    let (out, o) = launch(
+        "sgs_1_34_doublet",
+        "lk",
+        &[&set[..], &["--pilot", "pilot-locked"]].concat(),
+    );
+    ok(&o);
+    let s = json(&out.join("summary.json"));
+    assert_eq!(s["left_runway"], true, "{s}");
+    let (out, o) = launch(
+        "sgs_1_34_doublet",
+        "cl",
+        &[&set[..], &["--pilot", "pilot-centerline"]].concat(),
+    );
+    ok(&o);
+    let s = json(&out.join("summary.json"));
+    assert_eq!(s["left_runway"], false, "{s}");
+    assert!(s["peak_heading_deg"].as_f64().unwrap().abs() < 10.0, "{s}");
+}
+
+#[test]
+fn a_short_realtime_run_records_every_tick_and_its_counts_add_up() {
+    let (out, o) = launch(
+        "sgs_1_34_bank_into_swerve",
+        "rt",
+        &[
+            "--mode",
+            "realtime",
+            "--duration-s",
+            "1.5",
+            "--set",
+            "output_every_steps=1",
+        ],
+    );
+    ok(&o);
+    let t = json(&out.join("timing.json"));
+    let p = &t["plant"];
+    let ticks = p["ticks"].as_u64().unwrap();
+    assert_eq!(ticks, 1500);
+    let n = |k: &str| p[k].as_u64().unwrap();
+    assert_eq!(
+        n("ticks_fresh_command") + n("ticks_late_command") + n("ticks_without_command"),
+        ticks
+    );
+    assert_eq!(n("rows_recorded") + n("rows_dropped"), ticks);
+    assert_eq!(n("rows_dropped"), 0, "the recorder kept up");
+    let rows = std::fs::read_to_string(out.join("timeseries.csv"))
+        .unwrap()
+        .lines()
+        .count() as u64
+        - 1;
+    assert_eq!(rows, ticks, "every tick recorded");
+    for k in ["tick_lateness_us", "step_compute_us", "loop_latency_us"] {
+        for q in ["p50_us", "p99_us", "p999_us", "max_us"] {
+            assert!(p[k][q].as_f64().is_some(), "{k}.{q}");
+        }
+    }
+    assert_eq!(p["tick_lateness_us"]["count"].as_u64().unwrap(), ticks);
+    assert_eq!(p["commands"]["duplicates"], 0);
+    for peer in ["pilot", "gust"] {
+        assert!(t[peer]["answered"].as_u64().unwrap() > 0, "{peer}");
+        assert!(
+            t[peer]["cpu_share"].as_f64().unwrap() < 0.5,
+            "{peer} should idle, not spin"
+        );
+    }
+}
+
+fn processes_of(id: &str) -> Vec<String> {
+    let mut found = Vec::new();
+    for e in std::fs::read_dir("/proc").unwrap().flatten() {
+        if let Ok(cmd) = std::fs::read(e.path().join("cmdline")) {
+            let cmd = String::from_utf8_lossy(&cmd).replace('\0', " ");
+            if cmd.contains(id) && !cmd.contains("launch.sh") {
+                found.push(cmd);
+            }
+        }
+    }
+    found
+}
+
+#[test]
+fn sigint_to_the_launcher_leaves_no_process_and_no_iceoryx2_resources() {
+    let id = run_id("si");
+    let out = out_dir(&id);
+    let mut child = launch_cmd(
+        "sgs_1_34_bank_into_swerve",
+        &id,
+        &out,
+        &["--mode", "realtime"],
+    )
+    .stdout(Stdio::null())
+    .stderr(Stdio::null())
+    .spawn()
+    .unwrap();
+    services::quiet_transport_logs();
+    let ns = RunNamespace::new(&id).unwrap();
+    let t0 = Instant::now();
+    while services::list_nodes(&ns)
+        .unwrap()
+        .iter()
+        .filter(|n| n.alive)
+        .count()
+        < 3
+    {
+        assert!(
+            t0.elapsed() < Duration::from_secs(30),
+            "the run did not start"
+        );
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    std::thread::sleep(Duration::from_millis(300));
+    // SAFETY: sending a signal to our own child.
+    assert_eq!(unsafe { libc::kill(child.id() as i32, libc::SIGINT) }, 0);
+    let st = child.wait().unwrap();
+    assert_eq!(st.code(), Some(130));
+    assert!(
+        processes_of(&id).is_empty(),
+        "left running: {:?}",
+        processes_of(&id)
+    );
+    assert!(
+        services::list_nodes(&ns).unwrap().is_empty(),
+        "nodes left: {:?}",
+        services::list_nodes(&ns)
+    );
+    // No file in /dev/shm or the iceoryx2 directories names a service of this run.
+    for c in services::Channel::ALL {
+        for name in [ns.service_name(c), ns.event_name(c)] {
+            use bridge::iceoryx2::prelude::*;
+            let sn = ServiceName::new(&name).unwrap();
+            for pattern in [MessagingPattern::PublishSubscribe, MessagingPattern::Event] {
+                assert!(
+                    !ipc::Service::does_exist(&sn, Config::global_config(), pattern).unwrap(),
+                    "service {name} left behind"
+                );
+            }
+        }
+    }
+    // And the run wrote its partial results.
+    assert!(out.join("timing_plant.json").exists());
+}
+
+#[test]
+fn a_failing_process_stops_the_run_and_is_named() {
+    let (_, o) = launch(
+        "sgs_1_34_doublet",
+        "bad",
+        &["--mode", "lockstep", "--duration-s", "2", "--pilot", "gust"],
+    );
+    assert!(!o.status.success());
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains("failed with exit code"), "{err}");
+}
