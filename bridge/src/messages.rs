@@ -592,6 +592,8 @@ mod tests {
             brake: 1.5,
             pilot_pid: 42,
             pad: 0,
+            state_publish_ns: 0,
+            sent_ns: 0,
         };
         let v = cmd.validate(&LIMITS).unwrap();
         assert_eq!(v.command.rudder_rad, 0.5);

@@ -1003,6 +1003,18 @@ pub type WindSender = Sender<WindSample>;
 /// Receiver of [`WindSample`].
 pub type WindReceiver = Receiver<WindSample>;
 
+/// Sets iceoryx2's own log level to errors only, unless `IOX2_LOG_LEVEL` says otherwise
+/// (its "no config file, using defaults" warning is expected here: the defaults are used).
+pub fn quiet_transport_logs() {
+    set_log_level_from_env_or(LogLevel::Error);
+}
+
+/// True once SIGINT or SIGTERM has reached this process. iceoryx2 catches both for nodes
+/// created with its default signal handling, so loops must poll this to stop cleanly.
+pub fn termination_requested(node: &Node<ipc::Service>) -> bool {
+    node.wait(Duration::ZERO).is_err()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -1081,16 +1093,4 @@ mod tests {
             BackpressureStrategy::DiscardData
         );
     }
-}
-
-/// Sets iceoryx2's own log level to errors only, unless `IOX2_LOG_LEVEL` says otherwise
-/// (its "no config file, using defaults" warning is expected here: the defaults are used).
-pub fn quiet_transport_logs() {
-    set_log_level_from_env_or(LogLevel::Error);
-}
-
-/// True once SIGINT or SIGTERM has reached this process. iceoryx2 catches both for nodes
-/// created with its default signal handling, so loops must poll this to stop cleanly.
-pub fn termination_requested(node: &Node<ipc::Service>) -> bool {
-    node.wait(Duration::ZERO).is_err()
 }

@@ -278,7 +278,7 @@ fn wrong_type_on_state_service_is_refused() {
         } => {
             assert_eq!(service, &ns.service_name(Channel::State));
             assert_eq!(*expected, "rollout::PlantState::v1");
-            assert_eq!(*expected_size, 584);
+            assert_eq!(*expected_size, 592);
             assert!(found.contains("rollout::PlantState::v0"), "{found}");
         }
         other => panic!("expected IncompatibleType, got {other:?}"),

@@ -326,7 +326,7 @@ fn lockstep(
 ) -> Result<(u64, u64)> {
     while !runner.done() {
         let k = runner.tick();
-        if k % 256 == 0 && services::termination_requested(node) {
+        if k.is_multiple_of(256) && services::termination_requested(node) {
             tracing::info!("stopped by signal at tick {k}");
             break;
         }
