@@ -2,24 +2,25 @@
 # Launch a scenario as separate processes: plant, pilot and gust over iceoryx2.
 #
 #   scripts/launch.sh SCENARIO [--mode realtime|lockstep] [--pilot BIN] [--duration-s S]
-#                     [--out DIR] [--set KEY=VALUE]... [--run-id ID] [--cpus LIST]
+#                     [--out DIR] [--set KEY=VALUE]... [--run-id ID] [--cpus LIST] [--pace]
 #
 # Builds what is missing, removes iceoryx2 resources left by killed runs, starts the
 # processes of the scenario's [processes] table (or --pilot), waits, and stops everything on
 # Ctrl-C/SIGTERM or on the first failure, exiting non-zero with the failing process named.
 # Writes OUT/timeseries.csv, OUT/summary.json and OUT/timing.json.
+# --pace runs lockstep at the scenario rate instead of as fast as possible.
 # --cpus pins every process to those CPUs (taskset); lockstep runs default to CPU 0, where
 # the three processes hand the CPU to each other without cross-core wake-ups.
 set -uo pipefail
 
-usage() { sed -n '2,12p' "$0" | sed 's/^# \{0,1\}//'; exit 2; }
+usage() { sed -n '2,14p' "$0" | sed 's/^# \{0,1\}//'; exit 2; }
 die() { echo "launch: $*" >&2; exit 2; }
 
 root="$(cd "$(dirname "$0")/.." && pwd)"
 [ $# -ge 1 ] || usage
 scenario="$1"; shift
 [ -f "$scenario" ] || die "no scenario file $scenario"
-mode=realtime pilot="" out="" run_id="" cpus="" sets=()
+mode=realtime pilot="" out="" run_id="" cpus="" pace=() sets=()
 while [ $# -gt 0 ]; do
   case "$1" in
     --mode) mode="${2:-}"; shift 2 ;;
@@ -29,6 +30,7 @@ while [ $# -gt 0 ]; do
     --set) sets+=(--set "${2:-}"); shift 2 ;;
     --run-id) run_id="${2:-}"; shift 2 ;;
     --cpus) cpus="${2:-}"; shift 2 ;;
+    --pace) pace=(--pace); shift ;;
     -h|--help) usage ;;
     *) die "unknown option $1" ;;
   esac
@@ -81,7 +83,7 @@ on_signal() {
 }
 trap on_signal INT TERM
 
-start rollout-plant "$bin/rollout-plant" "${common[@]}"
+start rollout-plant "$bin/rollout-plant" "${common[@]}" "${pace[@]}"
 start "$pilot" "$bin/$pilot" "${common[@]}"
 start "$gust" "$bin/$gust" "${common[@]}"
 

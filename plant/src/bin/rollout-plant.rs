@@ -52,6 +52,9 @@ struct Cli {
     /// A peer silent for longer than this is a fault, ms.
     #[arg(long, default_value_t = 2000)]
     peer_timeout_ms: u64,
+    /// Lockstep only: also sleep to each tick's absolute deadline (run at the scenario rate).
+    #[arg(long)]
+    pace: bool,
     /// How long to wait for the pilot and gust to connect, ms.
     #[arg(long, default_value_t = 20_000)]
     start_timeout_ms: u64,
@@ -64,6 +67,16 @@ struct Io {
     states: StateSender,
     commands: CommandReceiver,
     winds: WindReceiver,
+}
+
+/// Everything a tick loop talks to.
+struct Link<'a> {
+    io: &'a Io,
+    rec: &'a Recorder,
+    ns: &'a RunNamespace,
+    node: &'a Node<ipc::Service>,
+    /// A peer silent for longer is a fault.
+    timeout: Duration,
 }
 
 #[derive(Default)]
@@ -197,10 +210,17 @@ fn run(cli: &Cli) -> Result<()> {
         ..Books::default()
     };
     let timeout = Duration::from_millis(cli.peer_timeout_ms);
+    let link = Link {
+        io: &io,
+        rec: &recorder,
+        ns: &ns,
+        node: &node,
+        timeout,
+    };
     let loop_start = Instant::now();
     let result = match cli.mode {
-        Mode::Lockstep => lockstep(&mut runner, &io, &recorder, &mut books, timeout, &ns, &node),
-        Mode::Realtime => realtime(&mut runner, &io, &recorder, &mut books, timeout, &ns, &node),
+        Mode::Lockstep => lockstep(&mut runner, &link, &mut books, cli.pace),
+        Mode::Realtime => realtime(&mut runner, &link, &mut books),
     };
     // Tell the peers the run is over, whatever happened.
     let mut last = runner.state_message();
@@ -315,16 +335,23 @@ fn record(runner: &Runner, rec: &Recorder, books: &mut Books, block: bool) {
 }
 
 /// Lockstep: tick k waits for the command and wind sample that echo k.
-fn lockstep(
-    runner: &mut Runner,
-    io: &Io,
-    rec: &Recorder,
-    books: &mut Books,
-    timeout: Duration,
-    ns: &RunNamespace,
-    node: &Node<ipc::Service>,
-) -> Result<(u64, u64)> {
+fn lockstep(runner: &mut Runner, link: &Link, books: &mut Books, pace: bool) -> Result<(u64, u64)> {
+    let Link {
+        io,
+        rec,
+        ns,
+        node,
+        timeout,
+    } = *link;
+    let mut clock = if pace {
+        Some(FixedRateClock::new(Duration::from_secs_f64(runner.dt_s()))?)
+    } else {
+        None
+    };
     while !runner.done() {
+        if let Some(c) = clock.as_mut() {
+            books.lateness.record_ns(c.wait_next().lateness_ns);
+        }
         let k = runner.tick();
         if k.is_multiple_of(256) && services::termination_requested(node) {
             tracing::info!("stopped by signal at tick {k}");
@@ -375,19 +402,18 @@ fn lockstep(
         runner.advance();
         books.compute.record_ns(now_ns() - t0);
     }
-    Ok((0, 0))
+    Ok(clock.map_or((0, 0), |c| (c.missed_ticks(), c.overruns())))
 }
 
 /// Real time: absolute deadlines at 1/dt; never blocks on a peer.
-fn realtime(
-    runner: &mut Runner,
-    io: &Io,
-    rec: &Recorder,
-    books: &mut Books,
-    timeout: Duration,
-    ns: &RunNamespace,
-    node: &Node<ipc::Service>,
-) -> Result<(u64, u64)> {
+fn realtime(runner: &mut Runner, link: &Link, books: &mut Books) -> Result<(u64, u64)> {
+    let Link {
+        io,
+        rec,
+        ns,
+        node,
+        timeout,
+    } = *link;
     let mut clock = FixedRateClock::new(Duration::from_secs_f64(runner.dt_s()))?;
     let (mut last_cmd, mut last_wind) = (Instant::now(), Instant::now());
     while !runner.done() {
