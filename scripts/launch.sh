@@ -3,24 +3,27 @@
 #
 #   scripts/launch.sh SCENARIO [--mode realtime|lockstep] [--pilot BIN] [--duration-s S]
 #                     [--out DIR] [--set KEY=VALUE]... [--run-id ID] [--cpus LIST] [--pace]
+#                     [--keep-going]
 #
 # Builds what is missing, removes iceoryx2 resources left by killed runs, starts the
 # processes of the scenario's [processes] table (or --pilot), waits, and stops everything on
 # Ctrl-C/SIGTERM or on the first failure, exiting non-zero with the failing process named.
 # Writes OUT/timeseries.csv, OUT/summary.json and OUT/timing.json.
+# --keep-going: a pilot or gust that dies does not stop the run (the plant's fallback takes over
+# and a new pilot may be started by hand); only the plant's exit ends it.
 # --pace runs lockstep at the scenario rate instead of as fast as possible.
 # --cpus pins every process to those CPUs (taskset); lockstep runs default to CPU 0, where
 # the three processes hand the CPU to each other without cross-core wake-ups.
 set -uo pipefail
 
-usage() { sed -n '2,14p' "$0" | sed 's/^# \{0,1\}//'; exit 2; }
+usage() { sed -n '2,17p' "$0" | sed 's/^# \{0,1\}//'; exit 2; }
 die() { echo "launch: $*" >&2; exit 2; }
 
 root="$(cd "$(dirname "$0")/.." && pwd)"
 [ $# -ge 1 ] || usage
 scenario="$1"; shift
 [ -f "$scenario" ] || die "no scenario file $scenario"
-mode=realtime pilot="" out="" run_id="" cpus="" pace=() sets=()
+mode=realtime pilot="" out="" run_id="" cpus="" pace=() keep_going=0 sets=()
 while [ $# -gt 0 ]; do
   case "$1" in
     --mode) mode="${2:-}"; shift 2 ;;
@@ -31,6 +34,7 @@ while [ $# -gt 0 ]; do
     --run-id) run_id="${2:-}"; shift 2 ;;
     --cpus) cpus="${2:-}"; shift 2 ;;
     --pace) pace=(--pace); shift ;;
+    --keep-going) keep_going=1; shift ;;
     -h|--help) usage ;;
     *) die "unknown option $1" ;;
   esac
@@ -97,6 +101,10 @@ while [ "${#remaining[@]}" -gt 0 ]; do
   keep=()
   for p in "${remaining[@]}"; do [ "$p" = "$done_pid" ] || keep+=("$p"); done
   remaining=("${keep[@]}")
+  if [ "$rc" -ne 0 ] && [ "$keep_going" = 1 ] && [ "$done_pid" != "${pids[0]}" ]; then
+    echo "launch: process ${name_of[$done_pid]:-?} (pid $done_pid) exited with code $rc; the run goes on (--keep-going)" >&2
+    continue
+  fi
   if [ "$rc" -ne 0 ]; then
     echo "launch: process ${name_of[$done_pid]:-?} (pid $done_pid) failed with exit code $rc; stopping the run" >&2
     status=1

@@ -462,6 +462,12 @@ pub struct PlantTiming {
     pub rows_dropped: u64,
     /// Commands refused as non-finite.
     pub rejected_commands: u64,
+    /// Commands with a value clamped to its limit.
+    pub clamped_commands: u64,
+    /// Ticks stepped on fallback controls (no fresh command).
+    pub fallback_ticks: u64,
+    /// What the plant noticed and did, in order.
+    pub events: Vec<FaultEvent>,
     /// Time spent in the tick loop (after the peers connected), s.
     pub loop_s: f64,
     /// Wall time, s.
@@ -470,4 +476,35 @@ pub struct PlantTiming {
     pub cpu_share: f64,
     /// Peak resident memory, KiB.
     pub max_rss_kib: u64,
+}
+
+/// A fault the plant noticed and what it did about it.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+pub struct FaultEvent {
+    /// Plant tick at which it was noticed.
+    pub tick: u64,
+    /// Simulated time, s.
+    pub time_s: f64,
+    /// Wall time since the tick loop started, ms.
+    pub wall_ms: f64,
+    /// `pilot_stale`, `pilot_dead`, `pilot_recovered`, `pilot_handover`, `gust_stale`,
+    /// `gust_recovered`, `command_rejected`.
+    pub kind: String,
+    /// Details (process id, last tick heard, action taken).
+    pub detail: String,
+}
+
+impl SeqReport {
+    /// Adds another tracker's counts (a run with several pilots, one after the other).
+    pub fn absorb(&mut self, o: &SeqReport) {
+        self.received += o.received;
+        self.lost += o.lost;
+        self.duplicates += o.duplicates;
+        self.reordered += o.reordered;
+        self.stale += o.stale;
+        self.highest = match (self.highest, o.highest) {
+            (Some(a), Some(b)) => Some(a.max(b)),
+            (a, b) => a.or(b),
+        };
+    }
 }

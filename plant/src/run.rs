@@ -149,6 +149,11 @@ impl Runner {
         self.command_tick
     }
 
+    /// The tick echoed by the wind sample being applied ([`NO_TICK`] before the first).
+    pub fn wind_tick(&self) -> u64 {
+        self.wind_tick
+    }
+
     /// Whether a CSV row is due at the current tick.
     pub fn record_due(&self) -> bool {
         self.plant.tick.is_multiple_of(self.every)

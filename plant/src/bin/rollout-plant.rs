@@ -31,6 +31,15 @@ enum Mode {
     Lockstep,
 }
 
+/// Controls applied while no fresh command arrives (real-time mode).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+enum Fallback {
+    /// Keep the last applied controls.
+    Hold,
+    /// Neutral surfaces and full brake.
+    NeutralBrake,
+}
+
 #[derive(Debug, Parser)]
 #[command(name = "rollout-plant", about = "The fixed-rate plant process")]
 struct Cli {
@@ -52,6 +61,12 @@ struct Cli {
     /// A peer silent for longer than this is a fault, ms.
     #[arg(long, default_value_t = 2000)]
     peer_timeout_ms: u64,
+    /// Real time: a command older than this many ticks is stale and the fallback takes over.
+    #[arg(long, default_value_t = 50)]
+    stale_ticks: u64,
+    /// Real time: what to do without a fresh command.
+    #[arg(long, value_enum, default_value = "neutral-brake")]
+    fallback: Fallback,
     /// Lockstep only: also sleep to each tick's absolute deadline (run at the scenario rate).
     #[arg(long)]
     pace: bool,
@@ -92,10 +107,42 @@ struct Books {
     without: u64,
     rows: u64,
     dropped: u64,
+    fallback_ticks: u64,
+    events: Vec<bridge::stats::FaultEvent>,
+    past_pilots: bridge::stats::SeqReport,
+    pilot_pid: Option<u32>,
+    started: Option<Instant>,
 }
 
 impl Books {
+    fn event(&mut self, runner: &Runner, kind: &str, detail: String) {
+        let wall_ms = self
+            .started
+            .map_or(0.0, |t| t.elapsed().as_secs_f64() * 1e3);
+        tracing::warn!(tick = runner.tick(), "{kind}: {detail}");
+        self.events.push(bridge::stats::FaultEvent {
+            tick: runner.tick(),
+            time_s: runner.plant.time_s,
+            wall_ms,
+            kind: kind.to_string(),
+            detail,
+        });
+    }
+
+    /// The commands' sequence accounting over every pilot of the run.
+    fn command_report(&self) -> bridge::stats::SeqReport {
+        let mut r = self.past_pilots;
+        r.absorb(&self.commands.report());
+        r
+    }
+
     fn note_command(&mut self, c: &PilotCommand) {
+        // A new pilot process numbers its commands from 0 again.
+        if self.pilot_pid.is_some_and(|p| p != c.pilot_pid) {
+            self.past_pilots.absorb(&self.commands.report());
+            self.commands = SeqTracker::new();
+        }
+        self.pilot_pid = Some(c.pilot_pid);
         self.commands.record(c.seq);
         if c.state_publish_ns > 0 && c.sent_ns >= c.state_publish_ns {
             self.loop_latency.record_ns(c.sent_ns - c.state_publish_ns);
@@ -218,9 +265,16 @@ fn run(cli: &Cli) -> Result<()> {
         timeout,
     };
     let loop_start = Instant::now();
+    books.started = Some(loop_start);
     let result = match cli.mode {
         Mode::Lockstep => lockstep(&mut runner, &link, &mut books, cli.pace),
-        Mode::Realtime => realtime(&mut runner, &link, &mut books),
+        Mode::Realtime => realtime(
+            &mut runner,
+            &link,
+            &mut books,
+            cli.stale_ticks,
+            cli.fallback,
+        ),
     };
     // Tell the peers the run is over, whatever happened.
     let mut last = runner.state_message();
@@ -251,11 +305,14 @@ fn run(cli: &Cli) -> Result<()> {
         ticks_without_command: books.without,
         missed_ticks: missed,
         overruns,
-        commands: books.commands.report(),
+        commands: books.command_report(),
         winds: books.winds.report(),
         rows_recorded: books.rows,
         rows_dropped: books.dropped,
         rejected_commands: summary.rejected_commands,
+        clamped_commands: summary.clamped_commands,
+        fallback_ticks: books.fallback_ticks,
+        events: books.events.clone(),
         loop_s,
         wall_s,
         cpu_share: (cpu1 - cpu0) / wall_s.max(1e-9),
@@ -406,16 +463,21 @@ fn lockstep(runner: &mut Runner, link: &Link, books: &mut Books, pace: bool) -> 
 }
 
 /// Real time: absolute deadlines at 1/dt; never blocks on a peer.
-fn realtime(runner: &mut Runner, link: &Link, books: &mut Books) -> Result<(u64, u64)> {
+/// Real time: absolute deadlines at 1/dt; never blocks on a peer. A pilot whose newest
+/// command is more than `stale_ticks` old (silent, hung or dead) is replaced by the fallback
+/// until a fresh command arrives, from it or from a new pilot process.
+fn realtime(
+    runner: &mut Runner,
+    link: &Link,
+    books: &mut Books,
+    stale_ticks: u64,
+    fallback: Fallback,
+) -> Result<(u64, u64)> {
     let Link {
-        io,
-        rec,
-        ns,
-        node,
-        timeout,
+        io, rec, ns, node, ..
     } = *link;
     let mut clock = FixedRateClock::new(Duration::from_secs_f64(runner.dt_s()))?;
-    let (mut last_cmd, mut last_wind) = (Instant::now(), Instant::now());
+    let (mut in_fallback, mut wind_stale, mut pilot_alive) = (false, false, true);
     while !runner.done() {
         let wake = clock.wait_next();
         books.lateness.record_ns(wake.lateness_ns);
@@ -425,17 +487,40 @@ fn realtime(runner: &mut Runner, link: &Link, books: &mut Books) -> Result<(u64,
             break;
         }
         let t0 = now_ns();
+        let fresh = |tick: u64| tick.saturating_add(stale_ticks) >= k;
         let mut newest: Option<PilotCommand> = None;
         while let Some(c) = io.commands.try_recv()? {
+            if books.pilot_pid.is_some_and(|p| p != c.pilot_pid) {
+                let from = books.pilot_pid.unwrap_or(0);
+                books.event(
+                    runner,
+                    "pilot_handover",
+                    format!("pilot pid {from} -> {}", c.pilot_pid),
+                );
+            }
             books.note_command(&c);
             if newest.is_none_or(|n| c.tick >= n.tick) {
                 newest = Some(c);
             }
         }
-        if let Some(c) = newest {
-            last_cmd = Instant::now();
-            if let Err(e) = runner.apply_command(&c) {
-                tracing::warn!("tick {k}: {e}; previous controls held");
+        if let Some(c) = newest.filter(|c| fresh(c.tick)) {
+            match runner.apply_command(&c) {
+                Ok(_) => {
+                    if in_fallback {
+                        in_fallback = false;
+                        runner.set_fallback(false);
+                        books.event(
+                            runner,
+                            "pilot_recovered",
+                            format!("fresh command from pid {}", c.pilot_pid),
+                        );
+                    }
+                }
+                Err(e) => books.event(
+                    runner,
+                    "command_rejected",
+                    format!("{e}; previous controls held"),
+                ),
             }
         }
         let mut newest_w: Option<WindSample> = None;
@@ -446,16 +531,60 @@ fn realtime(runner: &mut Runner, link: &Link, books: &mut Books) -> Result<(u64,
             }
         }
         if let Some(w) = newest_w {
-            last_wind = Instant::now();
             runner.apply_wind(&w);
+            if wind_stale {
+                wind_stale = false;
+                books.event(
+                    runner,
+                    "gust_recovered",
+                    format!("wind for tick {}", w.tick),
+                );
+            }
         }
         let _ = io.commands.drain_events()?;
         let _ = io.winds.drain_events()?;
-        if last_cmd.elapsed() > timeout {
-            return Err(silent("pilot", ns, Role::Pilot, k, timeout));
+        // Dead-node detection, four times a second: a killed pilot is silent to a publisher.
+        if k.is_multiple_of(250) {
+            let alive = services::peer_alive(ns, Role::Pilot).unwrap_or(true);
+            if pilot_alive && !alive {
+                books.event(runner, "pilot_dead", "the pilot's node is gone".into());
+            }
+            pilot_alive = alive;
         }
-        if last_wind.elapsed() > timeout {
-            return Err(silent("gust", ns, Role::Gust, k, timeout));
+        let cmd_tick = runner.command_tick();
+        if !in_fallback && k > stale_ticks && (cmd_tick == NO_TICK || !fresh(cmd_tick)) {
+            in_fallback = true;
+            runner.set_fallback(true);
+            let heard = if cmd_tick == NO_TICK {
+                "none".to_string()
+            } else {
+                cmd_tick.to_string()
+            };
+            books.event(
+                runner,
+                "pilot_stale",
+                format!(
+                    "no command newer than {stale_ticks} ticks (last answered tick {heard}, node {}); fallback {fallback:?}",
+                    if pilot_alive { "alive" } else { "gone" }
+                ),
+            );
+            if fallback == Fallback::NeutralBrake {
+                runner.apply_fallback_controls(plant::aero::Controls {
+                    brake: 1.0,
+                    ..plant::aero::Controls::default()
+                });
+            }
+        }
+        if !wind_stale && runner.wind_tick() != NO_TICK && !fresh(runner.wind_tick()) {
+            wind_stale = true;
+            books.event(
+                runner,
+                "gust_stale",
+                format!("no wind newer than {stale_ticks} ticks; last wind held"),
+            );
+        }
+        if in_fallback {
+            books.fallback_ticks += 1;
         }
         books.note_freshness(k, runner.command_tick());
         publish(runner, io)?;
