@@ -570,6 +570,8 @@ pub fn cleanup_dead_nodes() -> Result<DeadNodeCleanup, BridgeError> {
     for (name, view) in dead {
         match view.try_remove_stale_resources() {
             Ok(()) => report.removed.push(name),
+            // Another process (a launcher, a starting plant) is cleaning it right now.
+            Err(e) if format!("{e:?}").contains("AnotherInstanceIsCleaningUpTheNode") => {}
             Err(e) => report.failed.push((name, format!("{e:?}"))),
         }
     }

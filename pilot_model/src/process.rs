@@ -130,7 +130,13 @@ where
             CallbackProgression::Continue
         });
         match r {
-            Ok(WaitSetRunResult::TerminationRequest | WaitSetRunResult::Interrupt) => {
+            // An interrupted wait is a stop request only if SIGINT/SIGTERM arrived (SIGCONT
+            // after SIGSTOP, for one, also interrupts it).
+            Ok(WaitSetRunResult::TerminationRequest) => {
+                tracing::info!("{}: stopped by signal", opts.binary);
+                outcome = Some(Ok(()));
+            }
+            Ok(WaitSetRunResult::Interrupt) if services::termination_requested(&node) => {
                 tracing::info!("{}: stopped by signal", opts.binary);
                 outcome = Some(Ok(()));
             }

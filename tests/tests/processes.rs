@@ -1,64 +1,12 @@
 //! The real-time system as its users run it: `scripts/launch.sh` starting the plant, pilot and
 //! gust processes. Every test uses its own run id (iceoryx2 namespace), so they run side by side.
 
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output, Stdio};
-use std::sync::Once;
-use std::sync::atomic::{AtomicU32, Ordering};
+use std::path::PathBuf;
+use std::process::{Output, Stdio};
 use std::time::{Duration, Instant};
 
 use bridge::services::{self, RunNamespace};
-
-fn root() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("..")
-}
-
-static BUILD: Once = Once::new();
-
-/// Builds the process binaries once for all tests (the launcher then skips its own build).
-fn build() {
-    BUILD.call_once(|| {
-        let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
-        let st = Command::new(cargo)
-            .args(["build", "--release", "--quiet", "--bins"])
-            .current_dir(root())
-            .status()
-            .expect("cargo runs");
-        assert!(st.success(), "building the binaries failed");
-    });
-}
-
-fn run_id(tag: &str) -> String {
-    static N: AtomicU32 = AtomicU32::new(0);
-    format!(
-        "{tag}{}x{}",
-        std::process::id(),
-        N.fetch_add(1, Ordering::SeqCst)
-    )
-}
-
-fn out_dir(id: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("rollout-test-{id}"));
-    let _ = std::fs::remove_dir_all(&d);
-    d
-}
-
-fn launch_cmd(scenario: &str, id: &str, out: &Path, args: &[&str]) -> Command {
-    build();
-    let mut c = Command::new(root().join("scripts/launch.sh"));
-    c.arg(
-        root()
-            .join("configs/scenarios")
-            .join(format!("{scenario}.toml")),
-    )
-    .args(["--run-id", id, "--out"])
-    .arg(out)
-    .args(args)
-    .env("ROLLOUT_NO_BUILD", "1")
-    .env("RUST_LOG", "warn")
-    .current_dir(root());
-    c
-}
+use rollout_tests::{assert_ok, json, launch_cmd, out_dir, root, run_id, signal};
 
 fn launch(scenario: &str, tag: &str, args: &[&str]) -> (PathBuf, Output) {
     let id = run_id(tag);
@@ -69,25 +17,10 @@ fn launch(scenario: &str, tag: &str, args: &[&str]) -> (PathBuf, Output) {
     (out, o)
 }
 
-fn ok(o: &Output) {
-    assert!(
-        o.status.success(),
-        "launcher failed: {:?}\nstdout:\n{}\nstderr:\n{}",
-        o.status,
-        String::from_utf8_lossy(&o.stdout),
-        String::from_utf8_lossy(&o.stderr)
-    );
-}
-
-fn json(path: &Path) -> serde_json::Value {
-    let t = std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
-    serde_json::from_str(&t).unwrap()
-}
-
 #[test]
 fn lockstep_three_processes_write_the_same_bytes_as_the_in_process_run() {
     let (out, o) = launch("sgs_1_34_bank_into_swerve", "ls", &["--mode", "lockstep"]);
-    ok(&o);
+    assert_ok(&o);
     let scenario = root().join("configs/scenarios/sgs_1_34_bank_into_swerve.toml");
     let (sc, pilot) = rollout::batch::load(&scenario, &[]).unwrap();
     let batch = rollout::batch::run(&sc, &pilot).unwrap();
@@ -110,7 +43,7 @@ fn swapping_the_pilot_binary_turns_a_divergent_run_into_one_that_stays_on() {
         "lk",
         &[&set[..], &["--pilot", "pilot-locked"]].concat(),
     );
-    ok(&o);
+    assert_ok(&o);
     let s = json(&out.join("summary.json"));
     assert_eq!(s["left_runway"], true, "{s}");
     let (out, o) = launch(
@@ -118,7 +51,7 @@ fn swapping_the_pilot_binary_turns_a_divergent_run_into_one_that_stays_on() {
         "cl",
         &[&set[..], &["--pilot", "pilot-centerline"]].concat(),
     );
-    ok(&o);
+    assert_ok(&o);
     let s = json(&out.join("summary.json"));
     assert_eq!(s["left_runway"], false, "{s}");
     assert!(s["peak_heading_deg"].as_f64().unwrap().abs() < 10.0, "{s}");
@@ -138,7 +71,7 @@ fn a_short_realtime_run_records_every_tick_and_its_counts_add_up() {
             "output_every_steps=1",
         ],
     );
-    ok(&o);
+    assert_ok(&o);
     let t = json(&out.join("timing.json"));
     let p = &t["plant"];
     let ticks = p["ticks"].as_u64().unwrap();
@@ -216,8 +149,7 @@ fn sigint_to_the_launcher_leaves_no_process_and_no_iceoryx2_resources() {
         std::thread::sleep(Duration::from_millis(20));
     }
     std::thread::sleep(Duration::from_millis(300));
-    // SAFETY: sending a signal to our own child.
-    assert_eq!(unsafe { libc::kill(child.id() as i32, libc::SIGINT) }, 0);
+    signal(child.id(), libc::SIGINT);
     let st = child.wait().unwrap();
     assert_eq!(st.code(), Some(130));
     assert!(

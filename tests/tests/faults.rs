@@ -1,0 +1,219 @@
+//! Faults the real-time system survives: a killed, replaced or hung pilot, a killed plant,
+//! a second launch of a running namespace. Processes are started one by one so that the test
+//! can kill, stop and replace them.
+
+use std::path::Path;
+use std::process::{Child, Stdio};
+use std::time::{Duration, Instant};
+
+use bridge::services::{self, RunNamespace};
+use rollout_tests::{assert_ok, json, launch_cmd, out_dir, process_cmd, run_id, signal};
+use serde_json::Value;
+
+const SCENARIO: &str = "sgs_1_34_bank_into_swerve";
+
+fn spawn(binary: &str, id: &str, out: &Path, args: &[&str]) -> Child {
+    process_cmd(binary, SCENARIO, id, out, args)
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap_or_else(|e| panic!("{binary}: {e}"))
+}
+
+fn wait_alive(id: &str, n: usize) {
+    services::quiet_transport_logs();
+    let ns = RunNamespace::new(id).unwrap();
+    let t0 = Instant::now();
+    while services::list_nodes(&ns)
+        .unwrap()
+        .iter()
+        .filter(|x| x.alive)
+        .count()
+        < n
+    {
+        assert!(
+            t0.elapsed() < Duration::from_secs(30),
+            "{n} nodes of {id} never came up"
+        );
+        std::thread::sleep(Duration::from_millis(20));
+    }
+}
+
+fn events(out: &Path) -> Vec<Value> {
+    json(&out.join("timing_plant.json"))["events"]
+        .as_array()
+        .unwrap()
+        .clone()
+}
+
+fn first(ev: &[Value], kind: &str) -> Option<Value> {
+    ev.iter().find(|e| e["kind"] == kind).cloned()
+}
+
+fn finish(mut c: Child) -> std::process::Output {
+    let _ = c.wait();
+    c.wait_with_output().unwrap()
+}
+
+#[test]
+fn a_killed_pilot_is_noticed_the_fallback_keeps_the_rate_and_a_new_pilot_takes_over() {
+    let id = run_id("kp");
+    let out = out_dir(&id);
+    let plant = spawn(
+        "rollout-plant",
+        &id,
+        &out,
+        &["--set", "duration_s=5", "--stale-ticks", "50"],
+    );
+    let pilot = spawn("pilot-swerve", &id, &out, &[]);
+    let gust = spawn("gust", &id, &out, &[]);
+    wait_alive(&id, 3);
+    std::thread::sleep(Duration::from_millis(1200));
+    signal(pilot.id(), libc::SIGKILL);
+    let _ = finish(pilot);
+    std::thread::sleep(Duration::from_millis(1200));
+    let second = spawn("pilot-centerline", &id, &out, &[]);
+    let o = finish(plant);
+    assert_ok(&o);
+    let _ = finish(second);
+    let _ = finish(gust);
+
+    let ev = events(&out);
+    let stale = first(&ev, "pilot_stale").expect("the plant noticed the silence");
+    let dead = first(&ev, "pilot_dead").expect("the plant saw the node die");
+    let back = first(&ev, "pilot_recovered").expect("the new pilot took over");
+    assert!(first(&ev, "pilot_handover").is_some());
+    // Detected within the configured staleness (50 ticks), plus the dead-node scan period.
+    assert!(
+        stale["detail"]
+            .as_str()
+            .unwrap()
+            .contains("fallback NeutralBrake")
+    );
+    let t = |e: &Value| e["tick"].as_u64().unwrap();
+    assert!(
+        t(&dead) >= t(&stale) && t(&dead) - t(&stale) <= 260,
+        "{stale} {dead}"
+    );
+    assert!(t(&back) > t(&dead));
+    let timing = json(&out.join("timing_plant.json"));
+    assert_eq!(timing["ticks"], 5000, "the plant kept stepping to the end");
+    let fb = timing["fallback_ticks"].as_u64().unwrap();
+    assert!(fb > 0 && fb == t(&back) - t(&stale), "fallback ticks {fb}");
+    assert_eq!(
+        timing["commands"]["lost"], 0,
+        "no command lost across the handover"
+    );
+    // The recorded controls during the fallback are neutral with full brake.
+    let csv = std::fs::read_to_string(out.join("timeseries.csv")).unwrap();
+    let mut lines = csv.lines();
+    let head: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let col = |n: &str| head.iter().position(|h| *h == n).unwrap();
+    let (ti, bi, ri, fi) = (col("tick"), col("brake"), col("rudder_deg"), col("flags"));
+    let mut seen = 0;
+    for l in lines {
+        let c: Vec<&str> = l.split(',').collect();
+        let tick: u64 = c[ti].parse().unwrap();
+        if tick > t(&stale) && tick < t(&back) {
+            assert_eq!(c[bi], "1");
+            assert_eq!(c[ri], "0");
+            assert_eq!(c[fi].parse::<u32>().unwrap() & 2, 2, "FALLBACK_ACTIVE flag");
+            seen += 1;
+        }
+    }
+    assert!(seen > 0);
+}
+
+#[test]
+fn a_hung_pilot_is_treated_as_silent_and_recovers_when_it_resumes() {
+    let id = run_id("hp");
+    let out = out_dir(&id);
+    let plant = spawn(
+        "rollout-plant",
+        &id,
+        &out,
+        &["--set", "duration_s=4", "--fallback", "hold"],
+    );
+    let pilot = spawn("pilot-swerve", &id, &out, &[]);
+    let gust = spawn("gust", &id, &out, &[]);
+    wait_alive(&id, 3);
+    std::thread::sleep(Duration::from_millis(800));
+    signal(pilot.id(), libc::SIGSTOP);
+    std::thread::sleep(Duration::from_millis(800));
+    signal(pilot.id(), libc::SIGCONT);
+    assert_ok(&finish(plant));
+    let _ = finish(pilot);
+    let _ = finish(gust);
+    let ev = events(&out);
+    let stale = first(&ev, "pilot_stale").expect("stale");
+    assert!(
+        stale["detail"].as_str().unwrap().contains("node alive"),
+        "{stale}"
+    );
+    assert!(
+        stale["detail"].as_str().unwrap().contains("Hold"),
+        "{stale}"
+    );
+    assert!(
+        first(&ev, "pilot_dead").is_none(),
+        "a stopped process is not dead: {ev:?}"
+    );
+    assert!(first(&ev, "pilot_recovered").is_some(), "{ev:?}");
+}
+
+#[test]
+fn a_killed_plant_is_noticed_by_its_peers_and_the_next_launch_starts_cleanly() {
+    let id = run_id("kl");
+    let out = out_dir(&id);
+    let plant = spawn("rollout-plant", &id, &out, &[]);
+    let pilot = spawn("pilot-swerve", &id, &out, &["--timeout-ms", "500"]);
+    let gust = spawn("gust", &id, &out, &["--timeout-ms", "500"]);
+    wait_alive(&id, 3);
+    std::thread::sleep(Duration::from_millis(500));
+    let t_kill = Instant::now();
+    signal(plant.id(), libc::SIGKILL);
+    let _ = finish(plant);
+    for peer in [pilot, gust] {
+        let o = finish(peer);
+        assert!(!o.status.success());
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(
+            err.contains("no plant state for 500 ms") && err.contains("dead or stalled"),
+            "{err}"
+        );
+    }
+    assert!(
+        t_kill.elapsed() < Duration::from_secs(3),
+        "peers took {:?}",
+        t_kill.elapsed()
+    );
+    // The same namespace again, with no manual clean-up.
+    let o = launch_cmd(
+        SCENARIO,
+        &id,
+        &out,
+        &["--mode", "lockstep", "--duration-s", "1"],
+    )
+    .output()
+    .unwrap();
+    assert_ok(&o);
+}
+
+#[test]
+fn a_second_launch_of_a_running_namespace_is_refused() {
+    let id = run_id("dup");
+    let out = out_dir(&id);
+    let mut first_run = launch_cmd(SCENARIO, &id, &out, &["--duration-s", "6"])
+        .stdout(Stdio::null())
+        .stderr(Stdio::null())
+        .spawn()
+        .unwrap();
+    wait_alive(&id, 3);
+    let out2 = out_dir(&format!("{id}b"));
+    let o = launch_cmd(SCENARIO, &id, &out2, &[]).output().unwrap();
+    assert!(!o.status.success());
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains("already running"), "{err}");
+    signal(first_run.id(), libc::SIGINT);
+    assert_eq!(first_run.wait().unwrap().code(), Some(130));
+}
