@@ -129,6 +129,18 @@ impl Books {
         });
     }
 
+    /// A refused command: the first is an event, the rest are counted (a hostile pilot must
+    /// not flood the log or the report).
+    fn rejected(&mut self, runner: &Runner, e: &bridge::messages::CommandRejection) {
+        if !self.events.iter().any(|ev| ev.kind == "command_rejected") {
+            self.event(
+                runner,
+                "command_rejected",
+                format!("{e}; previous controls held, further ones only counted"),
+            );
+        }
+    }
+
     /// The commands' sequence accounting over every pilot of the run.
     fn command_report(&self) -> bridge::stats::SeqReport {
         let mut r = self.past_pilots;
@@ -451,7 +463,7 @@ fn lockstep(runner: &mut Runner, link: &Link, books: &mut Books, pace: bool) -> 
         if let (Some(c), Some(w)) = (cmd, wind) {
             runner.apply_wind(&w);
             if let Err(e) = runner.apply_command(&c) {
-                tracing::warn!("tick {k}: {e}; previous controls held");
+                books.rejected(runner, &e);
             }
         }
         books.note_freshness(k, runner.command_tick());

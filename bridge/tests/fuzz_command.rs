@@ -1,0 +1,45 @@
+//! Property-based fuzzing of command validation: any bit pattern in any control field is
+//! either refused (non-finite, the field named) or clamped inside the limits.
+
+use bridge::messages::{CommandRejection, ControlLimits, PilotCommand};
+use proptest::prelude::*;
+
+const LIMITS: ControlLimits = ControlLimits {
+    rudder_max_rad: 0.5,
+    aileron_max_rad: 0.35,
+    elevator_max_rad: 0.5,
+    nose_steer_max_rad: 1.2,
+};
+
+fn any_bits() -> impl Strategy<Value = f64> {
+    prop_oneof![
+        any::<u64>().prop_map(f64::from_bits),
+        any::<f64>(),
+        Just(f64::NAN),
+        Just(f64::NEG_INFINITY)
+    ]
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 20_000, ..ProptestConfig::default() })]
+
+    #[test]
+    fn commands_are_refused_or_clamped(r in any_bits(), a in any_bits(), e in any_bits(), n in any_bits(), b in any_bits()) {
+        let cmd = PilotCommand { rudder_rad: r, aileron_rad: a, elevator_rad: e, nose_steer_rad: n, brake: b, ..PilotCommand::default() };
+        let fields = [r, a, e, n, b];
+        match cmd.validate(&LIMITS) {
+            Ok(v) => {
+                prop_assert!(fields.iter().all(|x| x.is_finite()));
+                let c = v.command;
+                prop_assert!(c.rudder_rad.abs() <= 0.5 && c.aileron_rad.abs() <= 0.35);
+                prop_assert!(c.elevator_rad.abs() <= 0.5 && c.nose_steer_rad.abs() <= 1.2);
+                prop_assert!((0.0..=1.0).contains(&c.brake));
+                prop_assert_eq!(v.clamped.is_empty(), c == cmd);
+            }
+            Err(CommandRejection::NonFinite { field, value }) => {
+                prop_assert!(!value.is_finite());
+                prop_assert!(["rudder_rad", "aileron_rad", "elevator_rad", "nose_steer_rad", "brake"].contains(&field));
+            }
+        }
+    }
+}

@@ -1,0 +1,61 @@
+//! `pilot-hostile`: a misbehaving pilot for the hostile-input tests. It answers every state,
+//! but on tick % 10 == 3 with a NaN rudder, on tick % 10 == 7 with an infinite aileron, and on
+//! tick % 10 == 5 with deflections far beyond any limit; otherwise with neutral controls.
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+use std::time::Duration;
+
+use bridge::messages::PilotCommand;
+use bridge::services::{DeliveryMode, Role};
+use pilot_model::process::{PeerOptions, answer_states};
+
+fn arg(name: &str) -> Option<String> {
+    let args: Vec<String> = std::env::args().collect();
+    args.iter()
+        .position(|a| a == name)
+        .and_then(|i| args.get(i + 1).cloned())
+}
+
+fn main() -> ExitCode {
+    bridge::services::quiet_transport_logs();
+    let opts = PeerOptions {
+        run_id: arg("--run-id").unwrap_or_default(),
+        mode: if arg("--mode").as_deref() == Some("lockstep") {
+            DeliveryMode::Lockstep
+        } else {
+            DeliveryMode::RealTime
+        },
+        timeout: Duration::from_secs(2),
+        out: arg("--out").map(PathBuf::from),
+        binary: "pilot-hostile".into(),
+    };
+    let mut seq = 0;
+    let r = answer_states::<PilotCommand, _>(Role::Pilot, &opts, |s| {
+        let mut c = PilotCommand {
+            tick: s.tick,
+            seq,
+            pilot_pid: std::process::id(),
+            ..PilotCommand::default()
+        };
+        seq += 1;
+        match s.tick % 10 {
+            3 => c.rudder_rad = f64::NAN,
+            7 => c.aileron_rad = f64::INFINITY,
+            5 => {
+                c.rudder_rad = 50.0;
+                c.elevator_rad = -50.0;
+                c.brake = 7.0;
+            }
+            _ => {}
+        }
+        c
+    });
+    match r {
+        Ok(_) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("pilot-hostile: error: {e}");
+            ExitCode::FAILURE
+        }
+    }
+}

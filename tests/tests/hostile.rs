@@ -1,0 +1,175 @@
+//! Hostile input: a pilot sending NaN, infinity and absurd deflections, and malformed or
+//! contradictory configuration files. Nothing panics, nothing non-finite is integrated, and a
+//! bad file is refused with its name, the key and the allowed range (exit code 2).
+
+use std::path::Path;
+use std::process::Command;
+
+use rollout_tests::{assert_ok, bin, build, json, launch_cmd, out_dir, root, run_id, scenario};
+
+#[test]
+fn a_hostile_pilot_is_rejected_or_clamped_counted_and_never_integrated() {
+    let id = run_id("ho");
+    let out = out_dir(&id);
+    let o = launch_cmd(
+        "sgs_1_34_doublet",
+        &id,
+        &out,
+        &[
+            "--mode",
+            "lockstep",
+            "--duration-s",
+            "2",
+            "--pilot",
+            "pilot-hostile",
+            "--set",
+            "output_every_steps=1",
+        ],
+    )
+    .output()
+    .unwrap();
+    assert_ok(&o);
+    let t = json(&out.join("timing.json"));
+    let p = &t["plant"];
+    // Ticks 0..2000: tick % 10 == 3 (NaN) and == 7 (infinity) are refused, == 5 clamped.
+    assert_eq!(p["rejected_commands"], 400, "{p}");
+    assert_eq!(p["clamped_commands"], 200, "{p}");
+    let rejections: Vec<_> = p["events"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter(|e| e["kind"] == "command_rejected")
+        .collect();
+    assert_eq!(rejections.len(), 1, "reported once, then counted");
+    assert!(
+        rejections[0]["detail"]
+            .as_str()
+            .unwrap()
+            .contains("rudder_rad"),
+        "the field is named"
+    );
+    let csv = std::fs::read_to_string(out.join("timeseries.csv")).unwrap();
+    let mut lines = csv.lines();
+    let head: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let col = |n: &str| head.iter().position(|h| *h == n).unwrap();
+    let (r, e, b) = (col("rudder_deg"), col("elevator_deg"), col("brake"));
+    let mut n = 0;
+    for l in lines {
+        let c: Vec<f64> = l.split(',').map(|x| x.parse().unwrap()).collect();
+        assert!(
+            c.iter().all(|x| x.is_finite()),
+            "non-finite value recorded: {l}"
+        );
+        assert!(
+            c[r].abs() <= 30.0 + 1e-9 && c[e].abs() <= 30.0 + 1e-9 && c[b] <= 1.0,
+            "{l}"
+        );
+        n += 1;
+    }
+    assert_eq!(n, 2000);
+    let s = json(&out.join("summary.json"));
+    assert!(s["final_speed_fps"].as_f64().unwrap().is_finite());
+}
+
+fn write(dir: &Path, name: &str, text: &str) -> std::path::PathBuf {
+    let p = dir.join(name);
+    std::fs::write(&p, text).unwrap();
+    p
+}
+
+/// Runs `rollout simulate` and `rollout-plant` on a scenario; both must exit 2 with `needles`.
+fn refused(sc: &Path, set: &[&str], needles: &[&str]) {
+    build();
+    let out = out_dir(&run_id("cfg"));
+    let mut sets = Vec::new();
+    for s in set {
+        sets.extend(["--set", s]);
+    }
+    let sim = Command::new(bin("rollout"))
+        .arg("simulate")
+        .arg(sc)
+        .args(&sets)
+        .arg("--out")
+        .arg(&out)
+        .output()
+        .unwrap();
+    let plant = Command::new(bin("rollout-plant"))
+        .arg("--scenario")
+        .arg(sc)
+        .args(["--run-id", &run_id("cfg"), "--out"])
+        .arg(&out)
+        .args(&sets)
+        .output()
+        .unwrap();
+    for (who, o) in [("rollout simulate", sim), ("rollout-plant", plant)] {
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{who}: {err}");
+        assert!(!err.contains("panicked"), "{who} panicked: {err}");
+        for n in needles {
+            assert!(err.contains(n), "{who}: {err:?} lacks {n:?}");
+        }
+    }
+}
+
+#[test]
+fn malformed_and_contradictory_configs_exit_2_naming_file_key_and_range() {
+    let dir = out_dir(&run_id("bad"));
+    let good = std::fs::read_to_string(scenario("sgs_1_34_doublet")).unwrap();
+    let abs = |t: &str| {
+        t.replace(
+            "../aircraft/",
+            &format!("{}/configs/aircraft/", root().display()),
+        )
+        .replace(
+            "../pilots/",
+            &format!("{}/configs/pilots/", root().display()),
+        )
+    };
+    let good = abs(&good);
+    let f = write(
+        &dir,
+        "dt0.toml",
+        &good.replace("dt_s = 0.001", "dt_s = 0.0"),
+    );
+    refused(&f, &[], &["dt0.toml", "dt_s", "[0.00001, 0.05]"]);
+    let f = write(
+        &dir,
+        "fast.toml",
+        &good.replace("dt_s = 0.001", "dt_s = 1e-7"),
+    );
+    refused(&f, &[], &["fast.toml", "dt_s", "[0.00001, 0.05]"]);
+    let f = write(
+        &dir,
+        "unknown.toml",
+        &good.replace("runway_width_ft", "runway_width_ft = 75.0\nrunway_length_m"),
+    );
+    refused(&f, &[], &["unknown.toml", "runway_length_m", "unknown key"]);
+    let f = write(&dir, "cut.toml", &good[..good.len() / 2]);
+    refused(&f, &[], &["cut.toml"]);
+    let f = write(&dir, "ok.toml", &good);
+    refused(
+        &f,
+        &["aircraft.mass.mass_slug=-26"],
+        &["sgs_1_34.toml", "mass.mass_slug", "[0.001, 10000000] slug"],
+    );
+    let doublet_end = good.replace("doublet_end_s = 5.0", "doublet_end_s = 0.5");
+    let f = write(&dir, "contra.toml", &doublet_end);
+    refused(
+        &f,
+        &[],
+        &["contra.toml", "wind.doublet_end_s", "doublet_start_s"],
+    );
+    // An aircraft with no wheels.
+    let ac = std::fs::read_to_string(root().join("configs/aircraft/sgs_1_34.toml")).unwrap();
+    let head = &ac[..ac.find("[[gear]]").unwrap()];
+    write(&dir, "nowheels.toml", &format!("gear = []\n{head}"));
+    let f = write(
+        &dir,
+        "nw.toml",
+        &good.replace(
+            &format!("{}/configs/aircraft/sgs_1_34.toml", root().display()),
+            "nowheels.toml",
+        ),
+    );
+    refused(&f, &[], &["nowheels.toml", "gear", "1 to 8"]);
+}
