@@ -473,10 +473,41 @@ pub fn create_node(ns: &RunNamespace, role: Role) -> Result<Node<ipc::Service>, 
         name: name.clone(),
         reason: format!("{e:?}"),
     })?;
-    NodeBuilder::new()
+    let node = NodeBuilder::new()
         .name(&node_name)
         .create::<ipc::Service>()
-        .map_err(|source| BridgeError::CreateNode { name, source })
+        .map_err(|source| BridgeError::CreateNode { name, source })?;
+    tighten_shared_memory();
+    Ok(node)
+}
+
+/// iceoryx2 0.10 creates its machine-wide node-id segment (`/dev/shm/iox2_*.global_mgmt`)
+/// readable and writable by everyone (0666); every other file it makes is owner-only. This
+/// takes the group and other bits off every `iox2_*` segment this user owns, so the run's
+/// shared memory is the owner's alone.
+pub fn tighten_shared_memory() {
+    use std::os::unix::fs::{MetadataExt, PermissionsExt};
+    // SAFETY: geteuid has no preconditions.
+    let me = unsafe { libc::geteuid() };
+    let Ok(dir) = std::fs::read_dir("/dev/shm") else {
+        return;
+    };
+    for e in dir.flatten() {
+        if !e.file_name().to_string_lossy().starts_with("iox2_") {
+            continue;
+        }
+        if let Ok(md) = e.metadata()
+            && md.uid() == me
+            && md.mode() & 0o077 != 0
+        {
+            let mode = md.mode() & 0o700;
+            if let Err(err) =
+                std::fs::set_permissions(e.path(), std::fs::Permissions::from_mode(mode))
+            {
+                tracing::warn!("could not restrict {}: {err}", e.path().display());
+            }
+        }
+    }
 }
 
 /// Process id of a live node named `name`, if any.
