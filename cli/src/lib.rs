@@ -5,4 +5,5 @@ pub mod analysis;
 pub mod batch;
 pub mod ops;
 pub mod plot;
+pub mod probe;
 pub mod simulate;

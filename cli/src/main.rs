@@ -3,7 +3,7 @@
 //! Analysis (`roots`, `sweep`, `figures`) of the small-perturbation model. Exit code 2
 //! means bad input (a config or argument error); 1 any other failure.
 
-use rollout::{analysis, ops, simulate};
+use rollout::{analysis, ops, probe, simulate};
 
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -80,6 +80,29 @@ enum Command {
         #[arg(long = "set", value_name = "KEY=VALUE")]
         set: Vec<String>,
     },
+    /// Measure the timing floor: a bare deadline loop, an iceoryx2 ping-pong and a Unix-socket
+    /// ping-pong at the plant rate, with the percentiles of timing.json.
+    Clockprobe {
+        /// Loop rate, Hz.
+        #[arg(long, default_value_t = 1000.0)]
+        rate_hz: f64,
+        /// Length of each of the three measurements, s.
+        #[arg(long, default_value_t = 5.0)]
+        duration_s: f64,
+        /// Print one JSON object.
+        #[arg(long)]
+        json: bool,
+        /// Also write the JSON report to this file.
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
+    /// The clock probe's answering process (started by `clockprobe`).
+    #[command(hide = true)]
+    ProbePong {
+        /// Namespace of the probe.
+        #[arg(long)]
+        run_id: String,
+    },
     /// Remove iceoryx2 resources left behind by killed rollout processes.
     Cleanup,
     /// Merge a run's timing_<process>.json files into timing.json and print a digest.
@@ -112,6 +135,13 @@ fn run(cli: Cli) -> Result<()> {
         Command::Figures { out, configs } => analysis::figures(&configs, &out),
         Command::Processes { scenario, set } => ops::processes(&scenario, &set),
         Command::Cleanup => ops::cleanup(),
+        Command::Clockprobe {
+            rate_hz,
+            duration_s,
+            json,
+            out,
+        } => probe::clockprobe(rate_hz, duration_s, json, out),
+        Command::ProbePong { run_id } => probe::pong(&run_id),
         Command::Timing { out } => ops::merge_timing(&out).map(|_| ()),
         Command::Linearize {
             scenario,
