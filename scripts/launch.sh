@@ -3,7 +3,7 @@
 #
 #   scripts/launch.sh SCENARIO [--mode realtime|lockstep] [--pilot BIN] [--duration-s S]
 #                     [--out DIR] [--set KEY=VALUE]... [--run-id ID] [--cpus LIST] [--pace]
-#                     [--keep-going]
+#                     [--keep-going] [--report-every-s S]
 #
 # Builds what is missing, removes iceoryx2 resources left by killed runs, starts the
 # processes of the scenario's [processes] table (or --pilot), waits, and stops everything on
@@ -11,19 +11,20 @@
 # Writes OUT/timeseries.csv, OUT/summary.json and OUT/timing.json.
 # --keep-going: a pilot or gust that dies does not stop the run (the plant's fallback takes over
 # and a new pilot may be started by hand); only the plant's exit ends it.
+# --report-every-s S: the plant also writes OUT/windows_plant.jsonl every S seconds (soaks).
 # --pace runs lockstep at the scenario rate instead of as fast as possible.
 # --cpus pins every process to those CPUs (taskset); lockstep runs default to CPU 0, where
 # the three processes hand the CPU to each other without cross-core wake-ups.
 set -uo pipefail
 
-usage() { sed -n '2,17p' "$0" | sed 's/^# \{0,1\}//'; exit 2; }
+usage() { sed -n '2,18p' "$0" | sed 's/^# \{0,1\}//'; exit 2; }
 die() { echo "launch: $*" >&2; exit 2; }
 
 root="$(cd "$(dirname "$0")/.." && pwd)"
 [ $# -ge 1 ] || usage
 scenario="$1"; shift
 [ -f "$scenario" ] || die "no scenario file $scenario"
-mode=realtime pilot="" out="" run_id="" cpus="" pace=() keep_going=0 sets=()
+mode=realtime pilot="" out="" run_id="" cpus="" pace=() report=() keep_going=0 sets=()
 while [ $# -gt 0 ]; do
   case "$1" in
     --mode) mode="${2:-}"; shift 2 ;;
@@ -35,6 +36,7 @@ while [ $# -gt 0 ]; do
     --cpus) cpus="${2:-}"; shift 2 ;;
     --pace) pace=(--pace); shift ;;
     --keep-going) keep_going=1; shift ;;
+    --report-every-s) report=(--report-every-s "${2:-}"); shift 2 ;;
     -h|--help) usage ;;
     *) die "unknown option $1" ;;
   esac
@@ -87,7 +89,7 @@ on_signal() {
 }
 trap on_signal INT TERM
 
-start rollout-plant "$bin/rollout-plant" "${common[@]}" "${pace[@]}"
+start rollout-plant "$bin/rollout-plant" "${common[@]}" "${pace[@]}" "${report[@]}"
 start "$pilot" "$bin/$pilot" "${common[@]}"
 start "$gust" "$bin/$gust" "${common[@]}"
 

@@ -508,3 +508,63 @@ impl SeqReport {
         };
     }
 }
+
+/// CPU time (s) and resident memory (KiB) of a process, from `/proc/<pid>/stat` and `statm`.
+pub fn proc_usage(pid: i32) -> Option<(f64, u64)> {
+    let stat = std::fs::read_to_string(format!("/proc/{pid}/stat")).ok()?;
+    // Fields after the parenthesised command name; utime and stime are fields 14 and 15.
+    let rest = &stat[stat.rfind(')')? + 2..];
+    let f: Vec<&str> = rest.split_whitespace().collect();
+    let ticks = f.get(11)?.parse::<f64>().ok()? + f.get(12)?.parse::<f64>().ok()?;
+    // SAFETY: sysconf has no preconditions.
+    let hz = unsafe { libc::sysconf(libc::_SC_CLK_TCK) }.max(1) as f64;
+    let statm = std::fs::read_to_string(format!("/proc/{pid}/statm")).ok()?;
+    let pages: u64 = statm.split_whitespace().nth(1)?.parse().ok()?;
+    // SAFETY: sysconf has no preconditions.
+    let page = unsafe { libc::sysconf(libc::_SC_PAGESIZE) }.max(1) as u64;
+    Some((ticks / hz, pages * page / 1024))
+}
+
+/// One process in a [`WindowReport`].
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+pub struct ProcessSample {
+    /// Node name (`rollout-<run>-<role>`).
+    pub name: String,
+    /// Process id.
+    pub pid: i32,
+    /// CPU time / wall time over the window.
+    pub cpu_share: f64,
+    /// Resident memory at the end of the window, KiB.
+    pub rss_kib: u64,
+}
+
+/// Timing of one report window of a long run (a soak), written one JSON object per line.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+pub struct WindowReport {
+    /// Window index from 0.
+    pub index: u64,
+    /// Wall time at the end of the window since the loop started, s.
+    pub wall_s: f64,
+    /// Ticks in the window.
+    pub ticks: u64,
+    /// Tick lateness in the window, us.
+    pub tick_lateness_us: LatencySummary,
+    /// Step compute time in the window, us.
+    pub step_compute_us: LatencySummary,
+    /// Loop latency in the window, us.
+    pub loop_latency_us: LatencySummary,
+    /// Missed ticks in the window.
+    pub missed_ticks: u64,
+    /// Overruns in the window.
+    pub overruns: u64,
+    /// Ticks with a late command in the window.
+    pub late_commands: u64,
+    /// Commands lost so far (by sequence number).
+    pub lost_commands: u64,
+    /// Wind samples lost so far.
+    pub lost_winds: u64,
+    /// Rows dropped so far.
+    pub rows_dropped: u64,
+    /// The run's processes at the end of the window.
+    pub processes: Vec<ProcessSample>,
+}

@@ -7,3 +7,4 @@ pub mod ops;
 pub mod plot;
 pub mod probe;
 pub mod simulate;
+pub mod soak;

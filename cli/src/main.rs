@@ -3,7 +3,7 @@
 //! Analysis (`roots`, `sweep`, `figures`) of the small-perturbation model. Exit code 2
 //! means bad input (a config or argument error); 1 any other failure.
 
-use rollout::{analysis, ops, probe, simulate};
+use rollout::{analysis, ops, probe, simulate, soak};
 
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -92,9 +92,16 @@ enum Command {
         /// Print one JSON object.
         #[arg(long)]
         json: bool,
-        /// Also write the JSON report to this file.
+        /// Also write the JSON report to this file (with --continuous: the window lines).
         #[arg(long)]
         out: Option<PathBuf>,
+        /// Run the ping loop (deadline wake + iceoryx2 ping-pong) for the whole duration,
+        /// writing a report every --report-every-s: the floor beside a soak.
+        #[arg(long, requires = "out")]
+        continuous: bool,
+        /// Window length with --continuous, s.
+        #[arg(long, default_value_t = 60.0)]
+        report_every_s: f64,
     },
     /// The clock probe's answering process (started by `clockprobe`).
     #[command(hide = true)]
@@ -102,6 +109,15 @@ enum Command {
         /// Namespace of the probe.
         #[arg(long)]
         run_id: String,
+    },
+    /// Report a soak (scripts/soak.sh): per-window timing beside the floor, loss, memory.
+    SoakReport {
+        /// The soak's output directory.
+        #[arg(long)]
+        out: PathBuf,
+        /// The launcher's exit status (non-zero fails the soak).
+        #[arg(long, default_value_t = 0, allow_negative_numbers = true)]
+        launch_status: i32,
     },
     /// Remove iceoryx2 resources left behind by killed rollout processes.
     Cleanup,
@@ -135,12 +151,18 @@ fn run(cli: Cli) -> Result<()> {
         Command::Figures { out, configs } => analysis::figures(&configs, &out),
         Command::Processes { scenario, set } => ops::processes(&scenario, &set),
         Command::Cleanup => ops::cleanup(),
+        Command::SoakReport { out, launch_status } => soak::report(&out, launch_status),
         Command::Clockprobe {
             rate_hz,
             duration_s,
             json,
             out,
-        } => probe::clockprobe(rate_hz, duration_s, json, out),
+            continuous,
+            report_every_s,
+        } => match (continuous, out) {
+            (true, Some(out)) => probe::continuous(rate_hz, duration_s, report_every_s, &out),
+            (_, out) => probe::clockprobe(rate_hz, duration_s, json, out),
+        },
         Command::ProbePong { run_id } => probe::pong(&run_id),
         Command::Timing { out } => ops::merge_timing(&out).map(|_| ()),
         Command::Linearize {

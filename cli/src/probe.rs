@@ -53,8 +53,17 @@ fn sleep_loop(rate_hz: f64, duration: Duration) -> Result<(LatencyStats, u64)> {
     Ok((lat, clock.missed_ticks()))
 }
 
-/// The iceoryx2 ping-pong against a child `rollout probe-pong` process.
-fn pingpong(rate_hz: f64, duration: Duration) -> Result<(LatencyStats, LatencyStats, u64)> {
+/// One tick of the ping-pong: how late the wake was, and the pong's (loop latency, round
+/// trip) in ns, or `None` if no pong came within the period.
+type PingTick = (u64, Option<(u64, u64)>);
+
+/// The iceoryx2 ping-pong against a child `rollout probe-pong` process, calling `on_tick`
+/// for each tick.
+fn pingpong_loop(
+    rate_hz: f64,
+    duration: Duration,
+    mut on_tick: impl FnMut(PingTick),
+) -> Result<()> {
     let id = format!("probe{}", std::process::id());
     let ns = RunNamespace::new(&id)?;
     let node = services::create_node(&ns, Role::Plant)?;
@@ -77,11 +86,10 @@ fn pingpong(rate_hz: f64, duration: Duration) -> Result<(LatencyStats, LatencySt
     pings.update_connections()?;
     let period = Duration::from_secs_f64(1.0 / rate_hz);
     let mut clock = FixedRateClock::new(period)?;
-    let (mut loop_lat, mut rtt, mut lost) = (LatencyStats::new(), LatencyStats::new(), 0u64);
     let t0 = Instant::now();
     let mut tick = 0u64;
-    while t0.elapsed() < duration {
-        clock.wait_next();
+    while t0.elapsed() < duration && !services::termination_requested(&node) {
+        let late = clock.wait_next().lateness_ns;
         let sent = now_ns();
         pings.send(&PlantState {
             tick,
@@ -90,22 +98,21 @@ fn pingpong(rate_hz: f64, duration: Duration) -> Result<(LatencyStats, LatencySt
         })?;
         // Wait for this ping's pong, at most one period.
         let deadline = Instant::now() + period;
-        let mut got = false;
-        while !got && Instant::now() < deadline {
+        let mut got = None;
+        while got.is_none() && Instant::now() < deadline {
             while let Some(c) = pongs.try_recv()? {
                 if c.tick == tick {
-                    rtt.record_ns(now_ns() - sent);
-                    loop_lat.record_ns(c.sent_ns.saturating_sub(c.state_publish_ns));
-                    got = true;
+                    got = Some((
+                        c.sent_ns.saturating_sub(c.state_publish_ns),
+                        now_ns() - sent,
+                    ));
                 }
             }
-            if !got {
+            if got.is_none() {
                 pongs.wait_events(deadline.saturating_duration_since(Instant::now()))?;
             }
         }
-        if !got {
-            lost += 1;
-        }
+        on_tick((late, got));
         tick += 1;
     }
     pings.send(&PlantState {
@@ -115,7 +122,72 @@ fn pingpong(rate_hz: f64, duration: Duration) -> Result<(LatencyStats, LatencySt
         ..PlantState::default()
     })?;
     let _ = child.wait();
+    Ok(())
+}
+
+fn pingpong(rate_hz: f64, duration: Duration) -> Result<(LatencyStats, LatencyStats, u64)> {
+    let (mut loop_lat, mut rtt, mut lost) = (LatencyStats::new(), LatencyStats::new(), 0u64);
+    pingpong_loop(rate_hz, duration, |(_, got)| match got {
+        Some((l, r)) => {
+            loop_lat.record_ns(l);
+            rtt.record_ns(r);
+        }
+        None => lost += 1,
+    })?;
     Ok((loop_lat, rtt, lost))
+}
+
+/// One window of the continuous floor (soak mode), one JSON object per line.
+#[derive(Debug, Clone, Default, Serialize, Deserialize)]
+pub struct FloorWindow {
+    /// Window index from 0.
+    pub index: u64,
+    /// Bare loop lateness (the ping loop's own wake), us.
+    pub sleep_lateness_us: LatencySummary,
+    /// Ping published -> pong sent, us.
+    pub pingpong_loop_latency_us: LatencySummary,
+    /// Pings without a pong.
+    pub pingpong_lost: u64,
+}
+
+/// Runs the ping loop continuously, writing a [`FloorWindow`] line every `every_s` to `out`.
+pub fn continuous(
+    rate_hz: f64,
+    duration_s: f64,
+    every_s: f64,
+    out: &std::path::Path,
+) -> Result<()> {
+    services::quiet_transport_logs();
+    let mut file =
+        std::fs::File::create(out).with_context(|| format!("creating {}", out.display()))?;
+    let every = Duration::from_secs_f64(every_s.max(0.1));
+    let (mut late, mut lat, mut lost, mut index) =
+        (LatencyStats::new(), LatencyStats::new(), 0u64, 0u64);
+    let mut started = Instant::now();
+    let mut err = None;
+    pingpong_loop(rate_hz, Duration::from_secs_f64(duration_s), |(l, got)| {
+        late.record_ns(l);
+        match got {
+            Some((x, _)) => lat.record_ns(x),
+            None => lost += 1,
+        }
+        if started.elapsed() >= every {
+            let w = FloorWindow {
+                index,
+                sleep_lateness_us: late.summary(),
+                pingpong_loop_latency_us: lat.summary(),
+                pingpong_lost: lost,
+            };
+            use std::io::Write as _;
+            if let Err(e) = serde_json::to_string(&w).map(|t| writeln!(file, "{t}")) {
+                err = Some(e.to_string());
+            }
+            (index, lost, started) = (index + 1, 0, Instant::now());
+            late.reset();
+            lat.reset();
+        }
+    })?;
+    err.map_or(Ok(()), |e| bail!("writing {}: {e}", out.display()))
 }
 
 /// Answers pings until the FINISHED one (the hidden `rollout probe-pong`).

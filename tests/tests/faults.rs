@@ -217,3 +217,22 @@ fn a_second_launch_of_a_running_namespace_is_refused() {
     signal(first_run.id(), libc::SIGINT);
     assert_eq!(first_run.wait().unwrap().code(), Some(130));
 }
+
+#[test]
+fn a_one_minute_soak_loses_nothing_crashes_nothing_and_does_not_grow() {
+    rollout_tests::build();
+    let out = out_dir(&run_id("soak"));
+    let o = std::process::Command::new(rollout_tests::root().join("scripts/soak.sh"))
+        .args(["--minutes", "1", "--window-s", "10", "--out"])
+        .arg(&out)
+        .env("ROLLOUT_NO_BUILD", "1")
+        .env("RUST_LOG", "warn")
+        .output()
+        .unwrap();
+    assert_ok(&o);
+    let v = json(&out.join("soak_report.json"));
+    assert_eq!(v["failures"].as_array().unwrap().len(), 0, "{v}");
+    assert_eq!(v["lost_samples"], 0);
+    assert!(v["windows"].as_u64().unwrap() >= 5, "{v}");
+    assert!(out.join("soak.svg").exists() && out.join("soak.png").exists());
+}

@@ -67,6 +67,10 @@ struct Cli {
     /// Real time: what to do without a fresh command.
     #[arg(long, value_enum, default_value = "neutral-brake")]
     fallback: Fallback,
+    /// Real time: also write a timing report every this many seconds of wall time to
+    /// OUT/windows_plant.jsonl (0 = only the final report).
+    #[arg(long, default_value_t = 0.0)]
+    report_every_s: f64,
     /// Lockstep only: also sleep to each tick's absolute deadline (run at the scenario rate).
     #[arg(long)]
     pace: bool,
@@ -110,11 +114,83 @@ struct Books {
     fallback_ticks: u64,
     events: Vec<bridge::stats::FaultEvent>,
     past_pilots: bridge::stats::SeqReport,
+    window: Option<Window>,
     pilot_pid: Option<u32>,
     started: Option<Instant>,
 }
 
+/// The running window of a periodic report (soak mode).
+struct Window {
+    every: Duration,
+    file: std::fs::File,
+    started: Instant,
+    index: u64,
+    lateness: LatencyStats,
+    compute: LatencyStats,
+    loop_latency: LatencyStats,
+    ticks: u64,
+    late_at_start: u64,
+    missed_at_start: u64,
+    overruns_at_start: u64,
+    cpu_at_start: std::collections::HashMap<i32, f64>,
+}
+
 impl Books {
+    /// Closes the window if its time is up and writes its line.
+    fn maybe_report(&mut self, ns: &RunNamespace, clock: &FixedRateClock) -> Result<()> {
+        if !self
+            .window
+            .as_ref()
+            .is_some_and(|w| w.started.elapsed() >= w.every)
+        {
+            return Ok(());
+        }
+        let (lost_commands, lost_winds) = (self.command_report().lost, self.winds.report().lost);
+        let Some(w) = self.window.as_mut() else {
+            return Ok(());
+        };
+        let elapsed = w.started.elapsed();
+        let wall = elapsed.as_secs_f64();
+        let mut processes = Vec::new();
+        for n in services::list_nodes(ns)?.into_iter().filter(|n| n.alive) {
+            if let Some((cpu, rss)) = bridge::stats::proc_usage(n.pid) {
+                let before = w.cpu_at_start.insert(n.pid, cpu).unwrap_or(cpu);
+                processes.push(bridge::stats::ProcessSample {
+                    name: n.name,
+                    pid: n.pid,
+                    cpu_share: (cpu - before) / wall,
+                    rss_kib: rss,
+                });
+            }
+        }
+        let report = bridge::stats::WindowReport {
+            index: w.index,
+            wall_s: self.started.map_or(0.0, |t| t.elapsed().as_secs_f64()),
+            ticks: w.ticks,
+            tick_lateness_us: w.lateness.summary(),
+            step_compute_us: w.compute.summary(),
+            loop_latency_us: w.loop_latency.summary(),
+            missed_ticks: clock.missed_ticks() - w.missed_at_start,
+            overruns: clock.overruns() - w.overruns_at_start,
+            late_commands: self.late - w.late_at_start,
+            lost_commands,
+            lost_winds,
+            rows_dropped: self.dropped,
+            processes,
+        };
+        writeln!(w.file, "{}", serde_json::to_string(&report)?)?;
+        w.index += 1;
+        w.started = Instant::now();
+        w.ticks = 0;
+        w.lateness.reset();
+        w.compute.reset();
+        w.loop_latency.reset();
+        w.late_at_start = self.late;
+        w.missed_at_start = clock.missed_ticks();
+        w.overruns_at_start = clock.overruns();
+        Ok(())
+    }
+
     fn event(&mut self, runner: &Runner, kind: &str, detail: String) {
         let wall_ms = self
             .started
@@ -158,6 +234,9 @@ impl Books {
         self.commands.record(c.seq);
         if c.state_publish_ns > 0 && c.sent_ns >= c.state_publish_ns {
             self.loop_latency.record_ns(c.sent_ns - c.state_publish_ns);
+            if let Some(w) = self.window.as_mut() {
+                w.loop_latency.record_ns(c.sent_ns - c.state_publish_ns);
+            }
         }
     }
     fn note_wind(&mut self, w: &WindSample) {
@@ -278,6 +357,24 @@ fn run(cli: &Cli) -> Result<()> {
     };
     let loop_start = Instant::now();
     books.started = Some(loop_start);
+    if cli.report_every_s > 0.0 {
+        let path = cli.out.join("windows_plant.jsonl");
+        books.window = Some(Window {
+            every: Duration::from_secs_f64(cli.report_every_s),
+            file: std::fs::File::create(&path)
+                .with_context(|| format!("creating {}", path.display()))?,
+            started: loop_start,
+            index: 0,
+            lateness: LatencyStats::new(),
+            compute: LatencyStats::new(),
+            loop_latency: LatencyStats::new(),
+            ticks: 0,
+            late_at_start: 0,
+            missed_at_start: 0,
+            overruns_at_start: 0,
+            cpu_at_start: std::collections::HashMap::new(),
+        });
+    }
     let result = match cli.mode {
         Mode::Lockstep => lockstep(&mut runner, &link, &mut books, cli.pace),
         Mode::Realtime => realtime(
@@ -493,11 +590,16 @@ fn realtime(
     while !runner.done() {
         let wake = clock.wait_next();
         books.lateness.record_ns(wake.lateness_ns);
+        if let Some(w) = books.window.as_mut() {
+            w.lateness.record_ns(wake.lateness_ns);
+            w.ticks += 1;
+        }
         let k = runner.tick();
         if services::termination_requested(node) {
             tracing::info!("stopped by signal at tick {k}");
             break;
         }
+        books.maybe_report(ns, &clock)?;
         let t0 = now_ns();
         let fresh = |tick: u64| tick.saturating_add(stale_ticks) >= k;
         let mut newest: Option<PilotCommand> = None;
@@ -602,7 +704,11 @@ fn realtime(
         publish(runner, io)?;
         record(runner, rec, books, false);
         runner.advance();
-        books.compute.record_ns(now_ns() - t0);
+        let dt = now_ns() - t0;
+        books.compute.record_ns(dt);
+        if let Some(w) = books.window.as_mut() {
+            w.compute.record_ns(dt);
+        }
     }
     Ok((clock.missed_ticks(), clock.overruns()))
 }
