@@ -3,7 +3,7 @@
 //! Analysis (`roots`, `sweep`, `figures`) of the small-perturbation model. Exit code 2
 //! means bad input (a config or argument error); 1 any other failure.
 
-use rollout::{analysis, ops, probe, simulate, soak};
+use rollout::{analysis, bench, ops, probe, simulate, soak};
 
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -119,6 +119,15 @@ enum Command {
         #[arg(long, default_value_t = 0, allow_negative_numbers = true)]
         launch_status: i32,
     },
+    /// The benchmark table of scripts/bench.sh (each figure beside its floor).
+    BenchReport {
+        /// The bench output directory.
+        #[arg(long)]
+        out: PathBuf,
+        /// Criterion's output directory.
+        #[arg(long, default_value = "target/criterion")]
+        criterion: PathBuf,
+    },
     /// Remove iceoryx2 resources left behind by killed rollout processes.
     Cleanup,
     /// Merge a run's timing_<process>.json files into timing.json and print a digest.
@@ -151,6 +160,7 @@ fn run(cli: Cli) -> Result<()> {
         Command::Figures { out, configs } => analysis::figures(&configs, &out),
         Command::Processes { scenario, set } => ops::processes(&scenario, &set),
         Command::Cleanup => ops::cleanup(),
+        Command::BenchReport { out, criterion } => bench::report(&out, &criterion),
         Command::SoakReport { out, launch_status } => soak::report(&out, launch_status),
         Command::Clockprobe {
             rate_hz,

@@ -138,10 +138,10 @@ struct Window {
 impl Books {
     /// Closes the window if its time is up and writes its line.
     fn maybe_report(&mut self, ns: &RunNamespace, clock: &FixedRateClock) -> Result<()> {
-        if !self
+        if self
             .window
             .as_ref()
-            .is_some_and(|w| w.started.elapsed() >= w.every)
+            .is_none_or(|w| w.started.elapsed() < w.every)
         {
             return Ok(());
         }
