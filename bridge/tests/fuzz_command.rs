@@ -20,8 +20,16 @@ fn any_bits() -> impl Strategy<Value = f64> {
     ]
 }
 
+/// Cases per run: `ROLLOUT_FUZZ_CASES` for a long fuzz, else `default`.
+fn fuzz_cases(default: u32) -> u32 {
+    std::env::var("ROLLOUT_FUZZ_CASES")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(default)
+}
+
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 20_000, ..ProptestConfig::default() })]
+    #![proptest_config(ProptestConfig { cases: fuzz_cases(20_000), ..ProptestConfig::default() })]
 
     #[test]
     fn commands_are_refused_or_clamped(r in any_bits(), a in any_bits(), e in any_bits(), n in any_bits(), b in any_bits()) {

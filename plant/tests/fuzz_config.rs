@@ -75,8 +75,16 @@ fn apply(text: &str, ds: &[Damage]) -> String {
     lines.join("\n")
 }
 
+/// Cases per run: `ROLLOUT_FUZZ_CASES` for a long fuzz, else `default`.
+fn fuzz_cases(default: u32) -> u32 {
+    std::env::var("ROLLOUT_FUZZ_CASES")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(default)
+}
+
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 20_000, ..ProptestConfig::default() })]
+    #![proptest_config(ProptestConfig { cases: fuzz_cases(20_000), ..ProptestConfig::default() })]
 
     #[test]
     fn damaged_aircraft_files_never_panic(ds in proptest::collection::vec(damage(), 1..4)) {
