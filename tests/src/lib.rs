@@ -117,3 +117,26 @@ pub fn signal(pid: u32, sig: i32) {
         "kill({pid}, {sig})"
     );
 }
+
+/// Waits (up to 30 s) until `n` nodes of run `id` are alive, and returns them.
+pub fn wait_alive(id: &str, n: usize) -> Vec<bridge::services::NodeInfo> {
+    use bridge::services::{self, RunNamespace};
+    services::quiet_transport_logs();
+    let ns = RunNamespace::new(id).expect("valid run id");
+    let t0 = std::time::Instant::now();
+    loop {
+        let alive: Vec<_> = services::list_nodes(&ns)
+            .expect("node list")
+            .into_iter()
+            .filter(|x| x.alive)
+            .collect();
+        if alive.len() >= n {
+            return alive;
+        }
+        assert!(
+            t0.elapsed() < std::time::Duration::from_secs(30),
+            "{n} nodes of {id} never came up"
+        );
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+}

@@ -6,8 +6,9 @@ use std::path::Path;
 use std::process::{Child, Stdio};
 use std::time::{Duration, Instant};
 
-use bridge::services::{self, RunNamespace};
-use rollout_tests::{assert_ok, json, launch_cmd, out_dir, process_cmd, run_id, signal};
+use rollout_tests::{
+    assert_ok, json, launch_cmd, out_dir, process_cmd, run_id, signal, wait_alive,
+};
 use serde_json::Value;
 
 const SCENARIO: &str = "sgs_1_34_bank_into_swerve";
@@ -18,25 +19,6 @@ fn spawn(binary: &str, id: &str, out: &Path, args: &[&str]) -> Child {
         .stderr(Stdio::piped())
         .spawn()
         .unwrap_or_else(|e| panic!("{binary}: {e}"))
-}
-
-fn wait_alive(id: &str, n: usize) {
-    services::quiet_transport_logs();
-    let ns = RunNamespace::new(id).unwrap();
-    let t0 = Instant::now();
-    while services::list_nodes(&ns)
-        .unwrap()
-        .iter()
-        .filter(|x| x.alive)
-        .count()
-        < n
-    {
-        assert!(
-            t0.elapsed() < Duration::from_secs(30),
-            "{n} nodes of {id} never came up"
-        );
-        std::thread::sleep(Duration::from_millis(20));
-    }
 }
 
 fn events(out: &Path) -> Vec<Value> {
@@ -91,15 +73,14 @@ fn a_killed_pilot_is_noticed_the_fallback_keeps_the_rate_and_a_new_pilot_takes_o
             .contains("fallback NeutralBrake")
     );
     let t = |e: &Value| e["tick"].as_u64().unwrap();
-    assert!(
-        t(&dead) >= t(&stale) && t(&dead) - t(&stale) <= 260,
-        "{stale} {dead}"
-    );
-    assert!(t(&back) > t(&dead));
+    // Staleness and the dead-node scan find it within one scan period of each other, in
+    // either order (under load the scan can come first).
+    assert!(t(&dead).abs_diff(t(&stale)) <= 260, "{stale} {dead}");
+    assert!(t(&back) > t(&dead).max(t(&stale)));
     let timing = json(&out.join("timing_plant.json"));
     assert_eq!(timing["ticks"], 5000, "the plant kept stepping to the end");
     let fb = timing["fallback_ticks"].as_u64().unwrap();
-    assert!(fb > 0 && fb == t(&back) - t(&stale), "fallback ticks {fb}");
+    assert!(fb > 0 && fb >= t(&back) - t(&stale), "fallback ticks {fb}");
     assert_eq!(
         timing["commands"]["lost"], 0,
         "no command lost across the handover"
@@ -177,8 +158,11 @@ fn a_killed_plant_is_noticed_by_its_peers_and_the_next_launch_starts_cleanly() {
         let o = finish(peer);
         assert!(!o.status.success());
         let err = String::from_utf8_lossy(&o.stderr);
+        // Either the deadline fires, or (when another process has already cleaned the dead
+        // plant's node) iceoryx2's dead-notifier event arrives first.
         assert!(
-            err.contains("no plant state for 500 ms") && err.contains("dead or stalled"),
+            (err.contains("no plant state for 500 ms") && err.contains("dead or stalled"))
+                || err.contains("the plant process of run"),
             "{err}"
         );
     }

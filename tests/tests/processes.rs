@@ -3,10 +3,10 @@
 
 use std::path::PathBuf;
 use std::process::{Output, Stdio};
-use std::time::{Duration, Instant};
+use std::time::Duration;
 
 use bridge::services::{self, RunNamespace};
-use rollout_tests::{assert_ok, json, launch_cmd, out_dir, root, run_id, signal};
+use rollout_tests::{assert_ok, json, launch_cmd, out_dir, root, run_id, signal, wait_alive};
 
 fn launch(scenario: &str, tag: &str, args: &[&str]) -> (PathBuf, Output) {
     let id = run_id(tag);
@@ -132,22 +132,8 @@ fn sigint_to_the_launcher_leaves_no_process_and_no_iceoryx2_resources() {
     .stderr(Stdio::null())
     .spawn()
     .unwrap();
-    services::quiet_transport_logs();
+    wait_alive(&id, 3);
     let ns = RunNamespace::new(&id).unwrap();
-    let t0 = Instant::now();
-    while services::list_nodes(&ns)
-        .unwrap()
-        .iter()
-        .filter(|n| n.alive)
-        .count()
-        < 3
-    {
-        assert!(
-            t0.elapsed() < Duration::from_secs(30),
-            "the run did not start"
-        );
-        std::thread::sleep(Duration::from_millis(20));
-    }
     std::thread::sleep(Duration::from_millis(300));
     signal(child.id(), libc::SIGINT);
     let st = child.wait().unwrap();

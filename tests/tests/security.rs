@@ -4,10 +4,9 @@
 use std::os::unix::fs::PermissionsExt;
 use std::path::Path;
 use std::process::Stdio;
-use std::time::{Duration, Instant};
+use std::time::Duration;
 
-use bridge::services::{self, RunNamespace};
-use rollout_tests::{launch_cmd, out_dir, run_id, signal};
+use rollout_tests::{launch_cmd, out_dir, run_id, signal, wait_alive};
 
 fn walk(dir: &Path, out: &mut Vec<(std::path::PathBuf, u32, bool)>) {
     let Ok(rd) = std::fs::read_dir(dir) else {
@@ -70,24 +69,7 @@ fn shared_memory_is_owner_only_and_no_process_listens_on_the_network() {
     .stderr(Stdio::null())
     .spawn()
     .unwrap();
-    services::quiet_transport_logs();
-    let ns = RunNamespace::new(&id).unwrap();
-    let t0 = Instant::now();
-    let nodes = loop {
-        let n: Vec<_> = services::list_nodes(&ns)
-            .unwrap()
-            .into_iter()
-            .filter(|n| n.alive)
-            .collect();
-        if n.len() == 3 {
-            break n;
-        }
-        assert!(
-            t0.elapsed() < Duration::from_secs(30),
-            "the run did not start"
-        );
-        std::thread::sleep(Duration::from_millis(20));
-    };
+    let nodes = wait_alive(&id, 3);
     std::thread::sleep(Duration::from_millis(300));
 
     let mut files = Vec::new();
