@@ -10,7 +10,7 @@ use std::process::ExitCode;
 
 use anyhow::Result;
 use clap::{Parser, Subcommand};
-use plant::config::ConfigError;
+
 use plant::linear::LoadSplit;
 
 #[derive(Parser)]
@@ -200,11 +200,7 @@ fn main() -> ExitCode {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
             eprintln!("rollout: error: {e:#}");
-            if e.chain().any(|c| c.is::<ConfigError>()) {
-                ExitCode::from(2)
-            } else {
-                ExitCode::FAILURE
-            }
+            ExitCode::from(plant::config::exit_code(e.chain()))
         }
     }
 }

@@ -14,7 +14,7 @@ use thiserror::Error;
 #[derive(Debug, Error)]
 pub enum ConfigError {
     /// The file could not be read.
-    #[error("{file}: cannot read: {source}")]
+    #[error("{file}: cannot read")]
     Io {
         /// The file.
         file: PathBuf,
@@ -421,4 +421,13 @@ pub fn split_override(text: &str) -> Result<(&str, &str), ConfigError> {
             text: text.to_string(),
             problem: "expected KEY=VALUE".into(),
         })
+}
+
+/// The exit code for an error chain: 2 (bad input) if any link is a [`ConfigError`], else 1.
+pub fn exit_code<'a>(mut chain: impl Iterator<Item = &'a (dyn std::error::Error + 'static)>) -> u8 {
+    if chain.any(|c| c.is::<ConfigError>()) {
+        2
+    } else {
+        1
+    }
 }

@@ -304,11 +304,7 @@ fn main() -> ExitCode {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
             eprintln!("rollout-plant: error: {e:#}");
-            if e.chain().any(|c| c.is::<plant::config::ConfigError>()) {
-                ExitCode::from(2)
-            } else {
-                ExitCode::FAILURE
-            }
+            ExitCode::from(plant::config::exit_code(e.chain()))
         }
     }
 }

@@ -86,11 +86,7 @@ fn exit(binary: &str, r: Result<()>) -> ExitCode {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
             eprintln!("{binary}: error: {e:#}");
-            if e.chain().any(|c| c.is::<plant::config::ConfigError>()) {
-                ExitCode::from(2)
-            } else {
-                ExitCode::FAILURE
-            }
+            ExitCode::from(plant::config::exit_code(e.chain()))
         }
     }
 }
