@@ -1,19 +1,24 @@
 //! The wire contract of the rollout simulator, and nothing else (no physics).
 //!
 //! Processes (plant, pilot, gust, monitors) exchange the `#[repr(C)]` messages of
-//! [`messages`] over iceoryx2 zero-copy shared memory, on the services named and configured in
-//! [`services`]. [`clock`] paces fixed-rate loops; [`stats`] measures latency and loss.
-//! The byte-level contract for non-Rust clients is `docs/wire.md`.
+//! [`messages`] over iceoryx2 zero-copy shared memory. A [`RunNamespace`] names a run's services
+//! and nodes; [`ChannelQos`] consts fix each channel's QoS and a [`DeliveryMode`] what a sender
+//! does when a reader's buffer is full. A process creates its node with [`create_node`], then a
+//! [`Sender`] (publisher + notifier) or [`Receiver`] (subscriber + listener) per channel; every
+//! error converts into [`BridgeError`]. Nodes and ports use the single-threaded `ipc::Service`:
+//! create a node and its ports in the thread that uses them. [`clock`] paces fixed-rate loops.
+//! The byte-level contract for non-Rust clients is
+//! `docs/wire.md`.
 //!
 //! ```no_run
-//! use bridge::services::{self, DeliveryMode, Role, RunNamespace};
 //! use bridge::messages::PlantState;
+//! use bridge::{CommandReceiver, DeliveryMode, Role, RunNamespace, StateSender};
 //!
-//! # fn main() -> Result<(), Box<dyn std::error::Error>> {
+//! # fn main() -> Result<(), bridge::BridgeError> {
 //! let ns = RunNamespace::new("demo")?;
-//! let node = services::create_node(&ns, Role::Plant)?;
-//! let state = services::StateSender::open(&node, &ns, DeliveryMode::RealTime)?;
-//! let commands = services::CommandReceiver::open(&node, &ns)?;
+//! let node = bridge::create_node(&ns, Role::Plant)?;
+//! let state = StateSender::open(&node, &ns, DeliveryMode::RealTime)?;
+//! let commands = CommandReceiver::open(&node, &ns)?;
 //! state.send(&PlantState::default())?; // publishes, then notifies the state event service
 //! if let Some(latest) = commands.recv_latest()? {
 //!     println!("newest command answers tick {}", latest.sample.tick);
@@ -25,9 +30,33 @@
 #![deny(missing_docs)]
 
 pub mod clock;
+mod error;
 pub mod messages;
-pub mod services;
-pub mod stats;
+mod names;
+mod node;
+mod open;
+mod qos;
+mod receiver;
+mod sender;
+mod wire;
+
+pub use error::BridgeError;
+pub use names::{Channel, NamespaceError, PROJECT_PREFIX, RUN_ID_MAX_LEN, Role, RunNamespace};
+pub use node::{
+    DeadNodeCleanup, NodeError, NodeInfo, cleanup_dead_nodes, create_node, find_live_node,
+    list_nodes, peer_alive, quiet_transport_logs, termination_requested, tighten_shared_memory,
+};
+pub use open::OpenError;
+pub use qos::{
+    COMMAND_QOS, ChannelQos, DeliveryMode, EVENT_ID_MAX_VALUE, LOCKSTEP_DELIVERY_TIMEOUT,
+    NOTIFIER_DEAD_EVENT_ID, NOTIFIER_DROPPED_EVENT_ID, PUBLISHER_MAX_LOANED_SAMPLES,
+    SAMPLE_EVENT_ID, STATE_QOS, WIND_QOS,
+};
+pub use receiver::{
+    CommandReceiver, EventCounts, Latest, Receiver, ReceiverError, StateReceiver, WindReceiver,
+};
+pub use sender::{CommandSender, Sender, SenderError, StateSender, WindSender};
+pub use wire::WireMessage;
 
 /// The iceoryx2 crate this contract is built on, re-exported so every process uses one version.
 pub use iceoryx2;

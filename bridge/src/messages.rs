@@ -8,7 +8,6 @@
 use core::mem::{align_of, size_of};
 
 use iceoryx2::prelude::ZeroCopySend;
-use thiserror::Error;
 
 /// Maximum number of wheels (gear contact points) carried in [`PlantState::wheels`].
 pub const MAX_WHEELS: usize = 8;
@@ -239,134 +238,11 @@ const _: () = assert!(size_of::<PlantState>() == 592 && align_of::<PlantState>()
 const _: () = assert!(size_of::<PilotCommand>() == 80 && align_of::<PilotCommand>() == 8);
 const _: () = assert!(size_of::<WindSample>() == 56 && align_of::<WindSample>() == 8);
 
-/// Symmetric deflection limits a command is clamped to (brake is always clamped to 0..=1).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct ControlLimits {
-    /// Maximum rudder deflection magnitude, rad.
-    pub rudder_max_rad: f64,
-    /// Maximum aileron deflection magnitude, rad.
-    pub aileron_max_rad: f64,
-    /// Maximum elevator deflection magnitude, rad.
-    pub elevator_max_rad: f64,
-    /// Maximum nose-wheel steering angle magnitude, rad.
-    pub nose_steer_max_rad: f64,
-}
-
-/// Bit set naming the fields that [`PilotCommand::validate`] clamped.
-#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
-pub struct ClampedFields(u32);
-
-impl ClampedFields {
-    /// `rudder_rad` was clamped.
-    pub const RUDDER: Self = Self(1 << 0);
-    /// `aileron_rad` was clamped.
-    pub const AILERON: Self = Self(1 << 1);
-    /// `elevator_rad` was clamped.
-    pub const ELEVATOR: Self = Self(1 << 2);
-    /// `nose_steer_rad` was clamped.
-    pub const NOSE_STEER: Self = Self(1 << 3);
-    /// `brake` was clamped.
-    pub const BRAKE: Self = Self(1 << 4);
-
-    const NAMES: [(Self, &'static str); 5] = [
-        (Self::RUDDER, "rudder_rad"),
-        (Self::AILERON, "aileron_rad"),
-        (Self::ELEVATOR, "elevator_rad"),
-        (Self::NOSE_STEER, "nose_steer_rad"),
-        (Self::BRAKE, "brake"),
-    ];
-
-    /// True if no field was clamped.
-    pub fn is_empty(self) -> bool {
-        self.0 == 0
-    }
-
-    /// True if every field in `other` was clamped.
-    pub fn contains(self, other: Self) -> bool {
-        self.0 & other.0 == other.0
-    }
-
-    /// Names of the clamped fields, in struct order.
-    pub fn names(self) -> impl Iterator<Item = &'static str> {
-        Self::NAMES
-            .into_iter()
-            .filter(move |(f, _)| self.contains(*f))
-            .map(|(_, n)| n)
-    }
-}
-
-/// A command that passed [`PilotCommand::validate`], possibly clamped.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct ValidatedCommand {
-    /// The command with every control inside its limits.
-    pub command: PilotCommand,
-    /// Which fields were out of range and clamped.
-    pub clamped: ClampedFields,
-}
-
-/// Why a command was refused by [`PilotCommand::validate`].
-#[derive(Debug, Clone, Copy, PartialEq, Error)]
-pub enum CommandRejection {
-    /// A control field is NaN or infinite.
-    #[error("pilot command field `{field}` is not finite ({value})")]
-    NonFinite {
-        /// Name of the offending field.
-        field: &'static str,
-        /// The offending value.
-        value: f64,
-    },
-}
-
-impl PilotCommand {
-    /// Refuses a command with any non-finite control; clamps finite out-of-range controls
-    /// to `limits` (brake to 0..=1) and reports which were clamped.
-    pub fn validate(&self, limits: &ControlLimits) -> Result<ValidatedCommand, CommandRejection> {
-        let fields = [
-            ("rudder_rad", self.rudder_rad),
-            ("aileron_rad", self.aileron_rad),
-            ("elevator_rad", self.elevator_rad),
-            ("nose_steer_rad", self.nose_steer_rad),
-            ("brake", self.brake),
-        ];
-        if let Some(&(field, value)) = fields.iter().find(|(_, v)| !v.is_finite()) {
-            return Err(CommandRejection::NonFinite { field, value });
-        }
-
-        let mut clamped = ClampedFields::default();
-        let mut clamp = |value: f64, lo: f64, hi: f64, flag: ClampedFields| {
-            let c = value.clamp(lo, hi);
-            if c != value {
-                clamped.0 |= flag.0;
-            }
-            c
-        };
-        let sym = |max: f64| (-max.abs(), max.abs());
-        let mut command = *self;
-        let (lo, hi) = sym(limits.rudder_max_rad);
-        command.rudder_rad = clamp(self.rudder_rad, lo, hi, ClampedFields::RUDDER);
-        let (lo, hi) = sym(limits.aileron_max_rad);
-        command.aileron_rad = clamp(self.aileron_rad, lo, hi, ClampedFields::AILERON);
-        let (lo, hi) = sym(limits.elevator_max_rad);
-        command.elevator_rad = clamp(self.elevator_rad, lo, hi, ClampedFields::ELEVATOR);
-        let (lo, hi) = sym(limits.nose_steer_max_rad);
-        command.nose_steer_rad = clamp(self.nose_steer_rad, lo, hi, ClampedFields::NOSE_STEER);
-        command.brake = clamp(self.brake, 0.0, 1.0, ClampedFields::BRAKE);
-        Ok(ValidatedCommand { command, clamped })
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
     use core::mem::{offset_of, size_of_val};
     use iceoryx2::prelude::ZeroCopySend;
-
-    const LIMITS: ControlLimits = ControlLimits {
-        rudder_max_rad: 0.5,
-        aileron_max_rad: 0.4,
-        elevator_max_rad: 0.3,
-        nose_steer_max_rad: 1.2,
-    };
 
     /// `(field, offset, size)` of every field, in declaration order.
     macro_rules! layout {
@@ -531,91 +407,5 @@ mod tests {
         assert_eq!(s.active_wheels().len(), MAX_WHEELS);
         assert!(s.has_flag(state_flags::FINISHED));
         assert!(!s.has_flag(state_flags::FALLBACK_ACTIVE | state_flags::FINISHED));
-    }
-
-    #[test]
-    fn validate_passes_in_range_command_unchanged() {
-        let cmd = PilotCommand {
-            rudder_rad: -0.5,
-            aileron_rad: 0.1,
-            elevator_rad: 0.3,
-            nose_steer_rad: 0.0,
-            brake: 1.0,
-            ..Default::default()
-        };
-        let v = cmd.validate(&LIMITS).unwrap();
-        assert_eq!(v.command, cmd);
-        assert!(v.clamped.is_empty());
-    }
-
-    #[test]
-    fn validate_rejects_non_finite_naming_the_field() {
-        for (cmd, field) in [
-            (
-                PilotCommand {
-                    rudder_rad: f64::NAN,
-                    ..Default::default()
-                },
-                "rudder_rad",
-            ),
-            (
-                PilotCommand {
-                    elevator_rad: f64::INFINITY,
-                    ..Default::default()
-                },
-                "elevator_rad",
-            ),
-            (
-                PilotCommand {
-                    brake: f64::NEG_INFINITY,
-                    ..Default::default()
-                },
-                "brake",
-            ),
-        ] {
-            let err = cmd.validate(&LIMITS).unwrap_err();
-            let CommandRejection::NonFinite { field: f, .. } = err;
-            assert_eq!(f, field);
-            assert!(err.to_string().contains(field), "{err}");
-        }
-    }
-
-    #[test]
-    fn validate_clamps_out_of_range_and_reports_it() {
-        let cmd = PilotCommand {
-            tick: 7,
-            seq: 3,
-            rudder_rad: 2.0,
-            aileron_rad: -1.0,
-            elevator_rad: 0.2,
-            nose_steer_rad: -1.3,
-            brake: 1.5,
-            pilot_pid: 42,
-            pad: 0,
-            state_publish_ns: 0,
-            sent_ns: 0,
-        };
-        let v = cmd.validate(&LIMITS).unwrap();
-        assert_eq!(v.command.rudder_rad, 0.5);
-        assert_eq!(v.command.aileron_rad, -0.4);
-        assert_eq!(v.command.elevator_rad, 0.2);
-        assert_eq!(v.command.nose_steer_rad, -1.2);
-        assert_eq!(v.command.brake, 1.0);
-        assert_eq!(
-            (v.command.tick, v.command.seq, v.command.pilot_pid),
-            (7, 3, 42)
-        );
-        assert_eq!(
-            v.clamped.names().collect::<Vec<_>>(),
-            ["rudder_rad", "aileron_rad", "nose_steer_rad", "brake"]
-        );
-        assert!(!v.clamped.contains(ClampedFields::ELEVATOR));
-        let negative_brake = PilotCommand {
-            brake: -0.1,
-            ..Default::default()
-        };
-        let v = negative_brake.validate(&LIMITS).unwrap();
-        assert_eq!(v.command.brake, 0.0);
-        assert_eq!(v.clamped, ClampedFields::BRAKE);
     }
 }

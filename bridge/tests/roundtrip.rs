@@ -15,11 +15,10 @@ use std::time::{Duration, Instant, SystemTime, UNIX_EPOCH};
 use bridge::clock::now_ns;
 use bridge::iceoryx2::prelude::*;
 use bridge::messages::{NO_TICK, PilotCommand, PlantState, state_flags};
-use bridge::services::{
-    self, BridgeError, Channel, CommandReceiver, CommandSender, DeliveryMode, Role, RunNamespace,
-    StateReceiver, StateSender,
+use bridge::{
+    BridgeError, Channel, CommandReceiver, CommandSender, DeliveryMode, NodeError, OpenError, Role,
+    RunNamespace, StateReceiver, StateSender,
 };
-use bridge::stats::{LatencyStats, SeqTracker};
 
 const TICKS: u64 = 200;
 const TIMEOUT: Duration = Duration::from_secs(10);
@@ -92,11 +91,7 @@ fn unique_ns() -> RunNamespace {
 
 /// Asserts that nothing of `ns` is left: no node, no data or event service.
 fn assert_all_removed(ns: &RunNamespace) {
-    assert_eq!(
-        services::list_nodes(ns).unwrap(),
-        vec![],
-        "nodes left behind"
-    );
+    assert_eq!(bridge::list_nodes(ns).unwrap(), vec![], "nodes left behind");
     let config = Config::global_config();
     for c in Channel::ALL {
         for (name, pattern) in [
@@ -114,7 +109,7 @@ fn assert_all_removed(ns: &RunNamespace) {
 
 /// The pilot side: wakes on the state listener via a WaitSet, answers every state tick.
 fn run_pilot(ns: RunNamespace, ready: mpsc::Sender<()>) -> Result<u64, String> {
-    let node = services::create_node(&ns, Role::Pilot).map_err(|e| e.to_string())?;
+    let node = bridge::create_node(&ns, Role::Pilot).map_err(|e| e.to_string())?;
     let state_rx = StateReceiver::open(&node, &ns).map_err(|e| e.to_string())?;
     let cmd_tx =
         CommandSender::open(&node, &ns, DeliveryMode::Lockstep).map_err(|e| e.to_string())?;
@@ -169,7 +164,7 @@ fn run_pilot(ns: RunNamespace, ready: mpsc::Sender<()>) -> Result<u64, String> {
 fn lockstep_state_command_roundtrip() {
     let _domain = TestDomain::enter();
     let ns = unique_ns();
-    let plant = services::create_node(&ns, Role::Plant).unwrap();
+    let plant = bridge::create_node(&ns, Role::Plant).unwrap();
     let state_tx = StateSender::open(&plant, &ns, DeliveryMode::Lockstep).unwrap();
     let cmd_rx = CommandReceiver::open(&plant, &ns).unwrap();
 
@@ -177,13 +172,13 @@ fn lockstep_state_command_roundtrip() {
     let pilot_ns = ns.clone();
     let pilot = thread::spawn(move || run_pilot(pilot_ns, ready_tx));
     ready_rx.recv_timeout(TIMEOUT).expect("pilot ready");
-    assert!(services::peer_alive(&ns, Role::Pilot).unwrap());
+    assert!(bridge::peer_alive(&ns, Role::Pilot).unwrap());
     assert_eq!(state_tx.subscriber_count(), 1);
     assert_eq!(state_tx.listener_count(), 1);
     assert_eq!(cmd_rx.publisher_count(), 1);
 
-    let mut seqs = SeqTracker::new();
-    let mut rtt = LatencyStats::new();
+    let mut seqs = Vec::new();
+    let mut rtt_ns = Vec::new();
     let mut last = PilotCommand::default();
     let mut command_tick = NO_TICK;
     let mut peers_left = 0;
@@ -207,7 +202,7 @@ fn lockstep_state_command_roundtrip() {
         let deadline = Instant::now() + TIMEOUT;
         loop {
             if let Some(cmd) = cmd_rx.try_recv().unwrap() {
-                seqs.record(cmd.seq);
+                seqs.push(cmd.seq);
                 assert_eq!(cmd.tick, k, "command echoes the state tick");
                 last = cmd;
                 break;
@@ -218,30 +213,26 @@ fn lockstep_state_command_roundtrip() {
                 .unwrap()
                 .peers_left;
         }
-        rtt.record_ns(now_ns() - sent_ns);
+        rtt_ns.push(now_ns() - sent_ns);
         command_tick = last.tick;
     }
 
     let sent = pilot.join().unwrap().unwrap();
     assert_eq!(sent, TICKS);
-    let report = seqs.report();
-    assert_eq!(
-        (
-            report.received,
-            report.lost,
-            report.duplicates,
-            report.highest
-        ),
-        (TICKS, 0, 0, Some(TICKS - 1))
-    );
+    // Every command arrived once, in order: nothing lost, duplicated or reordered.
+    assert_eq!(seqs, (0..TICKS).collect::<Vec<_>>());
     assert_eq!(last.rudder_rad, (TICKS - 1) as f64 * 1e-3);
     assert_eq!(last.pilot_pid, std::process::id());
-    assert_eq!(rtt.summary().count, TICKS);
+    assert_eq!(rtt_ns.len() as u64, TICKS);
     // The pilot's node is gone once its thread ended; its notifier's drop was announced.
-    assert!(!services::peer_alive(&ns, Role::Pilot).unwrap());
+    assert!(!bridge::peer_alive(&ns, Role::Pilot).unwrap());
     peers_left += cmd_rx.drain_events().unwrap().peers_left;
     assert_eq!(peers_left, 1, "the pilot's notifier drop is announced once");
-    eprintln!("round trip over {TICKS} ticks: {:?}", rtt.summary());
+    rtt_ns.sort_unstable();
+    eprintln!(
+        "round trip over {TICKS} ticks: median {} ns",
+        rtt_ns[rtt_ns.len() / 2]
+    );
 
     drop((state_tx, cmd_rx, plant));
     assert_all_removed(&ns);
@@ -267,10 +258,10 @@ fn wrong_type_on_state_service_is_refused() {
         .open_or_create()
         .unwrap();
 
-    let node = services::create_node(&ns, Role::Monitor).unwrap();
+    let node = bridge::create_node(&ns, Role::Monitor).unwrap();
     let err = StateReceiver::open(&node, &ns).unwrap_err();
     match &err {
-        BridgeError::IncompatibleType {
+        OpenError::IncompatibleType {
             service,
             expected,
             expected_size,
@@ -304,17 +295,17 @@ fn foreign_qos_and_second_launch_are_refused() {
         .open_or_create()
         .unwrap();
 
-    let plant = services::create_node(&ns, Role::Plant).unwrap();
+    let plant = bridge::create_node(&ns, Role::Plant).unwrap();
     let err = CommandReceiver::open(&plant, &ns).unwrap_err();
     assert!(
-        matches!(&err, BridgeError::IncompatibleQos { service, .. } if *service == ns.service_name(Channel::Command)),
+        matches!(&err, OpenError::IncompatibleQos { service, .. } if *service == ns.service_name(Channel::Command)),
         "{err:?}"
     );
 
     eprintln!("refused as expected: {err}");
-    let again = services::create_node(&ns, Role::Plant).unwrap_err();
+    let again = bridge::create_node(&ns, Role::Plant).unwrap_err();
     assert!(
-        matches!(&again, BridgeError::AlreadyRunning { name, pid }
+        matches!(&again, NodeError::AlreadyRunning { name, pid }
             if *name == ns.node_name(Role::Plant) && *pid == std::process::id() as i32),
         "{again:?}"
     );

@@ -396,8 +396,9 @@ pub fn figures(configs: &Path, out: &Path) -> Result<()> {
     let doublet = configs.join("scenarios").join("sgs_1_34_doublet.toml");
     let mut lines = Vec::new();
     for xn in [-0.49, 0.49, 1.0, 1.5] {
-        let (sc, pilot) = crate::batch::load(&doublet, &[format!("aircraft.gear[0].xn_ft={xn}")])?;
-        let r = crate::batch::run(&sc, &pilot)?;
+        let (sc, pilot) =
+            runtime::inproc::load(&doublet, &[format!("aircraft.gear[0].xn_ft={xn}")])?;
+        let r = runtime::inproc::run(&sc, &pilot)?;
         let pts = r
             .states
             .iter()
@@ -424,7 +425,7 @@ pub fn figures(configs: &Path, out: &Path) -> Result<()> {
 /// `rollout linearize`: the nonlinear plant of a scenario linearized about a steady roll
 /// at `speed_fps`, beside the analytic 2-DOF model of the same aircraft (main-only loads).
 pub fn linearize(scenario: &Path, overrides: &[String], speed_fps: f64, json: bool) -> Result<()> {
-    let sc = plant::scenario::Scenario::load(scenario, overrides)?;
+    let sc = runtime::scenario::Scenario::load(scenario, overrides)?;
     let lin = plant::linearize::linearize(&sc.aircraft, speed_fps, sc.initial.pitch_rad)?;
     let ana = linear::rollout_model(&sc.aircraft, speed_fps, LoadSplit::MainOnly)?;
     let rel: Vec<f64> = lin

@@ -2,7 +2,6 @@
 #![deny(missing_docs)]
 
 pub mod analysis;
-pub mod batch;
 pub mod bench;
 pub mod ops;
 pub mod plot;

@@ -191,16 +191,13 @@ fn main() -> ExitCode {
     unsafe {
         libc::signal(libc::SIGPIPE, libc::SIG_DFL);
     }
-    tracing_subscriber::fmt()
-        .with_env_filter(tracing_subscriber::EnvFilter::from_default_env())
-        .with_writer(std::io::stderr)
-        .init();
+    runtime::init_logging("error");
     let cli = Cli::parse();
     match run(cli) {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
             eprintln!("rollout: error: {e:#}");
-            ExitCode::from(plant::config::exit_code(e.chain()))
+            ExitCode::from(runtime::error::exit_code(e.chain()))
         }
     }
 }

@@ -4,8 +4,8 @@
 use std::path::Path;
 
 use anyhow::{Context, Result};
-use bridge::stats::{PeerTiming, PlantTiming};
-use plant::scenario::Scenario;
+use runtime::scenario::Scenario;
+use runtime::timing::{PeerTiming, PlantTiming};
 use serde::{Deserialize, Serialize};
 
 /// Prints the scenario's process table as `pilot=<bin>` and `gust=<bin>` lines.
@@ -18,8 +18,8 @@ pub fn processes(scenario: &Path, overrides: &[String]) -> Result<()> {
 
 /// Removes the shared-memory and file resources left by dead rollout processes.
 pub fn cleanup() -> Result<()> {
-    bridge::services::quiet_transport_logs();
-    let r = bridge::services::cleanup_dead_nodes()?;
+    bridge::quiet_transport_logs();
+    let r = bridge::cleanup_dead_nodes()?;
     for n in &r.removed {
         println!("removed stale resources of dead node {n}");
     }
@@ -67,12 +67,6 @@ pub fn merge_timing(out: &Path) -> Result<RunTiming> {
         serde_json::to_string_pretty(&t)? + "\n",
     )?;
     let p = &t.plant;
-    let pct = |s: &bridge::stats::LatencySummary| {
-        format!(
-            "p50 {:.1} / p99 {:.1} / p99.9 {:.1} / max {:.1} us",
-            s.p50_us, s.p99_us, s.p999_us, s.max_us
-        )
-    };
     println!(
         "{} run: {} ticks at {} Hz in {:.2} s ({:.0} ticks/s)",
         p.mode,
@@ -81,9 +75,9 @@ pub fn merge_timing(out: &Path) -> Result<RunTiming> {
         p.loop_s,
         p.ticks as f64 / p.loop_s.max(1e-9)
     );
-    println!("  tick lateness   {}", pct(&p.tick_lateness_us));
-    println!("  step compute    {}", pct(&p.step_compute_us));
-    println!("  loop latency    {}", pct(&p.loop_latency_us));
+    println!("  tick lateness   {}", p.tick_lateness_us);
+    println!("  step compute    {}", p.step_compute_us);
+    println!("  loop latency    {}", p.loop_latency_us);
     println!(
         "  commands: fresh {} late {} none {}; missed ticks {}, overruns {}; lost commands {}, lost wind {}; rows {} dropped {}",
         p.ticks_fresh_command,

@@ -17,8 +17,8 @@ use std::time::{Duration, Instant};
 use anyhow::{Context, Result, bail};
 use bridge::clock::{FixedRateClock, now_ns};
 use bridge::messages::{PilotCommand, PlantState, state_flags};
-use bridge::services::{self, CommandReceiver, DeliveryMode, Role, RunNamespace, StateSender};
-use bridge::stats::{LatencyStats, LatencySummary};
+use bridge::{CommandReceiver, DeliveryMode, Role, RunNamespace, StateSender};
+use runtime::timing::{LatencyStats, LatencySummary};
 use serde::{Deserialize, Serialize};
 
 /// What the probe measured.
@@ -66,7 +66,7 @@ fn pingpong_loop(
 ) -> Result<()> {
     let id = format!("probe{}", std::process::id());
     let ns = RunNamespace::new(&id)?;
-    let node = services::create_node(&ns, Role::Plant)?;
+    let node = bridge::create_node(&ns, Role::Plant)?;
     let pings = StateSender::open(&node, &ns, DeliveryMode::RealTime)?;
     let pongs = CommandReceiver::open(&node, &ns)?;
     let exe = std::env::current_exe().context("locating this binary")?;
@@ -88,7 +88,7 @@ fn pingpong_loop(
     let mut clock = FixedRateClock::new(period)?;
     let t0 = Instant::now();
     let mut tick = 0u64;
-    while t0.elapsed() < duration && !services::termination_requested(&node) {
+    while t0.elapsed() < duration && !bridge::termination_requested(&node) {
         let late = clock.wait_next().lateness_ns;
         let sent = now_ns();
         pings.send(&PlantState {
@@ -157,7 +157,7 @@ pub fn continuous(
     every_s: f64,
     out: &std::path::Path,
 ) -> Result<()> {
-    services::quiet_transport_logs();
+    bridge::quiet_transport_logs();
     let mut file =
         std::fs::File::create(out).with_context(|| format!("creating {}", out.display()))?;
     let every = Duration::from_secs_f64(every_s.max(0.1));
@@ -192,15 +192,15 @@ pub fn continuous(
 
 /// Answers pings until the FINISHED one (the hidden `rollout probe-pong`).
 pub fn pong(run_id: &str) -> Result<()> {
-    services::quiet_transport_logs();
-    let opts = pilot_model::process::PeerOptions {
+    bridge::quiet_transport_logs();
+    let opts = runtime::answer::PeerOptions {
         run_id: run_id.to_string(),
         mode: DeliveryMode::RealTime,
         timeout: Duration::from_secs(5),
         out: None,
         binary: "probe-pong".into(),
     };
-    pilot_model::process::answer_states::<PilotCommand, _>(Role::Pilot, &opts, |s| PilotCommand {
+    runtime::answer::answer_states::<PilotCommand, _>(Role::Pilot, &opts, |s| PilotCommand {
         tick: s.tick,
         seq: s.tick,
         ..PilotCommand::default()
@@ -249,7 +249,7 @@ pub fn measure(rate_hz: f64, duration_s: f64) -> Result<Floor> {
         duration_s.is_finite() && (0.1..=86_400.0).contains(&duration_s),
         "--duration-s must be in [0.1, 86400], got {duration_s}"
     );
-    services::quiet_transport_logs();
+    bridge::quiet_transport_logs();
     let d = Duration::from_secs_f64(duration_s);
     let (sleep, missed) = sleep_loop(rate_hz, d)?;
     let (loop_lat, rtt, lost) = pingpong(rate_hz, d)?;
@@ -277,28 +277,17 @@ pub fn clockprobe(rate_hz: f64, duration_s: f64, json: bool, out: Option<PathBuf
     if json {
         println!("{}", serde_json::to_string(&f)?);
     } else {
-        let pct = |s: &LatencySummary| {
-            format!(
-                "p50 {:.1} / p99 {:.1} / p99.9 {:.1} / max {:.1} us",
-                s.p50_us, s.p99_us, s.p999_us, s.max_us
-            )
-        };
         println!("timing floor at {rate_hz} Hz, {duration_s} s each:");
         println!(
             "  sleep loop lateness      {} ({} missed ticks)",
-            pct(&f.sleep_lateness_us),
-            f.sleep_missed_ticks
+            f.sleep_lateness_us, f.sleep_missed_ticks
         );
-        println!(
-            "  iceoryx2 loop latency    {}",
-            pct(&f.pingpong_loop_latency_us)
-        );
+        println!("  iceoryx2 loop latency    {}", f.pingpong_loop_latency_us);
         println!(
             "  iceoryx2 round trip      {} ({} lost)",
-            pct(&f.pingpong_round_trip_us),
-            f.pingpong_lost
+            f.pingpong_round_trip_us, f.pingpong_lost
         );
-        println!("  unix socket round trip   {}", pct(&f.unix_round_trip_us));
+        println!("  unix socket round trip   {}", f.unix_round_trip_us);
     }
     Ok(())
 }

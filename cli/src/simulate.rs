@@ -4,13 +4,13 @@ use std::path::Path;
 
 use anyhow::{Context, Result};
 
-use crate::batch::{self, BatchResult};
 use crate::plot::{self, Panel, TimeHistory};
+use runtime::inproc::{self, BatchResult};
 
 /// Runs a scenario and writes `timeseries.csv`, `summary.json` and the plots into `out`.
 pub fn simulate(scenario: &Path, overrides: &[String], out: &Path) -> Result<()> {
-    let (sc, pilot) = batch::load(scenario, overrides)?;
-    let r = batch::run(&sc, &pilot)?;
+    let (sc, pilot) = inproc::load(scenario, overrides)?;
+    let r = inproc::run(&sc, &pilot)?;
     std::fs::create_dir_all(out).with_context(|| format!("creating {}", out.display()))?;
     std::fs::write(out.join("timeseries.csv"), &r.csv)?;
     std::fs::write(

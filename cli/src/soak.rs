@@ -5,7 +5,7 @@ use std::fmt::Write as _;
 use std::path::Path;
 
 use anyhow::{Context, Result, bail};
-use bridge::stats::WindowReport;
+use runtime::timing::WindowReport;
 use serde::Serialize;
 
 use crate::ops::RunTiming;

@@ -2,7 +2,7 @@
 
 use std::path::PathBuf;
 
-use rollout::batch;
+use runtime::inproc;
 
 fn scenario(name: &str) -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
@@ -10,10 +10,10 @@ fn scenario(name: &str) -> PathBuf {
         .join(format!("{name}.toml"))
 }
 
-fn run(name: &str, set: &[&str]) -> batch::BatchResult {
+fn run(name: &str, set: &[&str]) -> inproc::BatchResult {
     let set: Vec<String> = set.iter().map(|s| s.to_string()).collect();
-    let (sc, pilot) = batch::load(&scenario(name), &set).unwrap_or_else(|e| panic!("{e:#}"));
-    batch::run(&sc, &pilot).unwrap_or_else(|e| panic!("{e:#}"))
+    let (sc, pilot) = inproc::load(&scenario(name), &set).unwrap_or_else(|e| panic!("{e:#}"));
+    inproc::run(&sc, &pilot).unwrap_or_else(|e| panic!("{e:#}"))
 }
 
 #[test]
@@ -141,18 +141,18 @@ fn centerline_rudder_loop_prevents_divergence_at_every_gear_position() {
 
 #[test]
 fn simulate_refuses_unknown_override_keys() {
-    let e = batch::load(
+    let e = inproc::load(
         &scenario("sgs_1_34_doublet"),
         &["aircraft.gear[0].xn_in=1".into()],
     )
     .err()
     .unwrap();
     assert!(format!("{e:#}").contains("unknown key `xn_in`"), "{e:#}");
-    let e = batch::load(&scenario("sgs_1_34_doublet"), &["duration=3".into()])
+    let e = inproc::load(&scenario("sgs_1_34_doublet"), &["duration=3".into()])
         .err()
         .unwrap();
     assert!(format!("{e:#}").contains("unknown key `duration`"), "{e:#}");
-    let e = batch::load(&scenario("sgs_1_34_doublet"), &["dt_s=0".into()])
+    let e = inproc::load(&scenario("sgs_1_34_doublet"), &["dt_s=0".into()])
         .err()
         .unwrap();
     assert!(
@@ -168,18 +168,18 @@ fn batch_runs_are_deterministic() {
     assert_eq!(a.csv, b.csv);
 }
 
-fn swerve(set: &[&str], believed_xn_ft: Option<f64>) -> batch::BatchResult {
+fn swerve(set: &[&str], believed_xn_ft: Option<f64>) -> inproc::BatchResult {
     let set: Vec<String> = set.iter().map(|s| s.to_string()).collect();
-    let (sc, pilot) = batch::load(&scenario("sgs_1_34_bank_into_swerve"), &set).unwrap();
-    let mut ctx = pilot_model::PilotContext::from_scenario(&sc);
+    let (sc, pilot) = inproc::load(&scenario("sgs_1_34_bank_into_swerve"), &set).unwrap();
+    let mut ctx = pilot_model::PilotContext::of(&sc.aircraft);
     if let Some(x) = believed_xn_ft {
         ctx.main_xn_ft = x;
     }
-    batch::run_with_context(&sc, &pilot, ctx).unwrap()
+    inproc::run_with_context(&sc, &pilot, ctx).unwrap()
 }
 
 /// The bank commanded while the swerve is left (heading negative) and the rudder saturated.
-fn bank_during_swerve(r: &batch::BatchResult) -> f64 {
+fn bank_during_swerve(r: &inproc::BatchResult) -> f64 {
     let banks: Vec<f64> = r
         .states
         .iter()
@@ -231,7 +231,7 @@ fn for_an_aft_main_gear_the_bank_reverses_and_banking_into_the_swerve_is_worse()
     // A pilot who banks into the swerve as if the wheel were ahead does worse.
     let wrong = swerve(&aft, Some(0.49));
     assert!(bank_during_swerve(&wrong) < -3.0);
-    let dy = |r: &batch::BatchResult| r.summary.peak_lateral_offset_ft.abs();
+    let dy = |r: &inproc::BatchResult| r.summary.peak_lateral_offset_ft.abs();
     assert!(
         dy(&wrong) > dy(&right),
         "into the swerve {} ft vs away {} ft",

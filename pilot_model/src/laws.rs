@@ -1,7 +1,7 @@
 //! The control laws.
 
-use bridge::messages::{ControlLimits, PilotCommand, PlantState};
-use plant::scenario::Scenario;
+use plant::aircraft::Aircraft;
+use plant::controls::{ControlLimits, Controls};
 
 use crate::config::PilotConfig;
 
@@ -15,19 +15,34 @@ pub struct PilotContext {
 }
 
 impl PilotContext {
-    /// The context of a scenario's aircraft.
-    pub fn from_scenario(sc: &Scenario) -> Self {
-        let l = &sc.aircraft.limits;
+    /// The context of an aircraft: its main-gear position and its control limits.
+    pub fn of(ac: &Aircraft) -> Self {
         PilotContext {
-            main_xn_ft: sc.aircraft.main_xn_ft().unwrap_or(0.0),
-            limits: ControlLimits {
-                rudder_max_rad: l.rudder_max_rad,
-                aileron_max_rad: l.aileron_max_rad,
-                elevator_max_rad: l.elevator_max_rad,
-                nose_steer_max_rad: 0.0,
-            },
+            main_xn_ft: ac.main_xn_ft().unwrap_or(0.0),
+            limits: ac.limits,
         }
     }
+}
+
+/// What the pilot sees of the plant at one tick (runway frame, radians).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Observation {
+    /// Lateral offset of the c.g. from the centerline, ft (positive right).
+    pub y_ft: f64,
+    /// Heading from the centerline, rad (positive nose right).
+    pub heading_rad: f64,
+    /// Yaw rate, rad/s.
+    pub r_rps: f64,
+    /// Bank, rad (positive right wing down).
+    pub bank_rad: f64,
+    /// Roll rate, rad/s.
+    pub p_rps: f64,
+    /// Pitch, rad (positive nose up).
+    pub pitch_rad: f64,
+    /// Pitch rate, rad/s.
+    pub q_rps: f64,
+    /// Airspeed, ft/s.
+    pub airspeed_fps: f64,
 }
 
 /// A pilot: configuration, context and the little state the laws keep.
@@ -35,24 +50,20 @@ impl PilotContext {
 pub struct Pilot {
     cfg: PilotConfig,
     ctx: PilotContext,
-    seq: u64,
     pitch_integral_rad_s: f64,
     dt_s: f64,
     swerve_active: bool,
-    pid: u32,
 }
 
 impl Pilot {
-    /// A pilot flying with `cfg` in `ctx`, answering every `dt_s`; `pid` is echoed in its commands.
-    pub fn new(cfg: PilotConfig, ctx: PilotContext, dt_s: f64, pid: u32) -> Self {
+    /// A pilot flying with `cfg` in `ctx`, answering every `dt_s`.
+    pub fn new(cfg: PilotConfig, ctx: PilotContext, dt_s: f64) -> Self {
         Pilot {
             cfg,
             ctx,
-            seq: 0,
             pitch_integral_rad_s: 0.0,
             dt_s,
             swerve_active: false,
-            pid,
         }
     }
 
@@ -61,8 +72,8 @@ impl Pilot {
         self.swerve_active
     }
 
-    /// The command answering one plant state.
-    pub fn command(&mut self, s: &PlantState) -> PilotCommand {
+    /// The controls answering one observation.
+    pub fn command(&mut self, s: &Observation) -> Controls {
         let c = &self.cfg;
         let l = &self.ctx.limits;
         let u = s.airspeed_fps.max(1.0);
@@ -80,8 +91,8 @@ impl Pilot {
         } else {
             r.locked_deg.to_radians()
         };
-        let rudder = rudder.clamp(-l.rudder_max_rad, l.rudder_max_rad);
-        let saturated = l.rudder_max_rad > 0.0 && rudder.abs() >= 0.98 * l.rudder_max_rad;
+        // At or past the stop either way: the clamp below cannot change the verdict.
+        let saturated = l.rudder_saturated(rudder);
 
         // Bank into swerve: latched once the rudder is at its stop and a swerve has begun.
         let sw = &c.swerve;
@@ -109,19 +120,14 @@ impl Pilot {
         if unsat.abs() < l.elevator_max_rad {
             self.pitch_integral_rad_s += pitch_err * self.dt_s;
         }
-        let elevator = unsat;
-        let cmd = PilotCommand {
-            tick: s.tick,
-            seq: self.seq,
+        // The pilot's own stops are the aircraft's: the plant's clamp then changes nothing.
+        let (controls, _) = l.clamp(&Controls {
             rudder_rad: rudder,
-            aileron_rad: aileron.clamp(-l.aileron_max_rad, l.aileron_max_rad),
-            elevator_rad: elevator.clamp(-l.elevator_max_rad, l.elevator_max_rad),
+            aileron_rad: aileron,
+            elevator_rad: unsat,
             nose_steer_rad: 0.0,
             brake: c.brake,
-            pilot_pid: self.pid,
-            ..PilotCommand::default()
-        };
-        self.seq += 1;
-        cmd
+        });
+        controls
     }
 }

@@ -1,5 +1,7 @@
-//! Pilot control laws as pure, reusable code: the same structs run inside the in-process
-//! batch simulation and inside the pilot processes.
+//! Pilot control laws as pure code, with no transport and no scenario: the same structs run
+//! inside the in-process simulation and inside the pilot process. A pilot sees an
+//! [`Observation`] and answers with the plant's [`plant::controls::Controls`]; which loops are
+//! closed comes from the pilot file ([`PilotConfig`]).
 //!
 //! - elevator holds a pitch attitude,
 //! - aileron holds a bank command (wings level by default),
@@ -17,5 +19,4 @@ pub mod config;
 pub mod laws;
 
 pub use config::PilotConfig;
-pub use laws::{Pilot, PilotContext};
-pub mod process;
+pub use laws::{Observation, Pilot, PilotContext};

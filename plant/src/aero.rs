@@ -3,22 +3,8 @@
 use glam::DVec3;
 
 use crate::aircraft::Aircraft;
+use crate::controls::Controls;
 use crate::units::RHO_SL_SLUG_PER_FT3;
-
-/// Control-surface deflections and wheel commands, rad (brake 0..1).
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct Controls {
-    /// Rudder, rad; positive trailing edge left, yawing the nose left.
-    pub rudder_rad: f64,
-    /// Aileron, rad; positive rolls right.
-    pub aileron_rad: f64,
-    /// Elevator, rad; positive trailing edge down, pitching the nose down.
-    pub elevator_rad: f64,
-    /// Nose-wheel steering command, rad; positive steers right.
-    pub nose_steer_rad: f64,
-    /// Brake, 0 (off) to 1 (full).
-    pub brake: f64,
-}
 
 /// Airspeed below which aerodynamic forces are taken as zero, ft/s.
 pub const MIN_AIRSPEED_FPS: f64 = 1.0;

@@ -9,6 +9,7 @@ use std::path::Path;
 use serde::Deserialize;
 
 use crate::config::{self, ConfigError, Field, Kind, Schema, num, opt, req};
+use crate::controls::ControlLimits;
 
 /// The most wheels and skids an aircraft may have (matches the wire format).
 pub const MAX_GEAR: usize = 8;
@@ -334,17 +335,6 @@ pub struct Gear {
     pub brake_mu_max: f64,
 }
 
-/// Control-surface limits, rad.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct ControlLimits {
-    /// Rudder, +/- rad.
-    pub rudder_max_rad: f64,
-    /// Aileron, +/- rad.
-    pub aileron_max_rad: f64,
-    /// Elevator, +/- rad.
-    pub elevator_max_rad: f64,
-}
-
 /// A checked aircraft (radians inside).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Aircraft {
@@ -354,7 +344,7 @@ pub struct Aircraft {
     pub mass: Mass,
     /// Wing and aerodynamic derivatives.
     pub aero: Aero,
-    /// Control-surface limits.
+    /// Control limits (surfaces and the steerable wheel).
     pub limits: ControlLimits,
     /// Wheels and skids.
     pub gear: Vec<Gear>,
@@ -401,6 +391,7 @@ impl Aircraft {
                 rudder_max_rad: f.controls.rudder_max_deg.to_radians(),
                 aileron_max_rad: f.controls.aileron_max_deg.to_radians(),
                 elevator_max_rad: f.controls.elevator_max_deg.to_radians(),
+                nose_steer_max_rad: nose_steer_max_rad(&gear),
             },
             gear,
         })
@@ -422,22 +413,21 @@ impl Aircraft {
         }
     }
 
-    /// The steering limit of the steerable wheel, rad (0 when no wheel steers).
-    pub fn nose_steer_max_rad(&self) -> f64 {
-        self.gear
-            .iter()
-            .find_map(|g| match g.mount {
-                Mount::Steerable { max_rad } => Some(max_rad),
-                _ => None,
-            })
-            .unwrap_or(0.0)
-    }
-
     /// The XN of the main gear (mean over main wheels), or `None` without one.
     pub fn main_xn_ft(&self) -> Option<f64> {
         let xs: Vec<f64> = self.main_gear().map(|i| self.gear[i].xn_ft).collect();
         (!xs.is_empty()).then(|| xs.iter().sum::<f64>() / xs.len() as f64)
     }
+}
+
+/// The steering limit of the steerable wheel, rad (0 when no wheel steers).
+fn nose_steer_max_rad(gear: &[Gear]) -> f64 {
+    gear.iter()
+        .find_map(|g| match g.mount {
+            Mount::Steerable { max_rad } => Some(max_rad),
+            _ => None,
+        })
+        .unwrap_or(0.0)
 }
 
 fn check_gear(path: &Path, i: usize, g: &GearFile) -> Result<Gear, ConfigError> {

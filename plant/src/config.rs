@@ -422,12 +422,3 @@ pub fn split_override(text: &str) -> Result<(&str, &str), ConfigError> {
             problem: "expected KEY=VALUE".into(),
         })
 }
-
-/// The exit code for an error chain: 2 (bad input) if any link is a [`ConfigError`], else 1.
-pub fn exit_code<'a>(mut chain: impl Iterator<Item = &'a (dyn std::error::Error + 'static)>) -> u8 {
-    if chain.any(|c| c.is::<ConfigError>()) {
-        2
-    } else {
-        1
-    }
-}

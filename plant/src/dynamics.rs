@@ -6,9 +6,11 @@
 
 use glam::{DMat3, DQuat, DVec3, EulerRot};
 
-use crate::aero::{self, Controls};
+use crate::aero;
 use crate::aircraft::{Aircraft, MAX_GEAR, Mount};
-use crate::tire::{TireModel, V_REG_FPS};
+use crate::contact::{ContactInputs, GearData};
+use crate::controls::{ClampedFields, Controls};
+use crate::tire::V_REG_FPS;
 use crate::units::G_FPS2;
 
 /// The integrated state.
@@ -91,16 +93,6 @@ pub struct Initial {
     pub pitch_rad: f64,
 }
 
-#[derive(Debug, Clone, Copy)]
-struct GearData {
-    pos: DVec3,
-    tire: TireModel,
-    mount: Mount,
-    k: f64,
-    c: f64,
-    brake_mu_max: f64,
-}
-
 /// The plant: aircraft model, state, clock and inputs.
 #[derive(Debug, Clone)]
 pub struct Plant {
@@ -122,7 +114,8 @@ pub struct Plant {
     wind_fps: DVec3,
 }
 
-fn wrap_pi(a: f64) -> f64 {
+/// `a` wrapped into [-pi, pi), rad.
+pub(crate) fn wrap_pi(a: f64) -> f64 {
     let t = std::f64::consts::TAU;
     a - t * ((a + std::f64::consts::PI) / t).floor()
 }
@@ -148,20 +141,7 @@ impl Plant {
         }
         let mut gear = [None; MAX_GEAR];
         for (slot, g) in gear.iter_mut().zip(&ac.gear) {
-            *slot = Some(GearData {
-                pos: DVec3::new(g.xn_ft, g.yn_ft, g.zn_ft),
-                tire: TireModel {
-                    y_alpha_per_rad: g.y_alpha_per_rad,
-                    alpha_max_rad: g.alpha_max_rad,
-                    mu: g.mu,
-                    n_alpha_ft_per_rad: g.n_alpha_ft_per_rad,
-                    y_gamma_per_rad: g.y_gamma_per_rad,
-                },
-                mount: g.mount,
-                k: g.strut_stiffness_lbf_per_ft,
-                c: g.strut_damping_lbf_s_per_ft,
-                brake_mu_max: g.brake_mu_max,
-            });
+            *slot = Some(GearData::new(g));
         }
         let inertia = DMat3::from_cols(
             DVec3::new(ac.mass.ixx_slug_ft2, 0.0, -ac.mass.ixz_slug_ft2),
@@ -258,20 +238,11 @@ impl Plant {
     }
 
     /// Sets the controls applied from now on, clamped to the aircraft's limits; returns
-    /// what is applied.
-    pub fn set_controls(&mut self, c: Controls) -> Controls {
-        let l = &self.ac.limits;
-        let steer_max = self.ac.nose_steer_max_rad();
-        self.controls = Controls {
-            rudder_rad: c.rudder_rad.clamp(-l.rudder_max_rad, l.rudder_max_rad),
-            aileron_rad: c.aileron_rad.clamp(-l.aileron_max_rad, l.aileron_max_rad),
-            elevator_rad: c
-                .elevator_rad
-                .clamp(-l.elevator_max_rad, l.elevator_max_rad),
-            nose_steer_rad: c.nose_steer_rad.clamp(-steer_max, steer_max),
-            brake: c.brake.clamp(0.0, 1.0),
-        };
-        self.controls
+    /// which fields had to be clamped.
+    pub fn set_controls(&mut self, c: Controls) -> ClampedFields {
+        let (applied, clamped) = self.ac.limits.clamp(&c);
+        self.controls = applied;
+        clamped
     }
 
     /// The controls being applied.
@@ -350,11 +321,13 @@ impl Plant {
         let air = aero::loads(ac, v_air, x.omega_rps, c);
         let mut force = air.force_lbf + mt * DVec3::new(0.0, 0.0, ac.mass.mass_slug * G_FPS2);
         let mut moment = air.moment_ft_lbf;
-        let q = x.att;
-        let bank = if self.camber {
-            (2.0 * (q.w * q.x + q.y * q.z)).atan2(1.0 - 2.0 * (q.x * q.x + q.y * q.y))
-        } else {
-            0.0
+        let inputs = ContactInputs {
+            x,
+            m,
+            mt,
+            bank_rad: self.camber_bank_rad(x),
+            nose_steer_rad: c.nose_steer_rad,
+            brake: c.brake,
         };
         let mut d = State {
             pos_ft: m * x.vel_fps,
@@ -364,105 +337,36 @@ impl Plant {
             caster_rad: [0.0; MAX_GEAR],
             caster_rate_rps: [0.0; MAX_GEAR],
         };
-        for i in 0..self.n_gear {
-            let Some(g) = &self.gear[i] else { continue };
-            let pen = x.pos_ft.z + m.row(2).dot(g.pos);
-            let castering = matches!(g.mount, Mount::Castering(_));
-            if pen <= 0.0 && !castering {
-                if let Some(o) = out.as_deref_mut() {
-                    o[i] = WheelOutput {
-                        steer_rad: if matches!(g.mount, Mount::Steerable { .. }) {
-                            c.nose_steer_rad
-                        } else {
-                            0.0
-                        },
-                        ..WheelOutput::default()
-                    };
-                }
-                continue;
+        // Sum the units in gear order, as before the split; a unit off the ground adds nothing.
+        for (i, g) in self.gear[..self.n_gear].iter().enumerate() {
+            let Some(g) = g else { continue };
+            let contact = g.contact(&inputs, i);
+            if let Some(load) = contact.load {
+                force += load.force_lbf;
+                moment += load.moment_ft_lbf;
             }
-            let vp_body = x.vel_fps + x.omega_rps.cross(g.pos);
-            let steer = match g.mount {
-                Mount::Castering(cs) => {
-                    let (psi, rate) = (x.caster_rad[i], x.caster_rate_rps[i]);
-                    let sp = vp_body.truncate().length();
-                    let eq = vp_body.y.atan2(vp_body.x);
-                    let s = sp / (sp + V_REG_FPS);
-                    let mut acc = s * cs.omega_rad_per_s.powi(2) * wrap_pi(eq - psi)
-                        - 2.0 * cs.zeta * cs.omega_rad_per_s * rate;
-                    let mut rate_eff = rate;
-                    if (psi >= cs.stop_rad && acc > 0.0 && rate >= 0.0)
-                        || (psi <= -cs.stop_rad && acc < 0.0 && rate <= 0.0)
-                    {
-                        acc = 0.0;
-                        rate_eff = 0.0;
-                    }
-                    d.caster_rad[i] = rate_eff;
-                    d.caster_rate_rps[i] = acc;
-                    psi
-                }
-                Mount::Steerable { .. } => c.nose_steer_rad,
-                Mount::Fixed | Mount::Skid => 0.0,
-            };
-            if pen <= 0.0 {
-                if let Some(o) = out.as_deref_mut() {
-                    o[i] = WheelOutput {
-                        steer_rad: steer,
-                        ..WheelOutput::default()
-                    };
-                }
-                continue;
+            if let Some(cd) = contact.caster {
+                d.caster_rad[i] = cd.angle_rps;
+                d.caster_rate_rps[i] = cd.rate_rps2;
             }
-            let vp = m * vp_body;
-            let fz = (g.k * pen + g.c * vp.z).max(0.0);
-            let heading = if steer == 0.0 {
-                m.x_axis
-            } else {
-                let (sn, cs) = steer.sin_cos();
-                m * DVec3::new(cs, sn, 0.0)
-            };
-            let fwd_len = heading.truncate().length();
-            let (f_runway, fx, fy, mz, slip) = if matches!(g.mount, Mount::Skid) || fwd_len < 1e-6 {
-                let vh = DVec3::new(vp.x, vp.y, 0.0);
-                let f = -g.tire.mu * fz * vh / vh.length().max(V_REG_FPS);
-                (f, f.length(), 0.0, 0.0, 0.0)
-            } else {
-                let fwd = DVec3::new(heading.x, heading.y, 0.0) / fwd_len;
-                let right = DVec3::new(-fwd.y, fwd.x, 0.0);
-                let tf = g.tire.forces(
-                    fz,
-                    vp.dot(fwd),
-                    vp.dot(right),
-                    bank,
-                    c.brake * g.brake_mu_max,
-                );
-                (
-                    fwd * tf.fx_lbf + right * tf.fy_lbf,
-                    tf.fx_lbf,
-                    tf.fy_lbf,
-                    tf.mz_ft_lbf,
-                    tf.slip_rad,
-                )
-            };
-            let f_body = mt * (f_runway + DVec3::new(0.0, 0.0, -fz));
-            // Runway-frame vertical expressed in body axes.
-            let down = mt.z_axis;
-            let contact = g.pos - pen * down;
-            force += f_body;
-            moment += contact.cross(f_body) + mz * down;
             if let Some(o) = out.as_deref_mut() {
-                o[i] = WheelOutput {
-                    fz_lbf: fz,
-                    fy_lbf: fy,
-                    fx_lbf: fx,
-                    slip_rad: slip,
-                    steer_rad: steer,
-                };
+                o[i] = contact.wheel;
             }
         }
         d.vel_fps = force / ac.mass.mass_slug - x.omega_rps.cross(x.vel_fps);
         d.omega_rps = self.inertia_inv * (moment - x.omega_rps.cross(self.inertia * x.omega_rps));
         d
+    }
+
+    /// Bank at `x` for the tires' camber thrust; skipped (0) when no tire has any, to save
+    /// the `atan2`.
+    fn camber_bank_rad(&self, x: &State) -> f64 {
+        let q = x.att;
+        if self.camber {
+            (2.0 * (q.w * q.x + q.y * q.z)).atan2(1.0 - 2.0 * (q.x * q.x + q.y * q.y))
+        } else {
+            0.0
+        }
     }
 
     /// Each wheel's forces at the current state (one derivative evaluation).

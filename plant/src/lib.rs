@@ -1,5 +1,6 @@
-//! Rollout physics: aircraft data, tire forces and derivatives, the linear
-//! small-perturbation model, and the configuration loaders they share.
+//! Rollout physics, free of transport, command line and logging: aircraft data, tire forces
+//! and derivatives, aerodynamics, the 6-DOF dynamics, the linear small-perturbation model and
+//! its numerical counterpart, wind, and the strict configuration loader the aircraft file uses.
 //!
 //! Units: feet, slugs, pounds, seconds; radians inside, degrees only in files and reports.
 #![deny(missing_docs)]
@@ -7,12 +8,11 @@
 pub mod aero;
 pub mod aircraft;
 pub mod config;
+mod contact;
+pub mod controls;
 pub mod dynamics;
 pub mod linear;
 pub mod linearize;
-pub mod record;
-pub mod run;
-pub mod scenario;
 pub mod tire;
 pub mod units;
 pub mod wind;

@@ -4,8 +4,8 @@ use std::alloc::{GlobalAlloc, Layout, System};
 use std::path::PathBuf;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
-use plant::aero::Controls;
 use plant::aircraft::Aircraft;
+use plant::controls::Controls;
 use plant::dynamics::{Initial, Plant};
 
 struct Counting;

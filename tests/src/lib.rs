@@ -119,13 +119,13 @@ pub fn signal(pid: u32, sig: i32) {
 }
 
 /// Waits (up to 30 s) until `n` nodes of run `id` are alive, and returns them.
-pub fn wait_alive(id: &str, n: usize) -> Vec<bridge::services::NodeInfo> {
-    use bridge::services::{self, RunNamespace};
-    services::quiet_transport_logs();
+pub fn wait_alive(id: &str, n: usize) -> Vec<bridge::NodeInfo> {
+    use bridge::RunNamespace;
+    bridge::quiet_transport_logs();
     let ns = RunNamespace::new(id).expect("valid run id");
     let t0 = std::time::Instant::now();
     loop {
-        let alive: Vec<_> = services::list_nodes(&ns)
+        let alive: Vec<_> = bridge::list_nodes(&ns)
             .expect("node list")
             .into_iter()
             .filter(|x| x.alive)

@@ -21,15 +21,19 @@ fn spawn(binary: &str, id: &str, out: &Path, args: &[&str]) -> Child {
         .unwrap_or_else(|e| panic!("{binary}: {e}"))
 }
 
-fn events(out: &Path) -> Vec<Value> {
-    json(&out.join("timing_plant.json"))["events"]
+/// The plant's fault records (one per kind: count, first and last tick, first details).
+fn faults(out: &Path) -> Vec<Value> {
+    json(&out.join("timing_plant.json"))["faults"]
         .as_array()
         .unwrap()
         .clone()
 }
 
+/// The first fault of a kind, as kept in its record's details.
 fn first(ev: &[Value], kind: &str) -> Option<Value> {
-    ev.iter().find(|e| e["kind"] == kind).cloned()
+    let r = ev.iter().find(|e| e["kind"] == kind)?;
+    assert_eq!(r["details"][0]["tick"], r["first_tick"], "{r}");
+    Some(r["details"][0].clone())
 }
 
 fn finish(mut c: Child) -> std::process::Output {
@@ -47,20 +51,20 @@ fn a_killed_pilot_is_noticed_the_fallback_keeps_the_rate_and_a_new_pilot_takes_o
         &out,
         &["--set", "duration_s=5", "--stale-ticks", "50"],
     );
-    let pilot = spawn("pilot-swerve", &id, &out, &[]);
+    let pilot = spawn("pilot", &id, &out, &[]);
     let gust = spawn("gust", &id, &out, &[]);
     wait_alive(&id, 3);
     std::thread::sleep(Duration::from_millis(1200));
     signal(pilot.id(), libc::SIGKILL);
     let _ = finish(pilot);
     std::thread::sleep(Duration::from_millis(1200));
-    let second = spawn("pilot-centerline", &id, &out, &[]);
+    let second = spawn("pilot", &id, &out, &[]);
     let o = finish(plant);
     assert_ok(&o);
     let _ = finish(second);
     let _ = finish(gust);
 
-    let ev = events(&out);
+    let ev = faults(&out);
     let stale = first(&ev, "pilot_stale").expect("the plant noticed the silence");
     let dead = first(&ev, "pilot_dead").expect("the plant saw the node die");
     let back = first(&ev, "pilot_recovered").expect("the new pilot took over");
@@ -115,7 +119,7 @@ fn a_hung_pilot_is_treated_as_silent_and_recovers_when_it_resumes() {
         &out,
         &["--set", "duration_s=4", "--fallback", "hold"],
     );
-    let pilot = spawn("pilot-swerve", &id, &out, &[]);
+    let pilot = spawn("pilot", &id, &out, &[]);
     let gust = spawn("gust", &id, &out, &[]);
     wait_alive(&id, 3);
     std::thread::sleep(Duration::from_millis(800));
@@ -125,7 +129,7 @@ fn a_hung_pilot_is_treated_as_silent_and_recovers_when_it_resumes() {
     assert_ok(&finish(plant));
     let _ = finish(pilot);
     let _ = finish(gust);
-    let ev = events(&out);
+    let ev = faults(&out);
     let stale = first(&ev, "pilot_stale").expect("stale");
     assert!(
         stale["detail"].as_str().unwrap().contains("node alive"),
@@ -147,7 +151,7 @@ fn a_killed_plant_is_noticed_by_its_peers_and_the_next_launch_starts_cleanly() {
     let id = run_id("kl");
     let out = out_dir(&id);
     let plant = spawn("rollout-plant", &id, &out, &[]);
-    let pilot = spawn("pilot-swerve", &id, &out, &["--timeout-ms", "500"]);
+    let pilot = spawn("pilot", &id, &out, &["--timeout-ms", "500"]);
     let gust = spawn("gust", &id, &out, &["--timeout-ms", "500"]);
     wait_alive(&id, 3);
     std::thread::sleep(Duration::from_millis(500));

@@ -5,7 +5,7 @@ use std::path::PathBuf;
 use std::process::{Output, Stdio};
 use std::time::Duration;
 
-use bridge::services::{self, RunNamespace};
+use bridge::{Channel, RunNamespace};
 use rollout_tests::{assert_ok, json, launch_cmd, out_dir, root, run_id, signal, wait_alive};
 
 fn launch(scenario: &str, tag: &str, args: &[&str]) -> (PathBuf, Output) {
@@ -19,29 +19,52 @@ fn launch(scenario: &str, tag: &str, args: &[&str]) -> (PathBuf, Output) {
 
 #[test]
 fn lockstep_three_processes_write_the_same_bytes_as_the_in_process_run() {
-    let (out, o) = launch("sgs_1_34_bank_into_swerve", "ls", &["--mode", "lockstep"]);
-    assert_ok(&o);
     let scenario = root().join("configs/scenarios/sgs_1_34_bank_into_swerve.toml");
-    let (sc, pilot) = rollout::batch::load(&scenario, &[]).unwrap();
-    let batch = rollout::batch::run(&sc, &pilot).unwrap();
-    let multi = std::fs::read_to_string(out.join("timeseries.csv")).unwrap();
-    assert!(multi.lines().count() > 4000);
-    assert!(
-        multi == batch.csv,
-        "lockstep CSV differs from the in-process CSV"
-    );
-    let t = json(&out.join("timing.json"));
-    assert_eq!(t["plant"]["commands"]["lost"], 0);
-    assert_eq!(t["plant"]["winds"]["lost"], 0);
+    let mut default_csv = None;
+    // The default scenario, then one override of a pilot, an aircraft and a wind key: each
+    // must mean the same in both modes, and each must change the run.
+    for (tag, set) in [
+        ("ls", None),
+        ("lsp", Some("pilot.swerve.enabled=false")),
+        ("lsa", Some("aircraft.gear[0].xn_ft=0.8")),
+        ("lsw", Some("wind.crosswind_fps=10")),
+    ] {
+        let mut args = vec!["--mode", "lockstep"];
+        args.extend(set.iter().flat_map(|s| ["--set", *s]));
+        let (out, o) = launch("sgs_1_34_bank_into_swerve", tag, &args);
+        assert_ok(&o);
+        let overrides: Vec<String> = set.iter().map(|s| s.to_string()).collect();
+        let (sc, pilot) = runtime::inproc::load(&scenario, &overrides).unwrap();
+        let batch = runtime::inproc::run(&sc, &pilot).unwrap();
+        let multi = std::fs::read_to_string(out.join("timeseries.csv")).unwrap();
+        assert!(multi.lines().count() > 4000);
+        assert!(
+            multi == batch.csv,
+            "lockstep CSV differs from the in-process CSV with {set:?}"
+        );
+        let t = json(&out.join("timing.json"));
+        assert_eq!(t["plant"]["commands"]["lost"], 0);
+        assert_eq!(t["plant"]["winds"]["lost"], 0);
+        if tag == "lsp" {
+            // The pilot process read the override: no bank into the swerve, off the runway.
+            let s = json(&out.join("summary.json"));
+            assert!(s["peak_bank_deg"].as_f64().unwrap().abs() < 2.0, "{s}");
+            assert_eq!(s["left_runway"], true, "{s}");
+        }
+        match &default_csv {
+            None => default_csv = Some(batch.csv),
+            Some(d) => assert!(*d != batch.csv, "{set:?} changed nothing"),
+        }
+    }
 }
 
 #[test]
-fn swapping_the_pilot_binary_turns_a_divergent_run_into_one_that_stays_on() {
+fn swapping_the_pilot_file_turns_a_divergent_run_into_one_that_stays_on() {
     let set = ["--mode", "lockstep", "--set", "aircraft.gear[0].xn_ft=1.5"];
     let (out, o) = launch(
         "sgs_1_34_doublet",
         "lk",
-        &[&set[..], &["--pilot", "pilot-locked"]].concat(),
+        &[&set[..], &["--set", "pilot=../pilots/locked.toml"]].concat(),
     );
     assert_ok(&o);
     let s = json(&out.join("summary.json"));
@@ -49,7 +72,7 @@ fn swapping_the_pilot_binary_turns_a_divergent_run_into_one_that_stays_on() {
     let (out, o) = launch(
         "sgs_1_34_doublet",
         "cl",
-        &[&set[..], &["--pilot", "pilot-centerline"]].concat(),
+        &[&set[..], &["--set", "pilot=../pilots/centerline.toml"]].concat(),
     );
     assert_ok(&o);
     let s = json(&out.join("summary.json"));
@@ -144,12 +167,12 @@ fn sigint_to_the_launcher_leaves_no_process_and_no_iceoryx2_resources() {
         processes_of(&id)
     );
     assert!(
-        services::list_nodes(&ns).unwrap().is_empty(),
+        bridge::list_nodes(&ns).unwrap().is_empty(),
         "nodes left: {:?}",
-        services::list_nodes(&ns)
+        bridge::list_nodes(&ns)
     );
     // No file in /dev/shm or the iceoryx2 directories names a service of this run.
-    for c in services::Channel::ALL {
+    for c in Channel::ALL {
         for name in [ns.service_name(c), ns.event_name(c)] {
             use bridge::iceoryx2::prelude::*;
             let sn = ServiceName::new(&name).unwrap();

@@ -1,14 +1,16 @@
-//! `pilot-hostile`: a misbehaving pilot for the hostile-input tests. It answers every state,
-//! but on tick % 10 == 3 with a NaN rudder, on tick % 10 == 7 with an infinite aileron, and on
-//! tick % 10 == 5 with deflections far beyond any limit; otherwise with neutral controls.
+//! `pilot-hostile`: a misbehaving pilot for the hostile-input tests. It answers every state it
+//! wakes for, numbering its commands from 0 (`seq`), and command `seq` carries a NaN rudder when
+//! `seq % 10 == 3`, an infinite aileron when `seq % 10 == 7`, deflections far beyond any limit
+//! when `seq % 10 == 5`, and neutral controls otherwise. Whatever the plant receives, a prefix
+//! of that sequence, the test knows how many it must refuse and clamp.
 
 use std::path::PathBuf;
 use std::process::ExitCode;
 use std::time::Duration;
 
 use bridge::messages::PilotCommand;
-use bridge::services::{DeliveryMode, Role};
-use pilot_model::process::{PeerOptions, answer_states};
+use bridge::{DeliveryMode, Role};
+use runtime::answer::{PeerOptions, answer_states};
 
 fn arg(name: &str) -> Option<String> {
     let args: Vec<String> = std::env::args().collect();
@@ -18,7 +20,7 @@ fn arg(name: &str) -> Option<String> {
 }
 
 fn main() -> ExitCode {
-    bridge::services::quiet_transport_logs();
+    bridge::quiet_transport_logs();
     let opts = PeerOptions {
         run_id: arg("--run-id").unwrap_or_default(),
         mode: if arg("--mode").as_deref() == Some("lockstep") {
@@ -39,7 +41,7 @@ fn main() -> ExitCode {
             ..PilotCommand::default()
         };
         seq += 1;
-        match s.tick % 10 {
+        match c.seq % 10 {
             3 => c.rudder_rad = f64::NAN,
             7 => c.aileron_rad = f64::INFINITY,
             5 => {

@@ -1,21 +1,17 @@
-//! One run of a scenario, tick by tick: the code that both the in-process batch mode
-//! and the plant process step, so that the two give the same numbers bit for bit.
-//!
-//! Per tick `k`: [`Runner::state_message`] is what the plant publishes (the state at
-//! `k`, with the controls and wind applied during the previous step); the pilot's command
-//! and the wind sample for `k` are then applied ([`Runner::apply_command`],
-//! [`Runner::apply_wind`]); a CSV row is taken if due; [`Runner::advance`] steps to `k+1`.
+//! One scenario's plant and what the run keeps besides the physics: the ticks of the inputs
+//! being applied, the refused and clamped command counts, the fallback flag and the summary.
+//! [`Sim::state_message`] builds the state of a tick, once; the tick loop ([`crate::tick`])
+//! applies the inputs and calls [`Sim::advance`].
 
 use bridge::messages::{
-    ClampedFields, CommandRejection, ControlLimits, MAX_WHEELS, NO_TICK, PilotCommand, PlantState,
-    WheelState, WindSample, state_flags,
+    MAX_WHEELS, NO_TICK, PilotCommand, PlantState, WheelState, WindSample, state_flags,
 };
 use glam::DVec3;
+use plant::controls::{ClampedFields, ControlLimits, Controls};
+use plant::dynamics::{Plant, PlantError};
 use serde::Serialize;
+use thiserror::Error;
 
-use crate::aero::Controls;
-
-use crate::dynamics::{Plant, PlantError};
 use crate::scenario::Scenario;
 
 /// What a finished (or running) scenario did.
@@ -53,12 +49,46 @@ pub struct Summary {
     pub clamped_commands: u64,
 }
 
-/// Fraction of the rudder limit at which the rudder counts as saturated.
-pub const RUDDER_SATURATION_FRACTION: f64 = 0.98;
+/// Why a pilot command was refused.
+#[derive(Debug, Clone, Copy, PartialEq, Error)]
+pub enum CommandRejection {
+    /// A control field is NaN or infinite.
+    #[error("pilot command field `{field}` is not finite ({value})")]
+    NonFinite {
+        /// Name of the offending field.
+        field: &'static str,
+        /// The offending value.
+        value: f64,
+    },
+}
+
+/// The controls a wire command carries.
+pub fn command_controls(c: &PilotCommand) -> Controls {
+    Controls {
+        rudder_rad: c.rudder_rad,
+        aileron_rad: c.aileron_rad,
+        elevator_rad: c.elevator_rad,
+        nose_steer_rad: c.nose_steer_rad,
+        brake: c.brake,
+    }
+}
+
+/// Refuses a command with a non-finite control; otherwise its controls clamped to `limits`
+/// and which fields the clamp moved.
+pub fn check_command(
+    c: &PilotCommand,
+    limits: &ControlLimits,
+) -> Result<(Controls, ClampedFields), CommandRejection> {
+    let controls = command_controls(c);
+    match controls.first_non_finite() {
+        Some((field, value)) => Err(CommandRejection::NonFinite { field, value }),
+        None => Ok(limits.clamp(&controls)),
+    }
+}
 
 /// A scenario being run.
 #[derive(Debug, Clone)]
-pub struct Runner {
+pub struct Sim {
     /// The plant.
     pub plant: Plant,
     name: String,
@@ -75,25 +105,18 @@ pub struct Runner {
     summary: Summary,
 }
 
-impl Runner {
+impl Sim {
     /// Sets up the plant of a scenario at its initial condition.
     pub fn new(sc: &Scenario) -> Result<Self, PlantError> {
         let plant = Plant::new(&sc.aircraft, &sc.initial)?;
-        let l = &sc.aircraft.limits;
-        let steer = sc.aircraft.nose_steer_max_rad();
-        Ok(Runner {
+        Ok(Sim {
             plant,
             name: sc.name.clone(),
             dt_s: sc.dt_s,
             steps: sc.steps(),
             every: sc.output_every_steps,
             half_width_ft: 0.5 * sc.runway_width_ft,
-            limits: ControlLimits {
-                rudder_max_rad: l.rudder_max_rad,
-                aileron_max_rad: l.aileron_max_rad,
-                elevator_max_rad: l.elevator_max_rad,
-                nose_steer_max_rad: steer,
-            },
+            limits: sc.aircraft.limits,
             command_tick: NO_TICK,
             wind_tick: NO_TICK,
             fallback: false,
@@ -164,53 +187,49 @@ impl Runner {
         self.fallback = active;
     }
 
-    /// Validates and applies a pilot command: a non-finite one is refused, counted and
-    /// the previous controls held; out-of-range values are clamped and counted.
-    pub fn apply_command(&mut self, cmd: &PilotCommand) -> Result<ClampedFields, CommandRejection> {
-        match cmd.validate(&self.limits) {
-            Ok(v) => {
-                let c = v.command;
-                self.plant.set_controls(Controls {
-                    rudder_rad: c.rudder_rad,
-                    aileron_rad: c.aileron_rad,
-                    elevator_rad: c.elevator_rad,
-                    nose_steer_rad: c.nose_steer_rad,
-                    brake: c.brake,
-                });
-                if !v.clamped.is_empty() {
-                    self.clamped += 1;
-                }
-                self.command_tick = c.tick;
-                Ok(v.clamped)
-            }
-            Err(e) => {
-                self.rejected += 1;
-                Err(e)
-            }
+    /// Checks a pilot command ([`check_command`]) and counts a refusal or a clamp.
+    pub fn check_command(
+        &mut self,
+        c: &PilotCommand,
+    ) -> Result<(Controls, ClampedFields), CommandRejection> {
+        let r = check_command(c, &self.limits);
+        match &r {
+            Ok((_, clamped)) if !clamped.is_empty() => self.clamped += 1,
+            Ok(_) => {}
+            Err(_) => self.rejected += 1,
         }
+        r
     }
 
-    /// Applies fallback controls directly (no pilot command behind them).
+    /// Applies checked controls from the command that answered `tick`.
+    pub fn apply_controls(&mut self, c: Controls, tick: u64) {
+        self.plant.set_controls(c);
+        self.command_tick = tick;
+    }
+
+    /// Applies fallback controls (no pilot command behind them).
     pub fn apply_fallback_controls(&mut self, c: Controls) {
         self.plant.set_controls(c);
     }
 
-    /// Applies a wind sample.
-    pub fn apply_wind(&mut self, w: &WindSample) {
-        if w.wind_x_fps.is_finite() && w.wind_y_fps.is_finite() && w.wind_z_fps.is_finite() {
-            self.plant
-                .set_wind(DVec3::new(w.wind_x_fps, w.wind_y_fps, w.wind_z_fps));
+    /// Applies a wind sample; a non-finite one is refused (returns false) and the last wind held.
+    pub fn apply_wind(&mut self, w: &WindSample) -> bool {
+        let v = DVec3::new(w.wind_x_fps, w.wind_y_fps, w.wind_z_fps);
+        if v.is_finite() {
+            self.plant.set_wind(v);
             self.wind_tick = w.tick;
         }
+        v.is_finite()
     }
 
     fn rudder_saturated(&self) -> bool {
-        self.limits.rudder_max_rad > 0.0
-            && self.plant.controls().rudder_rad.abs()
-                >= RUDDER_SATURATION_FRACTION * self.limits.rudder_max_rad
+        self.limits
+            .rudder_saturated(self.plant.controls().rudder_rad)
     }
 
-    /// The state message of the current tick.
+    /// The state message of the current tick: the state at the tick with the inputs acting
+    /// on it (those applied for the step that led here). One derivative evaluation (the wheel
+    /// forces); the tick loop builds it once per tick.
     pub fn state_message(&self) -> PlantState {
         let p = &self.plant;
         let s = &p.state;

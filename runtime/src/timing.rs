@@ -1,9 +1,12 @@
-//! Latency histograms and sequence-number loss accounting.
+//! Timing reports: latency histograms (percentiles), sequence-number loss accounting, process
+//! CPU and memory, and the report structs each process writes (`timing_<role>.json`).
 
 use core::time::Duration;
 
 use hdrhistogram::Histogram;
 use serde::{Deserialize, Serialize};
+
+use crate::faults::FaultLog;
 
 /// Largest latency [`LatencyStats`] resolves; larger values are recorded as this, ns (60 s).
 pub const LATENCY_MAX_NS: u64 = 60_000_000_000;
@@ -40,6 +43,77 @@ pub struct LatencySummary {
     pub max_us: f64,
     /// Exact mean, µs.
     pub mean_us: f64,
+}
+
+impl core::fmt::Display for LatencySummary {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        write!(
+            f,
+            "p50 {:.1} / p99 {:.1} / p99.9 {:.1} / max {:.1} us",
+            self.p50_us, self.p99_us, self.p999_us, self.max_us
+        )
+    }
+}
+
+/// The phases of one tick, in order (see `docs/architecture.md`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Phase {
+    /// Build the state message once and hand it to the peers.
+    Publish,
+    /// Collect the peers' answers (waiting for them in lockstep), check and apply them.
+    Receive,
+    /// Hand the state to the recorder when a row is due.
+    Record,
+    /// One RK4 step and the summary's bookkeeping.
+    Step,
+}
+
+/// Per-phase cost histograms of the tick loop.
+#[derive(Debug, Clone, Default)]
+pub struct PhaseStats {
+    /// [`Phase::Publish`].
+    pub publish: LatencyStats,
+    /// [`Phase::Receive`].
+    pub receive: LatencyStats,
+    /// [`Phase::Record`].
+    pub record: LatencyStats,
+    /// [`Phase::Step`].
+    pub step: LatencyStats,
+}
+
+impl PhaseStats {
+    /// Records `ns` for `phase`.
+    pub fn record_ns(&mut self, phase: Phase, ns: u64) {
+        match phase {
+            Phase::Publish => self.publish.record_ns(ns),
+            Phase::Receive => self.receive.record_ns(ns),
+            Phase::Record => self.record.record_ns(ns),
+            Phase::Step => self.step.record_ns(ns),
+        }
+    }
+
+    /// The percentiles of every phase.
+    pub fn summary(&self) -> PhaseSummary {
+        PhaseSummary {
+            publish: self.publish.summary(),
+            receive: self.receive.summary(),
+            record: self.record.summary(),
+            step: self.step.summary(),
+        }
+    }
+}
+
+/// Percentiles of each phase of the tick, us.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+pub struct PhaseSummary {
+    /// Build and publish the state.
+    pub publish: LatencySummary,
+    /// Collect, check and apply the answers (in lockstep: including the wait for them).
+    pub receive: LatencySummary,
+    /// Hand a due row to the recorder.
+    pub record: LatencySummary,
+    /// Step the plant.
+    pub step: LatencySummary,
 }
 
 impl LatencyStats {
@@ -436,8 +510,10 @@ pub struct PlantTiming {
     pub ticks: u64,
     /// How late each tick woke against its absolute deadline, us (real-time mode).
     pub tick_lateness_us: LatencySummary,
-    /// Time to apply inputs, build and publish the state and step the plant, us.
+    /// Per-tick cost from building the state to the end of the step (all phases), us.
     pub step_compute_us: LatencySummary,
+    /// The same cost by phase.
+    pub phases_us: PhaseSummary,
     /// State published -> the pilot's answering command sent, us.
     pub loop_latency_us: LatencySummary,
     /// State published -> the gust's answering wind sample sent, us.
@@ -466,8 +542,8 @@ pub struct PlantTiming {
     pub clamped_commands: u64,
     /// Ticks stepped on fallback controls (no fresh command).
     pub fallback_ticks: u64,
-    /// What the plant noticed and did, in order.
-    pub events: Vec<FaultEvent>,
+    /// What the plant noticed and did, per kind: counts, first and last tick, first details.
+    pub faults: FaultLog,
     /// Time spent in the tick loop (after the peers connected), s.
     pub loop_s: f64,
     /// Wall time, s.
@@ -476,22 +552,6 @@ pub struct PlantTiming {
     pub cpu_share: f64,
     /// Peak resident memory, KiB.
     pub max_rss_kib: u64,
-}
-
-/// A fault the plant noticed and what it did about it.
-#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
-pub struct FaultEvent {
-    /// Plant tick at which it was noticed.
-    pub tick: u64,
-    /// Simulated time, s.
-    pub time_s: f64,
-    /// Wall time since the tick loop started, ms.
-    pub wall_ms: f64,
-    /// `pilot_stale`, `pilot_dead`, `pilot_recovered`, `pilot_handover`, `gust_stale`,
-    /// `gust_recovered`, `command_rejected`.
-    pub kind: String,
-    /// Details (process id, last tick heard, action taken).
-    pub detail: String,
 }
 
 impl SeqReport {

@@ -1,8 +1,10 @@
 //! Property-based fuzzing of command validation: any bit pattern in any control field is
 //! either refused (non-finite, the field named) or clamped inside the limits.
 
-use bridge::messages::{CommandRejection, ControlLimits, PilotCommand};
+use bridge::messages::PilotCommand;
+use plant::controls::ControlLimits;
 use proptest::prelude::*;
+use runtime::sim::{CommandRejection, check_command};
 
 const LIMITS: ControlLimits = ControlLimits {
     rudder_max_rad: 0.5,
@@ -35,14 +37,14 @@ proptest! {
     fn commands_are_refused_or_clamped(r in any_bits(), a in any_bits(), e in any_bits(), n in any_bits(), b in any_bits()) {
         let cmd = PilotCommand { rudder_rad: r, aileron_rad: a, elevator_rad: e, nose_steer_rad: n, brake: b, ..PilotCommand::default() };
         let fields = [r, a, e, n, b];
-        match cmd.validate(&LIMITS) {
-            Ok(v) => {
+        match check_command(&cmd, &LIMITS) {
+            Ok((c, clamped)) => {
                 prop_assert!(fields.iter().all(|x| x.is_finite()));
-                let c = v.command;
                 prop_assert!(c.rudder_rad.abs() <= 0.5 && c.aileron_rad.abs() <= 0.35);
                 prop_assert!(c.elevator_rad.abs() <= 0.5 && c.nose_steer_rad.abs() <= 1.2);
                 prop_assert!((0.0..=1.0).contains(&c.brake));
-                prop_assert_eq!(v.clamped.is_empty(), c == cmd);
+                let unchanged = (c.rudder_rad, c.aileron_rad, c.elevator_rad, c.nose_steer_rad, c.brake) == (r, a, e, n, b);
+                prop_assert_eq!(clamped.is_empty(), unchanged);
             }
             Err(CommandRejection::NonFinite { field, value }) => {
                 prop_assert!(!value.is_finite());

@@ -1,5 +1,6 @@
-//! The loop shared by the pilot and gust processes: sleep in a `WaitSet` on the plant's
-//! state listener, answer the newest state, notice a silent plant.
+//! The loop of a peer process (pilot, gust, or any answering client written in Rust): sleep
+//! in a `WaitSet` on the plant's state listener, answer the newest state, notice a silent or
+//! dead plant, and report its own timing.
 
 use std::path::{Path, PathBuf};
 use std::time::Duration;
@@ -8,10 +9,9 @@ use bridge::clock::now_ns;
 use bridge::iceoryx2::prelude::*;
 use bridge::iceoryx2::waitset::WaitSetRunResult;
 use bridge::messages::{PlantState, state_flags};
-use bridge::services::{
-    self, BridgeError, DeliveryMode, Receiver, Role, RunNamespace, Sender, WireMessage,
-};
-use bridge::stats::{LatencyStats, PeerTiming, process_usage};
+use bridge::{BridgeError, DeliveryMode, Receiver, Role, RunNamespace, Sender, WireMessage};
+
+use crate::timing::{LatencyStats, PeerTiming, process_usage};
 
 /// Why a peer process stopped with an error.
 #[derive(Debug, thiserror::Error)]
@@ -21,7 +21,7 @@ pub enum PeerError {
     Bridge(#[from] BridgeError),
     /// The run id is not valid.
     #[error(transparent)]
-    Namespace(#[from] services::NamespaceError),
+    Namespace(#[from] bridge::NamespaceError),
     /// The plant published nothing within the timeout.
     #[error(
         "no plant state for {timeout_ms} ms after tick {last_tick:?}: the plant is dead or stalled"
@@ -78,7 +78,7 @@ where
     let start_ns = now_ns();
     let (cpu0, _) = process_usage();
     let ns = RunNamespace::new(&opts.run_id)?;
-    let node = services::create_node(&ns, role)?;
+    let node = bridge::create_node(&ns, role)?;
     let states: Receiver<PlantState> = Receiver::open(&node, &ns)?;
     let sender: Sender<T> = Sender::open(&node, &ns, opts.mode)?;
     let waitset = WaitSetBuilder::new()
@@ -136,7 +136,7 @@ where
                 tracing::info!("{}: stopped by signal", opts.binary);
                 outcome = Some(Ok(()));
             }
-            Ok(WaitSetRunResult::Interrupt) if services::termination_requested(&node) => {
+            Ok(WaitSetRunResult::Interrupt) if bridge::termination_requested(&node) => {
                 tracing::info!("{}: stopped by signal", opts.binary);
                 outcome = Some(Ok(()));
             }

@@ -5,10 +5,10 @@ use std::path::{Path, PathBuf};
 
 use serde::Deserialize;
 
-use crate::aircraft::Aircraft;
-use crate::config::{self, ConfigError, Kind, Schema, num, req};
-use crate::dynamics::Initial;
-use crate::wind::WindProfile;
+use plant::aircraft::Aircraft;
+use plant::config::{self, ConfigError, Kind, Schema, num, req};
+use plant::dynamics::Initial;
+use plant::wind::WindProfile;
 
 /// Initial condition as written (degrees).
 #[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
@@ -32,7 +32,7 @@ pub struct InitialFile {
 #[derive(Debug, Clone, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ProcessTable {
-    /// The pilot-model binary (e.g. `pilot-centerline`).
+    /// The pilot-model program (`pilot`, or any program that speaks the wire contract).
     pub pilot: String,
     /// The crosswind-gust binary.
     pub gust: String,

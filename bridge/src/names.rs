@@ -1,0 +1,220 @@
+//! Names of a run: the validated run id, its channels and process roles, and the iceoryx2
+//! service, event and node names built from them.
+
+use iceoryx2::prelude::ZeroCopySend;
+use thiserror::Error;
+
+use crate::messages::{PilotCommand, PlantState, WindSample};
+
+/// First component of every service name and node name of this project.
+pub const PROJECT_PREFIX: &str = "rollout";
+/// Maximum length of a run id.
+pub const RUN_ID_MAX_LEN: usize = 32;
+
+/// One of the three data channels of a run.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Channel {
+    /// [`PlantState`] from the plant, once per tick.
+    State,
+    /// [`PilotCommand`] from the pilot, answering a state tick.
+    Command,
+    /// [`WindSample`] from the gust process, answering a state tick.
+    Wind,
+}
+
+impl Channel {
+    /// Every channel.
+    pub const ALL: [Channel; 3] = [Channel::State, Channel::Command, Channel::Wind];
+
+    /// Name suffix after `rollout/<run_id>/`.
+    pub const fn path(self) -> &'static str {
+        match self {
+            Channel::State => "plant/state",
+            Channel::Command => "pilot/command",
+            Channel::Wind => "gust/wind",
+        }
+    }
+
+    /// iceoryx2 type name of the channel's payload.
+    pub fn type_name(self) -> &'static str {
+        // SAFETY: `type_name` only returns the static string set by `#[type_name]`.
+        unsafe {
+            match self {
+                Channel::State => <PlantState as ZeroCopySend>::type_name(),
+                Channel::Command => <PilotCommand as ZeroCopySend>::type_name(),
+                Channel::Wind => <WindSample as ZeroCopySend>::type_name(),
+            }
+        }
+    }
+}
+
+/// Process role; fixes the node name `rollout-<run_id>-<role>`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Role {
+    /// The physics plant (publishes state).
+    Plant,
+    /// The pilot model (publishes commands).
+    Pilot,
+    /// The gust/wind generator (publishes wind).
+    Gust,
+    /// An observer such as the CLI recorder (reads only).
+    Monitor,
+}
+
+impl Role {
+    /// Lower-case role name used in node names.
+    pub const fn as_str(self) -> &'static str {
+        match self {
+            Role::Plant => "plant",
+            Role::Pilot => "pilot",
+            Role::Gust => "gust",
+            Role::Monitor => "monitor",
+        }
+    }
+}
+
+/// Invalid run id.
+#[derive(Debug, Clone, PartialEq, Eq, Error)]
+pub enum NamespaceError {
+    /// The run id is empty.
+    #[error("run id is empty; expected 1..=32 characters from [A-Za-z0-9_-]")]
+    Empty,
+    /// The run id is longer than [`RUN_ID_MAX_LEN`].
+    #[error("run id {run_id:?} has {len} characters; at most 32 are allowed")]
+    TooLong {
+        /// The rejected run id.
+        run_id: String,
+        /// Its length in characters.
+        len: usize,
+    },
+    /// The run id contains a character outside `[A-Za-z0-9_-]`.
+    #[error("run id {run_id:?} contains {ch:?} at index {index}; only [A-Za-z0-9_-] is allowed")]
+    InvalidChar {
+        /// The rejected run id.
+        run_id: String,
+        /// The first offending character.
+        ch: char,
+        /// Its character index.
+        index: usize,
+    },
+}
+
+/// A validated run id: 1..=32 characters from `[A-Za-z0-9_-]`.
+///
+/// A run's three data channels are publish-subscribe services `rollout/<run_id>/plant/state`,
+/// `rollout/<run_id>/pilot/command` and `rollout/<run_id>/gust/wind`; each is paired with an
+/// event service of the same name plus `/event` that wakes readers. Node names are
+/// `rollout-<run_id>-<role>`.
+#[derive(Debug, Clone, PartialEq, Eq, Hash)]
+pub struct RunNamespace {
+    run_id: String,
+}
+
+impl RunNamespace {
+    /// Validates `run_id`.
+    pub fn new(run_id: &str) -> Result<Self, NamespaceError> {
+        let len = run_id.chars().count();
+        if len == 0 {
+            return Err(NamespaceError::Empty);
+        }
+        if let Some((index, ch)) = run_id
+            .chars()
+            .enumerate()
+            .find(|(_, c)| !(c.is_ascii_alphanumeric() || *c == '_' || *c == '-'))
+        {
+            return Err(NamespaceError::InvalidChar {
+                run_id: run_id.to_string(),
+                ch,
+                index,
+            });
+        }
+        if len > RUN_ID_MAX_LEN {
+            return Err(NamespaceError::TooLong {
+                run_id: run_id.to_string(),
+                len,
+            });
+        }
+        Ok(Self {
+            run_id: run_id.to_string(),
+        })
+    }
+
+    /// The run id.
+    pub fn run_id(&self) -> &str {
+        &self.run_id
+    }
+
+    /// Data service name, `rollout/<run_id>/<channel path>`.
+    pub fn service_name(&self, channel: Channel) -> String {
+        format!("{PROJECT_PREFIX}/{}/{}", self.run_id, channel.path())
+    }
+
+    /// Paired event service name, `rollout/<run_id>/<channel path>/event`.
+    pub fn event_name(&self, channel: Channel) -> String {
+        format!("{}/event", self.service_name(channel))
+    }
+
+    /// Node name, `rollout-<run_id>-<role>`.
+    pub fn node_name(&self, role: Role) -> String {
+        format!("{PROJECT_PREFIX}-{}-{}", self.run_id, role.as_str())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn valid_run_ids_produce_names() {
+        let ns = RunNamespace::new("run_01-A").unwrap();
+        assert_eq!(ns.run_id(), "run_01-A");
+        assert_eq!(
+            ns.service_name(Channel::State),
+            "rollout/run_01-A/plant/state"
+        );
+        assert_eq!(
+            ns.event_name(Channel::State),
+            "rollout/run_01-A/plant/state/event"
+        );
+        assert_eq!(
+            ns.service_name(Channel::Command),
+            "rollout/run_01-A/pilot/command"
+        );
+        assert_eq!(
+            ns.event_name(Channel::Wind),
+            "rollout/run_01-A/gust/wind/event"
+        );
+        assert_eq!(ns.node_name(Role::Plant), "rollout-run_01-A-plant");
+        assert!(RunNamespace::new(&"x".repeat(32)).is_ok());
+    }
+
+    #[test]
+    fn invalid_run_ids_are_refused_clearly() {
+        assert_eq!(RunNamespace::new(""), Err(NamespaceError::Empty));
+        let long = "a".repeat(33);
+        assert_eq!(
+            RunNamespace::new(&long),
+            Err(NamespaceError::TooLong {
+                run_id: long.clone(),
+                len: 33
+            })
+        );
+        for (id, ch, index) in [
+            ("a/b", '/', 1),
+            ("run 1", ' ', 3),
+            ("é", 'é', 0),
+            ("a.b", '.', 1),
+        ] {
+            let err = RunNamespace::new(id).unwrap_err();
+            assert_eq!(
+                err,
+                NamespaceError::InvalidChar {
+                    run_id: id.to_string(),
+                    ch,
+                    index
+                }
+            );
+            assert!(err.to_string().contains("[A-Za-z0-9_-]"), "{err}");
+        }
+    }
+}

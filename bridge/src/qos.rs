@@ -1,0 +1,165 @@
+//! Quality of service of every channel, the event ids of its event service, and how a sender
+//! behaves when a subscriber's buffer is full.
+
+use core::time::Duration;
+
+use iceoryx2::prelude::BackpressureStrategy;
+
+use crate::names::Channel;
+
+/// Samples a publisher may hold loaned (unsent) at once.
+pub const PUBLISHER_MAX_LOANED_SAMPLES: usize = 2;
+/// How long a [`DeliveryMode::Lockstep`] send waits for a full subscriber buffer to drain.
+pub const LOCKSTEP_DELIVERY_TIMEOUT: Duration = Duration::from_secs(10);
+/// Largest event id accepted by the paired event services.
+pub const EVENT_ID_MAX_VALUE: usize = 15;
+/// Event id a sender emits after each sample ("new data").
+pub const SAMPLE_EVENT_ID: usize = 1;
+/// Event id iceoryx2 emits when a peer's notifier is dropped (clean shutdown).
+pub const NOTIFIER_DROPPED_EVENT_ID: usize = 2;
+/// Event id iceoryx2 emits when a peer's notifier is found dead during dead-node cleanup.
+pub const NOTIFIER_DEAD_EVENT_ID: usize = 3;
+
+/// QoS of one channel: its publish-subscribe service and its paired event service.
+///
+/// All QoS lives in these consts ([`STATE_QOS`], [`COMMAND_QOS`], [`WIND_QOS`]), applied by every
+/// helper on create and required (as minimums) on open, so the first process to arrive fixes
+/// them and a peer with different settings is refused.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct ChannelQos {
+    /// Maximum publishers on the data service.
+    pub max_publishers: usize,
+    /// Maximum subscribers on the data service.
+    pub max_subscribers: usize,
+    /// Maximum nodes that may open the data service.
+    pub max_nodes: usize,
+    /// Samples each subscriber buffers before the publisher's [`DeliveryMode`] applies.
+    pub subscriber_max_buffer_size: usize,
+    /// Samples a subscriber may hold (received, not yet dropped) at once.
+    pub subscriber_max_borrowed_samples: usize,
+    /// Last samples a newly connected subscriber receives on connection.
+    pub history_size: usize,
+    /// iceoryx2 safe overflow (always `false`, see [`DeliveryMode`]).
+    pub enable_safe_overflow: bool,
+    /// Maximum listeners on the event service.
+    pub event_max_listeners: usize,
+    /// Maximum notifiers on the event service.
+    pub event_max_notifiers: usize,
+    /// Maximum nodes that may open the event service.
+    pub event_max_nodes: usize,
+}
+
+/// QoS of `plant/state`: one plant; pilot, gust and monitors read. History 1 lets a late
+/// reader get the current state.
+pub const STATE_QOS: ChannelQos = ChannelQos {
+    max_publishers: 1,
+    max_subscribers: 8,
+    max_nodes: 16,
+    subscriber_max_buffer_size: 512,
+    subscriber_max_borrowed_samples: 2,
+    history_size: 1,
+    enable_safe_overflow: false,
+    event_max_listeners: 8,
+    event_max_notifiers: 1,
+    event_max_nodes: 16,
+};
+
+/// QoS of `pilot/command`: up to two command sources; the plant and monitors read. No
+/// history: a stale command is never replayed.
+pub const COMMAND_QOS: ChannelQos = ChannelQos {
+    max_publishers: 2,
+    max_subscribers: 4,
+    max_nodes: 16,
+    subscriber_max_buffer_size: 512,
+    subscriber_max_borrowed_samples: 2,
+    history_size: 0,
+    enable_safe_overflow: false,
+    event_max_listeners: 4,
+    event_max_notifiers: 2,
+    event_max_nodes: 16,
+};
+
+/// QoS of `gust/wind`: one gust process; the plant and monitors read. No history.
+pub const WIND_QOS: ChannelQos = ChannelQos {
+    max_publishers: 1,
+    max_subscribers: 4,
+    max_nodes: 16,
+    subscriber_max_buffer_size: 512,
+    subscriber_max_borrowed_samples: 2,
+    history_size: 0,
+    enable_safe_overflow: false,
+    event_max_listeners: 4,
+    event_max_notifiers: 1,
+    event_max_nodes: 16,
+};
+
+impl Channel {
+    /// The channel's QoS.
+    pub const fn qos(self) -> &'static ChannelQos {
+        match self {
+            Channel::State => &STATE_QOS,
+            Channel::Command => &COMMAND_QOS,
+            Channel::Wind => &WIND_QOS,
+        }
+    }
+}
+
+/// How a sender behaves when a subscriber's buffer is full.
+///
+/// Safe overflow is **disabled** on every service. In iceoryx2 0.10 the per-publisher
+/// [`BackpressureStrategy`] only takes effect when the service does not overflow; with safe
+/// overflow on, a full subscriber buffer always silently drops its oldest sample, and the
+/// choice would be service-wide. With it off, each sending process picks a [`DeliveryMode`]:
+/// * [`DeliveryMode::RealTime`] — `DiscardData`: a sample for a subscriber whose buffer is full is
+///   dropped for that subscriber only; the sender never blocks (the plant's real-time loop).
+/// * [`DeliveryMode::Lockstep`] — `RetryUntilDelivered`: the sender waits until the reader frees
+///   a slot, for at most [`LOCKSTEP_DELIVERY_TIMEOUT`], then fails with
+///   [`SenderError::DeliveryTimeout`](crate::SenderError::DeliveryTimeout) instead of hanging on
+///   a stuck peer.
+///
+/// A full buffer therefore keeps the *oldest* unread samples; readers should drain their buffer
+/// every cycle (see [`Receiver::recv_latest`](crate::Receiver::recv_latest)). Buffers hold 512
+/// samples, i.e. 512 ms at 1 kHz.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum DeliveryMode {
+    /// Wait until the subscriber frees a slot (up to [`LOCKSTEP_DELIVERY_TIMEOUT`]).
+    Lockstep,
+    /// Drop the sample for that subscriber; never block.
+    RealTime,
+}
+
+impl DeliveryMode {
+    /// The iceoryx2 strategy implementing this mode.
+    pub const fn backpressure_strategy(self) -> BackpressureStrategy {
+        match self {
+            DeliveryMode::Lockstep => BackpressureStrategy::RetryUntilDelivered,
+            DeliveryMode::RealTime => BackpressureStrategy::DiscardData,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn qos_is_consistent() {
+        for c in Channel::ALL {
+            let q = c.qos();
+            assert!(
+                !q.enable_safe_overflow,
+                "{c:?}: per-process backpressure needs no overflow"
+            );
+            assert!(q.subscriber_max_buffer_size >= q.history_size);
+            assert!(
+                q.subscriber_max_buffer_size >= 256,
+                "{c:?}: a few hundred ms at 1 kHz"
+            );
+        }
+        assert_eq!(Channel::State.type_name(), "rollout::PlantState::v1");
+        assert_eq!(
+            DeliveryMode::RealTime.backpressure_strategy(),
+            BackpressureStrategy::DiscardData
+        );
+    }
+}

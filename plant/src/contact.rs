@@ -1,0 +1,306 @@
+//! One contact-point model per gear unit, as JSBSim's `FGLGear`: each wheel or skid turns
+//! the airframe's motion into its own body-axis force and moment about the c.g., and
+//! [`crate::dynamics::Plant::derivative`] sums them, as `FGGroundReactions` does.
+//!
+//! Axes as in [`crate::dynamics`]: runway frame z down (ground at z = 0), body axes at the
+//! c.g.
+//!
+//! The per-wheel functions are `#[inline]`: this module is its own codegen unit, and
+//! without it the calls cost 5-10 % of a plant step against the former inline loop.
+
+use glam::{DMat3, DVec3};
+
+use crate::aircraft::{Caster, Gear, Mount};
+use crate::dynamics::{State, WheelOutput, wrap_pi};
+use crate::tire::{TireForce, TireModel, V_REG_FPS};
+
+/// One gear unit's fixed data, in body axes.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct GearData {
+    /// Contact point with the strut extended, body axes from the c.g., ft.
+    pub(crate) pos: DVec3,
+    /// Tire (or skid friction) parameters.
+    pub(crate) tire: TireModel,
+    /// How the unit is held in yaw.
+    pub(crate) mount: Mount,
+    /// Strut spring rate, lbf/ft.
+    pub(crate) k: f64,
+    /// Strut damping, lbf s/ft.
+    pub(crate) c: f64,
+    /// Extra friction ratio at full brake.
+    pub(crate) brake_mu_max: f64,
+}
+
+/// What every gear unit sees at one derivative evaluation: the airframe's motion and the
+/// wheel commands.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct ContactInputs<'a> {
+    /// The airframe state: c.g. height, velocities and each caster's angle and rate.
+    pub(crate) x: &'a State,
+    /// Body to runway rotation.
+    pub(crate) m: DMat3,
+    /// Runway to body rotation (the transpose of `m`).
+    pub(crate) mt: DMat3,
+    /// Bank seen by the tires' camber thrust, rad (0 when no tire has camber thrust).
+    pub(crate) bank_rad: f64,
+    /// Steering command of steerable wheels, rad.
+    pub(crate) nose_steer_rad: f64,
+    /// Brake, 0..1.
+    pub(crate) brake: f64,
+}
+
+/// A castering wheel's integrated angle and rate.
+#[derive(Debug, Clone, Copy)]
+struct CasterState {
+    /// Castering angle relative to the body, rad, positive nose-right.
+    angle_rad: f64,
+    /// Its rate, rad/s.
+    rate_rps: f64,
+}
+
+/// Time derivative of a [`CasterState`].
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct CasterDerivative {
+    /// Derivative of the angle, rad/s (zero while held at a stop).
+    pub(crate) angle_rps: f64,
+    /// Derivative of the rate, rad/s^2.
+    pub(crate) rate_rps2: f64,
+}
+
+/// Force and moment one gear unit puts on the airframe.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Load {
+    /// Force, body axes, lbf.
+    pub(crate) force_lbf: DVec3,
+    /// Moment about the c.g., body axes, ft lbf.
+    pub(crate) moment_ft_lbf: DVec3,
+}
+
+/// Everything one gear unit contributes to one derivative evaluation.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Contact {
+    /// The load on the airframe; `None` off the ground, so that nothing is added.
+    pub(crate) load: Option<Load>,
+    /// The caster's derivative; castering wheels only.
+    pub(crate) caster: Option<CasterDerivative>,
+    /// What the wheel is doing, for reports.
+    pub(crate) wheel: WheelOutput,
+}
+
+impl Contact {
+    /// A unit off the ground: no load, only its steering angle to report.
+    #[inline]
+    fn airborne(steer_rad: f64, caster: Option<CasterDerivative>) -> Self {
+        Contact {
+            load: None,
+            caster,
+            wheel: WheelOutput {
+                steer_rad,
+                ..WheelOutput::default()
+            },
+        }
+    }
+}
+
+/// Horizontal force of the ground on the wheel, runway frame, with its tire-axis parts.
+struct GroundForce {
+    /// Runway-frame force, lbf (z = 0).
+    runway_lbf: DVec3,
+    /// The same in the wheel's axes, with slip and aligning moment.
+    tire: TireForce,
+}
+
+impl GearData {
+    /// The unit's data from its checked description.
+    pub(crate) fn new(g: &Gear) -> Self {
+        GearData {
+            pos: DVec3::new(g.xn_ft, g.yn_ft, g.zn_ft),
+            tire: TireModel {
+                y_alpha_per_rad: g.y_alpha_per_rad,
+                alpha_max_rad: g.alpha_max_rad,
+                mu: g.mu,
+                n_alpha_ft_per_rad: g.n_alpha_ft_per_rad,
+                y_gamma_per_rad: g.y_gamma_per_rad,
+            },
+            mount: g.mount,
+            k: g.strut_stiffness_lbf_per_ft,
+            c: g.strut_damping_lbf_s_per_ft,
+            brake_mu_max: g.brake_mu_max,
+        }
+    }
+
+    /// The unit's contribution at `inp`; `unit` is its slot in the state's caster arrays.
+    #[inline]
+    pub(crate) fn contact(&self, inp: &ContactInputs, unit: usize) -> Contact {
+        let pen = self.penetration(inp);
+        let castering = matches!(self.mount, Mount::Castering(_));
+        if pen <= 0.0 && !castering {
+            // Nothing else to evaluate: only a castering wheel moves while off the ground.
+            return Contact::airborne(self.commanded_steer(inp), None);
+        }
+        let vp_body = inp.x.vel_fps + inp.x.omega_rps.cross(self.pos);
+        let (steer, caster_d) = self.steer(inp, unit, vp_body);
+        if pen <= 0.0 {
+            return Contact::airborne(steer, caster_d);
+        }
+        let vp = inp.m * vp_body;
+        let fz = self.strut_load(pen, vp.z);
+        let ground = self.ground_force(inp, steer, fz, vp);
+        let load = self.airframe_load(inp, pen, fz, &ground);
+        Contact {
+            load: Some(load),
+            caster: caster_d,
+            wheel: WheelOutput {
+                fz_lbf: fz,
+                fy_lbf: ground.tire.fy_lbf,
+                fx_lbf: ground.tire.fx_lbf,
+                slip_rad: ground.tire.slip_rad,
+                steer_rad: steer,
+            },
+        }
+    }
+
+    /// How far the extended contact point is below the runway, ft (> 0 in contact).
+    #[inline]
+    fn penetration(&self, inp: &ContactInputs) -> f64 {
+        inp.x.pos_ft.z + inp.m.row(2).dot(self.pos)
+    }
+
+    /// The wheel's angle to the body and, castering, that angle's derivative; the caster
+    /// state is read only here, so that other units skip the loads.
+    #[inline]
+    fn steer(
+        &self,
+        inp: &ContactInputs,
+        unit: usize,
+        vp_body: DVec3,
+    ) -> (f64, Option<CasterDerivative>) {
+        match self.mount {
+            Mount::Castering(cs) => {
+                let x = CasterState {
+                    angle_rad: inp.x.caster_rad[unit],
+                    rate_rps: inp.x.caster_rate_rps[unit],
+                };
+                (x.angle_rad, Some(caster_derivative(&cs, x, vp_body)))
+            }
+            _ => (self.commanded_steer(inp), None),
+        }
+    }
+
+    /// Steering angle of a non-castering unit: the command if it steers, else straight.
+    #[inline]
+    fn commanded_steer(&self, inp: &ContactInputs) -> f64 {
+        if matches!(self.mount, Mount::Steerable { .. }) {
+            inp.nose_steer_rad
+        } else {
+            0.0
+        }
+    }
+
+    /// Vertical load of the strut, spring plus damper, lbf; the ground only pushes.
+    #[inline]
+    fn strut_load(&self, pen: f64, sink_fps: f64) -> f64 {
+        (self.k * pen + self.c * sink_fps).max(0.0)
+    }
+
+    /// The ground's horizontal force: the tire model for a rolling wheel, Coulomb friction
+    /// for a skid or a wheel whose heading is (nearly) vertical.
+    #[inline]
+    fn ground_force(&self, inp: &ContactInputs, steer: f64, fz: f64, vp: DVec3) -> GroundForce {
+        let heading = wheel_heading(&inp.m, steer);
+        let fwd_len = heading.truncate().length();
+        if matches!(self.mount, Mount::Skid) || fwd_len < 1e-6 {
+            self.sliding_force(fz, vp)
+        } else {
+            self.rolling_force(inp, fz, vp, heading, fwd_len)
+        }
+    }
+
+    /// Coulomb friction opposing the horizontal motion, regularized near standstill.
+    #[inline]
+    fn sliding_force(&self, fz: f64, vp: DVec3) -> GroundForce {
+        let vh = DVec3::new(vp.x, vp.y, 0.0);
+        let f = -self.tire.mu * fz * vh / vh.length().max(V_REG_FPS);
+        GroundForce {
+            runway_lbf: f,
+            tire: TireForce {
+                fx_lbf: f.length(),
+                fy_lbf: 0.0,
+                mz_ft_lbf: 0.0,
+                slip_rad: 0.0,
+            },
+        }
+    }
+
+    /// Tire forces in the wheel's ground-plane axes, turned into the runway frame.
+    #[inline]
+    fn rolling_force(
+        &self,
+        inp: &ContactInputs,
+        fz: f64,
+        vp: DVec3,
+        heading: DVec3,
+        fwd_len: f64,
+    ) -> GroundForce {
+        let fwd = DVec3::new(heading.x, heading.y, 0.0) / fwd_len;
+        let right = DVec3::new(-fwd.y, fwd.x, 0.0);
+        let tf = self.tire.forces(
+            fz,
+            vp.dot(fwd),
+            vp.dot(right),
+            inp.bank_rad,
+            inp.brake * self.brake_mu_max,
+        );
+        GroundForce {
+            runway_lbf: fwd * tf.fx_lbf + right * tf.fy_lbf,
+            tire: tf,
+        }
+    }
+
+    /// The ground force and strut load in body axes, acting at the compressed contact point.
+    #[inline]
+    fn airframe_load(&self, inp: &ContactInputs, pen: f64, fz: f64, g: &GroundForce) -> Load {
+        let force = inp.mt * (g.runway_lbf + DVec3::new(0.0, 0.0, -fz));
+        // Runway-frame vertical expressed in body axes.
+        let down = inp.mt.z_axis;
+        let point = self.pos - pen * down;
+        Load {
+            force_lbf: force,
+            moment_ft_lbf: point.cross(force) + g.tire.mz_ft_lbf * down,
+        }
+    }
+}
+
+/// The wheel's rolling direction in the runway frame; the body X axis when unsteered.
+#[inline]
+fn wheel_heading(m: &DMat3, steer: f64) -> DVec3 {
+    if steer == 0.0 {
+        m.x_axis
+    } else {
+        let (sn, cs) = steer.sin_cos();
+        *m * DVec3::new(cs, sn, 0.0)
+    }
+}
+
+/// Second-order castering toward the wheel's direction of motion, with the spring fading
+/// out near standstill, held against a stop it is pushed into.
+#[inline]
+fn caster_derivative(cs: &Caster, x: CasterState, vp_body: DVec3) -> CasterDerivative {
+    let (psi, rate) = (x.angle_rad, x.rate_rps);
+    let sp = vp_body.truncate().length();
+    let eq = vp_body.y.atan2(vp_body.x);
+    let s = sp / (sp + V_REG_FPS);
+    let mut acc = s * cs.omega_rad_per_s.powi(2) * wrap_pi(eq - psi)
+        - 2.0 * cs.zeta * cs.omega_rad_per_s * rate;
+    let mut rate_eff = rate;
+    if (psi >= cs.stop_rad && acc > 0.0 && rate >= 0.0)
+        || (psi <= -cs.stop_rad && acc < 0.0 && rate <= 0.0)
+    {
+        acc = 0.0;
+        rate_eff = 0.0;
+    }
+    CasterDerivative {
+        angle_rps: rate_eff,
+        rate_rps2: acc,
+    }
+}

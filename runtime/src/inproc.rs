@@ -1,0 +1,107 @@
+//! In-process peers and the batch run of `rollout simulate`: the pilot and gust tasks linked
+//! into the tick loop, no transport. Tick for tick what the plant process does in lockstep.
+
+use std::path::Path;
+
+use bridge::messages::PlantState;
+use pilot_model::{PilotConfig, PilotContext};
+
+use crate::error::RuntimeError;
+use crate::faults::{DEFAULT_STALE_TICKS, Fallback, FaultLog, FaultPolicy};
+use crate::record::MemoryRecorder;
+use crate::scenario::Scenario;
+use crate::sim::{Sim, Summary};
+use crate::tasks::{GustTask, PilotTask};
+use crate::tick::{self, Inbox, Pace, Peers};
+use crate::tick_stats::TickStats;
+
+/// Pilot and gust answering in this process, at once.
+#[derive(Debug, Clone)]
+pub struct InProcessPeers {
+    pilot: PilotTask,
+    gust: GustTask,
+    answers: Option<(bridge::messages::PilotCommand, bridge::messages::WindSample)>,
+}
+
+impl InProcessPeers {
+    /// The peers of a scenario.
+    pub fn new(pilot: PilotTask, gust: GustTask) -> Self {
+        InProcessPeers {
+            pilot,
+            gust,
+            answers: None,
+        }
+    }
+}
+
+impl Peers for InProcessPeers {
+    fn publish(&mut self, state: &mut PlantState) -> Result<(), RuntimeError> {
+        self.answers = Some((self.pilot.answer(state), self.gust.answer(state)));
+        Ok(())
+    }
+
+    fn receive(&mut self, _k: u64, inbox: &mut Inbox) -> Result<(), RuntimeError> {
+        if let Some((c, w)) = self.answers.take() {
+            inbox.commands.push(c);
+            inbox.winds.push(w);
+        }
+        Ok(())
+    }
+}
+
+/// What a batch run produced.
+#[derive(Debug, Clone)]
+pub struct BatchResult {
+    /// The time-series CSV text.
+    pub csv: String,
+    /// The run summary.
+    pub summary: Summary,
+    /// Every recorded state message, in order.
+    pub states: Vec<PlantState>,
+    /// What the fault policy noticed (nothing, with well-behaved peers).
+    pub faults: FaultLog,
+}
+
+/// Loads a scenario (with overrides) and its pilot file.
+pub fn load(path: &Path, overrides: &[String]) -> Result<(Scenario, PilotConfig), RuntimeError> {
+    let sc = Scenario::load(path, overrides)?;
+    let pilot = PilotConfig::load(&sc.pilot_path, &sc.pilot_overrides)?;
+    Ok((sc, pilot))
+}
+
+/// Runs a scenario to its end in this process.
+pub fn run(sc: &Scenario, pilot_cfg: &PilotConfig) -> Result<BatchResult, RuntimeError> {
+    run_with_context(sc, pilot_cfg, PilotContext::of(&sc.aircraft))
+}
+
+/// As [`run`], with the pilot told `ctx` about the aircraft instead of the truth (e.g. to
+/// show what a pilot who believes the main gear is on the other side of the c.g. does).
+pub fn run_with_context(
+    sc: &Scenario,
+    pilot_cfg: &PilotConfig,
+    ctx: PilotContext,
+) -> Result<BatchResult, RuntimeError> {
+    let mut sim = Sim::new(sc).map_err(|e| RuntimeError::plant_setup(sc, e))?;
+    let pid = std::process::id();
+    let mut peers = InProcessPeers::new(
+        PilotTask::with_context(sc, pilot_cfg.clone(), ctx, pid),
+        GustTask::new(sc),
+    );
+    let mut rec = MemoryRecorder::new(sim.plant.gear_count());
+    let mut policy = FaultPolicy::new(DEFAULT_STALE_TICKS, Fallback::NeutralBrake);
+    let mut stats = TickStats::counting();
+    tick::run(
+        &mut sim,
+        &mut peers,
+        &mut rec,
+        &mut policy,
+        &mut stats,
+        &mut Pace::Free,
+    )?;
+    Ok(BatchResult {
+        csv: rec.csv,
+        summary: sim.summary(),
+        states: rec.states,
+        faults: policy.log,
+    })
+}

@@ -1,0 +1,224 @@
+//! iceoryx2 peers of the plant process: the pilot and the gust as other processes. In lockstep
+//! the plant waits (sleeping on the services' events) for the answers that echo the tick, and
+//! a peer silent past the timeout is an error naming it; in real time it takes whatever has
+//! arrived and never waits. A watcher thread looks for the pilot's node off the tick path.
+
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::thread::JoinHandle;
+use std::time::{Duration, Instant};
+
+use bridge::clock::now_ns;
+use bridge::iceoryx2::prelude::{Node, ipc};
+use bridge::messages::PlantState;
+use bridge::{CommandReceiver, Role, RunNamespace, StateSender, WindReceiver};
+
+use crate::Mode;
+use crate::error::RuntimeError;
+use crate::tick::{Inbox, Peers};
+
+/// How often the watcher looks for the pilot's node (a killed process is silent to a publisher).
+pub const DEAD_NODE_SCAN: Duration = Duration::from_millis(250);
+
+/// Lockstep looks for a stop request every this many ticks (it costs a system call).
+const LOCKSTEP_SIGNAL_CHECK_TICKS: u64 = 256;
+
+/// The plant's side of the run's services.
+#[derive(Debug)]
+pub struct IpcPeers {
+    node: Node<ipc::Service>,
+    ns: RunNamespace,
+    states: StateSender,
+    commands: CommandReceiver,
+    winds: WindReceiver,
+    mode: Mode,
+    timeout: Duration,
+    watch: Option<PilotWatch>,
+}
+
+impl IpcPeers {
+    /// Opens the plant's ports on `node` in `mode`; `timeout` is how long a lockstep peer may
+    /// stay silent.
+    pub fn open(
+        node: Node<ipc::Service>,
+        ns: RunNamespace,
+        mode: Mode,
+        timeout: Duration,
+    ) -> Result<Self, RuntimeError> {
+        Ok(IpcPeers {
+            states: StateSender::open(&node, &ns, mode.delivery())?,
+            commands: CommandReceiver::open(&node, &ns)?,
+            winds: WindReceiver::open(&node, &ns)?,
+            node,
+            ns,
+            mode,
+            timeout,
+            watch: None,
+        })
+    }
+
+    /// Waits (sleeping, not spinning) until a pilot and a gust are connected; then, in real
+    /// time, starts watching the pilot's node.
+    pub fn wait_for_peers(&mut self, limit: Duration) -> Result<(), RuntimeError> {
+        let t0 = Instant::now();
+        loop {
+            let pilot = self.commands.publisher_count() >= 1;
+            let gust = self.winds.publisher_count() >= 1;
+            if pilot && gust && self.states.subscriber_count() >= 2 {
+                self.states.update_connections()?;
+                if self.mode == Mode::Realtime {
+                    self.watch = Some(PilotWatch::start(self.ns.clone()));
+                }
+                return Ok(());
+            }
+            if t0.elapsed() > limit {
+                let missing: Vec<&str> = [(!pilot).then_some("pilot"), (!gust).then_some("gust")]
+                    .into_iter()
+                    .flatten()
+                    .collect();
+                return Err(RuntimeError::PeersMissing {
+                    missing: if missing.is_empty() {
+                        "a state subscriber".to_string()
+                    } else {
+                        missing.join(" and ")
+                    },
+                    waited_ms: limit.as_millis(),
+                });
+            }
+            std::thread::sleep(Duration::from_millis(5));
+        }
+    }
+
+    /// Sends a last state marked finished, so the peers stop (whatever ended the run).
+    pub fn send_finished(&self, mut last: PlantState) -> Result<(), RuntimeError> {
+        last.flags |= bridge::messages::state_flags::FINISHED;
+        last.publish_ns = now_ns();
+        self.states.send(&last)?;
+        Ok(())
+    }
+
+    /// The run's namespace.
+    pub fn namespace(&self) -> &RunNamespace {
+        &self.ns
+    }
+
+    /// Takes every command and wind sample that has arrived, without waiting.
+    fn take_arrived(&self, inbox: &mut Inbox) -> Result<(), RuntimeError> {
+        while let Some(c) = self.commands.try_recv()? {
+            inbox.commands.push(c);
+        }
+        while let Some(w) = self.winds.try_recv()? {
+            inbox.winds.push(w);
+        }
+        Ok(())
+    }
+
+    /// Lockstep: takes answers until both the command and the wind sample for `k` are in.
+    fn wait_for_answers(&self, k: u64, inbox: &mut Inbox) -> Result<(), RuntimeError> {
+        let t_wait = Instant::now();
+        loop {
+            self.take_arrived(inbox)?;
+            let cmd = inbox.commands.iter().any(|c| c.tick == k);
+            let wind = inbox.winds.iter().any(|w| w.tick == k);
+            if cmd && wind {
+                return Ok(());
+            }
+            let left = self.timeout.saturating_sub(t_wait.elapsed());
+            if left.is_zero() {
+                let (role, r) = if cmd {
+                    ("gust", Role::Gust)
+                } else {
+                    ("pilot", Role::Pilot)
+                };
+                return Err(RuntimeError::PeerSilent {
+                    role,
+                    tick: k,
+                    waited_ms: self.timeout.as_millis(),
+                    alive: bridge::peer_alive(&self.ns, r).unwrap_or(false),
+                });
+            }
+            if cmd {
+                self.winds.wait_events(left)?;
+            } else {
+                self.commands.wait_events(left)?;
+            }
+        }
+    }
+}
+
+impl Peers for IpcPeers {
+    fn publish(&mut self, state: &mut PlantState) -> Result<(), RuntimeError> {
+        state.publish_ns = now_ns();
+        self.states.send(state)?;
+        Ok(())
+    }
+
+    fn receive(&mut self, k: u64, inbox: &mut Inbox) -> Result<(), RuntimeError> {
+        match self.mode {
+            Mode::Lockstep => self.wait_for_answers(k, inbox),
+            Mode::Realtime => {
+                self.take_arrived(inbox)?;
+                self.commands.drain_events()?;
+                self.winds.drain_events()?;
+                Ok(())
+            }
+        }
+    }
+
+    fn stop_requested(&mut self, k: u64) -> bool {
+        let due = match self.mode {
+            Mode::Lockstep => k.is_multiple_of(LOCKSTEP_SIGNAL_CHECK_TICKS),
+            Mode::Realtime => true,
+        };
+        due && bridge::termination_requested(&self.node)
+    }
+
+    fn pilot_alive(&self) -> Option<bool> {
+        self.watch.as_ref().map(PilotWatch::alive)
+    }
+}
+
+/// A thread that looks for the pilot's node every [`DEAD_NODE_SCAN`].
+#[derive(Debug)]
+struct PilotWatch {
+    alive: Arc<AtomicBool>,
+    stop: Arc<AtomicBool>,
+    thread: Option<JoinHandle<()>>,
+}
+
+impl PilotWatch {
+    fn start(ns: RunNamespace) -> Self {
+        let alive = Arc::new(AtomicBool::new(true));
+        let stop = Arc::new(AtomicBool::new(false));
+        let (a, s) = (alive.clone(), stop.clone());
+        let thread = std::thread::Builder::new()
+            .name("pilot-watch".into())
+            .spawn(move || {
+                while !s.load(Ordering::Relaxed) {
+                    // A failed look is no evidence of death.
+                    let seen = bridge::peer_alive(&ns, Role::Pilot).unwrap_or(true);
+                    a.store(seen, Ordering::Relaxed);
+                    std::thread::sleep(DEAD_NODE_SCAN);
+                }
+            })
+            .ok();
+        PilotWatch {
+            alive,
+            stop,
+            thread,
+        }
+    }
+
+    fn alive(&self) -> bool {
+        self.alive.load(Ordering::Relaxed)
+    }
+}
+
+impl Drop for PilotWatch {
+    fn drop(&mut self) {
+        self.stop.store(true, Ordering::Relaxed);
+        if let Some(t) = self.thread.take() {
+            let _ = t.join();
+        }
+    }
+}

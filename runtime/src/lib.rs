@@ -1,0 +1,67 @@
+//! The rollout runtime: everything between the physics ([`plant`]), the control laws
+//! ([`pilot_model`]) and the wire ([`bridge`]).
+//!
+//! - [`scenario`]: the scenario file (aircraft, pilot file, step, wind, process table);
+//! - [`sim`]: one scenario's plant and its bookkeeping, and the state message of a tick;
+//! - [`tick`]: the one tick loop, over [`tick::Peers`] in process ([`inproc`]) or over
+//!   iceoryx2 ([`ipc`]); [`tasks`]: the pilot and gust that answer it;
+//! - [`faults`]: the fault policy and its bounded records; [`tick_stats`] and [`timing`]:
+//!   what is measured and reported; [`record`]: the time-series CSV and its recorders;
+//! - [`programs`]: the `rollout-plant`, `pilot` and `gust` processes ([`answer`] is the loop
+//!   of a peer process).
+#![deny(missing_docs)]
+
+pub mod answer;
+pub mod error;
+pub mod faults;
+pub mod inproc;
+pub mod ipc;
+pub mod programs;
+pub mod record;
+pub mod scenario;
+pub mod sim;
+pub mod tasks;
+pub mod tick;
+pub mod tick_stats;
+pub mod timing;
+
+pub use error::RuntimeError;
+
+/// How the plant runs against its peer processes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum Mode {
+    /// Fixed rate at absolute deadlines; never blocks on a peer.
+    Realtime,
+    /// Waits for every answer before stepping.
+    Lockstep,
+}
+
+impl Mode {
+    /// What a sender does when a reader's buffer is full in this mode.
+    pub fn delivery(self) -> bridge::DeliveryMode {
+        match self {
+            Mode::Realtime => bridge::DeliveryMode::RealTime,
+            Mode::Lockstep => bridge::DeliveryMode::Lockstep,
+        }
+    }
+
+    /// The mode's name in reports (`realtime`, `lockstep`).
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Mode::Realtime => "realtime",
+            Mode::Lockstep => "lockstep",
+        }
+    }
+}
+
+/// Sets up logging to stderr (`RUST_LOG`, else `default_filter`) and quiets the transport's
+/// own log.
+pub fn init_logging(default_filter: &str) {
+    bridge::quiet_transport_logs();
+    let filter = tracing_subscriber::EnvFilter::try_from_default_env()
+        .unwrap_or_else(|_| default_filter.into());
+    tracing_subscriber::fmt()
+        .with_env_filter(filter)
+        .with_writer(std::io::stderr)
+        .init();
+}

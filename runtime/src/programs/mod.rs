@@ -1,0 +1,76 @@
+//! The process programs of a run, each a clap argument struct and a `run` function; the
+//! binaries in `src/bin/` only parse, set up logging and map the exit code.
+
+pub mod gust;
+pub mod pilot;
+pub mod plant;
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+use std::time::Duration;
+
+use crate::Mode;
+use crate::answer::PeerOptions;
+use crate::error::RuntimeError;
+
+/// The command line of a peer process (pilot or gust), as the launcher starts it.
+#[derive(Debug, Clone, clap::Parser)]
+pub struct PeerArgs {
+    /// Scenario file.
+    #[arg(long)]
+    pub scenario: PathBuf,
+    /// Run id: the iceoryx2 namespace shared with the plant.
+    #[arg(long)]
+    pub run_id: String,
+    /// Transport mode, as the plant runs it.
+    #[arg(long, value_enum, default_value = "realtime")]
+    pub mode: Mode,
+    /// Directory for timing_<role>.json.
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Scenario overrides, KEY=VALUE (as for `rollout simulate`).
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    pub set: Vec<String>,
+    /// Plant silence longer than this is a fault, ms.
+    #[arg(long, default_value_t = 2000)]
+    pub timeout_ms: u64,
+}
+
+impl PeerArgs {
+    /// The options of the answering loop.
+    pub fn options(&self, binary: &str) -> PeerOptions {
+        PeerOptions {
+            run_id: self.run_id.clone(),
+            mode: self.mode.delivery(),
+            timeout: Duration::from_millis(self.timeout_ms),
+            out: self.out.clone(),
+            binary: binary.to_string(),
+        }
+    }
+}
+
+/// The exit code of a program's result, after printing its error as `binary: error: ...`.
+pub fn exit(binary: &str, r: Result<(), RuntimeError>) -> ExitCode {
+    match r {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("{binary}: error: {}", error_chain(&e));
+            ExitCode::from(e.exit_code())
+        }
+    }
+}
+
+/// An error and its sources on one line.
+fn error_chain(e: &dyn std::error::Error) -> String {
+    let mut text = e.to_string();
+    let mut source = e.source();
+    while let Some(s) = source {
+        let s_text = s.to_string();
+        if !text.contains(&s_text) {
+            text.push_str(": ");
+            text.push_str(&s_text);
+        }
+        source = s.source();
+    }
+    text
+}

@@ -1,0 +1,173 @@
+//! The `rollout-plant` program: the scenario's plant at a fixed rate (real time) or in
+//! lockstep with its peers, through the one tick loop; the recorder thread writes
+//! `timeseries.csv`; at the end `summary.json` and `timing_plant.json`.
+
+use std::path::{Path, PathBuf};
+use std::time::{Duration, Instant};
+
+use bridge::clock::FixedRateClock;
+use bridge::{Role, RunNamespace};
+
+use crate::Mode;
+use crate::error::RuntimeError;
+use crate::faults::{DEFAULT_STALE_TICKS, Fallback, FaultPolicy};
+use crate::ipc::IpcPeers;
+use crate::record::CsvRecorder;
+use crate::scenario::Scenario;
+use crate::sim::Sim;
+use crate::tick::{self, Pace};
+use crate::tick_stats::TickStats;
+use crate::timing::{PlantTiming, process_usage};
+
+/// The command line of `rollout-plant`.
+#[derive(Debug, Clone, clap::Parser)]
+#[command(name = "rollout-plant", about = "The fixed-rate plant process")]
+pub struct PlantArgs {
+    /// Scenario file.
+    #[arg(long)]
+    pub scenario: PathBuf,
+    /// Run id: the iceoryx2 namespace of this run.
+    #[arg(long)]
+    pub run_id: String,
+    /// realtime (fixed rate, never blocks) or lockstep (waits for every answer).
+    #[arg(long, value_enum, default_value = "realtime")]
+    pub mode: Mode,
+    /// Output directory: timeseries.csv, summary.json, timing_plant.json.
+    #[arg(long)]
+    pub out: PathBuf,
+    /// Scenario overrides, KEY=VALUE.
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    pub set: Vec<String>,
+    /// Lockstep: a peer silent for longer than this is a fault, ms.
+    #[arg(long, default_value_t = 2000)]
+    pub peer_timeout_ms: u64,
+    /// A command older than this many ticks is stale and the fallback takes over.
+    #[arg(long, default_value_t = DEFAULT_STALE_TICKS)]
+    pub stale_ticks: u64,
+    /// What flies the aircraft without a fresh command.
+    #[arg(long, value_enum, default_value = "neutral-brake")]
+    pub fallback: Fallback,
+    /// Also write a timing report every this many seconds of wall time to
+    /// OUT/windows_plant.jsonl (0 = only the final report).
+    #[arg(long, default_value_t = 0.0)]
+    pub report_every_s: f64,
+    /// Lockstep only: also sleep to each tick's absolute deadline (run at the scenario rate).
+    #[arg(long)]
+    pub pace: bool,
+    /// How long to wait for the pilot and gust to connect, ms.
+    #[arg(long, default_value_t = 20_000)]
+    pub start_timeout_ms: u64,
+}
+
+/// Runs the plant process to the end of the scenario (or a stop request).
+pub fn run(args: &PlantArgs) -> Result<(), RuntimeError> {
+    let start = Instant::now();
+    let (cpu0, _) = process_usage();
+    let sc = Scenario::load(&args.scenario, &args.set)?;
+    let mut sim = Sim::new(&sc).map_err(|e| RuntimeError::plant_setup(&sc, e))?;
+    create_dir(&args.out)?;
+    let mut peers = connect(args)?;
+    tracing::info!(run = %args.run_id, mode = args.mode.as_str(), ticks = sim.steps(), "peers connected, running");
+
+    let mut recorder = CsvRecorder::start(
+        &args.out.join("timeseries.csv"),
+        sim.plant.gear_count(),
+        args.mode == Mode::Lockstep,
+    )?;
+    let mut stats = tick_stats(args, peers.namespace())?;
+    let mut policy = FaultPolicy::new(args.stale_ticks, args.fallback);
+    let mut pace = pace(args, &sc)?;
+    let loop_start = Instant::now();
+    let result = tick::run(
+        &mut sim,
+        &mut peers,
+        &mut recorder,
+        &mut policy,
+        &mut stats,
+        &mut pace,
+    );
+    // Tell the peers the run is over, whatever happened.
+    let _ = peers.send_finished(sim.state_message());
+    let loop_s = loop_start.elapsed().as_secs_f64();
+    recorder.finish()?;
+    write_json(&args.out.join("summary.json"), &sim.summary())?;
+    let wall_s = start.elapsed().as_secs_f64();
+    let (cpu1, rss) = process_usage();
+    let (missed_ticks, overruns) = pace.missed_and_overruns();
+    let timing = PlantTiming {
+        mode: args.mode.as_str().to_string(),
+        rate_hz: 1.0 / sc.dt_s,
+        ticks: sim.tick(),
+        missed_ticks,
+        overruns,
+        loop_s,
+        wall_s,
+        cpu_share: (cpu1 - cpu0) / wall_s.max(1e-9),
+        max_rss_kib: rss,
+        ..PlantTiming::from_run(&sim, &stats, policy.log)
+    };
+    write_json(&args.out.join("timing_plant.json"), &timing)?;
+    result
+}
+
+/// Removes what dead nodes left behind, creates the plant's node and waits for the peers.
+fn connect(args: &PlantArgs) -> Result<IpcPeers, RuntimeError> {
+    let ns = RunNamespace::new(&args.run_id)?;
+    let cleaned = bridge::cleanup_dead_nodes()?;
+    if !cleaned.removed.is_empty() {
+        tracing::info!(
+            "removed stale resources of dead nodes: {:?}",
+            cleaned.removed
+        );
+    }
+    let node = bridge::create_node(&ns, Role::Plant)?;
+    let mut peers = IpcPeers::open(
+        node,
+        ns,
+        args.mode,
+        Duration::from_millis(args.peer_timeout_ms),
+    )?;
+    peers.wait_for_peers(Duration::from_millis(args.start_timeout_ms))?;
+    Ok(peers)
+}
+
+/// Phase timing always; soak windows when asked for.
+fn tick_stats(args: &PlantArgs, ns: &RunNamespace) -> Result<TickStats, RuntimeError> {
+    let stats = TickStats::measuring();
+    if args.report_every_s > 0.0 {
+        stats.with_windows(
+            Duration::from_secs_f64(args.report_every_s),
+            args.out.join("windows_plant.jsonl"),
+            ns.clone(),
+        )
+    } else {
+        Ok(stats)
+    }
+}
+
+/// Absolute deadlines in real time and in paced lockstep; otherwise as fast as the peers.
+fn pace(args: &PlantArgs, sc: &Scenario) -> Result<Pace, RuntimeError> {
+    if args.mode == Mode::Realtime || args.pace {
+        Ok(Pace::Deadlines(FixedRateClock::new(
+            Duration::from_secs_f64(sc.dt_s),
+        )?))
+    } else {
+        Ok(Pace::Free)
+    }
+}
+
+fn create_dir(dir: &Path) -> Result<(), RuntimeError> {
+    std::fs::create_dir_all(dir).map_err(|source| RuntimeError::Io {
+        path: dir.to_path_buf(),
+        source,
+    })
+}
+
+/// Writes `value` as pretty JSON with a final newline.
+pub fn write_json<T: serde::Serialize>(path: &Path, value: &T) -> Result<(), RuntimeError> {
+    let text = serde_json::to_string_pretty(value)? + "\n";
+    std::fs::write(path, text).map_err(|source| RuntimeError::Io {
+        path: path.to_path_buf(),
+        source,
+    })
+}

@@ -1,0 +1,98 @@
+//! The pilot and the gust as tasks: each answers a plant state with its wire message. The same
+//! task runs linked into `rollout simulate` ([`crate::inproc`]) and inside the `pilot` and
+//! `gust` processes ([`crate::answer`]), so an override means the same in every mode.
+
+use bridge::messages::{PilotCommand, PlantState, WindSample};
+use pilot_model::{Observation, Pilot, PilotConfig, PilotContext};
+use plant::wind::WindGenerator;
+
+use crate::scenario::Scenario;
+
+/// What the pilot sees of a state message.
+pub fn observation(s: &PlantState) -> Observation {
+    Observation {
+        y_ft: s.y_ft,
+        heading_rad: s.heading_rad,
+        r_rps: s.r_rps,
+        bank_rad: s.bank_rad,
+        p_rps: s.p_rps,
+        pitch_rad: s.pitch_rad,
+        q_rps: s.q_rps,
+        airspeed_fps: s.airspeed_fps,
+    }
+}
+
+/// The pilot of a scenario: its control laws (loops from the pilot file), its command counter
+/// and the process id it signs its commands with.
+#[derive(Debug, Clone)]
+pub struct PilotTask {
+    pilot: Pilot,
+    seq: u64,
+    pid: u32,
+}
+
+impl PilotTask {
+    /// The pilot `cfg` flying the scenario's aircraft, told the truth about it.
+    pub fn new(sc: &Scenario, cfg: PilotConfig, pid: u32) -> Self {
+        Self::with_context(sc, cfg, PilotContext::of(&sc.aircraft), pid)
+    }
+
+    /// The same, with the pilot told `ctx` about the aircraft instead.
+    pub fn with_context(sc: &Scenario, cfg: PilotConfig, ctx: PilotContext, pid: u32) -> Self {
+        PilotTask {
+            pilot: Pilot::new(cfg, ctx, sc.dt_s),
+            seq: 0,
+            pid,
+        }
+    }
+
+    /// The command answering a state.
+    pub fn answer(&mut self, s: &PlantState) -> PilotCommand {
+        let c = self.pilot.command(&observation(s));
+        let cmd = PilotCommand {
+            tick: s.tick,
+            seq: self.seq,
+            rudder_rad: c.rudder_rad,
+            aileron_rad: c.aileron_rad,
+            elevator_rad: c.elevator_rad,
+            nose_steer_rad: c.nose_steer_rad,
+            brake: c.brake,
+            pilot_pid: self.pid,
+            ..PilotCommand::default()
+        };
+        self.seq += 1;
+        cmd
+    }
+}
+
+/// The crosswind-gust source of a scenario, keyed to plant ticks.
+#[derive(Debug, Clone)]
+pub struct GustTask {
+    wind: WindGenerator,
+    seq: u64,
+}
+
+impl GustTask {
+    /// The scenario's wind.
+    pub fn new(sc: &Scenario) -> Self {
+        GustTask {
+            wind: WindGenerator::new(sc.wind, sc.dt_s),
+            seq: 0,
+        }
+    }
+
+    /// The wind sample answering a state.
+    pub fn answer(&mut self, s: &PlantState) -> WindSample {
+        let w = self.wind.at_tick(s.tick);
+        let sample = WindSample {
+            tick: s.tick,
+            seq: self.seq,
+            wind_x_fps: w.x,
+            wind_y_fps: w.y,
+            wind_z_fps: w.z,
+            ..WindSample::default()
+        };
+        self.seq += 1;
+        sample
+    }
+}

@@ -1,0 +1,302 @@
+//! The one tick loop, shared by `rollout simulate` (in-process peers), lockstep and real time
+//! (iceoryx2 peers). Per tick `k`:
+//!
+//! 1. **publish**: build the state of tick `k` once ([`Sim::state_message`]) and hand it to the
+//!    peers ([`Peers::publish`]);
+//! 2. **receive**: collect the pilot's and the gust's answers ([`Peers::receive`]; in lockstep
+//!    and in process those that echo `k`, in real time whatever has arrived, never waiting),
+//!    check them and apply the newest fresh ones under the [`FaultPolicy`];
+//! 3. **record**: hand the same state to the recorder when a row is due;
+//! 4. **step**: one RK4 step to `k + 1` ([`Sim::advance`]).
+//!
+//! In real time a [`Pace::Deadlines`] clock wakes each tick at its absolute deadline.
+
+use bridge::clock::{FixedRateClock, now_ns};
+use bridge::messages::{NO_TICK, PilotCommand, PlantState, WindSample};
+
+use crate::error::RuntimeError;
+use crate::faults::{FaultKind, FaultPolicy};
+use crate::sim::Sim;
+use crate::tick_stats::TickStats;
+use crate::timing::Phase;
+
+/// The answers collected in one tick, in arrival order.
+#[derive(Debug, Default)]
+pub struct Inbox {
+    /// Pilot commands.
+    pub commands: Vec<PilotCommand>,
+    /// Wind samples.
+    pub winds: Vec<WindSample>,
+}
+
+impl Inbox {
+    /// An inbox that holds a tick's worth of answers without allocating.
+    pub fn new() -> Self {
+        Inbox {
+            commands: Vec::with_capacity(64),
+            winds: Vec::with_capacity(64),
+        }
+    }
+
+    fn clear(&mut self) {
+        self.commands.clear();
+        self.winds.clear();
+    }
+}
+
+/// The pilot and the gust, as the plant sees them: linked into this process, or other
+/// processes behind iceoryx2.
+pub trait Peers {
+    /// Hands the state of a tick to the peers (a transport stamps its publication time).
+    fn publish(&mut self, state: &mut PlantState) -> Result<(), RuntimeError>;
+    /// Adds the peers' answers for tick `k` to `inbox`.
+    fn receive(&mut self, k: u64, inbox: &mut Inbox) -> Result<(), RuntimeError>;
+    /// Whether a stop was requested (SIGINT or SIGTERM) before tick `k`.
+    fn stop_requested(&mut self, _k: u64) -> bool {
+        false
+    }
+    /// Whether the pilot's process is alive, where that is watched.
+    fn pilot_alive(&self) -> Option<bool> {
+        None
+    }
+}
+
+/// Where recorded states go.
+pub trait Record {
+    /// Takes one row; false if it had to be dropped (a recorder that is not keeping up).
+    fn record(&mut self, state: &PlantState) -> bool;
+}
+
+/// How ticks are paced.
+#[derive(Debug)]
+pub enum Pace {
+    /// As fast as the peers answer.
+    Free,
+    /// Each tick at its absolute deadline (real time, or paced lockstep).
+    Deadlines(FixedRateClock),
+}
+
+impl Pace {
+    /// Missed ticks and overruns of the clock (zero when unpaced).
+    pub fn missed_and_overruns(&self) -> (u64, u64) {
+        match self {
+            Pace::Free => (0, 0),
+            Pace::Deadlines(c) => (c.missed_ticks(), c.overruns()),
+        }
+    }
+}
+
+/// Runs `sim` to its end (or to a stop request) against `peers`.
+pub fn run<P: Peers, R: Record>(
+    sim: &mut Sim,
+    peers: &mut P,
+    recorder: &mut R,
+    policy: &mut FaultPolicy,
+    stats: &mut TickStats,
+    pace: &mut Pace,
+) -> Result<(), RuntimeError> {
+    let mut inbox = Inbox::new();
+    policy.start_clock();
+    stats.start_clock();
+    while !sim.done() {
+        if let Pace::Deadlines(clock) = pace {
+            stats.note_lateness(clock.wait_next().lateness_ns);
+        }
+        let k = sim.tick();
+        if peers.stop_requested(k) {
+            tracing::info!("stopped by signal at tick {k}");
+            break;
+        }
+        stats.maybe_report_window(pace.missed_and_overruns())?;
+        let mut phases = PhaseClock::start(stats.measures_phases());
+        let mut state = sim.state_message();
+        peers.publish(&mut state)?;
+        phases.lap(stats, Phase::Publish);
+        inbox.clear();
+        peers.receive(k, &mut inbox)?;
+        apply_inputs(sim, &inbox, peers.pilot_alive(), policy, stats);
+        phases.lap(stats, Phase::Receive);
+        if sim.record_due() {
+            stats.note_row(recorder.record(&state));
+        }
+        phases.lap(stats, Phase::Record);
+        sim.advance();
+        phases.lap(stats, Phase::Step);
+        stats.note_tick_cost(phases.total_ns());
+    }
+    Ok(())
+}
+
+/// Lap times of one tick's phases (nothing read when phases are not measured).
+struct PhaseClock {
+    on: bool,
+    start_ns: u64,
+    last_ns: u64,
+}
+
+impl PhaseClock {
+    fn start(on: bool) -> Self {
+        let t = if on { now_ns() } else { 0 };
+        PhaseClock {
+            on,
+            start_ns: t,
+            last_ns: t,
+        }
+    }
+
+    fn lap(&mut self, stats: &mut TickStats, phase: Phase) {
+        if self.on {
+            let t = now_ns();
+            stats.note_phase(phase, t - self.last_ns);
+            self.last_ns = t;
+        }
+    }
+
+    fn total_ns(&self) -> u64 {
+        self.last_ns - self.start_ns
+    }
+}
+
+/// Checks every answer, applies the newest fresh ones, and runs the fault policy.
+fn apply_inputs(
+    sim: &mut Sim,
+    inbox: &Inbox,
+    pilot_alive: Option<bool>,
+    policy: &mut FaultPolicy,
+    stats: &mut TickStats,
+) {
+    let k = sim.tick();
+    apply_commands(sim, &inbox.commands, policy, stats);
+    apply_winds(sim, &inbox.winds, policy, stats);
+    if let Some(alive) = pilot_alive {
+        note_pilot_liveness(sim, alive, policy);
+    }
+    check_pilot_staleness(sim, policy);
+    check_gust_staleness(sim, policy);
+    if policy.in_fallback {
+        stats.fallback_ticks += 1;
+    }
+    stats.note_freshness(k, sim.command_tick());
+}
+
+/// Every command is accounted for and checked; the newest valid one is applied if fresh.
+fn apply_commands(
+    sim: &mut Sim,
+    commands: &[PilotCommand],
+    policy: &mut FaultPolicy,
+    stats: &mut TickStats,
+) {
+    let (k, t) = (sim.tick(), sim.plant.time_s);
+    let mut newest = None;
+    for c in commands {
+        if let Some(from) = policy.pilot_pid.filter(|p| *p != c.pilot_pid) {
+            policy.note(FaultKind::PilotHandover, k, t, || {
+                format!("pilot pid {from} -> {}", c.pilot_pid)
+            });
+        }
+        policy.pilot_pid = Some(c.pilot_pid);
+        stats.note_command(c);
+        match sim.check_command(c) {
+            Ok((controls, clamped)) => {
+                if !clamped.is_empty() {
+                    policy.note(FaultKind::CommandClamped, k, t, || {
+                        let names: Vec<_> = clamped.names().collect();
+                        format!("{} clamped to the aircraft's limits", names.join(", "))
+                    });
+                }
+                if newest.is_none_or(|(_, tick, _)| c.tick >= tick) {
+                    newest = Some((controls, c.tick, c.pilot_pid));
+                }
+            }
+            Err(e) => policy.note(FaultKind::CommandRejected, k, t, || {
+                format!("{e} (command for tick {}); previous controls held", c.tick)
+            }),
+        }
+    }
+    if let Some((controls, tick, pid)) = newest.filter(|n| policy.fresh(n.1, k)) {
+        sim.apply_controls(controls, tick);
+        if policy.in_fallback {
+            policy.in_fallback = false;
+            sim.set_fallback(false);
+            policy.note(FaultKind::PilotRecovered, k, t, || {
+                format!("fresh command from pid {pid}")
+            });
+        }
+    }
+}
+
+/// Every wind sample is accounted for; the newest is applied.
+fn apply_winds(
+    sim: &mut Sim,
+    winds: &[WindSample],
+    policy: &mut FaultPolicy,
+    stats: &mut TickStats,
+) {
+    let (k, t) = (sim.tick(), sim.plant.time_s);
+    let mut newest: Option<&WindSample> = None;
+    for w in winds {
+        stats.note_wind(w);
+        if newest.is_none_or(|n| w.tick >= n.tick) {
+            newest = Some(w);
+        }
+    }
+    let Some(w) = newest else { return };
+    if !sim.apply_wind(w) {
+        policy.note(FaultKind::WindRejected, k, t, || {
+            format!("non-finite wind for tick {}; last wind held", w.tick)
+        });
+    } else if policy.wind_stale {
+        policy.wind_stale = false;
+        policy.note(FaultKind::GustRecovered, k, t, || {
+            format!("wind for tick {}", w.tick)
+        });
+    }
+}
+
+fn note_pilot_liveness(sim: &Sim, alive: bool, policy: &mut FaultPolicy) {
+    if policy.pilot_alive && !alive {
+        policy.note(FaultKind::PilotDead, sim.tick(), sim.plant.time_s, || {
+            "the pilot's node is gone".into()
+        });
+    }
+    policy.pilot_alive = alive;
+}
+
+/// No command newer than the staleness limit: the fallback takes over.
+fn check_pilot_staleness(sim: &mut Sim, policy: &mut FaultPolicy) {
+    let (k, cmd_tick) = (sim.tick(), sim.command_tick());
+    let stale = cmd_tick == NO_TICK || !policy.fresh(cmd_tick, k);
+    if policy.in_fallback || k <= policy.stale_ticks || !stale {
+        return;
+    }
+    policy.in_fallback = true;
+    sim.set_fallback(true);
+    let (limit, fallback, alive) = (policy.stale_ticks, policy.fallback, policy.pilot_alive);
+    policy.note(FaultKind::PilotStale, k, sim.plant.time_s, || {
+        let heard = if cmd_tick == NO_TICK {
+            "none".to_string()
+        } else {
+            cmd_tick.to_string()
+        };
+        let node = if alive { "alive" } else { "gone" };
+        format!(
+            "no command newer than {limit} ticks (last answered tick {heard}, node {node}); fallback {fallback:?}"
+        )
+    });
+    if let Some(c) = fallback.controls() {
+        sim.apply_fallback_controls(c);
+    }
+}
+
+/// No wind newer than the staleness limit: the last wind is held.
+fn check_gust_staleness(sim: &Sim, policy: &mut FaultPolicy) {
+    let (k, wind_tick) = (sim.tick(), sim.wind_tick());
+    if policy.wind_stale || wind_tick == NO_TICK || policy.fresh(wind_tick, k) {
+        return;
+    }
+    policy.wind_stale = true;
+    let limit = policy.stale_ticks;
+    policy.note(FaultKind::GustStale, k, sim.plant.time_s, || {
+        format!("no wind newer than {limit} ticks; last wind held")
+    });
+}

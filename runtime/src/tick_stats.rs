@@ -1,0 +1,310 @@
+//! What the tick loop measures and counts: lateness, per-tick cost by phase, loop latency,
+//! sequence accounting of the answers, command freshness, recorded rows; and, for soaks, a
+//! report line per window of wall time.
+
+use std::collections::HashMap;
+use std::io::Write as _;
+use std::path::PathBuf;
+use std::time::{Duration, Instant};
+
+use bridge::messages::{NO_TICK, PilotCommand, WindSample};
+use bridge::{RunNamespace, list_nodes};
+
+use crate::error::RuntimeError;
+use crate::timing::{
+    LatencyStats, Phase, PhaseStats, ProcessSample, SeqReport, SeqTracker, WindowReport, proc_usage,
+};
+
+/// The tick loop's measurements and counters over the whole run.
+#[derive(Debug, Default)]
+pub struct TickStats {
+    /// How late each tick woke against its absolute deadline.
+    pub lateness: LatencyStats,
+    /// Per-tick cost, all phases.
+    pub compute: LatencyStats,
+    /// Per-tick cost by phase.
+    pub phases: PhaseStats,
+    /// State published -> the pilot's answer sent.
+    pub loop_latency: LatencyStats,
+    /// State published -> the gust's answer sent.
+    pub wind_latency: LatencyStats,
+    commands: SeqTracker,
+    past_pilots: SeqReport,
+    pilot_pid: Option<u32>,
+    /// Sequence accounting of the wind samples.
+    pub winds: SeqTracker,
+    /// Ticks stepped with a command answering the previous (or this) tick.
+    pub fresh: u64,
+    /// Ticks stepped holding an older command.
+    pub late: u64,
+    /// Ticks stepped before any command arrived.
+    pub without: u64,
+    /// Rows the recorder took.
+    pub rows: u64,
+    /// Rows the recorder could not take in time.
+    pub dropped: u64,
+    /// Ticks flown by the fallback.
+    pub fallback_ticks: u64,
+    measure_phases: bool,
+    window: Option<Window>,
+    started: Option<Instant>,
+}
+
+impl TickStats {
+    /// Counters only: the phase clocks are not read (in-process runs).
+    pub fn counting() -> Self {
+        TickStats::default()
+    }
+
+    /// Counters and the per-phase cost of every tick (the plant process).
+    pub fn measuring() -> Self {
+        TickStats {
+            measure_phases: true,
+            ..TickStats::default()
+        }
+    }
+
+    /// Also write a [`WindowReport`] line to `file` every `every` of wall time, with the CPU
+    /// and memory of the live processes of `ns`.
+    pub fn with_windows(
+        mut self,
+        every: Duration,
+        path: PathBuf,
+        ns: RunNamespace,
+    ) -> Result<Self, RuntimeError> {
+        let file = std::fs::File::create(&path).map_err(|source| RuntimeError::Io {
+            path: path.clone(),
+            source,
+        })?;
+        self.window = Some(Window {
+            every,
+            file,
+            path,
+            ns,
+            started: Instant::now(),
+            index: 0,
+            lateness: LatencyStats::new(),
+            compute: LatencyStats::new(),
+            loop_latency: LatencyStats::new(),
+            ticks: 0,
+            late_at_start: 0,
+            missed_at_start: 0,
+            overruns_at_start: 0,
+            cpu_at_start: HashMap::new(),
+        });
+        Ok(self)
+    }
+
+    pub(crate) fn start_clock(&mut self) {
+        let now = Instant::now();
+        self.started = Some(now);
+        if let Some(w) = self.window.as_mut() {
+            w.started = now;
+        }
+    }
+
+    pub(crate) fn measures_phases(&self) -> bool {
+        self.measure_phases
+    }
+
+    pub(crate) fn note_lateness(&mut self, ns: u64) {
+        self.lateness.record_ns(ns);
+        if let Some(w) = self.window.as_mut() {
+            w.lateness.record_ns(ns);
+            w.ticks += 1;
+        }
+    }
+
+    pub(crate) fn note_phase(&mut self, phase: Phase, ns: u64) {
+        self.phases.record_ns(phase, ns);
+    }
+
+    pub(crate) fn note_tick_cost(&mut self, ns: u64) {
+        if !self.measure_phases {
+            return;
+        }
+        self.compute.record_ns(ns);
+        if let Some(w) = self.window.as_mut() {
+            w.compute.record_ns(ns);
+        }
+    }
+
+    pub(crate) fn note_row(&mut self, taken: bool) {
+        if taken {
+            self.rows += 1;
+        } else {
+            self.dropped += 1;
+        }
+    }
+
+    /// Accounts for one command: its sequence number (a new pilot process numbers from 0
+    /// again) and its loop latency.
+    pub(crate) fn note_command(&mut self, c: &PilotCommand) {
+        if self.pilot_pid.is_some_and(|p| p != c.pilot_pid) {
+            self.past_pilots.absorb(&self.commands.report());
+            self.commands = SeqTracker::new();
+        }
+        self.pilot_pid = Some(c.pilot_pid);
+        self.commands.record(c.seq);
+        if c.state_publish_ns > 0 && c.sent_ns >= c.state_publish_ns {
+            let ns = c.sent_ns - c.state_publish_ns;
+            self.loop_latency.record_ns(ns);
+            if let Some(w) = self.window.as_mut() {
+                w.loop_latency.record_ns(ns);
+            }
+        }
+    }
+
+    pub(crate) fn note_wind(&mut self, w: &WindSample) {
+        self.winds.record(w.seq);
+        if w.state_publish_ns > 0 && w.sent_ns >= w.state_publish_ns {
+            self.wind_latency.record_ns(w.sent_ns - w.state_publish_ns);
+        }
+    }
+
+    pub(crate) fn note_freshness(&mut self, tick: u64, command_tick: u64) {
+        if command_tick == NO_TICK {
+            self.without += 1;
+        } else if command_tick + 1 >= tick {
+            self.fresh += 1;
+        } else {
+            self.late += 1;
+        }
+    }
+
+    /// The commands' sequence accounting over every pilot of the run.
+    pub fn command_report(&self) -> SeqReport {
+        let mut r = self.past_pilots;
+        r.absorb(&self.commands.report());
+        r
+    }
+
+    /// Closes the soak window if its time is up and writes its line.
+    pub(crate) fn maybe_report_window(
+        &mut self,
+        (missed, overruns): (u64, u64),
+    ) -> Result<(), RuntimeError> {
+        if self
+            .window
+            .as_ref()
+            .is_none_or(|w| w.started.elapsed() < w.every)
+        {
+            return Ok(());
+        }
+        let lost_commands = self.command_report().lost;
+        let (lost_winds, late, dropped) = (self.winds.report().lost, self.late, self.dropped);
+        let wall_s = self.started.map_or(0.0, |t| t.elapsed().as_secs_f64());
+        let Some(w) = self.window.as_mut() else {
+            return Ok(());
+        };
+        let report = WindowReport {
+            index: w.index,
+            wall_s,
+            ticks: w.ticks,
+            tick_lateness_us: w.lateness.summary(),
+            step_compute_us: w.compute.summary(),
+            loop_latency_us: w.loop_latency.summary(),
+            missed_ticks: missed - w.missed_at_start,
+            overruns: overruns - w.overruns_at_start,
+            late_commands: late - w.late_at_start,
+            lost_commands,
+            lost_winds,
+            rows_dropped: dropped,
+            processes: w.process_samples()?,
+        };
+        w.write(&report)?;
+        w.restart(late, missed, overruns);
+        Ok(())
+    }
+}
+
+/// The running window of a periodic report (soak mode).
+#[derive(Debug)]
+struct Window {
+    every: Duration,
+    file: std::fs::File,
+    path: PathBuf,
+    ns: RunNamespace,
+    started: Instant,
+    index: u64,
+    lateness: LatencyStats,
+    compute: LatencyStats,
+    loop_latency: LatencyStats,
+    ticks: u64,
+    late_at_start: u64,
+    missed_at_start: u64,
+    overruns_at_start: u64,
+    cpu_at_start: HashMap<i32, f64>,
+}
+
+impl Window {
+    /// CPU share over the window and resident memory of each live process of the run.
+    fn process_samples(&mut self) -> Result<Vec<ProcessSample>, RuntimeError> {
+        let wall = self.started.elapsed().as_secs_f64();
+        let mut out = Vec::new();
+        for n in list_nodes(&self.ns)?.into_iter().filter(|n| n.alive) {
+            if let Some((cpu, rss)) = proc_usage(n.pid) {
+                let before = self.cpu_at_start.insert(n.pid, cpu).unwrap_or(cpu);
+                out.push(ProcessSample {
+                    name: n.name,
+                    pid: n.pid,
+                    cpu_share: (cpu - before) / wall,
+                    rss_kib: rss,
+                });
+            }
+        }
+        Ok(out)
+    }
+
+    fn write(&mut self, report: &WindowReport) -> Result<(), RuntimeError> {
+        let line = serde_json::to_string(report)?;
+        writeln!(self.file, "{line}").map_err(|source| RuntimeError::Io {
+            path: self.path.clone(),
+            source,
+        })
+    }
+
+    fn restart(&mut self, late: u64, missed: u64, overruns: u64) {
+        self.index += 1;
+        self.started = Instant::now();
+        self.ticks = 0;
+        self.lateness.reset();
+        self.compute.reset();
+        self.loop_latency.reset();
+        self.late_at_start = late;
+        self.missed_at_start = missed;
+        self.overruns_at_start = overruns;
+    }
+}
+
+impl crate::timing::PlantTiming {
+    /// The report of a run's counters and percentiles (the process fills in its own wall
+    /// time, CPU, memory and clock counts).
+    pub fn from_run(
+        sim: &crate::sim::Sim,
+        stats: &TickStats,
+        faults: crate::faults::FaultLog,
+    ) -> Self {
+        let summary = sim.summary();
+        crate::timing::PlantTiming {
+            ticks: sim.tick(),
+            tick_lateness_us: stats.lateness.summary(),
+            step_compute_us: stats.compute.summary(),
+            phases_us: stats.phases.summary(),
+            loop_latency_us: stats.loop_latency.summary(),
+            wind_latency_us: stats.wind_latency.summary(),
+            ticks_fresh_command: stats.fresh,
+            ticks_late_command: stats.late,
+            ticks_without_command: stats.without,
+            commands: stats.command_report(),
+            winds: stats.winds.report(),
+            rows_recorded: stats.rows,
+            rows_dropped: stats.dropped,
+            rejected_commands: summary.rejected_commands,
+            clamped_commands: summary.clamped_commands,
+            fallback_ticks: stats.fallback_ticks,
+            faults,
+            ..Default::default()
+        }
+    }
+}
