@@ -46,6 +46,14 @@ pub enum RuntimeError {
     /// A report could not be serialized.
     #[error("serializing a report: {0}")]
     Json(#[from] serde_json::Error),
+    /// A thread (recorder, pilot watch) could not be started.
+    #[error("starting the {name} thread: {source}")]
+    Thread {
+        /// The thread's name.
+        name: &'static str,
+        /// Why.
+        source: std::io::Error,
+    },
     /// The recorder thread panicked.
     #[error("the recorder thread panicked")]
     RecorderPanicked,

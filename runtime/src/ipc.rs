@@ -67,7 +67,7 @@ impl IpcPeers {
             if pilot && gust && self.states.subscriber_count() >= 2 {
                 self.states.update_connections()?;
                 if self.mode == Mode::Realtime {
-                    self.watch = Some(PilotWatch::start(self.ns.clone()));
+                    self.watch = Some(PilotWatch::start(self.ns.clone())?);
                 }
                 return Ok(());
             }
@@ -187,7 +187,7 @@ struct PilotWatch {
 }
 
 impl PilotWatch {
-    fn start(ns: RunNamespace) -> Self {
+    fn start(ns: RunNamespace) -> Result<Self, RuntimeError> {
         let alive = Arc::new(AtomicBool::new(true));
         let stop = Arc::new(AtomicBool::new(false));
         let (a, s) = (alive.clone(), stop.clone());
@@ -201,12 +201,15 @@ impl PilotWatch {
                     std::thread::sleep(DEAD_NODE_SCAN);
                 }
             })
-            .ok();
-        PilotWatch {
+            .map_err(|source| RuntimeError::Thread {
+                name: "pilot-watch",
+                source,
+            })?;
+        Ok(PilotWatch {
             alive,
             stop,
-            thread,
-        }
+            thread: Some(thread),
+        })
     }
 
     fn alive(&self) -> bool {

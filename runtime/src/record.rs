@@ -165,7 +165,10 @@ impl CsvRecorder {
                 }
                 w.flush()
             })
-            .map_err(io_err)?;
+            .map_err(|source| RuntimeError::Thread {
+                name: "recorder",
+                source,
+            })?;
         Ok(CsvRecorder {
             tx,
             thread,

@@ -157,16 +157,6 @@ impl Sim {
         self.steps
     }
 
-    /// The integration step, s.
-    pub fn dt_s(&self) -> f64 {
-        self.dt_s
-    }
-
-    /// The control limits commands are clamped to.
-    pub fn limits(&self) -> ControlLimits {
-        self.limits
-    }
-
     /// The tick echoed by the command being applied ([`NO_TICK`] before the first).
     pub fn command_tick(&self) -> u64 {
         self.command_tick
@@ -342,5 +332,98 @@ impl Sim {
         s.clamped_commands = self.clamped;
         s.scenario = self.name.clone();
         s
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const LIMITS: ControlLimits = ControlLimits {
+        rudder_max_rad: 0.5,
+        aileron_max_rad: 0.4,
+        elevator_max_rad: 0.3,
+        nose_steer_max_rad: 1.2,
+    };
+
+    #[test]
+    fn a_command_in_range_passes_unchanged() {
+        let cmd = PilotCommand {
+            rudder_rad: -0.5,
+            aileron_rad: 0.1,
+            elevator_rad: 0.3,
+            nose_steer_rad: 0.0,
+            brake: 1.0,
+            ..Default::default()
+        };
+        let (c, clamped) = check_command(&cmd, &LIMITS).unwrap();
+        assert_eq!(c, command_controls(&cmd));
+        assert!(clamped.is_empty());
+    }
+
+    #[test]
+    fn a_non_finite_command_is_refused_naming_the_field() {
+        for (cmd, field) in [
+            (
+                PilotCommand {
+                    rudder_rad: f64::NAN,
+                    ..Default::default()
+                },
+                "rudder_rad",
+            ),
+            (
+                PilotCommand {
+                    elevator_rad: f64::INFINITY,
+                    ..Default::default()
+                },
+                "elevator_rad",
+            ),
+            (
+                PilotCommand {
+                    brake: f64::NEG_INFINITY,
+                    ..Default::default()
+                },
+                "brake",
+            ),
+        ] {
+            let err = check_command(&cmd, &LIMITS).unwrap_err();
+            let CommandRejection::NonFinite { field: f, .. } = err;
+            assert_eq!(f, field);
+            assert!(err.to_string().contains(field), "{err}");
+        }
+    }
+
+    #[test]
+    fn an_out_of_range_command_is_clamped_and_the_fields_named() {
+        let cmd = PilotCommand {
+            rudder_rad: 2.0,
+            aileron_rad: -1.0,
+            elevator_rad: 0.2,
+            nose_steer_rad: -1.3,
+            brake: 1.5,
+            ..Default::default()
+        };
+        let (c, clamped) = check_command(&cmd, &LIMITS).unwrap();
+        assert_eq!(
+            (
+                c.rudder_rad,
+                c.aileron_rad,
+                c.elevator_rad,
+                c.nose_steer_rad,
+                c.brake
+            ),
+            (0.5, -0.4, 0.2, -1.2, 1.0)
+        );
+        assert_eq!(
+            clamped.names().collect::<Vec<_>>(),
+            ["rudder_rad", "aileron_rad", "nose_steer_rad", "brake"]
+        );
+        let negative_brake = PilotCommand {
+            brake: -0.1,
+            ..Default::default()
+        };
+        let (c, clamped) = check_command(&negative_brake, &LIMITS).unwrap();
+        assert_eq!(c.brake, 0.0);
+        assert_eq!(clamped.names().collect::<Vec<_>>(), ["brake"]);
     }
 }

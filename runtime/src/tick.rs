@@ -300,3 +300,138 @@ fn check_gust_staleness(sim: &Sim, policy: &mut FaultPolicy) {
         format!("no wind newer than {limit} ticks; last wind held")
     });
 }
+
+#[cfg(test)]
+mod tests {
+    use std::path::PathBuf;
+
+    use bridge::messages::state_flags;
+
+    use super::*;
+    use crate::faults::{DEFAULT_STALE_TICKS, Fallback};
+    use crate::inproc;
+    use crate::record::MemoryRecorder;
+    use crate::tasks::{GustTask, PilotTask};
+
+    fn scenario() -> (crate::scenario::Scenario, pilot_model::PilotConfig) {
+        let path = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+            .join("../configs/scenarios/sgs_1_34_bank_into_swerve.toml");
+        inproc::load(
+            &path,
+            &["duration_s=1".into(), "output_every_steps=1".into()],
+        )
+        .unwrap()
+    }
+
+    /// The scenario's pilot and gust, but the pilot is silent for the ticks in `silent` and
+    /// signs its commands with `pid_after` from tick `switch_at` on.
+    struct Scripted {
+        pilot: PilotTask,
+        second: PilotTask,
+        gust: GustTask,
+        silent: std::ops::Range<u64>,
+        switch_at: u64,
+        inbox: Vec<PilotCommand>,
+        winds: Vec<WindSample>,
+    }
+
+    impl Peers for Scripted {
+        fn publish(&mut self, s: &mut PlantState) -> Result<(), RuntimeError> {
+            if !self.silent.contains(&s.tick) {
+                let p = if s.tick < self.switch_at {
+                    &mut self.pilot
+                } else {
+                    &mut self.second
+                };
+                self.inbox.push(p.answer(s));
+            }
+            self.winds.push(self.gust.answer(s));
+            Ok(())
+        }
+        fn receive(&mut self, _k: u64, inbox: &mut Inbox) -> Result<(), RuntimeError> {
+            inbox.commands.append(&mut self.inbox);
+            inbox.winds.append(&mut self.winds);
+            Ok(())
+        }
+    }
+
+    fn run_scripted(
+        silent: std::ops::Range<u64>,
+        switch_at: u64,
+    ) -> (Sim, MemoryRecorder, FaultPolicy, TickStats) {
+        let (sc, cfg) = scenario();
+        let mut sim = Sim::new(&sc).unwrap();
+        let mut peers = Scripted {
+            pilot: PilotTask::new(&sc, cfg.clone(), 1),
+            second: PilotTask::new(&sc, cfg, 2),
+            gust: GustTask::new(&sc),
+            silent,
+            switch_at,
+            inbox: Vec::new(),
+            winds: Vec::new(),
+        };
+        let mut rec = MemoryRecorder::new(sim.plant.gear_count());
+        let mut policy = FaultPolicy::new(DEFAULT_STALE_TICKS, Fallback::NeutralBrake);
+        let mut stats = TickStats::counting();
+        run(
+            &mut sim,
+            &mut peers,
+            &mut rec,
+            &mut policy,
+            &mut stats,
+            &mut Pace::Free,
+        )
+        .unwrap();
+        (sim, rec, policy, stats)
+    }
+
+    #[test]
+    fn a_pilot_silent_past_the_staleness_limit_is_replaced_by_the_fallback_until_it_answers() {
+        // Last answer for tick 99; stale once more than 50 ticks behind (tick 150); back at 300.
+        let (_, rec, policy, stats) = run_scripted(100..300, u64::MAX);
+        let stale = policy.log.get(FaultKind::PilotStale).unwrap();
+        let back = policy.log.get(FaultKind::PilotRecovered).unwrap();
+        assert_eq!((stale.count, stale.first_tick), (1, 150));
+        assert_eq!((back.count, back.first_tick), (1, 300));
+        assert_eq!(stats.fallback_ticks, 150);
+        assert!(stale.details[0].detail.contains("last answered tick 99"));
+        // Each state shows the inputs acting on it: the fallback's from tick 151 to 300.
+        for s in &rec.states {
+            let fallback = (151..=300).contains(&s.tick);
+            assert_eq!(
+                s.has_flag(state_flags::FALLBACK_ACTIVE),
+                fallback,
+                "tick {}",
+                s.tick
+            );
+            if fallback {
+                assert_eq!((s.brake, s.rudder_rad, s.command_tick), (1.0, 0.0, 99));
+            }
+        }
+        assert_eq!(stats.fresh + stats.late + stats.without, 1000);
+        // Fresh means answering this tick or the one before (real time's one-tick delay), so
+        // ticks 101..300 held a late command.
+        assert_eq!(stats.late, 199);
+    }
+
+    #[test]
+    fn a_new_pilot_process_takes_over_counted_from_zero_with_nothing_lost() {
+        let (sim, _, policy, stats) = run_scripted(0..0, 400);
+        let h = policy.log.get(FaultKind::PilotHandover).unwrap();
+        assert_eq!((h.count, h.first_tick), (1, 400));
+        assert_eq!(h.details[0].detail, "pilot pid 1 -> 2");
+        let r = stats.command_report();
+        assert_eq!((r.received, r.lost, r.duplicates), (1000, 0, 0));
+        assert_eq!(policy.log.count(FaultKind::PilotStale), 0);
+        assert_eq!(sim.command_tick(), 999);
+    }
+
+    #[test]
+    fn well_behaved_peers_in_process_leave_no_fault_record() {
+        let (sc, cfg) = scenario();
+        let r = inproc::run(&sc, &cfg).unwrap();
+        assert!(r.faults.records().is_empty(), "{:?}", r.faults);
+        assert_eq!(r.states.len(), 1000);
+        assert_eq!(r.summary.ticks, 1000);
+    }
+}
