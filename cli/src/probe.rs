@@ -18,7 +18,7 @@ use anyhow::{Context, Result, bail};
 use bridge::clock::{FixedRateClock, now_ns};
 use bridge::messages::{PilotCommand, PlantState, state_flags};
 use bridge::{CommandReceiver, DeliveryMode, Role, RunNamespace, StateSender};
-use runtime::timing::{LatencyStats, LatencySummary};
+use runtime::latency::{LatencyStats, LatencySummary};
 use serde::{Deserialize, Serialize};
 
 /// What the probe measured.

@@ -11,7 +11,8 @@ use bridge::iceoryx2::waitset::WaitSetRunResult;
 use bridge::messages::{PlantState, state_flags};
 use bridge::{BridgeError, DeliveryMode, Receiver, Role, RunNamespace, Sender, WireMessage};
 
-use crate::timing::{LatencyStats, PeerTiming, process_usage};
+use crate::latency::LatencyStats;
+use crate::timing::{PeerTiming, process_usage};
 
 /// Why a peer process stopped with an error.
 #[derive(Debug, thiserror::Error)]

@@ -5,8 +5,9 @@
 //! - [`sim`]: one scenario's plant and its bookkeeping, and the state message of a tick;
 //! - [`tick`]: the one tick loop, over [`tick::Peers`] in process ([`inproc`]) or over
 //!   iceoryx2 ([`ipc`]); [`tasks`]: the pilot and gust that answer it;
-//! - [`faults`]: the fault policy and its bounded records; [`tick_stats`] and [`timing`]:
-//!   what is measured and reported; [`record`]: the time-series CSV and its recorders;
+//! - [`faults`]: the fault policy and its bounded records; [`tick_stats`] what the loop
+//!   measures, with [`latency`] histograms and [`seq`] loss accounting; [`timing`] the reports;
+//!   [`record`]: the time-series CSV and its recorders;
 //! - [`programs`]: the `rollout-plant`, `pilot` and `gust` processes ([`answer`] is the loop
 //!   of a peer process).
 #![deny(missing_docs)]
@@ -16,9 +17,11 @@ pub mod error;
 pub mod faults;
 pub mod inproc;
 pub mod ipc;
+pub mod latency;
 pub mod programs;
 pub mod record;
 pub mod scenario;
+pub mod seq;
 pub mod sim;
 pub mod tasks;
 pub mod tick;

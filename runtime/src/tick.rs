@@ -16,9 +16,9 @@ use bridge::messages::{NO_TICK, PilotCommand, PlantState, WindSample};
 
 use crate::error::RuntimeError;
 use crate::faults::{FaultKind, FaultPolicy};
+use crate::latency::Phase;
 use crate::sim::Sim;
 use crate::tick_stats::TickStats;
-use crate::timing::Phase;
 
 /// The answers collected in one tick, in arrival order.
 #[derive(Debug, Default)]

@@ -11,9 +11,9 @@ use bridge::messages::{NO_TICK, PilotCommand, WindSample};
 use bridge::{RunNamespace, list_nodes};
 
 use crate::error::RuntimeError;
-use crate::timing::{
-    LatencyStats, Phase, PhaseStats, ProcessSample, SeqReport, SeqTracker, WindowReport, proc_usage,
-};
+use crate::latency::{LatencyStats, Phase, PhaseStats};
+use crate::seq::{SeqReport, SeqTracker};
+use crate::timing::{ProcessSample, WindowReport, proc_usage};
 
 /// The tick loop's measurements and counters over the whole run.
 #[derive(Debug, Default)]
