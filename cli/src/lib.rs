@@ -3,6 +3,7 @@
 
 pub mod analysis;
 pub mod bench;
+pub mod commands;
 pub mod ops;
 pub mod plot;
 pub mod probe;

@@ -1,0 +1,183 @@
+//! The `rollout` command line: every subcommand and the module that carries it out.
+
+use std::path::PathBuf;
+
+use anyhow::Result;
+use clap::{Parser, Subcommand};
+use plant::linear::LoadSplit;
+
+use crate::{analysis, bench, ops, probe, simulate, soak};
+
+/// The `rollout` command line.
+#[derive(Parser)]
+#[command(
+    name = "rollout",
+    version,
+    about = "Landing-rollout directional stability and control"
+)]
+pub struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Tire and aero derivatives, the A matrix and the roots at one condition.
+    Roots {
+        /// Aircraft file (configs/aircraft/*.toml).
+        #[arg(long)]
+        aircraft: PathBuf,
+        /// Ground speed = airspeed, ft/s.
+        #[arg(long)]
+        speed_fps: f64,
+        /// Move the main gear to this XN, ft (positive ahead of the c.g.).
+        #[arg(long, allow_negative_numbers = true)]
+        xn_main_ft: Option<f64>,
+        /// Load split: main-only, balanced or nose-fraction=F.
+        #[arg(long, default_value = "main-only")]
+        load: LoadSplit,
+        /// Print one JSON object on one line.
+        #[arg(long)]
+        json: bool,
+    },
+    /// The same over a range of main-gear XN or of speed.
+    Sweep(analysis::SweepArgs),
+    /// Run a scenario in this process: timeseries.csv, summary.json and plots.
+    Simulate {
+        /// Scenario file (configs/scenarios/*.toml).
+        scenario: PathBuf,
+        /// Override a value: KEY=VALUE (scenario key, `aircraft.KEY` or `pilot.KEY`).
+        #[arg(long = "set", value_name = "KEY=VALUE")]
+        set: Vec<String>,
+        /// Output directory.
+        #[arg(long)]
+        out: PathBuf,
+    },
+    /// Linearize the nonlinear plant of a scenario about a steady roll and compare its
+    /// lateral roots with the analytic 2-DOF model.
+    Linearize {
+        /// Scenario file.
+        scenario: PathBuf,
+        /// Reference speed, ft/s.
+        #[arg(long)]
+        speed_fps: f64,
+        /// Override a value: KEY=VALUE (as for simulate).
+        #[arg(long = "set", value_name = "KEY=VALUE")]
+        set: Vec<String>,
+        /// Print one JSON object.
+        #[arg(long)]
+        json: bool,
+    },
+    /// Print a scenario's process table (`pilot=BIN`, `gust=BIN`), for the launcher.
+    Processes {
+        /// Scenario file.
+        scenario: PathBuf,
+        /// Overrides, KEY=VALUE.
+        #[arg(long = "set", value_name = "KEY=VALUE")]
+        set: Vec<String>,
+    },
+    /// Measure the timing floor: a bare deadline loop, an iceoryx2 ping-pong and a Unix-socket
+    /// ping-pong at the plant rate, with the percentiles of timing.json.
+    Clockprobe {
+        /// Loop rate, Hz.
+        #[arg(long, default_value_t = 1000.0)]
+        rate_hz: f64,
+        /// Length of each of the three measurements, s.
+        #[arg(long, default_value_t = 5.0)]
+        duration_s: f64,
+        /// Print one JSON object.
+        #[arg(long)]
+        json: bool,
+        /// Also write the JSON report to this file (with --continuous: the window lines).
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Run the ping loop (deadline wake + iceoryx2 ping-pong) for the whole duration,
+        /// writing a report every --report-every-s: the floor beside a soak.
+        #[arg(long, requires = "out")]
+        continuous: bool,
+        /// Window length with --continuous, s.
+        #[arg(long, default_value_t = 60.0)]
+        report_every_s: f64,
+    },
+    /// The clock probe's answering process (started by `clockprobe`).
+    #[command(hide = true)]
+    ProbePong {
+        /// Namespace of the probe.
+        #[arg(long)]
+        run_id: String,
+    },
+    /// Report a soak (scripts/soak.sh): per-window timing beside the floor, loss, memory.
+    SoakReport {
+        /// The soak's output directory.
+        #[arg(long)]
+        out: PathBuf,
+        /// The launcher's exit status (non-zero fails the soak).
+        #[arg(long, default_value_t = 0, allow_negative_numbers = true)]
+        launch_status: i32,
+    },
+    /// The benchmark table of scripts/bench.sh (each figure beside its floor).
+    BenchReport {
+        /// The bench output directory.
+        #[arg(long)]
+        out: PathBuf,
+        /// Criterion's output directory.
+        #[arg(long, default_value = "target/criterion")]
+        criterion: PathBuf,
+    },
+    /// Remove iceoryx2 resources left behind by killed rollout processes.
+    Cleanup,
+    /// Merge a run's timing_<process>.json files into timing.json and print a digest.
+    Timing {
+        /// The run's output directory.
+        #[arg(long)]
+        out: PathBuf,
+    },
+    /// Regenerate the paper's root-locus Figs. 7, 8 and 9 (SVG and PNG).
+    Figures {
+        /// Output directory.
+        #[arg(long)]
+        out: PathBuf,
+        /// The configs directory holding aircraft/.
+        #[arg(long, default_value = "configs")]
+        configs: PathBuf,
+    },
+}
+
+/// Runs the command `cli` names.
+pub fn run(cli: Cli) -> Result<()> {
+    match cli.command {
+        Command::Roots {
+            aircraft,
+            speed_fps,
+            xn_main_ft,
+            load,
+            json,
+        } => analysis::roots(&aircraft, speed_fps, xn_main_ft, load, json),
+        Command::Sweep(args) => analysis::sweep(&args),
+        Command::Figures { out, configs } => analysis::figures(&configs, &out),
+        Command::Processes { scenario, set } => ops::processes(&scenario, &set),
+        Command::Cleanup => ops::cleanup(),
+        Command::BenchReport { out, criterion } => bench::report(&out, &criterion),
+        Command::SoakReport { out, launch_status } => soak::report(&out, launch_status),
+        Command::Clockprobe {
+            rate_hz,
+            duration_s,
+            json,
+            out,
+            continuous,
+            report_every_s,
+        } => match (continuous, out) {
+            (true, Some(out)) => probe::continuous(rate_hz, duration_s, report_every_s, &out),
+            (_, out) => probe::clockprobe(rate_hz, duration_s, json, out),
+        },
+        Command::ProbePong { run_id } => probe::pong(&run_id),
+        Command::Timing { out } => ops::merge_timing(&out).map(|_| ()),
+        Command::Linearize {
+            scenario,
+            speed_fps,
+            set,
+            json,
+        } => analysis::linearize(&scenario, &set, speed_fps, json),
+        Command::Simulate { scenario, set, out } => simulate::simulate(&scenario, &set, &out),
+    }
+}
