@@ -2,12 +2,14 @@
 //!
 //! PNG text uses the DejaVu Sans font shipped in `cli/assets`, so no system font is needed.
 
+use std::ops::Range;
 use std::path::Path;
 use std::sync::Once;
 
 use anyhow::{Context, Result, anyhow};
 use plant::linear::Root;
 use plotters::coord::Shift;
+use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
 
 static FONT: Once = Once::new();
@@ -128,6 +130,19 @@ fn padded(lo: f64, hi: f64) -> (f64, f64) {
     (lo - 0.08 * span, hi + 0.08 * span)
 }
 
+/// The chart of a locus panel: both axes in f64.
+type Chart<'a, DB> = ChartContext<'a, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
+
+/// The root-locus panel's axis ranges: real part `x0..x1`, imaginary part `y0..y1`.
+#[derive(Clone, Copy)]
+struct Plane {
+    x0: f64,
+    x1: f64,
+    y0: f64,
+    y1: f64,
+}
+
+/// Draws a root locus: the complex plane above, the real parts against the parameter below.
 fn render_locus<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     fig: &RootLocus,
@@ -135,6 +150,14 @@ fn render_locus<DB: DrawingBackend>(
     area.fill(&WHITE)?;
     let area = area.titled(&fig.title, ("sans-serif", 22))?;
     let (top, bottom) = area.split_vertically(area.dim_in_pixel().1 * 64 / 100);
+    let plane = locus_plane(fig);
+    draw_locus_panel(&top, fig, plane)?;
+    // Below: the real part of each root against the swept parameter.
+    draw_real_parts_panel(&bottom, fig, plane)
+}
+
+/// Fits the complex plane to every root, padded, with room for the imaginary axis.
+fn locus_plane(fig: &RootLocus) -> Plane {
     let all = fig
         .series
         .iter()
@@ -148,28 +171,87 @@ fn render_locus<DB: DrawingBackend>(
     let (x0, x1) = padded(x0, x1.max(0.05 * (x1 - x0).abs()));
     let ymax = y1.max(0.12 * (x1 - x0));
     let (y0, y1) = (-1.15 * ymax, 1.15 * ymax);
-    let mut chart = ChartBuilder::on(&top)
+    Plane { x0, x1, y0, y1 }
+}
+
+/// Builds a panel's chart with the locus figure's margins and label areas.
+fn locus_chart<'a, DB: DrawingBackend>(
+    area: &'a DrawingArea<DB, Shift>,
+    x: Range<f64>,
+    y: Range<f64>,
+) -> Result<Chart<'a, DB>, DrawingAreaErrorKind<DB::ErrorType>> {
+    ChartBuilder::on(area)
         .margin(12)
         .x_label_area_size(44)
         .y_label_area_size(70)
-        .build_cartesian_2d(x0..x1, y0..y1)?;
-    // The unstable half plane, shaded, with the stability boundary.
-    chart.draw_series(std::iter::once(Rectangle::new(
-        [(0.0, y0), (x1, y1)],
-        RGBColor(255, 225, 225).filled(),
-    )))?;
+        .build_cartesian_2d(x, y)
+}
+
+/// Draws a locus panel's grid, tick labels and axis descriptions.
+fn draw_mesh<DB: DrawingBackend>(
+    chart: &mut Chart<'_, DB>,
+    x_desc: impl Into<String>,
+    y_desc: &str,
+) -> Drawn<DB::ErrorType> {
     chart
         .configure_mesh()
-        .x_desc("Real part, 1/s")
-        .y_desc("Imaginary part, rad/s")
+        .x_desc(x_desc)
+        .y_desc(y_desc)
         .label_style(("sans-serif", 15))
         .axis_desc_style(("sans-serif", 17))
         .light_line_style(RGBColor(235, 235, 235))
-        .draw()?;
-    chart.draw_series(LineSeries::new(
-        [(0.0, y0), (0.0, y1)],
-        BLACK.stroke_width(2),
-    ))?;
+        .draw()
+}
+
+/// Shades the unstable region (positive real part) between two corners.
+fn shade_unstable_half_plane<DB: DrawingBackend>(
+    chart: &mut Chart<'_, DB>,
+    corners: [(f64, f64); 2],
+) -> Drawn<DB::ErrorType> {
+    chart.draw_series(std::iter::once(Rectangle::new(
+        corners,
+        RGBColor(255, 225, 225).filled(),
+    )))?;
+    Ok(())
+}
+
+/// Draws the stability boundary (zero real part) from one end to the other.
+fn draw_stability_boundary<DB: DrawingBackend>(
+    chart: &mut Chart<'_, DB>,
+    ends: [(f64, f64); 2],
+) -> Drawn<DB::ErrorType> {
+    chart.draw_series(LineSeries::new(ends, BLACK.stroke_width(2)))?;
+    Ok(())
+}
+
+/// Draws the complex plane: unstable half shaded, each series' branches, labelled points, legend.
+fn draw_locus_panel<DB: DrawingBackend>(
+    top: &DrawingArea<DB, Shift>,
+    fig: &RootLocus,
+    plane: Plane,
+) -> Drawn<DB::ErrorType> {
+    let Plane { x0, x1, y0, y1 } = plane;
+    let mut chart = locus_chart(top, x0..x1, y0..y1)?;
+    // The unstable half plane, shaded, with the stability boundary.
+    shade_unstable_half_plane(&mut chart, [(0.0, y0), (x1, y1)])?;
+    draw_mesh(&mut chart, "Real part, 1/s", "Imaginary part, rad/s")?;
+    draw_stability_boundary(&mut chart, [(0.0, y0), (0.0, y1)])?;
+    label_half_planes(&mut chart, plane)?;
+    let mut label_slot = 0usize;
+    for (k, s) in fig.series.iter().enumerate() {
+        let color = Palette99::pick(k).to_rgba();
+        draw_branches(&mut chart, s, color)?;
+        label_points(&mut chart, s, color, plane, &mut label_slot)?;
+    }
+    draw_legend(&mut chart)
+}
+
+/// Writes "unstable" and "stable" in the top corners of their halves.
+fn label_half_planes<DB: DrawingBackend>(
+    chart: &mut Chart<'_, DB>,
+    plane: Plane,
+) -> Drawn<DB::ErrorType> {
+    let Plane { x0, x1, y0, y1 } = plane;
     let corner = |x: f64, text: &'static str, color: RGBColor| {
         Text::new(
             text,
@@ -181,104 +263,95 @@ fn render_locus<DB: DrawingBackend>(
         corner(0.02 * (x1 - x0), "unstable", RED),
         corner(x0 + 0.02 * (x1 - x0), "stable", BLUE),
     ])?;
-    let mut label_slot = 0usize;
-    for (k, s) in fig.series.iter().enumerate() {
-        let color = Palette99::pick(k).to_rgba();
-        for branch in 0..2 {
-            let pts: Vec<(f64, f64)> = s
-                .points
-                .iter()
-                .map(|(_, r)| (r[branch].re, r[branch].im))
-                .collect();
-            let line = chart.draw_series(LineSeries::new(pts.clone(), color.stroke_width(2)))?;
-            if branch == 0 {
-                line.label(s.name.clone()).legend(move |(x, y)| {
-                    PathElement::new([(x, y), (x + 20, y)], color.stroke_width(3))
-                });
-            }
-            chart.draw_series(pts.iter().map(|&p| Circle::new(p, 2, color.filled())))?;
+    Ok(())
+}
+
+/// Draws a series' two root branches as lines with dots, the first one in the legend.
+fn draw_branches<DB: DrawingBackend>(
+    chart: &mut Chart<'_, DB>,
+    s: &LocusSeries,
+    color: RGBAColor,
+) -> Drawn<DB::ErrorType> {
+    for branch in 0..2 {
+        let pts: Vec<(f64, f64)> = s
+            .points
+            .iter()
+            .map(|(_, r)| (r[branch].re, r[branch].im))
+            .collect();
+        let line = chart.draw_series(LineSeries::new(pts.clone(), color.stroke_width(2)))?;
+        if branch == 0 {
+            line.label(s.name.clone()).legend(move |(x, y)| {
+                PathElement::new([(x, y), (x + 20, y)], color.stroke_width(3))
+            });
         }
-        for (v, r) in &s.points {
-            if !s.label_at.iter().any(|l| (l - v).abs() < 1e-9) {
-                continue;
-            }
-            for root in r.iter().filter(|root| root.im >= 0.0) {
-                // Real roots crowd the axis: stagger their labels above it with a leader line.
-                let at = if root.im == 0.0 {
-                    label_slot += 1;
-                    let h = (0.12 + 0.11 * (label_slot % 6) as f64) * (y1 - y0) / 2.0;
-                    chart.draw_series(LineSeries::new(
-                        [(root.re, 0.0), (root.re, h)],
-                        color.mix(0.5),
-                    ))?;
-                    (root.re, h)
-                } else {
-                    (root.re, root.im)
-                };
-                chart.draw_series([
-                    Circle::new((root.re, root.im), 5, color.stroke_width(2)).into_dyn(),
-                    Text::new(
-                        format!("{}={}{}", s.param.0, trim(*v), s.param.1),
-                        at,
-                        ("sans-serif", 13).into_font().color(&color),
-                    )
-                    .into_dyn(),
-                ])?;
-            }
+        chart.draw_series(pts.iter().map(|&p| Circle::new(p, 2, color.filled())))?;
+    }
+    Ok(())
+}
+
+/// Rings the upper roots at a series' labelled parameter values and writes the value beside them.
+fn label_points<DB: DrawingBackend>(
+    chart: &mut Chart<'_, DB>,
+    s: &LocusSeries,
+    color: RGBAColor,
+    plane: Plane,
+    label_slot: &mut usize,
+) -> Drawn<DB::ErrorType> {
+    let Plane { y0, y1, .. } = plane;
+    for (v, r) in &s.points {
+        if !s.label_at.iter().any(|l| (l - v).abs() < 1e-9) {
+            continue;
+        }
+        for root in r.iter().filter(|root| root.im >= 0.0) {
+            // Real roots crowd the axis: stagger their labels above it with a leader line.
+            let at = if root.im == 0.0 {
+                *label_slot += 1;
+                let h = (0.12 + 0.11 * (*label_slot % 6) as f64) * (y1 - y0) / 2.0;
+                chart.draw_series(LineSeries::new(
+                    [(root.re, 0.0), (root.re, h)],
+                    color.mix(0.5),
+                ))?;
+                (root.re, h)
+            } else {
+                (root.re, root.im)
+            };
+            chart.draw_series([
+                Circle::new((root.re, root.im), 5, color.stroke_width(2)).into_dyn(),
+                Text::new(
+                    format!("{}={}{}", s.param.0, trim(*v), s.param.1),
+                    at,
+                    ("sans-serif", 13).into_font().color(&color),
+                )
+                .into_dyn(),
+            ])?;
         }
     }
+    Ok(())
+}
+
+/// Draws the series legend in the lower left.
+fn draw_legend<'a, DB: DrawingBackend + 'a>(chart: &mut Chart<'a, DB>) -> Drawn<DB::ErrorType> {
     chart
         .configure_series_labels()
         .label_font(("sans-serif", 15))
         .background_style(WHITE.mix(0.85))
         .border_style(BLACK)
         .position(SeriesLabelPosition::LowerLeft)
-        .draw()?;
+        .draw()
+}
 
-    // Below: the real part of each root against the swept parameter.
-    let params = fig.series.iter().flat_map(|s| s.points.iter().map(|p| p.0));
-    let (p0, p1) = params.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), p| {
-        (a.min(p), b.max(p))
-    });
-    let (p0, p1) = if p0.is_finite() {
-        (p0, p1.max(p0 + 1e-9))
-    } else {
-        (0.0, 1.0)
-    };
-    let mut lower = ChartBuilder::on(&bottom)
-        .margin(12)
-        .x_label_area_size(44)
-        .y_label_area_size(70)
-        .build_cartesian_2d(p0..p1, x0..x1)?;
-    let param = fig
-        .series
-        .first()
-        .map(|s| s.param)
-        .unwrap_or(("parameter", ""));
-    lower
-        .configure_mesh()
-        .x_desc(format!(
-            "{}{}",
-            param.0,
-            if param.1.is_empty() {
-                String::new()
-            } else {
-                format!(",{}", param.1)
-            }
-        ))
-        .y_desc("Real part, 1/s")
-        .label_style(("sans-serif", 15))
-        .axis_desc_style(("sans-serif", 17))
-        .light_line_style(RGBColor(235, 235, 235))
-        .draw()?;
-    lower.draw_series(std::iter::once(Rectangle::new(
-        [(p0, 0.0), (p1, x1)],
-        RGBColor(255, 225, 225).filled(),
-    )))?;
-    lower.draw_series(LineSeries::new(
-        [(p0, 0.0), (p1, 0.0)],
-        BLACK.stroke_width(2),
-    ))?;
+/// Draws each root's real part against the swept parameter, unstable half shaded.
+fn draw_real_parts_panel<DB: DrawingBackend>(
+    bottom: &DrawingArea<DB, Shift>,
+    fig: &RootLocus,
+    plane: Plane,
+) -> Drawn<DB::ErrorType> {
+    let Plane { x0, x1, .. } = plane;
+    let (p0, p1) = param_range(fig);
+    let mut lower = locus_chart(bottom, p0..p1, x0..x1)?;
+    draw_mesh(&mut lower, param_axis_label(fig), "Real part, 1/s")?;
+    shade_unstable_half_plane(&mut lower, [(p0, 0.0), (p1, x1)])?;
+    draw_stability_boundary(&mut lower, [(p0, 0.0), (p1, 0.0)])?;
     for (k, s) in fig.series.iter().enumerate() {
         let color = Palette99::pick(k).to_rgba();
         for branch in 0..2 {
@@ -289,6 +362,37 @@ fn render_locus<DB: DrawingBackend>(
         }
     }
     Ok(())
+}
+
+/// The swept parameter's range over every series, or `0..1` when there are no points.
+fn param_range(fig: &RootLocus) -> (f64, f64) {
+    let params = fig.series.iter().flat_map(|s| s.points.iter().map(|p| p.0));
+    let (p0, p1) = params.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), p| {
+        (a.min(p), b.max(p))
+    });
+    if p0.is_finite() {
+        (p0, p1.max(p0 + 1e-9))
+    } else {
+        (0.0, 1.0)
+    }
+}
+
+/// The parameter axis' description: the first series' parameter name and unit.
+fn param_axis_label(fig: &RootLocus) -> String {
+    let param = fig
+        .series
+        .first()
+        .map(|s| s.param)
+        .unwrap_or(("parameter", ""));
+    format!(
+        "{}{}",
+        param.0,
+        if param.1.is_empty() {
+            String::new()
+        } else {
+            format!(",{}", param.1)
+        }
+    )
 }
 
 fn trim(v: f64) -> String {
@@ -318,6 +422,7 @@ pub fn save_time_history(fig: &TimeHistory, stem: &Path) -> Result<()> {
     save_both(stem, |area| area.time_history(fig))
 }
 
+/// Draws a time history: the panels stacked, sharing one time axis.
 fn render_history<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     fig: &TimeHistory,
@@ -326,55 +431,72 @@ fn render_history<DB: DrawingBackend>(
     let area = area.titled(&fig.title, ("sans-serif", 24))?;
     let n = fig.panels.len().max(1);
     let panels = area.split_evenly((n, 1));
-    let t_end = fig
-        .panels
+    let t_end = history_end(fig);
+    for (panel, sub) in fig.panels.iter().zip(panels.iter()) {
+        draw_history_panel(sub, panel, t_end)?;
+    }
+    Ok(())
+}
+
+/// The time axis' end: the latest last sample of any line.
+fn history_end(fig: &TimeHistory) -> f64 {
+    fig.panels
         .iter()
         .flat_map(|p| p.lines.iter().flat_map(|(_, l)| l.last().map(|p| p.0)))
         .fold(0.0f64, f64::max)
-        .max(1e-3);
-    for (panel, sub) in fig.panels.iter().zip(panels.iter()) {
-        let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
-        for (_, l) in &panel.lines {
-            for &(_, y) in l {
-                lo = lo.min(y);
-                hi = hi.max(y);
-            }
+        .max(1e-3)
+}
+
+/// A panel's value range over all its lines, padded; `-1..1` padded when it has no points.
+fn panel_range(panel: &Panel) -> (f64, f64) {
+    let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+    for (_, l) in &panel.lines {
+        for &(_, y) in l {
+            lo = lo.min(y);
+            hi = hi.max(y);
         }
-        if !lo.is_finite() {
-            (lo, hi) = (-1.0, 1.0);
-        }
-        let (lo, hi) = padded(lo, hi);
-        let mut chart = ChartBuilder::on(sub)
-            .margin(8)
-            .x_label_area_size(36)
-            .y_label_area_size(70)
-            .build_cartesian_2d(0.0..t_end, lo..hi)?;
+    }
+    if !lo.is_finite() {
+        (lo, hi) = (-1.0, 1.0);
+    }
+    padded(lo, hi)
+}
+
+/// Draws one time-history panel: axes, its lines and, when they are named, a legend.
+fn draw_history_panel<DB: DrawingBackend>(
+    sub: &DrawingArea<DB, Shift>,
+    panel: &Panel,
+    t_end: f64,
+) -> Drawn<DB::ErrorType> {
+    let (lo, hi) = panel_range(panel);
+    let mut chart = ChartBuilder::on(sub)
+        .margin(8)
+        .x_label_area_size(36)
+        .y_label_area_size(70)
+        .build_cartesian_2d(0.0..t_end, lo..hi)?;
+    chart
+        .configure_mesh()
+        .x_desc("Time, s")
+        .y_desc(&panel.y_label)
+        .label_style(("sans-serif", 14))
+        .axis_desc_style(("sans-serif", 15))
+        .light_line_style(RGBColor(235, 235, 235))
+        .draw()?;
+    for (k, (name, line)) in panel.lines.iter().enumerate() {
+        let color = Palette99::pick(k).to_rgba();
         chart
-            .configure_mesh()
-            .x_desc("Time, s")
-            .y_desc(&panel.y_label)
-            .label_style(("sans-serif", 14))
-            .axis_desc_style(("sans-serif", 15))
-            .light_line_style(RGBColor(235, 235, 235))
+            .draw_series(LineSeries::new(line.iter().copied(), color.stroke_width(2)))?
+            .label(name.clone())
+            .legend(move |(x, y)| PathElement::new([(x, y), (x + 20, y)], color.stroke_width(3)));
+    }
+    if panel.lines.len() > 1 || !panel.lines.iter().all(|(n, _)| n.is_empty()) {
+        chart
+            .configure_series_labels()
+            .label_font(("sans-serif", 13))
+            .background_style(WHITE.mix(0.85))
+            .border_style(BLACK)
+            .position(SeriesLabelPosition::UpperLeft)
             .draw()?;
-        for (k, (name, line)) in panel.lines.iter().enumerate() {
-            let color = Palette99::pick(k).to_rgba();
-            chart
-                .draw_series(LineSeries::new(line.iter().copied(), color.stroke_width(2)))?
-                .label(name.clone())
-                .legend(move |(x, y)| {
-                    PathElement::new([(x, y), (x + 20, y)], color.stroke_width(3))
-                });
-        }
-        if panel.lines.len() > 1 || !panel.lines.iter().all(|(n, _)| n.is_empty()) {
-            chart
-                .configure_series_labels()
-                .label_font(("sans-serif", 13))
-                .background_style(WHITE.mix(0.85))
-                .border_style(BLACK)
-                .position(SeriesLabelPosition::UpperLeft)
-                .draw()?;
-        }
     }
     Ok(())
 }
