@@ -34,6 +34,7 @@ pub struct IpcPeers {
     mode: Mode,
     timeout: Duration,
     watch: Option<PilotWatch>,
+    held: Inbox,
 }
 
 impl IpcPeers {
@@ -54,6 +55,7 @@ impl IpcPeers {
             mode,
             timeout,
             watch: None,
+            held: Inbox::new(),
         })
     }
 
@@ -113,6 +115,22 @@ impl IpcPeers {
         Ok(())
     }
 
+    /// Real time: takes what has arrived, without waiting. An answer to tick `k` itself (the
+    /// peers answer while the plant steps, but a fast one may beat it) is held for `k + 1`, so
+    /// the transport delay is one tick whatever the race.
+    fn take_previous_answers(&mut self, k: u64, inbox: &mut Inbox) -> Result<(), RuntimeError> {
+        inbox.commands.append(&mut self.held.commands);
+        inbox.winds.append(&mut self.held.winds);
+        self.take_arrived(inbox)?;
+        self.commands.drain_events()?;
+        self.winds.drain_events()?;
+        hold_current(&mut inbox.commands, &mut self.held.commands, |c| {
+            c.tick >= k
+        });
+        hold_current(&mut inbox.winds, &mut self.held.winds, |w| w.tick >= k);
+        Ok(())
+    }
+
     /// Lockstep: takes answers until both the command and the wind sample for `k` are in.
     fn wait_for_answers(&self, k: u64, inbox: &mut Inbox) -> Result<(), RuntimeError> {
         let t_wait = Instant::now();
@@ -156,12 +174,7 @@ impl Peers for IpcPeers {
     fn receive(&mut self, k: u64, inbox: &mut Inbox) -> Result<(), RuntimeError> {
         match self.mode {
             Mode::Lockstep => self.wait_for_answers(k, inbox),
-            Mode::Realtime => {
-                self.take_arrived(inbox)?;
-                self.commands.drain_events()?;
-                self.winds.drain_events()?;
-                Ok(())
-            }
+            Mode::Realtime => self.take_previous_answers(k, inbox),
         }
     }
 
@@ -176,6 +189,12 @@ impl Peers for IpcPeers {
     fn pilot_alive(&self) -> Option<bool> {
         self.watch.as_ref().map(PilotWatch::alive)
     }
+}
+
+/// Moves the messages of `from` that satisfy `current` to `held`, keeping the order of both.
+fn hold_current<T: Copy>(from: &mut Vec<T>, held: &mut Vec<T>, current: impl Fn(&T) -> bool) {
+    held.extend(from.iter().filter(|m| current(m)).copied());
+    from.retain(|m| !current(m));
 }
 
 /// A thread that looks for the pilot's node every [`DEAD_NODE_SCAN`].

@@ -106,12 +106,19 @@ fn a_short_realtime_run_records_every_tick_and_its_counts_add_up() {
     );
     assert_eq!(n("rows_recorded") + n("rows_dropped"), ticks);
     assert_eq!(n("rows_dropped"), 0, "the recorder kept up");
-    let rows = std::fs::read_to_string(out.join("timeseries.csv"))
-        .unwrap()
-        .lines()
-        .count() as u64
-        - 1;
+    let csv = std::fs::read_to_string(out.join("timeseries.csv")).unwrap();
+    let rows = csv.lines().count() as u64 - 1;
     assert_eq!(rows, ticks, "every tick recorded");
+    // One tick of transport delay, whoever wins the race: the command acting on state k was
+    // applied at tick k - 1 and answered a state no newer than k - 2.
+    let head: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
+    let col = |n: &str| head.iter().position(|h| *h == n).unwrap();
+    let (ti, ci) = (col("tick"), col("command_tick"));
+    for l in csv.lines().skip(1) {
+        let c: Vec<&str> = l.split(',').collect();
+        let (tick, answered): (i64, i64) = (c[ti].parse().unwrap(), c[ci].parse().unwrap());
+        assert!(answered == -1 || answered + 2 <= tick, "{l}");
+    }
     for k in ["tick_lateness_us", "step_compute_us", "loop_latency_us"] {
         for q in ["p50_us", "p99_us", "p999_us", "max_us"] {
             assert!(p[k][q].as_f64().is_some(), "{k}.{q}");
