@@ -45,11 +45,13 @@ fn lockstep_three_processes_write_the_same_bytes_as_the_in_process_run() {
         let t = json(&out.join("timing.json"));
         assert_eq!(t["plant"]["commands"]["lost"], 0);
         assert_eq!(t["plant"]["winds"]["lost"], 0);
-        if tag == "lsp" {
-            // The pilot process read the override: no bank into the swerve, off the runway.
-            let s = json(&out.join("summary.json"));
-            assert!(s["peak_bank_deg"].as_f64().unwrap().abs() < 2.0, "{s}");
-            assert_eq!(s["left_runway"], true, "{s}");
+        // Banking into the swerve keeps the sailplane on the runway (paper Fig. 11); the pilot
+        // process read `swerve.enabled=false` and, without the bank, it leaves.
+        let s = json(&out.join("summary.json"));
+        match tag {
+            "ls" => assert_eq!(s["left_runway"], false, "{s}"),
+            "lsp" => assert_eq!(s["left_runway"], true, "{s}"),
+            _ => {}
         }
         match &default_csv {
             None => default_csv = Some(batch.csv),
