@@ -81,27 +81,53 @@ pub fn run_with_context(
     pilot_cfg: &PilotConfig,
     ctx: PilotContext,
 ) -> Result<BatchResult, RuntimeError> {
-    let mut sim = Sim::new(sc).map_err(|e| RuntimeError::plant_setup(sc, e))?;
     let pid = std::process::id();
-    let mut peers = InProcessPeers::new(
+    let peers = InProcessPeers::new(
         PilotTask::with_context(sc, pilot_cfg.clone(), ctx, pid),
         GustTask::new(sc),
     );
-    let mut rec = MemoryRecorder::new(sim.plant.gear_count());
+    let r = run_with_peers(sc, peers)?;
+    Ok(BatchResult {
+        csv: r.recorder.csv,
+        summary: r.sim.summary(),
+        states: r.recorder.states,
+        faults: r.policy.log,
+    })
+}
+
+/// Everything an in-process run leaves: the plant at its end, the recording, the fault policy
+/// and the counters.
+#[derive(Debug)]
+pub struct InProcessRun {
+    /// The plant and its bookkeeping at the end.
+    pub sim: Sim,
+    /// Every recorded state and the CSV.
+    pub recorder: MemoryRecorder,
+    /// The fault policy and what it noticed.
+    pub policy: FaultPolicy,
+    /// The tick loop's counters.
+    pub stats: TickStats,
+}
+
+/// Runs a scenario to its end in this process against any peers (the default fault policy,
+/// every due row kept in memory).
+pub fn run_with_peers<P: Peers>(sc: &Scenario, mut peers: P) -> Result<InProcessRun, RuntimeError> {
+    let mut sim = Sim::new(sc).map_err(|e| RuntimeError::plant_setup(sc, e))?;
+    let mut recorder = MemoryRecorder::new(sim.plant.gear_count());
     let mut policy = FaultPolicy::new(DEFAULT_STALE_TICKS, Fallback::NeutralBrake);
     let mut stats = TickStats::counting();
     tick::run(
         &mut sim,
         &mut peers,
-        &mut rec,
+        &mut recorder,
         &mut policy,
         &mut stats,
         &mut Pace::Free,
     )?;
-    Ok(BatchResult {
-        csv: rec.csv,
-        summary: sim.summary(),
-        states: rec.states,
-        faults: policy.log,
+    Ok(InProcessRun {
+        sim,
+        recorder,
+        policy,
+        stats,
     })
 }

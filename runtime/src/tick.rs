@@ -308,9 +308,7 @@ mod tests {
     use bridge::messages::state_flags;
 
     use super::*;
-    use crate::faults::{DEFAULT_STALE_TICKS, Fallback};
     use crate::inproc;
-    use crate::record::MemoryRecorder;
     use crate::tasks::{GustTask, PilotTask};
 
     fn scenario() -> (crate::scenario::Scenario, pilot_model::PilotConfig) {
@@ -355,13 +353,9 @@ mod tests {
         }
     }
 
-    fn run_scripted(
-        silent: std::ops::Range<u64>,
-        switch_at: u64,
-    ) -> (Sim, MemoryRecorder, FaultPolicy, TickStats) {
+    fn run_scripted(silent: std::ops::Range<u64>, switch_at: u64) -> inproc::InProcessRun {
         let (sc, cfg) = scenario();
-        let mut sim = Sim::new(&sc).unwrap();
-        let mut peers = Scripted {
+        let peers = Scripted {
             pilot: PilotTask::new(&sc, cfg.clone(), 1),
             second: PilotTask::new(&sc, cfg, 2),
             gust: GustTask::new(&sc),
@@ -370,25 +364,18 @@ mod tests {
             inbox: Vec::new(),
             winds: Vec::new(),
         };
-        let mut rec = MemoryRecorder::new(sim.plant.gear_count());
-        let mut policy = FaultPolicy::new(DEFAULT_STALE_TICKS, Fallback::NeutralBrake);
-        let mut stats = TickStats::counting();
-        run(
-            &mut sim,
-            &mut peers,
-            &mut rec,
-            &mut policy,
-            &mut stats,
-            &mut Pace::Free,
-        )
-        .unwrap();
-        (sim, rec, policy, stats)
+        inproc::run_with_peers(&sc, peers).unwrap()
     }
 
     #[test]
     fn a_pilot_silent_past_the_staleness_limit_is_replaced_by_the_fallback_until_it_answers() {
         // Last answer for tick 99; stale once more than 50 ticks behind (tick 150); back at 300.
-        let (_, rec, policy, stats) = run_scripted(100..300, u64::MAX);
+        let inproc::InProcessRun {
+            recorder: rec,
+            policy,
+            stats,
+            ..
+        } = run_scripted(100..300, u64::MAX);
         let stale = policy.log.get(FaultKind::PilotStale).unwrap();
         let back = policy.log.get(FaultKind::PilotRecovered).unwrap();
         assert_eq!((stale.count, stale.first_tick), (1, 150));
@@ -416,7 +403,9 @@ mod tests {
 
     #[test]
     fn a_new_pilot_process_takes_over_counted_from_zero_with_nothing_lost() {
-        let (sim, _, policy, stats) = run_scripted(0..0, 400);
+        let inproc::InProcessRun {
+            sim, policy, stats, ..
+        } = run_scripted(0..0, 400);
         let h = policy.log.get(FaultKind::PilotHandover).unwrap();
         assert_eq!((h.count, h.first_tick), (1, 400));
         assert_eq!(h.details[0].detail, "pilot pid 1 -> 2");

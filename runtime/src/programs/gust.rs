@@ -11,7 +11,7 @@ use crate::tasks::GustTask;
 
 /// Answers every plant state with the wind sample for its tick until the plant finishes.
 pub fn run(binary: &str, args: &PeerArgs) -> Result<(), RuntimeError> {
-    let sc = Scenario::load(&args.scenario, &args.set)?;
+    let sc = Scenario::load(&args.run.scenario, &args.run.set)?;
     let mut task = GustTask::new(&sc);
     let report =
         answer_states::<WindSample, _>(Role::Gust, &args.options(binary), |s| task.answer(s))?;

@@ -13,24 +13,32 @@ use crate::Mode;
 use crate::answer::PeerOptions;
 use crate::error::RuntimeError;
 
-/// The command line of a peer process (pilot or gust), as the launcher starts it.
-#[derive(Debug, Clone, clap::Parser)]
-pub struct PeerArgs {
+/// The arguments the launcher gives every process of a run.
+#[derive(Debug, Clone, clap::Args)]
+pub struct RunArgs {
     /// Scenario file.
     #[arg(long)]
     pub scenario: PathBuf,
-    /// Run id: the iceoryx2 namespace shared with the plant.
+    /// Run id: the iceoryx2 namespace of the run.
     #[arg(long)]
     pub run_id: String,
-    /// Transport mode, as the plant runs it.
+    /// realtime (the plant at a fixed rate, never blocking) or lockstep (it waits for every answer).
     #[arg(long, value_enum, default_value = "realtime")]
     pub mode: Mode,
-    /// Directory for timing_<role>.json.
-    #[arg(long)]
-    pub out: Option<PathBuf>,
     /// Scenario overrides, KEY=VALUE (as for `rollout simulate`).
     #[arg(long = "set", value_name = "KEY=VALUE")]
     pub set: Vec<String>,
+}
+
+/// The command line of a peer process (pilot or gust), as the launcher starts it.
+#[derive(Debug, Clone, clap::Parser)]
+pub struct PeerArgs {
+    /// Scenario, run id, mode and overrides.
+    #[command(flatten)]
+    pub run: RunArgs,
+    /// Directory for timing_<role>.json.
+    #[arg(long)]
+    pub out: Option<PathBuf>,
     /// Plant silence longer than this is a fault, ms.
     #[arg(long, default_value_t = 2000)]
     pub timeout_ms: u64,
@@ -40,8 +48,8 @@ impl PeerArgs {
     /// The options of the answering loop.
     pub fn options(&self, binary: &str) -> PeerOptions {
         PeerOptions {
-            run_id: self.run_id.clone(),
-            mode: self.mode.delivery(),
+            run_id: self.run.run_id.clone(),
+            mode: self.run.mode.delivery(),
             timeout: Duration::from_millis(self.timeout_ms),
             out: self.out.clone(),
             binary: binary.to_string(),

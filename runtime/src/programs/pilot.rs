@@ -14,7 +14,7 @@ use crate::tasks::PilotTask;
 
 /// Answers every plant state with the pilot's command until the plant finishes.
 pub fn run(binary: &str, args: &PeerArgs) -> Result<(), RuntimeError> {
-    let sc = Scenario::load(&args.scenario, &args.set)?;
+    let sc = Scenario::load(&args.run.scenario, &args.run.set)?;
     let cfg = PilotConfig::load(&sc.pilot_path, &sc.pilot_overrides)?;
     let mut task = PilotTask::new(&sc, cfg, std::process::id());
     let report =

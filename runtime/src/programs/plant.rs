@@ -8,6 +8,7 @@ use std::time::{Duration, Instant};
 use bridge::clock::FixedRateClock;
 use bridge::{Role, RunNamespace};
 
+use super::RunArgs;
 use crate::Mode;
 use crate::error::RuntimeError;
 use crate::faults::{DEFAULT_STALE_TICKS, Fallback, FaultPolicy};
@@ -23,21 +24,12 @@ use crate::timing::{PlantTiming, process_usage};
 #[derive(Debug, Clone, clap::Parser)]
 #[command(name = "rollout-plant", about = "The fixed-rate plant process")]
 pub struct PlantArgs {
-    /// Scenario file.
-    #[arg(long)]
-    pub scenario: PathBuf,
-    /// Run id: the iceoryx2 namespace of this run.
-    #[arg(long)]
-    pub run_id: String,
-    /// realtime (fixed rate, never blocks) or lockstep (waits for every answer).
-    #[arg(long, value_enum, default_value = "realtime")]
-    pub mode: Mode,
+    /// Scenario, run id, mode and overrides.
+    #[command(flatten)]
+    pub run: RunArgs,
     /// Output directory: timeseries.csv, summary.json, timing_plant.json.
     #[arg(long)]
     pub out: PathBuf,
-    /// Scenario overrides, KEY=VALUE.
-    #[arg(long = "set", value_name = "KEY=VALUE")]
-    pub set: Vec<String>,
     /// Lockstep: a peer silent for longer than this is a fault, ms.
     #[arg(long, default_value_t = 2000)]
     pub peer_timeout_ms: u64,
@@ -63,16 +55,16 @@ pub struct PlantArgs {
 pub fn run(args: &PlantArgs) -> Result<(), RuntimeError> {
     let start = Instant::now();
     let (cpu0, _) = process_usage();
-    let sc = Scenario::load(&args.scenario, &args.set)?;
+    let sc = Scenario::load(&args.run.scenario, &args.run.set)?;
     let mut sim = Sim::new(&sc).map_err(|e| RuntimeError::plant_setup(&sc, e))?;
     create_dir(&args.out)?;
     let mut peers = connect(args)?;
-    tracing::info!(run = %args.run_id, mode = args.mode.as_str(), ticks = sim.steps(), "peers connected, running");
+    tracing::info!(run = %args.run.run_id, mode = args.run.mode.as_str(), ticks = sim.steps(), "peers connected, running");
 
     let mut recorder = CsvRecorder::start(
         &args.out.join("timeseries.csv"),
         sim.plant.gear_count(),
-        args.mode == Mode::Lockstep,
+        args.run.mode == Mode::Lockstep,
     )?;
     let mut stats = tick_stats(args, peers.namespace())?;
     let mut policy = FaultPolicy::new(args.stale_ticks, args.fallback);
@@ -95,7 +87,7 @@ pub fn run(args: &PlantArgs) -> Result<(), RuntimeError> {
     let (cpu1, rss) = process_usage();
     let (missed_ticks, overruns) = pace.missed_and_overruns();
     let timing = PlantTiming {
-        mode: args.mode.as_str().to_string(),
+        mode: args.run.mode.as_str().to_string(),
         rate_hz: 1.0 / sc.dt_s,
         ticks: sim.tick(),
         missed_ticks,
@@ -112,7 +104,7 @@ pub fn run(args: &PlantArgs) -> Result<(), RuntimeError> {
 
 /// Removes what dead nodes left behind, creates the plant's node and waits for the peers.
 fn connect(args: &PlantArgs) -> Result<IpcPeers, RuntimeError> {
-    let ns = RunNamespace::new(&args.run_id)?;
+    let ns = RunNamespace::new(&args.run.run_id)?;
     let cleaned = bridge::cleanup_dead_nodes()?;
     if !cleaned.removed.is_empty() {
         tracing::info!(
@@ -124,7 +116,7 @@ fn connect(args: &PlantArgs) -> Result<IpcPeers, RuntimeError> {
     let mut peers = IpcPeers::open(
         node,
         ns,
-        args.mode,
+        args.run.mode,
         Duration::from_millis(args.peer_timeout_ms),
     )?;
     peers.wait_for_peers(Duration::from_millis(args.start_timeout_ms))?;
@@ -147,7 +139,7 @@ fn tick_stats(args: &PlantArgs, ns: &RunNamespace) -> Result<TickStats, RuntimeE
 
 /// Absolute deadlines in real time and in paced lockstep; otherwise as fast as the peers.
 fn pace(args: &PlantArgs, sc: &Scenario) -> Result<Pace, RuntimeError> {
-    if args.mode == Mode::Realtime || args.pace {
+    if args.run.mode == Mode::Realtime || args.pace {
         Ok(Pace::Deadlines(FixedRateClock::new(
             Duration::from_secs_f64(sc.dt_s),
         )?))
