@@ -5,7 +5,8 @@ use std::path::Path;
 use anyhow::{Context, Result};
 
 use crate::plot::{self, Panel, TimeHistory};
-use runtime::inproc::{self, BatchResult};
+use runtime::inproc;
+use runtime::scenario::Scenario;
 
 /// Runs a scenario and writes `timeseries.csv`, `summary.json` and the plots into `out`.
 pub fn simulate(scenario: &Path, overrides: &[String], out: &Path) -> Result<()> {
@@ -17,24 +18,36 @@ pub fn simulate(scenario: &Path, overrides: &[String], out: &Path) -> Result<()>
         out.join("summary.json"),
         serde_json::to_string_pretty(&r.summary)? + "\n",
     )?;
-    plot_run(
-        &sc.name,
-        &sc.aircraft
-            .gear
-            .iter()
-            .map(|g| g.name.clone())
-            .collect::<Vec<_>>(),
-        &r,
-        out,
-    )?;
+    plot_run(&sc.name, &wheel_names(&sc), &r.states, out)?;
     println!("{}", serde_json::to_string(&r.summary)?);
     Ok(())
 }
 
+/// The names of the scenario's wheels, for the plot's legend.
+fn wheel_names(sc: &Scenario) -> Vec<String> {
+    sc.aircraft.gear.iter().map(|g| g.name.clone()).collect()
+}
+
+/// Plots the `timeseries.csv` a multi-process run wrote into `out`, as `rollout simulate` plots
+/// its own run.
+pub fn plot_recorded(scenario: &Path, overrides: &[String], out: &Path) -> Result<()> {
+    let sc = Scenario::load(scenario, overrides)?;
+    let path = out.join("timeseries.csv");
+    let text =
+        std::fs::read_to_string(&path).with_context(|| format!("reading {}", path.display()))?;
+    let states = runtime::record::parse_csv(&text).with_context(|| path.display().to_string())?;
+    plot_run(&sc.name, &wheel_names(&sc), &states, out)
+}
+
 /// Plots a run in the style of the paper's time histories.
-pub fn plot_run(name: &str, wheel_names: &[String], r: &BatchResult, out: &Path) -> Result<()> {
+pub fn plot_run(
+    name: &str,
+    wheel_names: &[String],
+    states: &[bridge::messages::PlantState],
+    out: &Path,
+) -> Result<()> {
     let series = |f: &dyn Fn(&bridge::messages::PlantState) -> f64| -> Vec<(f64, f64)> {
-        r.states.iter().map(|s| (s.time_s, f(s))).collect()
+        states.iter().map(|s| (s.time_s, f(s))).collect()
     };
     let mut steer = Vec::new();
     for (k, n) in wheel_names.iter().enumerate() {

@@ -62,6 +62,8 @@ pub struct PeerOptions {
     pub out: Option<PathBuf>,
     /// Binary name, for the report.
     pub binary: String,
+    /// The real-time setup applied in this process, for the report.
+    pub rt: crate::rt::RtReport,
 }
 
 /// Answers plant states until the plant marks the run finished: each wake drains the
@@ -157,6 +159,7 @@ where
         wall_s,
         cpu_share: (cpu1 - cpu0) / wall_s.max(1e-9),
         max_rss_kib: rss,
+        rt: opts.rt.clone(),
     };
     if let Some(dir) = &opts.out {
         write_report(dir, &report)?;

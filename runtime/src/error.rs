@@ -32,6 +32,9 @@ pub enum RuntimeError {
     /// The fixed-rate clock could not be set up.
     #[error(transparent)]
     Clock(#[from] bridge::clock::ClockError),
+    /// The real-time setup was refused (require mode) or is invalid.
+    #[error(transparent)]
+    Rt(#[from] crate::rt::RtError),
     /// A peer process's loop failed.
     #[error(transparent)]
     Peer(#[from] PeerError),

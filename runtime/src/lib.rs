@@ -20,6 +20,7 @@ pub mod ipc;
 pub mod latency;
 pub mod programs;
 pub mod record;
+pub mod rt;
 pub mod scenario;
 pub mod seq;
 pub mod sim;

@@ -103,6 +103,93 @@ pub fn push_row(out: &mut String, m: &PlantState) {
     out.push('\n');
 }
 
+/// Why a time-series CSV could not be read back.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("timeseries.csv line {line}: {problem}")]
+pub struct CsvError {
+    /// 1-based line number.
+    pub line: usize,
+    /// What is wrong.
+    pub problem: String,
+}
+
+/// Reads a time-series CSV back into state messages (the fields its columns carry; degrees back
+/// to radians). The inverse of [`header`] and [`push_row`].
+pub fn parse_csv(text: &str) -> Result<Vec<PlantState>, CsvError> {
+    let mut lines = text.lines();
+    let head = lines.next().ok_or_else(|| CsvError {
+        line: 1,
+        problem: "empty file".into(),
+    })?;
+    let names: Vec<&str> = head.split(',').collect();
+    let wheels = names.len().saturating_sub(COLUMNS.len()) / WHEEL_COLUMNS.len();
+    if names.len() != COLUMNS.len() + wheels * WHEEL_COLUMNS.len()
+        || names[..COLUMNS.len()] != *COLUMNS
+    {
+        return Err(CsvError {
+            line: 1,
+            problem: format!("not the rollout header: {head}"),
+        });
+    }
+    lines
+        .enumerate()
+        .map(|(i, l)| {
+            parse_row(l, wheels).map_err(|problem| CsvError {
+                line: i + 2,
+                problem,
+            })
+        })
+        .collect()
+}
+
+fn parse_row(line: &str, wheels: usize) -> Result<PlantState, String> {
+    let v: Vec<f64> = line
+        .split(',')
+        .map(|x| x.parse::<f64>().map_err(|e| format!("`{x}`: {e}")))
+        .collect::<Result<_, _>>()?;
+    if v.len() != COLUMNS.len() + wheels * WHEEL_COLUMNS.len() {
+        return Err(format!(
+            "{} fields, expected {}",
+            v.len(),
+            COLUMNS.len() + wheels * WHEEL_COLUMNS.len()
+        ));
+    }
+    let r = f64::to_radians;
+    let tick = |x: f64| if x < 0.0 { u64::MAX } else { x as u64 };
+    let mut m = PlantState {
+        time_s: v[0],
+        tick: v[1] as u64,
+        x_ft: v[2],
+        y_ft: v[3],
+        heading_rad: r(v[4]),
+        r_rps: r(v[5]),
+        bank_rad: r(v[6]),
+        pitch_rad: r(v[7]),
+        u_fps: v[8],
+        v_fps: v[9],
+        sideslip_rad: r(v[10]),
+        ground_speed_fps: v[11],
+        airspeed_fps: v[12],
+        rudder_rad: r(v[13]),
+        aileron_rad: r(v[14]),
+        elevator_rad: r(v[15]),
+        nose_steer_rad: r(v[16]),
+        brake: v[17],
+        wind_y_fps: v[18],
+        command_tick: tick(v[19]),
+        wind_tick: tick(v[20]),
+        flags: v[21] as u32,
+        wheel_count: wheels as u32,
+        ..PlantState::default()
+    };
+    for (k, w) in m.wheels.iter_mut().take(wheels).enumerate() {
+        let c = &v[COLUMNS.len() + k * WHEEL_COLUMNS.len()..];
+        (w.fz_lbf, w.fy_lbf, w.fx_lbf, w.slip_rad, w.steer_rad) =
+            (c[0], c[1], c[2], r(c[3]), r(c[4]));
+    }
+    Ok(m)
+}
+
 /// Keeps every recorded state and the CSV text in memory.
 #[derive(Debug, Clone, Default)]
 pub struct MemoryRecorder {
@@ -195,5 +282,49 @@ impl Record for CsvRecorder {
         } else {
             self.tx.try_send(*state).is_ok()
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_row_read_back_writes_the_same_text() {
+        let mut m = PlantState {
+            time_s: 1.25,
+            tick: 1250,
+            y_ft: -3.5,
+            heading_rad: 0.1,
+            rudder_rad: -0.2,
+            brake: 0.5,
+            command_tick: u64::MAX,
+            wind_tick: 1249,
+            flags: 5,
+            wheel_count: 2,
+            ..PlantState::default()
+        };
+        m.wheels[1].fz_lbf = 300.0;
+        m.wheels[1].steer_rad = 0.3;
+        let mut csv = header(2);
+        push_row(&mut csv, &m);
+        let back = parse_csv(&csv).unwrap();
+        assert_eq!(back.len(), 1);
+        let mut again = header(2);
+        push_row(&mut again, &back[0]);
+        assert_eq!(again, csv);
+        assert_eq!(
+            (back[0].tick, back[0].command_tick, back[0].flags),
+            (1250, u64::MAX, 5)
+        );
+    }
+
+    #[test]
+    fn a_foreign_or_damaged_file_is_refused_with_its_line() {
+        assert_eq!(parse_csv("a,b\n1,2\n").unwrap_err().line, 1);
+        let mut csv = header(1);
+        csv.push_str("1,2,3\n");
+        let e = parse_csv(&csv).unwrap_err();
+        assert_eq!(e.line, 2, "{e}");
     }
 }

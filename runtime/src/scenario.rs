@@ -3,7 +3,11 @@
 
 use std::path::{Path, PathBuf};
 
+use bridge::Role;
 use serde::Deserialize;
+
+use crate::Mode;
+use crate::rt::{RtError, RtMode, RtSettings, SchedPolicy, parse_cpu_list};
 
 use plant::aircraft::Aircraft;
 use plant::config::{self, ConfigError, Kind, Schema, num, req};
@@ -38,6 +42,119 @@ pub struct ProcessTable {
     pub gust: String,
 }
 
+/// The `[realtime]` table: how every process of a run asks the OS for real-time service
+/// (scheduling policy and priority, locked memory, a CPU latency request, cores).
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RealtimeTable {
+    /// `off` (ask for nothing), `try` (ask, warn on a refusal and go on) or `require` (a refusal
+    /// is an error); the launcher's `--rt` / `--rt=require` override it.
+    pub mode: String,
+    /// `other`, `fifo` or `rr`.
+    pub policy: String,
+    /// Priority of the plant, 1..99 (0 with `other`).
+    pub plant_priority: i64,
+    /// Priority of the pilot.
+    pub pilot_priority: i64,
+    /// Priority of the gust.
+    pub gust_priority: i64,
+    /// Lock every page in memory (`mlockall`).
+    pub lock_memory: bool,
+    /// The CPU wake-up latency to request through `/dev/cpu_dma_latency` for the whole run, us
+    /// (-1: no request).
+    pub cpu_dma_latency_us: i64,
+    /// CPUs of the plant, as taskset takes them (`"0"`, `"0-1"`; `""`: any).
+    pub plant_cpus: String,
+    /// CPUs of the pilot.
+    pub pilot_cpus: String,
+    /// CPUs of the gust.
+    pub gust_cpus: String,
+}
+
+/// The `[realtime]` keys that depend on each other: priorities fit the policy, CPU lists parse.
+fn check_realtime(path: &Path, t: &RealtimeTable) -> Result<(), ConfigError> {
+    let rt = t.policy != "other";
+    for (key, p) in [
+        ("plant_priority", t.plant_priority),
+        ("pilot_priority", t.pilot_priority),
+        ("gust_priority", t.gust_priority),
+    ] {
+        if rt && p == 0 {
+            return Err(ConfigError::key(
+                path,
+                format!("realtime.{key}"),
+                format!("must be in [1, 99] with policy {}", t.policy),
+            ));
+        }
+        if !rt && p != 0 {
+            return Err(ConfigError::key(
+                path,
+                format!("realtime.{key}"),
+                "must be 0 with policy other",
+            ));
+        }
+    }
+    for (key, cpus) in [
+        ("plant_cpus", &t.plant_cpus),
+        ("pilot_cpus", &t.pilot_cpus),
+        ("gust_cpus", &t.gust_cpus),
+    ] {
+        parse_cpu_list(cpus).map_err(|e| {
+            ConfigError::key(
+                path,
+                format!("realtime.{key}"),
+                format!(
+                    "{e}; a CPU list as taskset takes it (\"0\", \"0,1\", \"0-3\", \"\" for any)"
+                ),
+            )
+        })?;
+    }
+    Ok(())
+}
+
+impl RealtimeTable {
+    /// The table's own mode (`--rt` overrides it).
+    pub fn mode(&self) -> RtMode {
+        match self.mode.as_str() {
+            "try" => RtMode::Try,
+            "require" => RtMode::Require,
+            _ => RtMode::Off,
+        }
+    }
+
+    /// The settings of one process of the run. In lockstep the cores are left to the launcher,
+    /// which pins the three processes to one CPU (they hand it to each other).
+    pub fn settings(&self, role: Role, mode: Mode) -> Result<RtSettings, RtError> {
+        let policy = match self.policy.as_str() {
+            "fifo" => SchedPolicy::Fifo,
+            "rr" => SchedPolicy::Rr,
+            _ => SchedPolicy::Other,
+        };
+        let (priority, cpus) = match role {
+            Role::Plant => (self.plant_priority, &self.plant_cpus),
+            Role::Pilot => (self.pilot_priority, &self.pilot_cpus),
+            Role::Gust => (self.gust_priority, &self.gust_cpus),
+            // A monitor only reads: it asks for no priority of its own.
+            Role::Monitor => (0, &String::new()),
+        };
+        Ok(RtSettings {
+            policy: if priority == 0 {
+                SchedPolicy::Other
+            } else {
+                policy
+            },
+            priority: priority as i32,
+            lock_memory: self.lock_memory,
+            cpu_dma_latency_us: (self.cpu_dma_latency_us >= 0)
+                .then_some(self.cpu_dma_latency_us as i32),
+            cpus: match mode {
+                Mode::Realtime => parse_cpu_list(cpus)?,
+                Mode::Lockstep => Vec::new(),
+            },
+        })
+    }
+}
+
 /// A scenario file as written.
 #[derive(Debug, Clone, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -54,6 +171,7 @@ struct ScenarioFile {
     initial: InitialFile,
     wind: WindProfile,
     processes: ProcessTable,
+    realtime: RealtimeTable,
 }
 
 static INITIAL_SCHEMA: Schema = Schema {
@@ -96,6 +214,40 @@ static PROCESS_SCHEMA: Schema = Schema {
     ],
 };
 
+const PRIORITY: Kind = Kind::Int { min: 0, max: 99 };
+const CPUS: Kind = Kind::Str { choices: &[] };
+
+static REALTIME_SCHEMA: Schema = Schema {
+    fields: &[
+        req(
+            "mode",
+            Kind::Str {
+                choices: &["off", "try", "require"],
+            },
+        ),
+        req(
+            "policy",
+            Kind::Str {
+                choices: &["other", "fifo", "rr"],
+            },
+        ),
+        req("plant_priority", PRIORITY),
+        req("pilot_priority", PRIORITY),
+        req("gust_priority", PRIORITY),
+        req("lock_memory", Kind::Bool),
+        req(
+            "cpu_dma_latency_us",
+            Kind::Int {
+                min: -1,
+                max: 10_000,
+            },
+        ),
+        req("plant_cpus", CPUS),
+        req("pilot_cpus", CPUS),
+        req("gust_cpus", CPUS),
+    ],
+};
+
 /// Schema of a scenario file.
 pub static SCENARIO_SCHEMA: Schema = Schema {
     fields: &[
@@ -118,6 +270,7 @@ pub static SCENARIO_SCHEMA: Schema = Schema {
         req("initial", Kind::Table(&INITIAL_SCHEMA)),
         req("wind", Kind::Table(&WIND_SCHEMA)),
         req("processes", Kind::Table(&PROCESS_SCHEMA)),
+        req("realtime", Kind::Table(&REALTIME_SCHEMA)),
     ],
 };
 
@@ -153,6 +306,8 @@ pub struct Scenario {
     pub wind: WindProfile,
     /// The process table.
     pub processes: ProcessTable,
+    /// The real-time settings of the run's processes.
+    pub realtime: RealtimeTable,
 }
 
 impl Scenario {
@@ -198,6 +353,7 @@ impl Scenario {
                 "must be positive when wind.turbulence_sigma_fps is set",
             ));
         }
+        check_realtime(path, &f.realtime)?;
         let i = f.initial;
         Ok(Scenario {
             name: f.name,
@@ -221,6 +377,7 @@ impl Scenario {
             },
             wind: f.wind,
             processes: f.processes,
+            realtime: f.realtime,
         })
     }
 

@@ -157,6 +157,11 @@ impl Sim {
         self.steps
     }
 
+    /// The integration step, s.
+    pub fn dt_s(&self) -> f64 {
+        self.dt_s
+    }
+
     /// The tick echoed by the command being applied ([`NO_TICK`] before the first).
     pub fn command_tick(&self) -> u64 {
         self.command_tick

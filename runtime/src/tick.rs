@@ -108,6 +108,7 @@ pub fn run<P: Peers, R: Record>(
             break;
         }
         stats.maybe_report_window(pace.missed_and_overruns())?;
+        stats.maybe_show_status(sim, pace.missed_and_overruns().0, policy.in_fallback);
         let mut phases = PhaseClock::start(stats.measures_phases());
         let mut state = sim.state_message();
         peers.publish(&mut state)?;
@@ -124,6 +125,7 @@ pub fn run<P: Peers, R: Record>(
         phases.lap(stats, Phase::Step);
         stats.note_tick_cost(phases.total_ns());
     }
+    stats.end_status();
     Ok(())
 }
 

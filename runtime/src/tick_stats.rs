@@ -13,6 +13,7 @@ use bridge::{RunNamespace, list_nodes};
 use crate::error::RuntimeError;
 use crate::latency::{LatencyStats, Phase, PhaseStats};
 use crate::seq::{SeqReport, SeqTracker};
+use crate::sim::Sim;
 use crate::timing::{ProcessSample, WindowReport, proc_usage};
 
 /// The tick loop's measurements and counters over the whole run.
@@ -47,6 +48,7 @@ pub struct TickStats {
     pub fallback_ticks: u64,
     measure_phases: bool,
     window: Option<Window>,
+    status: Option<StatusLine>,
     started: Option<Instant>,
 }
 
@@ -93,6 +95,52 @@ impl TickStats {
             cpu_at_start: HashMap::new(),
         });
         Ok(self)
+    }
+
+    /// Also show a status line on stderr: live (rewritten in place) on a terminal, a plain line
+    /// every [`PLAIN_STATUS_EVERY`] otherwise.
+    pub fn with_status_line(mut self) -> Self {
+        // SAFETY: isatty only inspects the descriptor.
+        let live = unsafe { libc::isatty(libc::STDERR_FILENO) } == 1;
+        self.status = Some(StatusLine {
+            live,
+            every: if live {
+                LIVE_STATUS_EVERY
+            } else {
+                PLAIN_STATUS_EVERY
+            },
+            last: Instant::now(),
+            shown: false,
+        });
+        self
+    }
+
+    /// Shows the status line if it is due: simulated time of the total, lateness p99 so far,
+    /// missed ticks and whether the fallback flies.
+    pub(crate) fn maybe_show_status(&mut self, sim: &Sim, missed: u64, in_fallback: bool) {
+        let Some(st) = self.status.as_mut() else {
+            return;
+        };
+        if st.last.elapsed() < st.every {
+            return;
+        }
+        st.last = Instant::now();
+        let line = format!(
+            "t {:.1} / {:.1} s  tick lateness p99 {:.0} us  missed ticks {missed}  fallback {}",
+            sim.plant.time_s,
+            sim.steps() as f64 * sim.dt_s(),
+            self.lateness.quantile_ns(0.99) as f64 * 1e-3,
+            if in_fallback { "ON" } else { "off" },
+        );
+        st.show(&line);
+    }
+
+    /// Ends a live status line with a newline, so what follows starts on its own line.
+    pub(crate) fn end_status(&mut self) {
+        if let Some(st) = self.status.as_mut().filter(|s| s.live && s.shown) {
+            eprintln!();
+            st.shown = false;
+        }
     }
 
     pub(crate) fn start_clock(&mut self) {
@@ -215,6 +263,32 @@ impl TickStats {
         w.write(&report)?;
         w.restart(late, missed, overruns);
         Ok(())
+    }
+}
+
+/// How often a live status line (on a terminal) is rewritten.
+pub const LIVE_STATUS_EVERY: Duration = Duration::from_millis(250);
+/// How often a plain status line (not a terminal) is printed.
+pub const PLAIN_STATUS_EVERY: Duration = Duration::from_secs(10);
+
+/// The plant's status line on stderr.
+#[derive(Debug)]
+struct StatusLine {
+    live: bool,
+    every: Duration,
+    last: Instant,
+    shown: bool,
+}
+
+impl StatusLine {
+    fn show(&mut self, line: &str) {
+        if self.live {
+            // Carriage return and erase-line: the line is rewritten in place.
+            eprint!("\r\x1b[K{line}");
+        } else {
+            eprintln!("rollout-plant: {line}");
+        }
+        self.shown = true;
     }
 }
 

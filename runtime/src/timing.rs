@@ -5,6 +5,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::faults::FaultLog;
 use crate::latency::{LatencySummary, PhaseSummary};
+use crate::rt::RtReport;
 use crate::seq::SeqReport;
 
 /// CPU time this process has used so far (user + system), s, and its peak resident set, KiB.
@@ -42,6 +43,9 @@ pub struct PeerTiming {
     pub cpu_share: f64,
     /// Peak resident memory, KiB.
     pub max_rss_kib: u64,
+    /// The real-time setup applied in this process.
+    #[serde(default)]
+    pub rt: RtReport,
 }
 
 /// Timing report of the plant process, written as `timing_plant.json`.
@@ -97,6 +101,9 @@ pub struct PlantTiming {
     pub cpu_share: f64,
     /// Peak resident memory, KiB.
     pub max_rss_kib: u64,
+    /// The real-time setup applied in the plant process.
+    #[serde(default)]
+    pub rt: RtReport,
 }
 
 /// CPU time (s) and resident memory (KiB) of a process, from `/proc/<pid>/stat` and `statm`.

@@ -13,8 +13,12 @@ use crate::tasks::GustTask;
 pub fn run(binary: &str, args: &PeerArgs) -> Result<(), RuntimeError> {
     let sc = Scenario::load(&args.run.scenario, &args.run.set)?;
     let mut task = GustTask::new(&sc);
-    let report =
-        answer_states::<WindSample, _>(Role::Gust, &args.options(binary), |s| task.answer(s))?;
+    let rt = args.run.apply_rt(&sc, Role::Gust)?;
+    let report = answer_states::<WindSample, _>(
+        Role::Gust,
+        &args.options(binary, rt.report.clone()),
+        |s| task.answer(s),
+    )?;
     tracing::info!(answered = report.answered, "{binary}: plant finished");
     Ok(())
 }

@@ -9,9 +9,13 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 use std::time::Duration;
 
+use bridge::Role;
+
 use crate::Mode;
 use crate::answer::PeerOptions;
 use crate::error::RuntimeError;
+use crate::rt::{self, RtGuard, RtMode};
+use crate::scenario::Scenario;
 
 /// The arguments the launcher gives every process of a run.
 #[derive(Debug, Clone, clap::Args)]
@@ -28,6 +32,20 @@ pub struct RunArgs {
     /// Scenario overrides, KEY=VALUE (as for `rollout simulate`).
     #[arg(long = "set", value_name = "KEY=VALUE")]
     pub set: Vec<String>,
+    /// Real-time setup from the scenario's `[realtime]` table: off, try (warn on a refusal) or
+    /// require (a refusal is an error); default: the table's `mode`.
+    #[arg(long, value_enum)]
+    pub rt: Option<RtMode>,
+}
+
+impl RunArgs {
+    /// Applies the scenario's real-time settings for `role` in the mode asked for; the guard
+    /// holds them (the CPU latency request) while it lives.
+    pub fn apply_rt(&self, sc: &Scenario, role: Role) -> Result<RtGuard, RuntimeError> {
+        let mode = self.rt.unwrap_or_else(|| sc.realtime.mode());
+        let settings = sc.realtime.settings(role, self.mode)?;
+        Ok(rt::apply(&settings, mode)?)
+    }
 }
 
 /// The command line of a peer process (pilot or gust), as the launcher starts it.
@@ -45,9 +63,10 @@ pub struct PeerArgs {
 }
 
 impl PeerArgs {
-    /// The options of the answering loop.
-    pub fn options(&self, binary: &str) -> PeerOptions {
+    /// The options of the answering loop; `rt` is what was applied, for its report.
+    pub fn options(&self, binary: &str, rt: crate::rt::RtReport) -> PeerOptions {
         PeerOptions {
+            rt,
             run_id: self.run.run_id.clone(),
             mode: self.run.mode.delivery(),
             timeout: Duration::from_millis(self.timeout_ms),

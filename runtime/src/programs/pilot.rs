@@ -17,8 +17,12 @@ pub fn run(binary: &str, args: &PeerArgs) -> Result<(), RuntimeError> {
     let sc = Scenario::load(&args.run.scenario, &args.run.set)?;
     let cfg = PilotConfig::load(&sc.pilot_path, &sc.pilot_overrides)?;
     let mut task = PilotTask::new(&sc, cfg, std::process::id());
-    let report =
-        answer_states::<PilotCommand, _>(Role::Pilot, &args.options(binary), |s| task.answer(s))?;
+    let rt = args.run.apply_rt(&sc, Role::Pilot)?;
+    let report = answer_states::<PilotCommand, _>(
+        Role::Pilot,
+        &args.options(binary, rt.report.clone()),
+        |s| task.answer(s),
+    )?;
     tracing::info!(answered = report.answered, "{binary}: plant finished");
     Ok(())
 }

@@ -69,6 +69,8 @@ pub fn run(args: &PlantArgs) -> Result<(), RuntimeError> {
     let mut stats = tick_stats(args, peers.namespace())?;
     let mut policy = FaultPolicy::new(args.stale_ticks, args.fallback);
     let mut pace = pace(args, &sc)?;
+    // Last, so the recorder and pilot-watch threads keep the default scheduler and any core.
+    let rt = args.run.apply_rt(&sc, Role::Plant)?;
     let loop_start = Instant::now();
     let result = tick::run(
         &mut sim,
@@ -96,6 +98,7 @@ pub fn run(args: &PlantArgs) -> Result<(), RuntimeError> {
         wall_s,
         cpu_share: (cpu1 - cpu0) / wall_s.max(1e-9),
         max_rss_kib: rss,
+        rt: rt.report.clone(),
         ..PlantTiming::from_run(&sim, &stats, policy.log)
     };
     write_json(&args.out.join("timing_plant.json"), &timing)?;
@@ -125,7 +128,7 @@ fn connect(args: &PlantArgs) -> Result<IpcPeers, RuntimeError> {
 
 /// Phase timing always; soak windows when asked for.
 fn tick_stats(args: &PlantArgs, ns: &RunNamespace) -> Result<TickStats, RuntimeError> {
-    let stats = TickStats::measuring();
+    let stats = TickStats::measuring().with_status_line();
     if args.report_every_s > 0.0 {
         stats.with_windows(
             Duration::from_secs_f64(args.report_every_s),

@@ -31,6 +31,7 @@ fn main() -> ExitCode {
         timeout: Duration::from_secs(2),
         out: arg("--out").map(PathBuf::from),
         binary: "pilot-hostile".into(),
+        rt: Default::default(),
     };
     let mut seq = 0;
     let r = answer_states::<PilotCommand, _>(Role::Pilot, &opts, |s| {

@@ -1,0 +1,529 @@
+//! The real-time setup is applied, or refused with one warning per part, as root and as an
+//! unprivileged user. Nothing here measures speed.
+//!
+//! The test process never changes its own scheduling: each case re-executes this test binary
+//! with only [`CHILD_TEST`] selected and `ROLLOUT_RT_CHILD=<case>` set; that child applies the
+//! case's settings and prints what happened as one JSON line after [`MARKER`]. Unprivileged
+//! children run as uid/gid 65534 when the parent is root.
+
+use std::os::unix::process::CommandExt;
+use std::process::{Command, ExitStatus};
+use std::sync::Mutex;
+
+use runtime::rt::{
+    RtError, RtMode, RtPart, RtReport, RtSettings, SchedPolicy, apply, parse_cpu_list,
+};
+use serde::{Deserialize, Serialize};
+
+/// The variable that makes [`CHILD_TEST`] run a case.
+const CHILD_ENV: &str = "ROLLOUT_RT_CHILD";
+/// The prefix of the child's result line on stdout.
+const MARKER: &str = "ROLLOUT_RT_RESULT ";
+/// The test that, in a child, applies a case's settings.
+const CHILD_TEST: &str = "a_child_applies_its_case_settings_and_prints_what_happened";
+/// The uid and gid the unprivileged cases run as (`nobody`).
+const NOBODY: u32 = 65534;
+const LATENCY_DEVICE: &str = "/dev/cpu_dma_latency";
+
+/// One child at a time: the latency cases read a system-wide value.
+static CHILDREN: Mutex<()> = Mutex::new(());
+
+/// What a child saw.
+#[derive(Debug, Serialize, Deserialize)]
+struct Outcome {
+    /// The report, if `apply` succeeded.
+    report: Option<RtReport>,
+    /// The error's text, if `apply` failed.
+    error: Option<String>,
+    /// The part named by a `Refused` error.
+    refused_part: Option<String>,
+    /// The calling thread's policy and priority before and after `apply`, e.g. `fifo 10`.
+    sched_before: String,
+    sched_after: String,
+    /// The calling thread's CPUs before and after `apply`.
+    cpus_before: Vec<usize>,
+    cpus_after: Vec<usize>,
+    /// The system-wide latency request read through another open of the device: before
+    /// `apply`, while the guard lives, after it is dropped (`latency_held` case only).
+    latency_probe: Option<[Result<i32, String>; 3]>,
+}
+
+fn full_settings() -> RtSettings {
+    RtSettings {
+        policy: SchedPolicy::Fifo,
+        priority: 10,
+        lock_memory: true,
+        cpu_dma_latency_us: Some(0),
+        cpus: vec![0],
+    }
+}
+
+fn case(name: &str) -> (RtSettings, RtMode) {
+    match name {
+        "full_try" => (full_settings(), RtMode::Try),
+        "off" => (full_settings(), RtMode::Off),
+        "fifo_require" => (
+            RtSettings {
+                policy: SchedPolicy::Fifo,
+                priority: 10,
+                lock_memory: false,
+                cpu_dma_latency_us: None,
+                cpus: Vec::new(),
+            },
+            RtMode::Require,
+        ),
+        "latency_held" => (
+            RtSettings {
+                policy: SchedPolicy::Other,
+                priority: 0,
+                lock_memory: false,
+                cpu_dma_latency_us: Some(0),
+                cpus: Vec::new(),
+            },
+            RtMode::Try,
+        ),
+        other => panic!("unknown case {other:?}"),
+    }
+}
+
+fn is_root() -> bool {
+    // SAFETY: geteuid has no preconditions and cannot fail.
+    unsafe { libc::geteuid() == 0 }
+}
+
+/// The calling thread's policy and priority, e.g. `other 0`, `fifo 10`.
+fn current_sched() -> String {
+    // SAFETY: pid 0 is the calling thread; no memory is passed.
+    let policy = unsafe { libc::sched_getscheduler(0) };
+    let mut param = libc::sched_param { sched_priority: 0 };
+    // SAFETY: pid 0 is the calling thread; `param` is writable.
+    let rc = unsafe { libc::sched_getparam(0, &mut param) };
+    let name = match policy & !libc::SCHED_RESET_ON_FORK {
+        _ if policy < 0 || rc != 0 => return format!("error: {}", std::io::Error::last_os_error()),
+        libc::SCHED_OTHER => "other".to_owned(),
+        libc::SCHED_FIFO => "fifo".to_owned(),
+        libc::SCHED_RR => "rr".to_owned(),
+        p => format!("policy {p}"),
+    };
+    format!("{name} {}", param.sched_priority)
+}
+
+/// The calling thread's CPUs.
+fn current_cpus() -> Vec<usize> {
+    // SAFETY: cpu_set_t is a plain bit array; all zeroes is the empty set.
+    let mut set: libc::cpu_set_t = unsafe { std::mem::zeroed() };
+    // SAFETY: pid 0 is the calling thread; `set` is writable and of the size passed.
+    let rc =
+        unsafe { libc::sched_getaffinity(0, std::mem::size_of::<libc::cpu_set_t>(), &mut set) };
+    assert_eq!(
+        rc,
+        0,
+        "sched_getaffinity: {}",
+        std::io::Error::last_os_error()
+    );
+    (0..1024)
+        // SAFETY: `c` < CPU_SETSIZE (1024), inside the set.
+        .filter(|&c| unsafe { libc::CPU_ISSET(c, &set) })
+        .collect()
+}
+
+/// Reads the system-wide latency request through a fresh open: a binary i32, or text on
+/// kernels that give text.
+fn read_latency() -> Result<i32, String> {
+    let bytes = std::fs::read(LATENCY_DEVICE).map_err(|e| format!("{LATENCY_DEVICE}: {e}"))?;
+    if let Ok(b) = <[u8; 4]>::try_from(bytes.as_slice())
+        && !bytes.ends_with(b"\n")
+    {
+        return Ok(i32::from_ne_bytes(b));
+    }
+    String::from_utf8_lossy(&bytes)
+        .trim()
+        .parse()
+        .map_err(|_| format!("unreadable {bytes:?}"))
+}
+
+/// In a child (`ROLLOUT_RT_CHILD` set): applies the case and prints the outcome; otherwise
+/// returns at once.
+#[test]
+fn a_child_applies_its_case_settings_and_prints_what_happened() {
+    let Ok(name) = std::env::var(CHILD_ENV) else {
+        return;
+    };
+    let _ = tracing_subscriber::fmt()
+        .with_writer(std::io::stderr)
+        .with_ansi(false)
+        .try_init();
+    let (settings, mode) = case(&name);
+    let probe = name == "latency_held";
+    let sched_before = current_sched();
+    let cpus_before = current_cpus();
+    let latency_before = probe.then(read_latency);
+    let result = apply(&settings, mode);
+    let sched_after = current_sched();
+    let cpus_after = current_cpus();
+    let latency_held = probe.then(read_latency);
+    let (report, error, refused_part) = match result {
+        Ok(guard) => {
+            let report = guard.report.clone();
+            drop(guard);
+            (Some(report), None, None)
+        }
+        Err(e) => {
+            let part = match &e {
+                RtError::Refused { part, .. } => Some(part.clone()),
+                RtError::Invalid(_) => None,
+            };
+            (None, Some(e.to_string()), part)
+        }
+    };
+    let latency_after = probe.then(read_latency);
+    let latency_probe = match (latency_before, latency_held, latency_after) {
+        (Some(a), Some(b), Some(c)) => Some([a, b, c]),
+        _ => None,
+    };
+    let outcome = Outcome {
+        report,
+        error,
+        refused_part,
+        sched_before,
+        sched_after,
+        cpus_before,
+        cpus_after,
+        latency_probe,
+    };
+    let line = serde_json::to_string(&outcome).expect("an outcome serializes");
+    // libtest has already printed "test <name> ... " on this line: start a new one.
+    println!("\n{MARKER}{line}");
+}
+
+/// What a parent sees of one child.
+struct Child {
+    outcome: Outcome,
+    stderr: String,
+    status: ExitStatus,
+}
+
+/// Runs `case` in a child of this test binary, as nobody when `unprivileged` and the parent is
+/// root.
+fn run_child(case: &str, unprivileged: bool) -> Child {
+    let _one_at_a_time = CHILDREN.lock().unwrap_or_else(|e| e.into_inner());
+    let exe = std::env::current_exe().expect("the test binary's path");
+    let mut cmd = Command::new(&exe);
+    cmd.args(["--exact", CHILD_TEST, "--nocapture", "--test-threads=1"])
+        .env(CHILD_ENV, case)
+        .env_remove("RUST_LOG");
+    // SAFETY: geteuid has no preconditions and cannot fail.
+    let mut uid = unsafe { libc::geteuid() };
+    if unprivileged && is_root() {
+        cmd.uid(NOBODY).gid(NOBODY);
+        uid = NOBODY;
+    }
+    let out = cmd.output().expect("the child test binary starts");
+    let stdout = String::from_utf8_lossy(&out.stdout).into_owned();
+    let stderr = String::from_utf8_lossy(&out.stderr).into_owned();
+    let Some(line) = stdout
+        .lines()
+        .find_map(|l| l.split_once(MARKER).map(|(_, rest)| rest))
+    else {
+        panic!(
+            "child {case} printed no result ({}):\n--- stdout\n{stdout}\n--- stderr\n{stderr}",
+            out.status
+        );
+    };
+    let outcome: Outcome = serde_json::from_str(line).expect("the child's result line parses");
+    println!("child {case} (uid {uid}): {line}");
+    if !stderr.trim().is_empty() {
+        println!("child {case} stderr:\n{stderr}");
+    }
+    Child {
+        outcome,
+        stderr,
+        status: out.status,
+    }
+}
+
+fn part<'a>(report: &'a RtReport, name: &str) -> &'a RtPart {
+    report
+        .parts
+        .iter()
+        .find(|p| p.part == name)
+        .unwrap_or_else(|| panic!("no {name} part in {report:?}"))
+}
+
+fn skip_unless_root(test: &str) -> bool {
+    if is_root() {
+        return false;
+    }
+    println!("note: {test} needs root; skipped (running as uid {})", {
+        // SAFETY: getuid has no preconditions and cannot fail.
+        unsafe { libc::getuid() }
+    });
+    true
+}
+
+fn latency_device_missing(report: &RtReport) -> bool {
+    let latency = part(report, "cpu_dma_latency");
+    let missing = !std::path::Path::new(LATENCY_DEVICE).exists();
+    if missing {
+        assert!(!latency.applied, "{latency:?}");
+        assert!(latency.detail.contains(LATENCY_DEVICE), "{latency:?}");
+        println!(
+            "note: {LATENCY_DEVICE} does not exist here; refused: {}",
+            latency.detail
+        );
+    }
+    missing
+}
+
+#[test]
+fn as_root_fifo_memory_lock_latency_and_affinity_are_applied_and_read_back() {
+    if skip_unless_root("as_root_fifo_memory_lock_latency_and_affinity_are_applied_and_read_back") {
+        return;
+    }
+    let child = run_child("full_try", false);
+    assert!(child.status.success(), "{}", child.status);
+    let report = child.outcome.report.expect("Try mode returns a report");
+    assert_eq!(report.mode, Some(RtMode::Try));
+    let names: Vec<&str> = report.parts.iter().map(|p| p.part.as_str()).collect();
+    assert_eq!(
+        names,
+        ["affinity", "memory_lock", "cpu_dma_latency", "scheduler"]
+    );
+
+    let sched = part(&report, "scheduler");
+    assert!(sched.applied, "{sched:?}");
+    assert_eq!(sched.requested, "fifo 10");
+    assert_eq!(sched.detail, "read back fifo 10");
+    assert_eq!(child.outcome.sched_after, "fifo 10");
+
+    let affinity = part(&report, "affinity");
+    assert!(affinity.applied, "{affinity:?}");
+    assert_eq!(affinity.requested, "cpus 0");
+    assert_eq!(affinity.detail, "read back cpus 0");
+    assert_eq!(child.outcome.cpus_after, [0]);
+
+    let lock = part(&report, "memory_lock");
+    assert!(lock.applied, "{lock:?}");
+    assert_eq!(lock.requested, "mlockall");
+
+    if !latency_device_missing(&report) {
+        let latency = part(&report, "cpu_dma_latency");
+        assert!(latency.applied, "{latency:?}");
+        assert_eq!(latency.requested, "0 us");
+        assert_eq!(latency.detail, "read back 0 us");
+        assert!(report.all_applied());
+    }
+    assert!(
+        !child.stderr.contains("refused"),
+        "no warning expected:\n{}",
+        child.stderr
+    );
+}
+
+#[test]
+fn unprivileged_scheduler_and_latency_are_refused_with_one_warning_each_and_the_process_goes_on() {
+    let child = run_child("full_try", true);
+    assert!(
+        child.status.success(),
+        "the child exits 0: {}",
+        child.status
+    );
+    let report = child.outcome.report.expect("Try mode returns a report");
+    assert_eq!(report.parts.len(), 4, "{report:?}");
+
+    let sched = part(&report, "scheduler");
+    assert!(!sched.applied, "{sched:?}");
+    assert!(sched.detail.contains("os error"), "{sched:?}");
+    assert_eq!(child.outcome.sched_after, child.outcome.sched_before);
+
+    let latency = part(&report, "cpu_dma_latency");
+    assert!(!latency.applied, "{latency:?}");
+    assert!(latency.detail.contains("os error"), "{latency:?}");
+
+    // Pinning oneself to an allowed CPU needs no privilege.
+    let affinity = part(&report, "affinity");
+    assert!(affinity.applied, "{affinity:?}");
+
+    // mlockall is allowed up to RLIMIT_MEMLOCK: either outcome, reported as it happened.
+    let lock = part(&report, "memory_lock");
+    if lock.applied {
+        println!("note: mlockall was allowed unprivileged: {}", lock.detail);
+    } else {
+        assert!(lock.detail.contains("os error"), "{lock:?}");
+        println!("note: mlockall was refused unprivileged: {}", lock.detail);
+    }
+
+    let warnings: Vec<&str> = child
+        .stderr
+        .lines()
+        .filter(|l| l.contains("WARN") && l.contains("refused"))
+        .collect();
+    let refused: Vec<&RtPart> = report.refused().collect();
+    assert_eq!(
+        warnings.len(),
+        refused.len(),
+        "one warning per refused part:\n{}",
+        child.stderr
+    );
+    for p in refused {
+        let lines: Vec<&&str> = warnings
+            .iter()
+            .filter(|l| l.contains(&format!("{} ({})", p.part, p.requested)))
+            .collect();
+        assert_eq!(
+            lines.len(),
+            1,
+            "one warning naming {p:?}:\n{}",
+            child.stderr
+        );
+        assert!(lines[0].contains(&p.detail), "{}", lines[0]);
+    }
+}
+
+#[test]
+fn unprivileged_require_mode_fails_naming_the_scheduler() {
+    let child = run_child("fifo_require", true);
+    assert!(child.status.success(), "{}", child.status);
+    assert!(child.outcome.report.is_none(), "{:?}", child.outcome);
+    assert_eq!(child.outcome.refused_part.as_deref(), Some("scheduler"));
+    let error = child.outcome.error.expect("an error");
+    assert!(
+        error.contains("real-time setting refused: scheduler (fifo 10):")
+            && error.contains("os error"),
+        "{error}"
+    );
+    assert_eq!(child.outcome.sched_after, child.outcome.sched_before);
+}
+
+#[test]
+fn off_mode_touches_nothing_and_reports_no_parts() {
+    // As root when possible: that is where something could be applied.
+    let child = run_child("off", false);
+    assert!(child.status.success(), "{}", child.status);
+    let report = child.outcome.report.expect("Off returns a report");
+    assert_eq!(report.mode, Some(RtMode::Off));
+    assert!(report.parts.is_empty(), "{report:?}");
+    assert!(report.all_applied());
+    assert_eq!(child.outcome.sched_after, "other 0");
+    assert_eq!(child.outcome.sched_after, child.outcome.sched_before);
+    assert_eq!(child.outcome.cpus_after, child.outcome.cpus_before);
+    assert!(child.stderr.trim().is_empty(), "{}", child.stderr);
+}
+
+#[test]
+fn off_mode_does_not_even_validate() {
+    let settings = RtSettings {
+        policy: SchedPolicy::Fifo,
+        priority: 100,
+        lock_memory: true,
+        cpu_dma_latency_us: Some(-5),
+        cpus: vec![usize::MAX],
+    };
+    let guard = apply(&settings, RtMode::Off).expect("Off never fails");
+    assert_eq!(
+        guard.report,
+        RtReport {
+            mode: Some(RtMode::Off),
+            parts: Vec::new()
+        }
+    );
+}
+
+#[test]
+fn as_root_the_guard_holds_the_latency_request_until_dropped() {
+    if skip_unless_root("as_root_the_guard_holds_the_latency_request_until_dropped") {
+        return;
+    }
+    let child = run_child("latency_held", false);
+    assert!(child.status.success(), "{}", child.status);
+    let report = child.outcome.report.expect("Try mode returns a report");
+    if latency_device_missing(&report) {
+        return;
+    }
+    assert!(part(&report, "cpu_dma_latency").applied, "{report:?}");
+    let [before, held, after] = child.outcome.latency_probe.expect("the probe ran");
+    let (before, held, after) = (
+        before.expect("readable before"),
+        held.expect("readable while held"),
+        after.expect("readable after"),
+    );
+    println!("system-wide latency request: before {before} us, held {held} us, after {after} us");
+    assert_eq!(held, 0, "while the guard lives the request is 0 us");
+    if before == 0 {
+        println!("note: another process already holds a 0 us request; release not checked");
+    } else {
+        assert_eq!(after, before, "dropping the guard releases the request");
+    }
+}
+
+fn invalid(settings: RtSettings, mode: RtMode) -> String {
+    match apply(&settings, mode) {
+        Err(RtError::Invalid(why)) => why,
+        Err(e) => panic!("expected Invalid for {settings:?}, got {e}"),
+        Ok(guard) => panic!("expected Invalid for {settings:?}, got {:?}", guard.report),
+    }
+}
+
+/// Only the scheduler part, so that a validation gap could at worst hand the kernel an
+/// invalid priority (which it refuses) rather than change this process.
+fn scheduler_only(policy: SchedPolicy, priority: i32) -> RtSettings {
+    RtSettings {
+        policy,
+        priority,
+        lock_memory: false,
+        cpu_dma_latency_us: None,
+        cpus: Vec::new(),
+    }
+}
+
+#[test]
+fn priorities_outside_the_policy_range_and_cpus_beyond_the_machine_are_invalid_in_any_mode() {
+    for mode in [RtMode::Try, RtMode::Require] {
+        let why = invalid(scheduler_only(SchedPolicy::Fifo, 0), mode);
+        assert!(why.contains("priority 0") && why.contains("fifo"), "{why}");
+        let why = invalid(scheduler_only(SchedPolicy::Fifo, 100), mode);
+        assert!(why.contains("priority 100"), "{why}");
+        let why = invalid(scheduler_only(SchedPolicy::Rr, -1), mode);
+        assert!(why.contains("priority -1") && why.contains("rr"), "{why}");
+        let why = invalid(scheduler_only(SchedPolicy::Other, 5), mode);
+        assert!(why.contains("priority 5") && why.contains("other"), "{why}");
+
+        // SAFETY: sysconf has no preconditions.
+        let configured = unsafe { libc::sysconf(libc::_SC_NPROCESSORS_CONF) };
+        let beyond = usize::try_from(configured).expect("a CPU count");
+        let settings = RtSettings {
+            cpus: vec![beyond],
+            ..scheduler_only(SchedPolicy::Other, 0)
+        };
+        let why = invalid(settings, mode);
+        assert!(why.contains(&format!("CPU {beyond}")), "{why}");
+
+        let settings = RtSettings {
+            cpu_dma_latency_us: Some(-1),
+            ..scheduler_only(SchedPolicy::Other, 0)
+        };
+        let why = invalid(settings, mode);
+        assert!(why.contains("-1 us"), "{why}");
+    }
+    let err = RtError::Invalid("x".to_owned());
+    assert_eq!(err.to_string(), "invalid real-time setting: x");
+}
+
+#[test]
+fn cpu_lists_parse_as_taskset_takes_them() {
+    assert_eq!(parse_cpu_list("0").ok(), Some(vec![0]));
+    assert_eq!(parse_cpu_list("0,1").ok(), Some(vec![0, 1]));
+    assert_eq!(parse_cpu_list("0-3").ok(), Some(vec![0, 1, 2, 3]));
+    assert_eq!(parse_cpu_list("0,2-3").ok(), Some(vec![0, 2, 3]));
+    assert_eq!(parse_cpu_list("3,1,1-2").ok(), Some(vec![1, 2, 3]));
+    assert_eq!(parse_cpu_list("").ok(), Some(vec![]));
+    for bad in ["a", "3-1", "1,,2", "1,", "-1", "0-", "1-2-3", "5000"] {
+        match parse_cpu_list(bad) {
+            Err(RtError::Invalid(why)) => {
+                assert!(why.contains(&format!("{bad:?}")), "{bad}: {why}");
+                println!("{bad:?}: {why}");
+            }
+            other => panic!("{bad:?} should be invalid, got {other:?}"),
+        }
+    }
+}
