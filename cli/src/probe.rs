@@ -199,6 +199,7 @@ pub fn pong(run_id: &str) -> Result<()> {
         timeout: Duration::from_secs(5),
         out: None,
         binary: "probe-pong".into(),
+        rt: Default::default(),
     };
     runtime::answer::answer_states::<PilotCommand, _>(Role::Pilot, &opts, |s| PilotCommand {
         tick: s.tick,
