@@ -208,3 +208,38 @@ fn a_failing_process_stops_the_run_and_is_named() {
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(err.contains("failed with exit code"), "{err}");
 }
+
+#[test]
+fn a_realtime_run_with_rt_records_what_each_process_applied() {
+    let (out, o) = launch(
+        "sgs_1_34_bank_into_swerve",
+        "rtset",
+        &["--mode", "realtime", "--duration-s", "1", "--rt"],
+    );
+    assert_ok(&o);
+    let t = json(&out.join("timing.json"));
+    // SAFETY: geteuid has no preconditions.
+    let is_root = unsafe { libc::geteuid() } == 0;
+    for (who, prio, cpus) in [("plant", 80, "0"), ("pilot", 79, "1"), ("gust", 78, "1")] {
+        let rt = &t[who]["rt"];
+        assert_eq!(rt["mode"], "try", "{who}: {rt}");
+        let parts = rt["parts"].as_array().unwrap();
+        let part = |name: &str| parts.iter().find(|p| p["part"] == name).unwrap();
+        assert_eq!(
+            part("scheduler")["requested"],
+            format!("fifo {prio}"),
+            "{who}: {rt}"
+        );
+        assert_eq!(part("affinity")["requested"], format!("cpus {cpus}"));
+        if is_root {
+            // The scenario's [realtime] table, read back by each process.
+            for p in parts {
+                assert_eq!(p["applied"], true, "{who}: {p}");
+            }
+            assert_eq!(
+                part("scheduler")["detail"],
+                format!("read back fifo {prio}")
+            );
+        }
+    }
+}
