@@ -1,24 +1,139 @@
 #!/usr/bin/env bash
-# Benchmarks, each printed beside its floor measured in the same run:
-#   in-process plant RK4 steps/s (criterion), lockstep three-process steps/s against the
-#   iceoryx2 round trip, real-time loop latency and tick lateness against the bare ping-pong,
-#   the Unix-socket ping-pong and the bare deadline loop.
+# Benchmarks, each printed beside its floor measured in the same pass, with the ratio, the
+# target and a met/missed verdict (`rollout bench-report`).
 #
-#   scripts/bench.sh [--out DIR]      (default out/bench; about two minutes)
-set -euo pipefail
+#   scripts/bench.sh [--out DIR] [--rt]      (default out/bench; about five minutes)
+#
+# Criterion on the plant step runs once (OUT/criterion). Then everything else runs twice, in
+# OUT/plain without real-time settings and in OUT/rt with the scenario's [realtime] table
+# applied (`--rt try`: FIFO priorities, mlockall, /dev/cpu_dma_latency, cores). Each pass:
+#   - the clock probe unpinned (bare deadline loop, iceoryx2 and Unix ping-pong) with
+#     cyclictest at 1 kHz beside its sleep loop (installed from Debian's rt-tests if missing),
+#   - the clock probe on CPU 0 with the lockstep chain (the floor of a lockstep run),
+#   - a lockstep run (three processes on CPU 0) and a 20 s real-time run of the scenario.
+# Both passes always run; --rt is accepted and changes nothing. Writes OUT/bench.md; exits 1
+# if a measurement failed (the report then shows its rows as not measured).
+set -uo pipefail
+usage() { sed -n '2,15p' "$0" | sed 's/^# \{0,1\}//'; exit 2; }
+die() { echo "bench: $*" >&2; exit 2; }
+
 root="$(cd "$(dirname "$0")/.." && pwd)"
 out="$root/out/bench"
-[ "${1:-}" = "--out" ] && out="$2"
-mkdir -p "$out"
-cd "$root"
-cargo build --release --quiet --bins
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --out) [ $# -ge 2 ] || die "--out takes a directory"; out="$2"; shift 2 ;;
+    --rt) shift ;;
+    -h|--help) usage ;;
+    *) die "unknown option $1" ;;
+  esac
+done
+mkdir -p "$out" || die "cannot create $out"
+out="$(cd "$out" && pwd)"
+cd "$root" || die "cannot enter $root"
+
+scenario="configs/scenarios/sgs_1_34_bank_into_swerve.toml"
+probe_s=10        # the unpinned probe's parts, and cyclictest beside its sleep loop
+probe_cpu0_s=5    # the probe on CPU 0 (then the lockstep chain)
+realtime_s=20     # the real-time run
+
+cargo build --release --quiet --bins || die "build failed"
 bin="$root/target/release"
-cargo bench -q -p plant --bench plant_step -- --warm-up-time 2 --measurement-time 5 >/dev/null
-"$bin/rollout" clockprobe --duration-s 10 --out "$out/floor.json" >/dev/null
-taskset -c 0 "$bin/rollout" clockprobe --duration-s 5 --out "$out/floor_cpu0.json" >/dev/null
-ROLLOUT_NO_BUILD=1 RUST_LOG=warn scripts/launch.sh configs/scenarios/sgs_1_34_bank_into_swerve.toml \
-  --mode lockstep --out "$out/lockstep" --run-id "benchl$$" >/dev/null
-ROLLOUT_NO_BUILD=1 RUST_LOG=warn scripts/launch.sh configs/scenarios/sgs_1_34_bank_into_swerve.toml \
-  --mode realtime --duration-s 20 --out "$out/realtime" --run-id "benchr$$" >/dev/null
-echo "machine: $(nproc) CPUs, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ //'), $(uname -r)"
-"$bin/rollout" bench-report --out "$out" --criterion "$root/target/criterion"
+
+failed=()
+# step NAME CMD...: runs CMD, noting NAME as failed if it exits non-zero.
+step() {
+  local name="$1"; shift
+  echo "bench: $name" >&2
+  if ! "$@"; then
+    echo "bench: $name failed" >&2
+    failed+=("$name")
+  fi
+}
+
+echo "machine: $(nproc) CPUs, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ //'), kernel $(uname -r)" \
+  >"$out/machine.txt"
+
+step "criterion plant step (log in OUT/criterion.log)" cargo bench -q -p plant --bench plant_step -- \
+  --warm-up-time 2 --measurement-time 5 >"$out/criterion.log" 2>&1
+rm -rf "$out/criterion"
+mkdir -p "$out/criterion"
+[ -d target/criterion/plant_rk4_steps ] && cp -r target/criterion/plant_rk4_steps "$out/criterion/"
+
+# cyclictest, from Debian's rt-tests if it is missing.
+cyclic_skip=""
+if ! command -v cyclictest >/dev/null 2>&1; then
+  echo "bench: cyclictest missing: installing Debian's rt-tests" >&2
+  if ! { apt-get update -qq >/dev/null 2>&1 &&
+         DEBIAN_FRONTEND=noninteractive apt-get install -y -qq rt-tests >/dev/null 2>&1; } ||
+     ! command -v cyclictest >/dev/null 2>&1; then
+    cyclic_skip="cyclictest is not installed and apt-get install rt-tests failed"
+    echo "bench: $cyclic_skip; going on without it" >&2
+  fi
+fi
+cyclic_help="$( [ -z "$cyclic_skip" ] && cyclictest --help 2>&1)"
+cyclic_has() { grep -q -- "$1" <<<"$cyclic_help"; }
+
+# run_cyclictest PASS SECONDS FILE: cyclictest at 1 kHz with a 1 us histogram up to 10 ms,
+# its output in FILE after a `# command:` line (or a `# not run:` line).
+run_cyclictest() {
+  local pass="$1" secs="$2" file="$3"
+  if [ -n "$cyclic_skip" ]; then
+    echo "# not run: $cyclic_skip" >"$file"
+    return 0
+  fi
+  local args=(-q -i 1000 -D "$secs" -h 10000)
+  if [ "$pass" = rt ]; then
+    args=(-q -m -p 80 -i 1000 -D "$secs" -h 10000)
+  else
+    args+=(--policy=other)
+    # cyclictest holds /dev/cpu_dma_latency at 0 unless --laptop: the plain pass asks for none.
+    cyclic_has --laptop && args+=(--laptop)
+  fi
+  echo "# command: cyclictest ${args[*]}" >"$file"
+  if ! cyclictest "${args[@]}" >>"$file" 2>"$file.stderr"; then
+    echo "# not run: cyclictest ${args[*]} failed: $(tail -n1 "$file.stderr")" >"$file"
+  fi
+}
+
+launch_has_rt=0
+grep -q -- '--rt)' scripts/launch.sh && launch_has_rt=1
+
+# run_pass NAME: one pass into OUT/NAME.
+run_pass() {
+  local name="$1" dir="$out/$1"
+  rm -rf "$dir"
+  mkdir -p "$dir"
+  local probe_rt=() launch_rt=()
+  if [ "$name" = rt ]; then
+    probe_rt=(--rt try --scenario "$scenario")
+    if [ "$launch_has_rt" = 1 ]; then
+      launch_rt=(--rt)
+    else
+      echo "bench: scripts/launch.sh has no --rt yet: the rt pass runs its runs without it" >&2
+    fi
+  elif [ "$launch_has_rt" = 1 ]; then
+    launch_rt=(--rt=off)
+  fi
+  run_cyclictest "$name" "$probe_s" "$dir/cyclictest.txt" &
+  local cyclic=$!
+  step "$name: clock probe" env RUST_LOG=warn "$bin/rollout" clockprobe --duration-s "$probe_s" \
+    --chain-rounds 0 "${probe_rt[@]}" --out "$dir/floor.json" >/dev/null
+  wait "$cyclic"
+  step "$name: clock probe on CPU 0 with the lockstep chain" env RUST_LOG=warn taskset -c 0 \
+    "$bin/rollout" clockprobe --duration-s "$probe_cpu0_s" "${probe_rt[@]}" \
+    --out "$dir/floor_cpu0.json" >/dev/null
+  step "$name: lockstep run" env ROLLOUT_NO_BUILD=1 RUST_LOG=warn scripts/launch.sh "$scenario" \
+    --mode lockstep --out "$dir/lockstep" --run-id "bench${name}l$$" "${launch_rt[@]}" >/dev/null
+  step "$name: ${realtime_s} s real-time run" env ROLLOUT_NO_BUILD=1 RUST_LOG=warn \
+    scripts/launch.sh "$scenario" --mode realtime --duration-s "$realtime_s" \
+    --out "$dir/realtime" --run-id "bench${name}r$$" "${launch_rt[@]}" >/dev/null
+}
+
+run_pass plain
+run_pass rt
+
+"$bin/rollout" bench-report --out "$out" --criterion "$root/target/criterion" || failed+=("report")
+if [ "${#failed[@]}" -gt 0 ]; then
+  printf 'bench: failed: %s\n' "${failed[@]}" >&2
+  exit 1
+fi

@@ -3,12 +3,15 @@
 #
 #   scripts/launch.sh SCENARIO [--mode realtime|lockstep] [--pilot BIN] [--duration-s S]
 #                     [--out DIR] [--set KEY=VALUE]... [--run-id ID] [--cpus LIST] [--pace]
-#                     [--keep-going] [--report-every-s S]
+#                     [--keep-going] [--report-every-s S] [--rt[=try|require|off]]
 #
 # Builds what is missing, removes iceoryx2 resources left by killed runs, starts the
 # processes of the scenario's [processes] table (or --pilot), waits, and stops everything on
 # Ctrl-C/SIGTERM or on the first failure, exiting non-zero with the failing process named.
-# Writes OUT/timeseries.csv, OUT/summary.json and OUT/timing.json.
+# Writes OUT/timeseries.csv, OUT/summary.json, OUT/timing.json and the plot OUT/timeseries.svg/png.
+# --rt (= --rt=try) applies the scenario's [realtime] table in every process (FIFO priorities,
+# mlockall, /dev/cpu_dma_latency, cores; a refused part is one warning and the run goes on);
+# --rt=require makes a refusal an error; without it the table's own `mode` decides.
 # --keep-going: a pilot or gust that dies does not stop the run (the plant's fallback takes over
 # and a new pilot may be started by hand); only the plant's exit ends it.
 # --report-every-s S: the plant also writes OUT/windows_plant.jsonl every S seconds (soaks).
@@ -17,14 +20,15 @@
 # the three processes hand the CPU to each other without cross-core wake-ups.
 set -uo pipefail
 
-usage() { sed -n '2,18p' "$0" | sed 's/^# \{0,1\}//'; exit 2; }
+usage() { sed -n '2,20p' "$0" | sed 's/^# \{0,1\}//'; exit 2; }
 die() { echo "launch: $*" >&2; exit 2; }
 
 root="$(cd "$(dirname "$0")/.." && pwd)"
 [ $# -ge 1 ] || usage
+case "$1" in -h|--help) usage ;; esac
 scenario="$1"; shift
 [ -f "$scenario" ] || die "no scenario file $scenario"
-mode=realtime pilot="" out="" run_id="" cpus="" pace=() report=() keep_going=0 sets=()
+mode=realtime pilot="" out="" run_id="" cpus="" pace=() report=() keep_going=0 sets=() rt=()
 while [ $# -gt 0 ]; do
   case "$1" in
     --mode) mode="${2:-}"; shift 2 ;;
@@ -37,16 +41,19 @@ while [ $# -gt 0 ]; do
     --pace) pace=(--pace); shift ;;
     --keep-going) keep_going=1; shift ;;
     --report-every-s) report=(--report-every-s "${2:-}"); shift 2 ;;
+    --rt) rt=(--rt try); shift ;;
+    --rt=*) rt=(--rt "${1#--rt=}"); shift ;;
     -h|--help) usage ;;
     *) die "unknown option $1" ;;
   esac
 done
 case "$mode" in realtime|lockstep) ;; *) die "--mode must be realtime or lockstep" ;; esac
+[ "${#rt[@]}" -eq 0 ] || case "${rt[1]}" in off|try|require) ;; *) die "--rt must be --rt, --rt=try, --rt=require or --rt=off" ;; esac
 [ -n "$run_id" ] || run_id="run$$"
 [ -n "$out" ] || out="out/$(basename "$scenario" .toml)-$mode"
 [ -n "$cpus" ] || { [ "$mode" = lockstep ] && cpus=0; }
 mkdir -p "$out" || die "cannot create $out"
-rm -f "$out"/timing*.json "$out"/summary.json "$out"/timeseries.csv
+rm -f "$out"/timing*.json "$out"/summary.json "$out"/timeseries.csv "$out"/timeseries.svg "$out"/timeseries.png
 
 bin="$root/target/release"
 if [ -z "${ROLLOUT_NO_BUILD:-}" ]; then
@@ -63,7 +70,7 @@ done
 
 pin=()
 [ -n "$cpus" ] && pin=(taskset -c "$cpus")
-common=(--scenario "$scenario" --run-id "$run_id" --mode "$mode" --out "$out" "${sets[@]}")
+common=(--scenario "$scenario" --run-id "$run_id" --mode "$mode" --out "$out" "${sets[@]}" "${rt[@]}")
 
 declare -A name_of=()
 pids=()
@@ -119,4 +126,5 @@ if [ "$status" -ne 0 ]; then
   exit "$status"
 fi
 "$bin/rollout" timing --out "$out" || exit 1
+"$bin/rollout" plot-run "$scenario" "${sets[@]}" --out "$out" || exit 1
 echo "launch: run $run_id finished; results in $out"

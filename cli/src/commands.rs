@@ -53,6 +53,17 @@ enum Command {
         #[arg(long)]
         out: PathBuf,
     },
+    /// Plot the timeseries.csv of a multi-process run (as `simulate` plots its own).
+    PlotRun {
+        /// Scenario file of the run.
+        scenario: PathBuf,
+        /// The run's overrides, KEY=VALUE.
+        #[arg(long = "set", value_name = "KEY=VALUE")]
+        set: Vec<String>,
+        /// The run's output directory.
+        #[arg(long)]
+        out: PathBuf,
+    },
     /// Linearize the nonlinear plant of a scenario about a steady roll and compare its
     /// lateral roots with the analytic 2-DOF model.
     Linearize {
@@ -77,35 +88,10 @@ enum Command {
         set: Vec<String>,
     },
     /// Measure the timing floor: a bare deadline loop, an iceoryx2 ping-pong and a Unix-socket
-    /// ping-pong at the plant rate, with the percentiles of timing.json.
-    Clockprobe {
-        /// Loop rate, Hz.
-        #[arg(long, default_value_t = 1000.0)]
-        rate_hz: f64,
-        /// Length of each of the three measurements, s.
-        #[arg(long, default_value_t = 5.0)]
-        duration_s: f64,
-        /// Print one JSON object.
-        #[arg(long)]
-        json: bool,
-        /// Also write the JSON report to this file (with --continuous: the window lines).
-        #[arg(long)]
-        out: Option<PathBuf>,
-        /// Run the ping loop (deadline wake + iceoryx2 ping-pong) for the whole duration,
-        /// writing a report every --report-every-s: the floor beside a soak.
-        #[arg(long, requires = "out")]
-        continuous: bool,
-        /// Window length with --continuous, s.
-        #[arg(long, default_value_t = 60.0)]
-        report_every_s: f64,
-    },
-    /// The clock probe's answering process (started by `clockprobe`).
-    #[command(hide = true)]
-    ProbePong {
-        /// Namespace of the probe.
-        #[arg(long)]
-        run_id: String,
-    },
+    /// ping-pong at the plant rate, and the lockstep chain (one state out, two answers back,
+    /// back to back on one CPU), with the percentiles of timing.json; --rt applies the
+    /// scenario's real-time settings to the probe's processes.
+    Clockprobe(probe::ProbeArgs),
     /// Report a soak (scripts/soak.sh): per-window timing beside the floor, loss, memory.
     SoakReport {
         /// The soak's output directory.
@@ -115,12 +101,13 @@ enum Command {
         #[arg(long, default_value_t = 0, allow_negative_numbers = true)]
         launch_status: i32,
     },
-    /// The benchmark table of scripts/bench.sh (each figure beside its floor).
+    /// The benchmark tables of scripts/bench.sh: per pass (plain, rt) each figure beside its
+    /// floor with the ratio, the target and a met/missed verdict; writes OUT/bench.md.
     BenchReport {
-        /// The bench output directory.
+        /// The bench output directory (its plain/ and rt/ passes, or one pass in it).
         #[arg(long)]
         out: PathBuf,
-        /// Criterion's output directory.
+        /// Criterion's output directory (OUT/criterion, where bench.sh copies it, is used first).
         #[arg(long, default_value = "target/criterion")]
         criterion: PathBuf,
     },
@@ -159,18 +146,7 @@ pub fn run(cli: Cli) -> Result<()> {
         Command::Cleanup => ops::cleanup(),
         Command::BenchReport { out, criterion } => bench::report(&out, &criterion),
         Command::SoakReport { out, launch_status } => soak::report(&out, launch_status),
-        Command::Clockprobe {
-            rate_hz,
-            duration_s,
-            json,
-            out,
-            continuous,
-            report_every_s,
-        } => match (continuous, out) {
-            (true, Some(out)) => probe::continuous(rate_hz, duration_s, report_every_s, &out),
-            (_, out) => probe::clockprobe(rate_hz, duration_s, json, out),
-        },
-        Command::ProbePong { run_id } => probe::pong(&run_id),
+        Command::Clockprobe(args) => probe::run(&args),
         Command::Timing { out } => ops::merge_timing(&out).map(|_| ()),
         Command::Linearize {
             scenario,
@@ -179,5 +155,6 @@ pub fn run(cli: Cli) -> Result<()> {
             json,
         } => analysis::linearize(&scenario, &set, speed_fps, json),
         Command::Simulate { scenario, set, out } => simulate::simulate(&scenario, &set, &out),
+        Command::PlotRun { scenario, set, out } => simulate::plot_recorded(&scenario, &set, &out),
     }
 }
