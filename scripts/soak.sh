@@ -50,4 +50,4 @@ status=$?
 wait "$probe"
 pstatus=$?
 [ "$pstatus" -eq 0 ] || echo "soak: the clock probe exited with $pstatus" >&2
-"$bin/rollout" soak-report --out "$out" --launch-status "$status"
+"$bin/rollout" soak-report --out "$out" --scenario "$scenario" --launch-status "$status"

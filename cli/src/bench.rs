@@ -244,6 +244,30 @@ impl Row {
 }
 
 /// `a / b`, or `None` if `b` is not a positive number.
+/// Batches (of [`RK4_BATCH_STEPS`]) in [`rk4_step_in_process_us`]; the median is kept.
+const RK4_BATCHES: usize = 21;
+/// RK4 steps per batch.
+const RK4_BATCH_STEPS: u32 = 5_000;
+
+/// One RK4 step of the scenario's plant in this process, us: the median of
+/// [`RK4_BATCHES`] batches, each from the initial condition (the floor of the per-tick compute).
+pub fn rk4_step_in_process_us(scenario: &Path) -> Result<f64> {
+    let sc = runtime::scenario::Scenario::load(scenario, &[])?;
+    let mut per_step: Vec<f64> = (0..RK4_BATCHES)
+        .map(|_| -> Result<f64> {
+            let mut plant = plant::dynamics::Plant::new(&sc.aircraft, &sc.initial)
+                .with_context(|| format!("setting up {}", sc.name))?;
+            let t0 = std::time::Instant::now();
+            for _ in 0..RK4_BATCH_STEPS {
+                plant.step(sc.dt_s);
+            }
+            Ok(t0.elapsed().as_secs_f64() * 1e6 / f64::from(RK4_BATCH_STEPS))
+        })
+        .collect::<Result<_>>()?;
+    per_step.sort_by(f64::total_cmp);
+    Ok(per_step[per_step.len() / 2])
+}
+
 fn ratio(a: f64, b: f64) -> Option<f64> {
     (b > 0.0 && a.is_finite()).then(|| a / b)
 }

@@ -97,6 +97,12 @@ enum Command {
         /// The soak's output directory.
         #[arg(long)]
         out: PathBuf,
+        /// The soak's scenario (its plant is stepped in process for the compute floor).
+        #[arg(
+            long,
+            default_value = "configs/scenarios/sgs_1_34_bank_into_swerve.toml"
+        )]
+        scenario: PathBuf,
         /// The launcher's exit status (non-zero fails the soak).
         #[arg(long, default_value_t = 0, allow_negative_numbers = true)]
         launch_status: i32,
@@ -145,7 +151,11 @@ pub fn run(cli: Cli) -> Result<()> {
         Command::Processes { scenario, set } => ops::processes(&scenario, &set),
         Command::Cleanup => ops::cleanup(),
         Command::BenchReport { out, criterion } => bench::report(&out, &criterion),
-        Command::SoakReport { out, launch_status } => soak::report(&out, launch_status),
+        Command::SoakReport {
+            out,
+            scenario,
+            launch_status,
+        } => soak::report(&out, &scenario, launch_status),
         Command::Clockprobe(args) => probe::run(&args),
         Command::Timing { out } => ops::merge_timing(&out).map(|_| ()),
         Command::Linearize {

@@ -49,6 +49,14 @@ pub struct SoakVerdict {
     pub lateness_p99_ratio: f64,
     /// Median over windows of plant loop-latency p50 / floor ping-pong p50 (target <= 1.5).
     pub loop_latency_p50_ratio: f64,
+    /// The whole run's per-tick compute p50, us.
+    pub compute_p50_us: f64,
+    /// One in-process RK4 step of the scenario's plant, measured by the report, us.
+    pub rk4_step_us: f64,
+    /// `compute_p50_us / rk4_step_us` (target <= 20).
+    pub compute_ratio: f64,
+    /// CPU share of the pilot and the gust over the whole run (target < 0.05 each).
+    pub peer_cpu_share: [f64; 2],
     /// Commands and wind samples lost, rows dropped.
     pub lost_samples: u64,
     /// Largest resident-memory growth of any process from the first window to the last, KiB.
@@ -83,11 +91,20 @@ struct WindowPair<'a> {
     loop_latency_p50_ratio: f64,
 }
 
-/// Builds the report from `out` and returns an error if the soak failed.
-pub fn report(out: &Path, launch_status: i32) -> Result<()> {
+/// Per-tick compute p50 over one in-process RK4 step, at most (issue 9).
+pub const COMPUTE_RATIO_TARGET: f64 = 20.0;
+/// CPU share of each peer process, below.
+pub const PEER_CPU_SHARE_TARGET: f64 = 0.05;
+
+/// Builds the report from `out` and returns an error if the soak failed; `scenario` is the
+/// soak's, whose plant the report steps in process for the compute ratio's floor.
+pub fn report(out: &Path, scenario: &Path, launch_status: i32) -> Result<()> {
     let run = read_windows(out)?;
     let pairs = pair_with_floor(&run);
-    let v = verdict(&run, &pairs, launch_status);
+    let mut v = verdict(&run, &pairs, launch_status);
+    v.rk4_step_us = crate::bench::rk4_step_in_process_us(scenario)?;
+    v.compute_ratio = v.compute_p50_us / v.rk4_step_us;
+    v.timing_notes = timing_notes(&v);
     let md = markdown(&run, &pairs, &v);
     write_markdown(out, &md)?;
     write_json(out, &v)?;
@@ -164,6 +181,15 @@ fn verdict(run: &SoakRun, pairs: &[WindowPair], launch_status: i32) -> SoakVerdi
         windows: n,
         lateness_p99_ratio: median(pairs.iter().map(|w| w.lateness_p99_ratio).collect()),
         loop_latency_p50_ratio: median(pairs.iter().map(|w| w.loop_latency_p50_ratio).collect()),
+        compute_p50_us: run
+            .timing
+            .as_ref()
+            .map_or(f64::NAN, |t| t.plant.step_compute_us.p50_us),
+        rk4_step_us: f64::NAN,
+        compute_ratio: f64::NAN,
+        peer_cpu_share: run.timing.as_ref().map_or([f64::NAN; 2], |t| {
+            [&t.pilot, &t.gust].map(|p| p.as_ref().map_or(f64::NAN, |p| p.cpu_share))
+        }),
         lost_samples: lost_samples(run.timing.as_ref()),
         max_rss_growth_kib: max_rss_growth(&run.plant),
         launch_status,
@@ -217,6 +243,21 @@ fn timing_notes(v: &SoakVerdict) -> Vec<String> {
             "loop latency p50 is {:.2}x the floor's (target 1.5x)",
             v.loop_latency_p50_ratio
         ));
+    }
+    if !(v.compute_ratio <= COMPUTE_RATIO_TARGET) {
+        notes.push(format!(
+            "per-tick compute p50 is {:.1}x the in-process RK4 step (target {COMPUTE_RATIO_TARGET}x)",
+            v.compute_ratio
+        ));
+    }
+    for (who, share) in ["pilot", "gust"].iter().zip(v.peer_cpu_share) {
+        if !(share < PEER_CPU_SHARE_TARGET) {
+            notes.push(format!(
+                "{who} CPU share is {:.1} % (target < {:.0} %)",
+                100.0 * share,
+                100.0 * PEER_CPU_SHARE_TARGET
+            ));
+        }
     }
     notes
 }
@@ -288,6 +329,16 @@ fn overall_line(md: &mut String, v: &SoakVerdict) {
         v.lost_samples,
         v.max_rss_growth_kib,
         RSS_GROWTH_LIMIT_KIB
+    );
+    let _ = writeln!(
+        md,
+        "Per-tick compute p50 {:.1} us = {:.1}x one in-process RK4 step ({:.2} us, measured after the run; target <= {COMPUTE_RATIO_TARGET}); CPU share pilot {:.1} %, gust {:.1} % (target < {:.0} % each).",
+        v.compute_p50_us,
+        v.compute_ratio,
+        v.rk4_step_us,
+        100.0 * v.peer_cpu_share[0],
+        100.0 * v.peer_cpu_share[1],
+        100.0 * PEER_CPU_SHARE_TARGET
     );
 }
 

@@ -25,6 +25,9 @@ const RT_PRIORITIES: std::ops::RangeInclusive<i32> = 1..=99;
 pub enum SchedPolicy {
     /// `SCHED_OTHER`, the default time-sharing policy (priority 0).
     Other,
+    /// `SCHED_BATCH`, time-sharing that never preempts a running thread when it wakes
+    /// (priority 0; no privilege needed).
+    Batch,
     /// `SCHED_FIFO`, real-time first-in first-out (priority 1..=99).
     Fifo,
     /// `SCHED_RR`, real-time round-robin (priority 1..=99).
@@ -35,6 +38,7 @@ impl SchedPolicy {
     fn name(self) -> &'static str {
         match self {
             SchedPolicy::Other => "other",
+            SchedPolicy::Batch => "batch",
             SchedPolicy::Fifo => "fifo",
             SchedPolicy::Rr => "rr",
         }
@@ -43,6 +47,7 @@ impl SchedPolicy {
     fn to_libc(self) -> libc::c_int {
         match self {
             SchedPolicy::Other => libc::SCHED_OTHER,
+            SchedPolicy::Batch => libc::SCHED_BATCH,
             SchedPolicy::Fifo => libc::SCHED_FIFO,
             SchedPolicy::Rr => libc::SCHED_RR,
         }
@@ -67,7 +72,7 @@ pub struct RtSettings {
     /// The scheduling policy of the calling thread.
     pub policy: SchedPolicy,
     /// 1..=99 for [`SchedPolicy::Fifo`] and [`SchedPolicy::Rr`]; must be 0 for
-    /// [`SchedPolicy::Other`].
+    /// [`SchedPolicy::Other`] and [`SchedPolicy::Batch`].
     pub priority: i32,
     /// Lock all current and future pages in memory (`mlockall(MCL_CURRENT | MCL_FUTURE)`).
     pub lock_memory: bool,
@@ -76,6 +81,19 @@ pub struct RtSettings {
     pub cpu_dma_latency_us: Option<i32>,
     /// The CPUs the calling thread may run on; empty leaves the affinity alone.
     pub cpus: Vec<usize>,
+}
+
+impl RtSettings {
+    /// A peer without real-time service: `SCHED_BATCH`, nothing else (see [`SchedPolicy::Batch`]).
+    pub fn yield_to_plant() -> Self {
+        RtSettings {
+            policy: SchedPolicy::Batch,
+            priority: 0,
+            lock_memory: false,
+            cpu_dma_latency_us: None,
+            cpus: Vec::new(),
+        }
+    }
 }
 
 /// One part of the settings and what happened to it.
@@ -224,9 +242,10 @@ pub fn parse_cpu_list(text: &str) -> Result<Vec<usize>, RtError> {
 fn validate(settings: &RtSettings) -> Result<(), RtError> {
     let prio = settings.priority;
     match settings.policy {
-        SchedPolicy::Other if prio != 0 => {
+        SchedPolicy::Other | SchedPolicy::Batch if prio != 0 => {
             return Err(RtError::Invalid(format!(
-                "priority {prio} with policy other (must be 0)"
+                "priority {prio} with policy {} (must be 0)",
+                settings.policy.name()
             )));
         }
         SchedPolicy::Fifo | SchedPolicy::Rr if !RT_PRIORITIES.contains(&prio) => {

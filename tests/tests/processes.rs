@@ -128,7 +128,19 @@ fn a_short_realtime_run_records_every_tick_and_its_counts_add_up() {
     }
     assert_eq!(p["tick_lateness_us"]["count"].as_u64().unwrap(), ticks);
     assert_eq!(p["commands"]["duplicates"], 0);
+    assert_eq!(
+        p["rt"]["parts"].as_array().unwrap().len(),
+        0,
+        "no --rt: the plant asks for nothing"
+    );
     for peer in ["pilot", "gust"] {
+        // Without real-time service a peer still yields to the plant: SCHED_BATCH, read back.
+        let part = &t[peer]["rt"]["parts"][0];
+        assert_eq!(
+            (&part["requested"], &part["applied"], &part["detail"]),
+            (&"batch 0".into(), &true.into(), &"read back batch 0".into()),
+            "{peer}: {part}"
+        );
         assert!(t[peer]["answered"].as_u64().unwrap() > 0, "{peer}");
         assert!(
             t[peer]["cpu_share"].as_f64().unwrap() < 0.5,

@@ -14,7 +14,7 @@ use bridge::Role;
 use crate::Mode;
 use crate::answer::PeerOptions;
 use crate::error::RuntimeError;
-use crate::rt::{self, RtGuard, RtMode};
+use crate::rt::{self, RtGuard, RtMode, RtSettings};
 use crate::scenario::Scenario;
 
 /// The arguments the launcher gives every process of a run.
@@ -40,9 +40,14 @@ pub struct RunArgs {
 
 impl RunArgs {
     /// Applies the scenario's real-time settings for `role` in the mode asked for; the guard
-    /// holds them (the CPU latency request) while it lives.
+    /// holds them (the CPU latency request) while it lives. Without real-time service a peer
+    /// still moves itself to `SCHED_BATCH` (no privilege needed), so that its wake-up on a
+    /// published state never preempts the plant mid-tick.
     pub fn apply_rt(&self, sc: &Scenario, role: Role) -> Result<RtGuard, RuntimeError> {
         let mode = self.rt.unwrap_or_else(|| sc.realtime.mode());
+        if mode == RtMode::Off && role != Role::Plant {
+            return Ok(rt::apply(&RtSettings::yield_to_plant(), RtMode::Try)?);
+        }
         let settings = sc.realtime.settings(role, self.mode)?;
         Ok(rt::apply(&settings, mode)?)
     }
