@@ -181,7 +181,7 @@ impl RtRequest {
             RtMode::Off => Vec::new(),
             m => vec![
                 "--rt".into(),
-                rt_mode_name(m).into(),
+                m.as_str().into(),
                 "--scenario".into(),
                 self.scenario.display().to_string(),
             ],
@@ -198,7 +198,7 @@ impl RtRequest {
     ) -> Result<(Option<RtGuard>, RtReport)> {
         if self.mode == RtMode::Off {
             if let Some(cpu) = pin {
-                set_affinity(&[cpu]).with_context(|| format!("pinning to CPU {cpu}"))?;
+                runtime::rt::pin_to(&[cpu]).with_context(|| format!("pinning to CPU {cpu}"))?;
             }
             let report = RtReport {
                 mode: Some(RtMode::Off),
@@ -220,51 +220,6 @@ impl RtRequest {
         let report = guard.report.clone();
         Ok((Some(guard), report))
     }
-}
-
-fn rt_mode_name(m: RtMode) -> &'static str {
-    match m {
-        RtMode::Off => "off",
-        RtMode::Try => "try",
-        RtMode::Require => "require",
-    }
-}
-
-/// The CPUs the calling thread may run on.
-fn affinity() -> std::io::Result<Vec<usize>> {
-    // SAFETY: cpu_set_t is a plain bit array; all zeroes is the empty set.
-    let mut set: libc::cpu_set_t = unsafe { std::mem::zeroed() };
-    // SAFETY: pid 0 is the calling thread; `set` is writable and of the size passed.
-    let rc =
-        unsafe { libc::sched_getaffinity(0, std::mem::size_of::<libc::cpu_set_t>(), &mut set) };
-    if rc != 0 {
-        return Err(std::io::Error::last_os_error());
-    }
-    let n = usize::try_from(libc::CPU_SETSIZE).unwrap_or(1024);
-    // SAFETY: `c` < CPU_SETSIZE, inside the set.
-    Ok((0..n)
-        .filter(|&c| unsafe { libc::CPU_ISSET(c, &set) })
-        .collect())
-}
-
-/// Restricts the calling thread to `cpus` (processes it starts inherit it).
-fn set_affinity(cpus: &[usize]) -> std::io::Result<()> {
-    let n = usize::try_from(libc::CPU_SETSIZE).unwrap_or(1024);
-    // SAFETY: cpu_set_t is a plain bit array; all zeroes is the empty set.
-    let mut set: libc::cpu_set_t = unsafe { std::mem::zeroed() };
-    for &cpu in cpus {
-        if cpu >= n {
-            return Err(std::io::Error::other(format!("CPU {cpu} is out of range")));
-        }
-        // SAFETY: `cpu` < CPU_SETSIZE, inside the set.
-        unsafe { libc::CPU_SET(cpu, &mut set) };
-    }
-    // SAFETY: pid 0 is the calling thread; `set` is a valid cpu_set_t of the size passed.
-    let rc = unsafe { libc::sched_setaffinity(0, std::mem::size_of::<libc::cpu_set_t>(), &set) };
-    if rc != 0 {
-        return Err(std::io::Error::last_os_error());
-    }
-    Ok(())
 }
 
 /// One answering process of the probe (`rollout clockprobe --answer ROLE`), killed if dropped
@@ -506,10 +461,11 @@ fn wait_for_answers(
 /// The lockstep chain on `cpu`: this thread and both answering processes pinned there, `rounds`
 /// rounds back to back. The thread's affinity is restored afterwards.
 fn lockstep_chain(rounds: u64, cpu: usize, rt: &RtRequest) -> Result<Chain> {
-    let saved = affinity().context("reading this thread's CPU affinity")?;
-    set_affinity(&[cpu]).with_context(|| format!("pinning the lockstep chain to CPU {cpu}"))?;
+    let saved = runtime::rt::current_cpus().context("reading this thread's CPU affinity")?;
+    runtime::rt::pin_to(&[cpu])
+        .with_context(|| format!("pinning the lockstep chain to CPU {cpu}"))?;
     let chain = chain_rounds(rounds, cpu, rt);
-    if let Err(e) = set_affinity(&saved) {
+    if let Err(e) = runtime::rt::pin_to(&saved) {
         eprintln!("clockprobe: restoring the CPU affinity: {e}");
     }
     chain
@@ -757,7 +713,7 @@ fn measure_with(
     check_args(rate_hz, duration_s)?;
     bridge::quiet_transport_logs();
     let (_guard, rt_report) = rt.apply(Role::Plant, Mode::Realtime, None)?;
-    let cpus = affinity().unwrap_or_default();
+    let cpus = runtime::rt::current_cpus().unwrap_or_default();
     let d = Duration::from_secs_f64(duration_s);
     let (sleep, missed) = sleep_loop(rate_hz, d)?;
     let (loop_lat, rtt, lost, pong_rt) = pingpong(rate_hz, d, rt)?;
@@ -792,7 +748,7 @@ fn measure_with(
 
 /// One line on a real-time report: the mode and each part, refused ones marked.
 pub fn rt_summary(r: &RtReport) -> String {
-    let mode = r.mode.map_or("not applied", rt_mode_name);
+    let mode = r.mode.map_or("not applied", RtMode::as_str);
     if r.parts.is_empty() {
         return mode.to_string();
     }
@@ -936,11 +892,11 @@ mod tests {
 
     #[test]
     fn affinity_round_trips() {
-        let saved = affinity().unwrap();
+        let saved = runtime::rt::current_cpus().unwrap();
         assert!(!saved.is_empty());
-        set_affinity(&saved[..1]).unwrap();
-        assert_eq!(affinity().unwrap(), saved[..1]);
-        set_affinity(&saved).unwrap();
-        assert_eq!(affinity().unwrap(), saved);
+        runtime::rt::pin_to(&saved[..1]).unwrap();
+        assert_eq!(runtime::rt::current_cpus().unwrap(), saved[..1]);
+        runtime::rt::pin_to(&saved).unwrap();
+        assert_eq!(runtime::rt::current_cpus().unwrap(), saved);
     }
 }

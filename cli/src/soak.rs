@@ -244,14 +244,14 @@ fn timing_notes(v: &SoakVerdict) -> Vec<String> {
             v.loop_latency_p50_ratio
         ));
     }
-    if !(v.compute_ratio <= COMPUTE_RATIO_TARGET) {
+    if v.compute_ratio.is_nan() || v.compute_ratio > COMPUTE_RATIO_TARGET {
         notes.push(format!(
             "per-tick compute p50 is {:.1}x the in-process RK4 step (target {COMPUTE_RATIO_TARGET}x)",
             v.compute_ratio
         ));
     }
     for (who, share) in ["pilot", "gust"].iter().zip(v.peer_cpu_share) {
-        if !(share < PEER_CPU_SHARE_TARGET) {
+        if share.is_nan() || share >= PEER_CPU_SHARE_TARGET {
             notes.push(format!(
                 "{who} CPU share is {:.1} % (target < {:.0} %)",
                 100.0 * share,

@@ -66,6 +66,17 @@ pub enum RtMode {
     Require,
 }
 
+impl RtMode {
+    /// The mode's name as the command lines take it (`off`, `try`, `require`).
+    pub fn as_str(self) -> &'static str {
+        match self {
+            RtMode::Off => "off",
+            RtMode::Try => "try",
+            RtMode::Require => "require",
+        }
+    }
+}
+
 /// What one process asks for.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct RtSettings {
@@ -327,44 +338,54 @@ fn cpu_list_text(cpus: &[usize]) -> String {
         .join(",")
 }
 
+/// Restricts the calling thread to `cpus` (threads and processes it starts inherit it).
+pub fn pin_to(cpus: &[usize]) -> io::Result<()> {
+    // SAFETY: cpu_set_t is a plain bit array; all zeroes is the empty set.
+    let mut set: libc::cpu_set_t = unsafe { std::mem::zeroed() };
+    for &cpu in cpus {
+        if cpu >= cpu_set_size() {
+            return Err(io::Error::other(format!("CPU {cpu} is out of range")));
+        }
+        // SAFETY: `cpu` < CPU_SETSIZE, so the bit is inside the set.
+        unsafe { libc::CPU_SET(cpu, &mut set) };
+    }
+    // SAFETY: pid 0 is the calling thread; `set` is a valid cpu_set_t of the size passed.
+    let rc = unsafe { libc::sched_setaffinity(0, std::mem::size_of::<libc::cpu_set_t>(), &set) };
+    if rc != 0 {
+        return Err(io::Error::last_os_error());
+    }
+    Ok(())
+}
+
+/// The CPUs the calling thread may run on, ascending.
+pub fn current_cpus() -> io::Result<Vec<usize>> {
+    // SAFETY: cpu_set_t is a plain bit array; all zeroes is the empty set.
+    let mut got: libc::cpu_set_t = unsafe { std::mem::zeroed() };
+    // SAFETY: pid 0 is the calling thread; `got` is writable and of the size passed.
+    let rc =
+        unsafe { libc::sched_getaffinity(0, std::mem::size_of::<libc::cpu_set_t>(), &mut got) };
+    if rc != 0 {
+        return Err(io::Error::last_os_error());
+    }
+    Ok((0..cpu_set_size())
+        // SAFETY: `c` < CPU_SETSIZE, inside the set.
+        .filter(|&c| unsafe { libc::CPU_ISSET(c, &got) })
+        .collect())
+}
+
 /// `sched_setaffinity(0, cpus)`, read back with `sched_getaffinity`.
 fn set_affinity(cpus: &[usize]) -> RtPart {
     let mut wanted: Vec<usize> = cpus.to_vec();
     wanted.sort_unstable();
     wanted.dedup();
     let requested = format!("cpus {}", cpu_list_text(&wanted));
-    // SAFETY: cpu_set_t is a plain bit array; all zeroes is the empty set.
-    let mut set: libc::cpu_set_t = unsafe { std::mem::zeroed() };
-    for &cpu in &wanted {
-        // SAFETY: `cpu` < CPU_SETSIZE (checked by `validate`), so the bit is inside the set.
-        unsafe { libc::CPU_SET(cpu, &mut set) };
+    if let Err(e) = pin_to(&wanted) {
+        return refused("affinity", requested, e.to_string());
     }
-    // SAFETY: pid 0 is the calling thread; `set` is a valid cpu_set_t of the size passed.
-    let rc = unsafe { libc::sched_setaffinity(0, std::mem::size_of::<libc::cpu_set_t>(), &set) };
-    if rc != 0 {
-        return refused(
-            "affinity",
-            requested,
-            io::Error::last_os_error().to_string(),
-        );
-    }
-    // SAFETY: as above; all zeroes is the empty set.
-    let mut got: libc::cpu_set_t = unsafe { std::mem::zeroed() };
-    // SAFETY: pid 0 is the calling thread; `got` is writable and of the size passed.
-    let rc =
-        unsafe { libc::sched_getaffinity(0, std::mem::size_of::<libc::cpu_set_t>(), &mut got) };
-    if rc != 0 {
-        let err = io::Error::last_os_error();
-        return refused(
-            "affinity",
-            requested,
-            format!("set, but reading back: {err}"),
-        );
-    }
-    let read_back: Vec<usize> = (0..cpu_set_size())
-        // SAFETY: `c` < CPU_SETSIZE, inside the set.
-        .filter(|&c| unsafe { libc::CPU_ISSET(c, &got) })
-        .collect();
+    let read_back = match current_cpus() {
+        Ok(c) => c,
+        Err(e) => return refused("affinity", requested, format!("set, but reading back: {e}")),
+    };
     let detail = format!("read back cpus {}", cpu_list_text(&read_back));
     RtPart {
         part: "affinity".to_owned(),
