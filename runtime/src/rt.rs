@@ -28,6 +28,9 @@ pub enum SchedPolicy {
     /// `SCHED_BATCH`, time-sharing that never preempts a running thread when it wakes
     /// (priority 0; no privilege needed).
     Batch,
+    /// `SCHED_IDLE`, runs only when nothing else on the CPU wants it; any other woken thread
+    /// preempts it (priority 0; no privilege needed).
+    Idle,
     /// `SCHED_FIFO`, real-time first-in first-out (priority 1..=99).
     Fifo,
     /// `SCHED_RR`, real-time round-robin (priority 1..=99).
@@ -39,6 +42,7 @@ impl SchedPolicy {
         match self {
             SchedPolicy::Other => "other",
             SchedPolicy::Batch => "batch",
+            SchedPolicy::Idle => "idle",
             SchedPolicy::Fifo => "fifo",
             SchedPolicy::Rr => "rr",
         }
@@ -48,6 +52,7 @@ impl SchedPolicy {
         match self {
             SchedPolicy::Other => libc::SCHED_OTHER,
             SchedPolicy::Batch => libc::SCHED_BATCH,
+            SchedPolicy::Idle => libc::SCHED_IDLE,
             SchedPolicy::Fifo => libc::SCHED_FIFO,
             SchedPolicy::Rr => libc::SCHED_RR,
         }
@@ -83,7 +88,7 @@ pub struct RtSettings {
     /// The scheduling policy of the calling thread.
     pub policy: SchedPolicy,
     /// 1..=99 for [`SchedPolicy::Fifo`] and [`SchedPolicy::Rr`]; must be 0 for
-    /// [`SchedPolicy::Other`] and [`SchedPolicy::Batch`].
+    /// the time-sharing policies.
     pub priority: i32,
     /// Lock all current and future pages in memory (`mlockall(MCL_CURRENT | MCL_FUTURE)`).
     pub lock_memory: bool,
@@ -95,10 +100,10 @@ pub struct RtSettings {
 }
 
 impl RtSettings {
-    /// A peer without real-time service: `SCHED_BATCH`, nothing else (see [`SchedPolicy::Batch`]).
-    pub fn yield_to_plant() -> Self {
+    /// A time-sharing policy and nothing else (no privilege needed).
+    pub fn time_sharing(policy: SchedPolicy) -> Self {
         RtSettings {
-            policy: SchedPolicy::Batch,
+            policy,
             priority: 0,
             lock_memory: false,
             cpu_dma_latency_us: None,
@@ -253,7 +258,7 @@ pub fn parse_cpu_list(text: &str) -> Result<Vec<usize>, RtError> {
 fn validate(settings: &RtSettings) -> Result<(), RtError> {
     let prio = settings.priority;
     match settings.policy {
-        SchedPolicy::Other | SchedPolicy::Batch if prio != 0 => {
+        SchedPolicy::Other | SchedPolicy::Batch | SchedPolicy::Idle if prio != 0 => {
             return Err(RtError::Invalid(format!(
                 "priority {prio} with policy {} (must be 0)",
                 settings.policy.name()

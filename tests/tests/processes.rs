@@ -133,12 +133,16 @@ fn a_short_realtime_run_records_every_tick_and_its_counts_add_up() {
         0,
         "no --rt: the plant asks for nothing"
     );
-    for peer in ["pilot", "gust"] {
-        // Without real-time service a peer still yields to the plant: SCHED_BATCH, read back.
+    for (peer, policy) in [("pilot", "batch"), ("gust", "batch")] {
+        // Without real-time service the peers still order themselves behind the plant.
         let part = &t[peer]["rt"]["parts"][0];
         assert_eq!(
             (&part["requested"], &part["applied"], &part["detail"]),
-            (&"batch 0".into(), &true.into(), &"read back batch 0".into()),
+            (
+                &format!("{policy} 0").into(),
+                &true.into(),
+                &format!("read back {policy} 0").into()
+            ),
             "{peer}: {part}"
         );
         assert!(t[peer]["answered"].as_u64().unwrap() > 0, "{peer}");

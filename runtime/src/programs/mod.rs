@@ -14,7 +14,7 @@ use bridge::Role;
 use crate::Mode;
 use crate::answer::PeerOptions;
 use crate::error::RuntimeError;
-use crate::rt::{self, RtGuard, RtMode, RtSettings};
+use crate::rt::{self, RtGuard, RtMode, RtSettings, SchedPolicy};
 use crate::scenario::Scenario;
 
 /// The arguments the launcher gives every process of a run.
@@ -40,13 +40,20 @@ pub struct RunArgs {
 
 impl RunArgs {
     /// Applies the scenario's real-time settings for `role` in the mode asked for; the guard
-    /// holds them (the CPU latency request) while it lives. Without real-time service a peer
-    /// still moves itself to `SCHED_BATCH` (no privilege needed), so that its wake-up on a
-    /// published state never preempts the plant mid-tick.
+    /// holds them (the CPU latency request) while it lives.
+    ///
+    /// Without real-time service, in real time, the peers still move themselves to
+    /// `SCHED_BATCH` (no privilege needed): their wake-up on a published state then never
+    /// preempts the plant mid-tick (that cost the plant 8 us of every tick). In lockstep they
+    /// keep the default: there the plant waits for them, and they should run at once.
     pub fn apply_rt(&self, sc: &Scenario, role: Role) -> Result<RtGuard, RuntimeError> {
         let mode = self.rt.unwrap_or_else(|| sc.realtime.mode());
-        if mode == RtMode::Off && role != Role::Plant {
-            return Ok(rt::apply(&RtSettings::yield_to_plant(), RtMode::Try)?);
+        if mode == RtMode::Off
+            && self.mode == Mode::Realtime
+            && matches!(role, Role::Pilot | Role::Gust)
+        {
+            let batch = RtSettings::time_sharing(SchedPolicy::Batch);
+            return Ok(rt::apply(&batch, RtMode::Try)?);
         }
         let settings = sc.realtime.settings(role, self.mode)?;
         Ok(rt::apply(&settings, mode)?)
