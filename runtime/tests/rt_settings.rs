@@ -203,18 +203,59 @@ struct Child {
     status: ExitStatus,
 }
 
+/// The temporary directories of the copies are named this, then the test process's id.
+const COPY_PREFIX: &str = "rollout-rt-test-";
+
+/// Removes the copies left by test processes that have ended (a copy is 35 MB).
+fn remove_copies_of_finished_runs() {
+    let Ok(entries) = std::fs::read_dir(std::env::temp_dir()) else {
+        return;
+    };
+    for e in entries.flatten() {
+        let name = e.file_name();
+        let pid = name.to_str().and_then(|n| n.strip_prefix(COPY_PREFIX));
+        if let Some(pid) = pid.filter(|p| !std::path::Path::new("/proc").join(p).exists()) {
+            let _ = std::fs::remove_dir_all(e.path());
+            println!("removed the copy of finished test run {pid}");
+        }
+    }
+}
+
+/// A copy of the test binary that every user can execute, in a fresh directory of the system's
+/// temporary directory (made once per test process).
+fn reachable_copy(exe: &std::path::Path) -> std::path::PathBuf {
+    use std::os::unix::fs::PermissionsExt;
+    static COPY: std::sync::OnceLock<std::path::PathBuf> = std::sync::OnceLock::new();
+    COPY.get_or_init(|| {
+        remove_copies_of_finished_runs();
+        let dir = std::env::temp_dir().join(format!("{COPY_PREFIX}{}", std::process::id()));
+        std::fs::create_dir_all(&dir).expect("a temporary directory");
+        std::fs::set_permissions(&dir, std::fs::Permissions::from_mode(0o755))
+            .expect("the temporary directory's mode");
+        let copy = dir.join("rt_settings");
+        std::fs::copy(exe, &copy).expect("copying the test binary");
+        std::fs::set_permissions(&copy, std::fs::Permissions::from_mode(0o755))
+            .expect("the copy's mode");
+        copy
+    })
+    .clone()
+}
+
 /// Runs `case` in a child of this test binary, as nobody when `unprivileged` and the parent is
 /// root.
 fn run_child(case: &str, unprivileged: bool) -> Child {
     let _one_at_a_time = CHILDREN.lock().unwrap_or_else(|e| e.into_inner());
     let exe = std::env::current_exe().expect("the test binary's path");
+    let dropping = unprivileged && is_root();
+    // Nobody may not be able to reach the build tree (a checkout under /root): run a copy.
+    let exe = if dropping { reachable_copy(&exe) } else { exe };
     let mut cmd = Command::new(&exe);
     cmd.args(["--exact", CHILD_TEST, "--nocapture", "--test-threads=1"])
         .env(CHILD_ENV, case)
         .env_remove("RUST_LOG");
     // SAFETY: geteuid has no preconditions and cannot fail.
     let mut uid = unsafe { libc::geteuid() };
-    if unprivileged && is_root() {
+    if dropping {
         cmd.uid(NOBODY).gid(NOBODY);
         uid = NOBODY;
     }
