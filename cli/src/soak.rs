@@ -8,6 +8,9 @@ use anyhow::{Context, Result, bail};
 use runtime::timing::{ProcessSample, WindowReport};
 use serde::Serialize;
 
+use crate::bench::{
+    TARGET_COMPUTE_RATIO, TARGET_LATENESS_RATIO, TARGET_LOOP_LATENCY_RATIO, TARGET_PEER_CPU_SHARE,
+};
 use crate::ops::RunTiming;
 use crate::plot::{self, Panel, TimeHistory};
 use crate::probe::FloorWindow;
@@ -90,11 +93,6 @@ struct WindowPair<'a> {
     /// Plant loop-latency p50 / floor ping-pong p50.
     loop_latency_p50_ratio: f64,
 }
-
-/// Per-tick compute p50 over one in-process RK4 step, at most (issue 9).
-pub const COMPUTE_RATIO_TARGET: f64 = 20.0;
-/// CPU share of each peer process, below.
-pub const PEER_CPU_SHARE_TARGET: f64 = 0.05;
 
 /// Builds the report from `out` and returns an error if the soak failed; `scenario` is the
 /// soak's, whose plant the report steps in process for the compute ratio's floor.
@@ -232,30 +230,30 @@ fn failures(v: &SoakVerdict, finished: bool) -> Vec<String> {
 /// The timing targets missed, reported but not failed.
 fn timing_notes(v: &SoakVerdict) -> Vec<String> {
     let mut notes = Vec::new();
-    if v.lateness_p99_ratio.is_nan() || v.lateness_p99_ratio > 1.2 {
+    if v.lateness_p99_ratio.is_nan() || v.lateness_p99_ratio > TARGET_LATENESS_RATIO {
         notes.push(format!(
-            "tick lateness p99 is {:.2}x the floor's (target 1.2x)",
+            "tick lateness p99 is {:.2}x the floor's (target {TARGET_LATENESS_RATIO}x)",
             v.lateness_p99_ratio
         ));
     }
-    if v.loop_latency_p50_ratio.is_nan() || v.loop_latency_p50_ratio > 1.5 {
+    if v.loop_latency_p50_ratio.is_nan() || v.loop_latency_p50_ratio > TARGET_LOOP_LATENCY_RATIO {
         notes.push(format!(
-            "loop latency p50 is {:.2}x the floor's (target 1.5x)",
+            "loop latency p50 is {:.2}x the floor's (target {TARGET_LOOP_LATENCY_RATIO}x)",
             v.loop_latency_p50_ratio
         ));
     }
-    if v.compute_ratio.is_nan() || v.compute_ratio > COMPUTE_RATIO_TARGET {
+    if v.compute_ratio.is_nan() || v.compute_ratio > TARGET_COMPUTE_RATIO {
         notes.push(format!(
-            "per-tick compute p50 is {:.1}x the in-process RK4 step (target {COMPUTE_RATIO_TARGET}x)",
+            "per-tick compute p50 is {:.1}x the in-process RK4 step (target {TARGET_COMPUTE_RATIO}x)",
             v.compute_ratio
         ));
     }
     for (who, share) in ["pilot", "gust"].iter().zip(v.peer_cpu_share) {
-        if share.is_nan() || share >= PEER_CPU_SHARE_TARGET {
+        if share.is_nan() || share >= TARGET_PEER_CPU_SHARE {
             notes.push(format!(
                 "{who} CPU share is {:.1} % (target < {:.0} %)",
                 100.0 * share,
-                100.0 * PEER_CPU_SHARE_TARGET
+                100.0 * TARGET_PEER_CPU_SHARE
             ));
         }
     }
@@ -323,7 +321,7 @@ fn window_row(md: &mut String, w: &WindowPair) {
 fn overall_line(md: &mut String, v: &SoakVerdict) {
     let _ = writeln!(
         md,
-        "\nOverall (median of the per-window ratios): tick lateness p99 {:.2}x the bare loop's (target <= 1.2), loop latency p50 {:.2}x the bare ping-pong's (target <= 1.5); lost or dropped samples {}; largest RSS growth after the first window {} KiB (limit {}).",
+        "\nOverall (median of the per-window ratios): tick lateness p99 {:.2}x the bare loop's (target <= {TARGET_LATENESS_RATIO}), loop latency p50 {:.2}x the bare ping-pong's (target <= {TARGET_LOOP_LATENCY_RATIO}); lost or dropped samples {}; largest RSS growth after the first window {} KiB (limit {}).",
         v.lateness_p99_ratio,
         v.loop_latency_p50_ratio,
         v.lost_samples,
@@ -332,13 +330,13 @@ fn overall_line(md: &mut String, v: &SoakVerdict) {
     );
     let _ = writeln!(
         md,
-        "Per-tick compute p50 {:.1} us = {:.1}x one in-process RK4 step ({:.2} us, measured after the run; target <= {COMPUTE_RATIO_TARGET}); CPU share pilot {:.1} %, gust {:.1} % (target < {:.0} % each).",
+        "Per-tick compute p50 {:.1} us = {:.1}x one in-process RK4 step ({:.2} us, measured after the run; target <= {TARGET_COMPUTE_RATIO}); CPU share pilot {:.1} %, gust {:.1} % (target < {:.0} % each).",
         v.compute_p50_us,
         v.compute_ratio,
         v.rk4_step_us,
         100.0 * v.peer_cpu_share[0],
         100.0 * v.peer_cpu_share[1],
-        100.0 * PEER_CPU_SHARE_TARGET
+        100.0 * TARGET_PEER_CPU_SHARE
     );
 }
 
