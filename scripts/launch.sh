@@ -5,6 +5,9 @@
 #                     [--duration-s S] [--out DIR] [--set KEY=VALUE]... [--run-id ID]
 #                     [--cpus LIST] [--pace] [--keep-going] [--report-every-s S]
 #                     [--rt[=try|require|off]]
+#                     [--pilot-restart never|on-failure|always] [--pilot-restart-max N]
+#                     [--pilot-restart-backoff-s S] [--gust-restart ...] [--gust-restart-max N]
+#                     [--gust-restart-backoff-s S]
 #
 # Removes iceoryx2 resources left by killed runs, starts the processes of the scenario's
 # [processes] table (or --pilot/--gust), waits, and stops everything on Ctrl-C/SIGTERM or on
@@ -24,13 +27,19 @@
 # --rt=require makes a refusal an error; without it the table's own `mode` decides.
 # --keep-going: a pilot or gust that dies does not stop the run (the plant's fallback takes over
 # and a new pilot may be started by hand); only the plant's exit ends it.
+# Restart policies (the scenario's [processes] pilot_restart, pilot_restart_max,
+# pilot_restart_backoff_s and gust_*; the flags are --set processes.KEY=VALUE, checked alike):
+# on-failure restarts a peer that exits non-zero or is killed, always also one that exits 0,
+# while the plant runs, after the back-off, at most MAX times; never (the default) is the
+# behaviour above. Each restart is a line of OUT/restarts.jsonl, joined with the plant's
+# episodes into timing.json's `restarts`; OUT/pids/ROLE holds each role's current pid.
 # --report-every-s S: the plant also writes OUT/windows_plant.jsonl every S seconds (soaks).
 # --pace runs lockstep at the scenario rate instead of as fast as possible.
 # --cpus pins every process to those CPUs (taskset); lockstep runs default to CPU 0, where
 # the three processes hand the CPU to each other without cross-core wake-ups.
 set -uo pipefail
 
-usage() { sed -n '2,30p' "$0" | sed 's/^# \{0,1\}//'; exit 2; }
+usage() { sed -n '2,40p' "$0" | sed 's/^# \{0,1\}//'; exit 2; }
 die() { echo "launch: $*" >&2; exit 2; }
 
 root="$(cd "$(dirname "$0")/.." && pwd)"
@@ -54,6 +63,9 @@ while [ $# -gt 0 ]; do
     --report-every-s) report=(--report-every-s "${2:-}"); shift 2 ;;
     --rt) rt=(--rt try); shift ;;
     --rt=*) rt=(--rt "${1#--rt=}"); shift ;;
+    --pilot-restart|--pilot-restart-max|--pilot-restart-backoff-s|--gust-restart|--gust-restart-max|--gust-restart-backoff-s)
+      key="${1#--}"; key="${key//-/_}"
+      sets+=(--set "processes.$key=${2:-}"); shift 2 ;;
     -h|--help) usage ;;
     *) die "unknown option $1" ;;
   esac
@@ -64,7 +76,10 @@ case "$mode" in realtime|lockstep) ;; *) die "--mode must be realtime or lockste
 [ -n "$out" ] || out="out/$(basename "$scenario" .toml)-$mode"
 [ -n "$cpus" ] || { [ "$mode" = lockstep ] && cpus=0; }
 mkdir -p "$out" || die "cannot create $out"
-rm -f "$out"/timing*.json "$out"/summary.json "$out"/timeseries.csv "$out"/timeseries.svg "$out"/timeseries.png
+rm -f "$out"/timing*.json "$out"/summary.json "$out"/timeseries.csv "$out"/timeseries.svg "$out"/timeseries.png \
+  "$out"/restarts.jsonl
+rm -rf "$out/pids"
+mkdir -p "$out/pids" || die "cannot create $out/pids"
 
 bin="$root/target/release"
 scenario_dir="$(cd "$(dirname "$scenario")" && pwd)"
@@ -91,6 +106,13 @@ done
 table="$("$bin/rollout" processes "$scenario" "${sets[@]}")" || exit 2
 [ -n "$pilot" ] || pilot="$(sed -n 's/^pilot=//p' <<<"$table")"
 [ -n "$gust" ] || gust="$(sed -n 's/^gust=//p' <<<"$table")"
+declare -A restart_policy=() restart_max=() restart_backoff=() restarts=()
+for r in pilot gust; do
+  restart_policy[$r]="$(sed -n "s/^${r}_restart=//p" <<<"$table")"
+  restart_max[$r]="$(sed -n "s/^${r}_restart_max=//p" <<<"$table")"
+  restart_backoff[$r]="$(sed -n "s/^${r}_restart_backoff_s=//p" <<<"$table")"
+  restarts[$r]=0
+done
 
 # resolve ROLE SPEC: prints the program to run for SPEC (see the lookup order above).
 resolve() {
@@ -122,14 +144,48 @@ pin=()
 [ -n "$cpus" ] && pin=(taskset -c "$cpus")
 common=(--scenario "$scenario" --run-id "$run_id" --mode "$mode" --out "$out" "${sets[@]}" "${rt[@]}")
 
-declare -A name_of=()
+declare -A name_of=() role_of=() prog_of=() restarted=()
 pids=()
+# start ROLE NAME PROG ARGS...: starts a process and records its pid in OUT/pids/ROLE.
 start() {
-  local name="$1"; shift
+  local role="$1" name="$2"; shift 2
   "${pin[@]}" "$@" &
   local pid=$!
   pids+=("$pid")
   name_of[$pid]="$name"
+  role_of[$pid]="$role"
+  echo "$pid" >"$out/pids/$role.tmp" && mv "$out/pids/$role.tmp" "$out/pids/$role"
+  started_pid="$pid"
+}
+
+# should_restart ROLE RC: whether ROLE's policy restarts a process that exited with RC now.
+should_restart() {
+  local role="$1" rc="$2"
+  [ "$role" = pilot ] || [ "$role" = gust ] || return 1
+  case "${restart_policy[$role]}" in
+    on-failure) [ "$rc" -ne 0 ] || return 1 ;;
+    always) ;;
+    *) return 1 ;;
+  esac
+  [ "${restarts[$role]}" -lt "${restart_max[$role]}" ]
+}
+
+# The run is still going: the plant is alive and has not written its summary.
+plant_running() { kill -0 "${pids[0]}" 2>/dev/null && [ ! -e "$out/summary.json" ]; }
+
+# restart ROLE OLD_PID RC: waits the back-off, starts ROLE again and logs the restart.
+restart() {
+  local role="$1" old="$2" rc="$3" sig=null
+  [ "$rc" -gt 128 ] && sig=$((rc - 128))
+  restarts[$role]=$((restarts[$role] + 1))
+  sleep "${restart_backoff[$role]}"
+  plant_running || return 1
+  start "$role" "${name_of[$old]}" "${prog_of[$role]}" "${common[@]}"
+  restarted[$started_pid]=1
+  echo "launch: ${name_of[$old]} (pid $old) exited with code $rc; restarted as pid $started_pid (restart ${restarts[$role]} of ${restart_max[$role]}, ${restart_policy[$role]})" >&2
+  printf '{"peer":"%s","attempt":%d,"exit_code":%d,"signal":%s,"old_pid":%d,"new_pid":%d,"backoff_s":%s,"restarted_unix_s":%s}\n' \
+    "$role" "${restarts[$role]}" "$rc" "$sig" "$old" "$started_pid" "${restart_backoff[$role]}" "$EPOCHREALTIME" \
+    >>"$out/restarts.jsonl"
 }
 
 stopping=0
@@ -146,9 +202,10 @@ on_signal() {
 }
 trap on_signal INT TERM
 
-start rollout-plant "$bin/rollout-plant" "${common[@]}" "${pace[@]}" "${report[@]}"
-start "$pilot" "$pilot_prog" "${common[@]}"
-start "$gust" "$gust_prog" "${common[@]}"
+prog_of[pilot]="$pilot_prog" prog_of[gust]="$gust_prog"
+start plant rollout-plant "$bin/rollout-plant" "${common[@]}" "${pace[@]}" "${report[@]}"
+start pilot "$pilot" "$pilot_prog" "${common[@]}"
+start gust "$gust" "$gust_prog" "${common[@]}"
 
 status=0
 remaining=("${pids[@]}")
@@ -160,6 +217,24 @@ while [ "${#remaining[@]}" -gt 0 ]; do
   keep=()
   for p in "${remaining[@]}"; do [ "$p" = "$done_pid" ] || keep+=("$p"); done
   remaining=("${keep[@]}")
+  role="${role_of[$done_pid]:-}"
+  if [ "$done_pid" = "${pids[0]}" ] && [ "$rc" -eq 0 ]; then
+    # The run is over: a peer restarted too late to see its last state is stopped.
+    for p in "${remaining[@]}"; do [ -n "${restarted[$p]:-}" ] && kill -TERM "$p" 2>/dev/null; done
+  fi
+  if [ "$done_pid" != "${pids[0]}" ] && plant_running && should_restart "$role" "$rc"; then
+    if restart "$role" "$done_pid" "$rc"; then
+      remaining+=("$started_pid")
+    else
+      echo "launch: ${name_of[$done_pid]} (pid $done_pid) exited with code $rc as the run ended; not restarted" >&2
+    fi
+    continue
+  elif [ "$rc" -ne 0 ] && [ "$done_pid" != "${pids[0]}" ] && [ "${restart_policy[$role]:-never}" != never ]; then
+    echo "launch: ${name_of[$done_pid]} restart limit reached (${restarts[$role]} of ${restart_max[$role]} restarts)" >&2
+  fi
+  if [ "$rc" -ne 0 ] && [ -n "${restarted[$done_pid]:-}" ] && ! kill -0 "${pids[0]}" 2>/dev/null && [ -e "$out/summary.json" ]; then
+    continue
+  fi
   if [ "$rc" -ne 0 ] && [ "$keep_going" = 1 ] && [ "$done_pid" != "${pids[0]}" ]; then
     echo "launch: process ${name_of[$done_pid]:-?} (pid $done_pid) exited with code $rc; the run goes on (--keep-going)" >&2
     continue

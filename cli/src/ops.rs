@@ -4,15 +4,37 @@
 use std::path::Path;
 
 use anyhow::{Context, Result};
+use runtime::episodes::{RestartEvent, RestartLine, restart_events};
 use runtime::scenario::Scenario;
 use runtime::timing::{PeerTiming, PlantTiming};
 use serde::{Deserialize, Serialize};
 
-/// Prints the scenario's process table as `pilot=<bin>` and `gust=<bin>` lines.
+/// Prints the scenario's process table as `KEY=VALUE` lines: `pilot=<bin>`, `gust=<bin>`
+/// and each peer's restart policy (`pilot_restart=never`, `pilot_restart_max=3`,
+/// `pilot_restart_backoff_s=0.5`, the same for `gust_`), checked by the strict loader.
 pub fn processes(scenario: &Path, overrides: &[String]) -> Result<()> {
     let sc = Scenario::load(scenario, overrides)?;
-    println!("pilot={}", sc.processes.pilot);
-    println!("gust={}", sc.processes.gust);
+    let p = &sc.processes;
+    println!("pilot={}", p.pilot);
+    println!("gust={}", p.gust);
+    for (role, policy, max, backoff_s) in [
+        (
+            "pilot",
+            p.pilot_restart,
+            p.pilot_restart_max,
+            p.pilot_restart_backoff_s,
+        ),
+        (
+            "gust",
+            p.gust_restart,
+            p.gust_restart_max,
+            p.gust_restart_backoff_s,
+        ),
+    ] {
+        println!("{role}_restart={}", policy.as_str());
+        println!("{role}_restart_max={max}");
+        println!("{role}_restart_backoff_s={backoff_s}");
+    }
     Ok(())
 }
 
@@ -43,12 +65,27 @@ pub struct RunTiming {
     pub pilot: Option<PeerTiming>,
     /// The gust process.
     pub gust: Option<PeerTiming>,
+    /// Each restart of a peer by the launcher (`OUT/restarts.jsonl`), joined with the
+    /// plant's episodes: ticks from the death to the first fresh answer.
+    #[serde(default)]
+    pub restarts: Vec<RestartEvent>,
 }
 
 fn read<T: for<'de> Deserialize<'de>>(path: &Path) -> Result<T> {
     let text =
         std::fs::read_to_string(path).with_context(|| format!("reading {}", path.display()))?;
     serde_json::from_str(&text).with_context(|| format!("parsing {}", path.display()))
+}
+
+/// The launcher's restart log, one JSON object per line (none when the file is absent).
+pub fn restart_lines(path: &Path) -> Result<Vec<RestartLine>> {
+    let Ok(text) = std::fs::read_to_string(path) else {
+        return Ok(Vec::new());
+    };
+    text.lines()
+        .filter(|l| !l.trim().is_empty())
+        .map(|l| serde_json::from_str(l).with_context(|| format!("parsing {}", path.display())))
+        .collect()
 }
 
 /// Merges `timing_plant.json`, `timing_pilot.json` and `timing_gust.json` in `out` into
@@ -59,7 +96,9 @@ pub fn merge_timing(out: &Path) -> Result<RunTiming> {
     let plant: PlantTiming = read(&out.join("timing_plant.json"))?;
     let peer =
         |role: &str| -> Option<PeerTiming> { read(&out.join(format!("timing_{role}.json"))).ok() };
+    let lines = restart_lines(&out.join("restarts.jsonl"))?;
     let t = RunTiming {
+        restarts: restart_events(&lines, &plant.episodes),
         plant,
         pilot: peer("pilot"),
         gust: peer("gust"),
@@ -102,6 +141,21 @@ pub fn merge_timing(out: &Path) -> Result<RunTiming> {
         p.rows_recorded,
         p.rows_dropped
     );
+    for r in &t.restarts {
+        let ticks = r
+            .ticks_to_recover
+            .map_or("never recovered".to_string(), |n| {
+                format!("{n} ticks to recover")
+            });
+        println!(
+            "  restart {} of the {:?}: pid {} (exit {}) -> pid {}, {ticks}",
+            r.restart.attempt,
+            r.restart.peer,
+            r.restart.old_pid,
+            r.restart.exit_code,
+            r.restart.new_pid
+        );
+    }
     let share = |x: &Option<PeerTiming>| {
         x.as_ref()
             .map_or("-".to_string(), |x| format!("{:.1} %", 100.0 * x.cpu_share))

@@ -152,6 +152,7 @@ where
     let report = PeerTiming {
         role: role.as_str().to_string(),
         binary: opts.binary.clone(),
+        pid: std::process::id(),
         answered,
         skipped_states: skipped,
         compute_us: compute.summary(),
@@ -161,7 +162,9 @@ where
         max_rss_kib: rss,
         rt: opts.rt.clone(),
     };
-    if let Some(dir) = &opts.out {
+    // A peer that answered nothing (a restart that came as the run ended) leaves the report
+    // of the process before it in place.
+    if let Some(dir) = opts.out.as_ref().filter(|_| answered > 0) {
         write_report(dir, &report)?;
     }
     outcome.unwrap_or(Ok(())).map(|()| report)

@@ -5,6 +5,8 @@
 use std::time::Instant;
 
 use plant::controls::Controls;
+
+use crate::episodes::Episodes;
 use serde::{Deserialize, Serialize};
 
 /// A kind of fault (or of recovery from one) the plant notices.
@@ -29,6 +31,11 @@ pub enum FaultKind {
     CommandClamped,
     /// A wind sample with a non-finite component was refused; the last wind held.
     WindRejected,
+    /// Wind samples now come from another gust process.
+    GustHandover,
+    /// The plant's clock woke more than one period late and skipped deadlines (the host, or
+    /// a stop signal, held the plant).
+    PlantStall,
 }
 
 /// How many details (the first ones) a [`FaultRecord`] keeps; later faults are only counted.
@@ -177,6 +184,8 @@ pub struct FaultPolicy {
     pub pilot_pid: Option<u32>,
     /// What was noticed.
     pub log: FaultLog,
+    /// Each outage, handover and stall, one by one.
+    pub episodes: Episodes,
     started: Instant,
 }
 
@@ -191,6 +200,7 @@ impl FaultPolicy {
             pilot_alive: true,
             pilot_pid: None,
             log: FaultLog::default(),
+            episodes: Episodes::default(),
             started: Instant::now(),
         }
     }

@@ -5,7 +5,8 @@
 //! - [`sim`]: one scenario's plant and its bookkeeping, and the state message of a tick;
 //! - [`tick`]: the one tick loop, over [`tick::Peers`] in process ([`inproc`]) or over
 //!   iceoryx2 ([`ipc`]); [`tasks`]: the pilot and gust that answer it;
-//! - [`faults`]: the fault policy and its bounded records; [`tick_stats`] what the loop
+//! - [`faults`]: the fault policy and its bounded records, [`episodes`] each outage,
+//!   handover and clock stall one by one; [`tick_stats`] what the loop
 //!   measures, with [`latency`] histograms, [`seq`] loss accounting and [`seen`] each peer's
 //!   timing as the plant measures it; [`timing`] the reports;
 //!   [`record`]: the time-series CSV and its recorders;
@@ -14,6 +15,7 @@
 #![deny(missing_docs)]
 
 pub mod answer;
+pub mod episodes;
 pub mod error;
 pub mod faults;
 pub mod inproc;

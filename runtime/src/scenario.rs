@@ -69,7 +69,8 @@ fn check_runway(path: &Path, t: &RunwayTable) -> Result<Runway, ConfigError> {
     }
 }
 
-/// The processes a launch starts.
+/// The processes a launch starts, and what the launcher does when a pilot or gust exits
+/// before the plant.
 #[derive(Debug, Clone, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ProcessTable {
@@ -77,6 +78,61 @@ pub struct ProcessTable {
     pub pilot: String,
     /// The crosswind-gust binary.
     pub gust: String,
+    /// When the launcher restarts the pilot.
+    #[serde(default)]
+    pub pilot_restart: RestartPolicy,
+    /// At most this many pilot restarts in a run.
+    #[serde(default = "default_restart_max")]
+    pub pilot_restart_max: u32,
+    /// Wait before each pilot restart, s.
+    #[serde(default = "default_restart_backoff_s")]
+    pub pilot_restart_backoff_s: f64,
+    /// When the launcher restarts the gust.
+    #[serde(default)]
+    pub gust_restart: RestartPolicy,
+    /// At most this many gust restarts in a run.
+    #[serde(default = "default_restart_max")]
+    pub gust_restart_max: u32,
+    /// Wait before each gust restart, s.
+    #[serde(default = "default_restart_backoff_s")]
+    pub gust_restart_backoff_s: f64,
+}
+
+/// When the launcher restarts a peer that exited while the plant runs.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum RestartPolicy {
+    /// Never: its failure stops the run (or, with `--keep-going`, the fallback flies on).
+    #[default]
+    Never,
+    /// When it exits non-zero or is killed by a signal.
+    OnFailure,
+    /// Whenever it exits before the plant.
+    Always,
+}
+
+impl RestartPolicy {
+    /// The name as the scenario file writes it.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            RestartPolicy::Never => "never",
+            RestartPolicy::OnFailure => "on-failure",
+            RestartPolicy::Always => "always",
+        }
+    }
+}
+
+/// Restarts allowed by default when a restart policy is set.
+pub const DEFAULT_RESTART_MAX: u32 = 3;
+/// Wait before a restart by default, s.
+pub const DEFAULT_RESTART_BACKOFF_S: f64 = 0.5;
+
+fn default_restart_max() -> u32 {
+    DEFAULT_RESTART_MAX
+}
+
+fn default_restart_backoff_s() -> f64 {
+    DEFAULT_RESTART_BACKOFF_S
 }
 
 /// The `[realtime]` table: how every process of a run asks the OS for real-time service
@@ -272,10 +328,25 @@ static WIND_SCHEMA: Schema = Schema {
     ],
 };
 
+const RESTART: Kind = Kind::Str {
+    choices: &["never", "on-failure", "always"],
+};
+const RESTART_MAX: Kind = Kind::Int {
+    min: 0,
+    max: 10_000,
+};
+const RESTART_BACKOFF: Kind = num(0.0, 60.0, "s");
+
 static PROCESS_SCHEMA: Schema = Schema {
     fields: &[
         req("pilot", Kind::Str { choices: &[] }),
         req("gust", Kind::Str { choices: &[] }),
+        opt("pilot_restart", RESTART),
+        opt("pilot_restart_max", RESTART_MAX),
+        opt("pilot_restart_backoff_s", RESTART_BACKOFF),
+        opt("gust_restart", RESTART),
+        opt("gust_restart_max", RESTART_MAX),
+        opt("gust_restart_backoff_s", RESTART_BACKOFF),
     ],
 };
 

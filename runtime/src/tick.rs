@@ -14,6 +14,7 @@
 use bridge::clock::{FixedRateClock, now_ns};
 use bridge::messages::{NO_TICK, PilotCommand, PlantState, WindSample};
 
+use crate::episodes::Peer;
 use crate::error::RuntimeError;
 use crate::faults::{FaultKind, FaultPolicy};
 use crate::latency::Phase;
@@ -119,7 +120,11 @@ pub fn run<P: Peers, R: Record>(
     stats.start_clock();
     while !sim.done() {
         if let Pace::Deadlines(clock) = pace {
-            stats.note_lateness(clock.wait_next().lateness_ns);
+            let wake = clock.wait_next();
+            stats.note_lateness(wake.lateness_ns);
+            if wake.skipped > 0 {
+                note_stall(sim, policy, wake.lateness_ns, wake.skipped);
+            }
         }
         let k = sim.tick();
         if peers.stop_requested(k) {
@@ -194,7 +199,7 @@ fn apply_inputs(
         note_pilot_liveness(sim, alive, policy);
     }
     check_pilot_staleness(sim, policy);
-    check_gust_staleness(sim, policy);
+    check_gust_staleness(sim, policy, stats.gust_process);
     if policy.in_fallback {
         stats.fallback_ticks += 1;
     }
@@ -216,9 +221,14 @@ fn apply_commands(
             policy.note(FaultKind::PilotHandover, k, t, || {
                 format!("pilot pid {from} -> {}", c.pilot_pid)
             });
+            let last = sim.command_tick();
+            let (from, to) = (u64::from(from), u64::from(c.pilot_pid));
+            policy
+                .episodes
+                .handover(Peer::Pilot, k, now_ns(), from, to, last);
         }
         policy.pilot_pid = Some(c.pilot_pid);
-        stats.note_command(a, !policy.fresh(c.tick, k));
+        stats.note_command(k, a, !policy.fresh(c.tick, k));
         match sim.check_command(c) {
             Ok((controls, clamped)) => {
                 if !clamped.is_empty() {
@@ -241,12 +251,17 @@ fn apply_commands(
     }
     if let Some((controls, tick, pid)) = newest.filter(|n| policy.fresh(n.1, k)) {
         sim.apply_controls(controls, tick);
+        policy.episodes.fresh_command(k, now_ns);
         if policy.in_fallback {
             policy.in_fallback = false;
             sim.set_fallback(false);
             policy.note(FaultKind::PilotRecovered, k, t, || {
                 format!("fresh command from pid {pid}")
             });
+            let ns = now_ns();
+            policy
+                .episodes
+                .recovered(Peer::Pilot, k, ns, Some(u64::from(pid)));
         }
     }
 }
@@ -262,12 +277,22 @@ fn apply_winds(
     let mut newest: Option<&WindSample> = None;
     for a in winds {
         let w = &a.msg;
-        stats.note_wind(a, !policy.fresh(w.tick, k));
+        let last = sim.wind_tick();
+        if stats.note_wind(k, a, !policy.fresh(w.tick, k)) {
+            let to = stats.gust_process;
+            policy.note(FaultKind::GustHandover, k, t, || {
+                format!("gust process {} -> {to} (sequence numbers from 0)", to - 1)
+            });
+            policy
+                .episodes
+                .handover(Peer::Gust, k, now_ns(), to - 1, to, last);
+        }
         if newest.is_none_or(|n| w.tick >= n.tick) {
             newest = Some(w);
         }
     }
     let Some(w) = newest else { return };
+    let process = stats.gust_process;
     if !sim.apply_wind(w) {
         policy.note(FaultKind::WindRejected, k, t, || {
             format!("non-finite wind for tick {}; last wind held", w.tick)
@@ -277,6 +302,9 @@ fn apply_winds(
         policy.note(FaultKind::GustRecovered, k, t, || {
             format!("wind for tick {}", w.tick)
         });
+        policy
+            .episodes
+            .recovered(Peer::Gust, k, now_ns(), Some(process));
     }
 }
 
@@ -285,6 +313,7 @@ fn note_pilot_liveness(sim: &Sim, alive: bool, policy: &mut FaultPolicy) {
         policy.note(FaultKind::PilotDead, sim.tick(), sim.plant.time_s, || {
             "the pilot's node is gone".into()
         });
+        policy.episodes.pilot_dead(sim.tick(), now_ns());
     }
     policy.pilot_alive = alive;
 }
@@ -298,6 +327,10 @@ fn check_pilot_staleness(sim: &mut Sim, policy: &mut FaultPolicy) {
     }
     policy.in_fallback = true;
     sim.set_fallback(true);
+    let pid = policy.pilot_pid.map(u64::from);
+    policy
+        .episodes
+        .outage_detected(Peer::Pilot, k, now_ns(), cmd_tick, pid);
     let (limit, fallback, alive) = (policy.stale_ticks, policy.fallback, policy.pilot_alive);
     policy.note(FaultKind::PilotStale, k, sim.plant.time_s, || {
         let heard = if cmd_tick == NO_TICK {
@@ -315,13 +348,28 @@ fn check_pilot_staleness(sim: &mut Sim, policy: &mut FaultPolicy) {
     }
 }
 
+/// The clock woke `late_ns` late and skipped `skipped` deadlines before tick `k`.
+fn note_stall(sim: &Sim, policy: &mut FaultPolicy, late_ns: u64, skipped: u64) {
+    let k = sim.tick();
+    policy.episodes.stall(k, now_ns(), late_ns, skipped);
+    policy.note(FaultKind::PlantStall, k, sim.plant.time_s, || {
+        format!(
+            "woke {:.1} ms late, {skipped} deadlines skipped",
+            late_ns as f64 * 1e-6
+        )
+    });
+}
+
 /// No wind newer than the staleness limit: the last wind is held.
-fn check_gust_staleness(sim: &Sim, policy: &mut FaultPolicy) {
+fn check_gust_staleness(sim: &Sim, policy: &mut FaultPolicy, process: u64) {
     let (k, wind_tick) = (sim.tick(), sim.wind_tick());
     if policy.wind_stale || wind_tick == NO_TICK || policy.fresh(wind_tick, k) {
         return;
     }
     policy.wind_stale = true;
+    policy
+        .episodes
+        .outage_detected(Peer::Gust, k, now_ns(), wind_tick, Some(process));
     let limit = policy.stale_ticks;
     policy.note(FaultKind::GustStale, k, sim.plant.time_s, || {
         format!("no wind newer than {limit} ticks; last wind held")

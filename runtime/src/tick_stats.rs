@@ -10,6 +10,7 @@ use std::time::{Duration, Instant};
 use bridge::messages::{NO_TICK, PilotCommand, WindSample};
 use bridge::{RunNamespace, list_nodes};
 
+use crate::episodes::{EPISODES_KEPT, Peer, ProcessAccount};
 use crate::error::RuntimeError;
 use crate::latency::{LatencyStats, Phase, PhaseStats};
 use crate::seen::{AnswerStamps, PeerSeen, PublishTimes};
@@ -41,6 +42,13 @@ pub struct TickStats {
     pilot_pid: Option<u32>,
     /// Sequence accounting of the wind samples.
     pub winds: SeqTracker,
+    past_gusts: SeqReport,
+    /// The gust process now answering, numbered from 0 (a sequence number starting again at
+    /// 0 is a new process).
+    pub gust_process: u64,
+    pilot_span: (u64, u64),
+    gust_span: (u64, u64),
+    accounts: Vec<ProcessAccount>,
     /// Ticks stepped with a command answering the previous (or this) tick.
     pub fresh: u64,
     /// Ticks stepped holding an older command.
@@ -197,14 +205,21 @@ impl TickStats {
         self.published.note(k, publish_ns);
     }
 
-    /// Accounts for one command: its sequence number (a new pilot process numbers from 0
-    /// again), its timing as the plant sees it, and whether it was stale on arrival.
-    pub(crate) fn note_command(&mut self, a: &Arrived<PilotCommand>, stale: bool) {
+    /// Accounts for one command arriving at tick `k`: its sequence number (a new pilot
+    /// process numbers from 0 again, and gets its own account), its timing as the plant sees
+    /// it, and whether it was stale on arrival.
+    pub(crate) fn note_command(&mut self, k: u64, a: &Arrived<PilotCommand>, stale: bool) {
         let c = &a.msg;
-        if self.pilot_pid.is_some_and(|p| p != c.pilot_pid) {
-            self.past_pilots.absorb(&self.commands.report());
+        if let Some(p) = self.pilot_pid.filter(|p| *p != c.pilot_pid) {
+            let r = self.commands.report();
+            self.past_pilots.absorb(&r);
+            self.close_account(Peer::Pilot, u64::from(p), self.pilot_span, r);
             self.commands = SeqTracker::new();
         }
+        if self.pilot_pid != Some(c.pilot_pid) {
+            self.pilot_span.0 = k;
+        }
+        self.pilot_span.1 = k;
         self.pilot_pid = Some(c.pilot_pid);
         self.commands.record(c.seq);
         if stale {
@@ -224,10 +239,23 @@ impl TickStats {
         }
     }
 
-    /// Accounts for one wind sample: its sequence number, its timing as the plant sees it,
-    /// whether it was stale on arrival and whether it is finite.
-    pub(crate) fn note_wind(&mut self, a: &Arrived<WindSample>, stale: bool) {
+    /// Accounts for one wind sample arriving at tick `k`: its sequence number, its timing as
+    /// the plant sees it, whether it was stale on arrival and whether it is finite. Returns
+    /// true when it is the first of a new gust process (sequence number 0 after others).
+    pub(crate) fn note_wind(&mut self, k: u64, a: &Arrived<WindSample>, stale: bool) -> bool {
         let w = &a.msg;
+        let new_process = w.seq == 0 && self.winds.report().highest.is_some();
+        if new_process {
+            let r = self.winds.report();
+            self.past_gusts.absorb(&r);
+            self.close_account(Peer::Gust, self.gust_process, self.gust_span, r);
+            self.winds = SeqTracker::new();
+            self.gust_process += 1;
+        }
+        if new_process || self.winds.report().highest.is_none() {
+            self.gust_span.0 = k;
+        }
+        self.gust_span.1 = k;
         self.winds.record(w.seq);
         if stale {
             self.gust_seen.note_stale();
@@ -247,6 +275,44 @@ impl TickStats {
         if let Some(ns) = self.gust_seen.note(&stamps, &self.published) {
             self.wind_latency.record_ns(ns);
         }
+        new_process
+    }
+
+    fn close_account(&mut self, peer: Peer, process: u64, span: (u64, u64), seq: SeqReport) {
+        if self.accounts.len() < EPISODES_KEPT {
+            self.accounts.push(ProcessAccount {
+                peer,
+                process,
+                first_tick: span.0,
+                last_tick: span.1,
+                seq,
+            });
+        }
+    }
+
+    /// Every peer process's account: those replaced, then the pilot and the gust answering at
+    /// the end.
+    pub fn accounts(&self) -> Vec<ProcessAccount> {
+        let mut v = self.accounts.clone();
+        if let Some(p) = self.pilot_pid {
+            v.push(ProcessAccount {
+                peer: Peer::Pilot,
+                process: u64::from(p),
+                first_tick: self.pilot_span.0,
+                last_tick: self.pilot_span.1,
+                seq: self.commands.report(),
+            });
+        }
+        if self.winds.report().highest.is_some() {
+            v.push(ProcessAccount {
+                peer: Peer::Gust,
+                process: self.gust_process,
+                first_tick: self.gust_span.0,
+                last_tick: self.gust_span.1,
+                seq: self.winds.report(),
+            });
+        }
+        v
     }
 
     pub(crate) fn note_freshness(&mut self, tick: u64, command_tick: u64) {
@@ -263,6 +329,13 @@ impl TickStats {
     pub fn command_report(&self) -> SeqReport {
         let mut r = self.past_pilots;
         r.absorb(&self.commands.report());
+        r
+    }
+
+    /// The wind samples' sequence accounting over every gust process of the run.
+    pub fn wind_report(&self) -> SeqReport {
+        let mut r = self.past_gusts;
+        r.absorb(&self.winds.report());
         r
     }
 
@@ -396,8 +469,9 @@ impl crate::timing::PlantTiming {
     pub fn from_run(
         sim: &crate::sim::Sim,
         stats: &TickStats,
-        faults: crate::faults::FaultLog,
+        policy: crate::faults::FaultPolicy,
     ) -> Self {
+        let (faults, faults_episodes) = (policy.log, policy.episodes);
         let summary = sim.summary();
         crate::timing::PlantTiming {
             ticks: sim.tick(),
@@ -412,7 +486,9 @@ impl crate::timing::PlantTiming {
             ticks_late_command: stats.late,
             ticks_without_command: stats.without,
             commands: stats.command_report(),
-            winds: stats.winds.report(),
+            winds: stats.wind_report(),
+            processes: stats.accounts(),
+            episodes: faults_episodes,
             rows_recorded: stats.rows,
             rows_dropped: stats.dropped,
             rejected_commands: summary.rejected_commands,

@@ -3,6 +3,7 @@
 
 use serde::{Deserialize, Serialize};
 
+use crate::episodes::{Episodes, ProcessAccount};
 use crate::faults::FaultLog;
 use crate::latency::{LatencySummary, PhaseSummary};
 use crate::rt::RtReport;
@@ -32,6 +33,9 @@ pub struct PeerTiming {
     pub role: String,
     /// The binary that ran.
     pub binary: String,
+    /// Its process id (0 in reports written before it was recorded).
+    #[serde(default)]
+    pub pid: u32,
     /// States answered.
     pub answered: u64,
     /// States drained without an answer because a newer one was waiting.
@@ -105,6 +109,12 @@ pub struct PlantTiming {
     pub fallback_ticks: u64,
     /// What the plant noticed and did, per kind: counts, first and last tick, first details.
     pub faults: FaultLog,
+    /// Each peer process's command or wind accounting (a restarted peer is a new process).
+    #[serde(default)]
+    pub processes: Vec<ProcessAccount>,
+    /// Each outage, handover and clock stall, one by one, with `CLOCK_MONOTONIC` times.
+    #[serde(default)]
+    pub episodes: Episodes,
     /// Time spent in the tick loop (after the peers connected), s.
     pub loop_s: f64,
     /// Wall time, s.

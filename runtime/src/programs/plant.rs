@@ -99,7 +99,7 @@ pub fn run(args: &PlantArgs) -> Result<(), RuntimeError> {
         cpu_share: (cpu1 - cpu0) / wall_s.max(1e-9),
         max_rss_kib: rss,
         rt: rt.report.clone(),
-        ..PlantTiming::from_run(&sim, &stats, policy.log)
+        ..PlantTiming::from_run(&sim, &stats, policy)
     };
     write_json(&args.out.join("timing_plant.json"), &timing)?;
     result
