@@ -6,7 +6,7 @@ use anyhow::Result;
 use clap::{Parser, Subcommand};
 use plant::linear::LoadSplit;
 
-use crate::{analysis, bench, envelope, ops, probe, simulate, soak};
+use crate::{analysis, bench, chaos, envelope, ops, probe, simulate, soak};
 
 /// The `rollout` command line.
 #[derive(Parser)]
@@ -111,6 +111,26 @@ enum Command {
         #[arg(long, default_value_t = 0, allow_negative_numbers = true)]
         launch_status: i32,
     },
+    /// Inject faults into a running real-time run at seeded random times (the pilot killed,
+    /// the pilot, the gust or the plant stopped for a span) and log them to
+    /// OUT/chaos_log.jsonl (scripts/soak.sh --chaos).
+    Chaos(chaos::ChaosArgs),
+    /// Report a chaos soak: per kind of fault injected, detected and recovered, detection
+    /// and recovery times, loss checks; chaos_report.{md,json}, chaos.svg/png.
+    ChaosReport {
+        /// The soak's output directory.
+        #[arg(long)]
+        out: PathBuf,
+        /// The soak's scenario.
+        #[arg(long)]
+        scenario: PathBuf,
+        /// The run's overrides, KEY=VALUE.
+        #[arg(long = "set", value_name = "KEY=VALUE")]
+        set: Vec<String>,
+        /// The launcher's exit status (non-zero fails the soak).
+        #[arg(long, default_value_t = 0, allow_negative_numbers = true)]
+        launch_status: i32,
+    },
     /// The benchmark tables of scripts/bench.sh: per pass (plain, rt) each figure beside its
     /// floor with the ratio, the target and a met/missed verdict; writes OUT/bench.md.
     BenchReport {
@@ -161,6 +181,13 @@ pub fn run(cli: Cli) -> Result<()> {
             launch_status,
         } => soak::report(&out, &scenario, launch_status),
         Command::Clockprobe(args) => probe::run(&args),
+        Command::Chaos(args) => chaos::run(&args),
+        Command::ChaosReport {
+            out,
+            scenario,
+            set,
+            launch_status,
+        } => chaos::report(&out, &scenario, &set, launch_status),
         Command::Timing { out } => ops::merge_timing(&out).map(|_| ()),
         Command::Linearize {
             scenario,

@@ -3,6 +3,7 @@
 
 pub mod analysis;
 pub mod bench;
+pub mod chaos;
 pub mod commands;
 pub mod envelope;
 pub mod ops;

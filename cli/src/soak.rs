@@ -19,7 +19,7 @@ use crate::probe::FloorWindow;
 pub const RSS_GROWTH_LIMIT_KIB: u64 = 2048;
 
 /// Reads a JSON-lines file, one value per non-blank line.
-fn lines<T: for<'de> serde::Deserialize<'de>>(path: &Path) -> Result<Vec<T>> {
+pub fn lines<T: for<'de> serde::Deserialize<'de>>(path: &Path) -> Result<Vec<T>> {
     let text =
         std::fs::read_to_string(path).with_context(|| format!("reading {}", path.display()))?;
     text.lines()

@@ -83,7 +83,8 @@ pub struct Stall {
     pub late_us: f64,
     /// Deadlines skipped.
     pub skipped_ticks: u64,
-    /// Tick of the first fresh command applied at or after the stall.
+    /// Tick of the first fresh command applied that answers a state of the stall's tick or
+    /// later.
     pub fresh_command_tick: Option<u64>,
     /// The plant's `CLOCK_MONOTONIC` then, ns.
     pub fresh_command_ns: Option<u64>,
@@ -218,12 +219,14 @@ impl Episodes {
         push(&mut self.stalls, &mut self.dropped, s);
     }
 
-    /// A fresh command was applied at `tick`: the first after the last stall completes it.
-    pub fn fresh_command(&mut self, tick: u64, ns: impl FnOnce() -> u64) {
+    /// A fresh command answering tick `answered` was applied at `tick`: the first that
+    /// answers a state published at or after the last stall completes it (the loop is closed
+    /// again).
+    pub fn fresh_command(&mut self, tick: u64, answered: u64, ns: impl FnOnce() -> u64) {
         if let Some(s) = self
             .stalls
             .last_mut()
-            .filter(|s| s.fresh_command_tick.is_none())
+            .filter(|s| s.fresh_command_tick.is_none() && answered >= s.tick)
         {
             s.fresh_command_tick = Some(tick);
             s.fresh_command_ns = Some(ns());
@@ -352,12 +355,14 @@ mod tests {
     }
 
     #[test]
-    fn a_stall_is_completed_by_the_first_fresh_command_only() {
+    fn a_stall_is_completed_by_the_first_fresh_command_answering_a_state_after_it() {
         let mut e = Episodes::default();
-        e.fresh_command(5, || 1);
+        e.fresh_command(5, 4, || 1);
         e.stall(10, 100, 300_000, 299);
-        e.fresh_command(11, || 200);
-        e.fresh_command(12, || 300);
+        // The command waiting since before the stall answers tick 9: not yet.
+        e.fresh_command(10, 9, || 150);
+        e.fresh_command(11, 10, || 200);
+        e.fresh_command(12, 11, || 300);
         let s = &e.stalls[0];
         assert_eq!(
             (s.fresh_command_tick, s.fresh_command_ns),

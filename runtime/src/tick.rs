@@ -251,7 +251,7 @@ fn apply_commands(
     }
     if let Some((controls, tick, pid)) = newest.filter(|n| policy.fresh(n.1, k)) {
         sim.apply_controls(controls, tick);
-        policy.episodes.fresh_command(k, now_ns);
+        policy.episodes.fresh_command(k, tick, now_ns);
         if policy.in_fallback {
             policy.in_fallback = false;
             sim.set_fallback(false);
