@@ -407,7 +407,9 @@ fn outcome(inj: &Injection, e: &Episodes, next_ns: u64) -> Outcome {
             let Some(out) = outage_in(e, peer, inj.start_ns, next_ns) else {
                 return o;
             };
-            let seen = out.dead_ns.map_or(out.detected_ns, |d| d.min(out.detected_ns));
+            let seen = out
+                .dead_ns
+                .map_or(out.detected_ns, |d| d.min(out.detected_ns));
             o.detected = true;
             o.detection_ms = Some(ms(inj.start_ns, seen));
             // A killed pilot recovers only through another process; a stopped one is itself.
@@ -622,7 +624,10 @@ pub fn report(out: &Path, scenario: &Path, set: &[String], launch_status: i32) -
             .as_ref()
             .map_or(Vec::new(), |t| t.plant.processes.clone()),
         restarts: timing.as_ref().map_or(0, |t| t.restarts.len()),
-        host_stalls: (host.len(), host.iter().map(|s| s.late_us).fold(0.0, f64::max)),
+        host_stalls: (
+            host.len(),
+            host.iter().map(|s| s.late_us).fold(0.0, f64::max),
+        ),
         launch_status,
         failures: Vec::new(),
     };
@@ -814,7 +819,10 @@ mod tests {
         for round in a.chunks(4) {
             let mut kinds: Vec<_> = round.iter().map(|p| p.kind.as_str()).collect();
             kinds.sort();
-            assert_eq!(kinds, ["gust_stop", "pilot_kill", "pilot_stop", "plant_stop"]);
+            assert_eq!(
+                kinds,
+                ["gust_stop", "pilot_kill", "pilot_stop", "plant_stop"]
+            );
         }
         for p in &a {
             assert!((1.5..3.5).contains(&p.gap_s), "{p:?}");
@@ -876,7 +884,10 @@ mod tests {
             &e,
             5000 * MS,
         );
-        assert_eq!((gust.detection_ms, gust.recovery_ms), (Some(55.0), Some(600.0)));
+        assert_eq!(
+            (gust.detection_ms, gust.recovery_ms),
+            (Some(55.0), Some(600.0))
+        );
         let plant = outcome(
             &injection(ChaosKind::PlantStop, 5000 * MS, 5300 * MS),
             &e,

@@ -15,6 +15,10 @@ use crate::seq::SeqReport;
 /// How many episodes of each list are kept; later ones are only counted in `dropped`.
 pub const EPISODES_KEPT: usize = 10_000;
 
+/// A wake of the plant's clock at least this late is a [`Stall`], ns (10 ms: shorter skips,
+/// which this VM's host makes by the hundred a minute, are only counted as overruns).
+pub const STALL_MIN_NS: u64 = 10_000_000;
+
 /// Which peer an episode is about.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
@@ -71,8 +75,8 @@ pub struct Handover {
     pub last_answered_by_from: u64,
 }
 
-/// A wake of the plant's clock more than one period late: deadlines were skipped (the host,
-/// or a SIGSTOP, held the plant).
+/// A wake of the plant's clock at least [`STALL_MIN_NS`] late: deadlines were skipped (the
+/// host, or a SIGSTOP, held the plant).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Stall {
     /// The first tick after the stall.

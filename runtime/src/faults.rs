@@ -33,8 +33,8 @@ pub enum FaultKind {
     WindRejected,
     /// Wind samples now come from another gust process.
     GustHandover,
-    /// The plant's clock woke more than one period late and skipped deadlines (the host, or
-    /// a stop signal, held the plant).
+    /// The plant's clock woke at least 10 ms late and skipped deadlines (the host, or a stop
+    /// signal, held the plant).
     PlantStall,
 }
 

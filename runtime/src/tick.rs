@@ -14,7 +14,7 @@
 use bridge::clock::{FixedRateClock, now_ns};
 use bridge::messages::{NO_TICK, PilotCommand, PlantState, WindSample};
 
-use crate::episodes::Peer;
+use crate::episodes::{Peer, STALL_MIN_NS};
 use crate::error::RuntimeError;
 use crate::faults::{FaultKind, FaultPolicy};
 use crate::latency::Phase;
@@ -122,7 +122,7 @@ pub fn run<P: Peers, R: Record>(
         if let Pace::Deadlines(clock) = pace {
             let wake = clock.wait_next();
             stats.note_lateness(wake.lateness_ns);
-            if wake.skipped > 0 {
+            if wake.skipped > 0 && wake.lateness_ns >= STALL_MIN_NS {
                 note_stall(sim, policy, wake.lateness_ns, wake.skipped);
             }
         }

@@ -1,0 +1,232 @@
+//! Supervised runs: the launcher's restart policies (a pilot killed and restarted, counted
+//! exactly by the launcher, the plant and the processes themselves), their strict config
+//! errors, and the 60-second chaos soak with its verdict rules.
+
+use std::path::Path;
+use std::process::Stdio;
+use std::time::{Duration, Instant};
+
+use rollout_tests::{assert_ok, bin, json, launch_cmd, out_dir, root, run_id, scenario, signal};
+use serde_json::Value;
+
+const SCENARIO: &str = "sgs_1_34_bank_into_swerve";
+
+/// The pid the launcher recorded for `role`, once it names another process than `not`.
+fn pid_of(out: &Path, role: &str, not: Option<u32>, limit: Duration) -> u32 {
+    let t0 = Instant::now();
+    loop {
+        let pid = std::fs::read_to_string(out.join("pids").join(role))
+            .ok()
+            .and_then(|t| t.trim().parse::<u32>().ok());
+        if let Some(p) = pid.filter(|p| Some(*p) != not) {
+            return p;
+        }
+        assert!(t0.elapsed() < limit, "no new {role} pid within {limit:?}");
+        std::thread::sleep(Duration::from_millis(20));
+    }
+}
+
+fn lines(path: &Path) -> Vec<Value> {
+    std::fs::read_to_string(path)
+        .unwrap_or_else(|e| panic!("{}: {e}", path.display()))
+        .lines()
+        .map(|l| serde_json::from_str(l).unwrap())
+        .collect()
+}
+
+fn fault_count(plant: &Value, kind: &str) -> u64 {
+    plant["faults"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|r| r["kind"] == kind)
+        .map_or(0, |r| r["count"].as_u64().unwrap())
+}
+
+/// Every peer process's account: each sequence number from 0 to its highest, once.
+fn assert_accounts_complete(plant: &Value) {
+    for a in plant["processes"].as_array().unwrap() {
+        let s = &a["seq"];
+        assert_eq!(
+            (s["lost"].as_u64(), s["duplicates"].as_u64()),
+            (Some(0), Some(0)),
+            "{a}"
+        );
+        assert_eq!(
+            s["received"].as_u64(),
+            s["highest"].as_u64().map(|h| h + 1),
+            "{a}"
+        );
+    }
+}
+
+#[test]
+fn an_on_failure_pilot_killed_three_times_is_restarted_three_times_and_nothing_is_lost() {
+    let id = run_id("rs");
+    let out = out_dir(&id);
+    let launch = launch_cmd(
+        SCENARIO,
+        &id,
+        &out,
+        &[
+            "--duration-s",
+            "20",
+            "--pilot-restart",
+            "on-failure",
+            "--pilot-restart-max",
+            "3",
+            "--pilot-restart-backoff-s",
+            "0.2",
+        ],
+    )
+    .stdout(Stdio::piped())
+    .stderr(Stdio::piped())
+    .spawn()
+    .unwrap();
+    let mut pid = pid_of(&out, "pilot", None, Duration::from_secs(20));
+    let t0 = Instant::now();
+    let mut killed = Vec::new();
+    for at in [4, 9, 14].map(Duration::from_secs) {
+        std::thread::sleep(at.saturating_sub(t0.elapsed()));
+        signal(pid, libc::SIGKILL);
+        killed.push(pid);
+        pid = pid_of(&out, "pilot", Some(pid), Duration::from_secs(5));
+    }
+    let o = launch.wait_with_output().unwrap();
+    assert_ok(&o);
+
+    // The launcher: three restarts, each of the process killed, by SIGKILL.
+    let log = lines(&out.join("restarts.jsonl"));
+    assert_eq!(log.len(), 3, "{log:?}");
+    for (n, (l, k)) in log.iter().zip(&killed).enumerate() {
+        assert_eq!(l["peer"], "pilot");
+        assert_eq!(l["attempt"], n as u64 + 1);
+        assert_eq!(l["old_pid"], *k);
+        assert_eq!(
+            (l["exit_code"].as_i64(), l["signal"].as_i64()),
+            (Some(137), Some(9))
+        );
+    }
+    let t = json(&out.join("timing.json"));
+    let plant = &t["plant"];
+    assert_eq!(plant["ticks"], 20_000, "the plant kept stepping to the end");
+    // The plant, independently: three handovers, to the pids the launcher started.
+    assert_eq!(fault_count(plant, "pilot_handover"), 3);
+    let pilots: Vec<&Value> = plant["processes"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter(|a| a["peer"] == "pilot")
+        .collect();
+    assert_eq!(pilots.len(), 4, "{pilots:?}");
+    for (a, l) in pilots[1..].iter().zip(&log) {
+        assert_eq!(a["process"], l["new_pid"]);
+    }
+    assert_accounts_complete(plant);
+    let received: u64 = pilots
+        .iter()
+        .map(|a| a["seq"]["received"].as_u64().unwrap())
+        .sum();
+    assert_eq!(plant["commands"]["received"], received);
+    assert_eq!(plant["commands"]["lost"], 0);
+    // The last pilot's own count: the plant read all it sent but the answers to its last
+    // tick and to the FINISHED state.
+    let sent = t["pilot"]["answered"].as_u64().unwrap();
+    assert_eq!(t["pilot"]["pid"], pilots[3]["process"]);
+    let got = pilots[3]["seq"]["received"].as_u64().unwrap();
+    assert!(
+        (got..=got + 2).contains(&sent),
+        "sent {sent}, received {got}"
+    );
+    // Each restart event: found stale by the 50-tick limit, recovered by the new pid's
+    // first fresh command.
+    let restarts = t["restarts"].as_array().unwrap();
+    assert_eq!(restarts.len(), 3);
+    for r in restarts {
+        let tick = |k: &str| r[k].as_u64().unwrap_or_else(|| panic!("{k}: {r}"));
+        let last = tick("last_answered_tick");
+        assert_eq!(tick("detected_tick"), last + 51, "{r}");
+        assert!(tick("recovered_tick") > tick("detected_tick"), "{r}");
+        assert_eq!(tick("ticks_to_recover"), tick("recovered_tick") - last);
+        assert_eq!(tick("handover_tick"), tick("recovered_tick"), "{r}");
+    }
+}
+
+#[test]
+fn bad_restart_settings_are_refused_naming_the_file_the_key_and_the_range() {
+    rollout_tests::build();
+    let sc = scenario(SCENARIO);
+    for (set, needle) in [
+        (
+            "processes.pilot_restart=sometimes",
+            "must be one of never, on-failure, always",
+        ),
+        (
+            "processes.gust_restart_max=-1",
+            "must be an integer in [0, 10000]",
+        ),
+        (
+            "processes.pilot_restart_backoff_s=100",
+            "must be a finite number in [0, 60] s",
+        ),
+    ] {
+        let o = std::process::Command::new(bin("rollout"))
+            .arg("processes")
+            .arg(&sc)
+            .args(["--set", set])
+            .output()
+            .unwrap();
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{set}: {err}");
+        let key = set.split('=').next().unwrap();
+        assert!(err.contains(&format!("key `{key}`")), "{err}");
+        assert!(err.contains(needle) && err.contains(SCENARIO), "{err}");
+    }
+    // The launcher's flag is the same key, checked the same way, before anything starts.
+    let id = run_id("rsbad");
+    let out = out_dir(&id);
+    let o = launch_cmd(SCENARIO, &id, &out, &["--pilot-restart", "sometimes"])
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains("key `processes.pilot_restart`"), "{err}");
+    assert!(!out.join("timing_plant.json").exists());
+}
+
+#[test]
+fn a_one_minute_chaos_soak_detects_and_survives_every_fault_and_loses_nothing() {
+    rollout_tests::build();
+    let out = out_dir(&run_id("chaos"));
+    let o = std::process::Command::new(root().join("scripts/soak.sh"))
+        .args(["--chaos", "--minutes", "1", "--seed", "7", "--out"])
+        .arg(&out)
+        .env("ROLLOUT_NO_BUILD", "1")
+        .env("RUST_LOG", "error")
+        .output()
+        .unwrap();
+    assert_ok(&o);
+    let v = json(&out.join("chaos_report.json"));
+    assert_eq!(v["failures"].as_array().unwrap().len(), 0, "{v}");
+    // The injector's own log, beside the report's reading of it.
+    let log = lines(&out.join("chaos_log.jsonl"));
+    assert!(log.iter().all(|l| l["injected"] == true), "{log:?}");
+    let injected = |kind: &str| log.iter().filter(|l| l["kind"] == kind).count() as u64;
+    for k in v["kinds"].as_array().unwrap() {
+        let kind = k["kind"].as_str().unwrap();
+        assert!(k["injected"].as_u64().unwrap() >= 2, "{k}");
+        assert_eq!(k["injected"].as_u64(), Some(injected(kind)), "{k}");
+        assert_eq!(k["detected"], k["injected"], "{k}");
+        assert_eq!(k["recovered"], k["injected"], "{k}");
+    }
+    // Three parties count the kills: the injector, the launcher's restarts, the plant's
+    // handovers.
+    let t = json(&out.join("timing.json"));
+    let kills = injected("pilot_kill");
+    assert_eq!(lines(&out.join("restarts.jsonl")).len() as u64, kills);
+    assert_eq!(fault_count(&t["plant"], "pilot_handover"), kills);
+    assert_eq!(t["plant"]["ticks"], 60_000);
+    assert_eq!(v["rows"], serde_json::json!([600, 0]));
+    assert_accounts_complete(&t["plant"]);
+    assert!(out.join("chaos.svg").exists() && out.join("chaos.png").exists());
+}
