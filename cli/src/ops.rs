@@ -77,15 +77,15 @@ fn read<T: for<'de> Deserialize<'de>>(path: &Path) -> Result<T> {
     serde_json::from_str(&text).with_context(|| format!("parsing {}", path.display()))
 }
 
+/// Restarts listed one by one in the digest; the rest are counted.
+const RESTARTS_SHOWN: usize = 5;
+
 /// The launcher's restart log, one JSON object per line (none when the file is absent).
 pub fn restart_lines(path: &Path) -> Result<Vec<RestartLine>> {
-    let Ok(text) = std::fs::read_to_string(path) else {
+    if !path.exists() {
         return Ok(Vec::new());
-    };
-    text.lines()
-        .filter(|l| !l.trim().is_empty())
-        .map(|l| serde_json::from_str(l).with_context(|| format!("parsing {}", path.display())))
-        .collect()
+    }
+    crate::soak::lines(path)
 }
 
 /// Merges `timing_plant.json`, `timing_pilot.json` and `timing_gust.json` in `out` into
@@ -141,7 +141,7 @@ pub fn merge_timing(out: &Path) -> Result<RunTiming> {
         p.rows_recorded,
         p.rows_dropped
     );
-    for r in &t.restarts {
+    for r in t.restarts.iter().take(RESTARTS_SHOWN) {
         let ticks = r
             .ticks_to_recover
             .map_or("never recovered".to_string(), |n| {
@@ -154,6 +154,12 @@ pub fn merge_timing(out: &Path) -> Result<RunTiming> {
             r.restart.old_pid,
             r.restart.exit_code,
             r.restart.new_pid
+        );
+    }
+    if t.restarts.len() > RESTARTS_SHOWN {
+        println!(
+            "  ... and {} more restarts (timing.json: restarts)",
+            t.restarts.len() - RESTARTS_SHOWN
         );
     }
     let share = |x: &Option<PeerTiming>| {
