@@ -297,7 +297,7 @@ fn apply_winds(
         policy.note(FaultKind::WindRejected, k, t, || {
             format!("non-finite wind for tick {}; last wind held", w.tick)
         });
-    } else if policy.wind_stale {
+    } else if policy.wind_stale && policy.fresh(w.tick, k) {
         policy.wind_stale = false;
         policy.note(FaultKind::GustRecovered, k, t, || {
             format!("wind for tick {}", w.tick)
