@@ -401,11 +401,22 @@ mod tests {
     struct Scripted {
         pilot: PilotTask,
         second: PilotTask,
-        gust: GustTask,
+        gust_task: GustTask,
         silent: std::ops::Range<u64>,
         switch_at: u64,
         inbox: Vec<Arrived<PilotCommand>>,
         winds: Vec<Arrived<WindSample>>,
+        gust: GustScript,
+    }
+
+    /// The gust is silent for `silent`; its answers to `late` (within `silent`) are held and
+    /// arrive together at tick `release_at`.
+    #[derive(Default)]
+    struct GustScript {
+        silent: std::ops::Range<u64>,
+        late: std::ops::Range<u64>,
+        release_at: u64,
+        held: Vec<Arrived<WindSample>>,
     }
 
     impl Peers for Scripted {
@@ -421,10 +432,21 @@ mod tests {
                     received_ns: 0,
                 });
             }
-            self.winds.push(Arrived {
-                msg: self.gust.answer(s),
-                received_ns: 0,
-            });
+            let g = &mut self.gust;
+            if s.tick == g.release_at {
+                self.winds.append(&mut g.held);
+            }
+            if !g.silent.contains(&s.tick) || g.late.contains(&s.tick) {
+                let a = Arrived {
+                    msg: self.gust_task.answer(s),
+                    received_ns: 0,
+                };
+                if g.late.contains(&s.tick) {
+                    g.held.push(a);
+                } else {
+                    self.winds.push(a);
+                }
+            }
             Ok(())
         }
         fn receive(&mut self, _k: u64, inbox: &mut Inbox) -> Result<(), RuntimeError> {
@@ -435,17 +457,53 @@ mod tests {
     }
 
     fn run_scripted(silent: std::ops::Range<u64>, switch_at: u64) -> inproc::InProcessRun {
+        run_scripted_gust(silent, switch_at, GustScript::default())
+    }
+
+    fn run_scripted_gust(
+        silent: std::ops::Range<u64>,
+        switch_at: u64,
+        gust: GustScript,
+    ) -> inproc::InProcessRun {
         let (sc, cfg) = scenario();
         let peers = Scripted {
             pilot: PilotTask::new(&sc, cfg.clone(), 1),
             second: PilotTask::new(&sc, cfg, 2),
-            gust: GustTask::new(&sc),
+            gust_task: GustTask::new(&sc),
             silent,
             switch_at,
             inbox: Vec::new(),
             winds: Vec::new(),
+            gust,
         };
         inproc::run_with_peers(&sc, peers).unwrap()
+    }
+
+    #[test]
+    fn old_wind_samples_arriving_after_a_stale_spell_do_not_end_it() {
+        // Silent from tick 100 to 299; its answers to 100..119 arrive late, all at tick 250.
+        let gust = GustScript {
+            silent: 100..300,
+            late: 100..120,
+            release_at: 250,
+            held: Vec::new(),
+        };
+        let inproc::InProcessRun { policy, stats, .. } = run_scripted_gust(0..0, u64::MAX, gust);
+        let stale = policy.log.get(FaultKind::GustStale).unwrap();
+        let back = policy.log.get(FaultKind::GustRecovered).unwrap();
+        // Stale once more than 50 ticks behind the last applied (99); fresh again at 300.
+        assert_eq!((stale.count, stale.first_tick), (1, 150));
+        assert_eq!((back.count, back.first_tick), (1, 300));
+        let o = &policy.episodes.outages;
+        assert_eq!(o.len(), 1, "{o:?}");
+        assert_eq!(
+            (o[0].last_answered_tick, o[0].recovered_tick),
+            (99, Some(300))
+        );
+        // Nothing was lost: the late samples are counted, in order.
+        let w = stats.wind_report();
+        assert_eq!((w.lost, w.duplicates), (0, 0));
+        assert_eq!(w.received, 1000 - 200 + 20);
     }
 
     #[test]
