@@ -696,6 +696,27 @@ fn markdown(v: &ChaosVerdict, t: Option<&RunTiming>) -> String {
         v.host_stalls.0,
         v.host_stalls.1 * 1e-3
     );
+    if let Some(t) = t {
+        let e = &t.plant.episodes;
+        let count = |p: Peer| e.outages.iter().filter(|o| o.peer == p).count();
+        let injected = |k: &[ChaosKind]| {
+            v.kinds
+                .iter()
+                .filter(|s| k.contains(&s.kind))
+                .map(|s| s.injected)
+                .sum::<u64>()
+        };
+        let _ = writeln!(
+            s,
+            "\nThe plant's own count: {} pilot outages for {} pilot faults injected, {} gust outages for {} gust stops, {} clock stalls of 10 ms or more for {} plant stops.",
+            count(Peer::Pilot),
+            injected(&[ChaosKind::PilotKill, ChaosKind::PilotStop]),
+            count(Peer::Gust),
+            injected(&[ChaosKind::GustStop]),
+            e.stalls.len(),
+            injected(&[ChaosKind::PlantStop])
+        );
+    }
     let _ = writeln!(
         s,
         "\n| process | first tick | last tick | received | highest seq | lost | duplicated |"
