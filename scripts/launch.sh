@@ -229,7 +229,8 @@ while [ "${#remaining[@]}" -gt 0 ]; do
       echo "launch: ${name_of[$done_pid]} (pid $done_pid) exited with code $rc as the run ended; not restarted" >&2
     fi
     continue
-  elif [ "$rc" -ne 0 ] && [ "$done_pid" != "${pids[0]}" ] && [ "${restart_policy[$role]:-never}" != never ]; then
+  elif [ "$rc" -ne 0 ] && [ "$done_pid" != "${pids[0]}" ] && [ "${restart_policy[$role]:-never}" != never ] \
+    && [ "${restarts[$role]}" -ge "${restart_max[$role]}" ]; then
     echo "launch: ${name_of[$done_pid]} restart limit reached (${restarts[$role]} of ${restart_max[$role]} restarts)" >&2
   fi
   if [ "$rc" -ne 0 ] && [ -n "${restarted[$done_pid]:-}" ] && ! kill -0 "${pids[0]}" 2>/dev/null && [ -e "$out/summary.json" ]; then

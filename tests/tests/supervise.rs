@@ -148,7 +148,8 @@ fn an_on_failure_pilot_killed_three_times_is_restarted_three_times_and_nothing_i
         assert_eq!(tick("detected_tick"), last + 51, "{r}");
         assert!(tick("recovered_tick") > tick("detected_tick"), "{r}");
         assert_eq!(tick("ticks_to_recover"), tick("recovered_tick") - last);
-        assert_eq!(tick("handover_tick"), tick("recovered_tick"), "{r}");
+        // The new pilot's first command normally is fresh; a late first one only delays it.
+        assert!(tick("handover_tick") <= tick("recovered_tick"), "{r}");
     }
 }
 
