@@ -1,4 +1,5 @@
-//! Steps the SGS 1-34 plant 200,000 times (for instruction counts under callgrind).
+//! Steps the SGS 1-34 plant 200,000 times, the criterion benchmark's work (`benches/plant_step.rs`:
+//! 1,000 steps from the 70 ft/s start, repeated), for instruction counts under callgrind.
 use plant::aircraft::Aircraft;
 use plant::dynamics::{Initial, Plant};
 use std::path::PathBuf;
@@ -14,14 +15,23 @@ fn main() {
         pitch_rad: 0.0,
         settle_pitch: false,
     };
-    let mut plant = Plant::new(
+    let start = Plant::new(
         &ac,
         &ic,
         &plant::surface::Runway::of(plant::surface::Surface::Dry),
     )
     .unwrap();
-    for _ in 0..200_000 {
-        plant.step(std::hint::black_box(0.001));
+    let t0 = std::time::Instant::now();
+    let mut y_ft = 0.0;
+    for _ in 0..200 {
+        let mut plant = start.clone();
+        for _ in 0..1000 {
+            plant.step(std::hint::black_box(0.001));
+        }
+        y_ft += plant.state.pos_ft.y;
     }
-    println!("{:?}", plant.state.pos_ft);
+    let s = t0.elapsed().as_secs_f64();
+    // Wall time on stderr, for A/B runs; callgrind's count is the repeatable figure.
+    eprintln!("{:.3} M steps/s", 0.2 / s);
+    println!("{y_ft}");
 }

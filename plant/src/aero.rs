@@ -28,6 +28,7 @@ use glam::DVec3;
 
 use crate::aircraft::Aircraft;
 use crate::controls::Controls;
+use crate::fastmath;
 use crate::units::RHO_SL_SLUG_PER_FT3;
 
 /// Airspeed below which aerodynamic forces are taken as zero, ft/s.
@@ -36,6 +37,12 @@ pub const MIN_AIRSPEED_FPS: f64 = 1.0;
 /// Angle-of-attack range of the linear lift model, rad (+/- 20 deg): beyond it the
 /// lift coefficient is held, a crude stall that keeps a ground-looping model finite.
 pub const ALPHA_LIMIT_RAD: f64 = 0.349_065_850_398_865_9;
+
+/// `sin(ALPHA_LIMIT_RAD)`, sin 20 deg.
+const SIN_ALPHA_LIMIT: f64 = 0.342_020_143_325_668_7;
+
+/// `cos(ALPHA_LIMIT_RAD)`, cos 20 deg.
+const COS_ALPHA_LIMIT: f64 = 0.939_692_620_785_908_4;
 
 /// Aerodynamic force and moment in body axes.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -62,7 +69,7 @@ pub fn sideslip_rad(v_air: DVec3) -> f64 {
 /// when it comes from behind, so that it is continuous through tail-first flow (where
 /// `atan2(w, u)` would jump between +pi and -pi). Positive with the air coming from below.
 pub fn angle_of_attack_rad(v_air: DVec3) -> f64 {
-    v_air.z.atan2(v_air.x.abs())
+    fastmath::atan2(v_air.z, v_air.x.abs())
 }
 
 /// Aerodynamic loads for air velocity `v_air` (body axes, ft/s: body velocity minus
@@ -77,19 +84,21 @@ pub fn loads(ac: &Aircraft, v_air: DVec3, omega: DVec3, c: &Controls) -> AeroLoa
     let half_rho = 0.5 * RHO_SL_SLUG_PER_FT3;
     let qbar = half_rho * speed * speed;
     // Speed in the plane of symmetry, and its dynamic pressure.
-    let sym_fps = u.hypot(w);
+    let sym_fps = fastmath::hypot(u, w);
     let qbar_sym = half_rho * sym_fps * sym_fps;
     let (s, b, cbar) = (a.wing_area_ft2, a.span_ft, a.chord_ft);
+    let inv_speed = 1.0 / speed;
+    let half_inv = 0.5 * inv_speed;
     let (ph, qh, rh) = (
-        omega.x * b / (2.0 * speed),
-        omega.y * cbar / (2.0 * speed),
-        omega.z * b / (2.0 * speed),
+        omega.x * b * half_inv,
+        omega.y * cbar * half_inv,
+        omega.z * b * half_inv,
     );
 
     // Sideslip shapes of the full-circle beta (see `sideslip_rad`): sin(beta) = v/V and
     // |cos(beta)| = sqrt(u^2 + w^2)/V, so neither needs the angle itself.
-    let sin_beta = v / speed;
-    let lifting = sin_beta * (sym_fps / speed); // sin(beta) |cos(beta)|, slope 1 at zero
+    let sin_beta = v * inv_speed;
+    let lifting = sin_beta * (sym_fps * inv_speed); // sin(beta) |cos(beta)|, slope 1 at zero
     let crossflow = sin_beta * sin_beta.abs(); // sin(beta) |sin(beta)|, 1 broadside
     let cy = a.cy_beta_per_rad * lifting + a.cy_r_per_rad * rh + a.cy_dr_per_rad * c.rudder_rad;
     let croll = a.croll_beta_per_rad * lifting
@@ -105,7 +114,18 @@ pub fn loads(ac: &Aircraft, v_air: DVec3, omega: DVec3, c: &Controls) -> AeroLoa
     let cross_lbf = -a.crossflow_cd * a.side_area_ft2 * qbar * crossflow;
 
     // Longitudinal terms, in the plane of symmetry.
-    let alpha = angle_of_attack_rad(v_air).clamp(-ALPHA_LIMIT_RAD, ALPHA_LIMIT_RAD);
+    let alpha_air = angle_of_attack_rad(v_air);
+    let alpha = alpha_air.clamp(-ALPHA_LIMIT_RAD, ALPHA_LIMIT_RAD);
+    // sin and cos of alpha: within the linear range they are w and |u| over the speed in the
+    // plane of symmetry (alpha = atan2(w, |u|)), beyond it those of the held limit.
+    let (sin_alpha, cos_alpha) = if alpha != alpha_air {
+        (alpha.signum() * SIN_ALPHA_LIMIT, COS_ALPHA_LIMIT)
+    } else if sym_fps > 0.0 {
+        let inv_sym = 1.0 / sym_fps;
+        (w * inv_sym, u.abs() * inv_sym)
+    } else {
+        (0.0, 1.0)
+    };
     let cl = a.cl + a.cl_alpha_per_rad * alpha;
     let cd = a.cd0 + a.cd_k * cl * cl;
     let cm =
@@ -117,7 +137,7 @@ pub fn loads(ac: &Aircraft, v_air: DVec3, omega: DVec3, c: &Controls) -> AeroLoa
     let drag = -half_rho * s * cd * sym_fps * DVec3::new(u, 0.0, w);
     // Lift normal to that velocity, upward for positive CL whichever way the air comes.
     let fore = if u < 0.0 { -1.0 } else { 1.0 };
-    let lift_dir = DVec3::new(fore * alpha.sin(), 0.0, -alpha.cos());
+    let lift_dir = DVec3::new(fore * sin_alpha, 0.0, -cos_alpha);
     let force = drag + qs_sym * cl * lift_dir + DVec3::new(0.0, qs * cy + cross_lbf, 0.0);
     AeroLoads {
         force_lbf: force,

@@ -13,6 +13,7 @@ use glam::{DMat3, DVec3};
 use crate::aircraft::{Caster, Gear, Mount};
 use crate::controls::{Controls, steered_wheel_rad};
 use crate::dynamics::{State, WheelOutput, wrap_pi};
+use crate::fastmath;
 use crate::tire::{TireForce, TireModel, TireSigns, V_REG_FPS};
 
 /// One gear unit's fixed data, in body axes.
@@ -237,11 +238,12 @@ impl GearData {
     #[inline]
     fn sliding_force(&self, inp: &ContactInputs, fz: f64, vp: DVec3) -> GroundForce {
         let vh = DVec3::new(vp.x, vp.y, 0.0);
-        let f = -self.tire.mu.min(inp.mu_max) * fz * vh / vh.length().max(V_REG_FPS);
+        let len = vh.length();
+        let scale = self.tire.mu.min(inp.mu_max) * fz / len.max(V_REG_FPS);
         GroundForce {
-            runway_lbf: f,
+            runway_lbf: -scale * vh,
             tire: TireForce {
-                fx_lbf: f.length(),
+                fx_lbf: scale * len,
                 fy_lbf: 0.0,
                 mz_ft_lbf: 0.0,
                 slip_rad: 0.0,
@@ -314,7 +316,7 @@ fn wheel_heading(m: &DMat3, steer: f64) -> DVec3 {
 fn caster_derivative(cs: &Caster, x: CasterState, vp_body: DVec3) -> CasterDerivative {
     let (psi, rate) = (x.angle_rad, x.rate_rps);
     let sp = vp_body.truncate().length();
-    let eq = vp_body.y.atan2(vp_body.x);
+    let eq = fastmath::atan2(vp_body.y, vp_body.x);
     let s = sp / (sp + V_REG_FPS);
     let mut acc = s * cs.omega_rad_per_s.powi(2) * wrap_pi(eq - psi)
         - 2.0 * cs.zeta * cs.omega_rad_per_s * rate;

@@ -10,6 +10,7 @@ use crate::aero;
 use crate::aircraft::{Aircraft, MAX_GEAR, Mount};
 use crate::contact::{ContactInputs, GearData};
 use crate::controls::{ClampedFields, Controls, steered_wheel_rad};
+use crate::fastmath;
 use crate::surface::Runway;
 use crate::tire::V_REG_FPS;
 use crate::units::G_FPS2;
@@ -32,17 +33,16 @@ pub struct State {
 }
 
 impl State {
-    fn axpy(&self, k: f64, d: &State) -> State {
+    /// `self + k d`, over the first `n` caster slots (the others stay as they are: zero).
+    fn axpy(&self, k: f64, d: &State, n: usize) -> State {
         let mut s = *self;
         s.pos_ft += k * d.pos_ft;
         s.att = self.att + d.att * k;
         s.vel_fps += k * d.vel_fps;
         s.omega_rps += k * d.omega_rps;
-        for (x, dx) in s.caster_rad.iter_mut().zip(&d.caster_rad) {
-            *x += k * dx;
-        }
-        for (x, dx) in s.caster_rate_rps.iter_mut().zip(&d.caster_rate_rps) {
-            *x += k * dx;
+        for i in 0..n {
+            s.caster_rad[i] += k * d.caster_rad[i];
+            s.caster_rate_rps[i] += k * d.caster_rate_rps[i];
         }
         s
     }
@@ -386,10 +386,11 @@ impl Plant {
     /// Advances one fixed RK4 step of `dt_s`.
     pub fn step(&mut self, dt_s: f64) {
         let x = self.state;
+        let n = self.n_gear;
         let k1 = self.derivative(&x, None);
-        let k2 = self.derivative(&x.axpy(0.5 * dt_s, &k1), None);
-        let k3 = self.derivative(&x.axpy(0.5 * dt_s, &k2), None);
-        let k4 = self.derivative(&x.axpy(dt_s, &k3), None);
+        let k2 = self.derivative(&x.axpy(0.5 * dt_s, &k1, n), None);
+        let k3 = self.derivative(&x.axpy(0.5 * dt_s, &k2, n), None);
+        let k4 = self.derivative(&x.axpy(dt_s, &k3, n), None);
         let mut n = x;
         n.pos_ft += dt_s / 6.0 * (k1.pos_ft + 2.0 * k2.pos_ft + 2.0 * k3.pos_ft + k4.pos_ft);
         n.att =
@@ -427,7 +428,10 @@ impl Plant {
         self.time_s = (self.tick + 1) as f64 * dt_s;
         self.tick += 1;
         let q = n.att;
-        let yaw = (2.0 * (q.w * q.z + q.x * q.y)).atan2(1.0 - 2.0 * (q.y * q.y + q.z * q.z));
+        let yaw = fastmath::atan2(
+            2.0 * (q.w * q.z + q.x * q.y),
+            1.0 - 2.0 * (q.y * q.y + q.z * q.z),
+        );
         self.heading_unwrapped += wrap_pi(yaw - self.heading_wrapped);
         self.heading_wrapped = yaw;
     }
@@ -442,7 +446,8 @@ impl Plant {
         let c = &self.controls;
         let v_air = x.vel_fps - mt * self.wind_fps;
         let air = aero::loads(ac, v_air, x.omega_rps, c);
-        let mut force = air.force_lbf + mt * DVec3::new(0.0, 0.0, ac.mass.mass_slug * G_FPS2);
+        // Weight along the runway vertical, in body axes (the third column of `mt`).
+        let mut force = air.force_lbf + mt.z_axis * (ac.mass.mass_slug * G_FPS2);
         let mut moment = air.moment_ft_lbf;
         let inputs = ContactInputs {
             x,
@@ -486,7 +491,10 @@ impl Plant {
     fn camber_bank_rad(&self, x: &State) -> f64 {
         let q = x.att;
         if self.camber {
-            (2.0 * (q.w * q.x + q.y * q.z)).atan2(1.0 - 2.0 * (q.x * q.x + q.y * q.y))
+            fastmath::atan2(
+                2.0 * (q.w * q.x + q.y * q.z),
+                1.0 - 2.0 * (q.x * q.x + q.y * q.y),
+            )
         } else {
             0.0
         }

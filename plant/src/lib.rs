@@ -11,6 +11,7 @@ pub mod config;
 mod contact;
 pub mod controls;
 pub mod dynamics;
+pub mod fastmath;
 pub mod linear;
 pub mod linearize;
 pub mod surface;

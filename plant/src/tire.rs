@@ -6,6 +6,8 @@
 //! `Yr = (dY/dr)/m` in ft/s, `Nv = (dN/dbeta)/(U0 Iz)` in 1/(ft s), `Nr = (dN/dr)/Iz`
 //! in 1/s.
 
+use crate::fastmath;
+
 /// The four stability-derivative contributions of one wheel.
 #[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize)]
 pub struct TireDerivatives {
@@ -195,14 +197,14 @@ impl TireModel {
         brake_mu: f64,
         mu_max: f64,
     ) -> TireForce {
-        let slip = v_fps.atan2(u_fps.abs().max(V_REG_FPS));
+        let slip = fastmath::atan2(v_fps, u_fps.abs().max(V_REG_FPS));
         let alpha = slip.clamp(-self.alpha_max_rad, self.alpha_max_rad);
-        let fx = -(self.mu + brake_mu) * fz_lbf * (u_fps / V_REG_FPS).tanh();
+        let fx = -(self.mu + brake_mu) * fz_lbf * fastmath::tanh(u_fps / V_REG_FPS);
         let fy = -fz_lbf * self.y_alpha_per_rad * alpha
             + self.signs.camber() * fz_lbf * self.y_gamma_per_rad * gamma_rad;
         let mz = self.signs.aligning() * self.n_alpha_ft_per_rad * fz_lbf * alpha;
         let limit = mu_max * fz_lbf;
-        let demand = fx.hypot(fy);
+        let demand = fastmath::hypot(fx, fy);
         let k = if demand > limit && demand > 0.0 {
             limit / demand
         } else {
