@@ -1,4 +1,4 @@
-//! Steps the SGS 1-34 plant 200,000 times, the criterion benchmark's work (`benches/plant_step.rs`:
+//! Steps the SGS 1-34 plant 200,000 times (or `BATCHES` x 1,000), the criterion benchmark's work (`benches/plant_step.rs`:
 //! 1,000 steps from the 70 ft/s start, repeated), for instruction counts under callgrind.
 use plant::aircraft::Aircraft;
 use plant::dynamics::{Initial, Plant};
@@ -21,9 +21,13 @@ fn main() {
         &plant::surface::Runway::of(plant::surface::Surface::Dry),
     )
     .unwrap();
+    let batches: u32 = std::env::args()
+        .nth(1)
+        .map(|a| a.parse().expect("stepcount [BATCHES of 1,000 steps]"))
+        .unwrap_or(200);
     let t0 = std::time::Instant::now();
     let mut y_ft = 0.0;
-    for _ in 0..200 {
+    for _ in 0..batches {
         let mut plant = start.clone();
         for _ in 0..1000 {
             plant.step(std::hint::black_box(0.001));
@@ -32,6 +36,6 @@ fn main() {
     }
     let s = t0.elapsed().as_secs_f64();
     // Wall time on stderr, for A/B runs; callgrind's count is the repeatable figure.
-    eprintln!("{:.3} M steps/s", 0.2 / s);
+    eprintln!("{:.3} M steps/s", f64::from(batches) * 1e-3 / s);
     println!("{y_ft}");
 }

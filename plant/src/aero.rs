@@ -68,12 +68,14 @@ pub fn sideslip_rad(v_air: DVec3) -> f64 {
 /// measured from the body X axis when the air comes from ahead and from the reversed axis
 /// when it comes from behind, so that it is continuous through tail-first flow (where
 /// `atan2(w, u)` would jump between +pi and -pi). Positive with the air coming from below.
+#[inline]
 pub fn angle_of_attack_rad(v_air: DVec3) -> f64 {
     fastmath::atan2(v_air.z, v_air.x.abs())
 }
 
 /// Aerodynamic loads for air velocity `v_air` (body axes, ft/s: body velocity minus
 /// wind) and body rates `omega` (rad/s).
+#[inline]
 pub fn loads(ac: &Aircraft, v_air: DVec3, omega: DVec3, c: &Controls) -> AeroLoads {
     let a = &ac.aero;
     let speed = v_air.length();

@@ -116,6 +116,8 @@ pub struct Plant {
     n_gear: usize,
     inertia: DMat3,
     inertia_inv: DMat3,
+    /// `1 / mass`, 1/slug: a multiplication in each derivative instead of three divisions.
+    inv_mass_per_slug: f64,
     /// The integrated state.
     pub state: State,
     /// Simulated time, s.
@@ -131,9 +133,14 @@ pub struct Plant {
 }
 
 /// `a` wrapped into [-pi, pi), rad.
+#[inline]
 pub(crate) fn wrap_pi(a: f64) -> f64 {
-    let t = std::f64::consts::TAU;
-    a - t * ((a + std::f64::consts::PI) / t).floor()
+    use std::f64::consts::{PI, TAU};
+    // Already in range (every call in a step): `a - TAU * 0.0` is `a`, without the floor.
+    if (-PI..PI).contains(&a) {
+        return a;
+    }
+    a - TAU * ((a + PI) / TAU).floor()
 }
 
 impl Plant {
@@ -174,6 +181,7 @@ impl Plant {
             n_gear: ac.gear.len(),
             inertia,
             inertia_inv: inertia.inverse(),
+            inv_mass_per_slug: 1.0 / ac.mass.mass_slug,
             state: State {
                 pos_ft: DVec3::new(0.0, ic.y_ft, 0.0),
                 att,
@@ -444,11 +452,10 @@ impl Plant {
         let m = DMat3::from_quat(x.att);
         let mt = m.transpose();
         let c = &self.controls;
-        let v_air = x.vel_fps - mt * self.wind_fps;
-        let air = aero::loads(ac, v_air, x.omega_rps, c);
-        // Weight along the runway vertical, in body axes (the third column of `mt`).
-        let mut force = air.force_lbf + mt.z_axis * (ac.mass.mass_slug * G_FPS2);
-        let mut moment = air.moment_ft_lbf;
+        // The gear first: its chain (strut load, slip, tire force) is the longest, and the
+        // aerodynamics, independent of it, then fills the processor's wait.
+        let mut force = DVec3::ZERO;
+        let mut moment = DVec3::ZERO;
         let inputs = ContactInputs {
             x,
             m,
@@ -465,7 +472,7 @@ impl Plant {
             caster_rad: [0.0; MAX_GEAR],
             caster_rate_rps: [0.0; MAX_GEAR],
         };
-        // Sum the units in gear order, as before the split; a unit off the ground adds nothing.
+        // Sum the units in gear order; a unit off the ground adds nothing.
         for (i, g) in self.gear[..self.n_gear].iter().enumerate() {
             let Some(g) = g else { continue };
             let contact = g.contact(&inputs, i);
@@ -481,7 +488,12 @@ impl Plant {
                 o[i] = contact.wheel;
             }
         }
-        d.vel_fps = force / ac.mass.mass_slug - x.omega_rps.cross(x.vel_fps);
+        let v_air = x.vel_fps - mt * self.wind_fps;
+        let air = aero::loads(ac, v_air, x.omega_rps, c);
+        // Weight along the runway vertical, in body axes (the third column of `mt`).
+        force += air.force_lbf + mt.z_axis * (ac.mass.mass_slug * G_FPS2);
+        moment += air.moment_ft_lbf;
+        d.vel_fps = force * self.inv_mass_per_slug - x.omega_rps.cross(x.vel_fps);
         d.omega_rps = self.inertia_inv * (moment - x.omega_rps.cross(self.inertia * x.omega_rps));
         d
     }

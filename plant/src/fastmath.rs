@@ -2,76 +2,90 @@
 //! its error bound tested against the standard library (`tests` below).
 //!
 //! The plant step calls `atan2` three or four times per derivative evaluation (tire slip,
-//! bank for camber thrust, angle of attack, caster alignment) and `hypot` twice; glibc's
-//! versions cost about a third of a step. These keep the results within a few units in the
-//! last place of the correctly rounded value, so no physics result moves beyond rounding.
+//! bank for camber thrust, angle of attack, caster alignment) and `hypot` once; glibc's
+//! versions cost about a third of a step. These keep the results within 1.5 units in the
+//! last place of libm's, so no physics result moves beyond rounding.
 
 use std::f64::consts::{FRAC_PI_2, FRAC_PI_4, PI};
 
-/// `pi/2 - FRAC_PI_2`: the part of pi/2 that does not fit in an f64 (Cephes `MOREBITS`).
-const PIO2_LO: f64 = 6.123_233_995_736_766e-17;
+/// `tan(pi/8)`: above it the reduced argument is folded by `atan(t) = pi/4 + atan((t-1)/(t+1))`.
+const TAN_PI_8: f64 = 0.414_213_562_373_095_03;
 
-/// Cephes `atan.c` numerator, highest power first: `atan(t) = t + t z P(z)/Q(z)`, `z = t^2`,
-/// for `|t| <= 0.66`, peak relative error 2.2e-16 (Moshier, *Methods and Programs for
-/// Mathematical Functions*, 1989).
-const P: [f64; 5] = [
-    -8.750_608_600_031_904e-1,
-    -1.615_753_718_733_365e1,
-    -7.500_855_792_314_705e1,
-    -1.228_866_684_490_136e2,
-    -6.485_021_904_942_025e1,
+/// `j pi/4` for `j = 0..=4`, split into the nearest f64 and the rest (`hi + lo` to 2^-106).
+const OCTANT: [(f64, f64); 5] = [
+    (0.0, 0.0),
+    (FRAC_PI_4, 3.061_616_997_868_383e-17),
+    (FRAC_PI_2, 6.123_233_995_736_766e-17),
+    (3.0 * FRAC_PI_4, 9.184_850_993_605_148e-17),
+    (PI, 1.224_646_799_147_353_2e-16),
 ];
 
-/// Cephes `atan.c` denominator below its leading `z^5`, highest power first.
-const Q: [f64; 5] = [
-    2.485_846_490_142_306e1,
-    1.650_270_098_316_988e2,
-    4.328_810_604_912_903e2,
-    4.853_903_996_359_137e2,
-    1.945_506_571_482_614e2,
+/// `atan(t) = t + t z P(z)`, `z = t^2`, `|t| <= tan(pi/8)`: the Chebyshev fit of degree 10 of
+/// `(atan(sqrt z)/sqrt z - 1)/z` on `[0, tan^2(pi/8)]` (mpmath `chebyfit`, 50 digits;
+/// relative error of `atan` 5.7e-18 before rounding to f64), `C[k]` the coefficient of `z^k`.
+const C: [f64; 11] = [
+    -0.333_333_333_333_333_3,
+    0.199_999_999_999_955_2,
+    -0.142_857_142_846_665_42,
+    0.111_111_110_152_563_61,
+    -0.090_909_045_781_239_03,
+    0.076_921_831_908_260_87,
+    -0.066_645_114_473_819_48,
+    0.058_581_489_128_022_1,
+    -0.050_854_497_379_402_6,
+    0.039_231_658_295_587_19,
+    -0.019_176_887_119_062_26,
 ];
 
-/// `atan2(y, x)` in `[-pi, pi]`, within 1.5 ulp of libm's (measured worst 1.04 ulp over
+/// `atan2(y, x)` in `[-pi, pi]`, within 1.5 ulp of libm's (measured worst 1.27 ulp, next to the fold, over
 /// the whole plane, see `tests`); zeros, infinities and NaN are handed to the standard
 /// library, so every special case is IEEE's.
 ///
-/// One division to reduce the argument to `t = min/max` in `[0, 1]`, folded to
-/// `|t| <= 0.66` by `atan(t) = pi/4 + atan((t - 1)/(t + 1))`, then Cephes' rational
-/// approximation and the octant's reflection.
+/// Built for latency, as the plant's derivative waits on it: one division, `t = lo/hi` or,
+/// above `tan(pi/8)`, `t = (lo - hi)/(lo + hi)` (the fold `atan(t) = pi/4 + atan((t-1)/(t+1))`
+/// taken on the operands), a degree-10 polynomial in `t^2` by Estrin's scheme, and the
+/// octant's multiple of `pi/4` chosen from the signs while the polynomial runs.
 #[inline]
 pub fn atan2(y: f64, x: f64) -> f64 {
     let (ay, ax) = (y.abs(), x.abs());
-    let (lo, hi, steep) = if ay > ax {
-        (ax, ay, true)
-    } else {
-        (ay, ax, false)
-    };
+    let steep = ay > ax;
+    let (lo, hi) = if steep { (ax, ay) } else { (ay, ax) };
     // Zero, infinite or NaN arguments: the standard library's special cases.
     if !(hi > 0.0 && hi < f64::INFINITY) || lo.is_nan() {
         return y.atan2(x);
     }
-    let (t, base, base_lo) = if lo > 0.66 * hi {
-        ((lo - hi) / (lo + hi), FRAC_PI_4, 0.5 * PIO2_LO)
-    } else {
-        (lo / hi, 0.0, 0.0)
+    let fold = lo > TAN_PI_8 * hi;
+    let t = if fold { (lo - hi) / (lo + hi) } else { lo / hi };
+    // The result is K + s atan(t), K = j pi/4: j and s follow from the octant alone.
+    let f = usize::from(fold);
+    let (j, neg) = match (steep, x < 0.0) {
+        (false, false) => (f, false),
+        (true, false) => (2 - f, true),
+        (false, true) => (4 - f, true),
+        (true, true) => (2 + f, false),
     };
     let z = t * t;
-    let p = (((P[0] * z + P[1]) * z + P[2]) * z + P[3]) * z + P[4];
-    let q = ((((z + Q[0]) * z + Q[1]) * z + Q[2]) * z + Q[3]) * z + Q[4];
-    // atan(lo/hi) in [0, pi/4].
-    let mut r = base + (t + t * (z * p / q) + base_lo);
-    if steep {
-        r = (FRAC_PI_2 - r) + PIO2_LO;
-    }
-    if x < 0.0 {
-        r = (PI - r) + 2.0 * PIO2_LO;
-    }
+    let (z2, tz) = (z * z, t * z);
+    let z4 = z2 * z2;
+    let z8 = z4 * z4;
+    let q0 = C[0] + C[1] * z;
+    let q1 = C[2] + C[3] * z;
+    let q2 = C[4] + C[5] * z;
+    let q3 = C[6] + C[7] * z;
+    let q4 = C[8] + C[9] * z;
+    let r0 = q0 + q1 * z2;
+    let r1 = q2 + q3 * z2;
+    let r2 = q4 + C[10] * z2;
+    let p = (r0 + r1 * z4) + r2 * z8;
+    let a = t + tz * p;
+    let (k_hi, k_lo) = OCTANT[j];
+    let r = ((if neg { -a } else { a }) + k_lo) + k_hi;
     if y.is_sign_negative() { -r } else { r }
 }
 
 /// `sqrt(x^2 + y^2)` without libm's scaling against overflow and underflow: within 1 ulp of
-/// `hypot` for `|x|, |y|` between 1e-150 and 1e150 (tested), far beyond any speed, force
-/// or length the plant carries.
+/// `hypot` for `|x|, |y|` between 1e-158 and 1e150 (tested), far beyond any speed the plant
+/// carries.
 #[inline]
 pub fn hypot(x: f64, y: f64) -> f64 {
     (x * x + y * y).sqrt()
@@ -95,6 +109,7 @@ mod tests {
     use super::*;
     use rand_chacha::ChaCha8Rng;
     use rand_chacha::rand_core::{Rng, SeedableRng};
+    use std::f64::consts::PI;
 
     /// Uniform in `[lo, hi)`.
     fn uniform(rng: &mut ChaCha8Rng, lo: f64, hi: f64) -> f64 {

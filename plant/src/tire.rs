@@ -188,6 +188,7 @@ impl TireModel {
     /// [`TireSigns`]). Braking and cornering then share one friction circle: when
     /// `|(Fx, Fy)| > mu_max Fz` both are scaled down to it, keeping their direction, and the
     /// aligning moment with them.
+    #[inline]
     pub fn forces(
         &self,
         fz_lbf: f64,
@@ -203,10 +204,11 @@ impl TireModel {
         let fy = -fz_lbf * self.y_alpha_per_rad * alpha
             + self.signs.camber() * fz_lbf * self.y_gamma_per_rad * gamma_rad;
         let mz = self.signs.aligning() * self.n_alpha_ft_per_rad * fz_lbf * alpha;
+        // Inside the circle (the common case) no square root is taken.
         let limit = mu_max * fz_lbf;
-        let demand = fastmath::hypot(fx, fy);
-        let k = if demand > limit && demand > 0.0 {
-            limit / demand
+        let demand2 = fx * fx + fy * fy;
+        let k = if demand2 > limit * limit && demand2 > 0.0 {
+            limit / demand2.sqrt()
         } else {
             1.0
         };
