@@ -261,7 +261,8 @@ impl GearData {
         heading: DVec3,
         fwd_len: f64,
     ) -> GroundForce {
-        let fwd = DVec3::new(heading.x, heading.y, 0.0) / fwd_len;
+        let inv_len = 1.0 / fwd_len;
+        let fwd = DVec3::new(heading.x * inv_len, heading.y * inv_len, 0.0);
         let right = DVec3::new(-fwd.y, fwd.x, 0.0);
         let tf = self.tire.forces(
             fz,
