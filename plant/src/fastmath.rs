@@ -50,8 +50,9 @@ pub fn atan2(y: f64, x: f64) -> f64 {
     let (ay, ax) = (y.abs(), x.abs());
     let steep = ay > ax;
     let (lo, hi) = if steep { (ax, ay) } else { (ay, ax) };
-    // Zero, infinite or NaN arguments: the standard library's special cases.
-    if !(hi > 0.0 && hi < f64::INFINITY) || lo.is_nan() {
+    // Zero, infinite or NaN arguments: the standard library's special cases (`lo >= 0` is
+    // false for NaN only, as `lo` is an absolute value).
+    if !(hi > 0.0 && hi < f64::INFINITY && lo >= 0.0) {
         return y.atan2(x);
     }
     let fold = lo > TAN_PI_8 * hi;
