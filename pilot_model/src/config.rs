@@ -2,7 +2,7 @@
 
 use std::path::Path;
 
-use plant::config::{self, ConfigError, Kind, Schema, num, req};
+use plant::config::{self, ConfigError, Kind, Schema, num, opt, req};
 use serde::Deserialize;
 
 /// Elevator loop: holds a pitch attitude.
@@ -82,6 +82,72 @@ pub struct DifferentialBrake {
     pub max: f64,
 }
 
+/// The human operator wrapped around the loops (McRuer's crossover-model pilot,
+/// `Yp = Kp (T_L s + 1) / (T_I s + 1) e^(-tau s) / (T_N s + 1)`, plus remnant). Every key is
+/// optional; the defaults (all zero) are the ideal pilot: no delay, no lag, no rate limit, no
+/// remnant, an immediate swerve decision.
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct HumanConfig {
+    /// Effective time delay of every loop (`tau`), s; applied as a delay line of
+    /// `round(delay_s / dt_s)` ticks.
+    pub delay_s: f64,
+    /// Neuromuscular lag of every loop (`T_N`), s; 0: none.
+    pub neuromuscular_lag_s: f64,
+    /// Rudder (centerline) loop lead `T_L`, s.
+    pub rudder_lead_s: f64,
+    /// Rudder loop lag `T_I`, s.
+    pub rudder_lag_s: f64,
+    /// Fastest pedal movement, deg/s; 0: no limit.
+    pub rudder_rate_limit_deg_per_s: f64,
+    /// Aileron (bank) loop lead `T_L`, s.
+    pub aileron_lead_s: f64,
+    /// Aileron loop lag `T_I`, s.
+    pub aileron_lag_s: f64,
+    /// Fastest aileron movement, deg/s; 0: no limit.
+    pub aileron_rate_limit_deg_per_s: f64,
+    /// Elevator (pitch) loop lead `T_L`, s.
+    pub elevator_lead_s: f64,
+    /// Elevator loop lag `T_I`, s.
+    pub elevator_lag_s: f64,
+    /// Fastest elevator movement, deg/s; 0: no limit.
+    pub elevator_rate_limit_deg_per_s: f64,
+    /// Remnant variance as a fraction of each control's own (remnant-free) variance.
+    pub remnant_fraction: f64,
+    /// Corner of the remnant's first-order spectrum, rad/s.
+    pub remnant_bandwidth_rad_per_s: f64,
+    /// Time constant of the running control variance the remnant is scaled to, s.
+    pub remnant_window_s: f64,
+    /// Seed of the remnant's noise streams (one per loop, drawn from this seed).
+    pub remnant_seed: u64,
+    /// Reaction time from the swerve trigger (rudder at its stop and heading past the
+    /// trigger) to the start of the bank command, s.
+    pub swerve_reaction_s: f64,
+}
+
+impl Default for HumanConfig {
+    fn default() -> Self {
+        HumanConfig {
+            delay_s: 0.0,
+            neuromuscular_lag_s: 0.0,
+            rudder_lead_s: 0.0,
+            rudder_lag_s: 0.0,
+            rudder_rate_limit_deg_per_s: 0.0,
+            aileron_lead_s: 0.0,
+            aileron_lag_s: 0.0,
+            aileron_rate_limit_deg_per_s: 0.0,
+            elevator_lead_s: 0.0,
+            elevator_lag_s: 0.0,
+            elevator_rate_limit_deg_per_s: 0.0,
+            remnant_fraction: 0.0,
+            remnant_bandwidth_rad_per_s: 10.0,
+            remnant_window_s: 2.0,
+            remnant_seed: 1,
+            swerve_reaction_s: 0.0,
+        }
+    }
+}
+
 /// A whole pilot file.
 #[derive(Debug, Clone, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -106,6 +172,9 @@ pub struct PilotConfig {
     pub tail_wheel_locked: bool,
     /// Differential braking past the rudder stop.
     pub differential_brake: DifferentialBrake,
+    /// The human operator (optional table; absent: the ideal pilot).
+    #[serde(default)]
+    pub human: HumanConfig,
 }
 
 static ELEVATOR: Schema = Schema {
@@ -154,6 +223,33 @@ static DIFFERENTIAL_BRAKE: Schema = Schema {
     ],
 };
 
+static HUMAN: Schema = Schema {
+    fields: &[
+        opt("delay_s", num(0.0, 2.0, "s")),
+        opt("neuromuscular_lag_s", num(0.0, 1.0, "s")),
+        opt("rudder_lead_s", num(0.0, 10.0, "s")),
+        opt("rudder_lag_s", num(0.0, 30.0, "s")),
+        opt("rudder_rate_limit_deg_per_s", num(0.0, 10000.0, "deg/s")),
+        opt("aileron_lead_s", num(0.0, 10.0, "s")),
+        opt("aileron_lag_s", num(0.0, 30.0, "s")),
+        opt("aileron_rate_limit_deg_per_s", num(0.0, 10000.0, "deg/s")),
+        opt("elevator_lead_s", num(0.0, 10.0, "s")),
+        opt("elevator_lag_s", num(0.0, 30.0, "s")),
+        opt("elevator_rate_limit_deg_per_s", num(0.0, 10000.0, "deg/s")),
+        opt("remnant_fraction", num(0.0, 1.0, "")),
+        opt("remnant_bandwidth_rad_per_s", num(0.1, 1000.0, "rad/s")),
+        opt("remnant_window_s", num(0.01, 1000.0, "s")),
+        opt(
+            "remnant_seed",
+            Kind::Int {
+                min: 0,
+                max: i64::MAX,
+            },
+        ),
+        opt("swerve_reaction_s", num(0.0, 10.0, "s")),
+    ],
+};
+
 /// Schema of a pilot file.
 pub static PILOT_SCHEMA: Schema = Schema {
     fields: &[
@@ -167,6 +263,7 @@ pub static PILOT_SCHEMA: Schema = Schema {
         req("brake", num(0.0, 1.0, "")),
         req("tail_wheel_locked", Kind::Bool),
         req("differential_brake", Kind::Table(&DIFFERENTIAL_BRAKE)),
+        opt("human", Kind::Table(&HUMAN)),
     ],
 };
 

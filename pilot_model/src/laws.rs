@@ -4,6 +4,7 @@ use plant::aircraft::Aircraft;
 use plant::controls::{ControlLimits, Controls};
 
 use crate::config::PilotConfig;
+use crate::human::Operator;
 
 /// What a pilot knows about the aircraft it flies.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -63,17 +64,23 @@ pub struct Pilot {
     pitch_integral_rad_s: f64,
     dt_s: f64,
     swerve_active: bool,
+    human: Operator,
+    tick: u64,
+    swerve_triggered_tick: Option<u64>,
 }
 
 impl Pilot {
     /// A pilot flying with `cfg` in `ctx`, answering every `dt_s`.
     pub fn new(cfg: PilotConfig, ctx: PilotContext, dt_s: f64) -> Self {
         Pilot {
+            human: Operator::new(&cfg.human, dt_s),
             cfg,
             ctx,
             pitch_integral_rad_s: 0.0,
             dt_s,
             swerve_active: false,
+            tick: 0,
+            swerve_triggered_tick: None,
         }
     }
 
@@ -96,19 +103,30 @@ impl Pilot {
         let e = r.k_offset_rad_per_ft * s.y_ft
             + r.k_heading_rad_per_rad * s.heading_rad
             + r.k_yaw_rate_rad_per_rps * s.r_rps;
-        let rudder = if r.centerline {
+        let demand = self.human.rudder.shape(if r.centerline {
             e
         } else {
             r.locked_deg.to_radians()
-        };
+        });
+        let rudder = self.human.rudder.move_toward(demand, l.rudder_max_rad);
         // At or past the stop either way: the clamp below cannot change the verdict.
         let saturated = l.rudder_saturated(rudder);
-        let (brake_left, brake_right) = self.brakes(rudder);
+        let (brake_left, brake_right) = self.brakes(demand);
 
-        // Bank into swerve: latched once the rudder is at its stop and a swerve has begun.
+        // Bank into swerve: decided once the rudder is at its stop and a swerve has begun,
+        // latched, and started the operator's reaction time later.
         let sw = &c.swerve;
-        if sw.enabled && saturated && s.heading_rad.abs() >= sw.heading_trigger_deg.to_radians() {
-            self.swerve_active = true;
+        let tick = self.tick;
+        self.tick += 1;
+        if sw.enabled
+            && self.swerve_triggered_tick.is_none()
+            && saturated
+            && s.heading_rad.abs() >= sw.heading_trigger_deg.to_radians()
+        {
+            self.swerve_triggered_tick = Some(tick);
+        }
+        if let Some(t0) = self.swerve_triggered_tick {
+            self.swerve_active |= tick - t0 >= self.human.swerve_reaction_ticks;
         }
         let bank_cmd = if self.swerve_active {
             // Banking puts a side force at the c.g.; about a main gear ahead of the c.g. a
@@ -121,8 +139,10 @@ impl Pilot {
         };
 
         let a = &c.aileron;
-        let aileron =
-            -factor * (a.kp_rad_per_rad * (s.bank_rad - bank_cmd) + a.kd_rad_per_rps * s.p_rps);
+        let aileron = self.human.aileron.shape(
+            -factor * (a.kp_rad_per_rad * (s.bank_rad - bank_cmd) + a.kd_rad_per_rps * s.p_rps),
+        );
+        let aileron = self.human.aileron.move_toward(aileron, l.aileron_max_rad);
         let el = &c.elevator;
         let pitch_err = s.pitch_rad - el.pitch_target_deg.to_radians();
         let unsat = factor * (el.kp_rad_per_rad * pitch_err + el.kd_rad_per_rps * s.q_rps)
@@ -131,12 +151,14 @@ impl Pilot {
         if unsat.abs() < l.elevator_max_rad {
             self.pitch_integral_rad_s += pitch_err * self.dt_s;
         }
+        let elevator = self.human.elevator.shape(unsat);
+        let elevator = self.human.elevator.move_toward(elevator, l.elevator_max_rad);
         // The pilot's own stops are the aircraft's: the plant's clamp then changes nothing.
         // No tiller: a steerable wheel follows the pedals through its interconnect.
         let (controls, _) = l.clamp(&Controls {
             rudder_rad: rudder,
             aileron_rad: aileron,
-            elevator_rad: unsat,
+            elevator_rad: elevator,
             nose_steer_rad: 0.0,
             brake_left,
             brake_right,
@@ -169,7 +191,8 @@ impl Pilot {
 mod tests {
     use super::*;
     use crate::config::{
-        AileronLoop, DifferentialBrake, ElevatorLoop, RudderLoop, Schedule, SwerveLogic,
+        AileronLoop, DifferentialBrake, ElevatorLoop, HumanConfig, RudderLoop, Schedule,
+        SwerveLogic,
     };
 
     fn pilot(split_brakes: bool) -> Pilot {
@@ -211,6 +234,7 @@ mod tests {
                 k_per_rad: 2.0,
                 max: 0.5,
             },
+            human: HumanConfig::default(),
         };
         let ctx = PilotContext {
             main_xn_ft: -1.0,

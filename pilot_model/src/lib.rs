@@ -14,13 +14,18 @@
 //!   split brakes only); the tail-wheel lock as set in the file. No tiller: a steerable nose
 //!   wheel follows the rudder pedals through the aircraft's interconnect.
 //!
+//! - the human operator ([`human`], the pilot file's optional `[human]` table): effective
+//!   delay, neuromuscular lag, lead/lag equalization, rate limits, remnant and the reaction
+//!   time of the swerve decision, all inside the pilot's own state, ticked with the laws.
+//!
 //! Sign conventions are the plant's: positive rudder yaws the nose left, positive aileron
 //! rolls right, positive elevator pitches the nose down; heading positive nose right,
 //! lateral offset positive right of the centerline.
 #![deny(missing_docs)]
 
 pub mod config;
+pub mod human;
 pub mod laws;
 
-pub use config::PilotConfig;
+pub use config::{HumanConfig, PilotConfig};
 pub use laws::{Observation, Pilot, PilotContext};

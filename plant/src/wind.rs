@@ -286,22 +286,25 @@ impl DrydenLowAltitude {
     }
 }
 
-/// Standard normal draws from a seeded ChaCha8 stream (Box-Muller, in pairs).
+/// Standard normal draws from a seeded ChaCha8 stream (Box-Muller, in pairs): the same seed
+/// gives the same sequence on every platform.
 #[derive(Debug, Clone)]
-struct Normal {
+pub struct Normal {
     rng: ChaCha8Rng,
     spare: Option<f64>,
 }
 
 impl Normal {
-    fn new(seed: u64) -> Self {
+    /// The stream of `seed`.
+    pub fn new(seed: u64) -> Self {
         Normal {
             rng: ChaCha8Rng::seed_from_u64(seed),
             spare: None,
         }
     }
 
-    fn next(&mut self) -> f64 {
+    /// The next standard normal draw.
+    pub fn sample(&mut self) -> f64 {
         if let Some(s) = self.spare.take() {
             return s;
         }
@@ -480,7 +483,7 @@ impl WindGenerator {
                 value_fps,
             } => {
                 while self.next_tick <= k {
-                    let n = self.normal.next();
+                    let n = self.normal.sample();
                     *value_fps = if self.next_tick == 0 {
                         *sigma_fps * n
                     } else {
@@ -511,7 +514,7 @@ impl WindGenerator {
                     }
                 };
                 while self.next_tick <= k {
-                    let (n1, n2) = (self.normal.next(), self.normal.next());
+                    let (n1, n2) = (self.normal.sample(), self.normal.sample());
                     *state = if self.next_tick == 0 {
                         // A draw from the stationary covariance [[1/2, 1/4], [1/4, 1/4]].
                         [
