@@ -547,3 +547,94 @@ pub fn linearize(scenario: &Path, overrides: &[String], speed_fps: f64, json: bo
     }
     Ok(())
 }
+
+/// `rollout pilot-loop`: the centerline loop of a scenario's pilot, closed on the plant's
+/// linearization at `speed_fps`, with its crossovers and delay margin.
+pub fn pilot_loop(scenario: &Path, overrides: &[String], speed_fps: f64, json: bool) -> Result<()> {
+    let (sc, cfg) = runtime::inproc::load(scenario, overrides)?;
+    anyhow::ensure!(
+        cfg.rudder.centerline,
+        "{}: the pilot's rudder is locked (rudder.centerline = false): no centerline loop",
+        sc.pilot_path.display()
+    );
+    let lin = plant::linearize::linearize_with(
+        &sc.aircraft,
+        speed_fps,
+        sc.initial.pitch_rad,
+        sc.initial.settle_pitch,
+        &sc.runway,
+        cfg.tail_wheel_locked,
+    )?;
+    let lp = pilot_model::margin::CenterlineLoop::new(
+        lin.a,
+        lin.b_rudder,
+        speed_fps,
+        &cfg.rudder,
+        &cfg.human,
+        sc.dt_s,
+    );
+    let m = lp.margins()?;
+    if json {
+        let v = serde_json::json!({
+            "speed_fps": speed_fps,
+            "a": lin.a,
+            "b_rudder": lin.b_rudder,
+            "dt_s": sc.dt_s,
+            "margins": m,
+        });
+        println!("{v}");
+        return Ok(());
+    }
+    let h = &cfg.human;
+    println!(
+        "{} with {} at {speed_fps} ft/s: A = [[{:+.5e}, {:+.5e}], [{:+.5e}, {:+.5e}]], b_rudder = [{:+.5e}, {:+.5e}]",
+        sc.aircraft.name,
+        cfg.name,
+        lin.a[0][0],
+        lin.a[0][1],
+        lin.a[1][0],
+        lin.a[1][1],
+        lin.b_rudder[0],
+        lin.b_rudder[1]
+    );
+    println!(
+        "pilot: rudder = (k_y y + k_psi psi + k_r r) (T_L s + 1)/(T_I s + 1)/(T_N s + 1) e^(-tau s), k = ({}, {}, {}), T_L {} s, T_I {} s, T_N {} s, tau {:.4} s ({} s on the tick + half a tick of {} s)",
+        cfg.rudder.k_offset_rad_per_ft,
+        cfg.rudder.k_heading_rad_per_rad,
+        cfg.rudder.k_yaw_rate_rad_per_rps,
+        h.rudder_lead_s,
+        h.rudder_lag_s,
+        h.neuromuscular_lag_s,
+        m.effective_delay_s,
+        m.effective_delay_s - 0.5 * sc.dt_s,
+        sc.dt_s
+    );
+    println!(
+        "delay-free closed loop: {} (roots {})",
+        if m.stable_no_delay {
+            "stable"
+        } else {
+            "UNSTABLE"
+        },
+        fmt_roots(&m.roots_no_delay)
+    );
+    for c in &m.crossovers {
+        println!(
+            "crossover {:8.4} rad/s: phase margin {:+8.2} deg ({:.2} deg without delay), stability lost at an effective delay of {:.4} s",
+            c.frequency_rad_per_s,
+            c.phase_margin_deg,
+            c.phase_margin_no_delay_deg,
+            c.critical_delay_s
+        );
+    }
+    match (m.delay_margin_s, m.critical_pilot_delay_s) {
+        (Some(dm), Some(crit)) => println!(
+            "delay margin {dm:.4} s: the loop loses stability at pilot.human.delay_s = {crit:.4} s"
+        ),
+        _ if !m.stable_no_delay => {
+            println!("no delay margin: the loop is unstable even without delay")
+        }
+        _ => println!("no crossover: no delay destabilizes the loop"),
+    }
+    Ok(())
+}

@@ -83,6 +83,22 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// Close the linearized centerline loop with the scenario's pilot (gains, lead/lag,
+    /// neuromuscular lag, delay as the phase e^(-j w tau)): crossover frequency, phase margin
+    /// and delay margin.
+    PilotLoop {
+        /// Scenario file.
+        scenario: PathBuf,
+        /// Speed of the linearization, ft/s.
+        #[arg(long)]
+        speed_fps: f64,
+        /// Override a value: KEY=VALUE (as for simulate).
+        #[arg(long = "set", value_name = "KEY=VALUE")]
+        set: Vec<String>,
+        /// Print one JSON object.
+        #[arg(long)]
+        json: bool,
+    },
     /// Print a scenario's process table (`pilot=BIN`, `gust=BIN`), for the launcher.
     Processes {
         /// Scenario file.
@@ -168,6 +184,12 @@ pub fn run(cli: Cli) -> Result<()> {
             set,
             json,
         } => analysis::linearize(&scenario, &set, speed_fps, json),
+        Command::PilotLoop {
+            scenario,
+            speed_fps,
+            set,
+            json,
+        } => analysis::pilot_loop(&scenario, &set, speed_fps, json),
         Command::Envelope(args) => envelope::envelope(&args),
         Command::Simulate { scenario, set, out } => simulate::simulate(&scenario, &set, &out),
         Command::PlotRun { scenario, set, out } => simulate::plot_recorded(&scenario, &set, &out),

@@ -336,4 +336,40 @@ mod tests {
         let on = PilotConfig::load(&path, &["tail_wheel_locked=true".into()]).unwrap();
         assert!(on.tail_wheel_locked);
     }
+
+    #[test]
+    fn human_keys_are_optional_overridable_and_range_checked() {
+        let path = pilots().join("centerline.toml");
+        let ideal = PilotConfig::load(&path, &[]).unwrap();
+        assert_eq!(ideal.human, HumanConfig::default());
+        let h = PilotConfig::load(&path, &["human.delay_s=0.3".into()]).unwrap();
+        assert_eq!(
+            h.human,
+            HumanConfig {
+                delay_s: 0.3,
+                ..HumanConfig::default()
+            }
+        );
+        let e = PilotConfig::load(&path, &["human.delay_s=5".into()])
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("centerline.toml") && e.contains("human.delay_s") && e.contains("[0, 2] s"),
+            "{e}"
+        );
+        let e = PilotConfig::load(&path, &["human.remnant_fraction=-0.1".into()])
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("human.remnant_fraction") && e.contains("[0, 1]"),
+            "{e}"
+        );
+        let e = PilotConfig::load(&path, &["human.reaction_s=0.2".into()])
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("reaction_s") && e.contains("swerve_reaction_s"),
+            "{e}"
+        );
+    }
 }

@@ -66,7 +66,11 @@ impl ChannelParams {
     /// The parameters of loop `which` of `h` at a tick of `dt_s`.
     pub fn of(h: &HumanConfig, which: Loop, dt_s: f64) -> Self {
         let (lead_s, lag_s, rate_deg) = match which {
-            Loop::Rudder => (h.rudder_lead_s, h.rudder_lag_s, h.rudder_rate_limit_deg_per_s),
+            Loop::Rudder => (
+                h.rudder_lead_s,
+                h.rudder_lag_s,
+                h.rudder_rate_limit_deg_per_s,
+            ),
             Loop::Aileron => (
                 h.aileron_lead_s,
                 h.aileron_lag_s,
@@ -263,5 +267,68 @@ impl Operator {
             elevator: ch(Loop::Elevator),
             swerve_reaction_ticks: delay_ticks(h.swerve_reaction_s, dt_s) as u64,
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const DT: f64 = 0.001;
+
+    fn channel(h: HumanConfig) -> Channel {
+        Channel::new(ChannelParams::of(&h, Loop::Rudder, DT), DT)
+    }
+
+    #[test]
+    fn the_default_operator_hands_every_command_through_unchanged() {
+        let mut c = channel(HumanConfig::default());
+        for k in 0..1000 {
+            let u = (k as f64 * 0.37).sin() * 1e3;
+            assert_eq!(c.shape(u).to_bits(), u.to_bits());
+            assert_eq!(c.move_toward(u, 0.1).to_bits(), u.to_bits());
+        }
+    }
+
+    #[test]
+    fn a_lead_equal_to_the_lag_cancels_and_a_pure_lag_settles_at_the_command() {
+        let mut c = channel(HumanConfig {
+            rudder_lead_s: 0.5,
+            rudder_lag_s: 0.5,
+            ..HumanConfig::default()
+        });
+        for k in 0..100 {
+            let u = (k as f64 * 0.1).cos();
+            assert!((c.shape(u) - u).abs() < 1e-15);
+        }
+        // (T_L s + 1)/(T_I s + 1) to a unit step: T_L/T_I at once, 1 at the end.
+        let mut c = channel(HumanConfig {
+            rudder_lead_s: 1.0,
+            rudder_lag_s: 0.25,
+            ..HumanConfig::default()
+        });
+        c.shape(0.0);
+        let first = c.shape(1.0);
+        assert!((first - 4.0).abs() < 0.02, "{first}");
+        let last = (0..10_000).map(|_| c.shape(1.0)).last().unwrap();
+        assert!((last - 1.0).abs() < 1e-9, "{last}");
+    }
+
+    #[test]
+    fn the_rate_limit_moves_the_surface_no_faster_than_its_rate_inside_the_stops() {
+        let mut c = channel(HumanConfig {
+            rudder_rate_limit_deg_per_s: 60.0,
+            ..HumanConfig::default()
+        });
+        assert_eq!(c.move_toward(0.0, 0.5), 0.0);
+        // A step to well past the stop: a ramp of 60 deg/s up to the stop, then held there.
+        let trace: Vec<f64> = (0..1000).map(|_| c.move_toward(2.0, 0.5)).collect();
+        let t_stop = 0.5f64.to_degrees() / 60.0;
+        for (k, x) in trace.iter().enumerate() {
+            let t = (k + 1) as f64 * DT;
+            let ramp = (t * 60f64.to_radians()).min(0.5);
+            assert!((x - ramp).abs() < 1e-12, "{k}: {x} vs {ramp}");
+        }
+        assert!(t_stop < 1.0 && trace[999] == 0.5);
     }
 }

@@ -152,7 +152,10 @@ impl Pilot {
             self.pitch_integral_rad_s += pitch_err * self.dt_s;
         }
         let elevator = self.human.elevator.shape(unsat);
-        let elevator = self.human.elevator.move_toward(elevator, l.elevator_max_rad);
+        let elevator = self
+            .human
+            .elevator
+            .move_toward(elevator, l.elevator_max_rad);
         // The pilot's own stops are the aircraft's: the plant's clamp then changes nothing.
         // No tiller: a steerable wheel follows the pedals through its interconnect.
         let (controls, _) = l.clamp(&Controls {
@@ -297,5 +300,132 @@ mod tests {
         });
         assert!(c.tail_wheel_locked);
         assert_eq!(c.nose_steer_rad, 0.0);
+    }
+
+    fn at_heading(p: &mut Pilot, heading_rad: f64) -> Controls {
+        p.command(&Observation {
+            heading_rad,
+            airspeed_fps: 50.0,
+            ..Observation::default()
+        })
+    }
+
+    #[test]
+    fn a_heading_step_moves_the_rudder_one_delay_later_rising_with_the_neuromuscular_lag() {
+        let (tau, tn, step) = (0.25, 0.1, 0.1);
+        let mut p = pilot(false);
+        p.cfg.human.delay_s = tau;
+        p.cfg.human.neuromuscular_lag_s = tn;
+        p = Pilot::new(p.cfg.clone(), p.ctx, 0.001);
+        let dt = p.dt_s;
+        // Heading zero for 0.5 s, then a step of 0.1 rad (the law asks for 0.1 rad of rudder).
+        let t0 = 0.5;
+        let trace: Vec<(f64, f64)> = (0..3000)
+            .map(|k| {
+                let t = k as f64 * dt;
+                let h = if t >= t0 - 1e-9 { step } else { 0.0 };
+                (t, at_heading(&mut p, h).rudder_rad)
+            })
+            .collect();
+        let first = trace.iter().find(|(_, r)| *r != 0.0).unwrap().0;
+        assert!((first - (t0 + tau)).abs() <= dt + 1e-9, "starts at {first}");
+        let e_fold = trace
+            .iter()
+            .find(|(_, r)| *r >= (1.0 - (-1.0f64).exp()) * step)
+            .unwrap()
+            .0;
+        assert!(
+            (e_fold - (t0 + tau + tn)).abs() <= dt + 1e-9,
+            "1 - 1/e at {e_fold}"
+        );
+        // The whole response is the first-order lag's closed form, to within a tick of it.
+        for &(t, r) in &trace {
+            let want = if t < t0 + tau {
+                0.0
+            } else {
+                step * (1.0 - (-(t - t0 - tau) / tn).exp())
+            };
+            assert!(
+                (r - want).abs() <= step * dt / tn + 1e-12,
+                "{t}: {r} vs {want}"
+            );
+        }
+    }
+
+    #[test]
+    fn the_bank_into_swerve_starts_the_reaction_time_after_the_rudder_saturates() {
+        let mut p = pilot(false);
+        p.cfg.swerve.enabled = true;
+        p.cfg.human.swerve_reaction_s = 0.4;
+        p = Pilot::new(p.cfg.clone(), p.ctx, 0.001);
+        // Below the stop for 100 ticks, then past it: the decision comes 400 ticks later.
+        let active: Vec<bool> = (0..1000)
+            .map(|k| {
+                at_heading(&mut p, if k < 100 { 0.1 } else { 0.5 });
+                p.swerve_active()
+            })
+            .collect();
+        let first = active.iter().position(|a| *a).unwrap();
+        assert_eq!(first, 500);
+        assert!(active[first..].iter().all(|a| *a), "latched");
+    }
+
+    /// Rudder traces of the ideal pilot and of one with remnant `fraction` and `seed`, for a
+    /// heading that swings 0.05 rad at 0.7 Hz, `n` ticks.
+    fn remnant_traces(fraction: f64, seed: u64, n: usize) -> (Vec<f64>, Vec<f64>) {
+        let mut ideal = pilot(false);
+        let mut noisy = pilot(false);
+        noisy.cfg.human.remnant_fraction = fraction;
+        noisy.cfg.human.remnant_seed = seed;
+        noisy = Pilot::new(noisy.cfg.clone(), noisy.ctx, 0.001);
+        (0..n)
+            .map(|k| {
+                let h = 0.05 * (std::f64::consts::TAU * 0.7 * k as f64 * 0.001).sin();
+                (
+                    at_heading(&mut ideal, h).rudder_rad,
+                    at_heading(&mut noisy, h).rudder_rad,
+                )
+            })
+            .unzip()
+    }
+
+    #[test]
+    fn the_remnant_is_reproducible_by_seed_and_has_the_configured_share_of_the_variance() {
+        let n = 400_000;
+        let (ideal, a) = remnant_traces(0.1, 5, n);
+        let (_, again) = remnant_traces(0.1, 5, n);
+        let (_, other) = remnant_traces(0.1, 6, n);
+        assert!(
+            a.iter()
+                .zip(&again)
+                .all(|(x, y)| x.to_bits() == y.to_bits())
+        );
+        assert!(a.iter().zip(&other).filter(|(x, y)| x != y).count() > n / 2);
+        // Past the running variance's warm-up (10 windows of 2 s).
+        let skip = 20_000;
+        let noise: Vec<f64> = a[skip..]
+            .iter()
+            .zip(&ideal[skip..])
+            .map(|(x, y)| x - y)
+            .collect();
+        let var = |x: &[f64]| {
+            let m = x.iter().sum::<f64>() / x.len() as f64;
+            x.iter().map(|v| (v - m).powi(2)).sum::<f64>() / x.len() as f64
+        };
+        let ratio = var(&noise) / var(&ideal[skip..]);
+        // First-order noise of correlation time 1/w_b = 0.1 s over T = 380 s: the sample
+        // variance has a relative standard deviation of sqrt(2 * 0.1 / T) = 2.3 %; allow 4 of it.
+        let sd = (2.0 * 0.1 / ((n - skip) as f64 * 0.001)).sqrt();
+        assert!(
+            (ratio / 0.1 - 1.0).abs() < 4.0 * sd,
+            "ratio {ratio}, sd {sd}"
+        );
+        // Its spectrum is first order at 10 rad/s: the autocorrelation at 0.1 s is 1/e.
+        let lag = 100;
+        let m = noise.len() - lag;
+        let c0: f64 = noise.iter().map(|x| x * x).sum::<f64>() / noise.len() as f64;
+        let c1: f64 = (0..m).map(|i| noise[i] * noise[i + lag]).sum::<f64>() / m as f64;
+        let rho = c1 / c0;
+        assert!((rho - (-1.0f64).exp()).abs() < 0.05, "rho(0.1 s) = {rho}");
     }
 }

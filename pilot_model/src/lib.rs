@@ -26,6 +26,7 @@
 pub mod config;
 pub mod human;
 pub mod laws;
+pub mod margin;
 
 pub use config::{HumanConfig, PilotConfig};
 pub use laws::{Observation, Pilot, PilotContext};

@@ -36,6 +36,9 @@ pub struct Linearized {
     pub a: [[f64; 2]; 2],
     /// Its eigenvalues, ascending by real part.
     pub roots: [Root; 2],
+    /// `d(v_dot, r_dot)/d(rudder)` with castering wheels at equilibrium, (ft/s^2, rad/s^2)
+    /// per rad (a steerable wheel follows the pedals through its interconnect).
+    pub b_rudder: [f64; 2],
     /// The castering wheels, in state order after `(v, r)` in `a_full`.
     pub casters: Vec<String>,
     /// The full Jacobian over `(v, r, psi_1, psi_1_dot, ...)`, row-major.
@@ -95,7 +98,7 @@ pub fn linearize_with(
         .collect();
     let pos = |i: usize| DVec3::new(ac.gear[i].xn_ft, ac.gear[i].yn_ft, ac.gear[i].zn_ft);
     // Quasi-static casters: each at its equilibrium angle for the perturbed motion.
-    let f = |v: f64, r: f64| -> (f64, f64) {
+    let f = |plant: &Plant, v: f64, r: f64| -> (f64, f64) {
         let mut x: State = base;
         x.vel_fps.y = v;
         x.omega_rps = DVec3::new(0.0, 0.0, r);
@@ -110,8 +113,8 @@ pub fn linearize_with(
         (d.vel_fps.y, d.omega_rps.z)
     };
     let (hv, hr) = (1e-4 * speed_fps.max(1.0), 1e-5);
-    let (vp, vm) = (f(hv, 0.0), f(-hv, 0.0));
-    let (rp, rm) = (f(0.0, hr), f(0.0, -hr));
+    let (vp, vm) = (f(&plant, hv, 0.0), f(&plant, -hv, 0.0));
+    let (rp, rm) = (f(&plant, 0.0, hr), f(&plant, 0.0, -hr));
     let a = [
         [(vp.0 - vm.0) / (2.0 * hv), (rp.0 - rm.0) / (2.0 * hr)],
         [(vp.1 - vm.1) / (2.0 * hv), (rp.1 - rm.1) / (2.0 * hr)],
@@ -155,6 +158,18 @@ pub fn linearize_with(
             full[(r, k)] = (dp[r] - dm[r]) / (2.0 * h);
         }
     }
+    // Rudder column: the same quasi-static derivative with the pedals moved either way.
+    let hd = 1e-5;
+    let mut at = |rudder_rad: f64| {
+        plant.set_controls(Controls {
+            rudder_rad,
+            ..controls
+        });
+        f(&plant, 0.0, 0.0)
+    };
+    let (dp, dm) = (at(hd), at(-hd));
+    plant.set_controls(controls);
+    let b_rudder = [(dp.0 - dm.0) / (2.0 * hd), (dp.1 - dm.1) / (2.0 * hd)];
     let loads = plant.wheel_outputs();
     let (_, pitch) = plant.bank_pitch_rad();
     Ok(Linearized {
@@ -164,6 +179,7 @@ pub fn linearize_with(
         wheel_loads_lbf: loads[..ac.gear.len()].iter().map(|w| w.fz_lbf).collect(),
         roots: eigenvalues(&a),
         a,
+        b_rudder,
         casters: casters.iter().map(|&i| ac.gear[i].name.clone()).collect(),
         a_full: (0..n)
             .map(|r| (0..n).map(|c| full[(r, c)]).collect())
