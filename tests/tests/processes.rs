@@ -24,15 +24,27 @@ fn launch(scenario: &str, tag: &str, args: &[&str]) -> (PathBuf, Output) {
 fn lockstep_three_processes_write_the_same_bytes_as_the_in_process_run() {
     let scenario = root().join("configs/scenarios/sgs_1_34_bank_into_swerve.toml");
     let mut default_csv = None;
-    // The default scenario, then overrides of a pilot, an aircraft and a wind key, and Dryden
+    // The default scenario, then overrides of a pilot, an aircraft and a wind key, Dryden
     // turbulence (whose frozen field moves at the airspeed the plant reports, so the wind
-    // depends on the state sequence): each must mean the same in both modes, and each must
-    // change the run.
+    // depends on the state sequence) and a human pilot (`[human]`): each must mean the same
+    // in both modes, and each must change the run.
     let dryden: &[&str] = &[
         "wind.turbulence_model=dryden",
         "wind.dryden_w20_fps=25.3",
         "wind.dryden_height_ft=3",
         "wind.turbulence_seed=17",
+    ];
+    // A human pilot: delay, neuromuscular lag, lead/lag, rate limit, seeded remnant and a
+    // swerve reaction time, all kept in the pilot process's own state.
+    let human: &[&str] = &[
+        "pilot.human.delay_s=0.25",
+        "pilot.human.neuromuscular_lag_s=0.1",
+        "pilot.human.rudder_lead_s=0.3",
+        "pilot.human.rudder_lag_s=0.6",
+        "pilot.human.rudder_rate_limit_deg_per_s=90",
+        "pilot.human.remnant_fraction=0.05",
+        "pilot.human.remnant_seed=7",
+        "pilot.human.swerve_reaction_s=0.4",
     ];
     for (tag, set) in [
         ("ls", &[][..]),
@@ -40,6 +52,7 @@ fn lockstep_three_processes_write_the_same_bytes_as_the_in_process_run() {
         ("lsa", &["aircraft.gear[0].xn_ft=0.8"][..]),
         ("lsw", &["wind.crosswind_fps=10"][..]),
         ("lsd", dryden),
+        ("lsh", human),
     ] {
         let mut args = vec!["--mode", "lockstep"];
         args.extend(set.iter().flat_map(|s| ["--set", *s]));
