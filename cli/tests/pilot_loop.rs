@@ -57,9 +57,16 @@ fn the_simulated_loop_loses_stability_at_the_linearized_loop_s_delay_margin() {
         pilot.tail_wheel_locked,
     )
     .unwrap();
-    let m = CenterlineLoop::new(lin.a, lin.b_rudder, 80.0, &pilot.rudder, &pilot.human, sc.dt_s)
-        .margins()
-        .unwrap();
+    let m = CenterlineLoop::new(
+        lin.a,
+        lin.b_rudder,
+        80.0,
+        &pilot.rudder,
+        &pilot.human,
+        sc.dt_s,
+    )
+    .margins()
+    .unwrap();
     assert!(m.stable_no_delay, "{m:?}");
     let linear = m.critical_pilot_delay_s.unwrap();
     // Bisection on the nonlinear simulation, to 1 ms.
