@@ -3,7 +3,7 @@
 use std::path::PathBuf;
 
 use anyhow::Result;
-use clap::{Parser, Subcommand};
+use clap::{Args, Parser, Subcommand};
 use plant::linear::LoadSplit;
 
 use crate::{analysis, bench, envelope, ops, probe, simulate, soak};
@@ -18,6 +18,22 @@ use crate::{analysis, bench, envelope, ops, probe, simulate, soak};
 pub struct Cli {
     #[command(subcommand)]
     command: Command,
+}
+
+/// A scenario linearized at one speed (`linearize`, `pilot-loop`).
+#[derive(Args)]
+struct AtSpeed {
+    /// Scenario file.
+    scenario: PathBuf,
+    /// Reference speed of the linearization, ft/s.
+    #[arg(long)]
+    speed_fps: f64,
+    /// Override a value: KEY=VALUE (as for simulate).
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    set: Vec<String>,
+    /// Print one JSON object.
+    #[arg(long)]
+    json: bool,
 }
 
 #[derive(Subcommand)]
@@ -70,35 +86,11 @@ enum Command {
     },
     /// Linearize the nonlinear plant of a scenario about a steady roll and compare its
     /// lateral roots with the analytic 2-DOF model.
-    Linearize {
-        /// Scenario file.
-        scenario: PathBuf,
-        /// Reference speed, ft/s.
-        #[arg(long)]
-        speed_fps: f64,
-        /// Override a value: KEY=VALUE (as for simulate).
-        #[arg(long = "set", value_name = "KEY=VALUE")]
-        set: Vec<String>,
-        /// Print one JSON object.
-        #[arg(long)]
-        json: bool,
-    },
+    Linearize(AtSpeed),
     /// Close the linearized centerline loop with the scenario's pilot (gains, lead/lag,
     /// neuromuscular lag, delay as the phase e^(-j w tau)): crossover frequency, phase margin
     /// and delay margin.
-    PilotLoop {
-        /// Scenario file.
-        scenario: PathBuf,
-        /// Speed of the linearization, ft/s.
-        #[arg(long)]
-        speed_fps: f64,
-        /// Override a value: KEY=VALUE (as for simulate).
-        #[arg(long = "set", value_name = "KEY=VALUE")]
-        set: Vec<String>,
-        /// Print one JSON object.
-        #[arg(long)]
-        json: bool,
-    },
+    PilotLoop(AtSpeed),
     /// Print a scenario's process table (`pilot=BIN`, `gust=BIN`), for the launcher.
     Processes {
         /// Scenario file.
@@ -178,18 +170,8 @@ pub fn run(cli: Cli) -> Result<()> {
         } => soak::report(&out, &scenario, launch_status),
         Command::Clockprobe(args) => probe::run(&args),
         Command::Timing { out } => ops::merge_timing(&out).map(|_| ()),
-        Command::Linearize {
-            scenario,
-            speed_fps,
-            set,
-            json,
-        } => analysis::linearize(&scenario, &set, speed_fps, json),
-        Command::PilotLoop {
-            scenario,
-            speed_fps,
-            set,
-            json,
-        } => analysis::pilot_loop(&scenario, &set, speed_fps, json),
+        Command::Linearize(a) => analysis::linearize(&a.scenario, &a.set, a.speed_fps, a.json),
+        Command::PilotLoop(a) => analysis::pilot_loop(&a.scenario, &a.set, a.speed_fps, a.json),
         Command::Envelope(args) => envelope::envelope(&args),
         Command::Simulate { scenario, set, out } => simulate::simulate(&scenario, &set, &out),
         Command::PlotRun { scenario, set, out } => simulate::plot_recorded(&scenario, &set, &out),
