@@ -90,6 +90,19 @@ pub fn report(ac: &Aircraft, m: &RolloutModel) -> String {
     s
 }
 
+/// The aircraft of `rollout roots` (its main gear moved to `xn`, if given) and its linear model
+/// at one condition.
+pub fn condition(
+    aircraft: &Path,
+    speed_fps: f64,
+    xn: Option<f64>,
+    load: LoadSplit,
+) -> Result<(Aircraft, RolloutModel)> {
+    let ac = load_aircraft(aircraft, xn)?;
+    let m = linear::rollout_model(&ac, speed_fps, load)?;
+    Ok((ac, m))
+}
+
 /// Prints one condition.
 pub fn roots(
     aircraft: &Path,
@@ -98,8 +111,7 @@ pub fn roots(
     load: LoadSplit,
     json: bool,
 ) -> Result<()> {
-    let ac = load_aircraft(aircraft, xn)?;
-    let m = linear::rollout_model(&ac, speed_fps, load)?;
+    let (ac, m) = condition(aircraft, speed_fps, xn, load)?;
     if json {
         println!("{}", serde_json::to_string(&m)?);
     } else {
@@ -184,28 +196,44 @@ impl SweepArgs {
     }
 }
 
-/// Runs a sweep, printing each point and optionally plotting the locus.
-pub fn sweep(args: &SweepArgs) -> Result<()> {
-    let (var, format) = (args.sweep_var(), args.format());
+/// The models of a sweep of `var` over `values` (one error in place of each condition the
+/// model cannot be built at) and the speed an XN sweep runs at: an XN sweep needs `speed_fps`
+/// and takes no `xn_main_ft`; a speed sweep takes no `speed_fps`.
+pub fn sweep_models(
+    aircraft: &Path,
+    var: SweepVar,
+    values: &[f64],
+    speed_fps: Option<f64>,
+    xn_main_ft: Option<f64>,
+    load: LoadSplit,
+) -> Result<(Aircraft, f64, Vec<Result<RolloutModel, linear::LinearError>>)> {
     let speed = match var {
-        SweepVar::Xn => args.speed_fps.context("an XN sweep needs --speed-fps")?,
+        SweepVar::Xn => speed_fps.context("an XN sweep needs --speed-fps")?,
         SweepVar::Speed => {
-            anyhow::ensure!(
-                args.speed_fps.is_none(),
-                "a speed sweep takes no --speed-fps"
-            );
+            anyhow::ensure!(speed_fps.is_none(), "a speed sweep takes no --speed-fps");
             0.0
         }
     };
     if var == SweepVar::Xn {
-        anyhow::ensure!(
-            args.xn_main_ft.is_none(),
-            "an XN sweep takes no --xn-main-ft"
-        );
+        anyhow::ensure!(xn_main_ft.is_none(), "an XN sweep takes no --xn-main-ft");
     }
-    let ac = load_aircraft(&args.aircraft, args.xn_main_ft)?;
+    let ac = load_aircraft(aircraft, xn_main_ft)?;
+    let results = linear::sweep(&ac, var, values, speed, load);
+    Ok((ac, speed, results))
+}
+
+/// Runs a sweep, printing each point and optionally plotting the locus.
+pub fn sweep(args: &SweepArgs) -> Result<()> {
+    let (var, format) = (args.sweep_var(), args.format());
     let values = linear::sweep_values(args.from, args.to, args.step).map_err(anyhow::Error::msg)?;
-    let results = linear::sweep(&ac, var, &values, speed, args.load);
+    let (ac, speed, results) = sweep_models(
+        &args.aircraft,
+        var,
+        &values,
+        args.speed_fps,
+        args.xn_main_ft,
+        args.load,
+    )?;
     if format == SweepFormat::Csv {
         println!("speed_fps,xn_main_ft,a11,a12,a21,a22,root1_re,root1_im,root2_re,root2_im,stable");
     }

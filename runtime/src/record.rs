@@ -6,7 +6,7 @@ use std::fmt::Write as _;
 use std::io::Write as _;
 use std::path::{Path, PathBuf};
 
-use bridge::messages::PlantState;
+use bridge::messages::{MAX_WHEELS, NO_TICK, PlantState};
 
 use crate::error::RuntimeError;
 use crate::tick::Record;
@@ -54,22 +54,22 @@ pub fn header(wheels: usize) -> String {
     s
 }
 
-fn tick_text(t: u64) -> String {
-    if t == u64::MAX {
-        "-1".into()
-    } else {
-        t.to_string()
-    }
+/// The most values one row holds (every wheel slot filled).
+pub const MAX_ROW_VALUES: usize = COLUMNS.len() + MAX_WHEELS * WHEEL_COLUMNS.len();
+
+/// A tick as a row value: [`NO_TICK`] (none yet) is -1.
+fn tick_value(t: u64) -> f64 {
+    if t == NO_TICK { -1.0 } else { t as f64 }
 }
 
-/// Appends one row (with newline) for a state message.
-pub fn push_row(out: &mut String, m: &PlantState) {
+/// The values of one row in column order (angles in degrees, a tick not yet seen -1), in the
+/// first `n` slots of the array. [`push_row`] writes exactly these.
+pub fn row_values(m: &PlantState) -> ([f64; MAX_ROW_VALUES], usize) {
     let d = f64::to_degrees;
-    let _ = write!(
-        out,
-        "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
+    let mut v = [0.0; MAX_ROW_VALUES];
+    let fixed = [
         m.time_s,
-        m.tick,
+        m.tick as f64,
         m.x_ft,
         m.y_ft,
         d(m.heading_rad),
@@ -89,20 +89,35 @@ pub fn push_row(out: &mut String, m: &PlantState) {
         m.brake_left,
         m.brake_right,
         m.wind_y_fps,
-        tick_text(m.command_tick),
-        tick_text(m.wind_tick),
-        m.flags
-    );
-    for w in m.wheels.iter().take(m.wheel_count as usize) {
-        let _ = write!(
-            out,
-            ",{},{},{},{},{}",
+        tick_value(m.command_tick),
+        tick_value(m.wind_tick),
+        f64::from(m.flags),
+    ];
+    v[..COLUMNS.len()].copy_from_slice(&fixed);
+    let mut n = COLUMNS.len();
+    let wheels = (m.wheel_count as usize).min(MAX_WHEELS);
+    for w in &m.wheels[..wheels] {
+        v[n..n + WHEEL_COLUMNS.len()].copy_from_slice(&[
             w.fz_lbf,
             w.fy_lbf,
             w.fx_lbf,
             d(w.slip_rad),
-            d(w.steer_rad)
-        );
+            d(w.steer_rad),
+        ]);
+        n += WHEEL_COLUMNS.len();
+    }
+    (v, n)
+}
+
+/// Appends one row (with newline) for a state message: the [`row_values`], each printed in
+/// Rust's shortest round-trip form (an integer-valued one without a decimal point).
+pub fn push_row(out: &mut String, m: &PlantState) {
+    let (v, n) = row_values(m);
+    for (i, x) in v[..n].iter().enumerate() {
+        if i > 0 {
+            out.push(',');
+        }
+        let _ = write!(out, "{x}");
     }
     out.push('\n');
 }
