@@ -3,10 +3,12 @@
 #
 #   scripts/test.sh
 #
-# Creates (once) the virtual environment target/venv, installs ./python (rollout_pilot and its
-# pinned iceoryx2) and pytest into it (pip skips what is already there), runs
-# `cargo test --release --workspace`, then `pytest python/tests` with the venv's python3 first
-# on PATH, so the example Python pilot's `#!/usr/bin/env python3` finds rollout_pilot.
+# Creates (once) the virtual environment target/venv, runs `cargo test --release --workspace`,
+# then installs ./python[test] into the venv (the distribution `rollout`: the extension module
+# rollout._rollout, built by maturin in the workspace's target/ so it reuses what cargo just
+# built, the package rollout_pilot, and numpy, pandas, dask, distributed, pytest; pip skips what
+# is already there), then `pytest python/tests` with the venv's python3 first on PATH, so the
+# example Python pilot's `#!/usr/bin/env python3` finds rollout_pilot.
 # ROLLOUT_VENV=DIR puts the environment elsewhere; PYTHON=python3.X picks the interpreter
 # that creates it (3.11 or newer).
 set -euo pipefail
@@ -19,14 +21,21 @@ if [ ! -x "$venv/bin/python3" ]; then
   echo "test: creating the virtual environment $venv" >&2
   "$python" -m venv "$venv"
 fi
-# Reinstall the package only when python/ changed since the last install.
-stamp="$venv/.rollout_pilot.stamp"
-if [ ! -f "$stamp" ] || [ -n "$(find python -newer "$stamp" -not -path '*/__pycache__*' -not -path '*.egg-info*' -not -path 'python/build*' -print -quit)" ]; then
+
+cargo test --release --workspace
+
+# Reinstall the package only when it or the Rust it is built from changed since the last install.
+stamp="$venv/.rollout.stamp"
+if [ ! -f "$stamp" ] || [ -n "$(find python bridge plant pilot_model runtime cli Cargo.toml Cargo.lock \
+    -newer "$stamp" -not -path '*/__pycache__*' -not -path '*.egg-info*' -not -path 'python/build*' -print -quit)" ]; then
+  # The package was the distribution rollout_pilot before it held the extension: remove that
+  # one first, or its record would later delete the files the new one installs.
+  if "$venv/bin/python3" -m pip show -q rollout_pilot >/dev/null 2>&1; then
+    "$venv/bin/python3" -m pip uninstall -y -q --disable-pip-version-check rollout_pilot
+  fi
   "$venv/bin/python3" -m pip install --quiet --disable-pip-version-check './python[test]'
   touch "$stamp"
 fi
-
-cargo test --release --workspace
 
 export PATH="$venv/bin:$PATH"
 set +e
