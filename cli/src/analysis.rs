@@ -196,6 +196,9 @@ impl SweepArgs {
     }
 }
 
+/// The model at each point of a sweep, or why there is none.
+pub type SweepModels = Vec<Result<RolloutModel, linear::LinearError>>;
+
 /// The models of a sweep of `var` over `values` (one error in place of each condition the
 /// model cannot be built at) and the speed an XN sweep runs at: an XN sweep needs `speed_fps`
 /// and takes no `xn_main_ft`; a speed sweep takes no `speed_fps`.
@@ -206,7 +209,7 @@ pub fn sweep_models(
     speed_fps: Option<f64>,
     xn_main_ft: Option<f64>,
     load: LoadSplit,
-) -> Result<(Aircraft, f64, Vec<Result<RolloutModel, linear::LinearError>>)> {
+) -> Result<(Aircraft, f64, SweepModels)> {
     let speed = match var {
         SweepVar::Xn => speed_fps.context("an XN sweep needs --speed-fps")?,
         SweepVar::Speed => {

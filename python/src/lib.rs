@@ -48,7 +48,11 @@ fn simulate(py: Python<'_>, scenario: PathBuf, overrides: Vec<String>) -> PyResu
             let mut values = Vec::with_capacity(r.states.len() * columns.len() * 8);
             for s in &r.states {
                 let (v, n) = runtime::record::row_values(s);
-                anyhow::ensure!(n == columns.len(), "a row of {n} values, {} columns", columns.len());
+                anyhow::ensure!(
+                    n == columns.len(),
+                    "a row of {n} values, {} columns",
+                    columns.len()
+                );
                 values.extend(v[..n].iter().flat_map(|x| x.to_ne_bytes()));
             }
             Ok((serde_json::to_string(&r.summary)?, columns, values))
@@ -189,10 +193,7 @@ fn dict_row(d: &Bound<'_, PyDict>) -> PyResult<Row> {
         d.get_item(key)?
             .ok_or_else(|| RolloutError::new_err(format!("envelope row: no `{key}`")))?
             .extract::<T>()
-            .map_err(|e| {
-                let e: PyErr = e.into();
-                RolloutError::new_err(format!("envelope row: `{key}`: {e}"))
-            })
+            .map_err(|e| RolloutError::new_err(format!("envelope row: `{key}`: {e}")))
     }
     if d.contains("runs")? {
         return Ok(Row::Monte(Tally {
@@ -268,7 +269,14 @@ impl Grid {
         let a = args.clone();
         let grid = py
             .detach(move || {
-                envelope::Grid::new(&a.scenario, &a.vary, &a.set, a.monte_carlo, a.seed, a.refine)
+                envelope::Grid::new(
+                    &a.scenario,
+                    &a.vary,
+                    &a.set,
+                    a.monte_carlo,
+                    a.seed,
+                    a.refine,
+                )
             })
             .map_err(py_err)?;
         Ok(Grid { grid, args })
@@ -328,7 +336,10 @@ impl Grid {
     }
 
     /// Pickles as the arguments it was built from (a Dask worker rebuilds and re-checks it).
-    fn __reduce__<'py>(&self, py: Python<'py>) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyTuple>)> {
+    fn __reduce__<'py>(
+        &self,
+        py: Python<'py>,
+    ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyTuple>)> {
         let a = &self.args;
         let args = (
             a.scenario.clone(),

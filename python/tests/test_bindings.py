@@ -10,6 +10,7 @@ import json
 import subprocess
 import sys
 import threading
+import time
 from pathlib import Path
 
 import numpy as np
@@ -174,3 +175,26 @@ def test_a_bad_grid_is_refused_as_the_command_refuses_it(tmp_path: Path) -> None
                         "--out", str(tmp_path), "--workers", "1"], cwd=ROOT, capture_output=True, text=True,
                        timeout=120)
     assert p.returncode == 2 and "wind.crosswind_fps" in p.stderr and "[-200, 200]" in p.stderr, p.stderr
+
+
+def test_the_gil_is_released_while_a_run_runs() -> None:
+    """Another Python thread runs while ``simulate`` runs: with the GIL held through the call, no
+    tick of the main thread could fall strictly inside it (every timestamp is taken holding the
+    GIL), whatever the machine's load."""
+    path = SCENARIOS / "sgs_1_34_bank_into_swerve.toml"
+    span: list[float] = []
+
+    def work() -> None:
+        span.append(time.perf_counter())
+        rollout.simulate(path, {"duration_s": 45})
+        span.append(time.perf_counter())
+
+    t = threading.Thread(target=work)
+    ticks = []
+    t.start()
+    while t.is_alive():
+        ticks.append(time.perf_counter())
+        time.sleep(0.001)
+    t.join()
+    inside = [x for x in ticks if span[0] < x < span[1]]
+    assert len(inside) >= 5, f"{len(inside)} main-thread ticks during a {span[1] - span[0]:.3f} s run"
