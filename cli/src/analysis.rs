@@ -196,6 +196,36 @@ impl SweepArgs {
     }
 }
 
+/// The numeric columns of `rollout sweep --csv`, in order (`stable` follows them).
+pub const SWEEP_COLUMNS: [&str; 10] = [
+    "speed_fps",
+    "xn_main_ft",
+    "a11",
+    "a12",
+    "a21",
+    "a22",
+    "root1_re",
+    "root1_im",
+    "root2_re",
+    "root2_im",
+];
+
+/// The values of the [`SWEEP_COLUMNS`] of one model.
+pub fn sweep_row(m: &RolloutModel) -> [f64; 10] {
+    [
+        m.speed_fps,
+        m.xn_main_ft,
+        m.a[0][0],
+        m.a[0][1],
+        m.a[1][0],
+        m.a[1][1],
+        m.roots[0].re,
+        m.roots[0].im,
+        m.roots[1].re,
+        m.roots[1].im,
+    ]
+}
+
 /// The model at each point of a sweep, or why there is none.
 pub type SweepModels = Vec<Result<RolloutModel, linear::LinearError>>;
 
@@ -238,7 +268,7 @@ pub fn sweep(args: &SweepArgs) -> Result<()> {
         args.load,
     )?;
     if format == SweepFormat::Csv {
-        println!("speed_fps,xn_main_ft,a11,a12,a21,a22,root1_re,root1_im,root2_re,root2_im,stable");
+        println!("{},stable", SWEEP_COLUMNS.join(","));
     }
     let mut points = Vec::new();
     for (x, r) in values.iter().zip(results) {
@@ -246,20 +276,10 @@ pub fn sweep(args: &SweepArgs) -> Result<()> {
             Ok(m) => {
                 match format {
                     SweepFormat::Json => println!("{}", serde_json::to_string(&m)?),
-                    SweepFormat::Csv => println!(
-                        "{},{},{},{},{},{},{},{},{},{},{}",
-                        m.speed_fps,
-                        m.xn_main_ft,
-                        m.a[0][0],
-                        m.a[0][1],
-                        m.a[1][0],
-                        m.a[1][1],
-                        m.roots[0].re,
-                        m.roots[0].im,
-                        m.roots[1].re,
-                        m.roots[1].im,
-                        m.stable
-                    ),
+                    SweepFormat::Csv => {
+                        let v: Vec<String> = sweep_row(&m).iter().map(f64::to_string).collect();
+                        println!("{},{}", v.join(","), m.stable)
+                    }
                     SweepFormat::Text => println!(
                         "U {:8.3} ft/s  XN {:+8.3} ft  roots {:+.5}{:+.5}i  {:+.5}{:+.5}i  {}",
                         m.speed_fps,

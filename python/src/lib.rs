@@ -8,10 +8,11 @@
 
 use std::path::PathBuf;
 
-use plant::linear::{LoadSplit, RolloutModel, SweepVar};
+use plant::linear::{LoadSplit, SweepVar};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::{PyBytes, PyDict, PyTuple};
+use rollout::analysis::{SWEEP_COLUMNS, sweep_row};
 use rollout::envelope::{self, Outcome, Row, Tally};
 use runtime::inproc;
 
@@ -77,35 +78,6 @@ fn roots(
         Ok(serde_json::to_string(&m)?)
     })
     .map_err(py_err)
-}
-
-/// The columns of `rollout sweep --csv` but `stable`, in its order.
-const SWEEP_COLUMNS: [&str; 10] = [
-    "speed_fps",
-    "xn_main_ft",
-    "a11",
-    "a12",
-    "a21",
-    "a22",
-    "root1_re",
-    "root1_im",
-    "root2_re",
-    "root2_im",
-];
-
-fn sweep_row(m: &RolloutModel) -> [f64; 10] {
-    [
-        m.speed_fps,
-        m.xn_main_ft,
-        m.a[0][0],
-        m.a[0][1],
-        m.a[1][0],
-        m.a[1][1],
-        m.roots[0].re,
-        m.roots[0].im,
-        m.roots[1].re,
-        m.roots[1].im,
-    ]
 }
 
 /// A sweep's columns (NaN where the model could not be built), `stable`, and the error of
