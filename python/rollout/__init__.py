@@ -26,6 +26,9 @@ import numpy as np
 from . import _rollout
 from ._rollout import Grid, RolloutError
 
+# Pickled (as Dask sends a worker's exception to the client) by the name it is imported by.
+RolloutError.__module__ = __name__
+
 __all__ = ["RolloutError", "Run", "simulate", "roots", "sweep_xn", "sweep_speed", "envelope_case", "Grid",
            "override_args"]
 

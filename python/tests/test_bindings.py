@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import csv
 import json
+import pickle
 import subprocess
 import sys
 import threading
@@ -85,6 +86,9 @@ def test_a_bad_override_raises_the_commands_message(built: None, tmp_path: Path,
         rollout.simulate(path, [override])
     msg = str(e.value)
     assert isinstance(e.value, ValueError)
+    # A worker's exception reaches a Dask client pickled.
+    back = pickle.loads(pickle.dumps(e.value))
+    assert type(back) is rollout.RolloutError and str(back) == msg
     assert f"`{key}`" in msg and words in msg, msg
     p = cli("simulate", str(path), "--set", override, "--out", str(tmp_path), check=False)
     assert p.returncode == 2
