@@ -90,6 +90,19 @@ pub fn report(ac: &Aircraft, m: &RolloutModel) -> String {
     s
 }
 
+/// The aircraft of `rollout roots` (its main gear moved to `xn`, if given) and its linear model
+/// at one condition.
+pub fn condition(
+    aircraft: &Path,
+    speed_fps: f64,
+    xn: Option<f64>,
+    load: LoadSplit,
+) -> Result<(Aircraft, RolloutModel)> {
+    let ac = load_aircraft(aircraft, xn)?;
+    let m = linear::rollout_model(&ac, speed_fps, load)?;
+    Ok((ac, m))
+}
+
 /// Prints one condition.
 pub fn roots(
     aircraft: &Path,
@@ -98,8 +111,7 @@ pub fn roots(
     load: LoadSplit,
     json: bool,
 ) -> Result<()> {
-    let ac = load_aircraft(aircraft, xn)?;
-    let m = linear::rollout_model(&ac, speed_fps, load)?;
+    let (ac, m) = condition(aircraft, speed_fps, xn, load)?;
     if json {
         println!("{}", serde_json::to_string(&m)?);
     } else {
@@ -184,30 +196,79 @@ impl SweepArgs {
     }
 }
 
-/// Runs a sweep, printing each point and optionally plotting the locus.
-pub fn sweep(args: &SweepArgs) -> Result<()> {
-    let (var, format) = (args.sweep_var(), args.format());
+/// The numeric columns of `rollout sweep --csv`, in order (`stable` follows them).
+pub const SWEEP_COLUMNS: [&str; 10] = [
+    "speed_fps",
+    "xn_main_ft",
+    "a11",
+    "a12",
+    "a21",
+    "a22",
+    "root1_re",
+    "root1_im",
+    "root2_re",
+    "root2_im",
+];
+
+/// The values of the [`SWEEP_COLUMNS`] of one model.
+pub fn sweep_row(m: &RolloutModel) -> [f64; 10] {
+    [
+        m.speed_fps,
+        m.xn_main_ft,
+        m.a[0][0],
+        m.a[0][1],
+        m.a[1][0],
+        m.a[1][1],
+        m.roots[0].re,
+        m.roots[0].im,
+        m.roots[1].re,
+        m.roots[1].im,
+    ]
+}
+
+/// The model at each point of a sweep, or why there is none.
+pub type SweepModels = Vec<Result<RolloutModel, linear::LinearError>>;
+
+/// The models of a sweep of `var` over `values` (one error in place of each condition the
+/// model cannot be built at) and the speed an XN sweep runs at: an XN sweep needs `speed_fps`
+/// and takes no `xn_main_ft`; a speed sweep takes no `speed_fps`.
+pub fn sweep_models(
+    aircraft: &Path,
+    var: SweepVar,
+    values: &[f64],
+    speed_fps: Option<f64>,
+    xn_main_ft: Option<f64>,
+    load: LoadSplit,
+) -> Result<(Aircraft, f64, SweepModels)> {
     let speed = match var {
-        SweepVar::Xn => args.speed_fps.context("an XN sweep needs --speed-fps")?,
+        SweepVar::Xn => speed_fps.context("an XN sweep needs --speed-fps")?,
         SweepVar::Speed => {
-            anyhow::ensure!(
-                args.speed_fps.is_none(),
-                "a speed sweep takes no --speed-fps"
-            );
+            anyhow::ensure!(speed_fps.is_none(), "a speed sweep takes no --speed-fps");
             0.0
         }
     };
     if var == SweepVar::Xn {
-        anyhow::ensure!(
-            args.xn_main_ft.is_none(),
-            "an XN sweep takes no --xn-main-ft"
-        );
+        anyhow::ensure!(xn_main_ft.is_none(), "an XN sweep takes no --xn-main-ft");
     }
-    let ac = load_aircraft(&args.aircraft, args.xn_main_ft)?;
+    let ac = load_aircraft(aircraft, xn_main_ft)?;
+    let results = linear::sweep(&ac, var, values, speed, load);
+    Ok((ac, speed, results))
+}
+
+/// Runs a sweep, printing each point and optionally plotting the locus.
+pub fn sweep(args: &SweepArgs) -> Result<()> {
+    let (var, format) = (args.sweep_var(), args.format());
     let values = linear::sweep_values(args.from, args.to, args.step).map_err(anyhow::Error::msg)?;
-    let results = linear::sweep(&ac, var, &values, speed, args.load);
+    let (ac, speed, results) = sweep_models(
+        &args.aircraft,
+        var,
+        &values,
+        args.speed_fps,
+        args.xn_main_ft,
+        args.load,
+    )?;
     if format == SweepFormat::Csv {
-        println!("speed_fps,xn_main_ft,a11,a12,a21,a22,root1_re,root1_im,root2_re,root2_im,stable");
+        println!("{},stable", SWEEP_COLUMNS.join(","));
     }
     let mut points = Vec::new();
     for (x, r) in values.iter().zip(results) {
@@ -215,20 +276,10 @@ pub fn sweep(args: &SweepArgs) -> Result<()> {
             Ok(m) => {
                 match format {
                     SweepFormat::Json => println!("{}", serde_json::to_string(&m)?),
-                    SweepFormat::Csv => println!(
-                        "{},{},{},{},{},{},{},{},{},{},{}",
-                        m.speed_fps,
-                        m.xn_main_ft,
-                        m.a[0][0],
-                        m.a[0][1],
-                        m.a[1][0],
-                        m.a[1][1],
-                        m.roots[0].re,
-                        m.roots[0].im,
-                        m.roots[1].re,
-                        m.roots[1].im,
-                        m.stable
-                    ),
+                    SweepFormat::Csv => {
+                        let v: Vec<String> = sweep_row(&m).iter().map(f64::to_string).collect();
+                        println!("{},{}", v.join(","), m.stable)
+                    }
                     SweepFormat::Text => println!(
                         "U {:8.3} ft/s  XN {:+8.3} ft  roots {:+.5}{:+.5}i  {:+.5}{:+.5}i  {}",
                         m.speed_fps,
@@ -544,6 +595,97 @@ pub fn linearize(scenario: &Path, overrides: &[String], speed_fps: f64, json: bo
                 .collect::<Vec<_>>()
                 .join(", ")
         );
+    }
+    Ok(())
+}
+
+/// `rollout pilot-loop`: the centerline loop of a scenario's pilot, closed on the plant's
+/// linearization at `speed_fps`, with its crossovers and delay margin.
+pub fn pilot_loop(scenario: &Path, overrides: &[String], speed_fps: f64, json: bool) -> Result<()> {
+    let (sc, cfg) = runtime::inproc::load(scenario, overrides)?;
+    anyhow::ensure!(
+        cfg.rudder.centerline,
+        "{}: the pilot's rudder is locked (rudder.centerline = false): no centerline loop",
+        sc.pilot_path.display()
+    );
+    let lin = plant::linearize::linearize_with(
+        &sc.aircraft,
+        speed_fps,
+        sc.initial.pitch_rad,
+        sc.initial.settle_pitch,
+        &sc.runway,
+        cfg.tail_wheel_locked,
+    )?;
+    let lp = pilot_model::margin::CenterlineLoop::new(
+        lin.a,
+        lin.b_rudder,
+        speed_fps,
+        &cfg.rudder,
+        &cfg.human,
+        sc.dt_s,
+    );
+    let m = lp.margins()?;
+    if json {
+        let v = serde_json::json!({
+            "speed_fps": speed_fps,
+            "a": lin.a,
+            "b_rudder": lin.b_rudder,
+            "dt_s": sc.dt_s,
+            "margins": m,
+        });
+        println!("{v}");
+        return Ok(());
+    }
+    let h = &cfg.human;
+    println!(
+        "{} with {} at {speed_fps} ft/s: A = [[{:+.5e}, {:+.5e}], [{:+.5e}, {:+.5e}]], b_rudder = [{:+.5e}, {:+.5e}]",
+        sc.aircraft.name,
+        cfg.name,
+        lin.a[0][0],
+        lin.a[0][1],
+        lin.a[1][0],
+        lin.a[1][1],
+        lin.b_rudder[0],
+        lin.b_rudder[1]
+    );
+    println!(
+        "pilot: rudder = (k_y y + k_psi psi + k_r r) (T_L s + 1)/(T_I s + 1)/(T_N s + 1) e^(-tau s), k = ({}, {}, {}), T_L {} s, T_I {} s, T_N {} s, tau {:.4} s ({} s on the tick + half a tick of {} s)",
+        cfg.rudder.k_offset_rad_per_ft,
+        cfg.rudder.k_heading_rad_per_rad,
+        cfg.rudder.k_yaw_rate_rad_per_rps,
+        h.rudder_lead_s,
+        h.rudder_lag_s,
+        h.neuromuscular_lag_s,
+        m.effective_delay_s,
+        m.effective_delay_s - 0.5 * sc.dt_s,
+        sc.dt_s
+    );
+    println!(
+        "delay-free closed loop: {} (roots {})",
+        if m.stable_no_delay {
+            "stable"
+        } else {
+            "UNSTABLE"
+        },
+        fmt_roots(&m.roots_no_delay)
+    );
+    for c in &m.crossovers {
+        println!(
+            "crossover {:8.4} rad/s: phase margin {:+8.2} deg ({:.2} deg without delay), stability lost at an effective delay of {:.4} s",
+            c.frequency_rad_per_s,
+            c.phase_margin_deg,
+            c.phase_margin_no_delay_deg,
+            c.critical_delay_s
+        );
+    }
+    match (m.delay_margin_s, m.critical_pilot_delay_s) {
+        (Some(dm), Some(crit)) => println!(
+            "delay margin {dm:.4} s: the loop loses stability at pilot.human.delay_s = {crit:.4} s"
+        ),
+        _ if !m.stable_no_delay => {
+            println!("no delay margin: the loop is unstable even without delay")
+        }
+        _ => println!("no crossover: no delay destabilizes the loop"),
     }
     Ok(())
 }

@@ -4,6 +4,7 @@ use plant::aircraft::Aircraft;
 use plant::controls::{ControlLimits, Controls};
 
 use crate::config::PilotConfig;
+use crate::human::Operator;
 
 /// What a pilot knows about the aircraft it flies.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -63,17 +64,23 @@ pub struct Pilot {
     pitch_integral_rad_s: f64,
     dt_s: f64,
     swerve_active: bool,
+    human: Operator,
+    tick: u64,
+    swerve_triggered_tick: Option<u64>,
 }
 
 impl Pilot {
     /// A pilot flying with `cfg` in `ctx`, answering every `dt_s`.
     pub fn new(cfg: PilotConfig, ctx: PilotContext, dt_s: f64) -> Self {
         Pilot {
+            human: Operator::new(&cfg.human, dt_s),
             cfg,
             ctx,
             pitch_integral_rad_s: 0.0,
             dt_s,
             swerve_active: false,
+            tick: 0,
+            swerve_triggered_tick: None,
         }
     }
 
@@ -96,19 +103,30 @@ impl Pilot {
         let e = r.k_offset_rad_per_ft * s.y_ft
             + r.k_heading_rad_per_rad * s.heading_rad
             + r.k_yaw_rate_rad_per_rps * s.r_rps;
-        let rudder = if r.centerline {
+        let demand = self.human.rudder.shape(if r.centerline {
             e
         } else {
             r.locked_deg.to_radians()
-        };
+        });
+        let rudder = self.human.rudder.move_toward(demand, l.rudder_max_rad);
         // At or past the stop either way: the clamp below cannot change the verdict.
         let saturated = l.rudder_saturated(rudder);
-        let (brake_left, brake_right) = self.brakes(rudder);
+        let (brake_left, brake_right) = self.brakes(demand);
 
-        // Bank into swerve: latched once the rudder is at its stop and a swerve has begun.
+        // Bank into swerve: decided once the rudder is at its stop and a swerve has begun,
+        // latched, and started the operator's reaction time later.
         let sw = &c.swerve;
-        if sw.enabled && saturated && s.heading_rad.abs() >= sw.heading_trigger_deg.to_radians() {
-            self.swerve_active = true;
+        let tick = self.tick;
+        self.tick += 1;
+        if sw.enabled
+            && self.swerve_triggered_tick.is_none()
+            && saturated
+            && s.heading_rad.abs() >= sw.heading_trigger_deg.to_radians()
+        {
+            self.swerve_triggered_tick = Some(tick);
+        }
+        if let Some(t0) = self.swerve_triggered_tick {
+            self.swerve_active |= tick - t0 >= self.human.swerve_reaction_ticks;
         }
         let bank_cmd = if self.swerve_active {
             // Banking puts a side force at the c.g.; about a main gear ahead of the c.g. a
@@ -121,8 +139,10 @@ impl Pilot {
         };
 
         let a = &c.aileron;
-        let aileron =
-            -factor * (a.kp_rad_per_rad * (s.bank_rad - bank_cmd) + a.kd_rad_per_rps * s.p_rps);
+        let aileron = self.human.aileron.shape(
+            -factor * (a.kp_rad_per_rad * (s.bank_rad - bank_cmd) + a.kd_rad_per_rps * s.p_rps),
+        );
+        let aileron = self.human.aileron.move_toward(aileron, l.aileron_max_rad);
         let el = &c.elevator;
         let pitch_err = s.pitch_rad - el.pitch_target_deg.to_radians();
         let unsat = factor * (el.kp_rad_per_rad * pitch_err + el.kd_rad_per_rps * s.q_rps)
@@ -131,12 +151,17 @@ impl Pilot {
         if unsat.abs() < l.elevator_max_rad {
             self.pitch_integral_rad_s += pitch_err * self.dt_s;
         }
+        let elevator = self.human.elevator.shape(unsat);
+        let elevator = self
+            .human
+            .elevator
+            .move_toward(elevator, l.elevator_max_rad);
         // The pilot's own stops are the aircraft's: the plant's clamp then changes nothing.
         // No tiller: a steerable wheel follows the pedals through its interconnect.
         let (controls, _) = l.clamp(&Controls {
             rudder_rad: rudder,
             aileron_rad: aileron,
-            elevator_rad: unsat,
+            elevator_rad: elevator,
             nose_steer_rad: 0.0,
             brake_left,
             brake_right,
@@ -169,7 +194,8 @@ impl Pilot {
 mod tests {
     use super::*;
     use crate::config::{
-        AileronLoop, DifferentialBrake, ElevatorLoop, RudderLoop, Schedule, SwerveLogic,
+        AileronLoop, DifferentialBrake, ElevatorLoop, HumanConfig, RudderLoop, Schedule,
+        SwerveLogic,
     };
 
     fn pilot(split_brakes: bool) -> Pilot {
@@ -211,6 +237,7 @@ mod tests {
                 k_per_rad: 2.0,
                 max: 0.5,
             },
+            human: HumanConfig::default(),
         };
         let ctx = PilotContext {
             main_xn_ft: -1.0,
@@ -273,5 +300,132 @@ mod tests {
         });
         assert!(c.tail_wheel_locked);
         assert_eq!(c.nose_steer_rad, 0.0);
+    }
+
+    fn at_heading(p: &mut Pilot, heading_rad: f64) -> Controls {
+        p.command(&Observation {
+            heading_rad,
+            airspeed_fps: 50.0,
+            ..Observation::default()
+        })
+    }
+
+    #[test]
+    fn a_heading_step_moves_the_rudder_one_delay_later_rising_with_the_neuromuscular_lag() {
+        let (tau, tn, step) = (0.25, 0.1, 0.1);
+        let mut p = pilot(false);
+        p.cfg.human.delay_s = tau;
+        p.cfg.human.neuromuscular_lag_s = tn;
+        p = Pilot::new(p.cfg.clone(), p.ctx, 0.001);
+        let dt = p.dt_s;
+        // Heading zero for 0.5 s, then a step of 0.1 rad (the law asks for 0.1 rad of rudder).
+        let t0 = 0.5;
+        let trace: Vec<(f64, f64)> = (0..3000)
+            .map(|k| {
+                let t = k as f64 * dt;
+                let h = if t >= t0 - 1e-9 { step } else { 0.0 };
+                (t, at_heading(&mut p, h).rudder_rad)
+            })
+            .collect();
+        let first = trace.iter().find(|(_, r)| *r != 0.0).unwrap().0;
+        assert!((first - (t0 + tau)).abs() <= dt + 1e-9, "starts at {first}");
+        let e_fold = trace
+            .iter()
+            .find(|(_, r)| *r >= (1.0 - (-1.0f64).exp()) * step)
+            .unwrap()
+            .0;
+        assert!(
+            (e_fold - (t0 + tau + tn)).abs() <= dt + 1e-9,
+            "1 - 1/e at {e_fold}"
+        );
+        // The whole response is the first-order lag's closed form, to within a tick of it.
+        for &(t, r) in &trace {
+            let want = if t < t0 + tau {
+                0.0
+            } else {
+                step * (1.0 - (-(t - t0 - tau) / tn).exp())
+            };
+            assert!(
+                (r - want).abs() <= step * dt / tn + 1e-12,
+                "{t}: {r} vs {want}"
+            );
+        }
+    }
+
+    #[test]
+    fn the_bank_into_swerve_starts_the_reaction_time_after_the_rudder_saturates() {
+        let mut p = pilot(false);
+        p.cfg.swerve.enabled = true;
+        p.cfg.human.swerve_reaction_s = 0.4;
+        p = Pilot::new(p.cfg.clone(), p.ctx, 0.001);
+        // Below the stop for 100 ticks, then past it: the decision comes 400 ticks later.
+        let active: Vec<bool> = (0..1000)
+            .map(|k| {
+                at_heading(&mut p, if k < 100 { 0.1 } else { 0.5 });
+                p.swerve_active()
+            })
+            .collect();
+        let first = active.iter().position(|a| *a).unwrap();
+        assert_eq!(first, 500);
+        assert!(active[first..].iter().all(|a| *a), "latched");
+    }
+
+    /// Rudder traces of the ideal pilot and of one with remnant `fraction` and `seed`, for a
+    /// heading that swings 0.05 rad at 0.7 Hz, `n` ticks.
+    fn remnant_traces(fraction: f64, seed: u64, n: usize) -> (Vec<f64>, Vec<f64>) {
+        let mut ideal = pilot(false);
+        let mut noisy = pilot(false);
+        noisy.cfg.human.remnant_fraction = fraction;
+        noisy.cfg.human.remnant_seed = seed;
+        noisy = Pilot::new(noisy.cfg.clone(), noisy.ctx, 0.001);
+        (0..n)
+            .map(|k| {
+                let h = 0.05 * (std::f64::consts::TAU * 0.7 * k as f64 * 0.001).sin();
+                (
+                    at_heading(&mut ideal, h).rudder_rad,
+                    at_heading(&mut noisy, h).rudder_rad,
+                )
+            })
+            .unzip()
+    }
+
+    #[test]
+    fn the_remnant_is_reproducible_by_seed_and_has_the_configured_share_of_the_variance() {
+        let n = 400_000;
+        let (ideal, a) = remnant_traces(0.1, 5, n);
+        let (_, again) = remnant_traces(0.1, 5, n);
+        let (_, other) = remnant_traces(0.1, 6, n);
+        assert!(
+            a.iter()
+                .zip(&again)
+                .all(|(x, y)| x.to_bits() == y.to_bits())
+        );
+        assert!(a.iter().zip(&other).filter(|(x, y)| x != y).count() > n / 2);
+        // Past the running variance's warm-up (10 windows of 2 s).
+        let skip = 20_000;
+        let noise: Vec<f64> = a[skip..]
+            .iter()
+            .zip(&ideal[skip..])
+            .map(|(x, y)| x - y)
+            .collect();
+        let var = |x: &[f64]| {
+            let m = x.iter().sum::<f64>() / x.len() as f64;
+            x.iter().map(|v| (v - m).powi(2)).sum::<f64>() / x.len() as f64
+        };
+        let ratio = var(&noise) / var(&ideal[skip..]);
+        // First-order noise of correlation time 1/w_b = 0.1 s over T = 380 s: the sample
+        // variance has a relative standard deviation of sqrt(2 * 0.1 / T) = 2.3 %; allow 4 of it.
+        let sd = (2.0 * 0.1 / ((n - skip) as f64 * 0.001)).sqrt();
+        assert!(
+            (ratio / 0.1 - 1.0).abs() < 4.0 * sd,
+            "ratio {ratio}, sd {sd}"
+        );
+        // Its spectrum is first order at 10 rad/s: the autocorrelation at 0.1 s is 1/e.
+        let lag = 100;
+        let m = noise.len() - lag;
+        let c0: f64 = noise.iter().map(|x| x * x).sum::<f64>() / noise.len() as f64;
+        let c1: f64 = (0..m).map(|i| noise[i] * noise[i + lag]).sum::<f64>() / m as f64;
+        let rho = c1 / c0;
+        assert!((rho - (-1.0f64).exp()).abs() < 0.05, "rho(0.1 s) = {rho}");
     }
 }

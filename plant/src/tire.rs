@@ -6,6 +6,8 @@
 //! `Yr = (dY/dr)/m` in ft/s, `Nv = (dN/dbeta)/(U0 Iz)` in 1/(ft s), `Nr = (dN/dr)/Iz`
 //! in 1/s.
 
+use crate::fastmath;
+
 /// The four stability-derivative contributions of one wheel.
 #[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize)]
 pub struct TireDerivatives {
@@ -186,6 +188,7 @@ impl TireModel {
     /// [`TireSigns`]). Braking and cornering then share one friction circle: when
     /// `|(Fx, Fy)| > mu_max Fz` both are scaled down to it, keeping their direction, and the
     /// aligning moment with them.
+    #[inline]
     pub fn forces(
         &self,
         fz_lbf: f64,
@@ -195,16 +198,17 @@ impl TireModel {
         brake_mu: f64,
         mu_max: f64,
     ) -> TireForce {
-        let slip = v_fps.atan2(u_fps.abs().max(V_REG_FPS));
+        let slip = fastmath::atan2(v_fps, u_fps.abs().max(V_REG_FPS));
         let alpha = slip.clamp(-self.alpha_max_rad, self.alpha_max_rad);
-        let fx = -(self.mu + brake_mu) * fz_lbf * (u_fps / V_REG_FPS).tanh();
+        let fx = -(self.mu + brake_mu) * fz_lbf * fastmath::tanh(u_fps / V_REG_FPS);
         let fy = -fz_lbf * self.y_alpha_per_rad * alpha
             + self.signs.camber() * fz_lbf * self.y_gamma_per_rad * gamma_rad;
         let mz = self.signs.aligning() * self.n_alpha_ft_per_rad * fz_lbf * alpha;
+        // Inside the circle (the common case) no square root is taken.
         let limit = mu_max * fz_lbf;
-        let demand = fx.hypot(fy);
-        let k = if demand > limit && demand > 0.0 {
-            limit / demand
+        let demand2 = fx * fx + fy * fy;
+        let k = if demand2 > limit * limit && demand2 > 0.0 {
+            limit / demand2.sqrt()
         } else {
             1.0
         };
