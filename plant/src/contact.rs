@@ -10,7 +10,7 @@
 
 use glam::{DMat3, DVec3};
 
-use crate::aircraft::{Caster, Gear, Mount};
+use crate::aircraft::{Caster, Gear, MAX_GEAR, Mount};
 use crate::controls::{Controls, steered_wheel_rad};
 use crate::dynamics::{State, WheelOutput, wrap_pi};
 use crate::fastmath;
@@ -45,10 +45,27 @@ pub(crate) struct ContactInputs<'a> {
     pub(crate) mt: DMat3,
     /// Bank seen by the tires' camber thrust, rad (0 when no tire has camber thrust).
     pub(crate) bank_rad: f64,
-    /// The applied controls: tiller, rudder pedals, brakes and the tail-wheel lock.
-    pub(crate) controls: &'a Controls,
+    /// What the applied controls ask of each unit, by slot.
+    pub(crate) cmd: &'a [WheelCommand; MAX_GEAR],
     /// The runway surface's friction coefficient: no tire or skid force exceeds `mu_max Fz`.
     pub(crate) mu_max: f64,
+}
+
+/// What the applied controls ask of one gear unit (tiller and pedals, brakes, tail-wheel
+/// lock), worked out once per [`crate::dynamics::Plant::set_controls`] rather than in each of
+/// the step's four derivative evaluations.
+#[derive(Debug, Clone, Copy, Default)]
+pub(crate) struct WheelCommand {
+    /// Held straight by the tail-wheel lock ([`Mount::locked_by`]).
+    locked: bool,
+    /// Castering and turning freely on its pivot ([`Mount::free_caster`]).
+    free_caster: bool,
+    /// Steering angle of a non-castering unit, rad (0 when it does not steer).
+    steer_rad: f64,
+    /// `sin` and `cos` of `steer_rad`.
+    steer_sin_cos: (f64, f64),
+    /// Extra friction ratio from the brakes: the unit's side's brake times `brake_mu_max`.
+    brake_mu: f64,
 }
 
 /// A castering wheel's integrated angle and rate.
@@ -140,24 +157,44 @@ impl GearData {
         }
     }
 
-    /// The unit's contribution at `inp`; `unit` is its slot in the state's caster arrays.
+    /// What the controls `c` ask of this unit.
+    pub(crate) fn command(&self, c: &Controls) -> WheelCommand {
+        let steer_rad = match self.mount {
+            Mount::Steerable {
+                max_rad,
+                rad_per_rudder_rad,
+            } => steered_wheel_rad(c, rad_per_rudder_rad, max_rad),
+            _ => 0.0,
+        };
+        WheelCommand {
+            locked: self.mount.locked_by(c),
+            free_caster: self.mount.free_caster(c),
+            steer_rad,
+            steer_sin_cos: steer_rad.sin_cos(),
+            brake_mu: c.brake_at(self.pos.y) * self.brake_mu_max,
+        }
+    }
+
+    /// The unit's contribution at `inp`; `unit` is its slot in the state's caster arrays
+    /// and in `inp.cmd`.
     #[inline]
     pub(crate) fn contact(&self, inp: &ContactInputs, unit: usize) -> Contact {
+        let cmd = &inp.cmd[unit];
         let pen = self.penetration(inp);
         let castering = matches!(self.mount, Mount::Castering(_));
         if pen <= 0.0 && !castering {
             // Nothing else to evaluate: only a castering wheel moves while off the ground.
-            return Contact::airborne(self.commanded_steer(inp), None);
+            return Contact::airborne(cmd.steer_rad, None);
         }
         let vp_body = inp.x.vel_fps + inp.x.omega_rps.cross(self.pos);
-        let (steer, caster_d) = self.steer(inp, unit, vp_body);
+        let (steer, caster_d) = self.steer(inp, cmd, unit, vp_body);
         if pen <= 0.0 {
             return Contact::airborne(steer, caster_d);
         }
         let vp = inp.m * vp_body;
         let fz = self.strut_load(pen, vp.z);
-        let ground = self.ground_force(inp, steer, fz, vp);
-        let load = self.airframe_load(inp, pen, fz, &ground);
+        let ground = self.ground_force(inp, cmd, steer, fz, vp);
+        let load = self.airframe_load(inp, cmd, pen, fz, &ground);
         Contact {
             load: Some(load),
             caster: caster_d,
@@ -183,13 +220,14 @@ impl GearData {
     fn steer(
         &self,
         inp: &ContactInputs,
+        cmd: &WheelCommand,
         unit: usize,
         vp_body: DVec3,
     ) -> (f64, Option<CasterDerivative>) {
         match self.mount {
             // Locked straight: a fixed wheel, its caster state held (at zero, see
             // `Plant::set_controls`).
-            m if m.locked_by(inp.controls) => (0.0, Some(CasterDerivative::HELD)),
+            _ if cmd.locked => (0.0, Some(CasterDerivative::HELD)),
             Mount::Castering(cs) => {
                 let x = CasterState {
                     angle_rad: inp.x.caster_rad[unit],
@@ -197,20 +235,7 @@ impl GearData {
                 };
                 (x.angle_rad, Some(caster_derivative(&cs, x, vp_body)))
             }
-            _ => (self.commanded_steer(inp), None),
-        }
-    }
-
-    /// Steering angle of a non-castering unit: tiller plus pedal interconnect within the
-    /// limit if it steers, else straight.
-    #[inline]
-    fn commanded_steer(&self, inp: &ContactInputs) -> f64 {
-        match self.mount {
-            Mount::Steerable {
-                max_rad,
-                rad_per_rudder_rad,
-            } => steered_wheel_rad(inp.controls, rad_per_rudder_rad, max_rad),
-            _ => 0.0,
+            _ => (cmd.steer_rad, None),
         }
     }
 
@@ -223,13 +248,31 @@ impl GearData {
     /// The ground's horizontal force: the tire model for a rolling wheel, Coulomb friction
     /// for a skid or a wheel whose heading is (nearly) vertical.
     #[inline]
-    fn ground_force(&self, inp: &ContactInputs, steer: f64, fz: f64, vp: DVec3) -> GroundForce {
-        let heading = wheel_heading(&inp.m, steer);
+    fn ground_force(
+        &self,
+        inp: &ContactInputs,
+        cmd: &WheelCommand,
+        steer: f64,
+        fz: f64,
+        vp: DVec3,
+    ) -> GroundForce {
+        // The wheel's rolling direction in the runway frame; the body X axis when unsteered.
+        let heading = if steer == 0.0 {
+            inp.m.x_axis
+        } else {
+            // A caster's angle is state; a steered wheel's is the command's.
+            let (sn, cs) = if matches!(self.mount, Mount::Castering(_)) {
+                steer.sin_cos()
+            } else {
+                cmd.steer_sin_cos
+            };
+            inp.m * DVec3::new(cs, sn, 0.0)
+        };
         let fwd_len = heading.truncate().length();
         if matches!(self.mount, Mount::Skid) || fwd_len < 1e-6 {
             self.sliding_force(inp, fz, vp)
         } else {
-            self.rolling_force(inp, fz, vp, heading, fwd_len)
+            self.rolling_force(inp, cmd, fz, vp, heading, fwd_len)
         }
     }
 
@@ -256,6 +299,7 @@ impl GearData {
     fn rolling_force(
         &self,
         inp: &ContactInputs,
+        cmd: &WheelCommand,
         fz: f64,
         vp: DVec3,
         heading: DVec3,
@@ -269,7 +313,7 @@ impl GearData {
             vp.dot(fwd),
             vp.dot(right),
             inp.bank_rad,
-            inp.controls.brake_at(self.pos.y) * self.brake_mu_max,
+            cmd.brake_mu,
             inp.mu_max,
         );
         GroundForce {
@@ -283,12 +327,19 @@ impl GearData {
     /// steered, or a castering wheel held locked) in yaw: a free castering wheel turns on a
     /// pivot, which passes no moment about its axis, only the force.
     #[inline]
-    fn airframe_load(&self, inp: &ContactInputs, pen: f64, fz: f64, g: &GroundForce) -> Load {
+    fn airframe_load(
+        &self,
+        inp: &ContactInputs,
+        cmd: &WheelCommand,
+        pen: f64,
+        fz: f64,
+        g: &GroundForce,
+    ) -> Load {
         let force = inp.mt * (g.runway_lbf + DVec3::new(0.0, 0.0, -fz));
         // Runway-frame vertical expressed in body axes.
         let down = inp.mt.z_axis;
         let point = self.pos - pen * down;
-        let aligning = if self.mount.free_caster(inp.controls) {
+        let aligning = if cmd.free_caster {
             0.0
         } else {
             g.tire.mz_ft_lbf
@@ -297,17 +348,6 @@ impl GearData {
             force_lbf: force,
             moment_ft_lbf: point.cross(force) + aligning * down,
         }
-    }
-}
-
-/// The wheel's rolling direction in the runway frame; the body X axis when unsteered.
-#[inline]
-fn wheel_heading(m: &DMat3, steer: f64) -> DVec3 {
-    if steer == 0.0 {
-        m.x_axis
-    } else {
-        let (sn, cs) = steer.sin_cos();
-        *m * DVec3::new(cs, sn, 0.0)
     }
 }
 

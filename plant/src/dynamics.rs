@@ -8,7 +8,7 @@ use glam::{DMat3, DQuat, DVec3, EulerRot};
 
 use crate::aero;
 use crate::aircraft::{Aircraft, MAX_GEAR, Mount};
-use crate::contact::{ContactInputs, GearData};
+use crate::contact::{ContactInputs, GearData, WheelCommand};
 use crate::controls::{ClampedFields, Controls, steered_wheel_rad};
 use crate::fastmath;
 use crate::surface::Runway;
@@ -128,6 +128,8 @@ pub struct Plant {
     heading_wrapped: f64,
     camber: bool,
     controls: Controls,
+    /// What `controls` ask of each gear unit, by slot (kept with `controls`).
+    wheel_cmd: [WheelCommand; MAX_GEAR],
     wind_fps: DVec3,
     runway: Runway,
 }
@@ -196,6 +198,7 @@ impl Plant {
             heading_wrapped: wrap_pi(ic.heading_rad),
             camber: ac.gear.iter().any(|g| g.y_gamma_per_rad != 0.0),
             controls: Controls::default(),
+            wheel_cmd: [WheelCommand::default(); MAX_GEAR],
             wind_fps: DVec3::ZERO,
             runway: *runway,
         };
@@ -210,6 +213,7 @@ impl Plant {
                 plant.state.caster_rad[i] = vp.y.atan2(vp.x).clamp(-c.stop_rad, c.stop_rad);
             }
         }
+        plant.wheel_cmd = plant.wheel_commands();
         plant.settle()?;
         if ic.settle_pitch {
             plant.settle_pitch(ic, v_runway)?;
@@ -333,6 +337,7 @@ impl Plant {
     pub fn set_controls(&mut self, c: Controls) -> ClampedFields {
         let (applied, clamped) = self.ac.limits.clamp(&c);
         self.controls = applied;
+        self.wheel_cmd = self.wheel_commands();
         for (i, g) in self.ac.gear.iter().enumerate() {
             if g.mount.locked_by(&applied) {
                 self.state.caster_rad[i] = 0.0;
@@ -340,6 +345,17 @@ impl Plant {
             }
         }
         clamped
+    }
+
+    /// What the applied controls ask of each gear unit.
+    fn wheel_commands(&self) -> [WheelCommand; MAX_GEAR] {
+        let mut cmd = [WheelCommand::default(); MAX_GEAR];
+        for (slot, g) in cmd.iter_mut().zip(&self.gear[..self.n_gear]) {
+            if let Some(g) = g {
+                *slot = g.command(&self.controls);
+            }
+        }
+        cmd
     }
 
     /// Angle of the (first) steerable wheel to the body under the applied controls, rad,
@@ -461,7 +477,7 @@ impl Plant {
             m,
             mt,
             bank_rad: self.camber_bank_rad(x),
-            controls: c,
+            cmd: &self.wheel_cmd,
             mu_max: self.runway.mu_max,
         };
         let mut d = State {
