@@ -255,7 +255,7 @@ fn draw_locus_panel<DB: DrawingBackend>(
         draw_branches(&mut chart, s, color)?;
         label_points(&mut chart, s, color, plane, &mut label_slot)?;
     }
-    draw_legend(&mut chart)
+    draw_legend(&mut chart, SeriesLabelPosition::LowerLeft, 15)
 }
 
 /// Writes "unstable" and "stable" in the top corners of their halves.
@@ -292,9 +292,8 @@ fn draw_branches<DB: DrawingBackend>(
             .collect();
         let line = chart.draw_series(LineSeries::new(pts.clone(), color.stroke_width(2)))?;
         if branch == 0 {
-            line.label(s.name.clone()).legend(move |(x, y)| {
-                PathElement::new([(x, y), (x + 20, y)], color.stroke_width(3))
-            });
+            line.label(s.name.clone())
+                .legend(legend_line(color.stroke_width(3)));
         }
         chart.draw_series(pts.iter().map(|&p| Circle::new(p, 2, color.filled())))?;
     }
@@ -341,15 +340,24 @@ fn label_points<DB: DrawingBackend>(
     Ok(())
 }
 
-/// Draws the series legend in the lower left.
-fn draw_legend<'a, DB: DrawingBackend + 'a>(chart: &mut Chart<'a, DB>) -> Drawn<DB::ErrorType> {
+/// Draws the series legend at `position`, its text `font_px` high.
+fn draw_legend<'a, DB: DrawingBackend + 'a>(
+    chart: &mut Chart<'a, DB>,
+    position: SeriesLabelPosition,
+    font_px: u32,
+) -> Drawn<DB::ErrorType> {
     chart
         .configure_series_labels()
-        .label_font(("sans-serif", 15))
+        .label_font(("sans-serif", font_px))
         .background_style(WHITE.mix(0.85))
         .border_style(BLACK)
-        .position(SeriesLabelPosition::LowerLeft)
+        .position(position)
         .draw()
+}
+
+/// The legend mark of a line series: a 20-pixel stroke in `style`.
+fn legend_line(style: ShapeStyle) -> impl Fn((i32, i32)) -> PathElement<(i32, i32)> {
+    move |(x, y)| PathElement::new([(x, y), (x + 20, y)], style)
 }
 
 /// Draws each root's real part against the swept parameter, unstable half shaded.
@@ -499,16 +507,10 @@ fn draw_history_panel<DB: DrawingBackend>(
         chart
             .draw_series(LineSeries::new(line.iter().copied(), color.stroke_width(2)))?
             .label(name.clone())
-            .legend(move |(x, y)| PathElement::new([(x, y), (x + 20, y)], color.stroke_width(3)));
+            .legend(legend_line(color.stroke_width(3)));
     }
     if panel.lines.len() > 1 || !panel.lines.iter().all(|(n, _)| n.is_empty()) {
-        chart
-            .configure_series_labels()
-            .label_font(("sans-serif", 13))
-            .background_style(WHITE.mix(0.85))
-            .border_style(BLACK)
-            .position(SeriesLabelPosition::UpperLeft)
-            .draw()?;
+        draw_legend(&mut chart, SeriesLabelPosition::UpperLeft, 13)?;
     }
     Ok(())
 }
@@ -629,7 +631,7 @@ fn render_envelope<DB: DrawingBackend>(
                 BLACK.stroke_width(2),
             ))?
             .label("limit: last value that stays")
-            .legend(|(x, y)| PathElement::new([(x, y), (x + 20, y)], BLACK.stroke_width(2)));
+            .legend(legend_line(BLACK.stroke_width(2)));
         chart.draw_series(fig.limit.iter().map(|&p| Circle::new(p, 3, BLACK.filled())))?;
     }
     for (k, (name, x)) in fig.vlines.iter().enumerate() {
@@ -637,21 +639,15 @@ fn render_envelope<DB: DrawingBackend>(
         chart
             .draw_series(LineSeries::new([(*x, y0), (*x, y1)], col.stroke_width(3)))?
             .label(name.clone())
-            .legend(move |(x, y)| PathElement::new([(x, y), (x + 20, y)], col.stroke_width(3)));
+            .legend(legend_line(col.stroke_width(3)));
     }
     for (name, y) in &fig.hlines {
         chart
             .draw_series(LineSeries::new([(x0, *y), (x1, *y)], BLUE.stroke_width(3)))?
             .label(name.clone())
-            .legend(|(x, y)| PathElement::new([(x, y), (x + 20, y)], BLUE.stroke_width(3)));
+            .legend(legend_line(BLUE.stroke_width(3)));
     }
-    chart
-        .configure_series_labels()
-        .label_font(("sans-serif", 13))
-        .background_style(WHITE.mix(0.85))
-        .border_style(BLACK)
-        .position(SeriesLabelPosition::UpperRight)
-        .draw()?;
+    draw_legend(&mut chart, SeriesLabelPosition::UpperRight, 13)?;
     Ok(())
 }
 
@@ -698,26 +694,20 @@ fn render_metric<DB: DrawingBackend>(
             RED.stroke_width(2),
         ))?
         .label(fig.y_label.clone())
-        .legend(|(x, y)| PathElement::new([(x, y), (x + 20, y)], RED.stroke_width(2)));
+        .legend(legend_line(RED.stroke_width(2)));
     chart.draw_series(fig.points.iter().map(|&p| Circle::new(p, 3, RED.filled())))?;
     if let Some((name, l)) = &fig.limit {
         chart
             .draw_series(LineSeries::new([(x0, *l), (x1, *l)], BLACK.stroke_width(2)))?
             .label(name.clone())
-            .legend(|(x, y)| PathElement::new([(x, y), (x + 20, y)], BLACK.stroke_width(2)));
+            .legend(legend_line(BLACK.stroke_width(2)));
     }
     for (name, x) in &fig.vlines {
         chart
             .draw_series(LineSeries::new([(*x, lo), (*x, hi)], BLUE.stroke_width(3)))?
             .label(name.clone())
-            .legend(|(x, y)| PathElement::new([(x, y), (x + 20, y)], BLUE.stroke_width(3)));
+            .legend(legend_line(BLUE.stroke_width(3)));
     }
-    chart
-        .configure_series_labels()
-        .label_font(("sans-serif", 13))
-        .background_style(WHITE.mix(0.85))
-        .border_style(BLACK)
-        .position(SeriesLabelPosition::UpperLeft)
-        .draw()?;
+    draw_legend(&mut chart, SeriesLabelPosition::UpperLeft, 13)?;
     Ok(())
 }
