@@ -57,11 +57,11 @@ pub(crate) struct ContactInputs<'a> {
 #[derive(Debug, Clone, Copy, Default)]
 pub(crate) struct WheelCommand {
     /// Held straight by the tail-wheel lock ([`Mount::locked_by`]).
-    locked: bool,
+    pub(crate) locked: bool,
     /// Castering and turning freely on its pivot ([`Mount::free_caster`]).
     free_caster: bool,
     /// Steering angle of a non-castering unit, rad (0 when it does not steer).
-    steer_rad: f64,
+    pub(crate) steer_rad: f64,
     /// `sin` and `cos` of `steer_rad`.
     steer_sin_cos: (f64, f64),
     /// Extra friction ratio from the brakes: the unit's side's brake times `brake_mu_max`.

@@ -9,7 +9,7 @@ use glam::{DMat3, DQuat, DVec3, EulerRot};
 use crate::aero;
 use crate::aircraft::{Aircraft, MAX_GEAR, Mount};
 use crate::contact::{ContactInputs, GearData, WheelCommand};
-use crate::controls::{ClampedFields, Controls, steered_wheel_rad};
+use crate::controls::{ClampedFields, Controls};
 use crate::fastmath;
 use crate::surface::Runway;
 use crate::tire::V_REG_FPS;
@@ -338,8 +338,8 @@ impl Plant {
         let (applied, clamped) = self.ac.limits.clamp(&c);
         self.controls = applied;
         self.wheel_cmd = self.wheel_commands();
-        for (i, g) in self.ac.gear.iter().enumerate() {
-            if g.mount.locked_by(&applied) {
+        for i in 0..self.n_gear {
+            if self.wheel_cmd[i].locked {
                 self.state.caster_rad[i] = 0.0;
                 self.state.caster_rate_rps[i] = 0.0;
             }
@@ -364,27 +364,14 @@ impl Plant {
         self.ac
             .gear
             .iter()
-            .find_map(|g| match g.mount {
-                Mount::Steerable {
-                    max_rad,
-                    rad_per_rudder_rad,
-                } => Some(steered_wheel_rad(
-                    &self.controls,
-                    rad_per_rudder_rad,
-                    max_rad,
-                )),
-                _ => None,
-            })
-            .unwrap_or(0.0)
+            .position(|g| matches!(g.mount, Mount::Steerable { .. }))
+            .map_or(0.0, |i| self.wheel_cmd[i].steer_rad)
     }
 
     /// Whether the applied controls hold a lockable castering wheel locked straight (false
     /// when the aircraft has none, whatever the command).
     pub fn tail_wheel_locked(&self) -> bool {
-        self.ac
-            .gear
-            .iter()
-            .any(|g| g.mount.locked_by(&self.controls))
+        self.wheel_cmd[..self.n_gear].iter().any(|w| w.locked)
     }
 
     /// The controls being applied.
