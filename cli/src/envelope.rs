@@ -482,8 +482,7 @@ impl Grid {
 /// Runs one scenario with overrides in process and takes its outcome.
 pub fn run_one(scenario: &Path, overrides: &[String]) -> Result<Outcome> {
     let (sc, pilot) = inproc::load(scenario, overrides)?;
-    let r = inproc::run(&sc, &pilot).with_context(|| format!("running {overrides:?}"))?;
-    let s = &r.summary;
+    let s = &inproc::run_summary(&sc, &pilot).with_context(|| format!("running {overrides:?}"))?;
     Ok(Outcome {
         left_runway: s.left_runway,
         left_runway_time_s: s.left_runway_time_s,

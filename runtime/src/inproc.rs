@@ -8,11 +8,11 @@ use pilot_model::{PilotConfig, PilotContext};
 
 use crate::error::RuntimeError;
 use crate::faults::{DEFAULT_STALE_TICKS, Fallback, FaultLog, FaultPolicy};
-use crate::record::MemoryRecorder;
+use crate::record::{DiscardRecorder, MemoryRecorder};
 use crate::scenario::Scenario;
 use crate::sim::{Sim, Summary};
 use crate::tasks::{GustTask, PilotTask};
-use crate::tick::{self, Inbox, Pace, Peers};
+use crate::tick::{self, Inbox, Pace, Peers, Record};
 use crate::tick_stats::TickStats;
 
 /// Pilot and gust answering in this process, at once.
@@ -46,6 +46,12 @@ impl Peers for InProcessPeers {
             inbox.push_wind(w, 0);
         }
         Ok(())
+    }
+
+    /// The linked pilot and gust read neither the wheels' forces nor their angles
+    /// ([`PilotTask::answer`], [`GustTask::answer`]).
+    fn reads_wheels(&self) -> bool {
+        false
     }
 }
 
@@ -95,6 +101,19 @@ pub fn run_with_context(
     })
 }
 
+/// Runs a scenario to its end in this process for its summary alone: no row is kept or
+/// formatted (a sweep's case), so that the wheels are worked out only on the ticks a row
+/// would have been due. The summary equals [`run`]'s.
+pub fn run_summary(sc: &Scenario, pilot_cfg: &PilotConfig) -> Result<Summary, RuntimeError> {
+    let peers = InProcessPeers::new(
+        PilotTask::new(sc, pilot_cfg.clone(), std::process::id()),
+        GustTask::new(sc),
+    );
+    let mut sim = Sim::new(sc).map_err(|e| RuntimeError::plant_setup(sc, e))?;
+    run_peers_into(&mut sim, peers, &mut DiscardRecorder)?;
+    Ok(sim.summary())
+}
+
 /// Everything an in-process run leaves: the plant at its end, the recording, the fault policy
 /// and the counters.
 #[derive(Debug)]
@@ -111,23 +130,54 @@ pub struct InProcessRun {
 
 /// Runs a scenario to its end in this process against any peers (the default fault policy,
 /// every due row kept in memory).
-pub fn run_with_peers<P: Peers>(sc: &Scenario, mut peers: P) -> Result<InProcessRun, RuntimeError> {
+pub fn run_with_peers<P: Peers>(sc: &Scenario, peers: P) -> Result<InProcessRun, RuntimeError> {
     let mut sim = Sim::new(sc).map_err(|e| RuntimeError::plant_setup(sc, e))?;
     let mut recorder = MemoryRecorder::new(sim.plant.gear_count());
-    let mut policy = FaultPolicy::new(DEFAULT_STALE_TICKS, Fallback::NeutralBrake);
-    let mut stats = TickStats::counting();
-    tick::run(
-        &mut sim,
-        &mut peers,
-        &mut recorder,
-        &mut policy,
-        &mut stats,
-        &mut Pace::Free,
-    )?;
+    let (policy, stats) = run_peers_into(&mut sim, peers, &mut recorder)?;
     Ok(InProcessRun {
         sim,
         recorder,
         policy,
         stats,
     })
+}
+
+/// The tick loop, unpaced, under the default fault policy, rows to `recorder`.
+fn run_peers_into<P: Peers, R: Record>(
+    sim: &mut Sim,
+    mut peers: P,
+    recorder: &mut R,
+) -> Result<(FaultPolicy, TickStats), RuntimeError> {
+    let mut policy = FaultPolicy::new(DEFAULT_STALE_TICKS, Fallback::NeutralBrake);
+    let mut stats = TickStats::counting();
+    tick::run(
+        sim,
+        &mut peers,
+        recorder,
+        &mut policy,
+        &mut stats,
+        &mut Pace::Free,
+    )?;
+    Ok((policy, stats))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A summary-only run skips the rows and most ticks' wheels, and must end where a full
+    /// run ends: every summary field, for a run with wind, braking and a swerve.
+    #[test]
+    fn a_summary_only_run_ends_as_the_full_run_does() {
+        let path = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+            .join("../configs/scenarios/sgs_1_34_bank_into_swerve.toml");
+        let (sc, pilot) = load(&path, &["duration_s=12".into()]).unwrap();
+        let full = run(&sc, &pilot).unwrap();
+        assert!(
+            full.summary.peak_lateral_offset_ft.abs() > 1.0,
+            "{:?}",
+            full.summary
+        );
+        assert_eq!(run_summary(&sc, &pilot).unwrap(), full.summary);
+    }
 }

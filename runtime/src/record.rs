@@ -238,6 +238,17 @@ impl Record for MemoryRecorder {
     }
 }
 
+/// Takes every row and keeps none: a run wanted for its summary alone
+/// ([`crate::inproc::run_summary`]).
+#[derive(Debug, Clone, Copy, Default)]
+pub struct DiscardRecorder;
+
+impl Record for DiscardRecorder {
+    fn record(&mut self, _state: &PlantState) -> bool {
+        true
+    }
+}
+
 /// Rows the writer thread's queue holds.
 pub const RECORDER_QUEUE: usize = 1 << 16;
 

@@ -8,7 +8,7 @@ use bridge::messages::{
 };
 use glam::DVec3;
 use plant::controls::{ClampedFields, ControlLimits, Controls};
-use plant::dynamics::{Plant, PlantError};
+use plant::dynamics::{Plant, PlantError, WheelOutput};
 use serde::Serialize;
 use thiserror::Error;
 
@@ -249,13 +249,24 @@ impl Sim {
     /// on it (those applied for the step that led here). One derivative evaluation (the wheel
     /// forces); the tick loop builds it once per tick.
     pub fn state_message(&self) -> PlantState {
+        self.state_message_with(true)
+    }
+
+    /// [`Sim::state_message`], with the wheels worked out only when `wheels` is true (they
+    /// cost a derivative evaluation, a quarter of a step); without them every entry of
+    /// `wheels` is zero, and `wheel_count` still counts the units.
+    pub fn state_message_with(&self, wheels: bool) -> PlantState {
         let p = &self.plant;
         let s = &p.state;
         let (bank, pitch) = p.bank_pitch_rad();
         let c = p.controls();
         let w = p.wind();
         let vg = p.ground_velocity_fps();
-        let outs = p.wheel_outputs();
+        let outs = if wheels {
+            p.wheel_outputs()
+        } else {
+            [WheelOutput::default(); plant::aircraft::MAX_GEAR]
+        };
         let mut wheels = [WheelState::default(); MAX_WHEELS];
         for (dst, o) in wheels.iter_mut().zip(outs.iter()).take(p.gear_count()) {
             *dst = WheelState {
@@ -502,6 +513,33 @@ mod tests {
             .join(scenario);
         let set: Vec<String> = overrides.iter().map(|s| s.to_string()).collect();
         Sim::new(&Scenario::load(&path, &set).unwrap()).unwrap()
+    }
+
+    #[test]
+    fn a_state_without_its_wheels_differs_from_the_full_one_in_the_wheels_alone() {
+        let mut sim = sim_of("weick_tricycle.toml", &[]);
+        sim.apply_controls(
+            Controls {
+                rudder_rad: 0.2,
+                brake_left: 0.5,
+                ..Controls::default()
+            },
+            0,
+        );
+        for _ in 0..500 {
+            sim.advance();
+        }
+        let full = sim.state_message();
+        let bare = sim.state_message_with(false);
+        assert!(full.active_wheels().iter().all(|w| w.fz_lbf > 0.0));
+        assert!(bare.wheels.iter().all(|w| *w == WheelState::default()));
+        assert_eq!(
+            PlantState {
+                wheels: full.wheels,
+                ..bare
+            },
+            full
+        );
     }
 
     #[test]

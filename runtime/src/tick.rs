@@ -1,8 +1,9 @@
 //! The one tick loop, shared by `rollout simulate` (in-process peers), lockstep and real time
 //! (iceoryx2 peers). Per tick `k`:
 //!
-//! 1. **publish**: build the state of tick `k` once ([`Sim::state_message`]) and hand it to the
-//!    peers ([`Peers::publish`]);
+//! 1. **publish**: build the state of tick `k` once ([`Sim::state_message_with`]; the wheels
+//!    only when a row is due or the peers read them, [`Peers::reads_wheels`]) and hand it to
+//!    the peers ([`Peers::publish`]);
 //! 2. **receive**: collect the pilot's and the gust's answers ([`Peers::receive`]; in lockstep
 //!    and in process those that echo `k`, in real time whatever has arrived, never waiting),
 //!    check them and apply the newest fresh ones under the [`FaultPolicy`];
@@ -79,6 +80,12 @@ pub trait Peers {
     fn pilot_alive(&self) -> Option<bool> {
         None
     }
+    /// Whether the peers read the wheels in the state they are handed (a transport cannot
+    /// know what the processes behind it read, so yes by default). Where they do not, a tick
+    /// with no row due skips working the wheels out.
+    fn reads_wheels(&self) -> bool {
+        true
+    }
 }
 
 /// Where recorded states go.
@@ -134,7 +141,8 @@ pub fn run<P: Peers, R: Record>(
         stats.maybe_report_window(pace.missed_and_overruns())?;
         stats.maybe_show_status(sim, pace.missed_and_overruns().0, policy.in_fallback);
         let mut phases = PhaseClock::start(stats.measures_phases());
-        let mut state = sim.state_message();
+        let record_due = sim.record_due();
+        let mut state = sim.state_message_with(record_due || peers.reads_wheels());
         peers.publish(&mut state)?;
         stats.note_published(k, state.publish_ns);
         phases.lap(stats, Phase::Publish);
@@ -142,7 +150,7 @@ pub fn run<P: Peers, R: Record>(
         peers.receive(k, &mut inbox)?;
         apply_inputs(sim, &inbox, peers.pilot_alive(), policy, stats);
         phases.lap(stats, Phase::Receive);
-        if sim.record_due() {
+        if record_due {
             stats.note_row(recorder.record(&state));
         }
         phases.lap(stats, Phase::Record);
