@@ -170,7 +170,12 @@ impl GearData {
             locked: self.mount.locked_by(c),
             free_caster: self.mount.free_caster(c),
             steer_rad,
-            steer_sin_cos: steer_rad.sin_cos(),
+            // sin(+/-0) is +/-0 and cos 1, exactly: no libm call for a unit that does not steer.
+            steer_sin_cos: if steer_rad == 0.0 {
+                (steer_rad, 1.0)
+            } else {
+                steer_rad.sin_cos()
+            },
             brake_mu: c.brake_at(self.pos.y) * self.brake_mu_max,
         }
     }

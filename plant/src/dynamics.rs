@@ -532,10 +532,30 @@ impl Plant {
         self.heading_unwrapped
     }
 
-    /// (bank, pitch) in rad.
+    /// (bank, pitch) in rad: the roll and pitch of the ZYX Euler angles, bit for bit what
+    /// `DQuat::to_euler(EulerRot::ZYX)` gives, without working out the heading's `atan2`.
     pub fn bank_pitch_rad(&self) -> (f64, f64) {
-        let (_, pitch, bank) = self.state.att.to_euler(EulerRot::ZYX);
-        (bank, pitch)
+        let (m, bank, cos_pitch) = self.bank_parts();
+        (bank, (-m.x_axis.z).atan2(cos_pitch))
+    }
+
+    /// Bank, rad: [`Plant::bank_pitch_rad`]'s first half, one `atan2` less.
+    pub fn bank_rad(&self) -> f64 {
+        self.bank_parts().1
+    }
+
+    /// The rotation matrix, the bank and the cosine of the pitch, as glam's matrix-to-Euler
+    /// conversion (`glam::euler`, order Z, odd parity, static frame) works them out: the bank
+    /// is 0 at gimbal lock.
+    fn bank_parts(&self) -> (DMat3, f64, f64) {
+        let m = DMat3::from_quat(self.state.att);
+        let cos_pitch = (m.z_axis.z * m.z_axis.z + m.y_axis.z * m.y_axis.z).sqrt();
+        let bank = if cos_pitch > 16.0 * f64::EPSILON {
+            m.y_axis.z.atan2(m.z_axis.z)
+        } else {
+            0.0
+        };
+        (m, bank, cos_pitch)
     }
 
     /// Velocity of the c.g. over the runway, ft/s.
@@ -557,5 +577,71 @@ impl Plant {
             return 0.0;
         }
         wrap_pi(v.y.atan2(v.x) - self.heading_unwrapped)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::surface::{Runway, Surface};
+
+    /// `bank_pitch_rad` and `bank_rad` skip the heading of glam's Euler conversion; they must
+    /// give its bank and pitch bit for bit, over the sphere of attitudes and at gimbal lock.
+    #[test]
+    fn bank_and_pitch_are_bit_for_bit_those_of_the_full_euler_conversion() {
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("../configs/aircraft/sgs_1_34.toml");
+        let ac = Aircraft::load(&path).unwrap();
+        let ic = Initial {
+            speed_fps: 70.0,
+            track_rad: 0.0,
+            heading_rad: 0.0,
+            y_ft: 0.0,
+            bank_rad: 0.0,
+            pitch_rad: 0.0,
+            settle_pitch: false,
+        };
+        let mut plant = Plant::new(&ac, &ic, &Runway::of(Surface::Dry)).unwrap();
+        let half_pi = std::f64::consts::FRAC_PI_2;
+        let mut attitudes = Vec::new();
+        // A grid over heading, pitch (through +/-90 deg) and bank, plus raw unnormalized-then-
+        // normalized quaternions from a fixed sequence.
+        for i in 0..24 {
+            for j in -12..=12 {
+                for k in 0..24 {
+                    let (h, p, b) = (
+                        i as f64 * 0.27,
+                        j as f64 * half_pi / 12.0,
+                        k as f64 * 0.27 - 3.2,
+                    );
+                    attitudes.push(DQuat::from_euler(EulerRot::ZYX, h, p, b));
+                }
+            }
+        }
+        let mut s = 0x9e37_79b9_7f4a_7c15_u64;
+        for _ in 0..20_000 {
+            let mut next = || {
+                s ^= s << 13;
+                s ^= s >> 7;
+                s ^= s << 17;
+                (s >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
+            };
+            let q = DQuat::from_xyzw(next(), next(), next(), next());
+            attitudes.push(q.normalize());
+        }
+        let mut gimbal = 0;
+        for q in attitudes {
+            plant.state.att = q;
+            let (_, pitch, bank) = q.to_euler(EulerRot::ZYX);
+            let (b, p) = plant.bank_pitch_rad();
+            assert_eq!(
+                (b.to_bits(), p.to_bits()),
+                (bank.to_bits(), pitch.to_bits()),
+                "{q:?}"
+            );
+            assert_eq!(plant.bank_rad().to_bits(), bank.to_bits(), "{q:?}");
+            gimbal += usize::from(pitch.abs() > half_pi - 1e-9);
+        }
+        assert!(gimbal > 0, "no attitude reached gimbal lock");
     }
 }

@@ -340,7 +340,7 @@ impl Sim {
         let t = self.plant.time_s;
         let y = self.plant.state.pos_ft.y;
         let psi = self.plant.heading_rad().to_degrees();
-        let (bank, _) = self.plant.bank_pitch_rad();
+        let bank = self.plant.bank_rad();
         let sm = &mut self.summary;
         if psi.abs() > sm.peak_heading_deg.abs() {
             sm.peak_heading_deg = psi;
