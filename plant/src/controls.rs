@@ -130,43 +130,33 @@ impl ControlLimits {
     /// lock passes unchanged. NaN stays NaN: refuse non-finite controls before (see
     /// [`Controls::first_non_finite`]).
     pub fn clamp(&self, c: &Controls) -> (Controls, ClampedFields) {
+        let mut clamped = ClampedFields::default();
+        // Straight-line, field by field (called twice a tick): `v` moved into `[lo, hi]`,
+        // its flag set when it had to move.
+        let mut fit = |v: f64, lo: f64, hi: f64, flag: ClampedFields| {
+            let out = v.clamp(lo, hi);
+            if out != v {
+                clamped.0 |= flag.0;
+            }
+            out
+        };
         let sym = |m: f64| (-m.abs(), m.abs());
-        let bounds = [
+        let (r, a, e, n) = (
             sym(self.rudder_max_rad),
             sym(self.aileron_max_rad),
             sym(self.elevator_max_rad),
             sym(self.nose_steer_max_rad),
-            (0.0, 1.0),
-            (0.0, 1.0),
-        ];
-        let mut out = [0.0; 6];
-        let mut clamped = ClampedFields::default();
-        for (k, ((_, v), (lo, hi))) in c.fields().into_iter().zip(bounds).enumerate() {
-            out[k] = v.clamp(lo, hi);
-            if out[k] != v {
-                clamped.0 |= ClampedFields::ORDER[k].0;
-            }
-        }
-        let [
-            rudder_rad,
-            aileron_rad,
-            elevator_rad,
-            nose_steer_rad,
-            brake_left,
-            brake_right,
-        ] = out;
-        (
-            Controls {
-                rudder_rad,
-                aileron_rad,
-                elevator_rad,
-                nose_steer_rad,
-                brake_left,
-                brake_right,
-                tail_wheel_locked: c.tail_wheel_locked,
-            },
-            clamped,
-        )
+        );
+        let applied = Controls {
+            rudder_rad: fit(c.rudder_rad, r.0, r.1, ClampedFields::RUDDER),
+            aileron_rad: fit(c.aileron_rad, a.0, a.1, ClampedFields::AILERON),
+            elevator_rad: fit(c.elevator_rad, e.0, e.1, ClampedFields::ELEVATOR),
+            nose_steer_rad: fit(c.nose_steer_rad, n.0, n.1, ClampedFields::NOSE_STEER),
+            brake_left: fit(c.brake_left, 0.0, 1.0, ClampedFields::BRAKE_LEFT),
+            brake_right: fit(c.brake_right, 0.0, 1.0, ClampedFields::BRAKE_RIGHT),
+            tail_wheel_locked: c.tail_wheel_locked,
+        };
+        (applied, clamped)
     }
 
     /// Whether a rudder deflection is at its stop (within [`RUDDER_SATURATION_FRACTION`]).

@@ -337,8 +337,10 @@ impl Plant {
     pub fn set_controls(&mut self, c: Controls) -> ClampedFields {
         let (applied, clamped) = self.ac.limits.clamp(&c);
         self.controls = applied;
-        self.wheel_cmd = self.wheel_commands();
         for i in 0..self.n_gear {
+            if let Some(g) = &self.gear[i] {
+                self.wheel_cmd[i] = g.command(&self.controls);
+            }
             if self.wheel_cmd[i].locked {
                 self.state.caster_rad[i] = 0.0;
                 self.state.caster_rate_rps[i] = 0.0;
