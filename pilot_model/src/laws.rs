@@ -54,6 +54,8 @@ pub struct Observation {
     pub q_rps: f64,
     /// Airspeed, ft/s.
     pub airspeed_fps: f64,
+    /// The plant tick of the state: the pilot's clock (see [`Pilot::command`]).
+    pub tick: u64,
 }
 
 /// A pilot: configuration, context and the little state the laws keep.
@@ -65,7 +67,10 @@ pub struct Pilot {
     dt_s: f64,
     swerve_active: bool,
     human: Operator,
+    /// Ticks the laws have run since the first answer.
     tick: u64,
+    /// The state last answered.
+    last: Option<Observation>,
     swerve_triggered_tick: Option<u64>,
 }
 
@@ -80,6 +85,7 @@ impl Pilot {
             dt_s,
             swerve_active: false,
             tick: 0,
+            last: None,
             swerve_triggered_tick: None,
         }
     }
@@ -89,8 +95,24 @@ impl Pilot {
         self.swerve_active
     }
 
-    /// The controls answering one observation.
+    /// The controls answering one observation. The laws and the operator around them run once
+    /// per plant tick: when states were skipped since the last answer (a real-time pilot
+    /// answers the newest state it has), they first run through the skipped ticks on the last
+    /// state answered, held, so that the delay, the lags, the integral and the reaction time
+    /// keep plant time rather than counting answers. Answering every state, each answer is one
+    /// tick, as before.
     pub fn command(&mut self, s: &Observation) -> Controls {
+        if let Some(held) = self.last {
+            for tick in held.tick.saturating_add(1)..s.tick {
+                self.tick_once(&Observation { tick, ..held });
+            }
+        }
+        self.last = Some(*s);
+        self.tick_once(s)
+    }
+
+    /// One tick of the laws and the operator on observation `s`.
+    fn tick_once(&mut self, s: &Observation) -> Controls {
         let c = &self.cfg;
         let l = &self.ctx.limits;
         let u = s.airspeed_fps.max(1.0);
@@ -350,6 +372,94 @@ mod tests {
                 "{t}: {r} vs {want}"
             );
         }
+    }
+
+    /// The observation of tick `k` of a heading step at tick `at` (pitch and bank moving too,
+    /// so that every loop and the pitch integral are at work).
+    fn stepped(k: u64, at: u64, size_rad: f64) -> Observation {
+        let h = if k >= at { size_rad } else { 0.0 };
+        Observation {
+            tick: k,
+            heading_rad: h,
+            y_ft: 3.0 * h,
+            bank_rad: 0.02 * h,
+            pitch_rad: 0.01 + 0.05 * h,
+            airspeed_fps: 50.0,
+            ..Observation::default()
+        }
+    }
+
+    #[test]
+    fn a_pilot_that_skips_states_keeps_its_delay_in_plant_ticks() {
+        // A 0.25 s delay at 1 ms ticks, no lag: the rudder moves exactly 250 ticks after the
+        // heading step. Answering every seventh state it must move at the first answer from
+        // then on, not 250 answers (1,750 ticks) later.
+        let (at, every) = (1001, 7);
+        let mut one = pilot(false);
+        one.cfg.human.delay_s = 0.25;
+        let mut skip = Pilot::new(one.cfg.clone(), one.ctx, 0.001);
+        one = Pilot::new(one.cfg.clone(), one.ctx, 0.001);
+        let moved = |p: &mut Pilot, every: usize| {
+            (0..5000)
+                .step_by(every)
+                .find(|&k| p.command(&stepped(k, at, 0.1)).rudder_rad != 0.0)
+                .unwrap()
+        };
+        assert_eq!(moved(&mut one, 1), at + 250);
+        let first_answer_after = (at + 250).div_ceil(every) * every;
+        assert_eq!(moved(&mut skip, every as usize), first_answer_after);
+    }
+
+    #[test]
+    fn skipped_states_are_ticks_of_the_last_state_held() {
+        // Every stage of the operator, the pitch integral and the swerve reaction: a pilot
+        // answering every fifth state gives, at each answer, bit for bit what a pilot answering
+        // every state gives when the states in between repeat the last one it saw.
+        let mut cfg = pilot(false).cfg;
+        cfg.rudder.k_offset_rad_per_ft = 0.05;
+        cfg.aileron.kp_rad_per_rad = 1.0;
+        cfg.aileron.kd_rad_per_rps = 0.1;
+        cfg.elevator.kp_rad_per_rad = 1.0;
+        cfg.elevator.kd_rad_per_rps = 0.1;
+        cfg.elevator.ki_rad_per_rad_s = 0.5;
+        cfg.swerve = SwerveLogic {
+            enabled: true,
+            bank_limit_deg: 10.0,
+            heading_trigger_deg: 2.0,
+            k_bank_rad_per_rad: 1.0,
+        };
+        let h = &mut cfg.human;
+        h.delay_s = 0.12;
+        h.neuromuscular_lag_s = 0.1;
+        h.rudder_lead_s = 0.3;
+        h.rudder_lag_s = 0.05;
+        h.aileron_lead_s = 0.2;
+        h.elevator_rate_limit_deg_per_s = 20.0;
+        h.rudder_rate_limit_deg_per_s = 40.0;
+        h.remnant_fraction = 0.1;
+        h.remnant_bandwidth_rad_per_s = 3.0;
+        h.remnant_window_s = 1.0;
+        h.remnant_seed = 7;
+        h.swerve_reaction_s = 0.2;
+        let ctx = pilot(false).ctx;
+        let (mut every, mut skip) = (
+            Pilot::new(cfg.clone(), ctx, 0.001),
+            Pilot::new(cfg, ctx, 0.001),
+        );
+        let mut last = stepped(0, 400, 0.5);
+        let mut compared = 0;
+        for k in 0..3000u64 {
+            if k % 5 == 0 {
+                last = stepped(k, 400, 0.5);
+            }
+            let c = every.command(&Observation { tick: k, ..last });
+            if k % 5 == 0 {
+                assert_eq!(skip.command(&last), c, "tick {k}");
+                compared += 1;
+            }
+        }
+        assert!(every.swerve_active(), "the swerve was reached");
+        assert_eq!(compared, 600);
     }
 
     #[test]

@@ -20,6 +20,7 @@ pub fn observation(s: &PlantState) -> Observation {
         pitch_rad: s.pitch_rad,
         q_rps: s.q_rps,
         airspeed_fps: s.airspeed_fps,
+        tick: s.tick,
     }
 }
 
