@@ -138,6 +138,7 @@ class CenterlinePilot:
         self.diff_k, self.diff_max = f("differential_brake.k_per_rad"), f("differential_brake.max")
         self.pitch_integral_rad_s = 0.0
         self.swerve_active = False
+        self.last: PlantState | None = None
 
     def brakes(self, rudder_demand_rad: float) -> tuple[float, float]:
         """``(left, right)``: the symmetric brake, plus past the rudder stop (centerline loop,
@@ -151,7 +152,16 @@ class CenterlinePilot:
         return self.brake, self.brake + extra
 
     def __call__(self, s: PlantState) -> Controls:
-        """The controls answering one state."""
+        """The controls answering one state. As ``Pilot::command``, the law runs once per
+        plant tick: through the ticks skipped since the last answer on that state, held."""
+        if self.last is not None:
+            for _ in range(self.last.tick + 1, s.tick):
+                self.tick_once(self.last)
+        self.last = type(s).from_buffer_copy(s)
+        return self.tick_once(s)
+
+    def tick_once(self, s: PlantState) -> Controls:
+        """One tick of the law on state ``s``."""
         lim = self.ctx.limits
         u = max(s.airspeed_fps, 1.0)
         ratio = self.reference_speed_fps / u
