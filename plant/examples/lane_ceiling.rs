@@ -17,9 +17,8 @@ use glam::DVec3;
 use plant::aero::{ALPHA_LIMIT_RAD, MIN_AIRSPEED_FPS, loads};
 use plant::aircraft::{Aero, Aircraft};
 use plant::controls::Controls;
-use plant::fastmath;
+use plant::fastmath::{self, ATAN_POLY, OCTANT, TAN_PI_8};
 use plant::units::RHO_SL_SLUG_PER_FT3;
-use std::f64::consts::{FRAC_PI_2, FRAC_PI_4, PI};
 use std::path::Path;
 use std::time::Instant;
 
@@ -86,29 +85,6 @@ impl M4 {
     }
 }
 
-/// `fastmath::atan2`'s polynomial coefficients and fold, the same numbers.
-const TAN_PI_8: f64 = 0.414_213_562_373_095_03;
-const OCTANT: [(f64, f64); 5] = [
-    (0.0, 0.0),
-    (FRAC_PI_4, 3.061_616_997_868_383e-17),
-    (FRAC_PI_2, 6.123_233_995_736_766e-17),
-    (3.0 * FRAC_PI_4, 9.184_850_993_605_148e-17),
-    (PI, 1.224_646_799_147_353_2e-16),
-];
-const C: [f64; 11] = [
-    -0.333_333_333_333_333_3,
-    0.199_999_999_999_955_2,
-    -0.142_857_142_846_665_42,
-    0.111_111_110_152_563_61,
-    -0.090_909_045_781_239_03,
-    0.076_921_831_908_260_87,
-    -0.066_645_114_473_819_48,
-    0.058_581_489_128_022_1,
-    -0.050_854_497_379_402_6,
-    0.039_231_658_295_587_19,
-    -0.019_176_887_119_062_26,
-];
-
 /// `fastmath::atan2` in four lanes (special operands handed to the scalar one).
 #[inline(always)]
 fn atan2_4(y: F4, x: F4) -> F4 {
@@ -122,7 +98,7 @@ fn atan2_4(y: F4, x: F4) -> F4 {
     let (z2, tz) = (z * z, t * z);
     let z4 = z2 * z2;
     let z8 = z4 * z4;
-    let c = |k: usize| F4::splat(C[k]);
+    let c = |k: usize| F4::splat(ATAN_POLY[k]);
     let r0 = (c(0) + c(1) * z) + (c(2) + c(3) * z) * z2;
     let r1 = (c(4) + c(5) * z) + (c(6) + c(7) * z) * z2;
     let r2 = (c(8) + c(9) * z) + c(10) * z2;

@@ -9,10 +9,10 @@
 use std::f64::consts::{FRAC_PI_2, FRAC_PI_4, PI};
 
 /// `tan(pi/8)`: above it the reduced argument is folded by `atan(t) = pi/4 + atan((t-1)/(t+1))`.
-const TAN_PI_8: f64 = 0.414_213_562_373_095_03;
+pub const TAN_PI_8: f64 = 0.414_213_562_373_095_03;
 
 /// `j pi/4` for `j = 0..=4`, split into the nearest f64 and the rest (`hi + lo` to 2^-106).
-const OCTANT: [(f64, f64); 5] = [
+pub const OCTANT: [(f64, f64); 5] = [
     (0.0, 0.0),
     (FRAC_PI_4, 3.061_616_997_868_383e-17),
     (FRAC_PI_2, 6.123_233_995_736_766e-17),
@@ -22,8 +22,9 @@ const OCTANT: [(f64, f64); 5] = [
 
 /// `atan(t) = t + t z P(z)`, `z = t^2`, `|t| <= tan(pi/8)`: the Chebyshev fit of degree 10 of
 /// `(atan(sqrt z)/sqrt z - 1)/z` on `[0, tan^2(pi/8)]` (mpmath `chebyfit`, 50 digits;
-/// relative error of `atan` 5.7e-18 before rounding to f64), `C[k]` the coefficient of `z^k`.
-const C: [f64; 11] = [
+/// relative error of `atan` 5.7e-18 before rounding to f64), `ATAN_POLY[k]` the coefficient of
+/// `z^k`.
+pub const ATAN_POLY: [f64; 11] = [
     -0.333_333_333_333_333_3,
     0.199_999_999_999_955_2,
     -0.142_857_142_846_665_42,
@@ -69,14 +70,14 @@ pub fn atan2(y: f64, x: f64) -> f64 {
     let (z2, tz) = (z * z, t * z);
     let z4 = z2 * z2;
     let z8 = z4 * z4;
-    let q0 = C[0] + C[1] * z;
-    let q1 = C[2] + C[3] * z;
-    let q2 = C[4] + C[5] * z;
-    let q3 = C[6] + C[7] * z;
-    let q4 = C[8] + C[9] * z;
+    let q0 = ATAN_POLY[0] + ATAN_POLY[1] * z;
+    let q1 = ATAN_POLY[2] + ATAN_POLY[3] * z;
+    let q2 = ATAN_POLY[4] + ATAN_POLY[5] * z;
+    let q3 = ATAN_POLY[6] + ATAN_POLY[7] * z;
+    let q4 = ATAN_POLY[8] + ATAN_POLY[9] * z;
     let r0 = q0 + q1 * z2;
     let r1 = q2 + q3 * z2;
-    let r2 = q4 + C[10] * z2;
+    let r2 = q4 + ATAN_POLY[10] * z2;
     let p = (r0 + r1 * z4) + r2 * z8;
     let a = t + tz * p;
     let (k_hi, k_lo) = OCTANT[j];
