@@ -58,6 +58,10 @@ pub struct Observation {
     pub tick: u64,
 }
 
+/// The most skipped ticks [`Pilot::command`] runs the laws through before an answer: 100 s at
+/// 1 kHz, a few milliseconds of work (the laws take about 30 ns a tick in `rollout envelope`).
+pub const MAX_CATCH_UP_TICKS: u64 = 100_000;
+
 /// A pilot: configuration, context and the little state the laws keep.
 #[derive(Debug, Clone)]
 pub struct Pilot {
@@ -99,11 +103,16 @@ impl Pilot {
     /// per plant tick: when states were skipped since the last answer (a real-time pilot
     /// answers the newest state it has), they first run through the skipped ticks on the last
     /// state answered, held, so that the delay, the lags, the integral and the reaction time
-    /// keep plant time rather than counting answers. Answering every state, each answer is one
+    /// keep plant time rather than counting answers (at most [`MAX_CATCH_UP_TICKS`] of them, so
+    /// that a corrupt tick cannot stall the pilot). Answering every state, each answer is one
     /// tick, as before.
     pub fn command(&mut self, s: &Observation) -> Controls {
         if let Some(held) = self.last {
-            for tick in held.tick.saturating_add(1)..s.tick {
+            let from = s
+                .tick
+                .saturating_sub(MAX_CATCH_UP_TICKS)
+                .max(held.tick.saturating_add(1));
+            for tick in from..s.tick {
                 self.tick_once(&Observation { tick, ..held });
             }
         }
