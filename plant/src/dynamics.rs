@@ -213,7 +213,7 @@ impl Plant {
                 plant.state.caster_rad[i] = vp.y.atan2(vp.x).clamp(-c.stop_rad, c.stop_rad);
             }
         }
-        plant.wheel_cmd = plant.wheel_commands();
+        plant.update_wheel_commands();
         plant.settle()?;
         if ic.settle_pitch {
             plant.settle_pitch(ic, v_runway)?;
@@ -337,10 +337,8 @@ impl Plant {
     pub fn set_controls(&mut self, c: Controls) -> ClampedFields {
         let (applied, clamped) = self.ac.limits.clamp(&c);
         self.controls = applied;
+        self.update_wheel_commands();
         for i in 0..self.n_gear {
-            if let Some(g) = &self.gear[i] {
-                self.wheel_cmd[i] = g.command(&self.controls);
-            }
             if self.wheel_cmd[i].locked {
                 self.state.caster_rad[i] = 0.0;
                 self.state.caster_rate_rps[i] = 0.0;
@@ -349,15 +347,14 @@ impl Plant {
         clamped
     }
 
-    /// What the applied controls ask of each gear unit.
-    fn wheel_commands(&self) -> [WheelCommand; MAX_GEAR] {
-        let mut cmd = [WheelCommand::default(); MAX_GEAR];
-        for (slot, g) in cmd.iter_mut().zip(&self.gear[..self.n_gear]) {
+    /// Works out what the applied controls ask of each gear unit, in place (`set_controls`
+    /// runs twice a tick).
+    fn update_wheel_commands(&mut self) {
+        for (slot, g) in self.wheel_cmd.iter_mut().zip(&self.gear[..self.n_gear]) {
             if let Some(g) = g {
                 *slot = g.command(&self.controls);
             }
         }
-        cmd
     }
 
     /// Angle of the (first) steerable wheel to the body under the applied controls, rad,

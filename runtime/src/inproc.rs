@@ -24,6 +24,13 @@ pub struct InProcessPeers {
 }
 
 impl InProcessPeers {
+    /// The scenario's own pilot (file `pilot_cfg`, told `ctx` about the aircraft) and gust,
+    /// signed with this process's id.
+    pub fn of(sc: &Scenario, pilot_cfg: &PilotConfig, ctx: PilotContext) -> Self {
+        let pilot = PilotTask::with_context(sc, pilot_cfg.clone(), ctx, std::process::id());
+        Self::new(pilot, GustTask::new(sc))
+    }
+
     /// The peers of a scenario.
     pub fn new(pilot: PilotTask, gust: GustTask) -> Self {
         InProcessPeers {
@@ -87,12 +94,7 @@ pub fn run_with_context(
     pilot_cfg: &PilotConfig,
     ctx: PilotContext,
 ) -> Result<BatchResult, RuntimeError> {
-    let pid = std::process::id();
-    let peers = InProcessPeers::new(
-        PilotTask::with_context(sc, pilot_cfg.clone(), ctx, pid),
-        GustTask::new(sc),
-    );
-    let r = run_with_peers(sc, peers)?;
+    let r = run_with_peers(sc, InProcessPeers::of(sc, pilot_cfg, ctx))?;
     Ok(BatchResult {
         csv: r.recorder.csv,
         summary: r.sim.summary(),
@@ -105,12 +107,8 @@ pub fn run_with_context(
 /// formatted (a sweep's case), so that the wheels are worked out only on the ticks a row
 /// would have been due. The summary equals [`run`]'s.
 pub fn run_summary(sc: &Scenario, pilot_cfg: &PilotConfig) -> Result<Summary, RuntimeError> {
-    let peers = InProcessPeers::new(
-        PilotTask::new(sc, pilot_cfg.clone(), std::process::id()),
-        GustTask::new(sc),
-    );
-    let mut sim = Sim::new(sc).map_err(|e| RuntimeError::plant_setup(sc, e))?;
-    run_peers_into(&mut sim, peers, &mut DiscardRecorder)?;
+    let peers = InProcessPeers::of(sc, pilot_cfg, PilotContext::of(&sc.aircraft));
+    let (sim, ..) = run_into(sc, peers, &mut DiscardRecorder)?;
     Ok(sim.summary())
 }
 
@@ -131,9 +129,8 @@ pub struct InProcessRun {
 /// Runs a scenario to its end in this process against any peers (the default fault policy,
 /// every due row kept in memory).
 pub fn run_with_peers<P: Peers>(sc: &Scenario, peers: P) -> Result<InProcessRun, RuntimeError> {
-    let mut sim = Sim::new(sc).map_err(|e| RuntimeError::plant_setup(sc, e))?;
-    let mut recorder = MemoryRecorder::new(sim.plant.gear_count());
-    let (policy, stats) = run_peers_into(&mut sim, peers, &mut recorder)?;
+    let mut recorder = MemoryRecorder::new(sc.aircraft.gear.len());
+    let (sim, policy, stats) = run_into(sc, peers, &mut recorder)?;
     Ok(InProcessRun {
         sim,
         recorder,
@@ -142,23 +139,25 @@ pub fn run_with_peers<P: Peers>(sc: &Scenario, peers: P) -> Result<InProcessRun,
     })
 }
 
-/// The tick loop, unpaced, under the default fault policy, rows to `recorder`.
-fn run_peers_into<P: Peers, R: Record>(
-    sim: &mut Sim,
+/// The scenario's plant run to its end by the tick loop, unpaced, under the default fault
+/// policy, rows to `recorder`.
+fn run_into<P: Peers, R: Record>(
+    sc: &Scenario,
     mut peers: P,
     recorder: &mut R,
-) -> Result<(FaultPolicy, TickStats), RuntimeError> {
+) -> Result<(Sim, FaultPolicy, TickStats), RuntimeError> {
+    let mut sim = Sim::new(sc).map_err(|e| RuntimeError::plant_setup(sc, e))?;
     let mut policy = FaultPolicy::new(DEFAULT_STALE_TICKS, Fallback::NeutralBrake);
     let mut stats = TickStats::counting();
     tick::run(
-        sim,
+        &mut sim,
         &mut peers,
         recorder,
         &mut policy,
         &mut stats,
         &mut Pace::Free,
     )?;
-    Ok((policy, stats))
+    Ok((sim, policy, stats))
 }
 
 #[cfg(test)]
