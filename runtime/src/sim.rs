@@ -8,7 +8,7 @@ use bridge::messages::{
 };
 use glam::DVec3;
 use plant::controls::{ClampedFields, ControlLimits, Controls};
-use plant::dynamics::{Plant, PlantError, WheelOutput};
+use plant::dynamics::{Plant, PlantError};
 use serde::Serialize;
 use thiserror::Error;
 
@@ -252,30 +252,28 @@ impl Sim {
         self.state_message_with(true)
     }
 
-    /// [`Sim::state_message`], with the wheels worked out only when `wheels` is true (they
+    /// [`Sim::state_message`], with the wheels worked out only when `with_wheels` (they
     /// cost a derivative evaluation, a quarter of a step); without them every entry of
     /// `wheels` is zero, and `wheel_count` still counts the units.
-    pub fn state_message_with(&self, wheels: bool) -> PlantState {
+    pub fn state_message_with(&self, with_wheels: bool) -> PlantState {
         let p = &self.plant;
         let s = &p.state;
         let (bank, pitch) = p.bank_pitch_rad();
         let c = p.controls();
         let w = p.wind();
         let vg = p.ground_velocity_fps();
-        let outs = if wheels {
-            p.wheel_outputs()
-        } else {
-            [WheelOutput::default(); plant::aircraft::MAX_GEAR]
-        };
         let mut wheels = [WheelState::default(); MAX_WHEELS];
-        for (dst, o) in wheels.iter_mut().zip(outs.iter()).take(p.gear_count()) {
-            *dst = WheelState {
-                fz_lbf: o.fz_lbf,
-                fy_lbf: o.fy_lbf,
-                fx_lbf: o.fx_lbf,
-                slip_rad: o.slip_rad,
-                steer_rad: o.steer_rad,
-            };
+        if with_wheels {
+            let outs = p.wheel_outputs();
+            for (dst, o) in wheels.iter_mut().zip(outs.iter()).take(p.gear_count()) {
+                *dst = WheelState {
+                    fz_lbf: o.fz_lbf,
+                    fy_lbf: o.fy_lbf,
+                    fx_lbf: o.fx_lbf,
+                    slip_rad: o.slip_rad,
+                    steer_rad: o.steer_rad,
+                };
+            }
         }
         let mut flags = 0;
         if s.pos_ft.y.abs() > self.half_width_ft {
