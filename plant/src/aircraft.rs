@@ -91,6 +91,9 @@ pub struct GearFile {
     pub lockable: Option<bool>,
     /// Extra friction ratio at full brake (braked fixed or steerable wheels only).
     pub brake_mu_max: Option<f64>,
+    /// Whether the brake has anti-skid (required with `brake_mu_max`, not allowed without):
+    /// without it a brake asking more than the runway gives locks the wheel.
+    pub anti_skid: Option<bool>,
 }
 
 /// The wing and the aerodynamic derivatives (Table 1 and the 6-DOF extras), per rad;
@@ -230,6 +233,7 @@ pub static GEAR_SCHEMA: Schema = Schema {
         opt("steer_deg_per_rudder_deg", num(0.0, 10.0, "deg per deg")),
         opt("lockable", Kind::Bool),
         opt("brake_mu_max", num(0.0, 2.0, "")),
+        opt("anti_skid", Kind::Bool),
     ],
 };
 
@@ -385,6 +389,8 @@ pub struct Gear {
     pub strut_damping_lbf_s_per_ft: f64,
     /// Extra friction ratio at full brake (0 for an unbraked wheel).
     pub brake_mu_max: f64,
+    /// Whether the brake has anti-skid (false for an unbraked wheel).
+    pub anti_skid: bool,
 }
 
 /// A checked aircraft (radians inside).
@@ -520,6 +526,24 @@ fn check_gear(path: &Path, i: usize, g: &GearFile) -> Result<Gear, ConfigError> 
     if matches!(g.kind, GearKind::Castering | GearKind::Skid) {
         forbid("brake_mu_max", g.brake_mu_max.is_some())?;
     }
+    let anti_skid = match (g.brake_mu_max, g.anti_skid) {
+        (Some(_), Some(a)) => a,
+        (Some(_), None) => {
+            return Err(ConfigError::key(
+                path,
+                key("anti_skid"),
+                "missing; required with brake_mu_max, must be true or false (whether the brake has anti-skid)",
+            ));
+        }
+        (None, Some(_)) => {
+            return Err(ConfigError::key(
+                path,
+                key("anti_skid"),
+                "not allowed without brake_mu_max (an unbraked unit)",
+            ));
+        }
+        (None, None) => false,
+    };
     if g.kind != GearKind::Castering {
         forbid("lockable", g.lockable.is_some())?;
     }
@@ -578,6 +602,7 @@ fn check_gear(path: &Path, i: usize, g: &GearFile) -> Result<Gear, ConfigError> 
         strut_stiffness_lbf_per_ft: g.strut_stiffness_lbf_per_ft,
         strut_damping_lbf_s_per_ft: g.strut_damping_lbf_s_per_ft,
         brake_mu_max: g.brake_mu_max.unwrap_or(0.0),
+        anti_skid,
     })
 }
 

@@ -8,13 +8,14 @@
 //! The per-wheel functions are `#[inline]`: this module is its own codegen unit, and
 //! without it the calls cost 5-10 % of a plant step against the former inline loop.
 
-use glam::{DMat3, DVec3};
+use glam::{DMat3, DVec2, DVec3};
 
 use crate::aircraft::{Caster, Gear, MAX_GEAR, Mount};
 use crate::controls::{Controls, steered_wheel_rad};
 use crate::dynamics::{State, WheelOutput, wrap_pi};
 use crate::fastmath;
 use crate::tire::{TireForce, TireModel, TireSigns, V_REG_FPS};
+use crate::units::G_FPS2;
 
 /// One gear unit's fixed data, in body axes.
 #[derive(Debug, Clone, Copy)]
@@ -47,8 +48,11 @@ pub(crate) struct ContactInputs<'a> {
     pub(crate) bank_rad: f64,
     /// What the applied controls ask of each unit, by slot.
     pub(crate) cmd: &'a [WheelCommand; MAX_GEAR],
-    /// The runway surface's friction coefficient: no tire or skid force exceeds `mu_max Fz`.
+    /// The runway surface's peak (static) friction coefficient: no tire or skid force
+    /// exceeds `mu_max Fz`.
     pub(crate) mu_max: f64,
+    /// The surface's sliding friction coefficient: a locked wheel or a sliding skid.
+    pub(crate) mu_slide: f64,
 }
 
 /// What the applied controls ask of one gear unit (tiller and pedals, brakes, tail-wheel
@@ -58,8 +62,6 @@ pub(crate) struct ContactInputs<'a> {
 pub(crate) struct WheelCommand {
     /// Held straight by the tail-wheel lock ([`Mount::locked_by`]).
     pub(crate) locked: bool,
-    /// Castering and turning freely on its pivot ([`Mount::free_caster`]).
-    free_caster: bool,
     /// Steering angle of a non-castering unit, rad (0 when it does not steer).
     pub(crate) steer_rad: f64,
     /// `sin` and `cos` of `steer_rad`.
@@ -84,6 +86,9 @@ pub(crate) struct CasterDerivative {
     pub(crate) angle_rps: f64,
     /// Derivative of the rate, rad/s^2.
     pub(crate) rate_rps2: f64,
+    /// Whether the wheel is held against a stop (or locked): it then acts as a wheel fixed
+    /// at that angle, and its aligning moment reaches the airframe through the stop.
+    pinned: bool,
 }
 
 impl CasterDerivative {
@@ -91,6 +96,7 @@ impl CasterDerivative {
     const HELD: Self = CasterDerivative {
         angle_rps: 0.0,
         rate_rps2: 0.0,
+        pinned: true,
     };
 }
 
@@ -110,17 +116,21 @@ pub(crate) struct Contact {
     pub(crate) load: Option<Load>,
     /// The caster's derivative; castering wheels only.
     pub(crate) caster: Option<CasterDerivative>,
+    /// Derivative of the contact's static-friction deflection ([`State::stick_ft`]), ft/s.
+    pub(crate) stick_fps: DVec2,
     /// What the wheel is doing, for reports.
     pub(crate) wheel: WheelOutput,
 }
 
 impl Contact {
     /// A unit off the ground: no load, only its steering angle to report.
+    /// Its static-friction deflection relaxes (the tire unloads).
     #[inline]
-    fn airborne(steer_rad: f64, caster: Option<CasterDerivative>) -> Self {
+    fn airborne(steer_rad: f64, caster: Option<CasterDerivative>, stick_ft: DVec2) -> Self {
         Contact {
             load: None,
             caster,
+            stick_fps: -STICK_RELAX_PER_S * stick_ft,
             wheel: WheelOutput {
                 steer_rad,
                 ..WheelOutput::default()
@@ -135,6 +145,39 @@ struct GroundForce {
     runway_lbf: DVec3,
     /// The same in the wheel's axes, with slip and aligning moment.
     tire: TireForce,
+    /// Derivative of the static-friction deflection, ft/s.
+    stick_fps: DVec2,
+}
+
+/// Deflection of a contact's static friction at breakaway, ft: the tread moves this far
+/// under a push of the whole friction limit before it slides (about 9 mm, the order of an
+/// aircraft tire's lateral deflection before its footprint slips).
+pub const STICK_BREAKAWAY_FT: f64 = 0.03;
+
+/// Contact-patch speed below which static friction alone acts, ft/s.
+pub const STICK_FULL_FPS: f64 = 0.5;
+
+/// Contact-patch speed from which the tire law alone acts, ft/s: between
+/// [`STICK_FULL_FPS`] and this the two blend smoothly; above it nothing of static friction
+/// is left.
+pub const STICK_OFF_FPS: f64 = 1.5;
+
+/// Rate at which a contact's static-friction deflection relaxes off the ground or above
+/// [`STICK_OFF_FPS`], 1/s.
+pub const STICK_RELAX_PER_S: f64 = 50.0;
+
+/// Weight of static friction at contact-patch speed `s_fps`: 1 below [`STICK_FULL_FPS`], 0
+/// from [`STICK_OFF_FPS`], a smoothstep between.
+#[inline]
+pub fn stick_weight(s_fps: f64) -> f64 {
+    if s_fps <= STICK_FULL_FPS {
+        1.0
+    } else if s_fps >= STICK_OFF_FPS {
+        0.0
+    } else {
+        let t = (STICK_OFF_FPS - s_fps) / (STICK_OFF_FPS - STICK_FULL_FPS);
+        t * t * (3.0 - 2.0 * t)
+    }
 }
 
 impl GearData {
@@ -149,6 +192,7 @@ impl GearData {
                 n_alpha_ft_per_rad: g.n_alpha_ft_per_rad,
                 y_gamma_per_rad: g.y_gamma_per_rad,
                 signs,
+                anti_skid: g.anti_skid,
             },
             mount: g.mount,
             k: g.strut_stiffness_lbf_per_ft,
@@ -168,7 +212,6 @@ impl GearData {
         };
         WheelCommand {
             locked: self.mount.locked_by(c),
-            free_caster: self.mount.free_caster(c),
             steer_rad,
             // sin(+/-0) is +/-0 and cos 1, exactly: no libm call for a unit that does not steer.
             steer_sin_cos: if steer_rad == 0.0 {
@@ -180,29 +223,32 @@ impl GearData {
         }
     }
 
-    /// The unit's contribution at `inp`; `unit` is its slot in the state's caster arrays
-    /// and in `inp.cmd`.
+    /// The unit's contribution at `inp`; `unit` is its slot in the state's caster and
+    /// static-friction arrays and in `inp.cmd`.
     #[inline]
     pub(crate) fn contact(&self, inp: &ContactInputs, unit: usize) -> Contact {
         let cmd = &inp.cmd[unit];
+        let stick = inp.x.stick_ft[unit];
         let pen = self.penetration(inp);
         let castering = matches!(self.mount, Mount::Castering(_));
         if pen <= 0.0 && !castering {
             // Nothing else to evaluate: only a castering wheel moves while off the ground.
-            return Contact::airborne(cmd.steer_rad, None);
+            return Contact::airborne(cmd.steer_rad, None, stick);
         }
         let vp_body = inp.x.vel_fps + inp.x.omega_rps.cross(self.pos);
         let (steer, caster_d) = self.steer(inp, cmd, unit, vp_body);
         if pen <= 0.0 {
-            return Contact::airborne(steer, caster_d);
+            return Contact::airborne(steer, caster_d, stick);
         }
         let vp = inp.m * vp_body;
         let fz = self.strut_load(pen, vp.z);
-        let ground = self.ground_force(inp, cmd, steer, fz, vp);
-        let load = self.airframe_load(inp, cmd, pen, fz, &ground);
+        let ground = self.ground_force(inp, cmd, steer, fz, vp, stick);
+        let pinned = caster_d.is_none_or(|c| c.pinned);
+        let load = self.airframe_load(inp, pinned, pen, fz, &ground);
         Contact {
             load: Some(load),
             caster: caster_d,
+            stick_fps: ground.stick_fps,
             wheel: WheelOutput {
                 fz_lbf: fz,
                 fy_lbf: ground.tire.fy_lbf,
@@ -251,7 +297,8 @@ impl GearData {
     }
 
     /// The ground's horizontal force: the tire model for a rolling wheel, Coulomb friction
-    /// for a skid or a wheel whose heading is (nearly) vertical.
+    /// for a skid, each blended at low speed with the contact's static friction; plain
+    /// Coulomb friction for a wheel whose heading is (nearly) vertical.
     #[inline]
     fn ground_force(
         &self,
@@ -260,6 +307,7 @@ impl GearData {
         steer: f64,
         fz: f64,
         vp: DVec3,
+        stick: DVec2,
     ) -> GroundForce {
         // The wheel's rolling direction in the runway frame; the body X axis when unsteered.
         let heading = if steer == 0.0 {
@@ -274,68 +322,126 @@ impl GearData {
             inp.m * DVec3::new(cs, sn, 0.0)
         };
         let fwd_len = heading.truncate().length();
-        if matches!(self.mount, Mount::Skid) || fwd_len < 1e-6 {
-            self.sliding_force(inp, fz, vp)
+        if fwd_len < 1e-6 {
+            return self.coulomb_force(inp, fz, vp, stick);
+        }
+        let inv_len = 1.0 / fwd_len;
+        let fwd = DVec3::new(heading.x * inv_len, heading.y * inv_len, 0.0);
+        let right = DVec3::new(-fwd.y, fwd.x, 0.0);
+        let (u, v) = (vp.dot(fwd), vp.dot(right));
+        let rolling = !matches!(self.mount, Mount::Skid);
+        let mut tf = if rolling {
+            self.tire.forces(
+                fz,
+                u,
+                v,
+                inp.bank_rad,
+                cmd.brake_mu,
+                inp.mu_max,
+                inp.mu_slide,
+            )
         } else {
-            self.rolling_force(inp, cmd, fz, vp, heading, fwd_len)
+            let k = -self.tire.mu.min(inp.mu_slide) * fz / u.hypot(v).max(V_REG_FPS);
+            TireForce {
+                fx_lbf: k * u,
+                fy_lbf: k * v,
+                ..TireForce::default()
+            }
+        };
+        let w = stick_weight(u.hypot(v));
+        let stick_fps = if w > 0.0 {
+            let (f, dz) = self.static_friction(inp, cmd, rolling, fz, u, v, stick);
+            tf.fx_lbf = w * f.x + (1.0 - w) * tf.fx_lbf;
+            tf.fy_lbf = w * f.y + (1.0 - w) * tf.fy_lbf;
+            tf.mz_ft_lbf *= 1.0 - w;
+            dz
+        } else {
+            -STICK_RELAX_PER_S * stick
+        };
+        GroundForce {
+            runway_lbf: fwd * tf.fx_lbf + right * tf.fy_lbf,
+            tire: tf,
+            stick_fps,
         }
     }
 
-    /// Coulomb friction opposing the horizontal motion, regularized near standstill; the
-    /// sliding coefficient is capped by the surface's `mu_max`.
+    /// Static friction of the contact at rest and creeping, in the wheel's axes: an
+    /// elasto-plastic bristle per axis (Dupont, Hayward, Armstrong and Altpeter, IEEE TAC
+    /// 47(5), 2002: LuGre without its drift), `dz/dt = v - a(z, v) |v| z / z_b` with the plastic
+    /// share `a` ([`plastic_share`]), force `-Fz (k z + c dz/dt)` with `k = limit / z_b` per unit load
+    /// ([`STICK_BREAKAWAY_FT`]) and critical damping `c = 2 sqrt(k / g)`, so that a push below
+    /// the limit is held with no drift and a larger one slides at the limit. Along a rolling
+    /// wheel the limit is what the brake (and rolling friction) holds, at most the surface's
+    /// peak; across it the peak, with the tread relaxing as the wheel rolls over a length
+    /// `y_alpha z_b / limit` (so that a slowly rolling wheel corners as the tire law does).
+    /// A skid holds `min(mu, mu_max)` both ways. Returns the force (x along, y across the
+    /// wheel, lbf, within the friction circle) and `dz/dt`.
+    #[allow(clippy::too_many_arguments)]
     #[inline]
-    fn sliding_force(&self, inp: &ContactInputs, fz: f64, vp: DVec3) -> GroundForce {
+    fn static_friction(
+        &self,
+        inp: &ContactInputs,
+        cmd: &WheelCommand,
+        rolling: bool,
+        fz: f64,
+        u: f64,
+        v: f64,
+        z: DVec2,
+    ) -> (DVec2, DVec2) {
+        let (lim_x, lim_y) = if rolling {
+            ((self.tire.mu + cmd.brake_mu).min(inp.mu_max), inp.mu_max)
+        } else {
+            let mu = self.tire.mu.min(inp.mu_max);
+            (mu, mu)
+        };
+        let zb = STICK_BREAKAWAY_FT;
+        let mut dz = DVec2::new(
+            u - plastic_share(z.x, u) * u.abs() * z.x / zb,
+            v - plastic_share(z.y, v) * v.abs() * z.y / zb,
+        );
+        if rolling && self.tire.y_alpha_per_rad > 0.0 {
+            dz.y -= u.abs() * z.y * lim_y / (self.tire.y_alpha_per_rad * zb);
+        }
+        let (kx, ky) = (lim_x / zb, lim_y / zb);
+        let mut f = -fz
+            * DVec2::new(
+                kx * z.x + 2.0 * (kx / G_FPS2).sqrt() * dz.x,
+                ky * z.y + 2.0 * (ky / G_FPS2).sqrt() * dz.y,
+            );
+        let limit = inp.mu_max * fz;
+        let len2 = f.length_squared();
+        if len2 > limit * limit {
+            f *= limit / len2.sqrt();
+        }
+        (f, dz)
+    }
+
+    /// Coulomb friction opposing the horizontal motion, regularized near standstill, for a
+    /// contact with no usable heading; the coefficient is capped by the surface's sliding one.
+    #[inline]
+    fn coulomb_force(&self, inp: &ContactInputs, fz: f64, vp: DVec3, stick: DVec2) -> GroundForce {
         let vh = DVec3::new(vp.x, vp.y, 0.0);
         let len = vh.length();
-        let scale = self.tire.mu.min(inp.mu_max) * fz / len.max(V_REG_FPS);
+        let scale = self.tire.mu.min(inp.mu_slide) * fz / len.max(V_REG_FPS);
         GroundForce {
             runway_lbf: -scale * vh,
             tire: TireForce {
                 fx_lbf: scale * len,
-                fy_lbf: 0.0,
-                mz_ft_lbf: 0.0,
-                slip_rad: 0.0,
+                ..TireForce::default()
             },
-        }
-    }
-
-    /// Tire forces in the wheel's ground-plane axes, turned into the runway frame.
-    #[inline]
-    fn rolling_force(
-        &self,
-        inp: &ContactInputs,
-        cmd: &WheelCommand,
-        fz: f64,
-        vp: DVec3,
-        heading: DVec3,
-        fwd_len: f64,
-    ) -> GroundForce {
-        let inv_len = 1.0 / fwd_len;
-        let fwd = DVec3::new(heading.x * inv_len, heading.y * inv_len, 0.0);
-        let right = DVec3::new(-fwd.y, fwd.x, 0.0);
-        let tf = self.tire.forces(
-            fz,
-            vp.dot(fwd),
-            vp.dot(right),
-            inp.bank_rad,
-            cmd.brake_mu,
-            inp.mu_max,
-        );
-        GroundForce {
-            runway_lbf: fwd * tf.fx_lbf + right * tf.fy_lbf,
-            tire: tf,
+            stick_fps: -STICK_RELAX_PER_S * stick,
         }
     }
 
     /// The ground force and strut load in body axes, acting at the compressed contact point.
-    /// The tire's aligning moment reaches the airframe only through a wheel fixed (or
-    /// steered, or a castering wheel held locked) in yaw: a free castering wheel turns on a
-    /// pivot, which passes no moment about its axis, only the force.
+    /// The tire's aligning moment reaches the airframe through a wheel held in yaw: fixed,
+    /// steered, or a castering wheel locked or pinned against its stop (`pinned`); a free
+    /// castering wheel turns on a pivot, which passes no moment about its axis, only the force.
     #[inline]
     fn airframe_load(
         &self,
         inp: &ContactInputs,
-        cmd: &WheelCommand,
+        pinned: bool,
         pen: f64,
         fz: f64,
         g: &GroundForce,
@@ -344,15 +450,35 @@ impl GearData {
         // Runway-frame vertical expressed in body axes.
         let down = inp.mt.z_axis;
         let point = self.pos - pen * down;
-        let aligning = if cmd.free_caster {
-            0.0
-        } else {
-            g.tire.mz_ft_lbf
-        };
+        let aligning = if pinned { g.tire.mz_ft_lbf } else { 0.0 };
         Load {
             force_lbf: force,
             moment_ft_lbf: point.cross(force) + aligning * down,
         }
+    }
+}
+
+/// Deflection below which a contact's static friction is purely elastic, as a fraction of
+/// [`STICK_BREAKAWAY_FT`]: a push under this share of the limit is held with no drift, however
+/// it fluctuates.
+pub const STICK_ELASTIC_SHARE: f64 = 0.7;
+
+/// The plastic share of the bristle's motion at deflection `z_ft` moving at `v_fps`: 0
+/// while the deflection is within [`STICK_ELASTIC_SHARE`] of breakaway or relaxing (moving
+/// back toward zero), rising smoothly (half a cosine) to 1 at breakaway, and 1 beyond it.
+#[inline]
+fn plastic_share(z_ft: f64, v_fps: f64) -> f64 {
+    if z_ft * v_fps <= 0.0 {
+        return 0.0;
+    }
+    let r = z_ft.abs() / STICK_BREAKAWAY_FT;
+    if r <= STICK_ELASTIC_SHARE {
+        0.0
+    } else if r >= 1.0 {
+        1.0
+    } else {
+        let t = (r - STICK_ELASTIC_SHARE) / (1.0 - STICK_ELASTIC_SHARE);
+        0.5 - 0.5 * (std::f64::consts::PI * t).cos()
     }
 }
 
@@ -367,14 +493,15 @@ fn caster_derivative(cs: &Caster, x: CasterState, vp_body: DVec3) -> CasterDeriv
     let mut acc = s * cs.omega_rad_per_s.powi(2) * wrap_pi(eq - psi)
         - 2.0 * cs.zeta * cs.omega_rad_per_s * rate;
     let mut rate_eff = rate;
-    if (psi >= cs.stop_rad && acc > 0.0 && rate >= 0.0)
-        || (psi <= -cs.stop_rad && acc < 0.0 && rate <= 0.0)
-    {
+    let pinned = (psi >= cs.stop_rad && acc > 0.0 && rate >= 0.0)
+        || (psi <= -cs.stop_rad && acc < 0.0 && rate <= 0.0);
+    if pinned {
         acc = 0.0;
         rate_eff = 0.0;
     }
     CasterDerivative {
         angle_rps: rate_eff,
         rate_rps2: acc,
+        pinned,
     }
 }

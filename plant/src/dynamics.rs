@@ -4,7 +4,7 @@
 //! Axes: runway frame x along the centerline, y right, z down (ground at z = 0); body X
 //! forward, Y right, Z down, origin at the c.g.
 
-use glam::{DMat3, DQuat, DVec3, EulerRot};
+use glam::{DMat3, DQuat, DVec2, DVec3, EulerRot};
 
 use crate::aero;
 use crate::aircraft::{Aircraft, MAX_GEAR, Mount};
@@ -30,6 +30,9 @@ pub struct State {
     pub caster_rad: [f64; MAX_GEAR],
     /// Castering angle rate of each wheel, rad/s.
     pub caster_rate_rps: [f64; MAX_GEAR],
+    /// Deflection of each contact's static friction in its wheel's axes (x along, y across
+    /// the wheel), ft: the tread's displacement from where it stuck ([`crate::contact`]).
+    pub stick_ft: [DVec2; MAX_GEAR],
 }
 
 impl State {
@@ -43,6 +46,7 @@ impl State {
         for i in 0..n {
             s.caster_rad[i] += k * d.caster_rad[i];
             s.caster_rate_rps[i] += k * d.caster_rate_rps[i];
+            s.stick_ft[i] += k * d.stick_ft[i];
         }
         s
     }
@@ -191,6 +195,7 @@ impl Plant {
                 omega_rps: DVec3::ZERO,
                 caster_rad: [0.0; MAX_GEAR],
                 caster_rate_rps: [0.0; MAX_GEAR],
+                stick_ft: [DVec2::ZERO; MAX_GEAR],
             },
             time_s: 0.0,
             tick: 0,
@@ -419,6 +424,8 @@ impl Plant {
                     + 2.0 * k2.caster_rate_rps[i]
                     + 2.0 * k3.caster_rate_rps[i]
                     + k4.caster_rate_rps[i]);
+            n.stick_ft[i] += dt_s / 6.0
+                * (k1.stick_ft[i] + 2.0 * k2.stick_ft[i] + 2.0 * k3.stick_ft[i] + k4.stick_ft[i]);
             if let Some(GearData {
                 mount: Mount::Castering(c),
                 ..
@@ -465,6 +472,7 @@ impl Plant {
             bank_rad: self.camber_bank_rad(x),
             cmd: &self.wheel_cmd,
             mu_max: self.runway.mu_max,
+            mu_slide: self.runway.mu_slide,
         };
         let mut d = State {
             pos_ft: m * x.vel_fps,
@@ -473,6 +481,7 @@ impl Plant {
             omega_rps: DVec3::ZERO,
             caster_rad: [0.0; MAX_GEAR],
             caster_rate_rps: [0.0; MAX_GEAR],
+            stick_ft: [DVec2::ZERO; MAX_GEAR],
         };
         // Sum the units in gear order; a unit off the ground adds nothing.
         for (i, g) in self.gear[..self.n_gear].iter().enumerate() {
@@ -482,6 +491,7 @@ impl Plant {
                 force += load.force_lbf;
                 moment += load.moment_ft_lbf;
             }
+            d.stick_ft[i] = contact.stick_fps;
             if let Some(cd) = contact.caster {
                 d.caster_rad[i] = cd.angle_rps;
                 d.caster_rate_rps[i] = cd.rate_rps2;

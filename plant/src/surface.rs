@@ -1,9 +1,10 @@
 //! The runway surface: the friction coefficient that bounds every tire and skid force.
 //!
 //! Each tire's braking and cornering forces share one friction circle, `|(Fx, Fy)| <= mu_max Fz`
-//! ([`crate::tire::TireModel::forces`]); a skid slides with at most `mu_max`. The named surfaces
-//! carry representative peak tire-to-runway friction coefficients of aircraft tires at rollout
-//! speeds; `docs/physics.md` lists them with their sources.
+//! ([`crate::tire::TireModel::forces`]), `mu_max` the peak (static) coefficient; a locked wheel
+//! or a sliding skid gets the lower sliding coefficient `mu_slide`. The named surfaces carry
+//! representative peak tire-to-runway friction coefficients of aircraft tires at rollout speeds;
+//! `docs/physics.md` lists them with their sources.
 
 use serde::{Deserialize, Serialize};
 
@@ -59,13 +60,28 @@ impl Surface {
             Surface::Ice => 0.08,
         }
     }
+
+    /// Sliding (locked-wheel, dynamic) friction coefficient on this surface: 0.75 of
+    /// [`Surface::mu_max`] on dry, wet and snow, 0.05 on ice (the wet-ice value above).
+    /// Assumed: a locked aircraft tire skids with roughly 0.6-0.8 of its peak braking
+    /// coefficient; `docs/physics.md` says where the ratio comes from.
+    pub fn mu_slide(self) -> f64 {
+        match self {
+            Surface::Dry => 0.60,
+            Surface::Wet => 0.375,
+            Surface::Snow => 0.1875,
+            Surface::Ice => 0.05,
+        }
+    }
 }
 
 /// The runway the plant rolls on.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct Runway {
-    /// Largest friction coefficient the surface gives any tire or skid.
+    /// Largest (peak, static) friction coefficient the surface gives any tire or skid.
     pub mu_max: f64,
+    /// Sliding (dynamic) friction coefficient: a locked wheel or a sliding skid, `<= mu_max`.
+    pub mu_slide: f64,
 }
 
 impl Runway {
@@ -73,6 +89,7 @@ impl Runway {
     pub fn of(surface: Surface) -> Self {
         Runway {
             mu_max: surface.mu_max(),
+            mu_slide: surface.mu_slide(),
         }
     }
 }
@@ -89,5 +106,8 @@ mod tests {
         assert_eq!(Surface::from_name("gravel"), None);
         let mus: Vec<f64> = Surface::ALL.iter().map(|s| s.mu_max()).collect();
         assert!(mus.windows(2).all(|w| w[0] > w[1]), "{mus:?}");
+        for s in Surface::ALL {
+            assert!(s.mu_slide() < s.mu_max(), "{s:?}: sliding below static");
+        }
     }
 }

@@ -118,11 +118,28 @@ fn gear_kind_fields_are_cross_checked() {
         e.contains("gear[0].brake_mu_max") && e.contains("not allowed"),
         "{e}"
     );
-    let e = err_of(&castering.replacen("brake_mu_max = 0.3", "", 1));
+    let unbraked = castering.replacen("brake_mu_max = 0.3", "", 1);
+    let e = err_of(&unbraked);
+    assert!(
+        e.contains("gear[0].anti_skid") && e.contains("not allowed without brake_mu_max"),
+        "{e}"
+    );
+    let e = err_of(&unbraked.replacen("anti_skid = false", "", 1));
     assert!(
         e.contains("gear[0].caster_omega_rad_per_s") && e.contains("missing"),
         "{e}"
     );
+    // A braked unit says whether its brake has anti-skid: no default.
+    let e = err_of(&sgs_text().replacen("anti_skid = false", "", 1));
+    assert!(
+        e.contains("bad.toml")
+            && e.contains("gear[0].anti_skid")
+            && e.contains("missing; required with brake_mu_max")
+            && e.contains("true or false"),
+        "{e}"
+    );
+    let e = err_of(&sgs_text().replacen("anti_skid = false", "anti_skid = 1", 1));
+    assert!(e.contains("gear[0].anti_skid"), "{e}");
     let e = err_of(&sgs_text().replacen("kind = \"fixed\"", "kind = \"wobbly\"", 1));
     assert!(
         e.contains("gear[0].kind") && e.contains("fixed, castering, steerable, skid"),

@@ -44,28 +44,57 @@ pub struct RunwayTable {
     pub width_ft: f64,
     /// `dry`, `wet`, `snow`, `ice` or `custom`.
     pub surface: String,
-    /// Friction coefficient of a `custom` surface (not allowed with a named one).
+    /// Peak (static) friction coefficient of a `custom` surface (not allowed with a named one).
     pub mu_max: Option<f64>,
+    /// Sliding (dynamic) friction coefficient of a `custom` surface, at most `mu_max` (not
+    /// allowed with a named one).
+    pub mu_slide: Option<f64>,
 }
 
-/// The runway of a `[runway]` table: a named surface's friction or the custom `mu_max`.
+/// The runway of a `[runway]` table: a named surface's friction or the custom `mu_max` and
+/// `mu_slide`.
 fn check_runway(path: &Path, t: &RunwayTable) -> Result<Runway, ConfigError> {
-    match (Surface::from_name(&t.surface), t.mu_max) {
-        (Some(s), None) => Ok(Runway::of(s)),
-        (Some(_), Some(_)) => Err(ConfigError::key(
+    let custom_only = |key: &str| {
+        ConfigError::key(
             path,
-            "runway.mu_max",
+            format!("runway.{key}"),
             format!(
-                "not allowed with surface = \"{}\"; set surface = \"custom\" to give mu_max",
+                "not allowed with surface = \"{}\"; set surface = \"custom\" to give mu_max and mu_slide",
                 t.surface
             ),
-        )),
-        (None, Some(mu_max)) => Ok(Runway { mu_max }),
-        (None, None) => Err(ConfigError::key(
+        )
+    };
+    let missing = |key: &str| {
+        ConfigError::key(
             path,
-            "runway.mu_max",
+            format!("runway.{key}"),
             "missing; required with surface = \"custom\", must be a number in [0.01, 2]",
-        )),
+        )
+    };
+    match Surface::from_name(&t.surface) {
+        Some(s) => {
+            if t.mu_max.is_some() {
+                return Err(custom_only("mu_max"));
+            }
+            if t.mu_slide.is_some() {
+                return Err(custom_only("mu_slide"));
+            }
+            Ok(Runway::of(s))
+        }
+        None => {
+            let mu_max = t.mu_max.ok_or_else(|| missing("mu_max"))?;
+            let mu_slide = t.mu_slide.ok_or_else(|| missing("mu_slide"))?;
+            if mu_slide > mu_max {
+                return Err(ConfigError::key(
+                    path,
+                    "runway.mu_slide",
+                    format!(
+                        "{mu_slide} is above the static friction runway.mu_max = {mu_max}; must be in [0.01, mu_max]"
+                    ),
+                ));
+            }
+            Ok(Runway { mu_max, mu_slide })
+        }
     }
 }
 
@@ -289,6 +318,7 @@ static RUNWAY_SCHEMA: Schema = Schema {
             },
         ),
         opt("mu_max", num(0.01, 2.0, "")),
+        opt("mu_slide", num(0.01, 2.0, "")),
     ],
 };
 
