@@ -479,9 +479,12 @@ impl Grid {
     }
 }
 
-/// Runs one scenario with overrides in process and takes its outcome.
+/// Runs one scenario with overrides in process and takes its outcome; the case ends
+/// `end_after_rest_s` after the aircraft came to rest (2 s unless the scenario or an override
+/// says otherwise, 0 for the whole duration: [`runtime::scenario::Scenario::for_sweep`]).
 pub fn run_one(scenario: &Path, overrides: &[String]) -> Result<Outcome> {
     let (sc, pilot) = inproc::load(scenario, overrides)?;
+    let sc = sc.for_sweep();
     let s = &inproc::run_summary(&sc, &pilot).with_context(|| format!("running {overrides:?}"))?;
     Ok(Outcome {
         left_runway: s.left_runway,

@@ -294,3 +294,45 @@ fn bad_vary_arguments_are_errors_naming_the_key() {
         assert!(err.contains(want), "{vary}: {err}");
     }
 }
+
+/// The README's grid (9 gear positions by 9 crosswinds, 45 s each): a case that ends 2 s after
+/// the aircraft came to rest (the default for sweeps) gives the row a full-length run gives.
+#[test]
+fn ending_a_case_at_rest_changes_no_row_of_the_readme_grid() {
+    let grid = [
+        "aircraft.gear[0].xn_ft=-0.5:1.5:0.25",
+        "wind.crosswind_fps=5:25:2.5",
+    ];
+    let (early, full) = (tmp("rest_early"), tmp("rest_full"));
+    envelope(&early, &grid, &[]);
+    envelope(&full, &grid, &["--set", "end_after_rest_s=0"]);
+    let rows = |d: &Path| {
+        read(&d.join("envelope.csv"))
+            .lines()
+            .skip(1)
+            .map(String::from)
+            .collect::<Vec<_>>()
+    };
+    let (a, b) = (rows(&early), rows(&full));
+    assert_eq!(a.len(), 82, "header and 81 rows");
+    assert_eq!(a, b);
+    // The early end does act: most cases stop before 45 s (the default scenario's aircraft
+    // stops after about 28 s), and a full run's summary says when it came to rest.
+    let set = vec![
+        "aircraft.gear[0].xn_ft=0.25".to_string(),
+        "wind.crosswind_fps=5".to_string(),
+    ];
+    let (sc, pilot) = inproc::load(&scenario(), &set).unwrap();
+    let full_run = inproc::run(&sc, &pilot).unwrap().summary;
+    let rest = full_run.rest_time_s.expect("comes to rest within 45 s");
+    assert!(!full_run.ended_at_rest && full_run.ticks == 45_000);
+    let early_run = inproc::run(&sc.for_sweep(), &pilot).unwrap().summary;
+    assert!(early_run.ended_at_rest, "{early_run:?}");
+    assert!(
+        (early_run.duration_s - (rest + 2.0)).abs() < 2e-3,
+        "{early_run:?} vs rest {rest}"
+    );
+    assert_eq!(early_run.left_runway, full_run.left_runway);
+    assert_eq!(early_run.peak_heading_deg, full_run.peak_heading_deg);
+    assert_eq!(early_run.rest_time_s, full_run.rest_time_s);
+}

@@ -162,6 +162,11 @@ pub const STICK_FULL_FPS: f64 = 0.5;
 /// is left.
 pub const STICK_OFF_FPS: f64 = 1.5;
 
+/// Rolling speed below which the tread's side deflection does not relax, ft/s: a wheel that
+/// only trembles back and forth at a standstill (about 0.005 ft/s under turbulence) rolls
+/// nowhere, and relaxing with it would let the aircraft drift.
+pub const STICK_ROLL_FROM_FPS: f64 = 0.05;
+
 /// Rate at which a contact's static-friction deflection relaxes off the ground or above
 /// [`STICK_OFF_FPS`], 1/s.
 pub const STICK_RELAX_PER_S: f64 = 50.0;
@@ -372,8 +377,9 @@ impl GearData {
     /// ([`STICK_BREAKAWAY_FT`]) and critical damping `c = 2 sqrt(k / g)`, so that a push below
     /// the limit is held with no drift and a larger one slides at the limit. Along a rolling
     /// wheel the limit is what the brake (and rolling friction) holds, at most the surface's
-    /// peak; across it the peak, with the tread relaxing as the wheel rolls over a length
-    /// `y_alpha z_b / limit` (so that a slowly rolling wheel corners as the tire law does).
+    /// peak; across it the peak, with the tread relaxing as the wheel rolls (faster than
+    /// [`STICK_ROLL_FROM_FPS`]) over a length `y_alpha z_b / limit`, so that a slowly rolling
+    /// wheel corners as the tire law does.
     /// A skid holds `min(mu, mu_max)` both ways. Returns the force (x along, y across the
     /// wheel, lbf, within the friction circle) and `dz/dt`.
     #[allow(clippy::too_many_arguments)]
@@ -400,7 +406,8 @@ impl GearData {
             v - plastic_share(z.y, v) * v.abs() * z.y / zb,
         );
         if rolling && self.tire.y_alpha_per_rad > 0.0 {
-            dz.y -= u.abs() * z.y * lim_y / (self.tire.y_alpha_per_rad * zb);
+            let rolled_fps = (u.abs() - STICK_ROLL_FROM_FPS).max(0.0);
+            dz.y -= rolled_fps * z.y * lim_y / (self.tire.y_alpha_per_rad * zb);
         }
         let (kx, ky) = (lim_x / zb, lim_y / zb);
         let mut f = -fz

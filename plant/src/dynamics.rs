@@ -52,6 +52,11 @@ impl State {
     }
 }
 
+/// Contact-point ground speed below which a wheel counts as at rest, ft/s: well below the
+/// speeds where static friction starts to act ([`crate::contact::STICK_FULL_FPS`]) and above
+/// the tread's vibration under turbulence at a standstill (about 0.005 ft/s).
+pub const REST_SPEED_FPS: f64 = 0.05;
+
 /// What one wheel or skid is doing.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct WheelOutput {
@@ -565,6 +570,25 @@ impl Plant {
             0.0
         };
         (m, bank, cos_pitch)
+    }
+
+    /// Whether the aircraft is at rest: at least one wheel or skid on the runway and every
+    /// one on it with a contact point moving slower than [`REST_SPEED_FPS`] over the ground.
+    pub fn at_rest(&self) -> bool {
+        let x = &self.state;
+        let m = DMat3::from_quat(x.att);
+        let mut loaded = false;
+        for g in self.gear[..self.n_gear].iter().flatten() {
+            if x.pos_ft.z + m.row(2).dot(g.pos) <= 0.0 {
+                continue;
+            }
+            loaded = true;
+            let vp = m * (x.vel_fps + x.omega_rps.cross(g.pos));
+            if vp.truncate().length_squared() >= REST_SPEED_FPS * REST_SPEED_FPS {
+                return false;
+            }
+        }
+        loaded
     }
 
     /// Velocity of the c.g. over the runway, ft/s.

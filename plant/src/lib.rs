@@ -8,7 +8,7 @@
 pub mod aero;
 pub mod aircraft;
 pub mod config;
-mod contact;
+pub mod contact;
 pub mod controls;
 pub mod dynamics;
 pub mod fastmath;

@@ -288,6 +288,7 @@ struct ScenarioFile {
     pilot: String,
     dt_s: f64,
     duration_s: f64,
+    end_after_rest_s: Option<f64>,
     output_every_steps: i64,
     runway: RunwayTable,
     initial: InitialFile,
@@ -425,6 +426,7 @@ pub static SCENARIO_SCHEMA: Schema = Schema {
         // 10 us to 50 ms: a plant rate from 20 Hz to 100 kHz.
         req("dt_s", num(1e-5, 0.05, "s")),
         req("duration_s", num(0.0, 86_400.0, "s")),
+        opt("end_after_rest_s", num(0.0, 86_400.0, "s")),
         req(
             "output_every_steps",
             Kind::Int {
@@ -439,6 +441,10 @@ pub static SCENARIO_SCHEMA: Schema = Schema {
         req("realtime", Kind::Table(&REALTIME_SCHEMA)),
     ],
 };
+
+/// How long a sweep or envelope case goes on once every wheel is at rest, s, when its scenario
+/// does not say (`end_after_rest_s`): its outcome cannot change after that.
+pub const SWEEP_END_AFTER_REST_S: f64 = 2.0;
 
 /// A checked scenario with its aircraft loaded.
 #[derive(Debug, Clone)]
@@ -461,6 +467,10 @@ pub struct Scenario {
     pub dt_s: f64,
     /// Run length, s.
     pub duration_s: f64,
+    /// End the run once every wheel has been at rest this long, s ([`plant::dynamics::Plant::at_rest`]):
+    /// nothing can change after that but the rest. `None` (absent) or 0 runs the whole duration;
+    /// sweeps and envelopes put in [`SWEEP_END_AFTER_REST_S`] when the scenario says nothing.
+    pub end_after_rest_s: Option<f64>,
     /// A CSV row every this many steps.
     pub output_every_steps: u64,
     /// Runway width, ft; the aircraft has left the runway when its c.g. is farther than
@@ -532,6 +542,7 @@ impl Scenario {
             pilot_overrides,
             dt_s: f.dt_s,
             duration_s: f.duration_s,
+            end_after_rest_s: f.end_after_rest_s,
             output_every_steps: f.output_every_steps as u64,
             runway_width_ft: f.runway.width_ft,
             runway,
@@ -554,6 +565,20 @@ impl Scenario {
     /// Number of plant steps in the run.
     pub fn steps(&self) -> u64 {
         (self.duration_s / self.dt_s).round() as u64
+    }
+
+    /// Ticks at rest after which the run ends ([`Scenario::end_after_rest_s`]), or `None`.
+    pub fn end_after_rest_ticks(&self) -> Option<u64> {
+        self.end_after_rest_s
+            .filter(|&s| s > 0.0)
+            .map(|s| ((s / self.dt_s).round() as u64).max(1))
+    }
+
+    /// The scenario as a sweep case runs it: ending [`SWEEP_END_AFTER_REST_S`] after the
+    /// aircraft came to rest, unless the scenario (or an override) sets `end_after_rest_s`.
+    pub fn for_sweep(mut self) -> Self {
+        self.end_after_rest_s.get_or_insert(SWEEP_END_AFTER_REST_S);
+        self
     }
 }
 

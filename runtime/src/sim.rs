@@ -23,6 +23,8 @@ pub struct Summary {
     pub runway_surface: String,
     /// The friction coefficient that bounded every tire and skid force.
     pub runway_mu_max: f64,
+    /// The sliding friction coefficient of a locked wheel or a skid.
+    pub runway_mu_slide: f64,
     /// Simulated time, s.
     pub duration_s: f64,
     /// Ticks run.
@@ -47,6 +49,16 @@ pub struct Summary {
     pub rudder_saturated_s: f64,
     /// Largest |bank|, deg, with its sign.
     pub peak_bank_deg: f64,
+    /// When the aircraft came to rest for good (every wheel below
+    /// [`plant::dynamics::REST_SPEED_FPS`] from then to the end), s; `None` if it was moving
+    /// at the end.
+    pub rest_time_s: Option<f64>,
+    /// Largest |heading| while rolling (not at rest), deg, with its sign.
+    pub peak_heading_rolling_deg: f64,
+    /// Largest |lateral offset| while rolling (not at rest), ft, with its sign.
+    pub peak_lateral_offset_rolling_ft: f64,
+    /// Whether the run ended early, `end_after_rest_s` after the aircraft came to rest.
+    pub ended_at_rest: bool,
     /// Commands refused for a non-finite control or a lock field neither 0 nor 1.
     pub rejected_commands: u64,
     /// Commands with a value clamped to its limit.
@@ -121,6 +133,10 @@ pub struct Sim {
     fallback: bool,
     rejected: u64,
     clamped: u64,
+    /// Ticks at rest after which the run ends, if it does.
+    end_after_rest_ticks: Option<u64>,
+    /// The tick the current spell at rest began, if the aircraft is at rest.
+    rest_since_tick: Option<u64>,
     summary: Summary,
 }
 
@@ -141,10 +157,13 @@ impl Sim {
             fallback: false,
             rejected: 0,
             clamped: 0,
+            end_after_rest_ticks: sc.end_after_rest_ticks(),
+            rest_since_tick: None,
             summary: Summary {
                 scenario: sc.name.clone(),
                 runway_surface: sc.runway_surface.clone(),
                 runway_mu_max: sc.runway.mu_max,
+                runway_mu_slide: sc.runway.mu_slide,
                 duration_s: 0.0,
                 ticks: 0,
                 peak_heading_deg: 0.0,
@@ -157,6 +176,10 @@ impl Sim {
                 rudder_saturation_time_s: None,
                 rudder_saturated_s: 0.0,
                 peak_bank_deg: 0.0,
+                rest_time_s: None,
+                peak_heading_rolling_deg: 0.0,
+                peak_lateral_offset_rolling_ft: 0.0,
+                ended_at_rest: false,
                 rejected_commands: 0,
                 clamped_commands: 0,
             },
@@ -168,9 +191,18 @@ impl Sim {
         self.plant.tick
     }
 
-    /// Whether the scenario's duration has been run.
+    /// Whether the scenario's duration has been run, or the aircraft has been at rest for the
+    /// scenario's `end_after_rest_s`.
     pub fn done(&self) -> bool {
-        self.plant.tick >= self.steps
+        self.plant.tick >= self.steps || self.rested_enough()
+    }
+
+    /// Whether the aircraft has been at rest for `end_after_rest_s` (never without it).
+    fn rested_enough(&self) -> bool {
+        match (self.end_after_rest_ticks, self.rest_since_tick) {
+            (Some(n), Some(k)) => self.plant.tick - k >= n,
+            _ => false,
+        }
     }
 
     /// Ticks in the whole run.
@@ -339,7 +371,21 @@ impl Sim {
         let y = self.plant.state.pos_ft.y;
         let psi = self.plant.heading_rad().to_degrees();
         let bank = self.plant.bank_rad();
+        let at_rest = self.plant.at_rest();
+        match (at_rest, self.rest_since_tick) {
+            (true, None) => self.rest_since_tick = Some(self.plant.tick),
+            (false, Some(_)) => self.rest_since_tick = None,
+            _ => {}
+        }
         let sm = &mut self.summary;
+        if !at_rest {
+            if psi.abs() > sm.peak_heading_rolling_deg.abs() {
+                sm.peak_heading_rolling_deg = psi;
+            }
+            if y.abs() > sm.peak_lateral_offset_rolling_ft.abs() {
+                sm.peak_lateral_offset_rolling_ft = y;
+            }
+        }
         if psi.abs() > sm.peak_heading_deg.abs() {
             sm.peak_heading_deg = psi;
         }
@@ -373,6 +419,8 @@ impl Sim {
         s.rejected_commands = self.rejected;
         s.clamped_commands = self.clamped;
         s.scenario = self.name.clone();
+        s.rest_time_s = self.rest_since_tick.map(|k| k as f64 * self.dt_s);
+        s.ended_at_rest = self.plant.tick < self.steps && self.rested_enough();
         s
     }
 }
