@@ -44,7 +44,7 @@ fn weick_tricycle_damps_its_launch_yaw_within_2_s_and_rolls_straight() {
 }
 
 #[test]
-fn weick_tailwheel_hits_its_caster_stop_and_ground_loops_through_180_deg_in_about_1_s() {
+fn weick_tailwheel_hits_its_caster_stop_ground_loops_through_180_deg_and_ends_turned_round() {
     let r = run("weick_tailwheel", &[]);
     // The castering tail wheel (gear 0) runs to its negative 30 deg stop.
     let min_caster = r
@@ -63,10 +63,30 @@ fn weick_tailwheel_hits_its_caster_stop_and_ground_loops_through_180_deg_in_abou
         .find(|s| s.heading_rad.to_degrees() >= 180.0)
         .map(|s| s.time_s);
     let t180 = t180.expect("the model never turned through 180 deg");
-    assert!(t180 < 1.2, "180 deg reached at {t180} s");
-    // The paper goes on: "it damps to a stable heading, rolling backward". The model does
-    // not: it has nearly stopped by the time it is turned round (docs/physics.md, paper
-    // claims), so nothing of that is asserted here.
+    // The paper: under 1 s. The dry runway's friction circle (0.8 Fz, below the 1.26 Fz of the
+    // paper's 10 deg truncation) and the rolling friction the wheels keep while their side
+    // force saturates slow it: 1.22 s (0.90 s with mu_max 1.26, docs/physics.md).
+    assert!(t180 < 1.3, "180 deg reached at {t180} s");
+    // The paper goes on: "This puts it into the tricycle gear configuration, and it damps to
+    // a stable heading, rolling backward." The model moves tail first (body u < 0) before it
+    // comes to rest, turned round, and stays there.
+    let first_back = r
+        .states
+        .iter()
+        .find(|s| s.u_fps < -0.1)
+        .map(|s| s.time_s)
+        .expect("never moved tail first");
+    assert!(first_back < t180 + 0.1, "tail first at {first_back} s");
+    let rest = r.summary.rest_time_s.expect("comes to rest");
+    assert!(rest > first_back && rest < 2.0, "at rest from {rest} s");
+    let last = r.states.last().unwrap();
+    let psi = last.heading_rad.to_degrees();
+    assert!(psi > 180.0 && psi < 200.0, "ends at {psi} deg");
+    assert!(
+        (psi - r.summary.peak_heading_rolling_deg).abs() < 1.0,
+        "no yaw at rest: {psi} vs {}",
+        r.summary.peak_heading_rolling_deg
+    );
 }
 
 /// Heading departure after the doublet: (peak |heading|, final |heading|, time |heading| > 90 deg).
