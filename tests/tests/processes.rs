@@ -53,6 +53,16 @@ fn lockstep_three_processes_write_the_same_bytes_as_the_in_process_run() {
         ("lsw", &["wind.crosswind_fps=10"][..]),
         ("lsd", dryden),
         ("lsh", human),
+        // Static and sliding friction of the surface, and the early end at rest.
+        (
+            "lsr",
+            &[
+                "runway.surface=custom",
+                "runway.mu_max=0.6",
+                "runway.mu_slide=0.4",
+                "end_after_rest_s=1",
+            ][..],
+        ),
     ] {
         let mut args = vec!["--mode", "lockstep"];
         args.extend(set.iter().flat_map(|s| ["--set", *s]));
@@ -62,7 +72,7 @@ fn lockstep_three_processes_write_the_same_bytes_as_the_in_process_run() {
         let (sc, pilot) = runtime::inproc::load(&scenario, &overrides).unwrap();
         let batch = runtime::inproc::run(&sc, &pilot).unwrap();
         let multi = std::fs::read_to_string(out.join("timeseries.csv")).unwrap();
-        assert!(multi.lines().count() > 4000);
+        assert!(multi.lines().count() > 2000);
         assert!(
             multi == batch.csv,
             "lockstep CSV differs from the in-process CSV with {set:?}"
@@ -76,6 +86,7 @@ fn lockstep_three_processes_write_the_same_bytes_as_the_in_process_run() {
         match tag {
             "ls" => assert_eq!(s["left_runway"], false, "{s}"),
             "lsp" => assert_eq!(s["left_runway"], true, "{s}"),
+            "lsr" => assert_eq!(s["ended_at_rest"], true, "{s}"),
             _ => {}
         }
         match &default_csv {
