@@ -89,25 +89,29 @@ fn doublet(xn: f64) -> (f64, f64, Option<f64>) {
 fn sailplane_doublet_aft_gear_stable_forward_gear_divergent() {
     // Paper Fig. 10: "stable for the two rearmost gear locations, but progressively divergent
     // with more forward gear locations".
-    for xn in [-0.49, 0.49] {
-        let (peak, fin, t90) = doublet(xn);
+    let xns = [-0.49, 0.49, 1.0, 1.5];
+    let runs = xns.map(doublet);
+    for (xn, &(peak, fin, t90)) in xns.iter().zip(&runs).take(2) {
         assert!(
             fin < 0.1 * peak,
             "XN {xn}: heading {peak} -> {fin} should recover"
         );
         assert!(t90.is_none());
     }
-    // Progressively: the heading the doublet leaves behind grows with each step forward.
-    let left: Vec<f64> = [0.49, 1.0, 1.5].iter().map(|&x| doublet(x).1).collect();
+    // Progressively: the peak heading grows with each step forward, and the ground-looping
+    // +1.5 ft leaves far more heading behind than the recovering +0.49 ft.
+    let peaks = runs.map(|r| r.0);
     assert!(
-        left[0] < left[1] && left[1] < left[2],
-        "heading left at the end: {left:?}"
+        peaks.windows(2).all(|w| w[0] < w[1]),
+        "peak heading: {peaks:?}"
     );
+    assert!(runs[1].1 < runs[3].1, "heading left at the end: {runs:?}");
     // +1.0 ft sits on the linear boundary at 56-70 ft/s, where the physical aligning torque
     // and the cross-flow weathervaning tip it to a slow recovery (the paper shows it divergent;
-    // docs/physics.md, paper claims): it is not asserted either way.
+    // docs/physics.md, paper claims): whether it ends with more or less heading than +0.49 ft
+    // is not asserted either way.
     // +1.5 ft ground-loops.
-    let (peak15, _, t90) = doublet(1.5);
+    let (peak15, _, t90) = runs[3];
     assert!(
         peak15 > 180.0 && t90.is_some_and(|t| t < 12.0),
         "XN 1.5: peak {peak15}, 90 deg at {t90:?}"
@@ -152,6 +156,41 @@ fn simulate_refuses_unknown_override_keys() {
         format!("{e:#}").contains("dt_s") && format!("{e:#}").contains("[0.00001, 0.05]"),
         "{e:#}"
     );
+}
+
+#[test]
+fn simulate_takes_side_part_overrides_and_refuses_bad_ones_with_exit_2() {
+    let (sc, _) = inproc::load(
+        &scenario("sgs_1_34_doublet"),
+        &["aircraft.aero.side_parts[2].cd=1.0".into()],
+    )
+    .unwrap_or_else(|e| panic!("{e:#}"));
+    assert_eq!(sc.aircraft.aero.side_parts()[2].cd, 1.0);
+    let out = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("side_parts_bad");
+    for (set, key, range) in [
+        (
+            "aircraft.aero.side_parts[0].area_ft2=-31",
+            "aero.side_parts[0].area_ft2",
+            "[0.001, 100000] ft^2",
+        ),
+        (
+            "aircraft.aero.side_parts[1].cd=-0.5",
+            "aero.side_parts[1].cd",
+            "[0, 3]",
+        ),
+    ] {
+        let o = std::process::Command::new(env!("CARGO_BIN_EXE_rollout"))
+            .args(["simulate", scenario("sgs_1_34_doublet").to_str().unwrap()])
+            .args(["--set", set, "--out", out.to_str().unwrap()])
+            .output()
+            .unwrap();
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{set}: {err}");
+        assert!(
+            err.contains("sgs_1_34.toml") && err.contains(key) && err.contains(range),
+            "{set}: {err}"
+        );
+    }
 }
 
 #[test]

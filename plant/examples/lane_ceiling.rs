@@ -138,8 +138,7 @@ struct Aero4 {
     cn_p: F4,
     cn_da: F4,
     cn_dr: F4,
-    crossflow_cd: F4,
-    side_area: F4,
+    cd_area: F4,
     side_xn: F4,
     cl: F4,
     cl_alpha: F4,
@@ -170,9 +169,8 @@ impl Aero4 {
             cn_p: s(a.cn_p_per_rad),
             cn_da: s(a.cn_da_per_rad),
             cn_dr: s(a.cn_dr_per_rad),
-            crossflow_cd: s(a.crossflow_cd),
-            side_area: s(a.side_area_ft2),
-            side_xn: s(a.side_area_xn_ft),
+            cd_area: s(a.crossflow().cd_area_ft2),
+            side_xn: s(a.crossflow().xn_ft),
             cl: s(a.cl),
             cl_alpha: s(a.cl_alpha_per_rad),
             cd0: s(a.cd0),
@@ -213,7 +211,7 @@ fn loads4(a: &Aero4, (v_air, omega, ctl): In4) -> ([F4; 3], [F4; 3]) {
     let cy = a.cy_beta * lifting + a.cy_r * rh + a.cy_dr * ctl[0];
     let croll = a.croll_beta * lifting + a.croll_p * ph + a.croll_r * rh + a.croll_da * ctl[1];
     let cn = a.cn_beta * lifting + a.cn_r * rh + a.cn_p * ph + a.cn_da * ctl[1] + a.cn_dr * ctl[0];
-    let cross_lbf = -a.crossflow_cd * a.side_area * qbar * crossflow;
+    let cross_lbf = -a.cd_area * qbar * crossflow;
     let alpha_air = atan2_4(w, u.map(f64::abs));
     let alpha = alpha_air.map(|x| x.clamp(-ALPHA_LIMIT_RAD, ALPHA_LIMIT_RAD));
     let held = alpha.test(alpha_air, |a, b| a != b);

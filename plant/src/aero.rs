@@ -8,10 +8,11 @@
 //! - a lifting-surface term `C_beta sin(beta) |cos(beta)|` (fin and dihedralled wing in
 //!   attached flow: the normal force of a thin surface opposes the cross-flow whichever edge
 //!   leads, and vanishes broadside), whose slope at zero is the linear derivative, and
-//! - a viscous cross-flow term `-crossflow_cd S_side sin(beta) |sin(beta)|` acting at the
-//!   side-area centroid (Allen and Perkins, NACA Report 1048, 1951; the same
-//!   potential-plus-`sin^2` form as Jorgensen, NASA TR R-474, 1977, and Polhamus, NASA TN
-//!   D-3767, 1966), which is the whole side force broadside and has zero slope at zero.
+//! - a viscous cross-flow term `-sum(cd_i A_i) sin(beta) |sin(beta)|` over the side-view
+//!   parts, each part's at its own station, so the sum acts at their cd*A-weighted centroid
+//!   (Allen and Perkins, NACA Report 1048, 1951; the same potential-plus-`sin^2` form as
+//!   Jorgensen, NASA TR R-474, 1977, and Polhamus, NASA TN D-3767, 1966), which is the whole
+//!   side force broadside and has zero slope at zero.
 //!
 //! Both are odd in `beta`, continuous through +/-90 and +/-180 deg, and depend on `beta`
 //! only through `sin(beta) = v/V`, so a tail-first airframe sees the mirror image of the
@@ -79,7 +80,8 @@ pub fn angle_of_attack_rad(v_air: DVec3) -> f64 {
 pub fn loads(ac: &Aircraft, v_air: DVec3, omega: DVec3, c: &Controls) -> AeroLoads {
     let a = &ac.aero;
     let speed = v_air.length();
-    if speed < MIN_AIRSPEED_FPS || (a.wing_area_ft2 == 0.0 && a.side_area_ft2 == 0.0) {
+    let cf = a.crossflow();
+    if speed < MIN_AIRSPEED_FPS || (a.wing_area_ft2 == 0.0 && cf.cd_area_ft2 == 0.0) {
         return AeroLoads::default();
     }
     let (u, v, w) = (v_air.x, v_air.y, v_air.z);
@@ -112,8 +114,9 @@ pub fn loads(ac: &Aircraft, v_air: DVec3, omega: DVec3, c: &Controls) -> AeroLoa
         + a.cn_p_per_rad * ph
         + a.cn_da_per_rad * c.aileron_rad
         + a.cn_dr_per_rad * c.rudder_rad;
-    // Viscous cross-flow drag of the side area, at its centroid: -q S_side cd_c broadside.
-    let cross_lbf = -a.crossflow_cd * a.side_area_ft2 * qbar * crossflow;
+    // Viscous cross-flow drag of the side-view parts, -q sum(cd_i A_i) broadside, at their
+    // cd*A-weighted centroid (the sums are formed at load).
+    let cross_lbf = -cf.cd_area_ft2 * qbar * crossflow;
 
     // Longitudinal terms, in the plane of symmetry.
     let alpha_air = angle_of_attack_rad(v_air);
@@ -146,7 +149,7 @@ pub fn loads(ac: &Aircraft, v_air: DVec3, omega: DVec3, c: &Controls) -> AeroLoa
         moment_ft_lbf: DVec3::new(
             qs * b * croll,
             qs_sym * cbar * cm,
-            qs * b * cn + cross_lbf * a.side_area_xn_ft,
+            qs * b * cn + cross_lbf * cf.xn_ft,
         ),
     }
 }

@@ -144,16 +144,88 @@ pub struct Aero {
     pub cn_dr_per_rad: f64,
     /// Side force due to rudder, per rad.
     pub cy_dr_per_rad: f64,
-    /// Side-view projected area of the airframe (fuselage, fin, nacelles, gear), ft^2: the
-    /// area the viscous cross-flow drag acts on (0 for a model with no aerodynamic body).
+    /// The side view as parts (fuselage sections, fin, nacelles, gear), each with its own
+    /// broadside cross-flow drag coefficient (`[[aero.side_parts]]`; absent or empty for a
+    /// model with no aerodynamic body). Read through [`Aero::side_parts`]; the loader forms
+    /// their sums ([`Aero::crossflow`]) once, so the two cannot disagree.
+    #[serde(default)]
+    side_parts: Vec<SidePart>,
+    /// The sums of `side_parts` that the aerodynamics reads, formed once at load.
+    #[serde(skip)]
+    crossflow: Crossflow,
+}
+
+impl Aero {
+    /// The side-view parts the cross-flow drag acts on.
+    pub fn side_parts(&self) -> &[SidePart] {
+        &self.side_parts
+    }
+
+    /// Replaces the side-view parts and forms their sums again. Not range-checked: the
+    /// schema checks the parts of a file ([`SIDE_PART_SCHEMA`]).
+    pub fn set_side_parts(&mut self, parts: Vec<SidePart>) {
+        self.crossflow = Crossflow::of(&parts);
+        self.side_parts = parts;
+    }
+
+    /// The cross-flow sums of the side-view parts.
+    #[inline]
+    pub fn crossflow(&self) -> &Crossflow {
+        &self.crossflow
+    }
+}
+
+/// One part of the side view as written in the file (`[[aero.side_parts]]`).
+#[derive(Debug, Clone, PartialEq, Deserialize, serde::Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct SidePart {
+    /// A short name for reports (`pod`, `fin`, ...).
+    pub name: String,
+    /// Projected side-view area, ft^2.
+    pub area_ft2: f64,
+    /// Centroid of the part's side area ahead of the c.g., ft (negative behind it): where
+    /// its cross-flow drag acts.
+    pub xn_ft: f64,
+    /// Cross-flow drag coefficient of the part with the air broadside (beta = 90 deg), on its
+    /// own area: about 1.2 for a cylinder below the critical Reynolds number (Hoerner,
+    /// Fluid-Dynamic Drag) times the finite-length factor of the body, about 1.2 for a
+    /// low-aspect-ratio flat plate such as a fin.
+    pub cd: f64,
+}
+
+/// The side-view parts summed for the cross-flow drag (formed by [`Crossflow::of`]).
+///
+/// Broadside, part `i` carries the drag `q cd_i A_i` at its own station `x_i`. The resultant
+/// is `q sum(cd_i A_i)`, and its moment about the c.g. `q sum(cd_i A_i x_i)`, so it acts at the
+/// cd*A-weighted centroid, not at the centroid of the area.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Crossflow {
+    /// Total side-view area `sum(A_i)`, ft^2.
     pub side_area_ft2: f64,
-    /// Centroid of the side area ahead of the c.g., ft (negative behind it, which turns the
-    /// nose into the wind).
-    pub side_area_xn_ft: f64,
-    /// Cross-flow drag coefficient of the side area with the air broadside (beta = 90 deg),
-    /// referred to `side_area_ft2`: about 1.2 for a cylinder below the critical Reynolds
-    /// number (Hoerner, Fluid-Dynamic Drag), times the finite-length factor of the body.
-    pub crossflow_cd: f64,
+    /// Broadside drag area `sum(cd_i A_i)`, ft^2: the side force is `-qbar` times this with
+    /// the air broadside.
+    pub cd_area_ft2: f64,
+    /// Reference coefficient on the total side area, `sum(cd_i A_i) / sum(A_i)` (0 without
+    /// parts).
+    pub cd: f64,
+    /// Line of action of the cross-flow drag ahead of the c.g., ft:
+    /// `sum(cd_i A_i x_i) / sum(cd_i A_i)` (0 when no part has drag).
+    pub xn_ft: f64,
+}
+
+impl Crossflow {
+    /// The sums of `parts`.
+    pub fn of(parts: &[SidePart]) -> Self {
+        let area: f64 = parts.iter().map(|p| p.area_ft2).sum();
+        let cd_area: f64 = parts.iter().map(|p| p.cd * p.area_ft2).sum();
+        let moment: f64 = parts.iter().map(|p| p.cd * p.area_ft2 * p.xn_ft).sum();
+        Crossflow {
+            side_area_ft2: area,
+            cd_area_ft2: cd_area,
+            cd: if area > 0.0 { cd_area / area } else { 0.0 },
+            xn_ft: if cd_area > 0.0 { moment / cd_area } else { 0.0 },
+        }
+    }
 }
 
 /// Control-surface limits as written in the file.
@@ -233,6 +305,20 @@ pub static GEAR_SCHEMA: Schema = Schema {
     ],
 };
 
+/// The most side-view parts an aircraft file may list.
+pub const MAX_SIDE_PARTS: usize = 64;
+
+/// Schema of one `[[aero.side_parts]]` entry: a part needs some area (zero or negative is
+/// refused); a zero coefficient is allowed (the part then adds to the total area only).
+pub static SIDE_PART_SCHEMA: Schema = Schema {
+    fields: &[
+        req("name", Kind::Str { choices: &[] }),
+        req("area_ft2", num(1e-3, 1e5, "ft^2")),
+        req("xn_ft", num(-500.0, 500.0, "ft")),
+        req("cd", num(0.0, 3.0, "")),
+    ],
+};
+
 static MASS_SCHEMA: Schema = Schema {
     fields: &[
         req("mass_slug", num(1e-3, 1e7, "slug")),
@@ -268,9 +354,14 @@ static AERO_SCHEMA: Schema = Schema {
         req("cn_da_per_rad", num(-5.0, 5.0, "per rad")),
         req("cn_dr_per_rad", num(-5.0, 5.0, "per rad")),
         req("cy_dr_per_rad", num(-5.0, 5.0, "per rad")),
-        req("side_area_ft2", num(0.0, 1e5, "ft^2")),
-        req("side_area_xn_ft", num(-500.0, 500.0, "ft")),
-        req("crossflow_cd", num(0.0, 3.0, "")),
+        opt(
+            "side_parts",
+            Kind::TableArray {
+                schema: &SIDE_PART_SCHEMA,
+                min_len: 0,
+                max_len: MAX_SIDE_PARTS,
+            },
+        ),
     ],
 };
 
@@ -437,11 +528,13 @@ impl Aircraft {
         for (i, g) in f.gear.iter().enumerate() {
             gear.push(check_gear(path, i, g)?);
         }
+        let mut aero = f.aero;
+        aero.crossflow = Crossflow::of(&aero.side_parts);
         Ok(Aircraft {
             name: f.name,
             tire_signs: f.tire_signs,
             mass: f.mass,
-            aero: f.aero,
+            aero,
             limits: ControlLimits {
                 rudder_max_rad: f.controls.rudder_max_deg.to_radians(),
                 aileron_max_rad: f.controls.aileron_max_deg.to_radians(),

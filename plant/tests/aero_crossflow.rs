@@ -1,15 +1,16 @@
 //! The aerodynamic model over the full circle of sideslip: bounded, exact linear slopes at
 //! zero, the cross-flow drag broadside, weathervaning forward and divergence tail first,
 //! continuity through +/-90 and +/-180 deg, odd symmetry, and the longitudinal terms on the
-//! dynamic pressure of the plane of symmetry. Every expected value is worked out here from
-//! the aircraft file's numbers, not taken from the model.
+//! dynamic pressure of the plane of symmetry, and the cross-flow drag of the side-view parts
+//! superposing part by part. Every expected value is worked out here from the aircraft file's
+//! numbers (or read from the figures docs/physics.md quotes), not taken from the model.
 
 use std::f64::consts::{FRAC_PI_2, PI};
 use std::path::PathBuf;
 
 use glam::DVec3;
 use plant::aero::{self, AeroLoads, angle_of_attack_rad, sideslip_rad};
-use plant::aircraft::Aircraft;
+use plant::aircraft::{Aircraft, SidePart};
 use plant::controls::Controls;
 use plant::units::{RHO_SL_SLUG_PER_FT3, dynamic_pressure_psf};
 
@@ -59,14 +60,29 @@ fn lateral(ac: &Aircraft, speed: f64, beta: f64) -> (f64, f64, f64) {
     )
 }
 
-/// The side-force coefficient broadside, on the wing area: `-cd_c S_side / S`.
-fn cy90(ac: &Aircraft) -> f64 {
-    -ac.aero.crossflow_cd * ac.aero.side_area_ft2 / ac.aero.wing_area_ft2
+/// Broadside drag area `sum(cd_i A_i)`, ft^2, and its moment `sum(cd_i A_i x_i)`, ft^3, of the
+/// file's side-view parts: broadside, part `i` carries `q cd_i A_i` at its own station `x_i`.
+fn part_sums(ac: &Aircraft) -> (f64, f64) {
+    ac.aero.side_parts().iter().fold((0.0, 0.0), |(f, m), p| {
+        (f + p.cd * p.area_ft2, m + p.cd * p.area_ft2 * p.xn_ft)
+    })
 }
 
-/// The yawing-moment coefficient broadside: `CY90 x_side / b`.
+/// The side-force coefficient broadside, on the wing area: `-sum(cd_i A_i) / S`.
+fn cy90(ac: &Aircraft) -> f64 {
+    -part_sums(ac).0 / ac.aero.wing_area_ft2
+}
+
+/// The yawing-moment coefficient broadside: `-sum(cd_i A_i x_i) / (S b)`.
 fn cn90(ac: &Aircraft) -> f64 {
-    cy90(ac) * ac.aero.side_area_xn_ft / ac.aero.span_ft
+    -part_sums(ac).1 / (ac.aero.wing_area_ft2 * ac.aero.span_ft)
+}
+
+/// `ac` holding only `parts` as its side view (wing and derivatives unchanged).
+fn with_parts(ac: &Aircraft, parts: Vec<SidePart>) -> Aircraft {
+    let mut a = ac.clone();
+    a.aero.set_side_parts(parts);
+    a
 }
 
 /// Sideslip grid over [-180, 180] deg in `step_deg`.
@@ -168,19 +184,25 @@ fn broadside_the_side_force_is_the_crossflow_drag_of_the_side_area() {
     let ac = aircraft("sgs_1_34.toml");
     let v_air = DVec3::new(0.0, 15.0, 0.0);
     let l = aero::loads(&ac, v_air, DVec3::ZERO, &Controls::default());
-    // By hand: q = 0.5 x 0.0023769 x 15^2 = 0.267401 psf; 60 ft^2 x cd 0.89.
+    // By hand from the file's parts: q = 0.5 x 0.0023769 x 15^2 = 0.267401 psf; drag areas
+    // pod 31 x 0.816 = 25.296, boom 18 x 0.816 = 14.688, fin 11 x 1.2 = 13.2 ft^2, sum 53.184;
+    // their moment 25.296 x 3.2 - 14.688 x 8.3 - 13.2 x 15.0 = -238.9632 ft^3.
     let q: f64 = 0.5 * 0.0023769 * 15.0 * 15.0;
-    let want_y = -q * 60.0 * 0.89;
-    assert!((want_y + 14.2800).abs() < 1e-3, "hand value {want_y}");
+    let want_y = -q * 53.184;
+    assert!((want_y + 14.2215).abs() < 1e-3, "hand value {want_y}");
     assert!(
         (l.force_lbf.y - want_y).abs() < 1e-9,
         "{} vs {want_y}",
         l.force_lbf.y
     );
-    // Acting at the side-area centroid 3.6 ft behind the c.g.: nose right, into the wind.
-    let want_n = want_y * -3.6;
-    assert!((l.moment_ft_lbf.z - want_n).abs() < 1e-9);
-    assert!(l.moment_ft_lbf.z > 0.0);
+    // Each part's drag at its own station: nose right, into the wind.
+    let want_n = -q * -238.9632;
+    assert!((want_n - 63.899).abs() < 1e-3, "hand value {want_n}");
+    assert!(
+        (l.moment_ft_lbf.z - want_n).abs() < 1e-9,
+        "{} vs {want_n}",
+        l.moment_ft_lbf.z
+    );
     // A wing in pure cross-flow lifts nothing and has no drag or pitching moment; the
     // dihedral effect is zero broadside.
     assert_eq!(l.force_lbf.x, 0.0);
@@ -192,13 +214,205 @@ fn broadside_the_side_force_is_the_crossflow_drag_of_the_side_area() {
     assert!((cy - cy90(&ac)).abs() < 1e-12 && (cn - cn90(&ac)).abs() < 1e-12);
 }
 
+/// The cross-flow part of the loads: those of `ac` less those of the same aircraft with no
+/// side-view parts, at 15 ft/s and `beta`.
+fn crossflow_part(ac: &Aircraft, beta: f64) -> (DVec3, DVec3) {
+    let bare = with_parts(ac, Vec::new());
+    let all = loads_at(ac, 15.0, 0.0, beta);
+    let wing = loads_at(&bare, 15.0, 0.0, beta);
+    (
+        all.force_lbf - wing.force_lbf,
+        all.moment_ft_lbf - wing.moment_ft_lbf,
+    )
+}
+
+#[test]
+fn crossflow_loads_of_the_whole_side_view_are_the_sums_of_its_parts_alone() {
+    // Superposition: the side view's drag is the sum of its parts' drags, each where the part
+    // is. So the whole list's side force and yawing moment must equal the sums over aircraft
+    // that each hold one part alone, whatever the parts' coefficients.
+    for ac in winged() {
+        let parts = ac.aero.side_parts().to_vec();
+        assert!(parts.len() >= 3, "{}", ac.name);
+        for deg in [90.0, -90.0, 30.0, 150.0] {
+            let beta = f64::to_radians(deg);
+            let (f_all, m_all) = crossflow_part(&ac, beta);
+            let (mut f_sum, mut m_sum) = (DVec3::ZERO, DVec3::ZERO);
+            for p in &parts {
+                let (f, m) = crossflow_part(&with_parts(&ac, vec![p.clone()]), beta);
+                f_sum += f;
+                m_sum += m;
+            }
+            let scale = f_all.y.abs();
+            assert!(scale > 0.0, "{} at {deg}", ac.name);
+            assert!(
+                (f_all - f_sum).length() < 1e-9 * scale,
+                "{} at {deg}: Y {} vs {}",
+                ac.name,
+                f_all.y,
+                f_sum.y
+            );
+            assert!(
+                (m_all - m_sum).length() < 1e-9 * m_sum.z.abs(),
+                "{} at {deg}: N {} vs {}",
+                ac.name,
+                m_all.z,
+                m_sum.z
+            );
+        }
+        // The check tells the rules apart: the same resultant placed at the centroid of the
+        // area (which a single part alone cannot distinguish) misses the sum by 10 % or more
+        // on every shipped aircraft, far outside the tolerance above.
+        let area: f64 = parts.iter().map(|p| p.area_ft2).sum();
+        let x_area = parts.iter().map(|p| p.area_ft2 * p.xn_ft).sum::<f64>() / area;
+        let (f90, m90) = crossflow_part(&ac, FRAC_PI_2);
+        let at_area_centroid = f90.y * x_area;
+        assert!(
+            (at_area_centroid - m90.z).abs() > 0.1 * m90.z.abs(),
+            "{}: {at_area_centroid} vs {}",
+            ac.name,
+            m90.z
+        );
+    }
+}
+
+#[test]
+fn a_list_of_one_part_is_that_part_at_its_station() {
+    // On a model with no wing, a single part is all the air there is.
+    let part = |name: &str, area_ft2: f64, xn_ft: f64, cd: f64| SidePart {
+        name: name.into(),
+        area_ft2,
+        xn_ft,
+        cd,
+    };
+    let ac = with_parts(
+        &aircraft("weick_tailwheel.toml"),
+        vec![part("tube", 0.3, -0.2, 1.2)],
+    );
+    let cf = ac.aero.crossflow();
+    assert_eq!(cf.side_area_ft2, 0.3);
+    assert!(
+        (cf.cd - 1.2).abs() < 1e-15 && (cf.xn_ft + 0.2).abs() < 1e-15,
+        "{cf:?}"
+    );
+    // The same part cut in two at the same station is the same part.
+    let halves = with_parts(
+        &ac,
+        vec![part("front", 0.1, -0.2, 1.2), part("back", 0.2, -0.2, 1.2)],
+    );
+    let q = dynamic_pressure_psf(20.0);
+    for beta in betas(15.0) {
+        let l = loads_at(&ac, 20.0, 0.0, beta);
+        // Drag q cd A against the cross-flow, growing as sin(beta)|sin(beta)|, and its moment
+        // about the c.g. from the part's station: nothing else.
+        let want_y = -q * 0.3 * 1.2 * beta.sin() * beta.sin().abs();
+        assert!(
+            (l.force_lbf.y - want_y).abs() < 1e-12,
+            "{beta}: {:?}",
+            l.force_lbf
+        );
+        assert!((l.moment_ft_lbf.z - -0.2 * l.force_lbf.y).abs() < 1e-13);
+        assert!(l.force_lbf.x == 0.0 && l.force_lbf.z == 0.0);
+        assert!(l.moment_ft_lbf.x == 0.0 && l.moment_ft_lbf.y == 0.0);
+        let h = loads_at(&halves, 20.0, 0.0, beta);
+        assert!((h.force_lbf - l.force_lbf).length() < 1e-13, "{beta}");
+        assert!(
+            (h.moment_ft_lbf - l.moment_ft_lbf).length() < 1e-13,
+            "{beta}"
+        );
+    }
+}
+
+/// A number of a TOML table, integer or float.
+fn number(t: &toml::Value, key: &str) -> f64 {
+    match &t[key] {
+        toml::Value::Float(x) => *x,
+        toml::Value::Integer(i) => *i as f64,
+        other => panic!("{key}: {other}"),
+    }
+}
+
+#[test]
+fn shipped_centroids_are_the_cd_area_weighted_means_of_their_own_parts() {
+    // (file, centroid from the review's hand sums, the hand-summed keys the file carried
+    // before it listed its parts: side_area_ft2, side_area_xn_ft, crossflow_cd)
+    for (name, review_xn, (old_area, old_xn, old_cd)) in [
+        ("sgs_1_34.toml", -4.49_f64, (60.0_f64, -3.6_f64, 0.89_f64)),
+        ("cessna_182.toml", -6.58, (121.0, -5.8, 0.86)),
+        ("boeing_747_100.toml", -26.9, (5865.0, -11.3, 0.58)),
+    ] {
+        // The file read with the toml crate alone, summed here.
+        let path = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+            .join("../configs/aircraft")
+            .join(name);
+        let text = std::fs::read_to_string(&path).unwrap();
+        let table: toml::Table = text.parse().unwrap();
+        let parts = table["aero"]["side_parts"].as_array().unwrap();
+        let (mut area, mut cd_area, mut moment, mut area_x) = (0.0, 0.0, 0.0, 0.0);
+        for p in parts {
+            let (a, x, cd) = (number(p, "area_ft2"), number(p, "xn_ft"), number(p, "cd"));
+            area += a;
+            cd_area += cd * a;
+            moment += cd * a * x;
+            area_x += a * x;
+        }
+        let ac = Aircraft::load(&path).unwrap();
+        let cf = ac.aero.crossflow();
+        let rel = |got: f64, want: f64| (got - want).abs() <= 1e-12 * want.abs();
+        assert!(rel(cf.side_area_ft2, area), "{name}: area {cf:?}");
+        assert!(rel(cf.cd, cd_area / area), "{name}: cd {cf:?}");
+        assert!(rel(cf.xn_ft, moment / cd_area), "{name}: xn {cf:?}");
+        // The review's centroids, to the digits it gives.
+        let digits = if review_xn.abs() > 10.0 { 0.05 } else { 0.005 };
+        assert!(
+            (cf.xn_ft - review_xn).abs() <= digits,
+            "{name}: {} vs {review_xn}",
+            cf.xn_ft
+        );
+        // And the model's broadside loads are those sums (air from the right at 15 ft/s).
+        let q = dynamic_pressure_psf(15.0);
+        let l = aero::loads(
+            &ac,
+            DVec3::new(0.0, 15.0, 0.0),
+            DVec3::ZERO,
+            &Controls::default(),
+        );
+        assert!(
+            rel(l.force_lbf.y, -q * cd_area),
+            "{name}: Y {}",
+            l.force_lbf.y
+        );
+        assert!(
+            rel(l.moment_ft_lbf.z, -q * moment),
+            "{name}: N {}",
+            l.moment_ft_lbf.z
+        );
+        // Against the hand-summed keys: the force barely moves, the moment grows.
+        let old_y = -q * old_cd * old_area;
+        let old_n = old_y * old_xn;
+        println!(
+            "{name}: area {area:.1} ft^2 (file {old_area}), cd {:.4} ({old_cd}), centroid by cd*A \
+             {:.3} ft, by area {:.3} ft ({old_xn}); broadside Y {:+.2} % N {:+.1} % against the \
+             hand-summed keys (N of those keys {:.1} % short)",
+            cd_area / area,
+            moment / cd_area,
+            area_x / area,
+            100.0 * (l.force_lbf.y / old_y - 1.0),
+            100.0 * (l.moment_ft_lbf.z / old_n - 1.0),
+            100.0 * (1.0 - old_n / l.moment_ft_lbf.z),
+        );
+        // The hand-summed centroid was the area centroid, rounded.
+        assert!((area_x / area - old_xn).abs() < 0.05, "{name}");
+    }
+}
+
 #[test]
 fn side_area_behind_the_cg_weathervanes_and_flying_tail_first_diverges() {
     // Yaw-moment sign: N > 0 yaws the nose right, which (for a fixed wind) lowers beta.
     // So N > 0 for 0 < beta < 180 deg drives beta toward zero from either side, and the
     // equilibrium at 180 deg, where dCn/dbeta < 0, is divergent.
     for ac in winged() {
-        assert!(ac.aero.side_area_xn_ft < 0.0, "{}", ac.name);
+        assert!(ac.aero.crossflow().xn_ft < 0.0, "{}", ac.name);
         for beta in betas(0.5) {
             let deg = beta.to_degrees();
             let (_, _, cn) = lateral(&ac, 15.0, beta);
@@ -309,40 +523,70 @@ fn side_force_and_moments_are_odd_in_sideslip() {
 }
 
 #[test]
-fn lift_and_drag_use_the_dynamic_pressure_in_the_plane_of_symmetry() {
+fn lift_drag_and_pitch_depend_on_the_velocity_in_the_plane_of_symmetry_alone() {
     for ac in winged() {
         let a = &ac.aero;
-        let speed = 40.0;
-        let q = dynamic_pressure_psf(speed);
         let s = a.wing_area_ft2;
         let cd = a.cd0 + a.cd_k * a.cl * a.cl;
-        for deg in [0.0, 0.5, 10.0, 30.0, 60.0, 89.0] {
-            let beta = f64::to_radians(deg);
-            let l = loads_at(&ac, speed, 0.0, beta);
-            let c2 = beta.cos().powi(2);
-            // At zero angle of attack: lift q cos^2(beta) S CL up, drag q cos^2(beta) S CD
-            // aft, and no side component of drag (the side force is all in CY).
-            assert!(
-                (l.force_lbf.z + q * c2 * s * a.cl).abs() < 1e-9 * q * s,
-                "{deg}"
+        // With no sideslip the coefficients mean what they say: lift q S CL up and drag
+        // q S CD aft at the rollout attitude (zero angle of attack).
+        let q = dynamic_pressure_psf(40.0);
+        let l = aero::loads(
+            &ac,
+            DVec3::new(40.0, 0.0, 0.0),
+            DVec3::ZERO,
+            &Controls::default(),
+        );
+        assert!(
+            (l.force_lbf.z + q * s * a.cl).abs() < 1e-9 * q * s,
+            "{}",
+            ac.name
+        );
+        assert!(
+            (l.force_lbf.x + q * s * cd).abs() < 1e-9 * q * s,
+            "{}",
+            ac.name
+        );
+        // A side velocity added to any (u, w), ahead, tail first, within and beyond the
+        // stall angle, leaves lift, drag and pitching moment as they were: no side
+        // component of drag (the side force is all in CY and the cross-flow), and lift and
+        // drag on the dynamic pressure of the plane of symmetry.
+        for (u, w) in [
+            (40.0, 0.0),
+            (40.0, 3.0),
+            (25.0, -20.0),
+            (-30.0, 2.0),
+            (2.0, 0.0),
+        ] {
+            let sym = aero::loads(
+                &ac,
+                DVec3::new(u, 0.0, w),
+                DVec3::ZERO,
+                &Controls::default(),
             );
-            assert!(
-                (l.force_lbf.x + q * c2 * s * cd).abs() < 1e-9 * q * s,
-                "{deg}"
-            );
-            let m = q * c2 * s * a.chord_ft * a.cm0;
-            assert!((l.moment_ft_lbf.y - m).abs() < 1e-9 * q * s * a.chord_ft);
+            for v in [0.3, -5.0, 20.0, 60.0, -200.0] {
+                let l = aero::loads(&ac, DVec3::new(u, v, w), DVec3::ZERO, &Controls::default());
+                let tol = 1e-12 * (sym.force_lbf.length() + 1.0);
+                assert!(
+                    (l.force_lbf.x - sym.force_lbf.x).abs() < tol
+                        && (l.force_lbf.z - sym.force_lbf.z).abs() < tol,
+                    "{} at ({u}, {v}, {w}): {:?} vs {:?}",
+                    ac.name,
+                    l.force_lbf,
+                    sym.force_lbf
+                );
+                assert!(
+                    (l.moment_ft_lbf.y - sym.moment_ft_lbf.y).abs()
+                        < 1e-12 * (sym.moment_ft_lbf.y.abs() + 1.0),
+                    "{} at ({u}, {v}, {w})",
+                    ac.name
+                );
+            }
         }
-        // Against the old model (full dynamic pressure): the lift agrees to second order.
-        let beta: f64 = 0.01;
-        let old_lift = q * s * a.cl;
-        let new_lift = -loads_at(&ac, speed, 0.0, beta).force_lbf.z;
-        let rel = (new_lift - old_lift).abs() / old_lift;
-        assert!(rel <= beta * beta, "{}: {rel}", ac.name);
-        // Tail first (180 deg) the wing sees the full dynamic pressure again, lift still up.
-        let l = loads_at(&ac, speed, 0.0, PI);
+        // Tail first (180 deg) the wing sees the full dynamic pressure again, lift still up,
+        // and drag opposes the (reversed) velocity: it pushes the airframe forward.
+        let l = loads_at(&ac, 40.0, 0.0, PI);
         assert!((l.force_lbf.z + q * s * a.cl).abs() < 1e-9 * q * s);
-        // Drag opposes the (reversed) velocity: pushes the airframe forward.
         assert!((l.force_lbf.x - q * s * cd).abs() < 1e-9 * q * s);
     }
 }
@@ -351,23 +595,25 @@ fn lift_and_drag_use_the_dynamic_pressure_in_the_plane_of_symmetry() {
 fn frameworks_without_wing_or_body_feel_no_air() {
     for name in ["weick_tailwheel.toml", "weick_tricycle.toml"] {
         let ac = aircraft(name);
-        assert_eq!(ac.aero.side_area_ft2, 0.0);
+        assert!(ac.aero.side_parts().is_empty(), "{name}");
+        assert_eq!(*ac.aero.crossflow(), Default::default(), "{name}");
         for beta in betas(15.0) {
             let l = loads_at(&ac, 20.0, 0.0, beta);
             assert_eq!(l, AeroLoads::default(), "{name} at {beta}");
         }
     }
-    // A body with no wing still gets its cross-flow drag, without dividing by the wing area.
-    let mut ac = aircraft("weick_tailwheel.toml");
-    ac.aero.side_area_ft2 = 0.3;
-    ac.aero.side_area_xn_ft = -0.2;
-    ac.aero.crossflow_cd = 1.2;
-    let l = loads_at(&ac, 20.0, 0.0, FRAC_PI_2);
-    let want = -dynamic_pressure_psf(20.0) * 0.3 * 1.2;
-    assert!((l.force_lbf.y - want).abs() < 1e-12, "{:?}", l.force_lbf);
-    assert!((l.moment_ft_lbf.z - want * -0.2).abs() < 1e-12);
-    assert!(l.force_lbf.x == 0.0 && l.force_lbf.z == 0.0);
-    // Below the minimum airspeed nothing at all.
+    // A body with no wing gets its cross-flow drag (a_list_of_one_part_is_that_part_at_its_
+    // station), but below the minimum airspeed nothing at all.
+    let ac = with_parts(
+        &aircraft("weick_tailwheel.toml"),
+        vec![SidePart {
+            name: "tube".into(),
+            area_ft2: 0.3,
+            xn_ft: -0.2,
+            cd: 1.2,
+        }],
+    );
+    assert!(loads_at(&ac, 20.0, 0.0, FRAC_PI_2).force_lbf.y < 0.0);
     let l = aero::loads(
         &ac,
         DVec3::new(0.0, 0.99 * aero::MIN_AIRSPEED_FPS, 0.0),
@@ -377,22 +623,144 @@ fn frameworks_without_wing_or_body_feel_no_air() {
     assert_eq!(l, AeroLoads::default());
 }
 
-/// The figures quoted in docs/physics.md, "Aerodynamics" (SGS 1-34 at 15 ft/s, old linear model against
-/// the cross-flow model).
+/// The rows of the docs/physics.md table whose header line starts with `header`, as cells.
+fn doc_table(doc: &str, header: &str) -> Vec<Vec<String>> {
+    let mut lines = doc.lines().skip_while(|l| !l.starts_with(header));
+    assert!(
+        lines.next().is_some(),
+        "no table {header:?} in docs/physics.md"
+    );
+    lines
+        .skip(1) // the |---| line
+        .take_while(|l| l.starts_with('|'))
+        .map(|l| {
+            l.trim_matches('|')
+                .split('|')
+                .map(|c| c.trim().to_string())
+                .collect()
+        })
+        .collect()
+}
+
+/// The numbers of a cell (`"-0.641 / -0.352"`, `"63.3 (+11 %)"`), each with the half-unit of
+/// its last printed digit.
+fn doc_numbers(cell: &str) -> Vec<(f64, f64)> {
+    cell.split(|c: char| !(c.is_ascii_digit() || c == '.' || c == '-' || c == '+'))
+        .filter(|t| t.chars().any(|c| c.is_ascii_digit()))
+        .map(|t| {
+            let decimals = t.split_once('.').map_or(0, |(_, d)| d.len());
+            (
+                t.parse().unwrap(),
+                0.5 * 10f64.powi(-(decimals as i32)) + 1e-9,
+            )
+        })
+        .collect()
+}
+
+fn doc_close(what: &str, (printed, half): (f64, f64), got: f64) {
+    assert!(
+        (got - printed).abs() <= half,
+        "docs/physics.md {what}: printed {printed}, model {got}"
+    );
+}
+
+/// The figures docs/physics.md quotes for the side views and the weathervaning, against the
+/// model (and the linear model's columns against their formula), so the doc cannot drift.
 #[test]
-fn sgs_1_34_weathervane_figures_in_the_doc() {
+fn side_view_figures_in_the_doc() {
+    let doc = std::fs::read_to_string(
+        PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../docs/physics.md"),
+    )
+    .unwrap();
+    let file = |name: &str| match name {
+        "SGS 1-34" => "sgs_1_34.toml",
+        "Cessna 182" => "cessna_182.toml",
+        "Boeing 747-100" => "boeing_747_100.toml",
+        other => panic!("aircraft {other:?}"),
+    };
+    // "Assumed side areas": what the loader forms.
+    let rows = doc_table(&doc, "| aircraft | `sum A_i`, ft^2 |");
+    assert_eq!(rows.len(), 3);
+    for row in &rows {
+        let ac = aircraft(file(&row[0]));
+        let cf = ac.aero.crossflow();
+        let n = |i: usize| doc_numbers(&row[i])[0];
+        let parts = ac.aero.side_parts();
+        let area_x = parts.iter().map(|p| p.area_ft2 * p.xn_ft).sum::<f64>() / cf.side_area_ft2;
+        let (y90, _, n90) = lateral(&ac, 15.0, FRAC_PI_2);
+        let what = |k: &str| format!("{} {k}", row[0]);
+        doc_close(&what("sum A"), n(1), cf.side_area_ft2);
+        doc_close(&what("sum cd A"), n(2), cf.cd_area_ft2);
+        doc_close(&what("cd_ref"), n(3), cf.cd);
+        doc_close(&what("x_c"), n(4), cf.xn_ft);
+        doc_close(&what("area centroid"), n(5), area_x);
+        doc_close(&what("CY90"), n(6), y90);
+        doc_close(&what("Cn90"), n(7), n90);
+        // The model's broadside moment over the same side force at the area centroid.
+        let b = ac.aero.span_ft;
+        doc_close(&what("N ratio"), n(8), n90 * b / (y90 * area_x));
+    }
+    // "What changed against the linear model": the SGS 1-34 at 15 ft/s.
     let ac = aircraft("sgs_1_34.toml");
     let a = &ac.aero;
-    let qsb = dynamic_pressure_psf(15.0) * a.wing_area_ft2 * a.span_ft;
-    let new_n = |deg: f64| loads_at(&ac, 15.0, 0.0, deg.to_radians()).moment_ft_lbf.z;
-    let new_y = |deg: f64| loads_at(&ac, 15.0, 0.0, deg.to_radians()).force_lbf.y;
-    // Old: N = q S b C_n_beta asin(v/V).
-    let old_n = |deg: f64| qsb * a.cn_beta_per_rad * f64::to_radians(deg).sin().asin();
-    let close = |got: f64, want: f64| (got - want).abs() < 0.05;
-    assert!(close(old_n(60.0), 114.41), "{}", old_n(60.0));
-    assert!(close(old_n(90.0), 171.61), "{}", old_n(90.0));
-    assert!(close(new_n(60.0), 85.86), "{}", new_n(60.0));
-    assert!(close(new_n(90.0), 51.41), "{}", new_n(90.0));
-    assert!(close(new_n(30.0), 60.16), "{}", new_n(30.0));
-    assert!(close(new_y(90.0), -14.28), "{}", new_y(90.0));
+    let q = dynamic_pressure_psf(15.0);
+    let (qs, qsb) = (q * a.wing_area_ft2, q * a.wing_area_ft2 * a.span_ft);
+    let cd = a.cd0 + a.cd_k * a.cl * a.cl;
+    let rows = doc_table(&doc, "| beta | N linear, ft lbf |");
+    let mut seen = 0;
+    for row in rows
+        .iter()
+        .filter(|r| r[0].ends_with(" deg") && !r[0].contains(','))
+    {
+        let beta = doc_numbers(&row[0])[0].0.to_radians();
+        let l = loads_at(&ac, 15.0, 0.0, beta);
+        let what = |k: &str| format!("SGS 1-34 at {}: {k}", row[0]);
+        doc_close(
+            &what("N linear"),
+            doc_numbers(&row[1])[0],
+            qsb * a.cn_beta_per_rad * beta,
+        );
+        doc_close(&what("N"), doc_numbers(&row[2])[0], l.moment_ft_lbf.z);
+        let y_lin = qs * (a.cy_beta_per_rad * beta - cd * beta.sin());
+        doc_close(&what("Y linear"), doc_numbers(&row[3])[0], y_lin);
+        doc_close(&what("Y"), doc_numbers(&row[4])[0], l.force_lbf.y);
+        seen += 1;
+    }
+    assert_eq!(seen, 3);
+    // Broadside coefficients, linear / model.
+    let rows = doc_table(&doc, "| aircraft | CY at 90 deg linear / model |");
+    assert_eq!(rows.len(), 3);
+    for row in &rows {
+        let ac = aircraft(file(&row[0]));
+        let a = &ac.aero;
+        let cd = a.cd0 + a.cd_k * a.cl * a.cl;
+        let (y90, l90, n90) = lateral(&ac, 15.0, FRAC_PI_2);
+        let (_, _, n60) = lateral(&ac, 15.0, FRAC_PI_2 * 2.0 / 3.0);
+        let cells: Vec<Vec<(f64, f64)>> = row[1..].iter().map(|c| doc_numbers(c)).collect();
+        let what = |k: &str| format!("{} {k}", row[0]);
+        doc_close(
+            &what("CY90 linear"),
+            cells[0][0],
+            a.cy_beta_per_rad * FRAC_PI_2 - cd,
+        );
+        doc_close(&what("CY90"), cells[0][1], y90);
+        doc_close(
+            &what("Cn90 linear"),
+            cells[1][0],
+            a.cn_beta_per_rad * FRAC_PI_2,
+        );
+        doc_close(&what("Cn90"), cells[1][1], n90);
+        doc_close(
+            &what("Cn60 linear"),
+            cells[2][0],
+            a.cn_beta_per_rad * PI / 3.0,
+        );
+        doc_close(&what("Cn60"), cells[2][1], n60);
+        doc_close(
+            &what("Cl90 linear"),
+            cells[3][0],
+            a.croll_beta_per_rad * FRAC_PI_2,
+        );
+        doc_close(&what("Cl90"), cells[3][1], l90);
+    }
 }

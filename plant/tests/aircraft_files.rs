@@ -2,7 +2,7 @@
 
 use std::path::{Path, PathBuf};
 
-use plant::aircraft::{Aircraft, Mount};
+use plant::aircraft::{Aircraft, Crossflow, Mount};
 
 fn sgs_text() -> String {
     std::fs::read_to_string(
@@ -44,43 +44,184 @@ fn missing_key_names_file_key_and_range() {
 }
 
 #[test]
-fn cross_flow_keys_are_required_and_range_checked() {
+fn side_parts_are_range_checked_with_file_key_and_range() {
     let text = sgs_text();
-    let line = |key: &str| {
+    // The SGS 1-34 lists pod, tail_boom, fin; `line(k, i)` is the i-th line starting `k =`.
+    let line = |key: &str, i: usize| {
         text.lines()
-            .find(|l| l.starts_with(key))
-            .unwrap_or_else(|| panic!("no {key} line"))
+            .filter(|l| l.starts_with(&format!("{key} =")))
+            .nth(i)
+            .unwrap_or_else(|| panic!("no {key} line {i}"))
             .to_string()
     };
-    for (key, range) in [
-        ("side_area_ft2", "[0, 100000] ft^2"),
-        ("side_area_xn_ft", "[-500, 500] ft"),
-        ("crossflow_cd", "[0, 3]"),
+    let with = |key: &str, i: usize, new: &str| text.replacen(&line(key, i), new, 1);
+    for (bad, key, got, range) in [
+        // A part needs some area: negative and zero are refused.
+        (
+            with("area_ft2", 1, "area_ft2 = -18.0"),
+            "aero.side_parts[1].area_ft2",
+            "-18",
+            "[0.001, 100000] ft^2",
+        ),
+        (
+            with("area_ft2", 0, "area_ft2 = 0.0"),
+            "aero.side_parts[0].area_ft2",
+            "got 0",
+            "[0.001, 100000] ft^2",
+        ),
+        (
+            with("cd", 2, "cd = -1.2"),
+            "aero.side_parts[2].cd",
+            "-1.2",
+            "[0, 3]",
+        ),
+        (
+            with("cd", 2, "cd = 3.5"),
+            "aero.side_parts[2].cd",
+            "3.5",
+            "[0, 3]",
+        ),
+        (
+            with("xn_ft", 0, "xn_ft = nan"),
+            "aero.side_parts[0].xn_ft",
+            "NaN",
+            "[-500, 500] ft",
+        ),
     ] {
-        let e = err_of(&text.replace(&line(key), ""));
+        let e = err_of(&bad);
+        assert!(
+            e.contains("bad.toml") && e.contains(&format!("`{key}`")) && e.contains(got),
+            "{key}: {e}"
+        );
+        assert!(e.contains(range), "{key}: {e}");
+    }
+    // Every key of a part is required, and the error gives what it must be.
+    for (gone, key, range) in [
+        (
+            line("xn_ft", 1),
+            "aero.side_parts[1].xn_ft",
+            "[-500, 500] ft",
+        ),
+        (line("cd", 0), "aero.side_parts[0].cd", "[0, 3]"),
+        (
+            line("area_ft2", 2),
+            "aero.side_parts[2].area_ft2",
+            "[0.001, 100000] ft^2",
+        ),
+        (
+            "name = \"tail_boom\"".to_string(),
+            "aero.side_parts[1].name",
+            "a string",
+        ),
+    ] {
+        let e = err_of(&text.replacen(&gone, "", 1));
         assert!(
             e.contains("bad.toml")
-                && e.contains(&format!("aero.{key}"))
+                && e.contains(&format!("`{key}`"))
                 && e.contains("missing")
                 && e.contains(range),
+            "{key}: {e}"
+        );
+    }
+    // An unknown key in a part, and the hand-summed keys the parts replace, are refused.
+    let e = err_of(&text.replacen("name = \"fin\"", "name = \"fin\"\narea_m2 = 1.0", 1));
+    assert!(
+        e.contains("`aero.side_parts[2].area_m2`")
+            && e.contains("unknown key")
+            && e.contains("name, area_ft2, xn_ft, cd"),
+        "{e}"
+    );
+    for old in [
+        "side_area_ft2 = 60.0",
+        "side_area_xn_ft = -3.6",
+        "crossflow_cd = 0.89",
+    ] {
+        let e = err_of(&text.replacen("cy_dr_per_rad", &format!("{old}\ncy_dr_per_rad"), 1));
+        let key = old.split(' ').next().unwrap();
+        assert!(
+            e.contains(&format!("`aero.{key}`"))
+                && e.contains("unknown key")
+                && e.contains("side_parts"),
             "{e}"
         );
     }
-    let e = err_of(&text.replace(&line("crossflow_cd"), "crossflow_cd = 3.5"));
+}
+
+#[test]
+fn side_parts_absent_or_empty_mean_no_crossflow_and_elements_must_be_tables() {
+    let weick = text_of("weick_tailwheel.toml");
+    assert!(!weick.lines().any(|l| l.starts_with("[[aero.side_parts]]")));
+    let absent = Aircraft::from_toml_str(Path::new("ok.toml"), &weick).unwrap();
+    let empty_text = weick.replacen("[aero]", "[aero]\nside_parts = []", 1);
+    let empty = Aircraft::from_toml_str(Path::new("ok.toml"), &empty_text).unwrap();
+    assert_eq!(absent, empty);
+    assert!(absent.aero.side_parts().is_empty());
+    assert_eq!(*absent.aero.crossflow(), Crossflow::default());
+    let e = err_of(&weick.replacen("[aero]", "[aero]\nside_parts = [1.0]", 1));
     assert!(
-        e.contains("aero.crossflow_cd") && e.contains("3.5") && e.contains("[0, 3]"),
+        e.contains("`aero.side_parts[0]`") && e.contains("must be a table"),
         "{e}"
     );
-    let e = err_of(&text.replace(&line("side_area_ft2"), "side_area_ft2 = -60.0"));
+    let many: String = (0..65)
+        .map(|i| {
+            format!(
+                "\n[[aero.side_parts]]\nname = \"p{i}\"\narea_ft2 = 1.0\nxn_ft = 0.0\ncd = 1.0\n"
+            )
+        })
+        .collect();
+    let e = err_of(&weick.replacen("\n[controls]", &format!("{many}\n[controls]"), 1));
     assert!(
-        e.contains("aero.side_area_ft2") && e.contains("-60") && e.contains("[0, 100000]"),
+        e.contains("`aero.side_parts`") && e.contains("0 to 64 tables") && e.contains("65"),
         "{e}"
     );
-    let e = err_of(&text.replace(&line("side_area_xn_ft"), "side_area_xn_ft = nan"));
+}
+
+#[test]
+fn side_part_overrides_reach_the_sums() {
+    let p = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../configs/aircraft/sgs_1_34.toml");
+    let base = Aircraft::load(&p).unwrap();
+    let ac = Aircraft::load_with(&p, &["aero.side_parts[2].cd=1.0".into()]).unwrap();
+    assert_eq!(ac.aero.side_parts()[2].cd, 1.0);
+    assert_eq!(ac.aero.side_parts()[..2], base.aero.side_parts()[..2]);
+    // The fin (behind the c.g.) pulls less: the line of action moves forward, to the mean of
+    // the stations weighted by the new drag areas (by hand: 25.296 x 3.2 - 14.688 x 8.3 -
+    // 11.0 x 15.0 = -205.9632 ft^3 over 50.984 ft^2 = -4.0398 ft).
+    let cf = ac.aero.crossflow();
+    assert!((cf.xn_ft + 4.0398).abs() < 1e-4, "{cf:?}");
+    assert!((cf.cd_area_ft2 - 50.984).abs() < 1e-9, "{cf:?}");
+    assert!(cf.xn_ft > base.aero.crossflow().xn_ft);
+    let ac = Aircraft::load_with(&p, &["aero.side_parts.0.area_ft2=40".into()]).unwrap();
+    assert_eq!(ac.aero.crossflow().side_area_ft2, 69.0);
+    let e = Aircraft::load_with(&p, &["aero.side_parts[3].cd=1".into()])
+        .unwrap_err()
+        .to_string();
     assert!(
-        e.contains("aero.side_area_xn_ft") && e.contains("NaN"),
+        e.contains("3 elements") && e.contains("out of range"),
         "{e}"
     );
+    let e = Aircraft::load_with(&p, &["aero.side_parts[0].cd=-1".into()])
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("sgs_1_34.toml")
+            && e.contains("`aero.side_parts[0].cd`")
+            && e.contains("[0, 3]"),
+        "{e}"
+    );
+    let e = Aircraft::load_with(&p, &["aero.side_parts[0].drag=1".into()])
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("unknown key `drag`") && e.contains("area_ft2"),
+        "{e}"
+    );
+    // A file without parts has none to override.
+    let w =
+        PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../configs/aircraft/weick_tricycle.toml");
+    let e = Aircraft::load_with(&w, &["aero.side_parts[0].cd=1".into()])
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("`side_parts` is not present"), "{e}");
 }
 
 #[test]
