@@ -140,3 +140,78 @@ fn a_castering_wheel_passes_no_aligning_moment_to_the_airframe() {
     );
     assert!((yaw_accel(0.0, GearKind::Fixed) - yaw_accel(2.0, GearKind::Fixed)).abs() > 1e-3);
 }
+
+#[test]
+fn a_caster_pinned_on_its_stop_acts_as_a_wheel_fixed_at_the_stop_angle() {
+    // The Weick tricycle launched 5 deg off its track, its nose caster's stop at 2 deg: the
+    // wheel sits on the stop, slipping about 3 deg. It then loads the airframe exactly as the
+    // same wheel steered to -2 deg and held there, aligning moment included; off the stop (a
+    // 30 deg stop, the wheel free) the aligning moment does not pass.
+    let ac = aircraft("weick_tricycle.toml");
+    let nose = ac
+        .gear
+        .iter()
+        .position(|g| matches!(g.mount, Mount::Castering(_)))
+        .expect("a castering wheel");
+    let stop_rad = 2f64.to_radians();
+    let ic = Initial {
+        heading_rad: 5f64.to_radians(),
+        ..at_rest(20.0, 0.0, false)
+    };
+    let loads = |n_alpha: f64, pinned: bool| {
+        let mut a = ac.clone();
+        a.gear[nose].n_alpha_ft_per_rad = n_alpha;
+        let Mount::Castering(mut c) = a.gear[nose].mount else {
+            unreachable!()
+        };
+        c.stop_rad = if pinned { stop_rad } else { 30f64.to_radians() };
+        a.gear[nose].mount = Mount::Castering(c);
+        let p = Plant::new(&a, &ic, &dry()).unwrap();
+        (
+            p.derivative(&p.state, None),
+            p.wheel_outputs()[nose],
+            p.state.caster_rad[nose],
+        )
+    };
+    let steered = |n_alpha: f64| {
+        let mut a = ac.clone();
+        a.gear[nose].n_alpha_ft_per_rad = n_alpha;
+        a.gear[nose].mount = Mount::Steerable {
+            max_rad: 1.0,
+            rad_per_rudder_rad: 0.0,
+        };
+        a.limits.nose_steer_max_rad = 1.0;
+        let mut p = Plant::new(&a, &ic, &dry()).unwrap();
+        p.set_controls(plant::controls::Controls {
+            nose_steer_rad: -stop_rad,
+            ..Default::default()
+        });
+        (p.derivative(&p.state, None), p.wheel_outputs()[nose])
+    };
+    for n_alpha in [0.0, 0.5] {
+        let (d, w, angle) = loads(n_alpha, true);
+        assert_eq!(angle, -stop_rad, "on its stop");
+        assert!(
+            w.slip_rad.abs() > 2f64.to_radians(),
+            "slipping: {}",
+            w.slip_rad
+        );
+        let (ds, ws) = steered(n_alpha);
+        assert!(
+            (w.fy_lbf - ws.fy_lbf).abs() < 1e-9 * ws.fy_lbf.abs(),
+            "{w:?} {ws:?}"
+        );
+        let (r, rs) = (d.omega_rps.z, ds.omega_rps.z);
+        assert!(
+            (r - rs).abs() < 1e-9 * rs.abs(),
+            "n_alpha {n_alpha}: {r} vs {rs}"
+        );
+    }
+    // The moment passes on the stop (the yaw acceleration changes with n_alpha) ...
+    assert!((loads(0.0, true).0.omega_rps.z - loads(0.5, true).0.omega_rps.z).abs() > 1e-3);
+    // ... but not through the free pivot.
+    assert_eq!(
+        loads(0.0, false).0.omega_rps.z,
+        loads(0.5, false).0.omega_rps.z
+    );
+}
