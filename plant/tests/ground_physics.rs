@@ -166,12 +166,11 @@ fn a_caster_pinned_on_its_stop_acts_as_a_wheel_fixed_at_the_stop_angle() {
         };
         c.stop_rad = if pinned { stop_rad } else { 30f64.to_radians() };
         a.gear[nose].mount = Mount::Castering(c);
-        let p = Plant::new(&a, &ic, &dry()).unwrap();
-        (
-            p.derivative(&p.state, None),
-            p.wheel_outputs()[nose],
-            p.state.caster_rad[nose],
-        )
+        let mut p = Plant::new(&a, &ic, &dry()).unwrap();
+        let angle = p.state.caster_rad[nose];
+        // Free, the wheel is put at the same -2 deg, off its motion but not on a stop.
+        p.state.caster_rad[nose] = -stop_rad;
+        (p.derivative(&p.state, None), p.wheel_outputs()[nose], angle)
     };
     let steered = |n_alpha: f64| {
         let mut a = ac.clone();
@@ -209,9 +208,8 @@ fn a_caster_pinned_on_its_stop_acts_as_a_wheel_fixed_at_the_stop_angle() {
     }
     // The moment passes on the stop (the yaw acceleration changes with n_alpha) ...
     assert!((loads(0.0, true).0.omega_rps.z - loads(0.5, true).0.omega_rps.z).abs() > 1e-3);
-    // ... but not through the free pivot.
-    assert_eq!(
-        loads(0.0, false).0.omega_rps.z,
-        loads(0.5, false).0.omega_rps.z
-    );
+    // ... but not through the free pivot, slipping as much.
+    let (free, w, _) = loads(0.0, false);
+    assert!(w.slip_rad.abs() > 2f64.to_radians());
+    assert_eq!(free.omega_rps.z, loads(0.5, false).0.omega_rps.z);
 }
