@@ -14,6 +14,7 @@ use crate::aircraft::{Caster, Gear, MAX_GEAR, Mount};
 use crate::controls::{Controls, steered_wheel_rad};
 use crate::dynamics::{State, WheelOutput, wrap_pi};
 use crate::fastmath;
+use crate::surface::Runway;
 use crate::tire::{TireForce, TireModel, TireSigns, V_REG_FPS};
 use crate::units::G_FPS2;
 
@@ -48,11 +49,9 @@ pub(crate) struct ContactInputs<'a> {
     pub(crate) bank_rad: f64,
     /// What the applied controls ask of each unit, by slot.
     pub(crate) cmd: &'a [WheelCommand; MAX_GEAR],
-    /// The runway surface's peak (static) friction coefficient: no tire or skid force
-    /// exceeds `mu_max Fz`.
-    pub(crate) mu_max: f64,
-    /// The surface's sliding friction coefficient: a locked wheel or a sliding skid.
-    pub(crate) mu_slide: f64,
+    /// The runway's peak (static) and sliding friction: no tire or skid force exceeds
+    /// `mu_max Fz`; a locked wheel or a sliding skid gets `mu_slide Fz`.
+    pub(crate) runway: Runway,
 }
 
 /// What the applied controls ask of one gear unit (tiller and pedals, brakes, tail-wheel
@@ -336,17 +335,10 @@ impl GearData {
         let (u, v) = (vp.dot(fwd), vp.dot(right));
         let rolling = !matches!(self.mount, Mount::Skid);
         let mut tf = if rolling {
-            self.tire.forces(
-                fz,
-                u,
-                v,
-                inp.bank_rad,
-                cmd.brake_mu,
-                inp.mu_max,
-                inp.mu_slide,
-            )
+            self.tire
+                .forces(fz, u, v, inp.bank_rad, cmd.brake_mu, &inp.runway)
         } else {
-            let k = -self.tire.mu.min(inp.mu_slide) * fz / u.hypot(v).max(V_REG_FPS);
+            let k = -self.tire.mu.min(inp.runway.mu_slide) * fz / u.hypot(v).max(V_REG_FPS);
             TireForce {
                 fx_lbf: k * u,
                 fy_lbf: k * v,
@@ -395,9 +387,12 @@ impl GearData {
         z: DVec2,
     ) -> (DVec2, DVec2) {
         let (lim_x, lim_y) = if rolling {
-            ((self.tire.mu + cmd.brake_mu).min(inp.mu_max), inp.mu_max)
+            (
+                (self.tire.mu + cmd.brake_mu).min(inp.runway.mu_max),
+                inp.runway.mu_max,
+            )
         } else {
-            let mu = self.tire.mu.min(inp.mu_max);
+            let mu = self.tire.mu.min(inp.runway.mu_max);
             (mu, mu)
         };
         let zb = STICK_BREAKAWAY_FT;
@@ -415,7 +410,7 @@ impl GearData {
                 kx * z.x + 2.0 * (kx / G_FPS2).sqrt() * dz.x,
                 ky * z.y + 2.0 * (ky / G_FPS2).sqrt() * dz.y,
             );
-        let limit = inp.mu_max * fz;
+        let limit = inp.runway.mu_max * fz;
         let len2 = f.length_squared();
         if len2 > limit * limit {
             f *= limit / len2.sqrt();
@@ -429,7 +424,7 @@ impl GearData {
     fn coulomb_force(&self, inp: &ContactInputs, fz: f64, vp: DVec3, stick: DVec2) -> GroundForce {
         let vh = DVec3::new(vp.x, vp.y, 0.0);
         let len = vh.length();
-        let scale = self.tire.mu.min(inp.mu_slide) * fz / len.max(V_REG_FPS);
+        let scale = self.tire.mu.min(inp.runway.mu_slide) * fz / len.max(V_REG_FPS);
         GroundForce {
             runway_lbf: -scale * vh,
             tire: TireForce {

@@ -476,8 +476,7 @@ impl Plant {
             mt,
             bank_rad: self.camber_bank_rad(x),
             cmd: &self.wheel_cmd,
-            mu_max: self.runway.mu_max,
-            mu_slide: self.runway.mu_slide,
+            runway: self.runway,
         };
         let mut d = State {
             pos_ft: m * x.vel_fps,

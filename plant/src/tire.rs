@@ -7,6 +7,7 @@
 //! in 1/s.
 
 use crate::fastmath;
+use crate::surface::Runway;
 
 /// The four stability-derivative contributions of one wheel.
 #[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize)]
@@ -199,7 +200,7 @@ impl TireModel {
     /// Forces of a tire with vertical load `fz_lbf` whose contact point moves at
     /// `u_fps` along and `v_fps` across (to the right of) the wheel heading, cambered by
     /// `gamma_rad` (leaning right positive), with `brake_mu` extra friction from the brake,
-    /// on a surface of peak friction `mu_max` and sliding friction `mu_slide`.
+    /// on a runway of peak friction `mu_max` and sliding friction `mu_slide`.
     ///
     /// Demanded forces: side force `-Fz y_alpha alpha + s Fz y_gamma gamma` with alpha
     /// truncated at +/- `alpha_max_rad`, friction `-(mu + brake_mu) Fz` against the rolling
@@ -225,9 +226,9 @@ impl TireModel {
         v_fps: f64,
         gamma_rad: f64,
         brake_mu: f64,
-        mu_max: f64,
-        mu_slide: f64,
+        runway: &Runway,
     ) -> TireForce {
+        let Runway { mu_max, mu_slide } = *runway;
         let slip = fastmath::atan2(v_fps, u_fps.abs().max(V_REG_FPS));
         let alpha = slip.clamp(-self.alpha_max_rad, self.alpha_max_rad);
         let travel = fastmath::tanh(u_fps / V_REG_FPS);
@@ -279,6 +280,10 @@ impl TireModel {
 mod tests {
     use super::*;
 
+    fn rw(mu_max: f64, mu_slide: f64) -> Runway {
+        Runway { mu_max, mu_slide }
+    }
+
     fn cond() -> WheelCondition {
         WheelCondition {
             fz_lbf: 800.0,
@@ -309,7 +314,7 @@ mod tests {
         let (vx, vy) = (c.speed_fps, v + r * c.xn_ft);
         let (s, co) = ps_rad.sin_cos();
         let (u_w, v_w) = (vx * co + vy * s, -vx * s + vy * co);
-        let f = t.forces(c.fz_lbf, u_w, v_w, 0.0, 0.0, 10.0, 10.0);
+        let f = t.forces(c.fz_lbf, u_w, v_w, 0.0, 0.0, &rw(10.0, 10.0));
         let y = f.fy_lbf * co + f.fx_lbf * s;
         (y, c.xn_ft * y + f.mz_ft_lbf)
     }
@@ -365,24 +370,36 @@ mod tests {
         // Contact point sliding to the wheel's right: the motion is to the right of the
         // heading, so a torque that aligns the wheel with it is nose-right (positive).
         let t = tire(TireSigns::Physical);
-        let f = t.forces(500.0, 30.0, 1.0, 0.0, 0.0, 10.0, 10.0);
+        let f = t.forces(500.0, 30.0, 1.0, 0.0, 0.0, &rw(10.0, 10.0));
         assert!(f.mz_ft_lbf > 0.0 && f.fy_lbf < 0.0);
         // Equivalently the cornering force acts behind the contact point: the moment about
         // the contact point of a force `fy` acting at `-t` is `-t fy`, with trail t > 0.
         let trail_ft = -f.mz_ft_lbf / f.fy_lbf;
         assert!(trail_ft > 0.0, "trail {trail_ft}");
-        let printed = tire(TireSigns::PaperEq5).forces(500.0, 30.0, 1.0, 0.0, 0.0, 10.0, 10.0);
+        let printed = tire(TireSigns::PaperEq5).forces(500.0, 30.0, 1.0, 0.0, 0.0, &rw(10.0, 10.0));
         assert!(printed.mz_ft_lbf < 0.0, "Eq. 5 as printed turns it away");
     }
 
     #[test]
     fn camber_thrust_pushes_toward_the_lean() {
         // No slip, wheel leaning right by 5 deg (right wing down).
-        let f =
-            tire(TireSigns::Physical).forces(500.0, 30.0, 0.0, 5f64.to_radians(), 0.0, 10.0, 10.0);
+        let f = tire(TireSigns::Physical).forces(
+            500.0,
+            30.0,
+            0.0,
+            5f64.to_radians(),
+            0.0,
+            &rw(10.0, 10.0),
+        );
         assert!(f.fy_lbf > 0.0, "pushed right: {}", f.fy_lbf);
-        let p =
-            tire(TireSigns::PaperEq5).forces(500.0, 30.0, 0.0, 5f64.to_radians(), 0.0, 10.0, 10.0);
+        let p = tire(TireSigns::PaperEq5).forces(
+            500.0,
+            30.0,
+            0.0,
+            5f64.to_radians(),
+            0.0,
+            &rw(10.0, 10.0),
+        );
         assert!(p.fy_lbf < 0.0);
     }
 
@@ -398,7 +415,7 @@ mod tests {
                 for i in 0..40 {
                     let v = -20.0 + i as f64;
                     for brake in [0.0, 0.3, 1.0] {
-                        let f = t.forces(1000.0, 20.0, v, 0.1, brake, mu_max, 0.75 * mu_max);
+                        let f = t.forces(1000.0, 20.0, v, 0.1, brake, &rw(mu_max, 0.75 * mu_max));
                         let ratio = f.fx_lbf.hypot(f.fy_lbf) / (mu_max * 1000.0);
                         assert!(ratio <= 1.0 + 1e-12, "ratio {ratio}");
                         worst = worst.max(ratio);
@@ -411,8 +428,8 @@ mod tests {
         // tire is, and so its trail).
         let t = tire(TireSigns::Physical);
         let (a, b) = (
-            t.forces(1000.0, 20.0, 0.1, 0.0, 0.0, 10.0, 10.0),
-            t.forces(1000.0, 20.0, 0.1, 0.0, 0.0, 0.8, 0.6),
+            t.forces(1000.0, 20.0, 0.1, 0.0, 0.0, &rw(10.0, 10.0)),
+            t.forces(1000.0, 20.0, 0.1, 0.0, 0.0, &rw(0.8, 0.6)),
         );
         assert_eq!((a.fx_lbf, a.fy_lbf), (b.fx_lbf, b.fy_lbf));
         assert!(
@@ -438,7 +455,7 @@ mod tests {
         let (fz, mu_max, mu) = (1000.0, 0.08, 0.02);
         let (u, v) = (40.0, 40.0 * 8f64.to_radians().tan());
         for anti_skid in [false, true] {
-            let f = plain(anti_skid).forces(fz, u, v, 0.0, 0.0, mu_max, 0.05);
+            let f = plain(anti_skid).forces(fz, u, v, 0.0, 0.0, &rw(mu_max, 0.05));
             let fx = -mu * fz * (u / V_REG_FPS).tanh();
             assert!((f.fx_lbf - fx).abs() < 1e-9, "{f:?}");
             let fy = -((mu_max * fz).powi(2) - fx * fx).sqrt();
@@ -451,14 +468,14 @@ mod tests {
     fn pure_braking_is_capped_at_the_peak_with_anti_skid_and_slides_locked_without() {
         // Straight ahead on wet: brake 1.0 asks 1.02 Fz of a 0.5 runway.
         let (fz, u) = (1000.0, 60.0);
-        let anti = plain(true).forces(fz, u, 0.0, 0.0, 1.0, 0.5, 0.375);
+        let anti = plain(true).forces(fz, u, 0.0, 0.0, 1.0, &rw(0.5, 0.375));
         assert!((anti.fx_lbf + 0.5 * fz).abs() < 1e-9, "{anti:?}");
         assert_eq!(anti.fy_lbf, 0.0);
-        let locked = plain(false).forces(fz, u, 0.0, 0.0, 1.0, 0.5, 0.375);
+        let locked = plain(false).forces(fz, u, 0.0, 0.0, 1.0, &rw(0.5, 0.375));
         assert!(locked.locked);
         assert!((locked.fx_lbf + 0.375 * fz).abs() < 1e-9, "{locked:?}");
         // A brake asking less than the peak does not lock: it gets what it asks.
-        let light = plain(false).forces(fz, u, 0.0, 0.0, 0.4, 0.5, 0.375);
+        let light = plain(false).forces(fz, u, 0.0, 0.0, 0.4, &rw(0.5, 0.375));
         assert!(!light.locked && (light.fx_lbf + 0.42 * fz).abs() < 1e-9);
     }
 
@@ -468,7 +485,7 @@ mod tests {
         let (fz, u) = (1000.0, 50.0);
         let alpha = 2.76f64.to_radians();
         let v = u * alpha.tan();
-        let f = plain(false).forces(fz, u, v, 0.0, 0.3, 0.08, 0.05);
+        let f = plain(false).forces(fz, u, v, 0.0, 0.3, &rw(0.08, 0.05));
         assert!(f.locked);
         // Opposite the velocity, magnitude mu_slide Fz: side force mu_slide Fz sin(alpha).
         assert!((f.fx_lbf.hypot(f.fy_lbf) - 0.05 * fz).abs() < 1e-9);
@@ -481,12 +498,12 @@ mod tests {
         assert_eq!(f.mz_ft_lbf, 0.0, "no trail in full sliding");
         // With anti-skid the same wheel keeps the side force the circle allows: all of it
         // here, since the cornering demand alone (0.35 Fz) exceeds the peak.
-        let a = plain(true).forces(fz, u, v, 0.0, 0.3, 0.08, 0.05);
+        let a = plain(true).forces(fz, u, v, 0.0, 0.3, &rw(0.08, 0.05));
         assert!(!a.locked && (a.fy_lbf + 0.08 * fz).abs() < 1e-9, "{a:?}");
         assert!(a.fx_lbf.abs() < 1e-9);
         // At a smaller slip the anti-skid wheel brakes with what the side force leaves.
         let v = u * 0.2f64.to_radians().tan();
-        let a = plain(true).forces(fz, u, v, 0.0, 0.3, 0.08, 0.05);
+        let a = plain(true).forces(fz, u, v, 0.0, 0.3, &rw(0.08, 0.05));
         let fy = -7.2 * fz * 0.2f64.to_radians();
         assert!((a.fy_lbf - fy).abs() < 1e-9);
         assert!((a.fx_lbf + ((0.08 * fz).powi(2) - fy * fy).sqrt()).abs() < 1e-9);
@@ -497,8 +514,8 @@ mod tests {
         let t = tire(TireSigns::Physical);
         // Moving forward or backward with the contact point drifting right: the trail is
         // behind the contact centre along the travel, so the moment changes sign.
-        let fwd = t.forces(500.0, 20.0, 0.5, 0.0, 0.0, 10.0, 10.0);
-        let back = t.forces(500.0, -20.0, 0.5, 0.0, 0.0, 10.0, 10.0);
+        let fwd = t.forces(500.0, 20.0, 0.5, 0.0, 0.0, &rw(10.0, 10.0));
+        let back = t.forces(500.0, -20.0, 0.5, 0.0, 0.0, &rw(10.0, 10.0));
         assert!(
             fwd.fy_lbf < 0.0 && back.fy_lbf < 0.0,
             "side force resists either way"
@@ -518,7 +535,14 @@ mod tests {
         let t = tire(TireSigns::Physical);
         let (fz, u) = (500.0, 20.0);
         let trail = |deg: f64, mu_max: f64| {
-            let f = t.forces(fz, u, u * deg.to_radians().tan(), 0.0, 0.0, mu_max, mu_max);
+            let f = t.forces(
+                fz,
+                u,
+                u * deg.to_radians().tan(),
+                0.0,
+                0.0,
+                &rw(mu_max, mu_max),
+            );
             -f.mz_ft_lbf / f.fy_lbf
         };
         let t0 = t.n_alpha_ft_per_rad / t.y_alpha_per_rad;
@@ -540,7 +564,7 @@ mod tests {
         assert_eq!(trail(12.0, 10.0), 0.0);
         // Brush model, half way to sliding: (1/2)^3 / (1/2 + 1/12) = 3/14 of the trail.
         let half = 0.5 * 10f64.to_radians();
-        let f = t.forces(fz, u, u * half.tan(), 0.0, 0.0, 10.0, 10.0);
+        let f = t.forces(fz, u, u * half.tan(), 0.0, 0.0, &rw(10.0, 10.0));
         assert!((-f.mz_ft_lbf / f.fy_lbf - t0 * 3.0 / 14.0).abs() < 1e-9);
     }
 
@@ -555,21 +579,21 @@ mod tests {
             signs: TireSigns::Physical,
             anti_skid: false,
         };
-        let small = t.forces(10.0, 20.0, 20.0 * 0.01f64.tan(), 0.0, 0.0, 10.0, 10.0);
+        let small = t.forces(10.0, 20.0, 20.0 * 0.01f64.tan(), 0.0, 0.0, &rw(10.0, 10.0));
         assert!((small.fy_lbf - (-7.2 * 10.0 * 0.01)).abs() < 1e-9);
         assert!(
             (small.fx_lbf + 0.1 * 10.0).abs() < 1e-6,
             "friction opposes rolling"
         );
-        let big = t.forces(10.0, 20.0, 20.0 * 0.5f64.tan(), 0.0, 0.0, 10.0, 10.0);
+        let big = t.forces(10.0, 20.0, 20.0 * 0.5f64.tan(), 0.0, 0.0, &rw(10.0, 10.0));
         assert!((big.fy_lbf - (-7.2 * 10.0 * 10f64.to_radians())).abs() < 1e-9);
         assert!((big.slip_rad - 0.5).abs() < 1e-12);
-        let back = t.forces(10.0, -20.0, 1.0, 0.0, 0.0, 10.0, 10.0);
+        let back = t.forces(10.0, -20.0, 1.0, 0.0, 0.0, &rw(10.0, 10.0));
         assert!(
             back.fy_lbf < 0.0 && back.fx_lbf > 0.0,
             "rolling backward still resists"
         );
-        let stopped = t.forces(10.0, 0.0, 0.0, 0.0, 0.0, 10.0, 10.0);
+        let stopped = t.forces(10.0, 0.0, 0.0, 0.0, 0.0, &rw(10.0, 10.0));
         assert_eq!((stopped.fx_lbf, stopped.fy_lbf), (0.0, 0.0));
     }
 }
