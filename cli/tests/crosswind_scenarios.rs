@@ -90,25 +90,21 @@ fn a_brake_without_anti_skid_locks_on_ice_and_one_with_it_holds_the_peak() {
     // gives (0.08), so its mains lock and slide at the sliding coefficient (0.05). The 747's
     // anti-skid brakes never lock: its mains work at the peak.
     let ice = plant::surface::Surface::Ice;
-    let cessna = main_force_shares(&run("cessna_182_crosswind", "ice"), &[0, 1]);
-    let locked = cessna
-        .iter()
-        .filter(|&&f| (f - ice.mu_slide()).abs() < 1e-9)
-        .count();
+    // How many of the mains' loaded samples sit at `mu` of their load, of how many.
+    let at = |name: &str, mains: &[usize], mu: f64| {
+        let shares = main_force_shares(&run(name, "ice"), mains);
+        let n = shares.iter().filter(|&&f| (f - mu).abs() < 1e-9).count();
+        (n, shares.len())
+    };
+    let (locked, n) = at("cessna_182_crosswind", &[0, 1], ice.mu_slide());
     assert!(
-        locked > cessna.len() / 2,
-        "Cessna mains at mu_slide in {locked} of {} samples",
-        cessna.len()
+        locked > n / 2,
+        "Cessna mains at mu_slide in {locked} of {n} samples"
     );
-    let b747 = main_force_shares(&run("boeing_747_crosswind", "ice"), &[1, 2, 3, 4]);
-    let at_peak = b747
-        .iter()
-        .filter(|&&f| (f - ice.mu_max()).abs() < 1e-9)
-        .count();
+    let (at_peak, n) = at("boeing_747_crosswind", &[1, 2, 3, 4], ice.mu_max());
     assert!(
-        at_peak > b747.len() / 2,
-        "747 mains at the peak in {at_peak} of {} samples",
-        b747.len()
+        at_peak > n / 2,
+        "747 mains at the peak in {at_peak} of {n} samples"
     );
 }
 

@@ -382,25 +382,13 @@ mod tests {
 
     #[test]
     fn camber_thrust_pushes_toward_the_lean() {
-        // No slip, wheel leaning right by 5 deg (right wing down).
-        let f = tire(TireSigns::Physical).forces(
-            500.0,
-            30.0,
-            0.0,
-            5f64.to_radians(),
-            0.0,
-            &rw(10.0, 10.0),
-        );
-        assert!(f.fy_lbf > 0.0, "pushed right: {}", f.fy_lbf);
-        let p = tire(TireSigns::PaperEq5).forces(
-            500.0,
-            30.0,
-            0.0,
-            5f64.to_radians(),
-            0.0,
-            &rw(10.0, 10.0),
-        );
-        assert!(p.fy_lbf < 0.0);
+        // No slip, wheel leaning right by 5 deg (right wing down): pushed right, or left with
+        // the printed signs.
+        for (signs, side) in [(TireSigns::Physical, 1.0), (TireSigns::PaperEq5, -1.0)] {
+            let gamma = 5f64.to_radians();
+            let f = tire(signs).forces(500.0, 30.0, 0.0, gamma, 0.0, &rw(10.0, 10.0));
+            assert_eq!(f.fy_lbf.signum(), side, "{signs:?}: {}", f.fy_lbf);
+        }
     }
 
     #[test]
