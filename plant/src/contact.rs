@@ -334,18 +334,25 @@ impl GearData {
         let right = DVec3::new(-fwd.y, fwd.x, 0.0);
         let (u, v) = (vp.dot(fwd), vp.dot(right));
         let rolling = !matches!(self.mount, Mount::Skid);
+        // No libm `hypot` in the step: the speeds here are far from overflow.
+        let speed2 = u * u + v * v;
         let mut tf = if rolling {
             self.tire
                 .forces(fz, u, v, inp.bank_rad, cmd.brake_mu, &inp.runway)
         } else {
-            let k = -self.tire.mu.min(inp.runway.mu_slide) * fz / u.hypot(v).max(V_REG_FPS);
+            let k = -self.tire.mu.min(inp.runway.mu_slide) * fz / speed2.sqrt().max(V_REG_FPS);
             TireForce {
                 fx_lbf: k * u,
                 fy_lbf: k * v,
                 ..TireForce::default()
             }
         };
-        let w = stick_weight(u.hypot(v));
+        // Most of a run is above the fade-out speed: no square root there.
+        let w = if speed2 >= STICK_OFF_FPS * STICK_OFF_FPS {
+            0.0
+        } else {
+            stick_weight(speed2.sqrt())
+        };
         let stick_fps = if w > 0.0 {
             let (f, dz) = self.static_friction(inp, cmd, rolling, fz, u, v, stick);
             tf.fx_lbf = w * f.x + (1.0 - w) * tf.fx_lbf;

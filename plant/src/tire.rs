@@ -254,7 +254,7 @@ impl TireModel {
         }
         let braked = brake_mu > 0.0;
         let (fx, fy, locked) = if braked && !self.anti_skid && grip > mu_max {
-            let speed = u_fps.hypot(v_fps).max(V_REG_FPS);
+            let speed = (u_fps * u_fps + v_fps * v_fps).sqrt().max(V_REG_FPS);
             let k = -mu_slide * fz_lbf / speed;
             (k * u_fps, k * v_fps, true)
         } else if braked && self.anti_skid {
