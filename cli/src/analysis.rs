@@ -5,9 +5,14 @@ use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result};
 use plant::aircraft::Aircraft;
+use plant::config::ConfigError;
 use plant::linear::{self, LoadSplit, Mode, RolloutModel, SweepVar};
 
 use crate::plot::{self, LocusSeries, RootLocus};
+use crate::range::Range;
+
+/// The most points a sweep takes.
+pub const MAX_SWEEP_POINTS: usize = 10_000_000;
 
 /// Loads an aircraft and optionally moves its main gear.
 pub fn load_aircraft(path: &Path, xn_main_ft: Option<f64>) -> Result<Aircraft> {
@@ -160,11 +165,11 @@ pub struct SweepArgs {
     /// First value (ft or ft/s).
     #[arg(long, allow_negative_numbers = true)]
     pub from: f64,
-    /// Last value (ft or ft/s).
+    /// Last value (ft or ft/s): the sweep stops at the last step that does not pass it.
     #[arg(long, allow_negative_numbers = true)]
     pub to: f64,
-    /// Step (ft or ft/s).
-    #[arg(long)]
+    /// Step (ft or ft/s), > 0.
+    #[arg(long, allow_negative_numbers = true)]
     pub step: f64,
     /// One JSON object per line.
     #[arg(long, conflicts_with = "csv")]
@@ -258,7 +263,12 @@ pub fn sweep_models(
 /// Runs a sweep, printing each point and optionally plotting the locus.
 pub fn sweep(args: &SweepArgs) -> Result<()> {
     let (var, format) = (args.sweep_var(), args.format());
-    let values = linear::sweep_values(args.from, args.to, args.step).map_err(anyhow::Error::msg)?;
+    let values = Range::new(args.from, args.to, args.step, MAX_SWEEP_POINTS)
+        .map_err(|e| ConfigError::Override {
+            text: format!("--from {} --to {} --step {}", args.from, args.to, args.step),
+            problem: e.to_string(),
+        })?
+        .values();
     let (ac, speed, results) = sweep_models(
         &args.aircraft,
         var,
@@ -377,7 +387,7 @@ pub fn figures(configs: &Path, out: &Path) -> Result<()> {
 
     // Fig. 7: SGS 1-34 at 40 fps, main-gear XN swept.
     let sgs = Aircraft::load(&air.join("sgs_1_34.toml"))?;
-    let xs = linear::sweep_values(-1.5, 1.5, 0.05).map_err(anyhow::Error::msg)?;
+    let xs = Range::new(-1.5, 1.5, 0.05, MAX_SWEEP_POINTS)?.values();
     let s7 = LocusSeries {
         name: "40 ft/s, XN -1.5 to +1.5 ft".into(),
         param: ("XN", " ft"),
@@ -399,7 +409,7 @@ pub fn figures(configs: &Path, out: &Path) -> Result<()> {
 
     // Fig. 8: Cessna 182 at 20, 40, 60 fps, XN swept.
     let c182 = Aircraft::load(&air.join("cessna_182.toml"))?;
-    let xs = linear::sweep_values(-2.5, 1.0, 0.05).map_err(anyhow::Error::msg)?;
+    let xs = Range::new(-2.5, 1.0, 0.05, MAX_SWEEP_POINTS)?.values();
     let mut series = Vec::new();
     for u in [20.0, 40.0, 60.0] {
         let s = LocusSeries {
@@ -423,7 +433,7 @@ pub fn figures(configs: &Path, out: &Path) -> Result<()> {
     // Fig. 9: Boeing 747-100 vs airspeed, balanced and main-only loads, and the variant that
     // reproduces the paper's figure: balanced loads, the nose tire adding no cornering terms.
     let b747 = Aircraft::load(&air.join("boeing_747_100.toml"))?;
-    let us = linear::sweep_values(20.0, 250.0, 10.0).map_err(anyhow::Error::msg)?;
+    let us = Range::new(20.0, 250.0, 10.0, MAX_SWEEP_POINTS)?.values();
     let mut series = Vec::new();
     for load in [
         LoadSplit::Balanced,

@@ -21,6 +21,7 @@ use runtime::inproc;
 use serde::{Deserialize, Serialize};
 
 use crate::plot::{self, EnvelopeFigure, MetricFigure};
+use crate::range::{Range, RangeError};
 
 /// The most runs (cases times Monte Carlo repetitions) one envelope may ask for.
 pub const MAX_RUNS: usize = 1_000_000;
@@ -242,56 +243,21 @@ pub fn parse_vary(arg: &str) -> Result<Vary> {
     if key.is_empty() {
         return Err(bad(format!("--vary {arg}"), "the key is empty"));
     }
+    let values = Range::parse(range, MAX_RUNS).map_err(|e| {
+        let problem = match e {
+            RangeError::TooMany { count, .. } => {
+                format!("{count} values, more than {MAX_RUNS} runs")
+            }
+            e => e.to_string(),
+        };
+        bad(format!("--vary {arg}"), format!("{key}: {problem}"))
+    })?;
     let parts: Vec<&str> = range.split(':').collect();
-    if parts.len() != 3 {
-        return Err(bad(
-            format!("--vary {arg}"),
-            format!("{key}: expected FROM:TO:STEP, got `{range}`"),
-        ));
-    }
-    let num = |s: &str, what: &str| -> Result<f64> {
-        s.trim()
-            .parse::<f64>()
-            .ok()
-            .filter(|v| v.is_finite())
-            .ok_or_else(|| {
-                bad(
-                    format!("--vary {arg}"),
-                    format!("{key}: {what} `{s}` is not a finite number"),
-                )
-            })
-    };
-    let (from, to, step) = (
-        num(parts[0], "FROM")?,
-        num(parts[1], "TO")?,
-        num(parts[2], "STEP")?,
-    );
-    if step <= 0.0 {
-        return Err(bad(
-            format!("--vary {arg}"),
-            format!("{key}: STEP must be > 0, got {step}"),
-        ));
-    }
-    if to < from {
-        return Err(bad(
-            format!("--vary {arg}"),
-            format!("{key}: TO ({to}) is below FROM ({from})"),
-        ));
-    }
-    let n = ((to - from) / step + 1e-9).floor() + 1.0;
-    if n > MAX_RUNS as f64 {
-        return Err(bad(
-            format!("--vary {arg}"),
-            format!("{key}: {n} values, more than {MAX_RUNS} runs"),
-        ));
-    }
     let decimals = |s: &str| s.trim().split_once('.').map_or(0, |(_, d)| d.len());
     let d = decimals(parts[0]).max(decimals(parts[2])).min(15);
-    let values = (0..n as usize)
-        .map(|i| {
-            let v = from + i as f64 * step;
-            format!("{v:.d$}").parse::<f64>().unwrap_or(v)
-        })
+    let values = values
+        .points()
+        .map(|v| format!("{v:.d$}").parse::<f64>().unwrap_or(v))
         .collect();
     Ok(Vary {
         key: key.to_string(),

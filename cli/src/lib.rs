@@ -9,5 +9,6 @@ pub mod envelope;
 pub mod ops;
 pub mod plot;
 pub mod probe;
+pub mod range;
 pub mod simulate;
 pub mod soak;

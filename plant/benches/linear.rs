@@ -23,8 +23,9 @@ fn bench(c: &mut Criterion) {
     c.bench_function("rollout_model_one_condition", |b| {
         b.iter(|| linear::rollout_model(black_box(&ac), black_box(40.0), LoadSplit::MainOnly))
     });
-    let xs = linear::sweep_values(-1.5, 1.5, 3.0 / 9_999.0).expect("values");
-    assert_eq!(xs.len(), 10_000);
+    let xs: Vec<f64> = (0..10_000)
+        .map(|i| -1.5 + f64::from(i) * (3.0 / 9_999.0))
+        .collect();
     c.bench_function("sweep_xn_10000_points", |b| {
         b.iter(|| {
             linear::sweep(

@@ -567,23 +567,6 @@ pub enum SweepVar {
     Speed,
 }
 
-/// The values `from, from + step, ...` up to `to` (inclusive within half a step).
-pub fn sweep_values(from: f64, to: f64, step: f64) -> Result<Vec<f64>, String> {
-    if !(from.is_finite() && to.is_finite() && step.is_finite()) || step <= 0.0 {
-        return Err(format!(
-            "need finite --from, --to and a positive --step (got {from}, {to}, {step})"
-        ));
-    }
-    if to < from {
-        return Err(format!("--to ({to}) is below --from ({from})"));
-    }
-    let n = ((to - from) / step + 0.5).floor() as usize;
-    if n > 10_000_000 {
-        return Err(format!("{} points is too many (limit 10,000,000)", n + 1));
-    }
-    Ok((0..=n).map(|i| from + i as f64 * step).collect())
-}
-
 /// Runs the model at each value of `var`, the other parameter held at its value in `ac`
 /// (XN) or at `speed_fps` (speed). Conditions where the model cannot be built are
 /// returned as errors in place.

@@ -16,7 +16,7 @@ fn aircraft(name: &str) -> Aircraft {
 #[test]
 fn sgs_1_34_has_two_real_roots_over_the_gear_range_at_40_fps() {
     let ac = aircraft("sgs_1_34.toml");
-    let xs = linear::sweep_values(-1.5, 1.5, 0.05).unwrap();
+    let xs: Vec<f64> = (0..=60).map(|i| -1.5 + f64::from(i) * 0.05).collect();
     for m in linear::sweep(&ac, SweepVar::Xn, &xs, 40.0, LoadSplit::MainOnly) {
         let m = m.unwrap();
         assert_eq!(m.roots[0].im, 0.0, "complex roots at XN {}", m.xn_main_ft);
@@ -176,7 +176,7 @@ fn boeing_747_balanced_loads_cancel_the_cornering_part_of_the_tire_static_stabil
 #[test]
 fn boeing_747_is_stable_from_20_to_250_fps_balanced_and_main_only() {
     let ac = aircraft("boeing_747_100.toml");
-    let us = linear::sweep_values(20.0, 250.0, 5.0).unwrap();
+    let us: Vec<f64> = (0..=46).map(|i| 20.0 + f64::from(i) * 5.0).collect();
     for load in [LoadSplit::Balanced, LoadSplit::MainOnly] {
         for m in linear::sweep(&ac, SweepVar::Speed, &us, 0.0, load) {
             let m = m.unwrap();
