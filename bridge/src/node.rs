@@ -49,6 +49,7 @@ pub enum NodeError {
 /// Nodes and ports use the single-threaded `ipc::Service`: create a node and its ports in the
 /// thread that uses them.
 pub fn create_node(ns: &RunNamespace, role: Role) -> Result<Node<ipc::Service>, NodeError> {
+    quiet_transport_logs();
     let name = ns.node_name(role);
     if let Some(pid) = find_live_node(&name)? {
         return Err(NodeError::AlreadyRunning { name, pid });
@@ -96,6 +97,7 @@ pub fn tighten_shared_memory() {
 
 /// Process id of a live node named `name`, if any.
 pub fn find_live_node(name: &str) -> Result<Option<i32>, NodeError> {
+    quiet_transport_logs();
     let mut found = None;
     Node::<ipc::Service>::list(Config::global_config(), |state| {
         if let NodeState::Alive(view) = &state
@@ -129,6 +131,7 @@ pub struct NodeInfo {
 
 /// Every live or dead node of `ns` (nodes whose details cannot be read are skipped).
 pub fn list_nodes(ns: &RunNamespace) -> Result<Vec<NodeInfo>, NodeError> {
+    quiet_transport_logs();
     let prefix = format!("{PROJECT_PREFIX}-{}-", ns.run_id());
     let mut out = Vec::new();
     Node::<ipc::Service>::list(Config::global_config(), |state| {
@@ -164,6 +167,7 @@ pub struct DeadNodeCleanup {
 /// Removes the stale shared-memory and file resources of every dead `rollout-*` node (a process
 /// that crashed or was killed), and removes it from the services it had opened.
 pub fn cleanup_dead_nodes() -> Result<DeadNodeCleanup, NodeError> {
+    quiet_transport_logs();
     let mut dead = Vec::new();
     Node::<ipc::Service>::list(Config::global_config(), |state| {
         if let NodeState::Dead(view) = state {
@@ -195,8 +199,11 @@ pub fn cleanup_dead_nodes() -> Result<DeadNodeCleanup, NodeError> {
 
 /// Sets iceoryx2's own log level to errors only, unless `IOX2_LOG_LEVEL` says otherwise
 /// (its "no config file, using defaults" warning is expected here: the defaults are used).
+/// Once per process: every function of this module that reaches iceoryx2 calls it first, so
+/// no program needs to (a pilot built on `runtime::answer` alone prints no warning either).
 pub fn quiet_transport_logs() {
-    set_log_level_from_env_or(LogLevel::Error);
+    static QUIET: std::sync::Once = std::sync::Once::new();
+    QUIET.call_once(|| set_log_level_from_env_or(LogLevel::Error));
 }
 
 /// True once SIGINT or SIGTERM has reached this process. iceoryx2 catches both for nodes

@@ -40,7 +40,6 @@ pub fn processes(scenario: &Path, overrides: &[String]) -> Result<()> {
 
 /// Removes the shared-memory and file resources left by dead rollout processes.
 pub fn cleanup() -> Result<()> {
-    bridge::quiet_transport_logs();
     let r = bridge::cleanup_dead_nodes()?;
     for n in &r.removed {
         println!("removed stale resources of dead node {n}");

@@ -559,7 +559,6 @@ fn continuous_with(
     out: &std::path::Path,
     rt: &RtRequest,
 ) -> Result<()> {
-    bridge::quiet_transport_logs();
     let _rt = rt.apply(Role::Plant, Mode::Realtime, None)?;
     let mut file =
         std::fs::File::create(out).with_context(|| format!("creating {}", out.display()))?;
@@ -608,7 +607,6 @@ fn answer(
     rt: &RtRequest,
     rt_report: Option<&Path>,
 ) -> Result<()> {
-    bridge::quiet_transport_logs();
     let mode = if lockstep {
         Mode::Lockstep
     } else {
@@ -716,7 +714,6 @@ fn measure_with(
     chain: Option<(u64, usize)>,
 ) -> Result<Floor> {
     check_args(rate_hz, duration_s)?;
-    bridge::quiet_transport_logs();
     let (_guard, rt_report) = rt.apply(Role::Plant, Mode::Realtime, None)?;
     let cpus = runtime::rt::current_cpus().unwrap_or_default();
     let d = Duration::from_secs_f64(duration_s);

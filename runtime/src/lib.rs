@@ -62,14 +62,16 @@ impl Mode {
     }
 }
 
-/// Sets up logging to stderr (`RUST_LOG`, else `default_filter`) and quiets the transport's
-/// own log.
+/// Sets up logging to stderr (`RUST_LOG`, else `default_filter`), coloured only when stderr is
+/// a terminal (a log written to a file or a pipe carries no ANSI escapes). The transport's own
+/// log is quieted by `bridge` itself before its first call into iceoryx2.
 pub fn init_logging(default_filter: &str) {
-    bridge::quiet_transport_logs();
+    use std::io::IsTerminal;
     let filter = tracing_subscriber::EnvFilter::try_from_default_env()
         .unwrap_or_else(|_| default_filter.into());
     tracing_subscriber::fmt()
         .with_env_filter(filter)
         .with_writer(std::io::stderr)
+        .with_ansi(std::io::stderr().is_terminal())
         .init();
 }

@@ -21,7 +21,6 @@ fn arg(name: &str) -> Option<String> {
 }
 
 fn main() -> ExitCode {
-    bridge::quiet_transport_logs();
     let opts = PeerOptions {
         run_id: arg("--run-id").unwrap_or_default(),
         mode: if arg("--mode").as_deref() == Some("lockstep") {
