@@ -8,6 +8,7 @@
 use std::fmt::Write as _;
 use std::io::Write as _;
 use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicI32, Ordering};
 use std::time::{Duration, Instant};
 
 use anyhow::{Context, Result, bail};
@@ -202,9 +203,73 @@ fn send(pid: i32, sig: i32) -> Result<(), String> {
     }
 }
 
+/// The process the injector holds stopped (0: none): a stop signal to the injector resumes it
+/// at once, in the handler, whatever the injector was doing.
+static HELD: AtomicI32 = AtomicI32::new(0);
+/// The signal (SIGINT, SIGTERM or SIGHUP) that asked the injector to stop, 0 before one.
+static STOP_SIGNAL: AtomicI32 = AtomicI32::new(0);
+
+extern "C" fn on_stop_signal(sig: libc::c_int) {
+    let held = HELD.load(Ordering::SeqCst);
+    if held > 0 {
+        // SAFETY: kill(2) is async-signal-safe.
+        unsafe {
+            libc::kill(held, libc::SIGCONT);
+        }
+    }
+    STOP_SIGNAL.store(sig, Ordering::SeqCst);
+}
+
+/// Catches SIGINT, SIGTERM and SIGHUP (also when the shell that started the injector in the
+/// background set SIGINT to be ignored): the handler resumes a held process, and the injector
+/// stops at its next check ([`pause`]). SIGKILL cannot be caught: a process held then stays
+/// stopped until the launcher's SIGCONT.
+fn catch_stop_signals() -> Result<()> {
+    for sig in [libc::SIGINT, libc::SIGTERM, libc::SIGHUP] {
+        // SAFETY: a zeroed sigaction with an extern "C" handler that only touches atomics and
+        // calls kill(2), both async-signal-safe.
+        let rc = unsafe {
+            let mut sa: libc::sigaction = std::mem::zeroed();
+            sa.sa_sigaction = on_stop_signal as extern "C" fn(libc::c_int) as libc::sighandler_t;
+            libc::sigemptyset(&mut sa.sa_mask);
+            libc::sigaction(sig, &sa, std::ptr::null_mut())
+        };
+        if rc != 0 {
+            bail!(
+                "installing the handler of signal {sig}: {}",
+                std::io::Error::last_os_error()
+            );
+        }
+    }
+    Ok(())
+}
+
+/// The stop signal received, if one was.
+fn stop_signal() -> Option<i32> {
+    match STOP_SIGNAL.load(Ordering::SeqCst) {
+        0 => None,
+        sig => Some(sig),
+    }
+}
+
+/// Sleeps `d`, or less if a stop signal arrives (checked every 5 ms); false if one did.
+fn pause(d: Duration) -> bool {
+    let end = Instant::now() + d;
+    loop {
+        if stop_signal().is_some() {
+            return false;
+        }
+        let left = end.saturating_duration_since(Instant::now());
+        if left.is_zero() {
+            return true;
+        }
+        std::thread::sleep(left.min(Duration::from_millis(5)));
+    }
+}
+
 /// Waits until every role's pid file exists (the launcher has started the run), at most
-/// `limit`.
-fn wait_for_run(out: &Path, limit: Duration) -> Result<()> {
+/// `limit`, or until a stop signal (then false).
+fn wait_for_run(out: &Path, limit: Duration) -> Result<bool> {
     let t0 = Instant::now();
     while ["plant", "pilot", "gust"]
         .iter()
@@ -217,21 +282,25 @@ fn wait_for_run(out: &Path, limit: Duration) -> Result<()> {
                 limit
             );
         }
-        std::thread::sleep(Duration::from_millis(20));
+        if !pause(Duration::from_millis(20)) {
+            return Ok(false);
+        }
     }
-    Ok(())
+    Ok(true)
 }
 
 /// Waits until the pilot's pid file names another process than `old` (its restart), at most
-/// `limit`.
+/// `limit`, or until a stop signal.
 fn wait_for_restart(out: &Path, old: i32, limit: Duration) {
     let t0 = Instant::now();
-    while read_pid(out, "pilot") == Some(old) && t0.elapsed() < limit {
-        std::thread::sleep(Duration::from_millis(10));
-    }
+    while read_pid(out, "pilot") == Some(old)
+        && t0.elapsed() < limit
+        && pause(Duration::from_millis(10))
+    {}
 }
 
-/// Injects one fault now.
+/// Injects one fault now. A stop signal during a SIGSTOP span ends the span early (the
+/// process is resumed by the handler, and again here).
 fn inject(out: &Path, index: u64, p: Planned, t0: Instant) -> Injection {
     let pid = read_pid(out, p.kind.target()).unwrap_or(0);
     let t_s = t0.elapsed().as_secs_f64();
@@ -241,8 +310,11 @@ fn inject(out: &Path, index: u64, p: Planned, t0: Instant) -> Injection {
     } else if p.kind == ChaosKind::PilotKill {
         send(pid, libc::SIGKILL)
     } else {
+        // Held before the SIGSTOP: a stop signal between the two still finds it, and the
+        // SIGCONT below follows the SIGSTOP whatever happened in between.
+        HELD.store(pid, Ordering::SeqCst);
         send(pid, libc::SIGSTOP).map(|()| {
-            std::thread::sleep(Duration::from_secs_f64(p.span_s));
+            pause(Duration::from_secs_f64(p.span_s));
         })
     };
     let end_ns = now_ns();
@@ -250,6 +322,7 @@ fn inject(out: &Path, index: u64, p: Planned, t0: Instant) -> Injection {
         Ok(()) if p.kind != ChaosKind::PilotKill => send(pid, libc::SIGCONT),
         r => r,
     };
+    HELD.store(0, Ordering::SeqCst);
     Injection {
         index,
         kind: p.kind,
@@ -268,13 +341,25 @@ fn inject(out: &Path, index: u64, p: Planned, t0: Instant) -> Injection {
 }
 
 /// `rollout chaos`: waits for the run, then injects the seeded schedule until the quiet end,
-/// one line of `OUT/chaos_log.jsonl` per fault.
+/// one line of `OUT/chaos_log.jsonl` per fault. SIGINT, SIGTERM or SIGHUP stop it: what it
+/// holds stopped is resumed at once, the fault in progress is logged, and it fails naming the
+/// signal.
 pub fn run(args: &ChaosArgs) -> Result<()> {
     let mut next = plan(args)?;
+    catch_stop_signals()?;
     let log_path = args.out.join("chaos_log.jsonl");
     let mut log = std::fs::File::create(&log_path)
         .with_context(|| format!("creating {}", log_path.display()))?;
-    wait_for_run(&args.out, Duration::from_secs(60))?;
+    let stopped = |index: u64| {
+        let sig = stop_signal().unwrap_or(0);
+        anyhow::anyhow!(
+            "stopped by signal {sig} after {index} faults; log {}",
+            log_path.display()
+        )
+    };
+    if !wait_for_run(&args.out, Duration::from_secs(60))? {
+        return Err(stopped(0));
+    }
     let t0 = Instant::now();
     let end = args.duration_s - args.quiet_end_s;
     let mut at = args.warmup_s;
@@ -286,18 +371,21 @@ pub fn run(args: &ChaosArgs) -> Result<()> {
             break;
         }
         let wait = at - t0.elapsed().as_secs_f64();
-        if wait > 0.0 {
-            std::thread::sleep(Duration::from_secs_f64(wait));
+        if wait > 0.0 && !pause(Duration::from_secs_f64(wait)) {
+            return Err(stopped(index));
         }
         let inj = inject(&args.out, index, p, t0);
         writeln!(log, "{}", serde_json::to_string(&inj)?)?;
         log.flush()?;
+        index += 1;
+        if stop_signal().is_some() {
+            return Err(stopped(index));
+        }
         if inj.injected && p.kind == ChaosKind::PilotKill {
             // The next fault waits for the restart, so that faults never overlap.
             wait_for_restart(&args.out, inj.pid, Duration::from_secs(10));
         }
         at = t0.elapsed().as_secs_f64();
-        index += 1;
     }
     eprintln!("chaos: {index} faults injected; log {}", log_path.display());
     Ok(())
