@@ -1,31 +1,46 @@
 #!/usr/bin/env bash
-# Benchmarks, each printed beside its floor measured in the same pass, with the ratio, the
-# target and a met/missed verdict (`rollout bench-report`).
-#
-#   scripts/bench.sh [--out DIR] [--rt]      (default out/bench; about five minutes)
-#
-# Criterion on the plant step runs once (OUT/criterion), with JSBSim's steps/s on a ground roll
-# beside it (scripts/jsbsim_ground_roll.py in a venv, OUT/jsbsim.json). Then everything else
-# runs twice, in OUT/plain without real-time settings and in OUT/rt with the scenario's [realtime] table
-# applied (`--rt try`: FIFO priorities, mlockall, /dev/cpu_dma_latency, cores). Each pass:
-#   - the clock probe unpinned (bare deadline loop, iceoryx2 and Unix ping-pong) with
-#     cyclictest at 1 kHz beside its sleep loop (installed from Debian's rt-tests if missing),
-#   - the clock probe on CPU 0 with the lockstep chain (the floor of a lockstep run),
-#   - a lockstep run (three processes on CPU 0) and a 20 s real-time run of the scenario.
-# Both passes always run; --rt is accepted and changes nothing. Writes OUT/bench.md; exits 1
-# if a measurement failed (the report then shows its rows as not measured).
+# Benchmarks, each beside its floor measured in the same pass (usage: --help).
 set -uo pipefail
-usage() { sed -n '2,16p' "$0" | sed 's/^# \{0,1\}//'; exit 2; }
-die() { echo "bench: $*" >&2; exit 2; }
-
+me=bench
 root="$(cd "$(dirname "$0")/.." && pwd)"
+# shellcheck source=scripts/lib.sh
+. "$root/scripts/lib.sh"
+
+usage() {
+  cat <<'EOF'
+Usage: scripts/bench.sh [--out DIR] [--rt]      (default out/bench; about five minutes)
+
+Benchmarks, each printed beside its floor measured in the same pass, with the ratio, the
+target and a met/missed verdict (`rollout bench-report`).
+
+Criterion on the plant step runs once (OUT/criterion), with JSBSim's steps/s on a ground roll
+beside it (scripts/jsbsim_ground_roll.py in a venv, OUT/jsbsim.json). Then everything else runs
+twice, in OUT/plain without real-time settings and in OUT/rt with the scenario's [realtime]
+table applied (`--rt try`: FIFO priorities, mlockall, /dev/cpu_dma_latency, cores). Each pass:
+  - the clock probe unpinned (bare deadline loop, iceoryx2 and Unix ping-pong) with cyclictest
+    at 1 kHz beside its sleep loop (installed from Debian's rt-tests if missing),
+  - the clock probe on CPU 0 with the lockstep chain (the floor of a lockstep run),
+  - a lockstep run (three processes on CPU 0) and a 20 s real-time run of the scenario.
+Writes OUT/bench.md; exits 1 if a measurement failed (the report then shows its rows as not
+measured).
+
+Options (a missing value is an error, exit 2):
+  --out DIR    output directory (default out/bench)
+  --rt         accepted for symmetry with launch.sh and soak.sh; both passes always run
+  -h, --help   this text
+
+The workspace binaries are built first (ROLLOUT_NO_BUILD=1 skips it); CARGO_TARGET_DIR is
+respected (the binaries, Criterion's results and the JSBSim venv are in it).
+EOF
+}
+
 out="$root/out/bench"
 while [ $# -gt 0 ]; do
   case "$1" in
-    --out) [ $# -ge 2 ] || die "--out takes a directory"; out="$2"; shift 2 ;;
+    --out) arg "$@"; out="$2"; shift 2 ;;
     --rt) shift ;;
-    -h|--help) usage ;;
-    *) die "unknown option $1" ;;
+    -h|--help) usage; exit 0 ;;
+    *) die "unknown option $1 (see --help)" ;;
   esac
 done
 mkdir -p "$out" || die "cannot create $out"
@@ -37,8 +52,7 @@ probe_s=10        # the unpinned probe's parts, and cyclictest beside its sleep 
 probe_cpu0_s=5    # the probe on CPU 0 (then the lockstep chain)
 realtime_s=20     # the real-time run
 
-cargo build --release --quiet --bins || die "build failed"
-bin="$root/target/release"
+build_bins
 
 failed=()
 # step NAME CMD...: runs CMD, noting NAME as failed if it exits non-zero.
@@ -58,13 +72,13 @@ step "criterion plant step (log in OUT/criterion.log)" cargo bench -q -p plant -
   --warm-up-time 2 --measurement-time 5 >"$out/criterion.log" 2>&1
 rm -rf "$out/criterion"
 mkdir -p "$out/criterion"
-[ -d target/criterion/plant_rk4_steps ] && cp -r target/criterion/plant_rk4_steps "$out/criterion/"
+[ -d "$target/criterion/plant_rk4_steps" ] && cp -r "$target/criterion/plant_rk4_steps" "$out/criterion/"
 
-# JSBSim beside the plant, in the same run: a venv (created once, target/jsbsim-venv) with
+# JSBSim beside the plant, in the same run: a venv (created once, TARGET/jsbsim-venv) with
 # jsbsim==1.3.3 from PyPI, then scripts/jsbsim_ground_roll.py into OUT/jsbsim.json. If a part
 # fails, OUT/jsbsim.json holds {"not_measured": why}, the report shows its rows as not measured
 # and the bench exits 1.
-jsbsim_venv="$root/target/jsbsim-venv"
+jsbsim_venv="$target/jsbsim-venv"
 jsbsim_version="1.3.3"
 rm -f "$out/jsbsim.json"
 jsbsim_fail() {
@@ -131,24 +145,15 @@ run_cyclictest() {
   fi
 }
 
-launch_has_rt=0
-grep -q -- '--rt)' scripts/launch.sh && launch_has_rt=1
-
 # run_pass NAME: one pass into OUT/NAME.
 run_pass() {
   local name="$1" dir="$out/$1"
   rm -rf "$dir"
   mkdir -p "$dir"
-  local probe_rt=() launch_rt=()
+  local probe_rt=() launch_rt=(--rt=off)
   if [ "$name" = rt ]; then
     probe_rt=(--rt try --scenario "$scenario")
-    if [ "$launch_has_rt" = 1 ]; then
-      launch_rt=(--rt)
-    else
-      echo "bench: scripts/launch.sh has no --rt yet: the rt pass runs its runs without it" >&2
-    fi
-  elif [ "$launch_has_rt" = 1 ]; then
-    launch_rt=(--rt=off)
+    launch_rt=(--rt)
   fi
   run_cyclictest "$name" "$probe_s" "$dir/cyclictest.txt" &
   local cyclic=$!
@@ -168,7 +173,7 @@ run_pass() {
 run_pass plain
 run_pass rt
 
-"$bin/rollout" bench-report --out "$out" --criterion "$root/target/criterion" || failed+=("report")
+"$bin/rollout" bench-report --out "$out" --criterion "$target/criterion" || failed+=("report")
 if [ "${#failed[@]}" -gt 0 ]; then
   printf 'bench: failed: %s\n' "${failed[@]}" >&2
   exit 1

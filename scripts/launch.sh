@@ -1,87 +1,148 @@
 #!/usr/bin/env bash
-# Launch a scenario as separate processes: plant, pilot and gust over iceoryx2.
-#
-#   scripts/launch.sh SCENARIO [--mode realtime|lockstep] [--pilot PROG] [--gust PROG]
-#                     [--duration-s S] [--out DIR] [--set KEY=VALUE]... [--run-id ID]
-#                     [--cpus LIST] [--pace] [--keep-going] [--report-every-s S]
-#                     [--rt[=try|require|off]]
-#                     [--pilot-restart never|on-failure|always] [--pilot-restart-max N]
-#                     [--pilot-restart-backoff-s S] [--gust-restart ...] [--gust-restart-max N]
-#                     [--gust-restart-backoff-s S]
-#
-# Removes iceoryx2 resources left by killed runs, starts the processes of the scenario's
-# [processes] table (or --pilot/--gust), waits, and stops everything on Ctrl-C/SIGTERM or on
-# the first failure, exiting non-zero with the failing process named.
-# Writes OUT/timeseries.csv, OUT/summary.json, OUT/timing.json and the plot OUT/timeseries.svg/png.
-# PROG (--pilot, --gust, or [processes] pilot/gust) is looked up in this order:
-#   a name without a slash: a workspace binary in target/release, else a program on PATH;
-#   a path with a slash: as given if absolute, else relative to the scenario file's
-#   directory, else relative to the working directory.
-# It must be an executable file (a script needs its shebang line and the executable bit);
-# every process gets --scenario --run-id --mode --out --set... [--rt MODE].
-# Build: with cargo on PATH the workspace binaries are built first (cargo build --release
-# --bins, quick when up to date); without cargo a missing Rust binary is an error.
-# ROLLOUT_NO_BUILD=1 skips the build (a missing Rust binary is then an error).
-# --rt (= --rt=try) applies the scenario's [realtime] table in every process (FIFO priorities,
-# mlockall, /dev/cpu_dma_latency, cores; a refused part is one warning and the run goes on);
-# --rt=require makes a refusal an error; without it the table's own `mode` decides.
-# --keep-going: a pilot or gust that dies does not stop the run (the plant's fallback takes over
-# and a new pilot may be started by hand); only the plant's exit ends it.
-# Restart policies (the scenario's [processes] pilot_restart, pilot_restart_max,
-# pilot_restart_backoff_s and gust_*; the flags are --set processes.KEY=VALUE, checked alike):
-# on-failure restarts a peer that exits non-zero or is killed, always also one that exits 0,
-# while the plant runs, after the back-off, at most MAX times; never (the default) is the
-# behaviour above. Each restart is a line of OUT/restarts.jsonl, joined with the plant's
-# episodes into timing.json's `restarts`; OUT/pids/ROLE holds each role's current pid.
-# --report-every-s S: the plant also writes OUT/windows_plant.jsonl every S seconds (soaks).
-# --pace runs lockstep at the scenario rate instead of as fast as possible.
-# --cpus pins every process to those CPUs (taskset); lockstep runs default to CPU 0, where
-# the three processes hand the CPU to each other without cross-core wake-ups.
+# Launch a scenario as separate processes: plant, pilot and gust over iceoryx2 (usage: --help).
 set -uo pipefail
-
-usage() { sed -n '2,40p' "$0" | sed 's/^# \{0,1\}//'; exit 2; }
-die() { echo "launch: $*" >&2; exit 2; }
-
+me=launch
 root="$(cd "$(dirname "$0")/.." && pwd)"
-[ $# -ge 1 ] || usage
-case "$1" in -h|--help) usage ;; esac
+# shellcheck source=scripts/lib.sh
+. "$root/scripts/lib.sh"
+
+usage() {
+  cat <<'EOF'
+Usage: scripts/launch.sh SCENARIO [OPTION]...
+
+Runs the scenario as separate processes over iceoryx2: the plant, and the pilot and gust of
+the scenario's [processes] table (or --pilot/--gust). Removes iceoryx2 resources left by killed
+runs first, stops everything on the first failure (exit 1, the failing process named), and on
+SIGINT (Ctrl-C), SIGTERM or SIGHUP stops every process it started and still writes what the run
+got to (exit 128 + the signal: 130, 143, 129). Writes OUT/timeseries.csv, OUT/summary.json,
+OUT/timing.json and the plot OUT/timeseries.svg/png.
+
+Options (each value is checked: a missing or malformed one is an error, exit 2):
+  --mode realtime|lockstep      realtime (default): the plant at the scenario rate, never
+                                blocking; lockstep: the plant waits for every answer
+  --pilot PROG, --gust PROG     the pilot or gust program (default: [processes] pilot/gust)
+  --duration-s S                simulated seconds (= --set duration_s=S)
+  --out DIR                     output directory (default: out/SCENARIO-MODE)
+  --set KEY=VALUE               a scenario override, repeatable (as for `rollout simulate`)
+  --run-id ID                   the iceoryx2 namespace of the run (default: run<pid>)
+  --cpus LIST                   pin every process to these CPUs (taskset; lockstep: default 0,
+                                where the three processes hand the CPU to each other)
+  --pace                        lockstep at the scenario rate instead of as fast as possible
+  --keep-going                  a pilot or gust that dies does not stop the run (the plant's
+                                fallback takes over; a new pilot may be started by hand)
+  --report-every-s S            the plant also writes OUT/windows_plant.jsonl every S s (soaks)
+  --rt[=try|require|off]        apply the scenario's [realtime] table in every process (FIFO
+                                priorities, mlockall, /dev/cpu_dma_latency, cores): try (= --rt)
+                                warns once per refused part, require makes a refusal an error;
+                                without it the table's own `mode` decides
+  --pilot-restart never|on-failure|always, --pilot-restart-max N, --pilot-restart-backoff-s S,
+  --gust-restart ..., --gust-restart-max N, --gust-restart-backoff-s S
+                                restart policies (= --set processes.KEY=VALUE; see below)
+  -h, --help                    this text
+
+PROG is looked up in this order: a name without a slash is a workspace binary in the Cargo
+target directory's release/ (CARGO_TARGET_DIR, else target/), else a program on PATH; a path
+with a slash is used as given if absolute, else relative to the scenario file's directory, else
+to the working directory. It must be an executable file (a script needs its #! line and the
+executable bit). Every process gets --scenario --run-id --mode --out --set... [--rt MODE].
+
+Restart policies: on-failure restarts a pilot or gust that exits non-zero or is killed, always
+also one that exits 0, while the plant runs, after the back-off, at most MAX times; never (the
+default) stops the run. Each restart is a line of OUT/restarts.jsonl, joined with the plant's
+episodes into timing.json's `restarts`; OUT/pids/ROLE holds each role's current pid.
+
+Build: with cargo on PATH the workspace binaries are built first (cargo build --release --bins,
+its progress shown; quick when up to date). ROLLOUT_NO_BUILD=1, or no cargo, uses what is built
+(a missing Rust binary is then an error).
+EOF
+}
+
+[ $# -ge 1 ] || { usage >&2; exit 2; }
+case "$1" in
+  -h|--help) usage; exit 0 ;;
+  -*) die "the first argument is the scenario file, got the option $1 (see --help)" ;;
+esac
 scenario="$1"; shift
 [ -f "$scenario" ] || die "no scenario file $scenario"
 mode=realtime pilot="" gust="" out="" run_id="" cpus="" pace=() report=() keep_going=0 sets=() rt=()
 while [ $# -gt 0 ]; do
   case "$1" in
-    --mode) mode="${2:-}"; shift 2 ;;
-    --pilot) pilot="${2:-}"; shift 2 ;;
-    --gust) gust="${2:-}"; shift 2 ;;
-    --duration-s) sets+=(--set "duration_s=${2:-}"); shift 2 ;;
-    --out) out="${2:-}"; shift 2 ;;
-    --set) sets+=(--set "${2:-}"); shift 2 ;;
-    --run-id) run_id="${2:-}"; shift 2 ;;
-    --cpus) cpus="${2:-}"; shift 2 ;;
+    --mode) arg "$@"; mode="$2"; shift 2 ;;
+    --pilot) arg "$@"; pilot="$2"; shift 2 ;;
+    --gust) arg "$@"; gust="$2"; shift 2 ;;
+    --duration-s) number "$@"; sets+=(--set "duration_s=$2"); shift 2 ;;
+    --out) arg "$@"; out="$2"; shift 2 ;;
+    --set)
+      arg "$@"
+      [[ "$2" = ?*=* ]] || die "--set takes KEY=VALUE, got '$2'"
+      sets+=(--set "$2"); shift 2 ;;
+    --run-id) arg "$@"; run_id="$2"; shift 2 ;;
+    --cpus)
+      arg "$@"
+      [[ "$2" =~ ^[0-9]+(-[0-9]+)?(,[0-9]+(-[0-9]+)?)*$ ]] ||
+        die "--cpus takes a CPU list such as 0, 0,1 or 0-3, got '$2'"
+      cpus="$2"; shift 2 ;;
     --pace) pace=(--pace); shift ;;
     --keep-going) keep_going=1; shift ;;
-    --report-every-s) report=(--report-every-s "${2:-}"); shift 2 ;;
+    --report-every-s) number "$@"; report=(--report-every-s "$2"); shift 2 ;;
     --rt) rt=(--rt try); shift ;;
     --rt=*) rt=(--rt "${1#--rt=}"); shift ;;
-    --pilot-restart|--pilot-restart-max|--pilot-restart-backoff-s|--gust-restart|--gust-restart-max|--gust-restart-backoff-s)
+    --pilot-restart|--gust-restart|--pilot-restart-max|--gust-restart-max|--pilot-restart-backoff-s|--gust-restart-backoff-s)
+      case "$1" in
+        *-max) whole "$@" ;;
+        *-backoff-s) number "$@" ;;
+        *) arg "$@" ;;
+      esac
       key="${1#--}"; key="${key//-/_}"
-      sets+=(--set "processes.$key=${2:-}"); shift 2 ;;
-    -h|--help) usage ;;
-    *) die "unknown option $1" ;;
+      sets+=(--set "processes.$key=$2"); shift 2 ;;
+    -h|--help) usage; exit 0 ;;
+    *) die "unknown option $1 (see --help)" ;;
   esac
 done
-case "$mode" in realtime|lockstep) ;; *) die "--mode must be realtime or lockstep" ;; esac
+case "$mode" in realtime|lockstep) ;; *) die "--mode must be realtime or lockstep, got '$mode'" ;; esac
 [ "${#rt[@]}" -eq 0 ] || case "${rt[1]}" in off|try|require) ;; *) die "--rt must be --rt, --rt=try, --rt=require or --rt=off" ;; esac
 [ -n "$run_id" ] || run_id="run$$"
 [ -n "$out" ] || out="out/$(basename "$scenario" .toml)-$mode"
 [ -n "$cpus" ] || { [ "$mode" = lockstep ] && cpus=0; }
+
+# Every exit ends what was started; a signal also writes what the run got to (see on_signal).
+started_run=0
+results() {
+  if [ ! -e "$out/timing_plant.json" ]; then
+    echo "launch: the plant wrote no timing (it had not started ticking): no timing.json or plot" >&2
+    return 1
+  fi
+  "$bin/rollout" timing --out "$out" || return 1
+  "$bin/rollout" plot-run "$scenario" "${sets[@]}" --out "$out" || return 1
+}
+stop_all() {
+  stop_pids 10 TERM "${!started_at[@]}"
+  [ "$started_run" = 0 ] || "$bin/rollout" cleanup >/dev/null 2>&1
+}
+on_signal() {
+  trap '' HUP INT TERM
+  echo "launch: SIG$1: stopping run $run_id" >&2
+  stop_all
+  if [ "$started_run" = 1 ] && results; then
+    echo "launch: run $run_id stopped early; results so far in $out" >&2
+  fi
+  exit $((128 + $2))
+}
+on_exit() {
+  local p
+  for p in "${!started_at[@]}"; do is_live "$p" && { stop_all; break; }; done
+}
+trap 'on_signal HUP 1' HUP
+trap 'on_signal INT 2' INT
+trap 'on_signal TERM 15' TERM
+trap on_exit EXIT
+
 mkdir -p "$out" || die "cannot create $out"
 rm -f "$out"/timing*.json "$out"/summary.json "$out"/timeseries.csv "$out"/timeseries.svg "$out"/timeseries.png \
   "$out"/restarts.jsonl
 rm -rf "$out/pids"
 mkdir -p "$out/pids" || die "cannot create $out/pids"
 
-bin="$root/target/release"
 scenario_dir="$(cd "$(dirname "$scenario")" && pwd)"
 
 # Names of the workspace's binaries: src/bin/*.rs of every crate and every [[bin]] name.
@@ -93,11 +154,8 @@ workspace_bins() {
 ws_bins="$(workspace_bins)"
 is_workspace_bin() { grep -qx -- "$1" <<<"$ws_bins"; }
 
-# Builds the workspace binaries: always when cargo exists (unless ROLLOUT_NO_BUILD=1), so a
-# stale binary never runs; without cargo (or with ROLLOUT_NO_BUILD=1) what is there is used.
-if [ -z "${ROLLOUT_NO_BUILD:-}" ] && command -v cargo >/dev/null 2>&1; then
-  (cd "$root" && cargo build --release --quiet --bins) || die "build failed"
-fi
+# Always when cargo exists (unless ROLLOUT_NO_BUILD=1), so a stale binary never runs.
+build_bins
 for b in rollout rollout-plant; do
   [ -x "$bin/$b" ] || die "no Rust binary $bin/$b (build with: cargo build --release --bins${ROLLOUT_NO_BUILD:+; ROLLOUT_NO_BUILD is set})"
 done
@@ -114,7 +172,7 @@ for r in pilot gust; do
   restarts[$r]=0
 done
 
-# resolve ROLE SPEC: prints the program to run for SPEC (see the lookup order above).
+# resolve ROLE SPEC: prints the program to run for SPEC (the lookup order is in the usage).
 resolve() {
   local role="$1" spec="$2" found
   [ -n "$spec" ] || die "no $role program: the scenario's [processes] $role is empty and --$role was not given"
@@ -146,11 +204,15 @@ common=(--scenario "$scenario" --run-id "$run_id" --mode "$mode" --out "$out" "$
 
 declare -A name_of=() role_of=() prog_of=() restarted=()
 pids=()
-# start ROLE NAME PROG ARGS...: starts a process and records its pid in OUT/pids/ROLE.
+# start ROLE NAME PROG ARGS...: starts a process and records its pid in OUT/pids/ROLE. The
+# process ignores SIGHUP: on a hang-up the launcher stops it with SIGTERM, so that it still
+# writes its results.
 start() {
   local role="$1" name="$2"; shift 2
-  "${pin[@]}" "$@" &
+  (trap '' HUP; exec "${pin[@]}" "$@") &
   local pid=$!
+  track "$pid"
+  started_run=1
   pids+=("$pid")
   name_of[$pid]="$name"
   role_of[$pid]="$role"
@@ -171,14 +233,19 @@ should_restart() {
 }
 
 # The run is still going: the plant is alive and has not written its summary.
-plant_running() { kill -0 "${pids[0]}" 2>/dev/null && [ ! -e "$out/summary.json" ]; }
+plant_running() { is_live "${pids[0]}" && [ ! -e "$out/summary.json" ]; }
 
 # restart ROLE OLD_PID RC: waits the back-off, starts ROLE again and logs the restart.
 restart() {
   local role="$1" old="$2" rc="$3" sig=null
   [ "$rc" -gt 128 ] && sig=$((rc - 128))
   restarts[$role]=$((restarts[$role] + 1))
-  sleep "${restart_backoff[$role]}"
+  # In the background, so that a signal is handled at once, not after the back-off.
+  sleep "${restart_backoff[$role]}" &
+  local sleeper=$!
+  track "$sleeper"
+  wait "$sleeper"
+  unset 'started_at[$sleeper]'
   plant_running || return 1
   start "$role" "${name_of[$old]}" "${prog_of[$role]}" "${common[@]}"
   restarted[$started_pid]=1
@@ -187,20 +254,6 @@ restart() {
     "$role" "${restarts[$role]}" "$rc" "$sig" "$old" "$started_pid" "${restart_backoff[$role]}" "$EPOCHREALTIME" \
     >>"$out/restarts.jsonl"
 }
-
-stopping=0
-stop_all() {
-  for p in "${pids[@]}"; do kill -TERM "$p" 2>/dev/null; done
-  for p in "${pids[@]}"; do wait "$p" 2>/dev/null; done
-  "$bin/rollout" cleanup >/dev/null 2>&1
-}
-on_signal() {
-  stopping=1
-  echo "launch: stopping run $run_id" >&2
-  stop_all
-  exit 130
-}
-trap on_signal INT TERM
 
 prog_of[pilot]="$pilot_prog" prog_of[gust]="$gust_prog"
 start plant rollout-plant "$bin/rollout-plant" "${common[@]}" "${pace[@]}" "${report[@]}"
@@ -213,14 +266,14 @@ while [ "${#remaining[@]}" -gt 0 ]; do
   done_pid=""
   wait -n -p done_pid "${remaining[@]}"
   rc=$?
-  [ "$stopping" = 1 ] && break
+  unset 'started_at[$done_pid]'
   keep=()
   for p in "${remaining[@]}"; do [ "$p" = "$done_pid" ] || keep+=("$p"); done
   remaining=("${keep[@]}")
   role="${role_of[$done_pid]:-}"
   if [ "$done_pid" = "${pids[0]}" ] && [ "$rc" -eq 0 ]; then
     # The run is over: a peer restarted too late to see its last state is stopped.
-    for p in "${remaining[@]}"; do [ -n "${restarted[$p]:-}" ] && kill -TERM "$p" 2>/dev/null; done
+    for p in "${remaining[@]}"; do [ -n "${restarted[$p]:-}" ] && is_live "$p" && kill -TERM "$p"; done
   fi
   if [ "$done_pid" != "${pids[0]}" ] && plant_running && should_restart "$role" "$rc"; then
     if restart "$role" "$done_pid" "$rc"; then
@@ -233,7 +286,7 @@ while [ "${#remaining[@]}" -gt 0 ]; do
     && [ "${restarts[$role]}" -ge "${restart_max[$role]}" ]; then
     echo "launch: ${name_of[$done_pid]} restart limit reached (${restarts[$role]} of ${restart_max[$role]} restarts)" >&2
   fi
-  if [ "$rc" -ne 0 ] && [ -n "${restarted[$done_pid]:-}" ] && ! kill -0 "${pids[0]}" 2>/dev/null && [ -e "$out/summary.json" ]; then
+  if [ "$rc" -ne 0 ] && [ -n "${restarted[$done_pid]:-}" ] && ! is_live "${pids[0]}" && [ -e "$out/summary.json" ]; then
     continue
   fi
   if [ "$rc" -ne 0 ] && [ "$keep_going" = 1 ] && [ "$done_pid" != "${pids[0]}" ]; then
@@ -247,10 +300,9 @@ while [ "${#remaining[@]}" -gt 0 ]; do
     break
   fi
 done
-trap - INT TERM
+trap - HUP INT TERM
 if [ "$status" -ne 0 ]; then
   exit "$status"
 fi
-"$bin/rollout" timing --out "$out" || exit 1
-"$bin/rollout" plot-run "$scenario" "${sets[@]}" --out "$out" || exit 1
+results || exit 1
 echo "launch: run $run_id finished; results in $out"

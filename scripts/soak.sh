@@ -1,76 +1,129 @@
 #!/usr/bin/env bash
-# Soak: run the real-time system continuously and compare its timing with the machine's floor
-# measured beside it in the same run.
-#
-#   scripts/soak.sh --minutes N [--scenario FILE] [--out DIR] [--window-s S] [--rt[=try|require]]
-#   scripts/soak.sh --chaos --minutes N [--seed S] [--scenario FILE] [--out DIR] [--rt[=...]]
-#
-# --rt applies the scenario's [realtime] table to the run's processes and to the probe alike
-# (docs/realtime.md), so the floor is measured under the same settings as the plant.
-# One long real-time run of the scenario (default: the bank-into-swerve case, stretched to
-# N minutes; the aircraft comes to rest and the plant keeps stepping) next to
-# `rollout clockprobe --continuous` (the bare deadline loop and iceoryx2 ping-pong). Every
-# window (default 60 s) both write a line; `rollout soak-report` prints the per-window and
-# overall report, writes OUT/soak_report.{md,json} and OUT/soak.{svg,png}, and exits non-zero
-# on a crash, a lost or dropped sample, or memory growth past the first window.
-# --chaos: the same long run with restart policies (pilot and gust on-failure, back-off 0.2 s),
-# and `rollout chaos --seed S` beside it killing the pilot (SIGKILL), stopping the pilot, the
-# gust and the plant (SIGSTOP/SIGCONT) at seeded random times; `rollout chaos-report` joins its
-# log with timing.json and writes OUT/chaos_report.{md,json} and OUT/chaos.{svg,png}, exiting
-# non-zero on a crash, a lost row or command, or a fault not detected or not recovered from.
+# Soak: the real-time system run continuously beside the machine's timing floor (usage: --help).
 set -uo pipefail
-die() { echo "soak: $*" >&2; exit 2; }
+me=soak
 root="$(cd "$(dirname "$0")/.." && pwd)"
+# shellcheck source=scripts/lib.sh
+. "$root/scripts/lib.sh"
+
+usage() {
+  cat <<'EOF'
+Usage: scripts/soak.sh --minutes N [--scenario FILE] [--out DIR] [--window-s S] [--rt[=try|require|off]]
+       scripts/soak.sh --chaos --minutes N [--seed S] [--scenario FILE] [--out DIR] [--rt[=...]]
+
+One long real-time run of the scenario (default: the bank-into-swerve case, stretched to N
+minutes; the aircraft comes to rest and the plant keeps stepping) next to
+`rollout clockprobe --continuous` (the bare deadline loop and iceoryx2 ping-pong). Every window
+both write a line; `rollout soak-report` prints the per-window and overall report, writes
+OUT/soak_report.{md,json} and OUT/soak.{svg,png}, and exits non-zero on a crash, a lost or
+dropped sample, or memory growth past the first window.
+
+--chaos: the same long run with restart policies (pilot and gust on-failure, back-off 0.2 s),
+and `rollout chaos --seed S` beside it killing the pilot (SIGKILL), stopping the pilot, the gust
+and the plant (SIGSTOP/SIGCONT) at seeded random times; `rollout chaos-report` joins its log
+with timing.json and writes OUT/chaos_report.{md,json} and OUT/chaos.{svg,png}, exiting non-zero
+on a crash, a lost row or command, or a fault not detected or not recovered from.
+
+On SIGINT, SIGTERM or SIGHUP it stops the injector (which resumes what it holds stopped), the
+run (which still writes its timing.json) and the probe, and exits 128 + the signal.
+
+Options (each value is checked: a missing or malformed one is an error, exit 2):
+  --minutes N        the run's length, whole minutes >= 1 (required)
+  --scenario FILE    the scenario (default configs/scenarios/sgs_1_34_bank_into_swerve.toml)
+  --out DIR          output directory (default out/soak-Nmin, out/chaos-soak-Nmin)
+  --window-s S       report window, whole seconds >= 1 (default 60)
+  --rt[=try|require|off]  the scenario's [realtime] table in the run's processes and in the
+                     probe alike (docs/realtime.md), so the floor is measured under the same
+                     settings as the plant (default off)
+  --chaos            the chaos soak
+  --seed S           the chaos schedule's seed, a whole number (default 1)
+  -h, --help         this text
+
+ROLLOUT_NO_BUILD=1 skips the build of the workspace binaries; CARGO_TARGET_DIR is respected.
+EOF
+}
+
 minutes="" scenario="$root/configs/scenarios/sgs_1_34_bank_into_swerve.toml" out="" window=60 rt=off
 chaos=0 seed=1
 while [ $# -gt 0 ]; do
   case "$1" in
-    --minutes) minutes="${2:-}"; shift 2 ;;
-    --scenario) scenario="${2:-}"; shift 2 ;;
-    --out) out="${2:-}"; shift 2 ;;
-    --window-s) window="${2:-}"; shift 2 ;;
+    --minutes) whole "$@"; minutes="$2"; shift 2 ;;
+    --scenario) arg "$@"; scenario="$2"; shift 2 ;;
+    --out) arg "$@"; out="$2"; shift 2 ;;
+    --window-s) whole "$@"; window="$2"; shift 2 ;;
     --rt) rt=try; shift ;;
     --rt=*) rt="${1#--rt=}"; shift ;;
     --chaos) chaos=1; shift ;;
-    --seed) seed="${2:-}"; shift 2 ;;
-    -h|--help) sed -n '2,22p' "$0" | sed 's/^# \{0,1\}//'; exit 2 ;;
-    *) die "unknown option $1" ;;
+    --seed) whole "$@"; seed="$2"; shift 2 ;;
+    -h|--help) usage; exit 0 ;;
+    *) die "unknown option $1 (see --help)" ;;
   esac
 done
-[[ "$minutes" =~ ^[0-9]+$ ]] && [ "$minutes" -ge 1 ] || die "--minutes takes a whole number >= 1"
-[[ "$window" =~ ^[0-9]+$ ]] && [ "$window" -ge 1 ] || die "--window-s takes a whole number of seconds >= 1"
-[[ "$seed" =~ ^[0-9]+$ ]] || die "--seed takes a whole number"
+[ -n "$minutes" ] || die "--minutes N is required (see --help)"
+[ "$minutes" -ge 1 ] || die "--minutes takes a whole number >= 1, got $minutes"
+[ "$window" -ge 1 ] || die "--window-s takes a whole number of seconds >= 1, got $window"
+case "$rt" in off|try|require) ;; *) die "--rt must be --rt, --rt=try, --rt=require or --rt=off" ;; esac
+[ -f "$scenario" ] || die "no scenario file $scenario"
 [ -n "$out" ] || { [ "$chaos" = 1 ] && out="out/chaos-soak-${minutes}min" || out="out/soak-${minutes}min"; }
 duration=$((minutes * 60))
+
+# The helpers, each ended on any exit: the injector first (it resumes what it holds stopped),
+# then the launcher (it stops its processes and writes timing.json), then the probe.
+injector="" launcher="" probe=""
+stop_helpers() {
+  [ -z "$injector" ] || stop_pids 5 INT "$injector"
+  [ -z "$launcher" ] || stop_pids 30 TERM "$launcher"
+  [ -z "$probe" ] || stop_pids 5 TERM "$probe"
+}
+on_signal() {
+  trap '' HUP INT TERM
+  echo "soak: SIG$1: stopping" >&2
+  stop_helpers
+  exit $((128 + $2))
+}
+trap 'on_signal HUP 1' HUP
+trap 'on_signal INT 2' INT
+trap 'on_signal TERM 15' TERM
+trap stop_helpers EXIT
+
 mkdir -p "$out" || die "cannot create $out"
 rm -rf "$out"/windows_*.jsonl "$out"/soak_report.* "$out"/soak.* "$out"/chaos_* "$out"/chaos.* "$out/pids"
-if [ -z "${ROLLOUT_NO_BUILD:-}" ]; then
-  (cd "$root" && cargo build --release --quiet --bins) || die "build failed"
-fi
-bin="$root/target/release"
+build_bins
 
-case "$rt" in off|try|require) ;; *) die "--rt must be --rt, --rt=try, --rt=require or --rt=off" ;; esac
+# launch ARGS...: scripts/launch.sh in the background (a signal to this script is then handled
+# at once), its exit status in `status`.
+launch() {
+  ROLLOUT_NO_BUILD=1 "$root/scripts/launch.sh" "$@" &
+  launcher=$!
+  track "$launcher"
+  wait "$launcher"
+  status=$?
+  launcher=""
+}
+
 if [ "$chaos" = 1 ]; then
   sets=(--set "duration_s=$duration" --set output_every_steps=100)
   "$bin/rollout" chaos --out "$out" --seed "$seed" --duration-s "$duration" &
   injector=$!
-  trap 'kill -INT $injector 2>/dev/null' INT TERM
-  ROLLOUT_NO_BUILD=1 "$root/scripts/launch.sh" "$scenario" --mode realtime "${sets[@]}" \
+  track "$injector"
+  launch "$scenario" --mode realtime "${sets[@]}" \
     --out "$out" --run-id "chaos$$" --rt="$rt" \
     --pilot-restart on-failure --pilot-restart-max 10000 --pilot-restart-backoff-s 0.2 \
     --gust-restart on-failure --gust-restart-max 10000 --gust-restart-backoff-s 0.2
-  status=$?
+  # A run that ended early leaves the injector nothing to do.
+  [ "$status" -eq 0 ] || stop_pids 5 INT "$injector"
   wait "$injector" || echo "soak: the chaos injector exited with $?" >&2
+  injector=""
   exec "$bin/rollout" chaos-report --out "$out" --scenario "$scenario" "${sets[@]}" --launch-status "$status"
 fi
 "$bin/rollout" clockprobe --continuous --duration-s "$duration" --report-every-s "$window" \
   --rt "$rt" --scenario "$scenario" --out "$out/windows_floor.jsonl" &
 probe=$!
-trap 'kill -INT $probe 2>/dev/null' INT TERM
-ROLLOUT_NO_BUILD=1 "$root/scripts/launch.sh" "$scenario" --mode realtime --duration-s "$duration" \
+track "$probe"
+launch "$scenario" --mode realtime --duration-s "$duration" \
   --out "$out" --report-every-s "$window" --set output_every_steps=100 --run-id "soak$$" --rt="$rt"
-status=$?
 wait "$probe"
 pstatus=$?
+probe=""
 [ "$pstatus" -eq 0 ] || echo "soak: the clock probe exited with $pstatus" >&2
-"$bin/rollout" soak-report --out "$out" --scenario "$scenario" --launch-status "$status"
+exec "$bin/rollout" soak-report --out "$out" --scenario "$scenario" --launch-status "$status"

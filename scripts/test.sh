@@ -1,20 +1,38 @@
 #!/usr/bin/env bash
-# The project's tests: the Rust workspace, then the Python package's tests.
-#
-#   scripts/test.sh
-#
-# Creates (once) the virtual environment target/venv, runs `cargo test --release --workspace`,
-# then installs ./python[test] into the venv (the distribution `rollout`: the extension module
-# rollout._rollout, built by maturin in the workspace's target/ so it reuses what cargo just
-# built, the package rollout_pilot, and numpy, pandas, dask, distributed, pytest; pip skips what
-# is already there), then `pytest python/tests` with the venv's python3 first on PATH, so the
-# example Python pilot's `#!/usr/bin/env python3` finds rollout_pilot.
-# ROLLOUT_VENV=DIR puts the environment elsewhere; PYTHON=python3.X picks the interpreter
-# that creates it (3.11 or newer).
+# The project's tests: the Rust workspace, then the Python package's tests (usage: --help).
 set -euo pipefail
-cd "$(dirname "$0")/.."
-root="$PWD"
-venv="${ROLLOUT_VENV:-$root/target/venv}"
+me=test
+root="$(cd "$(dirname "$0")/.." && pwd)"
+# shellcheck source=scripts/lib.sh
+. "$root/scripts/lib.sh"
+
+usage() {
+  cat <<'EOT'
+Usage: scripts/test.sh
+
+Creates (once) the virtual environment TARGET/venv (TARGET: CARGO_TARGET_DIR, else target/),
+runs `cargo test --release --workspace`, then installs ./python[test] into the venv (the
+distribution `rollout`: the extension module rollout._rollout, built by maturin in the Cargo
+target directory so it reuses what cargo just built, the package rollout_pilot, and numpy,
+pandas, dask, distributed, pytest; pip skips what is already there, and the install is redone
+only when the package or the Rust it is built from changed), then `pytest python/tests` with
+the venv's python3 first on PATH, so the example Python pilot's `#!/usr/bin/env python3` finds
+rollout_pilot. Exits with pytest's status (5, no tests collected, is taken as success).
+
+Environment: ROLLOUT_VENV=DIR puts the environment elsewhere; PYTHON=python3.X picks the
+interpreter that creates it (3.11 or newer).
+
+Options:
+  -h, --help   this text
+EOT
+}
+case "${1:-}" in
+  "") ;;
+  -h|--help) usage; exit 0 ;;
+  *) die "takes no arguments, got $1 (see --help)" ;;
+esac
+cd "$root"
+venv="${ROLLOUT_VENV:-$target/venv}"
 python="${PYTHON:-python3}"
 
 if [ ! -x "$venv/bin/python3" ]; then
@@ -28,11 +46,6 @@ cargo test --release --workspace
 stamp="$venv/.rollout.stamp"
 if [ ! -f "$stamp" ] || [ -n "$(find python bridge plant pilot_model runtime cli Cargo.toml Cargo.lock \
     -newer "$stamp" -not -path '*/__pycache__*' -not -path '*.egg-info*' -not -path 'python/build*' -print -quit)" ]; then
-  # The package was the distribution rollout_pilot before it held the extension: remove that
-  # one first, or its record would later delete the files the new one installs.
-  if "$venv/bin/python3" -m pip show -q rollout_pilot >/dev/null 2>&1; then
-    "$venv/bin/python3" -m pip uninstall -y -q --disable-pip-version-check rollout_pilot
-  fi
   "$venv/bin/python3" -m pip install --quiet --disable-pip-version-check './python[test]'
   touch "$stamp"
 fi

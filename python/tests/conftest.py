@@ -15,6 +15,9 @@ import pytest
 
 ROOT = Path(__file__).resolve().parents[2]
 """The repository root."""
+TARGET = Path(os.environ.get("CARGO_TARGET_DIR") or ROOT / "target").resolve()
+"""The Cargo target directory: ``CARGO_TARGET_DIR`` (relative to the working directory, as cargo
+takes it), else the workspace's ``target/``."""
 PY_PILOT = ROOT / "examples" / "python" / "centerline_pilot.py"
 """The example Python pilot."""
 
@@ -22,7 +25,8 @@ PY_PILOT = ROOT / "examples" / "python" / "centerline_pilot.py"
 @pytest.fixture(scope="session")
 def built() -> None:
     """Builds the workspace binaries once (quick when up to date); launches then skip it."""
-    subprocess.run(["cargo", "build", "--release", "--quiet", "--bins"], cwd=ROOT, check=True)
+    subprocess.run(["cargo", "build", "--release", "--quiet", "--bins", "--target-dir", str(TARGET)],
+                   cwd=ROOT, check=True)
 
 
 def run_id(tag: str) -> str:
@@ -35,6 +39,7 @@ def launch_env() -> dict[str, str]:
     pilot's ``#!/usr/bin/env python3`` finds the installed rollout_pilot)."""
     env = dict(os.environ)
     env["ROLLOUT_NO_BUILD"] = "1"
+    env["CARGO_TARGET_DIR"] = str(TARGET)
     env["PATH"] = f"{Path(sys.executable).parent}{os.pathsep}{env.get('PATH', '')}"
     return env
 

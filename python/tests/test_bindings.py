@@ -18,9 +18,9 @@ import numpy as np
 import pytest
 
 import rollout
-from conftest import ROOT, read_json
+from conftest import ROOT, TARGET, read_json
 
-ROLLOUT = ROOT / "target" / "release" / "rollout"
+ROLLOUT = TARGET / "release" / "rollout"
 SCENARIOS = ROOT / "configs" / "scenarios"
 SGS = ROOT / "configs" / "aircraft" / "sgs_1_34.toml"
 

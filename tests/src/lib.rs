@@ -12,9 +12,32 @@ pub fn root() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("..")
 }
 
+/// The Cargo target directory this test was built in (`CARGO_TARGET_DIR`, `--target-dir` or
+/// the workspace's `target/`): the test executable is `TARGET/PROFILE/deps/NAME-HASH`.
+pub fn target_dir() -> PathBuf {
+    let exe = std::env::current_exe().expect("the test executable's path");
+    exe.ancestors()
+        .nth(3)
+        .expect("the test executable is in TARGET/PROFILE/deps")
+        .to_path_buf()
+}
+
 /// A release binary of the workspace.
 pub fn bin(name: &str) -> PathBuf {
-    root().join("target/release").join(name)
+    target_dir().join("release").join(name)
+}
+
+/// `cargo build --release --quiet ARGS...` in the workspace, into [`target_dir`].
+fn cargo_build(args: &[&str]) -> std::process::ExitStatus {
+    let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
+    Command::new(cargo)
+        .args(["build", "--release", "--quiet"])
+        .args(args)
+        .arg("--target-dir")
+        .arg(target_dir())
+        .current_dir(root())
+        .status()
+        .expect("cargo runs")
 }
 
 /// A shipped scenario file.
@@ -29,13 +52,10 @@ static BUILD: Once = Once::new();
 /// Builds the process binaries once for all tests of a test binary.
 pub fn build() {
     BUILD.call_once(|| {
-        let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
-        let st = Command::new(cargo)
-            .args(["build", "--release", "--quiet", "--bins"])
-            .current_dir(root())
-            .status()
-            .expect("cargo runs");
-        assert!(st.success(), "building the binaries failed");
+        assert!(
+            cargo_build(&["--bins"]).success(),
+            "building the binaries failed"
+        );
     });
 }
 
@@ -45,22 +65,12 @@ static EXAMPLES: Once = Once::new();
 /// all tests of a test binary.
 pub fn example(name: &str) -> PathBuf {
     EXAMPLES.call_once(|| {
-        let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
-        let st = Command::new(cargo)
-            .args([
-                "build",
-                "--release",
-                "--quiet",
-                "-p",
-                "runtime",
-                "--examples",
-            ])
-            .current_dir(root())
-            .status()
-            .expect("cargo runs");
-        assert!(st.success(), "building the examples failed");
+        assert!(
+            cargo_build(&["-p", "runtime", "--examples"]).success(),
+            "building the examples failed"
+        );
     });
-    root().join("target/release/examples").join(name)
+    target_dir().join("release/examples").join(name)
 }
 
 /// A run id no other test (or test process) uses.
@@ -81,17 +91,25 @@ pub fn out_dir(id: &str) -> PathBuf {
     d
 }
 
+/// `scripts/NAME` (binaries built, the script's own build skipped, the binaries found in
+/// [`target_dir`]), run in the workspace.
+pub fn script_cmd(name: &str) -> Command {
+    build();
+    let mut c = Command::new(root().join("scripts").join(name));
+    c.env("ROLLOUT_NO_BUILD", "1")
+        .env("CARGO_TARGET_DIR", target_dir())
+        .env("RUST_LOG", "warn")
+        .current_dir(root());
+    c
+}
+
 /// The launcher command for a shipped scenario (binaries built, launcher build skipped).
 pub fn launch_cmd(scenario_name: &str, id: &str, out: &Path, args: &[&str]) -> Command {
-    build();
-    let mut c = Command::new(root().join("scripts/launch.sh"));
+    let mut c = script_cmd("launch.sh");
     c.arg(scenario(scenario_name))
         .args(["--run-id", id, "--out"])
         .arg(out)
-        .args(args)
-        .env("ROLLOUT_NO_BUILD", "1")
-        .env("RUST_LOG", "warn")
-        .current_dir(root());
+        .args(args);
     c
 }
 
@@ -145,7 +163,6 @@ pub fn signal(pid: u32, sig: i32) {
 /// Waits (up to 30 s) until `n` nodes of run `id` are alive, and returns them.
 pub fn wait_alive(id: &str, n: usize) -> Vec<bridge::NodeInfo> {
     use bridge::RunNamespace;
-    bridge::quiet_transport_logs();
     let ns = RunNamespace::new(id).expect("valid run id");
     let t0 = std::time::Instant::now();
     loop {

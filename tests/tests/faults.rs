@@ -209,13 +209,10 @@ fn a_second_launch_of_a_running_namespace_is_refused() {
 
 #[test]
 fn a_one_minute_soak_loses_nothing_crashes_nothing_and_does_not_grow() {
-    rollout_tests::build();
     let out = out_dir(&run_id("soak"));
-    let o = std::process::Command::new(rollout_tests::root().join("scripts/soak.sh"))
+    let o = rollout_tests::script_cmd("soak.sh")
         .args(["--minutes", "1", "--window-s", "10", "--out"])
         .arg(&out)
-        .env("ROLLOUT_NO_BUILD", "1")
-        .env("RUST_LOG", "warn")
         .output()
         .unwrap();
     assert_ok(&o);

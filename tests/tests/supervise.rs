@@ -6,7 +6,7 @@ use std::path::Path;
 use std::process::Stdio;
 use std::time::{Duration, Instant};
 
-use rollout_tests::{assert_ok, bin, json, launch_cmd, out_dir, root, run_id, scenario, signal};
+use rollout_tests::{assert_ok, bin, json, launch_cmd, out_dir, run_id, scenario, signal};
 use serde_json::Value;
 
 const SCENARIO: &str = "sgs_1_34_bank_into_swerve";
@@ -197,12 +197,10 @@ fn bad_restart_settings_are_refused_naming_the_file_the_key_and_the_range() {
 
 #[test]
 fn a_one_minute_chaos_soak_detects_and_survives_every_fault_and_loses_nothing() {
-    rollout_tests::build();
     let out = out_dir(&run_id("chaos"));
-    let o = std::process::Command::new(root().join("scripts/soak.sh"))
+    let o = rollout_tests::script_cmd("soak.sh")
         .args(["--chaos", "--minutes", "1", "--seed", "7", "--out"])
         .arg(&out)
-        .env("ROLLOUT_NO_BUILD", "1")
         .env("RUST_LOG", "error")
         .output()
         .unwrap();
