@@ -66,7 +66,7 @@ pub struct PeerArgs {
     /// Scenario, run id, mode and overrides.
     #[command(flatten)]
     pub run: RunArgs,
-    /// Directory for timing_<role>.json.
+    /// Directory for `timing_<role>.json`.
     #[arg(long)]
     pub out: Option<PathBuf>,
     /// Plant silence longer than this is a fault, ms.
