@@ -89,6 +89,100 @@ fn weick_tailwheel_hits_its_caster_stop_ground_loops_through_180_deg_and_ends_tu
     );
 }
 
+/// The first time the heading reaches 180 deg, and the body velocity then: `(t, u, ground speed)`.
+fn turned_round(r: &inproc::BatchResult) -> (f64, f64, f64) {
+    let s = r
+        .states
+        .iter()
+        .find(|s| s.heading_rad.to_degrees() >= 180.0)
+        .expect("the model never turned through 180 deg");
+    (s.time_s, s.u_fps, s.ground_speed_fps)
+}
+
+/// How far the model moved tail first (body u < 0), ft, and for how long, s.
+fn tail_first(r: &inproc::BatchResult) -> (f64, f64) {
+    let (mut dist, mut time) = (0.0, 0.0);
+    for w in r.states.windows(2) {
+        if w[1].u_fps < 0.0 {
+            let dt = w[1].time_s - w[0].time_s;
+            dist -= w[1].u_fps * dt;
+            time += dt;
+        }
+    }
+    (dist, time)
+}
+
+#[test]
+fn weick_tailwheel_with_the_papers_grip_passes_180_deg_within_1_s_still_moving_base_first() {
+    // The paper's tire: side force linear to its 10 deg truncation, 1.26 Fz, and no friction
+    // limit below that. The loop is quicker than on dry concrete (0.8) and passes 180 deg
+    // within 1 s, as the paper says, but the grip turns the track round with the heading: at
+    // 180 deg the model still moves forward in its own axes (the base of the triangle
+    // leading), so it never "rolls backward" in the tricycle configuration.
+    let r = run(
+        "weick_tailwheel",
+        &[
+            "runway.surface=custom",
+            "runway.mu_max=1.26",
+            "runway.mu_slide=1.26",
+        ],
+    );
+    let (t180, u180, _) = turned_round(&r);
+    assert!(t180 < 1.0, "180 deg at {t180} s");
+    assert!(u180 > 1.0, "moving base first at 180 deg: u = {u180} ft/s");
+    let (dist, _) = tail_first(&r);
+    assert!(dist < 0.05, "{dist} ft tail first");
+    let rest = r.summary.rest_time_s.expect("comes to rest");
+    let psi = r.summary.final_heading_deg;
+    assert!(
+        rest < 2.5 && psi > 190.0 && psi < 210.0,
+        "rest {rest} s at {psi} deg"
+    );
+    // On dry concrete it gets to 180 deg later and with the speed all but gone.
+    let dry = run("weick_tailwheel", &[]);
+    let (t180_dry, _, v180_dry) = turned_round(&dry);
+    assert!(
+        t180_dry > t180 + 0.2 && v180_dry < 1.5,
+        "dry: {t180_dry} s, {v180_dry} ft/s"
+    );
+}
+
+#[test]
+fn weick_tailwheel_rolls_backward_only_with_low_rolling_friction_then_circles_on_its_stop() {
+    // The paper's end state, "it damps to a stable heading, rolling backward", needs speed left
+    // after the loop. Its rolling friction mu = 0.10 (five times a pneumatic tire's 0.02)
+    // takes 0.1 g all the way round, on top of the tires scrubbing sideways at the friction
+    // circle, and leaves the model almost stopped at 180 deg (docs/physics.md).
+    let dry = run("weick_tailwheel", &[]);
+    let (dist, _) = tail_first(&dry);
+    assert!(dist < 0.05, "mu 0.10: {dist} ft tail first");
+    let rolling = [
+        "aircraft.gear[0].mu=0.02",
+        "aircraft.gear[1].mu=0.02",
+        "aircraft.gear[2].mu=0.02",
+    ];
+    let r = run("weick_tailwheel", &rolling);
+    let (t180, u180, _) = turned_round(&r);
+    assert!(
+        t180 < 1.1 && u180 < -3.0,
+        "180 deg at {t180} s, u {u180} ft/s"
+    );
+    let (dist, time) = tail_first(&r);
+    assert!(dist > 5.0 && time > 2.5, "{dist} ft tail first in {time} s");
+    assert!(r.summary.rest_time_s.is_none(), "still rolling at the end");
+    // Rolling backward, the castering wheel leads: it stays on its -30 deg stop, a wheel
+    // steered 30 deg, and the model circles instead of settling on a heading.
+    for s in r.states.iter().filter(|s| s.time_s >= 1.4) {
+        let caster = s.wheels[0].steer_rad.to_degrees();
+        let r_dps = s.r_rps.to_degrees();
+        assert!(
+            (caster + 30.0).abs() < 0.5 && r_dps < -30.0,
+            "at {} s: caster {caster} deg, yaw rate {r_dps} deg/s",
+            s.time_s
+        );
+    }
+}
+
 /// Heading departure after the doublet: (peak |heading|, final |heading|, time |heading| > 90 deg).
 fn doublet(xn: f64) -> (f64, f64, Option<f64>) {
     let set = format!("aircraft.gear[0].xn_ft={xn}");
@@ -273,10 +367,13 @@ fn bank_into_swerve_keeps_a_forward_gear_sailplane_on_the_runway() {
 
 #[test]
 fn a_held_bank_yaws_the_nose_away_from_the_low_wing_ahead_of_the_gear_and_toward_it_behind() {
-    // The paper's mechanism, with no pilot sign rule in the loop: rudder locked, no wind, the
-    // aileron loop holding a 10 deg left bank. The lift's horizontal part pushes the c.g. left
-    // and the main wheel holds the airframe: about a wheel ahead of the c.g. that swings the
-    // tail left (nose right), about one behind it swings the nose left.
+    // The paper's sign rule, with no pilot sign rule in the loop: rudder locked, no wind, the
+    // aileron loop holding a 10 deg left bank. Banked, the main wheel's vertical reaction
+    // leans with the airframe and pushes it toward the raised wing at the wheel: about a
+    // wheel ahead of the c.g. that yaws the nose right, about one behind it the nose left.
+    // At 3 s, 0.49 ft ahead: +60.5 ft lbf, the camber thrust taking back -30.0 and the lift's
+    // ground-parallel part (the paper's mechanism) adding +11.7 (docs/physics.md, "The
+    // paper's mechanisms in the model").
     let heading_after = |xn: f64| -> f64 {
         let set = [
             format!("aircraft.gear[0].xn_ft={xn}"),
@@ -310,4 +407,279 @@ fn for_an_aft_main_gear_banking_into_the_swerve_is_worse_than_away() {
         dy(&wrong),
         dy(&right)
     );
+}
+
+/// The yawing moments on the sailplane at one instant, about the c.g. in body axes (what the
+/// yaw rate integrates), ft lbf, positive nose right; and the wing lift then.
+#[derive(Debug, Clone, Copy)]
+struct YawBudget {
+    /// Bank, deg.
+    bank_deg: f64,
+    /// Main wheel vertical load, lbf.
+    fz_main_lbf: f64,
+    /// Main wheel XN, ft.
+    xn_main_ft: f64,
+    /// The main wheel's vertical reaction, leaning with the banked airframe: about
+    /// `XN Fz sin(bank)`.
+    tilted_reaction: f64,
+    /// The main wheel's camber thrust `y_gamma Fz bank`, across the wheel.
+    camber_thrust: f64,
+    /// The rest of the main wheel's side force: its slip's.
+    slip_side_force: f64,
+    /// The main wheel's rolling friction and brake, along the wheel.
+    along_wheel: f64,
+    /// The tail wheel, all its forces.
+    tail_wheel: f64,
+    /// The nose and wingtip skids, all their forces.
+    skids: f64,
+    /// The rudder's share of the aerodynamic yawing moment.
+    aero_rudder: f64,
+    /// The rest of the aerodynamic yawing moment (weathervane and cross-flow, damping, aileron).
+    aero_rest: f64,
+    /// `(I omega_dot + omega x I omega)_z` from the plant's derivative: what the parts add to.
+    total: f64,
+    /// Wing lift, lbf, positive along the lift direction (upward for a positive C_L).
+    lift_lbf: f64,
+    /// The lift's ground-parallel part across the heading, lbf, positive to the right.
+    lift_lateral_lbf: f64,
+    /// The paper's corrective moment: that ground-parallel part about the main wheel's vertical
+    /// axis (the c.g. is `XN` behind the wheel).
+    lift_about_main: f64,
+}
+
+impl YawBudget {
+    /// What the parts leave unexplained: the tires' aligning moments, and rounding.
+    fn residual(&self) -> f64 {
+        self.total
+            - (self.tilted_reaction
+                + self.camber_thrust
+                + self.slip_side_force
+                + self.along_wheel
+                + self.tail_wheel
+                + self.skids
+                + self.aero_rudder
+                + self.aero_rest)
+    }
+}
+
+/// Runs a sailplane scenario (with overrides) to `t_s` and takes the yawing moment about the
+/// c.g. apart with the plant's own functions: each unit's forces from
+/// `Plant::wheel_outputs`, placed as `plant::contact` places them (ground-plane force along
+/// and across the wheel and the vertical load at the compressed contact point), the
+/// aerodynamics from `plant::aero::loads`, the total from `Plant::derivative`.
+fn yaw_budget(name: &str, set: &[&str], t_s: f64) -> YawBudget {
+    use glam::{DMat3, DVec3};
+    use plant::aircraft::GearRole;
+    let mut set: Vec<String> = set.iter().map(|s| s.to_string()).collect();
+    set.push(format!("duration_s={t_s}"));
+    let (sc, pilot) = inproc::load(&scenario(name), &set).unwrap();
+    let ctx = pilot_model::PilotContext::of(&sc.aircraft);
+    let peers = inproc::InProcessPeers::of(&sc, &pilot, ctx);
+    let p = inproc::run_with_peers(&sc, peers).unwrap().sim.plant;
+    let ac = p.aircraft().clone();
+    let x = p.state;
+    let m = DMat3::from_quat(x.att);
+    let mt = m.transpose();
+    let down = mt.z_axis;
+    let bank = p.bank_rad();
+    let wheels = p.wheel_outputs();
+    // Every unit of the SGS 1-34 is fixed or a skid: it rolls or slides along the body X axis.
+    let fwd = DVec3::new(m.x_axis.x, m.x_axis.y, 0.0).normalize();
+    let right = DVec3::new(-fwd.y, fwd.x, 0.0);
+    let mut b = YawBudget {
+        bank_deg: bank.to_degrees(),
+        fz_main_lbf: wheels[0].fz_lbf,
+        xn_main_ft: ac.gear[0].xn_ft,
+        tilted_reaction: 0.0,
+        camber_thrust: 0.0,
+        slip_side_force: 0.0,
+        along_wheel: 0.0,
+        tail_wheel: 0.0,
+        skids: 0.0,
+        aero_rudder: 0.0,
+        aero_rest: 0.0,
+        total: 0.0,
+        lift_lbf: 0.0,
+        lift_lateral_lbf: 0.0,
+        lift_about_main: 0.0,
+    };
+    assert_eq!(ac.gear[0].role, GearRole::Main);
+    let mut main_point = DVec3::new(ac.gear[0].xn_ft, 0.0, ac.gear[0].zn_ft);
+    for (i, (g, w)) in ac.gear.iter().zip(&wheels).enumerate() {
+        let pos = DVec3::new(g.xn_ft, g.yn_ft, g.zn_ft);
+        let pen = x.pos_ft.z + m.row(2).dot(pos);
+        if pen <= 0.0 {
+            continue;
+        }
+        let point = pos - pen * down;
+        let yaw = |f_runway: DVec3| point.cross(mt * f_runway).z;
+        let vertical = DVec3::new(0.0, 0.0, -w.fz_lbf);
+        let all = yaw(vertical + right * w.fy_lbf + fwd * w.fx_lbf);
+        match g.role {
+            GearRole::Main => {
+                main_point = point;
+                let camber = g.y_gamma_per_rad * w.fz_lbf * bank;
+                b.tilted_reaction = yaw(vertical);
+                b.camber_thrust = yaw(right * camber);
+                b.slip_side_force = yaw(right * (w.fy_lbf - camber));
+                b.along_wheel = yaw(fwd * w.fx_lbf);
+                assert!(i == 0, "one main wheel");
+            }
+            GearRole::Tail => b.tail_wheel += all,
+            _ => b.skids += all,
+        }
+    }
+    let v_air = p.air_velocity_body_fps();
+    let c = p.controls();
+    let air = plant::aero::loads(&ac, v_air, x.omega_rps, &c);
+    let no_rudder = plant::controls::Controls {
+        rudder_rad: 0.0,
+        ..c
+    };
+    let air0 = plant::aero::loads(&ac, v_air, x.omega_rps, &no_rudder);
+    b.aero_rudder = air.moment_ft_lbf.z - air0.moment_ft_lbf.z;
+    b.aero_rest = air0.moment_ft_lbf.z;
+    // The lift: what the wing's C_L adds, less its induced drag, which acts along the velocity
+    // in the plane of symmetry; that leaves the part normal to it.
+    let mut flat = ac.clone();
+    flat.aero.cl = 0.0;
+    flat.aero.cl_alpha_per_rad = 0.0;
+    flat.aero.cd_k = 0.0;
+    let d = air.force_lbf - plant::aero::loads(&flat, v_air, x.omega_rps, &c).force_lbf;
+    let sym = DVec3::new(v_air.x, 0.0, v_air.z).normalize();
+    let lift = d - sym * d.dot(sym);
+    let fore = if v_air.x < 0.0 { -1.0 } else { 1.0 };
+    b.lift_lbf = lift.dot(DVec3::new(fore * sym.z, 0.0, -sym.x.abs()));
+    b.lift_lateral_lbf = (m * lift).dot(right);
+    // About the vertical through the main wheel the c.g. sits at `-point`.
+    b.lift_about_main = (m * -main_point).cross(right * b.lift_lateral_lbf).z;
+    let dx = p.derivative(&x, None);
+    let ms = &ac.mass;
+    let inertia = DMat3::from_cols(
+        DVec3::new(ms.ixx_slug_ft2, 0.0, -ms.ixz_slug_ft2),
+        DVec3::new(0.0, ms.iyy_slug_ft2, 0.0),
+        DVec3::new(-ms.ixz_slug_ft2, 0.0, ms.izz_slug_ft2),
+    );
+    let w = x.omega_rps;
+    b.total = (inertia * dx.omega_rps + w.cross(inertia * w)).z;
+    b
+}
+
+const NO_LIFT: [&str; 2] = ["aircraft.aero.cl=0", "aircraft.aero.cl_alpha_per_rad=0"];
+
+#[test]
+fn bank_into_swerve_keeps_the_sailplane_on_the_runway_with_no_wing_lift_at_all() {
+    // The paper: "the lateral component of the tilted lift vector provides the necessary
+    // yawing moment". With C_L = C_L_alpha = 0 there is no lift to tilt, and the bank still
+    // keeps the sailplane on.
+    let with = swerve(&NO_LIFT, None);
+    let mut set = NO_LIFT.to_vec();
+    set.push("pilot.swerve.enabled=false");
+    let without = swerve(&set, None);
+    let (a, b) = (&with.summary, &without.summary);
+    assert!(a.rudder_saturation_time_s.is_some() && bank_during_swerve(&with) < -3.0);
+    assert!(!a.left_runway, "no lift, banked: {a:?}");
+    assert!(b.left_runway, "no lift, wings level: {b:?}");
+    let (pa, pb) = (
+        a.peak_lateral_offset_ft.abs(),
+        b.peak_lateral_offset_ft.abs(),
+    );
+    assert!(pa < 0.6 * pb, "peak offset {pa} ft banked vs {pb} ft level");
+}
+
+#[test]
+fn the_banks_corrective_yaw_is_the_main_wheels_tilted_reaction_not_the_lift() {
+    for set in [&[][..], &NO_LIFT[..]] {
+        let b = yaw_budget("sgs_1_34_bank_into_swerve", set, 20.0);
+        // The parts add up to what the plant integrates, within the tires' aligning moments.
+        assert!(
+            b.residual().abs() < 1.0,
+            "{set:?}: {b:?}, residual {}",
+            b.residual()
+        );
+        assert!(b.bank_deg < -9.0, "banked left into the left swerve: {b:?}");
+        // The wheel's vertical reaction, leaning with the airframe, acts across it at XN:
+        // nose right, against the swerve.
+        let expect = b.xn_main_ft * b.fz_main_lbf * (-b.bank_deg).to_radians().sin();
+        assert!(
+            b.tilted_reaction > 50.0 && (b.tilted_reaction / expect - 1.0).abs() < 0.03,
+            "{set:?}: tilted reaction {} ft lbf vs XN Fz sin(bank) {expect}",
+            b.tilted_reaction
+        );
+        // Half of it (y_gamma 0.5) is taken back by the camber thrust toward the low wing.
+        let k = -b.camber_thrust / b.tilted_reaction;
+        assert!(
+            (k - 0.5).abs() < 0.03,
+            "{set:?}: camber thrust {k} of the tilt"
+        );
+        if set.is_empty() {
+            // The crosswind strikes the lowered wing's upper surface: negative lift, whose
+            // ground-parallel part points downwind, and a moment about the wheel that is
+            // small and of the wrong sign.
+            assert!(b.lift_lbf < 0.0 && b.lift_lateral_lbf > 0.0, "{b:?}");
+            assert!(
+                b.lift_about_main < 0.0 && b.lift_about_main.abs() < 0.05 * b.tilted_reaction,
+                "{b:?}"
+            );
+        } else {
+            assert!(b.lift_lbf.abs() < 1e-9, "{b:?}");
+        }
+    }
+}
+
+#[test]
+fn camber_thrust_works_against_the_bank_so_the_peak_offset_rises_with_y_gamma() {
+    let mut peaks = vec![];
+    for g in [0.0, 0.5, 1.0] {
+        let set = format!("aircraft.gear[0].y_gamma_per_rad={g}");
+        let r = swerve(&[&set], None);
+        peaks.push(r.summary.peak_lateral_offset_ft.abs());
+        // The camber thrust toward the lowered wing takes back y_gamma of the tilted reaction.
+        let b = yaw_budget("sgs_1_34_bank_into_swerve", &[&set], 20.0);
+        let k = -b.camber_thrust / b.tilted_reaction;
+        assert!((k - g).abs() < 0.03, "y_gamma {g}: camber {k} of the tilt");
+    }
+    assert!(
+        peaks.windows(2).all(|w| w[1] > w[0] + 1.0),
+        "peak offset for y_gamma 0 / 0.5 / 1.0: {peaks:?}"
+    );
+}
+
+/// Runs the bank-into-swerve scenario with the main wheel at `xn` and the given overrides.
+fn swerve_at(xn: f64, set: &[&str]) -> inproc::BatchResult {
+    let xn = format!("aircraft.gear[0].xn_ft={xn}");
+    let mut all = vec![xn.as_str()];
+    all.extend_from_slice(set);
+    swerve(&all, None)
+}
+
+/// The first time the tail wheel (gear 1) carries load while the sailplane rolls faster than
+/// `fps`.
+fn tail_wheel_down(r: &inproc::BatchResult, fps: f64) -> Option<f64> {
+    r.states
+        .iter()
+        .find(|s| s.wheels[1].fz_lbf > 0.0 && s.ground_speed_fps > fps)
+        .map(|s| s.time_s)
+}
+
+#[test]
+fn forward_mains_hold_more_crosswind_by_the_tail_wheel_coming_down_not_an_earlier_bank() {
+    // The README envelope: with the bank, the limit rises from 13.1 ft/s at XN +0.25 ft to
+    // 17.5 at +1.5. At 15 ft/s +0.25 leaves and +1.5 stays.
+    let near = swerve_at(0.25, &[]);
+    let far = swerve_at(1.5, &[]);
+    assert!(near.summary.left_runway && !far.summary.left_runway);
+    // The rudder saturates, and the bank starts, somewhat sooner with the wheel further ahead.
+    let sat = |r: &inproc::BatchResult| r.summary.rudder_saturation_time_s.unwrap();
+    assert!(sat(&far) < sat(&near), "{} vs {}", sat(&far), sat(&near));
+    // What differs in kind: the elevator cannot hold the tail of the +1.5 ft sailplane up,
+    // and its fixed tail wheel, 16 ft behind the c.g., carries load from 13 s on, at about
+    // 40 ft/s; with the wheel 0.25 ft ahead the tail stays up until the sailplane has stopped.
+    assert!(tail_wheel_down(&far, 30.0).is_some_and(|t| t < 15.0));
+    assert!(tail_wheel_down(&near, 1.0).is_none());
+    // Take the tail wheel's cornering away (it still carries its load): the bank starts at
+    // the same instant, and the sailplane leaves.
+    let no_tail = swerve_at(1.5, &["aircraft.gear[1].y_alpha_per_rad=0"]);
+    assert_eq!(sat(&no_tail), sat(&far));
+    assert!(no_tail.summary.left_runway, "{:?}", no_tail.summary);
 }

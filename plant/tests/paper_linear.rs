@@ -269,3 +269,106 @@ fn airborne_speed_is_an_error_not_a_root() {
     assert!(rollout_model(&ac, 0.0, LoadSplit::MainOnly).is_err());
     assert!(rollout_model(&ac, f64::NAN, LoadSplit::MainOnly).is_err());
 }
+
+/// The 747 with its nose wheel castering (Eq. 8 for the nose tire): the reading in which the
+/// balanced nose carries load but, as the paper says of castering wheels, adds only `mu` terms.
+fn boeing_747_castering_nose() -> Aircraft {
+    let mut ac = aircraft("boeing_747_100.toml");
+    let nose = ac.gear.iter_mut().find(|g| g.name == "nose").unwrap();
+    nose.mount = Mount::Castering(Caster {
+        omega_rad_per_s: 20.0,
+        zeta: 0.5,
+        stop_rad: 70f64.to_radians(),
+        lockable: false,
+    });
+    ac
+}
+
+/// `(large, small)` root of the 747 at `u` under a load split, while both are real.
+fn real_roots(ac: &Aircraft, u: f64, load: LoadSplit) -> (f64, f64) {
+    let m = rollout_model(ac, u, load).unwrap();
+    assert!(
+        m.roots.iter().all(|r| r.im == 0.0),
+        "{load} at {u}: {:?}",
+        m.roots
+    );
+    (m.roots[0].re, m.roots[1].re)
+}
+
+#[test]
+fn fig_9_a_castering_nose_reads_as_no_nose_cornering_and_the_printed_sign_reads_as_eq_6() {
+    // Two more readings of Fig. 9 (docs/physics.md, "The paper's Fig. 9"): the balanced nose
+    // tire castering (Eq. 8) gives the roots of the balanced nose tire adding no cornering at
+    // all, within 7 %; the printed sign of the aligning torque (tire_signs = "paper_eq5")
+    // moves the Eq. 6 roots by less than 0.5 %, so it changes none of the verdicts.
+    let ac = aircraft("boeing_747_100.toml");
+    let cast = boeing_747_castering_nose();
+    let mut printed = ac.clone();
+    printed.tire_signs = TireSigns::PaperEq5;
+    for u in [20.0, 60.0, 100.0] {
+        let none = real_roots(&ac, u, LoadSplit::BalancedNoAuxCornering);
+        let c = real_roots(&cast, u, LoadSplit::Balanced);
+        assert!((c.0 / none.0 - 1.0).abs() < 0.01 && (c.1 / none.1 - 1.0).abs() < 0.07);
+        let eq6 = real_roots(&ac, u, LoadSplit::Balanced);
+        let p = real_roots(&printed, u, LoadSplit::Balanced);
+        assert!((p.0 / eq6.0 - 1.0).abs() < 0.005 && (p.1 / eq6.1 - 1.0).abs() < 0.005);
+        // A castering nose leaves the main tire's static stability standing: dNv does not
+        // vanish.
+        let dnv = |a: &Aircraft, l| rollout_model(a, u, l).unwrap().tire_total.dnv;
+        let main_only = dnv(&ac, LoadSplit::MainOnly);
+        assert!(dnv(&cast, LoadSplit::Balanced) > 0.9 * main_only);
+        assert!(dnv(&ac, LoadSplit::Balanced).abs() < 0.01 * main_only);
+    }
+}
+
+#[test]
+fn fig_9_no_reading_both_cancels_dnv_and_keeps_the_small_root_when_the_nose_unloads() {
+    // "ΔNv vanishes" needs the nose tire's cornering at the main tire's y_alpha. Whatever that
+    // common y_alpha is, the balanced small root is the nose tire's long-arm yaw damping, and
+    // unloading the nose moves it by far more than "slightly" (the figure's other claim).
+    let ac = aircraft("boeing_747_100.toml");
+    for k in [0.5, 1.0, 2.0] {
+        let mut a = ac.clone();
+        for g in &mut a.gear {
+            g.y_alpha_per_rad *= k;
+            g.n_alpha_ft_per_rad = 0.0;
+        }
+        for u in [20.0, 60.0] {
+            let b = rollout_model(&a, u, LoadSplit::Balanced).unwrap();
+            assert!(b.tire_total.dnv.abs() < 1e-12, "y_alpha x{k} at {u}");
+            let bal = real_roots(&a, u, LoadSplit::Balanced);
+            let main = rollout_model(&a, u, LoadSplit::MainOnly).unwrap().roots;
+            let slowest = main[1].re.max(main[0].re);
+            assert!(
+                slowest > 0.7 * bal.1,
+                "y_alpha x{k} at {u}: small root {} -> {slowest}",
+                bal.1
+            );
+        }
+    }
+}
+
+#[test]
+fn boeing_747_is_stable_from_20_to_250_fps_for_every_nose_share_up_to_balanced() {
+    // Conclusion 6: "directionally stable over the landing rollout airspeed range, for a
+    // range of relative loadings of main and nose gears", under either sign of the
+    // aligning torque.
+    let ac = aircraft("boeing_747_100.toml");
+    let mut printed = ac.clone();
+    printed.tire_signs = TireSigns::PaperEq5;
+    let balanced = 5.3 / (76.8 + 5.3);
+    let us = linear::sweep_values(20.0, 250.0, 5.0).unwrap();
+    for a in [&ac, &printed] {
+        for i in 0..=10 {
+            let f = balanced * i as f64 / 10.0;
+            for m in linear::sweep(a, SweepVar::Speed, &us, 0.0, LoadSplit::NoseFraction(f)) {
+                let m = m.unwrap();
+                assert!(
+                    m.stable,
+                    "nose share {f} at {} fps: {:?}",
+                    m.speed_fps, m.roots
+                );
+            }
+        }
+    }
+}
