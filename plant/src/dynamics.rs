@@ -571,17 +571,16 @@ impl Plant {
         (m, bank, cos_pitch)
     }
 
-    /// Whether the aircraft is at rest: at least one wheel or skid on the runway and every
-    /// one on it with a contact point moving slower than [`REST_SPEED_FPS`] over the ground.
+    /// Whether the aircraft is at rest: at least one wheel or skid on the runway, and every
+    /// one, on it or not, with a contact point moving slower than [`REST_SPEED_FPS`] over the
+    /// ground (an aircraft pivoting on its one loaded wheel is not at rest: its other wheels
+    /// move).
     pub fn at_rest(&self) -> bool {
         let x = &self.state;
         let m = DMat3::from_quat(x.att);
         let mut loaded = false;
         for g in self.gear[..self.n_gear].iter().flatten() {
-            if x.pos_ft.z + m.row(2).dot(g.pos) <= 0.0 {
-                continue;
-            }
-            loaded = true;
+            loaded |= x.pos_ft.z + m.row(2).dot(g.pos) > 0.0;
             let vp = m * (x.vel_fps + x.omega_rps.cross(g.pos));
             if vp.truncate().length_squared() >= REST_SPEED_FPS * REST_SPEED_FPS {
                 return false;

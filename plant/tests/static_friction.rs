@@ -168,3 +168,37 @@ fn static_friction_contributes_nothing_above_its_fade_out_speed() {
     assert_eq!(a.state.omega_rps, b.state.omega_rps);
     assert_eq!(a.heading_rad(), b.heading_rad());
 }
+
+#[test]
+fn an_aircraft_pivoting_on_its_one_loaded_wheel_is_not_at_rest() {
+    // The SGS 1-34 standing on its main wheel alone (the tail wheel just clear): at rest;
+    // turning about that wheel's contact point, whose patch stays still, it is not, since
+    // its other wheels move.
+    let ac = aircraft("sgs_1_34.toml");
+    let mut p = Plant::new(
+        &ac,
+        &Initial {
+            settle_pitch: false,
+            ..standing()
+        },
+        &Runway::of(Surface::Dry),
+    )
+    .unwrap();
+    assert!(p.at_rest());
+    let loaded: Vec<usize> = (0..ac.gear.len())
+        .filter(|&i| p.wheel_outputs()[i].fz_lbf > 0.0)
+        .collect();
+    assert_eq!(
+        loaded,
+        vec![0],
+        "the main wheel alone carries the sailplane"
+    );
+    let main = &ac.gear[0];
+    let arm = DVec3::new(main.xn_ft, main.yn_ft, main.zn_ft);
+    let omega = DVec3::new(0.0, 0.0, 0.02);
+    p.state.omega_rps = omega;
+    p.state.vel_fps = -omega.cross(arm);
+    let out = p.wheel_outputs();
+    assert!(out[0].fz_lbf > 0.0);
+    assert!(!p.at_rest(), "pivoting at 1.1 deg/s about the main wheel");
+}

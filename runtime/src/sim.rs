@@ -49,9 +49,8 @@ pub struct Summary {
     pub rudder_saturated_s: f64,
     /// Largest |bank|, deg, with its sign.
     pub peak_bank_deg: f64,
-    /// When the aircraft came to rest for good (every wheel below
-    /// [`plant::dynamics::REST_SPEED_FPS`] from then to the end), s; `None` if it was moving
-    /// at the end.
+    /// When the aircraft came to rest for good ([`plant::dynamics::Plant::at_rest`] from then
+    /// to the end), s; `None` if it was moving at the end.
     pub rest_time_s: Option<f64>,
     /// Largest |heading| while rolling (not at rest), deg, with its sign.
     pub peak_heading_rolling_deg: f64,
