@@ -1,112 +1,21 @@
-//! `rollout roots`, `rollout sweep` and `rollout figures`: the small-perturbation analysis.
+//! `rollout roots`, `rollout sweep`, `rollout figures`, `rollout linearize` and
+//! `rollout pilot-loop`: the small-perturbation analysis of `analysis`, printed and plotted.
 
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
+use analysis::conditions::{
+    MAX_SWEEP_POINTS, SWEEP_COLUMNS, condition, report, sweep_models, sweep_row,
+};
+use analysis::figure::{LocusSeries, RootLocus};
+use analysis::linearization::{self, Linearization, PilotLoop};
+use analysis::range::Range;
 use anyhow::{Context, Result};
 use plant::aircraft::Aircraft;
 use plant::config::ConfigError;
-use plant::linear::{self, LoadSplit, Mode, RolloutModel, SweepVar};
+use plant::linear::{self, LoadSplit, SweepVar};
 
-use crate::plot::{self, LocusSeries, RootLocus};
-use crate::range::Range;
-
-/// The most points a sweep takes.
-pub const MAX_SWEEP_POINTS: usize = 10_000_000;
-
-/// Loads an aircraft and optionally moves its main gear.
-pub fn load_aircraft(path: &Path, xn_main_ft: Option<f64>) -> Result<Aircraft> {
-    let mut ac = Aircraft::load(path)?;
-    if let Some(x) = xn_main_ft {
-        anyhow::ensure!(
-            x.is_finite() && x.abs() <= 500.0,
-            "--xn-main-ft must be finite, within +/-500 ft (got {x})"
-        );
-        ac.set_main_xn_ft(x);
-    }
-    Ok(ac)
-}
-
-/// The human-readable report of one condition.
-pub fn report(ac: &Aircraft, m: &RolloutModel) -> String {
-    let mut s = String::new();
-    let _ = writeln!(
-        s,
-        "{} at {:.2} ft/s, main gear XN {:+.3} ft, load {}",
-        ac.name, m.speed_fps, m.xn_main_ft, m.load
-    );
-    let _ = writeln!(
-        s,
-        "dynamic pressure {:.4} lbf/ft^2, total tire load {:.1} lbf",
-        m.dynamic_pressure_psf, m.total_tire_load_lbf
-    );
-    let a = &m.aero;
-    let _ = writeln!(
-        s,
-        "aero:        Yv {:+.5e} 1/s   Yr {:+.5e} ft/s   Nv {:+.5e} 1/(ft s)   Nr {:+.5e} 1/s",
-        a.yv, a.yr, a.nv, a.nr
-    );
-    for w in &m.wheels {
-        let d = &w.derivatives;
-        let _ = writeln!(
-            s,
-            "tire {:<8} ({}, Fz {:.1} lbf, XN {:+.2} ft): dYv {:+.5e}  dYr {:+.5e}  dNv {:+.5e}  dNr {:+.5e}",
-            w.name, w.formula, w.fz_lbf, w.xn_ft, d.dyv, d.dyr, d.dnv, d.dnr
-        );
-        if let Some(st) = &w.steering {
-            let _ = writeln!(
-                s,
-                "     steering (Eq. 9): dY/dPS {:+.5e} ft/s^2/rad  dN/dPS {:+.5e} 1/s^2/rad",
-                st.dy_delta, st.dn_delta
-            );
-        }
-    }
-    let _ = writeln!(s, "A = [{:+.6e} {:+.6e}]", m.a[0][0], m.a[0][1]);
-    let _ = writeln!(s, "    [{:+.6e} {:+.6e}]", m.a[1][0], m.a[1][1]);
-    for r in &m.roots {
-        let _ = writeln!(s, "root {:+.6} {:+.6}i", r.re, r.im);
-    }
-    for mode in &m.modes {
-        let _ = match mode {
-            Mode::Real {
-                root,
-                time_constant_s,
-            } if *root < 0.0 => {
-                writeln!(
-                    s,
-                    "real root {root:+.5} 1/s: subsides, time constant {time_constant_s:.4} s"
-                )
-            }
-            Mode::Real { root, .. } => writeln!(
-                s,
-                "real root {root:+.5} 1/s: DIVERGES, time to double {:.4} s",
-                std::f64::consts::LN_2 / root
-            ),
-            Mode::Oscillatory {
-                natural_frequency_rad_s,
-                damping_ratio,
-            } => writeln!(
-                s,
-                "oscillatory pair: natural frequency {natural_frequency_rad_s:.5} rad/s, damping ratio {damping_ratio:.5}"
-            ),
-        };
-    }
-    let _ = writeln!(s, "{}", if m.stable { "STABLE" } else { "UNSTABLE" });
-    s
-}
-
-/// The aircraft of `rollout roots` (its main gear moved to `xn`, if given) and its linear model
-/// at one condition.
-pub fn condition(
-    aircraft: &Path,
-    speed_fps: f64,
-    xn: Option<f64>,
-    load: LoadSplit,
-) -> Result<(Aircraft, RolloutModel)> {
-    let ac = load_aircraft(aircraft, xn)?;
-    let m = linear::rollout_model(&ac, speed_fps, load)?;
-    Ok((ac, m))
-}
+use crate::plot;
 
 /// Prints one condition.
 pub fn roots(
@@ -199,65 +108,6 @@ impl SweepArgs {
             SweepFormat::Text
         }
     }
-}
-
-/// The numeric columns of `rollout sweep --csv`, in order (`stable` follows them).
-pub const SWEEP_COLUMNS: [&str; 10] = [
-    "speed_fps",
-    "xn_main_ft",
-    "a11",
-    "a12",
-    "a21",
-    "a22",
-    "root1_re",
-    "root1_im",
-    "root2_re",
-    "root2_im",
-];
-
-/// The values of the [`SWEEP_COLUMNS`] of one model.
-pub fn sweep_row(m: &RolloutModel) -> [f64; 10] {
-    [
-        m.speed_fps,
-        m.xn_main_ft,
-        m.a[0][0],
-        m.a[0][1],
-        m.a[1][0],
-        m.a[1][1],
-        m.roots[0].re,
-        m.roots[0].im,
-        m.roots[1].re,
-        m.roots[1].im,
-    ]
-}
-
-/// The model at each point of a sweep, or why there is none.
-pub type SweepModels = Vec<Result<RolloutModel, linear::LinearError>>;
-
-/// The models of a sweep of `var` over `values` (one error in place of each condition the
-/// model cannot be built at) and the speed an XN sweep runs at: an XN sweep needs `speed_fps`
-/// and takes no `xn_main_ft`; a speed sweep takes no `speed_fps`.
-pub fn sweep_models(
-    aircraft: &Path,
-    var: SweepVar,
-    values: &[f64],
-    speed_fps: Option<f64>,
-    xn_main_ft: Option<f64>,
-    load: LoadSplit,
-) -> Result<(Aircraft, f64, SweepModels)> {
-    let speed = match var {
-        SweepVar::Xn => speed_fps.context("an XN sweep needs --speed-fps")?,
-        SweepVar::Speed => {
-            anyhow::ensure!(speed_fps.is_none(), "a speed sweep takes no --speed-fps");
-            0.0
-        }
-    };
-    if var == SweepVar::Xn {
-        anyhow::ensure!(xn_main_ft.is_none(), "an XN sweep takes no --xn-main-ft");
-    }
-    let ac = load_aircraft(aircraft, xn_main_ft)?;
-    let results = linear::sweep(&ac, var, values, speed, load);
-    Ok((ac, speed, results))
 }
 
 /// Runs a sweep, printing each point and optionally plotting the locus.
@@ -472,9 +322,9 @@ pub fn figures(configs: &Path, out: &Path) -> Result<()> {
         lines.push((format!("XN = {xn:+.2} ft"), pts.collect()));
     }
     plot::save_time_history(
-        &plot::TimeHistory {
+        &analysis::figure::TimeHistory {
             title: "Fig. 10  SGS 1-34 doublet, rudder locked (heading clipped at 90 deg)".into(),
-            panels: vec![plot::Panel {
+            panels: vec![analysis::figure::Panel {
                 y_label: "Heading, deg".into(),
                 lines,
             }],
@@ -489,14 +339,6 @@ pub fn figures(configs: &Path, out: &Path) -> Result<()> {
 }
 
 /// The roots of a model next to the plant's, each with its relative difference.
-fn root_rows(plant: &[linear::Root], model: &[linear::Root]) -> Vec<f64> {
-    plant
-        .iter()
-        .zip(model)
-        .map(|(n, a)| (n.re - a.re).hypot(n.im - a.im) / a.re.hypot(a.im))
-        .collect()
-}
-
 fn fmt_roots(r: &[linear::Root]) -> String {
     r.iter()
         .map(|r| format!("{:+.6}{:+.6}i", r.re, r.im))
@@ -509,19 +351,16 @@ fn fmt_roots(r: &[linear::Root]) -> String {
 /// 2-DOF model built with the plant's own static wheel loads (and, with castering wheels, the
 /// 2-DOF model extended by each caster's angle and rate beside the plant's full Jacobian).
 pub fn linearize(scenario: &Path, overrides: &[String], speed_fps: f64, json: bool) -> Result<()> {
-    let sc = runtime::scenario::Scenario::load(scenario, overrides)?;
+    let Linearization {
+        scenario: sc,
+        plant: lin,
+        analytic: ana,
+        caster_model: ext,
+        relative_difference: rel,
+        relative_difference_full: rel_full,
+        ..
+    } = linearization::linearize(scenario, overrides, speed_fps)?;
     let ac = &sc.aircraft;
-    let lin = plant::linearize::linearize(
-        ac,
-        speed_fps,
-        sc.initial.pitch_rad,
-        sc.initial.settle_pitch,
-        &sc.runway,
-    )?;
-    let ana = linear::rollout_model_with_loads(ac, speed_fps, &lin.wheel_loads_lbf)?;
-    let ext = linear::caster_model(ac, speed_fps, &lin.wheel_loads_lbf)?;
-    let rel = root_rows(&lin.roots, &ana.roots);
-    let rel_full = root_rows(&lin.roots_full, &ext.roots);
     let loads: Vec<serde_json::Value> = ac
         .gear
         .iter()
@@ -612,29 +451,13 @@ pub fn linearize(scenario: &Path, overrides: &[String], speed_fps: f64, json: bo
 /// `rollout pilot-loop`: the centerline loop of a scenario's pilot, closed on the plant's
 /// linearization at `speed_fps`, with its crossovers and delay margin.
 pub fn pilot_loop(scenario: &Path, overrides: &[String], speed_fps: f64, json: bool) -> Result<()> {
-    let (sc, cfg) = runtime::inproc::load(scenario, overrides)?;
-    anyhow::ensure!(
-        cfg.rudder.centerline,
-        "{}: the pilot's rudder is locked (rudder.centerline = false): no centerline loop",
-        sc.pilot_path.display()
-    );
-    let lin = plant::linearize::linearize_with(
-        &sc.aircraft,
-        speed_fps,
-        sc.initial.pitch_rad,
-        sc.initial.settle_pitch,
-        &sc.runway,
-        cfg.tail_wheel_locked,
-    )?;
-    let lp = pilot_model::margin::CenterlineLoop::new(
-        lin.a,
-        lin.b_rudder,
-        speed_fps,
-        &cfg.rudder,
-        &cfg.human,
-        sc.dt_s,
-    );
-    let m = lp.margins()?;
+    let PilotLoop {
+        scenario: sc,
+        pilot: cfg,
+        plant: lin,
+        margins: m,
+        ..
+    } = linearization::pilot_loop(scenario, overrides, speed_fps)?;
     if json {
         let v = serde_json::json!({
             "speed_fps": speed_fps,

@@ -13,19 +13,13 @@ use std::path::{Path, PathBuf};
 use anyhow::{Context, Result, bail};
 use runtime::latency::LatencySummary;
 
-use crate::ops::RunTiming;
-use crate::probe::{Floor, rt_summary};
+use runtime::timing::RunTiming;
 
-/// Tick lateness p99 of the plant within this factor of the bare loop's.
-pub const TARGET_LATENESS_RATIO: f64 = 1.2;
-/// Real-time loop latency p50 within this factor of the bare iceoryx2 ping-pong's.
-pub const TARGET_LOOP_LATENCY_RATIO: f64 = 1.5;
-/// Per-tick cost p50 within this factor of one in-process RK4 step.
-pub const TARGET_COMPUTE_RATIO: f64 = 20.0;
-/// CPU share of the pilot and of the gust below this fraction.
-pub const TARGET_PEER_CPU_SHARE: f64 = 0.05;
-/// Lockstep steps/s at least this fraction of the lockstep chain's rounds/s.
-pub const TARGET_LOCKSTEP_RATIO: f64 = 0.8;
+use crate::probe::{Floor, rt_summary};
+use crate::targets::{
+    TARGET_COMPUTE_RATIO, TARGET_LATENESS_RATIO, TARGET_LOCKSTEP_RATIO, TARGET_LOOP_LATENCY_RATIO,
+    TARGET_PEER_CPU_SHARE,
+};
 
 /// Plant steps per criterion iteration (`plant/benches/plant_step.rs`).
 const STEPS_PER_ITERATION: f64 = 1000.0;

@@ -18,9 +18,12 @@ use runtime::latency::{LatencyStats, LatencySummary};
 use runtime::scenario::Scenario;
 use serde::{Deserialize, Serialize};
 
-use crate::envelope::splitmix64;
-use crate::ops::RunTiming;
-use crate::plot::{self, Panel, TimeHistory};
+use analysis::seed::splitmix64;
+use runtime::timing::RunTiming;
+
+use analysis::figure::{Panel, TimeHistory};
+
+use crate::plot;
 
 /// A kind of injected fault.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -664,7 +667,7 @@ fn failures(v: &ChaosVerdict, t: Option<&RunTiming>) -> Vec<String> {
 /// `chaos_report.json` and the figure `chaos.svg/png`; an error when the soak failed.
 pub fn report(out: &Path, scenario: &Path, set: &[String], launch_status: i32) -> Result<()> {
     let sc = Scenario::load(scenario, set)?;
-    let injections: Vec<Injection> = crate::soak::lines(&out.join("chaos_log.jsonl"))?;
+    let injections: Vec<Injection> = runtime::jsonl::lines(&out.join("chaos_log.jsonl"))?;
     let timing: Option<RunTiming> = std::fs::read_to_string(out.join("timing.json"))
         .ok()
         .and_then(|t| serde_json::from_str(&t).ok());

@@ -1,4 +1,5 @@
-//! The `rollout` command line as a library: analysis, batch simulation, plots.
+//! The `rollout` command line: clap, the printing and the plots over the `analysis` library,
+//! and the tooling the scripts call (probe, bench, soak, chaos and their reports).
 #![deny(missing_docs)]
 
 pub mod analysis;
@@ -9,6 +10,6 @@ pub mod envelope;
 pub mod ops;
 pub mod plot;
 pub mod probe;
-pub mod range;
 pub mod simulate;
 pub mod soak;
+pub mod targets;

@@ -3,11 +3,9 @@
 
 use std::path::Path;
 
-use anyhow::{Context, Result};
-use runtime::episodes::{RestartEvent, RestartLine, restart_events};
+use anyhow::Result;
 use runtime::scenario::Scenario;
-use runtime::timing::{PeerTiming, PlantTiming};
-use serde::{Deserialize, Serialize};
+use runtime::timing::{PeerTiming, RunTiming};
 
 /// Prints the scenario's process table as `KEY=VALUE` lines: `pilot=<bin>`, `gust=<bin>`
 /// and each peer's restart policy (`pilot_restart=never`, `pilot_restart_max=3`,
@@ -55,57 +53,13 @@ pub fn cleanup() -> Result<()> {
     Ok(())
 }
 
-/// The merged timing report of one run.
-#[derive(Debug, Clone, Serialize, Deserialize)]
-pub struct RunTiming {
-    /// The plant process.
-    pub plant: PlantTiming,
-    /// The pilot process.
-    pub pilot: Option<PeerTiming>,
-    /// The gust process.
-    pub gust: Option<PeerTiming>,
-    /// Each restart of a peer by the launcher (`OUT/restarts.jsonl`), joined with the
-    /// plant's episodes: ticks from the death to the first fresh answer.
-    #[serde(default)]
-    pub restarts: Vec<RestartEvent>,
-}
-
-fn read<T: for<'de> Deserialize<'de>>(path: &Path) -> Result<T> {
-    let text =
-        std::fs::read_to_string(path).with_context(|| format!("reading {}", path.display()))?;
-    serde_json::from_str(&text).with_context(|| format!("parsing {}", path.display()))
-}
-
 /// Restarts listed one by one in the digest; the rest are counted.
 const RESTARTS_SHOWN: usize = 5;
 
-/// The launcher's restart log, one JSON object per line (none when the file is absent).
-pub fn restart_lines(path: &Path) -> Result<Vec<RestartLine>> {
-    if !path.exists() {
-        return Ok(Vec::new());
-    }
-    crate::soak::lines(path)
-}
-
-/// Merges `timing_plant.json`, `timing_pilot.json` and `timing_gust.json` in `out` into
-/// `timing.json`, and prints a one-screen digest. Only the plant's file is required: it
-/// measures every peer itself (`pilot_as_seen_by_plant`, `gust_as_seen_by_plant`), so a peer
-/// that writes no report (a foreign pilot) shows as `null` beside complete plant-side timing.
+/// `rollout timing`: merges the per-process timing reports in `out` into `timing.json`
+/// ([`runtime::timing::merge_timing`]) and prints a one-screen digest.
 pub fn merge_timing(out: &Path) -> Result<RunTiming> {
-    let plant: PlantTiming = read(&out.join("timing_plant.json"))?;
-    let peer =
-        |role: &str| -> Option<PeerTiming> { read(&out.join(format!("timing_{role}.json"))).ok() };
-    let lines = restart_lines(&out.join("restarts.jsonl"))?;
-    let t = RunTiming {
-        restarts: restart_events(&lines, &plant.episodes),
-        plant,
-        pilot: peer("pilot"),
-        gust: peer("gust"),
-    };
-    std::fs::write(
-        out.join("timing.json"),
-        serde_json::to_string_pretty(&t)? + "\n",
-    )?;
+    let t = runtime::timing::merge_timing(out)?;
     let p = &t.plant;
     println!(
         "{} run: {} ticks at {} Hz in {:.2} s ({:.0} ticks/s)",

@@ -6,8 +6,8 @@ use std::ops::Range;
 use std::path::Path;
 use std::sync::Once;
 
+use analysis::figure::{EnvelopeFigure, LocusSeries, MetricFigure, Panel, RootLocus, TimeHistory};
 use anyhow::{Context, Result, anyhow};
-use plant::linear::Root;
 use plotters::coord::Shift;
 use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
@@ -24,26 +24,6 @@ fn register_font() {
             }
         }
     });
-}
-
-/// One parameter sweep drawn on a root locus.
-pub struct LocusSeries {
-    /// Legend text.
-    pub name: String,
-    /// The parameter's short name and unit for point labels, e.g. ("XN", "ft").
-    pub param: (&'static str, &'static str),
-    /// (parameter value, the two roots) in sweep order.
-    pub points: Vec<(f64, [Root; 2])>,
-    /// Label the parameter value at these values (matched within 1e-9).
-    pub label_at: Vec<f64>,
-}
-
-/// A root-locus figure.
-pub struct RootLocus {
-    /// Title text.
-    pub title: String,
-    /// The series drawn.
-    pub series: Vec<LocusSeries>,
 }
 
 /// Writes a root locus to `stem.svg` and `stem.png`.
@@ -421,22 +401,6 @@ fn trim(v: f64) -> String {
     if s == "-0" { "0".into() } else { s.into() }
 }
 
-/// One panel of a time-history figure.
-pub struct Panel {
-    /// Y-axis label with its unit.
-    pub y_label: String,
-    /// Named lines of (time s, value).
-    pub lines: Vec<(String, Vec<(f64, f64)>)>,
-}
-
-/// A stacked time-history figure in the style of the paper's Figs. 5, 6, 10, 11.
-pub struct TimeHistory {
-    /// Title text.
-    pub title: String,
-    /// The panels, top to bottom, sharing the time axis.
-    pub panels: Vec<Panel>,
-}
-
 /// Writes a time history to `stem.svg` and `stem.png`.
 pub fn save_time_history(fig: &TimeHistory, stem: &Path) -> Result<()> {
     save_both(stem, |area| area.time_history(fig))
@@ -513,44 +477,6 @@ fn draw_history_panel<DB: DrawingBackend>(
         draw_legend(&mut chart, SeriesLabelPosition::UpperLeft, 13)?;
     }
     Ok(())
-}
-
-/// A map of grid cells over two keys, coloured by outcome.
-pub struct EnvelopeFigure {
-    /// Title text.
-    pub title: String,
-    /// The first key (x axis).
-    pub x_label: String,
-    /// The second key (y axis).
-    pub y_label: String,
-    /// The first key's grid values.
-    pub xs: Vec<f64>,
-    /// The second key's grid values.
-    pub ys: Vec<f64>,
-    /// (x, y, leaves the runway, ground loop) per cell.
-    pub cells: Vec<(f64, f64, bool, bool)>,
-    /// The limit of y for each x (the last staying value, refined when asked).
-    pub limit: Vec<(f64, f64)>,
-    /// Vertical lines (legend text, x).
-    pub vlines: Vec<(String, f64)>,
-    /// Horizontal lines (legend text, y).
-    pub hlines: Vec<(String, f64)>,
-}
-
-/// A metric against one varied key.
-pub struct MetricFigure {
-    /// Title text.
-    pub title: String,
-    /// The key.
-    pub x_label: String,
-    /// The metric and its unit.
-    pub y_label: String,
-    /// (key value, metric) in grid order.
-    pub points: Vec<(f64, f64)>,
-    /// A horizontal reference line (legend text, value), e.g. the runway half width.
-    pub limit: Option<(String, f64)>,
-    /// Vertical lines (legend text, x).
-    pub vlines: Vec<(String, f64)>,
 }
 
 /// Writes an envelope map to `stem.svg` and `stem.png`.

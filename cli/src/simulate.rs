@@ -4,7 +4,9 @@ use std::path::Path;
 
 use anyhow::{Context, Result};
 
-use crate::plot::{self, Panel, TimeHistory};
+use analysis::figure::{Panel, TimeHistory};
+
+use crate::plot;
 use runtime::inproc;
 use runtime::scenario::Scenario;
 

@@ -4,29 +4,23 @@
 use std::fmt::Write as _;
 use std::path::Path;
 
-use anyhow::{Context, Result, bail};
+use anyhow::{Result, bail};
 use runtime::timing::{ProcessSample, WindowReport};
 use serde::Serialize;
 
-use crate::bench::{
+use runtime::jsonl::lines;
+use runtime::timing::RunTiming;
+
+use crate::targets::{
     TARGET_COMPUTE_RATIO, TARGET_LATENESS_RATIO, TARGET_LOOP_LATENCY_RATIO, TARGET_PEER_CPU_SHARE,
 };
-use crate::ops::RunTiming;
-use crate::plot::{self, Panel, TimeHistory};
+use analysis::figure::{Panel, TimeHistory};
+
+use crate::plot;
 use crate::probe::FloorWindow;
 
 /// Allowed resident-memory growth of a process from the first window to the last, KiB.
 pub const RSS_GROWTH_LIMIT_KIB: u64 = 2048;
-
-/// Reads a JSON-lines file, one value per non-blank line.
-pub fn lines<T: for<'de> serde::Deserialize<'de>>(path: &Path) -> Result<Vec<T>> {
-    let text =
-        std::fs::read_to_string(path).with_context(|| format!("reading {}", path.display()))?;
-    text.lines()
-        .filter(|l| !l.trim().is_empty())
-        .map(|l| serde_json::from_str(l).with_context(|| format!("parsing {}", path.display())))
-        .collect()
-}
 
 /// `a / b`, or NaN when `b` is not positive.
 fn ratio(a: f64, b: f64) -> f64 {

@@ -48,13 +48,15 @@ fn unstable(delay_s: f64) -> bool {
 fn the_simulated_loop_loses_stability_at_the_linearized_loop_s_delay_margin() {
     // The margin at the middle of the run's speeds.
     let (sc, pilot) = inproc::load(&scenario(), &overrides(0.0)).unwrap();
-    let lin = plant::linearize::linearize_with(
+    let lin = plant::linearize::linearize(
         &sc.aircraft,
-        80.0,
-        sc.initial.pitch_rad,
-        sc.initial.settle_pitch,
         &sc.runway,
-        pilot.tail_wheel_locked,
+        &plant::linearize::Trim {
+            speed_fps: 80.0,
+            pitch_rad: sc.initial.pitch_rad,
+            settle_pitch: sc.initial.settle_pitch,
+            tail_wheel_locked: pilot.tail_wheel_locked,
+        },
     )
     .unwrap();
     let m = CenterlineLoop::new(

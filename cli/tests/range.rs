@@ -1,4 +1,4 @@
-//! `rollout sweep` and `rollout envelope` read their ranges with the one `rollout::range::Range`:
+//! `rollout sweep` and `rollout envelope` read their ranges with the one `analysis::range::Range`:
 //! the same points (never past TO) and the same refusals.
 
 use std::path::PathBuf;

@@ -9,7 +9,7 @@
 //! angle for each perturbed state (the assumption behind the paper's Eq. 8), and the full
 //! one over `(v, r, psi_i, psi_i_dot)` in which each caster keeps its own dynamics. The
 //! settled wheel loads are returned so that the analytic model can be built with the same.
-//! A lockable castering wheel held locked ([`linearize_with`]) stays straight: it is a fixed
+//! A lockable castering wheel held locked ([`Trim::tail_wheel_locked`]) stays straight: it is a fixed
 //! wheel, with no caster state.
 use glam::DVec3;
 
@@ -47,29 +47,40 @@ pub struct Linearized {
     pub roots_full: Vec<Root>,
 }
 
-/// Linearizes the plant of `ac` on `runway` about a wings-level roll at `speed_fps`, with
-/// `pitch_rad` held, or settled to the static balance when `settle_pitch`; every castering
-/// wheel free.
-pub fn linearize(
-    ac: &Aircraft,
-    speed_fps: f64,
-    pitch_rad: f64,
-    settle_pitch: bool,
-    runway: &Runway,
-) -> Result<Linearized, PlantError> {
-    linearize_with(ac, speed_fps, pitch_rad, settle_pitch, runway, false)
+/// The steady roll a linearization is taken about: wings level at `speed_fps`, the other
+/// controls neutral.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Trim {
+    /// Ground speed, ft/s.
+    pub speed_fps: f64,
+    /// Pitch held, rad (the start of the settling with `settle_pitch`).
+    pub pitch_rad: f64,
+    /// Settle the pitch to the static balance instead of holding `pitch_rad`.
+    pub settle_pitch: bool,
+    /// Hold every lockable castering wheel straight (the pilot's tail-wheel lock).
+    pub tail_wheel_locked: bool,
 }
 
-/// [`linearize`] with the tail-wheel lock set: `tail_wheel_locked` holds every lockable
-/// castering wheel straight (the other controls stay neutral).
-pub fn linearize_with(
-    ac: &Aircraft,
-    speed_fps: f64,
-    pitch_rad: f64,
-    settle_pitch: bool,
-    runway: &Runway,
-    tail_wheel_locked: bool,
-) -> Result<Linearized, PlantError> {
+impl Trim {
+    /// A roll at `speed_fps`, level pitch held, every castering wheel free.
+    pub fn rolling(speed_fps: f64) -> Trim {
+        Trim {
+            speed_fps,
+            pitch_rad: 0.0,
+            settle_pitch: false,
+            tail_wheel_locked: false,
+        }
+    }
+}
+
+/// Linearizes the plant of `ac` on `runway` about the steady roll `trim`.
+pub fn linearize(ac: &Aircraft, runway: &Runway, trim: &Trim) -> Result<Linearized, PlantError> {
+    let Trim {
+        speed_fps,
+        pitch_rad,
+        settle_pitch,
+        tail_wheel_locked,
+    } = *trim;
     let mut plant = Plant::new(
         ac,
         &Initial {

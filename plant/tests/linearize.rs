@@ -6,7 +6,7 @@ use std::path::PathBuf;
 
 use plant::aircraft::Aircraft;
 use plant::linear::{Root, caster_model, rollout_model_with_loads};
-use plant::linearize::{Linearized, linearize};
+use plant::linearize::{Linearized, Trim, linearize};
 use plant::surface::{Runway, Surface};
 
 fn aircraft(name: &str) -> Aircraft {
@@ -53,7 +53,7 @@ fn sgs_1_34_at_40_fps_matches_the_analytic_roots_within_2_percent() {
         let mut ac = aircraft("sgs_1_34.toml");
         ac.set_main_xn_ft(xn);
         // The paper's sailplane runs hold a level attitude: only the main wheel is loaded.
-        let lin = linearize(&ac, 40.0, 0.0, false, &dry()).unwrap();
+        let lin = linearize(&ac, &dry(), &Trim::rolling(40.0)).unwrap();
         check_2dof(&ac, &lin, &format!("SGS XN {xn}"));
     }
 }
@@ -62,7 +62,15 @@ fn sgs_1_34_at_40_fps_matches_the_analytic_roots_within_2_percent() {
 fn cessna_182_at_its_static_loads_matches_the_analytic_roots_within_2_percent() {
     let ac = aircraft("cessna_182.toml");
     for u in [20.0, 40.0, 60.0] {
-        let lin = linearize(&ac, u, 0.0, true, &dry()).unwrap();
+        let lin = linearize(
+            &ac,
+            &dry(),
+            &Trim {
+                settle_pitch: true,
+                ..Trim::rolling(u)
+            },
+        )
+        .unwrap();
         let nose = ac
             .gear
             .iter()
@@ -84,7 +92,15 @@ fn cessna_182_at_its_static_loads_matches_the_analytic_roots_within_2_percent() 
 fn weick_tricycle_matches_the_caster_model_and_the_quasi_static_eq8() {
     let ac = aircraft("weick_tricycle.toml");
     for u in [10.0, 20.0] {
-        let lin = linearize(&ac, u, 0.0, true, &dry()).unwrap();
+        let lin = linearize(
+            &ac,
+            &dry(),
+            &Trim {
+                settle_pitch: true,
+                ..Trim::rolling(u)
+            },
+        )
+        .unwrap();
         assert_eq!(lin.casters.len(), 1);
         // Casters held at equilibrium: Eq. 8 with the plant's loads.
         check_2dof(&ac, &lin, &format!("Weick tricycle at {u} ft/s"));

@@ -8,7 +8,7 @@ use std::path::PathBuf;
 use plant::aircraft::{Aircraft, Mount};
 use plant::controls::Controls;
 use plant::dynamics::{Initial, Plant};
-use plant::linearize::{linearize, linearize_with};
+use plant::linearize::{Trim, linearize};
 use proptest::prelude::*;
 
 fn path(name: &str) -> PathBuf {
@@ -212,9 +212,14 @@ fn fixed_tail() -> Aircraft {
 #[test]
 fn a_locked_tail_wheel_linearizes_as_the_same_wheel_fixed() {
     for speed_fps in [5.0, 20.0] {
-        let locked = linearize_with(&lockable_tail(), speed_fps, 0.0, false, &dry(), true).unwrap();
-        let fixed = linearize(&fixed_tail(), speed_fps, 0.0, false, &dry()).unwrap();
-        let free = linearize_with(&lockable_tail(), speed_fps, 0.0, false, &dry(), false).unwrap();
+        let free = Trim::rolling(speed_fps);
+        let held = Trim {
+            tail_wheel_locked: true,
+            ..free
+        };
+        let locked = linearize(&lockable_tail(), &dry(), &held).unwrap();
+        let fixed = linearize(&fixed_tail(), &dry(), &free).unwrap();
+        let free = linearize(&lockable_tail(), &dry(), &free).unwrap();
         for (row_l, row_f) in locked.a.iter().zip(&fixed.a) {
             for (x, y) in row_l.iter().zip(row_f) {
                 assert!((x - y).abs() <= 1e-9 * y.abs().max(1e-9), "{x} vs {y}");

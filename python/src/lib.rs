@@ -1,5 +1,5 @@
-//! `rollout._rollout`: the simulator as a Python extension module, on top of the `rollout`
-//! command's library beside the CLI. Every function calls the same library function the
+//! `rollout._rollout`: the simulator as a Python extension module, on top of the analysis library
+//! (`rollout-analysis`) beside the CLI. Every function calls the same library function the
 //! matching command does (`rollout simulate`, `roots`, `sweep`, `envelope`), so a result equals
 //! the command's output for the same arguments. The `rollout` Python package wraps this module
 //! (numpy arrays, dicts); errors raise `RolloutError` with the command's message, and the GIL is
@@ -8,12 +8,13 @@
 
 use std::path::PathBuf;
 
+use analysis::conditions::{SWEEP_COLUMNS, sweep_row};
+use analysis::envelope::{self, Outcome, Row, Tally};
+use analysis::parallel::Threads;
 use plant::linear::{LoadSplit, SweepVar};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::{PyBytes, PyDict, PyTuple};
-use rollout::analysis::{SWEEP_COLUMNS, sweep_row};
-use rollout::envelope::{self, Outcome, Row, Tally};
 use runtime::inproc;
 
 pyo3::create_exception!(
@@ -74,7 +75,7 @@ fn roots(
 ) -> PyResult<String> {
     let load = load_split(load)?;
     py.detach(|| -> anyhow::Result<String> {
-        let (_, m) = rollout::analysis::condition(&aircraft, speed_fps, xn_main_ft, load)?;
+        let (_, m) = analysis::conditions::condition(&aircraft, speed_fps, xn_main_ft, load)?;
         Ok(serde_json::to_string(&m)?)
     })
     .map_err(py_err)
@@ -109,7 +110,7 @@ fn sweep(
     let load = load_split(load)?;
     let (_, _, results) = py
         .detach(|| {
-            rollout::analysis::sweep_models(&aircraft, var, &values, speed_fps, xn_main_ft, load)
+            analysis::conditions::sweep_models(&aircraft, var, &values, speed_fps, xn_main_ft, load)
         })
         .map_err(py_err)?;
     let mut columns = vec![Vec::with_capacity(values.len()); SWEEP_COLUMNS.len()];
@@ -292,8 +293,8 @@ impl Grid {
         rows.iter().map(|r| row_dict(py, r)).collect()
     }
 
-    /// Writes what `rollout envelope` writes into `out` (envelope.csv, summary.json, the plots)
-    /// from the rows of every case, in case order.
+    /// Writes the envelope.csv and summary.json `rollout envelope` writes into `out` from the rows
+    /// of every case, in case order (the plots are the command's: this module links no plotting).
     fn write(&self, py: Python<'_>, rows: Vec<Bound<'_, PyDict>>, out: PathBuf) -> PyResult<()> {
         if rows.len() != self.grid.cases {
             return Err(RolloutError::new_err(format!(
@@ -303,7 +304,7 @@ impl Grid {
             )));
         }
         let rows = rows.iter().map(dict_row).collect::<PyResult<Vec<Row>>>()?;
-        py.detach(|| envelope::finish(&self.grid, &rows, &out, None))
+        py.detach(|| envelope::finish(&self.grid, &rows, &out, &Threads(None)).map(|_| ()))
             .map_err(py_err)
     }
 

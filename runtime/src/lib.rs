@@ -20,6 +20,7 @@ pub mod error;
 pub mod faults;
 pub mod inproc;
 pub mod ipc;
+pub mod jsonl;
 pub mod latency;
 pub mod programs;
 pub mod record;

@@ -1,10 +1,13 @@
-//! The timing reports each process writes (`timing_<role>.json`, the soak's window lines), and
-//! the CPU and memory they quote.
+//! The timing reports each process writes (`timing_<role>.json`, the soak's window lines), the
+//! CPU and memory they quote, and their merge into one run's `timing.json` ([`merge_timing`]).
+
+use std::path::Path;
 
 use serde::{Deserialize, Serialize};
 
-use crate::episodes::{Episodes, ProcessAccount};
+use crate::episodes::{Episodes, ProcessAccount, RestartEvent, RestartLine, restart_events};
 use crate::faults::FaultLog;
+use crate::jsonl::{self, ReportFileError};
 use crate::latency::{LatencySummary, PhaseSummary};
 use crate::rt::RtReport;
 use crate::seen::PeerSeenReport;
@@ -186,4 +189,50 @@ pub struct WindowReport {
     pub rows_dropped: u64,
     /// The run's processes at the end of the window.
     pub processes: Vec<ProcessSample>,
+}
+
+/// The merged timing report of one run (`timing.json`).
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct RunTiming {
+    /// The plant process.
+    pub plant: PlantTiming,
+    /// The pilot process.
+    pub pilot: Option<PeerTiming>,
+    /// The gust process.
+    pub gust: Option<PeerTiming>,
+    /// Each restart of a peer by the launcher (`OUT/restarts.jsonl`), joined with the
+    /// plant's episodes: ticks from the death to the first fresh answer.
+    #[serde(default)]
+    pub restarts: Vec<RestartEvent>,
+}
+
+/// The launcher's restart log, one JSON object per line (none when the file is absent).
+pub fn restart_lines(path: &Path) -> Result<Vec<RestartLine>, ReportFileError> {
+    if !path.exists() {
+        return Ok(Vec::new());
+    }
+    jsonl::lines(path)
+}
+
+/// Merges `timing_plant.json`, `timing_pilot.json` and `timing_gust.json` in `out` into
+/// `timing.json` and returns it. Only the plant's file is required: it measures every peer
+/// itself (`pilot_as_seen_by_plant`, `gust_as_seen_by_plant`), so a peer that writes no report
+/// (a foreign pilot) shows as `null` beside complete plant-side timing.
+pub fn merge_timing(out: &Path) -> Result<RunTiming, ReportFileError> {
+    let plant: PlantTiming = jsonl::read_json(&out.join("timing_plant.json"))?;
+    let peer = |role: &str| -> Option<PeerTiming> {
+        jsonl::read_json(&out.join(format!("timing_{role}.json"))).ok()
+    };
+    let lines = restart_lines(&out.join("restarts.jsonl"))?;
+    let t = RunTiming {
+        restarts: restart_events(&lines, &plant.episodes),
+        plant,
+        pilot: peer("pilot"),
+        gust: peer("gust"),
+    };
+    std::fs::write(
+        out.join("timing.json"),
+        serde_json::to_string_pretty(&t)? + "\n",
+    )?;
+    Ok(t)
 }

@@ -353,7 +353,7 @@ fn the_plant_measures_a_pilot_that_writes_no_report_and_timing_json_is_complete(
     assert_ok(&p);
     wait_ok(peers);
     assert!(!out.join("timing_pilot.json").exists());
-    rollout::ops::merge_timing(&out).unwrap();
+    runtime::timing::merge_timing(&out).unwrap();
     let t = json(&out.join("timing.json"));
     assert!(t["pilot"].is_null(), "no pilot report: {}", t["pilot"]);
     let plant = &t["plant"];

@@ -1,0 +1,105 @@
+//! Shards: which cases shard `I/N` runs, its envelope.csv, and the merge of all shards of a grid.
+
+use std::path::{Path, PathBuf};
+
+use anyhow::{Context, Result, anyhow, bail};
+
+use super::{Grid, Header, Row, csv_text, parse_csv};
+
+/// The grid cases shard `index` of `count` runs: those whose index mod `count` is `index`.
+pub fn shard_cases(grid: &Grid, index: usize, count: usize) -> Vec<usize> {
+    (0..grid.cases).filter(|c| c % count == index).collect()
+}
+
+/// Writes the envelope.csv of shard `index` of `count` (its `cases` and their `rows`) to `out`.
+pub fn write_shard(
+    grid: Grid,
+    index: usize,
+    count: usize,
+    cases: &[usize],
+    rows: &[Row],
+    out: &Path,
+) -> Result<()> {
+    std::fs::create_dir_all(out).with_context(|| format!("creating {}", out.display()))?;
+    let header = Header {
+        grid,
+        shard_index: index,
+        shard_count: count,
+    };
+    std::fs::write(out.join("envelope.csv"), csv_text(&header, cases, rows)?)?;
+    Ok(())
+}
+
+/// Joins the shards in the directories `parts` into one grid and the rows of all its cases, in
+/// case order (an error when they are from different grids, repeat a shard or miss one).
+pub fn join(parts: &[PathBuf]) -> Result<(Grid, Vec<Row>)> {
+    let mut grid: Option<Grid> = None;
+    let mut count = None;
+    let mut slots: Vec<Option<Row>> = Vec::new();
+    let mut seen = Vec::new();
+    for dir in parts {
+        let path = dir.join("envelope.csv");
+        let what = path.display().to_string();
+        let text = std::fs::read_to_string(&path).with_context(|| format!("reading {what}"))?;
+        let (h, rows) = parse_csv(&text, &what)?;
+        match &grid {
+            None => {
+                slots = vec![None; h.grid.cases];
+                grid = Some(h.grid.clone());
+                count = Some(h.shard_count);
+            }
+            Some(g) if *g != h.grid => {
+                bail!("{what}: from a different grid than {}", parts[0].display())
+            }
+            Some(_) if count != Some(h.shard_count) => {
+                bail!(
+                    "{what}: one of {} shards, the first part is one of {count:?}",
+                    h.shard_count
+                )
+            }
+            _ => {}
+        }
+        if seen.contains(&h.shard_index) {
+            bail!(
+                "{what}: shard {}/{} given twice",
+                h.shard_index,
+                h.shard_count
+            );
+        }
+        seen.push(h.shard_index);
+        let cases: Vec<usize> = (h.shard_index..h.grid.cases)
+            .step_by(h.shard_count)
+            .collect();
+        if rows.len() != cases.len() {
+            bail!(
+                "{what}: {} rows, shard {}/{} of this grid has {}",
+                rows.len(),
+                h.shard_index,
+                h.shard_count,
+                cases.len()
+            );
+        }
+        for (c, (keys, r)) in cases.into_iter().zip(rows) {
+            if keys != h.grid.values(c) {
+                bail!(
+                    "{what}: a row has key values {keys:?}, grid case {c} is {:?}",
+                    h.grid.values(c)
+                );
+            }
+            slots[c] = Some(r);
+        }
+    }
+    let grid = grid.ok_or_else(|| anyhow!("no parts to merge"))?;
+    let missing: Vec<usize> = (0..count.unwrap_or(1))
+        .filter(|i| !seen.contains(i))
+        .collect();
+    if !missing.is_empty() {
+        bail!("shards {missing:?} of {} are missing", count.unwrap_or(1));
+    }
+    let rows: Vec<Row> = slots
+        .into_iter()
+        .enumerate()
+        .map(|(c, r)| r.ok_or_else(|| anyhow!("grid case {c} is missing")))
+        .collect::<Result<_>>()?;
+    Ok((grid, rows))
+}

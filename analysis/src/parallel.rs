@@ -1,0 +1,81 @@
+//! How the library runs independent cases side by side: the caller chooses (the `rollout`
+//! command its rayon pool, the Python extension [`Threads`], a test [`Serial`]).
+
+use std::sync::Mutex;
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+use anyhow::Result;
+
+/// Maps a fallible function over `0..n`, the results in index order.
+pub trait Parallel: Sync {
+    /// `f(0), ..., f(n - 1)` in order, or an error one of them returned.
+    fn try_map<T, F>(&self, n: usize, f: F) -> Result<Vec<T>>
+    where
+        T: Send,
+        F: Fn(usize) -> Result<T> + Sync + Send;
+}
+
+/// One case after the other on the calling thread.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct Serial;
+
+impl Parallel for Serial {
+    fn try_map<T, F>(&self, n: usize, f: F) -> Result<Vec<T>>
+    where
+        T: Send,
+        F: Fn(usize) -> Result<T> + Sync + Send,
+    {
+        (0..n).map(f).collect()
+    }
+}
+
+/// Scoped standard-library threads taking the next index in turn (`None`: one per core); after
+/// an error no new index is started.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct Threads(pub Option<usize>);
+
+impl Parallel for Threads {
+    fn try_map<T, F>(&self, n: usize, f: F) -> Result<Vec<T>>
+    where
+        T: Send,
+        F: Fn(usize) -> Result<T> + Sync + Send,
+    {
+        let threads = self
+            .0
+            .filter(|&t| t > 0)
+            .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |p| p.get()))
+            .min(n.max(1));
+        let next = AtomicUsize::new(0);
+        let slots: Mutex<Vec<Option<Result<T>>>> = Mutex::new((0..n).map(|_| None).collect());
+        let failed = std::sync::atomic::AtomicBool::new(false);
+        std::thread::scope(|s| {
+            for _ in 0..threads {
+                s.spawn(|| {
+                    loop {
+                        let i = next.fetch_add(1, Ordering::Relaxed);
+                        if i >= n || failed.load(Ordering::Relaxed) {
+                            break;
+                        }
+                        let r = f(i);
+                        if r.is_err() {
+                            failed.store(true, Ordering::Relaxed);
+                        }
+                        slots.lock().unwrap_or_else(|e| e.into_inner())[i] = Some(r);
+                    }
+                });
+            }
+        });
+        let slots = slots.into_inner().unwrap_or_else(|e| e.into_inner());
+        let mut out = Vec::with_capacity(n);
+        let mut missing = false;
+        for r in slots {
+            match r {
+                Some(Ok(v)) => out.push(v),
+                Some(Err(e)) => return Err(e),
+                None => missing = true,
+            }
+        }
+        anyhow::ensure!(!missing, "a case stopped without a result");
+        Ok(out)
+    }
+}
