@@ -22,6 +22,7 @@ pub mod inproc;
 pub mod ipc;
 pub mod jsonl;
 pub mod latency;
+#[cfg(feature = "programs")]
 pub mod programs;
 pub mod record;
 pub mod rt;
@@ -37,7 +38,8 @@ pub mod timing;
 pub use error::RuntimeError;
 
 /// How the plant runs against its peer processes.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[cfg_attr(feature = "programs", derive(clap::ValueEnum))]
 pub enum Mode {
     /// Fixed rate at absolute deadlines; never blocks on a peer.
     Realtime,

@@ -20,7 +20,8 @@ const CPU_DMA_LATENCY: &str = "/dev/cpu_dma_latency";
 const RT_PRIORITIES: std::ops::RangeInclusive<i32> = 1..=99;
 
 /// Scheduling policy.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, clap::ValueEnum)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[cfg_attr(feature = "programs", derive(clap::ValueEnum))]
 #[serde(rename_all = "snake_case")]
 pub enum SchedPolicy {
     /// `SCHED_OTHER`, the default time-sharing policy (priority 0).
@@ -60,7 +61,8 @@ impl SchedPolicy {
 }
 
 /// How hard to insist.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, clap::ValueEnum)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[cfg_attr(feature = "programs", derive(clap::ValueEnum))]
 #[serde(rename_all = "snake_case")]
 pub enum RtMode {
     /// Touch nothing.
