@@ -6,7 +6,9 @@ use anyhow::Result;
 use clap::{Args, Parser, Subcommand};
 use plant::linear::LoadSplit;
 
-use crate::{analysis, bench, chaos, envelope, ops, probe, simulate, soak};
+use ::ops::{chaos, probe};
+
+use crate::{analysis, envelope, launcher, reports, simulate};
 
 /// The `rollout` command line.
 #[derive(Parser)]
@@ -180,14 +182,14 @@ pub fn run(cli: Cli) -> Result<()> {
         } => analysis::roots(&aircraft, speed_fps, xn_main_ft, load, json),
         Command::Sweep(args) => analysis::sweep(&args),
         Command::Figures { out, configs } => analysis::figures(&configs, &out),
-        Command::Processes { scenario, set } => ops::processes(&scenario, &set),
-        Command::Cleanup => ops::cleanup(),
-        Command::BenchReport { out, criterion } => bench::report(&out, &criterion),
+        Command::Processes { scenario, set } => launcher::processes(&scenario, &set),
+        Command::Cleanup => launcher::cleanup(),
+        Command::BenchReport { out, criterion } => reports::bench(&out, &criterion),
         Command::SoakReport {
             out,
             scenario,
             launch_status,
-        } => soak::report(&out, &scenario, launch_status),
+        } => reports::soak(&out, &scenario, launch_status),
         Command::Clockprobe(args) => probe::run(&args),
         Command::Chaos(args) => chaos::run(&args),
         Command::ChaosReport {
@@ -195,8 +197,8 @@ pub fn run(cli: Cli) -> Result<()> {
             scenario,
             set,
             launch_status,
-        } => chaos::report(&out, &scenario, &set, launch_status),
-        Command::Timing { out } => ops::merge_timing(&out).map(|_| ()),
+        } => reports::chaos(&out, &scenario, &set, launch_status),
+        Command::Timing { out } => launcher::merge_timing(&out).map(|_| ()),
         Command::Linearize(a) => analysis::linearize(&a.scenario, &a.set, a.speed_fps, a.json),
         Command::PilotLoop(a) => analysis::pilot_loop(&a.scenario, &a.set, a.speed_fps, a.json),
         Command::Envelope(args) => envelope::envelope(&args),

@@ -1,15 +1,11 @@
-//! The `rollout` command line: clap, the printing and the plots over the `analysis` library,
-//! and the tooling the scripts call (probe, bench, soak, chaos and their reports).
+//! The `rollout` command: clap, the printing and the plots over the `analysis` library and the
+//! `ops` tooling (the command bodies are in `commands`).
 #![deny(missing_docs)]
 
 pub mod analysis;
-pub mod bench;
-pub mod chaos;
 pub mod commands;
 pub mod envelope;
-pub mod ops;
+pub mod launcher;
 pub mod plot;
-pub mod probe;
+pub mod reports;
 pub mod simulate;
-pub mod soak;
-pub mod targets;

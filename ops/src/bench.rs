@@ -710,9 +710,9 @@ fn pass_title(name: &str) -> &'static str {
 }
 
 /// Builds the tables from the files `scripts/bench.sh` wrote into `out` (criterion's from
-/// `out/criterion` if bench.sh copied them there, else from `criterion`), prints them and
-/// writes `out/bench.md`.
-pub fn report(out: &Path, criterion: &Path) -> Result<()> {
+/// `out/criterion` if bench.sh copied them there, else from `criterion`) and
+/// writes `out/bench.md`; returns them (the command prints them).
+pub fn report(out: &Path, criterion: &Path) -> Result<String> {
     let copied = out.join("criterion");
     let criterion = if copied.is_dir() { &copied } else { criterion };
     let list = passes(out);
@@ -743,8 +743,7 @@ pub fn report(out: &Path, criterion: &Path) -> Result<()> {
     }
     std::fs::write(out.join("bench.md"), &md)
         .with_context(|| format!("writing {}", out.join("bench.md").display()))?;
-    print!("{md}");
-    Ok(())
+    Ok(md)
 }
 
 #[cfg(test)]

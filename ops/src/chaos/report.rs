@@ -1,398 +1,19 @@
-//! The chaos soak: `rollout chaos` injects faults into a running real-time run at seeded
-//! random times (the pilot killed with SIGKILL, the pilot, the gust or the plant itself held
-//! with SIGSTOP/SIGCONT for a random span) and writes an injection log; `rollout chaos-report`
-//! joins that log with the run's `timing.json` (the plant's episodes, all on
-//! `CLOCK_MONOTONIC`) and `timeseries.csv`, and computes the verdict: no crash, no loss, every
-//! injected fault detected and recovered.
+//! `rollout chaos-report`: the injection log joined with the run's `timing.json` (the plant's
+//! episodes, all on `CLOCK_MONOTONIC`) and `timeseries.csv`, and the verdict: no crash, no
+//! loss, every injected fault detected and recovered.
 
 use std::fmt::Write as _;
-use std::io::Write as _;
-use std::path::{Path, PathBuf};
-use std::sync::atomic::{AtomicI32, Ordering};
-use std::time::{Duration, Instant};
+use std::path::Path;
 
-use anyhow::{Context, Result, bail};
-use bridge::clock::now_ns;
+use analysis::figure::{Panel, TimeHistory};
+use anyhow::{Context, Result};
 use runtime::episodes::{Episodes, Outage, Peer, ProcessAccount, Stall};
 use runtime::latency::{LatencyStats, LatencySummary};
 use runtime::scenario::Scenario;
-use serde::{Deserialize, Serialize};
-
-use analysis::seed::splitmix64;
 use runtime::timing::RunTiming;
+use serde::Serialize;
 
-use analysis::figure::{Panel, TimeHistory};
-
-use crate::plot;
-
-/// A kind of injected fault.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum ChaosKind {
-    /// The pilot killed with SIGKILL (its restart policy brings a new one).
-    PilotKill,
-    /// The pilot held with SIGSTOP, then SIGCONT.
-    PilotStop,
-    /// The gust held with SIGSTOP, then SIGCONT.
-    GustStop,
-    /// The plant itself held with SIGSTOP, then SIGCONT, for less than the peers' timeout.
-    PlantStop,
-}
-
-impl ChaosKind {
-    /// Every kind, in report order.
-    pub const ALL: [ChaosKind; 4] = [
-        ChaosKind::PilotKill,
-        ChaosKind::PilotStop,
-        ChaosKind::GustStop,
-        ChaosKind::PlantStop,
-    ];
-
-    /// The name in the log and the report.
-    pub fn as_str(self) -> &'static str {
-        match self {
-            ChaosKind::PilotKill => "pilot_kill",
-            ChaosKind::PilotStop => "pilot_stop",
-            ChaosKind::GustStop => "gust_stop",
-            ChaosKind::PlantStop => "plant_stop",
-        }
-    }
-
-    /// The role whose pid file (`OUT/pids/ROLE`) names the target.
-    fn target(self) -> &'static str {
-        match self {
-            ChaosKind::PilotKill | ChaosKind::PilotStop => "pilot",
-            ChaosKind::GustStop => "gust",
-            ChaosKind::PlantStop => "plant",
-        }
-    }
-}
-
-/// The command line of `rollout chaos`.
-#[derive(Debug, Clone, clap::Args)]
-pub struct ChaosArgs {
-    /// The run's output directory (the launcher writes OUT/pids/ROLE there); the log goes to
-    /// OUT/chaos_log.jsonl.
-    #[arg(long)]
-    pub out: PathBuf,
-    /// Seed of the schedule: the same seed gives the same kinds, gaps and spans.
-    #[arg(long, default_value_t = 1)]
-    pub seed: u64,
-    /// The run's length, s: no fault starts later than this minus `--quiet-end-s`.
-    #[arg(long)]
-    pub duration_s: f64,
-    /// Quiet time after the run starts, s.
-    #[arg(long, default_value_t = 3.0)]
-    pub warmup_s: f64,
-    /// Quiet time before the run ends, s (room for the last recovery).
-    #[arg(long, default_value_t = 5.0)]
-    pub quiet_end_s: f64,
-    /// Shortest and longest gap between the end of one fault and the start of the next, s.
-    #[arg(long, num_args = 2, default_values_t = [1.5, 3.5])]
-    pub gap_s: Vec<f64>,
-    /// Shortest and longest SIGSTOP span of the pilot and the gust, s (longer than the
-    /// plant's staleness limit, so that it is detectable).
-    #[arg(long, num_args = 2, default_values_t = [0.1, 1.0])]
-    pub peer_stop_s: Vec<f64>,
-    /// Shortest and longest SIGSTOP span of the plant, s (below the peers' 2 s timeout).
-    #[arg(long, num_args = 2, default_values_t = [0.02, 0.5])]
-    pub plant_stop_s: Vec<f64>,
-}
-
-/// One injected fault, a line of `OUT/chaos_log.jsonl`.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct Injection {
-    /// Number from 0.
-    pub index: u64,
-    /// The kind.
-    pub kind: ChaosKind,
-    /// The process signalled.
-    pub pid: i32,
-    /// Seconds since the injector started.
-    pub t_s: f64,
-    /// `CLOCK_MONOTONIC` at SIGKILL or SIGSTOP, ns.
-    pub start_ns: u64,
-    /// `CLOCK_MONOTONIC` at SIGCONT (at SIGKILL for a kill), ns.
-    pub end_ns: u64,
-    /// The span asked for, ms (0 for a kill).
-    pub span_ms: f64,
-    /// Whether the signals were delivered.
-    pub injected: bool,
-    /// Why not, when they were not.
-    pub error: Option<String>,
-}
-
-/// A small seeded generator: splitmix64 over a counter.
-struct Rng(u64);
-
-impl Rng {
-    fn next_u64(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9e37_79b9_7f4a_7c15);
-        splitmix64(self.0)
-    }
-
-    /// Uniform in `[lo, hi)`.
-    fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
-        lo + (hi - lo) * (self.next_u64() >> 11) as f64 / (1u64 << 53) as f64
-    }
-
-    /// The four kinds in a random order (a Fisher-Yates shuffle).
-    fn shuffled_kinds(&mut self) -> [ChaosKind; 4] {
-        let mut k = ChaosKind::ALL;
-        for i in (1..k.len()).rev() {
-            let j = (self.next_u64() % (i as u64 + 1)) as usize;
-            k.swap(i, j);
-        }
-        k
-    }
-}
-
-/// One planned fault: its kind, the gap before it and its span, s.
-#[derive(Debug, Clone, Copy, PartialEq)]
-struct Planned {
-    kind: ChaosKind,
-    gap_s: f64,
-    span_s: f64,
-}
-
-fn range(v: &[f64], what: &str) -> Result<(f64, f64)> {
-    match v {
-        [lo, hi] if lo.is_finite() && hi.is_finite() && *lo >= 0.0 && lo <= hi => Ok((*lo, *hi)),
-        _ => bail!("--{what} takes two numbers MIN MAX with 0 <= MIN <= MAX, got {v:?}"),
-    }
-}
-
-/// The schedule a seed gives: the kinds in shuffled rounds of four (so every kind comes up
-/// equally often), each with a random gap before it and a random span.
-fn plan(args: &ChaosArgs) -> Result<impl FnMut() -> Planned> {
-    let gap = range(&args.gap_s, "gap-s")?;
-    let peer = range(&args.peer_stop_s, "peer-stop-s")?;
-    let plant = range(&args.plant_stop_s, "plant-stop-s")?;
-    let mut rng = Rng(args.seed);
-    let mut round = Vec::new();
-    Ok(move || {
-        if round.is_empty() {
-            round = rng.shuffled_kinds().into_iter().rev().collect();
-        }
-        let kind = round.pop().expect("a round has four kinds");
-        let gap_s = rng.uniform(gap.0, gap.1);
-        let span_s = match kind {
-            ChaosKind::PilotKill => 0.0,
-            ChaosKind::PilotStop | ChaosKind::GustStop => rng.uniform(peer.0, peer.1),
-            ChaosKind::PlantStop => rng.uniform(plant.0, plant.1),
-        };
-        Planned {
-            kind,
-            gap_s,
-            span_s,
-        }
-    })
-}
-
-fn read_pid(out: &Path, role: &str) -> Option<i32> {
-    std::fs::read_to_string(out.join("pids").join(role))
-        .ok()?
-        .trim()
-        .parse()
-        .ok()
-}
-
-fn send(pid: i32, sig: i32) -> Result<(), String> {
-    // SAFETY: kill(2) has no memory-safety preconditions.
-    if unsafe { libc::kill(pid, sig) } == 0 {
-        Ok(())
-    } else {
-        Err(std::io::Error::last_os_error().to_string())
-    }
-}
-
-/// The process the injector holds stopped (0: none): a stop signal to the injector resumes it
-/// at once, in the handler, whatever the injector was doing.
-static HELD: AtomicI32 = AtomicI32::new(0);
-/// The signal (SIGINT, SIGTERM or SIGHUP) that asked the injector to stop, 0 before one.
-static STOP_SIGNAL: AtomicI32 = AtomicI32::new(0);
-
-extern "C" fn on_stop_signal(sig: libc::c_int) {
-    let held = HELD.load(Ordering::SeqCst);
-    if held > 0 {
-        // SAFETY: kill(2) is async-signal-safe.
-        unsafe {
-            libc::kill(held, libc::SIGCONT);
-        }
-    }
-    STOP_SIGNAL.store(sig, Ordering::SeqCst);
-}
-
-/// Catches SIGINT, SIGTERM and SIGHUP (also when the shell that started the injector in the
-/// background set SIGINT to be ignored): the handler resumes a held process, and the injector
-/// stops at its next check ([`pause`]). SIGKILL cannot be caught: a process held then stays
-/// stopped until the launcher's SIGCONT.
-fn catch_stop_signals() -> Result<()> {
-    for sig in [libc::SIGINT, libc::SIGTERM, libc::SIGHUP] {
-        // SAFETY: a zeroed sigaction with an extern "C" handler that only touches atomics and
-        // calls kill(2), both async-signal-safe.
-        let rc = unsafe {
-            let mut sa: libc::sigaction = std::mem::zeroed();
-            sa.sa_sigaction = on_stop_signal as extern "C" fn(libc::c_int) as libc::sighandler_t;
-            libc::sigemptyset(&mut sa.sa_mask);
-            libc::sigaction(sig, &sa, std::ptr::null_mut())
-        };
-        if rc != 0 {
-            bail!(
-                "installing the handler of signal {sig}: {}",
-                std::io::Error::last_os_error()
-            );
-        }
-    }
-    Ok(())
-}
-
-/// The stop signal received, if one was.
-fn stop_signal() -> Option<i32> {
-    match STOP_SIGNAL.load(Ordering::SeqCst) {
-        0 => None,
-        sig => Some(sig),
-    }
-}
-
-/// Sleeps `d`, or less if a stop signal arrives (checked every 5 ms); false if one did.
-fn pause(d: Duration) -> bool {
-    let end = Instant::now() + d;
-    loop {
-        if stop_signal().is_some() {
-            return false;
-        }
-        let left = end.saturating_duration_since(Instant::now());
-        if left.is_zero() {
-            return true;
-        }
-        std::thread::sleep(left.min(Duration::from_millis(5)));
-    }
-}
-
-/// Waits until every role's pid file exists (the launcher has started the run), at most
-/// `limit`, or until a stop signal (then false).
-fn wait_for_run(out: &Path, limit: Duration) -> Result<bool> {
-    let t0 = Instant::now();
-    while ["plant", "pilot", "gust"]
-        .iter()
-        .any(|r| read_pid(out, r).is_none())
-    {
-        if t0.elapsed() > limit {
-            bail!(
-                "no run in {}: OUT/pids/plant, pilot and gust did not appear within {:?}",
-                out.display(),
-                limit
-            );
-        }
-        if !pause(Duration::from_millis(20)) {
-            return Ok(false);
-        }
-    }
-    Ok(true)
-}
-
-/// Waits until the pilot's pid file names another process than `old` (its restart), at most
-/// `limit`, or until a stop signal.
-fn wait_for_restart(out: &Path, old: i32, limit: Duration) {
-    let t0 = Instant::now();
-    while read_pid(out, "pilot") == Some(old)
-        && t0.elapsed() < limit
-        && pause(Duration::from_millis(10))
-    {}
-}
-
-/// Injects one fault now. A stop signal during a SIGSTOP span ends the span early (the
-/// process is resumed by the handler, and again here).
-fn inject(out: &Path, index: u64, p: Planned, t0: Instant) -> Injection {
-    let pid = read_pid(out, p.kind.target()).unwrap_or(0);
-    let t_s = t0.elapsed().as_secs_f64();
-    let start_ns = now_ns();
-    let result = if pid <= 0 {
-        Err(format!("no pid in OUT/pids/{}", p.kind.target()))
-    } else if p.kind == ChaosKind::PilotKill {
-        send(pid, libc::SIGKILL)
-    } else {
-        // Held before the SIGSTOP: a stop signal between the two still finds it, and the
-        // SIGCONT below follows the SIGSTOP whatever happened in between.
-        HELD.store(pid, Ordering::SeqCst);
-        send(pid, libc::SIGSTOP).map(|()| {
-            pause(Duration::from_secs_f64(p.span_s));
-        })
-    };
-    let end_ns = now_ns();
-    let result = match result {
-        Ok(()) if p.kind != ChaosKind::PilotKill => send(pid, libc::SIGCONT),
-        r => r,
-    };
-    HELD.store(0, Ordering::SeqCst);
-    Injection {
-        index,
-        kind: p.kind,
-        pid,
-        t_s,
-        start_ns,
-        end_ns: if p.kind == ChaosKind::PilotKill {
-            start_ns
-        } else {
-            end_ns
-        },
-        span_ms: p.span_s * 1e3,
-        injected: result.is_ok(),
-        error: result.err(),
-    }
-}
-
-/// `rollout chaos`: waits for the run, then injects the seeded schedule until the quiet end,
-/// one line of `OUT/chaos_log.jsonl` per fault. SIGINT, SIGTERM or SIGHUP stop it: what it
-/// holds stopped is resumed at once, the fault in progress is logged, and it fails naming the
-/// signal.
-pub fn run(args: &ChaosArgs) -> Result<()> {
-    let mut next = plan(args)?;
-    catch_stop_signals()?;
-    let log_path = args.out.join("chaos_log.jsonl");
-    let mut log = std::fs::File::create(&log_path)
-        .with_context(|| format!("creating {}", log_path.display()))?;
-    let stopped = |index: u64| {
-        let sig = stop_signal().unwrap_or(0);
-        anyhow::anyhow!(
-            "stopped by signal {sig} after {index} faults; log {}",
-            log_path.display()
-        )
-    };
-    if !wait_for_run(&args.out, Duration::from_secs(60))? {
-        return Err(stopped(0));
-    }
-    let t0 = Instant::now();
-    let end = args.duration_s - args.quiet_end_s;
-    let mut at = args.warmup_s;
-    let mut index = 0;
-    loop {
-        let p = next();
-        at += p.gap_s;
-        if at + p.span_s > end {
-            break;
-        }
-        let wait = at - t0.elapsed().as_secs_f64();
-        if wait > 0.0 && !pause(Duration::from_secs_f64(wait)) {
-            return Err(stopped(index));
-        }
-        let inj = inject(&args.out, index, p, t0);
-        writeln!(log, "{}", serde_json::to_string(&inj)?)?;
-        log.flush()?;
-        index += 1;
-        if stop_signal().is_some() {
-            return Err(stopped(index));
-        }
-        if inj.injected && p.kind == ChaosKind::PilotKill {
-            // The next fault waits for the restart, so that faults never overlap.
-            wait_for_restart(&args.out, inj.pid, Duration::from_secs(10));
-        }
-        at = t0.elapsed().as_secs_f64();
-    }
-    eprintln!("chaos: {index} faults injected; log {}", log_path.display());
-    Ok(())
-}
+use super::{ChaosKind, Injection};
 
 /// How one injected fault was seen by the plant.
 #[derive(Debug, Clone, Serialize)]
@@ -663,9 +284,26 @@ fn failures(v: &ChaosVerdict, t: Option<&RunTiming>) -> Vec<String> {
     f
 }
 
-/// `rollout chaos-report`: the verdict of a chaos soak in `out`, as `chaos_report.md`,
-/// `chaos_report.json` and the figure `chaos.svg/png`; an error when the soak failed.
-pub fn report(out: &Path, scenario: &Path, set: &[String], launch_status: i32) -> Result<()> {
+/// What `rollout chaos-report` prints, draws and fails on.
+pub struct ChaosReport {
+    /// The verdict (also in `chaos_report.json`).
+    pub verdict: ChaosVerdict,
+    /// The report (also in `chaos_report.md`).
+    pub markdown: String,
+    /// `chaos.svg/png`: detection and recovery time of each fault against the time it was
+    /// injected, one line per kind.
+    pub figure: TimeHistory,
+}
+
+/// `rollout chaos-report`: the verdict of a chaos soak in `out`, written as `chaos_report.md`
+/// and `chaos_report.json`, with the figure to draw. The soak failed when
+/// `verdict.failures` is not empty.
+pub fn report(
+    out: &Path,
+    scenario: &Path,
+    set: &[String],
+    launch_status: i32,
+) -> Result<ChaosReport> {
     let sc = Scenario::load(scenario, set)?;
     let injections: Vec<Injection> = runtime::jsonl::lines(&out.join("chaos_log.jsonl"))?;
     let timing: Option<RunTiming> = std::fs::read_to_string(out.join("timing.json"))
@@ -729,12 +367,11 @@ pub fn report(out: &Path, scenario: &Path, set: &[String], launch_status: i32) -
         out.join("chaos_report.json"),
         serde_json::to_string_pretty(&v)? + "\n",
     )?;
-    print!("{md}");
-    plot_outcomes(out, &v)?;
-    if !v.failures.is_empty() {
-        bail!("chaos soak failed: {}", v.failures.join("; "));
-    }
-    Ok(())
+    Ok(ChaosReport {
+        figure: figure(&v),
+        verdict: v,
+        markdown: md,
+    })
 }
 
 fn ms_cell(s: &LatencySummary) -> String {
@@ -861,7 +498,7 @@ fn markdown(v: &ChaosVerdict, t: Option<&RunTiming>) -> String {
 
 /// `chaos.svg/png`: detection and recovery time of each fault against the time it was
 /// injected, one line per kind.
-fn plot_outcomes(out: &Path, v: &ChaosVerdict) -> Result<()> {
+fn figure(v: &ChaosVerdict) -> TimeHistory {
     let series = |f: &dyn Fn(&Outcome) -> Option<f64>| -> Vec<(String, Vec<(f64, f64)>)> {
         ChaosKind::ALL
             .iter()
@@ -876,83 +513,31 @@ fn plot_outcomes(out: &Path, v: &ChaosVerdict) -> Result<()> {
             })
             .collect()
     };
-    plot::save_time_history(
-        &TimeHistory {
-            title: format!(
-                "Chaos soak: {} faults (x axis: time of the fault)",
-                v.outcomes.len()
-            ),
-            panels: vec![
-                Panel {
-                    y_label: "Detection, ms".into(),
-                    lines: series(&|o| o.detection_ms),
-                },
-                Panel {
-                    y_label: "Recovery, ms".into(),
-                    lines: series(&|o| o.recovery_ms),
-                },
-                Panel {
-                    y_label: "Fault ticks".into(),
-                    lines: series(&|o| Some(o.fault_ticks as f64)),
-                },
-            ],
-        },
-        &out.join("chaos"),
-    )
+    TimeHistory {
+        title: format!(
+            "Chaos soak: {} faults (x axis: time of the fault)",
+            v.outcomes.len()
+        ),
+        panels: vec![
+            Panel {
+                y_label: "Detection, ms".into(),
+                lines: series(&|o| o.detection_ms),
+            },
+            Panel {
+                y_label: "Recovery, ms".into(),
+                lines: series(&|o| o.recovery_ms),
+            },
+            Panel {
+                y_label: "Fault ticks".into(),
+                lines: series(&|o| Some(o.fault_ticks as f64)),
+            },
+        ],
+    }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    fn args(seed: u64) -> ChaosArgs {
-        ChaosArgs {
-            out: PathBuf::new(),
-            seed,
-            duration_s: 60.0,
-            warmup_s: 3.0,
-            quiet_end_s: 5.0,
-            gap_s: vec![1.5, 3.5],
-            peer_stop_s: vec![0.1, 1.0],
-            plant_stop_s: vec![0.02, 0.5],
-        }
-    }
-
-    #[test]
-    fn a_seed_gives_one_schedule_with_every_kind_in_each_round_and_spans_in_range() {
-        let take = |seed| {
-            let a = args(seed);
-            let mut next = plan(&a).unwrap();
-            (0..40).map(|_| next()).collect::<Vec<_>>()
-        };
-        let a = take(7);
-        assert_eq!(a, take(7));
-        assert_ne!(a, take(8));
-        for round in a.chunks(4) {
-            let mut kinds: Vec<_> = round.iter().map(|p| p.kind.as_str()).collect();
-            kinds.sort();
-            assert_eq!(
-                kinds,
-                ["gust_stop", "pilot_kill", "pilot_stop", "plant_stop"]
-            );
-        }
-        for p in &a {
-            assert!((1.5..3.5).contains(&p.gap_s), "{p:?}");
-            let (lo, hi) = match p.kind {
-                ChaosKind::PilotKill => (0.0, 0.0),
-                ChaosKind::PlantStop => (0.02, 0.5),
-                _ => (0.1, 1.0),
-            };
-            assert!(p.span_s >= lo && p.span_s <= hi, "{p:?}");
-        }
-    }
-
-    #[test]
-    fn a_bad_range_is_refused() {
-        let mut a = args(1);
-        a.gap_s = vec![2.0, 1.0];
-        assert!(plan(&a).is_err());
-    }
 
     fn injection(kind: ChaosKind, start_ns: u64, end_ns: u64) -> Injection {
         Injection {

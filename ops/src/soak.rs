@@ -4,7 +4,7 @@
 use std::fmt::Write as _;
 use std::path::Path;
 
-use anyhow::{Result, bail};
+use anyhow::Result;
 use runtime::timing::{ProcessSample, WindowReport};
 use serde::Serialize;
 
@@ -16,7 +16,6 @@ use crate::targets::{
 };
 use analysis::figure::{Panel, TimeHistory};
 
-use crate::plot;
 use crate::probe::FloorWindow;
 
 /// Allowed resident-memory growth of a process from the first window to the last, KiB.
@@ -88,9 +87,20 @@ struct WindowPair<'a> {
     loop_latency_p50_ratio: f64,
 }
 
-/// Builds the report from `out` and returns an error if the soak failed; `scenario` is the
-/// soak's, whose plant the report steps in process for the compute ratio's floor.
-pub fn report(out: &Path, scenario: &Path, launch_status: i32) -> Result<()> {
+/// What `rollout soak-report` prints, draws and fails on.
+pub struct SoakReport {
+    /// The verdict (also in `soak_report.json`).
+    pub verdict: SoakVerdict,
+    /// The report (also in `soak_report.md`).
+    pub markdown: String,
+    /// `soak.svg/png`: lateness, loop latency and memory per window.
+    pub figure: TimeHistory,
+}
+
+/// Builds the report from `out`, writes `soak_report.md` and `soak_report.json`, and returns it
+/// with the figure to draw (the soak failed when `verdict.failures` is not empty); `scenario` is
+/// the soak's, whose plant the report steps in process for the compute ratio's floor.
+pub fn report(out: &Path, scenario: &Path, launch_status: i32) -> Result<SoakReport> {
     let run = read_windows(out)?;
     let pairs = pair_with_floor(&run);
     let mut v = verdict(&run, &pairs, launch_status);
@@ -100,12 +110,11 @@ pub fn report(out: &Path, scenario: &Path, launch_status: i32) -> Result<()> {
     let md = markdown(&run, &pairs, &v);
     write_markdown(out, &md)?;
     write_json(out, &v)?;
-    print!("{md}");
-    plot_windows(out, &run, pairs.len())?;
-    if !v.failures.is_empty() {
-        bail!("soak failed: {}", v.failures.join("; "));
-    }
-    Ok(())
+    Ok(SoakReport {
+        figure: figure(&run, pairs.len()),
+        verdict: v,
+        markdown: md,
+    })
 }
 
 /// Reads the plant and floor windows and, if the run finished, its timing.
@@ -388,19 +397,16 @@ fn write_json(out: &Path, v: &SoakVerdict) -> Result<()> {
     Ok(())
 }
 
-/// Plots lateness, loop latency and memory per window to `soak.svg` and `soak.png`.
-fn plot_windows(out: &Path, run: &SoakRun, n: usize) -> Result<()> {
-    plot::save_time_history(
-        &TimeHistory {
-            title: format!("Soak: {n} report windows (x axis: window number)"),
-            panels: vec![
-                lateness_panel(run),
-                loop_latency_panel(run),
-                memory_panel(&run.plant),
-            ],
-        },
-        &out.join("soak"),
-    )
+/// Lateness, loop latency and memory per window (`soak.svg` and `soak.png`).
+fn figure(run: &SoakRun, n: usize) -> TimeHistory {
+    TimeHistory {
+        title: format!("Soak: {n} report windows (x axis: window number)"),
+        panels: vec![
+            lateness_panel(run),
+            loop_latency_panel(run),
+            memory_panel(&run.plant),
+        ],
+    }
 }
 
 /// A window's place on the plot's x axis, numbered from 1.
