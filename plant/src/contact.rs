@@ -12,8 +12,8 @@ use glam::{DMat3, DVec2, DVec3};
 
 use crate::aircraft::{Caster, Gear, MAX_GEAR, Mount};
 use crate::controls::{Controls, steered_wheel_rad};
-use crate::dynamics::{State, WheelOutput, wrap_pi};
 use crate::fastmath;
+use crate::state::{State, WheelOutput, wrap_pi};
 use crate::surface::Runway;
 use crate::tire::{TireForce, TireModel, TireSigns, V_REG_FPS};
 use crate::units::G_FPS2;

@@ -14,6 +14,7 @@ pub mod dynamics;
 pub mod fastmath;
 pub mod linear;
 pub mod linearize;
+pub mod state;
 pub mod surface;
 pub mod tire;
 pub mod units;

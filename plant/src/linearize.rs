@@ -17,8 +17,9 @@ use crate::aircraft::{Aircraft, Mount};
 use crate::controls::Controls;
 use nalgebra::DMatrix;
 
-use crate::dynamics::{Initial, Plant, PlantError, State};
+use crate::dynamics::{Initial, Plant, PlantError};
 use crate::linear::{Root, eigenvalues, eigenvalues_n};
+use crate::state::State;
 use crate::surface::Runway;
 
 /// The linearized lateral model of the nonlinear plant.

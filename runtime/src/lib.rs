@@ -15,6 +15,7 @@
 #![deny(missing_docs)]
 
 pub mod answer;
+pub mod arrival;
 pub mod episodes;
 pub mod error;
 pub mod faults;

@@ -15,21 +15,13 @@
 use bridge::clock::{FixedRateClock, now_ns};
 use bridge::messages::{NO_TICK, PilotCommand, PlantState, WindSample};
 
+use crate::arrival::Arrived;
 use crate::episodes::{Peer, STALL_MIN_NS};
 use crate::error::RuntimeError;
 use crate::faults::{FaultKind, FaultPolicy};
 use crate::latency::Phase;
 use crate::sim::Sim;
 use crate::tick_stats::TickStats;
-
-/// An answer and when the plant took it.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Arrived<T> {
-    /// The answer.
-    pub msg: T,
-    /// The plant's `CLOCK_MONOTONIC` when it took the answer, ns (0: not timed, in process).
-    pub received_ns: u64,
-}
 
 /// The answers collected in one tick, in arrival order.
 #[derive(Debug, Default)]

@@ -10,13 +10,13 @@ use std::time::{Duration, Instant};
 use bridge::messages::{NO_TICK, PilotCommand, WindSample};
 use bridge::{RunNamespace, list_nodes};
 
+use crate::arrival::Arrived;
 use crate::episodes::{EPISODES_KEPT, Peer, ProcessAccount};
 use crate::error::RuntimeError;
 use crate::latency::{LatencyStats, Phase, PhaseStats};
 use crate::seen::{AnswerStamps, PeerSeen, PublishTimes};
 use crate::seq::{SeqReport, SeqTracker};
 use crate::sim::Sim;
-use crate::tick::Arrived;
 use crate::timing::{ProcessSample, WindowReport, proc_usage};
 
 /// The tick loop's measurements and counters over the whole run.
