@@ -190,7 +190,7 @@ pub fn run(cli: Cli) -> Result<()> {
             scenario,
             launch_status,
         } => reports::soak(&out, &scenario, launch_status),
-        Command::Clockprobe(args) => probe::run(&args),
+        Command::Clockprobe(args) => reports::clockprobe(&args),
         Command::Chaos(args) => chaos::run(&args),
         Command::ChaosReport {
             out,

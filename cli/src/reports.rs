@@ -1,11 +1,54 @@
-//! `rollout bench-report`, `soak-report` and `chaos-report`: the reports of the `ops` crate,
-//! printed and drawn; a failed soak is an error after its report is out.
+//! `rollout clockprobe`, `bench-report`, `soak-report` and `chaos-report`: the measurements and
+//! reports of the `ops` crate, printed and drawn; a failed soak is an error after its report is
+//! out.
 
 use std::path::Path;
 
 use anyhow::{Result, bail};
+use ops::probe::{self, Floor, ProbeArgs};
+use runtime::rt::RtMode;
 
 use crate::plot;
+
+/// `rollout clockprobe`: runs the probe ([`probe::run`]) and prints the floor it measured.
+pub fn clockprobe(args: &ProbeArgs) -> Result<()> {
+    match probe::run(args)? {
+        Some(f) => print_floor(&f, args.json),
+        None => Ok(()),
+    }
+}
+
+/// Prints a measured floor: one JSON line with `json`, else a table.
+fn print_floor(f: &Floor, json: bool) -> Result<()> {
+    if json {
+        println!("{}", serde_json::to_string(f)?);
+        return Ok(());
+    }
+    println!("timing floor at {} Hz, {} s each:", f.rate_hz, f.duration_s);
+    println!(
+        "  sleep loop lateness      {} ({} missed ticks)",
+        f.sleep_lateness_us, f.sleep_missed_ticks
+    );
+    println!("  iceoryx2 loop latency    {}", f.pingpong_loop_latency_us);
+    println!(
+        "  iceoryx2 round trip      {} ({} lost)",
+        f.pingpong_round_trip_us, f.pingpong_lost
+    );
+    println!("  unix socket round trip   {}", f.unix_round_trip_us);
+    if let Some(cpu) = f.lockstep_chain_cpu {
+        println!(
+            "  lockstep chain, CPU {cpu}    {:.0} rounds/s ({} rounds), round trip {}",
+            f.lockstep_chain_rounds_per_s, f.lockstep_chain_rounds, f.lockstep_chain_round_trip_us
+        );
+    }
+    if f.rt.mode.is_some_and(|m| m != RtMode::Off) {
+        println!("  real time, probe         {}", probe::rt_summary(&f.rt));
+        for (name, r) in &f.peer_rt {
+            println!("  real time, {name:<13} {}", probe::rt_summary(r));
+        }
+    }
+    Ok(())
+}
 
 /// `rollout bench-report`: prints the tables `ops::bench::report` wrote to `out/bench.md`.
 pub fn bench(out: &Path, criterion: &Path) -> Result<()> {

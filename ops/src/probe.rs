@@ -768,9 +768,10 @@ pub fn rt_summary(r: &RtReport) -> String {
     format!("{mode}: {}", parts.join(", "))
 }
 
-/// `rollout clockprobe`: measures and prints (or writes) the floor, or, with `--continuous`,
-/// the window lines; with the hidden `--answer ROLE`, runs as one of its answering processes.
-pub fn run(args: &ProbeArgs) -> Result<()> {
+/// `rollout clockprobe`: measures the floor (written to `--out` if given) and returns it, or,
+/// with `--continuous`, writes the window lines; with the hidden `--answer ROLE`, runs as one of
+/// its answering processes (those two return None).
+pub fn run(args: &ProbeArgs) -> Result<Option<Floor>> {
     let rt = RtRequest::of(args);
     if let Some(role) = args.answer {
         let run_id = args.run_id.as_deref().context("--answer needs --run-id")?;
@@ -781,11 +782,13 @@ pub fn run(args: &ProbeArgs) -> Result<()> {
             args.pin_cpu,
             &rt,
             args.rt_report.as_deref(),
-        );
+        )
+        .map(|()| None);
     }
     if args.continuous {
         let out = args.out.as_deref().context("--continuous needs --out")?;
-        return continuous_with(args.rate_hz, args.duration_s, args.report_every_s, out, &rt);
+        return continuous_with(args.rate_hz, args.duration_s, args.report_every_s, out, &rt)
+            .map(|()| None);
     }
     let f = measure_with(
         args.rate_hz,
@@ -793,49 +796,11 @@ pub fn run(args: &ProbeArgs) -> Result<()> {
         &rt,
         Some((args.chain_rounds, args.chain_cpu)),
     )?;
-    print_floor(&f, args.json, args.out.as_deref())
-}
-
-/// `rollout clockprobe` without real-time settings or the lockstep chain: measures and prints
-/// (or writes) the floor.
-pub fn clockprobe(rate_hz: f64, duration_s: f64, json: bool, out: Option<PathBuf>) -> Result<()> {
-    let f = measure(rate_hz, duration_s)?;
-    print_floor(&f, json, out.as_deref())
-}
-
-fn print_floor(f: &Floor, json: bool, out: Option<&Path>) -> Result<()> {
-    let text = serde_json::to_string_pretty(f)?;
-    if let Some(p) = out {
+    if let Some(p) = args.out.as_deref() {
+        let text = serde_json::to_string_pretty(&f)?;
         std::fs::write(p, text + "\n").with_context(|| format!("writing {}", p.display()))?;
     }
-    if json {
-        println!("{}", serde_json::to_string(f)?);
-        return Ok(());
-    }
-    println!("timing floor at {} Hz, {} s each:", f.rate_hz, f.duration_s);
-    println!(
-        "  sleep loop lateness      {} ({} missed ticks)",
-        f.sleep_lateness_us, f.sleep_missed_ticks
-    );
-    println!("  iceoryx2 loop latency    {}", f.pingpong_loop_latency_us);
-    println!(
-        "  iceoryx2 round trip      {} ({} lost)",
-        f.pingpong_round_trip_us, f.pingpong_lost
-    );
-    println!("  unix socket round trip   {}", f.unix_round_trip_us);
-    if let Some(cpu) = f.lockstep_chain_cpu {
-        println!(
-            "  lockstep chain, CPU {cpu}    {:.0} rounds/s ({} rounds), round trip {}",
-            f.lockstep_chain_rounds_per_s, f.lockstep_chain_rounds, f.lockstep_chain_round_trip_us
-        );
-    }
-    if f.rt.mode.is_some_and(|m| m != RtMode::Off) {
-        println!("  real time, probe         {}", rt_summary(&f.rt));
-        for (name, r) in &f.peer_rt {
-            println!("  real time, {name:<13} {}", rt_summary(r));
-        }
-    }
-    Ok(())
+    Ok(Some(f))
 }
 
 #[cfg(test)]
