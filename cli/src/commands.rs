@@ -8,6 +8,7 @@ use plant::linear::LoadSplit;
 
 use ::ops::{chaos, probe};
 
+use crate::args::{ChaosArgs, ProbeArgs};
 use crate::{analysis, envelope, launcher, reports, simulate};
 
 /// The `rollout` command line.
@@ -105,7 +106,7 @@ enum Command {
     /// ping-pong at the plant rate, and the lockstep chain (one state out, two answers back,
     /// back to back on one CPU), with the percentiles of timing.json; --rt applies the
     /// scenario's real-time settings to the probe's processes.
-    Clockprobe(probe::ProbeArgs),
+    Clockprobe(ProbeArgs),
     /// Report a soak (scripts/soak.sh): per-window timing beside the floor, loss, memory.
     SoakReport {
         /// The soak's output directory.
@@ -124,7 +125,7 @@ enum Command {
     /// Inject faults into a running real-time run at seeded random times (the pilot killed,
     /// the pilot, the gust or the plant stopped for a span) and log them to
     /// OUT/chaos_log.jsonl (scripts/soak.sh --chaos).
-    Chaos(chaos::ChaosArgs),
+    Chaos(ChaosArgs),
     /// Report a chaos soak: per kind of fault injected, detected and recovered, detection
     /// and recovery times, loss checks; chaos_report.{md,json}, chaos.svg/png.
     ChaosReport {
@@ -190,8 +191,8 @@ pub fn run(cli: Cli) -> Result<()> {
             scenario,
             launch_status,
         } => reports::soak(&out, &scenario, launch_status),
-        Command::Clockprobe(args) => reports::clockprobe(&args),
-        Command::Chaos(args) => chaos::run(&args),
+        Command::Clockprobe(args) => reports::clockprobe(&probe::ProbeOptions::from(&args)),
+        Command::Chaos(args) => chaos::run(&chaos::ChaosOptions::from(&args)),
         Command::ChaosReport {
             out,
             scenario,

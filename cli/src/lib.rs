@@ -3,6 +3,7 @@
 #![deny(missing_docs)]
 
 pub mod analysis;
+pub mod args;
 pub mod commands;
 pub mod envelope;
 pub mod launcher;

@@ -5,13 +5,13 @@
 use std::path::Path;
 
 use anyhow::{Result, bail};
-use ops::probe::{self, Floor, ProbeArgs};
+use ops::probe::{self, Floor, ProbeOptions};
 use runtime::rt::RtMode;
 
 use crate::plot;
 
 /// `rollout clockprobe`: runs the probe ([`probe::run`]) and prints the floor it measured.
-pub fn clockprobe(args: &ProbeArgs) -> Result<()> {
+pub fn clockprobe(args: &ProbeOptions) -> Result<()> {
     match probe::run(args)? {
         Some(f) => print_floor(&f, args.json),
         None => Ok(()),

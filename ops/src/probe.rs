@@ -45,60 +45,45 @@ const PEER_TIMEOUT: Duration = Duration::from_secs(5);
 /// How long the answering processes may take to connect.
 const CONNECT_TIMEOUT: Duration = Duration::from_secs(10);
 
-/// The command line of `rollout clockprobe`.
-#[derive(Debug, Clone, clap::Args)]
-pub struct ProbeArgs {
+/// What `rollout clockprobe` does (its command line, parsed by the binary).
+#[derive(Debug, Clone)]
+pub struct ProbeOptions {
     /// Loop rate, Hz.
-    #[arg(long, default_value_t = 1000.0)]
     pub rate_hz: f64,
     /// Length of each of the paced measurements (sleep loop, iceoryx2 and Unix ping-pong), s.
-    #[arg(long, default_value_t = 5.0)]
     pub duration_s: f64,
     /// Print one JSON object.
-    #[arg(long)]
     pub json: bool,
     /// Also write the JSON report to this file (with --continuous: the window lines).
-    #[arg(long)]
     pub out: Option<PathBuf>,
     /// Run the ping loop (deadline wake + iceoryx2 ping-pong) for the whole duration,
     /// writing a report every --report-every-s: the floor beside a soak.
-    #[arg(long, requires = "out")]
     pub continuous: bool,
     /// Window length with --continuous, s.
-    #[arg(long, default_value_t = 60.0)]
     pub report_every_s: f64,
     /// Apply the scenario's [realtime] settings to the probe's processes: off, try (a refusal
     /// is a warning) or require (a refusal is an error).
-    #[arg(long, value_enum, default_value = "off")]
     pub rt: RtMode,
     /// The scenario whose [realtime] table --rt applies (read only with --rt try|require).
-    #[arg(long, default_value = DEFAULT_SCENARIO)]
     pub scenario: PathBuf,
     /// Rounds of the lockstep chain (0: skip it).
-    #[arg(long, default_value_t = DEFAULT_CHAIN_ROUNDS)]
     pub chain_rounds: u64,
     /// The CPU the lockstep chain's three processes run on.
-    #[arg(long, default_value_t = 0)]
     pub chain_cpu: usize,
     /// Internal: run as the probe's answering process for this role.
-    #[arg(long, value_enum, hide = true, requires = "run_id")]
     pub answer: Option<AnswerRole>,
     /// Internal: the probe's namespace (with --answer).
-    #[arg(long, hide = true)]
     pub run_id: Option<String>,
     /// Internal: answer in lockstep delivery (with --answer).
-    #[arg(long, hide = true)]
     pub lockstep: bool,
     /// Internal: run on this CPU only (with --answer).
-    #[arg(long, hide = true)]
     pub pin_cpu: Option<usize>,
     /// Internal: write the real-time report of the answering process to this file.
-    #[arg(long, hide = true)]
     pub rt_report: Option<PathBuf>,
 }
 
 /// Which answer one of the probe's answering processes sends.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum AnswerRole {
     /// A `PilotCommand` (88 bytes), with the pilot's real-time settings.
     Pilot,
@@ -168,7 +153,7 @@ struct RtRequest {
 }
 
 impl RtRequest {
-    fn of(args: &ProbeArgs) -> Self {
+    fn of(args: &ProbeOptions) -> Self {
         RtRequest {
             mode: args.rt,
             scenario: args.scenario.clone(),
@@ -771,7 +756,7 @@ pub fn rt_summary(r: &RtReport) -> String {
 /// `rollout clockprobe`: measures the floor (written to `--out` if given) and returns it, or,
 /// with `--continuous`, writes the window lines; with the hidden `--answer ROLE`, runs as one of
 /// its answering processes (those two return None).
-pub fn run(args: &ProbeArgs) -> Result<Option<Floor>> {
+pub fn run(args: &ProbeOptions) -> Result<Option<Floor>> {
     let rt = RtRequest::of(args);
     if let Some(role) = args.answer {
         let run_id = args.run_id.as_deref().context("--answer needs --run-id")?;

@@ -13,34 +13,26 @@ use bridge::clock::now_ns;
 
 use super::{ChaosKind, Injection};
 
-/// The command line of `rollout chaos`.
-#[derive(Debug, Clone, clap::Args)]
-pub struct ChaosArgs {
+/// What `rollout chaos` does (its command line, parsed by the binary).
+#[derive(Debug, Clone)]
+pub struct ChaosOptions {
     /// The run's output directory (the launcher writes OUT/pids/ROLE there); the log goes to
     /// OUT/chaos_log.jsonl.
-    #[arg(long)]
     pub out: PathBuf,
     /// Seed of the schedule: the same seed gives the same kinds, gaps and spans.
-    #[arg(long, default_value_t = 1)]
     pub seed: u64,
     /// The run's length, s: no fault starts later than this minus `--quiet-end-s`.
-    #[arg(long)]
     pub duration_s: f64,
     /// Quiet time after the run starts, s.
-    #[arg(long, default_value_t = 3.0)]
     pub warmup_s: f64,
     /// Quiet time before the run ends, s (room for the last recovery).
-    #[arg(long, default_value_t = 5.0)]
     pub quiet_end_s: f64,
     /// Shortest and longest gap between the end of one fault and the start of the next, s.
-    #[arg(long, num_args = 2, default_values_t = [1.5, 3.5])]
     pub gap_s: Vec<f64>,
     /// Shortest and longest SIGSTOP span of the pilot and the gust, s (longer than the
     /// plant's staleness limit, so that it is detectable).
-    #[arg(long, num_args = 2, default_values_t = [0.1, 1.0])]
     pub peer_stop_s: Vec<f64>,
     /// Shortest and longest SIGSTOP span of the plant, s (below the peers' 2 s timeout).
-    #[arg(long, num_args = 2, default_values_t = [0.02, 0.5])]
     pub plant_stop_s: Vec<f64>,
 }
 
@@ -86,7 +78,7 @@ fn range(v: &[f64], what: &str) -> Result<(f64, f64)> {
 
 /// The schedule a seed gives: the kinds in shuffled rounds of four (so every kind comes up
 /// equally often), each with a random gap before it and a random span.
-fn plan(args: &ChaosArgs) -> Result<impl FnMut() -> Planned> {
+fn plan(args: &ChaosOptions) -> Result<impl FnMut() -> Planned> {
     let gap = range(&args.gap_s, "gap-s")?;
     let peer = range(&args.peer_stop_s, "peer-stop-s")?;
     let plant = range(&args.plant_stop_s, "plant-stop-s")?;
@@ -269,7 +261,7 @@ fn inject(out: &Path, index: u64, p: Planned, t0: Instant) -> Injection {
 /// one line of `OUT/chaos_log.jsonl` per fault. SIGINT, SIGTERM or SIGHUP stop it: what it
 /// holds stopped is resumed at once, the fault in progress is logged, and it fails naming the
 /// signal.
-pub fn run(args: &ChaosArgs) -> Result<()> {
+pub fn run(args: &ChaosOptions) -> Result<()> {
     let mut next = plan(args)?;
     catch_stop_signals()?;
     let log_path = args.out.join("chaos_log.jsonl");
@@ -320,8 +312,8 @@ pub fn run(args: &ChaosArgs) -> Result<()> {
 mod tests {
     use super::*;
 
-    fn args(seed: u64) -> ChaosArgs {
-        ChaosArgs {
+    fn args(seed: u64) -> ChaosOptions {
+        ChaosOptions {
             out: PathBuf::new(),
             seed,
             duration_s: 60.0,
