@@ -79,3 +79,38 @@ impl Parallel for Threads {
         Ok(out)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn squares(p: &impl Parallel, n: usize) -> Result<Vec<usize>> {
+        p.try_map(n, |i| Ok(i * i))
+    }
+
+    #[test]
+    fn every_map_returns_the_results_in_index_order() {
+        let want: Vec<usize> = (0..100).map(|i| i * i).collect();
+        assert_eq!(squares(&Serial, 100).unwrap(), want);
+        for t in [None, Some(1), Some(3), Some(64)] {
+            assert_eq!(squares(&Threads(t), 100).unwrap(), want, "{t:?}");
+        }
+        assert!(squares(&Threads(Some(4)), 0).unwrap().is_empty());
+    }
+
+    #[test]
+    fn an_error_is_returned_and_names_its_case() {
+        let f = |i: usize| {
+            if i == 17 {
+                anyhow::bail!("case {i} failed")
+            }
+            Ok(i)
+        };
+        for e in [
+            Serial.try_map(50, f).unwrap_err(),
+            Threads(Some(4)).try_map(50, f).unwrap_err(),
+        ] {
+            assert_eq!(e.to_string(), "case 17 failed");
+        }
+    }
+}
