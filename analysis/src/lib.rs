@@ -9,6 +9,7 @@
 pub mod conditions;
 pub mod envelope;
 pub mod figure;
+pub mod figures;
 pub mod linearization;
 pub mod parallel;
 pub mod range;

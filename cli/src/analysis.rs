@@ -1,17 +1,16 @@
 //! `rollout roots`, `rollout sweep`, `rollout figures`, `rollout linearize` and
 //! `rollout pilot-loop`: the small-perturbation analysis of `analysis`, printed and plotted.
 
-use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
 use analysis::conditions::{
     MAX_SWEEP_POINTS, SWEEP_COLUMNS, condition, report, sweep_models, sweep_row,
 };
 use analysis::figure::{LocusSeries, RootLocus};
+use analysis::figures::paper_figures;
 use analysis::linearization::{self, Linearization, PilotLoop};
 use analysis::range::Range;
 use anyhow::{Context, Result};
-use plant::aircraft::Aircraft;
 use plant::config::ConfigError;
 use plant::linear::{self, LoadSplit, SweepVar};
 
@@ -211,126 +210,13 @@ fn nice_labels(values: &[f64]) -> Vec<f64> {
 /// into `out` as SVG, PNG and CSV.
 pub fn figures(configs: &Path, out: &Path) -> Result<()> {
     std::fs::create_dir_all(out).with_context(|| format!("creating {}", out.display()))?;
-    let air = configs.join("aircraft");
-    let locus = |ac: &Aircraft,
-                 var: SweepVar,
-                 values: &[f64],
-                 speed: f64,
-                 load: LoadSplit|
-     -> Result<Vec<(f64, [linear::Root; 2])>> {
-        values
-            .iter()
-            .zip(linear::sweep(ac, var, values, speed, load))
-            .map(|(x, m)| Ok((*x, m?.roots)))
-            .collect()
-    };
-    let mut csv = String::from("figure,series,param,root1_re,root1_im,root2_re,root2_im\n");
-    let mut add_csv = |fig: &str, s: &LocusSeries| {
-        for (x, r) in &s.points {
-            let _ = writeln!(
-                csv,
-                "{fig},{},{x},{},{},{},{}",
-                s.name, r[0].re, r[0].im, r[1].re, r[1].im
-            );
-        }
-    };
-
-    // Fig. 7: SGS 1-34 at 40 fps, main-gear XN swept.
-    let sgs = Aircraft::load(&air.join("sgs_1_34.toml"))?;
-    let xs = Range::new(-1.5, 1.5, 0.05, MAX_SWEEP_POINTS)?.values();
-    let s7 = LocusSeries {
-        name: "40 ft/s, XN -1.5 to +1.5 ft".into(),
-        param: ("XN", " ft"),
-        points: locus(&sgs, SweepVar::Xn, &xs, 40.0, LoadSplit::MainOnly)?,
-        label_at: vec![-1.5, -1.0, -0.5, 0.0, 0.5, 0.7, 1.0, 1.5],
-    };
-    add_csv("fig7", &s7);
-    let xc = linear::divergence_xn(&sgs, 40.0, LoadSplit::MainOnly, 0.0, 1.5);
-    plot::save_root_locus(
-        &RootLocus {
-            title: format!(
-                "Fig. 7  SGS 1-34 at 40 ft/s: effect of main gear location (divergent for XN > {:.2} ft)",
-                xc.unwrap_or(f64::NAN)
-            ),
-            series: vec![s7],
-        },
-        &out.join("fig7_sgs_1_34_xn"),
-    )?;
-
-    // Fig. 8: Cessna 182 at 20, 40, 60 fps, XN swept.
-    let c182 = Aircraft::load(&air.join("cessna_182.toml"))?;
-    let xs = Range::new(-2.5, 1.0, 0.05, MAX_SWEEP_POINTS)?.values();
-    let mut series = Vec::new();
-    for u in [20.0, 40.0, 60.0] {
-        let s = LocusSeries {
-            name: format!("{u} ft/s"),
-            param: ("XN", ""),
-            points: locus(&c182, SweepVar::Xn, &xs, u, LoadSplit::MainOnly)?,
-            label_at: vec![-2.5, -1.3, 0.0, 0.5, 1.0],
-        };
-        add_csv("fig8", &s);
-        series.push(s);
+    let figs = paper_figures(configs)?;
+    for (stem, fig) in &figs.loci {
+        plot::save_root_locus(fig, &out.join(stem))?;
     }
-    plot::save_root_locus(
-        &RootLocus {
-            title: "Fig. 8  Cessna 182: main gear XN swept (ft; actual XN = -1.3), nose unloaded"
-                .into(),
-            series,
-        },
-        &out.join("fig8_cessna_182_xn"),
-    )?;
-
-    // Fig. 9: Boeing 747-100 vs airspeed, balanced and main-only loads, and the variant that
-    // reproduces the paper's figure: balanced loads, the nose tire adding no cornering terms.
-    let b747 = Aircraft::load(&air.join("boeing_747_100.toml"))?;
-    let us = Range::new(20.0, 250.0, 10.0, MAX_SWEEP_POINTS)?.values();
-    let mut series = Vec::new();
-    for load in [
-        LoadSplit::Balanced,
-        LoadSplit::MainOnly,
-        LoadSplit::BalancedNoAuxCornering,
-    ] {
-        let s = LocusSeries {
-            name: format!("{load} loads"),
-            param: ("U", ""),
-            points: locus(&b747, SweepVar::Speed, &us, 0.0, load)?,
-            label_at: vec![20.0, 50.0, 100.0, 150.0, 200.0, 250.0],
-        };
-        add_csv("fig9", &s);
-        series.push(s);
-    }
-    plot::save_root_locus(
-        &RootLocus {
-            title: "Fig. 9  Boeing 747-100: airspeed swept (U in ft/s)".into(),
-            series,
-        },
-        &out.join("fig9_boeing_747_speed"),
-    )?;
-    std::fs::write(out.join("figures.csv"), csv)?;
-
-    // Fig. 10: the sailplane doublet, heading for four main-gear positions.
-    let doublet = configs.join("scenarios").join("sgs_1_34_doublet.toml");
-    let mut lines = Vec::new();
-    for xn in [-0.49, 0.49, 1.0, 1.5] {
-        let (sc, pilot) =
-            runtime::inproc::load(&doublet, &[format!("aircraft.gear[0].xn_ft={xn}")])?;
-        let r = runtime::inproc::run(&sc, &pilot)?;
-        let pts = r
-            .states
-            .iter()
-            .map(|s| (s.time_s, s.heading_rad.to_degrees().clamp(-90.0, 90.0)));
-        lines.push((format!("XN = {xn:+.2} ft"), pts.collect()));
-    }
-    plot::save_time_history(
-        &analysis::figure::TimeHistory {
-            title: "Fig. 10  SGS 1-34 doublet, rudder locked (heading clipped at 90 deg)".into(),
-            panels: vec![analysis::figure::Panel {
-                y_label: "Heading, deg".into(),
-                lines,
-            }],
-        },
-        &out.join("fig10_sgs_1_34_doublet"),
-    )?;
+    std::fs::write(out.join("figures.csv"), &figs.csv)?;
+    let (stem, fig) = &figs.doublet;
+    plot::save_time_history(fig, &out.join(stem))?;
     println!(
         "wrote Figs. 7 to 10 (SVG, PNG) and figures.csv to {}",
         out.display()
