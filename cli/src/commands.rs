@@ -6,7 +6,10 @@ use anyhow::Result;
 use clap::{Args, Parser, Subcommand};
 use plant::linear::LoadSplit;
 
-use crate::{analysis, bench, chaos, envelope, ops, probe, simulate, soak};
+use ::ops::{chaos, probe};
+
+use crate::args::{ChaosArgs, ProbeArgs};
+use crate::{analysis, envelope, launcher, reports, simulate};
 
 /// The `rollout` command line.
 #[derive(Parser)]
@@ -103,7 +106,7 @@ enum Command {
     /// ping-pong at the plant rate, and the lockstep chain (one state out, two answers back,
     /// back to back on one CPU), with the percentiles of timing.json; --rt applies the
     /// scenario's real-time settings to the probe's processes.
-    Clockprobe(probe::ProbeArgs),
+    Clockprobe(ProbeArgs),
     /// Report a soak (scripts/soak.sh): per-window timing beside the floor, loss, memory.
     SoakReport {
         /// The soak's output directory.
@@ -122,7 +125,7 @@ enum Command {
     /// Inject faults into a running real-time run at seeded random times (the pilot killed,
     /// the pilot, the gust or the plant stopped for a span) and log them to
     /// OUT/chaos_log.jsonl (scripts/soak.sh --chaos).
-    Chaos(chaos::ChaosArgs),
+    Chaos(ChaosArgs),
     /// Report a chaos soak: per kind of fault injected, detected and recovered, detection
     /// and recovery times, loss checks; chaos_report.{md,json}, chaos.svg/png.
     ChaosReport {
@@ -180,23 +183,23 @@ pub fn run(cli: Cli) -> Result<()> {
         } => analysis::roots(&aircraft, speed_fps, xn_main_ft, load, json),
         Command::Sweep(args) => analysis::sweep(&args),
         Command::Figures { out, configs } => analysis::figures(&configs, &out),
-        Command::Processes { scenario, set } => ops::processes(&scenario, &set),
-        Command::Cleanup => ops::cleanup(),
-        Command::BenchReport { out, criterion } => bench::report(&out, &criterion),
+        Command::Processes { scenario, set } => launcher::processes(&scenario, &set),
+        Command::Cleanup => launcher::cleanup(),
+        Command::BenchReport { out, criterion } => reports::bench(&out, &criterion),
         Command::SoakReport {
             out,
             scenario,
             launch_status,
-        } => soak::report(&out, &scenario, launch_status),
-        Command::Clockprobe(args) => probe::run(&args),
-        Command::Chaos(args) => chaos::run(&args),
+        } => reports::soak(&out, &scenario, launch_status),
+        Command::Clockprobe(args) => reports::clockprobe(&probe::ProbeOptions::from(&args)),
+        Command::Chaos(args) => chaos::run(&chaos::ChaosOptions::from(&args)),
         Command::ChaosReport {
             out,
             scenario,
             set,
             launch_status,
-        } => chaos::report(&out, &scenario, &set, launch_status),
-        Command::Timing { out } => ops::merge_timing(&out).map(|_| ()),
+        } => reports::chaos(&out, &scenario, &set, launch_status),
+        Command::Timing { out } => launcher::merge_timing(&out).map(|_| ()),
         Command::Linearize(a) => analysis::linearize(&a.scenario, &a.set, a.speed_fps, a.json),
         Command::PilotLoop(a) => analysis::pilot_loop(&a.scenario, &a.set, a.speed_fps, a.json),
         Command::Envelope(args) => envelope::envelope(&args),

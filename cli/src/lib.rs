@@ -1,14 +1,12 @@
-//! The `rollout` command line as a library: analysis, batch simulation, plots.
+//! The `rollout` command: clap, the printing and the plots over the `analysis` library and the
+//! `ops` tooling (the command bodies are in `commands`).
 #![deny(missing_docs)]
 
 pub mod analysis;
-pub mod bench;
-pub mod chaos;
+pub mod args;
 pub mod commands;
 pub mod envelope;
-pub mod ops;
+pub mod launcher;
 pub mod plot;
-pub mod probe;
-pub mod range;
+pub mod reports;
 pub mod simulate;
-pub mod soak;

@@ -357,7 +357,7 @@ fn boeing_747_is_stable_from_20_to_250_fps_for_every_nose_share_up_to_balanced()
     let mut printed = ac.clone();
     printed.tire_signs = TireSigns::PaperEq5;
     let balanced = 5.3 / (76.8 + 5.3);
-    let us = linear::sweep_values(20.0, 250.0, 5.0).unwrap();
+    let us: Vec<f64> = (0..=46).map(|i| 20.0 + 5.0 * i as f64).collect();
     for a in [&ac, &printed] {
         for i in 0..=10 {
             let f = balanced * i as f64 / 10.0;

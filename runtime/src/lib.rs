@@ -15,12 +15,15 @@
 #![deny(missing_docs)]
 
 pub mod answer;
+pub mod arrival;
 pub mod episodes;
 pub mod error;
 pub mod faults;
 pub mod inproc;
 pub mod ipc;
+pub mod jsonl;
 pub mod latency;
+#[cfg(feature = "programs")]
 pub mod programs;
 pub mod record;
 pub mod rt;
@@ -36,7 +39,8 @@ pub mod timing;
 pub use error::RuntimeError;
 
 /// How the plant runs against its peer processes.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[cfg_attr(feature = "programs", derive(clap::ValueEnum))]
 pub enum Mode {
     /// Fixed rate at absolute deadlines; never blocks on a peer.
     Realtime,

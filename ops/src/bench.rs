@@ -13,19 +13,13 @@ use std::path::{Path, PathBuf};
 use anyhow::{Context, Result, bail};
 use runtime::latency::LatencySummary;
 
-use crate::ops::RunTiming;
-use crate::probe::{Floor, rt_summary};
+use runtime::timing::RunTiming;
 
-/// Tick lateness p99 of the plant within this factor of the bare loop's.
-pub const TARGET_LATENESS_RATIO: f64 = 1.2;
-/// Real-time loop latency p50 within this factor of the bare iceoryx2 ping-pong's.
-pub const TARGET_LOOP_LATENCY_RATIO: f64 = 1.5;
-/// Per-tick cost p50 within this factor of one in-process RK4 step.
-pub const TARGET_COMPUTE_RATIO: f64 = 20.0;
-/// CPU share of the pilot and of the gust below this fraction.
-pub const TARGET_PEER_CPU_SHARE: f64 = 0.05;
-/// Lockstep steps/s at least this fraction of the lockstep chain's rounds/s.
-pub const TARGET_LOCKSTEP_RATIO: f64 = 0.8;
+use crate::probe::{Floor, rt_summary};
+use crate::targets::{
+    TARGET_COMPUTE_RATIO, TARGET_LATENESS_RATIO, TARGET_LOCKSTEP_RATIO, TARGET_LOOP_LATENCY_RATIO,
+    TARGET_PEER_CPU_SHARE,
+};
 
 /// Plant steps per criterion iteration (`plant/benches/plant_step.rs`).
 const STEPS_PER_ITERATION: f64 = 1000.0;
@@ -716,9 +710,9 @@ fn pass_title(name: &str) -> &'static str {
 }
 
 /// Builds the tables from the files `scripts/bench.sh` wrote into `out` (criterion's from
-/// `out/criterion` if bench.sh copied them there, else from `criterion`), prints them and
-/// writes `out/bench.md`.
-pub fn report(out: &Path, criterion: &Path) -> Result<()> {
+/// `out/criterion` if bench.sh copied them there, else from `criterion`) and
+/// writes `out/bench.md`; returns them (the command prints them).
+pub fn report(out: &Path, criterion: &Path) -> Result<String> {
     let copied = out.join("criterion");
     let criterion = if copied.is_dir() { &copied } else { criterion };
     let list = passes(out);
@@ -749,8 +743,7 @@ pub fn report(out: &Path, criterion: &Path) -> Result<()> {
     }
     std::fs::write(out.join("bench.md"), &md)
         .with_context(|| format!("writing {}", out.join("bench.md").display()))?;
-    print!("{md}");
-    Ok(())
+    Ok(md)
 }
 
 #[cfg(test)]

@@ -45,60 +45,45 @@ const PEER_TIMEOUT: Duration = Duration::from_secs(5);
 /// How long the answering processes may take to connect.
 const CONNECT_TIMEOUT: Duration = Duration::from_secs(10);
 
-/// The command line of `rollout clockprobe`.
-#[derive(Debug, Clone, clap::Args)]
-pub struct ProbeArgs {
+/// What `rollout clockprobe` does (its command line, parsed by the binary).
+#[derive(Debug, Clone)]
+pub struct ProbeOptions {
     /// Loop rate, Hz.
-    #[arg(long, default_value_t = 1000.0)]
     pub rate_hz: f64,
     /// Length of each of the paced measurements (sleep loop, iceoryx2 and Unix ping-pong), s.
-    #[arg(long, default_value_t = 5.0)]
     pub duration_s: f64,
     /// Print one JSON object.
-    #[arg(long)]
     pub json: bool,
     /// Also write the JSON report to this file (with --continuous: the window lines).
-    #[arg(long)]
     pub out: Option<PathBuf>,
     /// Run the ping loop (deadline wake + iceoryx2 ping-pong) for the whole duration,
     /// writing a report every --report-every-s: the floor beside a soak.
-    #[arg(long, requires = "out")]
     pub continuous: bool,
     /// Window length with --continuous, s.
-    #[arg(long, default_value_t = 60.0)]
     pub report_every_s: f64,
     /// Apply the scenario's [realtime] settings to the probe's processes: off, try (a refusal
     /// is a warning) or require (a refusal is an error).
-    #[arg(long, value_enum, default_value = "off")]
     pub rt: RtMode,
     /// The scenario whose [realtime] table --rt applies (read only with --rt try|require).
-    #[arg(long, default_value = DEFAULT_SCENARIO)]
     pub scenario: PathBuf,
     /// Rounds of the lockstep chain (0: skip it).
-    #[arg(long, default_value_t = DEFAULT_CHAIN_ROUNDS)]
     pub chain_rounds: u64,
     /// The CPU the lockstep chain's three processes run on.
-    #[arg(long, default_value_t = 0)]
     pub chain_cpu: usize,
     /// Internal: run as the probe's answering process for this role.
-    #[arg(long, value_enum, hide = true, requires = "run_id")]
     pub answer: Option<AnswerRole>,
     /// Internal: the probe's namespace (with --answer).
-    #[arg(long, hide = true)]
     pub run_id: Option<String>,
     /// Internal: answer in lockstep delivery (with --answer).
-    #[arg(long, hide = true)]
     pub lockstep: bool,
     /// Internal: run on this CPU only (with --answer).
-    #[arg(long, hide = true)]
     pub pin_cpu: Option<usize>,
     /// Internal: write the real-time report of the answering process to this file.
-    #[arg(long, hide = true)]
     pub rt_report: Option<PathBuf>,
 }
 
 /// Which answer one of the probe's answering processes sends.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum AnswerRole {
     /// A `PilotCommand` (88 bytes), with the pilot's real-time settings.
     Pilot,
@@ -168,7 +153,7 @@ struct RtRequest {
 }
 
 impl RtRequest {
-    fn of(args: &ProbeArgs) -> Self {
+    fn of(args: &ProbeOptions) -> Self {
         RtRequest {
             mode: args.rt,
             scenario: args.scenario.clone(),
@@ -768,9 +753,10 @@ pub fn rt_summary(r: &RtReport) -> String {
     format!("{mode}: {}", parts.join(", "))
 }
 
-/// `rollout clockprobe`: measures and prints (or writes) the floor, or, with `--continuous`,
-/// the window lines; with the hidden `--answer ROLE`, runs as one of its answering processes.
-pub fn run(args: &ProbeArgs) -> Result<()> {
+/// `rollout clockprobe`: measures the floor (written to `--out` if given) and returns it, or,
+/// with `--continuous`, writes the window lines; with the hidden `--answer ROLE`, runs as one of
+/// its answering processes (those two return None).
+pub fn run(args: &ProbeOptions) -> Result<Option<Floor>> {
     let rt = RtRequest::of(args);
     if let Some(role) = args.answer {
         let run_id = args.run_id.as_deref().context("--answer needs --run-id")?;
@@ -781,11 +767,13 @@ pub fn run(args: &ProbeArgs) -> Result<()> {
             args.pin_cpu,
             &rt,
             args.rt_report.as_deref(),
-        );
+        )
+        .map(|()| None);
     }
     if args.continuous {
         let out = args.out.as_deref().context("--continuous needs --out")?;
-        return continuous_with(args.rate_hz, args.duration_s, args.report_every_s, out, &rt);
+        return continuous_with(args.rate_hz, args.duration_s, args.report_every_s, out, &rt)
+            .map(|()| None);
     }
     let f = measure_with(
         args.rate_hz,
@@ -793,49 +781,11 @@ pub fn run(args: &ProbeArgs) -> Result<()> {
         &rt,
         Some((args.chain_rounds, args.chain_cpu)),
     )?;
-    print_floor(&f, args.json, args.out.as_deref())
-}
-
-/// `rollout clockprobe` without real-time settings or the lockstep chain: measures and prints
-/// (or writes) the floor.
-pub fn clockprobe(rate_hz: f64, duration_s: f64, json: bool, out: Option<PathBuf>) -> Result<()> {
-    let f = measure(rate_hz, duration_s)?;
-    print_floor(&f, json, out.as_deref())
-}
-
-fn print_floor(f: &Floor, json: bool, out: Option<&Path>) -> Result<()> {
-    let text = serde_json::to_string_pretty(f)?;
-    if let Some(p) = out {
+    if let Some(p) = args.out.as_deref() {
+        let text = serde_json::to_string_pretty(&f)?;
         std::fs::write(p, text + "\n").with_context(|| format!("writing {}", p.display()))?;
     }
-    if json {
-        println!("{}", serde_json::to_string(f)?);
-        return Ok(());
-    }
-    println!("timing floor at {} Hz, {} s each:", f.rate_hz, f.duration_s);
-    println!(
-        "  sleep loop lateness      {} ({} missed ticks)",
-        f.sleep_lateness_us, f.sleep_missed_ticks
-    );
-    println!("  iceoryx2 loop latency    {}", f.pingpong_loop_latency_us);
-    println!(
-        "  iceoryx2 round trip      {} ({} lost)",
-        f.pingpong_round_trip_us, f.pingpong_lost
-    );
-    println!("  unix socket round trip   {}", f.unix_round_trip_us);
-    if let Some(cpu) = f.lockstep_chain_cpu {
-        println!(
-            "  lockstep chain, CPU {cpu}    {:.0} rounds/s ({} rounds), round trip {}",
-            f.lockstep_chain_rounds_per_s, f.lockstep_chain_rounds, f.lockstep_chain_round_trip_us
-        );
-    }
-    if f.rt.mode.is_some_and(|m| m != RtMode::Off) {
-        println!("  real time, probe         {}", rt_summary(&f.rt));
-        for (name, r) in &f.peer_rt {
-            println!("  real time, {name:<13} {}", rt_summary(r));
-        }
-    }
-    Ok(())
+    Ok(Some(f))
 }
 
 #[cfg(test)]
