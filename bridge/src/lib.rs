@@ -8,7 +8,7 @@
 //! error converts into [`BridgeError`]. Nodes and ports use the single-threaded `ipc::Service`:
 //! create a node and its ports in the thread that uses them. [`clock`] paces fixed-rate loops.
 //! The byte-level contract for non-Rust clients is
-//! `docs/wire.md`.
+//! `docs/wire.md`; [`contract`] is the same as data (exported to Python by `rollout._rollout`).
 //!
 //! ```no_run
 //! use bridge::messages::PlantState;
@@ -30,6 +30,7 @@
 #![deny(missing_docs)]
 
 pub mod clock;
+pub mod contract;
 mod error;
 pub mod messages;
 mod names;

@@ -2,8 +2,8 @@
 //!
 //! Every type is `#[repr(C)]`, 8-byte aligned, built from `f64`/`u64`/`u32` and fixed-size
 //! arrays only, and carries a versioned iceoryx2 type name. Angles are radians, distances
-//! feet, velocities ft/s, rates rad/s. Byte layouts are documented in `docs/wire.md` and
-//! checked against these structs by unit tests.
+//! feet, velocities ft/s, rates rad/s. Byte layouts are documented in `docs/wire.md`;
+//! [`crate::contract`] describes them as data and checks the document against them.
 
 use core::mem::{align_of, size_of};
 
@@ -258,167 +258,8 @@ const _: () = assert!(size_of::<WindSample>() == 56 && align_of::<WindSample>() 
 
 #[cfg(test)]
 mod tests {
+    // The layouts, type names and docs/wire.md tables are checked in `crate::contract`.
     use super::*;
-    use core::mem::{offset_of, size_of_val};
-    use iceoryx2::prelude::ZeroCopySend;
-
-    /// `(field, offset, size)` of every field, in declaration order.
-    macro_rules! layout {
-        ($t:ty; $($f:ident),* $(,)?) => {{
-            let v = <$t>::default();
-            vec![$((stringify!($f), offset_of!($t, $f), size_of_val(&v.$f))),*]
-        }};
-    }
-
-    fn wheel_layout() -> Vec<(&'static str, usize, usize)> {
-        layout!(WheelState; fz_lbf, fy_lbf, fx_lbf, slip_rad, steer_rad)
-    }
-
-    fn state_layout() -> Vec<(&'static str, usize, usize)> {
-        layout!(PlantState;
-            tick, time_s, x_ft, y_ft, z_ft, u_fps, v_fps, w_fps, p_rps, q_rps, r_rps,
-            quat_w, quat_x, quat_y, quat_z, bank_rad, pitch_rad, heading_rad,
-            ground_speed_fps, airspeed_fps, sideslip_rad, rudder_rad, aileron_rad,
-            elevator_rad, nose_steer_rad, nose_wheel_steer_rad, brake_left, brake_right,
-            wind_x_fps, wind_y_fps, wind_z_fps,
-            command_tick, wind_tick, flags, wheel_count, wheels, rejected_commands, publish_ns)
-    }
-
-    fn command_layout() -> Vec<(&'static str, usize, usize)> {
-        layout!(PilotCommand; tick, seq, rudder_rad, aileron_rad, elevator_rad,
-            nose_steer_rad, brake_left, brake_right, tail_wheel_locked, pilot_pid,
-            state_publish_ns, sent_ns)
-    }
-
-    fn wind_layout() -> Vec<(&'static str, usize, usize)> {
-        layout!(WindSample; tick, seq, wind_x_fps, wind_y_fps, wind_z_fps, state_publish_ns, sent_ns)
-    }
-
-    #[test]
-    fn offsets_are_the_documented_ones() {
-        let off = |l: &[(&str, usize, usize)], name: &str| {
-            l.iter().find(|(n, _, _)| *n == name).map(|e| e.1).unwrap()
-        };
-        let s = state_layout();
-        assert_eq!(off(&s, "tick"), 0);
-        assert_eq!(off(&s, "quat_w"), 88);
-        assert_eq!(off(&s, "heading_rad"), 136);
-        assert_eq!(off(&s, "rudder_rad"), 168);
-        assert_eq!(off(&s, "nose_steer_rad"), 192);
-        assert_eq!(off(&s, "nose_wheel_steer_rad"), 200);
-        assert_eq!(off(&s, "brake_left"), 208);
-        assert_eq!(off(&s, "brake_right"), 216);
-        assert_eq!(off(&s, "wind_x_fps"), 224);
-        assert_eq!(off(&s, "command_tick"), 248);
-        assert_eq!(off(&s, "wind_tick"), 256);
-        assert_eq!(off(&s, "flags"), 264);
-        assert_eq!(off(&s, "wheel_count"), 268);
-        assert_eq!(off(&s, "wheels"), 272);
-        assert_eq!(off(&s, "rejected_commands"), 592);
-        assert_eq!(off(&s, "publish_ns"), 600);
-        assert_eq!(size_of::<PlantState>(), 608);
-        assert_eq!(size_of::<WheelState>(), 40, "wheels stride");
-        let c = command_layout();
-        assert_eq!(off(&c, "nose_steer_rad"), 40);
-        assert_eq!(off(&c, "brake_left"), 48);
-        assert_eq!(off(&c, "brake_right"), 56);
-        assert_eq!(off(&c, "tail_wheel_locked"), 64);
-        assert_eq!(off(&c, "pilot_pid"), 68);
-        assert_eq!(off(&c, "state_publish_ns"), 72);
-        assert_eq!(off(&c, "sent_ns"), 80);
-        assert_eq!(size_of::<PilotCommand>(), 88);
-        assert_eq!(off(&wind_layout(), "wind_z_fps"), 32);
-        assert_eq!(off(&wind_layout(), "sent_ns"), 48);
-        // No implicit padding anywhere: fields tile the struct exactly.
-        for (l, size) in [
-            (wheel_layout(), size_of::<WheelState>()),
-            (s, size_of::<PlantState>()),
-            (c, size_of::<PilotCommand>()),
-            (wind_layout(), size_of::<WindSample>()),
-        ] {
-            let mut end = 0;
-            for (name, o, sz) in &l {
-                assert_eq!(*o, end, "gap before {name}");
-                end = o + sz;
-            }
-            assert_eq!(end, size);
-        }
-    }
-
-    /// Rows `| offset | size | type | field | ... |` of the table under `### <title>`.
-    fn doc_table(doc: &str, title: &str) -> Vec<(String, usize, usize)> {
-        let start = doc
-            .find(&format!("### {title}"))
-            .unwrap_or_else(|| panic!("docs/wire.md has no section {title}"));
-        let section = &doc[start + 4..];
-        let section = &section[..section.find("\n### ").unwrap_or(section.len())];
-        section
-            .lines()
-            .filter_map(|line| {
-                let cells: Vec<&str> = line.split('|').map(str::trim).collect();
-                let offset = cells.get(1)?.parse().ok()?;
-                let size = cells.get(2)?.parse().ok()?;
-                let field = cells.get(4)?.trim_matches('`').to_string();
-                Some((field, offset, size))
-            })
-            .collect()
-    }
-
-    #[test]
-    fn wire_doc_tables_match_structs() {
-        let doc = include_str!("../../docs/wire.md");
-        for (title, rust, type_name, size) in [
-            (
-                "WheelState",
-                wheel_layout(),
-                unsafe { <WheelState as ZeroCopySend>::type_name() },
-                size_of::<WheelState>(),
-            ),
-            (
-                "PlantState",
-                state_layout(),
-                unsafe { <PlantState as ZeroCopySend>::type_name() },
-                size_of::<PlantState>(),
-            ),
-            (
-                "PilotCommand",
-                command_layout(),
-                unsafe { <PilotCommand as ZeroCopySend>::type_name() },
-                size_of::<PilotCommand>(),
-            ),
-            (
-                "WindSample",
-                wind_layout(),
-                unsafe { <WindSample as ZeroCopySend>::type_name() },
-                size_of::<WindSample>(),
-            ),
-        ] {
-            let documented = doc_table(doc, title);
-            let rust: Vec<(String, usize, usize)> = rust
-                .into_iter()
-                .map(|(n, o, s)| (n.to_string(), o, s))
-                .collect();
-            assert_eq!(documented, rust, "docs/wire.md table for {title}");
-            let header = format!("`{type_name}`, {size} bytes, alignment 8");
-            assert!(doc.contains(&header), "docs/wire.md lacks {header:?}");
-        }
-    }
-
-    #[test]
-    fn type_names_are_versioned() {
-        assert_eq!(
-            unsafe { <PlantState as ZeroCopySend>::type_name() },
-            "rollout::PlantState::v2"
-        );
-        assert_eq!(
-            unsafe { <PilotCommand as ZeroCopySend>::type_name() },
-            "rollout::PilotCommand::v2"
-        );
-        assert_eq!(
-            unsafe { <WindSample as ZeroCopySend>::type_name() },
-            "rollout::WindSample::v1"
-        );
-    }
 
     #[test]
     fn default_state_has_no_echoes_and_identity_attitude() {

@@ -1,0 +1,404 @@
+//! The wire contract as data: every message layout (field names, offsets, sizes and types,
+//! total size, alignment, iceoryx2 type name), the flags, the QoS, the event ids and the name
+//! formats, read from the Rust definitions themselves (`offset_of!`, `size_of`, the field
+//! types, the `#[type_name]` strings, the QoS consts).
+//!
+//! Clients in other languages check themselves against it: the Python extension
+//! (`rollout._rollout.wire_contract()`) exports it, and `python/tests` asserts that
+//! `rollout_pilot` equals it field by field; the tests below check `docs/wire.md` against it.
+
+use core::mem::{align_of, offset_of, size_of};
+
+use iceoryx2::prelude::ZeroCopySend;
+
+use crate::messages::{MAX_WHEELS, NO_TICK, PilotCommand, PlantState, WheelState, WindSample};
+use crate::names::{Channel, PROJECT_PREFIX, RUN_ID_MAX_LEN, Role, RunNamespace};
+use crate::qos::{
+    ChannelQos, DeliveryMode, EVENT_ID_MAX_VALUE, LOCKSTEP_DELIVERY_TIMEOUT,
+    NOTIFIER_DEAD_EVENT_ID, NOTIFIER_DROPPED_EVENT_ID, PUBLISHER_MAX_LOANED_SAMPLES,
+    SAMPLE_EVENT_ID,
+};
+
+/// The iceoryx2 release every peer must run: iceoryx2 refuses a peer of another version
+/// (`VersionMismatch`). A test checks it against `Cargo.lock`.
+pub const ICEORYX2_VERSION: &str = "0.10.0";
+
+/// The characters a run id may hold, as a regular-expression class.
+pub const RUN_ID_CHARS: &str = "[A-Za-z0-9_-]";
+
+/// The type of a field on the wire, as `docs/wire.md` writes it (`u32`, `u64`, `f64`,
+/// `WheelState[8]`).
+pub trait WireField {
+    /// The type's name in the contract.
+    fn wire_type() -> String;
+}
+
+impl WireField for u32 {
+    fn wire_type() -> String {
+        "u32".into()
+    }
+}
+impl WireField for u64 {
+    fn wire_type() -> String {
+        "u64".into()
+    }
+}
+impl WireField for f64 {
+    fn wire_type() -> String {
+        "f64".into()
+    }
+}
+impl WireField for WheelState {
+    fn wire_type() -> String {
+        "WheelState".into()
+    }
+}
+impl<T: WireField, const N: usize> WireField for [T; N] {
+    fn wire_type() -> String {
+        format!("{}[{N}]", T::wire_type())
+    }
+}
+
+/// One field of a message.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct FieldLayout {
+    /// The field's name.
+    pub name: &'static str,
+    /// Its byte offset from the start of the message.
+    pub offset: usize,
+    /// Its size, bytes.
+    pub size: usize,
+    /// Its type ([`WireField::wire_type`]).
+    pub ty: String,
+}
+
+/// One message type.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct MessageLayout {
+    /// The Rust struct's name (the message's section title in `docs/wire.md`).
+    pub name: &'static str,
+    /// The iceoryx2 payload type name, with its version suffix (`rollout::PlantState::v2`).
+    pub type_name: &'static str,
+    /// Total size, bytes.
+    pub size: usize,
+    /// Alignment, bytes.
+    pub align: usize,
+    /// Every field, in declaration (and offset) order.
+    pub fields: Vec<FieldLayout>,
+}
+
+impl MessageLayout {
+    /// The version of the type name: `2` for `rollout::PlantState::v2`.
+    pub fn version(&self) -> u32 {
+        self.type_name
+            .rsplit_once("::v")
+            .and_then(|(_, v)| v.parse().ok())
+            .unwrap_or(0)
+    }
+}
+
+fn size_of_field<M, F>(_: fn(&M) -> &F) -> usize {
+    size_of::<F>()
+}
+
+fn type_of_field<M, F: WireField>(_: fn(&M) -> &F) -> String {
+    F::wire_type()
+}
+
+/// `FieldLayout`s of the named fields of `$t`, their size and type taken from the field.
+macro_rules! fields {
+    ($t:ty; $($f:ident),* $(,)?) => {
+        vec![$(FieldLayout {
+            name: stringify!($f),
+            offset: offset_of!($t, $f),
+            size: size_of_field(|m: &$t| &m.$f),
+            ty: type_of_field(|m: &$t| &m.$f),
+        }),*]
+    };
+}
+
+fn layout<T: ZeroCopySend>(name: &'static str, fields: Vec<FieldLayout>) -> MessageLayout {
+    MessageLayout {
+        name,
+        // SAFETY: `type_name` only returns the static string set by `#[type_name]`.
+        type_name: unsafe { <T as ZeroCopySend>::type_name() },
+        size: size_of::<T>(),
+        align: align_of::<T>(),
+        fields,
+    }
+}
+
+/// Every message layout: `WheelState` (inside `PlantState`), `PlantState`, `PilotCommand`,
+/// `WindSample`. A test checks that the fields tile each struct exactly (no field left out).
+pub fn message_layouts() -> Vec<MessageLayout> {
+    vec![
+        layout::<WheelState>(
+            "WheelState",
+            fields!(WheelState; fz_lbf, fy_lbf, fx_lbf, slip_rad, steer_rad),
+        ),
+        layout::<PlantState>(
+            "PlantState",
+            fields!(PlantState;
+                tick, time_s, x_ft, y_ft, z_ft, u_fps, v_fps, w_fps, p_rps, q_rps, r_rps,
+                quat_w, quat_x, quat_y, quat_z, bank_rad, pitch_rad, heading_rad,
+                ground_speed_fps, airspeed_fps, sideslip_rad, rudder_rad, aileron_rad,
+                elevator_rad, nose_steer_rad, nose_wheel_steer_rad, brake_left, brake_right,
+                wind_x_fps, wind_y_fps, wind_z_fps,
+                command_tick, wind_tick, flags, wheel_count, wheels, rejected_commands,
+                publish_ns),
+        ),
+        layout::<PilotCommand>(
+            "PilotCommand",
+            fields!(PilotCommand; tick, seq, rudder_rad, aileron_rad, elevator_rad,
+                nose_steer_rad, brake_left, brake_right, tail_wheel_locked, pilot_pid,
+                state_publish_ns, sent_ns),
+        ),
+        layout::<WindSample>(
+            "WindSample",
+            fields!(WindSample; tick, seq, wind_x_fps, wind_y_fps, wind_z_fps,
+                state_publish_ns, sent_ns),
+        ),
+    ]
+}
+
+/// The bits of `PlantState.flags` by name, in bit order (`messages::state_flags`).
+pub fn state_flags() -> Vec<(&'static str, u32)> {
+    use crate::messages::state_flags::*;
+    vec![
+        ("OFF_RUNWAY", OFF_RUNWAY),
+        ("FALLBACK_ACTIVE", FALLBACK_ACTIVE),
+        ("RUDDER_SATURATED", RUDDER_SATURATED),
+        ("FINISHED", FINISHED),
+        ("TAIL_WHEEL_LOCKED", TAIL_WHEEL_LOCKED),
+    ]
+}
+
+/// Union of every defined flag.
+pub const STATE_FLAGS_ALL: u32 = crate::messages::state_flags::ALL;
+
+/// Constants of the messages: `MAX_WHEELS`, `NO_TICK`.
+pub const MESSAGE_CONSTANTS: [(&str, u64); 2] =
+    [("MAX_WHEELS", MAX_WHEELS as u64), ("NO_TICK", NO_TICK)];
+
+/// Event ids and port settings shared by every channel.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct EventIds {
+    /// Sent by a sender after every sample.
+    pub sample: usize,
+    /// Emitted by iceoryx2 when a peer's notifier is dropped.
+    pub notifier_dropped: usize,
+    /// Emitted by iceoryx2 when a peer's notifier is found dead.
+    pub notifier_dead: usize,
+    /// Largest event id of the event services.
+    pub max_value: usize,
+}
+
+/// The event ids.
+pub const EVENT_IDS: EventIds = EventIds {
+    sample: SAMPLE_EVENT_ID,
+    notifier_dropped: NOTIFIER_DROPPED_EVENT_ID,
+    notifier_dead: NOTIFIER_DEAD_EVENT_ID,
+    max_value: EVENT_ID_MAX_VALUE,
+};
+
+/// Samples a publisher may hold loaned (the publisher port's `max_loaned_samples`).
+pub const PUBLISHER_LOANED_SAMPLES: usize = PUBLISHER_MAX_LOANED_SAMPLES;
+
+/// How long a lockstep send waits for a full buffer, s.
+pub fn lockstep_delivery_timeout_s() -> f64 {
+    LOCKSTEP_DELIVERY_TIMEOUT.as_secs_f64()
+}
+
+/// The iceoryx2 backpressure strategy of each run mode, by the mode's `--mode` name.
+pub fn backpressure() -> [(&'static str, String); 2] {
+    [
+        (
+            "lockstep",
+            format!("{:?}", DeliveryMode::Lockstep.backpressure_strategy()),
+        ),
+        (
+            "realtime",
+            format!("{:?}", DeliveryMode::RealTime.backpressure_strategy()),
+        ),
+    ]
+}
+
+/// One channel of a run.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ChannelContract {
+    /// The channel's short name (`state`, `command`, `wind`).
+    pub name: &'static str,
+    /// Its name suffix after `rollout/<run_id>/`.
+    pub path: &'static str,
+    /// The payload's iceoryx2 type name.
+    pub type_name: &'static str,
+    /// The data service's name with the run id written `<run_id>`.
+    pub service: String,
+    /// The event service's name with the run id written `<run_id>`.
+    pub event: String,
+    /// Its QoS.
+    pub qos: ChannelQos,
+}
+
+/// A run id no real run uses, replaced by `<run_id>` in the name templates.
+const TEMPLATE_RUN_ID: &str = "RUN_ID_PLACEHOLDER";
+
+fn template(name: String) -> String {
+    name.replace(TEMPLATE_RUN_ID, "<run_id>")
+}
+
+fn template_ns() -> RunNamespace {
+    RunNamespace::new(TEMPLATE_RUN_ID).expect("the placeholder is a valid run id")
+}
+
+/// The three channels, with their names (built by [`RunNamespace`]) and QoS.
+pub fn channels() -> Vec<ChannelContract> {
+    let ns = template_ns();
+    Channel::ALL
+        .into_iter()
+        .map(|c| ChannelContract {
+            name: match c {
+                Channel::State => "state",
+                Channel::Command => "command",
+                Channel::Wind => "wind",
+            },
+            path: c.path(),
+            type_name: c.type_name(),
+            service: template(ns.service_name(c)),
+            event: template(ns.event_name(c)),
+            qos: *c.qos(),
+        })
+        .collect()
+}
+
+/// Every process role with its node name template (`rollout-<run_id>-<role>`).
+pub fn roles() -> Vec<(&'static str, String)> {
+    let ns = template_ns();
+    [Role::Plant, Role::Pilot, Role::Gust, Role::Monitor]
+        .into_iter()
+        .map(|r| (r.as_str(), template(ns.node_name(r))))
+        .collect()
+}
+
+/// The run-id rules: the project prefix, the maximum length and the allowed characters.
+pub const RUN_ID_RULES: (&str, usize, &str) = (PROJECT_PREFIX, RUN_ID_MAX_LEN, RUN_ID_CHARS);
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn fields_tile_every_struct_exactly() {
+        for m in message_layouts() {
+            let mut end = 0;
+            for f in &m.fields {
+                assert_eq!(f.offset, end, "{}: gap before {}", m.name, f.name);
+                end = f.offset + f.size;
+            }
+            assert_eq!(end, m.size, "{}: fields end before the struct", m.name);
+            assert_eq!(m.align, 8, "{}", m.name);
+            assert!(m.version() >= 1, "{}: unversioned {}", m.name, m.type_name);
+            assert_eq!(
+                m.type_name,
+                format!("rollout::{}::v{}", m.name, m.version())
+            );
+        }
+    }
+
+    #[test]
+    fn field_types_come_from_the_fields() {
+        let state = &message_layouts()[1];
+        let ty = |n: &str| {
+            state
+                .fields
+                .iter()
+                .find(|f| f.name == n)
+                .unwrap()
+                .ty
+                .clone()
+        };
+        assert_eq!(ty("tick"), "u64");
+        assert_eq!(ty("flags"), "u32");
+        assert_eq!(ty("x_ft"), "f64");
+        assert_eq!(ty("wheels"), format!("WheelState[{MAX_WHEELS}]"));
+    }
+
+    #[test]
+    fn flags_are_distinct_bits_whose_union_is_all() {
+        let mut union = 0;
+        for (i, (name, bit)) in state_flags().into_iter().enumerate() {
+            assert_eq!(bit, 1 << i, "{name}");
+            union |= bit;
+        }
+        assert_eq!(union, STATE_FLAGS_ALL);
+    }
+
+    #[test]
+    fn templates_name_the_run_id() {
+        let c = &channels()[0];
+        assert_eq!(c.service, "rollout/<run_id>/plant/state");
+        assert_eq!(c.event, "rollout/<run_id>/plant/state/event");
+        assert_eq!(roles()[1], ("pilot", "rollout-<run_id>-pilot".to_string()));
+    }
+
+    #[test]
+    fn iceoryx2_version_is_the_locked_one() {
+        let lock = include_str!("../../Cargo.lock");
+        let entry = lock
+            .split("[[package]]")
+            .find(|p| p.contains("\nname = \"iceoryx2\"\n"))
+            .expect("iceoryx2 in Cargo.lock");
+        assert!(
+            entry.contains(&format!("\nversion = \"{ICEORYX2_VERSION}\"\n")),
+            "Cargo.lock has iceoryx2 {entry}"
+        );
+    }
+
+    /// Rows `(offset, size, type, field)` of the table under `### <title>` of docs/wire.md.
+    fn doc_table(doc: &str, title: &str) -> Vec<(usize, usize, String, String)> {
+        let start = doc
+            .find(&format!("### {title}"))
+            .unwrap_or_else(|| panic!("docs/wire.md has no section {title}"));
+        let section = &doc[start + 4..];
+        let section = &section[..section.find("\n### ").unwrap_or(section.len())];
+        section
+            .lines()
+            .filter_map(|line| {
+                let cells: Vec<&str> = line.split('|').map(str::trim).collect();
+                let offset = cells.get(1)?.parse().ok()?;
+                let size = cells.get(2)?.parse().ok()?;
+                let ty = cells.get(3)?.to_string();
+                let field = cells.get(4)?.trim_matches('`').to_string();
+                Some((offset, size, ty, field))
+            })
+            .collect()
+    }
+
+    #[test]
+    fn wire_doc_tables_match_the_contract() {
+        let doc = include_str!("../../docs/wire.md");
+        for m in message_layouts() {
+            let rust: Vec<_> = m
+                .fields
+                .iter()
+                .map(|f| (f.offset, f.size, f.ty.clone(), f.name.to_string()))
+                .collect();
+            assert_eq!(
+                doc_table(doc, m.name),
+                rust,
+                "docs/wire.md table for {}",
+                m.name
+            );
+            let header = format!("`{}`, {} bytes, alignment {}", m.type_name, m.size, m.align);
+            assert!(doc.contains(&header), "docs/wire.md lacks {header:?}");
+        }
+        for (name, bit) in state_flags() {
+            let row = format!("| {} | `{bit:#x}` | `{name}` |", bit.trailing_zeros());
+            assert!(
+                doc.contains(&row),
+                "docs/wire.md lacks the flag row {row:?}"
+            );
+        }
+        assert!(doc.contains(&format!("iceoryx2 **{}**", &ICEORYX2_VERSION[..4])));
+    }
+}
