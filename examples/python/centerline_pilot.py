@@ -4,7 +4,8 @@ pilot process: ``scripts/launch.sh SCENARIO --pilot examples/python/centerline_p
 
 The gains come from the scenario's pilot file (with ``--set pilot.KEY=VALUE``); the limits,
 main-gear position and brake layout from its aircraft file (with the scenario's
-``aircraft_set`` and ``--set aircraft.KEY=VALUE``). Every expression keeps the Rust order of
+``aircraft_set`` and ``--set aircraft.KEY=VALUE``), both as the Rust loader reads them
+(``Scenario.pilot``, ``Scenario.context``). Every expression keeps the Rust order of
 operations, so a lockstep run matches the Rust pilot to the bit.
 """
 
@@ -16,7 +17,7 @@ from dataclasses import dataclass
 from typing import Any
 
 from rollout_pilot import Controls, PeerArgs, PlantState, Scenario, run_pilot
-from rollout_pilot.config import ConfigError, require
+from rollout_pilot.config import ControlLimits, PilotContext, value
 
 RUDDER_SATURATION_FRACTION = 0.98
 """Fraction of the rudder limit at which the rudder counts as at its stop (plant::controls)."""
@@ -33,12 +34,18 @@ def clamp(v: float, lo: float, hi: float) -> float:
 
 @dataclass(frozen=True)
 class Limits:
-    """Symmetric control limits of the aircraft, rad (``ControlLimits``)."""
+    """The aircraft's symmetric control limits, rad (``ControlLimits``), with the clamp."""
 
     rudder_max_rad: float
     aileron_max_rad: float
     elevator_max_rad: float
     nose_steer_max_rad: float
+
+    @classmethod
+    def of(cls, limits: ControlLimits) -> "Limits":
+        """The limits the Rust loader worked out (``Scenario.context.limits``)."""
+        return cls(limits.rudder_max_rad, limits.aileron_max_rad, limits.elevator_max_rad,
+                   limits.nose_steer_max_rad)
 
     def rudder_saturated(self, rudder_rad: float) -> bool:
         """Whether the rudder is at its stop (within the saturation fraction)."""
@@ -59,64 +66,21 @@ class Limits:
         )
 
 
-@dataclass(frozen=True)
-class Context:
-    """What the pilot knows about the aircraft (``PilotContext::of``)."""
-
-    main_xn_ft: float
-    limits: Limits
-    split_brakes: bool
-
-
-def context_of(aircraft: dict[str, Any], where: Any) -> Context:
-    """The context of an aircraft table: control limits, main-gear XN (mean over the main
-    wheels, 0 without one), whether braked wheels sit on both sides of the centerline."""
-    gear = require(aircraft, "gear", list, where)
-    main_x: list[float] = []
-    steer_max_rad = 0.0
-    steer_found = False
-    braked_left = braked_right = False
-    for i, g in enumerate(gear):
-        at = f"{where} gear[{i}]"
-        role = require(g, "role", str, at)
-        kind = require(g, "kind", str, at)
-        yn = require(g, "yn_ft", float, at)
-        if role == "main":
-            main_x.append(require(g, "xn_ft", float, at))
-        if kind == "steerable" and not steer_found:
-            steer_max_rad = math.radians(require(g, "steer_max_deg", float, at))
-            steer_found = True
-        mu = require(g, "brake_mu_max", float, at) if "brake_mu_max" in g else 0.0
-        if mu > 0.0 and yn < 0.0:
-            braked_left = True
-        if mu > 0.0 and yn > 0.0:
-            braked_right = True
-    total = 0.0
-    for x in main_x:  # sequential, as Rust's iter().sum()
-        total += x
-    main_xn = total / len(main_x) if main_x else 0.0
-    limits = Limits(
-        rudder_max_rad=math.radians(require(aircraft, "controls.rudder_max_deg", float, where)),
-        aileron_max_rad=math.radians(require(aircraft, "controls.aileron_max_deg", float, where)),
-        elevator_max_rad=math.radians(require(aircraft, "controls.elevator_max_deg", float, where)),
-        nose_steer_max_rad=steer_max_rad,
-    )
-    return Context(main_xn_ft=main_xn, limits=limits, split_brakes=braked_left and braked_right)
-
-
 class CenterlinePilot:
     """``pilot_model::Pilot``: the elevator (with integral and anti-windup), aileron and rudder
     loops, bank into swerve, the (U_ref/U)^2 schedule, symmetric and differential brakes and
     the tail-wheel lock, clamped to the aircraft's limits."""
 
-    def __init__(self, pilot: dict[str, Any], ctx: Context, dt_s: float, where: Any) -> None:
+    def __init__(self, pilot: dict[str, Any], ctx: PilotContext, dt_s: float) -> None:
+        # The Rust loader has checked every key and type of the pilot file.
         def f(key: str) -> float:
-            return require(pilot, key, float, where)
+            return float(value(pilot, key))
 
         def b(key: str) -> bool:
-            return require(pilot, key, bool, where)
+            return bool(value(pilot, key))
 
         self.ctx = ctx
+        self.limits = Limits.of(ctx.limits)
         self.dt_s = dt_s
         self.pitch_target_deg, self.el_kp, self.el_kd, self.el_ki = (
             f("elevator.pitch_target_deg"), f("elevator.kp_rad_per_rad"),
@@ -143,7 +107,7 @@ class CenterlinePilot:
     def brakes(self, rudder_demand_rad: float) -> tuple[float, float]:
         """``(left, right)``: the symmetric brake, plus past the rudder stop (centerline loop,
         split brakes) the side the demand yaws toward (positive rudder yaws left)."""
-        excess = abs(rudder_demand_rad) - abs(self.ctx.limits.rudder_max_rad)
+        excess = abs(rudder_demand_rad) - abs(self.limits.rudder_max_rad)
         if not (self.centerline and self.ctx.split_brakes and excess > 0.0):
             return self.brake, self.brake
         extra = min(self.diff_k * excess, self.diff_max)
@@ -162,7 +126,7 @@ class CenterlinePilot:
 
     def tick_once(self, s: PlantState) -> Controls:
         """One tick of the law on state ``s``."""
-        lim = self.ctx.limits
+        lim = self.limits
         u = max(s.airspeed_fps, 1.0)
         ratio = self.reference_speed_fps / u
         factor = clamp(ratio * ratio, 1.0, self.max_factor)
@@ -199,8 +163,7 @@ class CenterlinePilot:
 
 def make_law(sc: Scenario, args: PeerArgs) -> CenterlinePilot:
     """The pilot of the scenario's pilot file flying its aircraft."""
-    ctx = context_of(sc.aircraft, sc.aircraft_path)
-    return CenterlinePilot(sc.pilot, ctx, sc.dt_s, sc.pilot_path)
+    return CenterlinePilot(sc.pilot, sc.context, sc.dt_s)
 
 
 if __name__ == "__main__":

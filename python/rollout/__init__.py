@@ -6,7 +6,9 @@ the extension module :mod:`rollout._rollout`).
 * :func:`roots`, :func:`sweep_xn`, :func:`sweep_speed` — the linear model, as ``rollout roots
   --json`` and ``rollout sweep``;
 * :func:`envelope_case` and :class:`Grid` — the cases of ``rollout envelope`` (see
-  ``examples/python/dask_envelope.py``).
+  ``examples/python/dask_envelope.py``);
+* :func:`wire_contract` — the wire contract of ``bridge::contract`` (message layouts, flags,
+  QoS, names, event ids, the iceoryx2 version), which ``rollout_pilot`` is tested against.
 
 Overrides are ``{KEY: VALUE}`` (or ``["KEY=VALUE", ...]``) with the keys and meaning of the
 command's ``--set KEY=VALUE``. Errors raise :class:`RolloutError` (a ``ValueError``) with the
@@ -30,7 +32,7 @@ from ._rollout import Grid, RolloutError
 RolloutError.__module__ = __name__
 
 __all__ = ["RolloutError", "Run", "simulate", "roots", "sweep_xn", "sweep_speed", "envelope_case", "Grid",
-           "override_args"]
+           "override_args", "wire_contract"]
 
 Overrides = Union[Mapping[str, Any], Iterable[str], None]
 """``{KEY: VALUE}``, ``["KEY=VALUE", ...]`` or None."""
@@ -99,7 +101,8 @@ def simulate(scenario: Union[str, PathLike[str]], overrides: Overrides = None) -
 def roots(aircraft: Union[str, PathLike[str]], speed_fps: float, xn_main_ft: float | None = None,
           load: str = "main-only") -> dict[str, Any]:
     """The linear model of one condition, the object ``rollout roots --json`` prints."""
-    return json.loads(_rollout.roots(_path(aircraft), float(speed_fps), xn_main_ft, load))
+    model: dict[str, Any] = json.loads(_rollout.roots(_path(aircraft), float(speed_fps), xn_main_ft, load))
+    return model
 
 
 def _sweep(aircraft: Union[str, PathLike[str]], var: str, values: Any, speed_fps: float | None,
@@ -132,3 +135,15 @@ def envelope_case(scenario: Union[str, PathLike[str]], overrides: Overrides = No
     ``peak_heading_deg``, ``rudder_saturation_time_s``, ``ground_loop``; a flag as a bool, an
     empty field as None)."""
     return _rollout.envelope_case(_path(scenario), override_args(overrides))
+
+
+def wire_contract() -> dict[str, Any]:
+    """The wire contract as the Rust side defines it (``bridge::contract``, see
+    ``docs/wire.md``): ``iceoryx2_version``; ``messages``, each with ``name``, ``type_name``,
+    ``version``, ``size``, ``align`` and ``fields`` (``name``, ``offset``, ``size``, ``type``);
+    ``constants`` (``MAX_WHEELS``, ``NO_TICK``); ``state_flags`` and ``state_flags_all``;
+    ``channels`` (``name``, ``path``, ``type_name``, ``service`` and ``event`` name templates,
+    ``qos``); ``roles`` (node name templates); ``run_id`` rules; ``event_ids``; ``publisher``
+    (loaned samples, lockstep delivery timeout, backpressure strategy by mode)."""
+    contract: dict[str, Any] = json.loads(_rollout.wire_contract())
+    return contract

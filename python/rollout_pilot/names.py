@@ -32,6 +32,11 @@ class Role(Enum):
     MONITOR = "monitor"
 
 
+def _debug(text: str) -> str:
+    """``text`` quoted as Rust's ``{:?}`` quotes a string (so the messages equal the Rust ones)."""
+    return '"' + text.replace("\\", "\\\\").replace('"', '\\"') + '"'
+
+
 class RunIdError(ValueError):
     """The run id is not 1..=32 characters from ``[A-Za-z0-9_-]``."""
 
@@ -49,11 +54,11 @@ class RunNamespace:
         for index, ch in enumerate(rid):
             if not _ALLOWED.fullmatch(ch):
                 raise RunIdError(
-                    f"run id {rid!r} contains {ch!r} at index {index}; only [A-Za-z0-9_-] is allowed"
+                    f"run id {_debug(rid)} contains {ch!r} at index {index}; only [A-Za-z0-9_-] is allowed"
                 )
         if len(rid) > RUN_ID_MAX_LEN:
             raise RunIdError(
-                f"run id {rid!r} has {len(rid)} characters; at most {RUN_ID_MAX_LEN} are allowed"
+                f"run id {_debug(rid)} has {len(rid)} characters; at most {RUN_ID_MAX_LEN} are allowed"
             )
 
     def service_name(self, channel: Channel) -> str:

@@ -77,7 +77,7 @@ def run_pilot(make_law: Callable[[Scenario, PeerArgs], Law], argv: Optional[Sequ
         RunNamespace(args.run_id)
         sc = load_scenario(args.scenario, args.set)
         law = make_law(sc, args)
-        guard = apply(sc.table["realtime"], Role.PILOT, args.mode, args.rt, name)
+        guard = apply(sc.realtime, Role.PILOT, args.mode, args.rt, name)
     except (ConfigError, RtError, RunIdError, KeyError) as e:
         print(f"{name}: error: {e}", file=sys.stderr)
         return 2

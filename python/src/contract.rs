@@ -1,0 +1,176 @@
+//! The wire contract (`bridge::contract`), the run names and the scenario loader for
+//! `rollout_pilot`, so a Python peer uses the Rust definitions rather than a copy of them.
+
+use std::path::{Path, PathBuf};
+
+use bridge::contract;
+use pilot_model::PilotContext;
+use pilot_model::config::{PILOT_SCHEMA, PilotConfig};
+use pyo3::prelude::*;
+use runtime::scenario::Scenario;
+use serde_json::{Value, json};
+
+use crate::{RolloutError, py_err};
+
+/// The contract as JSON: `iceoryx2_version`, `messages` (each with `name`, `type_name`,
+/// `version`, `size`, `align`, `fields` of `name`/`offset`/`size`/`type`), `constants`,
+/// `state_flags`, `channels` (names and QoS), `roles`, `run_id`, `event_ids`, `publisher`.
+pub fn contract_json() -> Value {
+    let messages: Vec<Value> = contract::message_layouts()
+        .iter()
+        .map(|m| {
+            let fields: Vec<Value> = m
+                .fields
+                .iter()
+                .map(|f| json!({"name": f.name, "offset": f.offset, "size": f.size, "type": f.ty}))
+                .collect();
+            json!({"name": m.name, "type_name": m.type_name, "version": m.version(),
+                   "size": m.size, "align": m.align, "fields": fields})
+        })
+        .collect();
+    let channels: Vec<Value> = contract::channels()
+        .iter()
+        .map(|c| {
+            let q = &c.qos;
+            json!({"name": c.name, "path": c.path, "type_name": c.type_name,
+            "service": c.service, "event": c.event,
+            "qos": {
+                "max_publishers": q.max_publishers,
+                "max_subscribers": q.max_subscribers,
+                "max_nodes": q.max_nodes,
+                "subscriber_max_buffer_size": q.subscriber_max_buffer_size,
+                "subscriber_max_borrowed_samples": q.subscriber_max_borrowed_samples,
+                "history_size": q.history_size,
+                "enable_safe_overflow": q.enable_safe_overflow,
+                "event_max_listeners": q.event_max_listeners,
+                "event_max_notifiers": q.event_max_notifiers,
+                "event_max_nodes": q.event_max_nodes,
+            }})
+        })
+        .collect();
+    let (prefix, max_len, chars) = contract::RUN_ID_RULES;
+    let ids = contract::EVENT_IDS;
+    json!({
+        "iceoryx2_version": contract::ICEORYX2_VERSION,
+        "messages": messages,
+        "constants": contract::MESSAGE_CONSTANTS.iter().map(|(k, v)| (k.to_string(), json!(v)))
+            .collect::<serde_json::Map<_, _>>(),
+        "state_flags": contract::state_flags().iter().map(|(k, v)| (k.to_string(), json!(v)))
+            .collect::<serde_json::Map<_, _>>(),
+        "state_flags_all": contract::STATE_FLAGS_ALL,
+        "channels": channels,
+        "roles": contract::roles().into_iter().map(|(r, node)| (r.to_string(), json!(node)))
+            .collect::<serde_json::Map<_, _>>(),
+        "run_id": {"project_prefix": prefix, "max_len": max_len, "chars": chars},
+        "event_ids": {"sample": ids.sample, "notifier_dropped": ids.notifier_dropped,
+                      "notifier_dead": ids.notifier_dead, "max_value": ids.max_value},
+        "publisher": {
+            "max_loaned_samples": contract::PUBLISHER_LOANED_SAMPLES,
+            "lockstep_delivery_timeout_s": contract::lockstep_delivery_timeout_s(),
+            "backpressure": contract::backpressure().into_iter().map(|(m, s)| (m.to_string(), json!(s)))
+                .collect::<serde_json::Map<_, _>>(),
+        },
+    })
+}
+
+/// `bridge::contract` as JSON (see `rollout.wire_contract()`).
+#[pyfunction]
+pub fn wire_contract() -> String {
+    contract_json().to_string()
+}
+
+/// The names `bridge::RunNamespace::new(run_id)` builds, as JSON: `services` and `events` by
+/// channel path, `nodes` by role; a run id it refuses raises `RolloutError` with its message.
+#[pyfunction]
+pub fn run_names(run_id: &str) -> PyResult<String> {
+    let ns = bridge::RunNamespace::new(run_id).map_err(|e| RolloutError::new_err(e.to_string()))?;
+    let by_channel = |f: &dyn Fn(bridge::Channel) -> String| {
+        bridge::Channel::ALL
+            .into_iter()
+            .map(|c| (c.path().to_string(), json!(f(c))))
+            .collect::<serde_json::Map<_, _>>()
+    };
+    let nodes = [
+        bridge::Role::Plant,
+        bridge::Role::Pilot,
+        bridge::Role::Gust,
+        bridge::Role::Monitor,
+    ]
+    .into_iter()
+    .map(|r| (r.as_str().to_string(), json!(ns.node_name(r))))
+    .collect::<serde_json::Map<_, _>>();
+    Ok(json!({
+        "services": by_channel(&|c| ns.service_name(c)),
+        "events": by_channel(&|c| ns.event_name(c)),
+        "nodes": nodes,
+    })
+    .to_string())
+}
+
+/// The pilot file's table with the `pilot.` overrides applied, after `PilotConfig::load` has
+/// checked it (so the table is what the Rust pilot flies).
+fn pilot_table(path: &Path, overrides: &[String]) -> anyhow::Result<Value> {
+    PilotConfig::load(path, overrides)?;
+    let mut table = plant::config::read_table(path)?;
+    for text in overrides {
+        let (k, v) = plant::config::split_override(text)?;
+        plant::config::apply_override(&mut table, &PILOT_SCHEMA, k, v, &format!("pilot.{text}"))?;
+    }
+    Ok(serde_json::to_value(table)?)
+}
+
+/// What a Python peer needs of a scenario loaded by `Scenario::load` with `overrides`.
+pub fn scenario_json(path: &Path, overrides: &[String]) -> anyhow::Result<Value> {
+    let sc = Scenario::load(path, overrides)?;
+    let pilot = pilot_table(&sc.pilot_path, &sc.pilot_overrides)?;
+    let ctx = PilotContext::of(&sc.aircraft);
+    let l = ctx.limits;
+    let p = &sc.processes;
+    let rt = &sc.realtime;
+    Ok(json!({
+        "path": sc.path,
+        "name": sc.name,
+        "description": sc.description,
+        "dt_s": sc.dt_s,
+        "duration_s": sc.duration_s,
+        "steps": sc.steps(),
+        "output_every_steps": sc.output_every_steps,
+        "aircraft_path": sc.aircraft_path,
+        "aircraft_name": sc.aircraft.name,
+        "pilot_path": sc.pilot_path,
+        "pilot_overrides": sc.pilot_overrides,
+        "pilot": pilot,
+        "context": {
+            "main_xn_ft": ctx.main_xn_ft,
+            "split_brakes": ctx.split_brakes,
+            "limits": {
+                "rudder_max_rad": l.rudder_max_rad,
+                "aileron_max_rad": l.aileron_max_rad,
+                "elevator_max_rad": l.elevator_max_rad,
+                "nose_steer_max_rad": l.nose_steer_max_rad,
+            },
+        },
+        "processes": {
+            "pilot": p.pilot, "gust": p.gust,
+            "pilot_restart": p.pilot_restart.as_str(), "pilot_restart_max": p.pilot_restart_max,
+            "pilot_restart_backoff_s": p.pilot_restart_backoff_s,
+            "gust_restart": p.gust_restart.as_str(), "gust_restart_max": p.gust_restart_max,
+            "gust_restart_backoff_s": p.gust_restart_backoff_s,
+        },
+        "realtime": {
+            "mode": rt.mode, "policy": rt.policy,
+            "plant_priority": rt.plant_priority, "pilot_priority": rt.pilot_priority,
+            "gust_priority": rt.gust_priority, "lock_memory": rt.lock_memory,
+            "cpu_dma_latency_us": rt.cpu_dma_latency_us,
+            "plant_cpus": rt.plant_cpus, "pilot_cpus": rt.pilot_cpus, "gust_cpus": rt.gust_cpus,
+        },
+    }))
+}
+
+/// `Scenario::load(path, overrides)` and its pilot file, as JSON (see
+/// `rollout_pilot.config.load_scenario`); errors raise `RolloutError` with the loader's message.
+#[pyfunction]
+pub fn load_scenario(py: Python<'_>, path: PathBuf, overrides: Vec<String>) -> PyResult<String> {
+    py.detach(|| scenario_json(&path, &overrides).map(|v| v.to_string()))
+        .map_err(py_err)
+}
