@@ -8,7 +8,7 @@ root="$(cd "$(dirname "$0")/.." && pwd)"
 
 usage() {
   cat <<'EOF'
-Usage: scripts/soak.sh --minutes N [--scenario FILE] [--out DIR] [--window-s S] [--rt[=try|require|off]]
+Usage: scripts/soak.sh --minutes N [--scenario FILE] [--pilot PROG] [--out DIR] [--window-s S] [--rt[=try|require|off]]
        scripts/soak.sh --chaos --minutes N [--seed S] [--scenario FILE] [--out DIR] [--rt[=...]]
 
 One long real-time run of the scenario (default: the bank-into-swerve case, stretched to N
@@ -30,6 +30,8 @@ run (which still writes its timing.json) and the probe, and exits 128 + the sign
 Options (each value is checked: a missing or malformed one is an error, exit 2):
   --minutes N        the run's length, whole minutes >= 1 (required)
   --scenario FILE    the scenario (default configs/scenarios/sgs_1_34_bank_into_swerve.toml)
+  --pilot PROG       the pilot program, as launch.sh's --pilot (default: the scenario's
+                     [processes] pilot), e.g. examples/python/centerline_pilot.py
   --out DIR          output directory (default out/soak-Nmin, out/chaos-soak-Nmin)
   --window-s S       report window, whole seconds >= 1 (default 60)
   --rt[=try|require|off]  the scenario's [realtime] table in the run's processes and in the
@@ -44,11 +46,13 @@ EOF
 }
 
 minutes="" scenario="$root/configs/scenarios/sgs_1_34_bank_into_swerve.toml" out="" window=60 rt=off
+pilot=()
 chaos=0 seed=1
 while [ $# -gt 0 ]; do
   case "$1" in
     --minutes) whole "$@"; minutes="$2"; shift 2 ;;
     --scenario) arg "$@"; scenario="$2"; shift 2 ;;
+    --pilot) arg "$@"; pilot=(--pilot "$2"); shift 2 ;;
     --out) arg "$@"; out="$2"; shift 2 ;;
     --window-s) whole "$@"; window="$2"; shift 2 ;;
     --rt) rt=try; shift ;;
@@ -107,7 +111,7 @@ if [ "$chaos" = 1 ]; then
   injector=$!
   track "$injector"
   launch "$scenario" --mode realtime "${sets[@]}" \
-    --out "$out" --run-id "chaos$$" --rt="$rt" \
+    --out "$out" --run-id "chaos$$" --rt="$rt" "${pilot[@]}" \
     --pilot-restart on-failure --pilot-restart-max 10000 --pilot-restart-backoff-s 0.2 \
     --gust-restart on-failure --gust-restart-max 10000 --gust-restart-backoff-s 0.2
   # A run that ended early leaves the injector nothing to do.
@@ -121,7 +125,7 @@ fi
 probe=$!
 track "$probe"
 launch "$scenario" --mode realtime --duration-s "$duration" \
-  --out "$out" --report-every-s "$window" --set output_every_steps=100 --run-id "soak$$" --rt="$rt"
+  --out "$out" --report-every-s "$window" --set output_every_steps=100 --run-id "soak$$" --rt="$rt" "${pilot[@]}"
 wait "$probe"
 pstatus=$?
 probe=""

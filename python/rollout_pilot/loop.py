@@ -1,21 +1,22 @@
 """The loop of a peer process, as ``runtime/src/answer.rs`` ``answer_states``: sleep in a
 ``WaitSet`` on the plant's state listener, answer states, notice a silent or dead plant, stop
 after the state flagged ``FINISHED`` (answering it too) or on SIGINT/SIGTERM, and write
-``timing_<role>.json`` in the Rust peers' format.
+``timing_<role>.json`` in the Rust peers' format, its latencies in fixed-size histograms.
 """
 
 from __future__ import annotations
 
 import ctypes
 import json
+import math
 import os
 import resource
 import stat
 import sys
 import time
-from dataclasses import dataclass
+from array import array
 from pathlib import Path
-from typing import Any, Callable, Optional, TypeVar
+from typing import Any, Callable, Optional, TypeVar, cast
 
 import iceoryx2 as iox2
 
@@ -123,7 +124,7 @@ def open_pubsub(node: Any, ns: RunNamespace, payload: type[ctypes.Structure]) ->
         )
     except Exception as e:
         raise PeerError(
-            f"cannot open or create service {name!r} for {payload.type_name()} "
+            f"cannot open or create service {name!r} for {cast(Any, payload).type_name()} "
             f"({ctypes.sizeof(payload)} bytes): {e!r}; every process must use bridge's types and QoS"
         ) from e
 
@@ -150,23 +151,86 @@ def open_event(node: Any, ns: RunNamespace, ch: Channel) -> Any:
         raise PeerError(f"cannot open or create event service {name!r}: {e!r}") from e
 
 
-@dataclass
-class _Stats:
-    """Values of one latency, ns."""
+class LatencyHistogram:
+    """Latency values, ns, in fixed memory: an HDR-like log-linear histogram.
 
-    values: list[int]
+    Values below ``2**SUB_BITS`` get a bucket each; above, every power of two is cut into
+    ``2**(SUB_BITS - 1)`` equal buckets, so a bucket is at most ``1 / 2**(SUB_BITS - 1)``
+    (0.098 %) of its values wide: 3 significant digits, as the Rust ``LatencyStats``
+    (``runtime/src/latency.rs``). Values above ``LATENCY_MAX_NS`` are recorded as it. Count,
+    sum and maximum are exact. Memory is fixed at :data:`BUCKETS` counters whatever the count.
+    """
+
+    SUB_BITS = 11
+    """Bits resolved exactly: ``2**SUB_BITS`` values per linear range."""
+    LATENCY_MAX_NS = 60_000_000_000
+    """Largest latency resolved, ns (60 s, as the Rust side)."""
+    BUCKETS = (LATENCY_MAX_NS.bit_length() - SUB_BITS + 2) << (SUB_BITS - 1)
+    """Number of buckets (at least the index of ``LATENCY_MAX_NS`` plus one)."""
+
+    __slots__ = ("counts", "count", "sum_ns", "max_ns")
+
+    def __init__(self) -> None:
+        self.counts = array("Q", bytes(8 * self.BUCKETS))
+        self.count = 0
+        self.sum_ns = 0
+        self.max_ns = 0
+
+    @classmethod
+    def index(cls, v: int) -> int:
+        """The bucket of value ``v`` (0 <= ``v`` <= ``LATENCY_MAX_NS``)."""
+        shift = v.bit_length() - cls.SUB_BITS
+        if shift <= 0:
+            return v
+        return (shift << (cls.SUB_BITS - 1)) + (v >> shift)
+
+    @classmethod
+    def highest(cls, i: int) -> int:
+        """The largest value of bucket ``i``."""
+        half = 1 << (cls.SUB_BITS - 1)
+        if i < 2 * half:
+            return i
+        shift = (i >> (cls.SUB_BITS - 1)) - 1
+        sub = i - (shift << (cls.SUB_BITS - 1))
+        return ((sub + 1) << shift) - 1
+
+    def record(self, v: int) -> None:
+        """Adds one value, ns (negative values count as 0)."""
+        if v < 0:
+            v = 0
+        elif v > self.LATENCY_MAX_NS:
+            v = self.LATENCY_MAX_NS
+        self.counts[self.index(v)] += 1
+        self.count += 1
+        self.sum_ns += v
+        if v > self.max_ns:
+            self.max_ns = v
+
+    def value_at_quantile(self, q: float) -> int:
+        """The smallest value, to 3 significant digits (a bucket's highest value, at most the
+        exact maximum), with at least ``q`` of the recorded values at or below it; 0 when
+        empty. The rank is ``ceil(q * count)`` (at least 1), as hdrhistogram's."""
+        if self.count == 0:
+            return 0
+        rank = max(1, min(self.count, math.ceil(q * self.count)))
+        seen = 0
+        for i, c in enumerate(self.counts):
+            if c:
+                seen += c
+                if seen >= rank:
+                    return min(self.highest(i), self.max_ns)
+        return self.max_ns
 
     def summary(self) -> dict[str, float]:
         """``LatencySummary`` of the Rust reports: count and p50/p99/p99.9/max/mean, us."""
-        v = sorted(self.values)
-        if not v:
+        if self.count == 0:
             return {"count": 0, "p50_us": 0.0, "p99_us": 0.0, "p999_us": 0.0, "max_us": 0.0, "mean_us": 0.0}
-
-        def q(f: float) -> float:
-            return v[min(len(v) - 1, max(0, int(f * len(v) + 0.999999) - 1))] / 1000.0
-
-        return {"count": len(v), "p50_us": q(0.5), "p99_us": q(0.99), "p999_us": q(0.999),
-                "max_us": v[-1] / 1000.0, "mean_us": sum(v) / len(v) / 1000.0}
+        return {"count": self.count,
+                "p50_us": self.value_at_quantile(0.5) / 1000.0,
+                "p99_us": self.value_at_quantile(0.99) / 1000.0,
+                "p999_us": self.value_at_quantile(0.999) / 1000.0,
+                "max_us": self.max_ns / 1000.0,
+                "mean_us": self.sum_ns / self.count / 1000.0}
 
 
 def _cpu_s() -> float:
@@ -214,7 +278,7 @@ def answer_states(
     waitset = iox2.WaitSetBuilder.new().create(iox2.ServiceType.Ipc)
     guard = waitset.attach_deadline(listener, iox2.Duration.from_millis(args.timeout_ms))
 
-    compute, wake = _Stats([]), _Stats([])
+    compute, wake = LatencyHistogram(), LatencyHistogram()
     answered = skipped = 0
     last_tick: Optional[int] = None
     finished = False
@@ -227,7 +291,7 @@ def answer_states(
         msg = answer(s)
         msg.state_publish_ns = s.publish_ns
         msg.sent_ns = now_ns()
-        compute.values.append(now_ns() - t0)
+        compute.record(now_ns() - t0)
         sample = publisher.loan_uninit()
         sample.write_payload(msg).send()
         notifier.notify()
@@ -265,7 +329,7 @@ def answer_states(
                     for s in states:
                         t0 = now_ns()
                         if s.publish_ns > 0:
-                            wake.values.append(max(0, t0 - s.publish_ns))
+                            wake.record(t0 - s.publish_ns)
                         send(s, t0)
                         if s.flags & StateFlags.FINISHED:
                             finished = True
