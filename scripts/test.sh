@@ -17,7 +17,9 @@ target directory so it reuses what cargo just built, the package rollout_pilot, 
 pandas, dask, distributed, pytest; pip skips what is already there, and the install is redone
 only when the package or the Rust it is built from changed), then `pytest python/tests` with
 the venv's python3 first on PATH, so the example Python pilot's `#!/usr/bin/env python3` finds
-rollout_pilot. Exits with pytest's status (5, no tests collected, is taken as success).
+rollout_pilot, and the type checker (mypy, pinned in the test extra) over python/rollout_pilot,
+python/rollout and examples/python. Exits non-zero if mypy reports an error or pytest fails or
+collects no tests (pytest's exit 5 is an error: a suite that runs nothing proves nothing).
 
 Environment: ROLLOUT_VENV=DIR puts the environment elsewhere; PYTHON=python3.X picks the
 interpreter that creates it (3.11 or newer).
@@ -51,10 +53,12 @@ if [ ! -f "$stamp" ] || [ -n "$(find python bridge plant pilot_model runtime cli
 fi
 
 export PATH="$venv/bin:$PATH"
+echo "test: mypy python/rollout_pilot python/rollout examples/python" >&2
+"$venv/bin/python3" -m mypy --config-file python/pyproject.toml python/rollout_pilot python/rollout examples/python \
+  || die "mypy found type errors"
 set +e
 "$venv/bin/python3" -m pytest -q python/tests
 rc=$?
 set -e
-# pytest exits 5 when it collects no tests: nothing failed.
-[ "$rc" -eq 5 ] && { echo "test: no Python tests collected" >&2; rc=0; }
+[ "$rc" -ne 5 ] || die "pytest collected no tests (exit 5)"
 exit "$rc"

@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# mypy: disallow-untyped-calls=False
 """Runs a ``rollout envelope`` grid on a Dask cluster and writes what the command writes.
 
     dask_envelope.py SCENARIO --vary KEY=FROM:TO:STEP... --out DIR [--set KEY=VALUE...]

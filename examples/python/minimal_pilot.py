@@ -9,13 +9,13 @@ examples/python/minimal_pilot.py`` with the venv that has ``pip install ./python
 
 import sys
 
-from rollout_pilot import Controls, PlantState, run_pilot
+from rollout_pilot import Controls, Law, PeerArgs, PlantState, Scenario, run_pilot
 
 K_HEADING = 2.0  # rudder rad per rad of heading (nose right)
 K_YAW_RATE_S = 0.5  # rudder rad per rad/s of yaw rate
 
 
-def make_law(scenario, args):
+def make_law(scenario: Scenario, args: PeerArgs) -> Law:
     """The law for this run; the scenario's files are in ``scenario`` if the law needs them."""
 
     def law(s: PlantState) -> Controls:

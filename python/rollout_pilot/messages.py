@@ -103,7 +103,7 @@ class PlantState(ctypes.Structure):
 
     def has_flag(self, flag: int) -> bool:
         """True if every bit of ``flag`` (see :class:`StateFlags`) is set."""
-        return self.flags & flag == flag
+        return bool(self.flags & flag == flag)
 
 
 class PilotCommand(ctypes.Structure):
