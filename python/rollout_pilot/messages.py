@@ -4,7 +4,8 @@ Each class reproduces its Rust ``#[repr(C)]`` struct field for field (same names
 types, hence the same offsets and size) and reports the Rust ``#[type_name(...)]`` through
 ``type_name()``, which iceoryx2's Python binding uses as the payload type name. iceoryx2 then
 checks name, size and alignment against the service, so a mismatch is refused at open time.
-The byte tables are in ``docs/wire.md``; ``python/tests/test_layout.py`` checks them.
+The byte tables are in ``docs/wire.md``; ``python/tests/test_contract.py`` checks these classes
+field by field (with types) against the contract the Rust side exports (``rollout.wire_contract()``).
 """
 
 from __future__ import annotations
