@@ -17,10 +17,10 @@ fn rollout(args: &[&str]) -> Output {
         .expect("running rollout")
 }
 
-/// The XN column of `rollout sweep xn --csv` over FROM:TO:STEP.
-fn sweep_xn(from: &str, to: &str, step: &str) -> Vec<f64> {
+/// `rollout sweep xn` of the SGS 1-34 at 60 ft/s over FROM:TO:STEP, with `extra` arguments.
+fn sweep(from: &str, to: &str, step: &str, extra: &[&str]) -> Output {
     let aircraft = repo("configs/aircraft/sgs_1_34.toml");
-    let o = rollout(&[
+    let mut args = vec![
         "sweep",
         "xn",
         "--aircraft",
@@ -33,8 +33,14 @@ fn sweep_xn(from: &str, to: &str, step: &str) -> Vec<f64> {
         to,
         "--step",
         step,
-        "--csv",
-    ]);
+    ];
+    args.extend_from_slice(extra);
+    rollout(&args)
+}
+
+/// The XN column of `rollout sweep xn --csv` over FROM:TO:STEP.
+fn sweep_xn(from: &str, to: &str, step: &str) -> Vec<f64> {
+    let o = sweep(from, to, step, &["--csv"]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let text = String::from_utf8(o.stdout).unwrap();
     let mut lines = text.lines();
@@ -92,7 +98,6 @@ fn an_envelope_varies_a_key_over_the_same_points() {
 
 #[test]
 fn both_refuse_a_bad_range_with_the_same_reason() {
-    let aircraft = repo("configs/aircraft/sgs_1_34.toml");
     let scenario = repo("configs/scenarios/sgs_1_34_doublet.toml");
     let out = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("range_bad");
     for ((from, to, step), reason) in [
@@ -100,20 +105,7 @@ fn both_refuse_a_bad_range_with_the_same_reason() {
         (("0", "1", "-0.1"), "STEP must be > 0"),
         (("1", "0", "0.1"), "TO (0) is below FROM (1)"),
     ] {
-        let sweep = rollout(&[
-            "sweep",
-            "xn",
-            "--aircraft",
-            aircraft.to_str().unwrap(),
-            "--speed-fps",
-            "60",
-            "--from",
-            from,
-            "--to",
-            to,
-            "--step",
-            step,
-        ]);
+        let sweep = sweep(from, to, step, &[]);
         let envelope = rollout(&[
             "envelope",
             scenario.to_str().unwrap(),
