@@ -16,12 +16,23 @@ fn run(name: &str, surface: &str) -> inproc::BatchResult {
 
 /// The largest share of the tire's vertical load any wheel asked of the runway.
 fn peak_friction_used(r: &inproc::BatchResult) -> f64 {
+    force_shares(r, None).into_iter().fold(0.0, f64::max)
+}
+
+/// The share of its vertical load each loaded wheel's tire force takes, at every recorded
+/// state: of the wheels `only` lists, or of all of them.
+fn force_shares(r: &inproc::BatchResult, only: Option<&[usize]>) -> Vec<f64> {
     r.states
         .iter()
-        .flat_map(|s| s.active_wheels().iter().copied())
+        .flat_map(|s| {
+            let wheels = s.active_wheels();
+            (0..wheels.len())
+                .filter(move |i| only.is_none_or(|o| o.contains(i)))
+                .map(move |i| wheels[i])
+        })
         .filter(|w| w.fz_lbf > 0.0)
         .map(|w| w.fx_lbf.hypot(w.fy_lbf) / w.fz_lbf)
-        .fold(0.0, f64::max)
+        .collect()
 }
 
 #[test]
@@ -73,17 +84,6 @@ fn less_runway_friction_leaves_a_larger_offset_and_a_longer_stop() {
     }
 }
 
-/// The share of the mains' vertical load their tire force takes, at every recorded state
-/// where the mains are loaded.
-fn main_force_shares(r: &inproc::BatchResult, mains: &[usize]) -> Vec<f64> {
-    r.states
-        .iter()
-        .flat_map(|s| mains.iter().map(|&i| s.active_wheels()[i]))
-        .filter(|w| w.fz_lbf > 0.0)
-        .map(|w| w.fx_lbf.hypot(w.fy_lbf) / w.fz_lbf)
-        .collect()
-}
-
 #[test]
 fn a_brake_without_anti_skid_locks_on_ice_and_one_with_it_holds_the_peak() {
     // The Cessna brakes 0.6 x 0.5 + 0.02 = 0.32 of its load with no anti-skid: more than ice
@@ -92,7 +92,7 @@ fn a_brake_without_anti_skid_locks_on_ice_and_one_with_it_holds_the_peak() {
     let ice = plant::surface::Surface::Ice;
     // How many of the mains' loaded samples sit at `mu` of their load, of how many.
     let at = |name: &str, mains: &[usize], mu: f64| {
-        let shares = main_force_shares(&run(name, "ice"), mains);
+        let shares = force_shares(&run(name, "ice"), Some(mains));
         let n = shares.iter().filter(|&&f| (f - mu).abs() < 1e-9).count();
         (n, shares.len())
     };

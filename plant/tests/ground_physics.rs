@@ -111,17 +111,23 @@ fn camber_thrust_pushes_a_banked_rolling_aircraft_toward_its_lean() {
     }
 }
 
-#[test]
-fn a_castering_wheel_passes_no_aligning_moment_to_the_airframe() {
-    // The Weick tricycle's nose wheel casters: turn it 5 deg off its motion so that it slips,
-    // then give it a large aligning-torque slope. A free pivot passes only the force, so the
-    // airframe's yaw acceleration must not change; the same wheel fixed in yaw must feel it.
+/// The Weick tricycle and the slot of its castering nose wheel.
+fn weick_tricycle_and_its_caster() -> (Aircraft, usize) {
     let ac = aircraft("weick_tricycle.toml");
     let nose = ac
         .gear
         .iter()
         .position(|g| matches!(g.mount, Mount::Castering(_)))
         .expect("a castering wheel");
+    (ac, nose)
+}
+
+#[test]
+fn a_castering_wheel_passes_no_aligning_moment_to_the_airframe() {
+    // The Weick tricycle's nose wheel casters: turn it 5 deg off its motion so that it slips,
+    // then give it a large aligning-torque slope. A free pivot passes only the force, so the
+    // airframe's yaw acceleration must not change; the same wheel fixed in yaw must feel it.
+    let (ac, nose) = weick_tricycle_and_its_caster();
     let yaw_accel = |n_alpha: f64, kind: GearKind| -> f64 {
         let mut a = ac.clone();
         a.gear[nose].n_alpha_ft_per_rad = n_alpha;
@@ -147,12 +153,7 @@ fn a_caster_pinned_on_its_stop_acts_as_a_wheel_fixed_at_the_stop_angle() {
     // wheel sits on the stop, slipping about 3 deg. It then loads the airframe exactly as the
     // same wheel steered to -2 deg and held there, aligning moment included; off the stop (a
     // 30 deg stop, the wheel free) the aligning moment does not pass.
-    let ac = aircraft("weick_tricycle.toml");
-    let nose = ac
-        .gear
-        .iter()
-        .position(|g| matches!(g.mount, Mount::Castering(_)))
-        .expect("a castering wheel");
+    let (ac, nose) = weick_tricycle_and_its_caster();
     let stop_rad = 2f64.to_radians();
     let ic = Initial {
         heading_rad: 5f64.to_radians(),
