@@ -41,7 +41,8 @@ Options (each value is checked: a missing or malformed one is an error, exit 2):
   -h, --help                    this text
 
 PROG is looked up in this order: a name without a slash is a workspace binary in the Cargo
-target directory's release/ (CARGO_TARGET_DIR, else target/), else a program on PATH; a path
+target directory's release/ (CARGO_TARGET_DIR, else target/; ROLLOUT_BIN_DIR=DIR takes the
+workspace binaries from DIR instead), else a program on PATH; a path
 with a slash is used as given if absolute, else relative to the scenario file's directory, else
 to the working directory. It must be an executable file (a script needs its #! line and the
 executable bit). Every process gets --scenario --run-id --mode --out --set... [--rt MODE].

@@ -29,7 +29,9 @@ whole() {
 target="${CARGO_TARGET_DIR:-$root/target}"
 [[ "$target" = /* ]] || target="$PWD/$target"
 export CARGO_TARGET_DIR="$target"
-bin="$target/release"
+# The binaries: ROLLOUT_BIN_DIR (the tests point it at the ones cargo built for them), else
+# the release build in the target directory.
+bin="${ROLLOUT_BIN_DIR:-$target/release}"
 
 # build_bins: builds the workspace binaries (cargo shows its progress; quick when up to date),
 # unless ROLLOUT_NO_BUILD is set or there is no cargo.

@@ -8,10 +8,15 @@ root="$(cd "$(dirname "$0")/.." && pwd)"
 
 usage() {
   cat <<'EOT'
-Usage: scripts/test.sh
+Usage: scripts/test.sh [--fast]
+
+The full suite (what .ci/run calls), or with --fast its quick tier: the tests marked slow
+(#[ignore = "slow: ..."]: the one-minute soaks, the minute in real time, the fault tests that
+wait out a pilot's silence) are left out and the fuzzers run ROLLOUT_FUZZ_CASES=300 cases
+instead of their 20,000 (an explicit ROLLOUT_FUZZ_CASES wins in both tiers).
 
 Creates (once) the virtual environment TARGET/venv (TARGET: CARGO_TARGET_DIR, else target/),
-runs `cargo test --release --workspace`, then installs ./python[test] into the venv (the
+runs `cargo test --release --workspace` (with `-- --include-ignored` unless --fast), then installs ./python[test] into the venv (the
 distribution `rollout`: the extension module rollout._rollout, built by maturin in the Cargo
 target directory so it reuses what cargo just built, the package rollout_pilot, and numpy,
 pandas, dask, distributed, pytest; pip skips what is already there, and the install is redone
@@ -25,14 +30,18 @@ Environment: ROLLOUT_VENV=DIR puts the environment elsewhere; PYTHON=python3.X p
 interpreter that creates it (3.11 or newer).
 
 Options:
+  --fast       the quick tier (under 2 minutes once built)
   -h, --help   this text
 EOT
 }
+fast=0
 case "${1:-}" in
   "") ;;
+  --fast) fast=1 ;;
   -h|--help) usage; exit 0 ;;
-  *) die "takes no arguments, got $1 (see --help)" ;;
+  *) die "unknown argument $1 (see --help)" ;;
 esac
+[ "$#" -le 1 ] || die "takes at most one argument, got $# (see --help)"
 cd "$root"
 venv="${ROLLOUT_VENV:-$target/venv}"
 python="${PYTHON:-python3}"
@@ -42,17 +51,25 @@ if [ ! -x "$venv/bin/python3" ]; then
   "$python" -m venv "$venv"
 fi
 
-cargo test --release --workspace
+if [ "$fast" = 1 ]; then
+  export ROLLOUT_FUZZ_CASES="${ROLLOUT_FUZZ_CASES:-300}"
+  cargo test --release --workspace
+else
+  cargo test --release --workspace -- --include-ignored
+fi
 
 # Reinstall the package only when it or the Rust it is built from changed since the last install.
 stamp="$venv/.rollout.stamp"
-if [ ! -f "$stamp" ] || [ -n "$(find python bridge plant pilot_model runtime cli Cargo.toml Cargo.lock \
+if [ ! -f "$stamp" ] || [ -n "$(find python bridge plant pilot_model runtime analysis Cargo.toml Cargo.lock \
     -newer "$stamp" -not -path '*/__pycache__*' -not -path '*.egg-info*' -not -path 'python/build*' -print -quit)" ]; then
   "$venv/bin/python3" -m pip install --quiet --disable-pip-version-check './python[test]'
   touch "$stamp"
 fi
 
 export PATH="$venv/bin:$PATH"
+# cargo test built every binary; a `cargo build --bins` in the Python tests would rebuild the
+# chain with other features (see python/tests/conftest.py).
+export ROLLOUT_NO_BUILD=1
 echo "test: mypy python/rollout_pilot python/rollout examples/python" >&2
 "$venv/bin/python3" -m mypy --config-file python/pyproject.toml python/rollout_pilot python/rollout examples/python \
   || die "mypy found type errors"

@@ -24,7 +24,17 @@ PY_PILOT = ROOT / "examples" / "python" / "centerline_pilot.py"
 
 @pytest.fixture(scope="session")
 def built() -> None:
-    """Builds the workspace binaries once (quick when up to date); launches then skip it."""
+    """Builds the workspace binaries once (quick when up to date); launches then skip it.
+
+    With ``ROLLOUT_NO_BUILD`` set (``scripts/test.sh`` sets it: its ``cargo test`` has just built
+    every binary) nothing is built; a missing binary is then an error naming it. A build here
+    after ``cargo test`` would rebuild the whole chain: ``cargo build --bins`` and ``cargo test``
+    unify the crates' features differently (the dev-dependencies'), so each undoes the other."""
+    if os.environ.get("ROLLOUT_NO_BUILD"):
+        for name in ("rollout", "rollout-plant", "pilot", "gust"):
+            if not (TARGET / "release" / name).is_file():
+                pytest.fail(f"ROLLOUT_NO_BUILD is set but {TARGET / 'release' / name} is not built")
+        return
     subprocess.run(["cargo", "build", "--release", "--quiet", "--bins", "--target-dir", str(TARGET)],
                    cwd=ROOT, check=True)
 

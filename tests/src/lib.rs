@@ -1,10 +1,10 @@
-//! Helpers for the cross-process tests in `tests/tests/`: build the binaries once, give each
-//! test its own run id and output directory, start the launcher or single processes.
+//! Helpers for the cross-process tests in `tests/tests/` (integration tests of the `rollout`
+//! package, which builds every binary they start): find the binaries, give each test its own
+//! run id and output directory, start the launcher or single processes.
 #![deny(missing_docs)]
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
-use std::sync::Once;
 use std::sync::atomic::{AtomicU32, Ordering};
 
 /// The repository root.
@@ -22,22 +22,28 @@ pub fn target_dir() -> PathBuf {
         .to_path_buf()
 }
 
-/// A release binary of the workspace.
+/// A binary of the `rollout` package (`rollout`, `rollout-plant`, `pilot`, `gust`,
+/// `pilot-human`), as cargo names it to the test that runs it: `CARGO_BIN_EXE_<name>`, set
+/// when cargo builds and runs an integration test of the package that has the binary, and
+/// built by cargo before the test. The cross-process tests are that package's tests.
 pub fn bin(name: &str) -> PathBuf {
-    target_dir().join("release").join(name)
+    let var = format!("CARGO_BIN_EXE_{name}");
+    match std::env::var_os(&var) {
+        Some(p) => PathBuf::from(p),
+        None => panic!(
+            "{var} is not set: run the cross-process tests through cargo \
+             (cargo test -p rollout --test NAME), which builds the binaries and names them"
+        ),
+    }
 }
 
-/// `cargo build --release --quiet ARGS...` in the workspace, into [`target_dir`].
-fn cargo_build(args: &[&str]) -> std::process::ExitStatus {
-    let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
-    Command::new(cargo)
-        .args(["build", "--release", "--quiet"])
-        .args(args)
-        .arg("--target-dir")
-        .arg(target_dir())
-        .current_dir(root())
-        .status()
-        .expect("cargo runs")
+/// The directory of the binaries ([`bin`]): the launcher and the other scripts are pointed
+/// at it (`ROLLOUT_BIN_DIR`), so they start the binaries this test was built with.
+pub fn bin_dir() -> PathBuf {
+    bin("rollout-plant")
+        .parent()
+        .expect("a binary is in a directory")
+        .to_path_buf()
 }
 
 /// A shipped scenario file.
@@ -47,30 +53,18 @@ pub fn scenario(name: &str) -> PathBuf {
         .join(format!("{name}.toml"))
 }
 
-static BUILD: Once = Once::new();
-
-/// Builds the process binaries once for all tests of a test binary.
-pub fn build() {
-    BUILD.call_once(|| {
-        assert!(
-            cargo_build(&["--bins"]).success(),
-            "building the binaries failed"
-        );
-    });
-}
-
-static EXAMPLES: Once = Once::new();
-
-/// A release example of the `runtime` crate (`runtime/examples/<name>.rs`), built once for
-/// all tests of a test binary.
+/// An example program of the `runtime` crate (`runtime/examples/<name>.rs`). Cargo builds the
+/// examples of every package it tests without a target filter (`cargo test --workspace`, as
+/// `scripts/test.sh` runs it) into `PROFILE/examples/` beside the binaries, but names them in
+/// no variable; a run that filtered them out is told how to build them.
 pub fn example(name: &str) -> PathBuf {
-    EXAMPLES.call_once(|| {
-        assert!(
-            cargo_build(&["-p", "runtime", "--examples"]).success(),
-            "building the examples failed"
-        );
-    });
-    target_dir().join("release/examples").join(name)
+    let p = bin_dir().join("examples").join(name);
+    assert!(
+        p.is_file(),
+        "no example {} (cargo test --workspace builds it; alone: cargo build --release -p runtime --example {name})",
+        p.display()
+    );
+    p
 }
 
 /// A run id no other test (or test process) uses.
@@ -91,19 +85,19 @@ pub fn out_dir(id: &str) -> PathBuf {
     d
 }
 
-/// `scripts/NAME` (binaries built, the script's own build skipped, the binaries found in
-/// [`target_dir`]), run in the workspace.
+/// `scripts/NAME` run in the workspace, the script's own build skipped and the binaries taken
+/// from [`bin_dir`] (`ROLLOUT_BIN_DIR`).
 pub fn script_cmd(name: &str) -> Command {
-    build();
     let mut c = Command::new(root().join("scripts").join(name));
     c.env("ROLLOUT_NO_BUILD", "1")
+        .env("ROLLOUT_BIN_DIR", bin_dir())
         .env("CARGO_TARGET_DIR", target_dir())
         .env("RUST_LOG", "warn")
         .current_dir(root());
     c
 }
 
-/// The launcher command for a shipped scenario (binaries built, launcher build skipped).
+/// The launcher command for a shipped scenario (the launcher's build skipped).
 pub fn launch_cmd(scenario_name: &str, id: &str, out: &Path, args: &[&str]) -> Command {
     let mut c = script_cmd("launch.sh");
     c.arg(scenario(scenario_name))
@@ -121,7 +115,6 @@ pub fn process_cmd(
     out: &Path,
     args: &[&str],
 ) -> Command {
-    build();
     let mut c = Command::new(bin(binary));
     c.arg("--scenario")
         .arg(scenario(scenario_name))

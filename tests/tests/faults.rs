@@ -208,6 +208,7 @@ fn a_second_launch_of_a_running_namespace_is_refused() {
 }
 
 #[test]
+#[ignore = "slow: a one-minute soak; scripts/test.sh runs it, --fast leaves it out"]
 fn a_one_minute_soak_loses_nothing_crashes_nothing_and_does_not_grow() {
     let out = out_dir(&run_id("soak"));
     let o = rollout_tests::script_cmd("soak.sh")

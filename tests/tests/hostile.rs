@@ -5,7 +5,7 @@
 use std::path::Path;
 use std::process::Command;
 
-use rollout_tests::{assert_ok, bin, build, json, launch_cmd, out_dir, root, run_id, scenario};
+use rollout_tests::{assert_ok, bin, json, launch_cmd, out_dir, root, run_id, scenario};
 
 #[test]
 fn a_hostile_pilot_is_rejected_or_clamped_counted_and_never_integrated() {
@@ -107,6 +107,7 @@ fn hostile_count(n: u64, residues: &[u64]) -> u64 {
 }
 
 #[test]
+#[ignore = "slow: a minute in real time; scripts/test.sh runs it, --fast leaves it out"]
 fn a_hostile_pilot_for_a_minute_in_real_time_is_counted_exactly_in_a_small_report() {
     let id = run_id("hr");
     let out = out_dir(&id);
@@ -157,7 +158,6 @@ fn write(dir: &Path, name: &str, text: &str) -> std::path::PathBuf {
 
 /// Runs `rollout simulate` and `rollout-plant` on a scenario; both must exit 2 with `needles`.
 fn refused(sc: &Path, set: &[&str], needles: &[&str]) {
-    build();
     let out = out_dir(&run_id("cfg"));
     let mut sets = Vec::new();
     for s in set {

@@ -491,6 +491,7 @@ fn the_scripts_find_the_binaries_in_cargo_target_dir() {
         .args(["--out"])
         .arg(empty.join("out"))
         .env("ROLLOUT_NO_BUILD", "1")
+        .env_remove("ROLLOUT_BIN_DIR")
         .env("CARGO_TARGET_DIR", &empty)
         .stdin(Stdio::null())
         .stdout(Stdio::piped())

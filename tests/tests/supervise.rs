@@ -155,7 +155,6 @@ fn an_on_failure_pilot_killed_three_times_is_restarted_three_times_and_nothing_i
 
 #[test]
 fn bad_restart_settings_are_refused_naming_the_file_the_key_and_the_range() {
-    rollout_tests::build();
     let sc = scenario(SCENARIO);
     for (set, needle) in [
         (
@@ -196,6 +195,7 @@ fn bad_restart_settings_are_refused_naming_the_file_the_key_and_the_range() {
 }
 
 #[test]
+#[ignore = "slow: a one-minute chaos soak; scripts/test.sh runs it, --fast leaves it out"]
 fn a_one_minute_chaos_soak_detects_and_survives_every_fault_and_loses_nothing() {
     let out = out_dir(&run_id("chaos"));
     let o = rollout_tests::script_cmd("soak.sh")

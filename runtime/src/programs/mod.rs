@@ -1,5 +1,5 @@
 //! The process programs of a run, each a clap argument struct and a `run` function; the
-//! binaries in `src/bin/` only parse, set up logging and map the exit code.
+//! binaries in `cli/src/bin/` only parse, set up logging and map the exit code.
 
 pub mod gust;
 pub mod pilot;
