@@ -72,9 +72,10 @@ enum Command {
         #[arg(long)]
         out: PathBuf,
     },
-    /// A grid of in-process runs over scenario keys (in parallel): envelope.csv, the limit of
-    /// the last key along each row (summary.json) and a stays/leaves map; Monte Carlo seeds,
-    /// shards (`--shard I/N`, 0-based, grid index mod N == I) and `envelope merge`.
+    /// A grid of in-process runs over scenario keys (in parallel): envelope.csv (its grid in
+    /// envelope.json), the limit of the last key along each row (summary.json) and a
+    /// stays/leaves map; Monte Carlo seeds, shards (`--shard I/N`, 0-based, grid index mod N ==
+    /// I) and `envelope merge`.
     Envelope(envelope::EnvelopeArgs),
     /// Plot the timeseries.csv of a multi-process run (as `simulate` plots its own).
     PlotRun {

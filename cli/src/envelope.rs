@@ -30,7 +30,8 @@ pub struct EnvelopeArgs {
 /// The subcommand of `rollout envelope`.
 #[derive(Subcommand)]
 pub enum MergeCommand {
-    /// Join shards (their directories) into one envelope.csv, summary.json and plots.
+    /// Join shards (their directories, each with envelope.csv and envelope.json) into one
+    /// envelope.csv, envelope.json, summary.json and plots.
     Merge {
         /// The shards' output directories.
         #[arg(required = true)]
@@ -136,7 +137,7 @@ fn run_cases(grid: &Grid, cases: &[usize], threads: Option<usize>) -> Result<Vec
     rows
 }
 
-/// Writes envelope.csv, summary.json and the plot of a complete grid.
+/// Writes envelope.csv, envelope.json, summary.json and the plot of a complete grid.
 fn finish_and_plot(grid: &Grid, rows: &[Row], out: &Path, threads: Option<usize>) -> Result<()> {
     let summary = finish(grid, rows, out, &Pool::new(threads)?)?;
     let stem = out.join("envelope");

@@ -1,6 +1,7 @@
-//! `rollout envelope`: grid rows equal single runs, shards merge into the one run byte for byte,
-//! Monte Carlo does not depend on threads or shards, refinement stays in its bracket, and bad
-//! `--vary` arguments are errors naming the key.
+//! `rollout envelope`: envelope.csv is a plain CSV whose grid is in the envelope.json beside it,
+//! grid rows equal single runs, shards merge into the one run byte for byte (and a part without
+//! its envelope.json is an error naming it), Monte Carlo does not depend on threads or shards,
+//! refinement stays in its bracket, and bad `--vary` arguments are errors naming the key.
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
@@ -61,6 +62,63 @@ fn read(p: &Path) -> String {
     std::fs::read_to_string(p).unwrap_or_else(|e| panic!("{}: {e}", p.display()))
 }
 
+/// The column line and the rows of a CSV file, read as any CSV reader reads it: every line a
+/// record of comma-separated fields (these files quote nothing), the first the column names.
+fn read_plain_csv(p: &Path) -> (Vec<String>, Vec<Vec<String>>) {
+    let text = read(p);
+    assert!(text.ends_with('\n'), "{}: ends with a newline", p.display());
+    let mut records = text
+        .lines()
+        .map(|l| l.split(',').map(String::from).collect::<Vec<_>>());
+    let columns = records.next().expect("a column line");
+    let rows: Vec<Vec<String>> = records.collect();
+    for (n, r) in rows.iter().enumerate() {
+        assert_eq!(r.len(), columns.len(), "{}: row {}", p.display(), n + 1);
+    }
+    (columns, rows)
+}
+
+/// Checks that `dir/envelope.csv` is a plain CSV of shard `shard` of `count` whose grid is
+/// `dir/envelope.json`'s: the columns start with its varied keys, and the rows are its cases
+/// of that shard with their key values, in grid order (first key slowest).
+fn check_csv_against_sidecar(dir: &Path, shard: usize, count: usize) {
+    let (columns, rows) = read_plain_csv(&dir.join("envelope.csv"));
+    let side: serde_json::Value = serde_json::from_str(&read(&dir.join("envelope.json"))).unwrap();
+    assert_eq!(side["shard_index"], shard, "{side}");
+    assert_eq!(side["shard_count"], count, "{side}");
+    let grid = &side["grid"];
+    let vary = grid["vary"].as_array().unwrap();
+    let keys: Vec<&str> = vary.iter().map(|v| v["key"].as_str().unwrap()).collect();
+    assert_eq!(columns[..keys.len()], keys, "{columns:?}");
+    let tail = if grid["monte_carlo"] == 0 {
+        "left_runway,left_runway_time_s,peak_lateral_offset_ft,peak_heading_deg,rudder_saturation_time_s,ground_loop"
+    } else {
+        "runs,left_runway_count,p_left_runway,p_low,p_high,ground_loop_count"
+    };
+    assert_eq!(columns[keys.len()..].join(","), tail);
+    // The grid's cases, first key slowest.
+    let mut cases: Vec<Vec<f64>> = vec![vec![]];
+    for v in vary {
+        let values: Vec<f64> = v["values"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|x| x.as_f64().unwrap())
+            .collect();
+        cases = cases
+            .iter()
+            .flat_map(|c| values.iter().map(move |x| [c.as_slice(), &[*x]].concat()))
+            .collect();
+    }
+    assert_eq!(grid["cases"], cases.len(), "{side}");
+    let want: Vec<Vec<f64>> = cases.into_iter().skip(shard).step_by(count).collect();
+    let got: Vec<Vec<f64>> = rows
+        .iter()
+        .map(|r| r[..keys.len()].iter().map(|x| x.parse().unwrap()).collect())
+        .collect();
+    assert_eq!(got, want, "{}", dir.display());
+}
+
 fn opt(v: Option<f64>) -> String {
     v.map_or(String::new(), |x| format!("{x}"))
 }
@@ -69,8 +127,9 @@ fn opt(v: Option<f64>) -> String {
 fn grid_rows_equal_single_runs_and_the_map_is_drawn() {
     let out = tmp("rows");
     envelope(&out, &[XN, WIND], &["--set", SHORT, "--threads", "2"]);
+    check_csv_against_sidecar(&out, 0, 1);
     let csv = read(&out.join("envelope.csv"));
-    let rows: Vec<&str> = csv.lines().skip(2).collect();
+    let rows: Vec<&str> = csv.lines().skip(1).collect();
     assert_eq!(rows.len(), 6);
     let mut left = 0;
     for (k, (xn, w)) in [0.25, 1.0]
@@ -119,7 +178,12 @@ fn grid_rows_equal_single_runs_and_the_map_is_drawn() {
         f[4],
         format!("{}", s["peak_lateral_offset_ft"].as_f64().unwrap())
     );
-    for f in ["envelope.svg", "envelope.png", "summary.json"] {
+    for f in [
+        "envelope.svg",
+        "envelope.png",
+        "summary.json",
+        "envelope.json",
+    ] {
         assert!(out.join(f).exists(), "{f}");
     }
 }
@@ -133,6 +197,7 @@ fn shards_merge_into_the_one_run_byte_for_byte() {
         let p = tmp(&format!("shard_part{i}"));
         let shard = format!("{i}/4");
         envelope(&p, &[XN, WIND], &["--set", SHORT, "--shard", &shard]);
+        check_csv_against_sidecar(&p, i, 4);
         parts.push(p);
     }
     let merged = tmp("shard_merged");
@@ -147,6 +212,41 @@ fn shards_merge_into_the_one_run_byte_for_byte() {
     assert_eq!(
         read(&one.join("summary.json")),
         read(&merged.join("summary.json"))
+    );
+    assert_eq!(
+        read(&one.join("envelope.json")),
+        read(&merged.join("envelope.json"))
+    );
+    // Merging the one run's directory into itself draws its plots again and changes no file.
+    let again = tmp("shard_again");
+    std::fs::create_dir_all(&again).unwrap();
+    for f in ["envelope.csv", "envelope.json"] {
+        std::fs::copy(one.join(f), again.join(f)).unwrap();
+    }
+    let a = again.to_str().unwrap();
+    ok(&["envelope", "merge", a, "--out", a]);
+    for f in [
+        "envelope.csv",
+        "envelope.json",
+        "summary.json",
+        "envelope.svg",
+    ] {
+        assert_eq!(read(&one.join(f)), read(&again.join(f)), "{f}");
+    }
+    // A CSV without the envelope.json beside it is an error naming the missing file.
+    let lone = tmp("shard_lone");
+    std::fs::create_dir_all(&lone).unwrap();
+    std::fs::copy(parts[0].join("envelope.csv"), lone.join("envelope.csv")).unwrap();
+    let mut a = vec!["envelope", "merge", lone.to_str().unwrap()];
+    a.extend(parts[1..].iter().map(|p| p.to_str().unwrap()));
+    a.extend(["--out", merged.to_str().unwrap()]);
+    let o = rollout(&a);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(1), "{err}");
+    let missing = lone.join("envelope.json");
+    assert!(
+        err.contains(&format!("{}: no such file", missing.display())),
+        "{err}"
     );
     // An incomplete set of shards is an error.
     let o = rollout(&[
@@ -207,10 +307,12 @@ fn monte_carlo_does_not_depend_on_threads_or_shards() {
     );
     let csv = read(&t1.join("envelope.csv"));
     assert_eq!(csv, read(&t2.join("envelope.csv")));
-    assert!(csv.lines().nth(1).unwrap().contains("p_low,p_high"));
+    assert!(csv.lines().next().unwrap().contains("p_low,p_high"));
+    check_csv_against_sidecar(&t1, 0, 1);
     let (a, b) = (tmp("mc_s0"), tmp("mc_s1"));
     envelope(&a, &vary, &[extra.as_slice(), &["--shard", "0/2"]].concat());
     envelope(&b, &vary, &[extra.as_slice(), &["--shard", "1/2"]].concat());
+    check_csv_against_sidecar(&b, 1, 2);
     let m = tmp("mc_merged");
     ok(&[
         "envelope",
@@ -309,7 +411,6 @@ fn ending_a_case_at_rest_changes_no_row_of_the_readme_grid() {
     let rows = |d: &Path| {
         read(&d.join("envelope.csv"))
             .lines()
-            .skip(1)
             .map(String::from)
             .collect::<Vec<_>>()
     };

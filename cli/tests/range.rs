@@ -71,7 +71,6 @@ fn envelope_winds(range: &str) -> Vec<f64> {
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let csv = std::fs::read_to_string(out.join("envelope.csv")).unwrap();
     csv.lines()
-        .filter(|l| !l.starts_with('#'))
         .skip(1)
         .map(|l| l.split(',').next().unwrap().parse().unwrap())
         .collect()

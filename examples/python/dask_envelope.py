@@ -10,9 +10,9 @@ The grid is the command's (``rollout.Grid``: the same checks, case order and ove
 cases go to the cluster in chunks of C, each worker running its chunk through the rollout
 library with the GIL released, and the rows come back in case order to be written by the same
 code as ``rollout envelope``: ``DIR/envelope.csv`` is byte-identical to the command's with the
-same arguments (and so is ``summary.json``; ``rollout envelope merge DIR --out DIR`` draws the
-plots; a ``--refine`` bisection runs here,
-on the client, as the command runs it after the grid). Without ``--scheduler`` a
+same arguments (and so are its grid, ``envelope.json``, and ``summary.json``; ``rollout envelope
+merge DIR --out DIR`` reads the CSV and ``envelope.json`` back and draws the plots; a
+``--refine`` bisection runs here, on the client, as the command runs it after the grid). Without ``--scheduler`` a
 ``LocalCluster`` of N single-threaded worker processes is started (N: all cores); with it, the
 scheduler at ADDRESS is used (``dask scheduler`` / ``dask worker ADDRESS`` on the machines, or a
 ``dask_jobqueue.SLURMCluster``'s address). Every worker needs the ``rollout`` package

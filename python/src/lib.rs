@@ -296,8 +296,9 @@ impl Grid {
         rows.iter().map(|r| row_dict(py, r)).collect()
     }
 
-    /// Writes the envelope.csv and summary.json `rollout envelope` writes into `out` from the rows
-    /// of every case, in case order (the plots are the command's: this module links no plotting).
+    /// Writes the envelope.csv, envelope.json and summary.json `rollout envelope` writes into
+    /// `out` from the rows of every case, in case order (the plots are the command's: this module
+    /// links no plotting).
     fn write(&self, py: Python<'_>, rows: Vec<Bound<'_, PyDict>>, out: PathBuf) -> PyResult<()> {
         if rows.len() != self.grid.cases {
             return Err(RolloutError::new_err(format!(

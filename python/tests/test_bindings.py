@@ -1,11 +1,13 @@
 """The Python library ``rollout`` against the ``rollout`` command: the same runs give the same
 summary and the same time series to the bit, the same linear model, the same refusals with the
 same messages; and ``examples/python/dask_envelope.py`` on a two-worker ``LocalCluster`` writes
-the ``envelope.csv`` and ``summary.json`` of ``rollout envelope`` byte for byte."""
+the ``envelope.csv``, ``envelope.json`` and ``summary.json`` of ``rollout envelope`` byte for byte,
+an ``envelope.csv`` a generic CSV reader reads as the grid of its ``envelope.json``."""
 
 from __future__ import annotations
 
 import csv
+import itertools
 import json
 import pickle
 import subprocess
@@ -142,6 +144,33 @@ def envelope_args(out: Path, *extra: str) -> list[str]:
             "--vary", "wind.crosswind_fps=10:40:10", "--set", "duration_s=15", *extra, "--out", str(out)]
 
 
+def check_csv_against_sidecar(out: Path) -> None:
+    """``out/envelope.csv`` read by generic CSV readers (the csv module, pandas) is the grid of
+    the ``envelope.json`` beside it: its varied keys first, then the outcome columns, one row per
+    case with the case's key values, first key slowest."""
+    import pandas as pd
+
+    side = read_json(out / "envelope.json")
+    assert (side["shard_index"], side["shard_count"]) == (0, 1)
+    grid = side["grid"]
+    keys = [v["key"] for v in grid["vary"]]
+    with open(out / "envelope.csv", newline="") as f:
+        records = list(csv.reader(f))
+    columns, body = records[0], records[1:]
+    tail = (["runs", "left_runway_count", "p_left_runway", "p_low", "p_high", "ground_loop_count"]
+            if grid["monte_carlo"] else
+            ["left_runway", "left_runway_time_s", "peak_lateral_offset_ft", "peak_heading_deg",
+             "rudder_saturation_time_s", "ground_loop"])
+    assert columns == keys + tail
+    assert all(len(r) == len(columns) for r in body)
+    cases = [list(c) for c in itertools.product(*(v["values"] for v in grid["vary"]))]
+    assert len(cases) == grid["cases"] == len(body)
+    assert [[float(x) for x in r[:len(keys)]] for r in body] == cases
+    frame = pd.read_csv(out / "envelope.csv")
+    assert list(frame.columns) == columns and len(frame) == grid["cases"]
+    assert frame[keys].to_numpy().tolist() == cases
+
+
 @pytest.mark.parametrize("extra", [[], ["--set", "wind.turbulence_model=gauss_markov", "--set",
                                         "wind.turbulence_sigma_fps=2", "--set", "wind.turbulence_time_constant_s=0.5",
                                         "--monte-carlo", "2", "--seed", "7"]], ids=["grid", "monte-carlo"])
@@ -152,18 +181,19 @@ def test_the_dask_example_writes_what_rollout_envelope_writes(built: None, tmp_p
                        cwd=ROOT, capture_output=True, text=True, timeout=300)
     assert p.returncode == 0, p.stderr
     assert "12 cases" in p.stderr and "on 2 workers" in p.stderr, p.stderr
-    for name in ("envelope.csv", "summary.json"):
+    for name in ("envelope.csv", "envelope.json", "summary.json"):
         assert (tmp_path / "dask" / name).read_bytes() == (tmp_path / "cli" / name).read_bytes(), name
+    check_csv_against_sidecar(tmp_path / "cli")
     rows = (tmp_path / "cli" / "envelope.csv").read_text().splitlines()
-    assert len(rows) == 2 + 12
+    assert len(rows) == 1 + 12
     if not extra:
         # Both outcomes occur on this grid, so the comparison covers leaving and staying.
-        left = {r.split(",")[2] for r in rows[2:]}
+        left = {r.split(",")[2] for r in rows[1:]}
         assert left == {"0", "1"}, rows
         # One row of the grid, as envelope_case gives it.
         case = rollout.envelope_case(ROOT / "configs/scenarios/sgs_1_34_bank_into_swerve.toml",
                                      ["duration_s=15", "aircraft.gear[0].xn_ft=0.1", "wind.crosswind_fps=10"])
-        first = rows[2].split(",")
+        first = rows[1].split(",")
         assert [float(first[0]), float(first[1])] == [0.1, 10.0]
         opt = lambda x: None if x == "" else float(x)  # noqa: E731
         assert (first[2] == "1", opt(first[3]), float(first[4]), float(first[5]), opt(first[6]), first[7] == "1") == (

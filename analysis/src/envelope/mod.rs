@@ -3,7 +3,7 @@
 //! (refined by bisection) and the data of its stays/leaves map. One job per file: [`grid`]
 //! (the `--vary` and `--shard` arguments, the cases), [`runner`] (one case), [`monte_carlo`]
 //! (seeds, the Wilson interval), [`limits`] (each row's limit, its bisection), [`csv`]
-//! (envelope.csv written and read), [`shards`] (which cases a shard runs, the merge),
+//! (envelope.csv and its sidecar envelope.json written and read), [`shards`] (which cases a shard runs, the merge),
 //! [`summary`] (summary.json, the written result) and [`figure`] (what the map shows).
 //!
 //! Grid order: the first `--vary` key varies slowest. A shard `I/N` (0-based) runs the cases
@@ -22,7 +22,10 @@ pub mod runner;
 pub mod shards;
 pub mod summary;
 
-pub use csv::{HEADER_PREFIX, KeyedRow, csv_text, parse_csv};
+pub use csv::{
+    CSV_FILE, KeyedRow, ReadError, SIDECAR_FILE, columns, csv_text, parse_csv, read_envelope,
+    write_envelope,
+};
 pub use grid::{parse_shard, parse_vary};
 pub use limits::{Limit, limits};
 pub use monte_carlo::{mc_seed, wilson95};
@@ -41,7 +44,7 @@ pub struct Vary {
     pub values: Vec<f64>,
 }
 
-/// Everything that defines a grid (recorded in each envelope.csv's first line).
+/// Everything that defines a grid (recorded in the envelope.json beside each envelope.csv).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Grid {
     /// The scenario file, as given.
@@ -62,7 +65,8 @@ pub struct Grid {
     pub cases: usize,
 }
 
-/// The header of one envelope.csv: the grid and which shard of it the file holds.
+/// The header of one envelope.csv, kept in the envelope.json beside it: the grid and which
+/// shard of it the file holds.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Header {
     /// The grid.

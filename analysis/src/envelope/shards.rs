@@ -1,17 +1,19 @@
-//! Shards: which cases shard `I/N` runs, its envelope.csv, and the merge of all shards of a grid.
+//! Shards: which cases shard `I/N` runs, its envelope.csv and envelope.json, and the merge of
+//! all shards of a grid.
 
 use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result, anyhow, bail};
 
-use super::{Grid, Header, Row, csv_text, parse_csv};
+use super::{CSV_FILE, Grid, Header, Row, read_envelope, write_envelope};
 
 /// The grid cases shard `index` of `count` runs: those whose index mod `count` is `index`.
 pub fn shard_cases(grid: &Grid, index: usize, count: usize) -> Vec<usize> {
     (0..grid.cases).filter(|c| c % count == index).collect()
 }
 
-/// Writes the envelope.csv of shard `index` of `count` (its `cases` and their `rows`) to `out`.
+/// Writes the envelope.csv and envelope.json of shard `index` of `count` (its `cases` and their
+/// `rows`) to `out`.
 pub fn write_shard(
     grid: Grid,
     index: usize,
@@ -26,22 +28,20 @@ pub fn write_shard(
         shard_index: index,
         shard_count: count,
     };
-    std::fs::write(out.join("envelope.csv"), csv_text(&header, cases, rows)?)?;
-    Ok(())
+    write_envelope(out, &header, cases, rows)
 }
 
-/// Joins the shards in the directories `parts` into one grid and the rows of all its cases, in
-/// case order (an error when they are from different grids, repeat a shard or miss one).
+/// Joins the shards in the directories `parts` (each with its envelope.csv and envelope.json)
+/// into one grid and the rows of all its cases, in case order (an error when they are from
+/// different grids, repeat a shard or miss one, or a part has no envelope.json).
 pub fn join(parts: &[PathBuf]) -> Result<(Grid, Vec<Row>)> {
     let mut grid: Option<Grid> = None;
     let mut count = None;
     let mut slots: Vec<Option<Row>> = Vec::new();
     let mut seen = Vec::new();
     for dir in parts {
-        let path = dir.join("envelope.csv");
-        let what = path.display().to_string();
-        let text = std::fs::read_to_string(&path).with_context(|| format!("reading {what}"))?;
-        let (h, rows) = parse_csv(&text, &what)?;
+        let what = dir.join(CSV_FILE).display().to_string();
+        let (h, rows) = read_envelope(dir)?;
         match &grid {
             None => {
                 slots = vec![None; h.grid.cases];

@@ -1,11 +1,11 @@
-//! What a complete grid writes: envelope.csv and summary.json.
+//! What a complete grid writes: envelope.csv, its envelope.json and summary.json.
 
 use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result};
 use serde::Serialize;
 
-use super::{Grid, Header, Limit, Row, csv_text, limits};
+use super::{Grid, Header, Limit, Row, limits, write_envelope};
 use crate::parallel::Parallel;
 
 /// The envelope's summary.json.
@@ -31,7 +31,7 @@ pub struct EnvelopeSummary {
     pub limits: Vec<Limit>,
 }
 
-/// Writes envelope.csv and summary.json of a complete grid (the limits' bisection runs on
+/// Writes envelope.csv, envelope.json and summary.json of a complete grid (the limits' bisection runs on
 /// `par`) and returns the summary.
 pub fn finish(
     grid: &Grid,
@@ -46,7 +46,7 @@ pub fn finish(
         shard_count: 1,
     };
     let cases: Vec<usize> = (0..grid.cases).collect();
-    std::fs::write(out.join("envelope.csv"), csv_text(&header, &cases, rows)?)?;
+    write_envelope(out, &header, &cases, rows)?;
     let limits = limits(grid, rows, par)?;
     let n = grid.vary.len();
     let summary = EnvelopeSummary {
