@@ -245,10 +245,67 @@ mod tests {
         assert_eq!(clock.missed_ticks(), first.skipped + second.skipped);
     }
 
+    /// The clock's promise is "never before the deadline" (absolute `CLOCK_MONOTONIC` sleeps):
+    /// a wrong seconds/nanoseconds split, a relative sleep or a wake on the wrong clock would
+    /// return early. Checked against `now_ns` read after each return. Lower bounds only: how
+    /// late a wake is belongs to the host, not to the clock.
     #[test]
-    fn now_is_monotonic() {
-        let a = now_ns();
-        let b = now_ns();
-        assert!(b >= a);
+    fn sleeps_and_waits_never_return_before_their_deadline() {
+        for k in 1..=20u64 {
+            let deadline = now_ns() + k * 37_000;
+            sleep_until_ns(deadline);
+            let woke = now_ns();
+            assert!(woke >= deadline, "woke {} ns early", deadline - woke);
+        }
+
+        let mut clock = FixedRateClock::new(Duration::from_micros(200)).unwrap();
+        for _ in 0..20 {
+            let deadline = clock.next_deadline_ns();
+            let wake = clock.wait_next();
+            let woke = now_ns();
+            assert!(
+                woke >= deadline,
+                "tick {} woke {} ns early",
+                wake.tick,
+                deadline - woke
+            );
+            // The next deadline is in the future of the one just met, whatever the host did.
+            assert!(clock.next_deadline_ns() > deadline);
+        }
+    }
+
+    /// A stall of several periods between two waits must be accounted for: the overrun counted,
+    /// the passed deadlines skipped and added to the tick index (so `tick * period` still
+    /// tracks elapsed time), and the next deadline placed after the wake rather than in the
+    /// past (no burst of catch-up ticks). The stall is a `thread::sleep`, which sleeps at least
+    /// as long as asked, so only lower bounds follow from it.
+    #[test]
+    fn a_stall_of_several_periods_is_counted_skipped_and_not_caught_up_in_a_burst() {
+        let period = Duration::from_millis(1);
+        let mut clock = FixedRateClock::new(period).unwrap();
+        let before = clock.wait_next();
+        let missed_before = clock.missed_ticks();
+        let overruns_before = clock.overruns();
+        // The first wake is at or after its deadline d0 and sets the next one to at most the
+        // wake + P. Stalling 5.5 P from there leaves the loop at least 4.5 periods behind that
+        // deadline: at least 4 further deadlines passed.
+        std::thread::sleep(period * 11 / 2);
+        let stall_end = now_ns();
+        let stalled = clock.wait_next();
+        assert!(stalled.lateness_ns >= 4_500_000, "{stalled:?}");
+        assert!(stalled.skipped >= 4, "{stalled:?}");
+        assert_eq!(clock.overruns(), overruns_before + 1);
+        assert_eq!(clock.missed_ticks(), missed_before + stalled.skipped);
+        // Re-anchored after the wake: keeping the phase would leave it 3.5 periods in the past.
+        assert!(
+            clock.next_deadline_ns() > stall_end,
+            "next deadline {} before the end of the stall {stall_end}",
+            clock.next_deadline_ns()
+        );
+        // The tick index counts the skipped deadlines: the next wake carries the index of
+        // the deadline after the skipped ones.
+        let next = clock.wait_next();
+        assert_eq!(stalled.tick, before.tick + 1 + before.skipped);
+        assert_eq!(next.tick, stalled.tick + 1 + stalled.skipped);
     }
 }

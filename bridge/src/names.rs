@@ -163,6 +163,53 @@ impl RunNamespace {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::wire::WireMessage;
+
+    /// `T`'s channel's iceoryx2 type name, split as `(project, struct name, version)`.
+    fn type_name_parts<T: WireMessage>() -> (&'static str, &'static str, u32) {
+        let name = T::CHANNEL.type_name();
+        let mut it = name.split("::");
+        let (Some(project), Some(ty), Some(version), None) =
+            (it.next(), it.next(), it.next(), it.next())
+        else {
+            panic!("{name:?} is not <project>::<type>::v<version>");
+        };
+        let version = version
+            .strip_prefix('v')
+            .and_then(|v| v.parse().ok())
+            .unwrap_or_else(|| panic!("{name:?}: no version suffix v<N>"));
+        (project, ty, version)
+    }
+
+    /// The type name is what lets iceoryx2 refuse a peer built with another payload: so each
+    /// channel's must be distinct, name the Rust struct the channel actually carries (taken
+    /// from `std::any::type_name` through [`WireMessage::CHANNEL`], a mapping independent of
+    /// the `match` in [`Channel::type_name`]) and carry a version suffix. The refusal itself is
+    /// checked in `tests/roundtrip.rs`.
+    #[test]
+    fn type_names_are_distinct_versioned_and_name_the_carried_struct() {
+        fn check<T: WireMessage>(seen: &mut Vec<&'static str>) {
+            let (project, ty, version) = type_name_parts::<T>();
+            let rust = std::any::type_name::<T>().rsplit("::").next().unwrap();
+            assert_eq!(project, PROJECT_PREFIX, "{}", T::CHANNEL.type_name());
+            assert_eq!(ty, rust, "{:?} carries {rust}", T::CHANNEL);
+            assert!(version >= 1, "{}", T::CHANNEL.type_name());
+            seen.push(T::CHANNEL.type_name());
+        }
+        let mut seen = Vec::new();
+        check::<PlantState>(&mut seen);
+        check::<PilotCommand>(&mut seen);
+        check::<WindSample>(&mut seen);
+        let mut channels: Vec<&str> = Channel::ALL.iter().map(|c| c.type_name()).collect();
+        channels.sort_unstable();
+        channels.dedup();
+        assert_eq!(channels.len(), Channel::ALL.len(), "{channels:?}");
+        seen.sort_unstable();
+        assert_eq!(
+            seen, channels,
+            "every channel's payload is one of the three"
+        );
+    }
 
     #[test]
     fn valid_run_ids_produce_names() {

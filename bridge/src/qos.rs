@@ -156,7 +156,6 @@ mod tests {
                 "{c:?}: a few hundred ms at 1 kHz"
             );
         }
-        assert_eq!(Channel::State.type_name(), "rollout::PlantState::v2");
         assert_eq!(
             DeliveryMode::RealTime.backpressure_strategy(),
             BackpressureStrategy::DiscardData

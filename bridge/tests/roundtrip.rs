@@ -275,8 +275,8 @@ fn wrong_type_on_state_service_is_refused() {
             found,
         } => {
             assert_eq!(service, &ns.service_name(Channel::State));
-            assert_eq!(*expected, "rollout::PlantState::v2");
-            assert_eq!(*expected_size, 608);
+            assert_eq!(*expected, Channel::State.type_name());
+            assert_eq!(*expected_size, size_of::<PlantState>());
             assert!(found.contains("rollout::PlantState::v0"), "{found}");
         }
         other => panic!("expected IncompatibleType, got {other:?}"),
@@ -287,6 +287,73 @@ fn wrong_type_on_state_service_is_refused() {
 
     drop((node, old_service, old_node));
     assert_all_removed(&ns);
+}
+
+/// A build whose state type differs from this one in the type name's version alone: the same
+/// struct, so the same size, alignment and layout.
+#[repr(C)]
+#[derive(Debug, Clone, Copy, ZeroCopySend)]
+#[type_name("rollout::PlantState::v99")]
+struct RenumberedPlantState(PlantState);
+
+/// Creates the state service of `ns` as a foreign process would, with payload `T` and the
+/// bridge's own state QoS, so that only the payload type can differ from what bridge expects.
+fn create_state_service<T: ZeroCopySend + std::fmt::Debug + Copy + 'static>(
+    node: &Node<ipc::Service>,
+    ns: &RunNamespace,
+) -> bridge::iceoryx2::service::port_factory::publish_subscribe::PortFactory<ipc::Service, T, ()> {
+    let q = Channel::State.qos();
+    node.service_builder(&ServiceName::new(&ns.service_name(Channel::State)).unwrap())
+        .publish_subscribe::<T>()
+        .max_publishers(q.max_publishers)
+        .max_subscribers(q.max_subscribers)
+        .max_nodes(q.max_nodes)
+        .subscriber_max_buffer_size(q.subscriber_max_buffer_size)
+        .subscriber_max_borrowed_samples(q.subscriber_max_borrowed_samples)
+        .history_size(q.history_size)
+        .enable_safe_overflow(q.enable_safe_overflow)
+        .create()
+        .unwrap()
+}
+
+/// What the version in the type name is for: a peer whose payload has the same layout but
+/// another version is refused, while the same service created with this build's type is
+/// accepted (so the refusal comes from the name alone, not from QoS or layout).
+#[test]
+fn a_type_differing_only_in_its_version_is_refused() {
+    let _domain = TestDomain::enter();
+    // SAFETY: `type_name` only returns the static string set by `#[type_name]`.
+    let foreign = unsafe { <RenumberedPlantState as ZeroCopySend>::type_name() };
+    let ours = Channel::State.type_name();
+    let stem = |n: &'static str| n.rsplit_once("::v").map(|(stem, _)| stem);
+    assert!(
+        foreign != ours && stem(foreign) == stem(ours),
+        "{foreign} vs {ours}"
+    );
+    assert_eq!(size_of::<RenumberedPlantState>(), size_of::<PlantState>());
+
+    let other = NodeBuilder::new().create::<ipc::Service>().unwrap();
+    let node = bridge::create_node(&unique_ns(), Role::Monitor).unwrap();
+
+    let same_ns = unique_ns();
+    let same = create_state_service::<PlantState>(&other, &same_ns);
+    let rx = StateReceiver::open(&node, &same_ns).expect("this build's own type is accepted");
+    drop((rx, same));
+
+    let renumbered_ns = unique_ns();
+    let renumbered = create_state_service::<RenumberedPlantState>(&other, &renumbered_ns);
+    match StateReceiver::open(&node, &renumbered_ns).unwrap_err() {
+        OpenError::IncompatibleType {
+            expected, found, ..
+        } => {
+            assert_eq!(expected, ours);
+            assert!(found.contains(foreign), "{found}");
+        }
+        e => panic!("expected IncompatibleType, got {e:?}"),
+    }
+    drop((node, renumbered, other));
+    assert_all_removed(&same_ns);
+    assert_all_removed(&renumbered_ns);
 }
 
 #[test]
