@@ -1,11 +1,15 @@
 //! The real-time setup is applied, or refused with one warning per part, as root and as an
 //! unprivileged user. Nothing here measures speed.
 //!
-//! The test process never changes its own scheduling: each case re-executes this test binary
-//! with only [`CHILD_TEST`] selected and `ROLLOUT_RT_CHILD=<case>` set; that child applies the
-//! case's settings and prints what happened as one JSON line after [`MARKER`]. Unprivileged
-//! children run as uid/gid 65534 when the parent is root.
+//! The test process never changes its own scheduling: each test re-executes this test binary
+//! with only itself selected (`--exact`) and `ROLLOUT_RT_CHILD=<case>` set; in that child the
+//! same test, seeing the variable, applies the case's settings and prints what happened as one
+//! JSON line after [`MARKER`] instead of checking anything (see [`run_child`]). There is no
+//! child-only test that would pass, having done nothing, in a normal run. Unprivileged
+//! children run as uid/gid 65534 when the parent is root. Tests that need root say
+//! `SKIPPED: ...` on the terminal when run without it (see [`skipped`]).
 
+use std::io::Write;
 use std::os::unix::process::CommandExt;
 use std::process::{Command, ExitStatus};
 use std::sync::Mutex;
@@ -15,12 +19,10 @@ use runtime::rt::{
 };
 use serde::{Deserialize, Serialize};
 
-/// The variable that makes [`CHILD_TEST`] run a case.
+/// The variable that makes a re-executed test apply a case instead of checking one.
 const CHILD_ENV: &str = "ROLLOUT_RT_CHILD";
 /// The prefix of the child's result line on stdout.
 const MARKER: &str = "ROLLOUT_RT_RESULT ";
-/// The test that, in a child, applies a case's settings.
-const CHILD_TEST: &str = "a_child_applies_its_case_settings_and_prints_what_happened";
 /// The uid and gid the unprivileged cases run as (`nobody`).
 const NOBODY: u32 = 65534;
 const LATENCY_DEVICE: &str = "/dev/cpu_dma_latency";
@@ -142,18 +144,14 @@ fn read_latency() -> Result<i32, String> {
         .map_err(|_| format!("unreadable {bytes:?}"))
 }
 
-/// In a child (`ROLLOUT_RT_CHILD` set): applies the case and prints the outcome; otherwise
-/// returns at once.
-#[test]
-fn a_child_applies_its_case_settings_and_prints_what_happened() {
-    let Ok(name) = std::env::var(CHILD_ENV) else {
-        return;
-    };
+/// The child's side of [`run_child`]: applies case `name` and prints the outcome after
+/// [`MARKER`].
+fn apply_case_and_print_what_happened(name: &str) {
     let _ = tracing_subscriber::fmt()
         .with_writer(std::io::stderr)
         .with_ansi(false)
         .try_init();
-    let (settings, mode) = case(&name);
+    let (settings, mode) = case(name);
     let probe = name == "latency_held";
     let sched_before = current_sched();
     let cpus_before = current_cpus();
@@ -241,16 +239,28 @@ fn reachable_copy(exe: &std::path::Path) -> std::path::PathBuf {
     .clone()
 }
 
-/// Runs `case` in a child of this test binary, as nobody when `unprivileged` and the parent is
-/// root.
-fn run_child(case: &str, unprivileged: bool) -> Child {
+/// Runs `case` in a child of this test binary that runs only `test` (the caller), as nobody
+/// when `unprivileged` and the parent is root, and returns what the child saw.
+///
+/// In that child (`ROLLOUT_RT_CHILD` set) it applies the case and returns `None`: the calling
+/// test then returns at once. A `test` that is not the caller's name runs no test in the child,
+/// which then prints no result, and the parent fails.
+fn run_child(test: &str, case: &str, unprivileged: bool) -> Option<Child> {
+    if let Ok(child_case) = std::env::var(CHILD_ENV) {
+        assert_eq!(
+            child_case, case,
+            "the child of {test} was asked for another case"
+        );
+        apply_case_and_print_what_happened(case);
+        return None;
+    }
     let _one_at_a_time = CHILDREN.lock().unwrap_or_else(|e| e.into_inner());
     let exe = std::env::current_exe().expect("the test binary's path");
     let dropping = unprivileged && is_root();
     // Nobody may not be able to reach the build tree (a checkout under /root): run a copy.
     let exe = if dropping { reachable_copy(&exe) } else { exe };
     let mut cmd = Command::new(&exe);
-    cmd.args(["--exact", CHILD_TEST, "--nocapture", "--test-threads=1"])
+    cmd.args(["--exact", test, "--nocapture", "--test-threads=1"])
         .env(CHILD_ENV, case)
         .env_remove("RUST_LOG");
     // SAFETY: geteuid has no preconditions and cannot fail.
@@ -276,11 +286,11 @@ fn run_child(case: &str, unprivileged: bool) -> Child {
     if !stderr.trim().is_empty() {
         println!("child {case} stderr:\n{stderr}");
     }
-    Child {
+    Some(Child {
         outcome,
         stderr,
         status: out.status,
-    }
+    })
 }
 
 fn part<'a>(report: &'a RtReport, name: &str) -> &'a RtPart {
@@ -291,26 +301,45 @@ fn part<'a>(report: &'a RtReport, name: &str) -> &'a RtPart {
         .unwrap_or_else(|| panic!("no {name} part in {report:?}"))
 }
 
+/// Says on the terminal that `test` skipped `what` and `why`, even under libtest's output
+/// capture (which takes `print!`/`eprint!` but not writes to the stderr handle), so that a
+/// skipped check is never read as a passed one.
+fn skipped(test: &str, what: &str, why: &str) {
+    // One write, on a line of its own amid libtest's progress output.
+    let line = format!("\nSKIPPED: {test}: {what}: {why}\n");
+    let _ = std::io::stderr().lock().write_all(line.as_bytes());
+}
+
+/// True (and says so, see [`skipped`]) when not root: the root cases need CAP_SYS_NICE for
+/// SCHED_FIFO and root's `/dev/cpu_dma_latency`, and unprivileged they would only repeat the
+/// refusal cases.
 fn skip_unless_root(test: &str) -> bool {
     if is_root() {
         return false;
     }
-    println!("note: {test} needs root; skipped (running as uid {})", {
-        // SAFETY: getuid has no preconditions and cannot fail.
-        unsafe { libc::getuid() }
-    });
+    // SAFETY: geteuid has no preconditions and cannot fail.
+    let uid = unsafe { libc::geteuid() };
+    skipped(
+        test,
+        "whole test",
+        &format!("needs root (CAP_SYS_NICE, {LATENCY_DEVICE}); running as uid {uid}"),
+    );
     true
 }
 
-fn latency_device_missing(report: &RtReport) -> bool {
+fn latency_device_missing(test: &str, report: &RtReport) -> bool {
     let latency = part(report, "cpu_dma_latency");
     let missing = !std::path::Path::new(LATENCY_DEVICE).exists();
     if missing {
         assert!(!latency.applied, "{latency:?}");
         assert!(latency.detail.contains(LATENCY_DEVICE), "{latency:?}");
-        println!(
-            "note: {LATENCY_DEVICE} does not exist here; refused: {}",
-            latency.detail
+        skipped(
+            test,
+            "the latency request",
+            &format!(
+                "{LATENCY_DEVICE} does not exist here; refused: {}",
+                latency.detail
+            ),
         );
     }
     missing
@@ -318,10 +347,13 @@ fn latency_device_missing(report: &RtReport) -> bool {
 
 #[test]
 fn as_root_fifo_memory_lock_latency_and_affinity_are_applied_and_read_back() {
-    if skip_unless_root("as_root_fifo_memory_lock_latency_and_affinity_are_applied_and_read_back") {
+    const TEST: &str = "as_root_fifo_memory_lock_latency_and_affinity_are_applied_and_read_back";
+    if skip_unless_root(TEST) {
         return;
     }
-    let child = run_child("full_try", false);
+    let Some(child) = run_child(TEST, "full_try", false) else {
+        return;
+    };
     assert!(child.status.success(), "{}", child.status);
     let report = child.outcome.report.expect("Try mode returns a report");
     assert_eq!(report.mode, Some(RtMode::Try));
@@ -347,7 +379,7 @@ fn as_root_fifo_memory_lock_latency_and_affinity_are_applied_and_read_back() {
     assert!(lock.applied, "{lock:?}");
     assert_eq!(lock.requested, "mlockall");
 
-    if !latency_device_missing(&report) {
+    if !latency_device_missing(TEST, &report) {
         let latency = part(&report, "cpu_dma_latency");
         assert!(latency.applied, "{latency:?}");
         assert_eq!(latency.requested, "0 us");
@@ -363,7 +395,10 @@ fn as_root_fifo_memory_lock_latency_and_affinity_are_applied_and_read_back() {
 
 #[test]
 fn unprivileged_scheduler_and_latency_are_refused_with_one_warning_each_and_the_process_goes_on() {
-    let child = run_child("full_try", true);
+    const TEST: &str = "unprivileged_scheduler_and_latency_are_refused_with_one_warning_each_and_the_process_goes_on";
+    let Some(child) = run_child(TEST, "full_try", true) else {
+        return;
+    };
     assert!(
         child.status.success(),
         "the child exits 0: {}",
@@ -423,7 +458,10 @@ fn unprivileged_scheduler_and_latency_are_refused_with_one_warning_each_and_the_
 
 #[test]
 fn unprivileged_require_mode_fails_naming_the_scheduler() {
-    let child = run_child("fifo_require", true);
+    const TEST: &str = "unprivileged_require_mode_fails_naming_the_scheduler";
+    let Some(child) = run_child(TEST, "fifo_require", true) else {
+        return;
+    };
     assert!(child.status.success(), "{}", child.status);
     assert!(child.outcome.report.is_none(), "{:?}", child.outcome);
     assert_eq!(child.outcome.refused_part.as_deref(), Some("scheduler"));
@@ -438,8 +476,11 @@ fn unprivileged_require_mode_fails_naming_the_scheduler() {
 
 #[test]
 fn off_mode_touches_nothing_and_reports_no_parts() {
+    const TEST: &str = "off_mode_touches_nothing_and_reports_no_parts";
     // As root when possible: that is where something could be applied.
-    let child = run_child("off", false);
+    let Some(child) = run_child(TEST, "off", false) else {
+        return;
+    };
     assert!(child.status.success(), "{}", child.status);
     let report = child.outcome.report.expect("Off returns a report");
     assert_eq!(report.mode, Some(RtMode::Off));
@@ -472,13 +513,16 @@ fn off_mode_does_not_even_validate() {
 
 #[test]
 fn as_root_the_guard_holds_the_latency_request_until_dropped() {
-    if skip_unless_root("as_root_the_guard_holds_the_latency_request_until_dropped") {
+    const TEST: &str = "as_root_the_guard_holds_the_latency_request_until_dropped";
+    if skip_unless_root(TEST) {
         return;
     }
-    let child = run_child("latency_held", false);
+    let Some(child) = run_child(TEST, "latency_held", false) else {
+        return;
+    };
     assert!(child.status.success(), "{}", child.status);
     let report = child.outcome.report.expect("Try mode returns a report");
-    if latency_device_missing(&report) {
+    if latency_device_missing(TEST, &report) {
         return;
     }
     assert!(part(&report, "cpu_dma_latency").applied, "{report:?}");
@@ -491,7 +535,11 @@ fn as_root_the_guard_holds_the_latency_request_until_dropped() {
     println!("system-wide latency request: before {before} us, held {held} us, after {after} us");
     assert_eq!(held, 0, "while the guard lives the request is 0 us");
     if before == 0 {
-        println!("note: another process already holds a 0 us request; release not checked");
+        skipped(
+            TEST,
+            "the release on drop",
+            "another process already holds a 0 us request",
+        );
     } else {
         assert_eq!(after, before, "dropping the guard releases the request");
     }
