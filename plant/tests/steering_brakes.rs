@@ -5,7 +5,7 @@
 use plant::surface::{Runway, Surface};
 use std::path::PathBuf;
 
-use plant::aircraft::{Aircraft, Mount};
+use plant::aircraft::{Aircraft, GearRole, Mount};
 use plant::controls::Controls;
 use plant::dynamics::{Initial, Plant};
 use plant::linearize::{Trim, linearize};
@@ -116,21 +116,64 @@ fn the_rudder_s_own_yaw_and_the_nose_wheel_s_add_for_a_right_pedal() {
     assert!(r_both > r_rudder, "{r_both} vs {r_rudder}");
 }
 
+/// Kinematic steering (Ackermann): at a walking pace the tires barely slip, so a steady
+/// turn on the steered nose wheel has its centre on the line of the main axle, at
+/// `R_main = wheelbase / tan(steer)` from the middle of the main gear, and the c.g., `a`
+/// ahead of that axle, runs on `R_cg = sqrt(R_main^2 + a^2)`: the yaw rate is
+/// `V_cg / R_cg`. The wheelbase and `a` come from the gear stations, the steer angle is
+/// the one the plant reports, so no tire, gain or pedal ratio enters the expectation; the
+/// tolerance (5 %) covers the slip angles of a turn at under 0.1 g. A full right pedal must
+/// also turn right (positive yaw rate) and a left one left.
 #[test]
-fn full_pedal_gives_the_documented_wheel_angles() {
-    // Cessna 182: about 11 deg (POH); Boeing 747: about 7 deg from the pedals alone.
-    for (file, deg) in [("cessna_182.toml", 11.0), ("boeing_747_100.toml", 7.0)] {
-        let ac = aircraft(file);
-        let mut p = rolling(&ac, 30.0);
+fn at_low_speed_a_steered_turn_has_the_radius_of_the_wheelbase_geometry() {
+    let ac = without_rudder_aero(aircraft("cessna_182.toml"));
+    let nose = &ac.gear[steerable_index(&ac)];
+    let mains: Vec<f64> = ac
+        .gear
+        .iter()
+        .filter(|g| g.role == GearRole::Main)
+        .map(|g| g.xn_ft)
+        .collect();
+    assert!(
+        mains.len() == 2 && mains[0] == mains[1],
+        "one main axle: {mains:?}"
+    );
+    let x_main = mains[0];
+    let (wheelbase, a) = (nose.xn_ft - x_main, -x_main);
+    assert!(
+        wheelbase > 0.0 && a > 0.0,
+        "nose ahead of the c.g., mains behind"
+    );
+    for pedal in [-1.0, -0.5, 0.5, 1.0] {
+        let mut p = rolling(&ac, 8.0);
+        // Right pedal is negative rudder.
         p.set_controls(Controls {
-            rudder_rad: -ac.limits.rudder_max_rad,
+            rudder_rad: pedal * ac.limits.rudder_max_rad,
             ..Controls::default()
         });
-        let steer = p.wheel_outputs()[steerable_index(&ac)]
-            .steer_rad
-            .to_degrees();
-        assert!((steer - deg).abs() < 0.1, "{file}: {steer} deg");
-        assert!((p.nose_wheel_steer_rad().to_degrees() - steer).abs() < 1e-12);
+        for _ in 0..2000 {
+            p.step(0.001);
+        }
+        let steer = p.nose_wheel_steer_rad();
+        let r = p.state.omega_rps.z;
+        let v = p.ground_velocity_fps().truncate().length();
+        assert!(
+            steer * pedal < 0.0 && r * pedal < 0.0,
+            "pedal {pedal}: steer {steer} rad, yaw rate {r} rad/s"
+        );
+        let r_main = wheelbase / steer.tan().abs();
+        let r_cg = r_main.hypot(a);
+        let want = v / r_cg;
+        println!(
+            "pedal {pedal:+}: steer {:.2} deg, R_cg {r_cg:.1} ft, V {v:.2} ft/s, \
+             yaw rate {r:.4} vs {want:.4} rad/s, lateral acceleration {:.3} g",
+            steer.to_degrees(),
+            v * v / r_cg / 32.174
+        );
+        assert!(
+            (r.abs() - want).abs() < 0.05 * want,
+            "pedal {pedal}: yaw rate {r} vs kinematic {want} rad/s"
+        );
     }
 }
 
@@ -189,6 +232,67 @@ fn a_left_brake_yaws_the_nose_left_and_full_symmetric_brake_does_not_yaw() {
         ((l - none) - expected).abs() < 0.05 * expected.abs(),
         "{l} vs {expected} rad/s^2"
     );
+}
+
+/// The runway can push back on the tires with at most its peak coefficient times their load,
+/// so full brakes on both sides slow the aircraft by at most `mu_max g` of the runway
+/// (whatever the brakes' own coefficient), the air taken away so that drag adds nothing.
+/// On every surface, and averaged over each 10 ms; the brakes must also slow it faster than
+/// rolling alone does.
+#[test]
+fn full_brakes_decelerate_no_more_than_the_runway_friction_allows() {
+    let mut ac = aircraft("cessna_182.toml");
+    ac.aero.wing_area_ft2 = 0.0;
+    ac.aero.set_side_parts(Vec::new());
+    let g = 32.174;
+    for surface in Surface::ALL {
+        let runway = Runway::of(surface);
+        let run = |brake: f64| {
+            let ic = Initial {
+                speed_fps: 40.0,
+                track_rad: 0.0,
+                heading_rad: 0.0,
+                y_ft: 0.0,
+                bank_rad: 0.0,
+                pitch_rad: 0.0,
+                settle_pitch: false,
+            };
+            let mut p = Plant::new(&ac, &ic, &runway).unwrap();
+            p.set_controls(Controls {
+                brake_left: brake,
+                brake_right: brake,
+                ..Controls::default()
+            });
+            let mut decel = Vec::new();
+            for _ in 0..100 {
+                let v0 = p.ground_velocity_fps().length();
+                for _ in 0..10 {
+                    p.step(0.001);
+                }
+                decel.push((v0 - p.ground_velocity_fps().length()) / 0.01);
+            }
+            decel
+        };
+        let braked = run(1.0);
+        let rolling = run(0.0);
+        let max = braked.iter().copied().fold(f64::MIN, f64::max);
+        let bound = runway.mu_max * g;
+        println!(
+            "{}: full brakes up to {:.2} ft/s^2 ({:.3} g), bound mu_max g {bound:.2}",
+            surface.name(),
+            max,
+            max / g
+        );
+        assert!(max <= bound, "{}: {max} > {bound} ft/s^2", surface.name());
+        let mean = |d: &[f64]| d.iter().sum::<f64>() / d.len() as f64;
+        assert!(
+            mean(&braked) > mean(&rolling),
+            "{}: brakes {} vs rolling {} ft/s^2",
+            surface.name(),
+            mean(&braked),
+            mean(&rolling)
+        );
+    }
 }
 
 /// The Weick tail-wheel model with its tail wheel declared lockable (file override).
