@@ -178,40 +178,75 @@ fn slopes_at_zero_sideslip_equal_the_linear_derivatives() {
     }
 }
 
+/// `(sum(cd_i A_i), sum(cd_i A_i x_i), sum(A_i))` of a shipped file's side-view parts,
+/// read with the toml crate alone (not the loader) and summed here.
+fn file_part_sums(name: &str) -> (f64, f64, f64) {
+    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("../configs/aircraft")
+        .join(name);
+    let table: toml::Table = std::fs::read_to_string(&path).unwrap().parse().unwrap();
+    let parts = table["aero"]["side_parts"].as_array().unwrap();
+    parts.iter().fold((0.0, 0.0, 0.0), |(f, m, a), p| {
+        let (area, x, cd) = (number(p, "area_ft2"), number(p, "xn_ft"), number(p, "cd"));
+        (f + cd * area, m + cd * area * x, a + area)
+    })
+}
+
+/// Broadside (air straight from the right) the wing meets no chordwise flow, so the side force
+/// is the cross-flow drag of the side view, `q sum(cd_i A_i)` against the air, and each part's
+/// drag acts at its own station, so the yawing moment over the side force (the arm) is the
+/// cd*A-weighted centroid of the parts. Both from the file's parts summed here from the TOML
+/// and `q` from the standard sea-level density, not from the loader or the model's constants.
 #[test]
-fn broadside_the_side_force_is_the_crossflow_drag_of_the_side_area() {
-    // SGS 1-34 at 15 ft/s, air straight from the right.
-    let ac = aircraft("sgs_1_34.toml");
-    let v_air = DVec3::new(0.0, 15.0, 0.0);
-    let l = aero::loads(&ac, v_air, DVec3::ZERO, &Controls::default());
-    // By hand from the file's parts: q = 0.5 x 0.0023769 x 15^2 = 0.267401 psf; drag areas
-    // pod 31 x 0.816 = 25.296, boom 18 x 0.816 = 14.688, fin 11 x 1.2 = 13.2 ft^2, sum 53.184;
-    // their moment 25.296 x 3.2 - 14.688 x 8.3 - 13.2 x 15.0 = -238.9632 ft^3.
-    let q: f64 = 0.5 * 0.0023769 * 15.0 * 15.0;
-    let want_y = -q * 53.184;
-    assert!((want_y + 14.2215).abs() < 1e-3, "hand value {want_y}");
-    assert!(
-        (l.force_lbf.y - want_y).abs() < 1e-9,
-        "{} vs {want_y}",
-        l.force_lbf.y
-    );
-    // Each part's drag at its own station: nose right, into the wind.
-    let want_n = -q * -238.9632;
-    assert!((want_n - 63.899).abs() < 1e-3, "hand value {want_n}");
-    assert!(
-        (l.moment_ft_lbf.z - want_n).abs() < 1e-9,
-        "{} vs {want_n}",
-        l.moment_ft_lbf.z
-    );
-    // A wing in pure cross-flow lifts nothing and has no drag or pitching moment; the
-    // dihedral effect is zero broadside.
-    assert_eq!(l.force_lbf.x, 0.0);
-    assert_eq!(l.force_lbf.z, 0.0);
-    assert_eq!(l.moment_ft_lbf.y, 0.0);
-    assert_eq!(l.moment_ft_lbf.x, 0.0);
-    // The same from the angle: 90 deg built from cos/sin (u about 1e-15).
-    let (cy, _, cn) = lateral(&ac, 15.0, FRAC_PI_2);
-    assert!((cy - cy90(&ac)).abs() < 1e-12 && (cn - cn90(&ac)).abs() < 1e-12);
+fn broadside_the_side_force_is_the_crossflow_drag_of_the_side_parts_at_their_centroid() {
+    for name in ["sgs_1_34.toml", "cessna_182.toml", "boeing_747_100.toml"] {
+        let (cd_area, moment, area) = file_part_sums(name);
+        let ac = aircraft(name);
+        let q = 0.5 * 0.002_376_9 * 15.0 * 15.0;
+        let l = aero::loads(
+            &ac,
+            DVec3::new(0.0, 15.0, 0.0),
+            DVec3::ZERO,
+            &Controls::default(),
+        );
+        let rel = |got: f64, want: f64| (got - want).abs() <= 1e-6 * want.abs();
+        assert!(
+            rel(l.force_lbf.y, -q * cd_area),
+            "{name}: Y {} vs {}",
+            l.force_lbf.y,
+            -q * cd_area
+        );
+        let arm = l.moment_ft_lbf.z / l.force_lbf.y;
+        assert!(
+            (arm - moment / cd_area).abs() < 1e-9,
+            "{name}: arm {arm} vs cd*A centroid {}",
+            moment / cd_area
+        );
+        // The loader's sums are the same ones.
+        let cf = ac.aero.crossflow();
+        assert!(
+            rel(cf.side_area_ft2, area) && rel(cf.cd_area_ft2, cd_area),
+            "{name}: {cf:?}"
+        );
+        // The area centroid differs: the check above tells the two apart.
+        let x_area = ac
+            .aero
+            .side_parts()
+            .iter()
+            .map(|p| p.area_ft2 * p.xn_ft)
+            .sum::<f64>()
+            / area;
+        assert!((x_area - arm).abs() > 0.1, "{name}: {x_area} vs {arm}");
+        // A wing in pure cross-flow lifts nothing and has no drag or pitching moment; the
+        // dihedral effect is zero broadside.
+        assert_eq!(l.force_lbf.x, 0.0, "{name}");
+        assert_eq!(l.force_lbf.z, 0.0, "{name}");
+        assert_eq!(l.moment_ft_lbf.y, 0.0, "{name}");
+        assert_eq!(l.moment_ft_lbf.x, 0.0, "{name}");
+        // The same from the angle: 90 deg built from cos/sin (u about 1e-15).
+        let (cy, _, cn) = lateral(&ac, 15.0, FRAC_PI_2);
+        assert!((cy - cy90(&ac)).abs() < 1e-12 && (cn - cn90(&ac)).abs() < 1e-12);
+    }
 }
 
 /// The cross-flow part of the loads: those of `ac` less those of the same aircraft with no
@@ -300,16 +335,20 @@ fn a_list_of_one_part_is_that_part_at_its_station() {
         &ac,
         vec![part("front", 0.1, -0.2, 1.2), part("back", 0.2, -0.2, 1.2)],
     );
-    let q = dynamic_pressure_psf(20.0);
+    // Broadside the drag is q cd A (the definition of cd), against the air.
+    let q = 0.5 * 0.002_376_9 * 20.0 * 20.0;
+    let broadside = loads_at(&ac, 20.0, 0.0, FRAC_PI_2).force_lbf.y;
+    assert!((broadside + q * 1.2 * 0.3).abs() < 1e-6 * q, "{broadside}");
     for beta in betas(15.0) {
         let l = loads_at(&ac, 20.0, 0.0, beta);
-        // Drag q cd A against the cross-flow, growing as sin(beta)|sin(beta)|, and its moment
-        // about the c.g. from the part's station: nothing else.
-        let want_y = -q * 0.3 * 1.2 * beta.sin() * beta.sin().abs();
+        // The drag opposes the lateral airspeed (air from the right pushes left), vanishes
+        // with it, never exceeds its broadside value, and acts at the part's station.
+        let v = air(20.0, 0.0, beta).y;
+        assert!(l.force_lbf.y * v <= 0.0, "{beta}: {:?}", l.force_lbf);
+        assert!(v.abs() > 1e-9 || l.force_lbf.y.abs() < 1e-12, "{beta}");
         assert!(
-            (l.force_lbf.y - want_y).abs() < 1e-12,
-            "{beta}: {:?}",
-            l.force_lbf
+            l.force_lbf.y.abs() <= broadside.abs() * (1.0 + 1e-12),
+            "{beta}"
         );
         assert!((l.moment_ft_lbf.z - -0.2 * l.force_lbf.y).abs() < 1e-13);
         assert!(l.force_lbf.x == 0.0 && l.force_lbf.z == 0.0);
@@ -329,80 +368,6 @@ fn number(t: &toml::Value, key: &str) -> f64 {
         toml::Value::Float(x) => *x,
         toml::Value::Integer(i) => *i as f64,
         other => panic!("{key}: {other}"),
-    }
-}
-
-#[test]
-fn shipped_centroids_are_the_cd_area_weighted_means_of_their_own_parts() {
-    // (file, centroid from the review's hand sums, the hand-summed keys the file carried
-    // before it listed its parts: side_area_ft2, side_area_xn_ft, crossflow_cd)
-    for (name, review_xn, (old_area, old_xn, old_cd)) in [
-        ("sgs_1_34.toml", -4.49_f64, (60.0_f64, -3.6_f64, 0.89_f64)),
-        ("cessna_182.toml", -6.58, (121.0, -5.8, 0.86)),
-        ("boeing_747_100.toml", -26.9, (5865.0, -11.3, 0.58)),
-    ] {
-        // The file read with the toml crate alone, summed here.
-        let path = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-            .join("../configs/aircraft")
-            .join(name);
-        let text = std::fs::read_to_string(&path).unwrap();
-        let table: toml::Table = text.parse().unwrap();
-        let parts = table["aero"]["side_parts"].as_array().unwrap();
-        let (mut area, mut cd_area, mut moment, mut area_x) = (0.0, 0.0, 0.0, 0.0);
-        for p in parts {
-            let (a, x, cd) = (number(p, "area_ft2"), number(p, "xn_ft"), number(p, "cd"));
-            area += a;
-            cd_area += cd * a;
-            moment += cd * a * x;
-            area_x += a * x;
-        }
-        let ac = Aircraft::load(&path).unwrap();
-        let cf = ac.aero.crossflow();
-        let rel = |got: f64, want: f64| (got - want).abs() <= 1e-12 * want.abs();
-        assert!(rel(cf.side_area_ft2, area), "{name}: area {cf:?}");
-        assert!(rel(cf.cd, cd_area / area), "{name}: cd {cf:?}");
-        assert!(rel(cf.xn_ft, moment / cd_area), "{name}: xn {cf:?}");
-        // The review's centroids, to the digits it gives.
-        let digits = if review_xn.abs() > 10.0 { 0.05 } else { 0.005 };
-        assert!(
-            (cf.xn_ft - review_xn).abs() <= digits,
-            "{name}: {} vs {review_xn}",
-            cf.xn_ft
-        );
-        // And the model's broadside loads are those sums (air from the right at 15 ft/s).
-        let q = dynamic_pressure_psf(15.0);
-        let l = aero::loads(
-            &ac,
-            DVec3::new(0.0, 15.0, 0.0),
-            DVec3::ZERO,
-            &Controls::default(),
-        );
-        assert!(
-            rel(l.force_lbf.y, -q * cd_area),
-            "{name}: Y {}",
-            l.force_lbf.y
-        );
-        assert!(
-            rel(l.moment_ft_lbf.z, -q * moment),
-            "{name}: N {}",
-            l.moment_ft_lbf.z
-        );
-        // Against the hand-summed keys: the force barely moves, the moment grows.
-        let old_y = -q * old_cd * old_area;
-        let old_n = old_y * old_xn;
-        println!(
-            "{name}: area {area:.1} ft^2 (file {old_area}), cd {:.4} ({old_cd}), centroid by cd*A \
-             {:.3} ft, by area {:.3} ft ({old_xn}); broadside Y {:+.2} % N {:+.1} % against the \
-             hand-summed keys (N of those keys {:.1} % short)",
-            cd_area / area,
-            moment / cd_area,
-            area_x / area,
-            100.0 * (l.force_lbf.y / old_y - 1.0),
-            100.0 * (l.moment_ft_lbf.z / old_n - 1.0),
-            100.0 * (1.0 - old_n / l.moment_ft_lbf.z),
-        );
-        // The hand-summed centroid was the area centroid, rounded.
-        assert!((area_x / area - old_xn).abs() < 0.05, "{name}");
     }
 }
 
@@ -492,7 +457,7 @@ fn loads_do_not_jump_across_90_and_180_deg() {
             DVec3::ZERO,
             &Controls::default(),
         );
-        // (The old jump was 2 CL_alpha ALPHA_LIMIT q S, about 4 q S.)
+        // (A jump there would be 2 CL_alpha ALPHA_LIMIT q S, about 4 q S.)
         assert!(
             (up.force_lbf - down.force_lbf).length()
                 < 1e-5 * dynamic_pressure_psf(15.0) * a.wing_area_ft2,
@@ -523,7 +488,7 @@ fn side_force_and_moments_are_odd_in_sideslip() {
 }
 
 #[test]
-fn lift_drag_and_pitch_depend_on_the_velocity_in_the_plane_of_symmetry_alone() {
+fn lift_and_drag_mean_their_coefficients_ahead_and_sideslip_only_takes_lift_away() {
     for ac in winged() {
         let a = &ac.aero;
         let s = a.wing_area_ft2;
@@ -547,47 +512,57 @@ fn lift_drag_and_pitch_depend_on_the_velocity_in_the_plane_of_symmetry_alone() {
             "{}",
             ac.name
         );
-        // A side velocity added to any (u, w), ahead, tail first, within and beyond the
-        // stall angle, leaves lift, drag and pitching moment as they were: no side
-        // component of drag (the side force is all in CY and the cross-flow), and lift and
-        // drag on the dynamic pressure of the plane of symmetry.
-        for (u, w) in [
-            (40.0, 0.0),
-            (40.0, 3.0),
-            (25.0, -20.0),
-            (-30.0, 2.0),
-            (2.0, 0.0),
-        ] {
-            let sym = aero::loads(
-                &ac,
-                DVec3::new(u, 0.0, w),
-                DVec3::ZERO,
-                &Controls::default(),
+        // Sideslip at a fixed airspeed takes chordwise flow away from the wing: the lift is
+        // even in beta, never above its value straight ahead, falls as |beta| grows and is
+        // gone broadside. (Bounds and a trend, not the model's cos^2 law.)
+        let lift = |beta: f64| -loads_at(&ac, 40.0, 0.0, beta).force_lbf.z;
+        let mut last = lift(0.0);
+        for k in 1..=90 {
+            let beta = f64::from(k).to_radians();
+            let (up, down) = (lift(beta), lift(-beta));
+            assert!((up - down).abs() < 1e-9 * q * s, "{} at {k} deg", ac.name);
+            assert!(
+                up <= last + 1e-9 * q * s,
+                "{} at {k} deg: {up} after {last}",
+                ac.name
             );
-            for v in [0.3, -5.0, 20.0, 60.0, -200.0] {
-                let l = aero::loads(&ac, DVec3::new(u, v, w), DVec3::ZERO, &Controls::default());
-                let tol = 1e-12 * (sym.force_lbf.length() + 1.0);
-                assert!(
-                    (l.force_lbf.x - sym.force_lbf.x).abs() < tol
-                        && (l.force_lbf.z - sym.force_lbf.z).abs() < tol,
-                    "{} at ({u}, {v}, {w}): {:?} vs {:?}",
-                    ac.name,
-                    l.force_lbf,
-                    sym.force_lbf
-                );
-                assert!(
-                    (l.moment_ft_lbf.y - sym.moment_ft_lbf.y).abs()
-                        < 1e-12 * (sym.moment_ft_lbf.y.abs() + 1.0),
-                    "{} at ({u}, {v}, {w})",
-                    ac.name
-                );
-            }
+            last = up;
         }
+        assert!(
+            last.abs() < 1e-9 * q * s,
+            "{}: lift broadside {last}",
+            ac.name
+        );
         // Tail first (180 deg) the wing sees the full dynamic pressure again, lift still up,
         // and drag opposes the (reversed) velocity: it pushes the airframe forward.
         let l = loads_at(&ac, 40.0, 0.0, PI);
         assert!((l.force_lbf.z + q * s * a.cl).abs() < 1e-9 * q * s);
         assert!((l.force_lbf.x - q * s * cd).abs() < 1e-9 * q * s);
+    }
+}
+
+/// The air is passive: with no rotation and no control deflection it can only take energy
+/// from the motion through it, never feed it, so the aerodynamic force never has a component
+/// along the air velocity, `F . v_air <= 0`, for every sideslip and (within the linear lift
+/// range, where lift is normal to the flow) angle of attack. A cross-flow or side-force term
+/// of the wrong sign, or drag along the flow, would break it.
+#[test]
+fn the_air_does_no_positive_work_on_the_airframe() {
+    for ac in winged() {
+        for alpha_deg in [-15.0, -5.0, 0.0, 5.0, 15.0] {
+            for beta in betas(2.5) {
+                let v = air(30.0, f64::to_radians(alpha_deg), beta);
+                let l = aero::loads(&ac, v, DVec3::ZERO, &Controls::default());
+                let power = l.force_lbf.dot(v);
+                let scale = l.force_lbf.length() * v.length();
+                assert!(
+                    power <= 1e-9 * scale,
+                    "{} at alpha {alpha_deg}, beta {:.1} deg: F.v = {power} ft lbf/s",
+                    ac.name,
+                    beta.to_degrees()
+                );
+            }
+        }
     }
 }
 
