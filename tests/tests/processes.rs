@@ -260,16 +260,48 @@ fn sigint_to_the_launcher_leaves_no_process_and_no_iceoryx2_resources() {
     assert!(out.join("timing_plant.json").exists());
 }
 
+/// The launcher must say which process failed: its report line names a process and pid, and
+/// that pid is the one the launcher recorded for the misconfigured role (`out/pids/pilot`,
+/// given the gust program as its pilot), under the program's name, with a nonzero code.
 #[test]
 fn a_failing_process_stops_the_run_and_is_named() {
-    let (_, o) = launch(
+    let (out, o) = launch(
         "sgs_1_34_doublet",
         "bad",
         &["--mode", "lockstep", "--duration-s", "2", "--pilot", "gust"],
     );
     assert!(!o.status.success());
     let err = String::from_utf8_lossy(&o.stderr);
-    assert!(err.contains("failed with exit code"), "{err}");
+    let line = err
+        .lines()
+        .find(|l| l.contains("failed with exit code"))
+        .unwrap_or_else(|| panic!("no failure line:\n{err}"));
+    // "launch: process NAME (pid PID) failed with exit code RC; stopping the run"
+    let named = line
+        .strip_prefix("launch: process ")
+        .and_then(|r| r.split_once(" (pid "))
+        .and_then(|(name, r)| {
+            r.split_once(") failed with exit code ")
+                .map(|(p, r)| (name, p, r))
+        })
+        .and_then(|(name, pid, r)| {
+            let code = r.split(|c: char| !c.is_ascii_digit()).next()?;
+            Some((name, pid.parse::<u32>().ok()?, code.parse::<i32>().ok()?))
+        });
+    let Some((name, pid, code)) = named else {
+        panic!("unparsed failure line: {line}");
+    };
+    let recorded = std::fs::read_to_string(out.join("pids/pilot")).expect("the pilot's pid file");
+    assert_eq!(
+        pid.to_string(),
+        recorded.trim(),
+        "the named pid is the pilot role's: {line}"
+    );
+    assert_eq!(
+        name, "gust",
+        "named as the program given for --pilot: {line}"
+    );
+    assert_ne!(code, 0, "{line}");
 }
 
 #[test]
