@@ -260,9 +260,10 @@ fn sigint_to_the_launcher_leaves_no_process_and_no_iceoryx2_resources() {
     assert!(out.join("timing_plant.json").exists());
 }
 
-/// The launcher must say which process failed: its report line names a process and pid, and
-/// that pid is the one the launcher recorded for the misconfigured role (`out/pids/pilot`,
-/// given the gust program as its pilot), under the program's name, with a nonzero code.
+/// The launcher must say which process failed: its report line names a process and pid, that
+/// pid is one the launcher recorded (`out/pids/<role>`) for a role running the gust program
+/// (the pilot role is given it too, so two gust processes compete for the wind channel), under
+/// that program's name, with a nonzero code.
 #[test]
 fn a_failing_process_stops_the_run_and_is_named() {
     let (out, o) = launch(
@@ -291,16 +292,17 @@ fn a_failing_process_stops_the_run_and_is_named() {
     let Some((name, pid, code)) = named else {
         panic!("unparsed failure line: {line}");
     };
-    let recorded = std::fs::read_to_string(out.join("pids/pilot")).expect("the pilot's pid file");
-    assert_eq!(
-        pid.to_string(),
-        recorded.trim(),
-        "the named pid is the pilot role's: {line}"
+    // Both the pilot role (given the gust program) and the gust role run `gust`; which of the
+    // two fails depends on which opens the wind channel second, so either may be named.
+    let role = ["plant", "pilot", "gust"].into_iter().find(|role| {
+        std::fs::read_to_string(out.join("pids").join(role))
+            .is_ok_and(|recorded| recorded.trim() == pid.to_string())
+    });
+    assert!(
+        matches!(role, Some("pilot" | "gust")),
+        "the named pid {pid} is the pilot's or the gust's (recorded {role:?}): {line}"
     );
-    assert_eq!(
-        name, "gust",
-        "named as the program given for --pilot: {line}"
-    );
+    assert_eq!(name, "gust", "named as the program it runs: {line}");
     assert_ne!(code, 0, "{line}");
 }
 
