@@ -90,7 +90,8 @@ fn a_braked_aircraft_in_a_wavering_crosswind_stays_where_it_stopped() {
     );
     let (x0, y0, psi0) = settled.unwrap();
     let (x1, y1, psi1) = pose(&p);
-    // No drift: back where it was under the same push (the old model: 0.8 ft and 6.5 deg).
+    // No drift: back where it was under the same push (the tire law alone, without the
+    // static-friction bristles, drifted 0.8 ft and 6.5 deg in this test).
     let (moved, yawed) = ((x1 - x0).hypot(y1 - y0), (psi1 - psi0).to_degrees());
     eprintln!("moved {moved:e} ft, yawed {yawed:e} deg, swayed {sway:e} ft");
     assert!(moved < 1e-4, "moved {moved} ft");
