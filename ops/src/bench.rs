@@ -294,12 +294,20 @@ fn rk4_step_us(criterion: &Path) -> Result<f64> {
     Ok(ns / STEPS_PER_ITERATION / 1e3)
 }
 
+/// The judged rows of one pass, in the report's order.
 fn pass_rows(p: &Pass, rk4_us: &Result<f64>) -> Vec<Row> {
-    let mut rows = Vec::new();
-    // Tick lateness against the bare deadline loop (cyclictest beside it as a reference).
+    let mut rows = vec![lateness_row(p), loop_latency_row(p), compute_row(p, rk4_us)];
+    rows.extend(peer_cpu_rows(p));
+    rows.push(lost_samples_row(p));
+    rows.push(lockstep_row(p));
+    rows
+}
+
+/// Tick lateness against the bare deadline loop (cyclictest beside it as a reference).
+fn lateness_row(p: &Pass) -> Row {
     let fig = "realtime 1 kHz tick lateness p99 (us)";
     let t = Target::RatioAtMost(TARGET_LATENESS_RATIO);
-    rows.push(match (&p.realtime, &p.floor) {
+    match (&p.realtime, &p.floor) {
         (Ok(r), Ok(f)) => {
             let (l, s) = (&r.plant.tick_lateness_us, &f.sleep_lateness_us);
             let cyc = match &p.cyclictest {
@@ -325,11 +333,14 @@ fn pass_rows(p: &Pass, rk4_us: &Result<f64>) -> Vec<Row> {
             )
         }
         (Err(e), _) | (_, Err(e)) => Row::missing(fig, e, t),
-    });
-    // Loop latency against the bare iceoryx2 ping-pong.
+    }
+}
+
+/// Loop latency against the bare iceoryx2 ping-pong (a Unix socket beside it).
+fn loop_latency_row(p: &Pass) -> Row {
     let fig = "realtime 1 kHz loop latency p50 (us)";
     let t = Target::RatioAtMost(TARGET_LOOP_LATENCY_RATIO);
-    rows.push(match (&p.realtime, &p.floor) {
+    match (&p.realtime, &p.floor) {
         (Ok(r), Ok(f)) => {
             let (l, pp, ux) = (
                 &r.plant.loop_latency_us,
@@ -353,11 +364,14 @@ fn pass_rows(p: &Pass, rk4_us: &Result<f64>) -> Vec<Row> {
             )
         }
         (Err(e), _) | (_, Err(e)) => Row::missing(fig, e, t),
-    });
-    // Per-tick cost against one in-process RK4 step.
+    }
+}
+
+/// Per-tick cost against one in-process RK4 step.
+fn compute_row(p: &Pass, rk4_us: &Result<f64>) -> Row {
     let fig = "realtime per-tick compute p50 (us)";
     let t = Target::RatioAtMost(TARGET_COMPUTE_RATIO);
-    rows.push(match (&p.realtime, rk4_us) {
+    match (&p.realtime, rk4_us) {
         (Ok(r), Ok(step)) => {
             let c = &r.plant.step_compute_us;
             let q = ratio(c.p50_us, *step);
@@ -371,17 +385,20 @@ fn pass_rows(p: &Pass, rk4_us: &Result<f64>) -> Vec<Row> {
             )
         }
         (Err(e), _) | (_, Err(e)) => Row::missing(fig, e, t),
-    });
-    // The peers' CPU share.
-    for (name, get) in [
-        (
-            "realtime pilot CPU share",
-            (|r: &RunTiming| r.pilot.clone()) as fn(&RunTiming) -> _,
-        ),
-        ("realtime gust CPU share", |r: &RunTiming| r.gust.clone()),
-    ] {
-        let t = Target::ShareBelow(TARGET_PEER_CPU_SHARE);
-        rows.push(match &p.realtime {
+    }
+}
+
+/// The peers' CPU share, pilot then gust.
+fn peer_cpu_rows(p: &Pass) -> Vec<Row> {
+    type Peer = fn(&RunTiming) -> Option<runtime::timing::PeerTiming>;
+    let peers: [(&str, Peer); 2] = [
+        ("realtime pilot CPU share", |r| r.pilot.clone()),
+        ("realtime gust CPU share", |r| r.gust.clone()),
+    ];
+    let t = Target::ShareBelow(TARGET_PEER_CPU_SHARE);
+    peers
+        .into_iter()
+        .map(|(name, get)| match &p.realtime {
             Ok(r) => match get(r) {
                 Some(peer) => Row::judged(
                     name,
@@ -394,11 +411,14 @@ fn pass_rows(p: &Pass, rk4_us: &Result<f64>) -> Vec<Row> {
                 None => Row::missing(name, &anyhow::anyhow!("no report of the process"), t),
             },
             Err(e) => Row::missing(name, e, t),
-        });
-    }
-    // Lost samples.
+        })
+        .collect()
+}
+
+/// Lost samples: commands and winds lost, rows dropped.
+fn lost_samples_row(p: &Pass) -> Row {
     let fig = "realtime lost samples (commands + winds lost, rows dropped)";
-    rows.push(match &p.realtime {
+    match &p.realtime {
         Ok(r) => {
             let pl = &r.plant;
             let n = pl.commands.lost + pl.winds.lost + pl.rows_dropped;
@@ -415,8 +435,11 @@ fn pass_rows(p: &Pass, rk4_us: &Result<f64>) -> Vec<Row> {
             )
         }
         Err(e) => Row::missing(fig, e, Target::Zero),
-    });
-    // Lockstep against the lockstep chain.
+    }
+}
+
+/// Lockstep against the lockstep chain on the same CPU.
+fn lockstep_row(p: &Pass) -> Row {
     let fig = "lockstep, 3 processes on CPU 0, steps/s";
     let t = Target::RatioAtLeast(TARGET_LOCKSTEP_RATIO);
     let chain = p
@@ -430,7 +453,7 @@ fn pass_rows(p: &Pass, rk4_us: &Result<f64>) -> Vec<Row> {
                 bail!("floor_cpu0.json has no lockstep chain")
             }
         });
-    rows.push(match (&p.lockstep, &chain) {
+    match (&p.lockstep, &chain) {
         (Ok(l), Ok(f)) => {
             let rate = l.plant.ticks as f64 / l.plant.loop_s.max(1e-9);
             let q = ratio(rate, f.lockstep_chain_rounds_per_s);
@@ -450,8 +473,7 @@ fn pass_rows(p: &Pass, rk4_us: &Result<f64>) -> Vec<Row> {
             )
         }
         (Err(e), _) | (_, Err(e)) => Row::missing(fig, e, t),
-    });
-    rows
+    }
 }
 
 fn table(rows: &[Row]) -> String {
