@@ -16,7 +16,7 @@ wait out a pilot's silence) are left out and the fuzzers run ROLLOUT_FUZZ_CASES=
 instead of their 20,000 (an explicit ROLLOUT_FUZZ_CASES wins in both tiers).
 
 Creates (once) the virtual environment TARGET/venv (TARGET: CARGO_TARGET_DIR, else target/),
-runs `cargo test --release --workspace` (with `-- --include-ignored` unless --fast), then installs ./python[test] into the venv (the
+runs `cargo test --release --workspace` (with `-- --include-ignored` unless --fast), then installs ./python[test,jsbsim] into the venv (the
 distribution `rollout`: the extension module rollout._rollout, built by maturin in the Cargo
 target directory so it reuses what cargo just built, the package rollout_pilot, and numpy,
 pandas, dask, distributed, pytest; pip skips what is already there, and the install is redone
@@ -62,7 +62,7 @@ fi
 stamp="$venv/.rollout.stamp"
 if [ ! -f "$stamp" ] || [ -n "$(find python bridge plant pilot_model runtime analysis Cargo.toml Cargo.lock \
     -newer "$stamp" -not -path '*/__pycache__*' -not -path '*.egg-info*' -not -path 'python/build*' -print -quit)" ]; then
-  "$venv/bin/python3" -m pip install --quiet --disable-pip-version-check './python[test]'
+  "$venv/bin/python3" -m pip install --quiet --disable-pip-version-check './python[test,jsbsim]'
   touch "$stamp"
 fi
 
