@@ -32,7 +32,7 @@ import xml.etree.ElementTree as ET
 from collections.abc import Callable, Iterator
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, NoReturn
+from typing import NoReturn
 
 MAX_GEAR = 8
 """plant::aircraft::MAX_GEAR: the most contact units an aircraft file may hold."""
@@ -193,7 +193,6 @@ def _strut_force(el: ET.Element, index: int, where: str) -> tuple[float, Law, La
             refuse(bad)
     if spring is None or damp is None or reb is None:
         refuse(bad)
-    src = "<strut_force> function: -(value) x gear/unit[%d]/compression-ft" % index
     return (spring, Law(damp, False, "<strut_force> function, compression-velocity-fps >= 0 branch"),
             Law(reb, False, "<strut_force> function, compression-velocity-fps < 0 branch"))
 
@@ -294,7 +293,7 @@ def parse_contacts(root: ET.Element, empty_weight_lbs: float, xml_path: str) -> 
         bsrc = f"<brake_group>{btxt}</brake_group>" if bg is not None else "absent: FGLGear's bgNone"
         if btxt in ("NOSE", "TAIL"):
             bsrc += " (FGLGear maps it to bgCenter)"
-        c = Contact(i, name, bogey, xyz, spring, spring_src, damping, rebound,
+        unit = Contact(i, name, bogey, xyz, spring, spring_src, damping, rebound,
                     fr["static_friction"], fr["dynamic_friction"], fr["rolling_friction"], fsrc,
                     max_steer, castered, steer_src, groups[btxt], bsrc)
         rt = el.find("retractable")
@@ -304,7 +303,7 @@ def parse_contacts(root: ET.Element, empty_weight_lbs: float, xml_path: str) -> 
             unmapped.append(f"contact {name!r}: <orientation> all zero: nothing to map")
         if not bogey and el.find("max_steer") is not None:
             unmapped.append(f"contact {name!r}: <max_steer> on a STRUCTURE point: FGLGear does not steer it")
-        contacts.append(c)
+        contacts.append(unit)
     if not contacts:
         refuse(f"{xml_path}: <ground_reactions> has no <contact>")
     return contacts, unmapped
@@ -581,32 +580,31 @@ def _s(x: str) -> str:
     return json.dumps(x, ensure_ascii=False)
 
 
-def role_of(c: Contact, xn: float, yn: float, mains: set[int], half_span_ft: float) -> str:
-    """The role: see :func:`roles` (STRUCTURE points and outboard wheels by their station)."""
-    if c.index in mains:
-        return "main"
-    if abs(yn) > 0.5 * half_span_ft:
-        return "wingtip"
-    return "nose" if xn > 0.0 else "tail"
+ROLE_RULE = ("role from the geometry: a contact more than half the half-span outboard of the "
+             "c.g. is a wingtip; among the other BOGEYs that touch the runway at rest (JSBSim's WOW), "
+             "the one nearest the c.g. fore and aft and every one within 15 % of their fore-and-aft "
+             "spread of it are the mains (they carry most of the weight); the rest are nose (ahead "
+             "of the c.g.) or tail (behind it)")
 
 
-ROLE_RULE = ("role from the geometry: the BOGEY nearest the c.g. fore and aft, and every BOGEY "
-             "within 15 % of the BOGEYs' fore-and-aft spread of it, are the mains (they carry most "
-             "of the weight); any other contact more than half the half-span outboard is a wingtip; "
-             "the rest are nose (ahead of the c.g.) or tail (behind it)")
-
-
-def roles(contacts: list[Contact], xn: dict[int, float], half_span_ft: float) -> dict[int, str]:
+def roles(contacts: list[Contact], xn: dict[int, float], yn: dict[int, float], wow: list[bool],
+          half_span_ft: float) -> dict[int, str]:
     """Role of every contact, by :data:`ROLE_RULE`."""
-    bogeys = [c for c in contacts if c.bogey]
-    mains: set[int] = set()
-    if bogeys:
-        nearest = min(bogeys, key=lambda c: abs(xn[c.index]))
-        xs = [xn[c.index] for c in bogeys]
+    out: dict[int, str] = {}
+    for c in contacts:
+        if abs(yn[c.index]) > 0.5 * half_span_ft:
+            out[c.index] = "wingtip"
+    cand = [c for c in contacts if c.bogey and c.index not in out and wow[c.index]]
+    if cand:
+        nearest = min(cand, key=lambda c: abs(xn[c.index]))
+        xs = [xn[c.index] for c in cand]
         spread = max(xs) - min(xs)
-        mains = {c.index for c in bogeys if abs(xn[c.index] - xn[nearest.index]) <= 0.15 * spread}
-    return {c.index: role_of(c, xn[c.index], 0.0 if c.index in mains else
-                             (c.xyz_in[1]) / 12.0, mains, half_span_ft) for c in contacts}
+        for c in cand:
+            if abs(xn[c.index] - xn[nearest.index]) <= 0.15 * spread:
+                out[c.index] = "main"
+    for c in contacts:
+        out.setdefault(c.index, "nose" if xn[c.index] > 0.0 else "tail")
+    return out
 
 
 def import_aircraft(name_or_xml: str, speed_kt: float = 40.0) -> tuple[str, list[str]]:
@@ -671,7 +669,8 @@ def _with_jsbsim(root_dir: Path, xml_path: Path, model: str, root: ET.Element, k
 
     # Gear.
     xn = {c.index: -(c.xyz_in[0] - cg[0]) / 12.0 for c in kept}
-    role = roles(kept, xn, 0.5 * span)
+    yn = {c.index: (c.xyz_in[1] - cg[1]) / 12.0 for c in kept}
+    role = roles(kept, xn, yn, rest.wow, 0.5 * span)
     steer = _steering(f, kept, rest)
     gear_lines: list[list[Line]] = []
     for c in kept:
