@@ -1,0 +1,270 @@
+"""``rollout-jsbsim import`` (issue 23, item 1): JSBSim's c172x imported and checked against the
+XML's own numbers, recomputed here from the XML independently of the importer's code; the
+derivatives' signs against physics; broken XMLs refused with the element named; the 8-contact
+rule; the output against the agreed schema; and (xfail until h23c is merged) the Rust loader."""
+
+from __future__ import annotations
+
+import math
+import os
+import shutil
+import subprocess
+import sys
+import tomllib
+import xml.etree.ElementTree as ET
+from pathlib import Path
+from typing import Any
+
+import pytest
+
+jsbsim = pytest.importorskip("jsbsim")
+
+TOOL = Path(sys.executable).parent / "rollout-jsbsim"
+JSB_ROOT = Path(jsbsim.get_default_root_dir())
+C172X = JSB_ROOT / "aircraft" / "c172x" / "c172x.xml"
+LBS_PER_SLUG = 32.174049  # JSBSim's slugtolb
+
+# The keys the agreed schema (issue 23, tire_model = "jsbsim") allows.
+TOP = {"name", "source", "tire_model", "mass", "aero", "controls", "gear"}
+MASS = {"mass_slug", "izz_slug_ft2", "ixx_slug_ft2", "iyy_slug_ft2", "ixz_slug_ft2"}
+AERO = {"span_ft", "wing_area_ft2", "cl", "cn_beta_per_rad", "cn_r_per_rad", "cy_beta_per_rad",
+        "cy_r_per_rad", "chord_ft", "cl_alpha_per_rad", "cd0", "cd_k", "cm0", "cm_alpha_per_rad",
+        "cm_q_per_rad", "cm_de_per_rad", "croll_beta_per_rad", "croll_p_per_rad", "croll_r_per_rad",
+        "croll_da_per_rad", "cn_p_per_rad", "cn_da_per_rad", "cn_dr_per_rad", "cy_dr_per_rad",
+        "side_parts"}
+SIDE = {"name", "area_ft2", "xn_ft", "cd"}
+CONTROLS = {"rudder_max_deg", "aileron_max_deg", "elevator_max_deg"}
+GEAR_REQ = {"name", "role", "kind", "xn_ft", "yn_ft", "zn_ft", "strut_stiffness_lbf_per_ft",
+            "static_friction", "dynamic_friction", "rolling_friction", "brake_group"}
+DAMP = {"strut_damping_lbf_s_per_ft", "strut_damping_lbf_s2_per_ft2"}
+REBOUND = {"strut_rebound_damping_lbf_s_per_ft", "strut_rebound_damping_lbf_s2_per_ft2"}
+STEER = {"steer_max_deg", "steer_deg_per_rudder_deg"}
+
+
+def run_import(src: str | Path, out: Path, *extra: str) -> subprocess.CompletedProcess[str]:
+    """Runs the console script."""
+    return subprocess.run([str(TOOL), "import", str(src), "--out", str(out), *extra],
+                          capture_output=True, text=True, timeout=300)
+
+
+@pytest.fixture(scope="module")
+def c172x(tmp_path_factory: pytest.TempPathFactory) -> tuple[dict[str, Any], str, Path]:
+    """c172x imported once: the parsed file, its text and its path."""
+    out = tmp_path_factory.mktemp("jsb") / "c172x.toml"
+    p = run_import("c172x", out)
+    assert p.returncode == 0, p.stderr
+    text = out.read_text()
+    return tomllib.loads(text), text, out
+
+
+def xml_mass_cg(xml: Path) -> tuple[float, tuple[float, float, float], list[tuple[float, tuple[float, float, float]]]]:
+    """Weight (lbs), c.g. (structural, in) and the weighed points of the XML's <mass_balance>
+    (empty weight at its CG, point masses) and <propulsion> tanks' initial contents, all in LBS
+    and IN as c172x writes them."""
+    root = ET.parse(xml).getroot()
+    mb = root.find("mass_balance")
+    assert mb is not None
+    def loc(el: ET.Element) -> tuple[float, float, float]:
+        assert el.get("unit", "IN") == "IN"
+        return tuple(float(el.findtext(a) or 0.0) for a in "xyz")  # type: ignore[return-value]
+    pts: list[tuple[float, tuple[float, float, float]]] = []
+    cg_el = mb.find("location[@name='CG']")
+    assert cg_el is not None
+    pts.append((float(mb.findtext("emptywt") or 0.0), loc(cg_el)))
+    for pm in mb.findall("pointmass"):
+        w = pm.find("weight")
+        assert w is not None and w.get("unit") == "LBS"
+        l = pm.find("location")
+        assert l is not None
+        pts.append((float(w.text or 0.0), loc(l)))
+    for t in root.findall("propulsion/tank"):
+        c = t.find("contents")
+        l = t.find("location")
+        assert c is not None and c.get("unit") == "LBS" and l is not None
+        pts.append((float(c.text or 0.0), loc(l)))
+    w_tot = sum(w for w, _ in pts)
+    cg = tuple(sum(w * p[i] for w, p in pts) / w_tot for i in range(3))
+    return w_tot, cg, pts  # type: ignore[return-value]
+
+
+def test_c172x_mass_cg_and_gear_match_the_xml(c172x: tuple[dict[str, Any], str, Path]) -> None:
+    doc, _, _ = c172x
+    w, cg, pts = xml_mass_cg(C172X)
+    assert doc["mass"]["mass_slug"] == pytest.approx(w / LBS_PER_SLUG, rel=1e-4)
+    # The plant's Ixz is the product sum(m x z) in body axes (x forward, z down) about the c.g.:
+    # with the XML's base ixz 0, it is the point masses' parallel-axis sum.
+    ixz = sum(m / LBS_PER_SLUG * (-(p[0] - cg[0]) / 12.0) * (-(p[2] - cg[2]) / 12.0) for m, p in pts)
+    assert doc["mass"]["ixz_slug_ft2"] == pytest.approx(ixz, rel=1e-3)
+    root = ET.parse(C172X).getroot()
+    contacts = root.findall("ground_reactions/contact")
+    assert len(doc["gear"]) == len(contacts) == 6
+    for g, c in zip(doc["gear"], contacts):
+        assert g["name"] == c.get("name")
+        l = c.find("location")
+        assert l is not None and l.get("unit") == "IN"
+        x, y, z = (float(l.findtext(a) or 0.0) for a in "xyz")
+        assert g["xn_ft"] == pytest.approx(-(x - cg[0]) / 12.0, abs=1e-4)
+        assert g["yn_ft"] == pytest.approx((y - cg[1]) / 12.0, abs=1e-4)
+        assert g["zn_ft"] == pytest.approx(-(z - cg[2]) / 12.0, abs=1e-4)
+        sc = c.find("spring_coeff")
+        if sc is not None:
+            assert sc.get("unit") == "LBS/FT"
+            assert g["strut_stiffness_lbf_per_ft"] == pytest.approx(float(sc.text or 0.0))
+        assert g["static_friction"] == pytest.approx(float(c.findtext("static_friction") or 0.0))
+    roles = [g["role"] for g in doc["gear"]]
+    kinds = [g["kind"] for g in doc["gear"]]
+    assert roles == ["nose", "main", "main", "tail", "wingtip", "wingtip"]
+    assert kinds == ["steerable", "fixed", "fixed", "skid", "skid", "skid"]
+    # The right main's <strut_force> function is the left main's spring and dampers.
+    left, right = doc["gear"][1], doc["gear"][2]
+    for k in ("strut_stiffness_lbf_per_ft", "strut_damping_lbf_s_per_ft", "strut_rebound_damping_lbf_s_per_ft"):
+        assert right[k] == left[k]
+    assert (left["brake_group"], right["brake_group"], doc["gear"][0]["brake_group"]) == ("left", "right", "none")
+    assert doc["gear"][0]["steer_max_deg"] == 10.0
+
+
+def test_c172x_derivative_signs_are_physical(c172x: tuple[dict[str, Any], str, Path]) -> None:
+    a = c172x[0]["aero"]
+    assert a["cn_beta_per_rad"] > 0  # weathercock stable
+    assert a["cy_beta_per_rad"] < 0
+    assert a["croll_p_per_rad"] < 0  # roll damping
+    assert a["cm_q_per_rad"] < 0  # pitch damping
+    assert a["cn_r_per_rad"] < 0  # yaw damping
+    # plant/src/aero.rs: positive rudder is trailing edge left and yaws left; the fin's force
+    # then points right.
+    assert a["cn_dr_per_rad"] < 0
+    assert a["cy_dr_per_rad"] > 0
+    assert a["croll_da_per_rad"] > 0  # positive aileron rolls right
+    assert a["cm_de_per_rad"] < 0  # trailing edge down pitches down
+    assert a["cm_alpha_per_rad"] < 0
+    assert (a["span_ft"], a["wing_area_ft2"], a["chord_ft"]) == (36.0, 174.0, 4.9)  # <metrics>
+
+
+def test_output_is_toml_with_only_schema_keys_and_commented(c172x: tuple[dict[str, Any], str, Path]) -> None:
+    doc, text, _ = c172x
+    assert set(doc) == TOP
+    assert doc["tire_model"] == "jsbsim"
+    assert "JSBSim 1.3.3" in doc["source"] and str(C172X) in doc["source"]
+    assert set(doc["mass"]) == MASS
+    assert set(doc["aero"]) <= AERO and set(doc["aero"]) >= AERO - {"side_parts"}
+    for p in doc["aero"].get("side_parts", []):
+        assert set(p) == SIDE
+    assert set(doc["controls"]) == CONTROLS
+    assert 1 <= len(doc["gear"]) <= 8
+    for g in doc["gear"]:
+        keys = set(g)
+        assert GEAR_REQ <= keys
+        assert len(keys & DAMP) == 1 and len(keys & REBOUND) == 1
+        extra = keys - GEAR_REQ - DAMP - REBOUND
+        assert extra == (STEER if g["kind"] == "steerable" else set())
+        assert g["rolling_friction"] <= g["static_friction"] and g["dynamic_friction"] <= g["static_friction"]
+    # Every value line carries a comment naming its source.
+    for line in text.splitlines():
+        if "=" in line and not line.startswith("#") and not line.startswith("["):
+            if line.split("=")[0].strip() in ("name", "source") and "#" not in line:
+                continue
+            assert "#" in line, line
+
+
+def _copy_root(tmp: Path, name: str, edit: Any) -> Path:
+    """A JSBSim root in ``tmp`` with c172x's XML, edited, as aircraft ``name``."""
+    (tmp / "aircraft" / name).mkdir(parents=True)
+    for d in ("engine", "systems"):
+        os.symlink(JSB_ROOT / d, tmp / d)
+    for f in C172X.parent.iterdir():  # c172ap.xml, the autopilot c172x.xml names
+        if f.is_file() and f != C172X:
+            shutil.copy(f, tmp / "aircraft" / name / f.name)
+    tree = ET.parse(C172X)
+    edit(tree.getroot())
+    xml = tmp / "aircraft" / name / f"{name}.xml"
+    tree.write(xml)
+    return xml
+
+
+def test_missing_ground_reactions_is_refused_naming_it(tmp_path: Path) -> None:
+    def drop(root: ET.Element) -> None:
+        gr = root.find("ground_reactions")
+        assert gr is not None
+        root.remove(gr)
+    xml = _copy_root(tmp_path, "nogear", drop)
+    out = tmp_path / "out.toml"
+    p = run_import(xml, out)
+    assert p.returncode == 2
+    assert "ground_reactions" in p.stderr and "Traceback" not in p.stderr
+    assert not out.exists()
+
+
+def test_unknown_element_in_a_contact_is_refused_naming_it(tmp_path: Path) -> None:
+    def bogus(root: ET.Element) -> None:
+        c = root.find("ground_reactions/contact")
+        assert c is not None
+        ET.SubElement(c, "tire_pressure").text = "30"
+    xml = _copy_root(tmp_path, "bogus", bogus)
+    out = tmp_path / "out.toml"
+    p = run_import(xml, out)
+    assert p.returncode == 2
+    assert "tire_pressure" in p.stderr and "Nose Gear" in p.stderr and "Traceback" not in p.stderr
+    assert not out.exists()
+
+
+def test_unknown_unit_is_refused_naming_it(tmp_path: Path) -> None:
+    def furlong(root: ET.Element) -> None:
+        sc = root.find("ground_reactions/contact/spring_coeff")
+        assert sc is not None
+        sc.set("unit", "FURLONG/FORTNIGHT")
+    p = run_import(_copy_root(tmp_path, "furlong", furlong), tmp_path / "out.toml")
+    assert p.returncode == 2 and "FURLONG/FORTNIGHT" in p.stderr
+
+
+def test_more_than_eight_contacts_keeps_every_bogey_and_names_the_dropped(tmp_path: Path) -> None:
+    def more(root: ET.Element) -> None:
+        gr = root.find("ground_reactions")
+        assert gr is not None
+        for i in range(3):
+            c = ET.SubElement(gr, "contact", type="STRUCTURE", name=f"EXTRA_{i}")
+            loc = ET.SubElement(c, "location", unit="IN")
+            for a, v in zip("xyz", (100.0 + 10 * i, 0.0, 60.0)):
+                ET.SubElement(loc, a).text = str(v)
+            ET.SubElement(c, "static_friction").text = "0.2"
+            ET.SubElement(c, "dynamic_friction").text = "0.2"
+            ET.SubElement(c, "spring_coeff", unit="N/M").text = "145939"
+            ET.SubElement(c, "damping_coeff", unit="LBS/FT/SEC").text = "1000"
+    xml = _copy_root(tmp_path, "nine", more)
+    out = tmp_path / "nine.toml"
+    p = run_import(xml, out)
+    assert p.returncode == 0, p.stderr
+    doc = tomllib.loads(out.read_text())
+    names = [g["name"] for g in doc["gear"]]
+    assert len(names) == 8 and names[:3] == ["Nose Gear", "Left Main Gear", "Right Main Gear"]
+    assert names[-2:] == ["EXTRA_0", "EXTRA_1"]
+    assert doc["gear"][-1]["strut_stiffness_lbf_per_ft"] == pytest.approx(10000.0)  # N/M converted
+    assert "EXTRA_2" in p.stderr and "not imported" in p.stderr
+    assert "EXTRA_2" in out.read_text().split("\nname =")[0]  # in the header comment
+
+
+def test_more_than_eight_bogeys_is_refused(tmp_path: Path) -> None:
+    # JSBSim's pa28 has 9 BOGEY contacts (its tips and tail bumpers are BOGEYs).
+    p = run_import("pa28", tmp_path / "pa28.toml")
+    assert p.returncode == 2 and "9 BOGEY" in p.stderr
+
+
+def test_an_aircraft_needing_flightgear_properties_is_reported(tmp_path: Path) -> None:
+    p = run_import("fokker100", tmp_path / "f100.toml")
+    assert p.returncode == 2
+    assert "not importable" in p.stderr and "/sim/model/pushback/position-norm" in p.stderr
+
+
+def test_castering_mains_are_carried_through(tmp_path: Path) -> None:
+    out = tmp_path / "c182.toml"
+    p = run_import("c182", out)
+    assert p.returncode == 0, p.stderr
+    doc = tomllib.loads(out.read_text())
+    mains = [g for g in doc["gear"] if g["role"] == "main"]
+    assert [g["kind"] for g in mains] == ["castering", "castering"]  # <max_steer> 360
+
+
+@pytest.mark.xfail(strict=True, reason="needs tire_model=jsbsim in the Rust loader (h23c)")
+def test_the_imported_file_loads_in_the_rust_plant(c172x: tuple[dict[str, Any], str, Path]) -> None:
+    import rollout
+    # roots() loads the aircraft file through plant::aircraft::Aircraft::load.
+    rollout.roots(c172x[2], speed_fps=60.0)
