@@ -207,6 +207,9 @@ def parse_contacts(root: ET.Element, empty_weight_lbs: float, xml_path: str) -> 
     unmapped: list[str] = []
     contacts: list[Contact] = []
     for child in gr:
+        # <documentation> and <description> are prose (JSBSim's FGXMLElement skips them).
+        if child.tag in ("documentation", "description"):
+            continue
         if child.tag != "contact":
             refuse(f"{xml_path}: <ground_reactions> holds <{child.tag}>, which this importer does not understand")
     for i, el in enumerate(gr.findall("contact")):
@@ -563,7 +566,10 @@ class Line:
 
 
 def _f(x: float) -> str:
-    """A float in TOML, 6 significant digits, always with a decimal point or exponent."""
+    """A float in TOML, 6 significant digits, always with a decimal point or exponent; a
+    non-finite value is written as TOML's nan or inf, which :func:`_render` refuses."""
+    if not math.isfinite(x):
+        return repr(x)
     if x == 0.0:
         return "0.0"
     s = f"{x:.6g}"
@@ -761,7 +767,10 @@ def _with_jsbsim(root_dir: Path, xml_path: Path, model: str, root: ET.Element, k
 
 
 def _render(line: Line) -> str:
-    """``key = value  # comment``."""
+    """``key = value  # comment``; a non-finite number (JSBSim's tables or a perturbation gave
+    NaN or infinity) is refused, naming the key and where it came from."""
+    if line.value in ("nan", "inf", "-inf"):
+        refuse(f"{line.key}: JSBSim gives {line.value} ({line.comment})")
     text = f"{line.key} = {line.value}"
     return f"{text:<40} # {line.comment}" if line.comment else text
 
@@ -1060,6 +1069,8 @@ def _check_aero(lines: list[Line], warnings: list[str]) -> None:
     for line in lines:
         lo, hi = AERO_RANGES[line.key]
         v = float(line.value)
+        if not math.isfinite(v):
+            refuse(f"[aero] {line.key}: JSBSim gives {v} ({line.comment})")
         if lo <= v <= hi:
             continue
         bound = lo if v < lo else hi
@@ -1079,12 +1090,24 @@ def main(argv: list[str] | None = None) -> int:
     imp.add_argument("aircraft", metavar="NAME_OR_XML", help="a JSBSim shipped aircraft name, or an aircraft XML path")
     imp.add_argument("--out", required=True, type=Path, help="the aircraft file to write")
     imp.add_argument("--speed-kt", type=float, default=40.0, help="ground-roll speed of the aero derivatives (default 40)")
+    sur = sub.add_parser("survey", help="import every aircraft JSBSim ships and tabulate what rollout says of each")
+    sur.add_argument("names", metavar="NAME", nargs="*", help="aircraft to survey (default: all the jsbsim package ships)")
+    sur.add_argument("--out", required=True, type=Path, help="directory for the imported files, survey.json and survey.md")
+    sur.add_argument("--speed-kt", type=float, default=40.0, help="import and linear-model speed (default 40)")
+    sur.add_argument("--timeout-s", type=float, default=120.0, help="limit of one import (default 120)")
     a = ap.parse_args(argv)
     try:
         import jsbsim  # noqa: F401
     except ImportError:
         print("rollout-jsbsim: the jsbsim package is not installed (pip install 'rollout[jsbsim]')", file=sys.stderr)
         return 2
+    if a.command == "survey":
+        from rollout.jsbsim_survey import survey
+        if not (a.speed_kt > 0 and a.timeout_s > 0):
+            print("rollout-jsbsim: survey: --speed-kt and --timeout-s must be positive", file=sys.stderr)
+            return 2
+        survey(a.out, a.names, a.speed_kt, a.timeout_s)
+        return 0
     try:
         text, warnings = import_aircraft(a.aircraft, a.speed_kt)
     except ImportRefused as e:

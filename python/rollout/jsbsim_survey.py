@@ -1,0 +1,129 @@
+"""``rollout-jsbsim survey``: every aircraft JSBSim ships, imported, and what rollout says of it.
+
+    rollout-jsbsim survey --out DIR [--speed-kt 40] [--timeout-s 120] [NAME ...]
+
+For each aircraft of the ``jsbsim`` package's own aircraft folder (or the NAMEs given), the
+importer runs in a process of its own (``rollout-jsbsim import``, so a model that crashes JSBSim
+or hangs costs only its row), writing ``DIR/NAME.toml``. An imported file is then loaded by the
+Rust loader through the linear model (``rollout.roots`` at the import speed, balanced loads,
+paper Eq. 10): its gear layout and whether its rollout is directionally stable. Writes
+``DIR/survey.json`` (one record per aircraft) and ``DIR/survey.md`` (the table), and prints the
+table. A row says why an aircraft did not import, in the importer's words.
+"""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+import tomllib
+from pathlib import Path
+from typing import Any
+
+KT_TO_FPS = 1.6878098571011957
+"""Knots to ft/s."""
+
+
+def shipped_aircraft() -> list[str]:
+    """The aircraft of the jsbsim package: every ``aircraft/NAME/NAME.xml``, sorted."""
+    import jsbsim
+    root = Path(jsbsim.get_default_root_dir()) / "aircraft"
+    return sorted(d.name for d in root.iterdir() if (d / f"{d.name}.xml").is_file())
+
+
+def _reason(stderr: str) -> str:
+    """The importer's own message (its last ``rollout-jsbsim:`` line that is not a warning), with
+    the jsbsim package's folder written as ``JSBSIM/``, so the table does not depend on where
+    the package is installed."""
+    import jsbsim
+    lines = [ln.removeprefix("rollout-jsbsim: ").strip() for ln in stderr.splitlines()
+             if ln.startswith("rollout-jsbsim:") and "warning:" not in ln]
+    tail = [ln.strip() for ln in stderr.splitlines() if ln.strip()]
+    why = lines[-1] if lines else (tail[-1] if tail else "no message")
+    return why.replace(str(Path(jsbsim.get_default_root_dir()).resolve()) + "/", "JSBSIM/")
+
+
+def _layout(text: str) -> dict[str, Any]:
+    """The gear of an imported file: counts by role and kind, and the wheel that is not a main."""
+    gear = tomllib.loads(text).get("gear", [])
+    roles = [g["role"] for g in gear]
+    kinds = {g["name"]: g["kind"] for g in gear}
+    mains = [g for g in gear if g["role"] == "main"]
+    aux = "nose" if "nose" in roles else ("tail" if "tail" in roles else "none")
+    return {
+        "units": len(gear),
+        "layout": {"nose": "tricycle", "tail": "tail wheel", "none": "no nose or tail wheel"}[aux],
+        "main_kinds": sorted({g["kind"] for g in mains}),
+        "kinds": kinds,
+    }
+
+
+def survey_one(name: str, out: Path, speed_kt: float, timeout_s: float) -> dict[str, Any]:
+    """Imports one aircraft in a child process and, when it imports, loads it in the linear
+    model; returns its record."""
+    dest = out / f"{name}.toml"
+    cmd = [sys.executable, "-m", "rollout.jsbsim", "import", name, "--out", str(dest),
+           "--speed-kt", f"{speed_kt:g}"]
+    rec: dict[str, Any] = {"aircraft": name}
+    try:
+        p = subprocess.run(cmd, capture_output=True, text=True, timeout=timeout_s)
+    except subprocess.TimeoutExpired:
+        rec.update(imported=False, reason=f"the import took longer than {timeout_s:g} s")
+        return rec
+    if p.returncode != 0:
+        why = _reason(p.stderr)
+        if p.returncode < 0:
+            why = f"JSBSim ended the import by signal {-p.returncode}: {why}"
+        rec.update(imported=False, reason=why)
+        return rec
+    rec.update(imported=True, file=dest.name,
+               warnings=[ln.split("warning: ", 1)[1] for ln in p.stderr.splitlines()
+                         if ln.startswith("rollout-jsbsim: warning: ")])
+    rec.update(_layout(dest.read_text()))
+    import rollout
+    try:
+        model = rollout.roots(dest, speed_kt * KT_TO_FPS, load="balanced")
+    except Exception as e:  # the loader's or the model's refusal, in its words
+        rec.update(loads=False, load_error=str(e))
+        return rec
+    rec.update(loads=True, stable=bool(model["stable"]),
+               roots=[[float(re), float(im)] for re, im in model["roots"]])
+    return rec
+
+
+def table(records: list[dict[str, Any]], speed_kt: float) -> str:
+    """The Markdown table of a survey."""
+    rows = [f"| aircraft | imported | gear | main wheels | rollout at {speed_kt:g} kt (linear model, "
+            "balanced loads) |", "|---|---|---|---|---|"]
+    for r in records:
+        if not r["imported"]:
+            rows.append(f"| {r['aircraft']} | no: {r['reason']} | | | |")
+            continue
+        if not r.get("loads"):
+            verdict = f"not loaded: {r.get('load_error', '')}"
+        else:
+            lead = max(r["roots"], key=lambda z: z[0])
+            verdict = ("stable" if r["stable"] else "divergent") + f" (largest real part {lead[0]:.3g} /s)"
+        rows.append(f"| {r['aircraft']} | yes ({r['units']} units) | {r['layout']} | "
+                    f"{', '.join(r['main_kinds'])} | {verdict} |")
+    n = sum(r["imported"] for r in records)
+    rows.append("")
+    rows.append(f"{n} of {len(records)} aircraft import.")
+    return "\n".join(rows) + "\n"
+
+
+def survey(out: Path, names: list[str], speed_kt: float, timeout_s: float) -> list[dict[str, Any]]:
+    """Runs the survey into ``out``; returns the records (also written as survey.json and
+    survey.md)."""
+    out.mkdir(parents=True, exist_ok=True)
+    records = []
+    for name in names or shipped_aircraft():
+        rec = survey_one(name, out, speed_kt, timeout_s)
+        print(f"rollout-jsbsim survey: {name}: "
+              + ("imported" if rec["imported"] else f"not imported: {rec['reason']}"), file=sys.stderr)
+        records.append(rec)
+    (out / "survey.json").write_text(json.dumps({"speed_kt": speed_kt, "aircraft": records}, indent=1) + "\n")
+    md = table(records, speed_kt)
+    (out / "survey.md").write_text(md)
+    print(md, end="")
+    return records
