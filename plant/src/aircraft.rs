@@ -10,6 +10,7 @@ use serde::Deserialize;
 
 use crate::config::{self, ConfigError, Field, Kind, Schema, num, opt, req};
 use crate::controls::{ControlLimits, Controls};
+use crate::jsbsim::{self, BrakeGroup, ContactType, Damping, DampingLaw, JsbsimContact};
 use crate::tire::TireSigns;
 
 /// The most wheels and skids an aircraft may have (matches the wire format).
@@ -43,6 +44,28 @@ pub enum GearKind {
     Steerable,
     /// A skid: sliding friction only.
     Skid,
+}
+
+/// Which contact law the aircraft's tires and skids follow (`tire_model` in the file).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum TireLaw {
+    /// The paper's tire: linear side force truncated at `alpha_max`, aligning moment, camber
+    /// thrust, friction circle ([`crate::tire::TireModel`]).
+    Paper,
+    /// JSBSim's `FGLGear` contact ([`crate::jsbsim`]): magic-formula side force, rolling and
+    /// brake coefficients bounded independently (a box), strut with rebound damping.
+    Jsbsim,
+}
+
+impl TireLaw {
+    /// The name as written in files.
+    pub fn name(self) -> &'static str {
+        match self {
+            TireLaw::Paper => "paper",
+            TireLaw::Jsbsim => "jsbsim",
+        }
+    }
 }
 
 /// One wheel or skid as written in the file (angles in degrees).
@@ -94,6 +117,57 @@ pub struct GearFile {
     /// Whether the brake has anti-skid (required with `brake_mu_max`, not allowed without):
     /// without it a brake asking more than the runway gives locks the wheel.
     pub anti_skid: Option<bool>,
+}
+
+/// One JSBSim contact unit as written in a `tire_model = "jsbsim"` file (FGLGear's
+/// parameters; angles in degrees).
+#[derive(Debug, Clone, PartialEq, Deserialize, serde::Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct JsbsimGearFile {
+    /// A short name for reports.
+    pub name: String,
+    /// Where the unit sits (main, nose, tail, wingtip).
+    pub role: GearRole,
+    /// fixed / steerable / castering (BOGEY by its `<max_steer>`) or skid (STRUCTURE).
+    pub kind: GearKind,
+    /// Contact point ahead of the c.g., ft.
+    pub xn_ft: f64,
+    /// Contact point right of the c.g., ft.
+    pub yn_ft: f64,
+    /// Contact point below the c.g. with the strut extended, ft.
+    pub zn_ft: f64,
+    /// `<spring_coeff>`, lbf/ft.
+    pub strut_stiffness_lbf_per_ft: f64,
+    /// `<damping_coeff>` (linear), lbf s/ft.
+    pub strut_damping_lbf_s_per_ft: Option<f64>,
+    /// `<damping_coeff type="SQUARE">`, lbf s^2/ft^2.
+    pub strut_damping_lbf_s2_per_ft2: Option<f64>,
+    /// `<damping_coeff_rebound>` (linear), lbf s/ft.
+    pub strut_rebound_damping_lbf_s_per_ft: Option<f64>,
+    /// `<damping_coeff_rebound type="SQUARE">`, lbf s^2/ft^2.
+    pub strut_rebound_damping_lbf_s2_per_ft2: Option<f64>,
+    /// `<static_friction>`.
+    pub static_friction: f64,
+    /// `<dynamic_friction>`.
+    pub dynamic_friction: f64,
+    /// `<rolling_friction>`.
+    pub rolling_friction: f64,
+    /// `<brake_group>`.
+    pub brake_group: BrakeGroup,
+    /// `<max_steer>`, deg (steerable units only).
+    pub steer_max_deg: Option<f64>,
+    /// Pedal interconnect, deg of wheel per deg of rudder (steerable units only).
+    pub steer_deg_per_rudder_deg: Option<f64>,
+}
+
+/// The gear list of a file, of either law (the schema has already picked which).
+#[derive(Debug, Clone, PartialEq, Deserialize, serde::Serialize)]
+#[serde(untagged)]
+pub enum GearList {
+    /// `tire_model = "paper"` units.
+    Paper(Vec<GearFile>),
+    /// `tire_model = "jsbsim"` units.
+    Jsbsim(Vec<JsbsimGearFile>),
 }
 
 /// The wing and the aerodynamic derivatives (Table 1 and the 6-DOF extras), per rad;
@@ -267,8 +341,11 @@ pub struct AircraftFile {
     pub name: String,
     /// Where the data comes from.
     pub source: String,
-    /// Sign convention of the tires' aligning moment and camber thrust.
-    pub tire_signs: TireSigns,
+    /// The contact law of every unit.
+    pub tire_model: TireLaw,
+    /// Sign convention of the tires' aligning moment and camber thrust (required with
+    /// `tire_model = "paper"`, not allowed with `"jsbsim"`).
+    pub tire_signs: Option<TireSigns>,
     /// Mass properties.
     pub mass: Mass,
     /// Wing and aerodynamic derivatives.
@@ -276,7 +353,7 @@ pub struct AircraftFile {
     /// Control-surface limits.
     pub controls: ControlsFile,
     /// The wheels and skids.
-    pub gear: Vec<GearFile>,
+    pub gear: GearList,
 }
 
 const ROLES: &[&str] = &["main", "nose", "tail", "wingtip"];
@@ -308,6 +385,74 @@ pub static GEAR_SCHEMA: Schema = Schema {
         opt("anti_skid", Kind::Bool),
     ],
 };
+
+const TIRE_MODELS: &[&str] = &["paper", "jsbsim"];
+const BRAKE_GROUPS: &[&str] = &["left", "right", "center", "none"];
+
+/// Schema of one `[[gear]]` entry of a `tire_model = "jsbsim"` file
+/// (`docs/physics.md`, "JSBSim's contact"; which damping and steering keys a unit needs is
+/// checked after the schema).
+pub static JSBSIM_GEAR_SCHEMA: Schema = Schema {
+    fields: &[
+        req("name", Kind::Str { choices: &[] }),
+        req("role", Kind::Str { choices: ROLES }),
+        req("kind", Kind::Str { choices: KINDS }),
+        req("xn_ft", num(-500.0, 500.0, "ft")),
+        req("yn_ft", num(-500.0, 500.0, "ft")),
+        req("zn_ft", num(-50.0, 50.0, "ft")),
+        req("strut_stiffness_lbf_per_ft", num(1e-3, 1e9, "lbf/ft")),
+        opt("strut_damping_lbf_s_per_ft", num(0.0, 1e9, "lbf s/ft")),
+        opt(
+            "strut_damping_lbf_s2_per_ft2",
+            num(0.0, 1e9, "lbf s^2/ft^2"),
+        ),
+        opt(
+            "strut_rebound_damping_lbf_s_per_ft",
+            num(0.0, 1e9, "lbf s/ft"),
+        ),
+        opt(
+            "strut_rebound_damping_lbf_s2_per_ft2",
+            num(0.0, 1e9, "lbf s^2/ft^2"),
+        ),
+        req("static_friction", num(0.0, 2.0, "")),
+        req("dynamic_friction", num(0.0, 2.0, "")),
+        req("rolling_friction", num(0.0, 2.0, "")),
+        req(
+            "brake_group",
+            Kind::Str {
+                choices: BRAKE_GROUPS,
+            },
+        ),
+        opt("steer_max_deg", num(0.0, 360.0, "deg")),
+        opt("steer_deg_per_rudder_deg", num(0.0, 10.0, "deg per deg")),
+    ],
+};
+
+/// Keys of a paper `[[gear]]` entry that a `tire_model = "jsbsim"` unit does not have.
+const PAPER_ONLY_GEAR_KEYS: &[&str] = &[
+    "y_alpha_per_rad",
+    "alpha_max_deg",
+    "mu",
+    "n_alpha_ft_per_rad",
+    "y_gamma_per_rad",
+    "brake_mu_max",
+    "anti_skid",
+    "caster_omega_rad_per_s",
+    "caster_zeta",
+    "caster_stop_deg",
+    "lockable",
+];
+
+/// Keys of a jsbsim `[[gear]]` entry that a `tire_model = "paper"` unit does not have.
+const JSBSIM_ONLY_GEAR_KEYS: &[&str] = &[
+    "strut_damping_lbf_s2_per_ft2",
+    "strut_rebound_damping_lbf_s_per_ft",
+    "strut_rebound_damping_lbf_s2_per_ft2",
+    "static_friction",
+    "dynamic_friction",
+    "rolling_friction",
+    "brake_group",
+];
 
 /// The most side-view parts an aircraft file may list.
 pub const MAX_SIDE_PARTS: usize = 64;
@@ -377,11 +522,17 @@ static CONTROLS_SCHEMA: Schema = Schema {
     ],
 };
 
-/// Schema of a whole aircraft file.
+/// Schema of a whole `tire_model = "paper"` aircraft file.
 pub static AIRCRAFT_SCHEMA: Schema = Schema {
     fields: &[
         req("name", Kind::Str { choices: &[] }),
         req("source", Kind::Str { choices: &[] }),
+        req(
+            "tire_model",
+            Kind::Str {
+                choices: TIRE_MODELS,
+            },
+        ),
         req(
             "tire_signs",
             Kind::Str {
@@ -401,6 +552,82 @@ pub static AIRCRAFT_SCHEMA: Schema = Schema {
         ),
     ],
 };
+
+/// Schema of a whole `tire_model = "jsbsim"` aircraft file: no `tire_signs`, JSBSim gear.
+pub static JSBSIM_AIRCRAFT_SCHEMA: Schema = Schema {
+    fields: &[
+        req("name", Kind::Str { choices: &[] }),
+        req("source", Kind::Str { choices: &[] }),
+        req(
+            "tire_model",
+            Kind::Str {
+                choices: TIRE_MODELS,
+            },
+        ),
+        req("mass", Kind::Table(&MASS_SCHEMA)),
+        req("aero", Kind::Table(&AERO_SCHEMA)),
+        req("controls", Kind::Table(&CONTROLS_SCHEMA)),
+        req(
+            "gear",
+            Kind::TableArray {
+                schema: &JSBSIM_GEAR_SCHEMA,
+                min_len: 1,
+                max_len: MAX_GEAR,
+            },
+        ),
+    ],
+};
+
+/// The schema of a raw aircraft table, picked by its `tire_model`; a missing or unknown
+/// `tire_model`, and a key of the other law, are refused with the file and key named.
+pub fn schema_of(path: &Path, table: &toml::Table) -> Result<&'static Schema, ConfigError> {
+    let law = match table.get("tire_model") {
+        None => {
+            return Err(ConfigError::key(
+                path,
+                "tire_model",
+                "missing; must be one of paper, jsbsim (the paper's tire law, or JSBSim's FGLGear contact)",
+            ));
+        }
+        Some(toml::Value::String(s)) if s == "paper" => TireLaw::Paper,
+        Some(toml::Value::String(s)) if s == "jsbsim" => TireLaw::Jsbsim,
+        Some(other) => {
+            return Err(ConfigError::key(
+                path,
+                "tire_model",
+                format!("must be one of paper, jsbsim, got {other}"),
+            ));
+        }
+    };
+    let (schema, foreign): (&'static Schema, &[&str]) = match law {
+        TireLaw::Paper => (&AIRCRAFT_SCHEMA, JSBSIM_ONLY_GEAR_KEYS),
+        TireLaw::Jsbsim => {
+            if table.contains_key("tire_signs") {
+                return Err(ConfigError::key(
+                    path,
+                    "tire_signs",
+                    "not allowed with tire_model = \"jsbsim\" (JSBSim's tire has no aligning moment and no camber thrust)",
+                ));
+            }
+            (&JSBSIM_AIRCRAFT_SCHEMA, PAPER_ONLY_GEAR_KEYS)
+        }
+    };
+    if let Some(toml::Value::Array(units)) = table.get("gear") {
+        for (i, unit) in units.iter().enumerate() {
+            let Some(unit) = unit.as_table() else {
+                continue;
+            };
+            if let Some(k) = foreign.iter().find(|k| unit.contains_key(**k)) {
+                return Err(ConfigError::key(
+                    path,
+                    format!("gear[{i}].{k}"),
+                    format!("not allowed with tire_model = \"{}\"", law.name()),
+                ));
+            }
+        }
+    }
+    Ok(schema)
+}
 
 /// A castering wheel's own dynamics.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -424,6 +651,9 @@ pub enum Mount {
     Fixed,
     /// Castering with second-order dynamics and stops.
     Castering(Caster),
+    /// Castering with no dynamics of its own: always aligned with its contact point's
+    /// velocity (JSBSim's castered wheel, `ComputeSteeringAngle`); `tire_model = "jsbsim"`.
+    Aligned,
     /// Steered by tiller and pedals within +/- `max_rad` (see
     /// [`crate::controls::steered_wheel_rad`]).
     Steerable {
@@ -482,6 +712,11 @@ pub struct Gear {
     pub brake_mu_max: f64,
     /// Whether the brake has anti-skid (false for an unbraked wheel).
     pub anti_skid: bool,
+    /// JSBSim's contact parameters (`tire_model = "jsbsim"`), which then replace the tire,
+    /// strut and brake data above in the plant; those carry the law's linear equivalents
+    /// (the magic formula's slope as `y_alpha_per_rad`, rolling friction as `mu`, no
+    /// aligning moment or camber) for the linear model.
+    pub jsbsim: Option<JsbsimContact>,
 }
 
 /// A checked aircraft (radians inside).
@@ -489,7 +724,10 @@ pub struct Gear {
 pub struct Aircraft {
     /// The aircraft's name.
     pub name: String,
-    /// Sign convention of the tires' aligning moment and camber thrust.
+    /// The contact law of every unit.
+    pub tire_model: TireLaw,
+    /// Sign convention of the tires' aligning moment and camber thrust (`Physical` with
+    /// `tire_model = "jsbsim"`, where it has nothing to act on).
     pub tire_signs: TireSigns,
     /// Mass properties.
     pub mass: Mass,
@@ -512,7 +750,8 @@ impl Aircraft {
         let mut table = config::read_table(path)?;
         for text in overrides {
             let (k, v) = config::split_override(text)?;
-            config::apply_override(&mut table, &AIRCRAFT_SCHEMA, k, v, text)?;
+            let schema = schema_of(path, &table)?;
+            config::apply_override(&mut table, schema, k, v, text)?;
         }
         Self::from_table(path, table)
     }
@@ -524,21 +763,52 @@ impl Aircraft {
 
     /// Checks a raw table and builds the aircraft.
     pub fn from_table(path: &Path, table: toml::Table) -> Result<Self, ConfigError> {
-        let file: AircraftFile = config::from_table(path, table, &AIRCRAFT_SCHEMA)?;
+        let schema = schema_of(path, &table)?;
+        let file: AircraftFile = config::from_table(path, table, schema)?;
         Self::from_file(path, file)
     }
 
     /// Cross-checks a deserialized file (fields that depend on each other) and converts units.
     pub fn from_file(path: &Path, f: AircraftFile) -> Result<Self, ConfigError> {
-        let mut gear = Vec::with_capacity(f.gear.len());
-        for (i, g) in f.gear.iter().enumerate() {
-            gear.push(check_gear(path, i, g)?);
-        }
+        let gear = match (&f.gear, f.tire_model, f.tire_signs) {
+            (GearList::Paper(units), TireLaw::Paper, Some(_)) => units
+                .iter()
+                .enumerate()
+                .map(|(i, g)| check_gear(path, i, g))
+                .collect::<Result<Vec<_>, _>>()?,
+            (GearList::Jsbsim(units), TireLaw::Jsbsim, None) => units
+                .iter()
+                .enumerate()
+                .map(|(i, g)| check_jsbsim_gear(path, i, g))
+                .collect::<Result<Vec<_>, _>>()?,
+            (_, TireLaw::Paper, None) => {
+                return Err(ConfigError::key(
+                    path,
+                    "tire_signs",
+                    "missing; required with tire_model = \"paper\", must be one of physical, paper_eq5",
+                ));
+            }
+            (_, TireLaw::Jsbsim, Some(_)) => {
+                return Err(ConfigError::key(
+                    path,
+                    "tire_signs",
+                    "not allowed with tire_model = \"jsbsim\" (JSBSim's tire has no aligning moment and no camber thrust)",
+                ));
+            }
+            (_, law, _) => {
+                return Err(ConfigError::key(
+                    path,
+                    "gear",
+                    format!("units do not match tire_model = \"{}\"", law.name()),
+                ));
+            }
+        };
         let mut aero = f.aero;
         aero.crossflow = Crossflow::of(&aero.side_parts);
         Ok(Aircraft {
             name: f.name,
-            tire_signs: f.tire_signs,
+            tire_model: f.tire_model,
+            tire_signs: f.tire_signs.unwrap_or(TireSigns::Physical),
             mass: f.mass,
             aero,
             limits: ControlLimits {
@@ -696,6 +966,174 @@ fn check_gear(path: &Path, i: usize, g: &GearFile) -> Result<Gear, ConfigError> 
         strut_damping_lbf_s_per_ft: g.strut_damping_lbf_s_per_ft,
         brake_mu_max: g.brake_mu_max.unwrap_or(0.0),
         anti_skid,
+        jsbsim: None,
+    })
+}
+
+/// Checks one `tire_model = "jsbsim"` unit (the keys that depend on each other: one damping
+/// law per direction, steering keys for a steerable unit only, friction ordering) and builds
+/// it, with the law's linear equivalents in the paper fields.
+fn check_jsbsim_gear(path: &Path, i: usize, g: &JsbsimGearFile) -> Result<Gear, ConfigError> {
+    let key = |k: &str| format!("gear[{i}].{k}");
+    let kind = kind_name(g.kind);
+    let one_of = |lin: (&str, Option<f64>), sq: (&str, Option<f64>)| match (lin.1, sq.1) {
+        (Some(b), None) => Ok(Damping {
+            law: DampingLaw::Linear,
+            coeff: b,
+        }),
+        (None, Some(b)) => Ok(Damping {
+            law: DampingLaw::Square,
+            coeff: b,
+        }),
+        (Some(_), Some(_)) => Err(ConfigError::key(
+            path,
+            key(sq.0),
+            format!(
+                "not allowed together with {}: give exactly one damping law",
+                lin.0
+            ),
+        )),
+        (None, None) => Err(ConfigError::key(
+            path,
+            key(lin.0),
+            format!(
+                "missing; exactly one of {} (linear, lbf s/ft) or {} (square law, lbf s^2/ft^2) is required, each a finite number in [0, 1000000000]",
+                lin.0, sq.0
+            ),
+        )),
+    };
+    let damping = one_of(
+        ("strut_damping_lbf_s_per_ft", g.strut_damping_lbf_s_per_ft),
+        (
+            "strut_damping_lbf_s2_per_ft2",
+            g.strut_damping_lbf_s2_per_ft2,
+        ),
+    )?;
+    let rebound = one_of(
+        (
+            "strut_rebound_damping_lbf_s_per_ft",
+            g.strut_rebound_damping_lbf_s_per_ft,
+        ),
+        (
+            "strut_rebound_damping_lbf_s2_per_ft2",
+            g.strut_rebound_damping_lbf_s2_per_ft2,
+        ),
+    )?;
+    for (k, v) in [
+        ("rolling_friction", g.rolling_friction),
+        ("dynamic_friction", g.dynamic_friction),
+    ] {
+        if v > g.static_friction {
+            return Err(ConfigError::key(
+                path,
+                key(k),
+                format!(
+                    "must be at most static_friction ({}), got {v}",
+                    g.static_friction
+                ),
+            ));
+        }
+    }
+    let mount = if g.kind == GearKind::Steerable {
+        let max_deg = g.steer_max_deg.ok_or_else(|| {
+            ConfigError::key(
+                path,
+                key("steer_max_deg"),
+                "missing; required for kind = \"steerable\", must be a finite number in (0, 360) deg (exclusive)",
+            )
+        })?;
+        if max_deg <= 0.0 || max_deg >= 360.0 {
+            return Err(ConfigError::key(
+                path,
+                key("steer_max_deg"),
+                format!(
+                    "must be a finite number in (0, 360) deg (exclusive: 0 is kind = \"fixed\", 360 kind = \"castering\"), got {max_deg}"
+                ),
+            ));
+        }
+        let per_rudder = g.steer_deg_per_rudder_deg.ok_or_else(|| {
+            ConfigError::key(
+                path,
+                key("steer_deg_per_rudder_deg"),
+                "missing; required for kind = \"steerable\", must be a finite number in [0, 10] deg per deg",
+            )
+        })?;
+        Mount::Steerable {
+            max_rad: max_deg.to_radians(),
+            rad_per_rudder_rad: per_rudder,
+        }
+    } else {
+        for (k, present) in [
+            ("steer_max_deg", g.steer_max_deg.is_some()),
+            (
+                "steer_deg_per_rudder_deg",
+                g.steer_deg_per_rudder_deg.is_some(),
+            ),
+        ] {
+            if present {
+                return Err(ConfigError::key(
+                    path,
+                    key(k),
+                    format!("not allowed for kind = \"{kind}\" with tire_model = \"jsbsim\""),
+                ));
+            }
+        }
+        match g.kind {
+            GearKind::Fixed => Mount::Fixed,
+            GearKind::Castering => Mount::Aligned,
+            _ => Mount::Skid,
+        }
+    };
+    let contact_type = if g.kind == GearKind::Skid {
+        ContactType::Structure
+    } else {
+        ContactType::Bogey
+    };
+    let braked = g.brake_group != BrakeGroup::None && contact_type == ContactType::Bogey;
+    Ok(Gear {
+        name: g.name.clone(),
+        role: g.role,
+        mount,
+        xn_ft: g.xn_ft,
+        yn_ft: g.yn_ft,
+        zn_ft: g.zn_ft,
+        y_alpha_per_rad: jsbsim::magic_slope_per_rad(g.static_friction),
+        // The magic formula has no truncation: its slip range, for reports.
+        alpha_max_rad: std::f64::consts::FRAC_PI_2,
+        // A skid slides with its dynamic friction; a tire rolls with its rolling friction.
+        mu: if contact_type == ContactType::Structure {
+            g.dynamic_friction
+        } else {
+            g.rolling_friction
+        },
+        n_alpha_ft_per_rad: 0.0,
+        y_gamma_per_rad: 0.0,
+        strut_stiffness_lbf_per_ft: g.strut_stiffness_lbf_per_ft,
+        strut_damping_lbf_s_per_ft: match damping.law {
+            DampingLaw::Linear => damping.coeff,
+            DampingLaw::Square => 0.0,
+        },
+        // Full brake adds static - rolling (FGLGear.cpp:593), with anti-skid (:582).
+        brake_mu_max: if braked {
+            g.static_friction - g.rolling_friction
+        } else {
+            0.0
+        },
+        anti_skid: braked,
+        jsbsim: Some(JsbsimContact {
+            contact_type,
+            static_friction: g.static_friction,
+            dynamic_friction: g.dynamic_friction,
+            rolling_friction: g.rolling_friction,
+            brake_group: if contact_type == ContactType::Bogey {
+                g.brake_group
+            } else {
+                BrakeGroup::None
+            },
+            spring_lbf_per_ft: g.strut_stiffness_lbf_per_ft,
+            damping,
+            rebound,
+        }),
     })
 }
 

@@ -13,6 +13,7 @@ use glam::{DMat3, DVec2, DVec3};
 use crate::aircraft::{Caster, Gear, MAX_GEAR, Mount};
 use crate::controls::{Controls, steered_wheel_rad};
 use crate::fastmath;
+use crate::jsbsim::{ContactType, JsbsimContact, SurfaceFactors};
 use crate::state::{State, WheelOutput, wrap_pi};
 use crate::surface::Runway;
 use crate::tire::{TireForce, TireModel, TireSigns, V_REG_FPS};
@@ -33,6 +34,8 @@ pub(crate) struct GearData {
     pub(crate) c: f64,
     /// Extra friction ratio at full brake.
     pub(crate) brake_mu_max: f64,
+    /// JSBSim's contact law, which replaces the tire, strut and brake above when present.
+    pub(crate) jsbsim: Option<JsbsimContact>,
 }
 
 /// What every gear unit sees at one derivative evaluation: the airframe's motion and the
@@ -67,6 +70,8 @@ pub(crate) struct WheelCommand {
     steer_sin_cos: (f64, f64),
     /// Extra friction ratio from the brakes: the unit's side's brake times `brake_mu_max`.
     brake_mu: f64,
+    /// Brake position of the unit's brake group, 0..=1 (`tire_model = "jsbsim"` units).
+    brake_pos: f64,
 }
 
 /// A castering wheel's integrated angle and rate.
@@ -202,6 +207,7 @@ impl GearData {
             k: g.strut_stiffness_lbf_per_ft,
             c: g.strut_damping_lbf_s_per_ft,
             brake_mu_max: g.brake_mu_max,
+            jsbsim: g.jsbsim,
         }
     }
 
@@ -224,6 +230,9 @@ impl GearData {
                 steer_rad.sin_cos()
             },
             brake_mu: c.brake_at(self.pos.y) * self.brake_mu_max,
+            brake_pos: self
+                .jsbsim
+                .map_or(0.0, |j| j.brake_group.position(c.brake_left, c.brake_right)),
         }
     }
 
@@ -231,6 +240,9 @@ impl GearData {
     /// static-friction arrays and in `inp.cmd`.
     #[inline]
     pub(crate) fn contact(&self, inp: &ContactInputs, unit: usize) -> Contact {
+        if let Some(j) = &self.jsbsim {
+            return self.contact_jsbsim(inp, unit, j);
+        }
         let cmd = &inp.cmd[unit];
         let stick = inp.x.stick_ft[unit];
         let pen = self.penetration(inp);
@@ -402,21 +414,12 @@ impl GearData {
             let mu = self.tire.mu.min(inp.runway.mu_max);
             (mu, mu)
         };
-        let zb = STICK_BREAKAWAY_FT;
-        let mut dz = DVec2::new(
-            u - plastic_share(z.x, u) * u.abs() * z.x / zb,
-            v - plastic_share(z.y, v) * v.abs() * z.y / zb,
-        );
-        if rolling && self.tire.y_alpha_per_rad > 0.0 {
-            let rolled_fps = (u.abs() - STICK_ROLL_FROM_FPS).max(0.0);
-            dz.y -= rolled_fps * z.y * lim_y / (self.tire.y_alpha_per_rad * zb);
-        }
-        let (kx, ky) = (lim_x / zb, lim_y / zb);
-        let mut f = -fz
-            * DVec2::new(
-                kx * z.x + 2.0 * (kx / G_FPS2).sqrt() * dz.x,
-                ky * z.y + 2.0 * (ky / G_FPS2).sqrt() * dz.y,
-            );
+        let relax = if rolling {
+            self.tire.y_alpha_per_rad
+        } else {
+            0.0
+        };
+        let (mut f, dz) = bristle(fz, u, v, z, lim_x, lim_y, relax);
         let limit = inp.runway.mu_max * fz;
         let len2 = f.length_squared();
         if len2 > limit * limit {
@@ -463,6 +466,158 @@ impl GearData {
         Load {
             force_lbf: force,
             moment_ft_lbf: point.cross(force) + aligning * down,
+        }
+    }
+}
+
+/// The elasto-plastic bristle of [`GearData::static_friction`] with limits `lim_x`, `lim_y`
+/// (per unit load) and, for a rolling tire of side-force slope `relax_y_alpha > 0`, the
+/// tread's relaxation across the wheel as it rolls. Returns the force before any limit
+/// (x along, y across the wheel, lbf) and `dz/dt`.
+#[inline]
+fn bristle(
+    fz: f64,
+    u: f64,
+    v: f64,
+    z: DVec2,
+    lim_x: f64,
+    lim_y: f64,
+    relax_y_alpha: f64,
+) -> (DVec2, DVec2) {
+    let zb = STICK_BREAKAWAY_FT;
+    let mut dz = DVec2::new(
+        u - plastic_share(z.x, u) * u.abs() * z.x / zb,
+        v - plastic_share(z.y, v) * v.abs() * z.y / zb,
+    );
+    if relax_y_alpha > 0.0 {
+        let rolled_fps = (u.abs() - STICK_ROLL_FROM_FPS).max(0.0);
+        dz.y -= rolled_fps * z.y * lim_y / (relax_y_alpha * zb);
+    }
+    let (kx, ky) = (lim_x / zb, lim_y / zb);
+    let f = -fz
+        * DVec2::new(
+            kx * z.x + 2.0 * (kx / G_FPS2).sqrt() * dz.x,
+            ky * z.y + 2.0 * (ky / G_FPS2).sqrt() * dz.y,
+        );
+    (f, dz)
+}
+
+impl GearData {
+    /// A `tire_model = "jsbsim"` unit's contribution (FGLGear, `docs/physics.md`, "JSBSim's
+    /// contact"): FGLGear's strut (compression along the body z axis for a tire, along the
+    /// ground normal for a structure, force along the normal), its friction bounds taken as
+    /// the forces at speed, and below [`STICK_OFF_FPS`] the contact's static friction with
+    /// JSBSim's bounds, each axis held within its own bound (a box, no friction circle).
+    #[inline]
+    fn contact_jsbsim(&self, inp: &ContactInputs, unit: usize, j: &JsbsimContact) -> Contact {
+        let cmd = &inp.cmd[unit];
+        let stick = inp.x.stick_ft[unit];
+        let pen = self.penetration(inp);
+        // The strut's direction (body z) against the runway vertical: FGLGear's LGearProj.
+        let proj = inp.m.z_axis.z;
+        let bogey = j.contact_type == ContactType::Bogey;
+        if pen <= 0.0 || (bogey && proj <= 0.0) {
+            return Contact::airborne(cmd.steer_rad, None, stick);
+        }
+        // FGLGear.cpp:334-347: a tire compresses along its strut, a structure along the normal.
+        let down = inp.mt.z_axis;
+        let (compress, point) = if bogey {
+            let c = pen / proj;
+            (c, self.pos - DVec3::new(0.0, 0.0, c))
+        } else {
+            (pen, self.pos - pen * down)
+        };
+        let vp_body = inp.x.vel_fps + inp.x.omega_rps.cross(point);
+        let vp = inp.m * vp_body;
+        // FGLGear.cpp:369-371, 659-662: the speed along the strut, the force along the normal.
+        let (speed, scale) = if bogey {
+            (vp.z / proj, 1.0 / proj)
+        } else {
+            (vp.z, 1.0)
+        };
+        let fz = j.strut_force_lbf(compress, speed) * scale;
+        let steer = match self.mount {
+            // FGLGear.cpp:472-476: a castered wheel points along its velocity.
+            Mount::Aligned => {
+                if vp_body.x * vp_body.x + vp_body.y * vp_body.y > 0.1 * 0.1 {
+                    vp_body.y.atan2(vp_body.x.abs())
+                } else {
+                    0.0
+                }
+            }
+            _ => cmd.steer_rad,
+        };
+        let heading = if steer == 0.0 {
+            inp.m.x_axis
+        } else {
+            let (sn, cs) = steer.sin_cos();
+            inp.m * DVec3::new(cs, sn, 0.0)
+        };
+        let fwd_len = heading.truncate().length();
+        let (fwd, right) = if fwd_len < 1e-6 {
+            (DVec3::X, DVec3::Y)
+        } else {
+            let f = DVec3::new(heading.x / fwd_len, heading.y / fwd_len, 0.0);
+            (f, DVec3::new(-f.y, f.x, 0.0))
+        };
+        let (u, v) = (vp.dot(fwd), vp.dot(right));
+        let factors = SurfaceFactors {
+            static_f_factor: inp.runway.static_f_factor(),
+            rolling_f_factor: inp.runway.rolling_f_factor(),
+        };
+        let speed2 = u * u + v * v;
+        let sff = factors.static_f_factor;
+        // The bounds of FGLGear.cpp:701-740 and what they leave at speed.
+        let (mut fx, mut fy, slip, lim_x, lim_y, relax) = if bogey {
+            let (fx, fy, slip) = j.tire_forces(fz, u, v, cmd.brake_pos, factors);
+            let lim_y = if self.mount == Mount::Aligned {
+                0.0
+            } else {
+                sff * j.static_friction
+            };
+            let relax = crate::jsbsim::magic_slope_per_rad(j.static_friction) * sff;
+            (
+                fx,
+                fy,
+                slip,
+                j.brake_coeff(cmd.brake_pos, factors),
+                lim_y,
+                relax,
+            )
+        } else {
+            let k = -sff * j.dynamic_friction * fz / speed2.sqrt().max(V_REG_FPS);
+            let lim = sff * j.static_friction;
+            (k * u, k * v, 0.0, lim, lim, 0.0)
+        };
+        let w = if speed2 >= STICK_OFF_FPS * STICK_OFF_FPS {
+            0.0
+        } else {
+            stick_weight(speed2.sqrt())
+        };
+        let stick_fps = if w > 0.0 {
+            let (f, dz) = bristle(fz, u, v, stick, lim_x, lim_y, relax);
+            let (bx, by) = (lim_x * fz, lim_y * fz);
+            fx = w * f.x.clamp(-bx, bx) + (1.0 - w) * fx;
+            fy = w * f.y.clamp(-by, by) + (1.0 - w) * fy;
+            dz
+        } else {
+            -STICK_RELAX_PER_S * stick
+        };
+        let force = inp.mt * (fwd * fx + right * fy + DVec3::new(0.0, 0.0, -fz));
+        Contact {
+            load: Some(Load {
+                force_lbf: force,
+                moment_ft_lbf: point.cross(force),
+            }),
+            caster: None,
+            stick_fps,
+            wheel: WheelOutput {
+                fz_lbf: fz,
+                fy_lbf: fy,
+                fx_lbf: fx,
+                slip_rad: slip,
+                steer_rad: steer,
+            },
         }
     }
 }

@@ -12,6 +12,7 @@ pub mod contact;
 pub mod controls;
 pub mod dynamics;
 pub mod fastmath;
+pub mod jsbsim;
 pub mod linear;
 pub mod linearize;
 pub mod state;

@@ -356,7 +356,11 @@ fn wheel_contribution(ac: &Aircraft, g: &Gear, fz: f64, speed_fps: f64) -> Wheel
             "noncastering",
             tire::noncastering(&c, g.y_alpha_per_rad, g.n_alpha_ft_per_rad, ac.tire_signs),
         ),
-        Mount::Castering(_) | Mount::Skid => ("castering", tire::castering(&c, g.mu)),
+        // A wheel aligned with its motion (JSBSim's castered wheel) is the ideal, massless
+        // caster of Eq. 8: its rolling friction along the motion is its only force.
+        Mount::Castering(_) | Mount::Aligned | Mount::Skid => {
+            ("castering", tire::castering(&c, g.mu))
+        }
     };
     let steering = matches!(g.mount, Mount::Steerable { .. }).then(|| {
         tire::steering(

@@ -85,6 +85,21 @@ pub struct Runway {
 }
 
 impl Runway {
+    /// JSBSim's `staticFFactor` of this runway for `tire_model = "jsbsim"`: its peak friction
+    /// relative to dry, `mu_max / 0.80`, so that JSBSim's coefficients (written for its default
+    /// ground, factor 1) apply unchanged on dry and scale with the surface's grip elsewhere.
+    #[inline]
+    pub fn static_f_factor(&self) -> f64 {
+        self.mu_max / Surface::Dry.mu_max()
+    }
+
+    /// JSBSim's `rollingFFactor` of this runway: 1 on every paved surface (rolling resistance
+    /// is the tire's hysteresis, which water, snow and ice on pavement hardly change).
+    #[inline]
+    pub fn rolling_f_factor(&self) -> f64 {
+        1.0
+    }
+
     /// A runway of a named surface.
     pub fn of(surface: Surface) -> Self {
         Runway {
