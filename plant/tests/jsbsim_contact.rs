@@ -1,0 +1,437 @@
+//! `tire_model = "jsbsim"`: FGLGear's contact in the plant, checked against criteria of its
+//! own (bounds, moment balance, the linearized plant), not against the law's formulas.
+
+use std::path::{Path, PathBuf};
+
+use glam::DVec3;
+use plant::aircraft::{Aircraft, GearRole, Mount, TireLaw};
+use plant::controls::Controls;
+use plant::dynamics::{Initial, Plant};
+use plant::jsbsim::{DampingLaw, magic_formula};
+use plant::linear::rollout_model_with_loads;
+use plant::linearize::{Trim, linearize};
+use plant::surface::{Runway, Surface};
+
+const DT_S: f64 = 0.001;
+
+fn path(name: &str) -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("../configs/aircraft")
+        .join(name)
+}
+
+fn c182() -> Aircraft {
+    Aircraft::load(&path("cessna_182_jsbsim.toml")).unwrap_or_else(|e| panic!("{e}"))
+}
+
+fn text() -> String {
+    std::fs::read_to_string(path("cessna_182_jsbsim.toml")).unwrap()
+}
+
+fn err_of(text: &str) -> String {
+    Aircraft::from_toml_str(Path::new("bad.toml"), text)
+        .expect_err("must be refused")
+        .to_string()
+}
+
+fn rolling(speed_fps: f64) -> Initial {
+    Initial {
+        speed_fps,
+        track_rad: 0.0,
+        heading_rad: 0.0,
+        y_ft: 0.0,
+        bank_rad: 0.0,
+        pitch_rad: 0.0,
+        settle_pitch: true,
+    }
+}
+
+#[test]
+fn the_jsbsim_file_loads_with_the_law_and_its_linear_equivalents() {
+    let ac = c182();
+    assert_eq!(ac.tire_model, TireLaw::Jsbsim);
+    assert_eq!(ac.gear.len(), 6);
+    let nose = &ac.gear[0];
+    assert!(matches!(nose.mount, Mount::Steerable { .. }));
+    assert!(matches!(ac.gear[1].mount, Mount::Aligned));
+    let j = nose.jsbsim.unwrap();
+    assert_eq!(j.damping.law, DampingLaw::Linear);
+    assert_eq!((nose.n_alpha_ft_per_rad, nose.y_gamma_per_rad), (0.0, 0.0));
+    assert_eq!(nose.mu, 0.02);
+    for f in std::fs::read_dir(path("")).unwrap() {
+        let p = f.unwrap().path();
+        let ac = Aircraft::load(&p).unwrap_or_else(|e| panic!("{e}"));
+        let name = p.file_name().unwrap().to_string_lossy().to_string();
+        let want = if name.contains("jsbsim") {
+            TireLaw::Jsbsim
+        } else {
+            TireLaw::Paper
+        };
+        assert_eq!(ac.tire_model, want, "{name}");
+    }
+}
+
+#[test]
+fn the_loader_names_file_key_and_range_for_every_misfit() {
+    let t = text();
+    let cases: Vec<(String, &[&str])> = vec![
+        (
+            t.replace("\ntire_model = \"jsbsim\"\n", "\n"),
+            &["bad.toml", "`tire_model`", "missing", "paper, jsbsim"],
+        ),
+        (
+            t.replace("\ntire_model = \"jsbsim\"", "\ntire_model = \"pacejka\""),
+            &["bad.toml", "`tire_model`", "paper, jsbsim", "pacejka"],
+        ),
+        (
+            t.replace(
+                "\ntire_model = \"jsbsim\"",
+                "\ntire_model = \"jsbsim\"\ntire_signs = \"physical\"",
+            ),
+            &["bad.toml", "`tire_signs`", "not allowed with tire_model = \"jsbsim\""],
+        ),
+        (
+            t.replacen("brake_group = \"none\"", "brake_group = \"none\"\nmu = 0.02", 1),
+            &["bad.toml", "`gear[0].mu`", "not allowed with tire_model = \"jsbsim\""],
+        ),
+        (
+            t.replacen(
+                "strut_rebound_damping_lbf_s_per_ft = 600.0",
+                "strut_rebound_damping_lbf_s_per_ft = 600.0\nstrut_rebound_damping_lbf_s2_per_ft2 = 5.0",
+                1,
+            ),
+            &["bad.toml", "gear[0].strut_rebound_damping_lbf_s2_per_ft2", "exactly one"],
+        ),
+        (
+            t.replacen("strut_damping_lbf_s_per_ft = 600.0", "", 1),
+            &["bad.toml", "gear[0].strut_damping_lbf_s_per_ft", "missing", "[0, 1000000000]"],
+        ),
+        (
+            t.replacen("steer_max_deg = 10.0", "steer_max_deg = 360.0", 1),
+            &["bad.toml", "gear[0].steer_max_deg", "(0, 360)", "360"],
+        ),
+        (
+            t.replacen("steer_max_deg = 10.0", "steer_max_deg = 400.0", 1),
+            &["bad.toml", "gear[0].steer_max_deg", "[0, 360]", "400"],
+        ),
+        (
+            t.replacen("steer_max_deg = 10.0", "", 1),
+            &["bad.toml", "gear[0].steer_max_deg", "missing"],
+        ),
+        (
+            t.replacen(
+                "brake_group = \"left\"",
+                "brake_group = \"left\"\nsteer_max_deg = 5.0",
+                1,
+            ),
+            &["bad.toml", "gear[1].steer_max_deg", "not allowed for kind = \"castering\""],
+        ),
+        (
+            t.replacen("rolling_friction = 0.02", "rolling_friction = 0.9", 1),
+            &["bad.toml", "gear[0].rolling_friction", "at most static_friction"],
+        ),
+        (
+            t.replacen("static_friction = 0.8", "static_friction = 2.5", 1),
+            &["bad.toml", "gear[0].static_friction", "[0, 2]"],
+        ),
+        (
+            t.replacen("brake_group = \"left\"", "brake_group = \"nose\"", 1),
+            &["bad.toml", "gear[1].brake_group", "left, right, center, none"],
+        ),
+    ];
+    for (bad, wants) in &cases {
+        let e = err_of(bad);
+        for w in *wants {
+            assert!(e.contains(w), "{e:?} lacks {w:?}");
+        }
+    }
+    // A paper file with a JSBSim key, and a paper file without its tire_model.
+    let paper = std::fs::read_to_string(path("cessna_182.toml")).unwrap();
+    let e = err_of(&paper.replacen("[[gear]]\n", "[[gear]]\nstatic_friction = 0.8\n", 1));
+    assert!(
+        e.contains("gear[0].static_friction")
+            && e.contains("not allowed with tire_model = \"paper\""),
+        "{e}"
+    );
+    let e = err_of(&paper.replace("tire_model = \"paper\"\n", ""));
+    assert!(e.contains("`tire_model`") && e.contains("missing"), "{e}");
+}
+
+/// The bounds FGLGear's multipliers have (FGLGear.cpp:730-735), for a unit's output `w` at
+/// brake `brake` on `runway`: (roll, side at speed, side at rest), lbf.
+fn box_of(
+    g: &plant::aircraft::Gear,
+    fz: f64,
+    slip_rad: f64,
+    brake: f64,
+    rw: &Runway,
+) -> (f64, f64, f64) {
+    let j = g.jsbsim.unwrap();
+    let sff = rw.mu_max / 0.8;
+    let b = match j.brake_group {
+        plant::jsbsim::BrakeGroup::None => 0.0,
+        _ => brake,
+    };
+    let roll = j.rolling_friction + b * sff * (j.static_friction - j.rolling_friction);
+    let side_speed = (magic_formula(slip_rad.to_degrees(), j.static_friction) * sff).abs();
+    (roll * fz, side_speed * fz, sff * j.static_friction * fz)
+}
+
+#[test]
+fn no_force_leaves_its_box_in_a_steered_braked_rollout_to_rest() {
+    for surface in [Surface::Dry, Surface::Wet, Surface::Ice] {
+        let ac = c182();
+        let rw = Runway::of(surface);
+        let mut p = Plant::new(&ac, &rolling(80.0), &rw).unwrap();
+        let (mut at_speed, mut worst_side) = (0usize, 0.0f64);
+        for tick in 0..60_000 {
+            let t = tick as f64 * DT_S;
+            // A right pedal pulse, then full brakes (JSBSim's c182 casters its mains, so only the
+            // nose corners: a longer pulse ground-loops it).
+            let rudder = if (1.0..1.5).contains(&t) { -0.1 } else { 0.0 };
+            let brake = if t >= 4.0 { 1.0 } else { 0.0 };
+            p.set_controls(Controls {
+                rudder_rad: rudder,
+                brake_left: brake,
+                brake_right: brake,
+                ..Controls::default()
+            });
+            p.step(DT_S);
+            let speed = p.ground_velocity_fps().truncate().length();
+            let w = p.wheel_outputs();
+            for (i, g) in ac.gear.iter().enumerate() {
+                let o = w[i];
+                if o.fz_lbf <= 0.0 {
+                    continue;
+                }
+                let (roll, side_speed, side_rest) = box_of(g, o.fz_lbf, o.slip_rad, brake, &rw);
+                let tol = 1e-9 * o.fz_lbf;
+                assert!(
+                    o.fx_lbf.abs() <= roll + tol,
+                    "{surface:?} t {t}: {} roll {o:?} > {roll}",
+                    g.name
+                );
+                assert!(
+                    o.fy_lbf.abs() <= side_rest + tol,
+                    "{surface:?} t {t}: {} side {o:?}",
+                    g.name
+                );
+                if speed > 10.0 && g.role != GearRole::Wingtip {
+                    at_speed += 1;
+                    assert!(
+                        o.fy_lbf.abs() <= side_speed + tol,
+                        "{surface:?} t {t}: {} side {o:?} > {side_speed}",
+                        g.name
+                    );
+                    worst_side = worst_side.max(o.fy_lbf.abs() / side_rest);
+                    // At speed the roll force is its bound, against the motion (while the
+                    // wheel rolls: the braked c182 spins out, and a tire sliding sideways has
+                    // almost no rolling speed).
+                    assert!(
+                        o.slip_rad.abs() > 1.0 || (o.fx_lbf + roll).abs() < 1e-3 * o.fz_lbf,
+                        "{surface:?} t {t}: {} {o:?}",
+                        g.name
+                    );
+                }
+            }
+            if p.at_rest() {
+                break;
+            }
+        }
+        assert!(at_speed > 1000, "{surface:?}: ran at speed");
+        assert!(
+            worst_side > 0.05,
+            "{surface:?}: the step loaded the nose tire ({worst_side})"
+        );
+        assert!(
+            p.ground_velocity_fps().length() < 1.0,
+            "{surface:?}: braked to rest"
+        );
+    }
+}
+
+#[test]
+fn a_castered_wheel_carries_no_side_force() {
+    // Launched yawed 3 deg to its track at 60 ft/s: the fixed-in-yaw nose tire slips 3 deg
+    // and pushes, the castered mains align with their motion and do not.
+    let ac = c182();
+    let ic = Initial {
+        heading_rad: 3f64.to_radians(),
+        ..rolling(60.0)
+    };
+    let mut p = Plant::new(&ac, &ic, &Runway::of(Surface::Dry)).unwrap();
+    for tick in 0..300 {
+        p.step(DT_S);
+        let w = p.wheel_outputs();
+        assert!(
+            w[0].fy_lbf.abs() > 0.2 * w[0].fz_lbf,
+            "tick {tick}: nose {:?}",
+            w[0]
+        );
+        for o in &w[1..3] {
+            assert!(o.fz_lbf > 0.0);
+            // Not exactly zero: as in FGLGear (FGLGear.cpp:474-475 against :463) the wheel
+            // aligns with its velocity in the body's x-y plane, the slip is taken in the
+            // ground plane, so the body's pitch (0.8 deg) and its bank and roll rate as the
+            // nose pushes leave a slip of a few 1e-5 rad: under 1 % of the nose's side force
+            // per unit load.
+            let nose = w[0].fy_lbf.abs() / w[0].fz_lbf;
+            assert!(o.slip_rad.abs() < 1e-4, "tick {tick}: {o:?}");
+            assert!(
+                o.fy_lbf.abs() < 0.01 * nose * o.fz_lbf,
+                "tick {tick}: {o:?}"
+            );
+            // Turned with its motion: left of the nose, as the track is.
+            assert!(
+                (o.steer_rad + 3f64.to_radians()).abs() < 1f64.to_radians(),
+                "{o:?}"
+            );
+        }
+    }
+}
+
+#[test]
+fn the_static_loads_are_the_moment_balance_of_the_gear_stations() {
+    let ac = c182();
+    let mut p = Plant::new(&ac, &rolling(0.0), &Runway::of(Surface::Dry)).unwrap();
+    for _ in 0..3000 {
+        p.step(DT_S);
+    }
+    let w = p.wheel_outputs();
+    let weight = ac.mass.mass_slug * plant::units::G_FPS2;
+    // Moment balance about the c.g. of vertical loads at the contact points' horizontal
+    // distances ahead of it (along the runway, at the settled pitch):
+    // F_nose + F_main = W, F_nose a_nose + F_main a_main = 0.
+    let (_, pitch) = p.bank_pitch_rad();
+    let arm = |i: usize| {
+        let g = &ac.gear[i];
+        // The tire's contact point has moved up its strut (body z) by its compression, to
+        // z' below the c.g.; nose-up pitch theta swings a point below the c.g. forward, so its
+        // distance ahead of the c.g. along the runway is x cos(theta) + z' sin(theta).
+        let j = g.jsbsim.unwrap();
+        let compress = w[i].fz_lbf * pitch.cos() / j.spring_lbf_per_ft;
+        g.xn_ft * pitch.cos() + (g.zn_ft - compress) * pitch.sin()
+    };
+    let (a_n, a_m) = (arm(0), arm(1));
+    let f_nose = weight * (-a_m) / (a_n - a_m);
+    let f_main = (weight - f_nose) / 2.0;
+    assert!(
+        (w[0].fz_lbf - f_nose).abs() < 1e-3 * weight,
+        "nose {} vs {f_nose}",
+        w[0].fz_lbf
+    );
+    for i in [1, 2] {
+        assert!(
+            (w[i].fz_lbf - f_main).abs() < 1e-3 * weight,
+            "main {} vs {f_main}",
+            w[i].fz_lbf
+        );
+    }
+    // Nothing else touches: the tail and the tips are off the ground.
+    assert!(w[3..6].iter().all(|o| o.fz_lbf == 0.0));
+    // The pitch matters: the stations alone (xn 3.98 and -1.43 ft) would give the nose 767
+    // lbf, 4 % less; the settled nose-down pitch moves the contact points, 4.3 ft below the
+    // c.g., aft.
+    assert!(pitch < 0.0 && (w[0].fz_lbf - 767.4).abs() > 0.03 * 767.4);
+}
+
+/// Drops the aircraft 0.5 ft onto its gear with the struts' compression and rebound damping
+/// set to the given fractions of the file's; returns the c.g.'s lowest height on the first
+/// stroke down (ft, z down) and its fastest rise after it (ft/s).
+fn drop(compression: f64, rebound: f64) -> (f64, f64) {
+    let mut ac = c182();
+    for g in &mut ac.gear {
+        let j = g.jsbsim.as_mut().unwrap();
+        j.damping.coeff *= compression;
+        j.rebound.coeff *= rebound;
+    }
+    let mut p = Plant::new(&ac, &rolling(0.0), &Runway::of(Surface::Dry)).unwrap();
+    p.state.pos_ft.z -= 0.5;
+    let (mut lowest, mut rise, mut bottomed) = (f64::NEG_INFINITY, 0.0f64, false);
+    for _ in 0..3000 {
+        p.step(DT_S);
+        let sink = p.ground_velocity_fps().z;
+        if !bottomed {
+            lowest = lowest.max(p.state.pos_ft.z);
+            bottomed = lowest > -4.4 && sink < 0.0;
+        } else {
+            rise = rise.max(-sink);
+        }
+    }
+    (lowest, rise)
+}
+
+#[test]
+fn a_drop_shows_compression_and_rebound_damping_act_on_their_own_stroke() {
+    // A tenth of the file's damping, so that the aircraft bounces.
+    let base = drop(0.1, 0.1);
+    // Four times the rebound damping: the same stroke down, a slower rise.
+    let stiff_rebound = drop(0.1, 0.4);
+    assert!(
+        (stiff_rebound.0 - base.0).abs() < 2e-3,
+        "{stiff_rebound:?} vs {base:?}"
+    );
+    assert!(
+        stiff_rebound.1 < 0.7 * base.1,
+        "{stiff_rebound:?} vs {base:?}"
+    );
+    // Four times the compression damping: a shorter stroke down, and from it a rise much
+    // like the base's (the rebound damping is the same).
+    let stiff_compression = drop(0.4, 0.1);
+    assert!(
+        stiff_compression.0 < base.0 - 0.02,
+        "{stiff_compression:?} vs {base:?}"
+    );
+}
+
+#[test]
+fn the_linear_models_magic_formula_slope_is_the_linearized_plants() {
+    // Lateral aerodynamics off, so that the A matrix is the tires' alone.
+    let mut ac = c182();
+    let a = &mut ac.aero;
+    a.cy_beta_per_rad = 0.0;
+    a.cy_r_per_rad = 0.0;
+    a.cn_beta_per_rad = 0.0;
+    a.cn_r_per_rad = 0.0;
+    a.set_side_parts(Vec::new());
+    for u in [20.0, 40.0, 60.0] {
+        let lin = linearize(
+            &ac,
+            &Runway::of(Surface::Dry),
+            &Trim {
+                settle_pitch: true,
+                ..Trim::rolling(u)
+            },
+        )
+        .unwrap();
+        let ana = rollout_model_with_loads(&ac, u, &lin.wheel_loads_lbf).unwrap();
+        // Yv and Nv: sums of -y_alpha Fz/(m U) (nose) and -mu Fz/(m U) (castered mains).
+        for (r, c) in [(0, 0), (1, 0)] {
+            let (n, m) = (lin.a[r][c], ana.a[r][c]);
+            assert!(
+                (n - m).abs() < 0.01 * m.abs(),
+                "U {u}: a[{r}][{c}] plant {n} vs model {m}"
+            );
+        }
+        // The nose's own share, y_alpha = D C B 180/pi per rad, recovered from the plant.
+        let nose_fz = lin.wheel_loads_lbf[0];
+        let mains: f64 = lin.wheel_loads_lbf[1..3].iter().sum();
+        let m_u = ac.mass.mass_slug * u;
+        let y_alpha = -(lin.a[0][0] * m_u + 0.02 * mains) / nose_fz;
+        let want = 0.8 * 2.8 * 0.06 * 180.0 / std::f64::consts::PI;
+        assert!(
+            (y_alpha - want).abs() < 0.01 * want,
+            "U {u}: {y_alpha} vs {want}"
+        );
+    }
+}
+
+#[test]
+fn a_dry_runway_is_jsbsims_default_ground() {
+    let dry = Runway::of(Surface::Dry);
+    assert_eq!(dry.static_f_factor(), 1.0);
+    assert_eq!(dry.rolling_f_factor(), 1.0);
+    let wet = Runway::of(Surface::Wet);
+    assert!((wet.static_f_factor() - 0.5 / 0.8).abs() < 1e-15);
+    let _ = DVec3::ZERO;
+}
