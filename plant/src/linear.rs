@@ -90,8 +90,11 @@ pub enum LinearError {
     /// The aircraft has no main gear.
     #[error("the aircraft has no main gear (role = \"main\")")]
     NoMainGear,
-    /// The load split needs one nose or tail wheel group (skids excluded) that the aircraft lacks or has twice.
-    #[error("load split `{0}` needs exactly one nose or tail gear group")]
+    /// The load split needs one nose or tail wheel group (skids excluded) that the aircraft
+    /// lacks, or it has both and rests on neither or on both (see `resting_group`).
+    #[error(
+        "load split `{0}` needs one nose or tail gear group to rest on: none, or both and the side view does not tell which"
+    )]
     NoAuxGear(LoadSplit),
     /// The static split takes its loads from the settled plant, not from a rule.
     #[error("the static load split needs the plant's loads (rollout_model_with_loads)")]
@@ -185,7 +188,10 @@ pub fn wheel_loads(
     let aux = || match (nose.is_empty(), tail.is_empty()) {
         (false, true) => Ok(nose.clone()),
         (true, false) => Ok(tail.clone()),
-        _ => Err(LinearError::NoAuxGear(split)),
+        (false, false) => {
+            resting_group(ac, &main, &nose, &tail).ok_or(LinearError::NoAuxGear(split))
+        }
+        (true, true) => Err(LinearError::NoAuxGear(split)),
     };
     let aux_fraction = match split {
         LoadSplit::MainOnly => 0.0,
@@ -217,6 +223,36 @@ pub fn wheel_loads(
         loads[i] = total * (1.0 - aux_fraction) / main.len() as f64;
     }
     Ok(loads)
+}
+
+/// With both a nose and a tail wheel group (a tricycle with a tail-strike wheel, as JSBSim's
+/// c182 and c172 declare one), the group the aircraft rests on with its mains: the c.g. lies
+/// between the mains and it (XN), so the two carry the weight without tipping, and the other
+/// group's every contact lies above the side-view line through the mains' mean contact and
+/// this group's (ZN down). None if no group, or both, qualify.
+fn resting_group(
+    ac: &Aircraft,
+    main: &[usize],
+    nose: &[usize],
+    tail: &[usize],
+) -> Option<Vec<usize>> {
+    let mean_zn =
+        |idx: &[usize]| idx.iter().map(|&i| ac.gear[i].zn_ft).sum::<f64>() / idx.len() as f64;
+    let (xm, zm) = (mean_xn(ac, main), mean_zn(main));
+    let rests_on = |group: &[usize], other: &[usize]| {
+        let (xa, za) = (mean_xn(ac, group), mean_zn(group));
+        let cg_between = xa.min(xm) < 0.0 && 0.0 < xa.max(xm);
+        cg_between
+            && other.iter().all(|&i| {
+                let g = &ac.gear[i];
+                g.zn_ft < zm + (za - zm) * (g.xn_ft - xm) / (xa - xm)
+            })
+    };
+    match (rests_on(nose, tail), rests_on(tail, nose)) {
+        (true, false) => Some(nose.to_vec()),
+        (false, true) => Some(tail.to_vec()),
+        _ => None,
+    }
 }
 
 fn mean_xn(ac: &Aircraft, idx: &[usize]) -> f64 {

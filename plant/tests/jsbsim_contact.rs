@@ -435,3 +435,51 @@ fn a_dry_runway_is_jsbsims_default_ground() {
     assert!((wet.static_f_factor() - 0.5 / 0.8).abs() < 1e-15);
     let _ = DVec3::ZERO;
 }
+
+/// A tricycle with a tail-strike wheel (JSBSim's c182 declares its tail skid as a BOGEY): the
+/// balanced split rests the aircraft on the wheel group that holds it up, the c.g. between it
+/// and the mains with the other group clear of the ground: the nose wheel, the tail wheel
+/// carrying nothing, the loads balancing the weight's pitching moment about the c.g. (sum F XN
+/// = 0). With the mains moved ahead of the c.g. it sits back on the tail wheel; with the tail
+/// wheel hung below the line through the mains and the nose wheel it can rest on neither.
+#[test]
+fn with_nose_and_tail_wheels_the_balanced_split_rests_on_the_one_that_holds_it_up() {
+    use plant::linear::{LoadSplit, wheel_loads};
+    let ac = c182();
+    let of = |ac: &Aircraft, role| -> Vec<usize> {
+        (0..ac.gear.len())
+            .filter(|&i| ac.gear[i].role == role && ac.gear[i].mount != Mount::Skid)
+            .collect()
+    };
+    let (nose, tail) = (of(&ac, GearRole::Nose), of(&ac, GearRole::Tail));
+    let mains: Vec<usize> = ac.main_gear().collect();
+    assert!(
+        !nose.is_empty() && !tail.is_empty(),
+        "the test needs both groups"
+    );
+    let check = |ac: &Aircraft, resting: &[usize], idle: &[usize]| {
+        let loads = wheel_loads(ac, 60.0, LoadSplit::Balanced).unwrap_or_else(|e| panic!("{e}"));
+        let total: f64 = loads.iter().sum();
+        let moment: f64 = loads.iter().zip(&ac.gear).map(|(f, g)| f * g.xn_ft).sum();
+        assert!(
+            moment.abs() < 1e-9 * total,
+            "pitching moment {moment} of {total} lbf"
+        );
+        assert!(
+            resting.iter().all(|&i| loads[i] > 0.01 * total),
+            "{loads:?}"
+        );
+        assert!(idle.iter().all(|&i| loads[i] == 0.0), "{loads:?}");
+    };
+    check(&ac, &nose, &tail);
+    let mut back = ac.clone();
+    for &i in &mains {
+        back.gear[i].xn_ft = 1.0;
+    }
+    check(&back, &tail, &nose);
+    let mut hung = ac.clone();
+    for &i in &tail {
+        hung.gear[i].zn_ft += 3.0;
+    }
+    assert!(wheel_loads(&hung, 60.0, LoadSplit::Balanced).is_err());
+}

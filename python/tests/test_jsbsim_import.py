@@ -1,7 +1,7 @@
 """``rollout-jsbsim import`` (issue 23, item 1): JSBSim's c172x imported and checked against the
 XML's own numbers, recomputed here from the XML independently of the importer's code; the
 derivatives' signs against physics; broken XMLs refused with the element named; the 8-contact
-rule; the output against the agreed schema; and (xfail until h23c is merged) the Rust loader."""
+rule; the output against the agreed schema; and the Rust loader."""
 
 from __future__ import annotations
 
@@ -263,8 +263,15 @@ def test_castering_mains_are_carried_through(tmp_path: Path) -> None:
     assert [g["kind"] for g in mains] == ["castering", "castering"]  # <max_steer> 360
 
 
-@pytest.mark.xfail(strict=True, reason="needs tire_model=jsbsim in the Rust loader (h23c)")
 def test_the_imported_file_loads_in_the_rust_plant(c172x: tuple[dict[str, Any], str, Path]) -> None:
     import rollout
-    # roots() loads the aircraft file through plant::aircraft::Aircraft::load.
-    rollout.roots(c172x[2], speed_fps=60.0)
+    # roots() loads the aircraft file through plant::aircraft::Aircraft::load (the strict
+    # schema of tire_model = "jsbsim"); the linear model it builds carries the file's mains, and
+    # at 60 ft/s the wings carry part of the weight: the tires less than all of it.
+    text = c172x[2].read_text()
+    doc = tomllib.loads(text)
+    model = rollout.roots(c172x[2], speed_fps=60.0)
+    mains = sorted(g["name"] for g in doc["gear"] if g["role"] == "main")
+    assert sorted(w["name"] for w in model["wheels"] if w["fz_lbf"] > 0) == mains
+    weight = doc["mass"]["mass_slug"] * 32.174
+    assert 0.5 * weight < model["total_tire_load_lbf"] < weight
