@@ -1,11 +1,11 @@
-"""``rollout-jsbsim``: a JSBSim aircraft as a rollout aircraft file (issue 23, item 1).
+"""``rollout-jsbsim``: a JSBSim aircraft as a rollout aircraft file: import, and a survey of every aircraft JSBSim ships.
 
     rollout-jsbsim import NAME_OR_XML --out configs/aircraft/NAME.toml [--speed-kt 40]
 
 NAME_OR_XML is one of JSBSim's shipped aircraft (``jsbsim.get_default_root_dir()/aircraft/
 NAME/NAME.xml``) or the path of an aircraft XML in JSBSim's layout (``ROOT/aircraft/NAME/
 NAME.xml``, with ROOT holding ``engine/`` and ``systems/``). The output is a
-``tire_model = "jsbsim"`` aircraft file (the schema agreed in issue 23): mass, c.g. and inertia
+``tire_model = "jsbsim"`` aircraft file (its keys: README, "Configuration files"): mass, c.g. and inertia
 as JSBSim computes them after loading the model and running the initial condition; every
 contact unit of ``<ground_reactions>`` (parsed here with :mod:`xml.etree`, units converted as
 JSBSim's FGXMLElement converts them); the aerodynamic derivatives of the plant's model
@@ -717,8 +717,14 @@ def _with_jsbsim(root_dir: Path, xml_path: Path, model: str, root: ET.Element, k
     unmapped.extend(aero_notes)
 
     out: list[str] = []
+    # A shipped aircraft is named by its place in the jsbsim package, so the file does not
+    # depend on where the package is installed; another XML by its path.
+    import jsbsim
+    shipped = Path(jsbsim.get_default_root_dir()).resolve()
+    src = (f"the jsbsim package's {xml_path.resolve().relative_to(shipped)}"
+           if xml_path.resolve().is_relative_to(shipped) else str(xml_path))
     out.append(f"# {model}: imported from JSBSim {version} by rollout-jsbsim (python/rollout/jsbsim.py).")
-    out.append(f"# Source: {xml_path}")
+    out.append(f"# Source: {src}")
     out.append("# JSBSim frames: structural x aft, y right, z up, inches; the plant's xn ahead of, yn right")
     out.append("# of, zn below the c.g., ft. Mass and c.g. as JSBSim computes them after run_ic (empty")
     out.append("# weight, point masses, initial fuel); aero by central differences of JSBSim's own forces and")
@@ -732,8 +738,8 @@ def _with_jsbsim(root_dir: Path, xml_path: Path, model: str, root: ET.Element, k
         out.append(f"#   - contact {c.name!r} (gear/unit[{c.index}], STRUCTURE): not imported, more than {MAX_GEAR} contacts "
                    "(every BOGEY kept; STRUCTURE points in file order fill the rest)")
     out.append(f"name = {_s(model)}")
-    out.append(f"source = {_s(f'JSBSim {version}, {xml_path}')}")
-    out.append('tire_model = "jsbsim"          # FGLGear\'s contact law (issue 23 schema)')
+    out.append(f"source = {_s(f'JSBSim {version}, {src}')}")
+    out.append('tire_model = "jsbsim"          # FGLGear\'s contact law (docs/physics.md, "JSBSim\'s contact")')
     out.append("")
     out.append("[mass]")
     ixz_prop = mass["ixz-slugs_ft2"]
@@ -1084,7 +1090,7 @@ def _check_aero(lines: list[Line], warnings: list[str]) -> None:
 
 def main(argv: list[str] | None = None) -> int:
     """The console script ``rollout-jsbsim``."""
-    ap = argparse.ArgumentParser(prog="rollout-jsbsim", description="JSBSim aircraft for rollout (issue 23).")
+    ap = argparse.ArgumentParser(prog="rollout-jsbsim", description="JSBSim aircraft for rollout: import one, or survey every aircraft the jsbsim package ships.")
     sub = ap.add_subparsers(dest="command", required=True)
     imp = sub.add_parser("import", help="write a tire_model = \"jsbsim\" aircraft file from a JSBSim aircraft")
     imp.add_argument("aircraft", metavar="NAME_OR_XML", help="a JSBSim shipped aircraft name, or an aircraft XML path")

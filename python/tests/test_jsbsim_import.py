@@ -1,7 +1,7 @@
-"""``rollout-jsbsim import`` (issue 23, item 1): JSBSim's c172x imported and checked against the
+"""``rollout-jsbsim import``: JSBSim's c172x imported and checked against the
 XML's own numbers, recomputed here from the XML independently of the importer's code; the
 derivatives' signs against physics; broken XMLs refused with the element named; the 8-contact
-rule; the output against the agreed schema; and the Rust loader."""
+rule; the output against the schema of tire_model = "jsbsim"; and the Rust loader."""
 
 from __future__ import annotations
 
@@ -24,7 +24,7 @@ JSB_ROOT = Path(jsbsim.get_default_root_dir())
 C172X = JSB_ROOT / "aircraft" / "c172x" / "c172x.xml"
 LBS_PER_SLUG = 32.174049  # JSBSim's slugtolb
 
-# The keys the agreed schema (issue 23, tire_model = "jsbsim") allows.
+# The keys the schema of tire_model = "jsbsim" allows (README, "Configuration files").
 TOP = {"name", "source", "tire_model", "mass", "aero", "controls", "gear"}
 MASS = {"mass_slug", "izz_slug_ft2", "ixx_slug_ft2", "iyy_slug_ft2", "ixz_slug_ft2"}
 AERO = {"span_ft", "wing_area_ft2", "cl", "cn_beta_per_rad", "cn_r_per_rad", "cy_beta_per_rad",
@@ -144,7 +144,7 @@ def test_output_is_toml_with_only_schema_keys_and_commented(c172x: tuple[dict[st
     doc, text, _ = c172x
     assert set(doc) == TOP
     assert doc["tire_model"] == "jsbsim"
-    assert "JSBSim 1.3.3" in doc["source"] and str(C172X) in doc["source"]
+    assert doc["source"] == "JSBSim 1.3.3, the jsbsim package's aircraft/c172x/c172x.xml"
     assert set(doc["mass"]) == MASS
     assert set(doc["aero"]) <= AERO and set(doc["aero"]) >= AERO - {"side_parts"}
     for p in doc["aero"].get("side_parts", []):
@@ -275,3 +275,17 @@ def test_the_imported_file_loads_in_the_rust_plant(c172x: tuple[dict[str, Any], 
     assert sorted(w["name"] for w in model["wheels"] if w["fz_lbf"] > 0) == mains
     weight = doc["mass"]["mass_slug"] * 32.174
     assert 0.5 * weight < model["total_tire_load_lbf"] < weight
+
+def test_the_survey_tabulates_what_imports_and_why_the_rest_does_not(tmp_path: Path) -> None:
+    # One aircraft that imports (c172x: a tricycle on fixed mains, stable at 40 kt), one that
+    # JSBSim cannot load without FlightGear (fokker100), one whose mains caster (c182: the
+    # castering terms of paper Eq. 8 leave nothing behind the c.g. to resist yaw: divergent).
+    from rollout.jsbsim_survey import survey
+    recs = {r["aircraft"]: r for r in survey(tmp_path, ["c172x", "fokker100", "c182"], 40.0, 120.0)}
+    assert recs["c172x"]["imported"] and recs["c172x"]["loads"] and recs["c172x"]["stable"]
+    assert recs["c172x"]["main_kinds"] == ["fixed"]
+    assert not recs["fokker100"]["imported"] and "pushback" in recs["fokker100"]["reason"]
+    assert recs["c182"]["main_kinds"] == ["castering"] and recs["c182"]["stable"] is False
+    assert max(re for re, _ in recs["c182"]["roots"]) > 0.0
+    md = (tmp_path / "survey.md").read_text()
+    assert md.count("\n| ") == 3 and "2 of 3 aircraft import." in md  # one row per aircraft
