@@ -5,6 +5,8 @@ the extension module :mod:`rollout._rollout`).
   ``.timeseries`` (numpy arrays by ``timeseries.csv`` column);
 * :func:`roots`, :func:`sweep_xn`, :func:`sweep_speed` — the linear model, as ``rollout roots
   --json`` and ``rollout sweep``;
+* :class:`Sim` — a scenario's plant stepped tick by tick, the caller being the pilot and the gust
+  (``apply_controls``, ``apply_wind``, ``advance``, ``state``, ``summary``);
 * :func:`envelope_case` and :class:`Grid` — the cases of ``rollout envelope`` (see
   ``examples/python/dask_envelope.py``);
 * :func:`wire_contract` — the wire contract of ``bridge::contract`` (message layouts, flags,
@@ -31,7 +33,7 @@ from ._rollout import Grid, RolloutError
 # Pickled (as Dask sends a worker's exception to the client) by the name it is imported by.
 RolloutError.__module__ = __name__
 
-__all__ = ["RolloutError", "Run", "simulate", "roots", "sweep_xn", "sweep_speed", "envelope_case", "Grid",
+__all__ = ["RolloutError", "Run", "Sim", "simulate", "roots", "sweep_xn", "sweep_speed", "envelope_case", "Grid",
            "override_args", "wire_contract"]
 
 Overrides = Union[Mapping[str, Any], Iterable[str], None]
@@ -96,6 +98,85 @@ def simulate(scenario: Union[str, PathLike[str]], overrides: Overrides = None) -
         col = table[:, k].copy()
         series[name] = col.astype(np.int64) if name in INTEGER_COLUMNS else col
     return Run(summary=json.loads(summary), timeseries=series)
+
+
+class Sim:
+    """A scenario's plant at its initial condition, stepped by the caller (``runtime::sim::Sim``,
+    the plant wrapper every run uses). The caller is the pilot and the gust: controls and wind
+    applied at tick ``k`` answer the state of tick ``k`` and act on the step to ``k + 1``, as the
+    tick loop applies the in-process pilot's and gust's answers (checked, clamped to the
+    aircraft's limits and counted the same way). Driven with a scenario's own inputs it
+    reproduces ``simulate`` on that scenario. The scenario's pilot and wind file are not run."""
+
+    def __init__(self, scenario: Union[str, PathLike[str]], overrides: Overrides = None) -> None:
+        """Loads ``scenario`` with ``overrides`` (as ``rollout simulate --set``); tick 0."""
+        self._sim = _rollout.Sim(_path(scenario), override_args(overrides))
+
+    def apply_controls(self, *, rudder_deg: float | None = None, aileron_deg: float | None = None,
+                       elevator_deg: float | None = None, nose_steer_deg: float | None = None,
+                       brake_left: float | None = None, brake_right: float | None = None,
+                       tail_wheel_locked: bool | None = None) -> list[str]:
+        """Applies a pilot command for the step from the current tick (the fields of
+        ``plant::controls::Controls``, angles in degrees: rudder positive trailing edge left,
+        nose-wheel tiller positive steering right, brakes 0..1 for the wheels left / right of the
+        centerline). A control not given keeps its value. Raises :class:`RolloutError` on a
+        non-finite value (previous controls held); returns the names of the fields clamped to
+        the aircraft's limits."""
+        clamped: list[str] = self._sim.apply_controls(
+            rudder_deg=rudder_deg, aileron_deg=aileron_deg, elevator_deg=elevator_deg,
+            nose_steer_deg=nose_steer_deg, brake_left=brake_left, brake_right=brake_right,
+            tail_wheel_locked=tail_wheel_locked)
+        return clamped
+
+    def apply_wind(self, *, wind_x_fps: float = 0.0, wind_y_fps: float = 0.0, wind_z_fps: float = 0.0) -> None:
+        """Applies the runway-frame wind (ft/s; y positive blowing toward the runway's right)
+        for the step from the current tick. Raises :class:`RolloutError` if not finite."""
+        self._sim.apply_wind(wind_x_fps=wind_x_fps, wind_y_fps=wind_y_fps, wind_z_fps=wind_z_fps)
+
+    def advance(self, steps: int = 1) -> None:
+        """Steps ``steps`` ticks with the inputs held (the GIL released)."""
+        self._sim.advance(int(steps))
+
+    def state(self) -> dict[str, float]:
+        """The state of the current tick: the ``timeseries.csv`` columns of :func:`simulate`
+        (``time_s``, ``x_ft``, ``y_ft``, ``heading_deg``, ``yaw_rate_dps``,
+        ``ground_speed_fps``, ..., per wheel ``w<k>_fz_lbf`` (normal load), ``w<k>_fy_lbf``,
+        ``w<k>_fx_lbf``, ``w<k>_slip_deg``, ``w<k>_steer_deg``) with the values that run
+        records, and the state message's other fields (``z_ft``, ``w_fps``,
+        ``roll_rate_dps``, ``pitch_rate_dps``, ``quat_*``, ``wind_x_fps``, ``wind_z_fps``,
+        ``wheel_count``, ``rejected_commands``)."""
+        state: dict[str, float] = self._sim.state()
+        return state
+
+    def summary(self) -> dict[str, Any]:
+        """The run's summary so far (the ``summary.json`` object)."""
+        summary: dict[str, Any] = json.loads(self._sim.summary())
+        return summary
+
+    @property
+    def tick(self) -> int:
+        """The current tick."""
+        return int(self._sim.tick)
+
+    @property
+    def dt_s(self) -> float:
+        """The integration step, s."""
+        return float(self._sim.dt_s)
+
+    @property
+    def steps(self) -> int:
+        """Ticks in the scenario's duration."""
+        return int(self._sim.steps)
+
+    @property
+    def done(self) -> bool:
+        """Whether the scenario's duration has been run."""
+        return bool(self._sim.done)
+
+    @property
+    def gear_names(self) -> list[str]:
+        """The gear units' names, in the order of the ``w<k>_*`` keys."""
+        return list(self._sim.gear_names)
 
 
 def roots(aircraft: Union[str, PathLike[str]], speed_fps: float, xn_main_ft: float | None = None,

@@ -1,6 +1,7 @@
 """``rollout-jsbsim``: a JSBSim aircraft as a rollout aircraft file: import, and a survey of every aircraft JSBSim ships.
 
     rollout-jsbsim import NAME_OR_XML --out configs/aircraft/NAME.toml [--speed-kt 40]
+    rollout-jsbsim validate NAME --maneuver M --speed-kt U --size X --out DIR (rollout.jsbsim_validate)
 
 NAME_OR_XML is one of JSBSim's shipped aircraft (``jsbsim.get_default_root_dir()/aircraft/
 NAME/NAME.xml``) or the path of an aircraft XML in JSBSim's layout (``ROOT/aircraft/NAME/
@@ -1101,6 +1102,8 @@ def main(argv: list[str] | None = None) -> int:
     sur.add_argument("--out", required=True, type=Path, help="directory for the imported files, survey.json and survey.md")
     sur.add_argument("--speed-kt", type=float, default=40.0, help="import and linear-model speed (default 40)")
     sur.add_argument("--timeout-s", type=float, default=120.0, help="limit of one import (default 120)")
+    from . import jsbsim_validate
+    jsbsim_validate.add_parser(sub)
     a = ap.parse_args(argv)
     try:
         import jsbsim  # noqa: F401
@@ -1114,6 +1117,8 @@ def main(argv: list[str] | None = None) -> int:
             return 2
         survey(a.out, a.names, a.speed_kt, a.timeout_s)
         return 0
+    if a.command == "validate":
+        return jsbsim_validate.run(a)
     try:
         text, warnings = import_aircraft(a.aircraft, a.speed_kt)
     except ImportRefused as e:

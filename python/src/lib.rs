@@ -4,10 +4,12 @@
 //! the command's output for the same arguments. The `rollout` Python package wraps this module
 //! (numpy arrays, dicts); errors raise `RolloutError` with the command's message, and the GIL is
 //! released while a simulation or a linear model runs. It also exports the wire contract
-//! (`bridge::contract`), the run names and the scenario loader to `rollout_pilot`.
+//! (`bridge::contract`), the run names and the scenario loader to `rollout_pilot`, and `Sim`, a
+//! scenario's plant stepped tick by tick from Python (the validation against JSBSim drives it).
 #![deny(missing_docs)]
 
 mod contract;
+mod stepping;
 
 use std::path::PathBuf;
 
@@ -353,6 +355,7 @@ fn _rollout(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(sweep, m)?)?;
     m.add_function(wrap_pyfunction!(envelope_case, m)?)?;
     m.add_class::<Grid>()?;
+    m.add_class::<stepping::Sim>()?;
     m.add_function(wrap_pyfunction!(contract::wire_contract, m)?)?;
     m.add_function(wrap_pyfunction!(contract::run_names, m)?)?;
     m.add_function(wrap_pyfunction!(contract::load_scenario, m)?)?;

@@ -1,7 +1,7 @@
 """``rollout-jsbsim import``: JSBSim's c172x imported and checked against the
 XML's own numbers, recomputed here from the XML independently of the importer's code; the
 derivatives' signs against physics; broken XMLs refused with the element named; the 8-contact
-rule; the output against the schema of tire_model = "jsbsim"; and the Rust loader."""
+rule; the output against the schema of tire_model = "jsbsim"; the Rust loader; the survey."""
 
 from __future__ import annotations
 
@@ -275,6 +275,7 @@ def test_the_imported_file_loads_in_the_rust_plant(c172x: tuple[dict[str, Any], 
     assert sorted(w["name"] for w in model["wheels"] if w["fz_lbf"] > 0) == mains
     weight = doc["mass"]["mass_slug"] * 32.174
     assert 0.5 * weight < model["total_tire_load_lbf"] < weight
+
 
 def test_the_survey_tabulates_what_imports_and_why_the_rest_does_not(tmp_path: Path) -> None:
     # One aircraft that imports (c172x: a tricycle on fixed mains, stable at 40 kt), one that
