@@ -977,29 +977,47 @@ def _aero(f: Fdm, rest: Rest, speed_kt: float, xml_root: ET.Element, warnings: l
                  "controls' lift and drag: the plant's model has no place for them")
     _check_aero(aero, warnings)
 
-    # Side part: JSBSim's own side force and yawing moment broadside.
+    # Side part. The plant's side force is C_Y_beta sin(beta)|cos(beta)| (the lifting surfaces)
+    # minus the cross-flow drag q sum(cd A) sin(beta)|sin(beta)| of its side-view parts, acting
+    # at their station (docs/physics.md, "Aerodynamics"). JSBSim's C_Y_beta above already holds
+    # all of its side force at small sideslip, so a part equal to JSBSim's broadside force would
+    # count it twice (measured: the 737's crosswind yaw 18 % high). The part is the least-squares
+    # fit of what JSBSim has beyond the lifting term, over the sideslip its tables define and a
+    # rollout flies (2 to SIDE_FIT_MAX_DEG), force and yawing moment; none if that is nothing.
     side: list[list[Line]] = []
     beta_max = beta_table_extent(xml_root)
-    c90 = probe.coeffs(st(beta=math.radians(90.0)))
-    fy = c90["CY"] * c90["qbar"] * area
-    n90 = c90["Cn"] * c90["qbar"] * area * span
-    cd_a = -fy / c90["qbar"]
-    ext = (f"JSBSim's sideslip tables end at {beta_max:g} deg and FGTable holds the end value beyond, "
-           "so this is JSBSim's own broadside force with its tables held, not a measured cross-flow drag"
-           if beta_max is not None and beta_max < 90.0 else "JSBSim's tables cover 90 deg of sideslip")
-    if cd_a <= 1e-3:
-        notes.append(f"[[aero.side_parts]]: none: JSBSim's side force at beta 90 deg is {fy:.4g} lbf (not a drag); {ext}")
+    fit_max = SIDE_FIT_MAX_DEG if beta_max is None else min(SIDE_FIT_MAX_DEG, beta_max)
+    betas = [math.radians(d) for d in range(2, int(fit_max) + 1, 2)]
+    ry: list[float] = []
+    rn: list[float] = []
+    s2: list[float] = []
+    for bt in betas:
+        c = probe.coeffs(st(beta=bt))
+        lift = math.sin(bt) * abs(math.cos(bt))
+        ry.append(c["CY"] - c0["CY"] - d_beta["CY"] * lift)
+        rn.append(c["Cn"] - c0["Cn"] - d_beta["Cn"] * lift)
+        s2.append(math.sin(bt) ** 2)
+    s4 = sum(x * x for x in s2)
+    cda_per_s = -sum(r * x for r, x in zip(ry, s2)) / s4 if s4 > 0.0 else 0.0  # cd A / S
+    cd_a = cda_per_s * area
+    span_s = (f"beta 2 to {2 * len(betas)} deg in 2 deg steps" + (f" (JSBSim's sideslip tables end at {beta_max:g} deg)"
+                                                                   if beta_max is not None else ""))
+    if cd_a < 1.0:
+        notes.append(f"[[aero.side_parts]]: none: beyond its C_Y_beta, JSBSim's side force over {span_s} fits a "
+                     f"cross-flow drag area of {cd_a:.3g} ft^2, under 1 ft^2; the plant's lifting-surface term "
+                     "alone carries the side force, broadside too")
     else:
-        xn = n90 / fy
+        xn = -span * sum(r * x for r, x in zip(rn, s2)) / (cda_per_s * s4)
+        if not -500.0 <= xn <= 500.0:
+            refuse(f"the cross-flow part's station {xn:g} ft (fitted over {span_s}) is outside the plant's +/-500 ft")
         side.append([
-            Line("name", _s("jsbsim_broadside"), "one part equivalent to JSBSim's aerodynamics at beta 90 deg"),
-            Line("area_ft2", _f(cd_a), f"-forces/fby-aero-lbs/qbar at beta 90 deg ({fy:.4g} lbf at {c90['qbar']:.4g} psf), with cd 1: "
-                 + ext),
-            Line("xn_ft", _f(xn), "moments/n-aero-lbsft / forces/fby-aero-lbs at beta 90 deg"),
+            Line("name", _s("jsbsim_crossflow"), "JSBSim's side force beyond its C_Y_beta, as one cross-flow part"),
+            Line("area_ft2", _f(cd_a), "with cd 1: least squares of forces/fby-aero-lbs/(qS) - C_Y0 - "
+                 f"cy_beta sin(beta)|cos(beta)| on -sin(beta)^2 x area/S over {span_s}"),
+            Line("xn_ft", _f(xn), "least squares of moments/n-aero-lbsft/(qSb) - C_n0 - cn_beta sin(beta)|cos(beta)| "
+                 f"on the part's moment over {span_s}"),
             Line("cd", "1.0", "1 by construction: area_ft2 is the drag area cd*A"),
         ])
-        if not -500.0 <= xn <= 500.0:
-            refuse(f"the broadside side force's line of action {xn:g} ft is outside the plant's +/-500 ft")
 
     # Control limits: the surface positions the FCS gives at full command.
     ctl: list[Line] = []
@@ -1054,6 +1072,11 @@ def beta_table_extent(root: ET.Element) -> float | None:
             ext = max(abs(k) for k in keys) * BETA_VARS[var]
             best = ext if best is None else max(best, ext)
     return best
+
+
+SIDE_FIT_MAX_DEG = 30.0
+"""The largest sideslip, deg, over which the cross-flow part is fitted to JSBSim: a rollout in a
+crosswind flies up to about atan(crosswind / ground speed), 27 deg at 20 ft/s and 40 ft/s."""
 
 
 AERO_RANGES = {

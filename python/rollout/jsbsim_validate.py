@@ -1,4 +1,4 @@
-"""``rollout-jsbsim validate``: rollout against JSBSim on the same aircraft (issue 23, item 3).
+"""``rollout-jsbsim validate``: rollout against JSBSim on the same aircraft.
 
     rollout-jsbsim validate NAME --maneuver rudder-step|steer-step|brake|crosswind
         --speed-kt U --size X --out DIR [--aircraft FILE] [--duration-s 10]
