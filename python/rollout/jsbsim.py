@@ -614,7 +614,7 @@ def roles(contacts: list[Contact], xn: dict[int, float], yn: dict[int, float], w
     return out
 
 
-def import_aircraft(name_or_xml: str, speed_kt: float = 40.0) -> tuple[str, list[str]]:
+def import_aircraft(name_or_xml: str, speed_kt: float = 40.0, tire_model: str = "jsbsim") -> tuple[str, list[str]]:
     """Imports an aircraft; returns the TOML text and the warnings printed on stderr.
 
     Raises :class:`ImportRefused` with the reason when the aircraft cannot be imported."""
@@ -650,7 +650,7 @@ def import_aircraft(name_or_xml: str, speed_kt: float = 40.0) -> tuple[str, list
     try:
         with _stdout_to_stderr():
             text = _with_jsbsim(root_dir, xml_path, model, root, kept, dropped, unmapped,
-                                warnings, speed_kt, str(jsbsim.__version__))
+                                warnings, speed_kt, str(jsbsim.__version__), tire_model)
     except jsbsim.BaseError as e:
         refuse(f"{model}: not importable: JSBSim stops with: {str(e).strip()}")
     return text, warnings
@@ -658,8 +658,10 @@ def import_aircraft(name_or_xml: str, speed_kt: float = 40.0) -> tuple[str, list
 
 def _with_jsbsim(root_dir: Path, xml_path: Path, model: str, root: ET.Element, kept: list[Contact],
                  dropped: list[Contact], unmapped: list[str], warnings: list[str], speed_kt: float,
-                 version: str) -> str:
-    """The part of the import that runs JSBSim, and the output text."""
+                 version: str, tire_model: str = "jsbsim") -> str:
+    """The part of the import that runs JSBSim, and the output text (``tire_model`` "jsbsim":
+    FGLGear's law as JSBSim has it; "paper": the same contacts in the paper's tire law, see
+    :func:`_paper_gear`)."""
     f = Fdm(root_dir, model)
     if f.units() != len(kept) + len(dropped):
         refuse(f"JSBSim loaded {f.units()} contact units, the XML lists {len(kept) + len(dropped)}")
@@ -698,13 +700,16 @@ def _with_jsbsim(root_dir: Path, xml_path: Path, model: str, root: ET.Element, k
         g.append(Line("yn_ft", _f((c.xyz_in[1] - cg[1]) / 12.0), "<location> y, right of the c.g."))
         g.append(Line("zn_ft", _f(-(c.xyz_in[2] - cg[2]) / 12.0), "<location> z (up -> below the c.g.)"))
         g.append(Line("strut_stiffness_lbf_per_ft", _f(c.spring), c.spring_src))
-        for law, stem in ((c.damping, "strut_damping"), (c.rebound, "strut_rebound_damping")):
-            key = f"{stem}_lbf_s2_per_ft2" if law.square else f"{stem}_lbf_s_per_ft"
-            g.append(Line(key, _f(law.value), law.source))
-        g.append(Line("static_friction", _f(c.static_friction), c.friction_src["static_friction"]))
-        g.append(Line("dynamic_friction", _f(c.dynamic_friction), c.friction_src["dynamic_friction"]))
-        g.append(Line("rolling_friction", _f(c.rolling_friction), c.friction_src["rolling_friction"]))
-        g.append(Line("brake_group", _s(c.brake_group), c.brake_src))
+        if tire_model == "paper":
+            g.extend(_paper_gear(c, kind, yn[c.index]))
+        else:
+            for law, stem in ((c.damping, "strut_damping"), (c.rebound, "strut_rebound_damping")):
+                key = f"{stem}_lbf_s2_per_ft2" if law.square else f"{stem}_lbf_s_per_ft"
+                g.append(Line(key, _f(law.value), law.source))
+            g.append(Line("static_friction", _f(c.static_friction), c.friction_src["static_friction"]))
+            g.append(Line("dynamic_friction", _f(c.dynamic_friction), c.friction_src["dynamic_friction"]))
+            g.append(Line("rolling_friction", _f(c.rolling_friction), c.friction_src["rolling_friction"]))
+            g.append(Line("brake_group", _s(c.brake_group), c.brake_src))
         if kind == "steerable":
             g.append(Line("steer_max_deg", _f(abs(c.max_steer_deg)), c.steer_src + (
                 " (negative in JSBSim: fcs/steer-cmd-norm turns this wheel the other way)" if c.max_steer_deg < 0 else "")))
@@ -740,7 +745,11 @@ def _with_jsbsim(root_dir: Path, xml_path: Path, model: str, root: ET.Element, k
                    "(every BOGEY kept; STRUCTURE points in file order fill the rest)")
     out.append(f"name = {_s(model)}")
     out.append(f"source = {_s(f'JSBSim {version}, {src}')}")
-    out.append('tire_model = "jsbsim"          # FGLGear\'s contact law (docs/physics.md, "JSBSim\'s contact")')
+    if tire_model == "paper":
+        out.append('tire_model = "paper"           # the paper\'s tire law on JSBSim\'s contacts (rollout-jsbsim import --tire-model paper; docs/jsbsim.md)')
+        out.append('tire_signs = "physical"        # aligning moment toward the motion (JSBSim\'s tire has none: n_alpha 0)')
+    else:
+        out.append('tire_model = "jsbsim"          # FGLGear\'s contact law (docs/physics.md, "JSBSim\'s contact")')
     out.append("")
     out.append("[mass]")
     ixz_prop = mass["ixz-slugs_ft2"]
@@ -771,6 +780,56 @@ def _with_jsbsim(root_dir: Path, xml_path: Path, model: str, root: ET.Element, k
         out.append("[[gear]]")
         out.extend(_render(x) for x in g)
     return "\n".join(out) + "\n"
+
+
+PACEJKA_B_PER_DEG = 0.06
+"""FGLGear's Pacejka stiffness factor B, per degree of slip (FGLGear.cpp, "Set Pacejka terms")."""
+PACEJKA_C = 2.8
+"""FGLGear's Pacejka shape factor C."""
+
+
+def _paper_gear(c: Contact, kind: str, yn_ft: float) -> list[Line]:
+    """One contact's keys in the paper's tire law, from FGLGear's: the side-force slope of the
+    magic formula at zero slip (D C B per degree, D = static friction), reaching its peak D at
+    1/(C B) deg; rolling friction as the paper's mu; no aligning moment or camber thrust (JSBSim's
+    tire has neither); FGLGear's brake law (rolling + brake (static - rolling), which FGLGear.cpp
+    says assumes an anti-skid) as brake_mu_max = static - rolling with anti-skid; the linear
+    compression damping (the paper's strut has one damping, no rebound law). Refused where the
+    paper's law has no form for it: an ideal caster (the paper's needs its own dynamics), a
+    square-law damping, a brake group that is not the wheel's side."""
+    where = f"contact {c.name!r} (gear/unit[{c.index}]), --tire-model paper"
+    if kind == "castering":
+        refuse(f"{where}: FGLGear's caster aligns with its motion at once; the paper's castering "
+               "wheel needs its own dynamics (caster_omega_rad_per_s, caster_zeta, caster_stop_deg)")
+    if c.damping.square:
+        refuse(f"{where}: a square-law <damping_coeff> has no form in the paper's linear strut")
+    out: list[Line] = []
+    if kind == "skid":
+        out.append(Line("y_alpha_per_rad", "0.0", "a skid: sliding friction only"))
+        out.append(Line("alpha_max_deg", "10.0", "a skid: unused (the paper's value)"))
+        out.append(Line("mu", _f(c.dynamic_friction), c.friction_src["dynamic_friction"] + ": the skid's sliding friction"))
+    else:
+        slope = c.static_friction * PACEJKA_C * PACEJKA_B_PER_DEG * 180.0 / math.pi
+        out.append(Line("y_alpha_per_rad", _f(slope), f"FGLGear's magic formula slope at zero slip: "
+                        f"{c.static_friction:g} (<static_friction>, its peak D) x C {PACEJKA_C:g} x B {PACEJKA_B_PER_DEG:g}/deg"))
+        out.append(Line("alpha_max_deg", _f(1.0 / (PACEJKA_C * PACEJKA_B_PER_DEG)),
+                        "1/(C B): where that slope reaches the formula's peak D"))
+        out.append(Line("mu", _f(c.rolling_friction), c.friction_src["rolling_friction"]))
+    out.append(Line("n_alpha_ft_per_rad", "0.0", "JSBSim's tire has no aligning moment"))
+    out.append(Line("y_gamma_per_rad", "0.0", "JSBSim's tire has no camber thrust"))
+    out.append(Line("strut_damping_lbf_s_per_ft", _f(c.damping.value),
+                    c.damping.source + (f"; rebound {c.rebound.value:g} not carried (one damping in the paper's strut)"
+                                        if (c.rebound.value, c.rebound.square) != (c.damping.value, c.damping.square) else "")))
+    if c.brake_group != "none" and kind != "skid":
+        side = "left" if yn_ft < 0.0 else ("right" if yn_ft > 0.0 else "center")
+        if c.brake_group != side:
+            refuse(f"{where}: <brake_group> {c.brake_group.upper()} on a wheel {abs(yn_ft):.3g} ft "
+                   f"{'left of' if yn_ft < 0 else 'right of' if yn_ft > 0 else 'on'} the centerline; the paper's "
+                   "law brakes a wheel by its side")
+        out.append(Line("brake_mu_max", _f(c.static_friction - c.rolling_friction),
+                        f"FGLGear's brake law: <static_friction> - <rolling_friction> at full brake ({c.brake_src})"))
+        out.append(Line("anti_skid", "true", "FGLGear's brake law assumes an anti-skid (FGLGear.cpp's comment on it)"))
+    return out
 
 
 def _render(line: Line) -> str:
@@ -1120,6 +1179,8 @@ def main(argv: list[str] | None = None) -> int:
     imp.add_argument("aircraft", metavar="NAME_OR_XML", help="a JSBSim shipped aircraft name, or an aircraft XML path")
     imp.add_argument("--out", required=True, type=Path, help="the aircraft file to write")
     imp.add_argument("--speed-kt", type=float, default=40.0, help="ground-roll speed of the aero derivatives (default 40)")
+    imp.add_argument("--tire-model", choices=("jsbsim", "paper"), default="jsbsim",
+                     help="jsbsim: FGLGear's law (default); paper: the paper's tire law on the same contacts")
     sur = sub.add_parser("survey", help="import every aircraft JSBSim ships and tabulate what rollout says of each")
     sur.add_argument("names", metavar="NAME", nargs="*", help="aircraft to survey (default: all the jsbsim package ships)")
     sur.add_argument("--out", required=True, type=Path, help="directory for the imported files, survey.json and survey.md")
@@ -1143,7 +1204,7 @@ def main(argv: list[str] | None = None) -> int:
     if a.command == "validate":
         return jsbsim_validate.run(a)
     try:
-        text, warnings = import_aircraft(a.aircraft, a.speed_kt)
+        text, warnings = import_aircraft(a.aircraft, a.speed_kt, a.tire_model)
     except ImportRefused as e:
         print(f"rollout-jsbsim: {e}", file=sys.stderr)
         return 2

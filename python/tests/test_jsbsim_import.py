@@ -290,3 +290,25 @@ def test_the_survey_tabulates_what_imports_and_why_the_rest_does_not(tmp_path: P
     assert max(re for re, _ in recs["c182"]["roots"]) > 0.0
     md = (tmp_path / "survey.md").read_text()
     assert md.count("\n| ") == 3 and "2 of 3 aircraft import." in md  # one row per aircraft
+
+
+def test_the_paper_law_import_has_the_jsbsim_law_s_linear_model(tmp_path: Path) -> None:
+    # Two files of one aircraft, two tire laws: at zero slip they must agree (the paper law's
+    # y_alpha is the magic formula's slope there, neither has an aligning moment), so the linear
+    # model the Rust loader builds from each, through different code (tire::TireDerivatives of
+    # the paper's keys, the jsbsim law's derived slope), has the same roots.
+    import rollout
+    files = {}
+    for law in ("jsbsim", "paper"):
+        out = tmp_path / f"737_{law}.toml"
+        p = subprocess.run([sys.executable, "-m", "rollout.jsbsim", "import", "737", "--tire-model", law,
+                            "--out", str(out)], capture_output=True, text=True, timeout=300)
+        assert p.returncode == 0, p.stderr
+        files[law] = out
+    assert 'tire_model = "paper"' in files["paper"].read_text()
+    # The A matrices, not the roots: the 737's pair is nearly double at 100 ft/s, where a root
+    # moves with the square root of a change (the file's 6 significant digits).
+    a = {law: rollout.roots(f, speed_fps=100.0)["a"] for law, f in files.items()}
+    for row_j, row_p in zip(a["jsbsim"], a["paper"]):
+        for x, y in zip(row_j, row_p):
+            assert abs(x - y) <= 1e-5 * abs(x), a
