@@ -1185,7 +1185,9 @@ def main(argv: list[str] | None = None) -> int:
     sur.add_argument("names", metavar="NAME", nargs="*", help="aircraft to survey (default: all the jsbsim package ships)")
     sur.add_argument("--out", required=True, type=Path, help="directory for the imported files, survey.json and survey.md")
     sur.add_argument("--speed-kt", type=float, default=40.0, help="import and linear-model speed (default 40)")
-    sur.add_argument("--timeout-s", type=float, default=120.0, help="limit of one import (default 120)")
+    sur.add_argument("--timeout-s", type=float, default=120.0, help="limit of one import or validation (default 120)")
+    sur.add_argument("--validate", action="store_true",
+                     help="also fly each imported aircraft against JSBSim (a rudder step and a half brake)")
     from . import jsbsim_validate
     jsbsim_validate.add_parser(sub)
     a = ap.parse_args(argv)
@@ -1199,7 +1201,7 @@ def main(argv: list[str] | None = None) -> int:
         if not (a.speed_kt > 0 and a.timeout_s > 0):
             print("rollout-jsbsim: survey: --speed-kt and --timeout-s must be positive", file=sys.stderr)
             return 2
-        survey(a.out, a.names, a.speed_kt, a.timeout_s)
+        survey(a.out, a.names, a.speed_kt, a.timeout_s, a.validate)
         return 0
     if a.command == "validate":
         return jsbsim_validate.run(a)

@@ -1,6 +1,6 @@
 """``rollout-jsbsim survey``: every aircraft JSBSim ships, imported, and what rollout says of it.
 
-    rollout-jsbsim survey --out DIR [--speed-kt 40] [--timeout-s 120] [NAME ...]
+    rollout-jsbsim survey --out DIR [--speed-kt 40] [--timeout-s 120] [--validate] [NAME ...]
 
 For each aircraft of the ``jsbsim`` package's own aircraft folder (or the NAMEs given), the
 importer runs in a process of its own (``rollout-jsbsim import``, so a model that crashes JSBSim
@@ -22,6 +22,11 @@ from typing import Any
 
 KT_TO_FPS = 1.6878098571011957
 """Knots to ft/s."""
+VALIDATE_SPEED_KT = 30.0
+"""The speed of the survey's validation maneuvers: a ground roll every aircraft makes on its
+gear (a tail-dragger still three-point, a jet well below rotation)."""
+MANEUVERS = (("rudder-step", 10.0), ("brake", 0.5))
+"""The survey's validation maneuvers and their sizes (deg of rudder, brake fraction)."""
 
 
 def shipped_aircraft() -> list[str]:
@@ -91,6 +96,65 @@ def survey_one(name: str, out: Path, speed_kt: float, timeout_s: float) -> dict[
     return rec
 
 
+def validate_one(rec: dict[str, Any], out: Path, timeout_s: float) -> None:
+    """Flies an imported aircraft's survey maneuvers against JSBSim; adds their metrics (or why
+    a maneuver could not be flown) to its record."""
+    name = rec["aircraft"]
+    for maneuver, size in MANEUVERS:
+        dest = out / "validate" / f"{name}_{maneuver}"
+        cmd = [sys.executable, "-m", "rollout.jsbsim", "validate", name, "--maneuver", maneuver,
+               "--speed-kt", f"{VALIDATE_SPEED_KT:g}", "--size", f"{size:g}", "--aircraft",
+               str(out / rec["file"]), "--out", str(dest)]
+        try:
+            p = subprocess.run(cmd, capture_output=True, text=True, timeout=timeout_s)
+        except subprocess.TimeoutExpired:
+            rec[maneuver] = {"error": f"took longer than {timeout_s:g} s"}
+            continue
+        if p.returncode != 0:
+            rec[maneuver] = {"error": _reason(p.stderr)}
+            continue
+        m = json.loads((dest / "metrics.json").read_text())
+        ch = m["channels"]
+        rec[maneuver] = {
+            "static_load_max_rel": max((abs(u["difference_rel_to_jsbsim"]) for u in m["static_gear_loads"]["units"]
+                                        if u["difference_rel_to_jsbsim"] is not None), default=None),
+            "decel_rel": m["deceleration"]["difference_rel_to_jsbsim"],
+            "heading_rel": ch["heading_deg"]["peak_difference_rel_to_jsbsim_peak"],
+            "lateral_rel": ch["lateral_offset_ft"]["peak_difference_rel_to_jsbsim_peak"],
+            "heading_peak_deg": ch["heading_deg"]["jsbsim_peak"],
+            "lateral_peak_ft": ch["lateral_offset_ft"]["jsbsim_peak"],
+        }
+
+
+def _pct(x: float | None) -> str:
+    return "n/a" if x is None else f"{100.0 * x:.1f} %"
+
+
+def validate_table(records: list[dict[str, Any]]) -> str:
+    """The Markdown table of a survey's validation."""
+    rows = [f"| aircraft | static loads, largest unit difference | brake 0.5 at {VALIDATE_SPEED_KT:g} kt: "
+            "deceleration | rudder 10 deg: heading (JSBSim's peak) | rudder 10 deg: lateral offset (JSBSim's peak) |",
+            "|---|---|---|---|---|"]
+    for r in records:
+        if not r["imported"]:
+            continue
+        rs, br = r.get("rudder-step", {}), r.get("brake", {})
+        if "error" in rs and "error" in br:
+            rows.append(f"| {r['aircraft']} | not flown: {rs['error']} | | | |")
+            continue
+        loads = rs.get("static_load_max_rel", br.get("static_load_max_rel"))
+        dec = f"not flown: {br['error']}" if "error" in br else _pct(br.get("decel_rel"))
+        if "error" in rs:
+            hdg, lat = f"not flown: {rs['error']}", ""
+        else:
+            # As validate's targets: no relative figure of a peak below 0.05 deg or 0.05 ft.
+            small_h, small_y = abs(rs["heading_peak_deg"]) < 0.05, abs(rs["lateral_peak_ft"]) < 0.05
+            hdg = f"{'n/a' if small_h else _pct(rs['heading_rel'])} ({rs['heading_peak_deg']:.2f} deg)"
+            lat = f"{'n/a' if small_y else _pct(rs['lateral_rel'])} ({rs['lateral_peak_ft']:.2f} ft)"
+        rows.append(f"| {r['aircraft']} | {_pct(loads)} | {dec} | {hdg} | {lat} |")
+    return "\n".join(rows) + "\n"
+
+
 def table(records: list[dict[str, Any]], speed_kt: float) -> str:
     """The Markdown table of a survey."""
     rows = [f"| aircraft | imported | gear | main wheels | rollout at {speed_kt:g} kt (linear model, "
@@ -112,13 +176,16 @@ def table(records: list[dict[str, Any]], speed_kt: float) -> str:
     return "\n".join(rows) + "\n"
 
 
-def survey(out: Path, names: list[str], speed_kt: float, timeout_s: float) -> list[dict[str, Any]]:
+def survey(out: Path, names: list[str], speed_kt: float, timeout_s: float,
+           validate: bool = False) -> list[dict[str, Any]]:
     """Runs the survey into ``out``; returns the records (also written as survey.json and
-    survey.md)."""
+    survey.md, and with ``validate`` survey-validate.md)."""
     out.mkdir(parents=True, exist_ok=True)
     records = []
     for name in names or shipped_aircraft():
         rec = survey_one(name, out, speed_kt, timeout_s)
+        if validate and rec["imported"]:
+            validate_one(rec, out, timeout_s)
         print(f"rollout-jsbsim survey: {name}: "
               + ("imported" if rec["imported"] else f"not imported: {rec['reason']}"), file=sys.stderr)
         records.append(rec)
@@ -126,4 +193,8 @@ def survey(out: Path, names: list[str], speed_kt: float, timeout_s: float) -> li
     md = table(records, speed_kt)
     (out / "survey.md").write_text(md)
     print(md, end="")
+    if validate:
+        vmd = validate_table(records)
+        (out / "survey-validate.md").write_text(vmd)
+        print("\n" + vmd, end="")
     return records

@@ -340,6 +340,7 @@ def validate(name: str, maneuver: str, speed_kt: float, size: float, out: Path, 
     steer_k = float(gear[steer_unit.rollout_index].get("steer_deg_per_rudder_deg", 0.0)) if steer_unit else 0.0
     rows: list[dict[str, float]] = []
     prop_fx: list[float] = []
+    has_prop = f.has("forces/fbx-prop-lbs")
     with _stdout_to_stderr():
         e0 = f["position/from-start-neu-e-ft"]
         for k in range(n_steps + 1):
@@ -366,7 +367,8 @@ def validate(name: str, maneuver: str, speed_kt: float, size: float, out: Path, 
             on = k >= on_tick
             _set_drive(f, drive, on)
             f.run()
-            prop_fx.append(f["forces/fbx-prop-lbs"])
+            # An aircraft with no <propulsion> (the Shuttle, the gliders) has no such property.
+            prop_fx.append(f["forces/fbx-prop-lbs"] if has_prop else 0.0)
             rudder = f["fcs/rudder-pos-deg"]
             wheel = f[_steer_props(f, steer_unit)] if steer_unit else 0.0
             bl, br = f["fcs/left-brake-cmd-norm"], f["fcs/right-brake-cmd-norm"]

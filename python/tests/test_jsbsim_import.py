@@ -312,3 +312,15 @@ def test_the_paper_law_import_has_the_jsbsim_law_s_linear_model(tmp_path: Path) 
     for row_j, row_p in zip(a["jsbsim"], a["paper"]):
         for x, y in zip(row_j, row_p):
             assert abs(x - y) <= 1e-5 * abs(x), a
+
+
+def test_the_survey_validates_what_imports_against_jsbsim(tmp_path: Path) -> None:
+    # The 737 flown against JSBSim by the survey: its static loads within the 1 % target, the
+    # rudder step's heading and offset within 5 % of JSBSim's peaks (docs/validation.md).
+    from rollout.jsbsim_survey import survey
+    (rec,) = survey(tmp_path, ["737"], 40.0, 300.0, validate=True)
+    rs, br = rec["rudder-step"], rec["brake"]
+    assert "error" not in rs and "error" not in br, rec
+    assert rs["static_load_max_rel"] < 0.01 and abs(br["decel_rel"]) < 0.03
+    assert rs["heading_rel"] < 0.05 and rs["lateral_rel"] < 0.05
+    assert "| 737 |" in (tmp_path / "survey-validate.md").read_text()
