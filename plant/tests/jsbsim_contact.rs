@@ -61,11 +61,13 @@ fn the_jsbsim_file_loads_with_the_law_and_its_linear_equivalents() {
     for f in std::fs::read_dir(path("")).unwrap() {
         let p = f.unwrap().path();
         let ac = Aircraft::load(&p).unwrap_or_else(|e| panic!("{e}"));
+        // The law the file names, read by a plain TOML parse, not the loader.
         let name = p.file_name().unwrap().to_string_lossy().to_string();
-        let want = if name.contains("jsbsim") {
-            TireLaw::Jsbsim
-        } else {
-            TireLaw::Paper
+        let doc: toml::Table = std::fs::read_to_string(&p).unwrap().parse().unwrap();
+        let want = match doc["tire_model"].as_str() {
+            Some("jsbsim") => TireLaw::Jsbsim,
+            Some("paper") => TireLaw::Paper,
+            other => panic!("{name}: tire_model {other:?}"),
         };
         assert_eq!(ac.tire_model, want, "{name}");
     }
