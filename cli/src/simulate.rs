@@ -10,11 +10,12 @@ use crate::plot;
 use runtime::inproc;
 use runtime::scenario::Scenario;
 
-/// Runs a scenario and writes `timeseries.csv`, `summary.json` and the plots into `out`.
+/// Runs a scenario and writes `timeseries.csv`, `summary.json`, the run log `run.mcap` and the
+/// plots into `out`.
 pub fn simulate(scenario: &Path, overrides: &[String], out: &Path) -> Result<()> {
     let (sc, pilot) = inproc::load(scenario, overrides)?;
-    let r = inproc::run(&sc, &pilot)?;
     std::fs::create_dir_all(out).with_context(|| format!("creating {}", out.display()))?;
+    let r = inproc::run_logged(&sc, &pilot, overrides, &out.join("run.mcap"))?;
     std::fs::write(out.join("timeseries.csv"), &r.csv)?;
     std::fs::write(
         out.join("summary.json"),

@@ -46,6 +46,9 @@ pub enum RuntimeError {
         /// The error.
         source: std::io::Error,
     },
+    /// The run log could not be written or read.
+    #[error(transparent)]
+    RunLog(#[from] crate::runlog::RunLogError),
     /// A report could not be serialized.
     #[error("serializing a report: {0}")]
     Json(#[from] serde_json::Error),

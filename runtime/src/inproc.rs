@@ -9,6 +9,7 @@ use pilot_model::{PilotConfig, PilotContext};
 use crate::error::RuntimeError;
 use crate::faults::{DEFAULT_STALE_TICKS, Fallback, FaultLog, FaultPolicy};
 use crate::record::{DiscardRecorder, MemoryRecorder};
+use crate::runlog::{Logged, RunEnd, RunLogWriter, RunMeta};
 use crate::scenario::Scenario;
 use crate::sim::{Sim, Summary};
 use crate::tasks::{GustTask, PilotTask};
@@ -100,6 +101,49 @@ pub fn run_with_context(
         summary: r.sim.summary(),
         states: r.recorder.states,
         faults: r.policy.log,
+    })
+}
+
+/// As [`run`], writing the run log to `log_path` as well (`overrides`: the `--set` overrides
+/// the scenario was loaded with, kept in the log for `rollout replay`).
+pub fn run_logged(
+    sc: &Scenario,
+    pilot_cfg: &PilotConfig,
+    overrides: &[String],
+    log_path: &Path,
+) -> Result<BatchResult, RuntimeError> {
+    let meta = RunMeta::of(
+        sc,
+        overrides,
+        "in-process",
+        DEFAULT_STALE_TICKS,
+        Fallback::NeutralBrake,
+        serde_json::json!({"table": serde_json::to_value(&sc.realtime).unwrap_or_default()}),
+    )?;
+    let log = match sc.run_log {
+        true => Some(RunLogWriter::start(log_path, &meta, sc.dt_s, true)?),
+        false => None,
+    };
+    let peers = InProcessPeers::of(sc, pilot_cfg, PilotContext::of(&sc.aircraft));
+    let mut rec = Logged {
+        rows: MemoryRecorder::new(sc.aircraft.gear.len()),
+        log,
+    };
+    let (sim, policy, stats) = run_into(sc, peers, &mut rec)?;
+    let end = RunEnd {
+        ticks: sim.tick(),
+        time_s: sim.plant.time_s,
+        log_dropped_ticks: 0,
+        rows_dropped: stats.dropped,
+    };
+    if let Some(log) = rec.log.take() {
+        log.finish(&policy.log, &policy.episodes, end)?;
+    }
+    Ok(BatchResult {
+        csv: rec.rows.csv,
+        summary: sim.summary(),
+        states: rec.rows.states,
+        faults: policy.log,
     })
 }
 

@@ -9,7 +9,7 @@
 //!   handover and clock stall one by one; [`tick_stats`] what the loop
 //!   measures, with [`latency`] histograms, [`seq`] loss accounting and [`seen`] each peer's
 //!   timing as the plant measures it; [`timing`] the reports;
-//!   [`record`]: the time-series CSV and its recorders;
+//!   [`record`]: the time-series CSV and its recorders; [`runlog`] the run log (MCAP);
 //! - [`programs`]: the `rollout-plant`, `pilot` and `gust` processes ([`answer`] is the loop
 //!   of a peer process).
 #![deny(missing_docs)]
@@ -27,6 +27,7 @@ pub mod latency;
 pub mod programs;
 pub mod record;
 pub mod rt;
+pub mod runlog;
 pub mod scenario;
 pub mod seen;
 pub mod seq;

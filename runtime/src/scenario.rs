@@ -166,7 +166,7 @@ fn default_restart_backoff_s() -> f64 {
 
 /// The `[realtime]` table: how every process of a run asks the OS for real-time service
 /// (scheduling policy and priority, locked memory, a CPU latency request, cores).
-#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Deserialize, serde::Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct RealtimeTable {
     /// `off` (ask for nothing), `try` (ask, warn on a refusal and go on) or `require` (a refusal
@@ -295,6 +295,8 @@ struct ScenarioFile {
     wind: WindProfile,
     processes: ProcessTable,
     realtime: RealtimeTable,
+    run_log: Option<bool>,
+    run_log_states: Option<String>,
 }
 
 static INITIAL_SCHEMA: Schema = Schema {
@@ -439,6 +441,15 @@ pub static SCENARIO_SCHEMA: Schema = Schema {
         req("wind", Kind::Table(&WIND_SCHEMA)),
         req("processes", Kind::Table(&PROCESS_SCHEMA)),
         req("realtime", Kind::Table(&REALTIME_SCHEMA)),
+        // The run log OUT/run.mcap (default on), and whether its state channels keep the
+        // row rate (`rows`, default) or every tick (`ticks`).
+        opt("run_log", Kind::Bool),
+        opt(
+            "run_log_states",
+            Kind::Str {
+                choices: &["rows", "ticks"],
+            },
+        ),
     ],
 };
 
@@ -488,6 +499,11 @@ pub struct Scenario {
     pub processes: ProcessTable,
     /// The real-time settings of the run's processes.
     pub realtime: RealtimeTable,
+    /// Whether the run writes its run log, `OUT/run.mcap` (`run_log`, default true).
+    pub run_log: bool,
+    /// Whether the run log's state and pose channels keep every tick (`run_log_states =
+    /// "ticks"`) rather than the row rate (`"rows"`, the default).
+    pub run_log_states_every_tick: bool,
 }
 
 impl Scenario {
@@ -559,6 +575,8 @@ impl Scenario {
             wind: f.wind,
             processes: f.processes,
             realtime: f.realtime,
+            run_log: f.run_log.unwrap_or(true),
+            run_log_states_every_tick: f.run_log_states.as_deref() == Some("ticks"),
         })
     }
 

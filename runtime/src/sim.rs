@@ -116,6 +116,29 @@ pub fn check_command(
     Ok(limits.clamp(&command_controls(c)?))
 }
 
+/// The inputs that acted on one step, as the run log keeps them ([`Sim::step_inputs`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StepInputs {
+    /// The tick the step starts from.
+    pub tick: u64,
+    /// Whether the controls were set at this tick (a fresh command or the fallback taking over).
+    pub controls_set: bool,
+    /// The controls acting on the step (clamped to the aircraft's limits).
+    pub controls: Controls,
+    /// The runway-frame wind acting on the step, ft/s (z down).
+    pub wind_fps: [f64; 3],
+    /// The tick echoed by the command being applied ([`NO_TICK`] before the first).
+    pub command_tick: u64,
+    /// The tick echoed by the wind sample being applied ([`NO_TICK`] before the first).
+    pub wind_tick: u64,
+    /// Whether the fallback flies the aircraft.
+    pub fallback: bool,
+    /// Commands refused so far.
+    pub rejected_commands: u64,
+    /// Commands clamped so far.
+    pub clamped_commands: u64,
+}
+
 /// A scenario being run.
 #[derive(Debug, Clone)]
 pub struct Sim {
@@ -132,6 +155,8 @@ pub struct Sim {
     fallback: bool,
     rejected: u64,
     clamped: u64,
+    /// The tick the controls were last set at (a command or the fallback), [`NO_TICK`] before.
+    controls_set_tick: u64,
     /// Ticks at rest after which the run ends, if it does.
     end_after_rest_ticks: Option<u64>,
     /// The tick the current spell at rest began, if the aircraft is at rest.
@@ -156,6 +181,7 @@ impl Sim {
             fallback: false,
             rejected: 0,
             clamped: 0,
+            controls_set_tick: NO_TICK,
             end_after_rest_ticks: sc.end_after_rest_ticks(),
             rest_since_tick: None,
             summary: Summary {
@@ -253,12 +279,49 @@ impl Sim {
     /// Applies checked controls from the command that answered `tick`.
     pub fn apply_controls(&mut self, c: Controls, tick: u64) {
         self.plant.set_controls(c);
+        self.controls_set_tick = self.plant.tick;
         self.command_tick = tick;
     }
 
     /// Applies fallback controls (no pilot command behind them).
     pub fn apply_fallback_controls(&mut self, c: Controls) {
         self.plant.set_controls(c);
+        self.controls_set_tick = self.plant.tick;
+    }
+
+    /// The inputs that act on the step from the current tick to the next, once the tick loop
+    /// has applied this tick's answers: what [`Sim::restore_inputs`] needs to take the same
+    /// step again.
+    pub fn step_inputs(&self) -> StepInputs {
+        let w = self.plant.wind();
+        StepInputs {
+            tick: self.plant.tick,
+            controls_set: self.controls_set_tick == self.plant.tick,
+            controls: self.plant.controls(),
+            wind_fps: [w.x, w.y, w.z],
+            command_tick: self.command_tick,
+            wind_tick: self.wind_tick,
+            fallback: self.fallback,
+            rejected_commands: self.rejected,
+            clamped_commands: self.clamped,
+        }
+    }
+
+    /// Puts back the inputs a run recorded for the current tick ([`Sim::step_inputs`]): the
+    /// controls (set again only where the run set them, as setting them resets a locked
+    /// caster), the wind, the echoed ticks, the fallback flag and the refusal counts.
+    pub fn restore_inputs(&mut self, i: &StepInputs) {
+        if i.controls_set {
+            self.plant.set_controls(i.controls);
+            self.controls_set_tick = self.plant.tick;
+        }
+        self.plant
+            .set_wind(DVec3::new(i.wind_fps[0], i.wind_fps[1], i.wind_fps[2]));
+        self.command_tick = i.command_tick;
+        self.wind_tick = i.wind_tick;
+        self.fallback = i.fallback;
+        self.rejected = i.rejected_commands;
+        self.clamped = i.clamped_commands;
     }
 
     /// Applies a wind sample; a non-finite one is refused (returns false) and the last wind held.

@@ -7,7 +7,8 @@
 //! 2. **receive**: collect the pilot's and the gust's answers ([`Peers::receive`]; in lockstep
 //!    and in process those that echo `k`, in real time whatever has arrived, never waiting),
 //!    check them and apply the newest fresh ones under the [`FaultPolicy`];
-//! 3. **record**: hand the same state to the recorder when a row is due;
+//! 3. **record**: hand the same state to the recorder when a row is due, and the tick (its
+//!    answers and the inputs of its step) to the run log ([`Record::log_tick`]);
 //! 4. **step**: one RK4 step to `k + 1` ([`Sim::advance`]).
 //!
 //! In real time a [`Pace::Deadlines`] clock wakes each tick at its absolute deadline.
@@ -20,7 +21,7 @@ use crate::episodes::{Peer, STALL_MIN_NS};
 use crate::error::RuntimeError;
 use crate::faults::{FaultKind, FaultPolicy};
 use crate::latency::Phase;
-use crate::sim::Sim;
+use crate::sim::{Sim, StepInputs};
 use crate::tick_stats::TickStats;
 
 /// The answers collected in one tick, in arrival order.
@@ -84,6 +85,21 @@ pub trait Peers {
 pub trait Record {
     /// Takes one row; false if it had to be dropped (a recorder that is not keeping up).
     fn record(&mut self, state: &PlantState) -> bool;
+    /// Whether this recorder keeps the run log ([`Record::log_tick`] every tick).
+    fn logs(&self) -> bool {
+        false
+    }
+    /// Takes one tick for the run log: its state (`row_due`: a row was due), the answers that
+    /// arrived and the inputs acting on its step; false if some of it had to be dropped.
+    fn log_tick(
+        &mut self,
+        _state: &PlantState,
+        _row_due: bool,
+        _inbox: &Inbox,
+        _inputs: &StepInputs,
+    ) -> bool {
+        true
+    }
 }
 
 /// How ticks are paced.
@@ -144,6 +160,10 @@ pub fn run<P: Peers, R: Record>(
         phases.lap(stats, Phase::Receive);
         if record_due {
             stats.note_row(recorder.record(&state));
+        }
+        if recorder.logs() {
+            let inputs = sim.step_inputs();
+            stats.note_log(recorder.log_tick(&state, record_due, &inbox, &inputs));
         }
         phases.lap(stats, Phase::Record);
         sim.advance();

@@ -59,6 +59,8 @@ pub struct TickStats {
     pub rows: u64,
     /// Rows the recorder could not take in time.
     pub dropped: u64,
+    /// Ticks the run log could not take whole in time.
+    pub log_dropped: u64,
     /// Ticks flown by the fallback.
     pub fallback_ticks: u64,
     measure_phases: bool,
@@ -189,6 +191,12 @@ impl TickStats {
         self.compute.record_ns(ns);
         if let Some(w) = self.window.as_mut() {
             w.compute.record_ns(ns);
+        }
+    }
+
+    pub(crate) fn note_log(&mut self, taken: bool) {
+        if !taken {
+            self.log_dropped += 1;
         }
     }
 
@@ -491,6 +499,7 @@ impl crate::timing::PlantTiming {
             episodes: faults_episodes,
             rows_recorded: stats.rows,
             rows_dropped: stats.dropped,
+            log_dropped_ticks: stats.log_dropped,
             rejected_commands: summary.rejected_commands,
             clamped_commands: summary.clamped_commands,
             fallback_ticks: stats.fallback_ticks,

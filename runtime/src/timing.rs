@@ -104,6 +104,10 @@ pub struct PlantTiming {
     pub rows_recorded: u64,
     /// Rows the recorder could not take in time (real-time mode never blocks on it).
     pub rows_dropped: u64,
+    /// Ticks the run log (`run.mcap`) could not take whole in time (real time never blocks on
+    /// its writer either); a replay stops before the first.
+    #[serde(default)]
+    pub log_dropped_ticks: u64,
     /// Commands refused as non-finite.
     pub rejected_commands: u64,
     /// Commands with a value clamped to its limit.

@@ -1,6 +1,7 @@
 //! The `rollout-plant` program: the scenario's plant at a fixed rate (real time) or in
 //! lockstep with its peers, through the one tick loop; the recorder thread writes
-//! `timeseries.csv`; at the end `summary.json` and `timing_plant.json`.
+//! `timeseries.csv` and another the run log `run.mcap` ([`crate::runlog`]); at the end
+//! `summary.json` and `timing_plant.json`.
 
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
@@ -14,6 +15,7 @@ use crate::error::RuntimeError;
 use crate::faults::{DEFAULT_STALE_TICKS, Fallback, FaultPolicy};
 use crate::ipc::IpcPeers;
 use crate::record::CsvRecorder;
+use crate::runlog::{Logged, RunEnd, RunLogWriter, RunMeta};
 use crate::scenario::Scenario;
 use crate::sim::Sim;
 use crate::tick::{self, Pace};
@@ -61,11 +63,22 @@ pub fn run(args: &PlantArgs) -> Result<(), RuntimeError> {
     let mut peers = connect(args)?;
     tracing::info!(run = %args.run.run_id, mode = args.run.mode.as_str(), ticks = sim.steps(), "peers connected, running");
 
-    let mut recorder = CsvRecorder::start(
+    let lockstep = args.run.mode == Mode::Lockstep;
+    let rows = CsvRecorder::start(
         &args.out.join("timeseries.csv"),
         sim.plant.gear_count(),
-        args.run.mode == Mode::Lockstep,
+        lockstep,
     )?;
+    let log = match sc.run_log {
+        true => Some(RunLogWriter::start(
+            &args.out.join("run.mcap"),
+            &run_meta(args, &sc)?,
+            sc.dt_s,
+            lockstep,
+        )?),
+        false => None,
+    };
+    let mut recorder = Logged { rows, log };
     let mut stats = tick_stats(args, peers.namespace())?;
     let mut policy = FaultPolicy::new(args.stale_ticks, args.fallback);
     let mut pace = pace(args, &sc)?;
@@ -83,7 +96,16 @@ pub fn run(args: &PlantArgs) -> Result<(), RuntimeError> {
     // Tell the peers the run is over, whatever happened.
     let _ = peers.send_finished(sim.state_message());
     let loop_s = loop_start.elapsed().as_secs_f64();
-    recorder.finish()?;
+    if let Some(log) = recorder.log.take() {
+        let end = RunEnd {
+            ticks: sim.tick(),
+            time_s: sim.plant.time_s,
+            log_dropped_ticks: 0,
+            rows_dropped: stats.dropped,
+        };
+        log.finish(&policy.log, &policy.episodes, end)?;
+    }
+    recorder.rows.finish()?;
     write_json(&args.out.join("summary.json"), &sim.summary())?;
     let wall_s = start.elapsed().as_secs_f64();
     let (cpu1, rss) = process_usage();
@@ -103,6 +125,27 @@ pub fn run(args: &PlantArgs) -> Result<(), RuntimeError> {
     };
     write_json(&args.out.join("timing_plant.json"), &timing)?;
     result
+}
+
+/// What the run log keeps of this run: the files, the overrides, the mode, the fault policy
+/// and the real-time settings.
+fn run_meta(args: &PlantArgs, sc: &Scenario) -> Result<RunMeta, RuntimeError> {
+    let realtime = serde_json::json!({
+        "table": serde_json::to_value(&sc.realtime)?,
+        "rt": args.run.rt.map(|m| format!("{m:?}").to_lowercase()),
+        "peer_timeout_ms": args.peer_timeout_ms,
+        "pace": args.pace,
+        "report_every_s": args.report_every_s,
+        "run_id": args.run.run_id,
+    });
+    Ok(RunMeta::of(
+        sc,
+        &args.run.set,
+        args.run.mode.as_str(),
+        args.stale_ticks,
+        args.fallback,
+        realtime,
+    )?)
 }
 
 /// Removes what dead nodes left behind, creates the plant's node and waits for the peers.
