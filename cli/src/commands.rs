@@ -72,6 +72,22 @@ enum Command {
         #[arg(long)]
         out: PathBuf,
     },
+    /// Step a run again from its run log OUT/run.mcap: with the recorded per-tick inputs (open
+    /// loop; the same aircraft gives the run's timeseries.csv and summary.json to the byte), or
+    /// with `--pilot FILE` flying again against the recorded wind (closed loop).
+    Replay {
+        /// The run's output directory (holding run.mcap), or the run.mcap file itself.
+        run: PathBuf,
+        /// Change the aircraft or the pilot: `aircraft.KEY=VALUE`, `pilot.KEY=VALUE`.
+        #[arg(long = "set", value_name = "KEY=VALUE")]
+        set: Vec<String>,
+        /// Fly this pilot file in closed loop instead of replaying the recorded controls.
+        #[arg(long)]
+        pilot: Option<PathBuf>,
+        /// Output directory: timeseries.csv, summary.json, replay-inputs/.
+        #[arg(long)]
+        out: PathBuf,
+    },
     /// A grid of in-process runs over scenario keys (in parallel): envelope.csv (its grid in
     /// envelope.json), the limit of the last key along each row (summary.json) and a
     /// stays/leaves map; Monte Carlo seeds, shards (`--shard I/N`, 0-based, grid index mod N ==
@@ -205,6 +221,12 @@ pub fn run(cli: Cli) -> Result<()> {
         Command::PilotLoop(a) => analysis::pilot_loop(&a.scenario, &a.set, a.speed_fps, a.json),
         Command::Envelope(args) => envelope::envelope(&args),
         Command::Simulate { scenario, set, out } => simulate::simulate(&scenario, &set, &out),
+        Command::Replay {
+            run,
+            set,
+            pilot,
+            out,
+        } => simulate::replay(&run, &set, pilot.as_deref(), &out),
         Command::PlotRun { scenario, set, out } => simulate::plot_recorded(&scenario, &set, &out),
     }
 }

@@ -26,6 +26,49 @@ pub fn simulate(scenario: &Path, overrides: &[String], out: &Path) -> Result<()>
     Ok(())
 }
 
+/// `rollout replay`: reads `run` (a directory with run.mcap, or the file), rebuilds the
+/// scenario in `out/replay-inputs/` and steps it open loop with the recorded inputs, or
+/// closed loop with `pilot`; writes `timeseries.csv` and `summary.json` into `out`.
+pub fn replay(run: &Path, set: &[String], pilot: Option<&Path>, out: &Path) -> Result<()> {
+    let started = std::time::Instant::now();
+    let path = if run.is_dir() {
+        run.join("run.mcap")
+    } else {
+        run.to_path_buf()
+    };
+    let log = runtime::runlog::RunLog::read(&path)?;
+    std::fs::create_dir_all(out).with_context(|| format!("creating {}", out.display()))?;
+    let sc = runtime::replay::rebuild(&log, out, set)?;
+    let r = match pilot {
+        None => runtime::replay::open_loop(&sc, &log)?,
+        Some(p) => runtime::replay::closed_loop(&sc, &log, p)?,
+    };
+    std::fs::write(out.join("timeseries.csv"), &r.csv)?;
+    std::fs::write(
+        out.join("summary.json"),
+        serde_json::to_string_pretty(&r.summary)? + "\n",
+    )?;
+    println!("{}", serde_json::to_string(&r.summary)?);
+    let how = if pilot.is_some() {
+        "closed loop"
+    } else {
+        "open loop"
+    };
+    eprintln!(
+        "replayed {} ticks of a {} run {how} in {:.3} s",
+        r.ticks,
+        log.meta.mode,
+        started.elapsed().as_secs_f64()
+    );
+    if let Some(why) = &log.cut_short {
+        eprintln!(
+            "rollout replay: the log was cut short ({why}); replayed to its last complete tick, {}",
+            log.inputs.len().saturating_sub(1)
+        );
+    }
+    Ok(())
+}
+
 /// The names of the scenario's wheels, for the plot's legend.
 fn wheel_names(sc: &Scenario) -> Vec<String> {
     sc.aircraft.gear.iter().map(|g| g.name.clone()).collect()

@@ -9,7 +9,8 @@
 //!   handover and clock stall one by one; [`tick_stats`] what the loop
 //!   measures, with [`latency`] histograms, [`seq`] loss accounting and [`seen`] each peer's
 //!   timing as the plant measures it; [`timing`] the reports;
-//!   [`record`]: the time-series CSV and its recorders; [`runlog`] the run log (MCAP);
+//!   [`record`]: the time-series CSV and its recorders; [`runlog`] the run log (MCAP) and
+//!   [`replay`] a run stepped again from it;
 //! - [`programs`]: the `rollout-plant`, `pilot` and `gust` processes ([`answer`] is the loop
 //!   of a peer process).
 #![deny(missing_docs)]
@@ -26,6 +27,7 @@ pub mod latency;
 #[cfg(feature = "programs")]
 pub mod programs;
 pub mod record;
+pub mod replay;
 pub mod rt;
 pub mod runlog;
 pub mod scenario;
