@@ -36,6 +36,23 @@ pub const PROFILE: &str = "rollout";
 pub const FORMAT_VERSION: u32 = 1;
 /// Items the writer thread's queue holds (about four seconds of a 1 kHz run).
 pub const LOG_QUEUE: usize = 1 << 14;
+/// States the writer thread's state queue holds (40 s of rows at 100 Hz).
+pub const STATE_QUEUE: usize = 1 << 12;
+
+/// Fills a channel once and empties it, so that its buffer's pages are mapped before the run
+/// (otherwise the first pass through the ring takes a page fault every few sends, on the
+/// tick thread).
+fn prefault<T>(
+    tx: &crossbeam_channel::Sender<T>,
+    rx: &crossbeam_channel::Receiver<T>,
+    item: impl Fn() -> T,
+) {
+    while tx.try_send(item()).is_ok() {}
+    while rx.try_recv().is_ok() {}
+}
+
+/// How long the writer thread sleeps when its queue is empty.
+const POLL: std::time::Duration = std::time::Duration::from_millis(2);
 /// Uncompressed bytes per chunk: what a killed plant loses at most (besides the file buffer).
 pub const CHUNK_BYTES: u64 = 256 * 1024;
 
@@ -239,7 +256,6 @@ enum Item {
     Inputs(StepInputs, f64),
     Command(u64, f64, Arrived<PilotCommand>),
     Wind(u64, f64, Arrived<WindSample>),
-    State(Box<PlantState>),
     Event(u64, f64, Value),
 }
 
@@ -514,11 +530,24 @@ fn channels() -> Vec<(&'static str, &'static str, Option<Value>)> {
 #[derive(Debug)]
 pub struct RunLogWriter {
     tx: crossbeam_channel::Sender<Item>,
+    states: crossbeam_channel::Sender<PlantState>,
     thread: std::thread::JoinHandle<Result<(), RunLogError>>,
     block: bool,
     dt_s: f64,
     states_every_tick: bool,
     dropped_ticks: u64,
+}
+
+/// Moves the calling thread to `SCHED_IDLE`: the writer's JSON and compression then run only
+/// on time no other thread wants, and never preempt the tick (best effort: a refusal leaves
+/// the default policy).
+fn idle_priority() {
+    let param = libc::sched_param { sched_priority: 0 };
+    // SAFETY: `param` is a valid sched_param; pid 0 is the calling thread.
+    let r = unsafe { libc::sched_setscheduler(0, libc::SCHED_IDLE, &param) };
+    if r != 0 {
+        tracing::debug!("run-log writer: SCHED_IDLE refused");
+    }
 }
 
 fn ns_of(time_s: f64) -> u64 {
@@ -565,6 +594,9 @@ impl RunLogWriter {
             ids.insert(topic, cid);
         }
         let (tx, rx) = crossbeam_channel::bounded::<Item>(LOG_QUEUE);
+        let (states, states_rx) = crossbeam_channel::bounded::<PlantState>(STATE_QUEUE);
+        prefault(&tx, &rx, || Item::Event(0, 0.0, Value::Null));
+        prefault(&states, &states_rx, PlantState::default);
         let thread = std::thread::Builder::new()
             .name("run-log".into())
             .spawn(move || {
@@ -588,8 +620,33 @@ impl RunLogWriter {
                             v,
                         )
                     };
+                idle_priority();
                 let mut buf = Vec::with_capacity(4096);
-                for item in rx {
+                // Polled, not waited on: a tick's send then never has a sleeping writer to
+                // wake (a futex call, microseconds, on the tick thread at every tick).
+                loop {
+                    for st in states_rx.try_iter() {
+                        let t = ns_of(st.time_s);
+                        buf.clear();
+                        let _ = serde_json::to_writer(&mut buf, &state_json(&st));
+                        put(&mut w, TOPIC_STATE, t, t, &buf).map_err(wr)?;
+                        buf.clear();
+                        let _ = serde_json::to_writer(&mut buf, &pose_json(&st, t));
+                        put(&mut w, TOPIC_POSE, t, t, &buf).map_err(wr)?;
+                    }
+                    let item = match rx.try_recv() {
+                        Ok(item) => item,
+                        Err(crossbeam_channel::TryRecvError::Empty) => {
+                            std::thread::sleep(POLL);
+                            continue;
+                        }
+                        Err(crossbeam_channel::TryRecvError::Disconnected) => {
+                            if states_rx.is_empty() {
+                                break;
+                            }
+                            continue;
+                        }
+                    };
                     buf.clear();
                     match item {
                         Item::Inputs(i, t) => {
@@ -604,14 +661,6 @@ impl RunLogWriter {
                         Item::Wind(k, t, a) => {
                             let _ = serde_json::to_writer(&mut buf, &wind_msg(k, &a));
                             put(&mut w, TOPIC_WIND, ns_of(t), a.received_ns, &buf).map_err(wr)?;
-                        }
-                        Item::State(s) => {
-                            let t = ns_of(s.time_s);
-                            let _ = serde_json::to_writer(&mut buf, &state_json(&s));
-                            put(&mut w, TOPIC_STATE, t, t, &buf).map_err(wr)?;
-                            buf.clear();
-                            let _ = serde_json::to_writer(&mut buf, &pose_json(&s, t));
-                            put(&mut w, TOPIC_POSE, t, t, &buf).map_err(wr)?;
                         }
                         Item::Event(tick, t, v) => {
                             let topic = if tick == u64::MAX {
@@ -630,6 +679,7 @@ impl RunLogWriter {
             .map_err(RunLogError::Thread)?;
         Ok(RunLogWriter {
             tx,
+            states,
             thread,
             block,
             dt_s,
@@ -664,7 +714,11 @@ impl RunLogWriter {
             ok &= self.send(Item::Wind(k, t, *a));
         }
         if row_due || self.states_every_tick {
-            ok &= self.send(Item::State(Box::new(*state)));
+            ok &= if self.block {
+                self.states.send(*state).is_ok()
+            } else {
+                self.states.try_send(*state).is_ok()
+            };
         }
         ok &= self.send(Item::Inputs(*inputs, t));
         if !ok {
@@ -715,6 +769,7 @@ impl RunLogWriter {
         let v = serde_json::to_value(&end).unwrap_or_default();
         self.send(Item::Event(u64::MAX, t, v));
         drop(self.tx);
+        drop(self.states);
         match self.thread.join() {
             Ok(r) => r,
             Err(_) => Err(RunLogError::Panicked),
