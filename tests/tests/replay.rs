@@ -1,0 +1,200 @@
+//! Runs replayed from their run log (`OUT/run.mcap`, `rollout replay`): a lockstep run and a
+//! real-time run of the Cessna in Dryden turbulence (with and without a pilot killed and
+//! restarted mid-run) give back their timeseries.csv and summary.json to the byte; the same
+//! pilot file in closed loop gives back the lockstep run; another aircraft changes the run;
+//! a log cut short, a damaged one and a foreign file are told apart.
+
+use std::path::Path;
+use std::process::{Command, Output, Stdio};
+use std::time::{Duration, Instant};
+
+use rollout_tests::{assert_ok, bin, json, launch_cmd, out_dir, root, run_id, scenario, signal};
+
+fn replay(run: &Path, out: &Path, args: &[&str]) -> Output {
+    Command::new(bin("rollout"))
+        .arg("replay")
+        .arg(run)
+        .arg("--out")
+        .arg(out)
+        .args(args)
+        .current_dir(root())
+        .output()
+        .unwrap()
+}
+
+fn same_file(a: &Path, b: &Path, name: &str) -> bool {
+    std::fs::read(a.join(name)).unwrap() == std::fs::read(b.join(name)).unwrap()
+}
+
+fn assert_identical(run: &Path, rep: &Path) {
+    for f in ["timeseries.csv", "summary.json"] {
+        assert!(
+            same_file(run, rep, f),
+            "{f} of {} differs from {}",
+            rep.display(),
+            run.display()
+        );
+    }
+}
+
+fn launch(name: &str, mode: &str, secs: &str, extra: &[&str]) -> (String, std::path::PathBuf) {
+    let id = run_id("rp");
+    let out = out_dir(&id);
+    let mut args = vec!["--mode", mode, "--duration-s", secs];
+    args.extend_from_slice(extra);
+    assert_ok(&launch_cmd(name, &id, &out, &args).output().unwrap());
+    (id, out)
+}
+
+#[test]
+fn a_lockstep_run_replays_to_the_byte_open_and_closed_loop_and_another_aircraft_differs() {
+    let (_, out) = launch("sgs_1_34_bank_into_swerve", "lockstep", "10", &[]);
+    let rep = out.join("replayed");
+    assert_ok(&replay(&out, &rep, &[]));
+    assert_identical(&out, &rep);
+    assert!(rep.join("replay-inputs/scenario.toml").is_file());
+    let pilot = root().join("configs/pilots/swerve.toml");
+    let closed = out.join("closed");
+    assert_ok(&replay(
+        &out,
+        &closed,
+        &["--pilot", pilot.to_str().unwrap()],
+    ));
+    assert_identical(&out, &closed);
+    let moved = out.join("moved");
+    assert_ok(&replay(
+        &out,
+        &moved,
+        &["--set", "aircraft.gear[0].xn_ft=0.9"],
+    ));
+    assert!(!same_file(&out, &moved, "timeseries.csv"));
+    // The open loop kept the run's controls: the rudder column is the run's on every row.
+    let col = |d: &Path| -> Vec<String> {
+        let t = std::fs::read_to_string(d.join("timeseries.csv")).unwrap();
+        t.lines()
+            .map(|l| l.split(',').nth(13).unwrap().to_string())
+            .collect()
+    };
+    assert_eq!(col(&out), col(&moved));
+    // Only aircraft and pilot keys may change in a replay.
+    let o = replay(&out, &out.join("bad"), &["--set", "duration_s=99"]);
+    assert!(!o.status.success());
+    assert!(
+        String::from_utf8_lossy(&o.stderr).contains("aircraft.KEY"),
+        "{o:?}"
+    );
+}
+
+#[test]
+fn a_real_time_run_in_turbulence_replays_to_the_byte() {
+    let (_, out) = launch(
+        "cessna_182_crosswind",
+        "realtime",
+        "10",
+        &["--set", "wind.dryden_w20_fps=50.6"],
+    );
+    let rep = out.join("replayed");
+    assert_ok(&replay(&out, &rep, &[]));
+    assert_identical(&out, &rep);
+    let t = json(&out.join("timing.json"));
+    assert_eq!(t["plant"]["log_dropped_ticks"], 0);
+}
+
+#[test]
+fn a_real_time_run_with_the_pilot_killed_and_restarted_replays_to_the_byte() {
+    let id = run_id("rk");
+    let out = out_dir(&id);
+    let child = launch_cmd(
+        "cessna_182_crosswind",
+        &id,
+        &out,
+        &[
+            "--mode",
+            "realtime",
+            "--duration-s",
+            "8",
+            "--pilot-restart",
+            "on-failure",
+            "--pilot-restart-backoff-s",
+            "0.2",
+        ],
+    )
+    .stdout(Stdio::piped())
+    .stderr(Stdio::piped())
+    .spawn()
+    .unwrap();
+    let t0 = Instant::now();
+    let pid = loop {
+        let p = std::fs::read_to_string(out.join("pids/pilot"))
+            .ok()
+            .and_then(|t| t.trim().parse::<u32>().ok());
+        if let Some(p) = p {
+            break p;
+        }
+        assert!(t0.elapsed() < Duration::from_secs(20), "no pilot pid");
+        std::thread::sleep(Duration::from_millis(20));
+    };
+    std::thread::sleep(Duration::from_secs(3).saturating_sub(t0.elapsed()));
+    signal(pid, libc::SIGKILL);
+    assert_ok(&child.wait_with_output().unwrap());
+    let t = json(&out.join("timing.json"));
+    assert!(
+        t["plant"]["fallback_ticks"].as_u64().unwrap() > 0,
+        "the fallback flew"
+    );
+    let rep = out.join("replayed");
+    assert_ok(&replay(&out, &rep, &[]));
+    assert_identical(&out, &rep);
+}
+
+#[test]
+fn a_log_cut_short_replays_to_its_last_tick_and_a_damaged_or_foreign_one_is_refused() {
+    let id = run_id("rc");
+    let out = out_dir(&id);
+    let o = Command::new(bin("rollout"))
+        .arg("simulate")
+        .arg(scenario("weick_tricycle"))
+        .arg("--out")
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert_ok(&o);
+    let log = std::fs::read(out.join("run.mcap")).unwrap();
+    let cut = out.join("cut.mcap");
+    std::fs::write(&cut, &log[..log.len() * 2 / 3]).unwrap();
+    let o = replay(&cut, &out.join("cut"), &[]);
+    assert_ok(&o);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains("cut short"), "{err}");
+    let csv = std::fs::read_to_string(out.join("cut/timeseries.csv")).unwrap();
+    let whole = std::fs::read_to_string(out.join("timeseries.csv")).unwrap();
+    assert!(
+        csv.len() < whole.len() && whole.starts_with(&csv),
+        "a prefix of the run"
+    );
+
+    // Bytes flipped in the data: a chunk among them (its CRC or its zstd frame fails).
+    let mut bad = log.clone();
+    for q in 1..8 {
+        let at = bad.len() * q / 8;
+        for b in &mut bad[at..at + 64] {
+            *b ^= 0x5a;
+        }
+    }
+    let damaged = out.join("damaged.mcap");
+    std::fs::write(&damaged, &bad).unwrap();
+    let o = replay(&damaged, &out.join("damaged"), &[]);
+    assert!(!o.status.success());
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains("not a readable run log"), "{err}");
+    assert!(!err.contains("panicked"), "{err}");
+
+    let foreign = out.join("foreign.mcap");
+    std::fs::write(&foreign, b"time_s,tick\n0,0\n").unwrap();
+    let o = replay(&foreign, &out.join("foreign"), &[]);
+    assert!(!o.status.success());
+    assert!(
+        String::from_utf8_lossy(&o.stderr).contains("no MCAP magic"),
+        "{o:?}"
+    );
+}
