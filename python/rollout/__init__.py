@@ -7,6 +7,8 @@ the extension module :mod:`rollout._rollout`).
   --json`` and ``rollout sweep``;
 * :func:`envelope_case` and :class:`Grid` — the cases of ``rollout envelope`` (see
   ``examples/python/dask_envelope.py``);
+* :func:`read_run` — a run's log ``OUT/run.mcap`` as pandas DataFrames per channel, read with
+  the ``mcap`` package (extra ``pandas``);
 * :func:`wire_contract` — the wire contract of ``bridge::contract`` (message layouts, flags,
   QoS, names, event ids, the iceoryx2 version), which ``rollout_pilot`` is tested against.
 
@@ -147,3 +149,11 @@ def wire_contract() -> dict[str, Any]:
     (loaned samples, lockstep delivery timeout, backpressure strategy by mode)."""
     contract: dict[str, Any] = json.loads(_rollout.wire_contract())
     return contract
+
+
+def read_run(out: Union[str, PathLike[str]]) -> dict[str, Any]:
+    """A run's log ``OUT/run.mcap`` as ``{topic: pandas.DataFrame}`` and its ``"metadata"``
+    (see :func:`rollout.runlog.read_run`; needs the ``pandas`` extra: pandas and mcap)."""
+    from .runlog import read_run as _read_run
+
+    return _read_run(out)
