@@ -85,14 +85,22 @@ fn a_lockstep_run_replays_to_the_byte_open_and_closed_loop_and_another_aircraft_
     );
 }
 
+/// The pilot as a human operator with remnant (its delay, neuromuscular lag and seeded remnant:
+/// `pilot_model::human`), so what the plant applied depends on when each answer arrived.
+const HUMAN: [&str; 6] = [
+    "--set",
+    "pilot.human.delay_s=0.15",
+    "--set",
+    "pilot.human.neuromuscular_lag_s=0.1",
+    "--set",
+    "pilot.human.remnant_fraction=0.3",
+];
+
 #[test]
-fn a_real_time_run_in_turbulence_replays_to_the_byte() {
-    let (_, out) = launch(
-        "cessna_182_crosswind",
-        "realtime",
-        "10",
-        &["--set", "wind.dryden_w20_fps=50.6"],
-    );
+fn a_real_time_run_in_turbulence_with_a_human_operator_replays_to_the_byte() {
+    let mut extra = vec!["--set", "wind.dryden_w20_fps=50.6"];
+    extra.extend(HUMAN);
+    let (_, out) = launch("cessna_182_crosswind", "realtime", "10", &extra);
     let rep = out.join("replayed");
     assert_ok(&replay(&out, &rep, &[]));
     assert_identical(&out, &rep);
@@ -101,24 +109,21 @@ fn a_real_time_run_in_turbulence_replays_to_the_byte() {
 }
 
 #[test]
-fn a_real_time_run_with_the_pilot_killed_and_restarted_replays_to_the_byte() {
+fn a_real_time_run_with_the_human_operator_killed_and_restarted_replays_to_the_byte() {
     let id = run_id("rk");
     let out = out_dir(&id);
-    let child = launch_cmd(
-        "cessna_182_crosswind",
-        &id,
-        &out,
-        &[
-            "--mode",
-            "realtime",
-            "--duration-s",
-            "8",
-            "--pilot-restart",
-            "on-failure",
-            "--pilot-restart-backoff-s",
-            "0.2",
-        ],
-    )
+    let mut args = vec![
+        "--mode",
+        "realtime",
+        "--duration-s",
+        "8",
+        "--pilot-restart",
+        "on-failure",
+        "--pilot-restart-backoff-s",
+        "0.2",
+    ];
+    args.extend(HUMAN);
+    let child = launch_cmd("cessna_182_crosswind", &id, &out, &args)
     .stdout(Stdio::piped())
     .stderr(Stdio::piped())
     .spawn()
