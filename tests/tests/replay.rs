@@ -124,10 +124,10 @@ fn a_real_time_run_with_the_human_operator_killed_and_restarted_replays_to_the_b
     ];
     args.extend(HUMAN);
     let child = launch_cmd("cessna_182_crosswind", &id, &out, &args)
-    .stdout(Stdio::piped())
-    .stderr(Stdio::piped())
-    .spawn()
-    .unwrap();
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
     let t0 = Instant::now();
     let pid = loop {
         let p = std::fs::read_to_string(out.join("pids/pilot"))
