@@ -194,6 +194,30 @@ fn a_log_cut_short_replays_to_its_last_tick_and_a_damaged_or_foreign_one_is_refu
     assert!(err.contains("not a readable run log"), "{err}");
     assert!(!err.contains("panicked"), "{err}");
 
+    // One 64-byte block flipped anywhere (25 places, the chunk headers' sizes among them):
+    // replay either reads past it or refuses it; it never aborts (a damaged size once made the
+    // reader ask for exabytes) or panics.
+    for q in 1..26 {
+        let mut one = log.clone();
+        let at = one.len() * q / 26;
+        for b in &mut one[at..(at + 64).min(log.len())] {
+            *b ^= 0xa5;
+        }
+        let f = out.join(format!("one{q}.mcap"));
+        std::fs::write(&f, &one).unwrap();
+        let o = replay(&f, &out.join(format!("one{q}")), &[]);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(
+            o.status.code().is_some(),
+            "killed by a signal at {at}: {err}"
+        );
+        assert!(!err.contains("panicked"), "{err}");
+        assert!(
+            o.status.success() || err.contains("not a readable run log"),
+            "{err}"
+        );
+    }
+
     let foreign = out.join("foreign.mcap");
     std::fs::write(&foreign, b"time_s,tick\n0,0\n").unwrap();
     let o = replay(&foreign, &out.join("foreign"), &[]);
