@@ -63,14 +63,17 @@ def test_killed_python_pilot_in_realtime_leaves_the_fallback_at_the_plant_rate(b
     # the fault policy; the soaks report the timing).
     assert timing["ticks"] == round(duration_s * rate_hz), "the plant kept stepping to the end"
     kinds = {f["kind"]: f for f in timing["faults"]}
-    assert "pilot_stale" in kinds or "pilot_dead" in kinds, kinds
+    # The fallback takes over when the pilot's commands go stale; the node watcher may see the
+    # pilot dead before that (or not, by scheduling), which changes nothing of the controls.
+    assert "pilot_stale" in kinds, kinds
     first_fault = min(f["first_tick"] for k, f in kinds.items() if k in ("pilot_stale", "pilot_dead"))
+    fallback_from = kinds["pilot_stale"]["first_tick"]
     assert timing["fallback_ticks"] > 0
 
     with open(tmp_path / "timeseries.csv", newline="") as f:
         rows = list(csv.DictReader(f))
     before = [r for r in rows if 200 < int(r["tick"]) < first_fault - 300]
-    after = [r for r in rows if int(r["tick"]) > first_fault]
+    after = [r for r in rows if int(r["tick"]) > fallback_from]
     assert before and after
     assert all(int(r["flags"]) & StateFlags.FALLBACK_ACTIVE == 0 for r in before), "the pilot flew before the kill"
     assert all(int(r["flags"]) & StateFlags.FALLBACK_ACTIVE for r in after), "every state after it is the fallback's"
