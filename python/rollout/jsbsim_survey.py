@@ -20,8 +20,8 @@ import tomllib
 from pathlib import Path
 from typing import Any
 
-KT_TO_FPS = 1.6878098571011957
-"""Knots to ft/s."""
+from .jsbsim import KT_TO_FPS
+
 VALIDATE_SPEED_KT = 30.0
 """The speed of the survey's validation maneuvers: a ground roll every aircraft makes on its
 gear (a tail-dragger still three-point, a jet well below rotation)."""
@@ -48,6 +48,21 @@ def _reason(stderr: str) -> str:
     return why.replace(str(Path(jsbsim.get_default_root_dir()).resolve()) + "/", "JSBSIM/")
 
 
+def _child(cmd: list[str], timeout_s: float, what: str) -> tuple[subprocess.CompletedProcess[str] | None, str]:
+    """Runs one ``rollout-jsbsim`` child: the finished process, or None and why it failed (its
+    own message, a timeout, or the signal that ended it)."""
+    try:
+        p = subprocess.run(cmd, capture_output=True, text=True, timeout=timeout_s)
+    except subprocess.TimeoutExpired:
+        return None, f"{what} took longer than {timeout_s:g} s"
+    if p.returncode == 0:
+        return p, ""
+    why = _reason(p.stderr)
+    if p.returncode < 0:
+        why = f"JSBSim ended {what} by signal {-p.returncode}: {why}"
+    return None, why
+
+
 def _layout(text: str) -> dict[str, Any]:
     """The gear of an imported file: counts by role and kind, and the wheel that is not a main."""
     gear = tomllib.loads(text).get("gear", [])
@@ -70,15 +85,8 @@ def survey_one(name: str, out: Path, speed_kt: float, timeout_s: float) -> dict[
     cmd = [sys.executable, "-m", "rollout.jsbsim", "import", name, "--out", str(dest),
            "--speed-kt", f"{speed_kt:g}"]
     rec: dict[str, Any] = {"aircraft": name}
-    try:
-        p = subprocess.run(cmd, capture_output=True, text=True, timeout=timeout_s)
-    except subprocess.TimeoutExpired:
-        rec.update(imported=False, reason=f"the import took longer than {timeout_s:g} s")
-        return rec
-    if p.returncode != 0:
-        why = _reason(p.stderr)
-        if p.returncode < 0:
-            why = f"JSBSim ended the import by signal {-p.returncode}: {why}"
+    p, why = _child(cmd, timeout_s, "the import")
+    if p is None:
         rec.update(imported=False, reason=why)
         return rec
     rec.update(imported=True, file=dest.name,
@@ -105,13 +113,9 @@ def validate_one(rec: dict[str, Any], out: Path, timeout_s: float) -> None:
         cmd = [sys.executable, "-m", "rollout.jsbsim", "validate", name, "--maneuver", maneuver,
                "--speed-kt", f"{VALIDATE_SPEED_KT:g}", "--size", f"{size:g}", "--aircraft",
                str(out / rec["file"]), "--out", str(dest)]
-        try:
-            p = subprocess.run(cmd, capture_output=True, text=True, timeout=timeout_s)
-        except subprocess.TimeoutExpired:
-            rec[maneuver] = {"error": f"took longer than {timeout_s:g} s"}
-            continue
-        if p.returncode != 0:
-            rec[maneuver] = {"error": _reason(p.stderr)}
+        p, why = _child(cmd, timeout_s, f"the {maneuver}")
+        if p is None:
+            rec[maneuver] = {"error": why}
             continue
         m = json.loads((dest / "metrics.json").read_text())
         ch = m["channels"]
