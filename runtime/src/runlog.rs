@@ -360,6 +360,21 @@ struct WindMsg {
     sent_ns: u64,
 }
 
+impl WindMsg {
+    /// The sample as the gust sent it (what [`wind_msg`] took from it).
+    fn sample(&self) -> WindSample {
+        WindSample {
+            tick: self.tick,
+            seq: self.seq,
+            wind_x_fps: self.wind_x_fps,
+            wind_y_fps: self.wind_y_fps,
+            wind_z_fps: self.wind_z_fps,
+            state_publish_ns: self.state_publish_ns,
+            sent_ns: self.sent_ns,
+        }
+    }
+}
+
 fn command_json(k: u64, a: &Arrived<PilotCommand>) -> Value {
     let c = &a.msg;
     json!({
@@ -952,15 +967,7 @@ impl RunLog {
                     let w: WindMsg = serde_json::from_slice(&m.data).map_err(bad)?;
                     log.winds.push(LoggedWind {
                         arrival_tick: w.arrival_tick,
-                        sample: WindSample {
-                            tick: w.tick,
-                            seq: w.seq,
-                            wind_x_fps: w.wind_x_fps,
-                            wind_y_fps: w.wind_y_fps,
-                            wind_z_fps: w.wind_z_fps,
-                            state_publish_ns: w.state_publish_ns,
-                            sent_ns: w.sent_ns,
-                        },
+                        sample: w.sample(),
                     });
                 }
                 TOPIC_END => log.end = Some(serde_json::from_slice(&m.data).map_err(bad)?),
