@@ -72,17 +72,21 @@ enum Command {
         #[arg(long)]
         out: PathBuf,
     },
-    /// Step a run again from its run log OUT/run.mcap: with the recorded per-tick inputs (open
-    /// loop; the same aircraft gives the run's timeseries.csv and summary.json to the byte), or
-    /// with `--pilot FILE` flying again against the recorded wind (closed loop).
+    /// Step a run again from its run log OUT/run.mcap (and its later files run-N.mcap): with
+    /// the recorded per-tick inputs (open loop; the same aircraft gives the run's
+    /// timeseries.csv and summary.json to the byte), or with `--pilot FILE|PROGRAM` flying
+    /// again against the recorded wind (closed loop).
     Replay {
         /// The run's output directory (holding run.mcap), or the run.mcap file itself.
         run: PathBuf,
         /// Change the aircraft or the pilot: `aircraft.KEY=VALUE`, `pilot.KEY=VALUE`.
         #[arg(long = "set", value_name = "KEY=VALUE")]
         set: Vec<String>,
-        /// Fly this pilot file in closed loop instead of replaying the recorded controls.
-        #[arg(long)]
+        /// Fly this pilot in closed loop instead of replaying the recorded controls: a pilot
+        /// file (`.toml`, flown in process), or a pilot program (any other path, or a name:
+        /// a binary beside `rollout`, else on PATH), run in lockstep over iceoryx2 with the
+        /// arguments the launcher gives a pilot.
+        #[arg(long, value_name = "FILE|PROGRAM")]
         pilot: Option<PathBuf>,
         /// Output directory: timeseries.csv, summary.json, replay-inputs/.
         #[arg(long)]

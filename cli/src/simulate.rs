@@ -41,7 +41,10 @@ pub fn replay(run: &Path, set: &[String], pilot: Option<&Path>, out: &Path) -> R
     let sc = runtime::replay::rebuild(&log, out, set)?;
     let r = match pilot {
         None => runtime::replay::open_loop(&sc, &log)?,
-        Some(p) => runtime::replay::closed_loop(&sc, &log, p)?,
+        Some(p) if p.extension().is_some_and(|e| e == "toml") => {
+            runtime::replay::closed_loop(&sc, &log, p)?
+        }
+        Some(p) => runtime::replay::closed_loop_program(&sc, &log, &program(p), out, set)?,
     };
     std::fs::write(out.join("timeseries.csv"), &r.csv)?;
     std::fs::write(
@@ -60,6 +63,18 @@ pub fn replay(run: &Path, set: &[String], pilot: Option<&Path>, out: &Path) -> R
         log.meta.mode,
         started.elapsed().as_secs_f64()
     );
+    if !log.events.is_empty() {
+        let mut kinds = std::collections::BTreeMap::<String, usize>::new();
+        for e in &log.events {
+            let k = e.get("kind").and_then(|k| k.as_str()).unwrap_or("?");
+            *kinds.entry(k.to_string()).or_default() += 1;
+        }
+        let list: Vec<String> = kinds.iter().map(|(k, n)| format!("{n} {k}")).collect();
+        eprintln!("the run's events: {}", list.join(", "));
+    }
+    if log.files.len() > 1 {
+        eprintln!("read {} files of the run log", log.files.len());
+    }
     if let Some(why) = &log.cut_short {
         eprintln!(
             "rollout replay: the log was cut short ({why}); replayed to its last complete tick, {}",
@@ -67,6 +82,19 @@ pub fn replay(run: &Path, set: &[String], pilot: Option<&Path>, out: &Path) -> R
         );
     }
     Ok(())
+}
+
+/// A pilot program as `--pilot` names it: a path with a slash as given, a bare name as the
+/// binary of that name beside this one if there is one, else on PATH.
+fn program(p: &Path) -> std::path::PathBuf {
+    if p.components().count() > 1 {
+        return p.to_path_buf();
+    }
+    std::env::current_exe()
+        .ok()
+        .and_then(|exe| exe.parent().map(|d| d.join(p)))
+        .filter(|b| b.is_file())
+        .unwrap_or_else(|| p.to_path_buf())
 }
 
 /// The names of the scenario's wheels, for the plot's legend.

@@ -27,32 +27,54 @@ def _key(prefix: str, k: str) -> str:
     return f"{prefix}.{k}" if prefix else k
 
 
+def segments(out: Union[str, PathLike[str]]) -> list[Path]:
+    """The files of a run's log in order: ``OUT/run.mcap``, then ``run-1.mcap``, ``run-2.mcap``
+    ... (a run is split into files of ``run_log_segment_s`` simulated seconds, 60 by default).
+    ``out`` is the run's directory or its first file."""
+    first = Path(out)
+    if first.is_dir():
+        first = first / "run.mcap"
+    files = [first]
+    while True:
+        nxt = first.with_name(f"{first.stem}-{len(files)}.mcap")
+        if not nxt.exists():
+            return files
+        files.append(nxt)
+
+
 def read_run(out: Union[str, PathLike[str]]) -> dict[str, Any]:
-    """Reads ``OUT/run.mcap`` (``out`` is the run's directory or the file itself).
+    """Reads a run's log, every file of it (:func:`segments`; ``out`` is the run's directory
+    or its first file ``run.mcap``).
 
     Returns ``{topic: DataFrame}``, one row per message in log order (``/inputs``,
     ``/pilot/command``, ``/gust/wind``, ``/plant/state``, ``/plant/pose``, ``/events``,
     ``/run/end``), nested fields as ``a.b`` columns plus ``log_time_ns``; and under the key
-    ``"metadata"`` the metadata records as ``{name: {key: value}}`` (the scenario, aircraft
-    and pilot text as run, the overrides, the mode, the real-time settings).
+    ``"metadata"`` the first file's metadata records as ``{name: {key: value}}`` (the
+    scenario, aircraft and pilot text as run, the overrides, the mode, the real-time settings).
     """
     import pandas as pd
 
-    path = Path(out)
-    if path.is_dir():
-        path = path / "run.mcap"
     rows: dict[str, list[dict[str, Any]]] = {}
-    with open(path, "rb") as f:
-        reader = make_reader(f)
-        header = reader.get_header()
-        if header.profile != "rollout":
-            raise ValueError(f"{path}: MCAP profile {header.profile!r}, not a rollout run log")
-        for _schema, channel, message in reader.iter_messages(log_time_order=False):
-            row: dict[str, Any] = {"log_time_ns": message.log_time}
-            _flatten("", json.loads(message.data), row)
-            rows.setdefault(channel.topic, []).append(row)
-        f.seek(0)
-        metadata = {m.name: dict(m.metadata) for m in make_reader(f).iter_metadata()}
+    metadata: dict[str, dict[str, str]] = {}
+    nonce = None
+    for n, path in enumerate(segments(out)):
+        with open(path, "rb") as f:
+            reader = make_reader(f)
+            header = reader.get_header()
+            if header.profile != "rollout":
+                raise ValueError(f"{path}: MCAP profile {header.profile!r}, not a rollout run log")
+            f.seek(0)
+            meta = {m.name: dict(m.metadata) for m in make_reader(f).iter_metadata()}
+            run = meta.get("rollout", {})
+            if n == 0:
+                metadata, nonce = meta, run.get("run_nonce")
+            elif run.get("run_nonce") != nonce or run.get("segment") != str(n):
+                raise ValueError(f"{path}: not segment {n} of the run whose first file is {segments(out)[0]}")
+            f.seek(0)
+            for _schema, channel, message in make_reader(f).iter_messages(log_time_order=False):
+                row: dict[str, Any] = {"log_time_ns": message.log_time}
+                _flatten("", json.loads(message.data), row)
+                rows.setdefault(channel.topic, []).append(row)
     result: dict[str, Any] = {topic: pd.DataFrame(r) for topic, r in rows.items()}
     result["metadata"] = metadata
     return result

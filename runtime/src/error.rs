@@ -83,6 +83,14 @@ pub enum RuntimeError {
         /// Whether its node was still alive.
         alive: bool,
     },
+    /// A pilot program a replay started could not be started or did not end well.
+    #[error("the pilot program {}: {problem}", program.display())]
+    PilotProgram {
+        /// The program.
+        program: std::path::PathBuf,
+        /// What went wrong.
+        problem: String,
+    },
 }
 
 impl RuntimeError {

@@ -137,7 +137,7 @@ pub fn run_logged(
         rows_dropped: stats.dropped,
     };
     if let Some(log) = rec.log.take() {
-        log.finish(&policy.log, &policy.episodes, end)?;
+        log.finish(&policy.log, &policy.episodes, &[], end)?;
     }
     Ok(BatchResult {
         csv: rec.rows.csv,

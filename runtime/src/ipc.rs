@@ -35,6 +35,27 @@ pub struct IpcPeers {
     timeout: Duration,
     watch: Option<PilotWatch>,
     held: Inbox,
+    recorded_winds: Option<RecordedWinds>,
+}
+
+/// Wind samples from a run log, each delivered at its arrival tick in place of a gust process
+/// (a closed-loop replay with a pilot program).
+#[derive(Debug)]
+struct RecordedWinds {
+    winds: Vec<crate::runlog::LoggedWind>,
+    next: usize,
+}
+
+impl RecordedWinds {
+    /// Puts the samples that arrived at tick `k` into `inbox`.
+    fn deliver(&mut self, k: u64, inbox: &mut Inbox) {
+        while let Some(w) = self.winds.get(self.next).filter(|w| w.arrival_tick <= k) {
+            if w.arrival_tick == k {
+                inbox.push_wind(w.sample, 0);
+            }
+            self.next += 1;
+        }
+    }
 }
 
 impl IpcPeers {
@@ -56,7 +77,15 @@ impl IpcPeers {
             timeout,
             watch: None,
             held: Inbox::new(),
+            recorded_winds: None,
         })
+    }
+
+    /// Takes the wind from `winds` (a run log's samples, each at its arrival tick) instead of
+    /// a gust process: none is waited for or expected.
+    pub fn with_recorded_winds(mut self, winds: Vec<crate::runlog::LoggedWind>) -> Self {
+        self.recorded_winds = Some(RecordedWinds { winds, next: 0 });
+        self
     }
 
     /// Waits (sleeping, not spinning) until a pilot and a gust are connected; then, in real
@@ -64,9 +93,11 @@ impl IpcPeers {
     pub fn wait_for_peers(&mut self, limit: Duration) -> Result<(), RuntimeError> {
         let t0 = Instant::now();
         loop {
+            let recorded = self.recorded_winds.is_some();
             let pilot = self.commands.publisher_count() >= 1;
-            let gust = self.winds.publisher_count() >= 1;
-            if pilot && gust && self.states.subscriber_count() >= 2 {
+            let gust = recorded || self.winds.publisher_count() >= 1;
+            let subscribers = if recorded { 1 } else { 2 };
+            if pilot && gust && self.states.subscriber_count() >= subscribers {
                 self.states.update_connections()?;
                 if self.mode == Mode::Realtime {
                     self.watch = Some(PilotWatch::start(self.ns.clone())?);
@@ -131,13 +162,18 @@ impl IpcPeers {
         Ok(())
     }
 
-    /// Lockstep: takes answers until both the command and the wind sample for `k` are in.
-    fn wait_for_answers(&self, k: u64, inbox: &mut Inbox) -> Result<(), RuntimeError> {
+    /// Lockstep: takes answers until both the command and the wind sample for `k` are in (the
+    /// command only, with recorded winds).
+    fn wait_for_answers(&mut self, k: u64, inbox: &mut Inbox) -> Result<(), RuntimeError> {
         let t_wait = Instant::now();
+        if let Some(r) = &mut self.recorded_winds {
+            r.deliver(k, inbox);
+        }
+        let recorded = self.recorded_winds.is_some();
         loop {
             self.take_arrived(inbox)?;
             let cmd = inbox.commands.iter().any(|c| c.msg.tick == k);
-            let wind = inbox.winds.iter().any(|w| w.msg.tick == k);
+            let wind = recorded || inbox.winds.iter().any(|w| w.msg.tick == k);
             if cmd && wind {
                 return Ok(());
             }

@@ -68,6 +68,7 @@ pub fn rebuild(log: &RunLog, dir: &Path, extra: &[String]) -> Result<Scenario, R
     };
     std::fs::create_dir_all(&inputs).map_err(io(&inputs))?;
     let m = &log.meta;
+    let overrides = overrides(log, extra);
     for (name, text) in [
         ("scenario.toml", &m.scenario.1),
         ("aircraft.toml", &m.aircraft.1),
@@ -76,18 +77,25 @@ pub fn rebuild(log: &RunLog, dir: &Path, extra: &[String]) -> Result<Scenario, R
         let p = inputs.join(name);
         std::fs::write(&p, text).map_err(io(&p))?;
     }
-    // The recorded overrides as they were, the files redirected to the copies, then the new.
-    let mut overrides = m.overrides.clone();
-    overrides.push("aircraft=aircraft.toml".into());
-    overrides.push("pilot=pilot.toml".into());
-    overrides.extend(extra.iter().cloned());
     Ok(Scenario::load(&inputs.join("scenario.toml"), &overrides)?)
+}
+
+/// The overrides a replay loads `DIR/replay-inputs/scenario.toml` with: the recorded ones as
+/// they were, the aircraft and pilot files redirected to the copies beside it, then `extra`.
+pub fn overrides(log: &RunLog, extra: &[String]) -> Vec<String> {
+    let mut o = log.meta.overrides.clone();
+    o.push("aircraft=aircraft.toml".into());
+    o.push("pilot=pilot.toml".into());
+    o.extend(extra.iter().cloned());
+    o
 }
 
 /// Steps the scenario with the recorded inputs of every tick the log holds.
 pub fn open_loop(sc: &Scenario, log: &RunLog) -> Result<Replayed, RuntimeError> {
     let mut sim = Sim::new(sc).map_err(|e| RuntimeError::plant_setup(sc, e))?;
     let mut rec = MemoryRecorder::new(sc.aircraft.gear.len());
+    // The rows the run's recorder dropped are dropped again, so its CSV comes back whole.
+    let mut dropped = log.dropped_rows.iter().peekable();
     for i in &log.inputs {
         if sim.done() {
             break;
@@ -103,7 +111,7 @@ pub fn open_loop(sc: &Scenario, log: &RunLog) -> Result<Replayed, RuntimeError> 
             }
             .into());
         }
-        if sim.record_due() {
+        if sim.record_due() && dropped.next_if_eq(&&i.tick).is_none() {
             rec.record(&sim.state_message_with(true));
         }
         sim.restore_inputs(i);
@@ -179,4 +187,227 @@ pub fn closed_loop(sc: &Scenario, log: &RunLog, pilot: &Path) -> Result<Replayed
         csv: rec.csv,
         states: rec.states,
     })
+}
+
+/// How long a replay's pilot program may take to connect, and to answer one state.
+const PROGRAM_CONNECT: std::time::Duration = std::time::Duration::from_secs(20);
+const PROGRAM_ANSWER: std::time::Duration = std::time::Duration::from_secs(5);
+
+/// Flies a pilot *program* again in closed loop against the recorded wind, in lockstep over
+/// iceoryx2, under the run's fault policy. The program gets what the launcher gives every
+/// pilot, `--scenario DIR/replay-inputs/scenario.toml --run-id ID --mode lockstep --out DIR
+/// --set ...` (the replay's [`overrides`] with `extra`), so any pilot program runs unchanged;
+/// no gust process runs.
+pub fn closed_loop_program(
+    sc: &Scenario,
+    log: &RunLog,
+    program: &Path,
+    dir: &Path,
+    extra: &[String],
+) -> Result<Replayed, RuntimeError> {
+    let fail = |problem: String| RuntimeError::PilotProgram {
+        program: program.to_path_buf(),
+        problem,
+    };
+    let run_id = format!("replay{}", std::process::id());
+    let ns = bridge::RunNamespace::new(&run_id)?;
+    let _ = bridge::cleanup_dead_nodes();
+    let node = bridge::create_node(&ns, bridge::Role::Plant)?;
+    let peers = crate::ipc::IpcPeers::open(node, ns, crate::Mode::Lockstep, PROGRAM_ANSWER)?;
+    let mut peers = peers.with_recorded_winds(log.winds.clone());
+    let mut cmd = std::process::Command::new(program);
+    cmd.arg("--scenario")
+        .arg(dir.join("replay-inputs/scenario.toml"))
+        .args(["--run-id", &run_id, "--mode", "lockstep", "--out"])
+        .arg(dir);
+    for o in overrides(log, extra) {
+        cmd.arg("--set").arg(o);
+    }
+    let mut child = cmd
+        .stdin(std::process::Stdio::null())
+        .spawn()
+        .map_err(|e| fail(format!("could not be started: {e}")))?;
+    let result = (|| -> Result<Replayed, RuntimeError> {
+        peers.wait_for_peers(PROGRAM_CONNECT)?;
+        let fallback =
+            fallback_of(&log.meta.fallback).unwrap_or(crate::faults::Fallback::NeutralBrake);
+        let mut policy = FaultPolicy::new(log.meta.stale_ticks, fallback);
+        let mut sim = Sim::new(sc).map_err(|e| RuntimeError::plant_setup(sc, e))?;
+        let mut rec = MemoryRecorder::new(sc.aircraft.gear.len());
+        let mut stats = TickStats::counting();
+        let run = tick::run(
+            &mut sim,
+            &mut peers,
+            &mut rec,
+            &mut policy,
+            &mut stats,
+            &mut Pace::Free,
+        );
+        let _ = peers.send_finished(sim.state_message());
+        run?;
+        Ok(Replayed {
+            ticks: sim.tick(),
+            summary: sim.summary(),
+            csv: rec.csv,
+            states: rec.states,
+        })
+    })();
+    // The program stops on the finished state; one that does not is stopped.
+    let t0 = std::time::Instant::now();
+    let status = loop {
+        match child.try_wait() {
+            Ok(Some(st)) => break Some(st),
+            Ok(None) if t0.elapsed() < PROGRAM_ANSWER => {
+                std::thread::sleep(std::time::Duration::from_millis(10))
+            }
+            _ => {
+                let _ = child.kill();
+                let _ = child.wait();
+                break None;
+            }
+        }
+    };
+    let r = result?;
+    match status {
+        Some(st) if st.success() => Ok(r),
+        Some(st) => Err(fail(format!("ended with {st}"))),
+        None => Err(fail(format!(
+            "did not exit within {} s of the finished state; killed",
+            PROGRAM_ANSWER.as_secs()
+        ))),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::faults::Fallback;
+    use crate::inproc::{InProcessPeers, load};
+    use crate::runlog::{Logged, RunEnd, RunLogWriter, RunMeta, segment_path};
+
+    /// A recorder that drops every `every`-th row, as a real-time recorder that cannot keep
+    /// up does.
+    struct Dropping {
+        rows: MemoryRecorder,
+        every: u64,
+        seen: u64,
+    }
+
+    impl Record for Dropping {
+        fn record(&mut self, state: &PlantState) -> bool {
+            self.seen += 1;
+            if self.seen.is_multiple_of(self.every) {
+                return false;
+            }
+            self.rows.record(state)
+        }
+    }
+
+    fn scenario(overrides: &[&str]) -> (Scenario, PilotConfig, Vec<String>) {
+        let path = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+            .join("../configs/scenarios/sgs_1_34_bank_into_swerve.toml");
+        let o: Vec<String> = overrides.iter().map(|s| s.to_string()).collect();
+        let (sc, pilot) = load(&path, &o).unwrap();
+        (sc, pilot, o)
+    }
+
+    fn dir(name: &str) -> PathBuf {
+        let d = std::env::temp_dir().join(format!("rollout-replay-{}-{name}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&d);
+        std::fs::create_dir_all(&d).unwrap();
+        d
+    }
+
+    /// Runs in process with the log at `dir/run.mcap` and a recorder dropping every
+    /// `drop_every`-th row; the CSV the run kept.
+    fn logged_run(dir: &Path, overrides: &[&str], drop_every: u64) -> (Scenario, String) {
+        let (sc, pilot, o) = scenario(overrides);
+        let meta = RunMeta::of(
+            &sc,
+            &o,
+            "in-process",
+            50,
+            Fallback::NeutralBrake,
+            Value::Null,
+        )
+        .unwrap();
+        let log = RunLogWriter::start(&dir.join("run.mcap"), &meta, sc.dt_s, true).unwrap();
+        let mut rec = Logged {
+            rows: Dropping {
+                rows: MemoryRecorder::new(sc.aircraft.gear.len()),
+                every: drop_every,
+                seen: 0,
+            },
+            log: Some(log),
+        };
+        let mut peers = InProcessPeers::of(&sc, &pilot, PilotContext::of(&sc.aircraft));
+        let mut sim = Sim::new(&sc).unwrap();
+        let mut policy = FaultPolicy::new(50, Fallback::NeutralBrake);
+        let mut stats = TickStats::counting();
+        tick::run(
+            &mut sim,
+            &mut peers,
+            &mut rec,
+            &mut policy,
+            &mut stats,
+            &mut Pace::Free,
+        )
+        .unwrap();
+        let end = RunEnd {
+            ticks: sim.tick(),
+            time_s: sim.plant.time_s,
+            log_dropped_ticks: 0,
+            rows_dropped: stats.dropped,
+        };
+        let log = rec.log.take().unwrap();
+        log.finish(&policy.log, &policy.episodes, &[], end).unwrap();
+        (sc, rec.rows.rows.csv)
+    }
+
+    use serde_json::Value;
+
+    #[test]
+    fn rows_the_recorder_dropped_are_dropped_again_and_segments_read_as_one_log() {
+        let d = dir("drops");
+        let (sc, csv) = logged_run(&d, &["duration_s=4.5", "run_log_segment_s=1"], 7);
+        let log = RunLog::read(&d.join("run.mcap")).unwrap();
+        // 4.5 s in files of 1 s: five files, every tick's inputs once, in order.
+        assert_eq!(log.files.len(), 5, "{:?}", log.files);
+        assert_eq!(log.inputs.len() as u64, sc.steps());
+        assert!(log.cut_short.is_none(), "{:?}", log.cut_short);
+        let rows = sc.steps().div_ceil(sc.output_every_steps);
+        assert_eq!(log.dropped_rows.len() as u64, rows / 7);
+        let r = open_loop(&sc, &log).unwrap();
+        assert_eq!(r.csv, csv);
+        // The whole run has the rows the recorder dropped: the replay did drop them.
+        let full = crate::inproc::run(&sc, &scenario(&["duration_s=4.5"]).1).unwrap();
+        assert!(full.csv.len() > csv.len());
+    }
+
+    #[test]
+    fn a_segment_of_another_run_or_a_missing_one_is_refused() {
+        let (a, b) = (dir("seg-a"), dir("seg-b"));
+        logged_run(&a, &["duration_s=3.5", "run_log_segment_s=1"], u64::MAX);
+        logged_run(&b, &["duration_s=3.5", "run_log_segment_s=1"], u64::MAX);
+        let base = a.join("run.mcap");
+        assert_eq!(RunLog::read(&base).unwrap().files.len(), 4);
+        // A later file is found by its number; one of another run is refused.
+        std::fs::copy(segment_path(&b.join("run.mcap"), 2), segment_path(&base, 2)).unwrap();
+        let e = RunLog::read(&base).unwrap_err().to_string();
+        assert!(e.contains("another run"), "{e}");
+        std::fs::remove_file(segment_path(&base, 2)).unwrap();
+        let e = RunLog::read(&base).unwrap_err().to_string();
+        assert!(e.contains("segment 2 of the run log is missing"), "{e}");
+        // A later segment read first is refused, naming the first file.
+        let e = RunLog::read(&segment_path(&base, 1))
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("segment 1 of a run log"), "{e}");
+        // A new run in the same place removes the old run's later files.
+        logged_run(&a, &["duration_s=1.5"], u64::MAX);
+        assert_eq!(RunLog::read(&base).unwrap().files.len(), 1);
+        assert!(!segment_path(&base, 3).exists());
+        let _ = std::fs::remove_dir_all(&a);
+        let _ = std::fs::remove_dir_all(&b);
+    }
 }

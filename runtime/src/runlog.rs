@@ -39,18 +39,6 @@ pub const LOG_QUEUE: usize = 1 << 14;
 /// States the writer thread's state queue holds (40 s of rows at 100 Hz).
 pub const STATE_QUEUE: usize = 1 << 12;
 
-/// Fills a channel once and empties it, so that its buffer's pages are mapped before the run
-/// (otherwise the first pass through the ring takes a page fault every few sends, on the
-/// tick thread).
-fn prefault<T>(
-    tx: &crossbeam_channel::Sender<T>,
-    rx: &crossbeam_channel::Receiver<T>,
-    item: impl Fn() -> T,
-) {
-    while tx.try_send(item()).is_ok() {}
-    while rx.try_recv().is_ok() {}
-}
-
 /// How long the writer thread sleeps when its queue is empty.
 const POLL: std::time::Duration = std::time::Duration::from_millis(2);
 /// Uncompressed bytes per chunk: what a killed plant loses at most (besides the file buffer).
@@ -160,6 +148,11 @@ pub struct RunMeta {
     pub crate_version: String,
     /// Whether the state channels keep every tick (else the row rate).
     pub states_every_tick: bool,
+    /// Ticks per file of the log ([`segment_path`]).
+    pub segment_ticks: u64,
+    /// What every file of one run's log carries alike (the writer's pid and start time), so
+    /// that a file of another run is never read as one of its segments.
+    pub run_nonce: String,
 }
 
 impl RunMeta {
@@ -191,10 +184,20 @@ impl RunMeta {
             realtime,
             crate_version: env!("CARGO_PKG_VERSION").into(),
             states_every_tick: sc.run_log_states_every_tick,
+            segment_ticks: ((sc.run_log_segment_s / sc.dt_s).round() as u64).max(1),
+            run_nonce: format!(
+                "{}-{}",
+                std::process::id(),
+                std::time::SystemTime::now()
+                    .duration_since(std::time::UNIX_EPOCH)
+                    .map(|d| d.as_nanos())
+                    .unwrap_or(0)
+            ),
         })
     }
 
-    fn records(&self) -> Vec<(String, BTreeMap<String, String>)> {
+    /// The metadata records of segment `segment`, whose first tick is `first_tick`.
+    fn records(&self, segment: u32, first_tick: u64) -> Vec<(String, BTreeMap<String, String>)> {
         let map = |kv: &[(&str, String)]| -> BTreeMap<String, String> {
             kv.iter().map(|(k, v)| (k.to_string(), v.clone())).collect()
         };
@@ -223,6 +226,10 @@ impl RunMeta {
                         }
                         .into(),
                     ),
+                    ("segment_ticks", self.segment_ticks.to_string()),
+                    ("run_nonce", self.run_nonce.clone()),
+                    ("segment", segment.to_string()),
+                    ("segment_first_tick", first_tick.to_string()),
                 ]),
             ),
             ("scenario".into(), file(&self.scenario)),
@@ -256,7 +263,8 @@ pub fn fallback_of(name: &str) -> Option<crate::faults::Fallback> {
 /// One item for the writer thread.
 #[derive(Debug, Clone)]
 enum Item {
-    Inputs(StepInputs, f64),
+    /// The tick's inputs, its time, and whether its CSV row was dropped.
+    Inputs(StepInputs, f64, bool),
     Command(u64, f64, Arrived<PilotCommand>),
     Wind(u64, f64, Arrived<WindSample>),
     Event(u64, f64, Value),
@@ -296,10 +304,13 @@ struct InputsMsg {
     fallback: bool,
     rejected_commands: u64,
     clamped_commands: u64,
+    /// The tick's CSV row was due but the recorder dropped it (real time, not keeping up).
+    #[serde(default)]
+    row_dropped: bool,
 }
 
 impl InputsMsg {
-    fn of(i: &StepInputs, time_s: f64) -> Self {
+    fn of(i: &StepInputs, time_s: f64, row_dropped: bool) -> Self {
         let c = &i.controls;
         InputsMsg {
             tick: i.tick,
@@ -320,6 +331,7 @@ impl InputsMsg {
             fallback: i.fallback,
             rejected_commands: i.rejected_commands,
             clamped_commands: i.clamped_commands,
+            row_dropped,
         }
     }
 
@@ -496,6 +508,7 @@ fn channels() -> Vec<(&'static str, &'static str, Option<Value>)> {
                         clamped_commands: 0,
                     },
                     0.0,
+                    false,
                 ))
                 .unwrap_or_default(),
             )),
@@ -544,11 +557,180 @@ fn channels() -> Vec<(&'static str, &'static str, Option<Value>)> {
     ]
 }
 
-/// Writes `run.mcap` on its own thread; see the module documentation.
+/// The file of segment `n` of the log whose first file is `base`: `base` itself for 0, else
+/// `run-N.mcap` beside it (`base` `OUT/run.mcap` gives `OUT/run-1.mcap`, `OUT/run-2.mcap`, ...).
+pub fn segment_path(base: &Path, n: u32) -> PathBuf {
+    if n == 0 {
+        return base.to_path_buf();
+    }
+    let stem = base.file_stem().and_then(|s| s.to_str()).unwrap_or("run");
+    base.with_file_name(format!("{stem}-{n}.mcap"))
+}
+
+/// Every file beside `base` named as one of its later segments (`run-N.mcap`), in no order.
+fn later_segments(base: &Path) -> Vec<PathBuf> {
+    let stem = base.file_stem().and_then(|s| s.to_str()).unwrap_or("run");
+    let dir = match base.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d,
+        _ => Path::new("."),
+    };
+    let Ok(entries) = std::fs::read_dir(dir) else {
+        return Vec::new();
+    };
+    entries
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| {
+            p.file_name()
+                .and_then(|n| n.to_str())
+                .and_then(|n| {
+                    n.strip_prefix(stem)?
+                        .strip_prefix('-')?
+                        .strip_suffix(".mcap")
+                })
+                .is_some_and(|n| !n.is_empty() && n.bytes().all(|b| b.is_ascii_digit()))
+        })
+        .collect()
+}
+
+/// The files of one run's log as the writer thread keeps them: one open MCAP writer at a time,
+/// closed (its summary written, its chunk index freed) when the inputs reach the next
+/// segment's first tick.
+struct Segments {
+    base: PathBuf,
+    meta: RunMeta,
+    index: u32,
+    next_first_tick: u64,
+    writer: mcap::Writer<BufWriter<std::fs::File>>,
+    ids: BTreeMap<&'static str, u16>,
+    seq: BTreeMap<u16, u32>,
+}
+
+impl Segments {
+    /// Creates segment 0 at `base` and removes every later segment a previous run left there.
+    fn create(base: &Path, meta: &RunMeta) -> Result<Self, RunLogError> {
+        for p in later_segments(base) {
+            std::fs::remove_file(&p).map_err(|source| RunLogError::Io { path: p, source })?;
+        }
+        let (writer, ids) = Self::open(&segment_path(base, 0), meta, 0, 0)?;
+        Ok(Segments {
+            base: base.to_path_buf(),
+            meta: meta.clone(),
+            index: 0,
+            next_first_tick: meta.segment_ticks,
+            writer,
+            ids,
+            seq: BTreeMap::new(),
+        })
+    }
+
+    /// Opens one file: header, metadata (the whole run's, and this segment's number and first
+    /// tick), schemas and channels.
+    #[allow(clippy::type_complexity)]
+    fn open(
+        path: &Path,
+        meta: &RunMeta,
+        segment: u32,
+        first_tick: u64,
+    ) -> Result<
+        (
+            mcap::Writer<BufWriter<std::fs::File>>,
+            BTreeMap<&'static str, u16>,
+        ),
+        RunLogError,
+    > {
+        let wr = |source| RunLogError::Write {
+            path: path.to_path_buf(),
+            source,
+        };
+        let file = std::fs::File::create(path).map_err(|source| RunLogError::Io {
+            path: path.to_path_buf(),
+            source,
+        })?;
+        let mut w = mcap::WriteOptions::new()
+            .profile(PROFILE)
+            .library(format!("rollout {}", env!("CARGO_PKG_VERSION")))
+            .compression(Some(mcap::Compression::Zstd))
+            .chunk_size(Some(CHUNK_BYTES))
+            .create(BufWriter::new(file))
+            .map_err(wr)?;
+        for (name, metadata) in meta.records(segment, first_tick) {
+            w.write_metadata(&mcap::records::Metadata { name, metadata })
+                .map_err(wr)?;
+        }
+        let mut ids = BTreeMap::new();
+        for (topic, schema_name, sample) in channels() {
+            let schema = match sample {
+                Some(v) => schema_of(&v, Some(schema_name)).to_string(),
+                None => POSE_SCHEMA.to_string(),
+            };
+            let sid = w
+                .add_schema(schema_name, "jsonschema", schema.as_bytes())
+                .map_err(wr)?;
+            let cid = w
+                .add_channel(sid, topic, "json", &BTreeMap::new())
+                .map_err(wr)?;
+            ids.insert(topic, cid);
+        }
+        Ok((w, ids))
+    }
+
+    fn path(&self) -> PathBuf {
+        segment_path(&self.base, self.index)
+    }
+
+    /// Closes the open file and opens the next if the inputs of `tick` belong to a later
+    /// segment (a file holds the inputs of `segment_ticks` ticks; the other channels go to the
+    /// file open when they are written).
+    fn roll(&mut self, tick: u64) -> Result<(), RunLogError> {
+        if tick < self.next_first_tick {
+            return Ok(());
+        }
+        let path = self.path();
+        self.writer
+            .finish()
+            .map_err(|source| RunLogError::Write { path, source })?;
+        self.index += 1;
+        let first = tick - tick % self.meta.segment_ticks;
+        self.next_first_tick = first + self.meta.segment_ticks;
+        let (writer, ids) = Self::open(&self.path(), &self.meta, self.index, first)?;
+        // The old writer (and its index of every chunk) is dropped here.
+        self.writer = writer;
+        self.ids = ids;
+        Ok(())
+    }
+
+    fn put(&mut self, topic: &str, t_ns: u64, pub_ns: u64, v: &[u8]) -> Result<(), RunLogError> {
+        let channel_id = self.ids[topic];
+        let s = self.seq.entry(channel_id).or_insert(0);
+        *s = s.wrapping_add(1);
+        let header = mcap::records::MessageHeader {
+            channel_id,
+            sequence: *s,
+            log_time: t_ns,
+            publish_time: pub_ns,
+        };
+        self.writer
+            .write_to_known_channel(&header, v)
+            .map_err(|source| RunLogError::Write {
+                path: self.path(),
+                source,
+            })
+    }
+
+    fn finish(mut self) -> Result<(), RunLogError> {
+        let path = self.path();
+        self.writer
+            .finish()
+            .map_err(|source| RunLogError::Write { path, source })?;
+        Ok(())
+    }
+}
+
+/// Writes `run.mcap` (and its later segments) on its own thread; see the module documentation.
 #[derive(Debug)]
 pub struct RunLogWriter {
-    tx: crossbeam_channel::Sender<Item>,
-    states: crossbeam_channel::Sender<PlantState>,
+    tx: rtrb::Producer<Item>,
+    states: rtrb::Producer<PlantState>,
     thread: std::thread::JoinHandle<Result<(), RunLogError>>,
     block: bool,
     dt_s: f64,
@@ -572,128 +754,119 @@ fn ns_of(time_s: f64) -> u64 {
     (time_s * 1e9).round().max(0.0) as u64
 }
 
-impl RunLogWriter {
-    /// Creates `path`, writes the metadata and starts the writer thread; `block`: wait for
-    /// room in the queue (in process, lockstep) rather than drop (real time).
-    pub fn start(path: &Path, meta: &RunMeta, dt_s: f64, block: bool) -> Result<Self, RunLogError> {
-        let p = path.to_path_buf();
-        let io = |source| RunLogError::Io {
-            path: p.clone(),
-            source,
-        };
-        let wr = |source| RunLogError::Write {
-            path: p.clone(),
-            source,
-        };
-        let file = std::fs::File::create(path).map_err(io)?;
-        let mut w = mcap::WriteOptions::new()
-            .profile(PROFILE)
-            .library(format!("rollout {}", env!("CARGO_PKG_VERSION")))
-            .compression(Some(mcap::Compression::Zstd))
-            .chunk_size(Some(CHUNK_BYTES))
-            .create(BufWriter::new(file))
-            .map_err(wr)?;
-        for (name, metadata) in meta.records() {
-            w.write_metadata(&mcap::records::Metadata { name, metadata })
-                .map_err(wr)?;
+/// Pushes `item`, or gives it back if the ring is full; with `block`, waits (sleeping) for
+/// room instead, false only if the writer thread is gone.
+fn push<T>(ring: &mut rtrb::Producer<T>, mut item: T, block: bool) -> bool {
+    loop {
+        match ring.push(item) {
+            Ok(()) => return true,
+            Err(rtrb::PushError::Full(back)) => {
+                if !block || ring.is_abandoned() {
+                    return false;
+                }
+                item = back;
+                std::thread::sleep(BLOCK_RETRY);
+            }
         }
-        let mut ids = BTreeMap::new();
-        for (topic, schema_name, sample) in channels() {
-            let schema = match sample {
-                Some(v) => schema_of(&v, Some(schema_name)).to_string(),
-                None => POSE_SCHEMA.to_string(),
-            };
-            let sid = w
-                .add_schema(schema_name, "jsonschema", schema.as_bytes())
-                .map_err(wr)?;
-            let cid = w
-                .add_channel(sid, topic, "json", &BTreeMap::new())
-                .map_err(wr)?;
-            ids.insert(topic, cid);
-        }
-        let (tx, rx) = crossbeam_channel::bounded::<Item>(LOG_QUEUE);
-        let (states, states_rx) = crossbeam_channel::bounded::<PlantState>(STATE_QUEUE);
-        prefault(&tx, &rx, || Item::Event(0, 0.0, Value::Null));
-        prefault(&states, &states_rx, PlantState::default);
-        let thread = std::thread::Builder::new()
-            .name("run-log".into())
-            .spawn(move || {
-                let wr = |source| RunLogError::Write {
-                    path: p.clone(),
-                    source,
-                };
-                let mut seq = BTreeMap::<u16, u32>::new();
-                let mut put =
-                    |w: &mut mcap::Writer<_>, topic: &str, t_ns: u64, pub_ns: u64, v: &[u8]| {
-                        let channel_id = ids[topic];
-                        let s = seq.entry(channel_id).or_insert(0);
-                        *s = s.wrapping_add(1);
-                        w.write_to_known_channel(
-                            &mcap::records::MessageHeader {
-                                channel_id,
-                                sequence: *s,
-                                log_time: t_ns,
-                                publish_time: pub_ns,
-                            },
-                            v,
-                        )
-                    };
-                idle_priority();
-                let mut buf = Vec::with_capacity(4096);
-                // Polled, not waited on: a tick's send then never has a sleeping writer to
-                // wake (a futex call, microseconds, on the tick thread at every tick).
-                loop {
-                    for st in states_rx.try_iter() {
-                        let t = ns_of(st.time_s);
-                        buf.clear();
-                        let _ = serde_json::to_writer(&mut buf, &state_json(&st));
-                        put(&mut w, TOPIC_STATE, t, t, &buf).map_err(wr)?;
-                        buf.clear();
-                        let _ = serde_json::to_writer(&mut buf, &pose_json(&st, t));
-                        put(&mut w, TOPIC_POSE, t, t, &buf).map_err(wr)?;
-                    }
-                    let item = match rx.try_recv() {
-                        Ok(item) => item,
-                        Err(crossbeam_channel::TryRecvError::Empty) => {
-                            std::thread::sleep(POLL);
-                            continue;
-                        }
-                        Err(crossbeam_channel::TryRecvError::Disconnected) => {
-                            if states_rx.is_empty() {
-                                break;
-                            }
-                            continue;
-                        }
-                    };
-                    buf.clear();
-                    match item {
-                        Item::Inputs(i, t) => {
-                            let _ = serde_json::to_writer(&mut buf, &InputsMsg::of(&i, t));
-                            put(&mut w, TOPIC_INPUTS, ns_of(t), ns_of(t), &buf).map_err(wr)?;
-                        }
-                        Item::Command(k, t, a) => {
-                            let _ = serde_json::to_writer(&mut buf, &command_json(k, &a));
-                            put(&mut w, TOPIC_COMMAND, ns_of(t), a.received_ns, &buf)
-                                .map_err(wr)?;
-                        }
-                        Item::Wind(k, t, a) => {
-                            let _ = serde_json::to_writer(&mut buf, &wind_msg(k, &a));
-                            put(&mut w, TOPIC_WIND, ns_of(t), a.received_ns, &buf).map_err(wr)?;
-                        }
-                        Item::Event(tick, t, v) => {
-                            let topic = if tick == u64::MAX {
-                                TOPIC_END
-                            } else {
-                                TOPIC_EVENTS
-                            };
-                            let _ = serde_json::to_writer(&mut buf, &v);
-                            put(&mut w, topic, ns_of(t), ns_of(t), &buf).map_err(wr)?;
-                        }
+    }
+}
+
+/// How long a tick that must wait for room in the writer's ring sleeps between tries.
+const BLOCK_RETRY: std::time::Duration = std::time::Duration::from_micros(200);
+
+/// The writer thread: drains both rings into the segments until the tick side is gone.
+fn write_all(
+    mut seg: Segments,
+    mut rx: rtrb::Consumer<Item>,
+    mut states_rx: rtrb::Consumer<PlantState>,
+) -> Result<(), RunLogError> {
+    idle_priority();
+    let mut buf = Vec::with_capacity(4096);
+    // Polled, not waited on: a tick's push then never has a sleeping writer to wake (a futex
+    // call, microseconds, on the tick thread at every tick).
+    loop {
+        let item = match rx.pop() {
+            Ok(item) => item,
+            Err(rtrb::PopError::Empty) => {
+                if rx.is_abandoned() && rx.is_empty() {
+                    break;
+                }
+                std::thread::sleep(POLL);
+                continue;
+            }
+        };
+        buf.clear();
+        match item {
+            Item::Inputs(i, t, row_dropped) => {
+                seg.roll(i.tick)?;
+                // The states up to this tick (pushed to their own ring before its inputs).
+                while states_rx.peek().is_ok_and(|st| st.tick <= i.tick) {
+                    if let Ok(st) = states_rx.pop() {
+                        write_state(&mut seg, &mut buf, &st)?;
                     }
                 }
-                w.finish().map_err(wr)?;
-                Ok(())
-            })
+                let _ = serde_json::to_writer(&mut buf, &InputsMsg::of(&i, t, row_dropped));
+                seg.put(TOPIC_INPUTS, ns_of(t), ns_of(t), &buf)?;
+            }
+            Item::Command(k, t, a) => {
+                let _ = serde_json::to_writer(&mut buf, &command_json(k, &a));
+                seg.put(TOPIC_COMMAND, ns_of(t), a.received_ns, &buf)?;
+            }
+            Item::Wind(k, t, a) => {
+                let _ = serde_json::to_writer(&mut buf, &wind_msg(k, &a));
+                seg.put(TOPIC_WIND, ns_of(t), a.received_ns, &buf)?;
+            }
+            Item::Event(tick, t, v) => {
+                let topic = if tick == u64::MAX {
+                    TOPIC_END
+                } else {
+                    TOPIC_EVENTS
+                };
+                let _ = serde_json::to_writer(&mut buf, &v);
+                seg.put(topic, ns_of(t), ns_of(t), &buf)?;
+            }
+        }
+    }
+    while let Ok(st) = states_rx.pop() {
+        write_state(&mut seg, &mut buf, &st)?;
+    }
+    seg.finish()
+}
+
+/// Writes a state to `/plant/state` and its pose to `/plant/pose`.
+fn write_state(seg: &mut Segments, buf: &mut Vec<u8>, st: &PlantState) -> Result<(), RunLogError> {
+    let ts = ns_of(st.time_s);
+    buf.clear();
+    let _ = serde_json::to_writer(&mut *buf, &state_json(st));
+    seg.put(TOPIC_STATE, ts, ts, buf)?;
+    buf.clear();
+    let _ = serde_json::to_writer(&mut *buf, &pose_json(st, ts));
+    seg.put(TOPIC_POSE, ts, ts, buf)?;
+    buf.clear();
+    Ok(())
+}
+
+/// Fills a ring once and empties it, so that its buffer's pages are mapped before the run
+/// (otherwise the first pass through the ring takes a page fault every few pushes, on the
+/// tick thread).
+fn prefault<T>(tx: &mut rtrb::Producer<T>, rx: &mut rtrb::Consumer<T>, item: impl Fn() -> T) {
+    while tx.push(item()).is_ok() {}
+    while rx.pop().is_ok() {}
+}
+
+impl RunLogWriter {
+    /// Creates `path` (the first segment; later ones beside it, [`segment_path`]), writes the
+    /// metadata and starts the writer thread; `block`: wait for room in the rings (in
+    /// process, lockstep) rather than drop (real time).
+    pub fn start(path: &Path, meta: &RunMeta, dt_s: f64, block: bool) -> Result<Self, RunLogError> {
+        let seg = Segments::create(path, meta)?;
+        let (mut tx, mut rx) = rtrb::RingBuffer::<Item>::new(LOG_QUEUE);
+        let (mut states, mut states_rx) = rtrb::RingBuffer::<PlantState>::new(STATE_QUEUE);
+        prefault(&mut tx, &mut rx, || Item::Event(0, 0.0, Value::Null));
+        prefault(&mut states, &mut states_rx, PlantState::default);
+        let thread = std::thread::Builder::new()
+            .name("run-log".into())
+            .spawn(move || write_all(seg, rx, states_rx))
             .map_err(RunLogError::Thread)?;
         Ok(RunLogWriter {
             tx,
@@ -706,39 +879,28 @@ impl RunLogWriter {
         })
     }
 
-    fn send(&mut self, item: Item) -> bool {
-        if self.block {
-            self.tx.send(item).is_ok()
-        } else {
-            self.tx.try_send(item).is_ok()
-        }
-    }
-
-    /// Logs one tick: the answers that arrived, the state if due, the inputs of the step.
-    /// False if anything had to be dropped.
+    /// Logs one tick: the answers that arrived, the state if due, the inputs of the step (and
+    /// whether its row was dropped). False if anything had to be dropped.
     pub fn log_tick(
         &mut self,
         state: &PlantState,
-        row_due: bool,
+        row: crate::tick::Row,
         inbox: &Inbox,
         inputs: &StepInputs,
     ) -> bool {
-        let (k, t) = (state.tick, state.time_s);
+        let (k, t, block) = (state.tick, state.time_s, self.block);
         let mut ok = true;
         for a in &inbox.commands {
-            ok &= self.send(Item::Command(k, t, *a));
+            ok &= push(&mut self.tx, Item::Command(k, t, *a), block);
         }
         for a in &inbox.winds {
-            ok &= self.send(Item::Wind(k, t, *a));
+            ok &= push(&mut self.tx, Item::Wind(k, t, *a), block);
         }
-        if row_due || self.states_every_tick {
-            ok &= if self.block {
-                self.states.send(*state).is_ok()
-            } else {
-                self.states.try_send(*state).is_ok()
-            };
+        if row != crate::tick::Row::NotDue || self.states_every_tick {
+            ok &= push(&mut self.states, *state, block);
         }
-        ok &= self.send(Item::Inputs(*inputs, t));
+        let row_dropped = row == crate::tick::Row::Dropped;
+        ok &= push(&mut self.tx, Item::Inputs(*inputs, t, row_dropped), block);
         if !ok {
             self.dropped_ticks += 1;
         }
@@ -750,11 +912,13 @@ impl RunLogWriter {
         self.dropped_ticks
     }
 
-    /// Writes the events (fault records, episodes) and the end record, and closes the file.
+    /// Writes the events (fault records, episodes, the launcher's restarts joined with what
+    /// the plant saw of them) and the end record, and closes the file.
     pub fn finish(
         mut self,
         faults: &crate::faults::FaultLog,
         episodes: &crate::episodes::Episodes,
+        restarts: &[crate::episodes::RestartEvent],
         mut end: RunEnd,
     ) -> Result<(), RunLogError> {
         self.block = true;
@@ -779,13 +943,21 @@ impl RunLogWriter {
                 }
             }
         }
+        for r in restarts {
+            let tick = r.detected_tick.or(r.handover_tick).unwrap_or(0);
+            let detail = serde_json::to_value(r).unwrap_or_default();
+            events.push((
+                tick,
+                json!({"kind": "restart", "tick": tick, "detail": detail}),
+            ));
+        }
         for (tick, v) in events {
-            self.send(Item::Event(tick, tick as f64 * dt, v));
+            push(&mut self.tx, Item::Event(tick, tick as f64 * dt, v), true);
         }
         end.log_dropped_ticks = self.dropped_ticks;
         let t = end.time_s;
         let v = serde_json::to_value(&end).unwrap_or_default();
-        self.send(Item::Event(u64::MAX, t, v));
+        push(&mut self.tx, Item::Event(u64::MAX, t, v), true);
         drop(self.tx);
         drop(self.states);
         match self.thread.join() {
@@ -816,13 +988,13 @@ impl<R: crate::tick::Record> crate::tick::Record for Logged<R> {
     fn log_tick(
         &mut self,
         state: &PlantState,
-        row_due: bool,
+        row: crate::tick::Row,
         inbox: &Inbox,
         inputs: &StepInputs,
     ) -> bool {
         self.log
             .as_mut()
-            .is_none_or(|l| l.log_tick(state, row_due, inbox, inputs))
+            .is_none_or(|l| l.log_tick(state, row, inbox, inputs))
     }
 }
 
@@ -842,137 +1014,205 @@ pub struct RunLog {
     pub meta: RunMeta,
     /// The per-tick inputs, tick 0 onwards without a gap.
     pub inputs: Vec<StepInputs>,
+    /// The ticks whose CSV row the run's recorder dropped (in order).
+    pub dropped_rows: Vec<u64>,
     /// The wind samples as they arrived.
     pub winds: Vec<LoggedWind>,
     /// The end record, if the log has one (a log cut short has none).
     pub end: Option<RunEnd>,
     /// Why the log ends early, if it does (cut short, a tick's inputs missing).
     pub cut_short: Option<String>,
-    /// Messages per topic.
+    /// Messages per topic, over every file.
     pub counts: BTreeMap<String, u64>,
+    /// The `/events` records: `{"kind", "tick", "detail"}`, kinds `fault`, `outage`,
+    /// `handover`, `stall`, `restart` (the launcher's, joined with what the plant saw).
+    pub events: Vec<Value>,
+    /// The files read: `run.mcap` and its later segments ([`segment_path`]).
+    pub files: Vec<PathBuf>,
+}
+
+/// The head of one file: its magic, profile and metadata records.
+fn read_head(
+    p: &Path,
+    bytes: &[u8],
+) -> Result<BTreeMap<String, BTreeMap<String, String>>, RunLogError> {
+    let corrupt = |problem: String| RunLogError::Corrupt {
+        path: p.to_path_buf(),
+        problem,
+    };
+    if bytes.len() < mcap::MAGIC.len() || bytes[..mcap::MAGIC.len()] != *mcap::MAGIC {
+        return Err(corrupt("no MCAP magic at the start".into()));
+    }
+    let opts = enumset::EnumSet::only(mcap::read::Options::IgnoreEndMagic);
+    let mut profile = None;
+    let mut meta = BTreeMap::<String, BTreeMap<String, String>>::new();
+    for r in mcap::read::LinearReader::new_with_options(bytes, opts)
+        .map_err(|e| corrupt(e.to_string()))?
+    {
+        match r {
+            Ok(mcap::records::Record::Header(h)) => profile = Some(h.profile),
+            Ok(mcap::records::Record::Metadata(m)) => {
+                meta.insert(m.name, m.metadata);
+            }
+            Ok(mcap::records::Record::Chunk { .. }) => break,
+            Ok(_) => {}
+            Err(mcap::McapError::UnexpectedEof) => break,
+            Err(e) => return Err(corrupt(e.to_string())),
+        }
+    }
+    let profile = profile.ok_or_else(|| corrupt("no header record".into()))?;
+    if profile != PROFILE {
+        return Err(RunLogError::Foreign {
+            path: p.to_path_buf(),
+            profile,
+        });
+    }
+    Ok(meta)
+}
+
+/// Checks every chunk of a file whole before the mcap reader decompresses it: its size
+/// against what this writer writes, then decompressed into at most that much and its CRC
+/// compared. The reader trusts the lengths inside a chunk while it decompresses, so a damaged
+/// one would have it ask for exabytes (and abort) before any CRC is checked.
+fn check_chunks(p: &Path, bytes: &[u8], ends_whole: bool) -> Result<(), RunLogError> {
+    let corrupt = |problem: String| RunLogError::Corrupt {
+        path: p.to_path_buf(),
+        problem,
+    };
+    let opts = enumset::EnumSet::only(mcap::read::Options::IgnoreEndMagic);
+    for r in mcap::read::LinearReader::new_with_options(bytes, opts)
+        .map_err(|e| corrupt(e.to_string()))?
+    {
+        match r {
+            Ok(mcap::records::Record::Chunk { header, data }) => {
+                if header.uncompressed_size > MAX_CHUNK_UNCOMPRESSED
+                    || header.compressed_size != data.len() as u64
+                    || !matches!(header.compression.as_str(), "zstd" | "")
+                {
+                    return Err(corrupt(format!(
+                        "a chunk's header is damaged ({} bytes compressed of {} claimed, {} uncompressed claimed, compression {:?}; this writer's chunks hold at most {MAX_CHUNK_UNCOMPRESSED})",
+                        data.len(),
+                        header.compressed_size,
+                        header.uncompressed_size,
+                        header.compression
+                    )));
+                }
+                let raw = if header.compression.is_empty() {
+                    data.to_vec()
+                } else {
+                    zstd::bulk::decompress(&data, header.uncompressed_size as usize)
+                        .map_err(|e| corrupt(format!("a chunk does not decompress: {e}")))?
+                };
+                if raw.len() as u64 != header.uncompressed_size
+                    || (header.uncompressed_crc != 0
+                        && crc32fast::hash(&raw) != header.uncompressed_crc)
+                {
+                    return Err(corrupt(format!(
+                        "a chunk's content is damaged ({} bytes, {} claimed; CRC {:08x}, {:08x} claimed)",
+                        raw.len(),
+                        header.uncompressed_size,
+                        crc32fast::hash(&raw),
+                        header.uncompressed_crc
+                    )));
+                }
+            }
+            Ok(_) => {}
+            Err(mcap::McapError::UnexpectedEof) if !ends_whole => break,
+            Err(e) => return Err(corrupt(e.to_string())),
+        }
+    }
+    Ok(())
 }
 
 impl RunLog {
-    /// Reads `path`: refuses a file that is not MCAP, is damaged, is another program's or
-    /// another layout version's; a log cut short is read to its last complete tick.
+    /// Reads the log whose first file is `path` and every later segment beside it: refuses a
+    /// file that is not MCAP, is damaged, is another program's, another layout version's or
+    /// another run's; a log cut short is read to its last complete tick.
     pub fn read(path: &Path) -> Result<Self, RunLogError> {
-        let p = path.to_path_buf();
-        let bytes = std::fs::read(path).map_err(|source| RunLogError::Io {
-            path: p.clone(),
-            source,
-        })?;
-        let corrupt = |problem: String| RunLogError::Corrupt {
-            path: p.clone(),
-            problem,
+        let read = |p: &Path| {
+            std::fs::read(p).map_err(|source| RunLogError::Io {
+                path: p.to_path_buf(),
+                source,
+            })
         };
-        if bytes.len() < mcap::MAGIC.len() || bytes[..mcap::MAGIC.len()] != *mcap::MAGIC {
-            return Err(corrupt("no MCAP magic at the start".into()));
+        let bytes = read(path)?;
+        let head = read_head(path, &bytes)?;
+        let meta = parse_meta(path, &head)?;
+        let first = head.get("rollout").and_then(|m| m.get("segment"));
+        if first.is_some_and(|n| n != "0") {
+            return Err(RunLogError::Incomplete {
+                path: path.to_path_buf(),
+                problem: format!(
+                    "this is segment {} of a run log; read its first file, {}",
+                    first.map_or("?", |s| s.as_str()),
+                    segment_path(&path.with_file_name("run.mcap"), 0).display()
+                ),
+            });
         }
-        let ends_whole = bytes.ends_with(mcap::MAGIC);
-        let opts = enumset::EnumSet::only(mcap::read::Options::IgnoreEndMagic);
-        let mut profile = None;
-        let mut meta = BTreeMap::<String, BTreeMap<String, String>>::new();
-        for r in mcap::read::LinearReader::new_with_options(&bytes, opts)
-            .map_err(|e| corrupt(e.to_string()))?
-        {
-            match r {
-                Ok(mcap::records::Record::Header(h)) => profile = Some(h.profile),
-                Ok(mcap::records::Record::Metadata(m)) => {
-                    meta.insert(m.name, m.metadata);
-                }
-                Ok(mcap::records::Record::Chunk { .. }) => break,
-                Ok(_) => {}
-                Err(e) => return Err(corrupt(e.to_string())),
-            }
-        }
-        let profile = profile.ok_or_else(|| corrupt("no header record".into()))?;
-        if profile != PROFILE {
-            return Err(RunLogError::Foreign { path: p, profile });
-        }
-        let meta = parse_meta(&p, &meta)?;
         let mut log = RunLog {
             meta,
             inputs: Vec::new(),
+            dropped_rows: Vec::new(),
             winds: Vec::new(),
             end: None,
             cut_short: None,
             counts: BTreeMap::new(),
+            events: Vec::new(),
+            files: vec![path.to_path_buf()],
         };
-        // Every chunk checked whole before the mcap reader decompresses it: its size against
-        // what this writer writes, then decompressed into at most that much and its CRC
-        // compared. The reader trusts the lengths inside a chunk while it decompresses, so a
-        // damaged one would have it ask for exabytes (and abort) before any CRC is checked.
-        for r in mcap::read::LinearReader::new_with_options(&bytes, opts)
-            .map_err(|e| corrupt(e.to_string()))?
-        {
-            match r {
-                Ok(mcap::records::Record::Chunk { header, data }) => {
-                    if header.uncompressed_size > MAX_CHUNK_UNCOMPRESSED
-                        || header.compressed_size != data.len() as u64
-                        || !matches!(header.compression.as_str(), "zstd" | "")
-                    {
-                        return Err(corrupt(format!(
-                            "a chunk's header is damaged ({} bytes compressed of {} claimed, {} uncompressed claimed, compression {:?}; this writer's chunks hold at most {MAX_CHUNK_UNCOMPRESSED})",
-                            data.len(),
-                            header.compressed_size,
-                            header.uncompressed_size,
-                            header.compression
-                        )));
-                    }
-                    let raw = if header.compression.is_empty() {
-                        data.to_vec()
-                    } else {
-                        zstd::bulk::decompress(&data, header.uncompressed_size as usize)
-                            .map_err(|e| corrupt(format!("a chunk does not decompress: {e}")))?
-                    };
-                    if raw.len() as u64 != header.uncompressed_size
-                        || (header.uncompressed_crc != 0
-                            && crc32fast::hash(&raw) != header.uncompressed_crc)
-                    {
-                        return Err(corrupt(format!(
-                            "a chunk's content is damaged ({} bytes, {} claimed; CRC {:08x}, {:08x} claimed)",
-                            raw.len(),
-                            header.uncompressed_size,
-                            crc32fast::hash(&raw),
-                            header.uncompressed_crc
-                        )));
-                    }
-                }
-                Ok(_) => {}
-                Err(mcap::McapError::UnexpectedEof) if !ends_whole => break,
-                Err(e) => return Err(corrupt(e.to_string())),
-            }
-        }
-        let opts = opts | mcap::read::Options::ValidateChunkCrcs;
-        let stream = mcap::MessageStream::new_with_options(&bytes, opts)
-            .map_err(|e| corrupt(e.to_string()))?;
-        for m in stream {
-            let m = match m {
-                Ok(m) => m,
-                Err(mcap::McapError::UnexpectedEof) if !ends_whole => {
-                    log.cut_short = Some("the file ends in the middle of a record".into());
-                    break;
-                }
-                Err(e) => return Err(corrupt(e.to_string())),
-            };
-            let topic = m.channel.topic.as_str();
-            *log.counts.entry(topic.to_string()).or_insert(0) += 1;
-            let bad = |e: serde_json::Error| corrupt(format!("a {topic} message: {e}"));
-            match topic {
-                TOPIC_INPUTS => {
-                    let i: InputsMsg = serde_json::from_slice(&m.data).map_err(bad)?;
-                    log.inputs.push(i.inputs());
-                }
-                TOPIC_WIND => {
-                    let w: WindMsg = serde_json::from_slice(&m.data).map_err(bad)?;
-                    log.winds.push(LoggedWind {
-                        arrival_tick: w.arrival_tick,
-                        sample: w.sample(),
+        let mut whole = log.read_messages(path, &bytes)?;
+        for n in 1.. {
+            let p = segment_path(path, n);
+            if !p.exists() {
+                // Files numbered past a missing one: the log has a hole.
+                let mut later = later_segments(path);
+                if later.len() >= n as usize {
+                    later.sort();
+                    return Err(RunLogError::Incomplete {
+                        path: p,
+                        problem: format!(
+                            "segment {n} of the run log is missing, but {} later files are there ({})",
+                            later.len() + 1 - n as usize,
+                            later
+                                .iter()
+                                .filter(|l| !log.files.contains(l))
+                                .map(|l| l.display().to_string())
+                                .collect::<Vec<_>>()
+                                .join(", ")
+                        ),
                     });
                 }
-                TOPIC_END => log.end = Some(serde_json::from_slice(&m.data).map_err(bad)?),
-                _ => {}
+                break;
             }
+            let corrupt = |problem: String| RunLogError::Corrupt {
+                path: p.clone(),
+                problem,
+            };
+            if !whole {
+                return Err(corrupt(format!(
+                    "{} is cut short but this later segment follows it",
+                    segment_path(path, n - 1).display()
+                )));
+            }
+            let bytes = read(&p)?;
+            let head = read_head(&p, &bytes)?;
+            let r = head.get("rollout");
+            let field = |k: &str| r.and_then(|m| m.get(k)).cloned().unwrap_or_default();
+            if field("run_nonce") != log.meta.run_nonce {
+                return Err(corrupt(format!(
+                    "a segment of another run (run `{}`, the first file's is `{}`)",
+                    field("run_nonce"),
+                    log.meta.run_nonce
+                )));
+            }
+            if field("segment") != n.to_string() {
+                return Err(corrupt(format!(
+                    "segment {n} expected here, the file says `{}`",
+                    field("segment")
+                )));
+            }
+            whole = log.read_messages(&p, &bytes)?;
+            log.files.push(p);
         }
         // The inputs must run from tick 0 without a gap; a gap (dropped in real time) ends
         // what can be replayed exactly.
@@ -993,6 +1233,58 @@ impl RunLog {
                 Some("the log has no end record (the plant stopped before closing it)".into());
         }
         Ok(log)
+    }
+
+    /// Reads the messages of one file into the log; whether the file ends whole (a file
+    /// cut short ends in the middle of a record, and is read to its last whole message).
+    fn read_messages(&mut self, p: &Path, bytes: &[u8]) -> Result<bool, RunLogError> {
+        let corrupt = |problem: String| RunLogError::Corrupt {
+            path: p.to_path_buf(),
+            problem,
+        };
+        let ends_whole = bytes.ends_with(mcap::MAGIC);
+        check_chunks(p, bytes, ends_whole)?;
+        let opts = mcap::read::Options::IgnoreEndMagic | mcap::read::Options::ValidateChunkCrcs;
+        let stream = mcap::MessageStream::new_with_options(bytes, opts)
+            .map_err(|e| corrupt(e.to_string()))?;
+        for m in stream {
+            let m = match m {
+                Ok(m) => m,
+                Err(mcap::McapError::UnexpectedEof) if !ends_whole => {
+                    self.cut_short = Some(format!(
+                        "{} ends in the middle of a record",
+                        p.file_name().unwrap_or_default().to_string_lossy()
+                    ));
+                    break;
+                }
+                Err(e) => return Err(corrupt(e.to_string())),
+            };
+            let topic = m.channel.topic.as_str();
+            *self.counts.entry(topic.to_string()).or_insert(0) += 1;
+            let bad = |e: serde_json::Error| corrupt(format!("a {topic} message: {e}"));
+            match topic {
+                TOPIC_INPUTS => {
+                    let i: InputsMsg = serde_json::from_slice(&m.data).map_err(bad)?;
+                    if i.row_dropped {
+                        self.dropped_rows.push(i.tick);
+                    }
+                    self.inputs.push(i.inputs());
+                }
+                TOPIC_WIND => {
+                    let w: WindMsg = serde_json::from_slice(&m.data).map_err(bad)?;
+                    self.winds.push(LoggedWind {
+                        arrival_tick: w.arrival_tick,
+                        sample: w.sample(),
+                    });
+                }
+                TOPIC_END => self.end = Some(serde_json::from_slice(&m.data).map_err(bad)?),
+                TOPIC_EVENTS => self
+                    .events
+                    .push(serde_json::from_slice(&m.data).map_err(bad)?),
+                _ => {}
+            }
+        }
+        Ok(ends_whole)
     }
 }
 
@@ -1057,5 +1349,9 @@ fn parse_meta(
         realtime,
         crate_version,
         states_every_tick: rollout.get("states").is_some_and(|s| s == "ticks"),
+        segment_ticks: get(rollout, "segment_ticks", "rollout")?
+            .parse()
+            .map_err(|e: std::num::ParseIntError| bad("rollout.segment_ticks", e.to_string()))?,
+        run_nonce: get(rollout, "run_nonce", "rollout")?,
     })
 }

@@ -297,6 +297,7 @@ struct ScenarioFile {
     realtime: RealtimeTable,
     run_log: Option<bool>,
     run_log_states: Option<String>,
+    run_log_segment_s: Option<f64>,
 }
 
 static INITIAL_SCHEMA: Schema = Schema {
@@ -450,8 +451,14 @@ pub static SCENARIO_SCHEMA: Schema = Schema {
                 choices: &["rows", "ticks"],
             },
         ),
+        // Simulated seconds per file of the run log (default 60): the writer's index of a
+        // file grows with it, so a long run is split into files of bounded length.
+        opt("run_log_segment_s", num(1.0, 86_400.0, "s")),
     ],
 };
+
+/// Simulated seconds per run-log file when the scenario does not say (`run_log_segment_s`).
+pub const RUN_LOG_SEGMENT_S: f64 = 60.0;
 
 /// How long a sweep or envelope case goes on once every wheel is at rest, s, when its scenario
 /// does not say (`end_after_rest_s`): its outcome cannot change after that.
@@ -504,6 +511,8 @@ pub struct Scenario {
     /// Whether the run log's state and pose channels keep every tick (`run_log_states =
     /// "ticks"`) rather than the row rate (`"rows"`, the default).
     pub run_log_states_every_tick: bool,
+    /// Simulated seconds per run-log file (`run_log_segment_s`, default [`RUN_LOG_SEGMENT_S`]).
+    pub run_log_segment_s: f64,
 }
 
 impl Scenario {
@@ -577,6 +586,7 @@ impl Scenario {
             realtime: f.realtime,
             run_log: f.run_log.unwrap_or(true),
             run_log_states_every_tick: f.run_log_states.as_deref() == Some("ticks"),
+            run_log_segment_s: f.run_log_segment_s.unwrap_or(RUN_LOG_SEGMENT_S),
         })
     }
 

@@ -81,6 +81,17 @@ pub trait Peers {
     }
 }
 
+/// What became of a tick's CSV row.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Row {
+    /// No row was due at this tick.
+    NotDue,
+    /// The recorder took it.
+    Kept,
+    /// The recorder dropped it (real time, not keeping up).
+    Dropped,
+}
+
 /// Where recorded states go.
 pub trait Record {
     /// Takes one row; false if it had to be dropped (a recorder that is not keeping up).
@@ -89,12 +100,12 @@ pub trait Record {
     fn logs(&self) -> bool {
         false
     }
-    /// Takes one tick for the run log: its state (`row_due`: a row was due), the answers that
+    /// Takes one tick for the run log: its state, what became of its row, the answers that
     /// arrived and the inputs acting on its step; false if some of it had to be dropped.
     fn log_tick(
         &mut self,
         _state: &PlantState,
-        _row_due: bool,
+        _row: Row,
         _inbox: &Inbox,
         _inputs: &StepInputs,
     ) -> bool {
@@ -158,12 +169,17 @@ pub fn run<P: Peers, R: Record>(
         peers.receive(k, &mut inbox)?;
         apply_inputs(sim, &inbox, peers.pilot_alive(), policy, stats);
         phases.lap(stats, Phase::Receive);
-        if record_due {
-            stats.note_row(recorder.record(&state));
-        }
+        let row = match record_due {
+            false => Row::NotDue,
+            true => {
+                let kept = recorder.record(&state);
+                stats.note_row(kept);
+                if kept { Row::Kept } else { Row::Dropped }
+            }
+        };
         if recorder.logs() {
             let inputs = sim.step_inputs();
-            stats.note_log(recorder.log_tick(&state, record_due, &inbox, &inputs));
+            stats.note_log(recorder.log_tick(&state, row, &inbox, &inputs));
         }
         phases.lap(stats, Phase::Record);
         sim.advance();

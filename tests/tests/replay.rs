@@ -61,6 +61,23 @@ fn a_lockstep_run_replays_to_the_byte_open_and_closed_loop_and_another_aircraft_
         &["--pilot", pilot.to_str().unwrap()],
     ));
     assert_identical(&out, &closed);
+    // The same pilot as a program (the `pilot` binary the run had), in lockstep against the
+    // recorded wind, with no gust process: the run again.
+    let program = out.join("program");
+    let o = replay(&out, &program, &["--pilot", "pilot"]);
+    assert_ok(&o);
+    assert_identical(&out, &program);
+    assert!(
+        program.join("timing_pilot.json").is_file(),
+        "the program ran and reported"
+    );
+    // A program that cannot be started is named.
+    let o = replay(&out, &out.join("nope"), &["--pilot", "/nonexistent/pilot"]);
+    assert!(!o.status.success());
+    assert!(
+        String::from_utf8_lossy(&o.stderr).contains("/nonexistent/pilot"),
+        "{o:?}"
+    );
     let moved = out.join("moved");
     assert_ok(&replay(
         &out,
@@ -98,11 +115,23 @@ const HUMAN: [&str; 6] = [
 
 #[test]
 fn a_real_time_run_in_turbulence_with_a_human_operator_replays_to_the_byte() {
-    let mut extra = vec!["--set", "wind.dryden_w20_fps=50.6"];
+    // In files of 3 s: the replay reads the four as one log.
+    let mut extra = vec![
+        "--set",
+        "wind.dryden_w20_fps=50.6",
+        "--set",
+        "run_log_segment_s=3",
+    ];
     extra.extend(HUMAN);
     let (_, out) = launch("cessna_182_crosswind", "realtime", "10", &extra);
+    assert!(out.join("run-3.mcap").is_file() && !out.join("run-4.mcap").exists());
     let rep = out.join("replayed");
-    assert_ok(&replay(&out, &rep, &[]));
+    let o = replay(&out, &rep, &[]);
+    assert_ok(&o);
+    assert!(
+        String::from_utf8_lossy(&o.stderr).contains("read 4 files"),
+        "{o:?}"
+    );
     assert_identical(&out, &rep);
     let t = json(&out.join("timing.json"));
     assert_eq!(t["plant"]["log_dropped_ticks"], 0);
@@ -148,8 +177,12 @@ fn a_real_time_run_with_the_human_operator_killed_and_restarted_replays_to_the_b
         "the fallback flew"
     );
     let rep = out.join("replayed");
-    assert_ok(&replay(&out, &rep, &[]));
+    let o = replay(&out, &rep, &[]);
+    assert_ok(&o);
     assert_identical(&out, &rep);
+    // The launcher's restart is in the log, beside the plant's own episodes.
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains("1 restart"), "{err}");
 }
 
 #[test]

@@ -103,7 +103,14 @@ pub fn run(args: &PlantArgs) -> Result<(), RuntimeError> {
             log_dropped_ticks: 0,
             rows_dropped: stats.dropped,
         };
-        log.finish(&policy.log, &policy.episodes, end)?;
+        // The launcher's restarts (written while the plant ran), joined with what it saw.
+        let path = args.out.join("restarts.jsonl");
+        let lines = crate::timing::restart_lines(&path).unwrap_or_else(|e| {
+            tracing::warn!("{}: {e}; the run log keeps no restarts", path.display());
+            Vec::new()
+        });
+        let restarts = crate::episodes::restart_events(&lines, &policy.episodes);
+        log.finish(&policy.log, &policy.episodes, &restarts, end)?;
     }
     recorder.rows.finish()?;
     write_json(&args.out.join("summary.json"), &sim.summary())?;
