@@ -1,4 +1,4 @@
-//! The run log, `OUT/run.mcap`: everything a run needs to be stepped again bit for bit, in
+//! The run log, `OUT/run.mcap` (and its later files): everything a run needs to be stepped again bit for bit, in
 //! MCAP (chunked, zstd-compressed) with JSON messages and JSON Schema, which Foxglove opens.
 //!
 //! - metadata records: `rollout` (log format version, crate version, mode, `--set` overrides,
@@ -13,9 +13,12 @@
 //! - `/events`: the fault records and the episodes (outages, handovers, i.e. restarts as the
 //!   plant saw them, clock stalls); `/run/end`: the ticks run and what was dropped.
 //!
-//! The writer is a thread fed by a bounded channel ([`RunLogWriter`]): in process and in
-//! lockstep the tick waits for room, in real time an item that finds no room is dropped and
-//! counted. [`RunLog::read`] reads a log back for `rollout replay`.
+//! A run is split into files of `run_log_segment_s` simulated seconds ([`segment_path`]:
+//! `run.mcap`, `run-1.mcap`, ...), each a whole MCAP file with the run's metadata, so the
+//! writer's index of a file's chunks is freed as each closes and a long run's memory stays
+//! flat. The writer is a thread fed by two wait-free rings ([`RunLogWriter`]): in process
+//! and in lockstep the tick waits for room, in real time an item that finds no room is
+//! dropped and counted. [`RunLog::read`] reads a log back for `rollout replay`.
 
 use std::collections::BTreeMap;
 use std::io::BufWriter;
@@ -34,13 +37,15 @@ use crate::tick::Inbox;
 pub const PROFILE: &str = "rollout";
 /// The version of the log's layout; a reader refuses any other.
 pub const FORMAT_VERSION: u32 = 1;
-/// Items the writer thread's queue holds (about four seconds of a 1 kHz run).
+/// Items the writer thread's ring holds (about five seconds of a 1 kHz run: three a tick).
 pub const LOG_QUEUE: usize = 1 << 14;
-/// States the writer thread's state queue holds (40 s of rows at 100 Hz).
+/// States the writer thread's state ring holds (40 s of rows at 100 Hz).
 pub const STATE_QUEUE: usize = 1 << 12;
 
-/// How long the writer thread sleeps when its queue is empty.
-const POLL: std::time::Duration = std::time::Duration::from_millis(2);
+/// How long the writer thread sleeps when its ring is empty: 10 ms (about 30 items at 1 kHz)
+/// measured a lower record-phase p99 in the tick than 2 ms (docs/replay.md), and leaves the
+/// ring five seconds of room.
+const POLL: std::time::Duration = std::time::Duration::from_millis(10);
 /// Uncompressed bytes per chunk: what a killed plant loses at most (besides the file buffer).
 pub const CHUNK_BYTES: u64 = 256 * 1024;
 /// The most uncompressed bytes a chunk of this writer holds (a chunk closes once it passes
