@@ -54,7 +54,8 @@ pub use qos::{
     SAMPLE_EVENT_ID, STATE_QOS, WIND_QOS,
 };
 pub use receiver::{
-    CommandReceiver, EventCounts, Latest, Receiver, ReceiverError, StateReceiver, WindReceiver,
+    CommandReceiver, EventCounts, Latest, Receiver, ReceiverError, StateReceiver, Wake,
+    WindReceiver,
 };
 pub use sender::{CommandSender, Sender, SenderError, StateSender, WindSender};
 pub use wire::WireMessage;

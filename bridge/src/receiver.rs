@@ -31,6 +31,12 @@ pub enum ReceiverError {
         #[source]
         source: ReceiveError,
     },
+    /// A receiver opened without a listener ([`Wake::Poll`]) was asked to wait.
+    #[error("{service:?} was opened to be polled: it has no listener to wait on")]
+    NotListening {
+        /// The data service name.
+        service: String,
+    },
     /// Waiting on the listener failed (e.g. interrupted by a signal).
     #[error("wait on {service:?} failed")]
     Wait {
@@ -81,7 +87,7 @@ pub struct Latest<T> {
 /// drain events and samples.
 pub struct Receiver<T: WireMessage> {
     subscriber: Subscriber<ipc::Service, T, ()>,
-    listener: Listener<ipc::Service>,
+    listener: Option<Listener<ipc::Service>>,
     service: pubsub_factory::PortFactory<ipc::Service, T, ()>,
     event: event_factory::PortFactory<ipc::Service>,
     service_name: String,
@@ -96,10 +102,30 @@ impl<T: WireMessage> Debug for Receiver<T> {
     }
 }
 
+/// How a [`Receiver`] learns that samples arrived.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Wake {
+    /// A listener on the channel's event service: the receiver can wait, and every notify of
+    /// a sender is a datagram to it (a system call on each side).
+    Listen,
+    /// No listener: the receiver only polls (a real-time plant takes what has arrived at each
+    /// tick and never waits), so a sender's notify finds no one to send to and costs nothing.
+    Poll,
+}
+
 impl<T: WireMessage> Receiver<T> {
     /// Opens or creates `T`'s channel in `ns` with bridge QoS and creates the subscriber and
     /// listener.
     pub fn open(node: &Node<ipc::Service>, ns: &RunNamespace) -> Result<Self, OpenError> {
+        Self::open_with(node, ns, Wake::Listen)
+    }
+
+    /// As [`Receiver::open`], with a listener only for [`Wake::Listen`].
+    pub fn open_with(
+        node: &Node<ipc::Service>,
+        ns: &RunNamespace,
+        wake: Wake,
+    ) -> Result<Self, OpenError> {
         let channel = T::CHANNEL;
         let service_name = ns.service_name(channel);
         let event_name = ns.event_name(channel);
@@ -110,10 +136,15 @@ impl<T: WireMessage> Receiver<T> {
             .buffer_size(channel.qos().subscriber_max_buffer_size)
             .create()
             .map_err(|e| port_error(&service_name, "subscriber", e))?;
-        let listener = event
-            .listener_builder()
-            .create()
-            .map_err(|e| port_error(&event_name, "listener", e))?;
+        let listener = match wake {
+            Wake::Listen => Some(
+                event
+                    .listener_builder()
+                    .create()
+                    .map_err(|e| port_error(&event_name, "listener", e))?,
+            ),
+            Wake::Poll => None,
+        };
         Ok(Self {
             subscriber,
             listener,
@@ -124,9 +155,14 @@ impl<T: WireMessage> Receiver<T> {
         })
     }
 
-    /// The event listener, for `WaitSet::attach_notification` / `attach_deadline`.
-    pub fn listener(&self) -> &Listener<ipc::Service> {
-        &self.listener
+    /// The event listener, for `WaitSet::attach_notification` / `attach_deadline`; an error
+    /// for a receiver opened with [`Wake::Poll`].
+    pub fn listener(&self) -> Result<&Listener<ipc::Service>, ReceiverError> {
+        self.listener
+            .as_ref()
+            .ok_or_else(|| ReceiverError::NotListening {
+                service: self.service_name.clone(),
+            })
     }
 
     /// Takes the oldest buffered sample, if any.
@@ -150,10 +186,13 @@ impl<T: WireMessage> Receiver<T> {
         Ok(latest)
     }
 
-    /// Drains pending events without blocking.
+    /// Drains pending events without blocking (none for a receiver opened with [`Wake::Poll`]).
     pub fn drain_events(&self) -> Result<EventCounts, ReceiverError> {
         let mut counts = EventCounts::default();
-        self.listener
+        let Some(listener) = &self.listener else {
+            return Ok(counts);
+        };
+        listener
             .try_wait(|a| counts.add(a.id, a.count))
             .map_err(|source| ReceiverError::Wait {
                 service: self.event_name.clone(),
@@ -165,7 +204,7 @@ impl<T: WireMessage> Receiver<T> {
     /// Blocks until an event arrives or `timeout` passes, then drains pending events.
     pub fn wait_events(&self, timeout: Duration) -> Result<EventCounts, ReceiverError> {
         let mut counts = EventCounts::default();
-        self.listener
+        self.listener()?
             .timed_wait(|a| counts.add(a.id, a.count), timeout)
             .map_err(|source| ReceiverError::Wait {
                 service: self.event_name.clone(),

@@ -117,7 +117,7 @@ fn run_pilot(ns: RunNamespace, ready: mpsc::Sender<()>) -> Result<u64, String> {
         .create::<ipc::Service>()
         .map_err(|e| e.to_string())?;
     let guard = waitset
-        .attach_deadline(state_rx.listener(), TIMEOUT)
+        .attach_deadline(state_rx.listener().map_err(|e| e.to_string())?, TIMEOUT)
         .map_err(|e| e.to_string())?;
     ready.send(()).map_err(|e| e.to_string())?;
 

@@ -88,7 +88,7 @@ where
         .create::<ipc::Service>()
         .map_err(|e| PeerError::WaitSet(format!("{e:?}")))?;
     let guard = waitset
-        .attach_deadline(states.listener(), opts.timeout)
+        .attach_deadline(states.listener()?, opts.timeout)
         .map_err(|e| PeerError::WaitSet(format!("{e:?}")))?;
     let (mut compute, mut wake) = (LatencyStats::new(), LatencyStats::new());
     let (mut answered, mut skipped) = (0u64, 0u64);

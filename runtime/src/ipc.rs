@@ -69,8 +69,10 @@ impl IpcPeers {
     ) -> Result<Self, RuntimeError> {
         Ok(IpcPeers {
             states: StateSender::open(&node, &ns, mode.delivery())?,
-            commands: CommandReceiver::open(&node, &ns)?,
-            winds: WindReceiver::open(&node, &ns)?,
+            // In real time the plant never waits for an answer: no listeners, so a pilot's or
+            // a gust's notify sends nothing and the tick reads no datagrams.
+            commands: CommandReceiver::open_with(&node, &ns, mode.wake())?,
+            winds: WindReceiver::open_with(&node, &ns, mode.wake())?,
             node,
             ns,
             mode,

@@ -60,6 +60,15 @@ impl Mode {
         }
     }
 
+    /// How the plant's receivers learn of answers: lockstep waits on listeners, real time
+    /// polls at each tick and has none.
+    pub fn wake(self) -> bridge::Wake {
+        match self {
+            Mode::Realtime => bridge::Wake::Poll,
+            Mode::Lockstep => bridge::Wake::Listen,
+        }
+    }
+
     /// The mode's name in reports (`realtime`, `lockstep`).
     pub fn as_str(self) -> &'static str {
         match self {
