@@ -127,6 +127,10 @@ pub struct Floor {
     pub pingpong_lost: u64,
     /// Unix datagram ping-pong between two threads, round trip, us.
     pub unix_round_trip_us: LatencySummary,
+    /// A bare publish as the real-time plant's: the state loaned, written, sent and notified
+    /// to two answering processes (a pilot's and a gust's, each waiting on its listener),
+    /// nothing else; the floor of the plant's publish phase, us.
+    pub publish_two_listeners_us: LatencySummary,
     /// The real-time settings the measuring process asked for (the scenario's plant settings)
     /// and what the OS granted; `mode` is `off` when none were asked for.
     pub rt: RtReport,
@@ -456,6 +460,60 @@ fn lockstep_chain(rounds: u64, cpu: usize, rt: &RtRequest) -> Result<Chain> {
     chain
 }
 
+/// The bare publish of a real-time plant at `rate_hz`: two answering processes (a pilot's
+/// and a gust's, under their own real-time settings) wait on the state's listener and answer;
+/// each tick times only the state's send and notify, then takes the answers that have arrived
+/// without waiting (the plant's receivers have no listener in real time). Returns the times
+/// and the answerers' real-time reports.
+fn publish_floor(
+    rate_hz: f64,
+    duration: Duration,
+    rt: &RtRequest,
+) -> Result<(LatencyStats, Vec<(String, RtReport)>)> {
+    let id = format!("pub{}", std::process::id());
+    let ns = RunNamespace::new(&id)?;
+    let node = bridge::create_node(&ns, Role::Plant)?;
+    let states = StateSender::open(&node, &ns, DeliveryMode::RealTime)?;
+    let commands = CommandReceiver::open_with(&node, &ns, bridge::Wake::Poll)?;
+    let winds = WindReceiver::open_with(&node, &ns, bridge::Wake::Poll)?;
+    let spawn = |name, role| Answerer::spawn(name, role, &id, false, None, rt);
+    let mut pilot = spawn("publish_pilot", AnswerRole::Pilot)?;
+    let mut gust = spawn("publish_gust", AnswerRole::Gust)?;
+    wait_connected(&mut [&mut pilot, &mut gust], || {
+        states.subscriber_count() >= 2
+            && commands.publisher_count() >= 1
+            && winds.publisher_count() >= 1
+    })?;
+    states.update_connections()?;
+    let mut clock = FixedRateClock::new(Duration::from_secs_f64(1.0 / rate_hz))?;
+    let mut publish = LatencyStats::new();
+    let t0 = Instant::now();
+    let mut tick = 0u64;
+    while t0.elapsed() < duration && !bridge::termination_requested(&node) {
+        clock.wait_next();
+        let sent = now_ns();
+        states.send(&PlantState {
+            tick,
+            publish_ns: sent,
+            ..PlantState::default()
+        })?;
+        publish.record_ns(now_ns().saturating_sub(sent));
+        while commands.try_recv()?.is_some() {}
+        while winds.try_recv()?.is_some() {}
+        tick += 1;
+    }
+    states.send(&PlantState {
+        tick,
+        flags: state_flags::FINISHED,
+        publish_ns: now_ns(),
+        ..PlantState::default()
+    })?;
+    let mut reports = Vec::new();
+    reports.extend(pilot.finish().map(|r| ("publish_pilot".to_string(), r)));
+    reports.extend(gust.finish().map(|r| ("publish_gust".to_string(), r)));
+    Ok((publish, reports))
+}
+
 fn chain_rounds(rounds: u64, cpu: usize, rt: &RtRequest) -> Result<Chain> {
     let id = format!("chain{}", std::process::id());
     let ns = RunNamespace::new(&id)?;
@@ -705,6 +763,7 @@ fn measure_with(
     let (sleep, missed) = sleep_loop(rate_hz, d)?;
     let (loop_lat, rtt, lost, pong_rt) = pingpong(rate_hz, d, rt)?;
     let unix = unix_pingpong(rate_hz, d)?;
+    let (publish, publish_rt) = publish_floor(rate_hz, d, rt)?;
     let mut f = Floor {
         rate_hz,
         duration_s,
@@ -714,11 +773,13 @@ fn measure_with(
         pingpong_round_trip_us: rtt.summary(),
         pingpong_lost: lost,
         unix_round_trip_us: unix.summary(),
+        publish_two_listeners_us: publish.summary(),
         rt: rt_report,
         cpus,
         ..Floor::default()
     };
     f.peer_rt.extend(pong_rt.map(|r| ("pong".to_string(), r)));
+    f.peer_rt.extend(publish_rt);
     if let Some((rounds, cpu)) = chain.filter(|(rounds, _)| *rounds > 0) {
         let c = lockstep_chain(rounds, cpu, rt)?;
         f.lockstep_chain_cpu = Some(cpu);
