@@ -38,6 +38,25 @@ Options (each value is checked: a missing or malformed one is an error, exit 2):
   --pilot-restart never|on-failure|always, --pilot-restart-max N, --pilot-restart-backoff-s S,
   --gust-restart ..., --gust-restart-max N, --gust-restart-backoff-s S
                                 restart policies (= --set processes.KEY=VALUE; see below)
+  --remote ROLES                this host runs the plant (and the local peers); ROLES (pilot,
+                                gust or pilot,gust) come from another host over Zenoh: the
+                                bridge rollout-zenoh is started first, then the plant and the
+                                local peers once every remote peer is up (needs --zenoh-listen
+                                or --zenoh-connect)
+  --only ROLES                  this host runs only ROLES (pilot, gust or pilot,gust) for a
+                                plant on another host: the bridge, then ROLES once the plant's
+                                bridge accepted the hello (same scenario and --set, mode, run
+                                id: anything else is refused, naming what differs)
+  --zenoh-listen tcp/IP:PORT|tls/IP:PORT, --zenoh-connect tcp/IP:PORT|tls/IP:PORT
+                                the bridge's endpoint: listen for the other host, or connect to
+                                it (and reconnect after a cut). Plain tcp/ only on loopback
+                                (127.0.0.1, ::1) unless --zenoh-insecure; tls/ needs the three
+                                --zenoh-tls-* files (mutual TLS: each side shows a certificate
+                                of the CA; see docs/remote.md)
+  --zenoh-tls-ca FILE, --zenoh-tls-cert FILE, --zenoh-tls-key FILE
+                                the CA certificate, this host's certificate and its key (PEM)
+  --zenoh-insecure              allow plain TCP on a network address (a closed test network
+                                only: anyone who reaches the port can join the run; warned)
   -h, --help                    this text
 
 PROG is looked up in this order: a name without a slash is a workspace binary in the Cargo
@@ -53,7 +72,8 @@ default) stops the run. Each restart is a line of OUT/restarts.jsonl, joined wit
 episodes into timing.json's `restarts`; OUT/pids/ROLE holds each role's current pid.
 
 Build: with cargo on PATH the workspace binaries are built first (cargo build --release --bins,
-its progress shown; quick when up to date). ROLLOUT_NO_BUILD=1, or no cargo, uses what is built
+its progress shown; quick when up to date), and with --remote or --only also the bridge
+(cargo build --release -p rollout-zenoh: Zenoh is built only for a run that uses it). ROLLOUT_NO_BUILD=1, or no cargo, uses what is built
 (a missing Rust binary is then an error).
 EOF
 }
@@ -66,6 +86,7 @@ esac
 scenario="$1"; shift
 [ -f "$scenario" ] || die "no scenario file $scenario"
 mode=realtime pilot="" gust="" out="" run_id="" cpus="" pace=() report=() keep_going=0 sets=() rt=()
+remote="" only="" zenoh_ep=() zenoh_tls=() zenoh_insecure=0
 while [ $# -gt 0 ]; do
   case "$1" in
     --mode) arg "$@"; mode="$2"; shift 2 ;;
@@ -96,10 +117,46 @@ while [ $# -gt 0 ]; do
       esac
       key="${1#--}"; key="${key//-/_}"
       sets+=(--set "processes.$key=$2"); shift 2 ;;
+    --remote|--only)
+      arg "$@"
+      case "$2" in pilot|gust|pilot,gust) ;; *) die "$1 takes pilot, gust or pilot,gust, got '$2'" ;; esac
+      if [ "$1" = --remote ]; then remote="$2"; else only="$2"; fi
+      shift 2 ;;
+    --zenoh-listen|--zenoh-connect)
+      arg "$@"
+      [[ "$2" =~ ^(tcp|tls)/(\[[0-9A-Fa-f:.]+\]|[0-9.]+):[0-9]+$ ]] ||
+        die "$1 takes tcp/IP:PORT or tls/IP:PORT (an IP address, not a name), got '$2'"
+      [ "${#zenoh_ep[@]}" -eq 0 ] || die "give one of --zenoh-listen and --zenoh-connect, once"
+      zenoh_ep=("--${1#--zenoh-}" "$2"); shift 2 ;;
+    --zenoh-tls-ca|--zenoh-tls-cert|--zenoh-tls-key)
+      arg "$@"
+      [ -f "$2" ] || die "$1: no file $2"
+      zenoh_tls+=("--${1#--zenoh-}" "$2"); shift 2 ;;
+    --zenoh-insecure) zenoh_insecure=1; shift ;;
     -h|--help) usage; exit 0 ;;
     *) die "unknown option $1 (see --help)" ;;
   esac
 done
+if [ -n "$remote" ] && [ -n "$only" ]; then die "--remote and --only exclude each other (the plant's host, or the other one)"; fi
+if [ -n "$remote$only" ]; then
+  [ "${#zenoh_ep[@]}" -eq 2 ] || die "--${remote:+remote}${only:+only} needs --zenoh-listen or --zenoh-connect"
+  ep="${zenoh_ep[1]}"
+  host="${ep#*/}"; host="${host%:*}"
+  if [[ "$ep" = tls/* ]]; then
+    [ "${#zenoh_tls[@]}" -eq 6 ] || die "$ep is TLS: give --zenoh-tls-ca, --zenoh-tls-cert and --zenoh-tls-key"
+  else
+    [ "${#zenoh_tls[@]}" -eq 0 ] || die "--zenoh-tls-* are for a tls/ endpoint, but $ep is plain TCP"
+    case "$host" in
+      127.*|"[::1]") ;;
+      *)
+        [ "$zenoh_insecure" = 1 ] || die "$ep is not a loopback address: use tls/$host:${ep##*:} with --zenoh-tls-ca, --zenoh-tls-cert and --zenoh-tls-key, or --zenoh-insecure on a closed test network"
+        echo "launch: WARNING: $ep is plain TCP on a network address (--zenoh-insecure): anyone who reaches it can join the run" >&2 ;;
+    esac
+  fi
+else
+  [ "${#zenoh_ep[@]}" -eq 0 ] && [ "${#zenoh_tls[@]}" -eq 0 ] && [ "$zenoh_insecure" = 0 ] ||
+    die "--zenoh-* options are for a run with --remote or --only"
+fi
 case "$mode" in realtime|lockstep) ;; *) die "--mode must be realtime or lockstep, got '$mode'" ;; esac
 [ "${#rt[@]}" -eq 0 ] || case "${rt[1]}" in off|try|require) ;; *) die "--rt must be --rt, --rt=try, --rt=require or --rt=off" ;; esac
 [ -n "$run_id" ] || run_id="run$$"
@@ -109,6 +166,7 @@ case "$mode" in realtime|lockstep) ;; *) die "--mode must be realtime or lockste
 # Every exit ends what was started; a signal also writes what the run got to (see on_signal).
 started_run=0
 results() {
+  [ -z "$only" ] || return 0
   if [ ! -e "$out/timing_plant.json" ]; then
     echo "launch: the plant wrote no timing (it had not started ticking): no timing.json or plot" >&2
     return 1
@@ -140,7 +198,7 @@ trap on_exit EXIT
 
 mkdir -p "$out" || die "cannot create $out"
 rm -f "$out"/timing*.json "$out"/summary.json "$out"/timeseries.csv "$out"/timeseries.svg "$out"/timeseries.png \
-  "$out"/restarts.jsonl
+  "$out"/restarts.jsonl "$out"/zenoh_*.json "$out"/zenoh.ready
 rm -rf "$out/pids"
 mkdir -p "$out/pids" || die "cannot create $out/pids"
 
@@ -157,6 +215,12 @@ is_workspace_bin() { grep -qx -- "$1" <<<"$ws_bins"; }
 
 # Always when cargo exists (unless ROLLOUT_NO_BUILD=1), so a stale binary never runs.
 build_bins
+if [ -n "$remote$only" ] && [ -z "${ROLLOUT_NO_BUILD:-}" ] && command -v cargo >/dev/null 2>&1; then
+  echo "$me: building the Zenoh bridge (cargo build --release -p rollout-zenoh)" >&2
+  (cd "$root" && cargo build --release -p rollout-zenoh) || die "build of rollout-zenoh failed"
+fi
+[ -z "$remote$only" ] || [ -x "$bin/rollout-zenoh" ] ||
+  die "no bridge $bin/rollout-zenoh (build with: cargo build --release -p rollout-zenoh${ROLLOUT_NO_BUILD:+; ROLLOUT_NO_BUILD is set})"
 for b in rollout rollout-plant; do
   [ -x "$bin/$b" ] || die "no Rust binary $bin/$b (build with: cargo build --release --bins${ROLLOUT_NO_BUILD:+; ROLLOUT_NO_BUILD is set})"
 done
@@ -196,8 +260,14 @@ resolve() {
   done
   die "$role: no program $spec (looked for: ${candidates[*]})"
 }
-pilot_prog="$(resolve pilot "$pilot")" || exit 2
-gust_prog="$(resolve gust "$gust")" || exit 2
+# is_here ROLE: whether this host runs ROLE (not remote, and --only names it if given).
+is_here() {
+  [[ ",$remote," != *",$1,"* ]] || return 1
+  [ -z "$only" ] || [[ ",$only," = *",$1,"* ]]
+}
+pilot_prog="" gust_prog=""
+if is_here pilot; then pilot_prog="$(resolve pilot "$pilot")" || exit 2; fi
+if is_here gust; then gust_prog="$(resolve gust "$gust")" || exit 2; fi
 
 pin=()
 [ -n "$cpus" ] && pin=(taskset -c "$cpus")
@@ -233,8 +303,9 @@ should_restart() {
   [ "${restarts[$role]}" -lt "${restart_max[$role]}" ]
 }
 
-# The run is still going: the plant is alive and has not written its summary.
-plant_running() { is_live "${pids[0]}" && [ ! -e "$out/summary.json" ]; }
+# The run is still going: the plant (on a remote host: the bridge) is alive and has not written
+# its summary.
+plant_running() { is_live "$lead" && [ ! -e "$out/summary.json" ]; }
 
 # restart ROLE OLD_PID RC: waits the back-off, starts ROLE again and logs the restart.
 restart() {
@@ -257,9 +328,36 @@ restart() {
 }
 
 prog_of[pilot]="$pilot_prog" prog_of[gust]="$gust_prog"
-start plant rollout-plant "$bin/rollout-plant" "${common[@]}" "${pace[@]}" "${report[@]}"
-start pilot "$pilot" "$pilot_prog" "${common[@]}"
-start gust "$gust" "$gust_prog" "${common[@]}"
+lead=""
+if [ -n "$remote$only" ]; then
+  # The bridge first; the others once it says the link is up (a peer waiting for a state, or a
+  # plant waiting for its peers, would otherwise time out while the other host is not there).
+  zenoh_args=(bridge --scenario "$scenario" --run-id "$run_id" --mode "$mode" "${sets[@]}" "${zenoh_ep[@]}"
+    "${zenoh_tls[@]}" --out "$out" --ready-file "$out/zenoh.ready")
+  [ "$zenoh_insecure" = 0 ] || zenoh_args+=(--insecure)
+  if [ -n "$remote" ]; then zenoh_args+=(--side plant --remote "$remote"); else zenoh_args+=(--side "$only"); fi
+  start zenoh rollout-zenoh "$bin/rollout-zenoh" "${zenoh_args[@]}"
+  zenoh_pid="$started_pid"
+  [ -n "$remote" ] || lead="$zenoh_pid"
+  echo "launch: waiting for the other host (${zenoh_ep[*]})" >&2
+  while [ ! -e "$out/zenoh.ready" ]; do
+    if ! is_live "$zenoh_pid"; then
+      wait "$zenoh_pid"; rc=$?
+      unset 'started_at[$zenoh_pid]'
+      echo "launch: the bridge rollout-zenoh (pid $zenoh_pid) exited with code $rc before the link was up; stopping the run" >&2
+      stop_all
+      exit 1
+    fi
+    sleep 0.05
+  done
+  echo "launch: the link is up" >&2
+fi
+if [ -z "$only" ]; then
+  start plant rollout-plant "$bin/rollout-plant" "${common[@]}" "${pace[@]}" "${report[@]}"
+  lead="$started_pid"
+fi
+if is_here pilot; then start pilot "$pilot" "$pilot_prog" "${common[@]}"; fi
+if is_here gust; then start gust "$gust" "$gust_prog" "${common[@]}"; fi
 
 status=0
 remaining=("${pids[@]}")
@@ -272,25 +370,25 @@ while [ "${#remaining[@]}" -gt 0 ]; do
   for p in "${remaining[@]}"; do [ "$p" = "$done_pid" ] || keep+=("$p"); done
   remaining=("${keep[@]}")
   role="${role_of[$done_pid]:-}"
-  if [ "$done_pid" = "${pids[0]}" ] && [ "$rc" -eq 0 ]; then
+  if [ "$done_pid" = "$lead" ] && [ "$rc" -eq 0 ]; then
     # The run is over: a peer restarted too late to see its last state is stopped.
     for p in "${remaining[@]}"; do [ -n "${restarted[$p]:-}" ] && is_live "$p" && kill -TERM "$p"; done
   fi
-  if [ "$done_pid" != "${pids[0]}" ] && plant_running && should_restart "$role" "$rc"; then
+  if [ "$done_pid" != "$lead" ] && plant_running && should_restart "$role" "$rc"; then
     if restart "$role" "$done_pid" "$rc"; then
       remaining+=("$started_pid")
     else
       echo "launch: ${name_of[$done_pid]} (pid $done_pid) exited with code $rc as the run ended; not restarted" >&2
     fi
     continue
-  elif [ "$rc" -ne 0 ] && [ "$done_pid" != "${pids[0]}" ] && [ "${restart_policy[$role]:-never}" != never ] \
+  elif [ "$rc" -ne 0 ] && [ "$done_pid" != "$lead" ] && [ "${restart_policy[$role]:-never}" != never ] \
     && [ "${restarts[$role]}" -ge "${restart_max[$role]}" ]; then
     echo "launch: ${name_of[$done_pid]} restart limit reached (${restarts[$role]} of ${restart_max[$role]} restarts)" >&2
   fi
-  if [ "$rc" -ne 0 ] && [ -n "${restarted[$done_pid]:-}" ] && ! is_live "${pids[0]}" && [ -e "$out/summary.json" ]; then
+  if [ "$rc" -ne 0 ] && [ -n "${restarted[$done_pid]:-}" ] && ! is_live "$lead" && [ -e "$out/summary.json" ]; then
     continue
   fi
-  if [ "$rc" -ne 0 ] && [ "$keep_going" = 1 ] && [ "$done_pid" != "${pids[0]}" ]; then
+  if [ "$rc" -ne 0 ] && [ "$keep_going" = 1 ] && [ "$done_pid" != "$lead" ] && [ "$role" != zenoh ]; then
     echo "launch: process ${name_of[$done_pid]:-?} (pid $done_pid) exited with code $rc; the run goes on (--keep-going)" >&2
     continue
   fi
@@ -306,4 +404,8 @@ if [ "$status" -ne 0 ]; then
   exit "$status"
 fi
 results || exit 1
-echo "launch: run $run_id finished; results in $out"
+if [ -n "$only" ]; then
+  echo "launch: run $run_id finished on the plant's host (its results are there); this host's reports in $out"
+else
+  echo "launch: run $run_id finished; results in $out"
+fi

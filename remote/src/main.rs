@@ -140,6 +140,10 @@ struct BridgeArgs {
     /// Plant side: an answer more than this many ticks behind the newest state is late.
     #[arg(long, default_value_t = 5)]
     slow_ticks: u64,
+    /// A file written once the link is up (for the launcher): on the plant's side when every
+    /// remote peer is up, on a remote host when the plant's bridge accepted the hello.
+    #[arg(long)]
+    ready_file: Option<PathBuf>,
     /// Remote side: how long to wait for the plant's bridge to answer the hello, s.
     #[arg(long, default_value_t = 120)]
     hello_timeout_s: u64,
@@ -190,6 +194,7 @@ fn bridge_run(a: &BridgeArgs) -> Result<(), RemoteError> {
             link,
             slow_ticks: a.slow_ticks,
             out: a.out.clone(),
+            ready_file: a.ready_file.clone(),
         };
         let r = plant_side::run(&args)?;
         tracing::info!(states = r.states, commands = r.commands, winds = r.winds, link_cuts = r.link_cuts, "plant side done");
@@ -212,6 +217,7 @@ fn bridge_run(a: &BridgeArgs) -> Result<(), RemoteError> {
             link,
             hello_timeout_s: a.hello_timeout_s,
             out: a.out.clone(),
+            ready_file: a.ready_file.clone(),
         };
         let r = remote_side::run(&args)?;
         tracing::info!(states = r.states, commands = r.commands, winds = r.winds, link_cuts = r.link_cuts, "remote side done");
@@ -276,7 +282,9 @@ fn run(cli: &Cli) -> Result<(), RemoteError> {
 
 fn main() -> ExitCode {
     let filter = EnvFilter::try_from_default_env()
-        .unwrap_or_else(|_| EnvFilter::new("info,zenoh=warn,zenoh_link_tls=warn"));
+        .unwrap_or_else(|_| EnvFilter::new(
+            "info,zenoh=warn,zenoh::net::routing=error,zenoh::net::runtime::orchestrator=error,zenoh_link_tls=warn",
+        ));
     tracing_subscriber::registry()
         .with(filter)
         .with(tracing_subscriber::fmt::layer().with_writer(std::io::stderr).with_ansi(false))

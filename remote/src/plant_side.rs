@@ -15,7 +15,7 @@
 
 use std::collections::HashMap;
 use std::path::PathBuf;
-use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
+use std::sync::atomic::{AtomicBool, AtomicU64, AtomicUsize, Ordering};
 use std::sync::{Arc, Mutex};
 use std::time::{Duration, Instant};
 
@@ -57,6 +57,10 @@ pub struct PlantSideArgs {
     pub slow_ticks: u64,
     /// Where to write `zenoh_plant.json`.
     pub out: Option<PathBuf>,
+    /// Written once every remote peer is up (its proxy node and publisher exist): the
+    /// launcher starts the plant and the local peers then, so none of them waits for a host
+    /// that is not there yet.
+    pub ready_file: Option<PathBuf>,
 }
 
 /// What a peer thread is told.
@@ -156,6 +160,7 @@ pub fn run(args: &PlantSideArgs) -> Result<BridgeReport, RemoteError> {
     let lag = Arc::new(Mutex::new(
         hdrhistogram::Histogram::<u64>::new(3).expect("3 significant figures is valid"),
     ));
+    let up = Arc::new(AtomicUsize::new(0));
     let mut to_peer: HashMap<Role, ChanTx<Inbound<PeerMsg>>> = HashMap::new();
     let mut threads = Vec::new();
     let mut subscribers = Vec::new();
@@ -204,6 +209,7 @@ pub fn run(args: &PlantSideArgs) -> Result<BridgeReport, RemoteError> {
             last_state: last_state.clone(),
             lag: lag.clone(),
             slow_ticks: args.slow_ticks,
+            up: up.clone(),
         };
         threads.push(
             std::thread::Builder::new()
@@ -224,7 +230,7 @@ pub fn run(args: &PlantSideArgs) -> Result<BridgeReport, RemoteError> {
         .wait()
         .map_err(RemoteError::zenoh)?;
 
-    let result = carry_states(args, &session, &last_state, &counters, &events, &live_rx, &to_peer);
+    let result = carry_states(args, &session, &last_state, &counters, &events, &live_rx, &to_peer, &up);
     stop.store(true, Ordering::Relaxed);
     drop(to_peer);
     for t in threads {
@@ -269,6 +275,7 @@ struct PeerCtx {
     last_state: Arc<AtomicU64>,
     lag: Arc<Mutex<hdrhistogram::Histogram<u64>>>,
     slow_ticks: u64,
+    up: Arc<AtomicUsize>,
 }
 
 /// The proxy of a remote peer: its node, named as the peer's, and its publisher.
@@ -281,7 +288,7 @@ impl<T: Ticked> Proxy<T> {
     fn open(ctx: &PeerCtx) -> Result<Self, RemoteError> {
         let node = bridge::create_node(&ctx.ns, ctx.role)?;
         let sender = Sender::<T>::open(&node, &ctx.ns, ctx.mode)?;
-        tracing::info!(role = ctx.role.as_str(), "proxy node of the remote {} up", ctx.role.as_str());
+        tracing::info!("proxy node of the remote {} up", ctx.role.as_str());
         Ok(Proxy { sender, _node: node })
     }
 }
@@ -291,7 +298,12 @@ fn carry_in(ctx: PeerCtx, rx: ChanRx<Inbound<PeerMsg>>) -> Result<(), RemoteErro
     let mut commands: Option<Proxy<PilotCommand>> = None;
     let mut winds: Option<Proxy<WindSample>> = None;
     let mut late_noted = 0u64;
+    let mut counted_up = false;
     loop {
+        if !counted_up && (commands.is_some() || winds.is_some()) {
+            counted_up = true;
+            ctx.up.fetch_add(1, Ordering::Relaxed);
+        }
         let m = match rx.recv_timeout(Duration::from_millis(100)) {
             Ok(m) => m,
             Err(RecvTimeoutError::Timeout) if ctx.stop.load(Ordering::Relaxed) => break,
@@ -357,6 +369,7 @@ struct Liveness {
     pending: Vec<(Role, Instant)>,
 }
 
+#[allow(clippy::too_many_arguments)]
 /// The plant's states to Zenoh, in the calling thread, until the run's last state; and the
 /// liveliness events turned into what happened.
 fn carry_states(
@@ -367,8 +380,10 @@ fn carry_states(
     events: &EventLog,
     live_rx: &ChanRx<(SampleKind, String)>,
     to_peer: &HashMap<Role, ChanTx<Inbound<PeerMsg>>>,
+    up: &AtomicUsize,
 ) -> Result<(), RemoteError> {
     let ns = &args.ns;
+    let mut ready_written = args.ready_file.is_none();
     let node = named_node(ns, "zenoh")?;
     let states = StateReceiver::open(&node, ns)?;
     let congestion = match args.mode {
@@ -403,6 +418,16 @@ fn carry_states(
         }
         while let Ok((kind, key)) = live_rx.try_recv() {
             note_liveliness(ns, &mut live, kind, &key, counters, events, to_peer, finished);
+        }
+        if !ready_written && up.load(Ordering::Relaxed) >= args.remote.len() {
+            ready_written = true;
+            if let Some(path) = &args.ready_file {
+                std::fs::write(path, "ready\n").map_err(|source| RemoteError::Io {
+                    path: path.clone(),
+                    source,
+                })?;
+                tracing::info!("every remote peer is up: {}", path.display());
+            }
         }
         let now = Instant::now();
         live.pending.retain(|&(role, since)| {

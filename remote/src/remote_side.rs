@@ -47,6 +47,9 @@ pub struct RemoteSideArgs {
     pub hello_timeout_s: u64,
     /// Where to write `zenoh_remote.json`.
     pub out: Option<PathBuf>,
+    /// Written once the plant's bridge has accepted the hello: the launcher starts the local
+    /// peers then, so that their wait for the first state starts with the link up.
+    pub ready_file: Option<PathBuf>,
 }
 
 /// Asks the plant's bridge until it answers: the session token, or the refusal.
@@ -100,15 +103,23 @@ pub fn run(args: &RemoteSideArgs) -> Result<BridgeReport, RemoteError> {
     let events = Arc::new(EventLog::default());
     let ns = &args.ns;
     let token = say_hello(&session, args, &events)?;
+    // Set once the plant's last state is delivered: what goes away after it is the run's end.
+    let finished = Arc::new(AtomicBool::new(false));
     let bridge_token = session
         .liveliness()
         .declare_token(keys::alive_bridge(ns, "remote"))
         .wait()
         .map_err(RemoteError::zenoh)?;
+    if let Some(path) = &args.ready_file {
+        std::fs::write(path, "ready\n").map_err(|source| RemoteError::Io {
+            path: path.clone(),
+            source,
+        })?;
+    }
 
     // The plant's bridge, seen from here: a cut is reported on this side too.
     let plant_live = {
-        let (c, e, ns2) = (counters.clone(), events.clone(), ns.clone());
+        let (c, e, ns2, done) = (counters.clone(), events.clone(), ns.clone(), finished.clone());
         let cut = Arc::new(AtomicBool::new(false));
         session
             .liveliness()
@@ -119,6 +130,7 @@ pub fn run(args: &RemoteSideArgs) -> Result<BridgeReport, RemoteError> {
                     return;
                 }
                 match s.kind() {
+                    SampleKind::Delete if done.load(Ordering::Relaxed) => {}
                     SampleKind::Delete => {
                         cut.store(true, Ordering::Relaxed);
                         Counters::bump(&c.link_cuts);
@@ -162,6 +174,7 @@ pub fn run(args: &RemoteSideArgs) -> Result<BridgeReport, RemoteError> {
             counters: counters.clone(),
             events: events.clone(),
             mode: args.mode,
+            finished: finished.clone(),
         };
         let t = std::thread::Builder::new()
             .name(format!("carry-{}", role.as_str()))
@@ -173,7 +186,7 @@ pub fn run(args: &RemoteSideArgs) -> Result<BridgeReport, RemoteError> {
         threads.push(t);
     }
 
-    let result = deliver_states(args, &state_rx, &counters);
+    let result = deliver_states(args, &state_rx, &counters, &finished);
     stop.store(true, Ordering::Relaxed);
     for t in threads {
         match t.join() {
@@ -204,6 +217,7 @@ fn deliver_states(
     args: &RemoteSideArgs,
     rx: &crossbeam_channel::Receiver<PlantState>,
     counters: &Counters,
+    finished: &AtomicBool,
 ) -> Result<(), RemoteError> {
     let node = bridge::create_node(&args.ns, Role::Plant)?;
     let states = StateSender::open(&node, &args.ns, args.mode)?;
@@ -213,12 +227,15 @@ fn deliver_states(
                 states.send(&s)?;
                 Counters::bump(&counters.states);
                 if s.flags & state_flags::FINISHED != 0 {
+                    finished.store(true, Ordering::Relaxed);
                     tracing::info!("the plant finished the run; its last state is delivered");
                     std::thread::sleep(LINGER);
                     return Ok(());
                 }
             }
-            Err(RecvTimeoutError::Timeout) => {}
+            // A peer that subscribed since the last state gets it (history 1), as the plant
+            // does for its own peers: in lockstep nothing else would wake it.
+            Err(RecvTimeoutError::Timeout) => states.update_connections()?,
             Err(RecvTimeoutError::Disconnected) => return Ok(()),
         }
         if bridge::termination_requested(&node) {
@@ -238,6 +255,7 @@ struct OutCtx {
     counters: Arc<Counters>,
     events: Arc<EventLog>,
     mode: DeliveryMode,
+    finished: Arc<AtomicBool>,
 }
 
 /// One local peer's answers to Zenoh, and its node held up as a liveliness token.
@@ -292,7 +310,7 @@ fn carry_out<T: Ticked>(ctx: OutCtx) -> Result<(), RemoteError> {
                 }
                 (false, true) => {
                     token = None;
-                    if ever {
+                    if ever && !ctx.finished.load(Ordering::Relaxed) {
                         ctx.events.note("peer_died", format!("the local {}'s node is gone", ctx.role.as_str()));
                         Counters::bump(&ctx.counters.peer_deaths);
                     }
