@@ -40,6 +40,9 @@ pub enum RemoteError {
         /// How long, s.
         waited_s: u64,
     },
+    /// Stopped by a signal before the link was up.
+    #[error("stopped by a signal before the plant's bridge answered")]
+    Stopped,
     /// The local plant went away before the run finished.
     #[error("the plant of run {0} is gone before it finished the run")]
     PlantGone(String),

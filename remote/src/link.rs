@@ -182,7 +182,7 @@ impl LinkOptions {
                 set("connect/exit_on_failure", "false".into())?;
                 set(
                     "connect/retry",
-                    "{period_init_ms: 100, period_max_ms: 500, period_increase_factor: 2}".into(),
+                    "{period_init_ms: 50, period_max_ms: 200, period_increase_factor: 2}".into(),
                 )?;
             }
         }

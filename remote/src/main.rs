@@ -291,6 +291,7 @@ fn main() -> ExitCode {
         .with(RefusalCounter)
         .init();
     let cli = Cli::parse();
+    rollout_zenoh::install_stop_handler();
     match run(&cli) {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {

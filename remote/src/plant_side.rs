@@ -404,7 +404,12 @@ fn carry_states(
     };
     let (mut plant_seen, mut last_look) = (false, Instant::now());
     loop {
-        states.wait_events(Duration::from_millis(20))?;
+        // A signal interrupts the wait: that is a stop request, looked at below.
+        if let Err(e) = states.wait_events(Duration::from_millis(20))
+            && !crate::stop_requested(&node)
+        {
+            return Err(e.into());
+        }
         let mut finished = false;
         while let Some(s) = states.try_recv()? {
             publisher
@@ -454,7 +459,7 @@ fn carry_states(
             std::thread::sleep(LINGER);
             return Ok(());
         }
-        if bridge::termination_requested(&node) {
+        if crate::stop_requested(&node) {
             tracing::info!("stopped by signal");
             return Ok(());
         }

@@ -80,6 +80,9 @@ fn say_hello(session: &zenoh::Session, args: &RemoteSideArgs, events: &EventLog)
             events.note("hello_accepted", format!("the plant's bridge accepted: scenario {} digest {}", r.plant.scenario, r.plant.scenario_digest));
             return Ok(r.token);
         }
+        if crate::stop_signalled() {
+            return Err(RemoteError::Stopped);
+        }
         if t0.elapsed().as_secs() >= args.hello_timeout_s {
             return Err(RemoteError::NoHello {
                 endpoint: args.link.endpoint.to_string(),
@@ -238,7 +241,7 @@ fn deliver_states(
             Err(RecvTimeoutError::Timeout) => states.update_connections()?,
             Err(RecvTimeoutError::Disconnected) => return Ok(()),
         }
-        if bridge::termination_requested(&node) {
+        if crate::stop_requested(&node) {
             tracing::info!("stopped by signal");
             return Ok(());
         }
@@ -284,7 +287,12 @@ fn carry_out<T: Ticked>(ctx: OutCtx) -> Result<(), RemoteError> {
     let mut last_scan: Option<Instant> = None;
     let mut ever = false;
     while !ctx.stop.load(Ordering::Relaxed) {
-        answers.wait_events(Duration::from_millis(20))?;
+        if let Err(e) = answers.wait_events(Duration::from_millis(20)) {
+            if crate::stop_requested(&node) {
+                break;
+            }
+            return Err(e.into());
+        }
         while let Some(a) = answers.try_recv()? {
             publisher
                 .put(codec::to_bytes(&a))

@@ -3,6 +3,8 @@
 //! run id and output directory, start the launcher or single processes.
 #![deny(missing_docs)]
 
+pub mod netns;
+
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 use std::sync::atomic::{AtomicU32, Ordering};
