@@ -6,7 +6,9 @@ use thiserror::Error;
 #[derive(Debug, Error)]
 pub enum RemoteError {
     /// A malformed endpoint.
-    #[error("{option}: {given:?} is not an endpoint: {why} (expected tcp/IP:PORT or tls/IP:PORT, e.g. tcp/127.0.0.1:7447)")]
+    #[error(
+        "{option}: {given:?} is not an endpoint: {why} (expected tcp/IP:PORT or tls/IP:PORT, e.g. tcp/127.0.0.1:7447)"
+    )]
     Endpoint {
         /// The option that gave it.
         option: &'static str,

@@ -115,7 +115,9 @@ impl Hello {
         let mut d = Vec::new();
         let mut cmp = |what: &str, plant: &str, here: &str| {
             if plant != here {
-                d.push(format!("{what} differs (plant side {plant:?}, remote side {here:?})"));
+                d.push(format!(
+                    "{what} differs (plant side {plant:?}, remote side {here:?})"
+                ));
             }
         };
         cmp(
@@ -163,7 +165,12 @@ mod tests {
 
     #[test]
     fn every_difference_is_named_with_both_values() {
-        let plant = Hello::new("r1", ("aa".into(), "s".into()), "lockstep", &[bridge::Role::Pilot]);
+        let plant = Hello::new(
+            "r1",
+            ("aa".into(), "s".into()),
+            "lockstep",
+            &[bridge::Role::Pilot],
+        );
         assert!(plant.differences(&plant.clone()).is_empty());
         let mut remote = plant.clone();
         remote.run_id = "r2".into();

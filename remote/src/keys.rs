@@ -26,7 +26,11 @@ pub fn alive_all(ns: &RunNamespace) -> String {
 /// The liveliness token of a bridge, declared while its session is up:
 /// `rollout/<run_id>/alive/bridge/<side>` (side `plant` or `remote`).
 pub fn alive_bridge(ns: &RunNamespace, side: &str) -> String {
-    format!("{}/{}/alive/bridge/{side}", bridge::PROJECT_PREFIX, ns.run_id())
+    format!(
+        "{}/{}/alive/bridge/{side}",
+        bridge::PROJECT_PREFIX,
+        ns.run_id()
+    )
 }
 
 /// The liveliness token of a remote peer process, declared by its host's bridge while the

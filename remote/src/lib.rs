@@ -57,7 +57,9 @@ pub fn stop_signalled() -> bool {
 
 /// True once SIGINT or SIGTERM has reached this process. iceoryx2 reports a signal once, to
 /// whichever thread looks first; this keeps it for every thread of the bridge.
-pub fn stop_requested(node: &bridge::iceoryx2::prelude::Node<bridge::iceoryx2::prelude::ipc::Service>) -> bool {
+pub fn stop_requested(
+    node: &bridge::iceoryx2::prelude::Node<bridge::iceoryx2::prelude::ipc::Service>,
+) -> bool {
     if STOP.load(Ordering::Relaxed) {
         return true;
     }

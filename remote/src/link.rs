@@ -43,8 +43,9 @@ impl Endpoint {
         } else {
             return Err(err("the protocol must be tcp/ or tls/"));
         };
-        let addr = SocketAddr::from_str(rest)
-            .map_err(|_| err("the address must be an IP address and a port, IP:PORT or [IPv6]:PORT"))?;
+        let addr = SocketAddr::from_str(rest).map_err(|_| {
+            err("the address must be an IP address and a port, IP:PORT or [IPv6]:PORT")
+        })?;
         if addr.port() == 0 {
             return Err(err("the port must be 1..=65535"));
         }
@@ -212,11 +213,17 @@ pub static TLS_REFUSED: AtomicU64 = AtomicU64::new(0);
 pub struct RefusalCounter;
 
 impl<S: tracing::Subscriber> tracing_subscriber::Layer<S> for RefusalCounter {
-    fn on_event(&self, event: &tracing::Event<'_>, _ctx: tracing_subscriber::layer::Context<'_, S>) {
+    fn on_event(
+        &self,
+        event: &tracing::Event<'_>,
+        _ctx: tracing_subscriber::layer::Context<'_, S>,
+    ) {
         let m = event.metadata();
         if *m.level() == tracing::Level::WARN && m.target().starts_with("zenoh_link_tls") {
             let n = TLS_REFUSED.fetch_add(1, Ordering::Relaxed) + 1;
-            eprintln!("rollout-zenoh: refused a TLS connection (no valid client certificate); {n} refused so far");
+            eprintln!(
+                "rollout-zenoh: refused a TLS connection (no valid client certificate); {n} refused so far"
+            );
         }
     }
 }
@@ -224,7 +231,9 @@ impl<S: tracing::Subscriber> tracing_subscriber::Layer<S> for RefusalCounter {
 /// Whether an address is one the tests may use: loopback or 198.18.0.0/15.
 pub fn is_test_address(ip: IpAddr) -> bool {
     match ip {
-        IpAddr::V4(v4) => v4.is_loopback() || (v4.octets()[0] == 198 && (v4.octets()[1] & 0xfe) == 18),
+        IpAddr::V4(v4) => {
+            v4.is_loopback() || (v4.octets()[0] == 198 && (v4.octets()[1] & 0xfe) == 18)
+        }
         IpAddr::V6(v6) => v6.is_loopback(),
     }
 }
@@ -253,7 +262,9 @@ mod tests {
         assert_eq!(e.to_string(), "tcp/127.0.0.1:7447");
         assert!(e.is_loopback());
         assert_eq!(
-            Endpoint::parse("--connect", "tls/[::1]:9").unwrap().protocol,
+            Endpoint::parse("--connect", "tls/[::1]:9")
+                .unwrap()
+                .protocol,
             Protocol::Tls
         );
         for (bad, says) in [
@@ -269,15 +280,36 @@ mod tests {
 
     #[test]
     fn only_loopback_goes_without_tls_unless_insecure() {
-        assert_eq!(opts("tcp/127.0.0.1:1", false, false).security().unwrap(), Security::Loopback);
-        let m = opts("tcp/198.18.1.2:1", false, false).security().unwrap_err().to_string();
-        assert!(m.contains("--insecure") && m.contains("tls/198.18.1.2:1"), "{m}");
-        assert_eq!(opts("tcp/198.18.1.2:1", false, true).security().unwrap(), Security::Insecure);
-        let m = opts("tls/198.18.1.2:1", false, false).security().unwrap_err().to_string();
+        assert_eq!(
+            opts("tcp/127.0.0.1:1", false, false).security().unwrap(),
+            Security::Loopback
+        );
+        let m = opts("tcp/198.18.1.2:1", false, false)
+            .security()
+            .unwrap_err()
+            .to_string();
+        assert!(
+            m.contains("--insecure") && m.contains("tls/198.18.1.2:1"),
+            "{m}"
+        );
+        assert_eq!(
+            opts("tcp/198.18.1.2:1", false, true).security().unwrap(),
+            Security::Insecure
+        );
+        let m = opts("tls/198.18.1.2:1", false, false)
+            .security()
+            .unwrap_err()
+            .to_string();
         assert!(m.contains("--tls-ca"), "{m}");
-        let m = opts("tls/198.18.1.2:1", true, false).security().unwrap_err().to_string();
+        let m = opts("tls/198.18.1.2:1", true, false)
+            .security()
+            .unwrap_err()
+            .to_string();
         assert!(m.contains("--tls-ca") && m.contains("no file"), "{m}");
-        let m = opts("tcp/127.0.0.1:1", true, false).security().unwrap_err().to_string();
+        let m = opts("tcp/127.0.0.1:1", true, false)
+            .security()
+            .unwrap_err()
+            .to_string();
         assert!(m.contains("plain TCP"), "{m}");
         assert!(opts("tcp/127.0.0.1:1", false, false).zenoh_config().is_ok());
     }

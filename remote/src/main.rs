@@ -15,7 +15,10 @@ use tracing_subscriber::layer::SubscriberExt;
 use tracing_subscriber::util::SubscriberInitExt;
 
 #[derive(Debug, Parser)]
-#[command(name = "rollout-zenoh", about = "Carries one run's services between this host's iceoryx2 and Zenoh")]
+#[command(
+    name = "rollout-zenoh",
+    about = "Carries one run's services between this host's iceoryx2 and Zenoh"
+)]
 struct Cli {
     #[command(subcommand)]
     command: Command,
@@ -176,7 +179,10 @@ fn bridge_run(a: &BridgeArgs) -> Result<(), RemoteError> {
     let digest = scenario_digest(&a.scenario, &a.set)?;
     let link = a.link.options()?;
     if let Some(out) = &a.out {
-        std::fs::create_dir_all(out).map_err(|source| RemoteError::Io { path: out.clone(), source })?;
+        std::fs::create_dir_all(out).map_err(|source| RemoteError::Io {
+            path: out.clone(),
+            source,
+        })?;
     }
     if a.side == "plant" {
         let remote = roles(
@@ -197,7 +203,13 @@ fn bridge_run(a: &BridgeArgs) -> Result<(), RemoteError> {
             ready_file: a.ready_file.clone(),
         };
         let r = plant_side::run(&args)?;
-        tracing::info!(states = r.states, commands = r.commands, winds = r.winds, link_cuts = r.link_cuts, "plant side done");
+        tracing::info!(
+            states = r.states,
+            commands = r.commands,
+            winds = r.winds,
+            link_cuts = r.link_cuts,
+            "plant side done"
+        );
     } else {
         if a.remote.is_some() {
             return Err(RemoteError::Option {
@@ -220,7 +232,13 @@ fn bridge_run(a: &BridgeArgs) -> Result<(), RemoteError> {
             ready_file: a.ready_file.clone(),
         };
         let r = remote_side::run(&args)?;
-        tracing::info!(states = r.states, commands = r.commands, winds = r.winds, link_cuts = r.link_cuts, "remote side done");
+        tracing::info!(
+            states = r.states,
+            commands = r.commands,
+            winds = r.winds,
+            link_cuts = r.link_cuts,
+            "remote side done"
+        );
     }
     Ok(())
 }
@@ -287,7 +305,11 @@ fn main() -> ExitCode {
         ));
     tracing_subscriber::registry()
         .with(filter)
-        .with(tracing_subscriber::fmt::layer().with_writer(std::io::stderr).with_ansi(false))
+        .with(
+            tracing_subscriber::fmt::layer()
+                .with_writer(std::io::stderr)
+                .with_ansi(false),
+        )
         .with(RefusalCounter)
         .init();
     let cli = Cli::parse();

@@ -35,7 +35,9 @@ pub struct PingReport {
 
 /// The pong side: echoes every ping until an empty one (the end) or `idle` without any.
 pub fn pong(link: &LinkOptions, idle: Duration) -> Result<u64, RemoteError> {
-    let session = zenoh::open(link.zenoh_config()?).wait().map_err(RemoteError::zenoh)?;
+    let session = zenoh::open(link.zenoh_config()?)
+        .wait()
+        .map_err(RemoteError::zenoh)?;
     let publisher = session
         .declare_publisher(PONG)
         .congestion_control(CongestionControl::Block)
@@ -43,10 +45,15 @@ pub fn pong(link: &LinkOptions, idle: Duration) -> Result<u64, RemoteError> {
         .express(true)
         .wait()
         .map_err(RemoteError::zenoh)?;
-    let sub = session.declare_subscriber(PING).wait().map_err(RemoteError::zenoh)?;
+    let sub = session
+        .declare_subscriber(PING)
+        .wait()
+        .map_err(RemoteError::zenoh)?;
     let mut n = 0u64;
     loop {
-        let Ok(Some(s)) = sub.recv_timeout(idle) else { break };
+        let Ok(Some(s)) = sub.recv_timeout(idle) else {
+            break;
+        };
         let b = s.payload().to_bytes().to_vec();
         if b.is_empty() {
             break;
@@ -59,8 +66,15 @@ pub fn pong(link: &LinkOptions, idle: Duration) -> Result<u64, RemoteError> {
 }
 
 /// The ping side: `warmup` round trips, then `count` measured, one at a time.
-pub fn ping(link: &LinkOptions, count: u64, warmup: u64, size_bytes: usize) -> Result<PingReport, RemoteError> {
-    let session = zenoh::open(link.zenoh_config()?).wait().map_err(RemoteError::zenoh)?;
+pub fn ping(
+    link: &LinkOptions,
+    count: u64,
+    warmup: u64,
+    size_bytes: usize,
+) -> Result<PingReport, RemoteError> {
+    let session = zenoh::open(link.zenoh_config()?)
+        .wait()
+        .map_err(RemoteError::zenoh)?;
     let publisher = session
         .declare_publisher(PING)
         .congestion_control(CongestionControl::Block)
@@ -68,18 +82,27 @@ pub fn ping(link: &LinkOptions, count: u64, warmup: u64, size_bytes: usize) -> R
         .express(true)
         .wait()
         .map_err(RemoteError::zenoh)?;
-    let sub = session.declare_subscriber(PONG).wait().map_err(RemoteError::zenoh)?;
+    let sub = session
+        .declare_subscriber(PONG)
+        .wait()
+        .map_err(RemoteError::zenoh)?;
     let mut h = hdrhistogram::Histogram::<u64>::new(3).expect("3 significant figures is valid");
     let mut payload = vec![0u8; size_bytes.max(8)];
     // Until the pong side answers (it may start later).
     let t0 = Instant::now();
     loop {
-        publisher.put(payload.clone()).wait().map_err(RemoteError::zenoh)?;
+        publisher
+            .put(payload.clone())
+            .wait()
+            .map_err(RemoteError::zenoh)?;
         if let Ok(Some(_)) = sub.recv_timeout(Duration::from_millis(200)) {
             break;
         }
         if t0.elapsed() > Duration::from_secs(30) {
-            return Err(RemoteError::Zenoh(format!("no pong within 30 s at {}", link.endpoint)));
+            return Err(RemoteError::Zenoh(format!(
+                "no pong within 30 s at {}",
+                link.endpoint
+            )));
         }
     }
     while sub.try_recv().ok().flatten().is_some() {}
@@ -87,7 +110,10 @@ pub fn ping(link: &LinkOptions, count: u64, warmup: u64, size_bytes: usize) -> R
     for i in 0..warmup + count {
         payload[..8].copy_from_slice(&i.to_le_bytes());
         let t = Instant::now();
-        publisher.put(payload.clone()).wait().map_err(RemoteError::zenoh)?;
+        publisher
+            .put(payload.clone())
+            .wait()
+            .map_err(RemoteError::zenoh)?;
         loop {
             match sub.recv_timeout(Duration::from_secs(1)) {
                 Ok(Some(s)) if s.payload().to_bytes()[..8] == i.to_le_bytes() => {
@@ -104,7 +130,10 @@ pub fn ping(link: &LinkOptions, count: u64, warmup: u64, size_bytes: usize) -> R
             }
         }
     }
-    publisher.put(Vec::<u8>::new()).wait().map_err(RemoteError::zenoh)?;
+    publisher
+        .put(Vec::<u8>::new())
+        .wait()
+        .map_err(RemoteError::zenoh)?;
     std::thread::sleep(Duration::from_millis(100));
     let _ = session.close().wait();
     let us = |q: f64| h.value_at_quantile(q) as f64 / 1e3;

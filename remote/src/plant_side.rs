@@ -27,12 +27,12 @@ use zenoh::Wait;
 use zenoh::qos::{CongestionControl, Priority};
 use zenoh::sample::SampleKind;
 
+use crate::RemoteError;
 use crate::codec::{self, Ticked};
 use crate::hello::{Hello, HelloReply};
 use crate::keys::{self, Alive};
 use crate::link::LinkOptions;
 use crate::report::{BridgeReport, Counters, EventLog, LagTicks};
-use crate::RemoteError;
 
 /// How long after a peer's token goes its bridge's token must stay for the peer to count as
 /// dead rather than cut off (both go at once on a cut, in either order).
@@ -71,7 +71,10 @@ enum Inbound<T> {
 }
 
 /// Creates the node `rollout-<run_id>-<suffix>` (refusing a second live one).
-pub(crate) fn named_node(ns: &RunNamespace, suffix: &str) -> Result<Node<ipc::Service>, RemoteError> {
+pub(crate) fn named_node(
+    ns: &RunNamespace,
+    suffix: &str,
+) -> Result<Node<ipc::Service>, RemoteError> {
     let name = format!("{}-{}-{suffix}", bridge::PROJECT_PREFIX, ns.run_id());
     if let Some(pid) = bridge::find_live_node(&name)? {
         return Err(NodeError::AlreadyRunning { name, pid }.into());
@@ -167,7 +170,10 @@ pub fn run(args: &PlantSideArgs) -> Result<BridgeReport, RemoteError> {
     for &role in &args.remote {
         let channel = keys::channel_of(role).ok_or(RemoteError::Option {
             option: "--remote",
-            why: format!("{} is not a role that can be remote (pilot, gust)", role.as_str()),
+            why: format!(
+                "{} is not a role that can be remote (pilot, gust)",
+                role.as_str()
+            ),
         })?;
         let (tx, rx) = crossbeam_channel::unbounded::<Inbound<PeerMsg>>();
         let sub_tx = tx.clone();
@@ -185,7 +191,9 @@ pub fn run(args: &PlantSideArgs) -> Result<BridgeReport, RemoteError> {
                 }
                 let bytes = sample.payload().to_bytes();
                 let msg = match channel {
-                    Channel::Command => codec::from_bytes::<PilotCommand>(&bytes).map(PeerMsg::Command),
+                    Channel::Command => {
+                        codec::from_bytes::<PilotCommand>(&bytes).map(PeerMsg::Command)
+                    }
                     _ => codec::from_bytes::<WindSample>(&bytes).map(PeerMsg::Wind),
                 };
                 match msg {
@@ -230,7 +238,16 @@ pub fn run(args: &PlantSideArgs) -> Result<BridgeReport, RemoteError> {
         .wait()
         .map_err(RemoteError::zenoh)?;
 
-    let result = carry_states(args, &session, &last_state, &counters, &events, &live_rx, &to_peer, &up);
+    let result = carry_states(
+        args,
+        &session,
+        &last_state,
+        &counters,
+        &events,
+        &live_rx,
+        &to_peer,
+        &up,
+    );
     stop.store(true, Ordering::Relaxed);
     drop(to_peer);
     for t in threads {
@@ -289,7 +306,10 @@ impl<T: Ticked> Proxy<T> {
         let node = bridge::create_node(&ctx.ns, ctx.role)?;
         let sender = Sender::<T>::open(&node, &ctx.ns, ctx.mode)?;
         tracing::info!("proxy node of the remote {} up", ctx.role.as_str());
-        Ok(Proxy { sender, _node: node })
+        Ok(Proxy {
+            sender,
+            _node: node,
+        })
     }
 }
 
@@ -422,7 +442,9 @@ fn carry_states(
             finished |= s.flags & state_flags::FINISHED != 0;
         }
         while let Ok((kind, key)) = live_rx.try_recv() {
-            note_liveliness(ns, &mut live, kind, &key, counters, events, to_peer, finished);
+            note_liveliness(
+                ns, &mut live, kind, &key, counters, events, to_peer, finished,
+            );
         }
         if !ready_written && up.load(Ordering::Relaxed) >= args.remote.len() {
             ready_written = true;

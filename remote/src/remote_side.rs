@@ -53,7 +53,11 @@ pub struct RemoteSideArgs {
 }
 
 /// Asks the plant's bridge until it answers: the session token, or the refusal.
-fn say_hello(session: &zenoh::Session, args: &RemoteSideArgs, events: &EventLog) -> Result<u64, RemoteError> {
+fn say_hello(
+    session: &zenoh::Session,
+    args: &RemoteSideArgs,
+    events: &EventLog,
+) -> Result<u64, RemoteError> {
     let body = serde_json::to_vec(&args.hello)?;
     let t0 = Instant::now();
     let mut told = false;
@@ -75,9 +79,17 @@ fn say_hello(session: &zenoh::Session, args: &RemoteSideArgs, events: &EventLog)
             };
             if !r.accepted {
                 events.note("hello_refused", r.differences.join("; "));
-                return Err(RemoteError::Refused { differences: r.differences });
+                return Err(RemoteError::Refused {
+                    differences: r.differences,
+                });
             }
-            events.note("hello_accepted", format!("the plant's bridge accepted: scenario {} digest {}", r.plant.scenario, r.plant.scenario_digest));
+            events.note(
+                "hello_accepted",
+                format!(
+                    "the plant's bridge accepted: scenario {} digest {}",
+                    r.plant.scenario, r.plant.scenario_digest
+                ),
+            );
             return Ok(r.token);
         }
         if crate::stop_signalled() {
@@ -101,7 +113,9 @@ fn say_hello(session: &zenoh::Session, args: &RemoteSideArgs, events: &EventLog)
 /// request; returns its report (also written to `out`).
 pub fn run(args: &RemoteSideArgs) -> Result<BridgeReport, RemoteError> {
     let security = args.link.security()?;
-    let session = zenoh::open(args.link.zenoh_config()?).wait().map_err(RemoteError::zenoh)?;
+    let session = zenoh::open(args.link.zenoh_config()?)
+        .wait()
+        .map_err(RemoteError::zenoh)?;
     let counters = Arc::new(Counters::default());
     let events = Arc::new(EventLog::default());
     let ns = &args.ns;
@@ -122,7 +136,12 @@ pub fn run(args: &RemoteSideArgs) -> Result<BridgeReport, RemoteError> {
 
     // The plant's bridge, seen from here: a cut is reported on this side too.
     let plant_live = {
-        let (c, e, ns2, done) = (counters.clone(), events.clone(), ns.clone(), finished.clone());
+        let (c, e, ns2, done) = (
+            counters.clone(),
+            events.clone(),
+            ns.clone(),
+            finished.clone(),
+        );
         let cut = Arc::new(AtomicBool::new(false));
         session
             .liveliness()
@@ -155,11 +174,13 @@ pub fn run(args: &RemoteSideArgs) -> Result<BridgeReport, RemoteError> {
         let c = counters.clone();
         session
             .declare_subscriber(keys::data(ns, Channel::State))
-            .callback(move |sample| match codec::from_bytes::<PlantState>(&sample.payload().to_bytes()) {
-                Some(s) => {
-                    let _ = state_tx.send(s);
+            .callback(move |sample| {
+                match codec::from_bytes::<PlantState>(&sample.payload().to_bytes()) {
+                    Some(s) => {
+                        let _ = state_tx.send(s);
+                    }
+                    None => Counters::bump(&c.malformed),
                 }
-                None => Counters::bump(&c.malformed),
             })
             .wait()
             .map_err(RemoteError::zenoh)?
@@ -319,7 +340,10 @@ fn carry_out<T: Ticked>(ctx: OutCtx) -> Result<(), RemoteError> {
                 (false, true) => {
                     token = None;
                     if ever && !ctx.finished.load(Ordering::Relaxed) {
-                        ctx.events.note("peer_died", format!("the local {}'s node is gone", ctx.role.as_str()));
+                        ctx.events.note(
+                            "peer_died",
+                            format!("the local {}'s node is gone", ctx.role.as_str()),
+                        );
                         Counters::bump(&ctx.counters.peer_deaths);
                     }
                 }

@@ -94,8 +94,22 @@ impl Hosts {
                 ip(&["-n", ns, "link", "set", dev, "up"]);
             }
         };
-        link(&h.plant, "vplant", PLANT_ADDR, &h.relay, "vrp", RELAY_PLANT_SIDE);
-        link(&h.pilot, "vpilot", PILOT_ADDR, &h.relay, "vrq", RELAY_PILOT_SIDE);
+        link(
+            &h.plant,
+            "vplant",
+            PLANT_ADDR,
+            &h.relay,
+            "vrp",
+            RELAY_PLANT_SIDE,
+        );
+        link(
+            &h.pilot,
+            "vpilot",
+            PILOT_ADDR,
+            &h.relay,
+            "vrq",
+            RELAY_PILOT_SIDE,
+        );
         h
     }
 
@@ -103,10 +117,20 @@ impl Hosts {
     /// own with a private /dev/shm and /tmp.
     pub fn on(&self, ns: &str, program: &std::path::Path) -> Command {
         let mut c = Command::new("ip");
-        c.args(["netns", "exec", ns, "unshare", "-m", "--propagation", "private", "sh", "-c"])
-            .arg("mount -t tmpfs none /dev/shm && mount -t tmpfs none /tmp && exec \"$@\"")
-            .arg("sh")
-            .arg(program);
+        c.args([
+            "netns",
+            "exec",
+            ns,
+            "unshare",
+            "-m",
+            "--propagation",
+            "private",
+            "sh",
+            "-c",
+        ])
+        .arg("mount -t tmpfs none /dev/shm && mount -t tmpfs none /tmp && exec \"$@\"")
+        .arg("sh")
+        .arg(program);
         c
     }
 
@@ -162,7 +186,8 @@ impl Relay {
         let (ready_tx, ready_rx) = std::sync::mpsc::channel();
         let thread = std::thread::spawn(move || {
             enter(&ns);
-            let listener = TcpListener::bind(SocketAddrV4::new(RELAY_PILOT_SIDE, port)).expect("relay binds");
+            let listener =
+                TcpListener::bind(SocketAddrV4::new(RELAY_PILOT_SIDE, port)).expect("relay binds");
             listener.set_nonblocking(true).expect("nonblocking");
             ready_tx.send(()).expect("ready");
             let upstream = SocketAddr::V4(SocketAddrV4::new(PLANT_ADDR, port));
@@ -184,7 +209,9 @@ impl Relay {
                 }
             }
         });
-        ready_rx.recv_timeout(Duration::from_secs(5)).expect("relay up");
+        ready_rx
+            .recv_timeout(Duration::from_secs(5))
+            .expect("relay up");
         Relay {
             stop,
             thread: Some(thread),
@@ -206,7 +233,11 @@ fn pump(a: TcpStream, b: TcpStream, delay: LinkDelay, seed: u64, stop: Arc<Atomi
     let _ = a.set_nodelay(true);
     let _ = b.set_nodelay(true);
     for (from, to, seed) in [
-        (a.try_clone().expect("clone"), b.try_clone().expect("clone"), seed),
+        (
+            a.try_clone().expect("clone"),
+            b.try_clone().expect("clone"),
+            seed,
+        ),
         (b, a, seed ^ 0xdead_beef),
     ] {
         let (tx, rx) = std::sync::mpsc::channel::<(Instant, Vec<u8>)>();

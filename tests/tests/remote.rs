@@ -31,7 +31,10 @@ fn serial() -> std::sync::MutexGuard<'static, ()> {
 /// The directory of the binaries: the bridge's, with cli's beside it.
 fn bin_dir() -> PathBuf {
     let zenoh = PathBuf::from(env!("CARGO_BIN_EXE_rollout-zenoh"));
-    let dir = zenoh.parent().expect("a binary is in a directory").to_path_buf();
+    let dir = zenoh
+        .parent()
+        .expect("a binary is in a directory")
+        .to_path_buf();
     for b in ["rollout", "rollout-plant", "pilot", "gust"] {
         assert!(
             dir.join(b).is_file(),
@@ -104,7 +107,14 @@ struct TwoHostRun {
     pilot_out: PathBuf,
 }
 
-fn run_two_hosts(h: &Hosts, tag: &str, plant_args: &[&str], pilot_args: &[&str], during: impl FnOnce(&Path), limit: Duration) -> TwoHostRun {
+fn run_two_hosts(
+    h: &Hosts,
+    tag: &str,
+    plant_args: &[&str],
+    pilot_args: &[&str],
+    during: impl FnOnce(&Path),
+    limit: Duration,
+) -> TwoHostRun {
     let id = run_id(tag);
     let plant_out = out_dir(&id, "plant");
     let pilot_out = out_dir(&id, "pilot");
@@ -116,7 +126,10 @@ fn run_two_hosts(h: &Hosts, tag: &str, plant_args: &[&str], pilot_args: &[&str],
     let qs = finish(pilot, limit, "the pilot's host", &ql);
     assert_success(ps, "the plant's host", &pl);
     assert_success(qs, "the pilot's host", &ql);
-    TwoHostRun { plant_out, pilot_out }
+    TwoHostRun {
+        plant_out,
+        pilot_out,
+    }
 }
 
 fn args<'a>(mode: &'a str, side: &'a [&'a str], extra: &'a [&'a str]) -> Vec<&'a str> {
@@ -149,8 +162,28 @@ fn lockstep_over_two_hosts_writes_the_bytes_of_the_in_process_run() {
     let run = run_two_hosts(
         &h,
         "zls",
-        &args("lockstep", &["--remote", "pilot", "--zenoh-listen", LISTEN, "--zenoh-insecure"], &set),
-        &args("lockstep", &["--only", "pilot", "--zenoh-connect", CONNECT, "--zenoh-insecure"], &set),
+        &args(
+            "lockstep",
+            &[
+                "--remote",
+                "pilot",
+                "--zenoh-listen",
+                LISTEN,
+                "--zenoh-insecure",
+            ],
+            &set,
+        ),
+        &args(
+            "lockstep",
+            &[
+                "--only",
+                "pilot",
+                "--zenoh-connect",
+                CONNECT,
+                "--zenoh-insecure",
+            ],
+            &set,
+        ),
         |_| {},
         Duration::from_secs(240),
     );
@@ -158,7 +191,13 @@ fn lockstep_over_two_hosts_writes_the_bytes_of_the_in_process_run() {
     let o = Command::new(bin_dir().join("rollout"))
         .arg("simulate")
         .arg(scenario(SCENARIO))
-        .args(["--set", "wind.crosswind_fps=10", "--set", "duration_s=12", "--out"])
+        .args([
+            "--set",
+            "wind.crosswind_fps=10",
+            "--set",
+            "duration_s=12",
+            "--out",
+        ])
         .arg(&sim)
         .output()
         .expect("rollout simulate runs");
@@ -167,14 +206,28 @@ fn lockstep_over_two_hosts_writes_the_bytes_of_the_in_process_run() {
         let remote = std::fs::read(run.plant_out.join(f)).unwrap();
         let local = std::fs::read(sim.join(f)).unwrap();
         assert!(remote.len() > 100, "{f} is {} bytes", remote.len());
-        assert!(remote == local, "{f} over the network differs from the in-process run");
+        assert!(
+            remote == local,
+            "{f} over the network differs from the in-process run"
+        );
     }
     let z = json(&run.plant_out.join("zenoh_plant.json"));
     let states = u(&z, "states");
     // Every state answered (the last one too, if its answer was out before the bridge ended).
     let commands = u(&z, "commands");
-    assert!(commands == states || commands + 1 == states, "{commands} commands for {states} states: {z}");
-    assert_eq!((u(&z, "hellos_accepted"), u(&z, "link_cuts"), u(&z, "unauthenticated")), (1, 0, 0), "{z}");
+    assert!(
+        commands == states || commands + 1 == states,
+        "{commands} commands for {states} states: {z}"
+    );
+    assert_eq!(
+        (
+            u(&z, "hellos_accepted"),
+            u(&z, "link_cuts"),
+            u(&z, "unauthenticated")
+        ),
+        (1, 0, 0),
+        "{z}"
+    );
     let r = json(&run.pilot_out.join("zenoh_remote.json"));
     assert_eq!(u(&r, "states"), states, "{r}");
     assert!(run.pilot_out.join("timing_pilot.json").is_file());
@@ -197,20 +250,48 @@ fn two_ms_each_way_in_real_time_records_every_tick_and_counts_the_late_commands(
     let run = run_two_hosts(
         &h,
         "zrt",
-        &args("realtime", &["--remote", "pilot", "--zenoh-listen", LISTEN, "--zenoh-insecure"], &set),
-        &args("realtime", &["--only", "pilot", "--zenoh-connect", CONNECT, "--zenoh-insecure"], &set),
+        &args(
+            "realtime",
+            &[
+                "--remote",
+                "pilot",
+                "--zenoh-listen",
+                LISTEN,
+                "--zenoh-insecure",
+            ],
+            &set,
+        ),
+        &args(
+            "realtime",
+            &[
+                "--only",
+                "pilot",
+                "--zenoh-connect",
+                CONNECT,
+                "--zenoh-insecure",
+            ],
+            &set,
+        ),
         |_| {},
         Duration::from_secs(120),
     );
     let t = json(&run.plant_out.join("timing_plant.json"));
     let ticks = u(&t, "ticks");
     assert_eq!(ticks, 10_000, "every tick of 10 s at 1 kHz");
-    let (fresh, late, none) = (u(&t, "ticks_fresh_command"), u(&t, "ticks_late_command"), u(&t, "ticks_without_command"));
+    let (fresh, late, none) = (
+        u(&t, "ticks_fresh_command"),
+        u(&t, "ticks_late_command"),
+        u(&t, "ticks_without_command"),
+    );
     assert_eq!(fresh + late + none, ticks, "{t}");
     // A command answering tick k cannot be back before 4 ms (2 ms each way): it is late.
     assert!(late > ticks / 2, "late {late} of {ticks}");
     assert_eq!(u(&t, "rows_dropped"), 0);
-    let rows = std::fs::read_to_string(run.plant_out.join("timeseries.csv")).unwrap().lines().count() as u64 - 1;
+    let rows = std::fs::read_to_string(run.plant_out.join("timeseries.csv"))
+        .unwrap()
+        .lines()
+        .count() as u64
+        - 1;
     assert_eq!(rows, u(&t, "rows_recorded"));
     assert!(rows >= ticks / 10, "{rows} rows for {ticks} ticks");
     let z = json(&run.plant_out.join("zenoh_plant.json"));
@@ -229,12 +310,35 @@ fn a_link_cut_for_one_second_is_reported_as_a_cut_and_the_fallback_flies_until_i
     let run = run_two_hosts(
         &h,
         "zcut",
-        &args("realtime", &["--remote", "pilot", "--zenoh-listen", LISTEN, "--zenoh-insecure"], &set),
-        &args("realtime", &["--only", "pilot", "--zenoh-connect", CONNECT, "--zenoh-insecure"], &set),
+        &args(
+            "realtime",
+            &[
+                "--remote",
+                "pilot",
+                "--zenoh-listen",
+                LISTEN,
+                "--zenoh-insecure",
+            ],
+            &set,
+        ),
+        &args(
+            "realtime",
+            &[
+                "--only",
+                "pilot",
+                "--zenoh-connect",
+                CONNECT,
+                "--zenoh-insecure",
+            ],
+            &set,
+        ),
         |plant_out| {
             let t0 = Instant::now();
             while !plant_out.join("pids/plant").exists() {
-                assert!(t0.elapsed() < Duration::from_secs(60), "the plant never started");
+                assert!(
+                    t0.elapsed() < Duration::from_secs(60),
+                    "the plant never started"
+                );
                 std::thread::sleep(Duration::from_millis(20));
             }
             std::thread::sleep(Duration::from_secs(3));
@@ -243,7 +347,10 @@ fn a_link_cut_for_one_second_is_reported_as_a_cut_and_the_fallback_flies_until_i
         Duration::from_secs(120),
     );
     let z = json(&run.plant_out.join("zenoh_plant.json"));
-    assert!(u(&z, "link_cuts") >= 1 && u(&z, "link_restored") >= 1, "{z}");
+    assert!(
+        u(&z, "link_cuts") >= 1 && u(&z, "link_restored") >= 1,
+        "{z}"
+    );
     assert_eq!(u(&z, "peer_deaths"), 0, "a cut is not a dead pilot: {z}");
     let t = json(&run.plant_out.join("timing_plant.json"));
     assert!(fault_count(&t, "pilot_stale") >= 1, "{}", t["faults"]);
@@ -251,18 +358,40 @@ fn a_link_cut_for_one_second_is_reported_as_a_cut_and_the_fallback_flies_until_i
     assert_eq!(fault_count(&t, "pilot_dead"), 0, "{}", t["faults"]);
     assert!(u(&t, "fallback_ticks") > 0);
     // The pilot flew again to the end: its commands answer the run's last ticks.
-    let last = t["processes"].as_array().unwrap().iter().find(|p| p["peer"] == "pilot").unwrap()["last_tick"].as_u64().unwrap();
-    assert!(last + 100 >= u(&t, "ticks"), "the pilot's last answer was for tick {last}");
+    let last = t["processes"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|p| p["peer"] == "pilot")
+        .unwrap()["last_tick"]
+        .as_u64()
+        .unwrap();
+    assert!(
+        last + 100 >= u(&t, "ticks"),
+        "the pilot's last answer was for tick {last}"
+    );
     let r = json(&run.pilot_out.join("zenoh_remote.json"));
-    assert!(u(&r, "link_cuts") >= 1, "the pilot's side saw the cut too: {r}");
+    assert!(
+        u(&r, "link_cuts") >= 1,
+        "the pilot's side saw the cut too: {r}"
+    );
 }
 
 /// A CA, a certificate for the plant's bridge (the addresses it is reached at) and one for the
 /// pilot's, and a client certificate of another CA.
 fn certificates(dir: &Path) {
     let sh = |script: &str| {
-        let o = Command::new("sh").arg("-c").arg(script).current_dir(dir).output().expect("sh");
-        assert!(o.status.success(), "{script}: {}", String::from_utf8_lossy(&o.stderr));
+        let o = Command::new("sh")
+            .arg("-c")
+            .arg(script)
+            .current_dir(dir)
+            .output()
+            .expect("sh");
+        assert!(
+            o.status.success(),
+            "{script}: {}",
+            String::from_utf8_lossy(&o.stderr)
+        );
     };
     let openssl = "openssl";
     for ca in ["ca", "rogue-ca"] {
@@ -300,7 +429,18 @@ fn a_client_without_a_certificate_of_the_ca_is_refused_counted_and_never_heard()
     let pilot_out = out_dir(&id, "pilot");
     let set = ["--duration-s", "2"];
     let (ca, pc, pk) = (c("ca.pem"), c("plant.pem"), c("plant.key"));
-    let plant_side = ["--remote", "pilot", "--zenoh-listen", "tls/198.18.1.2:7447", "--zenoh-tls-ca", &ca, "--zenoh-tls-cert", &pc, "--zenoh-tls-key", &pk];
+    let plant_side = [
+        "--remote",
+        "pilot",
+        "--zenoh-listen",
+        "tls/198.18.1.2:7447",
+        "--zenoh-tls-ca",
+        &ca,
+        "--zenoh-tls-cert",
+        &pc,
+        "--zenoh-tls-key",
+        &pk,
+    ];
     let plant_args = args("lockstep", &plant_side, &set);
     let plant = launch_on(&h, &h.plant, &id, &plant_out, &plant_args);
     // A bridge with a certificate of another CA, then one with none at all (plain TCP to the
@@ -310,39 +450,112 @@ fn a_client_without_a_certificate_of_the_ca_is_refused_counted_and_never_heard()
         .on(&h.pilot, &bin_dir().join("rollout-zenoh"))
         .args(["bridge", "--side", "pilot", "--scenario"])
         .arg(scenario(SCENARIO))
-        .args(["--run-id", &id, "--mode", "lockstep", "--set", "duration_s=2", "--hello-timeout-s", "4"])
-        .args(["--connect", "tls/198.18.2.1:7447", "--tls-ca", &ca, "--tls-cert", &c("rogue.pem"), "--tls-key", &c("rogue.key")])
+        .args([
+            "--run-id",
+            &id,
+            "--mode",
+            "lockstep",
+            "--set",
+            "duration_s=2",
+            "--hello-timeout-s",
+            "4",
+        ])
+        .args([
+            "--connect",
+            "tls/198.18.2.1:7447",
+            "--tls-ca",
+            &ca,
+            "--tls-cert",
+            &c("rogue.pem"),
+            "--tls-key",
+            &c("rogue.key"),
+        ])
         .stdout(File::create(&rogue_log).unwrap())
         .stderr(File::create(pilot_out.join("rogue.err")).unwrap())
         .spawn()
         .unwrap();
-    let s = finish(rogue, Duration::from_secs(60), "the rogue bridge", &pilot_out.join("rogue.err"));
+    let s = finish(
+        rogue,
+        Duration::from_secs(60),
+        "the rogue bridge",
+        &pilot_out.join("rogue.err"),
+    );
     let err = read(&pilot_out.join("rogue.err"));
-    assert!(!s.success() && err.contains("no answer to the hello"), "{s}: {err}");
+    assert!(
+        !s.success() && err.contains("no answer to the hello"),
+        "{s}: {err}"
+    );
     let plain = h
         .on(&h.pilot, &bin_dir().join("rollout-zenoh"))
         .args(["bridge", "--side", "pilot", "--scenario"])
         .arg(scenario(SCENARIO))
-        .args(["--run-id", &id, "--mode", "lockstep", "--set", "duration_s=2", "--hello-timeout-s", "3"])
+        .args([
+            "--run-id",
+            &id,
+            "--mode",
+            "lockstep",
+            "--set",
+            "duration_s=2",
+            "--hello-timeout-s",
+            "3",
+        ])
         .args(["--connect", "tcp/198.18.2.1:7447", "--insecure"])
         .stderr(File::create(pilot_out.join("plain.err")).unwrap())
         .spawn()
         .unwrap();
-    let s = finish(plain, Duration::from_secs(60), "the plain-TCP bridge", &pilot_out.join("plain.err"));
+    let s = finish(
+        plain,
+        Duration::from_secs(60),
+        "the plain-TCP bridge",
+        &pilot_out.join("plain.err"),
+    );
     assert!(!s.success(), "{}", read(&pilot_out.join("plain.err")));
-    assert!(!plant_out.join("zenoh.ready").exists(), "no remote pilot may have come up");
+    assert!(
+        !plant_out.join("zenoh.ready").exists(),
+        "no remote pilot may have come up"
+    );
     // Then the pilot's host with its certificate: the run goes through.
     let (qc, qk) = (c("pilot.pem"), c("pilot.key"));
-    let pilot_side = ["--only", "pilot", "--zenoh-connect", "tls/198.18.2.1:7447", "--zenoh-tls-ca", &ca, "--zenoh-tls-cert", &qc, "--zenoh-tls-key", &qk];
+    let pilot_side = [
+        "--only",
+        "pilot",
+        "--zenoh-connect",
+        "tls/198.18.2.1:7447",
+        "--zenoh-tls-ca",
+        &ca,
+        "--zenoh-tls-cert",
+        &qc,
+        "--zenoh-tls-key",
+        &qk,
+    ];
     let pilot_args = args("lockstep", &pilot_side, &set);
     let pilot = launch_on(&h, &h.pilot, &id, &pilot_out, &pilot_args);
     let (pl, ql) = (plant_out.join("launch.log"), pilot_out.join("launch.log"));
-    assert_success(finish(plant, Duration::from_secs(120), "the plant's host", &pl), "the plant's host", &pl);
-    assert_success(finish(pilot, Duration::from_secs(120), "the pilot's host", &ql), "the pilot's host", &ql);
+    assert_success(
+        finish(plant, Duration::from_secs(120), "the plant's host", &pl),
+        "the plant's host",
+        &pl,
+    );
+    assert_success(
+        finish(pilot, Duration::from_secs(120), "the pilot's host", &ql),
+        "the pilot's host",
+        &ql,
+    );
     let z = json(&plant_out.join("zenoh_plant.json"));
     assert_eq!(z["security"], "mutual_tls");
-    assert!(u(&z, "tls_refused") >= 2, "both refused clients counted: {z}");
-    assert_eq!((u(&z, "hellos_accepted"), u(&z, "hellos_refused"), u(&z, "unauthenticated")), (1, 0, 0), "{z}");
+    assert!(
+        u(&z, "tls_refused") >= 2,
+        "both refused clients counted: {z}"
+    );
+    assert_eq!(
+        (
+            u(&z, "hellos_accepted"),
+            u(&z, "hellos_refused"),
+            u(&z, "unauthenticated")
+        ),
+        (1, 0, 0),
+        "{z}"
+    );
     // Every command the plant got came from the one accepted bridge.
     let r = json(&pilot_out.join("zenoh_remote.json"));
     assert_eq!(u(&z, "commands"), u(&r, "commands"), "{z}\n{r}");
@@ -360,17 +573,37 @@ fn a_remote_side_with_another_scenario_or_run_id_is_refused_naming_what_differs(
     let ep = format!("tcp/127.0.0.1:{port}");
     let bridge = |side: &[&str], run: &str, extra: &[&str]| {
         let mut c = Command::new(bin_dir().join("rollout-zenoh"));
-        c.arg("bridge").args(side).arg("--scenario").arg(scenario(SCENARIO)).args(["--run-id", run]).args(extra).env("RUST_LOG", "warn");
+        c.arg("bridge")
+            .args(side)
+            .arg("--scenario")
+            .arg(scenario(SCENARIO))
+            .args(["--run-id", run])
+            .args(extra)
+            .env("RUST_LOG", "warn");
         c
     };
-    let plant = bridge(&["--side", "plant", "--remote", "pilot"], &id, &["--listen", &ep, "--out"])
-        .arg(&out)
-        .stderr(File::create(out.join("plant.err")).unwrap())
-        .spawn()
-        .unwrap();
+    let plant = bridge(
+        &["--side", "plant", "--remote", "pilot"],
+        &id,
+        &["--listen", &ep, "--out"],
+    )
+    .arg(&out)
+    .stderr(File::create(out.join("plant.err")).unwrap())
+    .spawn()
+    .unwrap();
     for (what, run, extra, says) in [
-        ("overrides", id.as_str(), &["--set", "wind.crosswind_fps=10"][..], "scenario digest"),
-        ("mode", id.as_str(), &["--mode", "lockstep"][..], "mode differs"),
+        (
+            "overrides",
+            id.as_str(),
+            &["--set", "wind.crosswind_fps=10"][..],
+            "scenario digest",
+        ),
+        (
+            "mode",
+            id.as_str(),
+            &["--mode", "lockstep"][..],
+            "mode differs",
+        ),
         ("run id", "another-run", &[][..], "run id differs"),
     ] {
         let o = bridge(&["--side", "pilot"], run, extra)
@@ -379,11 +612,23 @@ fn a_remote_side_with_another_scenario_or_run_id_is_refused_naming_what_differs(
             .unwrap();
         let err = String::from_utf8_lossy(&o.stderr);
         assert_eq!(o.status.code(), Some(2), "{what}: {err}");
-        assert!(err.contains("refused") && err.contains(says), "{what}: {err}");
+        assert!(
+            err.contains("refused") && err.contains(says),
+            "{what}: {err}"
+        );
     }
     rollout_tests::signal(plant.id(), libc::SIGTERM);
-    let s = finish(plant, Duration::from_secs(20), "the plant's bridge", &out.join("plant.err"));
+    let s = finish(
+        plant,
+        Duration::from_secs(20),
+        "the plant's bridge",
+        &out.join("plant.err"),
+    );
     assert!(s.success(), "{s}: {}", read(&out.join("plant.err")));
     let z = json(&out.join("zenoh_plant.json"));
-    assert_eq!((u(&z, "hellos_refused"), u(&z, "hellos_accepted")), (3, 0), "{z}");
+    assert_eq!(
+        (u(&z, "hellos_refused"), u(&z, "hellos_accepted")),
+        (3, 0),
+        "{z}"
+    );
 }
