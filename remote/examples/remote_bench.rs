@@ -21,7 +21,10 @@ const PORT: u16 = 7447;
 
 fn bin_dir() -> PathBuf {
     let exe = std::env::current_exe().expect("own path");
-    exe.parent().and_then(Path::parent).expect("TARGET/release/examples").to_path_buf()
+    exe.parent()
+        .and_then(Path::parent)
+        .expect("TARGET/release/examples")
+        .to_path_buf()
 }
 
 fn out_dir(id: &str, side: &str) -> PathBuf {
@@ -59,7 +62,8 @@ fn wait(mut c: std::process::Child, what: &str, log: &Path) {
 
 /// One row: what the plant measured.
 fn row(name: &str, t: &Value, z: Option<&Value>) -> String {
-    let l = &t["loop_latency_us"];
+    let l = &t["pilot_as_seen_by_plant"]["loop_latency_us"];
+    let r = &t["loop_latency_us"];
     let k = &t["tick_lateness_us"];
     let f = |v: &Value| v.as_f64().unwrap_or(f64::NAN);
     let n = |key: &str| t[key].as_u64().unwrap_or(0);
@@ -71,11 +75,14 @@ fn row(name: &str, t: &Value, z: Option<&Value>) -> String {
         )
     });
     format!(
-        "| {name} | {:.0} / {:.0} / {:.0} / {:.0} | {} / {} / {} / {} | {:.0} / {:.0} / {:.0} | {} | {cuts} |",
+        "| {name} | {:.0} / {:.0} / {:.0} / {:.0} | {:.0} / {:.0} / {:.0} | {} / {} / {} / {} | {:.0} / {:.0} / {:.0} | {} | {cuts} |",
         f(&l["p50_us"]),
         f(&l["p99_us"]),
         f(&l["p999_us"]),
         f(&l["max_us"]),
+        f(&r["p50_us"]),
+        f(&r["p99_us"]),
+        f(&r["max_us"]),
         n("ticks_fresh_command"),
         n("ticks_late_command"),
         n("fallback_ticks"),
@@ -107,16 +114,46 @@ fn main() {
         let h = Hosts::create("bl");
         let id = run_id("bl");
         let out = out_dir(&id, "local");
-        let c = launch(&mut h.on(&h.plant, &root().join("scripts/launch.sh")), &id, &out, &set);
+        let c = launch(
+            &mut h.on(&h.plant, &root().join("scripts/launch.sh")),
+            &id,
+            &out,
+            &set,
+        );
         wait(c, "the local run", &out.join("launch.log"));
-        rows.push(row("same host (iceoryx2)", &json(&out.join("timing_plant.json")), None));
+        rows.push(row(
+            "same host (iceoryx2)",
+            &json(&out.join("timing_plant.json")),
+            None,
+        ));
     }
 
     let cases: [(&str, LinkDelay, bool); 5] = [
         ("remote, 0 ms", LinkDelay::default(), false),
-        ("remote, 1 ms", LinkDelay { delay: Duration::from_millis(1), jitter: Duration::ZERO }, false),
-        ("remote, 5 ms", LinkDelay { delay: Duration::from_millis(5), jitter: Duration::ZERO }, false),
-        ("remote, 1 ms + 0..2 ms jitter", LinkDelay { delay: Duration::from_millis(1), jitter: Duration::from_millis(2) }, false),
+        (
+            "remote, 1 ms",
+            LinkDelay {
+                delay: Duration::from_millis(1),
+                jitter: Duration::ZERO,
+            },
+            false,
+        ),
+        (
+            "remote, 5 ms",
+            LinkDelay {
+                delay: Duration::from_millis(5),
+                jitter: Duration::ZERO,
+            },
+            false,
+        ),
+        (
+            "remote, 1 ms + 0..2 ms jitter",
+            LinkDelay {
+                delay: Duration::from_millis(1),
+                jitter: Duration::from_millis(2),
+            },
+            false,
+        ),
         ("remote, 0 ms, cut 1 s", LinkDelay::default(), true),
     ];
     for (name, delay, cut) in cases {
@@ -124,12 +161,34 @@ fn main() {
         let _relay = Relay::start(&h, PORT, delay);
         let id = run_id("bm");
         let (po, qo) = (out_dir(&id, "plant"), out_dir(&id, "pilot"));
-        let mut pa = vec!["--remote", "pilot", "--zenoh-listen", "tcp/198.18.1.2:7447", "--zenoh-insecure"];
+        let mut pa = vec![
+            "--remote",
+            "pilot",
+            "--zenoh-listen",
+            "tcp/198.18.1.2:7447",
+            "--zenoh-insecure",
+        ];
         pa.extend_from_slice(&set);
-        let mut qa = vec!["--only", "pilot", "--zenoh-connect", "tcp/198.18.2.1:7447", "--zenoh-insecure"];
+        let mut qa = vec![
+            "--only",
+            "pilot",
+            "--zenoh-connect",
+            "tcp/198.18.2.1:7447",
+            "--zenoh-insecure",
+        ];
         qa.extend_from_slice(&set);
-        let p = launch(&mut h.on(&h.plant, &root().join("scripts/launch.sh")), &id, &po, &pa);
-        let q = launch(&mut h.on(&h.pilot, &root().join("scripts/launch.sh")), &id, &qo, &qa);
+        let p = launch(
+            &mut h.on(&h.plant, &root().join("scripts/launch.sh")),
+            &id,
+            &po,
+            &pa,
+        );
+        let q = launch(
+            &mut h.on(&h.pilot, &root().join("scripts/launch.sh")),
+            &id,
+            &qo,
+            &qa,
+        );
         if cut {
             let t0 = Instant::now();
             while !po.join("pids/plant").exists() && t0.elapsed() < Duration::from_secs(60) {
@@ -151,13 +210,27 @@ fn main() {
         let z = bin_dir().join("rollout-zenoh");
         let mut pong = h.on(&h.plant, &z);
         let pong = pong
-            .args(["pong", "--listen", "tcp/198.18.1.2:7447", "--insecure", "--idle-s", "30"])
+            .args([
+                "pong",
+                "--listen",
+                "tcp/198.18.1.2:7447",
+                "--insecure",
+                "--idle-s",
+                "30",
+            ])
             .env("RUST_LOG", "error")
             .spawn()
             .expect("pong");
         let o = h
             .on(&h.pilot, &z)
-            .args(["ping", "--connect", "tcp/198.18.2.1:7447", "--insecure", "--count", "10000"])
+            .args([
+                "ping",
+                "--connect",
+                "tcp/198.18.2.1:7447",
+                "--insecure",
+                "--count",
+                "10000",
+            ])
             .env("RUST_LOG", "error")
             .output()
             .expect("ping");
@@ -168,14 +241,22 @@ fn main() {
         v
     };
 
-    println!("| run | loop latency p50 / p99 / p99.9 / max, us | ticks fresh / late / stale (fallback) / none | tick lateness p50 / p99 / max, us | missed ticks | bridge: link cuts / late answers |");
-    println!("| --- | --- | --- | --- | --- | --- |");
+    println!(
+        "| run | loop: state published -> command taken, p50 / p99 / p99.9 / max, us | state published -> command sent, p50 / p99 / max, us | ticks fresh / late / stale (fallback) / none | tick lateness p50 / p99 / max, us | missed ticks | bridge: link cuts / late answers |"
+    );
+    println!("| --- | --- | --- | --- | --- | --- | --- |");
     for r in rows {
         println!("{r}");
     }
     let f = |k: &str| ping[k].as_f64().unwrap_or(f64::NAN);
     println!(
-        "| bare Zenoh ping-pong, {} B, 0 ms relay | {:.0} / {:.0} / {:.0} / {:.0} | {} round trips, {} lost | - | - | - |",
-        ping["size_bytes"], f("p50_us"), f("p99_us"), f("p999_us"), f("max_us"), ping["count"], ping["lost"]
+        "| bare Zenoh ping-pong, {} B, 0 ms relay | {:.0} / {:.0} / {:.0} / {:.0} | - | {} round trips, {} lost | - | - | - |",
+        ping["size_bytes"],
+        f("p50_us"),
+        f("p99_us"),
+        f("p999_us"),
+        f("max_us"),
+        ping["count"],
+        ping["lost"]
     );
 }

@@ -86,7 +86,8 @@ pub fn ping(
         .declare_subscriber(PONG)
         .wait()
         .map_err(RemoteError::zenoh)?;
-    let mut h = hdrhistogram::Histogram::<u64>::new(3).expect("3 significant figures is valid");
+    let mut h = hdrhistogram::Histogram::<u64>::new_with_bounds(1, 60_000_000_000, 3)
+        .expect("valid bounds");
     let mut payload = vec![0u8; size_bytes.max(8)];
     // Until the pong side answers (it may start later).
     let t0 = Instant::now();

@@ -161,7 +161,8 @@ pub fn run(args: &PlantSideArgs) -> Result<BridgeReport, RemoteError> {
     let stop = Arc::new(AtomicBool::new(false));
     let last_state = Arc::new(AtomicU64::new(0));
     let lag = Arc::new(Mutex::new(
-        hdrhistogram::Histogram::<u64>::new(3).expect("3 significant figures is valid"),
+        hdrhistogram::Histogram::<u64>::new_with_bounds(1, 60_000_000_000, 3)
+            .expect("valid bounds"),
     ));
     let up = Arc::new(AtomicUsize::new(0));
     let mut to_peer: HashMap<Role, ChanTx<Inbound<PeerMsg>>> = HashMap::new();
