@@ -51,6 +51,23 @@ if [ ! -x "$venv/bin/python3" ]; then
   "$python" -m venv "$venv"
 fi
 
+# The two-host tests (tests/tests/remote.rs: network and mount namespaces, TLS certificates)
+# need ip (iproute2), unshare (util-linux), openssl, and root.
+need=()
+command -v ip >/dev/null 2>&1 || need+=(iproute2)
+command -v unshare >/dev/null 2>&1 || need+=(util-linux)
+command -v openssl >/dev/null 2>&1 || need+=(openssl)
+if [ "${#need[@]}" -gt 0 ]; then
+  if [ "$(id -u)" = 0 ] && command -v apt-get >/dev/null 2>&1; then
+    echo "test: installing ${need[*]} for the two-host tests" >&2
+    apt-get install -y --no-install-recommends "${need[@]}" ||
+      { apt-get update && apt-get install -y --no-install-recommends "${need[@]}"; } ||
+      die "could not install ${need[*]}"
+  else
+    die "the two-host tests need ${need[*]} (apt-get install ${need[*]}) and root"
+  fi
+fi
+
 if [ "$fast" = 1 ]; then
   export ROLLOUT_FUZZ_CASES="${ROLLOUT_FUZZ_CASES:-300}"
   cargo test --release --workspace
