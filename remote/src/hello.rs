@@ -72,11 +72,21 @@ fn fnv1a64(bytes: &[u8]) -> u64 {
     h
 }
 
+/// Whether an override is one host's own business, left out of the digest: its supervision
+/// (`processes.*`: which program, restart policies) and its scheduling (`realtime.*`).
+pub fn host_local(set: &str) -> bool {
+    set.starts_with("processes.") || set.starts_with("realtime.")
+}
+
 /// Digest of the scenario at `path` loaded with the overrides `sets` as every process of the
 /// run loads it (`Scenario::load`, then the pilot file with its `pilot.` overrides): the values,
-/// not the files' paths, so the same scenario in another checkout digests the same.
+/// not the files' paths, so the same scenario in another checkout digests the same. The
+/// [`host_local`] overrides are left out (both hosts still load the same file).
 pub fn scenario_digest(path: &Path, sets: &[String]) -> Result<(String, String), RemoteError> {
-    let mut sc = runtime::scenario::Scenario::load(path, sets)?;
+    let run_sets: Vec<String> = sets.iter().filter(|s| !host_local(s)).cloned().collect();
+    // Loaded with every override first, so a bad one is still refused.
+    runtime::scenario::Scenario::load(path, sets)?;
+    let mut sc = runtime::scenario::Scenario::load(path, &run_sets)?;
     let pilot = pilot_model::PilotConfig::load(&sc.pilot_path, &sc.pilot_overrides)?;
     let name = sc.name.clone();
     sc.path = PathBuf::new();
@@ -161,6 +171,9 @@ mod tests {
         assert_ne!(a.0, b.0);
         assert_ne!(a.0, c.0);
         assert_ne!(b.0, c.0);
+        let restart =
+            scenario_digest(&scenario(), &["processes.pilot_restart=on-failure".into()]).unwrap();
+        assert_eq!(a, restart, "a host's restart policy is its own");
     }
 
     #[test]

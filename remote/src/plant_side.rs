@@ -36,7 +36,7 @@ use crate::report::{BridgeReport, Counters, EventLog, LagTicks};
 
 /// How long after a peer's token goes its bridge's token must stay for the peer to count as
 /// dead rather than cut off (both go at once on a cut, in either order).
-pub const DEATH_GRACE: Duration = Duration::from_millis(300);
+pub const DEATH_GRACE: Duration = Duration::from_millis(150);
 /// How long the bridge stays after the run's last state, so that Zenoh delivers it.
 pub const LINGER: Duration = Duration::from_millis(300);
 

@@ -99,6 +99,18 @@ pub fn script_cmd(name: &str) -> Command {
     c
 }
 
+/// `scripts/NAME` as [`script_cmd`] does, with the binaries taken from `bins` (for tests of
+/// another package than `rollout`, which find cli's binaries beside their own).
+pub fn script_cmd_in(name: &str, bins: &Path) -> Command {
+    let mut c = Command::new(root().join("scripts").join(name));
+    c.env("ROLLOUT_NO_BUILD", "1")
+        .env("ROLLOUT_BIN_DIR", bins)
+        .env("CARGO_TARGET_DIR", target_dir())
+        .env("RUST_LOG", "warn")
+        .current_dir(root());
+    c
+}
+
 /// The launcher command for a shipped scenario (the launcher's build skipped).
 pub fn launch_cmd(scenario_name: &str, id: &str, out: &Path, args: &[&str]) -> Command {
     let mut c = script_cmd("launch.sh");

@@ -93,6 +93,31 @@ fn finish(mut c: Child, limit: Duration, what: &str, log: &Path) -> ExitStatus {
     }
 }
 
+/// A launcher ended when the test ends, also when it fails before waiting for it.
+struct Guard(Option<Child>);
+
+impl Guard {
+    fn take(mut self) -> Child {
+        self.0.take().expect("taken once")
+    }
+}
+
+impl Drop for Guard {
+    fn drop(&mut self) {
+        if let Some(mut c) = self.0.take()
+            && c.try_wait().ok().flatten().is_none()
+        {
+            rollout_tests::signal(c.id(), libc::SIGTERM);
+            let t0 = Instant::now();
+            while c.try_wait().ok().flatten().is_none() && t0.elapsed() < Duration::from_secs(15) {
+                std::thread::sleep(Duration::from_millis(50));
+            }
+            let _ = c.kill();
+            let _ = c.wait();
+        }
+    }
+}
+
 fn read(p: &Path) -> String {
     std::fs::read_to_string(p).unwrap_or_else(|e| format!("({}: {e})", p.display()))
 }
@@ -118,12 +143,12 @@ fn run_two_hosts(
     let id = run_id(tag);
     let plant_out = out_dir(&id, "plant");
     let pilot_out = out_dir(&id, "pilot");
-    let plant = launch_on(h, &h.plant, &id, &plant_out, plant_args);
-    let pilot = launch_on(h, &h.pilot, &id, &pilot_out, pilot_args);
+    let plant = Guard(Some(launch_on(h, &h.plant, &id, &plant_out, plant_args)));
+    let pilot = Guard(Some(launch_on(h, &h.pilot, &id, &pilot_out, pilot_args)));
     during(&plant_out);
     let (pl, ql) = (plant_out.join("launch.log"), pilot_out.join("launch.log"));
-    let ps = finish(plant, limit, "the plant's host", &pl);
-    let qs = finish(pilot, limit, "the pilot's host", &ql);
+    let ps = finish(plant.take(), limit, "the plant's host", &pl);
+    let qs = finish(pilot.take(), limit, "the pilot's host", &ql);
     assert_success(ps, "the plant's host", &pl);
     assert_success(qs, "the pilot's host", &ql);
     TwoHostRun {
@@ -442,7 +467,7 @@ fn a_client_without_a_certificate_of_the_ca_is_refused_counted_and_never_heard()
         &pk,
     ];
     let plant_args = args("lockstep", &plant_side, &set);
-    let plant = launch_on(&h, &h.plant, &id, &plant_out, &plant_args);
+    let plant = Guard(Some(launch_on(&h, &h.plant, &id, &plant_out, &plant_args)));
     // A bridge with a certificate of another CA, then one with none at all (plain TCP to the
     // TLS port): neither gets through the handshake, so neither is ever answered.
     let rogue_log = pilot_out.join("rogue.log");
@@ -529,15 +554,25 @@ fn a_client_without_a_certificate_of_the_ca_is_refused_counted_and_never_heard()
         &qk,
     ];
     let pilot_args = args("lockstep", &pilot_side, &set);
-    let pilot = launch_on(&h, &h.pilot, &id, &pilot_out, &pilot_args);
+    let pilot = Guard(Some(launch_on(&h, &h.pilot, &id, &pilot_out, &pilot_args)));
     let (pl, ql) = (plant_out.join("launch.log"), pilot_out.join("launch.log"));
     assert_success(
-        finish(plant, Duration::from_secs(120), "the plant's host", &pl),
+        finish(
+            plant.take(),
+            Duration::from_secs(120),
+            "the plant's host",
+            &pl,
+        ),
         "the plant's host",
         &pl,
     );
     assert_success(
-        finish(pilot, Duration::from_secs(120), "the pilot's host", &ql),
+        finish(
+            pilot.take(),
+            Duration::from_secs(120),
+            "the pilot's host",
+            &ql,
+        ),
         "the pilot's host",
         &ql,
     );
@@ -631,4 +666,177 @@ fn a_remote_side_with_another_scenario_or_run_id_is_refused_naming_what_differs(
         (3, 0),
         "{z}"
     );
+}
+
+#[test]
+fn a_remote_pilot_killed_is_reported_dead_to_the_plant_and_its_restart_is_a_handover() {
+    netns::available().expect("the two-host tests need root, ip and unshare");
+    let _one = serial();
+    let h = Hosts::create("kill");
+    let _relay = Relay::start(&h, PORT, LinkDelay::default());
+    let set = ["--duration-s", "10"];
+    let restart = [
+        "--pilot-restart",
+        "on-failure",
+        "--pilot-restart-max",
+        "1",
+        "--pilot-restart-backoff-s",
+        "1.5",
+    ];
+    let mut pilot_side = vec![
+        "--only",
+        "pilot",
+        "--zenoh-connect",
+        CONNECT,
+        "--zenoh-insecure",
+    ];
+    pilot_side.extend_from_slice(&restart);
+    let id = run_id("zkill");
+    let plant_out = out_dir(&id, "plant");
+    let pilot_out = out_dir(&id, "pilot");
+    let plant = Guard(Some(launch_on(
+        &h,
+        &h.plant,
+        &id,
+        &plant_out,
+        &args(
+            "realtime",
+            &[
+                "--remote",
+                "pilot",
+                "--zenoh-listen",
+                LISTEN,
+                "--zenoh-insecure",
+            ],
+            &set,
+        ),
+    )));
+    let pilot = Guard(Some(launch_on(
+        &h,
+        &h.pilot,
+        &id,
+        &pilot_out,
+        &args("realtime", &pilot_side, &set),
+    )));
+    let t0 = Instant::now();
+    while !plant_out.join("pids/plant").exists() {
+        assert!(
+            t0.elapsed() < Duration::from_secs(60),
+            "the plant never started"
+        );
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    std::thread::sleep(Duration::from_secs(3));
+    let pid: u32 = read(&pilot_out.join("pids/pilot"))
+        .trim()
+        .parse()
+        .expect("the pilot's pid");
+    // Killed: its node stays behind as a dead one; the restart comes 1.5 s later, longer than
+    // the plant's pilot watch takes to look (250 ms), as for a local pilot.
+    rollout_tests::signal(pid, libc::SIGKILL);
+    let (pl, ql) = (plant_out.join("launch.log"), pilot_out.join("launch.log"));
+    assert_success(
+        finish(
+            plant.take(),
+            Duration::from_secs(120),
+            "the plant's host",
+            &pl,
+        ),
+        "the plant's host",
+        &pl,
+    );
+    assert_success(
+        finish(
+            pilot.take(),
+            Duration::from_secs(120),
+            "the pilot's host",
+            &ql,
+        ),
+        "the pilot's host",
+        &ql,
+    );
+    let z = json(&plant_out.join("zenoh_plant.json"));
+    assert!(u(&z, "peer_deaths") >= 1, "a dead pilot, not a cut: {z}");
+    assert_eq!(u(&z, "link_cuts"), 0, "{z}");
+    let t = json(&plant_out.join("timing_plant.json"));
+    for kind in [
+        "pilot_dead",
+        "pilot_stale",
+        "pilot_handover",
+        "pilot_recovered",
+    ] {
+        assert!(fault_count(&t, kind) >= 1, "{kind}: {}", t["faults"]);
+    }
+}
+
+/// The launcher's new options are checked like the others: exit 2 naming the option (no root
+/// needed: it stops before starting anything).
+#[test]
+fn the_launchers_remote_options_refuse_bad_values_naming_them() {
+    for (args, says) in [
+        (
+            &["--remote", "plant", "--zenoh-listen", "tcp/127.0.0.1:7447"][..],
+            "--remote takes pilot, gust or pilot,gust",
+        ),
+        (
+            &["--only", "pilot"][..],
+            "needs --zenoh-listen or --zenoh-connect",
+        ),
+        (
+            &["--remote", "pilot", "--zenoh-listen", "udp/127.0.0.1:7447"][..],
+            "--zenoh-listen takes tcp/IP:PORT",
+        ),
+        (
+            &[
+                "--remote",
+                "pilot",
+                "--zenoh-listen",
+                "tcp/plant.example:7447",
+            ][..],
+            "an IP address",
+        ),
+        (
+            &["--remote", "pilot", "--zenoh-listen", "tcp/198.18.1.2:7447"][..],
+            "--zenoh-insecure",
+        ),
+        (
+            &["--remote", "pilot", "--zenoh-listen", "tls/198.18.1.2:7447"][..],
+            "--zenoh-tls-ca",
+        ),
+        (
+            &["--zenoh-listen", "tcp/127.0.0.1:7447"][..],
+            "are for a run with --remote or --only",
+        ),
+        (
+            &[
+                "--remote",
+                "pilot",
+                "--only",
+                "pilot",
+                "--zenoh-listen",
+                "tcp/127.0.0.1:7447",
+            ][..],
+            "exclude each other",
+        ),
+        (
+            &[
+                "--remote",
+                "pilot",
+                "--zenoh-listen",
+                "tcp/127.0.0.1:7447",
+                "--zenoh-tls-ca",
+                "/nonexistent.pem",
+            ][..],
+            "no file",
+        ),
+    ] {
+        let o = rollout_tests::script_cmd_in("launch.sh", &bin_dir())
+            .arg(scenario(SCENARIO))
+            .args(args)
+            .output()
+            .expect("launcher runs");
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {err}");
+        assert!(err.contains(says), "{args:?}: {err}");
+    }
 }
