@@ -296,9 +296,12 @@ struct PeerCtx {
     up: Arc<AtomicUsize>,
 }
 
-/// The proxy of a remote peer: its node, named as the peer's, and its publisher.
+/// The proxy of a remote peer: its node, named as the peer's, its publisher, and a state
+/// subscriber as the peer has (the plant counts its peers' subscribers before it starts); the
+/// states it gets are dropped, the bridge's own subscriber carries them.
 struct Proxy<T: Ticked> {
     sender: Sender<T>,
+    states: StateReceiver,
     _node: Node<ipc::Service>,
 }
 
@@ -306,11 +309,21 @@ impl<T: Ticked> Proxy<T> {
     fn open(ctx: &PeerCtx) -> Result<Self, RemoteError> {
         let node = bridge::create_node(&ctx.ns, ctx.role)?;
         let sender = Sender::<T>::open(&node, &ctx.ns, ctx.mode)?;
+        let states = StateReceiver::open(&node, &ctx.ns)?;
         tracing::info!("proxy node of the remote {} up", ctx.role.as_str());
         Ok(Proxy {
             sender,
+            states,
             _node: node,
         })
+    }
+
+    /// Drops what the proxy's state subscriber holds (in lockstep a full buffer would stop the
+    /// plant).
+    fn drain(&self) -> Result<(), RemoteError> {
+        while self.states.try_recv()?.is_some() {}
+        self.states.drain_events()?;
+        Ok(())
     }
 }
 
@@ -325,7 +338,13 @@ fn carry_in(ctx: PeerCtx, rx: ChanRx<Inbound<PeerMsg>>) -> Result<(), RemoteErro
             counted_up = true;
             ctx.up.fetch_add(1, Ordering::Relaxed);
         }
-        let m = match rx.recv_timeout(Duration::from_millis(100)) {
+        if let Some(p) = &commands {
+            p.drain()?;
+        }
+        if let Some(p) = &winds {
+            p.drain()?;
+        }
+        let m = match rx.recv_timeout(Duration::from_millis(20)) {
             Ok(m) => m,
             Err(RecvTimeoutError::Timeout) if ctx.stop.load(Ordering::Relaxed) => break,
             Err(RecvTimeoutError::Timeout) => continue,

@@ -177,12 +177,17 @@ fn u(v: &Value, key: &str) -> u64 {
     v[key].as_u64().unwrap_or_else(|| panic!("no {key} in {v}"))
 }
 
-#[test]
-fn lockstep_over_two_hosts_writes_the_bytes_of_the_in_process_run() {
+/// Lockstep with `roles` on the other host: the in-process run's bytes.
+fn lockstep_equals_the_in_process_run(roles: &str) {
     netns::available().expect("the two-host tests need root, ip and unshare");
     let _one = serial();
     let h = Hosts::create("ls");
     let _relay = Relay::start(&h, PORT, LinkDelay::default());
+    let carried = if roles.contains("gust") {
+        "winds"
+    } else {
+        "commands"
+    };
     let set = ["--set", "wind.crosswind_fps=10", "--duration-s", "12"];
     let run = run_two_hosts(
         &h,
@@ -191,7 +196,7 @@ fn lockstep_over_two_hosts_writes_the_bytes_of_the_in_process_run() {
             "lockstep",
             &[
                 "--remote",
-                "pilot",
+                roles,
                 "--zenoh-listen",
                 LISTEN,
                 "--zenoh-insecure",
@@ -202,7 +207,7 @@ fn lockstep_over_two_hosts_writes_the_bytes_of_the_in_process_run() {
             "lockstep",
             &[
                 "--only",
-                "pilot",
+                roles,
                 "--zenoh-connect",
                 CONNECT,
                 "--zenoh-insecure",
@@ -239,7 +244,7 @@ fn lockstep_over_two_hosts_writes_the_bytes_of_the_in_process_run() {
     let z = json(&run.plant_out.join("zenoh_plant.json"));
     let states = u(&z, "states");
     // Every state answered (the last one too, if its answer was out before the bridge ended).
-    let commands = u(&z, "commands");
+    let commands = u(&z, carried);
     assert!(
         commands == states || commands + 1 == states,
         "{commands} commands for {states} states: {z}"
@@ -255,7 +260,23 @@ fn lockstep_over_two_hosts_writes_the_bytes_of_the_in_process_run() {
     );
     let r = json(&run.pilot_out.join("zenoh_remote.json"));
     assert_eq!(u(&r, "states"), states, "{r}");
-    assert!(run.pilot_out.join("timing_pilot.json").is_file());
+    for role in roles.split(',') {
+        assert!(
+            run.pilot_out.join(format!("timing_{role}.json")).is_file(),
+            "{role}"
+        );
+    }
+}
+
+#[test]
+fn lockstep_over_two_hosts_writes_the_bytes_of_the_in_process_run() {
+    lockstep_equals_the_in_process_run("pilot");
+}
+
+/// The gust can be remote too, with the pilot: both answer over the network.
+#[test]
+fn lockstep_with_pilot_and_gust_on_the_other_host_writes_the_same_bytes() {
+    lockstep_equals_the_in_process_run("pilot,gust");
 }
 
 #[test]
