@@ -3,6 +3,8 @@
 //! run id and output directory, start the launcher or single processes.
 #![deny(missing_docs)]
 
+pub mod netns;
+
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 use std::sync::atomic::{AtomicU32, Ordering};
@@ -91,6 +93,18 @@ pub fn script_cmd(name: &str) -> Command {
     let mut c = Command::new(root().join("scripts").join(name));
     c.env("ROLLOUT_NO_BUILD", "1")
         .env("ROLLOUT_BIN_DIR", bin_dir())
+        .env("CARGO_TARGET_DIR", target_dir())
+        .env("RUST_LOG", "warn")
+        .current_dir(root());
+    c
+}
+
+/// `scripts/NAME` as [`script_cmd`] does, with the binaries taken from `bins` (for tests of
+/// another package than `rollout`, which find cli's binaries beside their own).
+pub fn script_cmd_in(name: &str, bins: &Path) -> Command {
+    let mut c = Command::new(root().join("scripts").join(name));
+    c.env("ROLLOUT_NO_BUILD", "1")
+        .env("ROLLOUT_BIN_DIR", bins)
         .env("CARGO_TARGET_DIR", target_dir())
         .env("RUST_LOG", "warn")
         .current_dir(root());
