@@ -18,7 +18,7 @@ use runtime::timing::RunTiming;
 use crate::probe::{Floor, rt_summary};
 use crate::targets::{
     TARGET_COMPUTE_RATIO, TARGET_LATENESS_RATIO, TARGET_LOCKSTEP_RATIO, TARGET_LOOP_LATENCY_RATIO,
-    TARGET_PEER_CPU_SHARE,
+    TARGET_PEER_CPU_SHARE, TARGET_PUBLISH_RATIO,
 };
 
 /// Plant steps per criterion iteration (`plant/benches/plant_step.rs`).
@@ -296,7 +296,12 @@ fn rk4_step_us(criterion: &Path) -> Result<f64> {
 
 /// The judged rows of one pass, in the report's order.
 fn pass_rows(p: &Pass, rk4_us: &Result<f64>) -> Vec<Row> {
-    let mut rows = vec![lateness_row(p), loop_latency_row(p), compute_row(p, rk4_us)];
+    let mut rows = vec![
+        lateness_row(p),
+        loop_latency_row(p),
+        publish_row(p),
+        compute_row(p, rk4_us),
+    ];
     rows.extend(peer_cpu_rows(p));
     rows.push(lost_samples_row(p));
     rows.push(lockstep_row(p));
@@ -357,6 +362,31 @@ fn loop_latency_row(p: &Pass) -> Row {
                     us(pp.p99_us),
                     us(ux.p50_us),
                     us(ux.p99_us)
+                ),
+                q,
+                q,
+                t,
+            )
+        }
+        (Err(e), _) | (_, Err(e)) => Row::missing(fig, e, t),
+    }
+}
+
+/// The publish phase against a bare publish and notify to the same two listeners.
+fn publish_row(p: &Pass) -> Row {
+    let fig = "realtime publish phase p50 (us)";
+    let t = Target::RatioAtMost(TARGET_PUBLISH_RATIO);
+    match (&p.realtime, &p.floor) {
+        (Ok(r), Ok(f)) => {
+            let (m, b) = (&r.plant.phases_us.publish, &f.publish_two_listeners_us);
+            let q = ratio(m.p50_us, b.p50_us);
+            Row::judged(
+                fig,
+                format!("p50 {} / p99 {}", us(m.p50_us), us(m.p99_us)),
+                format!(
+                    "bare publish + notify to two listeners p50 {} / p99 {}",
+                    us(b.p50_us),
+                    us(b.p99_us)
                 ),
                 q,
                 q,
