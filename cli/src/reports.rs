@@ -35,7 +35,7 @@ fn print_floor(f: &Floor, json: bool) -> Result<()> {
         f.pingpong_round_trip_us, f.pingpong_lost
     );
     println!("  unix socket round trip   {}", f.unix_round_trip_us);
-    println!("  publish, two listeners   {}", f.publish_two_listeners_us);
+    println!("  publish (plant's floor)  {}", f.publish_floor_us);
     if let Some(cpu) = f.lockstep_chain_cpu {
         println!(
             "  lockstep chain, CPU {cpu}    {:.0} rounds/s ({} rounds), round trip {}",

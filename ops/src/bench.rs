@@ -17,8 +17,8 @@ use runtime::timing::RunTiming;
 
 use crate::probe::{Floor, rt_summary};
 use crate::targets::{
-    TARGET_COMPUTE_RATIO, TARGET_LATENESS_RATIO, TARGET_LOCKSTEP_RATIO, TARGET_LOOP_LATENCY_RATIO,
-    TARGET_PEER_CPU_SHARE, TARGET_PUBLISH_RATIO,
+    TARGET_COMPUTE_MARGIN_US, TARGET_COMPUTE_RATIO, TARGET_LATENESS_RATIO, TARGET_LOCKSTEP_RATIO,
+    TARGET_LOOP_LATENCY_RATIO, TARGET_PEER_CPU_SHARE, TARGET_PUBLISH_RATIO,
 };
 
 /// Plant steps per criterion iteration (`plant/benches/plant_step.rs`).
@@ -301,6 +301,7 @@ fn pass_rows(p: &Pass, rk4_us: &Result<f64>) -> Vec<Row> {
         loop_latency_row(p),
         publish_row(p),
         compute_row(p, rk4_us),
+        compute_floor_row(p),
     ];
     rows.extend(peer_cpu_rows(p));
     rows.push(lost_samples_row(p));
@@ -372,21 +373,50 @@ fn loop_latency_row(p: &Pass) -> Row {
     }
 }
 
-/// The publish phase against a bare publish and notify to the same two listeners.
+/// The publish phase against a bare publish to the same subscribers and listeners.
 fn publish_row(p: &Pass) -> Row {
     let fig = "realtime publish phase p50 (us)";
     let t = Target::RatioAtMost(TARGET_PUBLISH_RATIO);
     match (&p.realtime, &p.floor) {
         (Ok(r), Ok(f)) => {
-            let (m, b) = (&r.plant.phases_us.publish, &f.publish_two_listeners_us);
+            let (m, b) = (&r.plant.phases_us.publish, &f.publish_floor_us);
             let q = ratio(m.p50_us, b.p50_us);
             Row::judged(
                 fig,
                 format!("p50 {} / p99 {}", us(m.p50_us), us(m.p99_us)),
                 format!(
-                    "bare publish + notify to two listeners p50 {} / p99 {}",
+                    "bare publish to the same subscribers (one listening) p50 {} / p99 {}",
                     us(b.p50_us),
                     us(b.p99_us)
+                ),
+                q,
+                q,
+                t,
+            )
+        }
+        (Err(e), _) | (_, Err(e)) => Row::missing(fig, e, t),
+    }
+}
+
+/// Per-tick cost against the step phase, the bare publish and a margin for the rest.
+fn compute_floor_row(p: &Pass) -> Row {
+    let fig = "realtime per-tick compute p50 over step + publish floor + 5 us";
+    let t = Target::RatioAtMost(1.0);
+    match (&p.realtime, &p.floor) {
+        (Ok(r), Ok(f)) => {
+            let c = &r.plant.step_compute_us;
+            let (step, publish) = (r.plant.phases_us.step.p50_us, f.publish_floor_us.p50_us);
+            let floor = step + publish + TARGET_COMPUTE_MARGIN_US;
+            let q = ratio(c.p50_us, floor);
+            Row::judged(
+                fig,
+                format!("p50 {}", us(c.p50_us)),
+                format!(
+                    "step phase p50 {} + bare publish p50 {} + {} = {}",
+                    us(step),
+                    us(publish),
+                    us(TARGET_COMPUTE_MARGIN_US),
+                    us(floor)
                 ),
                 q,
                 q,
@@ -527,7 +557,8 @@ fn pass_notes(p: &Pass) -> String {
         let ph = &r.plant.phases_us;
         let _ = writeln!(
             md,
-            "- realtime per-tick cost by phase, p50 (publish / receive / record / step): {} / {} / {} / {} us",
+            "- realtime per-tick cost by phase, p50 (state / publish / receive / record / step): {} / {} / {} / {} / {} us",
+            us(ph.state.p50_us),
             us(ph.publish.p50_us),
             us(ph.receive.p50_us),
             us(ph.record.p50_us),

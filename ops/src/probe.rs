@@ -127,10 +127,11 @@ pub struct Floor {
     pub pingpong_lost: u64,
     /// Unix datagram ping-pong between two threads, round trip, us.
     pub unix_round_trip_us: LatencySummary,
-    /// A bare publish as the real-time plant's: the state loaned, written, sent and notified
-    /// to two answering processes (a pilot's and a gust's, each waiting on its listener),
-    /// nothing else; the floor of the plant's publish phase, us.
-    pub publish_two_listeners_us: LatencySummary,
+    /// A bare publish as the real-time plant's: the state loaned, written, sent to two
+    /// subscribers and notified to the one with a listener (an answering process, as the
+    /// pilot; the other polls, as the real-time gust), nothing else; the floor of the plant's
+    /// publish phase, us.
+    pub publish_floor_us: LatencySummary,
     /// The real-time settings the measuring process asked for (the scenario's plant settings)
     /// and what the OS granted; `mode` is `off` when none were asked for.
     pub rt: RtReport,
@@ -460,11 +461,12 @@ fn lockstep_chain(rounds: u64, cpu: usize, rt: &RtRequest) -> Result<Chain> {
     chain
 }
 
-/// The bare publish of a real-time plant at `rate_hz`: two answering processes (a pilot's
-/// and a gust's, under their own real-time settings) wait on the state's listener and answer;
-/// each tick times only the state's send and notify, then takes the answers that have arrived
-/// without waiting (the plant's receivers have no listener in real time). Returns the times
-/// and the answerers' real-time reports.
+/// The bare publish of a real-time plant at `rate_hz`, to the subscribers the plant has: an
+/// answering process (the pilot's settings) waiting on the state's listener, and a subscriber
+/// that only polls (as the real-time gust does, on its own period; held here). Each tick times
+/// only the state's send and notify, then takes what has arrived without waiting (the plant's
+/// receivers have no listener in real time). Returns the times and the answerer's real-time
+/// report.
 fn publish_floor(
     rate_hz: f64,
     duration: Duration,
@@ -475,14 +477,10 @@ fn publish_floor(
     let node = bridge::create_node(&ns, Role::Plant)?;
     let states = StateSender::open(&node, &ns, DeliveryMode::RealTime)?;
     let commands = CommandReceiver::open_with(&node, &ns, bridge::Wake::Poll)?;
-    let winds = WindReceiver::open_with(&node, &ns, bridge::Wake::Poll)?;
-    let spawn = |name, role| Answerer::spawn(name, role, &id, false, None, rt);
-    let mut pilot = spawn("publish_pilot", AnswerRole::Pilot)?;
-    let mut gust = spawn("publish_gust", AnswerRole::Gust)?;
-    wait_connected(&mut [&mut pilot, &mut gust], || {
-        states.subscriber_count() >= 2
-            && commands.publisher_count() >= 1
-            && winds.publisher_count() >= 1
+    let polled = bridge::StateReceiver::open_with(&node, &ns, bridge::Wake::Poll)?;
+    let mut pilot = Answerer::spawn("publish_pilot", AnswerRole::Pilot, &id, false, None, rt)?;
+    wait_connected(&mut [&mut pilot], || {
+        states.subscriber_count() >= 2 && commands.publisher_count() >= 1
     })?;
     states.update_connections()?;
     let mut clock = FixedRateClock::new(Duration::from_secs_f64(1.0 / rate_hz))?;
@@ -499,7 +497,7 @@ fn publish_floor(
         })?;
         publish.record_ns(now_ns().saturating_sub(sent));
         while commands.try_recv()?.is_some() {}
-        while winds.try_recv()?.is_some() {}
+        while polled.try_recv()?.is_some() {}
         tick += 1;
     }
     states.send(&PlantState {
@@ -510,7 +508,6 @@ fn publish_floor(
     })?;
     let mut reports = Vec::new();
     reports.extend(pilot.finish().map(|r| ("publish_pilot".to_string(), r)));
-    reports.extend(gust.finish().map(|r| ("publish_gust".to_string(), r)));
     Ok((publish, reports))
 }
 
@@ -667,6 +664,7 @@ fn answer(
         out: None,
         binary: format!("clockprobe --answer {}", role.as_str()),
         rt: report,
+        every: None,
     };
     match role {
         AnswerRole::Pilot => {
@@ -773,7 +771,7 @@ fn measure_with(
         pingpong_round_trip_us: rtt.summary(),
         pingpong_lost: lost,
         unix_round_trip_us: unix.summary(),
-        publish_two_listeners_us: publish.summary(),
+        publish_floor_us: publish.summary(),
         rt: rt_report,
         cpus,
         ..Floor::default()

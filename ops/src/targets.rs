@@ -4,9 +4,12 @@
 pub const TARGET_LATENESS_RATIO: f64 = 1.2;
 /// Real-time loop latency p50 within this factor of the bare iceoryx2 ping-pong's.
 pub const TARGET_LOOP_LATENCY_RATIO: f64 = 1.5;
-/// The real-time publish phase's p50 over the bare publish to two listeners (`rollout
-/// clockprobe`'s `publish_two_listeners_us`) in the same pass, at most.
+/// The real-time publish phase's p50 over the bare publish to the same subscribers (`rollout
+/// clockprobe`'s `publish_floor_us`) in the same pass, at most.
 pub const TARGET_PUBLISH_RATIO: f64 = 1.2;
+/// Per-tick cost p50 at most the tick's step phase p50 plus the bare publish's p50 plus this
+/// margin, us (the rest of the tick: the state, the receive and the record).
+pub const TARGET_COMPUTE_MARGIN_US: f64 = 5.0;
 /// Per-tick cost p50 within this factor of one in-process RK4 step.
 pub const TARGET_COMPUTE_RATIO: f64 = 20.0;
 /// CPU share of the pilot and of the gust below this fraction.

@@ -64,6 +64,10 @@ pub struct PeerOptions {
     pub binary: String,
     /// The real-time setup applied in this process, for the report.
     pub rt: crate::rt::RtReport,
+    /// Wake on this period and answer the newest state, instead of on each state's notify
+    /// (`None`). Such a peer holds no listener on the state's event, so the plant's notify
+    /// wakes one process fewer a tick; a plant silent for `timeout` is still a fault.
+    pub every: Option<Duration>,
 }
 
 /// Answers plant states until the plant marks the run finished: each wake drains the
@@ -82,29 +86,56 @@ where
     let (cpu0, _) = process_usage();
     let ns = RunNamespace::new(&opts.run_id)?;
     let node = bridge::create_node(&ns, role)?;
-    let states: Receiver<PlantState> = Receiver::open(&node, &ns)?;
+    let wake = match opts.every {
+        None => bridge::Wake::Listen,
+        Some(_) => bridge::Wake::Poll,
+    };
+    let states: Receiver<PlantState> = Receiver::open_with(&node, &ns, wake)?;
     let sender: Sender<T> = Sender::open(&node, &ns, opts.mode)?;
     let waitset = WaitSetBuilder::new()
         .create::<ipc::Service>()
         .map_err(|e| PeerError::WaitSet(format!("{e:?}")))?;
-    let guard = waitset
-        .attach_deadline(states.listener()?, opts.timeout)
-        .map_err(|e| PeerError::WaitSet(format!("{e:?}")))?;
+    let ws = |e| PeerError::WaitSet(format!("{e:?}"));
+    // One of the two: the state's listener with a deadline, or a period.
+    let deadline = match opts.every {
+        None => Some(
+            waitset
+                .attach_deadline(states.listener()?, opts.timeout)
+                .map_err(ws)?,
+        ),
+        Some(_) => None,
+    };
+    let interval = match opts.every {
+        Some(period) => Some(waitset.attach_interval(period).map_err(ws)?),
+        None => None,
+    };
+    // On a period, silence is timed here (the deadline of a listener does it otherwise).
+    let mut last_state_ns = now_ns();
     let (mut compute, mut wake) = (LatencyStats::new(), LatencyStats::new());
     let (mut answered, mut skipped) = (0u64, 0u64);
     let mut last_tick = None;
     let mut outcome: Option<Result<(), PeerError>> = None;
     while outcome.is_none() {
         let r = waitset.wait_and_process_once(|id| {
-            if id.has_event_from(&guard) {
+            let woken = deadline.as_ref().is_some_and(|g| id.has_event_from(g))
+                || interval.as_ref().is_some_and(|g| id.has_event_from(g));
+            if woken {
                 let mut step = || -> Result<bool, PeerError> {
                     let ev = states.drain_events()?;
                     if ev.peers_dead > 0 {
                         return Err(PeerError::PlantGone(opts.run_id.clone()));
                     }
                     let Some(latest) = states.recv_latest()? else {
+                        let silent_ns = now_ns().saturating_sub(last_state_ns);
+                        if opts.every.is_some() && silent_ns > opts.timeout.as_nanos() as u64 {
+                            return Err(PeerError::PlantSilent {
+                                timeout_ms: opts.timeout.as_millis() as u64,
+                                last_tick,
+                            });
+                        }
                         return Ok(false);
                     };
+                    last_state_ns = now_ns();
                     let s = latest.sample;
                     let t0 = now_ns();
                     if s.publish_ns > 0 {
@@ -124,7 +155,7 @@ where
                     Ok(false) => {}
                     Err(e) => outcome = Some(Err(e)),
                 }
-            } else if id.has_missed_deadline(&guard) {
+            } else if deadline.as_ref().is_some_and(|g| id.has_missed_deadline(g)) {
                 outcome = Some(Err(PeerError::PlantSilent {
                     timeout_ms: opts.timeout.as_millis() as u64,
                     last_tick,

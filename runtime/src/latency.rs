@@ -56,7 +56,9 @@ impl core::fmt::Display for LatencySummary {
 /// The phases of one tick, in order (see `docs/architecture.md`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Phase {
-    /// Build the state message once and hand it to the peers.
+    /// Build the state message (the wheels worked out when read).
+    State,
+    /// Hand the state message to the peers (the transport's loan, send and notify).
     Publish,
     /// Collect the peers' answers (waiting for them in lockstep), check and apply them.
     Receive,
@@ -69,6 +71,8 @@ pub enum Phase {
 /// Per-phase cost histograms of the tick loop.
 #[derive(Debug, Clone, Default)]
 pub struct PhaseStats {
+    /// [`Phase::State`].
+    pub state: LatencyStats,
     /// [`Phase::Publish`].
     pub publish: LatencyStats,
     /// [`Phase::Receive`].
@@ -83,6 +87,7 @@ impl PhaseStats {
     /// Records `ns` for `phase`.
     pub fn record_ns(&mut self, phase: Phase, ns: u64) {
         match phase {
+            Phase::State => self.state.record_ns(ns),
             Phase::Publish => self.publish.record_ns(ns),
             Phase::Receive => self.receive.record_ns(ns),
             Phase::Record => self.record.record_ns(ns),
@@ -93,6 +98,7 @@ impl PhaseStats {
     /// The percentiles of every phase.
     pub fn summary(&self) -> PhaseSummary {
         PhaseSummary {
+            state: self.state.summary(),
             publish: self.publish.summary(),
             receive: self.receive.summary(),
             record: self.record.summary(),
@@ -104,7 +110,11 @@ impl PhaseStats {
 /// Percentiles of each phase of the tick, us.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
 pub struct PhaseSummary {
-    /// Build and publish the state.
+    /// Build the state message (absent from reports written before it was its own phase:
+    /// zero, and counted in `publish`).
+    #[serde(default)]
+    pub state: LatencySummary,
+    /// Hand the state to the peers: the transport's loan, send and notify.
     pub publish: LatencySummary,
     /// Collect, check and apply the answers (in lockstep: including the wait for them).
     pub receive: LatencySummary,

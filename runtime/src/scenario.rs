@@ -125,6 +125,14 @@ pub struct ProcessTable {
     /// Wait before each gust restart, s.
     #[serde(default = "default_restart_backoff_s")]
     pub gust_restart_backoff_s: f64,
+    /// Real time: the gust process answers the newest state every this many seconds rather
+    /// than every state (0: every state; default [`GUST_PERIOD_S`]).
+    #[serde(default = "default_gust_period_s")]
+    pub gust_period_s: f64,
+}
+
+fn default_gust_period_s() -> f64 {
+    GUST_PERIOD_S
 }
 
 /// When the launcher restarts a peer that exited while the plant runs.
@@ -381,8 +389,15 @@ static PROCESS_SCHEMA: Schema = Schema {
         opt("gust_restart", RESTART),
         opt("gust_restart_max", RESTART_MAX),
         opt("gust_restart_backoff_s", RESTART_BACKOFF),
+        // Real time: the gust process answers the newest state this often instead of every
+        // state (0: every state), so the plant's notify wakes one process a tick, not two.
+        // At most 25 ms, half the plant's default staleness limit (50 ticks at 1 kHz).
+        opt("gust_period_s", num(0.0, 0.025, "s")),
     ],
 };
+
+/// The real-time gust's period when the scenario does not say (`processes.gust_period_s`).
+pub const GUST_PERIOD_S: f64 = 0.01;
 
 const PRIORITY: Kind = Kind::Int { min: 0, max: 99 };
 const CPUS: Kind = Kind::Str { choices: &[] };

@@ -1,9 +1,9 @@
 //! The one tick loop, shared by `rollout simulate` (in-process peers), lockstep and real time
 //! (iceoryx2 peers). Per tick `k`:
 //!
-//! 1. **publish**: build the state of tick `k` once ([`Sim::state_message_with`]; the wheels
-//!    only when a row is due or the peers read them, [`Peers::reads_wheels`]) and hand it to
-//!    the peers ([`Peers::publish`]);
+//! 1. **state**: build the state of tick `k` once ([`Sim::state_message_with`]; the wheels
+//!    only when a row is due or the peers read them, [`Peers::reads_wheels`]); **publish**:
+//!    hand it to the peers ([`Peers::publish`]);
 //! 2. **receive**: collect the pilot's and the gust's answers ([`Peers::receive`]; in lockstep
 //!    and in process those that echo `k`, in real time whatever has arrived, never waiting),
 //!    check them and apply the newest fresh ones under the [`FaultPolicy`];
@@ -162,6 +162,7 @@ pub fn run<P: Peers, R: Record>(
         let mut phases = PhaseClock::start(stats.measures_phases());
         let record_due = sim.record_due();
         let mut state = sim.state_message_with(record_due || peers.reads_wheels());
+        phases.lap(stats, Phase::State);
         peers.publish(&mut state)?;
         stats.note_published(k, state.publish_ns);
         phases.lap(stats, Phase::Publish);

@@ -433,6 +433,7 @@ fn command_tick_means_the_same_in_the_states_a_peer_receives_and_in_the_csv() {
         out: None,
         binary: "test-pilot".into(),
         rt: Default::default(),
+        every: None,
     };
     runtime::answer::answer_states::<PilotCommand, _>(Role::Pilot, &opts, |s| {
         received.push(*s);

@@ -32,6 +32,7 @@ fn main() -> ExitCode {
         out: arg("--out").map(PathBuf::from),
         binary: "pilot-hostile".into(),
         rt: Default::default(),
+        every: None,
     };
     let mut seq = 0;
     let r = answer_states::<PilotCommand, _>(Role::Pilot, &opts, |s| {

@@ -9,16 +9,20 @@ use crate::error::RuntimeError;
 use crate::scenario::Scenario;
 use crate::tasks::GustTask;
 
-/// Answers every plant state with the wind sample for its tick until the plant finishes.
+/// Answers plant states with the wind sample for their tick until the plant finishes: in
+/// lockstep every state, in real time the newest one every `processes.gust_period_s` (the
+/// wind needs no wake every tick; 0: every state).
 pub fn run(binary: &str, args: &PeerArgs) -> Result<(), RuntimeError> {
     let sc = Scenario::load(&args.run.scenario, &args.run.set)?;
     let mut task = GustTask::new(&sc);
     let rt = args.run.apply_rt(&sc, Role::Gust)?;
-    let report = answer_states::<WindSample, _>(
-        Role::Gust,
-        &args.options(binary, rt.report.clone()),
-        |s| task.answer(s),
-    )?;
+    let mut opts = args.options(binary, rt.report.clone());
+    if args.run.mode == crate::Mode::Realtime && sc.processes.gust_period_s > 0.0 {
+        opts.every = Some(std::time::Duration::from_secs_f64(
+            sc.processes.gust_period_s,
+        ));
+    }
+    let report = answer_states::<WindSample, _>(Role::Gust, &opts, |s| task.answer(s))?;
     tracing::info!(answered = report.answered, "{binary}: plant finished");
     Ok(())
 }

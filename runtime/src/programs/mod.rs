@@ -84,6 +84,7 @@ impl PeerArgs {
             timeout: Duration::from_millis(self.timeout_ms),
             out: self.out.clone(),
             binary: binary.to_string(),
+            every: None,
         }
     }
 }
