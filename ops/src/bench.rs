@@ -955,7 +955,7 @@ mod tests {
         std::fs::create_dir_all(&dir).unwrap();
         let p = Pass::load("plain", &dir);
         let rows = pass_rows(&p, &Err(anyhow::anyhow!("no criterion")));
-        assert_eq!(rows.len(), 7);
+        assert_eq!(rows.len(), 9);
         assert!(rows.iter().all(|r| r.verdict == "not measured"));
         std::fs::remove_dir_all(&dir).unwrap();
     }
