@@ -168,25 +168,40 @@ pub fn closed_loop(sc: &Scenario, log: &RunLog, pilot: &Path) -> Result<Replayed
         next: 0,
         answer: None,
     };
+    fly(sc, log, &mut peers).0
+}
+
+/// Runs the tick loop as fast as `peers` answer, under the run's fault policy; what it
+/// produced, and the last state (to tell the peers the run is over).
+fn fly<P: Peers>(
+    sc: &Scenario,
+    log: &RunLog,
+    peers: &mut P,
+) -> (Result<Replayed, RuntimeError>, Option<PlantState>) {
     let fallback = fallback_of(&log.meta.fallback).unwrap_or(crate::faults::Fallback::NeutralBrake);
     let mut policy = FaultPolicy::new(log.meta.stale_ticks, fallback);
-    let mut sim = Sim::new(sc).map_err(|e| RuntimeError::plant_setup(sc, e))?;
+    let mut sim = match Sim::new(sc) {
+        Ok(sim) => sim,
+        Err(e) => return (Err(RuntimeError::plant_setup(sc, e)), None),
+    };
     let mut rec = MemoryRecorder::new(sc.aircraft.gear.len());
     let mut stats = TickStats::counting();
-    tick::run(
+    let run = tick::run(
         &mut sim,
-        &mut peers,
+        peers,
         &mut rec,
         &mut policy,
         &mut stats,
         &mut Pace::Free,
-    )?;
-    Ok(Replayed {
+    );
+    let last = Some(sim.state_message());
+    let replayed = run.map(|()| Replayed {
         ticks: sim.tick(),
         summary: sim.summary(),
         csv: rec.csv,
         states: rec.states,
-    })
+    });
+    (replayed, last)
 }
 
 /// How long a replay's pilot program may take to connect, and to answer one state.
@@ -227,31 +242,16 @@ pub fn closed_loop_program(
         .stdin(std::process::Stdio::null())
         .spawn()
         .map_err(|e| fail(format!("could not be started: {e}")))?;
-    let result = (|| -> Result<Replayed, RuntimeError> {
-        peers.wait_for_peers(PROGRAM_CONNECT)?;
-        let fallback =
-            fallback_of(&log.meta.fallback).unwrap_or(crate::faults::Fallback::NeutralBrake);
-        let mut policy = FaultPolicy::new(log.meta.stale_ticks, fallback);
-        let mut sim = Sim::new(sc).map_err(|e| RuntimeError::plant_setup(sc, e))?;
-        let mut rec = MemoryRecorder::new(sc.aircraft.gear.len());
-        let mut stats = TickStats::counting();
-        let run = tick::run(
-            &mut sim,
-            &mut peers,
-            &mut rec,
-            &mut policy,
-            &mut stats,
-            &mut Pace::Free,
-        );
-        let _ = peers.send_finished(sim.state_message());
-        run?;
-        Ok(Replayed {
-            ticks: sim.tick(),
-            summary: sim.summary(),
-            csv: rec.csv,
-            states: rec.states,
-        })
-    })();
+    let result = match peers.wait_for_peers(PROGRAM_CONNECT) {
+        Err(e) => Err(e),
+        Ok(()) => {
+            let (r, last) = fly(sc, log, &mut peers);
+            if let Some(last) = last {
+                let _ = peers.send_finished(last);
+            }
+            r
+        }
+    };
     // The program stops on the finished state; one that does not is stopped.
     let t0 = std::time::Instant::now();
     let status = loop {

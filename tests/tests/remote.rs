@@ -126,6 +126,21 @@ fn assert_success(s: ExitStatus, what: &str, log: &Path) {
     assert!(s.success(), "{what} failed ({s}):\n{}", read(log));
 }
 
+/// Both hosts' launchers must end well within 120 s (each one's `launch.log` shown if not).
+fn finish_both(plant: Guard, pilot: Guard, plant_out: &Path, pilot_out: &Path) {
+    for (g, out, what) in [
+        (plant, plant_out, "the plant's host"),
+        (pilot, pilot_out, "the pilot's host"),
+    ] {
+        let log = out.join("launch.log");
+        assert_success(
+            finish(g.take(), Duration::from_secs(120), what, &log),
+            what,
+            &log,
+        );
+    }
+}
+
 /// The plant's host and the pilot's, launched; both must finish within `limit`.
 struct TwoHostRun {
     plant_out: PathBuf,
@@ -576,27 +591,7 @@ fn a_client_without_a_certificate_of_the_ca_is_refused_counted_and_never_heard()
     ];
     let pilot_args = args("lockstep", &pilot_side, &set);
     let pilot = Guard(Some(launch_on(&h, &h.pilot, &id, &pilot_out, &pilot_args)));
-    let (pl, ql) = (plant_out.join("launch.log"), pilot_out.join("launch.log"));
-    assert_success(
-        finish(
-            plant.take(),
-            Duration::from_secs(120),
-            "the plant's host",
-            &pl,
-        ),
-        "the plant's host",
-        &pl,
-    );
-    assert_success(
-        finish(
-            pilot.take(),
-            Duration::from_secs(120),
-            "the pilot's host",
-            &ql,
-        ),
-        "the pilot's host",
-        &ql,
-    );
+    finish_both(plant, pilot, &plant_out, &pilot_out);
     let z = json(&plant_out.join("zenoh_plant.json"));
     assert_eq!(z["security"], "mutual_tls");
     assert!(
@@ -755,27 +750,7 @@ fn a_remote_pilot_killed_is_reported_dead_to_the_plant_and_its_restart_is_a_hand
     // Killed: its node stays behind as a dead one; the restart comes 1.5 s later, longer than
     // the plant's pilot watch takes to look (250 ms), as for a local pilot.
     rollout_tests::signal(pid, libc::SIGKILL);
-    let (pl, ql) = (plant_out.join("launch.log"), pilot_out.join("launch.log"));
-    assert_success(
-        finish(
-            plant.take(),
-            Duration::from_secs(120),
-            "the plant's host",
-            &pl,
-        ),
-        "the plant's host",
-        &pl,
-    );
-    assert_success(
-        finish(
-            pilot.take(),
-            Duration::from_secs(120),
-            "the pilot's host",
-            &ql,
-        ),
-        "the pilot's host",
-        &ql,
-    );
+    finish_both(plant, pilot, &plant_out, &pilot_out);
     let z = json(&plant_out.join("zenoh_plant.json"));
     assert!(u(&z, "peer_deaths") >= 1, "a dead pilot, not a cut: {z}");
     assert_eq!(u(&z, "link_cuts"), 0, "{z}");
