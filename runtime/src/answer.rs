@@ -1,6 +1,7 @@
 //! The loop of a peer process (pilot, gust, or any answering client written in Rust): sleep
-//! in a `WaitSet` on the plant's state listener, answer the newest state, notice a silent or
-//! dead plant, and report its own timing.
+//! in a `WaitSet` on the plant's state listener (or, with [`PeerOptions::every`], on a period,
+//! without a listener), answer the newest state, notice a silent or dead plant, and report its
+//! own timing.
 
 use std::path::{Path, PathBuf};
 use std::time::Duration;
