@@ -172,6 +172,22 @@ fn run_two_hosts(
     }
 }
 
+/// The plant's host listening and the pilot's connecting, plain TCP inside the test network.
+const PLANT_SIDE: [&str; 5] = [
+    "--remote",
+    "pilot",
+    "--zenoh-listen",
+    LISTEN,
+    "--zenoh-insecure",
+];
+const PILOT_SIDE: [&str; 5] = [
+    "--only",
+    "pilot",
+    "--zenoh-connect",
+    CONNECT,
+    "--zenoh-insecure",
+];
+
 fn args<'a>(mode: &'a str, side: &'a [&'a str], extra: &'a [&'a str]) -> Vec<&'a str> {
     let mut v = vec!["--mode", mode];
     v.extend_from_slice(side);
@@ -311,28 +327,8 @@ fn two_ms_each_way_in_real_time_records_every_tick_and_counts_the_late_commands(
     let run = run_two_hosts(
         &h,
         "zrt",
-        &args(
-            "realtime",
-            &[
-                "--remote",
-                "pilot",
-                "--zenoh-listen",
-                LISTEN,
-                "--zenoh-insecure",
-            ],
-            &set,
-        ),
-        &args(
-            "realtime",
-            &[
-                "--only",
-                "pilot",
-                "--zenoh-connect",
-                CONNECT,
-                "--zenoh-insecure",
-            ],
-            &set,
-        ),
+        &args("realtime", &PLANT_SIDE, &set),
+        &args("realtime", &PILOT_SIDE, &set),
         |_| {},
         Duration::from_secs(120),
     );
@@ -371,28 +367,8 @@ fn a_link_cut_for_one_second_is_reported_as_a_cut_and_the_fallback_flies_until_i
     let run = run_two_hosts(
         &h,
         "zcut",
-        &args(
-            "realtime",
-            &[
-                "--remote",
-                "pilot",
-                "--zenoh-listen",
-                LISTEN,
-                "--zenoh-insecure",
-            ],
-            &set,
-        ),
-        &args(
-            "realtime",
-            &[
-                "--only",
-                "pilot",
-                "--zenoh-connect",
-                CONNECT,
-                "--zenoh-insecure",
-            ],
-            &set,
-        ),
+        &args("realtime", &PLANT_SIDE, &set),
+        &args("realtime", &PILOT_SIDE, &set),
         |plant_out| {
             let t0 = Instant::now();
             while !plant_out.join("pids/plant").exists() {
