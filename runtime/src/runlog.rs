@@ -130,6 +130,16 @@ pub enum RunLogError {
     Panicked,
 }
 
+impl RunLogError {
+    /// [`RunLogError::Corrupt`] of the file `path`.
+    fn corrupt(path: &Path, problem: String) -> Self {
+        RunLogError::Corrupt {
+            path: path.to_path_buf(),
+            problem,
+        }
+    }
+}
+
 /// How a run was run, as the log's metadata keeps it.
 #[derive(Debug, Clone, PartialEq)]
 pub struct RunMeta {
@@ -1041,10 +1051,7 @@ fn read_head(
     p: &Path,
     bytes: &[u8],
 ) -> Result<BTreeMap<String, BTreeMap<String, String>>, RunLogError> {
-    let corrupt = |problem: String| RunLogError::Corrupt {
-        path: p.to_path_buf(),
-        problem,
-    };
+    let corrupt = |problem: String| RunLogError::corrupt(p, problem);
     if bytes.len() < mcap::MAGIC.len() || bytes[..mcap::MAGIC.len()] != *mcap::MAGIC {
         return Err(corrupt("no MCAP magic at the start".into()));
     }
@@ -1080,10 +1087,7 @@ fn read_head(
 /// compared. The reader trusts the lengths inside a chunk while it decompresses, so a damaged
 /// one would have it ask for exabytes (and abort) before any CRC is checked.
 fn check_chunks(p: &Path, bytes: &[u8], ends_whole: bool) -> Result<(), RunLogError> {
-    let corrupt = |problem: String| RunLogError::Corrupt {
-        path: p.to_path_buf(),
-        problem,
-    };
+    let corrupt = |problem: String| RunLogError::corrupt(p, problem);
     let opts = enumset::EnumSet::only(mcap::read::Options::IgnoreEndMagic);
     for r in mcap::read::LinearReader::new_with_options(bytes, opts)
         .map_err(|e| corrupt(e.to_string()))?
@@ -1189,10 +1193,7 @@ impl RunLog {
                 }
                 break;
             }
-            let corrupt = |problem: String| RunLogError::Corrupt {
-                path: p.clone(),
-                problem,
-            };
+            let corrupt = |problem: String| RunLogError::corrupt(&p, problem);
             if !whole {
                 return Err(corrupt(format!(
                     "{} is cut short but this later segment follows it",
@@ -1243,10 +1244,7 @@ impl RunLog {
     /// Reads the messages of one file into the log; whether the file ends whole (a file
     /// cut short ends in the middle of a record, and is read to its last whole message).
     fn read_messages(&mut self, p: &Path, bytes: &[u8]) -> Result<bool, RunLogError> {
-        let corrupt = |problem: String| RunLogError::Corrupt {
-            path: p.to_path_buf(),
-            problem,
-        };
+        let corrupt = |problem: String| RunLogError::corrupt(p, problem);
         let ends_whole = bytes.ends_with(mcap::MAGIC);
         check_chunks(p, bytes, ends_whole)?;
         let opts = mcap::read::Options::IgnoreEndMagic | mcap::read::Options::ValidateChunkCrcs;
