@@ -33,22 +33,40 @@ pub struct PingReport {
     pub lost: u64,
 }
 
-/// The pong side: echoes every ping until an empty one (the end) or `idle` without any.
-pub fn pong(link: &LinkOptions, idle: Duration) -> Result<u64, RemoteError> {
+/// One end of the ping-pong: a session on `link`, an express real-time publisher on `out` and
+/// a subscriber on `input`.
+fn open_end(
+    link: &LinkOptions,
+    out: &'static str,
+    input: &'static str,
+) -> Result<
+    (
+        zenoh::Session,
+        zenoh::pubsub::Publisher<'static>,
+        zenoh::pubsub::Subscriber<zenoh::handlers::FifoChannelHandler<zenoh::sample::Sample>>,
+    ),
+    RemoteError,
+> {
     let session = zenoh::open(link.zenoh_config()?)
         .wait()
         .map_err(RemoteError::zenoh)?;
     let publisher = session
-        .declare_publisher(PONG)
+        .declare_publisher(out)
         .congestion_control(CongestionControl::Block)
         .priority(Priority::RealTime)
         .express(true)
         .wait()
         .map_err(RemoteError::zenoh)?;
     let sub = session
-        .declare_subscriber(PING)
+        .declare_subscriber(input)
         .wait()
         .map_err(RemoteError::zenoh)?;
+    Ok((session, publisher, sub))
+}
+
+/// The pong side: echoes every ping until an empty one (the end) or `idle` without any.
+pub fn pong(link: &LinkOptions, idle: Duration) -> Result<u64, RemoteError> {
+    let (session, publisher, sub) = open_end(link, PONG, PING)?;
     let mut n = 0u64;
     loop {
         let Ok(Some(s)) = sub.recv_timeout(idle) else {
@@ -72,20 +90,7 @@ pub fn ping(
     warmup: u64,
     size_bytes: usize,
 ) -> Result<PingReport, RemoteError> {
-    let session = zenoh::open(link.zenoh_config()?)
-        .wait()
-        .map_err(RemoteError::zenoh)?;
-    let publisher = session
-        .declare_publisher(PING)
-        .congestion_control(CongestionControl::Block)
-        .priority(Priority::RealTime)
-        .express(true)
-        .wait()
-        .map_err(RemoteError::zenoh)?;
-    let sub = session
-        .declare_subscriber(PONG)
-        .wait()
-        .map_err(RemoteError::zenoh)?;
+    let (session, publisher, sub) = open_end(link, PING, PONG)?;
     let mut h = hdrhistogram::Histogram::<u64>::new_with_bounds(1, 60_000_000_000, 3)
         .expect("valid bounds");
     let mut payload = vec![0u8; size_bytes.max(8)];

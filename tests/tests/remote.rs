@@ -126,6 +126,24 @@ fn assert_success(s: ExitStatus, what: &str, log: &Path) {
     assert!(s.success(), "{what} failed ({s}):\n{}", read(log));
 }
 
+/// A pilot-side bridge of the run `id` on the pilot's host, started by hand, that waits
+/// `hello_timeout_s` for the plant's answer (its link options follow).
+fn uninvited_bridge(h: &Hosts, id: &str, hello_timeout_s: &str) -> std::process::Command {
+    let mut c = h.on(&h.pilot, &bin_dir().join("rollout-zenoh"));
+    c.args(["bridge", "--side", "pilot", "--scenario"])
+        .arg(scenario(SCENARIO))
+        .args([
+            "--run-id",
+            id,
+            "--mode",
+            "lockstep",
+            "--set",
+            "duration_s=2",
+        ])
+        .args(["--hello-timeout-s", hello_timeout_s]);
+    c
+}
+
 /// Both hosts' launchers must end well within 120 s (each one's `launch.log` shown if not).
 fn finish_both(plant: Guard, pilot: Guard, plant_out: &Path, pilot_out: &Path) {
     for (g, out, what) in [
@@ -483,20 +501,7 @@ fn a_client_without_a_certificate_of_the_ca_is_refused_counted_and_never_heard()
     // A bridge with a certificate of another CA, then one with none at all (plain TCP to the
     // TLS port): neither gets through the handshake, so neither is ever answered.
     let rogue_log = pilot_out.join("rogue.log");
-    let rogue = h
-        .on(&h.pilot, &bin_dir().join("rollout-zenoh"))
-        .args(["bridge", "--side", "pilot", "--scenario"])
-        .arg(scenario(SCENARIO))
-        .args([
-            "--run-id",
-            &id,
-            "--mode",
-            "lockstep",
-            "--set",
-            "duration_s=2",
-            "--hello-timeout-s",
-            "4",
-        ])
+    let rogue = uninvited_bridge(&h, &id, "4")
         .args([
             "--connect",
             "tls/198.18.2.1:7447",
@@ -522,20 +527,7 @@ fn a_client_without_a_certificate_of_the_ca_is_refused_counted_and_never_heard()
         !s.success() && err.contains("no answer to the hello"),
         "{s}: {err}"
     );
-    let plain = h
-        .on(&h.pilot, &bin_dir().join("rollout-zenoh"))
-        .args(["bridge", "--side", "pilot", "--scenario"])
-        .arg(scenario(SCENARIO))
-        .args([
-            "--run-id",
-            &id,
-            "--mode",
-            "lockstep",
-            "--set",
-            "duration_s=2",
-            "--hello-timeout-s",
-            "3",
-        ])
+    let plain = uninvited_bridge(&h, &id, "3")
         .args(["--connect", "tcp/198.18.2.1:7447", "--insecure"])
         .stderr(File::create(pilot_out.join("plain.err")).unwrap())
         .spawn()
