@@ -44,8 +44,9 @@ mod wire;
 pub use error::BridgeError;
 pub use names::{Channel, NamespaceError, PROJECT_PREFIX, RUN_ID_MAX_LEN, Role, RunNamespace};
 pub use node::{
-    DeadNodeCleanup, NodeError, NodeInfo, cleanup_dead_nodes, create_node, find_live_node,
-    list_nodes, peer_alive, quiet_transport_logs, termination_requested, tighten_shared_memory,
+    DeadNodeCleanup, NodeError, NodeInfo, cleanup_dead_nodes, create_named_node, create_node,
+    find_live_node, list_nodes, peer_alive, quiet_transport_logs, termination_requested,
+    tighten_shared_memory,
 };
 pub use open::OpenError;
 pub use qos::{

@@ -49,8 +49,13 @@ pub enum NodeError {
 /// Nodes and ports use the single-threaded `ipc::Service`: create a node and its ports in the
 /// thread that uses them.
 pub fn create_node(ns: &RunNamespace, role: Role) -> Result<Node<ipc::Service>, NodeError> {
+    create_named_node(ns.node_name(role))
+}
+
+/// As [`create_node`], for a node named `name` that is not one of a run's roles (the Zenoh
+/// bridge's `rollout-<run_id>-zenoh`, say).
+pub fn create_named_node(name: String) -> Result<Node<ipc::Service>, NodeError> {
     quiet_transport_logs();
-    let name = ns.node_name(role);
     if let Some(pid) = find_live_node(&name)? {
         return Err(NodeError::AlreadyRunning { name, pid });
     }

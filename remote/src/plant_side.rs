@@ -19,9 +19,9 @@ use std::sync::atomic::{AtomicBool, AtomicU64, AtomicUsize, Ordering};
 use std::sync::{Arc, Mutex};
 use std::time::{Duration, Instant};
 
-use bridge::iceoryx2::prelude::{Node, NodeBuilder, NodeName, ipc};
+use bridge::iceoryx2::prelude::{Node, ipc};
 use bridge::messages::{PilotCommand, WindSample, state_flags};
-use bridge::{Channel, DeliveryMode, NodeError, Role, RunNamespace, Sender, StateReceiver};
+use bridge::{Channel, DeliveryMode, Role, RunNamespace, Sender, StateReceiver};
 use crossbeam_channel::{Receiver as ChanRx, RecvTimeoutError, Sender as ChanTx};
 use zenoh::Wait;
 use zenoh::qos::{CongestionControl, Priority};
@@ -76,19 +76,7 @@ pub(crate) fn named_node(
     suffix: &str,
 ) -> Result<Node<ipc::Service>, RemoteError> {
     let name = format!("{}-{}-{suffix}", bridge::PROJECT_PREFIX, ns.run_id());
-    if let Some(pid) = bridge::find_live_node(&name)? {
-        return Err(NodeError::AlreadyRunning { name, pid }.into());
-    }
-    let node_name = NodeName::new(&name).map_err(|e| NodeError::InvalidName {
-        name: name.clone(),
-        reason: format!("{e:?}"),
-    })?;
-    let node = NodeBuilder::new()
-        .name(&node_name)
-        .create::<ipc::Service>()
-        .map_err(|source| NodeError::CreateNode { name, source })?;
-    bridge::tighten_shared_memory();
-    Ok(node)
+    Ok(bridge::create_named_node(name)?)
 }
 
 /// A random session token (getrandom(2)).
