@@ -88,16 +88,20 @@ wait_gone() {
   done
 }
 
-# stop_pids TIMEOUT_S SIGNAL PID...: ends those of the PIDs that are live: SIGCONT first (a
-# stopped process cannot act on anything else), then SIGNAL, then SIGKILL to any still there
-# after TIMEOUT_S; waits at most 2 s more, and collects the exit statuses. Never waits without
-# a limit, never signals a process this script did not start.
+# stop_pids TIMEOUT_S SIGNAL PID...: ends those of the PIDs that are live: SIGCONT first to
+# those stopped (a stopped process cannot act on anything else; a running one is not sent it,
+# since a signal after SIGNAL can hide SIGNAL from a handler that keeps only the last one, as
+# iceoryx2's does), then SIGNAL, then SIGKILL to any still there after TIMEOUT_S; waits at most
+# 2 s more, and collects the exit statuses. Never waits without a limit, never signals a
+# process this script did not start.
 stop_pids() {
-  local timeout="$1" sig="$2" p; shift 2
+  local timeout="$1" sig="$2" p _f; shift 2
   local live=()
   for p in "$@"; do is_live "$p" && live+=("$p"); done
   [ "${#live[@]}" -gt 0 ] || return 0
-  for p in "${live[@]}"; do kill -CONT "$p" 2>/dev/null; done
+  for p in "${live[@]}"; do
+    _stat "$p" && case "${_f[0]}" in T|t) kill -CONT "$p" 2>/dev/null ;; esac
+  done
   for p in "${live[@]}"; do kill "-$sig" "$p" 2>/dev/null; done
   if ! wait_gone "$timeout" "${live[@]}"; then
     for p in "${live[@]}"; do

@@ -39,14 +39,14 @@ mod open;
 mod qos;
 mod receiver;
 mod sender;
+mod termination;
 mod wire;
 
 pub use error::BridgeError;
 pub use names::{Channel, NamespaceError, PROJECT_PREFIX, RUN_ID_MAX_LEN, Role, RunNamespace};
 pub use node::{
     DeadNodeCleanup, NodeError, NodeInfo, cleanup_dead_nodes, create_named_node, create_node,
-    find_live_node, list_nodes, peer_alive, quiet_transport_logs, termination_requested,
-    tighten_shared_memory,
+    find_live_node, list_nodes, peer_alive, quiet_transport_logs, tighten_shared_memory,
 };
 pub use open::OpenError;
 pub use qos::{
@@ -59,6 +59,7 @@ pub use receiver::{
     WindReceiver,
 };
 pub use sender::{CommandSender, Sender, SenderError, StateSender, WindSender};
+pub use termination::{catch_termination, termination_latched, termination_requested};
 pub use wire::WireMessage;
 
 /// The iceoryx2 crate this contract is built on, re-exported so every process uses one version.

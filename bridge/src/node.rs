@@ -1,8 +1,6 @@
 //! The process's iceoryx2 node: creating it, finding live and dead peer nodes, cleaning up after
 //! dead ones, and the errors of doing so.
 
-use core::time::Duration;
-
 use iceoryx2::node::{NodeCreationFailure, NodeListFailure, NodeState, NodeView};
 use iceoryx2::prelude::*;
 use thiserror::Error;
@@ -68,6 +66,7 @@ pub fn create_named_node(name: String) -> Result<Node<ipc::Service>, NodeError> 
         .create::<ipc::Service>()
         .map_err(|source| NodeError::CreateNode { name, source })?;
     tighten_shared_memory();
+    crate::termination::catch_termination(&node);
     Ok(node)
 }
 
@@ -209,10 +208,4 @@ pub fn cleanup_dead_nodes() -> Result<DeadNodeCleanup, NodeError> {
 pub fn quiet_transport_logs() {
     static QUIET: std::sync::Once = std::sync::Once::new();
     QUIET.call_once(|| set_log_level_from_env_or(LogLevel::Error));
-}
-
-/// True once SIGINT or SIGTERM has reached this process. iceoryx2 catches both for nodes
-/// created with its default signal handling, so loops must poll this to stop cleanly.
-pub fn termination_requested(node: &Node<ipc::Service>) -> bool {
-    node.wait(Duration::ZERO).is_err()
 }

@@ -34,9 +34,9 @@ extern "C" fn on_stop_signal(_: libc::c_int) {
     STOP.store(true, Ordering::Relaxed);
 }
 
-/// Catches SIGINT and SIGTERM from the start (before any iceoryx2 node exists, which installs
-/// its own handler), so that every loop of the bridge sees a stop request ([`stop_requested`],
-/// [`stop_signalled`]).
+/// Catches SIGINT and SIGTERM from the start, until the first iceoryx2 node replaces this
+/// handler with its own (behind bridge's latch), so that every loop of the bridge sees a stop
+/// request ([`stop_requested`], [`stop_signalled`]).
 pub fn install_stop_handler() {
     for sig in [libc::SIGINT, libc::SIGTERM] {
         // SAFETY: the handler only stores to an atomic, which is async-signal-safe.
@@ -49,23 +49,16 @@ pub fn install_stop_handler() {
     }
 }
 
-/// True once a stop signal reached this process, as far as [`install_stop_handler`]'s handler
-/// saw it (for the loops that have no iceoryx2 node yet).
+/// True once a stop signal reached this process: before its first iceoryx2 node, as
+/// [`install_stop_handler`]'s handler saw it, after, as bridge's latch did (for the loops that
+/// hold no node).
 pub fn stop_signalled() -> bool {
-    STOP.load(Ordering::Relaxed)
+    STOP.load(Ordering::Relaxed) || bridge::termination_latched()
 }
 
-/// True once SIGINT or SIGTERM has reached this process. iceoryx2 reports a signal once, to
-/// whichever thread looks first; this keeps it for every thread of the bridge.
+/// True once SIGINT or SIGTERM has reached this process, before or after its first node.
 pub fn stop_requested(
     node: &bridge::iceoryx2::prelude::Node<bridge::iceoryx2::prelude::ipc::Service>,
 ) -> bool {
-    if STOP.load(Ordering::Relaxed) {
-        return true;
-    }
-    let now = bridge::termination_requested(node);
-    if now {
-        STOP.store(true, Ordering::Relaxed);
-    }
-    now
+    STOP.load(Ordering::Relaxed) || bridge::termination_requested(node)
 }

@@ -336,7 +336,9 @@ fn stop_a_launch(tag: &str, sig: i32, group: bool, stopped: &[&str]) {
         "{what}: iceoryx2 nodes left"
     );
     // What the run got to: the merged timing of a run shorter than asked for, and its plot.
-    let t = json(&out.join("timing.json"));
+    let timing = out.join("timing.json");
+    assert!(timing.exists(), "{what}: no timing.json\n{err}");
+    let t = json(&timing);
     let ticks = t["plant"]["ticks"].as_u64().unwrap();
     assert!(ticks > 0 && ticks < 60_000, "{what}: {ticks} ticks");
     assert!(out.join("timeseries.svg").exists(), "{what}: no plot");
