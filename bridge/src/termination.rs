@@ -37,8 +37,8 @@ extern "C" fn on_termination(sig: libc::c_int) {
 /// Installs the stop latch for SIGINT and SIGTERM, once per process, after iceoryx2's signal
 /// handling (which `node`'s first look sets up, and which would replace a handler installed
 /// before it). A stop signal that reached iceoryx2 before the latch was in place is kept too.
-/// [`create_node`](crate::create_node) calls this; nothing else needs to.
-pub fn catch_termination(node: &Node<ipc::Service>) {
+/// [`create_node`](crate::create_node) calls this.
+pub(crate) fn catch_termination(node: &Node<ipc::Service>) {
     static ONCE: std::sync::Once = std::sync::Once::new();
     ONCE.call_once(|| {
         // The first look sets iceoryx2's handlers up, and reports a stop it already caught.
