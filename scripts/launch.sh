@@ -25,8 +25,10 @@ Options (each value is checked: a missing or malformed one is an error, exit 2):
   --out DIR                     output directory (default: out/SCENARIO-MODE)
   --set KEY=VALUE               a scenario override, repeatable (as for `rollout simulate`)
   --run-id ID                   the iceoryx2 namespace of the run (default: run<pid>)
-  --cpus LIST                   pin every process to these CPUs (taskset; lockstep: default 0,
-                                where the three processes hand the CPU to each other)
+  --cpus LIST                   pin every process's tick to these CPUs (lockstep: default 0,
+                                where the three processes hand the CPU to each other): the
+                                pilot and gust by taskset, the plant's tick by the plant
+                                (--tick-cpus), its run-log writer on the other CPUs
   --pace                        lockstep at the scenario rate instead of as fast as possible
   --keep-going                  a pilot or gust that dies does not stop the run (the plant's
                                 fallback takes over; a new pilot may be started by hand)
@@ -280,7 +282,11 @@ pids=()
 # writes its results.
 start() {
   local role="$1" name="$2"; shift 2
-  (trap '' HUP; exec "${pin[@]}" "$@") &
+  local how=("${pin[@]}")
+  # The plant pins its tick itself (--tick-cpus), so its run-log writer runs on the other
+  # CPUs instead of taking the tick's.
+  [ "$role" != plant ] || how=()
+  (trap '' HUP; exec "${how[@]}" "$@") &
   local pid=$!
   track "$pid"
   started_run=1
@@ -353,7 +359,9 @@ if [ -n "$remote$only" ]; then
   echo "launch: the link is up" >&2
 fi
 if [ -z "$only" ]; then
-  start plant rollout-plant "$bin/rollout-plant" "${common[@]}" "${pace[@]}" "${report[@]}"
+  tick_cpus=()
+  [ -z "$cpus" ] || tick_cpus=(--tick-cpus "$cpus")
+  start plant rollout-plant "$bin/rollout-plant" "${common[@]}" "${pace[@]}" "${report[@]}" "${tick_cpus[@]}"
   lead="$started_pid"
 fi
 if is_here pilot; then start pilot "$pilot" "$pilot_prog" "${common[@]}"; fi

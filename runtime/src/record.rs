@@ -263,17 +263,28 @@ pub struct CsvRecorder {
 }
 
 impl CsvRecorder {
-    /// Creates `path` and starts the writer thread.
-    pub fn start(path: &Path, wheels: usize, block: bool) -> Result<Self, RuntimeError> {
+    /// Creates `path` and starts the writer thread, on `cpus` (empty: the caller's).
+    pub fn start(
+        path: &Path,
+        wheels: usize,
+        block: bool,
+        cpus: &[usize],
+    ) -> Result<Self, RuntimeError> {
         let io_err = |source| RuntimeError::Io {
             path: path.to_path_buf(),
             source,
         };
         let file = std::fs::File::create(path).map_err(io_err)?;
         let (tx, rx) = crossbeam_channel::bounded::<PlantState>(RECORDER_QUEUE);
+        let cpus = cpus.to_vec();
         let thread = std::thread::Builder::new()
             .name("recorder".into())
             .spawn(move || {
+                if !cpus.is_empty()
+                    && let Err(e) = crate::rt::pin_to(&cpus)
+                {
+                    tracing::debug!("recorder: cpus {cpus:?} refused: {e}");
+                }
                 let mut w = std::io::BufWriter::new(file);
                 w.write_all(header(wheels).as_bytes())?;
                 let mut line = String::new();

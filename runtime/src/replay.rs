@@ -331,7 +331,7 @@ mod tests {
             Value::Null,
         )
         .unwrap();
-        let log = RunLogWriter::start(&dir.join("run.mcap"), &meta, sc.dt_s, true).unwrap();
+        let log = RunLogWriter::start(&dir.join("run.mcap"), &meta, sc.dt_s, true, &[]).unwrap();
         let mut rec = Logged {
             rows: Dropping {
                 rows: MemoryRecorder::new(sc.aircraft.gear.len()),

@@ -872,8 +872,16 @@ fn prefault<T>(tx: &mut rtrb::Producer<T>, rx: &mut rtrb::Consumer<T>, item: imp
 impl RunLogWriter {
     /// Creates `path` (the first segment; later ones beside it, [`segment_path`]), writes the
     /// metadata and starts the writer thread; `block`: wait for room in the rings (in
-    /// process, lockstep) rather than drop (real time).
-    pub fn start(path: &Path, meta: &RunMeta, dt_s: f64, block: bool) -> Result<Self, RunLogError> {
+    /// process, lockstep) rather than drop (real time); `cpus`: the CPUs of the writer thread
+    /// (empty: the caller's), so that a tick pinned to one CPU does not share it with the
+    /// writer's JSON and compression.
+    pub fn start(
+        path: &Path,
+        meta: &RunMeta,
+        dt_s: f64,
+        block: bool,
+        cpus: &[usize],
+    ) -> Result<Self, RunLogError> {
         let seg = Segments::create(path, meta)?;
         let (mut tx, mut rx) = rtrb::RingBuffer::<Item>::new(LOG_QUEUE);
         let (mut states, mut states_rx) = rtrb::RingBuffer::<PlantState>::new(STATE_QUEUE);
@@ -881,7 +889,17 @@ impl RunLogWriter {
         prefault(&mut states, &mut states_rx, PlantState::default);
         let thread = std::thread::Builder::new()
             .name("run-log".into())
-            .spawn(move || write_all(seg, rx, states_rx))
+            .spawn({
+                let cpus = cpus.to_vec();
+                move || {
+                    if !cpus.is_empty()
+                        && let Err(e) = crate::rt::pin_to(&cpus)
+                    {
+                        tracing::debug!("run-log writer: cpus {cpus:?} refused: {e}");
+                    }
+                    write_all(seg, rx, states_rx)
+                }
+            })
             .map_err(RunLogError::Thread)?;
         Ok(RunLogWriter {
             tx,

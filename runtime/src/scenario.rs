@@ -253,7 +253,9 @@ impl RealtimeTable {
     }
 
     /// The settings of one process of the run. In lockstep the cores are left to the launcher,
-    /// which pins the three processes to one CPU (they hand it to each other).
+    /// which pins the three processes to one CPU (they hand it to each other), and the pilot
+    /// and gust take the plant's priority: at equal FIFO priority a process woken by another's
+    /// answer waits for that one to reach its own wait instead of preempting it half-way.
     pub fn settings(&self, role: Role, mode: Mode) -> Result<RtSettings, RtError> {
         let policy = match self.policy.as_str() {
             "fifo" => SchedPolicy::Fifo,
@@ -266,6 +268,10 @@ impl RealtimeTable {
             Role::Gust => (self.gust_priority, &self.gust_cpus),
             // A monitor only reads: it asks for no priority of its own.
             Role::Monitor => (0, &String::new()),
+        };
+        let priority = match (mode, role) {
+            (Mode::Lockstep, Role::Pilot | Role::Gust) => self.plant_priority,
+            _ => priority,
         };
         Ok(RtSettings {
             policy: if priority == 0 {

@@ -476,3 +476,92 @@ fn command_tick_means_the_same_in_the_states_a_peer_receives_and_in_the_csv() {
         }
     }
 }
+
+/// The CPUs each thread of `pid` may run on, by thread name (`Cpus_allowed_list`).
+fn thread_cpus(pid: i32) -> Vec<(String, String)> {
+    let mut out = Vec::new();
+    for t in std::fs::read_dir(format!("/proc/{pid}/task"))
+        .unwrap()
+        .flatten()
+    {
+        let comm = std::fs::read_to_string(t.path().join("comm")).unwrap_or_default();
+        let status = std::fs::read_to_string(t.path().join("status")).unwrap_or_default();
+        let cpus = status
+            .lines()
+            .find_map(|l| l.strip_prefix("Cpus_allowed_list:"))
+            .unwrap_or("")
+            .trim()
+            .to_string();
+        out.push((comm.trim().to_string(), cpus));
+    }
+    out
+}
+
+#[test]
+fn lockstep_shares_cpu_0_between_the_ticks_and_leaves_the_run_log_writer_the_others() {
+    let cpus = std::thread::available_parallelism().map_or(1, |n| n.get());
+    let id = run_id("pin");
+    let out = out_dir(&id);
+    let mut child = launch_cmd(
+        "sgs_1_34_bank_into_swerve",
+        &id,
+        &out,
+        &["--mode", "lockstep", "--pace", "--duration-s", "30"],
+    )
+    .stdout(Stdio::null())
+    .stderr(Stdio::null())
+    .spawn()
+    .unwrap();
+    let t0 = std::time::Instant::now();
+    let pid = |role: &str| -> Option<i32> {
+        std::fs::read_to_string(out.join("pids").join(role))
+            .ok()?
+            .trim()
+            .parse()
+            .ok()
+    };
+    while !(out.join("timeseries.csv").exists()
+        && ["plant", "pilot", "gust"].iter().all(|r| pid(r).is_some()))
+    {
+        assert!(
+            t0.elapsed() < Duration::from_secs(30),
+            "the run never ticked"
+        );
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    std::thread::sleep(Duration::from_millis(300));
+    let plant = thread_cpus(pid("plant").unwrap());
+    let peers: Vec<_> = ["pilot", "gust"]
+        .iter()
+        .map(|r| (r.to_string(), thread_cpus(pid(r).unwrap())))
+        .collect();
+    signal(child.id(), libc::SIGINT);
+    assert_eq!(child.wait().unwrap().code(), Some(130));
+
+    let of = |name: &str| -> Vec<&String> {
+        plant
+            .iter()
+            .filter(|(n, _)| n == name)
+            .map(|(_, c)| c)
+            .collect()
+    };
+    // The tick thread (the main one, named as the program) and the recorder on CPU 0, with
+    // every thread of the pilot and the gust.
+    assert!(of("rollout-plant").contains(&&"0".to_string()), "{plant:?}");
+    assert_eq!(of("recorder"), vec!["0"], "{plant:?}");
+    for (role, threads) in &peers {
+        assert!(threads.iter().all(|(_, c)| c == "0"), "{role}: {threads:?}");
+    }
+    // The run-log writer off CPU 0, where there is another.
+    let writer = of("run-log");
+    assert_eq!(writer.len(), 1, "{plant:?}");
+    if cpus >= 2 {
+        assert!(
+            !writer[0]
+                .split(',')
+                .any(|p| p == "0" || p.starts_with("0-")),
+            "the run-log writer may run on CPU 0: {}",
+            writer[0]
+        );
+    }
+}

@@ -58,6 +58,17 @@ impl RunArgs {
         let settings = sc.realtime.settings(role, self.mode)?;
         Ok(rt::apply(&settings, mode)?)
     }
+
+    /// Whether [`RunArgs::apply_rt`] asks a real-time policy (FIFO or RR) for `role`: a
+    /// thread of the default policy then gets no time on that process's CPU while it runs.
+    pub fn real_time_policy(&self, sc: &Scenario, role: Role) -> bool {
+        let mode = self.rt.unwrap_or_else(|| sc.realtime.mode());
+        mode != RtMode::Off
+            && sc
+                .realtime
+                .settings(role, self.mode)
+                .is_ok_and(|s| matches!(s.policy, SchedPolicy::Fifo | SchedPolicy::Rr))
+    }
 }
 
 /// The command line of a peer process (pilot or gust), as the launcher starts it.

@@ -51,6 +51,13 @@ pub struct PlantArgs {
     /// How long to wait for the pilot and gust to connect, ms.
     #[arg(long, default_value_t = 20_000)]
     pub start_timeout_ms: u64,
+    /// Pins the tick thread to these CPUs (a list such as `0` or `0,2-3`) and the run-log
+    /// writer to the others the process may use; the CSV recorder goes with the tick, or with
+    /// the writer under a real-time tick. The launcher's `--cpus` (lockstep: CPU 0, shared
+    /// with the pilot and gust). The scenario's `realtime.plant_cpus`, where `--rt` applies
+    /// it, comes after and wins for the tick.
+    #[arg(long, value_name = "LIST")]
+    pub tick_cpus: Option<String>,
 }
 
 /// Runs the plant process to the end of the scenario (or a stop request).
@@ -58,16 +65,34 @@ pub fn run(args: &PlantArgs) -> Result<(), RuntimeError> {
     let start = Instant::now();
     let (cpu0, _) = process_usage();
     let sc = Scenario::load(&args.run.scenario, &args.run.set)?;
+    let tick_cpus = match &args.tick_cpus {
+        Some(list) => Some(crate::rt::parse_cpu_list(list)?),
+        None => None,
+    };
     let mut sim = Sim::new(&sc).map_err(|e| RuntimeError::plant_setup(&sc, e))?;
     create_dir(&args.out)?;
     let mut peers = connect(args)?;
     tracing::info!(run = %args.run.run_id, mode = args.run.mode.as_str(), ticks = sim.steps(), "peers connected, running");
 
     let lockstep = args.run.mode == Mode::Lockstep;
+    // The launcher's CPUs for the tick (lockstep: the one the pilot and gust share). The
+    // run-log writer, which compresses, runs on the others; so does the CSV recorder under a
+    // real-time tick, which would starve it, and otherwise it shares the tick's CPUs (its
+    // wake-up then stays on that CPU). The pilot watch keeps every CPU.
+    let (mut recorder_cpus, mut writer_cpus) = (Vec::new(), Vec::new());
+    if let Some(cpus) = &tick_cpus {
+        let all = crate::rt::current_cpus().unwrap_or_default();
+        writer_cpus = all.into_iter().filter(|c| !cpus.contains(c)).collect();
+        recorder_cpus = match args.run.real_time_policy(&sc, Role::Plant) {
+            true => writer_cpus.clone(),
+            false => cpus.clone(),
+        };
+    }
     let rows = CsvRecorder::start(
         &args.out.join("timeseries.csv"),
         sim.plant.gear_count(),
         lockstep,
+        &recorder_cpus,
     )?;
     let log = match sc.run_log {
         true => Some(RunLogWriter::start(
@@ -75,6 +100,7 @@ pub fn run(args: &PlantArgs) -> Result<(), RuntimeError> {
             &run_meta(args, &sc)?,
             sc.dt_s,
             lockstep,
+            &writer_cpus,
         )?),
         false => None,
     };
@@ -82,7 +108,18 @@ pub fn run(args: &PlantArgs) -> Result<(), RuntimeError> {
     let mut stats = tick_stats(args, peers.namespace())?;
     let mut policy = FaultPolicy::new(args.stale_ticks, args.fallback);
     let mut pace = pace(args, &sc)?;
-    // Last, so the recorder and pilot-watch threads keep the default scheduler and any core.
+    // Last, so the recorder, run-log and pilot-watch threads keep the default scheduler (and
+    // without --tick-cpus, any core).
+    if let Some(cpus) = &tick_cpus {
+        crate::rt::pin_to(cpus).map_err(|e| crate::rt::RtError::Refused {
+            part: "affinity".into(),
+            requested: format!(
+                "tick thread on cpus {}",
+                args.tick_cpus.as_deref().unwrap_or("")
+            ),
+            detail: e.to_string(),
+        })?;
+    }
     let rt = args.run.apply_rt(&sc, Role::Plant)?;
     let loop_start = Instant::now();
     let result = tick::run(
