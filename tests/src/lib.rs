@@ -6,7 +6,7 @@
 pub mod netns;
 
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::process::{Child, Command, Output};
 use std::sync::atomic::{AtomicU32, Ordering};
 
 /// The repository root.
@@ -187,4 +187,34 @@ pub fn wait_alive(id: &str, n: usize) -> Vec<bridge::NodeInfo> {
         );
         std::thread::sleep(std::time::Duration::from_millis(20));
     }
+}
+
+/// The pid the launcher recorded in OUT/pids/ROLE.
+pub fn role_pid(out: &Path, role: &str) -> Option<i32> {
+    std::fs::read_to_string(out.join("pids").join(role))
+        .ok()?
+        .trim()
+        .parse()
+        .ok()
+}
+
+/// Waits (up to 60 s) until the launch `child` writing to `out` ticks (its CSV exists) with
+/// all three pids written, then 300 ms more, so that the run has ticks to end.
+pub fn wait_ticking(out: &Path, child: &mut Child) {
+    let t0 = std::time::Instant::now();
+    while !(out.join("timeseries.csv").exists()
+        && ["plant", "pilot", "gust"]
+            .iter()
+            .all(|r| role_pid(out, r).is_some()))
+    {
+        if let Some(st) = child.try_wait().unwrap() {
+            panic!("the script ended before the run ticked: {st:?}");
+        }
+        assert!(
+            t0.elapsed() < std::time::Duration::from_secs(60),
+            "the run never ticked"
+        );
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+    std::thread::sleep(std::time::Duration::from_millis(300));
 }

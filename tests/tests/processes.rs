@@ -8,7 +8,8 @@ use std::time::Duration;
 use bridge::messages::{NO_TICK, PilotCommand, PlantState};
 use bridge::{Channel, Role, RunNamespace};
 use rollout_tests::{
-    assert_ok, example, json, launch_cmd, out_dir, process_cmd, root, run_id, signal, wait_alive,
+    assert_ok, example, json, launch_cmd, out_dir, process_cmd, role_pid, root, run_id, signal,
+    wait_alive, wait_ticking,
 };
 
 fn launch(scenario: &str, tag: &str, args: &[&str]) -> (PathBuf, Output) {
@@ -512,24 +513,8 @@ fn lockstep_shares_cpu_0_between_the_ticks_and_leaves_the_run_log_writer_the_oth
     .stderr(Stdio::null())
     .spawn()
     .unwrap();
-    let t0 = std::time::Instant::now();
-    let pid = |role: &str| -> Option<i32> {
-        std::fs::read_to_string(out.join("pids").join(role))
-            .ok()?
-            .trim()
-            .parse()
-            .ok()
-    };
-    while !(out.join("timeseries.csv").exists()
-        && ["plant", "pilot", "gust"].iter().all(|r| pid(r).is_some()))
-    {
-        assert!(
-            t0.elapsed() < Duration::from_secs(30),
-            "the run never ticked"
-        );
-        std::thread::sleep(Duration::from_millis(20));
-    }
-    std::thread::sleep(Duration::from_millis(300));
+    wait_ticking(&out, &mut child);
+    let pid = |role: &str| role_pid(&out, role);
     let plant = thread_cpus(pid("plant").unwrap());
     let peers: Vec<_> = ["pilot", "gust"]
         .iter()

@@ -5,12 +5,11 @@
 //! group, so a regression fails instead of hanging the suite.
 
 use std::os::unix::process::CommandExt;
-use std::path::Path;
 use std::process::{Child, Command, ExitStatus, Output, Stdio};
 use std::time::{Duration, Instant};
 
 use bridge::RunNamespace;
-use rollout_tests::{json, out_dir, run_id, scenario, script_cmd};
+use rollout_tests::{json, out_dir, role_pid, run_id, scenario, script_cmd, wait_ticking};
 
 /// Longer than any of these runs takes when it works; only a hang reaches it.
 const HANG_GUARD: Duration = Duration::from_secs(90);
@@ -240,36 +239,6 @@ fn still_running(procs: &[(i32, u64)]) -> Vec<i32> {
         std::thread::sleep(Duration::from_millis(20));
     }
     running()
-}
-
-/// The pid in OUT/pids/ROLE.
-fn role_pid(out: &Path, role: &str) -> Option<i32> {
-    std::fs::read_to_string(out.join("pids").join(role))
-        .ok()?
-        .trim()
-        .parse()
-        .ok()
-}
-
-/// Waits until the run in `out` ticks (its CSV exists) with all three pids written.
-fn wait_ticking(out: &Path, child: &mut Child) {
-    let t0 = Instant::now();
-    while !(out.join("timeseries.csv").exists()
-        && ["plant", "pilot", "gust"]
-            .iter()
-            .all(|r| role_pid(out, r).is_some()))
-    {
-        if let Some(st) = child.try_wait().unwrap() {
-            panic!("the script ended before the run ticked: {st:?}");
-        }
-        assert!(
-            t0.elapsed() < Duration::from_secs(60),
-            "the run never ticked"
-        );
-        std::thread::sleep(Duration::from_millis(20));
-    }
-    // Some ticks, so that the stop has a run to end.
-    std::thread::sleep(Duration::from_millis(300));
 }
 
 /// Sends `sig` (to the process group when `group`: what Ctrl-C, or Q in pilot-human, does).
