@@ -380,8 +380,8 @@ pub fn current_cpus() -> io::Result<Vec<usize>> {
         .collect())
 }
 
-/// `sched_setaffinity(0, cpus)`, read back with `sched_getaffinity`.
-fn set_affinity(cpus: &[usize]) -> RtPart {
+/// `sched_setaffinity(0, cpus)` on the calling thread, read back with `sched_getaffinity`.
+pub fn set_affinity(cpus: &[usize]) -> RtPart {
     let mut wanted: Vec<usize> = cpus.to_vec();
     wanted.sort_unstable();
     wanted.dedup();

@@ -522,6 +522,11 @@ fn lockstep_shares_cpu_0_between_the_ticks_and_leaves_the_run_log_writer_the_oth
         .collect();
     signal(child.id(), libc::SIGINT);
     assert_eq!(child.wait().unwrap().code(), Some(130));
+    // The plant's report says where its tick ran.
+    let t = json(&out.join("timing.json"));
+    let part = &t["plant"]["rt"]["parts"][0];
+    assert_eq!(part["part"], "affinity", "{}", t["plant"]["rt"]);
+    assert_eq!(part["detail"], "read back cpus 0", "{}", t["plant"]["rt"]);
 
     let of = |name: &str| -> Vec<&String> {
         plant

@@ -110,17 +110,23 @@ pub fn run(args: &PlantArgs) -> Result<(), RuntimeError> {
     let mut pace = pace(args, &sc)?;
     // Last, so the recorder, run-log and pilot-watch threads keep the default scheduler (and
     // without --tick-cpus, any core).
-    if let Some(cpus) = &tick_cpus {
-        crate::rt::pin_to(cpus).map_err(|e| crate::rt::RtError::Refused {
-            part: "affinity".into(),
-            requested: format!(
-                "tick thread on cpus {}",
-                args.tick_cpus.as_deref().unwrap_or("")
-            ),
-            detail: e.to_string(),
-        })?;
-    }
-    let rt = args.run.apply_rt(&sc, Role::Plant)?;
+    let tick_pin = match &tick_cpus {
+        Some(cpus) => {
+            let part = crate::rt::set_affinity(cpus);
+            if !part.applied {
+                return Err(crate::rt::RtError::Refused {
+                    part: part.part,
+                    requested: format!("tick thread on {}", part.requested),
+                    detail: part.detail,
+                }
+                .into());
+            }
+            Some(part)
+        }
+        None => None,
+    };
+    let mut rt = args.run.apply_rt(&sc, Role::Plant)?;
+    rt.report.parts.splice(0..0, tick_pin);
     let loop_start = Instant::now();
     let result = tick::run(
         &mut sim,
