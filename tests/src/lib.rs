@@ -4,6 +4,7 @@
 #![deny(missing_docs)]
 
 pub mod netns;
+pub mod pty;
 
 use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Output};

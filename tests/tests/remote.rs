@@ -12,6 +12,7 @@ use std::sync::Mutex;
 use std::time::{Duration, Instant};
 
 use rollout_tests::netns::{self, Hosts, LinkDelay, Relay};
+use rollout_tests::pty::Pty;
 use rollout_tests::{json, root, run_id, scenario, target_dir};
 use serde_json::Value;
 
@@ -54,11 +55,10 @@ fn out_dir(id: &str, side: &str) -> PathBuf {
     d
 }
 
-/// The launcher on `ns`'s host, its output in OUT/launch.log.
-fn launch_on(h: &Hosts, ns: &str, id: &str, out: &Path, args: &[&str]) -> Child {
-    let log = File::create(out.join("launch.log")).expect("log");
-    h.on(ns, &root().join("scripts/launch.sh"))
-        .arg(scenario(SCENARIO))
+/// The launcher's command on `ns`'s host, for the shipped scenario `sc`.
+fn launch_cmd_on(h: &Hosts, ns: &str, sc: &str, id: &str, out: &Path, args: &[&str]) -> Command {
+    let mut c = h.on(ns, &root().join("scripts/launch.sh"));
+    c.arg(scenario(sc))
         .args(["--run-id", id, "--out"])
         .arg(out)
         .args(args)
@@ -66,7 +66,14 @@ fn launch_on(h: &Hosts, ns: &str, id: &str, out: &Path, args: &[&str]) -> Child 
         .env("ROLLOUT_BIN_DIR", bin_dir())
         .env("CARGO_TARGET_DIR", target_dir())
         .env("RUST_LOG", "warn")
-        .current_dir(root())
+        .current_dir(root());
+    c
+}
+
+/// The launcher on `ns`'s host, its output in OUT/launch.log.
+fn launch_on(h: &Hosts, ns: &str, id: &str, out: &Path, args: &[&str]) -> Child {
+    let log = File::create(out.join("launch.log")).expect("log");
+    launch_cmd_on(h, ns, SCENARIO, id, out, args)
         .stdin(Stdio::null())
         .stdout(log.try_clone().expect("log"))
         .stderr(log)
@@ -372,6 +379,94 @@ fn two_ms_each_way_in_real_time_records_every_tick_and_counts_the_late_commands(
     let z = json(&run.plant_out.join("zenoh_plant.json"));
     assert_eq!(u(&z, "link_cuts"), 0, "{z}");
     assert!(u(&z, "commands") > ticks * 9 / 10, "{z}");
+}
+
+/// The README's remote human pilot: `pilot-human` on the pilot's host, in a terminal there (a
+/// pty), flies the plant on the other host. Holding the left arrow there is positive rudder in
+/// the plant's CSV, which springs back after the release.
+#[test]
+fn pilot_human_on_the_other_host_flies_the_plant_from_its_terminal() {
+    netns::available().expect("the two-host tests need root, ip and unshare");
+    let _one = serial();
+    let h = Hosts::create("hu");
+    let _relay = Relay::start(&h, PORT, LinkDelay::default());
+    let id = run_id("zhu");
+    let (plant_out, pilot_out) = (out_dir(&id, "plant"), out_dir(&id, "pilot"));
+    let sc = "sgs_1_34_centerline";
+    let set = ["--duration-s", "6"];
+    let log = File::create(plant_out.join("launch.log")).expect("log");
+    let plant = Guard(Some(
+        launch_cmd_on(
+            &h,
+            &h.plant,
+            sc,
+            &id,
+            &plant_out,
+            &args("realtime", &PLANT_SIDE, &set),
+        )
+        .stdin(Stdio::null())
+        .stdout(log.try_clone().expect("log"))
+        .stderr(log)
+        .spawn()
+        .expect("launcher starts"),
+    ));
+    let mut pty = Pty::open();
+    let mut pilot_args = args("realtime", &PILOT_SIDE, &set);
+    pilot_args.extend(["--pilot", "pilot-human"]);
+    let pilot = Guard(Some(pty.spawn(launch_cmd_on(
+        &h,
+        &h.pilot,
+        sc,
+        &id,
+        &pilot_out,
+        &pilot_args,
+    ))));
+    pty.wait_for("gamepad:", Duration::from_secs(60));
+    // Left arrow, as its auto-repeat sends it (every 30 ms) for a second.
+    pty.hold(b"\x1b[D", Duration::from_secs(1), Duration::from_millis(30));
+    let pl = plant_out.join("launch.log");
+    let ps = finish(
+        plant.take(),
+        Duration::from_secs(120),
+        "the plant's host",
+        &pl,
+    );
+    assert_success(ps, "the plant's host", &pl);
+    let qs = pilot.take().wait().expect("wait");
+    assert!(qs.success(), "the pilot's host: {qs}\n{}", pty.text());
+
+    let csv = std::fs::read_to_string(plant_out.join("timeseries.csv")).unwrap();
+    let mut lines = csv.lines();
+    let head: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let col = |n: &str| head.iter().position(|x| *x == n).unwrap();
+    let rudder: Vec<f64> = lines
+        .map(|l| {
+            l.split(',')
+                .nth(col("rudder_deg"))
+                .unwrap()
+                .parse()
+                .unwrap()
+        })
+        .collect();
+    let (peak_i, peak) = rudder
+        .iter()
+        .copied()
+        .enumerate()
+        .max_by(|a, b| a.1.total_cmp(&b.1))
+        .unwrap();
+    // The left pedal is positive rudder (nose left), to the stop (30 deg) in 0.5 s of travel.
+    assert!(peak > 20.0, "peak rudder {peak} deg");
+    let lowest = rudder.iter().copied().fold(f64::INFINITY, f64::min);
+    assert!(lowest > -0.5, "never the wrong way: {lowest} deg");
+    assert!(
+        rudder[peak_i..].iter().any(|r| r.abs() < 0.1),
+        "springs back to the centre after the release"
+    );
+    // The commands came over the link, from pilot-human on the other host.
+    let z = json(&plant_out.join("zenoh_plant.json"));
+    assert!(u(&z, "commands") > 3000, "{z}");
+    let p = json(&pilot_out.join("timing_pilot.json"));
+    assert_eq!(p["binary"], "pilot-human", "{p}");
 }
 
 #[test]
