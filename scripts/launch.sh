@@ -59,6 +59,10 @@ Options (each value is checked: a missing or malformed one is an error, exit 2):
                                 the CA certificate, this host's certificate and its key (PEM)
   --zenoh-insecure              allow plain TCP on a network address (a closed test network
                                 only: anyone who reaches the port can join the run; warned)
+  --zenoh-wait-s S              how long to wait for the other host: every remote peer up (the
+                                plant's host) or the plant's bridge answering (the other host);
+                                then the launch fails naming the endpoint (default 120; 0: wait
+                                until stopped)
   -h, --help                    this text
 
 PROG is looked up in this order: a name without a slash is a workspace binary in the Cargo
@@ -88,7 +92,7 @@ esac
 scenario="$1"; shift
 [ -f "$scenario" ] || die "no scenario file $scenario"
 mode=realtime pilot="" gust="" out="" run_id="" cpus="" pace=() report=() keep_going=0 sets=() rt=()
-remote="" only="" zenoh_ep=() zenoh_tls=() zenoh_insecure=0
+remote="" only="" zenoh_ep=() zenoh_tls=() zenoh_insecure=0 zenoh_wait_s=""
 while [ $# -gt 0 ]; do
   case "$1" in
     --mode) arg "$@"; mode="$2"; shift 2 ;;
@@ -135,6 +139,7 @@ while [ $# -gt 0 ]; do
       [ -f "$2" ] || die "$1: no file $2"
       zenoh_tls+=("--${1#--zenoh-}" "$2"); shift 2 ;;
     --zenoh-insecure) zenoh_insecure=1; shift ;;
+    --zenoh-wait-s) whole "$@"; zenoh_wait_s="$2"; shift 2 ;;
     -h|--help) usage; exit 0 ;;
     *) die "unknown option $1 (see --help)" ;;
   esac
@@ -156,8 +161,8 @@ if [ -n "$remote$only" ]; then
     esac
   fi
 else
-  [ "${#zenoh_ep[@]}" -eq 0 ] && [ "${#zenoh_tls[@]}" -eq 0 ] && [ "$zenoh_insecure" = 0 ] ||
-    die "--zenoh-* options are for a run with --remote or --only"
+  [ "${#zenoh_ep[@]}" -eq 0 ] && [ "${#zenoh_tls[@]}" -eq 0 ] && [ "$zenoh_insecure" = 0 ] &&
+    [ -z "$zenoh_wait_s" ] || die "--zenoh-* options are for a run with --remote or --only"
 fi
 case "$mode" in realtime|lockstep) ;; *) die "--mode must be realtime or lockstep, got '$mode'" ;; esac
 [ "${#rt[@]}" -eq 0 ] || case "${rt[1]}" in off|try|require) ;; *) die "--rt must be --rt, --rt=try, --rt=require or --rt=off" ;; esac
@@ -341,12 +346,24 @@ if [ -n "$remote$only" ]; then
   zenoh_args=(bridge --scenario "$scenario" --run-id "$run_id" --mode "$mode" "${sets[@]}" "${zenoh_ep[@]}"
     "${zenoh_tls[@]}" --out "$out" --ready-file "$out/zenoh.ready")
   [ "$zenoh_insecure" = 0 ] || zenoh_args+=(--insecure)
-  if [ -n "$remote" ]; then zenoh_args+=(--side plant --remote "$remote"); else zenoh_args+=(--side "$only"); fi
+  zenoh_wait_s="${zenoh_wait_s:-120}"
+  if [ -n "$remote" ]; then
+    zenoh_args+=(--side plant --remote "$remote")
+  else
+    # The bridge's own wait for the answer to its hello (0: no limit).
+    zenoh_args+=(--side "$only" --hello-timeout-s "$zenoh_wait_s")
+  fi
   start zenoh rollout-zenoh "$bin/rollout-zenoh" "${zenoh_args[@]}"
   zenoh_pid="$started_pid"
   [ -n "$remote" ] || lead="$zenoh_pid"
   echo "launch: waiting for the other host (${zenoh_ep[*]})" >&2
+  wait_from=$SECONDS
   while [ ! -e "$out/zenoh.ready" ]; do
+    if [ -n "$remote" ] && [ "$zenoh_wait_s" != 0 ] && [ $((SECONDS - wait_from)) -ge "$zenoh_wait_s" ]; then
+      echo "launch: no remote $remote came up through ${zenoh_ep[*]} within $zenoh_wait_s s (--zenoh-wait-s); stopping the run" >&2
+      stop_all
+      exit 1
+    fi
     if ! is_live "$zenoh_pid"; then
       wait "$zenoh_pid"; rc=$?
       unset 'started_at[$zenoh_pid]'

@@ -147,7 +147,7 @@ struct BridgeArgs {
     /// remote peer is up, on a remote host when the plant's bridge accepted the hello.
     #[arg(long)]
     ready_file: Option<PathBuf>,
-    /// Remote side: how long to wait for the plant's bridge to answer the hello, s.
+    /// Remote side: how long to wait for the plant's bridge to answer the hello, s (0: no limit).
     #[arg(long, default_value_t = 120)]
     hello_timeout_s: u64,
 }

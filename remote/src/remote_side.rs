@@ -43,7 +43,7 @@ pub struct RemoteSideArgs {
     pub roles: Vec<Role>,
     /// The link.
     pub link: LinkOptions,
-    /// How long to wait for the plant's bridge to answer the hello, s.
+    /// How long to wait for the plant's bridge to answer the hello, s (0: no limit).
     pub hello_timeout_s: u64,
     /// Where to write `zenoh_remote.json`.
     pub out: Option<PathBuf>,
@@ -95,7 +95,7 @@ fn say_hello(
         if crate::stop_signalled() {
             return Err(RemoteError::Stopped);
         }
-        if t0.elapsed().as_secs() >= args.hello_timeout_s {
+        if args.hello_timeout_s > 0 && t0.elapsed().as_secs() >= args.hello_timeout_s {
             return Err(RemoteError::NoHello {
                 endpoint: args.link.endpoint.to_string(),
                 waited_s: args.hello_timeout_s,

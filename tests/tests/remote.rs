@@ -888,6 +888,21 @@ fn the_launchers_remote_options_refuse_bad_values_naming_them() {
             ][..],
             "no file",
         ),
+        (
+            &[
+                "--remote",
+                "pilot",
+                "--zenoh-listen",
+                "tcp/127.0.0.1:7447",
+                "--zenoh-wait-s",
+                "soon",
+            ][..],
+            "--zenoh-wait-s takes a whole number",
+        ),
+        (
+            &["--zenoh-wait-s", "5"][..],
+            "are for a run with --remote or --only",
+        ),
     ] {
         let o = rollout_tests::script_cmd_in("launch.sh", &bin_dir())
             .arg(scenario(SCENARIO))
@@ -897,5 +912,52 @@ fn the_launchers_remote_options_refuse_bad_values_naming_them() {
         let err = String::from_utf8_lossy(&o.stderr);
         assert_eq!(o.status.code(), Some(2), "{args:?}: {err}");
         assert!(err.contains(says), "{args:?}: {err}");
+    }
+}
+
+/// (loopback, no root) Neither host waits for the other longer than `--zenoh-wait-s`: the
+/// plant's host with no remote pilot, and a pilot's host with no plant's bridge, each fail
+/// naming the wait, and leave no process of the run.
+#[test]
+fn a_host_whose_other_host_never_comes_fails_after_zenoh_wait_s() {
+    let port = 20_000 + ((std::process::id() + 7) % 20_000) as u16;
+    let ep = format!("tcp/127.0.0.1:{port}");
+    for (side, says) in [
+        (
+            ["--remote", "pilot", "--zenoh-listen", &ep],
+            "no remote pilot came up",
+        ),
+        (
+            ["--only", "pilot", "--zenoh-connect", &ep],
+            "no answer to the hello",
+        ),
+    ] {
+        let id = run_id("zwait");
+        let out = out_dir(&id, side[0].trim_start_matches('-'));
+        let t0 = Instant::now();
+        let o = rollout_tests::script_cmd_in("launch.sh", &bin_dir())
+            .arg(scenario(SCENARIO))
+            .args(["--run-id", &id, "--out"])
+            .arg(&out)
+            .args(side)
+            .args(["--zenoh-wait-s", "2"])
+            .env("RUST_LOG", "warn")
+            .stdin(Stdio::null())
+            .output()
+            .expect("launcher runs");
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(1), "{side:?}: {err}");
+        assert!(err.contains(says) && err.contains("2 s"), "{side:?}: {err}");
+        assert!(
+            t0.elapsed() < Duration::from_secs(60),
+            "{side:?}: {:?}",
+            t0.elapsed()
+        );
+        let ns = bridge::RunNamespace::new(&id).unwrap();
+        assert_eq!(
+            bridge::list_nodes(&ns).unwrap(),
+            vec![],
+            "{side:?}: nodes left"
+        );
     }
 }
