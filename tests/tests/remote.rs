@@ -72,8 +72,13 @@ fn launch_cmd_on(h: &Hosts, ns: &str, sc: &str, id: &str, out: &Path, args: &[&s
 
 /// The launcher on `ns`'s host, its output in OUT/launch.log.
 fn launch_on(h: &Hosts, ns: &str, id: &str, out: &Path, args: &[&str]) -> Child {
+    launch_scenario_on(h, ns, SCENARIO, id, out, args)
+}
+
+/// [`launch_on`] for the shipped scenario `sc`.
+fn launch_scenario_on(h: &Hosts, ns: &str, sc: &str, id: &str, out: &Path, args: &[&str]) -> Child {
     let log = File::create(out.join("launch.log")).expect("log");
-    launch_cmd_on(h, ns, SCENARIO, id, out, args)
+    launch_cmd_on(h, ns, sc, id, out, args)
         .stdin(Stdio::null())
         .stdout(log.try_clone().expect("log"))
         .stderr(log)
@@ -394,22 +399,14 @@ fn pilot_human_on_the_other_host_flies_the_plant_from_its_terminal() {
     let (plant_out, pilot_out) = (out_dir(&id, "plant"), out_dir(&id, "pilot"));
     let sc = "sgs_1_34_centerline";
     let set = ["--duration-s", "6"];
-    let log = File::create(plant_out.join("launch.log")).expect("log");
-    let plant = Guard(Some(
-        launch_cmd_on(
-            &h,
-            &h.plant,
-            sc,
-            &id,
-            &plant_out,
-            &args("realtime", &PLANT_SIDE, &set),
-        )
-        .stdin(Stdio::null())
-        .stdout(log.try_clone().expect("log"))
-        .stderr(log)
-        .spawn()
-        .expect("launcher starts"),
-    ));
+    let plant = Guard(Some(launch_scenario_on(
+        &h,
+        &h.plant,
+        sc,
+        &id,
+        &plant_out,
+        &args("realtime", &PLANT_SIDE, &set),
+    )));
     let mut pty = Pty::open();
     let mut pilot_args = args("realtime", &PILOT_SIDE, &set);
     pilot_args.extend(["--pilot", "pilot-human"]);
