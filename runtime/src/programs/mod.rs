@@ -47,7 +47,7 @@ impl RunArgs {
     /// preempts the plant mid-tick (that cost the plant 8 us of every tick). In lockstep they
     /// keep the default: there the plant waits for them, and they should run at once.
     pub fn apply_rt(&self, sc: &Scenario, role: Role) -> Result<RtGuard, RuntimeError> {
-        let mode = self.rt.unwrap_or_else(|| sc.realtime.mode());
+        let mode = self.rt_mode(sc);
         if mode == RtMode::Off
             && self.mode == Mode::Realtime
             && matches!(role, Role::Pilot | Role::Gust)
@@ -62,12 +62,16 @@ impl RunArgs {
     /// Whether [`RunArgs::apply_rt`] asks a real-time policy (FIFO or RR) for `role`: a
     /// thread of the default policy then gets no time on that process's CPU while it runs.
     pub fn real_time_policy(&self, sc: &Scenario, role: Role) -> bool {
-        let mode = self.rt.unwrap_or_else(|| sc.realtime.mode());
-        mode != RtMode::Off
+        self.rt_mode(sc) != RtMode::Off
             && sc
                 .realtime
                 .settings(role, self.mode)
                 .is_ok_and(|s| matches!(s.policy, SchedPolicy::Fifo | SchedPolicy::Rr))
+    }
+
+    /// The real-time mode of this run: `--rt` if given, else the scenario table's `mode`.
+    fn rt_mode(&self, sc: &Scenario) -> RtMode {
+        self.rt.unwrap_or_else(|| sc.realtime.mode())
     }
 }
 
