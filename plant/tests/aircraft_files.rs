@@ -3,6 +3,9 @@
 use std::path::{Path, PathBuf};
 
 use plant::aircraft::{Aircraft, Crossflow, Mount};
+use plant::controls::Controls;
+use plant::dynamics::{Initial, Plant, PlantError};
+use plant::surface::{Runway, Surface};
 
 fn sgs_text() -> String {
     std::fs::read_to_string(
@@ -17,19 +20,134 @@ fn err_of(text: &str) -> String {
         .to_string()
 }
 
+/// Every `*.toml` in `configs/aircraft`, sorted by name.
+fn shipped_files() -> Vec<PathBuf> {
+    let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../configs/aircraft");
+    let mut files: Vec<PathBuf> = std::fs::read_dir(&dir)
+        .unwrap_or_else(|e| panic!("{}: {e}", dir.display()))
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|x| x == "toml"))
+        .collect();
+    files.sort();
+    files
+}
+
+/// Whether the origin lies strictly inside the convex hull of `points`: seen from the origin,
+/// no angular gap between consecutive points reaches half a turn (else a line through the
+/// origin has every point on one side).
+fn origin_strictly_inside(points: &[(f64, f64)]) -> bool {
+    use std::f64::consts::{PI, TAU};
+    let mut angles: Vec<f64> = points.iter().map(|&(x, y)| y.atan2(x)).collect();
+    angles.sort_by(f64::total_cmp);
+    let wrap = angles.first().unwrap() + TAU - angles.last().unwrap();
+    let widest = angles.windows(2).map(|w| w[1] - w[0]).fold(wrap, f64::max);
+    points.len() >= 3 && widest < PI - 1e-9
+}
+
 #[test]
-fn shipped_files_load() {
-    for f in [
-        "sgs_1_34.toml",
-        "cessna_182.toml",
-        "boeing_747_100.toml",
-        "weick_tailwheel.toml",
-        "weick_tricycle.toml",
-    ] {
-        let p = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-            .join("../configs/aircraft")
-            .join(f);
-        Aircraft::load(&p).unwrap_or_else(|e| panic!("{e}"));
+fn origin_inside_the_hull_is_told_from_outside_and_on_the_edge() {
+    let tricycle = [(4.0, 0.0), (-1.0, -3.0), (-1.0, 3.0)];
+    assert!(origin_strictly_inside(&tricycle));
+    // The c.g. behind the main gear of a tricycle: it would sit on its tail.
+    assert!(!origin_strictly_inside(&[
+        (6.0, 0.0),
+        (1.0, -3.0),
+        (1.0, 3.0)
+    ]));
+    // On the line of the mains: balanced on an edge, not inside.
+    assert!(!origin_strictly_inside(&[
+        (4.0, 0.0),
+        (0.0, -3.0),
+        (0.0, 3.0)
+    ]));
+    // A bicycle gear alone has no area.
+    assert!(!origin_strictly_inside(&[(4.0, 0.0), (-4.0, 0.0)]));
+}
+
+/// Every shipped aircraft file (the directory's listing, not a list here) loads, and its data
+/// describes an aircraft that can stand: physical inertias, the c.g. over its gear in plan
+/// view, and, left standing with the brakes on, the plant comes to rest upright with the c.g.
+/// above the runway and the gear carrying the weight.
+#[test]
+fn every_shipped_aircraft_loads_and_stands_on_its_gear() {
+    // Standard gravity, ft/s^2.
+    const G_FPS2: f64 = 32.174;
+    let files = shipped_files();
+    assert!(!files.is_empty(), "no aircraft files");
+    for p in files {
+        let name = p.file_name().unwrap().to_string_lossy().to_string();
+        let ac = Aircraft::load(&p).unwrap_or_else(|e| panic!("{e}"));
+        assert!(ac.main_xn_ft().is_some(), "{name}: no main gear");
+        // A positive-definite inertia tensor (I_xy = I_yz = 0 by symmetry).
+        let m = &ac.mass;
+        assert!(
+            m.ixx_slug_ft2 > 0.0 && m.iyy_slug_ft2 > 0.0 && m.izz_slug_ft2 > 0.0,
+            "{name}: {m:?}"
+        );
+        assert!(
+            m.ixz_slug_ft2.powi(2) < m.ixx_slug_ft2 * m.izz_slug_ft2,
+            "{name}: I_xz^2 not below I_x I_z: {m:?}"
+        );
+        let plan: Vec<(f64, f64)> = ac.gear.iter().map(|g| (g.xn_ft, g.yn_ft)).collect();
+        assert!(
+            origin_strictly_inside(&plan),
+            "{name}: the c.g. is not over the gear in plan view: {plan:?}"
+        );
+        // Settled in pitch on its gear, or, for gear with one station on the axis (the
+        // sailplane's one main wheel), held level and let go.
+        let standing = Initial {
+            speed_fps: 0.0,
+            track_rad: 0.0,
+            heading_rad: 0.0,
+            y_ft: 0.0,
+            bank_rad: 0.0,
+            pitch_rad: 0.0,
+            settle_pitch: true,
+        };
+        let runway = Runway::of(Surface::Dry);
+        let mut plant = match Plant::new(&ac, &standing, &runway) {
+            Ok(p) => p,
+            Err(PlantError::NoPitchBalance { .. }) => Plant::new(
+                &ac,
+                &Initial {
+                    settle_pitch: false,
+                    ..standing
+                },
+                &runway,
+            )
+            .unwrap_or_else(|e| panic!("{name}: {e}")),
+            Err(e) => panic!("{name}: {e}"),
+        };
+        plant.set_controls(Controls {
+            brake_left: 1.0,
+            brake_right: 1.0,
+            ..Controls::default()
+        });
+        for _ in 0..10_000 {
+            plant.step(0.001);
+        }
+        assert!(plant.at_rest(), "{name}: not at rest after 10 s");
+        // z is down: the c.g. above the runway.
+        assert!(
+            plant.state.pos_ft.z < 0.0,
+            "{name}: {:?}",
+            plant.state.pos_ft
+        );
+        let (bank, pitch) = plant.bank_pitch_rad();
+        assert!(
+            bank.abs() < 1f64.to_radians() && pitch.abs() < 15f64.to_radians(),
+            "{name}: rests at bank {:.2} deg, pitch {:.2} deg",
+            bank.to_degrees(),
+            pitch.to_degrees()
+        );
+        let loads = plant.wheel_outputs();
+        assert!(loads.iter().all(|w| w.fz_lbf >= 0.0), "{name}: {loads:?}");
+        let weight_lbf = m.mass_slug * G_FPS2;
+        let carried_lbf: f64 = loads.iter().map(|w| w.fz_lbf).sum();
+        assert!(
+            (carried_lbf - weight_lbf).abs() < 1e-3 * weight_lbf,
+            "{name}: the gear carries {carried_lbf} lbf of a {weight_lbf} lbf weight"
+        );
     }
 }
 

@@ -186,9 +186,7 @@ fn check_steering(at: &UnitKeys, g: &JsbsimGearFile) -> Result<Mount, ConfigErro
     let max_deg = g.steer_max_deg.ok_or_else(|| {
         at.error(
             MAX,
-            format!(
-                "missing; required for kind = \"steerable\", must be a finite number in (0, 360) deg (exclusive)"
-            ),
+            "missing; required for kind = \"steerable\", must be a finite number in (0, 360) deg (exclusive)",
         )
     })?;
     if max_deg <= 0.0 || max_deg >= 360.0 {
