@@ -4,7 +4,6 @@
 //! new key is one edit.
 
 use crate::jsbsim::BrakeGroup;
-use crate::tire::TireSigns;
 
 use super::{GearKind, GearRole, SidePart};
 
@@ -31,7 +30,7 @@ macro_rules! required {
     };
 }
 
-required!(f64, bool, String, GearRole, GearKind, BrakeGroup, TireSigns);
+required!(f64, bool, String, GearRole, GearKind, BrakeGroup);
 
 /// Declares a file table once: each field line `name: Type = Kind` gives the struct field
 /// (with its doc and attributes), and the schema entry keyed by the field's name, in the same
