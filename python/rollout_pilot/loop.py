@@ -24,6 +24,7 @@ from .args import PeerArgs
 from .messages import PilotCommand, PlantState, StateFlags, WindSample
 from .names import Channel, Role, RunNamespace
 from .qos import (
+    BACKPRESSURE,
     CHANNEL_QOS,
     EVENT_ID_MAX_VALUE,
     NOTIFIER_DEAD_EVENT_ID,
@@ -31,6 +32,7 @@ from .qos import (
     PUBLISHER_MAX_LOANED_SAMPLES,
     SAMPLE_EVENT_ID,
 )
+from .termination import catch_termination, termination_latched, termination_requested
 
 Answer = TypeVar("Answer", PilotCommand, WindSample)
 
@@ -71,12 +73,15 @@ def tighten_shared_memory() -> None:
 
 
 def create_node(ns: RunNamespace, role: Role) -> Any:
-    """The node ``rollout-<run_id>-<role>``; refuses if a live one of that name exists."""
+    """The node ``rollout-<run_id>-<role>``; refuses if a live one of that name exists. Installs
+    the stop latch (:func:`rollout_pilot.termination.catch_termination`), as the Rust
+    ``bridge::create_node``."""
     name = ns.node_name(role)
     pid = _live_pid(name)
     if pid is not None:
         raise PeerError(f"node {name!r} is already running (pid {pid}); refusing to start a second one")
     node = iox2.NodeBuilder.new().name(iox2.NodeName.new(name)).create(iox2.ServiceType.Ipc)
+    catch_termination(node)
     tighten_shared_memory()
     return node
 
@@ -104,24 +109,23 @@ def live_node_pid(run_id: str, role: Role) -> Optional[int]:
     return _live_pid(RunNamespace(run_id).node_name(role))
 
 
+def _configured(builder: Any, settings: dict[str, Any]) -> Any:
+    """``builder`` with each QoS setting applied by the builder method of its name (the
+    contract's QoS names are iceoryx2's builder settings, see :class:`rollout_pilot.qos.ChannelQos`)."""
+    for method, value in settings.items():
+        builder = getattr(builder, method)(value)
+    return builder
+
+
 def open_pubsub(node: Any, ns: RunNamespace, payload: type[ctypes.Structure]) -> Any:
     """Opens or creates ``payload``'s data service with its channel's QoS."""
     ch = _CHANNEL_OF[payload]
     q = CHANNEL_QOS[ch]
     name = ns.service_name(ch)
     try:
-        return (
-            node.service_builder(iox2.ServiceName.new(name))
-            .publish_subscribe(payload)
-            .max_publishers(q.max_publishers)
-            .max_subscribers(q.max_subscribers)
-            .max_nodes(q.max_nodes)
-            .subscriber_max_buffer_size(q.subscriber_max_buffer_size)
-            .subscriber_max_borrowed_samples(q.subscriber_max_borrowed_samples)
-            .history_size(q.history_size)
-            .enable_safe_overflow(q.enable_safe_overflow)
-            .open_or_create()
-        )
+        builder = node.service_builder(iox2.ServiceName.new(name)).publish_subscribe(payload)
+        builder = _configured(builder, q.pubsub_settings())
+        return builder.open_or_create()
     except Exception as e:
         raise PeerError(
             f"cannot open or create service {name!r} for {cast(Any, payload).type_name()} "
@@ -134,12 +138,9 @@ def open_event(node: Any, ns: RunNamespace, ch: Channel) -> Any:
     q = CHANNEL_QOS[ch]
     name = ns.event_name(ch)
     try:
+        builder = _configured(node.service_builder(iox2.ServiceName.new(name)).event(), q.event_settings())
         return (
-            node.service_builder(iox2.ServiceName.new(name))
-            .event()
-            .max_listeners(q.event_max_listeners)
-            .max_notifiers(q.event_max_notifiers)
-            .max_nodes(q.event_max_nodes)
+            builder
             .event_id_max_value(EVENT_ID_MAX_VALUE)
             .disable_notifier_created_event()
             .notifier_dropped_event(iox2.EventId.new(NOTIFIER_DROPPED_EVENT_ID))
@@ -270,8 +271,7 @@ def answer_states(
     subscriber = state_svc.subscriber_builder().buffer_size(
         CHANNEL_QOS[Channel.STATE].subscriber_max_buffer_size).create()
     listener = state_ev.listener_builder().create()
-    strategy = (iox2.BackpressureStrategy.RetryUntilDelivered if args.mode == "lockstep"
-                else iox2.BackpressureStrategy.DiscardData)
+    strategy = getattr(iox2.BackpressureStrategy, BACKPRESSURE[args.mode])
     publisher = (out_svc.publisher_builder().max_loaned_samples(PUBLISHER_MAX_LOANED_SAMPLES)
                  .backpressure_strategy(strategy).create())
     notifier = out_ev.notifier_builder().default_event_id(iox2.EventId.new(SAMPLE_EVENT_ID)).create()
@@ -300,9 +300,16 @@ def answer_states(
 
     try:
         while not finished and error is None:
+            # A stop that came while answering (the WaitSet looks for iceoryx2's own record of
+            # one before it waits; the latch is what a later SIGCONT cannot overwrite).
+            if termination_latched():
+                signalled = True
+                break
             ids, result = waitset.wait_and_process()
-            if result in (iox2.WaitSetRunResult.TerminationRequest, iox2.WaitSetRunResult.Interrupt):
-                print(f"{binary}: stopped by signal", file=sys.stderr)
+            # An interrupted wait is a stop request only if SIGINT/SIGTERM arrived (SIGCONT
+            # after SIGSTOP, for one, also interrupts it), as runtime/src/answer.rs.
+            if result == iox2.WaitSetRunResult.TerminationRequest or (
+                    result == iox2.WaitSetRunResult.Interrupt and termination_requested(node)):
                 signalled = True
                 break
             for aid in ids:
@@ -340,6 +347,8 @@ def answer_states(
                         "the plant is dead or stalled")
     except iox2.WaitSetRunError as e:
         error = PeerError(f"waitset: {e!r}")
+    if signalled:
+        print(f"{binary}: stopped by signal", file=sys.stderr)
     wall_s = (now_ns() - start_ns) * 1e-9
     report: dict[str, Any] = {
         "role": role.value,

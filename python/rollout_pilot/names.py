@@ -1,44 +1,63 @@
-"""Run ids and the iceoryx2 service, event and node names built from them
-(``bridge/src/names.rs``)."""
+"""Run ids and the iceoryx2 service, event and node names built from them, as the Rust
+``bridge::RunNamespace`` builds them: the channels, roles and run-id rules come from the
+exported contract (:mod:`rollout_pilot.contract`), and a run id is checked and its names
+built by ``bridge::RunNamespace`` itself (``rollout._rollout.run_names``)."""
 
 from __future__ import annotations
 
-import re
-from dataclasses import dataclass
+import json
+from dataclasses import dataclass, field
 from enum import Enum
 
-PROJECT_PREFIX: str = "rollout"
+from rollout import _rollout
+
+from .contract import CONTRACT, check_same
+
+PROJECT_PREFIX: str = CONTRACT["run_id"]["project_prefix"]
 """First component of every service name and node name of this project."""
-RUN_ID_MAX_LEN: int = 32
+RUN_ID_MAX_LEN: int = CONTRACT["run_id"]["max_len"]
 """Maximum length of a run id."""
 
-_ALLOWED = re.compile(r"[A-Za-z0-9_-]")
+_PATHS: dict[str, str] = {c["name"]: c["path"] for c in CONTRACT["channels"]}
+"""Each channel's path by the contract's short name (``state``, ``command``, ``wind``)."""
+
+
+def _path(name: str) -> str:
+    if name not in _PATHS:
+        check_same("channels", set(_PATHS), set(_PATHS) | {name})
+    return _PATHS[name]
+
+
+def _role(name: str) -> str:
+    if name not in CONTRACT["roles"]:
+        check_same("roles", set(CONTRACT["roles"]), set(CONTRACT["roles"]) | {name})
+    return name
 
 
 class Channel(Enum):
-    """One of the three data channels of a run; the value is its name suffix."""
+    """One of the three data channels of a run; the value is its name suffix (the contract's
+    ``path``)."""
 
-    STATE = "plant/state"
-    COMMAND = "pilot/command"
-    WIND = "gust/wind"
+    STATE = _path("state")
+    COMMAND = _path("command")
+    WIND = _path("wind")
 
 
 class Role(Enum):
     """Process role; fixes the node name ``rollout-<run_id>-<role>``."""
 
-    PLANT = "plant"
-    PILOT = "pilot"
-    GUST = "gust"
-    MONITOR = "monitor"
+    PLANT = _role("plant")
+    PILOT = _role("pilot")
+    GUST = _role("gust")
+    MONITOR = _role("monitor")
 
 
-def _debug(text: str) -> str:
-    """``text`` quoted as Rust's ``{:?}`` quotes a string (so the messages equal the Rust ones)."""
-    return '"' + text.replace("\\", "\\\\").replace('"', '\\"') + '"'
+check_same("channels", set(_PATHS), {c.name.lower() for c in Channel})
+check_same("roles", set(CONTRACT["roles"]), {r.value for r in Role})
 
 
 class RunIdError(ValueError):
-    """The run id is not 1..=32 characters from ``[A-Za-z0-9_-]``."""
+    """The run id is not 1..=32 characters from ``[A-Za-z0-9_-]`` (the Rust message)."""
 
 
 @dataclass(frozen=True)
@@ -46,29 +65,23 @@ class RunNamespace:
     """A validated run id and the names derived from it."""
 
     run_id: str
+    _names: dict[str, dict[str, str]] = field(init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
-        rid = self.run_id
-        if not rid:
-            raise RunIdError("run id is empty; expected 1..=32 characters from [A-Za-z0-9_-]")
-        for index, ch in enumerate(rid):
-            if not _ALLOWED.fullmatch(ch):
-                raise RunIdError(
-                    f"run id {_debug(rid)} contains {ch!r} at index {index}; only [A-Za-z0-9_-] is allowed"
-                )
-        if len(rid) > RUN_ID_MAX_LEN:
-            raise RunIdError(
-                f"run id {_debug(rid)} has {len(rid)} characters; at most {RUN_ID_MAX_LEN} are allowed"
-            )
+        try:
+            names = json.loads(_rollout.run_names(self.run_id))
+        except _rollout.RolloutError as e:
+            raise RunIdError(str(e)) from None
+        object.__setattr__(self, "_names", names)
 
     def service_name(self, channel: Channel) -> str:
         """Data service name, ``rollout/<run_id>/<channel path>``."""
-        return f"{PROJECT_PREFIX}/{self.run_id}/{channel.value}"
+        return self._names["services"][channel.value]
 
     def event_name(self, channel: Channel) -> str:
         """Paired event service name, ``rollout/<run_id>/<channel path>/event``."""
-        return f"{self.service_name(channel)}/event"
+        return self._names["events"][channel.value]
 
     def node_name(self, role: Role) -> str:
         """Node name, ``rollout-<run_id>-<role>``."""
-        return f"{PROJECT_PREFIX}-{self.run_id}-{role.value}"
+        return self._names["nodes"][role.value]

@@ -5,9 +5,11 @@ from __future__ import annotations
 
 import json
 import os
+import signal
 import subprocess
 import sys
 import uuid
+from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
 
@@ -54,17 +56,57 @@ def launch_env() -> dict[str, str]:
     return env
 
 
+_LAUNCHED: list[subprocess.Popen[str]] = []
+"""The launches of the running test, stopped when it ends (:func:`stop_launches`)."""
+
+
 def launch(scenario: str, out: Path, rid: str, *args: str, **kw: Any) -> subprocess.Popen[str]:
-    """Starts ``scripts/launch.sh configs/scenarios/<scenario>.toml`` writing to ``out``."""
+    """Starts ``scripts/launch.sh configs/scenarios/<scenario>.toml`` writing to ``out``, in a
+    process group of its own (with the processes it starts), stopped when the test ends."""
     cmd = [str(ROOT / "scripts" / "launch.sh"), str(ROOT / "configs" / "scenarios" / f"{scenario}.toml"),
            "--run-id", rid, "--out", str(out), *args]
-    return subprocess.Popen(cmd, cwd=ROOT, env=launch_env(), stdout=subprocess.PIPE,
-                            stderr=subprocess.STDOUT, text=True, **kw)
+    p = subprocess.Popen(cmd, cwd=ROOT, env=launch_env(), stdout=subprocess.PIPE,
+                         stderr=subprocess.STDOUT, text=True, start_new_session=True, **kw)
+    _LAUNCHED.append(p)
+    return p
+
+
+def stop(p: subprocess.Popen[str], grace_s: float = 10.0) -> None:
+    """Ends a launch and every process of its group: SIGTERM (the launcher stops its processes
+    on it), then SIGKILL to whatever is left after ``grace_s``."""
+    if p.poll() is None:
+        try:
+            os.killpg(p.pid, signal.SIGTERM)
+        except ProcessLookupError:
+            pass
+        try:
+            p.communicate(timeout=grace_s)
+        except subprocess.TimeoutExpired:
+            pass
+    try:
+        os.killpg(p.pid, signal.SIGKILL)
+    except ProcessLookupError:
+        pass
+    if p.poll() is None:
+        p.communicate(timeout=grace_s)
+
+
+@pytest.fixture(autouse=True)
+def stop_launches() -> Iterator[None]:
+    """Stops every launch a test started, whether it passed, failed or timed out."""
+    yield
+    while _LAUNCHED:
+        stop(_LAUNCHED.pop())
 
 
 def finish(p: subprocess.Popen[str], timeout_s: float) -> str:
-    """Waits for a launch and returns its output; fails the test on a non-zero exit."""
-    out, _ = p.communicate(timeout=timeout_s)
+    """Waits at most ``timeout_s`` for a launch and returns its output; fails the test on a
+    non-zero exit, and stops the launch (its whole group) if it did not end in time."""
+    try:
+        out, _ = p.communicate(timeout=timeout_s)
+    except subprocess.TimeoutExpired:
+        stop(p)
+        raise
     assert p.returncode == 0, f"launch exited {p.returncode}:\n{out[-4000:]}"
     return out
 

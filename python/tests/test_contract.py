@@ -1,25 +1,29 @@
-"""rollout_pilot's copy of the wire contract against the contract the Rust side exports
-(``rollout.wire_contract()``, built from ``bridge::contract``): every struct field by field with
-its type, the type names, constants, flags, QoS, event ids, names and the iceoryx2 version."""
+"""rollout_pilot against the wire contract the Rust side exports (``rollout.wire_contract()``,
+built from ``bridge::contract``): its copy of the structs field by field with their types, the
+type names, constants, flags and the iceoryx2 version; its names (built from the contract and
+by ``bridge::RunNamespace``) against docs/wire.md's rule; and the services a Python pilot
+creates (with the contract's QoS) against the ones a Rust plant creates, in iceoryx2's record."""
 
 from __future__ import annotations
 
 import ctypes
-import dataclasses
 import importlib.metadata
-import json
+import re
+import subprocess
+import time
+from pathlib import Path
 from typing import Any, cast
 
+import iceoryx2 as iox2
 import pytest
 
 import rollout
-from rollout import _rollout
-from rollout_pilot import messages, names, qos
+from conftest import ROOT, TARGET, run_id
+from rollout_pilot import loop, messages, names, qos
 from rollout_pilot.messages import WIRE_TYPES
 
 CONTRACT = rollout.wire_contract()
 MESSAGES = {m["name"]: m for m in CONTRACT["messages"]}
-CHANNELS = {c["name"]: c for c in CONTRACT["channels"]}
 
 
 def wire_type(t: Any) -> str:
@@ -63,37 +67,10 @@ def test_constants_and_flags_equal_the_rust_ones() -> None:
     assert messages.StateFlags.ALL == CONTRACT["state_flags_all"]
 
 
-@pytest.mark.parametrize("channel", list(names.Channel))
-def test_channel_qos_and_names_equal_the_rust_ones(channel: names.Channel) -> None:
-    rust = CHANNELS[channel.name.lower()]
-    assert channel.value == rust["path"]
-    assert dataclasses.asdict(qos.CHANNEL_QOS[channel]) == rust["qos"]
-    payload = {names.Channel.STATE: messages.PlantState, names.Channel.COMMAND: messages.PilotCommand,
-               names.Channel.WIND: messages.WindSample}[channel]
-    assert cast(Any, payload).type_name() == rust["type_name"]
-    ns = names.RunNamespace("RUN")
-    assert ns.service_name(channel) == rust["service"].replace("<run_id>", "RUN")
-    assert ns.event_name(channel) == rust["event"].replace("<run_id>", "RUN")
-
-
-def test_roles_event_ids_and_publisher_settings_equal_the_rust_ones() -> None:
-    assert sorted(r.value for r in names.Role) == sorted(CONTRACT["roles"])
-    ns = names.RunNamespace("RUN")
-    for r in names.Role:
-        assert ns.node_name(r) == CONTRACT["roles"][r.value].replace("<run_id>", "RUN")
-    assert CONTRACT["event_ids"] == {
-        "sample": qos.SAMPLE_EVENT_ID,
-        "notifier_dropped": qos.NOTIFIER_DROPPED_EVENT_ID,
-        "notifier_dead": qos.NOTIFIER_DEAD_EVENT_ID,
-        "max_value": qos.EVENT_ID_MAX_VALUE,
-    }
-    pub = CONTRACT["publisher"]
-    assert pub["max_loaned_samples"] == qos.PUBLISHER_MAX_LOANED_SAMPLES
-    assert pub["lockstep_delivery_timeout_s"] == qos.LOCKSTEP_DELIVERY_TIMEOUT_S
-    # The strategies rollout_pilot.loop picks by mode, by their iceoryx2 names.
-    assert pub["backpressure"] == {"lockstep": "RetryUntilDelivered", "realtime": "DiscardData"}
-    assert CONTRACT["run_id"] == {"project_prefix": names.PROJECT_PREFIX, "max_len": names.RUN_ID_MAX_LEN,
-                                  "chars": "[A-Za-z0-9_-]"}
+def test_the_backpressure_strategies_are_iceoryx2_ones() -> None:
+    # rollout_pilot.loop picks a publisher's strategy by its contract name.
+    for mode in ("lockstep", "realtime"):
+        assert isinstance(getattr(iox2.BackpressureStrategy, qos.BACKPRESSURE[mode]), iox2.BackpressureStrategy)
 
 
 def test_the_installed_iceoryx2_is_the_rust_crates_version() -> None:
@@ -103,18 +80,78 @@ def test_the_installed_iceoryx2_is_the_rust_crates_version() -> None:
 RUN_IDS = ["a", "demo-1_X", "x" * 32, "", "x" * 33, "bad id", "a/b", "é", "run.1", "-", "x" * 40 + "!"]
 
 
-@pytest.mark.parametrize("run_id", RUN_IDS)
-def test_run_namespace_accepts_and_refuses_as_the_rust_one(run_id: str) -> None:
-    try:
-        rust = json.loads(_rollout.run_names(run_id))
-    except _rollout.RolloutError as e:
-        with pytest.raises(names.RunIdError) as py_err:
-            names.RunNamespace(run_id)
-        assert str(py_err.value) == str(e)
+@pytest.mark.parametrize("rid", RUN_IDS)
+def test_run_namespace_follows_the_documented_rule_and_templates(rid: str) -> None:
+    # docs/wire.md, "Services": 1 to 32 characters from [A-Za-z0-9_-]; the name templates.
+    if re.fullmatch(r"[A-Za-z0-9_-]{1,32}", rid) is None:
+        with pytest.raises(names.RunIdError, match="run id"):
+            names.RunNamespace(rid)
         return
-    ns = names.RunNamespace(run_id)
-    assert rust == {
-        "services": {c.value: ns.service_name(c) for c in names.Channel},
-        "events": {c.value: ns.event_name(c) for c in names.Channel},
-        "nodes": {r.value: ns.node_name(r) for r in names.Role},
-    }
+    ns = names.RunNamespace(rid)
+    paths = {names.Channel.STATE: "plant/state", names.Channel.COMMAND: "pilot/command",
+             names.Channel.WIND: "gust/wind"}
+    for ch, path in paths.items():
+        assert ns.service_name(ch) == f"rollout/{rid}/{path}"
+        assert ns.event_name(ch) == f"rollout/{rid}/{path}/event"
+    for role in ("plant", "pilot", "gust", "monitor"):
+        assert ns.node_name(names.Role(role)) == f"rollout-{rid}-{role}"
+
+
+PUBSUB_CONFIG = ("max_publishers", "max_subscribers", "max_nodes", "subscriber_max_buffer_size",
+                 "subscriber_max_borrowed_samples", "history_size", "has_safe_overflow")
+"""What iceoryx2's StaticConfigPublishSubscribe records of a service's creation."""
+EVENT_CONFIG = ("max_listeners", "max_notifiers", "max_nodes", "event_id_max_value")
+"""What iceoryx2's StaticConfigEvent records of a service's creation (numbers)."""
+
+
+def static_configs(ns: names.RunNamespace) -> dict[str, Any]:
+    """What iceoryx2 records of run ``ns``'s six services (whoever created them), opened by
+    rollout_pilot.loop as a pilot opens them, from a node that leaves this process's signals alone."""
+    node = (iox2.NodeBuilder.new().signal_handling_mode(iox2.SignalHandlingMode.Disabled)
+            .create(iox2.ServiceType.Ipc))
+    out: dict[str, Any] = {}
+    for payload in (messages.PlantState, messages.PilotCommand, messages.WindSample):
+        cfg = loop.open_pubsub(node, ns, payload).static_config
+        # The binding shows the payload's type details (name, size, alignment) only as text.
+        out[payload.__name__] = {k: getattr(cfg, k) for k in PUBSUB_CONFIG} | {
+            "payload": str(cfg.message_type_details.payload)}
+    for ch in names.Channel:
+        cfg = loop.open_event(node, ns, ch).static_config
+        ev = {k: getattr(cfg, k) for k in EVENT_CONFIG}
+        for k in ("notifier_created_event", "notifier_dropped_event", "notifier_dead_event"):
+            e = getattr(cfg, k)
+            ev[k] = None if e is None else e.as_value
+        ev["deadline"] = cfg.deadline is not None
+        out[f"{ch.value}/event"] = ev
+    return out
+
+
+def test_a_python_pilot_opens_a_rust_plant_s_services_and_creates_them_alike(built: None, tmp_path: Path) -> None:
+    """The six services of a run created by the Rust plant, opened from Python as a pilot opens
+    them, equal, in iceoryx2's own record, the ones the Python peer creates when it comes first."""
+    rid = run_id("qos")
+    plant = subprocess.Popen(
+        [str(TARGET / "release" / "rollout-plant"), "--scenario", str(ROOT / "configs" / "scenarios" / "sgs_1_34_centerline.toml"),
+         "--run-id", rid, "--mode", "lockstep", "--out", str(tmp_path / "plant")],
+        stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    try:
+        deadline = time.monotonic() + 20
+        while loop.live_node_pid(rid, names.Role.PLANT) is None:
+            assert plant.poll() is None and time.monotonic() < deadline, "the plant's node never appeared"
+            time.sleep(0.05)
+        rust = static_configs(names.RunNamespace(rid))
+    finally:
+        plant.terminate()
+        try:
+            plant.wait(timeout=10)
+        except subprocess.TimeoutExpired:
+            plant.kill()
+            plant.wait(timeout=10)
+    python = static_configs(names.RunNamespace(run_id("qos")))
+    assert sorted(python) == sorted(rust)
+    for service in rust:
+        assert python[service] == rust[service], service
+    # The values are the documented ones (docs/wire.md, "QoS"): a few, as a check of the check.
+    assert rust["PlantState"]["subscriber_max_buffer_size"] == 512 and not rust["PlantState"]["has_safe_overflow"]
+    assert rust["PilotCommand"]["max_publishers"] == 2 and rust["plant/state/event"]["event_id_max_value"] == 15
+    assert "rollout::PlantState::v2" in rust["PlantState"]["payload"]
