@@ -253,7 +253,8 @@ def answer_states(
     ``state_publish_ns`` (the state's ``publish_ns``) and ``sent_ns`` (``CLOCK_MONOTONIC`` now)
     are stamped here; ``tick``, ``seq`` and ``pilot_pid`` are the answer function's (see
     :class:`rollout_pilot.pilot.PilotProgram`). Stops after answering the state flagged
-    ``FINISHED``, or on SIGINT/SIGTERM; raises :class:`PeerError` if the plant is silent for
+    ``FINISHED``, or on SIGINT/SIGTERM (latched: a wait interrupted by another signal, a
+    SIGCONT after SIGSTOP for one, goes on); raises :class:`PeerError` if the plant is silent for
     ``args.timeout_ms`` or its node dies. Returns the timing report (also written to
     ``args.out/timing_<role>.json``) with ``outcome`` added: ``finished`` (the plant's last
     state was answered) or ``signal`` (SIGINT/SIGTERM).

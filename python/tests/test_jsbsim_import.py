@@ -281,7 +281,7 @@ def test_the_survey_tabulates_what_imports_and_why_the_rest_does_not(tmp_path: P
     # One aircraft that imports (c172x: a tricycle on fixed mains, stable at 40 kt), one that
     # JSBSim cannot load without FlightGear (fokker100), one whose mains caster (c182: the
     # castering terms of paper Eq. 8 leave nothing behind the c.g. to resist yaw: divergent).
-    from rollout.jsbsim_survey import survey
+    from rollout.jsbsim.survey import survey
     recs = {r["aircraft"]: r for r in survey(tmp_path, ["c172x", "fokker100", "c182"], 40.0, 120.0)}
     assert recs["c172x"]["imported"] and recs["c172x"]["loads"] and recs["c172x"]["stable"]
     assert recs["c172x"]["main_kinds"] == ["fixed"]
@@ -317,7 +317,7 @@ def test_the_paper_law_import_has_the_jsbsim_law_s_linear_model(tmp_path: Path) 
 def test_the_survey_validates_what_imports_against_jsbsim(tmp_path: Path) -> None:
     # The 737 flown against JSBSim by the survey: its static loads within the 1 % target, the
     # rudder step's heading and offset within 5 % of JSBSim's peaks (docs/validation.md).
-    from rollout.jsbsim_survey import survey
+    from rollout.jsbsim.survey import survey
     (rec,) = survey(tmp_path, ["737"], 40.0, 300.0, validate=True)
     rs, br = rec["rudder-step"], rec["brake"]
     assert "error" not in rs and "error" not in br, rec

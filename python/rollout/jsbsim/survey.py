@@ -20,7 +20,7 @@ import tomllib
 from pathlib import Path
 from typing import Any
 
-from .jsbsim import KT_TO_FPS
+from .common import KT_TO_FPS
 
 VALIDATE_SPEED_KT = 30.0
 """The speed of the survey's validation maneuvers: a ground roll every aircraft makes on its

@@ -6,7 +6,7 @@
 NAME is a JSBSim aircraft (as ``rollout-jsbsim import`` takes it); the rollout aircraft is
 ``--aircraft FILE`` or the file imported from NAME into ``DIR/NAME.toml`` (at ``--speed-kt``).
 Both simulators start from the same condition: on the runway, settled on the gear (JSBSim's
-rest height and pitch, the importer's :func:`rollout.jsbsim.settle_on_gear`; rollout's
+rest height and pitch, the importer's :func:`rollout.jsbsim.fdm.settle_on_gear`; rollout's
 ``settle_pitch``), at U along the centerline, heading 0, no lateral offset, controls neutral,
 no wind, dt 1 ms in both. At t = 1 s a step of size X is applied: rudder (deg, trailing edge
 left), nose-wheel steering (deg at the wheel, right), brakes (fraction, both pedals, the center
@@ -39,7 +39,9 @@ from typing import Any
 
 import numpy as np
 
-from .jsbsim import KT_TO_FPS, Fdm, ImportRefused, _stdout_to_stderr, import_aircraft, refuse, resolve, settle_on_gear
+from .common import KT_TO_FPS, ImportRefused, refuse
+from .fdm import Fdm, resolve, settle_on_gear, stdout_to_stderr
+from .importer import import_aircraft
 
 MANEUVERS = ("rudder-step", "steer-step", "brake", "crosswind")
 """The maneuvers, each a step at :data:`STEP_TIME_S`."""
@@ -301,7 +303,7 @@ def validate(name: str, maneuver: str, speed_kt: float, size: float, out: Path, 
     n_steps = int(round(duration_s / DT_S))
     on_tick = int(round(STEP_TIME_S / DT_S))
 
-    with _stdout_to_stderr():
+    with stdout_to_stderr():
         try:
             f = Fdm(root_dir, model)
             f["ic/h-agl-ft"] = 20.0
@@ -341,7 +343,7 @@ def validate(name: str, maneuver: str, speed_kt: float, size: float, out: Path, 
     rows: list[dict[str, float]] = []
     prop_fx: list[float] = []
     has_prop = f.has("forces/fbx-prop-lbs")
-    with _stdout_to_stderr():
+    with stdout_to_stderr():
         e0 = f["position/from-start-neu-e-ft"]
         for k in range(n_steps + 1):
             t = k * DT_S

@@ -1,0 +1,367 @@
+"""The [aero], [[aero.side_parts]] and [controls] tables from JSBSim's own aerodynamics on its
+gear (:func:`aero_tables`): derivatives by central differences (:func:`derivatives`), the drag
+polar by least squares (:func:`drag_polar`), the control derivatives per rad of the surface
+JSBSim's aerodynamics reads (:func:`control_derivatives`), the cross-flow part fitted beyond
+the lifting term (:func:`side_parts`), the control limits from the FCS
+(:func:`control_limits`), each [aero] value checked against the plant's ranges
+(:func:`check_aero`)."""
+
+from __future__ import annotations
+
+import math
+import xml.etree.ElementTree as ET
+from collections.abc import Callable
+from dataclasses import dataclass, field
+
+from .common import KT_TO_FPS, refuse
+from .fdm import CONTROL_PROPS, Fdm, Probe, Rest, State
+from .render import Line, toml_float, toml_string
+from .xml import beta_table_extent
+
+Coeffs = dict[str, float]
+"""The plant's coefficients (``CY``, ``CL``, ``CD``, ``Cl``, ``Cm``, ``Cn``) and ``qbar``, or
+their derivatives."""
+
+COMMANDS = ("fcs/rudder-cmd-norm", "fcs/elevator-cmd-norm", "fcs/aileron-cmd-norm", "fcs/steer-cmd-norm")
+"""The pilot's commands, held at 0 for the probes (and the throttle where there is one)."""
+
+CONTROL_STEP = 0.1
+"""The command step of the control derivatives: +/- this, normalized."""
+
+
+class Roll:
+    """The aircraft rolling on its gear at the probe speed: JSBSim's probe, the speed, the wing's
+    reference lengths, and the rest pitch as the reference angle of attack ``a0``."""
+
+    def __init__(self, f: Fdm, rest: Rest, speed_kt: float) -> None:
+        self.f = f
+        self.rest = rest
+        self.probe = Probe(f, rest)
+        self.v = speed_kt * KT_TO_FPS
+        if self.v <= 0.0:
+            refuse("--speed-kt must be positive")
+        self.span, self.area, self.chord = f["metrics/bw-ft"], f["metrics/Sw-sqft"], f["metrics/cbarw-ft"]
+        self.a0 = math.radians(rest.theta_deg)
+
+    def st(self, alpha: float | None = None, beta: float = 0.0, p: float = 0.0, q: float = 0.0,
+           r: float = 0.0) -> State:
+        """The state at ``alpha`` (default ``a0``) and ``beta``, rad, with body rates, rad/s."""
+        a = self.a0 if alpha is None else alpha
+        v = self.v
+        return State(v * math.cos(a) * math.cos(beta), v * math.sin(beta),
+                     v * math.sin(a) * math.cos(beta), p, q, r)
+
+    def coeffs(self, s: State) -> Coeffs:
+        """JSBSim's coefficients at ``s`` (:meth:`Probe.coeffs`)."""
+        return self.probe.coeffs(s)
+
+    def diff(self, make: Callable[[float], State], h: float) -> Coeffs:
+        """Central differences of the coefficients over ``make(+h)`` and ``make(-h)``, per unit of ``h``."""
+        cp, cm = self.coeffs(make(h)), self.coeffs(make(-h))
+        return {k: (cp[k] - cm[k]) / (2.0 * h) for k in cp}
+
+    def settle(self) -> dict[str, float]:
+        """The FCS's surface positions settled at the reference state (:meth:`Probe.settle_controls`)."""
+        return self.probe.settle_controls(self.st())
+
+
+@dataclass
+class Derivatives:
+    """JSBSim's coefficients at the reference state and their derivatives: in sideslip, in the
+    normalized rates ``p b/2V``, ``r b/2V``, ``q c/2V``, and in angle of attack."""
+
+    c0: Coeffs
+    beta: Coeffs
+    p: Coeffs
+    r: Coeffs
+    q: Coeffs
+    alpha: Coeffs
+
+
+BETA_STEP_RAD = math.radians(1.0)
+"""The sideslip step of the central differences."""
+RATE_STEP = 0.01
+"""The normalized-rate step of the central differences."""
+ALPHA_STEP_RAD = math.radians(1.0)
+"""The angle-of-attack step of the central differences."""
+
+
+def derivatives(roll: Roll) -> Derivatives:
+    """The reference coefficients and their central differences (in this order in JSBSim: the
+    FCS's state carries from one probe to the next)."""
+    c0 = roll.coeffs(roll.st())
+    d_beta = roll.diff(lambda h: roll.st(beta=h), BETA_STEP_RAD)
+    d_p = roll.diff(lambda h: roll.st(p=h * 2.0 * roll.v / roll.span), RATE_STEP)
+    d_r = roll.diff(lambda h: roll.st(r=h * 2.0 * roll.v / roll.span), RATE_STEP)
+    d_q = roll.diff(lambda h: roll.st(q=h * 2.0 * roll.v / roll.chord), RATE_STEP)
+    d_a = roll.diff(lambda h: roll.st(alpha=roll.a0 + h), ALPHA_STEP_RAD)
+    return Derivatives(c0, d_beta, d_p, d_r, d_q, d_a)
+
+
+def drag_polar(roll: Roll, c0: Coeffs) -> tuple[float, float, str]:
+    """``cd0``, ``cd_k`` and their source: least squares of CD on CL^2 over alpha0 + {-4, -2, 0,
+    2, 4} deg; a ``k`` outside 0..1 (JSBSim's drag is not a parabola in CL there) is held at the
+    bound, with ``cd0`` from the reference point."""
+    pts = [roll.coeffs(roll.st(alpha=roll.a0 + math.radians(d))) for d in (-4, -2, 0, 2, 4)]
+    xs = [p["CL"] ** 2 for p in pts]
+    ys = [p["CD"] for p in pts]
+    mx, my = sum(xs) / len(xs), sum(ys) / len(ys)
+    sxx = sum((x - mx) ** 2 for x in xs)
+    k_fit = sum((x - mx) * (y - my) for x, y in zip(xs, ys)) / sxx if sxx > 0 else 0.0
+    polar_note = ("least squares of forces/fwx-aero-lbs/(qS) on CL^2 over alpha0 +/-2, +/-4 deg")
+    if k_fit < 0.0 or k_fit > 1.0:
+        polar_note += f"; the fit's k {k_fit:.4g} is outside 0..1 (JSBSim's drag is not a parabola in CL here): held at {min(max(k_fit, 0.0), 1.0):g}, cd0 = CD(alpha0) - k CL0^2"
+        k_fit = min(max(k_fit, 0.0), 1.0)
+        cd0 = c0["CD"] - k_fit * c0["CL"] ** 2
+    else:
+        cd0 = my - k_fit * mx
+    return cd0, k_fit, polar_note
+
+
+@dataclass
+class Surfaces:
+    """The surface positions each command moves, rad, from the FCS's settled positions; the
+    ailerons' as the plant's one aileron angle, with which sides moved recorded."""
+
+    base: dict[str, float]
+    """The settled positions at zero command."""
+    moved: dict[str, float] = field(default_factory=dict)
+    """The largest movement seen of each aileron (``left``, ``right``), rad."""
+
+    @staticmethod
+    def rudder(ps: dict[str, float]) -> float:
+        """The rudder's position."""
+        return ps["fcs/rudder-pos-rad"]
+
+    @staticmethod
+    def elevator(ps: dict[str, float]) -> float:
+        """The elevator's position."""
+        return ps["fcs/elevator-pos-rad"]
+
+    def aileron(self, ps: dict[str, float]) -> float:
+        """The aileron angle: half the difference of the two sides' movements, or the
+        difference when one side moves."""
+        lft = ps["fcs/left-aileron-pos-rad"] - self.base["fcs/left-aileron-pos-rad"]
+        rgt = ps["fcs/right-aileron-pos-rad"] - self.base["fcs/right-aileron-pos-rad"]
+        self.moved["left"] = max(self.moved.get("left", 0.0), abs(lft))
+        self.moved["right"] = max(self.moved.get("right", 0.0), abs(rgt))
+        if abs(lft) > 1e-9 and abs(rgt) > 1e-9:
+            return 0.5 * (lft - rgt)
+        return lft - rgt
+
+    def aileron_definition(self) -> str:
+        """How :meth:`aileron` was taken, by the sides that moved."""
+        both = self.moved.get("left", 0) > 1e-9 and self.moved.get("right", 0) > 1e-9
+        return ("(fcs/left-aileron-pos-rad - fcs/right-aileron-pos-rad)/2" if both
+                else "fcs/left-aileron-pos-rad - fcs/right-aileron-pos-rad (one side moves)")
+
+
+def control_derivative(roll: Roll, cmd: str, h: float, pos: Callable[[dict[str, float]], float]) -> Coeffs:
+    """The coefficients' derivative per rad of the surface position ``pos`` that JSBSim's
+    command ``cmd`` stepped to +/-``h`` produces; refused if the step moves no surface."""
+    f = roll.f
+    out: list[tuple[Coeffs, float]] = []
+    for s in (h, -h):
+        f[cmd] = s
+        ps = roll.settle()
+        out.append((roll.coeffs(roll.st()), pos(ps)))
+    f[cmd] = 0.0
+    roll.settle()
+    dpos = out[0][1] - out[1][1]
+    if abs(dpos) < 1e-9:
+        refuse(f"{cmd} +/-{h} moved none of {', '.join(CONTROL_PROPS)}: cannot find the surface JSBSim's aerodynamics reads")
+    return {k: (out[0][0][k] - out[1][0][k]) / dpos for k in out[0][0]}
+
+
+@dataclass
+class ControlDerivatives:
+    """The derivatives per rad of rudder, elevator and aileron, and how the aileron was taken."""
+
+    rudder: Coeffs
+    elevator: Coeffs
+    aileron: Coeffs
+    aileron_definition: str
+
+
+def control_derivatives(roll: Roll, surfaces: Surfaces) -> ControlDerivatives:
+    """Rudder, elevator and aileron derivatives (:func:`control_derivative`), in this order."""
+    d_dr = control_derivative(roll, "fcs/rudder-cmd-norm", CONTROL_STEP, surfaces.rudder)
+    d_de = control_derivative(roll, "fcs/elevator-cmd-norm", CONTROL_STEP, surfaces.elevator)
+    d_da = control_derivative(roll, "fcs/aileron-cmd-norm", CONTROL_STEP, surfaces.aileron)
+    return ControlDerivatives(d_dr, d_de, d_da, surfaces.aileron_definition())
+
+
+def aero_lines(roll: Roll, d: Derivatives, polar: tuple[float, float, str], ctl: ControlDerivatives) -> list[Line]:
+    """The [aero] keys, each with the property and the difference it came from."""
+    hc = CONTROL_STEP
+    c0, d_beta, d_p, d_r, d_q, d_a = d.c0, d.beta, d.p, d.r, d.q, d.alpha
+    d_dr, d_de, d_da = ctl.rudder, ctl.elevator, ctl.aileron
+    cd0, k_fit, polar_note = polar
+    a0 = roll.a0
+    beta_s = f"central difference of beta +/-1 deg at alpha0 (ic/v-fps)"
+    p_s = "central difference of p b/2V +/-0.01 (ic/p-rad_sec)"
+    r_s = "central difference of r b/2V +/-0.01 (ic/r-rad_sec)"
+    q_s = "central difference of q c/2V +/-0.01 (ic/q-rad_sec)"
+    a_s = "central difference of alpha +/-1 deg about alpha0 (ic/w-fps)"
+    dr_s = f"per rad of fcs/rudder-pos-rad, fcs/rudder-cmd-norm +/-{hc} (JSBSim's positive rudder: trailing edge left, as the plant's)"
+    de_s = f"per rad of fcs/elevator-pos-rad, fcs/elevator-cmd-norm +/-{hc} (positive trailing edge down)"
+    da_s = f"per rad of {ctl.aileron_definition}, fcs/aileron-cmd-norm +/-{hc} (positive rolls right)"
+    cl_alpha = d_a["CL"]
+    cm_alpha = d_a["Cm"]
+    return [
+        Line("span_ft", toml_float(roll.span), "metrics/bw-ft (<metrics><wingspan>)"),
+        Line("wing_area_ft2", toml_float(roll.area), "metrics/Sw-sqft (<metrics><wingarea>)"),
+        Line("chord_ft", toml_float(roll.chord), "metrics/cbarw-ft (<metrics><chord>)"),
+        Line("cl", toml_float(c0["CL"] - cl_alpha * a0), f"forces/fwz-aero-lbs/(qS) at alpha0 {roll.rest.theta_deg:.3f} deg "
+             f"({c0['CL']:.4f}) less cl_alpha x alpha0: the plant's cl is at zero body alpha"),
+        Line("cl_alpha_per_rad", toml_float(cl_alpha), "d forces/fwz-aero-lbs/(qS), " + a_s),
+        Line("cd0", toml_float(cd0), polar_note),
+        Line("cd_k", toml_float(k_fit), polar_note),
+        Line("cm0", toml_float(c0["Cm"] - cm_alpha * a0), f"moments/m-aero-lbsft/(qSc) at alpha0 ({c0['Cm']:.4f}) less cm_alpha x alpha0"),
+        Line("cm_alpha_per_rad", toml_float(cm_alpha), "d moments/m-aero-lbsft/(qSc), " + a_s),
+        Line("cm_q_per_rad", toml_float(d_q["Cm"]), "d moments/m-aero-lbsft/(qSc), " + q_s),
+        Line("cm_de_per_rad", toml_float(d_de["Cm"]), "d moments/m-aero-lbsft/(qSc) " + de_s),
+        Line("cn_beta_per_rad", toml_float(d_beta["Cn"]), "d moments/n-aero-lbsft/(qSb), " + beta_s),
+        Line("cn_r_per_rad", toml_float(d_r["Cn"]), "d moments/n-aero-lbsft/(qSb), " + r_s),
+        Line("cn_p_per_rad", toml_float(d_p["Cn"]), "d moments/n-aero-lbsft/(qSb), " + p_s),
+        Line("cn_da_per_rad", toml_float(d_da["Cn"]), "d moments/n-aero-lbsft/(qSb) " + da_s),
+        Line("cn_dr_per_rad", toml_float(d_dr["Cn"]), "d moments/n-aero-lbsft/(qSb) " + dr_s),
+        Line("cy_beta_per_rad", toml_float(d_beta["CY"]), "d forces/fby-aero-lbs/(qS) (body axes), " + beta_s),
+        Line("cy_r_per_rad", toml_float(d_r["CY"]), "d forces/fby-aero-lbs/(qS), " + r_s),
+        Line("cy_dr_per_rad", toml_float(d_dr["CY"]), "d forces/fby-aero-lbs/(qS) " + dr_s),
+        Line("croll_beta_per_rad", toml_float(d_beta["Cl"]), "d moments/l-aero-lbsft/(qSb), " + beta_s),
+        Line("croll_p_per_rad", toml_float(d_p["Cl"]), "d moments/l-aero-lbsft/(qSb), " + p_s),
+        Line("croll_r_per_rad", toml_float(d_r["Cl"]), "d moments/l-aero-lbsft/(qSb), " + r_s),
+        Line("croll_da_per_rad", toml_float(d_da["Cl"]), "d moments/l-aero-lbsft/(qSb) " + da_s),
+    ]
+
+
+def side_parts(roll: Roll, xml_root: ET.Element, d: Derivatives, notes: list[str]) -> list[list[Line]]:
+    """The [[aero.side_parts]] tables: one cross-flow part, or none (said in ``notes``).
+
+    The plant's side force is C_Y_beta sin(beta)|cos(beta)| (the lifting surfaces) minus the
+    cross-flow drag q sum(cd A) sin(beta)|sin(beta)| of its side-view parts, acting at their
+    station (docs/physics.md, "Aerodynamics"). JSBSim's C_Y_beta already holds all of its side
+    force at small sideslip, so a part equal to JSBSim's broadside force would count it twice
+    (measured: the 737's crosswind yaw 18 % high). The part is the least-squares fit of what
+    JSBSim has beyond the lifting term, over the sideslip its tables define and a rollout flies
+    (2 to :data:`SIDE_FIT_MAX_DEG`), force and yawing moment; none if that is nothing."""
+    c0, d_beta = d.c0, d.beta
+    side: list[list[Line]] = []
+    beta_max = beta_table_extent(xml_root)
+    fit_max = SIDE_FIT_MAX_DEG if beta_max is None else min(SIDE_FIT_MAX_DEG, beta_max)
+    betas = [math.radians(deg) for deg in range(2, int(fit_max) + 1, 2)]
+    ry: list[float] = []
+    rn: list[float] = []
+    s2: list[float] = []
+    for bt in betas:
+        c = roll.coeffs(roll.st(beta=bt))
+        lift = math.sin(bt) * abs(math.cos(bt))
+        ry.append(c["CY"] - c0["CY"] - d_beta["CY"] * lift)
+        rn.append(c["Cn"] - c0["Cn"] - d_beta["Cn"] * lift)
+        s2.append(math.sin(bt) ** 2)
+    s4 = sum(x * x for x in s2)
+    cda_per_s = -sum(r * x for r, x in zip(ry, s2)) / s4 if s4 > 0.0 else 0.0  # cd A / S
+    cd_a = cda_per_s * roll.area
+    span_s = (f"beta 2 to {2 * len(betas)} deg in 2 deg steps" + (f" (JSBSim's sideslip tables end at {beta_max:g} deg)"
+                                                                   if beta_max is not None else ""))
+    if cd_a < 1.0:
+        notes.append(f"[[aero.side_parts]]: none: beyond its C_Y_beta, JSBSim's side force over {span_s} fits a "
+                     f"cross-flow drag area of {cd_a:.3g} ft^2, under 1 ft^2; the plant's lifting-surface term "
+                     "alone carries the side force, broadside too")
+    else:
+        xn = -roll.span * sum(r * x for r, x in zip(rn, s2)) / (cda_per_s * s4)
+        if not -500.0 <= xn <= 500.0:
+            refuse(f"the cross-flow part's station {xn:g} ft (fitted over {span_s}) is outside the plant's +/-500 ft")
+        side.append([
+            Line("name", toml_string("jsbsim_crossflow"), "JSBSim's side force beyond its C_Y_beta, as one cross-flow part"),
+            Line("area_ft2", toml_float(cd_a), "with cd 1: least squares of forces/fby-aero-lbs/(qS) - C_Y0 - "
+                 f"cy_beta sin(beta)|cos(beta)| on -sin(beta)^2 x area/S over {span_s}"),
+            Line("xn_ft", toml_float(xn), "least squares of moments/n-aero-lbsft/(qSb) - C_n0 - cn_beta sin(beta)|cos(beta)| "
+                 f"on the part's moment over {span_s}"),
+            Line("cd", "1.0", "1 by construction: area_ft2 is the drag area cd*A"),
+        ])
+    return side
+
+
+def control_limits(roll: Roll, surfaces: Surfaces, aileron_definition: str) -> list[Line]:
+    """The [controls] keys: the surface positions the FCS gives at full command, the larger
+    side as the plant's symmetric limit; refused outside the plant's 0..60 deg."""
+    f = roll.f
+    ctl: list[Line] = []
+    for key, cmd, pos, label in (("rudder_max_deg", "fcs/rudder-cmd-norm", surfaces.rudder, "fcs/rudder-pos-rad"),
+                                 ("aileron_max_deg", "fcs/aileron-cmd-norm", surfaces.aileron, aileron_definition),
+                                 ("elevator_max_deg", "fcs/elevator-cmd-norm", surfaces.elevator, "fcs/elevator-pos-rad")):
+        ends = []
+        for s in (1.0, -1.0):
+            f[cmd] = s
+            ends.append(math.degrees(pos(roll.settle())))
+        f[cmd] = 0.0
+        roll.settle()
+        m = max(abs(e) for e in ends)
+        if not 0.0 < m <= 60.0:
+            refuse(f"{cmd} +/-1 gives {label} {ends[0]:.3g}/{ends[1]:.3g} deg: outside the plant's 0..60 deg")
+        ctl.append(Line(key, toml_float(m), f"{label} at {cmd} +1/-1: {ends[0]:.3g}/{ends[1]:.3g} deg (the FCS's "
+                         "<range>/<clipto>); the plant's limit is symmetric: the larger"))
+    return ctl
+
+
+def aero_tables(f: Fdm, rest: Rest, speed_kt: float, xml_root: ET.Element,
+                warnings: list[str]) -> tuple[list[Line], list[list[Line]], list[Line], list[str]]:
+    """The [aero] keys, the side parts, the [controls] keys and the notes for the header, from
+    JSBSim's aerodynamics at ``speed_kt`` on the rest attitude ``rest``; values just outside the
+    plant's ranges are held at the bound and warned of in ``warnings``."""
+    roll = Roll(f, rest, speed_kt)
+    for k in COMMANDS:
+        f[k] = 0.0
+    if f.has("fcs/throttle-cmd-norm"):
+        f["fcs/throttle-cmd-norm"] = 0.0
+    surfaces = Surfaces(roll.settle())
+    d = derivatives(roll)
+    polar = drag_polar(roll, d.c0)
+    ctl_d = control_derivatives(roll, surfaces)
+    aero = aero_lines(roll, d, polar, ctl_d)
+    notes = [f"JSBSim terms in p (CYp {d.p['CY']:.4g}), alpha-dot, q on lift (CLq) and the "
+             "controls' lift and drag: the plant's model has no place for them"]
+    check_aero(aero, warnings)
+    side = side_parts(roll, xml_root, d, notes)
+    ctl = control_limits(roll, surfaces, ctl_d.aileron_definition)
+    return aero, side, ctl, notes
+
+
+SIDE_FIT_MAX_DEG = 30.0
+"""The largest sideslip, deg, over which the cross-flow part is fitted to JSBSim: a rollout in a
+crosswind flies up to about atan(crosswind / ground speed), 27 deg at 20 ft/s and 40 ft/s."""
+
+
+AERO_RANGES = {
+    "span_ft": (0.0, 1000.0), "wing_area_ft2": (0.0, 1e5), "cl": (-2.0, 4.0),
+    "cn_beta_per_rad": (-5.0, 5.0), "cn_r_per_rad": (-5.0, 5.0), "cy_beta_per_rad": (-10.0, 10.0),
+    "cy_r_per_rad": (-10.0, 10.0), "chord_ft": (0.0, 200.0), "cl_alpha_per_rad": (0.0, 10.0),
+    "cd0": (0.0, 1.0), "cd_k": (0.0, 1.0), "cm0": (-1.0, 1.0), "cm_alpha_per_rad": (-10.0, 10.0),
+    "cm_q_per_rad": (-100.0, 0.0), "cm_de_per_rad": (-10.0, 10.0), "croll_beta_per_rad": (-5.0, 5.0),
+    "croll_p_per_rad": (-5.0, 0.0), "croll_r_per_rad": (-5.0, 5.0), "croll_da_per_rad": (-5.0, 5.0),
+    "cn_p_per_rad": (-5.0, 5.0), "cn_da_per_rad": (-5.0, 5.0), "cn_dr_per_rad": (-5.0, 5.0),
+    "cy_dr_per_rad": (-5.0, 5.0),
+}
+"""plant/src/aircraft.rs AERO_SCHEMA's ranges."""
+
+
+def check_aero(lines: list[Line], warnings: list[str]) -> None:
+    """Holds a derivative that JSBSim puts just outside the plant's range (by at most 10 % of the
+    range's bound) at the bound, saying so in its comment and on stderr; refuses one farther
+    out, naming it and its source."""
+    for line in lines:
+        lo, hi = AERO_RANGES[line.key]
+        v = float(line.value)
+        if not math.isfinite(v):
+            refuse(f"[aero] {line.key}: JSBSim gives {v} ({line.comment})")
+        if lo <= v <= hi:
+            continue
+        bound = lo if v < lo else hi
+        if abs(v - bound) <= 0.1 * max(abs(lo), abs(hi)):
+            line.value = toml_float(bound)
+            line.comment = f"JSBSim gives {v:g}, held at the plant's limit {bound:g}: " + line.comment
+            warnings.append(f"[aero] {line.key}: JSBSim gives {v:g}, outside the plant's {lo:g}..{hi:g}; held at {bound:g}")
+        else:
+            refuse(f"[aero] {line.key} = {v:g} ({line.comment}) is outside the plant's {lo:g}..{hi:g}")

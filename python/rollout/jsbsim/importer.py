@@ -1,0 +1,128 @@
+"""The import of one aircraft (:func:`import_aircraft`): the XML parsed, the contacts kept
+within the plant's limit, JSBSim run for the mass, the rest attitude, the steering and the
+aerodynamics, and the aircraft file's text put together (:func:`rollout.jsbsim.render.aircraft_file`)."""
+
+from __future__ import annotations
+
+import xml.etree.ElementTree as ET
+from pathlib import Path
+
+from .aero import aero_tables
+from .common import MAX_GEAR, refuse
+from .fdm import Fdm, resolve, settle_on_gear, stdout_to_stderr
+from .gear import ROLE_RULE, gear_lines, roles, steering
+from .render import AircraftFile, Line, aircraft_file, toml_float
+from .xml import Contact, empty_weight, parse_contacts, unmapped_elements
+
+MASS_PROPS = ("mass-slugs", "ixx-slugs_ft2", "iyy-slugs_ft2", "izz-slugs_ft2", "ixz-slugs_ft2",
+              "cg-x-in", "cg-y-in", "cg-z-in")
+"""The inertia/ properties read after the initial condition."""
+
+
+def import_aircraft(name_or_xml: str, speed_kt: float = 40.0, tire_model: str = "jsbsim") -> tuple[str, list[str]]:
+    """Imports an aircraft; returns the TOML text and the warnings printed on stderr.
+
+    Raises :class:`ImportRefused` with the reason when the aircraft cannot be imported."""
+    import jsbsim
+    root_dir, xml_path, model = resolve(name_or_xml)
+    try:
+        tree = ET.parse(xml_path)
+    except ET.ParseError as e:
+        refuse(f"{xml_path}: not well-formed XML: {e}")
+    root = tree.getroot()
+    ew = empty_weight(root, str(xml_path))
+    contacts, unmapped = parse_contacts(root, ew, str(xml_path))
+    unmapped = unmapped_elements(root) + unmapped
+    warnings: list[str] = []
+    kept, dropped = keep_contacts(contacts, str(xml_path), warnings)
+    try:
+        with stdout_to_stderr():
+            text = _with_jsbsim(root_dir, xml_path, model, root, kept, dropped, unmapped,
+                                warnings, speed_kt, str(jsbsim.__version__), tire_model)
+    except jsbsim.BaseError as e:
+        refuse(f"{model}: not importable: JSBSim stops with: {str(e).strip()}")
+    return text, warnings
+
+
+def keep_contacts(contacts: list[Contact], xml_path: str, warnings: list[str]) -> tuple[list[Contact], list[Contact]]:
+    """The contacts kept (every BOGEY, then the STRUCTURE points in file order while the plant's
+    :data:`MAX_GEAR` leaves room) and the ones dropped, each dropped one warned of. Refuses more
+    BOGEYs than the plant holds."""
+    n_bogey = sum(c.bogey for c in contacts)
+    if n_bogey > MAX_GEAR:
+        refuse(f"{xml_path}: {n_bogey} BOGEY contacts; the plant holds at most {MAX_GEAR} units")
+    kept: list[Contact] = []
+    dropped: list[Contact] = []
+    room = MAX_GEAR - n_bogey
+    for c in contacts:
+        if c.bogey:
+            kept.append(c)
+        elif room > 0:
+            kept.append(c)
+            room -= 1
+        else:
+            dropped.append(c)
+    for c in dropped:
+        msg = (f"contact {c.name!r} (gear/unit[{c.index}], STRUCTURE) not imported: more than "
+               f"{MAX_GEAR} contacts; every BOGEY is kept and the STRUCTURE points in file order fill the rest")
+        warnings.append(msg)
+    return kept, dropped
+
+
+def mass_lines(mass: dict[str, float]) -> list[Line]:
+    """The [mass] keys from the inertia/ properties."""
+    ixz_prop = mass["ixz-slugs_ft2"]
+    return [
+        Line("mass_slug", toml_float(mass["mass-slugs"]), "inertia/mass-slugs"),
+        Line("izz_slug_ft2", toml_float(mass["izz-slugs_ft2"]), "inertia/izz-slugs_ft2"),
+        Line("ixx_slug_ft2", toml_float(mass["ixx-slugs_ft2"]), "inertia/ixx-slugs_ft2"),
+        Line("iyy_slug_ft2", toml_float(mass["iyy-slugs_ft2"]), "inertia/iyy-slugs_ft2"),
+        Line("ixz_slug_ft2", toml_float(-ixz_prop if ixz_prop != 0.0 else 0.0),
+             f"-inertia/ixz-slugs_ft2 ({ixz_prop:.6g}): JSBSim's property is the tensor element J(1,3) = "
+             "-sum(m x z) (FGMassBalance::GetIxz returns mJ(1,3)); the plant's is the product sum(m x z), "
+             "J(1,3) = -ixz (plant/src/dynamics.rs)"),
+    ]
+
+
+def source_of(xml_path: Path) -> str:
+    """A shipped aircraft is named by its place in the jsbsim package, so the file does not
+    depend on where the package is installed; another XML by its path."""
+    import jsbsim
+    shipped = Path(jsbsim.get_default_root_dir()).resolve()
+    return (f"the jsbsim package's {xml_path.resolve().relative_to(shipped)}"
+            if xml_path.resolve().is_relative_to(shipped) else str(xml_path))
+
+
+def _with_jsbsim(root_dir: Path, xml_path: Path, model: str, root: ET.Element, kept: list[Contact],
+                 dropped: list[Contact], unmapped: list[str], warnings: list[str], speed_kt: float,
+                 version: str, tire_model: str = "jsbsim") -> str:
+    """The part of the import that runs JSBSim, and the output text (``tire_model`` "jsbsim":
+    FGLGear's law as JSBSim has it; "paper": the same contacts in the paper's tire law, see
+    :func:`rollout.jsbsim.gear.paper_gear`)."""
+    f = Fdm(root_dir, model)
+    if f.units() != len(kept) + len(dropped):
+        refuse(f"JSBSim loaded {f.units()} contact units, the XML lists {len(kept) + len(dropped)}")
+    # Mass properties after the initial condition (empty weight, point masses, initial fuel).
+    f["ic/h-agl-ft"] = 20.0
+    f["ic/vc-kts"] = 0.0
+    f.run_ic()
+    mass = {k: f[f"inertia/{k}"] for k in MASS_PROPS}
+    cg = (mass["cg-x-in"], mass["cg-y-in"], mass["cg-z-in"])
+    rest = settle_on_gear(f)
+    span = f["metrics/bw-ft"]
+
+    # Gear.
+    xn = {c.index: -(c.xyz_in[0] - cg[0]) / 12.0 for c in kept}
+    yn = {c.index: (c.xyz_in[1] - cg[1]) / 12.0 for c in kept}
+    role = roles(kept, xn, yn, rest.wow, 0.5 * span)
+    steer = steering(f, kept, rest)
+    gear = [gear_lines(c, role[c.index], rest.wow[c.index], cg, steer, tire_model) for c in kept]
+
+    # Aerodynamics.
+    aero, side, ctl, aero_notes = aero_tables(f, rest, speed_kt, root, warnings)
+    unmapped.extend(aero_notes)
+
+    return aircraft_file(AircraftFile(
+        model=model, version=version, source=source_of(xml_path), speed_kt=speed_kt, rest=rest,
+        gear_rule=ROLE_RULE, unmapped=unmapped, dropped=dropped, tire_model=tire_model,
+        mass=mass_lines(mass), cg_in=cg, aero=aero, side_parts=side, controls=ctl, gear=gear))
