@@ -4,15 +4,13 @@ Rust loader (and so ``rollout simulate``) gives."""
 
 from __future__ import annotations
 
-import importlib.util
 import math
-import sys
 from pathlib import Path
 
 import pytest
 
 import rollout
-from rollout_pilot import ConfigError, PeerArgs, load_scenario
+from rollout_pilot import ConfigError, load_scenario
 
 ROOT = Path(__file__).resolve().parents[2]
 SCENARIOS = ROOT / "configs" / "scenarios"
@@ -65,20 +63,3 @@ def test_a_bad_override_raises_the_rust_loaders_message(override: str, words: li
 def test_a_missing_scenario_names_the_file() -> None:
     with pytest.raises(ConfigError, match="no_such.toml"):
         load_scenario(SCENARIOS / "no_such.toml", [])
-
-
-def test_the_example_pilot_flies_the_loaders_context() -> None:
-    spec = importlib.util.spec_from_file_location("centerline_pilot", ROOT / "examples" / "python" / "centerline_pilot.py")
-    assert spec is not None and spec.loader is not None
-    mod = importlib.util.module_from_spec(spec)
-    sys.modules[spec.name] = mod  # dataclasses look their module up
-    try:
-        spec.loader.exec_module(mod)
-    finally:
-        del sys.modules[spec.name]
-    sc = load_scenario(SWERVE, ["aircraft.controls.rudder_max_deg=25", "pilot.brake=0.4"])
-    args = PeerArgs(scenario=SWERVE, run_id="t", mode="lockstep", set=[], out=None, rt=None, timeout_ms=2000)
-    law = mod.make_law(sc, args)
-    assert law.ctx is sc.context
-    assert law.limits.rudder_max_rad == sc.context.limits.rudder_max_rad
-    assert law.brake == 0.4

@@ -27,21 +27,36 @@ def rel_close(a: float, b: float, rel: float) -> bool:
     return abs(a - b) <= rel * max(abs(a), abs(b), 1e-300)
 
 
-def test_lockstep_python_pilot_equals_the_rust_pilot(built: None, tmp_path: Path) -> None:
+@pytest.mark.parametrize(("sets", "duration_s"), [
+    ([], 10),
+    (["pilot.brake=0.4", "aircraft.controls.rudder_max_deg=25"], 5),
+], ids=["scenario", "overridden"])
+def test_lockstep_python_pilot_equals_the_rust_pilot(built: None, tmp_path: Path, sets: list[str],
+                                                     duration_s: int) -> None:
+    # With `--set`, the Python pilot's law takes the overridden pilot file and aircraft from
+    # the Rust loader as the Rust pilot does: the same record to the bit, and the plant's record
+    # of the applied brakes is the overridden value.
     outs = {}
+    set_args = [a for kv in sets for a in ("--set", kv)]
     for name, pilot in (("python", str(PY_PILOT)), ("rust", "pilot")):
         out = tmp_path / name
-        p = launch(SCENARIO, out, run_id("eq"), "--mode", "lockstep", "--pilot", pilot, "--duration-s", "10")
+        p = launch(SCENARIO, out, run_id("eq"), "--mode", "lockstep", "--pilot", pilot,
+                   "--duration-s", str(duration_s), *set_args)
         finish(p, timeout_s=120)
         outs[name] = read_json(out / "summary.json")
     py, rs = outs["python"], outs["rust"]
-    assert py["ticks"] == rs["ticks"] == 10000
+    ticks = duration_s * 1000
+    assert py["ticks"] == rs["ticks"] == ticks
     for key in ("peak_heading_deg", "peak_lateral_offset_ft"):
         assert rel_close(py[key], rs[key], 1e-6), f"{key}: python {py[key]!r} rust {rs[key]!r}"
     # The law is the Rust one operation for operation: the whole record agrees to the bit.
-    assert (tmp_path / "python" / "timeseries.csv").read_text() == (tmp_path / "rust" / "timeseries.csv").read_text()
+    record = (tmp_path / "python" / "timeseries.csv").read_text()
+    assert record == (tmp_path / "rust" / "timeseries.csv").read_text()
     timing = read_json(tmp_path / "python" / "timing_pilot.json")
-    assert timing["binary"] == PY_PILOT.name and timing["answered"] == 10001
+    assert timing["binary"] == PY_PILOT.name and timing["answered"] == ticks + 1
+    rows = [r for r in csv.DictReader(record.splitlines()) if int(r["command_tick"]) >= 0]  # -1: none yet
+    brake = 0.4 if "pilot.brake=0.4" in sets else 0.0
+    assert rows and all(float(r["brake_left"]) == float(r["brake_right"]) == brake for r in rows)
 
 
 def python_pilot_pid(rid: str) -> int:

@@ -69,6 +69,16 @@ def test_every_value_falls_in_the_bucket_whose_range_holds_it() -> None:
         prev = hi
 
 
-def test_nothing_recorded_is_all_zero() -> None:
-    assert LatencyHistogram().summary() == {"count": 0, "p50_us": 0.0, "p99_us": 0.0, "p999_us": 0.0,
-                                            "max_us": 0.0, "mean_us": 0.0}
+@pytest.mark.parametrize("v", [0, 1, 2047, 2048, 2049, 123_456_789, LatencyHistogram.LATENCY_MAX_NS])
+def test_one_value_is_every_statistic(v: int) -> None:
+    # Of one value, every percentile, the maximum and the mean are that value, exactly (the
+    # bucket's highest value is capped at the exact maximum).
+    h = LatencyHistogram()
+    h.record(v)
+    s = h.summary()
+    assert s == {"count": 1, "p50_us": v / 1000.0, "p99_us": v / 1000.0, "p999_us": v / 1000.0,
+                 "max_us": v / 1000.0, "mean_us": v / 1000.0}
+    # Nothing recorded: the same fields (a report's reader finds them), all zero, as the Rust
+    # LatencySummary::default().
+    empty = LatencyHistogram().summary()
+    assert sorted(empty) == sorted(s) and not any(empty.values())
