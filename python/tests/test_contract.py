@@ -130,23 +130,30 @@ def test_a_python_pilot_opens_a_rust_plant_s_services_and_creates_them_alike(bui
     """The six services of a run created by the Rust plant, opened from Python as a pilot opens
     them, equal, in iceoryx2's own record, the ones the Python peer creates when it comes first."""
     rid = run_id("qos")
+    ns = names.RunNamespace(rid)
+    # The plant waits for its peers at most 4 s, then ends by itself (it does not stop on
+    # SIGTERM while it waits: the wait looks at no stop request).
     plant = subprocess.Popen(
         [str(TARGET / "release" / "rollout-plant"), "--scenario", str(ROOT / "configs" / "scenarios" / "sgs_1_34_centerline.toml"),
-         "--run-id", rid, "--mode", "lockstep", "--out", str(tmp_path / "plant")],
+         "--run-id", rid, "--mode", "lockstep", "--out", str(tmp_path / "plant"), "--start-timeout-ms", "4000"],
         stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
     try:
+        # Every service of the run exists, created by the plant, before this process opens one.
+        wanted = [(ns.service_name(ch), iox2.MessagingPattern.PublishSubscribe) for ch in names.Channel] + [
+            (ns.event_name(ch), iox2.MessagingPattern.Event) for ch in names.Channel]
         deadline = time.monotonic() + 20
-        while loop.live_node_pid(rid, names.Role.PLANT) is None:
-            assert plant.poll() is None and time.monotonic() < deadline, "the plant's node never appeared"
+        while not all(iox2.Service.does_exist(iox2.ServiceName.new(n), iox2.config.global_config(), pattern,
+                                              iox2.ServiceType.Ipc) for n, pattern in wanted):
+            assert plant.poll() is None and time.monotonic() < deadline, "the plant never created its services"
             time.sleep(0.05)
-        rust = static_configs(names.RunNamespace(rid))
+        rust = static_configs(ns)
     finally:
         plant.terminate()
         try:
-            plant.wait(timeout=10)
+            plant.communicate(timeout=30)
         except subprocess.TimeoutExpired:
             plant.kill()
-            plant.wait(timeout=10)
+            plant.communicate(timeout=10)
     python = static_configs(names.RunNamespace(run_id("qos")))
     assert sorted(python) == sorted(rust)
     for service in rust:
