@@ -4,9 +4,11 @@
 use std::fmt::Write as _;
 use std::path::Path;
 
-use anyhow::{Context, Result};
 use plant::aircraft::Aircraft;
 use plant::linear::{self, LoadSplit, Mode, RolloutModel, SweepVar};
+
+use crate::error::{AnalysisError, Result};
+use crate::range::Range;
 
 /// The most points a sweep takes.
 pub const MAX_SWEEP_POINTS: usize = 10_000_000;
@@ -15,10 +17,13 @@ pub const MAX_SWEEP_POINTS: usize = 10_000_000;
 pub fn load_aircraft(path: &Path, xn_main_ft: Option<f64>) -> Result<Aircraft> {
     let mut ac = Aircraft::load(path)?;
     if let Some(x) = xn_main_ft {
-        anyhow::ensure!(
-            x.is_finite() && x.abs() <= 500.0,
-            "--xn-main-ft must be finite, within +/-500 ft (got {x})"
-        );
+        if !(x.is_finite() && x.abs() <= 500.0) {
+            return Err(AnalysisError::OutOfRange {
+                option: "--xn-main-ft",
+                allowed: "finite, within +/-500 ft",
+                value: x,
+            });
+        }
         ac.set_main_xn_ft(x);
     }
     Ok(ac)
@@ -105,6 +110,15 @@ pub fn condition(
     Ok((ac, m))
 }
 
+/// The values of `rollout sweep --from --to --step` (at most [`MAX_SWEEP_POINTS`]); a bad
+/// range is an error naming the three options as given.
+pub fn sweep_range(from: f64, to: f64, step: f64) -> Result<Range> {
+    Range::new(from, to, step, MAX_SWEEP_POINTS).map_err(|source| AnalysisError::Range {
+        what: format!("--from {from} --to {to} --step {step}"),
+        source,
+    })
+}
+
 /// The numeric columns of `rollout sweep --csv`, in order (`stable` follows them).
 pub const SWEEP_COLUMNS: [&str; 10] = [
     "speed_fps",
@@ -150,14 +164,14 @@ pub fn sweep_models(
     load: LoadSplit,
 ) -> Result<(Aircraft, f64, SweepModels)> {
     let speed = match var {
-        SweepVar::Xn => speed_fps.context("an XN sweep needs --speed-fps")?,
-        SweepVar::Speed => {
-            anyhow::ensure!(speed_fps.is_none(), "a speed sweep takes no --speed-fps");
-            0.0
+        SweepVar::Xn => speed_fps.ok_or(AnalysisError::Usage("an XN sweep needs --speed-fps"))?,
+        SweepVar::Speed if speed_fps.is_some() => {
+            return Err(AnalysisError::Usage("a speed sweep takes no --speed-fps"));
         }
+        SweepVar::Speed => 0.0,
     };
-    if var == SweepVar::Xn {
-        anyhow::ensure!(xn_main_ft.is_none(), "an XN sweep takes no --xn-main-ft");
+    if var == SweepVar::Xn && xn_main_ft.is_some() {
+        return Err(AnalysisError::Usage("an XN sweep takes no --xn-main-ft"));
     }
     let ac = load_aircraft(aircraft, xn_main_ft)?;
     let results = linear::sweep(&ac, var, values, speed, load);

@@ -4,13 +4,12 @@
 use std::fmt::Write as _;
 use std::path::Path;
 
-use anyhow::Result;
 use plant::aircraft::Aircraft;
 use plant::linear::{self, LoadSplit, SweepVar};
 
-use crate::conditions::MAX_SWEEP_POINTS;
+use crate::conditions::sweep_range;
+use crate::error::Result;
 use crate::figure::{LocusSeries, Panel, RootLocus, TimeHistory};
-use crate::range::Range;
 
 /// The paper's figures as data, each with the file stem it is drawn to.
 pub struct PaperFigures {
@@ -51,7 +50,7 @@ pub fn paper_figures(configs: &Path) -> Result<PaperFigures> {
 
     // Fig. 7: SGS 1-34 at 40 fps, main-gear XN swept.
     let sgs = Aircraft::load(&air.join("sgs_1_34.toml"))?;
-    let xs = Range::new(-1.5, 1.5, 0.05, MAX_SWEEP_POINTS)?.values();
+    let xs = sweep_range(-1.5, 1.5, 0.05)?.values();
     let s7 = LocusSeries {
         name: "40 ft/s, XN -1.5 to +1.5 ft".into(),
         param: ("XN", " ft"),
@@ -73,7 +72,7 @@ pub fn paper_figures(configs: &Path) -> Result<PaperFigures> {
 
     // Fig. 8: Cessna 182 at 20, 40, 60 fps, XN swept.
     let c182 = Aircraft::load(&air.join("cessna_182.toml"))?;
-    let xs = Range::new(-2.5, 1.0, 0.05, MAX_SWEEP_POINTS)?.values();
+    let xs = sweep_range(-2.5, 1.0, 0.05)?.values();
     let mut series = Vec::new();
     for u in [20.0, 40.0, 60.0] {
         let s = LocusSeries {
@@ -97,7 +96,7 @@ pub fn paper_figures(configs: &Path) -> Result<PaperFigures> {
     // Fig. 9: Boeing 747-100 vs airspeed, balanced and main-only loads, and the variant that
     // reproduces the paper's figure: balanced loads, the nose tire adding no cornering terms.
     let b747 = Aircraft::load(&air.join("boeing_747_100.toml"))?;
-    let us = Range::new(20.0, 250.0, 10.0, MAX_SWEEP_POINTS)?.values();
+    let us = sweep_range(20.0, 250.0, 10.0)?.values();
     let mut series = Vec::new();
     for load in [
         LoadSplit::Balanced,

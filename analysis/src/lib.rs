@@ -8,9 +8,12 @@
 
 pub mod conditions;
 pub mod envelope;
+pub mod error;
 pub mod figure;
 pub mod figures;
 pub mod linearization;
 pub mod parallel;
 pub mod range;
 pub mod seed;
+
+pub use error::AnalysisError;

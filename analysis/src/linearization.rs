@@ -3,12 +3,13 @@
 
 use std::path::Path;
 
-use anyhow::Result;
 use pilot_model::config::PilotConfig;
 use pilot_model::margin::{CenterlineLoop, Margins};
 use plant::linear::{self, CasterModel, RolloutModel};
 use plant::linearize::{Linearized, Trim};
 use runtime::scenario::Scenario;
+
+use crate::error::{AnalysisError, Result};
 
 /// The linearization of one scenario at one speed and the analytic models beside it.
 pub struct Linearization {
@@ -86,11 +87,11 @@ pub struct PilotLoop {
 /// linearization at `speed_fps`; an error when the pilot's rudder is locked.
 pub fn pilot_loop(scenario: &Path, overrides: &[String], speed_fps: f64) -> Result<PilotLoop> {
     let (sc, cfg) = runtime::inproc::load(scenario, overrides)?;
-    anyhow::ensure!(
-        cfg.rudder.centerline,
-        "{}: the pilot's rudder is locked (rudder.centerline = false): no centerline loop",
-        sc.pilot_path.display()
-    );
+    if !cfg.rudder.centerline {
+        return Err(AnalysisError::RudderLocked {
+            pilot: sc.pilot_path.clone(),
+        });
+    }
     let lin = plant::linearize::linearize(
         &sc.aircraft,
         &sc.runway,

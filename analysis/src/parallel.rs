@@ -4,7 +4,7 @@
 use std::sync::Mutex;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
-use anyhow::Result;
+use crate::error::{AnalysisError, Result};
 
 /// Maps a fallible function over `0..n`, the results in index order.
 pub trait Parallel: Sync {
@@ -75,7 +75,9 @@ impl Parallel for Threads {
                 None => missing = true,
             }
         }
-        anyhow::ensure!(!missing, "a case stopped without a result");
+        if missing {
+            return Err(AnalysisError::CaseLost);
+        }
         Ok(out)
     }
 }
@@ -102,7 +104,10 @@ mod tests {
     fn an_error_is_returned_and_names_its_case() {
         let f = |i: usize| {
             if i == 17 {
-                anyhow::bail!("case {i} failed")
+                return Err(AnalysisError::Argument {
+                    arg: format!("case {i}"),
+                    problem: "failed".into(),
+                });
             }
             Ok(i)
         };
@@ -110,7 +115,7 @@ mod tests {
             Serial.try_map(50, f).unwrap_err(),
             Threads(Some(4)).try_map(50, f).unwrap_err(),
         ] {
-            assert_eq!(e.to_string(), "case 17 failed");
+            assert_eq!(e.to_string(), "`case 17`: failed");
         }
     }
 }

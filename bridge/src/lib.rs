@@ -59,7 +59,7 @@ pub use receiver::{
     WindReceiver,
 };
 pub use sender::{CommandSender, Sender, SenderError, StateSender, WindSender};
-pub use termination::{termination_latched, termination_requested};
+pub use termination::{termination_latched, termination_requested, termination_signal};
 pub use wire::WireMessage;
 
 /// The iceoryx2 crate this contract is built on, re-exported so every process uses one version.

@@ -9,19 +9,22 @@
 //! SIGINT and SIGTERM: it sets a flag that nothing clears, then calls iceoryx2's handler, so
 //! iceoryx2's own termination handling (a WaitSet waking with a termination request) still works.
 
-use core::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+use core::sync::atomic::{AtomicBool, AtomicI32, AtomicUsize, Ordering};
 use core::time::Duration;
 
 use iceoryx2::prelude::*;
 
 /// Set once SIGINT or SIGTERM has reached this process; never cleared.
 static REQUESTED: AtomicBool = AtomicBool::new(false);
+/// The first stop signal the latch's handler caught (0 before one).
+static SIGNAL: AtomicI32 = AtomicI32::new(0);
 /// The handlers [`catch_termination`] put itself in front of: SIGINT's, then SIGTERM's.
 static CHAINED: [AtomicUsize; 2] = [AtomicUsize::new(0), AtomicUsize::new(0)];
 const SIGNALS: [libc::c_int; 2] = [libc::SIGINT, libc::SIGTERM];
 
 extern "C" fn on_termination(sig: libc::c_int) {
     REQUESTED.store(true, Ordering::SeqCst);
+    let _ = SIGNAL.compare_exchange(0, sig, Ordering::SeqCst, Ordering::SeqCst);
     let Some(i) = SIGNALS.iter().position(|s| *s == sig) else {
         return;
     };
@@ -75,6 +78,16 @@ pub(crate) fn catch_termination(node: &Node<ipc::Service>) {
 /// process's latch has seen; for loops that hold no node.
 pub fn termination_latched() -> bool {
     REQUESTED.load(Ordering::SeqCst)
+}
+
+/// The stop signal (SIGINT or SIGTERM) that reached this process, the first if both did: `None`
+/// before one, and when the only one reached iceoryx2 before the latch was in place (iceoryx2
+/// keeps no number for it).
+pub fn termination_signal() -> Option<i32> {
+    match SIGNAL.load(Ordering::SeqCst) {
+        0 => None,
+        sig => Some(sig),
+    }
 }
 
 /// True once SIGINT or SIGTERM has reached this process, and ever after. Loops poll this to

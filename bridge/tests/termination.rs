@@ -13,6 +13,7 @@ fn a_sigterm_followed_by_sigcont_and_a_look_by_iceoryx2_is_still_a_stop_request(
     let ns = RunNamespace::new(&format!("latch{}", std::process::id())).unwrap();
     let node = bridge::create_node(&ns, Role::Plant).unwrap();
     assert!(!bridge::termination_requested(&node), "no signal yet");
+    assert_eq!(bridge::termination_signal(), None);
     raise(libc::SIGCONT);
     assert!(!bridge::termination_requested(&node), "SIGCONT is no stop");
     // What a launcher's stop can come to: SIGTERM handled on one thread, then the SIGCONT sent
@@ -27,4 +28,6 @@ fn a_sigterm_followed_by_sigcont_and_a_look_by_iceoryx2_is_still_a_stop_request(
     assert!(bridge::termination_latched());
     assert!(bridge::termination_requested(&node));
     assert!(bridge::termination_requested(&node));
+    // ...with its number, for the exit code 128 + n.
+    assert_eq!(bridge::termination_signal(), Some(libc::SIGTERM));
 }

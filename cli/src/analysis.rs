@@ -3,15 +3,11 @@
 
 use std::path::{Path, PathBuf};
 
-use analysis::conditions::{
-    MAX_SWEEP_POINTS, SWEEP_COLUMNS, condition, report, sweep_models, sweep_row,
-};
+use analysis::conditions::{SWEEP_COLUMNS, condition, report, sweep_models, sweep_range, sweep_row};
 use analysis::figure::{LocusSeries, RootLocus};
 use analysis::figures::paper_figures;
 use analysis::linearization::{self, Linearization, PilotLoop};
-use analysis::range::Range;
 use anyhow::{Context, Result};
-use plant::config::ConfigError;
 use plant::linear::{self, LoadSplit, SweepVar};
 
 use crate::plot;
@@ -112,12 +108,7 @@ impl SweepArgs {
 /// Runs a sweep, printing each point and optionally plotting the locus.
 pub fn sweep(args: &SweepArgs) -> Result<()> {
     let (var, format) = (args.sweep_var(), args.format());
-    let values = Range::new(args.from, args.to, args.step, MAX_SWEEP_POINTS)
-        .map_err(|e| ConfigError::Override {
-            text: format!("--from {} --to {} --step {}", args.from, args.to, args.step),
-            problem: e.to_string(),
-        })?
-        .values();
+    let values = sweep_range(args.from, args.to, args.step)?.values();
     let (ac, speed, results) = sweep_models(
         &args.aircraft,
         var,

@@ -81,7 +81,6 @@ impl From<&ProbeArgs> for probe::ProbeOptions {
         probe::ProbeOptions {
             rate_hz: a.rate_hz,
             duration_s: a.duration_s,
-            json: a.json,
             out: a.out.clone(),
             continuous: a.continuous,
             report_every_s: a.report_every_s,

@@ -6,8 +6,6 @@ use anyhow::Result;
 use clap::{Args, Parser, Subcommand};
 use plant::linear::LoadSplit;
 
-use ::ops::{chaos, probe};
-
 use crate::args::{ChaosArgs, ProbeArgs};
 use crate::{analysis, envelope, launcher, reports, simulate};
 
@@ -212,8 +210,8 @@ pub fn run(cli: Cli) -> Result<()> {
             scenario,
             launch_status,
         } => reports::soak(&out, &scenario, launch_status),
-        Command::Clockprobe(args) => reports::clockprobe(&probe::ProbeOptions::from(&args)),
-        Command::Chaos(args) => chaos::run(&chaos::ChaosOptions::from(&args)),
+        Command::Clockprobe(args) => reports::clockprobe(&args),
+        Command::Chaos(args) => reports::chaos_run(&args),
         Command::ChaosReport {
             out,
             scenario,

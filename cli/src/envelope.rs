@@ -8,6 +8,7 @@ use std::time::Instant;
 
 use analysis::envelope::figure::{self, Figure};
 use analysis::envelope::{Grid, Row, finish, parse_shard, shards};
+use analysis::AnalysisError;
 use analysis::parallel::Parallel;
 use anyhow::{Context, Result, anyhow};
 use clap::{Args, Subcommand};
@@ -93,10 +94,10 @@ impl Pool {
 }
 
 impl Parallel for Pool {
-    fn try_map<T, F>(&self, n: usize, f: F) -> Result<Vec<T>>
+    fn try_map<T, F>(&self, n: usize, f: F) -> Result<Vec<T>, AnalysisError>
     where
         T: Send,
-        F: Fn(usize) -> Result<T> + Sync + Send,
+        F: Fn(usize) -> Result<T, AnalysisError> + Sync + Send,
     {
         self.0.install(|| (0..n).into_par_iter().map(f).collect())
     }
@@ -134,7 +135,7 @@ fn run_cases(grid: &Grid, cases: &[usize], threads: Option<usize>) -> Result<Vec
         r
     });
     bar.finish_and_clear();
-    rows
+    Ok(rows?)
 }
 
 /// Writes envelope.csv, envelope.json, summary.json and the plot of a complete grid.

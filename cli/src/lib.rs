@@ -6,6 +6,7 @@ pub mod analysis;
 pub mod args;
 pub mod commands;
 pub mod envelope;
+pub mod exit;
 pub mod launcher;
 pub mod plot;
 pub mod reports;

@@ -1,6 +1,7 @@
 //! `rollout`: the command line of the landing-rollout simulator (the commands are in
-//! `rollout::commands`). Exit code 2 means bad input (a config or argument error); 1 any other
-//! failure.
+//! `rollout::commands`). Exit code 0 on success, 2 for bad input (a config, a range, a
+//! missing or conflicting option), 1 for a run that failed, 128 + n when stopped by signal n
+//! (`rollout::exit`).
 
 use std::process::ExitCode;
 
@@ -15,11 +16,5 @@ fn main() -> ExitCode {
     }
     runtime::init_logging("error");
     let cli = Cli::parse();
-    match commands::run(cli) {
-        Ok(()) => ExitCode::SUCCESS,
-        Err(e) => {
-            eprintln!("rollout: error: {e:#}");
-            ExitCode::from(runtime::error::exit_code(e.chain()))
-        }
-    }
+    rollout::exit::finish(commands::run(cli))
 }

@@ -1,21 +1,35 @@
-//! `rollout clockprobe`, `bench-report`, `soak-report` and `chaos-report`: the measurements and
-//! reports of the `ops` crate, printed and drawn; a failed soak is an error after its report is
-//! out.
+//! `rollout clockprobe`, `chaos`, `bench-report`, `soak-report` and `chaos-report`: the
+//! measurements and reports of the `ops` crate, printed and drawn; a failed soak is an error
+//! after its report is out.
 
 use std::path::Path;
 
 use anyhow::{Result, bail};
+use ops::chaos::{self, ChaosOptions};
 use ops::probe::{self, Floor, ProbeOptions};
 use runtime::rt::RtMode;
 
+use crate::args::{ChaosArgs, ProbeArgs};
 use crate::plot;
 
-/// `rollout clockprobe`: runs the probe ([`probe::run`]) and prints the floor it measured.
-pub fn clockprobe(args: &ProbeOptions) -> Result<()> {
-    match probe::run(args)? {
-        Some(f) => print_floor(&f, args.json),
+/// `rollout clockprobe`: runs the probe ([`probe::run`]), prints what went wrong without failing
+/// it on stderr and the floor it measured on stdout.
+pub fn clockprobe(args: &ProbeArgs) -> Result<()> {
+    let run = probe::run(&ProbeOptions::from(args))?;
+    for w in &run.warnings {
+        eprintln!("clockprobe: {w}");
+    }
+    match &run.floor {
+        Some(f) => print_floor(f, args.json),
         None => Ok(()),
     }
+}
+
+/// `rollout chaos`: runs the injector ([`chaos::run`]) and says what it did on stderr.
+pub fn chaos_run(args: &ChaosArgs) -> Result<()> {
+    let r = chaos::run(&ChaosOptions::from(args))?;
+    eprintln!("chaos: {} faults injected; log {}", r.faults, r.log.display());
+    Ok(())
 }
 
 /// Prints a measured floor: one JSON line with `json`, else a table.

@@ -6,6 +6,9 @@
 
 pub mod bench;
 pub mod chaos;
+pub mod error;
 pub mod probe;
 pub mod soak;
 pub mod targets;
+
+pub use error::{OpsError, OpsErrorKind};

@@ -4,7 +4,6 @@
 use std::fmt::Write as _;
 use std::path::Path;
 
-use anyhow::Result;
 use runtime::timing::{ProcessSample, WindowReport};
 use serde::Serialize;
 
@@ -16,6 +15,7 @@ use crate::targets::{
 };
 use analysis::figure::{Panel, TimeHistory};
 
+use crate::error::{OpsError, Result};
 use crate::probe::FloorWindow;
 
 /// Allowed resident-memory growth of a process from the first window to the last, KiB.
@@ -384,17 +384,15 @@ fn verdict_lines(md: &mut String, v: &SoakVerdict) {
 
 /// Writes `soak_report.md`.
 fn write_markdown(out: &Path, md: &str) -> Result<()> {
-    std::fs::write(out.join("soak_report.md"), md)?;
-    Ok(())
+    let path = out.join("soak_report.md");
+    std::fs::write(&path, md).map_err(|e| OpsError::io(format!("writing {}", path.display()), e))
 }
 
 /// Writes `soak_report.json`.
 fn write_json(out: &Path, v: &SoakVerdict) -> Result<()> {
-    std::fs::write(
-        out.join("soak_report.json"),
-        serde_json::to_string_pretty(v)? + "\n",
-    )?;
-    Ok(())
+    let path = out.join("soak_report.json");
+    std::fs::write(&path, serde_json::to_string_pretty(v)? + "\n")
+        .map_err(|e| OpsError::io(format!("writing {}", path.display()), e))
 }
 
 /// Lateness, loop latency and memory per window (`soak.svg` and `soak.png`).

@@ -30,8 +30,8 @@ pyo3::create_exception!(
 );
 
 /// A Python `RolloutError` carrying the message `rollout` prints after `rollout: error: `.
-fn py_err(e: anyhow::Error) -> PyErr {
-    RolloutError::new_err(format!("{e:#}"))
+fn py_err(e: impl Into<anyhow::Error>) -> PyErr {
+    RolloutError::new_err(format!("{:#}", e.into()))
 }
 
 fn load_split(load: &str) -> PyResult<LoadSplit> {
@@ -292,7 +292,7 @@ impl Grid {
                 cases
                     .iter()
                     .map(|&c| self.grid.run_case(c))
-                    .collect::<anyhow::Result<Vec<Row>>>()
+                    .collect::<Result<Vec<Row>, _>>()
             })
             .map_err(py_err)?;
         rows.iter().map(|r| row_dict(py, r)).collect()

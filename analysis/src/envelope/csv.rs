@@ -4,10 +4,10 @@
 
 use std::path::{Path, PathBuf};
 
-use anyhow::Result;
 use thiserror::Error;
 
 use super::{Header, Outcome, Row, Tally, wilson95};
+use crate::error::AnalysisError;
 
 /// The file name of the rows.
 pub const CSV_FILE: &str = "envelope.csv";
@@ -141,13 +141,17 @@ pub fn csv_text(header: &Header, cases: &[usize], rows: &[Row]) -> String {
 
 /// Writes `out/envelope.csv` (the rows of `cases`) and its sidecar `out/envelope.json`
 /// (`header`, pretty-printed).
-pub fn write_envelope(out: &Path, header: &Header, cases: &[usize], rows: &[Row]) -> Result<()> {
-    std::fs::write(
-        out.join(SIDECAR_FILE),
-        serde_json::to_string_pretty(header)? + "\n",
-    )?;
-    std::fs::write(out.join(CSV_FILE), csv_text(header, cases, rows))?;
-    Ok(())
+pub fn write_envelope(
+    out: &Path,
+    header: &Header,
+    cases: &[usize],
+    rows: &[Row],
+) -> Result<(), AnalysisError> {
+    let sidecar = out.join(SIDECAR_FILE);
+    std::fs::write(&sidecar, serde_json::to_string_pretty(header)? + "\n")
+        .map_err(|e| AnalysisError::write(sidecar, e))?;
+    let csv = out.join(CSV_FILE);
+    std::fs::write(&csv, csv_text(header, cases, rows)).map_err(|e| AnalysisError::write(csv, e))
 }
 
 /// A parsed row: the varied keys' values and the outcome.

@@ -1,12 +1,12 @@
 //! What the envelope's plot shows: the metric against one key, or the stays/leaves map over two
 //! (the `rollout` command draws it as envelope.svg/png).
 
-use anyhow::Result;
 use plant::aircraft::GearRole;
 use plant::linear::{LoadSplit, divergence_xn};
 use runtime::inproc;
 
 use super::{EnvelopeSummary, Grid, Row};
+use crate::error::Result;
 use crate::figure::{EnvelopeFigure, MetricFigure};
 
 /// The envelope's figure.

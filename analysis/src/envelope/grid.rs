@@ -3,12 +3,11 @@
 
 use std::path::Path;
 
-use anyhow::{Context, Result};
-use plant::config::ConfigError;
 use plant::wind::TurbulenceModel;
 use runtime::inproc;
 
 use super::{Grid, MAX_RUNS, Vary};
+use crate::error::{AnalysisError, Result};
 use crate::range::{Range, RangeError};
 
 /// Parses `KEY=FROM:TO:STEP` into the key and its values; the values are rounded to the
@@ -62,13 +61,12 @@ pub fn parse_shard(s: &str) -> Result<(usize, usize)> {
     Ok((i, n))
 }
 
-/// A bad argument: a [`ConfigError::Override`] (exit code 2) naming the argument as given.
-fn bad(text: impl Into<String>, problem: impl Into<String>) -> anyhow::Error {
-    ConfigError::Override {
-        text: text.into(),
+/// A bad argument: an [`AnalysisError::Argument`] naming it as given.
+fn bad(arg: impl Into<String>, problem: impl Into<String>) -> AnalysisError {
+    AnalysisError::Argument {
+        arg: arg.into(),
         problem: problem.into(),
     }
-    .into()
 }
 
 fn key_of(s: &str) -> &str {
@@ -130,7 +128,10 @@ impl Grid {
             for x in [v.values[0], *v.values.last().unwrap_or(&v.values[0])] {
                 let mut o = set.to_vec();
                 o.push(format!("{}={x}", v.key));
-                inproc::load(scenario, &o).with_context(|| format!("--vary {}={x}", v.key))?;
+                inproc::load(scenario, &o).map_err(|source| AnalysisError::Vary {
+                    arg: format!("{}={x}", v.key),
+                    source,
+                })?;
             }
         }
         if monte_carlo.is_some() {

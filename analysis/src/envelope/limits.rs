@@ -1,9 +1,9 @@
 //! The limit of the last varied key along each row of the grid, refined by bisection.
 
-use anyhow::{Result, anyhow};
 use serde::Serialize;
 
 use super::{Grid, Row, run_one};
+use crate::error::{AnalysisError, Result};
 use crate::parallel::Parallel;
 
 /// The limit of the last varied key along one row (the others fixed).
@@ -27,7 +27,10 @@ pub struct Limit {
 
 /// The limits of the last key along every row, refined by bisection with `grid.refine`.
 pub fn limits(grid: &Grid, rows: &[Row], par: &impl Parallel) -> Result<Vec<Limit>> {
-    let last = grid.vary.last().ok_or_else(|| anyhow!("no varied key"))?;
+    let last = grid
+        .vary
+        .last()
+        .ok_or(AnalysisError::Usage("no varied key"))?;
     let m = last.values.len();
     par.try_map(grid.cases / m, |r| {
         let row = &rows[r * m..(r + 1) * m];

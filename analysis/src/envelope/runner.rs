@@ -2,10 +2,10 @@
 
 use std::path::Path;
 
-use anyhow::{Context, Result};
 use runtime::inproc;
 
 use super::{Grid, Outcome, Row, Tally, mc_seed};
+use crate::error::{AnalysisError, Result};
 
 impl Grid {
     /// Runs grid case `case` (all its seeds under Monte Carlo).
@@ -40,7 +40,10 @@ impl Grid {
 pub fn run_one(scenario: &Path, overrides: &[String]) -> Result<Outcome> {
     let (sc, pilot) = inproc::load(scenario, overrides)?;
     let sc = sc.for_sweep();
-    let s = &inproc::run_summary(&sc, &pilot).with_context(|| format!("running {overrides:?}"))?;
+    let s = &inproc::run_summary(&sc, &pilot).map_err(|source| AnalysisError::Case {
+        overrides: overrides.to_vec(),
+        source,
+    })?;
     Ok(Outcome {
         left_runway: s.left_runway,
         left_runway_time_s: s.left_runway_time_s,

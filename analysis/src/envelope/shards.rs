@@ -3,9 +3,15 @@
 
 use std::path::{Path, PathBuf};
 
-use anyhow::{Context, Result, anyhow, bail};
-
 use super::{CSV_FILE, Grid, Header, Row, read_envelope, write_envelope};
+use crate::error::{AnalysisError, Result};
+
+/// A [`AnalysisError::Merge`] with the message given.
+macro_rules! merge_error {
+    ($($t:tt)*) => {
+        return Err(AnalysisError::Merge(format!($($t)*)))
+    };
+}
 
 /// The grid cases shard `index` of `count` runs: those whose index mod `count` is `index`.
 pub fn shard_cases(grid: &Grid, index: usize, count: usize) -> Vec<usize> {
@@ -22,7 +28,7 @@ pub fn write_shard(
     rows: &[Row],
     out: &Path,
 ) -> Result<()> {
-    std::fs::create_dir_all(out).with_context(|| format!("creating {}", out.display()))?;
+    std::fs::create_dir_all(out).map_err(|e| AnalysisError::create_dir(out, e))?;
     let header = Header {
         grid,
         shard_index: index,
@@ -49,10 +55,10 @@ pub fn join(parts: &[PathBuf]) -> Result<(Grid, Vec<Row>)> {
                 count = Some(h.shard_count);
             }
             Some(g) if *g != h.grid => {
-                bail!("{what}: from a different grid than {}", parts[0].display())
+                merge_error!("{what}: from a different grid than {}", parts[0].display())
             }
             Some(_) if count != Some(h.shard_count) => {
-                bail!(
+                merge_error!(
                     "{what}: one of {} shards, the first part is one of {count:?}",
                     h.shard_count
                 )
@@ -60,7 +66,7 @@ pub fn join(parts: &[PathBuf]) -> Result<(Grid, Vec<Row>)> {
             _ => {}
         }
         if seen.contains(&h.shard_index) {
-            bail!(
+            merge_error!(
                 "{what}: shard {}/{} given twice",
                 h.shard_index,
                 h.shard_count
@@ -71,7 +77,7 @@ pub fn join(parts: &[PathBuf]) -> Result<(Grid, Vec<Row>)> {
             .step_by(h.shard_count)
             .collect();
         if rows.len() != cases.len() {
-            bail!(
+            merge_error!(
                 "{what}: {} rows, shard {}/{} of this grid has {}",
                 rows.len(),
                 h.shard_index,
@@ -81,7 +87,7 @@ pub fn join(parts: &[PathBuf]) -> Result<(Grid, Vec<Row>)> {
         }
         for (c, (keys, r)) in cases.into_iter().zip(rows) {
             if keys != h.grid.values(c) {
-                bail!(
+                merge_error!(
                     "{what}: a row has key values {keys:?}, grid case {c} is {:?}",
                     h.grid.values(c)
                 );
@@ -89,17 +95,19 @@ pub fn join(parts: &[PathBuf]) -> Result<(Grid, Vec<Row>)> {
             slots[c] = Some(r);
         }
     }
-    let grid = grid.ok_or_else(|| anyhow!("no parts to merge"))?;
+    let Some(grid) = grid else {
+        merge_error!("no parts to merge")
+    };
     let missing: Vec<usize> = (0..count.unwrap_or(1))
         .filter(|i| !seen.contains(i))
         .collect();
     if !missing.is_empty() {
-        bail!("shards {missing:?} of {} are missing", count.unwrap_or(1));
+        merge_error!("shards {missing:?} of {} are missing", count.unwrap_or(1));
     }
     let rows: Vec<Row> = slots
         .into_iter()
         .enumerate()
-        .map(|(c, r)| r.ok_or_else(|| anyhow!("grid case {c} is missing")))
+        .map(|(c, r)| r.ok_or_else(|| AnalysisError::Merge(format!("grid case {c} is missing"))))
         .collect::<Result<_>>()?;
     Ok((grid, rows))
 }

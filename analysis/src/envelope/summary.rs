@@ -2,10 +2,10 @@
 
 use std::path::{Path, PathBuf};
 
-use anyhow::{Context, Result};
 use serde::Serialize;
 
 use super::{Grid, Header, Limit, Row, limits, write_envelope};
+use crate::error::{AnalysisError, Result};
 use crate::parallel::Parallel;
 
 /// The envelope's summary.json.
@@ -39,7 +39,7 @@ pub fn finish(
     out: &Path,
     par: &impl Parallel,
 ) -> Result<EnvelopeSummary> {
-    std::fs::create_dir_all(out).with_context(|| format!("creating {}", out.display()))?;
+    std::fs::create_dir_all(out).map_err(|e| AnalysisError::create_dir(out, e))?;
     let header = Header {
         grid: grid.clone(),
         shard_index: 0,
@@ -64,9 +64,8 @@ pub fn finish(
         refine_tolerance: grid.refine,
         limits,
     };
-    std::fs::write(
-        out.join("summary.json"),
-        serde_json::to_string_pretty(&summary)? + "\n",
-    )?;
+    let path = out.join("summary.json");
+    std::fs::write(&path, serde_json::to_string_pretty(&summary)? + "\n")
+        .map_err(|e| AnalysisError::write(path, e))?;
     Ok(summary)
 }

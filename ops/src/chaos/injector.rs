@@ -1,6 +1,8 @@
 //! `rollout chaos`: the injector. It waits for the run's pid files, then kills or stops and
 //! resumes the pilot, the gust or the plant at the times a seed gives, one line of
-//! `OUT/chaos_log.jsonl` per fault.
+//! `OUT/chaos_log.jsonl` per fault. A pid is signalled only while its process's start time is
+//! the one the launcher recorded beside it (`OUT/pids/ROLE.start`), so a pid the system has
+//! given to another process since is never signalled.
 
 use std::io::Write as _;
 use std::path::{Path, PathBuf};
@@ -8,10 +10,10 @@ use std::sync::atomic::{AtomicI32, Ordering};
 use std::time::{Duration, Instant};
 
 use analysis::seed::splitmix64;
-use anyhow::{Context, Result, bail};
 use bridge::clock::now_ns;
 
 use super::{ChaosKind, Injection};
+use crate::error::{OpsError, Result};
 
 /// What `rollout chaos` does (its command line, parsed by the binary).
 #[derive(Debug, Clone)]
@@ -72,7 +74,9 @@ struct Planned {
 fn range(v: &[f64], what: &str) -> Result<(f64, f64)> {
     match v {
         [lo, hi] if lo.is_finite() && hi.is_finite() && *lo >= 0.0 && lo <= hi => Ok((*lo, *hi)),
-        _ => bail!("--{what} takes two numbers MIN MAX with 0 <= MIN <= MAX, got {v:?}"),
+        _ => Err(OpsError::Usage(format!(
+            "--{what} takes two numbers MIN MAX with 0 <= MIN <= MAX, got {v:?}"
+        ))),
     }
 }
 
@@ -111,9 +115,55 @@ fn read_pid(out: &Path, role: &str) -> Option<i32> {
         .ok()
 }
 
-fn send(pid: i32, sig: i32) -> Result<(), String> {
+/// The start time of process `pid`, in clock ticks after boot (field 22 of `/proc/PID/stat`,
+/// the one `scripts/lib.sh` records); `None` if there is no such process or it is a zombie.
+fn start_time(pid: i32) -> Option<u64> {
+    let stat = std::fs::read_to_string(format!("/proc/{pid}/stat")).ok()?;
+    // The command name (field 2) is in parentheses and may itself hold spaces and parentheses:
+    // the fields after it start past the last `)`, with the state (field 3) first.
+    let (_, rest) = stat.rsplit_once(") ")?;
+    let fields: Vec<&str> = rest.split_whitespace().collect();
+    if fields.first() == Some(&"Z") {
+        return None;
+    }
+    fields.get(22 - 3)?.parse().ok()
+}
+
+/// The process the launcher started for a role: its pid (`OUT/pids/ROLE`) and the start time
+/// it recorded for it (`OUT/pids/ROLE.start`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+struct Target {
+    pid: i32,
+    start: u64,
+}
+
+/// The target of `role`, or why there is none.
+fn read_target(out: &Path, role: &str) -> Result<Target, String> {
+    let pid = read_pid(out, role)
+        .filter(|p| *p > 0)
+        .ok_or_else(|| format!("no pid in OUT/pids/{role}"))?;
+    let start = std::fs::read_to_string(out.join("pids").join(format!("{role}.start")))
+        .ok()
+        .and_then(|t| t.trim().parse().ok())
+        .ok_or_else(|| format!("no start time in OUT/pids/{role}.start for pid {pid}: not signalled"))?;
+    Ok(Target { pid, start })
+}
+
+/// Sends `sig` to `t` if its pid still names the process the launcher started (same start
+/// time); a pid that has exited, or been reused by another process, is not signalled.
+fn send(t: Target, sig: i32) -> Result<(), String> {
+    match start_time(t.pid) {
+        Some(s) if s == t.start => {}
+        Some(s) => {
+            return Err(format!(
+                "pid {} now has start time {s}, not the recorded {}: another process, not signalled",
+                t.pid, t.start
+            ));
+        }
+        None => return Err(format!("pid {} has exited: not signalled", t.pid)),
+    }
     // SAFETY: kill(2) has no memory-safety preconditions.
-    if unsafe { libc::kill(pid, sig) } == 0 {
+    if unsafe { libc::kill(t.pid, sig) } == 0 {
         Ok(())
     } else {
         Err(std::io::Error::last_os_error().to_string())
@@ -152,10 +202,10 @@ fn catch_stop_signals() -> Result<()> {
             libc::sigaction(sig, &sa, std::ptr::null_mut())
         };
         if rc != 0 {
-            bail!(
-                "installing the handler of signal {sig}: {}",
-                std::io::Error::last_os_error()
-            );
+            return Err(OpsError::io(
+                format!("installing the handler of signal {sig}"),
+                std::io::Error::last_os_error(),
+            ));
         }
     }
     Ok(())
@@ -193,11 +243,10 @@ fn wait_for_run(out: &Path, limit: Duration) -> Result<bool> {
         .any(|r| read_pid(out, r).is_none())
     {
         if t0.elapsed() > limit {
-            bail!(
-                "no run in {}: OUT/pids/plant, pilot and gust did not appear within {:?}",
-                out.display(),
-                limit
-            );
+            return Err(OpsError::NoRun {
+                out: out.to_path_buf(),
+                waited_s: limit.as_secs(),
+            });
         }
         if !pause(Duration::from_millis(20)) {
             return Ok(false);
@@ -219,25 +268,26 @@ fn wait_for_restart(out: &Path, old: i32, limit: Duration) {
 /// Injects one fault now. A stop signal during a SIGSTOP span ends the span early (the
 /// process is resumed by the handler, and again here).
 fn inject(out: &Path, index: u64, p: Planned, t0: Instant) -> Injection {
-    let pid = read_pid(out, p.kind.target()).unwrap_or(0);
+    let target = read_target(out, p.kind.target());
+    let pid = target.as_ref().map_or_else(|_| read_pid(out, p.kind.target()).unwrap_or(0), |t| t.pid);
     let t_s = t0.elapsed().as_secs_f64();
     let start_ns = now_ns();
-    let result = if pid <= 0 {
-        Err(format!("no pid in OUT/pids/{}", p.kind.target()))
-    } else if p.kind == ChaosKind::PilotKill {
-        send(pid, libc::SIGKILL)
-    } else {
-        // Held before the SIGSTOP: a stop signal between the two still finds it, and the
-        // SIGCONT below follows the SIGSTOP whatever happened in between.
-        HELD.store(pid, Ordering::SeqCst);
-        send(pid, libc::SIGSTOP).map(|()| {
-            pause(Duration::from_secs_f64(p.span_s));
-        })
+    let result = match &target {
+        Err(why) => Err(why.clone()),
+        Ok(t) if p.kind == ChaosKind::PilotKill => send(*t, libc::SIGKILL),
+        Ok(t) => {
+            // Held before the SIGSTOP: a stop signal between the two still finds it, and the
+            // SIGCONT below follows the SIGSTOP whatever happened in between.
+            HELD.store(t.pid, Ordering::SeqCst);
+            send(*t, libc::SIGSTOP).map(|()| {
+                pause(Duration::from_secs_f64(p.span_s));
+            })
+        }
     };
     let end_ns = now_ns();
-    let result = match result {
-        Ok(()) if p.kind != ChaosKind::PilotKill => send(pid, libc::SIGCONT),
-        r => r,
+    let result = match (result, target) {
+        (Ok(()), Ok(t)) if p.kind != ChaosKind::PilotKill => send(t, libc::SIGCONT),
+        (r, _) => r,
     };
     HELD.store(0, Ordering::SeqCst);
     Injection {
@@ -257,23 +307,31 @@ fn inject(out: &Path, index: u64, p: Planned, t0: Instant) -> Injection {
     }
 }
 
+/// What a finished `rollout chaos` did.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ChaosRun {
+    /// Faults injected (each a line of the log).
+    pub faults: u64,
+    /// The injection log, `OUT/chaos_log.jsonl`.
+    pub log: PathBuf,
+}
+
 /// `rollout chaos`: waits for the run, then injects the seeded schedule until the quiet end,
 /// one line of `OUT/chaos_log.jsonl` per fault. SIGINT, SIGTERM or SIGHUP stop it: what it
-/// holds stopped is resumed at once, the fault in progress is logged, and it fails naming the
-/// signal.
-pub fn run(args: &ChaosOptions) -> Result<()> {
+/// holds stopped is resumed at once, the fault in progress is logged, and it fails with
+/// [`OpsError::Stopped`] naming the signal.
+pub fn run(args: &ChaosOptions) -> Result<ChaosRun> {
     let mut next = plan(args)?;
     catch_stop_signals()?;
     let log_path = args.out.join("chaos_log.jsonl");
     let mut log = std::fs::File::create(&log_path)
-        .with_context(|| format!("creating {}", log_path.display()))?;
-    let stopped = |index: u64| {
-        let sig = stop_signal().unwrap_or(0);
-        anyhow::anyhow!(
-            "stopped by signal {sig} after {index} faults; log {}",
-            log_path.display()
-        )
+        .map_err(|e| OpsError::io(format!("creating {}", log_path.display()), e))?;
+    let stopped = |index: u64| OpsError::Stopped {
+        signal: stop_signal().unwrap_or(0),
+        faults: index,
+        log: log_path.clone(),
     };
+    let write_error = |e| OpsError::io(format!("writing {}", log_path.display()), e);
     if !wait_for_run(&args.out, Duration::from_secs(60))? {
         return Err(stopped(0));
     }
@@ -292,8 +350,8 @@ pub fn run(args: &ChaosOptions) -> Result<()> {
             return Err(stopped(index));
         }
         let inj = inject(&args.out, index, p, t0);
-        writeln!(log, "{}", serde_json::to_string(&inj)?)?;
-        log.flush()?;
+        writeln!(log, "{}", serde_json::to_string(&inj)?).map_err(write_error)?;
+        log.flush().map_err(write_error)?;
         index += 1;
         if stop_signal().is_some() {
             return Err(stopped(index));
@@ -304,8 +362,10 @@ pub fn run(args: &ChaosOptions) -> Result<()> {
         }
         at = t0.elapsed().as_secs_f64();
     }
-    eprintln!("chaos: {index} faults injected; log {}", log_path.display());
-    Ok(())
+    Ok(ChaosRun {
+        faults: index,
+        log: log_path,
+    })
 }
 
 #[cfg(test)]

@@ -13,7 +13,7 @@ use serde::{Deserialize, Serialize};
 pub mod injector;
 pub mod report;
 
-pub use injector::{ChaosOptions, run};
+pub use injector::{ChaosOptions, ChaosRun, run};
 pub use report::{ChaosReport, report};
 
 /// A kind of injected fault.

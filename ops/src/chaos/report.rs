@@ -6,7 +6,6 @@ use std::fmt::Write as _;
 use std::path::Path;
 
 use analysis::figure::{Panel, TimeHistory};
-use anyhow::{Context, Result};
 use runtime::episodes::{Episodes, Outage, Peer, ProcessAccount, Stall};
 use runtime::latency::{LatencyStats, LatencySummary};
 use runtime::scenario::Scenario;
@@ -14,6 +13,7 @@ use runtime::timing::RunTiming;
 use serde::Serialize;
 
 use super::{ChaosKind, Injection};
+use crate::error::{OpsError, Result};
 
 /// How one injected fault was seen by the plant.
 #[derive(Debug, Clone, Serialize)]
@@ -177,21 +177,21 @@ fn summary_of(kind: ChaosKind, outcomes: &[Outcome]) -> KindSummary {
 /// The recorded ticks of `timeseries.csv` and how many rows its sequence misses: rows every
 /// `every` ticks from 0, none repeated or skipped.
 fn row_gaps(csv: &Path, every: u64) -> Result<(u64, u64)> {
-    let text =
-        std::fs::read_to_string(csv).with_context(|| format!("reading {}", csv.display()))?;
+    let text = std::fs::read_to_string(csv)
+        .map_err(|e| OpsError::io(format!("reading {}", csv.display()), e))?;
     let mut lines = text.lines();
     let head: Vec<&str> = lines.next().unwrap_or_default().split(',').collect();
     let col = head
         .iter()
         .position(|h| *h == "tick")
-        .with_context(|| format!("{}: no tick column", csv.display()))?;
+        .ok_or_else(|| OpsError::Data(format!("{}: no tick column", csv.display())))?;
     let (mut rows, mut missing, mut expect) = (0u64, 0u64, 0u64);
     for l in lines {
         let tick: u64 = l
             .split(',')
             .nth(col)
             .and_then(|t| t.parse().ok())
-            .with_context(|| format!("{}: bad tick in {l}", csv.display()))?;
+            .ok_or_else(|| OpsError::Data(format!("{}: bad tick in {l}", csv.display())))?;
         rows += 1;
         if tick != expect {
             // A gap counts the rows it skips; a repeat or a step back counts one.
@@ -362,11 +362,13 @@ pub fn report(
     };
     v.failures = failures(&v, timing.as_ref());
     let md = markdown(&v, timing.as_ref());
-    std::fs::write(out.join("chaos_report.md"), &md)?;
-    std::fs::write(
-        out.join("chaos_report.json"),
-        serde_json::to_string_pretty(&v)? + "\n",
-    )?;
+    let write = |name: &str, text: &str| {
+        let path = out.join(name);
+        std::fs::write(&path, text)
+            .map_err(|e| OpsError::io(format!("writing {}", path.display()), e))
+    };
+    write("chaos_report.md", &md)?;
+    write("chaos_report.json", &(serde_json::to_string_pretty(&v)? + "\n"))?;
     Ok(ChaosReport {
         figure: figure(&v),
         verdict: v,

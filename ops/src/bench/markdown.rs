@@ -1,0 +1,288 @@
+//! The Markdown of bench.md: the in-process and JSBSim tables, each pass's table of rows and
+//! the notes under it.
+
+use std::fmt::Write as _;
+use std::path::Path;
+
+use super::STEPS_PER_ITERATION;
+use super::parse::{Jsbsim, criterion_mean_ns, plant_steps_per_s};
+use super::rows::{Pass, Row, ratio};
+use crate::error::{Result, chain};
+use crate::probe::rt_summary;
+
+/// A figure in us: thousands grouped from 100 up, one decimal below.
+pub(crate) fn us(x: f64) -> String {
+    if x.abs() >= 100.0 {
+        grouped(x.round() as i64)
+    } else {
+        format!("{x:.1}")
+    }
+}
+
+/// An integer with thousands separators.
+pub(crate) fn grouped(n: i64) -> String {
+    let digits = n.unsigned_abs().to_string();
+    let mut out = String::new();
+    for (i, c) in digits.chars().enumerate() {
+        if i > 0 && (digits.len() - i).is_multiple_of(3) {
+            out.push(',');
+        }
+        out.push(c);
+    }
+    if n < 0 { format!("-{out}") } else { out }
+}
+
+/// A pass's table of rows.
+pub fn table(rows: &[Row]) -> String {
+    let mut md = String::from(
+        "| figure | measured | floor (same pass) | ratio | target | verdict |\n|---|---|---|---|---|---|\n",
+    );
+    for r in rows {
+        let _ = writeln!(
+            md,
+            "| {} | {} | {} | {} | {} | {} |",
+            r.figure, r.measured, r.floor, r.ratio, r.target, r.verdict
+        );
+    }
+    md
+}
+
+/// The notes under a pass's table: the run's phases, cyclictest, what real time was applied.
+pub fn pass_notes(p: &Pass) -> String {
+    let mut md = String::new();
+    if let Ok(r) = &p.realtime {
+        let ph = &r.plant.phases_us;
+        let _ = writeln!(
+            md,
+            "- realtime per-tick cost by phase, p50 (state / publish / receive / record / step): {} / {} / {} / {} / {} us",
+            us(ph.state.p50_us),
+            us(ph.publish.p50_us),
+            us(ph.receive.p50_us),
+            us(ph.record.p50_us),
+            us(ph.step.p50_us)
+        );
+    }
+    match &p.cyclictest {
+        Ok(c) => {
+            let l = &c.latency_us;
+            let _ = writeln!(
+                md,
+                "- cyclictest (1 kHz, beside the probe's sleep loop): p50 {} / p99 {} / p99.9 {} / max {} us, {} samples ({} past the histogram){}",
+                us(l.p50_us),
+                us(l.p99_us),
+                us(l.p999_us),
+                us(l.max_us),
+                grouped(l.count as i64),
+                c.overflows,
+                c.command
+                    .as_ref()
+                    .map_or(String::new(), |c| format!("; `{c}`"))
+            );
+        }
+        Err(e) => {
+            let _ = writeln!(md, "- cyclictest: {}", chain(e));
+        }
+    }
+    if let Ok(c) = &p.cyclictest
+        && c.command
+            .as_deref()
+            .is_some_and(|c| c.contains("--policy=other"))
+    {
+        md += "- cyclictest under SCHED_OTHER keeps the default 50 us timer slack (the probe and the \
+               plant set 1 ns), so its wakes sit about 50 us later than the bare loop's\n";
+    }
+    for (run, t) in [("realtime", &p.realtime), ("lockstep", &p.lockstep)] {
+        if let Ok(t) = t {
+            let peer = |x: &Option<runtime::timing::PeerTiming>| {
+                x.as_ref().map_or("-".to_string(), |x| rt_summary(&x.rt))
+            };
+            let _ = writeln!(
+                md,
+                "- real time, {run} run: plant {}; pilot {}; gust {}",
+                rt_summary(&t.plant.rt),
+                peer(&t.pilot),
+                peer(&t.gust)
+            );
+        }
+    }
+    if let Ok(f) = &p.floor {
+        let s = &f.sleep_lateness_us;
+        let _ = writeln!(
+            md,
+            "- bare deadline loop (the probe): p50 {} / p99 {} / p99.9 {} / max {} us, {} missed ticks",
+            us(s.p50_us),
+            us(s.p99_us),
+            us(s.p999_us),
+            us(s.max_us),
+            f.sleep_missed_ticks
+        );
+        let _ = writeln!(md, "- real time, probe: {}", rt_summary(&f.rt));
+        for (name, r) in &f.peer_rt {
+            let _ = writeln!(md, "- real time, probe's {name}: {}", rt_summary(r));
+        }
+    }
+    if let Ok(f) = &p.floor_cpu0 {
+        for (name, r) in f.peer_rt.iter().filter(|(n, _)| n.starts_with("chain")) {
+            let _ = writeln!(md, "- real time, probe's {name} (CPU 0): {}", rt_summary(r));
+        }
+    }
+    md
+}
+
+/// The in-process rows shared by both passes (criterion runs once).
+pub fn inprocess_table(criterion: &Path) -> String {
+    let mut md = String::from("| benchmark | measured | floor | ratio |\n|---|---|---|---|\n");
+    for (name, dir) in [
+        ("sgs_1_34", "plant_rk4_steps/sgs_1_34"),
+        ("weick_tricycle", "plant_rk4_steps/weick_tricycle"),
+    ] {
+        match criterion_mean_ns(&criterion.join(dir)) {
+            Ok(ns) => {
+                let steps = STEPS_PER_ITERATION / (ns * 1e-9);
+                let _ = writeln!(
+                    md,
+                    "| in-process plant, {name}, RK4 steps/s | {:.2} M ({:.2} us per step) | JSBSim measured in this run: see below | - |",
+                    steps / 1e6,
+                    ns / STEPS_PER_ITERATION / 1e3
+                );
+            }
+            Err(e) => {
+                let _ = writeln!(
+                    md,
+                    "| in-process plant, {name}, RK4 steps/s | not measured ({}) | - | - |",
+                    chain(&e)
+                );
+            }
+        }
+    }
+    md
+}
+
+
+/// JSBSim's aircraft beside the plant's two, with the ratio plant/JSBSim.
+pub(crate) fn jsbsim_table(criterion: &Path, jsbsim: &Result<Jsbsim>) -> String {
+    let plants = ["sgs_1_34", "weick_tricycle"];
+    let rates: Vec<Result<f64>> = plants
+        .iter()
+        .map(|p| plant_steps_per_s(criterion, p))
+        .collect();
+    let mut md = String::from(
+        "| JSBSim aircraft (ground roll, dt 1 ms) | JSBSim steps/s, median (min-max of 5) | on its gear (WOW) |",
+    );
+    for p in plants {
+        let _ = write!(md, " plant {p} steps/s (criterion) | ratio plant/JSBSim |");
+    }
+    md += "\n|---|---|---|---|---|---|---|\n";
+    let plant_cells = |jsb: Option<f64>| -> String {
+        rates
+            .iter()
+            .map(|r| match (r, jsb) {
+                (Ok(p), Some(j)) => format!(
+                    " {} | {} |",
+                    grouped(p.round() as i64),
+                    ratio(*p, j).map_or("-".into(), |q| format!("{q:.1}x"))
+                ),
+                (Ok(p), None) => format!(" {} | not measured |", grouped(p.round() as i64)),
+                (Err(e), _) => format!(" not measured ({}) | not measured |", chain(e)),
+            })
+            .collect()
+    };
+    match jsbsim {
+        Ok(j) => {
+            for a in &j.aircraft {
+                let wow = if a.on_gear {
+                    "main gear: true"
+                } else {
+                    "main gear: FALSE"
+                };
+                let unit0 = match a.wow_unit0_after_each_repeat.first() {
+                    Some(w) if !a.wow_unit0_is.is_empty() => {
+                        format!("; unit[0] ({}): {w}", a.wow_unit0_is)
+                    }
+                    _ => String::new(),
+                };
+                let _ = writeln!(
+                    md,
+                    "| {} at {} kt (JSBSim {}) | {} ({}-{}) | {wow}{unit0} |{}",
+                    a.aircraft,
+                    a.rollout_speed_kts,
+                    j.jsbsim_version,
+                    grouped(a.steps_per_s_median.round() as i64),
+                    grouped(a.steps_per_s_min.round() as i64),
+                    grouped(a.steps_per_s_max.round() as i64),
+                    plant_cells(Some(a.steps_per_s_median))
+                );
+            }
+        }
+        Err(e) => {
+            let _ = writeln!(
+                md,
+                "| c172x, J3Cub, 737 | not measured ({}) | - |{}",
+                chain(e),
+                plant_cells(None)
+            );
+        }
+    }
+    md
+}
+
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::bench::parse::read_jsbsim;
+
+    #[test]
+    fn numbers_are_grouped_and_rounded() {
+        assert_eq!(grouped(1_234_567), "1,234,567");
+        assert_eq!(grouped(-999), "-999");
+        assert_eq!(us(1858.4), "1,858");
+        assert_eq!(us(21.84), "21.8");
+    }
+
+    #[test]
+    fn jsbsim_json_is_read_and_a_missing_one_is_not_measured() {
+        let dir = std::env::temp_dir().join(format!("rollout-bench-jsb-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let crit = dir.join("criterion");
+        let sgs = crit.join("plant_rk4_steps/sgs_1_34/new");
+        std::fs::create_dir_all(&sgs).unwrap();
+        // 1000 steps in 1 ms: 1 M steps/s.
+        std::fs::write(
+            sgs.join("estimates.json"),
+            r#"{"mean":{"point_estimate":1000000.0}}"#,
+        )
+        .unwrap();
+        let path = dir.join("jsbsim.json");
+        let missing = read_jsbsim(&path);
+        assert!(missing.is_err());
+        let t = jsbsim_table(&crit, &missing);
+        assert!(t.contains("| c172x, J3Cub, 737 | not measured ("), "{t}");
+        assert!(t.contains("1,000,000 | not measured |"), "{t}");
+        std::fs::write(
+            &path,
+            r#"{"not_measured": "pip install jsbsim==1.3.3 failed"}"#,
+        )
+        .unwrap();
+        let e = read_jsbsim(&path).unwrap_err();
+        assert!(chain(&e).contains("pip install"));
+        std::fs::write(
+            &path,
+            r#"{"jsbsim_version": "1.3.3", "dt_s": 0.001, "aircraft": [{"aircraft": "c172x",
+            "rollout_speed_kts": 50.0, "steps_per_s_median": 40000.0, "steps_per_s_min": 39000.0,
+            "steps_per_s_max": 41000.0, "steps_per_s": [40000.0], "on_gear": true,
+            "wow_unit0_is": "nose wheel", "wow_unit0_after_each_repeat": [true]}]}"#,
+        )
+        .unwrap();
+        let j = read_jsbsim(&path).unwrap();
+        assert_eq!(j.jsbsim_version, "1.3.3");
+        assert_eq!(j.aircraft[0].steps_per_s_median, 40000.0);
+        assert!(j.aircraft[0].on_gear);
+        let t = jsbsim_table(&crit, &Ok(j));
+        assert!(t.contains("| c172x at 50 kt (JSBSim 1.3.3) | 40,000 (39,000-41,000) | main gear: true; unit[0] (nose wheel): true | 1,000,000 | 25.0x |"), "{t}");
+        // The tricycle's criterion file is missing: its columns are not measured.
+        assert!(t.contains("not measured (reading"), "{t}");
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+}
