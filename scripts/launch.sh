@@ -282,7 +282,9 @@ common=(--scenario "$scenario" --run-id "$run_id" --mode "$mode" --out "$out" "$
 
 declare -A name_of=() role_of=() prog_of=() restarted=()
 pids=()
-# start ROLE NAME PROG ARGS...: starts a process and records its pid in OUT/pids/ROLE. The
+# start ROLE NAME PROG ARGS...: starts a process and records its pid in OUT/pids/ROLE, and
+# before it the start time `track` read (OUT/pids/ROLE.start, /proc/PID/stat field 22; empty
+# if it had already exited), so that `rollout chaos` signals only that process. The
 # process ignores SIGHUP: on a hang-up the launcher stops it with SIGTERM, so that it still
 # writes its results.
 start() {
@@ -298,6 +300,7 @@ start() {
   pids+=("$pid")
   name_of[$pid]="$name"
   role_of[$pid]="$role"
+  echo "${started_at[$pid]:-}" >"$out/pids/$role.start.tmp" && mv "$out/pids/$role.start.tmp" "$out/pids/$role.start"
   echo "$pid" >"$out/pids/$role.tmp" && mv "$out/pids/$role.tmp" "$out/pids/$role"
   started_pid="$pid"
 }

@@ -132,9 +132,7 @@ impl AnalysisError {
             | AnalysisError::Read(_)
             | AnalysisError::Merge(_) => true,
             AnalysisError::Linear(e) => linear_is_bad_input(e),
-            AnalysisError::Runtime(e) | AnalysisError::Vary { source: e, .. } => {
-                e.exit_code() == 2
-            }
+            AnalysisError::Runtime(e) | AnalysisError::Vary { source: e, .. } => e.exit_code() == 2,
             AnalysisError::Case { source, .. } => source.exit_code() == 2,
             AnalysisError::Plant(_)
             | AnalysisError::CreateDir { .. }

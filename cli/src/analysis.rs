@@ -3,7 +3,9 @@
 
 use std::path::{Path, PathBuf};
 
-use analysis::conditions::{SWEEP_COLUMNS, condition, report, sweep_models, sweep_range, sweep_row};
+use analysis::conditions::{
+    SWEEP_COLUMNS, condition, report, sweep_models, sweep_range, sweep_row,
+};
 use analysis::figure::{LocusSeries, RootLocus};
 use analysis::figures::paper_figures;
 use analysis::linearization::{self, Linearization, PilotLoop};

@@ -6,9 +6,9 @@ use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::time::Instant;
 
+use analysis::AnalysisError;
 use analysis::envelope::figure::{self, Figure};
 use analysis::envelope::{Grid, Row, finish, parse_shard, shards};
-use analysis::AnalysisError;
 use analysis::parallel::Parallel;
 use anyhow::{Context, Result, anyhow};
 use clap::{Args, Subcommand};

@@ -41,7 +41,13 @@ impl ExitKind {
 
 /// The kind of one error, if it is of a type that knows its kind.
 fn kind_of(e: &(dyn Error + 'static)) -> Option<ExitKind> {
-    let bad = |b: bool| if b { ExitKind::BadInput } else { ExitKind::Failed };
+    let bad = |b: bool| {
+        if b {
+            ExitKind::BadInput
+        } else {
+            ExitKind::Failed
+        }
+    };
     if e.is::<ConfigError>() || e.is::<RangeError>() || e.is::<clap::Error>() {
         return Some(ExitKind::BadInput);
     }
@@ -112,7 +118,9 @@ mod tests {
     fn a_config_error_is_bad_input_even_under_context() {
         let e = anyhow::Error::from(config());
         assert_eq!(classify(&e), ExitKind::BadInput);
-        let e = Err::<(), _>(config()).context("loading the scenario").unwrap_err();
+        let e = Err::<(), _>(config())
+            .context("loading the scenario")
+            .unwrap_err();
         assert_eq!(classify(&e).code(), 2);
     }
 

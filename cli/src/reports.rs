@@ -28,7 +28,11 @@ pub fn clockprobe(args: &ProbeArgs) -> Result<()> {
 /// `rollout chaos`: runs the injector ([`chaos::run`]) and says what it did on stderr.
 pub fn chaos_run(args: &ChaosArgs) -> Result<()> {
     let r = chaos::run(&ChaosOptions::from(args))?;
-    eprintln!("chaos: {} faults injected; log {}", r.faults, r.log.display());
+    eprintln!(
+        "chaos: {} faults injected; log {}",
+        r.faults,
+        r.log.display()
+    );
     Ok(())
 }
 

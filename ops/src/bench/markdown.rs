@@ -158,7 +158,6 @@ pub fn inprocess_table(criterion: &Path) -> String {
     md
 }
 
-
 /// JSBSim's aircraft beside the plant's two, with the ratio plant/JSBSim.
 pub(crate) fn jsbsim_table(criterion: &Path, jsbsim: &Result<Jsbsim>) -> String {
     let plants = ["sgs_1_34", "weick_tricycle"];
@@ -226,7 +225,6 @@ pub(crate) fn jsbsim_table(criterion: &Path, jsbsim: &Result<Jsbsim>) -> String 
     md
 }
 
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -284,5 +282,4 @@ mod tests {
         assert!(t.contains("not measured (reading"), "{t}");
         std::fs::remove_dir_all(&dir).unwrap();
     }
-
 }

@@ -80,7 +80,9 @@ pub fn parse_cyclictest(text: &str) -> Result<Cyclictest> {
     let in_hist: u64 = buckets.iter().map(|b| b.1).sum();
     let count = in_hist + overflows;
     if count == 0 {
-        return Err(OpsError::Data("no cyclictest histogram (no samples)".into()));
+        return Err(OpsError::Data(
+            "no cyclictest histogram (no samples)".into(),
+        ));
     }
     buckets.sort_unstable();
     let max_us = max.unwrap_or_else(|| buckets.iter().rev().find(|b| b.1 > 0).map_or(0, |b| b.0));
@@ -122,7 +124,6 @@ pub fn parse_cyclictest(text: &str) -> Result<Cyclictest> {
         overflows,
     })
 }
-
 
 /// The in-process RK4 step of the sailplane, us (criterion's mean per step).
 pub(crate) fn rk4_step_us(criterion: &Path) -> Result<f64> {
@@ -181,7 +182,6 @@ pub(crate) fn plant_steps_per_s(criterion: &Path, aircraft: &str) -> Result<f64>
     let ns = criterion_mean_ns(&criterion.join("plant_rk4_steps").join(aircraft))?;
     Ok(STEPS_PER_ITERATION / (ns * 1e-9))
 }
-
 
 #[cfg(test)]
 mod tests {
@@ -242,5 +242,4 @@ mod tests {
         assert!(format!("{e}").contains("could not be installed"));
         assert!(parse_cyclictest("").is_err());
     }
-
 }

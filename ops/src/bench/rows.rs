@@ -357,7 +357,9 @@ fn lockstep_row(p: &Pass) -> Row {
             if f.lockstep_chain_rounds_per_s > 0.0 {
                 Ok(f)
             } else {
-                Err(OpsError::Data("floor_cpu0.json has no lockstep chain".into()))
+                Err(OpsError::Data(
+                    "floor_cpu0.json has no lockstep chain".into(),
+                ))
             }
         });
     match (&p.lockstep, &chain) {
@@ -382,7 +384,6 @@ fn lockstep_row(p: &Pass) -> Row {
         (Err(e), _) | (_, Err(e)) => Row::missing(fig, e, t),
     }
 }
-
 
 #[cfg(test)]
 mod tests {

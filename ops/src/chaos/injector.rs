@@ -145,7 +145,9 @@ fn read_target(out: &Path, role: &str) -> Result<Target, String> {
     let start = std::fs::read_to_string(out.join("pids").join(format!("{role}.start")))
         .ok()
         .and_then(|t| t.trim().parse().ok())
-        .ok_or_else(|| format!("no start time in OUT/pids/{role}.start for pid {pid}: not signalled"))?;
+        .ok_or_else(|| {
+            format!("no start time in OUT/pids/{role}.start for pid {pid}: not signalled")
+        })?;
     Ok(Target { pid, start })
 }
 
@@ -269,7 +271,9 @@ fn wait_for_restart(out: &Path, old: i32, limit: Duration) {
 /// process is resumed by the handler, and again here).
 fn inject(out: &Path, index: u64, p: Planned, t0: Instant) -> Injection {
     let target = read_target(out, p.kind.target());
-    let pid = target.as_ref().map_or_else(|_| read_pid(out, p.kind.target()).unwrap_or(0), |t| t.pid);
+    let pid = target
+        .as_ref()
+        .map_or_else(|_| read_pid(out, p.kind.target()).unwrap_or(0), |t| t.pid);
     let t_s = t0.elapsed().as_secs_f64();
     let start_ns = now_ns();
     let result = match &target {
@@ -412,6 +416,106 @@ mod tests {
             };
             assert!(p.span_s >= lo && p.span_s <= hi, "{p:?}");
         }
+    }
+
+    /// A pids directory naming `pid` for the pilot with start time `start`.
+    fn pids(name: &str, pid: u32, start: Option<u64>) -> PathBuf {
+        let out = std::env::temp_dir().join(format!("rollout-chaos-{name}-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&out);
+        std::fs::create_dir_all(out.join("pids")).unwrap();
+        std::fs::write(out.join("pids/pilot"), format!("{pid}\n")).unwrap();
+        if let Some(s) = start {
+            std::fs::write(out.join("pids/pilot.start"), format!("{s}\n")).unwrap();
+        }
+        out
+    }
+
+    /// A child that lives until killed, killed when dropped.
+    struct Sleeper(std::process::Child);
+
+    impl Drop for Sleeper {
+        fn drop(&mut self) {
+            let _ = self.0.kill();
+            let _ = self.0.wait();
+        }
+    }
+
+    fn sleeper() -> Sleeper {
+        Sleeper(
+            std::process::Command::new("sleep")
+                .arg("60")
+                .spawn()
+                .unwrap(),
+        )
+    }
+
+    /// Waits at most 5 s for the child to exit: its status, or None if it did not.
+    fn exit_of(s: &mut Sleeper) -> Option<std::process::ExitStatus> {
+        let t0 = Instant::now();
+        while t0.elapsed() < Duration::from_secs(5) {
+            if let Some(st) = s.0.try_wait().unwrap() {
+                return Some(st);
+            }
+            std::thread::sleep(Duration::from_millis(10));
+        }
+        None
+    }
+
+    const KILL: Planned = Planned {
+        kind: ChaosKind::PilotKill,
+        gap_s: 0.0,
+        span_s: 0.0,
+    };
+
+    #[test]
+    fn the_start_time_is_the_one_proc_reports_and_lib_sh_records() {
+        let mut s = sleeper();
+        let pid = s.0.id() as i32;
+        // Field 22 read independently: /proc/PID/stat split after the command name.
+        let stat = std::fs::read_to_string(format!("/proc/{pid}/stat")).unwrap();
+        let after = &stat[stat.rfind(')').unwrap() + 2..];
+        let want: u64 = after.split(' ').nth(19).unwrap().parse().unwrap();
+        assert_eq!(start_time(pid), Some(want));
+        s.0.kill().unwrap();
+        s.0.wait().unwrap();
+        assert_eq!(start_time(pid), None, "an exited process has no start time");
+    }
+
+    #[test]
+    fn a_pid_with_another_start_time_is_never_signalled_and_the_recorded_one_is() {
+        use std::os::unix::process::ExitStatusExt as _;
+        let mut s = sleeper();
+        let pid = s.0.id();
+        let start = start_time(pid as i32).unwrap();
+        // The pid now names a process started at another time than the one recorded (what a
+        // reused pid looks like): refused, and the process lives on.
+        let out = pids("reused", pid, Some(start + 1));
+        let inj = inject(&out, 0, KILL, Instant::now());
+        assert!(!inj.injected, "{inj:?}");
+        assert!(
+            inj.error.as_deref().unwrap().contains("not signalled"),
+            "{inj:?}"
+        );
+        assert!(
+            s.0.try_wait().unwrap().is_none(),
+            "the other process was signalled"
+        );
+        // No recorded start time: refused too.
+        let out = pids("unrecorded", pid, None);
+        let inj = inject(&out, 1, KILL, Instant::now());
+        assert!(
+            !inj.injected && s.0.try_wait().unwrap().is_none(),
+            "{inj:?}"
+        );
+        // The recorded start time: signalled, and the kernel says it died of SIGKILL.
+        let out = pids("recorded", pid, Some(start));
+        let inj = inject(&out, 2, KILL, Instant::now());
+        assert!(inj.injected, "{inj:?}");
+        assert_eq!(
+            exit_of(&mut s).and_then(|st| st.signal()),
+            Some(libc::SIGKILL)
+        );
+        std::fs::remove_dir_all(&out).unwrap();
     }
 
     #[test]

@@ -368,7 +368,10 @@ pub fn report(
             .map_err(|e| OpsError::io(format!("writing {}", path.display()), e))
     };
     write("chaos_report.md", &md)?;
-    write("chaos_report.json", &(serde_json::to_string_pretty(&v)? + "\n"))?;
+    write(
+        "chaos_report.json",
+        &(serde_json::to_string_pretty(&v)? + "\n"),
+    )?;
     Ok(ChaosReport {
         figure: figure(&v),
         verdict: v,

@@ -42,8 +42,7 @@ impl Answerer {
         pin: Option<usize>,
         rt: &RtRequest,
     ) -> Result<Self> {
-        let exe =
-            std::env::current_exe().map_err(|e| OpsError::io("locating this binary", e))?;
+        let exe = std::env::current_exe().map_err(|e| OpsError::io("locating this binary", e))?;
         let report = std::env::temp_dir().join(format!(
             "rollout-clockprobe-{}-{name}-rt.json",
             std::process::id()
@@ -74,9 +73,9 @@ impl Answerer {
     /// An error if the process has already exited (it cannot answer any more).
     fn check_running(&mut self) -> Result<()> {
         if let Some(child) = self.child.as_mut()
-            && let Some(status) = child
-                .try_wait()
-                .map_err(|e| OpsError::io(format!("waiting for the probe's {} process", self.name), e))?
+            && let Some(status) = child.try_wait().map_err(|e| {
+                OpsError::io(format!("waiting for the probe's {} process", self.name), e)
+            })?
         {
             self.child = None;
             return Err(OpsError::Probe(format!(
@@ -114,7 +113,10 @@ impl Drop for Answerer {
 }
 
 /// Waits (sleeping) until `ready()`, failing if an answerer exits or the wait is too long.
-pub(super) fn wait_connected(answerers: &mut [&mut Answerer], ready: impl Fn() -> bool) -> Result<()> {
+pub(super) fn wait_connected(
+    answerers: &mut [&mut Answerer],
+    ready: impl Fn() -> bool,
+) -> Result<()> {
     let t0 = Instant::now();
     while !ready() {
         for a in answerers.iter_mut() {

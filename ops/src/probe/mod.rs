@@ -162,7 +162,6 @@ pub struct Floor {
     pub lockstep_chain_round_trip_us: LatencySummary,
 }
 
-
 /// Checks the rate and duration of a measurement.
 fn check_args(rate_hz: f64, duration_s: f64) -> Result<()> {
     if !(rate_hz.is_finite() && (1.0..=100_000.0).contains(&rate_hz)) {

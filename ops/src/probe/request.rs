@@ -59,15 +59,20 @@ impl RtRequest {
         }
         // The error names the file.
         let sc = Scenario::load(&self.scenario, &[])?;
-        let mut settings = sc
-            .realtime
-            .settings(role, mode)
-            .map_err(|e| OpsError::rt(format!("the [realtime] settings of the {}", role.as_str()), e))?;
+        let mut settings = sc.realtime.settings(role, mode).map_err(|e| {
+            OpsError::rt(
+                format!("the [realtime] settings of the {}", role.as_str()),
+                e,
+            )
+        })?;
         if let Some(cpu) = pin {
             settings.cpus = vec![cpu];
         }
         let guard = runtime::rt::apply(&settings, self.mode).map_err(|e| {
-            OpsError::rt(format!("real-time setup of the probe's {}", role.as_str()), e)
+            OpsError::rt(
+                format!("real-time setup of the probe's {}", role.as_str()),
+                e,
+            )
         })?;
         let report = guard.report.clone();
         Ok((Some(guard), report))

@@ -17,4 +17,3 @@ pub(super) fn sleep_loop(rate_hz: f64, duration: Duration) -> Result<(LatencySta
     }
     Ok((lat, clock.missed_ticks()))
 }
-
