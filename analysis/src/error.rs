@@ -117,9 +117,9 @@ pub enum AnalysisError {
 
 impl AnalysisError {
     /// Whether the input is at fault (a config, a range, a missing, conflicting or
-    /// out-of-range option, a condition the model does not cover, envelope files that are not
-    /// one grid): the `rollout` command exits 2 for these, 1 for the rest (a run, a write or
-    /// the plant's set-up that failed).
+    /// out-of-range option, a condition the model does not cover, shards chosen that are not
+    /// one grid): the `rollout` command exits 2 for these, 1 for the rest (a run, a write, the
+    /// plant's set-up, or the files an earlier run left, missing or malformed).
     pub fn is_bad_input(&self) -> bool {
         match self {
             AnalysisError::Config(_)
@@ -129,12 +129,12 @@ impl AnalysisError {
             | AnalysisError::OutOfRange { .. }
             | AnalysisError::RudderLocked { .. }
             | AnalysisError::Margin(_)
-            | AnalysisError::Read(_)
             | AnalysisError::Merge(_) => true,
             AnalysisError::Linear(e) => linear_is_bad_input(e),
             AnalysisError::Runtime(e) | AnalysisError::Vary { source: e, .. } => e.exit_code() == 2,
             AnalysisError::Case { source, .. } => source.exit_code() == 2,
             AnalysisError::Plant(_)
+            | AnalysisError::Read(_)
             | AnalysisError::CreateDir { .. }
             | AnalysisError::Write { .. }
             | AnalysisError::Json(_)

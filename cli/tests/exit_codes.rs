@@ -1,0 +1,291 @@
+//! `rollout`'s exit code follows from the kind of its error, through the binary: 2 for bad
+//! input (a config file, a range, a missing or conflicting option), 1 for a run that failed,
+//! 128 + n when stopped by signal n. Every child has a deadline and is killed when its test ends.
+
+use std::os::unix::process::ExitStatusExt as _;
+use std::path::{Path, PathBuf};
+use std::process::{Child, Command, ExitStatus, Stdio};
+use std::time::{Duration, Instant};
+
+fn repo(p: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("..").join(p)
+}
+
+fn tmp(name: &str) -> PathBuf {
+    let d = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join(format!("exit_codes_{name}"));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+/// A `rollout` child, killed (and reaped) when dropped.
+struct Rollout(Child);
+
+impl Drop for Rollout {
+    fn drop(&mut self) {
+        let _ = self.0.kill();
+        let _ = self.0.wait();
+    }
+}
+
+impl Rollout {
+    fn start(args: &[&str]) -> Rollout {
+        let child = Command::new(env!("CARGO_BIN_EXE_rollout"))
+            .args(args)
+            .current_dir(repo(""))
+            .stdout(Stdio::null())
+            .stderr(Stdio::piped())
+            .spawn()
+            .unwrap();
+        Rollout(child)
+    }
+
+    /// Waits at most `limit` for the exit; panics (the child killed on drop) past it.
+    fn wait(&mut self, limit: Duration) -> ExitStatus {
+        let t0 = Instant::now();
+        loop {
+            if let Some(s) = self.0.try_wait().unwrap() {
+                return s;
+            }
+            assert!(t0.elapsed() < limit, "rollout did not end within {limit:?}");
+            std::thread::sleep(Duration::from_millis(20));
+        }
+    }
+
+    fn stderr(&mut self) -> String {
+        use std::io::Read as _;
+        let mut s = String::new();
+        if let Some(e) = self.0.stderr.as_mut() {
+            e.read_to_string(&mut s).unwrap();
+        }
+        s
+    }
+}
+
+/// Runs `rollout ARGS` to its end (at most 60 s): the exit code and stderr.
+fn run(args: &[&str]) -> (Option<i32>, String) {
+    let mut r = Rollout::start(args);
+    // Read stderr before waiting, so that a full pipe cannot hold the child.
+    let err = r.stderr();
+    let status = r.wait(Duration::from_secs(60));
+    (status.code(), err)
+}
+
+const SGS: &str = "configs/aircraft/sgs_1_34.toml";
+
+/// The shipped sailplane with its `mass_slug` line replaced by `line` (removed if empty).
+fn aircraft_with_mass(dir: &Path, line: &str) -> PathBuf {
+    let text = std::fs::read_to_string(repo(SGS)).unwrap();
+    let edited: Vec<&str> = text
+        .lines()
+        .map(|l| if l.starts_with("mass_slug") { line } else { l })
+        .collect();
+    assert_ne!(
+        edited.join("\n"),
+        text.trim_end(),
+        "the file has a mass_slug line"
+    );
+    let path = dir.join("aircraft.toml");
+    std::fs::write(&path, edited.join("\n") + "\n").unwrap();
+    path
+}
+
+#[test]
+fn a_bad_config_file_exits_2_naming_the_file_the_key_and_the_range() {
+    let dir = tmp("config");
+    for (line, what) in [("mass_slug = -5.0", "got -5"), ("", "missing")] {
+        let file = aircraft_with_mass(&dir, line);
+        let (code, err) = run(&[
+            "roots",
+            "--aircraft",
+            file.to_str().unwrap(),
+            "--speed-fps",
+            "40",
+        ]);
+        assert_eq!(code, Some(2), "{what}: {err}");
+        for part in [
+            file.to_str().unwrap(),
+            "mass.mass_slug",
+            "[0.001, 10000000] slug",
+            what,
+        ] {
+            assert!(err.contains(part), "{what}: `{part}` not in {err}");
+        }
+    }
+}
+
+#[test]
+fn a_bad_range_exits_2() {
+    let (code, err) = run(&[
+        "sweep",
+        "xn",
+        "--aircraft",
+        SGS,
+        "--speed-fps",
+        "40",
+        "--from",
+        "0",
+        "--to",
+        "1",
+        "--step",
+        "0",
+    ]);
+    assert_eq!(code, Some(2), "{err}");
+    assert!(err.contains("--from 0 --to 1 --step 0"), "{err}");
+    assert!(err.contains("STEP must be > 0"), "{err}");
+}
+
+#[test]
+fn a_missing_option_exits_2() {
+    let (code, err) = run(&[
+        "sweep",
+        "xn",
+        "--aircraft",
+        SGS,
+        "--from",
+        "0",
+        "--to",
+        "1",
+        "--step",
+        "0.5",
+    ]);
+    assert_eq!(code, Some(2), "{err}");
+    assert!(err.contains("an XN sweep needs --speed-fps"), "{err}");
+}
+
+#[test]
+fn an_out_of_range_option_exits_2() {
+    let (code, err) = run(&[
+        "roots",
+        "--aircraft",
+        SGS,
+        "--speed-fps",
+        "40",
+        "--xn-main-ft",
+        "1000",
+    ]);
+    assert_eq!(code, Some(2), "{err}");
+    assert!(
+        err.contains("--xn-main-ft must be finite, within +/-500 ft (got 1000)"),
+        "{err}"
+    );
+}
+
+#[test]
+fn conflicting_options_exit_2() {
+    // Refused by the library: a speed sweep runs at every speed of its range.
+    let (code, err) = run(&[
+        "sweep",
+        "speed",
+        "--aircraft",
+        SGS,
+        "--speed-fps",
+        "40",
+        "--from",
+        "20",
+        "--to",
+        "40",
+        "--step",
+        "10",
+    ]);
+    assert_eq!(code, Some(2), "{err}");
+    assert!(err.contains("a speed sweep takes no --speed-fps"), "{err}");
+    // Refused by clap.
+    let (code, err) = run(&[
+        "sweep",
+        "xn",
+        "--aircraft",
+        SGS,
+        "--speed-fps",
+        "40",
+        "--from",
+        "0",
+        "--to",
+        "1",
+        "--step",
+        "0.5",
+        "--json",
+        "--csv",
+    ]);
+    assert_eq!(code, Some(2), "{err}");
+    assert!(err.contains("cannot be used with"), "{err}");
+}
+
+#[test]
+fn a_run_that_fails_exits_1() {
+    // The output directory cannot be created: a file is in its way.
+    let dir = tmp("failed");
+    let file = dir.join("in_the_way");
+    std::fs::write(&file, "").unwrap();
+    let out = file.join("run");
+    let (code, err) = run(&[
+        "simulate",
+        "configs/scenarios/sgs_1_34_doublet.toml",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(code, Some(1), "{err}");
+    assert!(
+        err.contains(&format!("creating {}", out.display())),
+        "{err}"
+    );
+}
+
+/// Starts `rollout ARGS`, lets it work for `after`, sends SIGTERM and returns how it ended.
+fn terminated(args: &[&str], after: Duration) -> ExitStatus {
+    let mut r = Rollout::start(args);
+    std::thread::sleep(after);
+    assert!(
+        r.0.try_wait().unwrap().is_none(),
+        "rollout ended before the signal"
+    );
+    // SAFETY: kill(2) on our own child, which is not reaped yet.
+    assert_eq!(unsafe { libc::kill(r.0.id() as i32, libc::SIGTERM) }, 0);
+    r.wait(Duration::from_secs(30))
+}
+
+#[test]
+fn a_command_killed_by_sigterm_ends_by_the_signal() {
+    // An envelope holds no signal handler: the default action ends it, as the shell's 143.
+    let out = tmp("signal_envelope");
+    let s = terminated(
+        &[
+            "envelope",
+            "configs/scenarios/sgs_1_34_bank_into_swerve.toml",
+            "--vary",
+            "aircraft.gear[0].xn_ft=-0.5:1.5:0.01",
+            "--vary",
+            "wind.crosswind_fps=5:25:0.1",
+            "--threads",
+            "1",
+            "--out",
+            out.to_str().unwrap(),
+        ],
+        Duration::from_millis(500),
+    );
+    assert!(
+        s.code() == Some(143) || s.signal() == Some(libc::SIGTERM),
+        "{s:?}"
+    );
+}
+
+#[test]
+fn a_command_that_catches_sigterm_exits_128_plus_15() {
+    // The continuous probe's iceoryx2 node catches SIGTERM and ends its loop cleanly; the
+    // command then exits 143 itself (it exited 0 before).
+    let out = tmp("signal_probe").join("windows.jsonl");
+    let s = terminated(
+        &[
+            "clockprobe",
+            "--continuous",
+            "--duration-s",
+            "60",
+            "--report-every-s",
+            "1",
+            "--out",
+            out.to_str().unwrap(),
+        ],
+        Duration::from_secs(3),
+    );
+    assert_eq!(s.code(), Some(143), "{s:?}");
+}
