@@ -18,10 +18,25 @@ fn sleeper() -> Child {
         .expect("sleep runs")
 }
 
+/// Records `pid` for `role` as scripts/launch.sh does: its start time (field 22 of
+/// /proc/PID/stat) in OUT/pids/ROLE.start, then the pid in OUT/pids/ROLE.
 fn write_pid(out: &Path, role: &str, pid: u32) {
-    let tmp = out.join("pids").join(format!("{role}.tmp"));
-    std::fs::write(&tmp, pid.to_string()).unwrap();
-    std::fs::rename(&tmp, out.join("pids").join(role)).unwrap();
+    let stat = std::fs::read_to_string(format!("/proc/{pid}/stat")).unwrap();
+    let start = stat
+        .rsplit_once(") ")
+        .unwrap()
+        .1
+        .split(' ')
+        .nth(19)
+        .unwrap();
+    for (file, text) in [
+        (format!("{role}.start"), start.to_string()),
+        (role.to_string(), pid.to_string()),
+    ] {
+        let tmp = out.join("pids").join(format!("{file}.tmp"));
+        std::fs::write(&tmp, text).unwrap();
+        std::fs::rename(&tmp, out.join("pids").join(file)).unwrap();
+    }
 }
 
 #[test]
@@ -102,7 +117,7 @@ fn a_signal_to_the_injector_resumes_what_it_holds_stopped() {
             std::thread::sleep(Duration::from_millis(10));
         };
         let err = std::io::read_to_string(chaos.stderr.take().unwrap()).unwrap();
-        assert!(!status.success(), "signal {name}: {err}");
+        assert_eq!(status.code(), Some(128 + sig), "signal {name}: {err}");
         assert!(err.contains(&format!("stopped by signal {name}")), "{err}");
         assert_ne!(
             state(held.1),
