@@ -154,7 +154,27 @@ pub enum Fallback {
     NeutralBrake,
 }
 
+/// A fallback name that is none of [`Fallback::ALL`]'s.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error("unknown fallback `{name}` (allowed: {})", Fallback::ALL.map(Fallback::as_str).join(", "))]
+pub struct UnknownFallback {
+    /// The name given.
+    pub name: String,
+}
+
 impl Fallback {
+    /// Every fallback.
+    pub const ALL: [Fallback; 2] = [Fallback::Hold, Fallback::NeutralBrake];
+
+    /// The fallback's name as the plant's `--fallback` takes it and the run log keeps it
+    /// (`hold`, `neutral-brake`).
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Fallback::Hold => "hold",
+            Fallback::NeutralBrake => "neutral-brake",
+        }
+    }
+
     /// The controls to apply when the fallback takes over (`None`: keep the current ones).
     pub fn controls(self) -> Option<Controls> {
         match self {
@@ -165,6 +185,18 @@ impl Fallback {
                 ..Controls::default()
             }),
         }
+    }
+}
+
+impl std::str::FromStr for Fallback {
+    type Err = UnknownFallback;
+
+    /// The fallback of a name [`Fallback::as_str`] gave.
+    fn from_str(name: &str) -> Result<Self, Self::Err> {
+        Fallback::ALL
+            .into_iter()
+            .find(|f| f.as_str() == name)
+            .ok_or_else(|| UnknownFallback { name: name.into() })
     }
 }
 

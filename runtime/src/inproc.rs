@@ -3,6 +3,7 @@
 
 use std::path::Path;
 
+use bridge::DeliveryMode;
 use bridge::messages::PlantState;
 use pilot_model::{PilotConfig, PilotContext};
 
@@ -121,7 +122,13 @@ pub fn run_logged(
         serde_json::json!({"table": serde_json::to_value(&sc.realtime).unwrap_or_default()}),
     )?;
     let log = match sc.run_log {
-        true => Some(RunLogWriter::start(log_path, &meta, sc.dt_s, true, &[])?),
+        true => Some(RunLogWriter::start(
+            log_path,
+            &meta,
+            sc.dt_s,
+            DeliveryMode::Lockstep,
+            &[],
+        )?),
         false => None,
     };
     let peers = InProcessPeers::of(sc, pilot_cfg, PilotContext::of(&sc.aircraft));

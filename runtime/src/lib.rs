@@ -9,8 +9,9 @@
 //!   handover and clock stall one by one; [`tick_stats`] what the loop
 //!   measures, with [`latency`] histograms, [`seq`] loss accounting and [`seen`] each peer's
 //!   timing as the plant measures it; [`timing`] the reports;
-//!   [`record`]: the time-series CSV and its recorders; [`runlog`] the run log (MCAP) and
-//!   [`replay`] a run stepped again from it;
+//!   [`record`]: the time-series CSV and its recorders, [`sink`] the trait they share;
+//!   [`runlog`] the run log (MCAP) and [`replay`] a run stepped again from it;
+//! - [`arrival`]: an answer as the plant took it and a tick's [`arrival::Inbox`];
 //! - [`programs`]: the `rollout-plant`, `pilot` and `gust` processes ([`answer`] is the loop
 //!   of a peer process).
 #![deny(missing_docs)]
@@ -34,6 +35,7 @@ pub mod scenario;
 pub mod seen;
 pub mod seq;
 pub mod sim;
+pub mod sink;
 pub mod tasks;
 pub mod tick;
 pub mod tick_stats;

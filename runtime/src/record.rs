@@ -6,10 +6,11 @@ use std::fmt::Write as _;
 use std::io::Write as _;
 use std::path::{Path, PathBuf};
 
+use bridge::DeliveryMode;
 use bridge::messages::{MAX_WHEELS, NO_TICK, PlantState};
 
 use crate::error::RuntimeError;
-use crate::tick::Record;
+use crate::sink::Record;
 
 /// The fixed leading columns.
 pub const COLUMNS: &[&str] = &[
@@ -252,14 +253,14 @@ impl Record for DiscardRecorder {
 /// Rows the writer thread's queue holds.
 pub const RECORDER_QUEUE: usize = 1 << 16;
 
-/// Writes `timeseries.csv` on its own thread. A blocking recorder (lockstep) waits for room in
-/// its queue; a non-blocking one (real time) drops the row and says so.
+/// Writes `timeseries.csv` on its own thread. In [`DeliveryMode::Lockstep`] the recorder waits
+/// for room in its queue; in [`DeliveryMode::RealTime`] it drops the row and says so.
 #[derive(Debug)]
 pub struct CsvRecorder {
     tx: crossbeam_channel::Sender<PlantState>,
     thread: std::thread::JoinHandle<std::io::Result<()>>,
     path: PathBuf,
-    block: bool,
+    delivery: DeliveryMode,
 }
 
 impl CsvRecorder {
@@ -267,7 +268,7 @@ impl CsvRecorder {
     pub fn start(
         path: &Path,
         wheels: usize,
-        block: bool,
+        delivery: DeliveryMode,
         cpus: &[usize],
     ) -> Result<Self, RuntimeError> {
         let io_err = |source| RuntimeError::Io {
@@ -303,7 +304,7 @@ impl CsvRecorder {
             tx,
             thread,
             path: path.to_path_buf(),
-            block,
+            delivery,
         })
     }
 
@@ -320,7 +321,7 @@ impl CsvRecorder {
 
 impl Record for CsvRecorder {
     fn record(&mut self, state: &PlantState) -> bool {
-        if self.block {
+        if self.delivery == DeliveryMode::Lockstep {
             self.tx.send(*state).is_ok()
         } else {
             self.tx.try_send(*state).is_ok()

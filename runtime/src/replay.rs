@@ -19,7 +19,7 @@ use pilot_model::{PilotConfig, PilotContext};
 use crate::error::RuntimeError;
 use crate::faults::FaultPolicy;
 use crate::record::MemoryRecorder;
-use crate::runlog::{LoggedWind, RunLog, RunLogError, fallback_of};
+use crate::runlog::{LoggedWind, RunLog, RunLogError};
 use crate::scenario::Scenario;
 use crate::sim::{Sim, Summary};
 use crate::tasks::PilotTask;
@@ -178,8 +178,7 @@ fn fly<P: Peers>(
     log: &RunLog,
     peers: &mut P,
 ) -> (Result<Replayed, RuntimeError>, Option<PlantState>) {
-    let fallback = fallback_of(&log.meta.fallback).unwrap_or(crate::faults::Fallback::NeutralBrake);
-    let mut policy = FaultPolicy::new(log.meta.stale_ticks, fallback);
+    let mut policy = FaultPolicy::new(log.meta.stale_ticks, log.meta.fallback);
     let mut sim = match Sim::new(sc) {
         Ok(sim) => sim,
         Err(e) => return (Err(RuntimeError::plant_setup(sc, e)), None),
@@ -331,7 +330,14 @@ mod tests {
             Value::Null,
         )
         .unwrap();
-        let log = RunLogWriter::start(&dir.join("run.mcap"), &meta, sc.dt_s, true, &[]).unwrap();
+        let log = RunLogWriter::start(
+            &dir.join("run.mcap"),
+            &meta,
+            sc.dt_s,
+            bridge::DeliveryMode::Lockstep,
+            &[],
+        )
+        .unwrap();
         let mut rec = Logged {
             rows: Dropping {
                 rows: MemoryRecorder::new(sc.aircraft.gear.len()),

@@ -17,46 +17,14 @@ use bridge::clock::{FixedRateClock, now_ns};
 use bridge::messages::{NO_TICK, PilotCommand, PlantState, WindSample};
 
 use crate::arrival::Arrived;
+pub use crate::arrival::Inbox;
 use crate::episodes::{Peer, STALL_MIN_NS};
 use crate::error::RuntimeError;
 use crate::faults::{FaultKind, FaultPolicy};
 use crate::latency::Phase;
-use crate::sim::{Sim, StepInputs};
+use crate::sim::Sim;
+pub use crate::sink::{Record, Row};
 use crate::tick_stats::TickStats;
-
-/// The answers collected in one tick, in arrival order.
-#[derive(Debug, Default)]
-pub struct Inbox {
-    /// Pilot commands.
-    pub commands: Vec<Arrived<PilotCommand>>,
-    /// Wind samples.
-    pub winds: Vec<Arrived<WindSample>>,
-}
-
-impl Inbox {
-    /// An inbox that holds a tick's worth of answers without allocating.
-    pub fn new() -> Self {
-        Inbox {
-            commands: Vec::with_capacity(64),
-            winds: Vec::with_capacity(64),
-        }
-    }
-
-    /// Adds a command taken at `received_ns`.
-    pub fn push_command(&mut self, msg: PilotCommand, received_ns: u64) {
-        self.commands.push(Arrived { msg, received_ns });
-    }
-
-    /// Adds a wind sample taken at `received_ns`.
-    pub fn push_wind(&mut self, msg: WindSample, received_ns: u64) {
-        self.winds.push(Arrived { msg, received_ns });
-    }
-
-    fn clear(&mut self) {
-        self.commands.clear();
-        self.winds.clear();
-    }
-}
 
 /// The pilot and the gust, as the plant sees them: linked into this process, or other
 /// processes behind iceoryx2.
@@ -77,38 +45,6 @@ pub trait Peers {
     /// know what the processes behind it read, so yes by default). Where they do not, a tick
     /// with no row due skips working the wheels out.
     fn reads_wheels(&self) -> bool {
-        true
-    }
-}
-
-/// What became of a tick's CSV row.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Row {
-    /// No row was due at this tick.
-    NotDue,
-    /// The recorder took it.
-    Kept,
-    /// The recorder dropped it (real time, not keeping up).
-    Dropped,
-}
-
-/// Where recorded states go.
-pub trait Record {
-    /// Takes one row; false if it had to be dropped (a recorder that is not keeping up).
-    fn record(&mut self, state: &PlantState) -> bool;
-    /// Whether this recorder keeps the run log ([`Record::log_tick`] every tick).
-    fn logs(&self) -> bool {
-        false
-    }
-    /// Takes one tick for the run log: its state, what became of its row, the answers that
-    /// arrived and the inputs acting on its step; false if some of it had to be dropped.
-    fn log_tick(
-        &mut self,
-        _state: &PlantState,
-        _row: Row,
-        _inbox: &Inbox,
-        _inputs: &StepInputs,
-    ) -> bool {
         true
     }
 }

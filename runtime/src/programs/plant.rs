@@ -74,7 +74,6 @@ pub fn run(args: &PlantArgs) -> Result<(), RuntimeError> {
     let mut peers = connect(args)?;
     tracing::info!(run = %args.run.run_id, mode = args.run.mode.as_str(), ticks = sim.steps(), "peers connected, running");
 
-    let lockstep = args.run.mode == Mode::Lockstep;
     // The launcher's CPUs for the tick (lockstep: the one the pilot and gust share). The
     // run-log writer, which compresses, runs on the others; so does the CSV recorder under a
     // real-time tick, which would starve it, and otherwise it shares the tick's CPUs (its
@@ -91,7 +90,7 @@ pub fn run(args: &PlantArgs) -> Result<(), RuntimeError> {
     let rows = CsvRecorder::start(
         &args.out.join("timeseries.csv"),
         sim.plant.gear_count(),
-        lockstep,
+        args.run.mode.delivery(),
         &recorder_cpus,
     )?;
     let log = match sc.run_log {
@@ -99,7 +98,7 @@ pub fn run(args: &PlantArgs) -> Result<(), RuntimeError> {
             &args.out.join("run.mcap"),
             &run_meta(args, &sc)?,
             sc.dt_s,
-            lockstep,
+            args.run.mode.delivery(),
             &writer_cpus,
         )?),
         false => None,

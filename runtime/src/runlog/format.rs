@@ -1,0 +1,32 @@
+//! What a file of the run log is: its MCAP profile, its layout version, the size of its chunks
+//! and its topics.
+
+/// The MCAP profile of a rollout run log.
+pub const PROFILE: &str = "rollout";
+
+/// The version of the log's layout; a reader refuses any other.
+pub const FORMAT_VERSION: u32 = 1;
+
+/// Uncompressed bytes per chunk: what a killed plant loses at most (besides the file buffer).
+pub const CHUNK_BYTES: u64 = 256 * 1024;
+
+/// Topic of the per-tick inputs.
+pub const TOPIC_INPUTS: &str = "/inputs";
+
+/// Topic of the commands as they arrived.
+pub const TOPIC_COMMAND: &str = "/pilot/command";
+
+/// Topic of the wind samples as they arrived.
+pub const TOPIC_WIND: &str = "/gust/wind";
+
+/// Topic of the plant state.
+pub const TOPIC_STATE: &str = "/plant/state";
+
+/// Topic of the aircraft pose (`foxglove.PoseInFrame`).
+pub const TOPIC_POSE: &str = "/plant/pose";
+
+/// Topic of the fault records and episodes.
+pub const TOPIC_EVENTS: &str = "/events";
+
+/// Topic of the end-of-run record.
+pub const TOPIC_END: &str = "/run/end";
