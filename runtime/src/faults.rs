@@ -4,10 +4,14 @@
 
 use std::time::Instant;
 
-use plant::controls::Controls;
-
-use crate::episodes::Episodes;
+use bridge::clock::now_ns;
+use bridge::messages::{NO_TICK, PilotCommand, WindSample};
+use plant::controls::{ClampedFields, Controls};
 use serde::{Deserialize, Serialize};
+
+use crate::arrival::Arrived;
+use crate::episodes::{Episodes, Peer};
+use crate::sim::CommandRejection;
 
 /// A kind of fault (or of recovery from one) the plant notices.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -200,25 +204,57 @@ impl std::str::FromStr for Fallback {
     }
 }
 
-/// The plant's policy towards its peers and what it has noticed so far.
+/// A tick as the fault policy is told of it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TickTime {
+    /// Plant tick.
+    pub tick: u64,
+    /// Simulated time, s.
+    pub time_s: f64,
+}
+
+/// What the tick must do to the pilot's controls, as the [`FaultPolicy`] decided.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum PilotEffect {
+    /// Apply the controls of the command that answered `command_tick` (the newest valid fresh
+    /// one of the tick).
+    Apply {
+        /// The command's controls, clamped to the aircraft's limits.
+        controls: Controls,
+        /// The tick the command answered.
+        command_tick: u64,
+        /// Whether the fallback was flying and now hands back to the pilot.
+        ends_fallback: bool,
+    },
+    /// The pilot is stale: the fallback takes over.
+    EngageFallback {
+        /// The fallback's controls (`None`: keep the current ones, [`Fallback::Hold`]).
+        controls: Option<Controls>,
+    },
+}
+
+/// The plant's policy towards its peers and what it has noticed so far. The tick tells it
+/// what it saw (the commands and winds that arrived, the pilot's liveness, the echoed ticks
+/// it applies) and does what it returns ([`PilotEffect`]); the policy keeps the fault records
+/// and the episodes.
 #[derive(Debug, Clone)]
 pub struct FaultPolicy {
     /// A command (or wind sample) answering a tick more than this many ticks back is stale.
-    pub stale_ticks: u64,
+    stale_ticks: u64,
     /// What replaces a stale pilot.
-    pub fallback: Fallback,
+    fallback: Fallback,
     /// Whether the fallback is flying the aircraft now.
-    pub in_fallback: bool,
+    in_fallback: bool,
     /// Whether the wind is being held after a stale spell.
-    pub wind_stale: bool,
+    wind_stale: bool,
     /// Whether the pilot's node was alive at the last look.
-    pub pilot_alive: bool,
+    pilot_alive: bool,
     /// The process id of the pilot whose commands arrive.
-    pub pilot_pid: Option<u32>,
+    pilot_pid: Option<u32>,
     /// What was noticed.
-    pub log: FaultLog,
+    log: FaultLog,
     /// Each outage, handover and stall, one by one.
-    pub episodes: Episodes,
+    episodes: Episodes,
     started: Instant,
 }
 
@@ -243,25 +279,249 @@ impl FaultPolicy {
         self.started = Instant::now();
     }
 
+    /// The staleness limit, ticks.
+    pub fn stale_ticks(&self) -> u64 {
+        self.stale_ticks
+    }
+
+    /// What replaces a stale pilot.
+    pub fn fallback(&self) -> Fallback {
+        self.fallback
+    }
+
+    /// Whether the fallback is flying the aircraft now.
+    pub fn in_fallback(&self) -> bool {
+        self.in_fallback
+    }
+
+    /// The fault records so far.
+    pub fn log(&self) -> &FaultLog {
+        &self.log
+    }
+
+    /// The episodes so far.
+    pub fn episodes(&self) -> &Episodes {
+        &self.episodes
+    }
+
+    /// The fault records and the episodes, for the run's reports.
+    pub fn into_records(self) -> (FaultLog, Episodes) {
+        (self.log, self.episodes)
+    }
+
     /// Whether an answer to `answered` is still fresh at tick `k`.
     pub fn fresh(&self, answered: u64, k: u64) -> bool {
         answered.saturating_add(self.stale_ticks) >= k
     }
 
-    /// Counts a fault noticed at `tick` (simulated time `time_s`).
-    pub fn note(
-        &mut self,
-        kind: FaultKind,
-        tick: u64,
-        time_s: f64,
-        detail: impl FnOnce() -> String,
-    ) {
+    /// The commands that arrived at tick `at`, told one by one ([`CommandRound::take`]) and
+    /// decided on together ([`CommandRound::decide`]); `command_tick` is the tick the applied
+    /// command answered so far ([`NO_TICK`]: none yet).
+    pub fn commands(&mut self, at: TickTime, command_tick: u64) -> CommandRound<'_> {
+        CommandRound {
+            policy: self,
+            at,
+            command_tick,
+            newest: None,
+        }
+    }
+
+    /// The newest of a tick's wind samples (the later of two for the same tick): the one the
+    /// tick applies.
+    pub fn newest_wind(winds: &[Arrived<WindSample>]) -> Option<&WindSample> {
+        let mut newest: Option<&WindSample> = None;
+        for a in winds {
+            if newest.is_none_or(|n| a.msg.tick >= n.tick) {
+                newest = Some(&a.msg);
+            }
+        }
+        newest
+    }
+
+    /// Wind samples now come from gust process `to` (the one before it `to - 1`), whose
+    /// predecessor's last applied sample answered `wind_tick`.
+    pub fn on_gust_handover(&mut self, at: TickTime, to: u64, wind_tick: u64) {
+        self.note(FaultKind::GustHandover, at, || {
+            format!("gust process {} -> {to} (sequence numbers from 0)", to - 1)
+        });
+        self.episodes
+            .handover(Peer::Gust, at.tick, now_ns(), to - 1, to, wind_tick);
+    }
+
+    /// The tick refused its newest wind sample, for tick `answered` (a non-finite component):
+    /// the last wind is held.
+    pub fn on_wind_refused(&mut self, at: TickTime, answered: u64) {
+        self.note(FaultKind::WindRejected, at, || {
+            format!("non-finite wind for tick {answered}; last wind held")
+        });
+    }
+
+    /// The tick applied a wind sample for tick `answered` from gust process `process`: if the
+    /// wind was held after a stale spell and this one is fresh, the gust has recovered.
+    pub fn on_wind_applied(&mut self, at: TickTime, answered: u64, process: u64) {
+        if self.wind_stale && self.fresh(answered, at.tick) {
+            self.wind_stale = false;
+            self.note(FaultKind::GustRecovered, at, || {
+                format!("wind for tick {answered}")
+            });
+            self.episodes
+                .recovered(Peer::Gust, at.tick, now_ns(), Some(process));
+        }
+    }
+
+    /// Whether the pilot's node is alive (`None`: not watched): its going is a fault, noted
+    /// once.
+    pub fn on_pilot_liveness(&mut self, at: TickTime, alive: Option<bool>) {
+        let Some(alive) = alive else { return };
+        if self.pilot_alive && !alive {
+            self.note(FaultKind::PilotDead, at, || {
+                "the pilot's node is gone".into()
+            });
+            self.episodes.pilot_dead(at.tick, now_ns());
+        }
+        self.pilot_alive = alive;
+    }
+
+    /// After the tick's commands: with the applied command answering `command_tick`
+    /// ([`NO_TICK`]: none yet), past the staleness limit and at least that many ticks into the
+    /// run, the fallback takes over (once, until a fresh command ends it).
+    pub fn check_pilot(&mut self, at: TickTime, command_tick: u64) -> Option<PilotEffect> {
+        let k = at.tick;
+        let stale = command_tick == NO_TICK || !self.fresh(command_tick, k);
+        if self.in_fallback || k <= self.stale_ticks || !stale {
+            return None;
+        }
+        self.in_fallback = true;
+        let pid = self.pilot_pid.map(u64::from);
+        self.episodes
+            .outage_detected(Peer::Pilot, k, now_ns(), command_tick, pid);
+        let (limit, fallback, alive) = (self.stale_ticks, self.fallback, self.pilot_alive);
+        self.note(FaultKind::PilotStale, at, || {
+            let heard = if command_tick == NO_TICK {
+                "none".to_string()
+            } else {
+                command_tick.to_string()
+            };
+            let node = if alive { "alive" } else { "gone" };
+            format!(
+                "no command newer than {limit} ticks (last answered tick {heard}, node {node}); fallback {fallback:?}"
+            )
+        });
+        Some(PilotEffect::EngageFallback {
+            controls: fallback.controls(),
+        })
+    }
+
+    /// After the tick's winds: with the applied wind answering `wind_tick` past the staleness
+    /// limit, the last wind is held (once per stale spell; never before a first wind).
+    pub fn check_gust(&mut self, at: TickTime, wind_tick: u64, process: u64) {
+        let k = at.tick;
+        if self.wind_stale || wind_tick == NO_TICK || self.fresh(wind_tick, k) {
+            return;
+        }
+        self.wind_stale = true;
+        self.episodes
+            .outage_detected(Peer::Gust, k, now_ns(), wind_tick, Some(process));
+        let limit = self.stale_ticks;
+        self.note(FaultKind::GustStale, at, || {
+            format!("no wind newer than {limit} ticks; last wind held")
+        });
+    }
+
+    /// The clock woke `late_ns` late and skipped `skipped` deadlines before tick `at`.
+    pub fn on_stall(&mut self, at: TickTime, late_ns: u64, skipped: u64) {
+        self.episodes.stall(at.tick, now_ns(), late_ns, skipped);
+        self.note(FaultKind::PlantStall, at, || {
+            format!(
+                "woke {:.1} ms late, {skipped} deadlines skipped",
+                late_ns as f64 * 1e-6
+            )
+        });
+    }
+
+    /// Counts a fault noticed at `at`.
+    fn note(&mut self, kind: FaultKind, at: TickTime, detail: impl FnOnce() -> String) {
         let at = Moment {
-            tick,
-            time_s,
+            tick: at.tick,
+            time_s: at.time_s,
             wall_ms: self.started.elapsed().as_secs_f64() * 1e3,
         };
         self.log.note(kind, at, detail);
+    }
+}
+
+/// One tick's commands before the policy decides on them ([`FaultPolicy::commands`]).
+#[derive(Debug)]
+pub struct CommandRound<'a> {
+    policy: &'a mut FaultPolicy,
+    at: TickTime,
+    command_tick: u64,
+    /// The newest valid command so far: its controls, the tick it answered, its pilot.
+    newest: Option<(Controls, u64, u32)>,
+}
+
+impl CommandRound<'_> {
+    /// Whether a command answering `answered` is stale on arrival.
+    pub fn stale(&self, answered: u64) -> bool {
+        !self.policy.fresh(answered, self.at.tick)
+    }
+
+    /// Takes one command, in arrival order, with the tick's check of it (its clamped controls,
+    /// or why it was refused): a new pilot process is a handover, a clamp and a refusal are
+    /// faults, and a valid command is a candidate for [`CommandRound::decide`].
+    pub fn take(
+        &mut self,
+        c: &PilotCommand,
+        checked: Result<(Controls, ClampedFields), CommandRejection>,
+    ) {
+        let (p, at) = (&mut *self.policy, self.at);
+        if let Some(from) = p.pilot_pid.filter(|p| *p != c.pilot_pid) {
+            p.note(FaultKind::PilotHandover, at, || {
+                format!("pilot pid {from} -> {}", c.pilot_pid)
+            });
+            let (from, to) = (u64::from(from), u64::from(c.pilot_pid));
+            p.episodes
+                .handover(Peer::Pilot, at.tick, now_ns(), from, to, self.command_tick);
+        }
+        p.pilot_pid = Some(c.pilot_pid);
+        match checked {
+            Ok((controls, clamped)) => {
+                if !clamped.is_empty() {
+                    p.note(FaultKind::CommandClamped, at, || {
+                        let names: Vec<_> = clamped.names().collect();
+                        format!("{} clamped to the aircraft's limits", names.join(", "))
+                    });
+                }
+                if self.newest.is_none_or(|(_, tick, _)| c.tick >= tick) {
+                    self.newest = Some((controls, c.tick, c.pilot_pid));
+                }
+            }
+            Err(e) => p.note(FaultKind::CommandRejected, at, || {
+                format!("{e} (command for tick {}); previous controls held", c.tick)
+            }),
+        }
+    }
+
+    /// The newest valid command, if it is fresh, is applied; if the fallback was flying, the
+    /// pilot has recovered. `None`: the controls stay as they are.
+    pub fn decide(self) -> Option<PilotEffect> {
+        let (p, at) = (self.policy, self.at);
+        let (controls, tick, pid) = self.newest.filter(|n| p.fresh(n.1, at.tick))?;
+        p.episodes.fresh_command(at.tick, tick, now_ns);
+        let ends_fallback = p.in_fallback;
+        if ends_fallback {
+            p.in_fallback = false;
+            p.note(FaultKind::PilotRecovered, at, || {
+                format!("fresh command from pid {pid}")
+            });
+            p.episodes
+                .recovered(Peer::Pilot, at.tick, now_ns(), Some(u64::from(pid)));
+        }
+        Some(PilotEffect::Apply {
+            controls,
+            command_tick: tick,
+            ends_fallback,
+        })
     }
 }
 

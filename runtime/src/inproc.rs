@@ -101,7 +101,7 @@ pub fn run_with_context(
         csv: r.recorder.csv,
         summary: r.sim.summary(),
         states: r.recorder.states,
-        faults: r.policy.log,
+        faults: r.policy.into_records().0,
     })
 }
 
@@ -144,13 +144,13 @@ pub fn run_logged(
         rows_dropped: stats.dropped,
     };
     if let Some(log) = rec.log.take() {
-        log.finish(&policy.log, &policy.episodes, &[], end)?;
+        log.finish(policy.log(), policy.episodes(), &[], end)?;
     }
     Ok(BatchResult {
         csv: rec.rows.csv,
         summary: sim.summary(),
         states: rec.rows.states,
-        faults: policy.log,
+        faults: policy.into_records().0,
     })
 }
 

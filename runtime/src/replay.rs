@@ -366,7 +366,8 @@ mod tests {
             rows_dropped: stats.dropped,
         };
         let log = rec.log.take().unwrap();
-        log.finish(&policy.log, &policy.episodes, &[], end).unwrap();
+        log.finish(policy.log(), policy.episodes(), &[], end)
+            .unwrap();
         (sc, rec.rows.rows.csv)
     }
 

@@ -14,13 +14,12 @@
 //! In real time a [`Pace::Deadlines`] clock wakes each tick at its absolute deadline.
 
 use bridge::clock::{FixedRateClock, now_ns};
-use bridge::messages::{NO_TICK, PilotCommand, PlantState, WindSample};
+use bridge::messages::PlantState;
 
-use crate::arrival::Arrived;
 pub use crate::arrival::Inbox;
-use crate::episodes::{Peer, STALL_MIN_NS};
+use crate::episodes::STALL_MIN_NS;
 use crate::error::RuntimeError;
-use crate::faults::{FaultKind, FaultPolicy};
+use crate::faults::{FaultPolicy, PilotEffect, TickTime};
 use crate::latency::Phase;
 use crate::sim::Sim;
 pub use crate::sink::{Record, Row};
@@ -85,7 +84,7 @@ pub fn run<P: Peers, R: Record>(
             let wake = clock.wait_next();
             stats.note_lateness(wake.lateness_ns);
             if wake.skipped > 0 && wake.lateness_ns >= STALL_MIN_NS {
-                note_stall(sim, policy, wake.lateness_ns, wake.skipped);
+                policy.on_stall(now(sim), wake.lateness_ns, wake.skipped);
             }
         }
         let k = sim.tick();
@@ -94,7 +93,7 @@ pub fn run<P: Peers, R: Record>(
             break;
         }
         stats.maybe_report_window(pace.missed_and_overruns())?;
-        stats.maybe_show_status(sim, pace.missed_and_overruns().0, policy.in_fallback);
+        stats.maybe_show_status(sim, pace.missed_and_overruns().0, policy.in_fallback());
         let mut phases = PhaseClock::start(stats.measures_phases());
         let record_due = sim.record_due();
         let mut state = sim.state_message_with(record_due || peers.reads_wheels());
@@ -104,15 +103,14 @@ pub fn run<P: Peers, R: Record>(
         phases.lap(stats, Phase::Publish);
         inbox.clear();
         peers.receive(k, &mut inbox)?;
-        apply_inputs(sim, &inbox, peers.pilot_alive(), policy, stats);
+        take_answers(sim, &inbox, peers.pilot_alive(), policy, stats);
         phases.lap(stats, Phase::Receive);
-        let row = match record_due {
-            false => Row::NotDue,
-            true => {
-                let kept = recorder.record(&state);
-                stats.note_row(kept);
-                if kept { Row::Kept } else { Row::Dropped }
-            }
+        let row = if record_due {
+            let kept = recorder.record(&state);
+            stats.note_row(kept);
+            if kept { Row::Kept } else { Row::Dropped }
+        } else {
+            Row::NotDue
         };
         if recorder.logs() {
             let inputs = sim.step_inputs();
@@ -157,205 +155,93 @@ impl PhaseClock {
     }
 }
 
-/// Checks every answer, applies the newest fresh ones, and runs the fault policy.
-fn apply_inputs(
+/// The tick as the fault policy is told of it.
+fn now(sim: &Sim) -> TickTime {
+    TickTime {
+        tick: sim.tick(),
+        time_s: sim.plant.time_s,
+    }
+}
+
+/// Accounts for and checks every answer, tells the fault policy what arrived and does what it
+/// decides: the newest valid fresh command applied, the newest wind applied, the fallback
+/// engaged or ended.
+fn take_answers(
     sim: &mut Sim,
     inbox: &Inbox,
     pilot_alive: Option<bool>,
     policy: &mut FaultPolicy,
     stats: &mut TickStats,
 ) {
-    let k = sim.tick();
-    apply_commands(sim, &inbox.commands, policy, stats);
-    apply_winds(sim, &inbox.winds, policy, stats);
-    if let Some(alive) = pilot_alive {
-        note_pilot_liveness(sim, alive, policy);
+    let at = now(sim);
+    let k = at.tick;
+    let mut commands = policy.commands(at, sim.command_tick());
+    for a in &inbox.commands {
+        stats.note_command(k, a, commands.stale(a.msg.tick));
+        let checked = sim.check_command(&a.msg);
+        if checked.is_err() {
+            stats.pilot_seen.note_rejected();
+        }
+        commands.take(&a.msg, checked);
     }
-    check_pilot_staleness(sim, policy);
-    check_gust_staleness(sim, policy, stats.gust_process);
-    if policy.in_fallback {
+    if let Some(effect) = commands.decide() {
+        apply(sim, effect);
+    }
+    let wind_tick = sim.wind_tick();
+    for a in &inbox.winds {
+        if stats.note_wind(k, a, !policy.fresh(a.msg.tick, k)) {
+            policy.on_gust_handover(at, stats.gust_process, wind_tick);
+        }
+    }
+    if let Some(w) = FaultPolicy::newest_wind(&inbox.winds) {
+        if sim.apply_wind(w) {
+            policy.on_wind_applied(at, w.tick, stats.gust_process);
+        } else {
+            policy.on_wind_refused(at, w.tick);
+        }
+    }
+    policy.on_pilot_liveness(at, pilot_alive);
+    if let Some(effect) = policy.check_pilot(at, sim.command_tick()) {
+        apply(sim, effect);
+    }
+    policy.check_gust(at, sim.wind_tick(), stats.gust_process);
+    if policy.in_fallback() {
         stats.fallback_ticks += 1;
     }
     stats.note_freshness(k, sim.command_tick());
 }
 
-/// Every command is accounted for and checked; the newest valid one is applied if fresh.
-fn apply_commands(
-    sim: &mut Sim,
-    commands: &[Arrived<PilotCommand>],
-    policy: &mut FaultPolicy,
-    stats: &mut TickStats,
-) {
-    let (k, t) = (sim.tick(), sim.plant.time_s);
-    let mut newest = None;
-    for a in commands {
-        let c = &a.msg;
-        if let Some(from) = policy.pilot_pid.filter(|p| *p != c.pilot_pid) {
-            policy.note(FaultKind::PilotHandover, k, t, || {
-                format!("pilot pid {from} -> {}", c.pilot_pid)
-            });
-            let last = sim.command_tick();
-            let (from, to) = (u64::from(from), u64::from(c.pilot_pid));
-            policy
-                .episodes
-                .handover(Peer::Pilot, k, now_ns(), from, to, last);
-        }
-        policy.pilot_pid = Some(c.pilot_pid);
-        stats.note_command(k, a, !policy.fresh(c.tick, k));
-        match sim.check_command(c) {
-            Ok((controls, clamped)) => {
-                if !clamped.is_empty() {
-                    policy.note(FaultKind::CommandClamped, k, t, || {
-                        let names: Vec<_> = clamped.names().collect();
-                        format!("{} clamped to the aircraft's limits", names.join(", "))
-                    });
-                }
-                if newest.is_none_or(|(_, tick, _)| c.tick >= tick) {
-                    newest = Some((controls, c.tick, c.pilot_pid));
-                }
+/// Does to the plant's inputs what the fault policy decided.
+fn apply(sim: &mut Sim, effect: PilotEffect) {
+    match effect {
+        PilotEffect::Apply {
+            controls,
+            command_tick,
+            ends_fallback,
+        } => {
+            sim.apply_controls(controls, command_tick);
+            if ends_fallback {
+                sim.set_fallback(false);
             }
-            Err(e) => {
-                stats.pilot_seen.note_rejected();
-                policy.note(FaultKind::CommandRejected, k, t, || {
-                    format!("{e} (command for tick {}); previous controls held", c.tick)
-                })
+        }
+        PilotEffect::EngageFallback { controls } => {
+            sim.set_fallback(true);
+            if let Some(c) = controls {
+                sim.apply_fallback_controls(c);
             }
         }
     }
-    if let Some((controls, tick, pid)) = newest.filter(|n| policy.fresh(n.1, k)) {
-        sim.apply_controls(controls, tick);
-        policy.episodes.fresh_command(k, tick, now_ns);
-        if policy.in_fallback {
-            policy.in_fallback = false;
-            sim.set_fallback(false);
-            policy.note(FaultKind::PilotRecovered, k, t, || {
-                format!("fresh command from pid {pid}")
-            });
-            let ns = now_ns();
-            policy
-                .episodes
-                .recovered(Peer::Pilot, k, ns, Some(u64::from(pid)));
-        }
-    }
-}
-
-/// Every wind sample is accounted for; the newest is applied.
-fn apply_winds(
-    sim: &mut Sim,
-    winds: &[Arrived<WindSample>],
-    policy: &mut FaultPolicy,
-    stats: &mut TickStats,
-) {
-    let (k, t) = (sim.tick(), sim.plant.time_s);
-    let mut newest: Option<&WindSample> = None;
-    for a in winds {
-        let w = &a.msg;
-        let last = sim.wind_tick();
-        if stats.note_wind(k, a, !policy.fresh(w.tick, k)) {
-            let to = stats.gust_process;
-            policy.note(FaultKind::GustHandover, k, t, || {
-                format!("gust process {} -> {to} (sequence numbers from 0)", to - 1)
-            });
-            policy
-                .episodes
-                .handover(Peer::Gust, k, now_ns(), to - 1, to, last);
-        }
-        if newest.is_none_or(|n| w.tick >= n.tick) {
-            newest = Some(w);
-        }
-    }
-    let Some(w) = newest else { return };
-    let process = stats.gust_process;
-    if !sim.apply_wind(w) {
-        policy.note(FaultKind::WindRejected, k, t, || {
-            format!("non-finite wind for tick {}; last wind held", w.tick)
-        });
-    } else if policy.wind_stale && policy.fresh(w.tick, k) {
-        policy.wind_stale = false;
-        policy.note(FaultKind::GustRecovered, k, t, || {
-            format!("wind for tick {}", w.tick)
-        });
-        policy
-            .episodes
-            .recovered(Peer::Gust, k, now_ns(), Some(process));
-    }
-}
-
-fn note_pilot_liveness(sim: &Sim, alive: bool, policy: &mut FaultPolicy) {
-    if policy.pilot_alive && !alive {
-        policy.note(FaultKind::PilotDead, sim.tick(), sim.plant.time_s, || {
-            "the pilot's node is gone".into()
-        });
-        policy.episodes.pilot_dead(sim.tick(), now_ns());
-    }
-    policy.pilot_alive = alive;
-}
-
-/// No command newer than the staleness limit: the fallback takes over.
-fn check_pilot_staleness(sim: &mut Sim, policy: &mut FaultPolicy) {
-    let (k, cmd_tick) = (sim.tick(), sim.command_tick());
-    let stale = cmd_tick == NO_TICK || !policy.fresh(cmd_tick, k);
-    if policy.in_fallback || k <= policy.stale_ticks || !stale {
-        return;
-    }
-    policy.in_fallback = true;
-    sim.set_fallback(true);
-    let pid = policy.pilot_pid.map(u64::from);
-    policy
-        .episodes
-        .outage_detected(Peer::Pilot, k, now_ns(), cmd_tick, pid);
-    let (limit, fallback, alive) = (policy.stale_ticks, policy.fallback, policy.pilot_alive);
-    policy.note(FaultKind::PilotStale, k, sim.plant.time_s, || {
-        let heard = if cmd_tick == NO_TICK {
-            "none".to_string()
-        } else {
-            cmd_tick.to_string()
-        };
-        let node = if alive { "alive" } else { "gone" };
-        format!(
-            "no command newer than {limit} ticks (last answered tick {heard}, node {node}); fallback {fallback:?}"
-        )
-    });
-    if let Some(c) = fallback.controls() {
-        sim.apply_fallback_controls(c);
-    }
-}
-
-/// The clock woke `late_ns` late and skipped `skipped` deadlines before tick `k`.
-fn note_stall(sim: &Sim, policy: &mut FaultPolicy, late_ns: u64, skipped: u64) {
-    let k = sim.tick();
-    policy.episodes.stall(k, now_ns(), late_ns, skipped);
-    policy.note(FaultKind::PlantStall, k, sim.plant.time_s, || {
-        format!(
-            "woke {:.1} ms late, {skipped} deadlines skipped",
-            late_ns as f64 * 1e-6
-        )
-    });
-}
-
-/// No wind newer than the staleness limit: the last wind is held.
-fn check_gust_staleness(sim: &Sim, policy: &mut FaultPolicy, process: u64) {
-    let (k, wind_tick) = (sim.tick(), sim.wind_tick());
-    if policy.wind_stale || wind_tick == NO_TICK || policy.fresh(wind_tick, k) {
-        return;
-    }
-    policy.wind_stale = true;
-    policy
-        .episodes
-        .outage_detected(Peer::Gust, k, now_ns(), wind_tick, Some(process));
-    let limit = policy.stale_ticks;
-    policy.note(FaultKind::GustStale, k, sim.plant.time_s, || {
-        format!("no wind newer than {limit} ticks; last wind held")
-    });
 }
 
 #[cfg(test)]
 mod tests {
     use std::path::PathBuf;
 
-    use bridge::messages::state_flags;
+    use bridge::messages::{PilotCommand, WindSample, state_flags};
 
     use super::*;
+    use crate::arrival::Arrived;
+    use crate::faults::FaultKind;
     use crate::inproc;
     use crate::tasks::{GustTask, PilotTask};
 
@@ -462,12 +348,12 @@ mod tests {
             held: Vec::new(),
         };
         let inproc::InProcessRun { policy, stats, .. } = run_scripted_gust(0..0, u64::MAX, gust);
-        let stale = policy.log.get(FaultKind::GustStale).unwrap();
-        let back = policy.log.get(FaultKind::GustRecovered).unwrap();
+        let stale = policy.log().get(FaultKind::GustStale).unwrap();
+        let back = policy.log().get(FaultKind::GustRecovered).unwrap();
         // Stale once more than 50 ticks behind the last applied (99); fresh again at 300.
         assert_eq!((stale.count, stale.first_tick), (1, 150));
         assert_eq!((back.count, back.first_tick), (1, 300));
-        let o = &policy.episodes.outages;
+        let o = &policy.episodes().outages;
         assert_eq!(o.len(), 1, "{o:?}");
         assert_eq!(
             (o[0].last_answered_tick, o[0].recovered_tick),
@@ -488,8 +374,8 @@ mod tests {
             stats,
             ..
         } = run_scripted(100..300, u64::MAX);
-        let stale = policy.log.get(FaultKind::PilotStale).unwrap();
-        let back = policy.log.get(FaultKind::PilotRecovered).unwrap();
+        let stale = policy.log().get(FaultKind::PilotStale).unwrap();
+        let back = policy.log().get(FaultKind::PilotRecovered).unwrap();
         assert_eq!((stale.count, stale.first_tick), (1, 150));
         assert_eq!((back.count, back.first_tick), (1, 300));
         assert_eq!(stats.fallback_ticks, 150);
@@ -521,7 +407,7 @@ mod tests {
         let inproc::InProcessRun {
             sim, policy, stats, ..
         } = run_scripted(0..0, 400);
-        let h = policy.log.get(FaultKind::PilotHandover).unwrap();
+        let h = policy.log().get(FaultKind::PilotHandover).unwrap();
         assert_eq!((h.count, h.first_tick), (1, 400));
         assert_eq!(h.details[0].detail, "pilot pid 1 -> 2");
         let r = stats.command_report();
@@ -531,7 +417,7 @@ mod tests {
         assert_eq!((seen.received, seen.stale, seen.rejected), (1000, 0, 0));
         assert_eq!(seen.bad_stamps.total() + seen.unknown_tick, 0);
         assert_eq!(seen.response_latency_us.count, 0);
-        assert_eq!(policy.log.count(FaultKind::PilotStale), 0);
+        assert_eq!(policy.log().count(FaultKind::PilotStale), 0);
         assert_eq!(sim.command_tick(), 999);
     }
 

@@ -479,7 +479,7 @@ impl crate::timing::PlantTiming {
         stats: &TickStats,
         policy: crate::faults::FaultPolicy,
     ) -> Self {
-        let (faults, faults_episodes) = (policy.log, policy.episodes);
+        let (faults, faults_episodes) = policy.into_records();
         let summary = sim.summary();
         crate::timing::PlantTiming {
             ticks: sim.tick(),

@@ -151,8 +151,8 @@ pub fn run(args: &PlantArgs) -> Result<(), RuntimeError> {
             tracing::warn!("{}: {e}; the run log keeps no restarts", path.display());
             Vec::new()
         });
-        let restarts = crate::episodes::restart_events(&lines, &policy.episodes);
-        log.finish(&policy.log, &policy.episodes, &restarts, end)?;
+        let restarts = crate::episodes::restart_events(&lines, policy.episodes());
+        log.finish(policy.log(), policy.episodes(), &restarts, end)?;
     }
     recorder.rows.finish()?;
     write_json(&args.out.join("summary.json"), &sim.summary())?;
