@@ -527,6 +527,8 @@ impl CommandRound<'_> {
 
 #[cfg(test)]
 mod tests {
+    use std::collections::BTreeMap;
+
     use super::*;
 
     fn at(tick: u64) -> Moment {
@@ -574,5 +576,382 @@ mod tests {
         let json = serde_json::to_value(&log).unwrap();
         assert_eq!(json[0]["kind"], "pilot_stale");
         assert_eq!(json[0]["last_tick"], 900);
+    }
+
+    /// The scenario numbers of the policy tests: a 1 kHz plant (dt 1 ms) whose staleness
+    /// limit is 50 ms, i.e. 50 ticks.
+    const DT_S: f64 = 1e-3;
+    const LIMIT_S: f64 = 0.050;
+
+    fn policy(fallback: Fallback) -> FaultPolicy {
+        FaultPolicy::new((LIMIT_S / DT_S).round() as u64, fallback)
+    }
+
+    fn tick(k: u64) -> TickTime {
+        TickTime {
+            tick: k,
+            time_s: k as f64 * DT_S,
+        }
+    }
+
+    fn command(answered: u64, pid: u32, rudder_rad: f64) -> PilotCommand {
+        PilotCommand {
+            tick: answered,
+            pilot_pid: pid,
+            rudder_rad,
+            ..PilotCommand::default()
+        }
+    }
+
+    /// The plant's side of the pilot rules, as the tick loop does it: the applied command's
+    /// tick and controls, whether the fallback flies, and each tick's effects.
+    struct Plant {
+        policy: FaultPolicy,
+        command_tick: u64,
+        controls: Controls,
+        fallback: bool,
+        effects: Vec<(u64, PilotEffect)>,
+    }
+
+    impl Plant {
+        fn new(fallback: Fallback) -> Self {
+            Plant {
+                policy: policy(fallback),
+                command_tick: NO_TICK,
+                controls: Controls::default(),
+                fallback: false,
+                effects: Vec::new(),
+            }
+        }
+
+        /// Tick `k` with these commands arriving (checked as the plant checks a wire
+        /// command, no clamp).
+        fn tick(&mut self, k: u64, commands: &[PilotCommand]) {
+            let mut round = self.policy.commands(tick(k), self.command_tick);
+            for c in commands {
+                let checked =
+                    crate::sim::command_controls(c).map(|c| (c, ClampedFields::default()));
+                round.take(c, checked);
+            }
+            let decided = round.decide();
+            let checked = self
+                .policy
+                .check_pilot(tick(k), self.command_tick_after(decided));
+            for e in [decided, checked].into_iter().flatten() {
+                match e {
+                    PilotEffect::Apply {
+                        controls,
+                        command_tick,
+                        ends_fallback,
+                    } => {
+                        self.controls = controls;
+                        self.command_tick = command_tick;
+                        if ends_fallback {
+                            self.fallback = false;
+                        }
+                    }
+                    PilotEffect::EngageFallback { controls } => {
+                        self.fallback = true;
+                        if let Some(c) = controls {
+                            self.controls = c;
+                        }
+                    }
+                }
+                self.effects.push((k, e));
+            }
+        }
+
+        fn command_tick_after(&self, e: Option<PilotEffect>) -> u64 {
+            match e {
+                Some(PilotEffect::Apply { command_tick, .. }) => command_tick,
+                _ => self.command_tick,
+            }
+        }
+
+        fn engaged_at(&self) -> Vec<u64> {
+            self.effects
+                .iter()
+                .filter(|(_, e)| matches!(e, PilotEffect::EngageFallback { .. }))
+                .map(|(k, _)| *k)
+                .collect()
+        }
+    }
+
+    #[test]
+    fn a_pilot_silent_past_its_limit_is_replaced_by_the_fallback_at_the_first_tick_beyond_it() {
+        let mut p = Plant::new(Fallback::NeutralBrake);
+        // Answers ticks 0..=99 as they come, then nothing.
+        for k in 0..400 {
+            let c = command(k, 7, 0.1);
+            p.tick(
+                k,
+                if k < 100 {
+                    std::slice::from_ref(&c)
+                } else {
+                    &[]
+                },
+            );
+        }
+        // The answer to 99 is 50 ms old at tick 149 (still within the limit) and older at
+        // 150: the fallback takes over there, once, with full brake and neutral surfaces.
+        assert_eq!(p.engaged_at(), [150]);
+        assert!(p.fallback && p.policy.in_fallback());
+        assert_eq!(
+            (
+                p.controls.brake_left,
+                p.controls.brake_right,
+                p.controls.rudder_rad
+            ),
+            (1.0, 1.0, 0.0)
+        );
+        let r = p.policy.log().get(FaultKind::PilotStale).unwrap();
+        assert_eq!((r.count, r.first_tick), (1, 150));
+        assert!(
+            r.details[0].detail.contains("last answered tick 99"),
+            "{r:?}"
+        );
+        assert!((r.details[0].time_s - 0.150).abs() < 1e-12);
+        let o = &p.policy.episodes().outages;
+        assert_eq!(o.len(), 1);
+        assert_eq!((o[0].last_answered_tick, o[0].detected_tick), (99, 150));
+        assert_eq!((o[0].process_before, o[0].recovered_tick), (Some(7), None));
+    }
+
+    #[test]
+    fn a_pilot_never_heard_is_replaced_once_the_run_is_past_the_limit() {
+        let mut p = Plant::new(Fallback::Hold);
+        for k in 0..200 {
+            p.tick(k, &[]);
+        }
+        // Ticks 0..=50 are the first 50 ms, given to a pilot to start; 51 is past them.
+        assert_eq!(p.engaged_at(), [51]);
+        // Hold keeps the controls there were.
+        assert_eq!(p.controls, Controls::default());
+        let r = p.policy.log().get(FaultKind::PilotStale).unwrap();
+        assert!(
+            r.details[0].detail.contains("last answered tick none"),
+            "{r:?}"
+        );
+    }
+
+    #[test]
+    fn a_late_command_is_applied_up_to_the_limit_and_not_beyond() {
+        // A command answering tick 10 arrives at tick 60 (50 ticks late), one more at 61.
+        let mut p = Plant::new(Fallback::NeutralBrake);
+        p.tick(60, &[command(10, 1, 0.2)]);
+        assert_eq!(p.command_tick, 10);
+        let mut q = Plant::new(Fallback::NeutralBrake);
+        q.tick(61, &[command(10, 1, 0.2)]);
+        assert_eq!(q.command_tick, NO_TICK);
+        // And at 61 nothing was ever applied, so the fallback flies.
+        assert_eq!(q.engaged_at(), [61]);
+    }
+
+    #[test]
+    fn of_a_tick_s_commands_the_newest_answer_is_applied_whatever_their_order() {
+        let mut p = Plant::new(Fallback::NeutralBrake);
+        p.tick(
+            20,
+            &[
+                command(19, 1, 0.3),
+                command(20, 1, 0.1),
+                command(18, 1, 0.2),
+            ],
+        );
+        assert_eq!((p.command_tick, p.controls.rudder_rad), (20, 0.1));
+    }
+
+    #[test]
+    fn a_returning_pilot_ends_the_fallback_and_a_new_process_is_a_handover() {
+        let mut p = Plant::new(Fallback::NeutralBrake);
+        for k in 0..500 {
+            let c = match k {
+                0..100 => vec![command(k, 1, 0.1)],
+                300.. => vec![command(k, 2, 0.05)],
+                _ => vec![],
+            };
+            p.tick(k, &c);
+        }
+        assert_eq!(p.engaged_at(), [150]);
+        // The first command of pid 2 (tick 300) is fresh: it flies again from there.
+        let back: Vec<_> = p
+            .effects
+            .iter()
+            .filter(|(_, e)| {
+                matches!(
+                    e,
+                    PilotEffect::Apply {
+                        ends_fallback: true,
+                        ..
+                    }
+                )
+            })
+            .collect();
+        assert_eq!(back.len(), 1);
+        assert_eq!(back[0].0, 300);
+        assert!(!p.fallback && !p.policy.in_fallback());
+        assert_eq!((p.command_tick, p.controls.rudder_rad), (499, 0.05));
+        let log = p.policy.log();
+        let h = log.get(FaultKind::PilotHandover).unwrap();
+        assert_eq!((h.count, h.first_tick), (1, 300));
+        assert_eq!(h.details[0].detail, "pilot pid 1 -> 2");
+        let r = log.get(FaultKind::PilotRecovered).unwrap();
+        assert_eq!((r.count, r.first_tick), (1, 300));
+        let e = p.policy.episodes();
+        assert_eq!(e.handovers.len(), 1);
+        let h = &e.handovers[0];
+        assert_eq!(
+            (h.tick, h.from, h.to, h.last_answered_by_from),
+            (300, 1, 2, 99)
+        );
+        assert_eq!(e.outages.len(), 1);
+        assert_eq!(
+            (e.outages[0].recovered_tick, e.outages[0].process_after),
+            (Some(300), Some(2))
+        );
+    }
+
+    #[test]
+    fn a_nan_command_is_refused_and_counts_as_no_answer() {
+        let mut p = Plant::new(Fallback::NeutralBrake);
+        for k in 0..300 {
+            let rudder = if k < 100 { 0.1 } else { f64::NAN };
+            p.tick(k, &[command(k, 1, rudder)]);
+        }
+        // Every command from tick 100 on is refused, the last good controls held, and the
+        // pilot is as stale as a silent one: fallback at 150.
+        assert_eq!(p.engaged_at(), [150]);
+        let r = p.policy.log().get(FaultKind::CommandRejected).unwrap();
+        assert_eq!((r.count, r.first_tick, r.last_tick), (200, 100, 299));
+        assert!(r.details[0].detail.contains("rudder_rad"), "{r:?}");
+        assert!(
+            p.effects
+                .iter()
+                .all(|(k, e)| *k < 100 || matches!(e, PilotEffect::EngageFallback { .. }))
+        );
+    }
+
+    #[test]
+    fn a_clamped_command_is_applied_and_recorded() {
+        let mut p = policy(Fallback::NeutralBrake);
+        let c = command(5, 1, 0.1);
+        let mut round = p.commands(tick(5), NO_TICK);
+        round.take(&c, Ok((Controls::default(), ClampedFields::RUDDER)));
+        assert!(matches!(
+            round.decide(),
+            Some(PilotEffect::Apply {
+                command_tick: 5,
+                ends_fallback: false,
+                ..
+            })
+        ));
+        let r = p.log().get(FaultKind::CommandClamped).unwrap();
+        assert!(
+            r.details[0].detail.starts_with("rudder_rad clamped"),
+            "{r:?}"
+        );
+    }
+
+    #[test]
+    fn the_wind_is_held_once_stale_and_only_a_fresh_sample_ends_the_spell() {
+        let mut p = policy(Fallback::NeutralBrake);
+        let mut wind_tick = NO_TICK;
+        let mut samples = BTreeMap::new();
+        // Samples for 0..=99 each at its tick; the one for 110 arrives at 250, late; fresh
+        // ones again from 300.
+        for k in 0..100 {
+            samples.insert(k, k);
+        }
+        samples.insert(250, 110);
+        for k in 300..400 {
+            samples.insert(k, k);
+        }
+        for k in 0..400 {
+            if let Some(&answered) = samples.get(&k) {
+                wind_tick = answered;
+                p.on_wind_applied(tick(k), answered, 0);
+            }
+            p.check_gust(tick(k), wind_tick, 0);
+        }
+        let log = p.log();
+        let stale = log.get(FaultKind::GustStale).unwrap();
+        assert_eq!((stale.count, stale.first_tick), (1, 150));
+        let back = log.get(FaultKind::GustRecovered).unwrap();
+        assert_eq!((back.count, back.first_tick), (1, 300));
+        assert_eq!(back.details[0].detail, "wind for tick 300");
+        let o = &p.episodes().outages;
+        assert_eq!(o.len(), 1);
+        assert_eq!((o[0].peer, o[0].last_answered_tick), (Peer::Gust, 99));
+        assert_eq!(o[0].recovered_tick, Some(300));
+    }
+
+    #[test]
+    fn no_wind_yet_is_never_stale() {
+        let mut p = policy(Fallback::NeutralBrake);
+        for k in 0..1000 {
+            p.check_gust(tick(k), NO_TICK, 0);
+        }
+        assert!(p.log().records().is_empty());
+    }
+
+    #[test]
+    fn the_newest_wind_sample_is_the_one_for_the_latest_tick_and_of_two_the_later() {
+        let arrive = |tick: u64, seq: u64| Arrived {
+            msg: WindSample {
+                tick,
+                seq,
+                ..WindSample::default()
+            },
+            received_ns: 0,
+        };
+        let winds = [arrive(5, 0), arrive(7, 1), arrive(6, 2), arrive(7, 3)];
+        let w = FaultPolicy::newest_wind(&winds).unwrap();
+        assert_eq!((w.tick, w.seq), (7, 3));
+        assert!(FaultPolicy::newest_wind(&[]).is_none());
+    }
+
+    #[test]
+    fn a_pilot_node_going_is_noted_once_per_going() {
+        let mut p = policy(Fallback::NeutralBrake);
+        let seen = [
+            Some(true),
+            None,
+            Some(false),
+            Some(false),
+            None,
+            Some(true),
+            Some(false),
+        ];
+        for (k, alive) in seen.into_iter().enumerate() {
+            p.on_pilot_liveness(tick(k as u64), alive);
+        }
+        let r = p.log().get(FaultKind::PilotDead).unwrap();
+        assert_eq!((r.count, r.first_tick, r.last_tick), (2, 2, 6));
+    }
+
+    #[test]
+    fn a_stall_is_recorded_with_its_lateness() {
+        let mut p = policy(Fallback::NeutralBrake);
+        p.on_stall(tick(42), 12_300_000, 12);
+        let r = p.log().get(FaultKind::PlantStall).unwrap();
+        assert_eq!(
+            r.details[0].detail,
+            "woke 12.3 ms late, 12 deadlines skipped"
+        );
+        assert_eq!(p.episodes().stalls[0].skipped_ticks, 12);
+    }
+
+    #[test]
+    fn a_fallback_is_named_as_the_command_line_names_it_and_read_back() {
+        for f in Fallback::ALL {
+            assert_eq!(f.as_str().parse::<Fallback>(), Ok(f));
+            #[cfg(feature = "programs")]
+            assert_eq!(
+                clap::ValueEnum::to_possible_value(&f).unwrap().get_name(),
+                f.as_str()
+            );
+        }
+        let e = "brake".parse::<Fallback>().unwrap_err().to_string();
+        assert_eq!(e, "unknown fallback `brake` (allowed: hold, neutral-brake)");
     }
 }
