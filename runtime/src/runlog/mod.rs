@@ -35,6 +35,8 @@ mod meta;
 mod reader;
 mod schema;
 mod segment;
+#[cfg(test)]
+mod tests;
 mod writer;
 
 pub use error::RunLogError;

@@ -184,3 +184,41 @@ impl Segments {
         Ok(())
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn segment_n_of_a_log_is_its_stem_dash_n_beside_it() {
+        let base = Path::new("out/a/run.mcap");
+        assert_eq!(segment_path(base, 0), base);
+        assert_eq!(segment_path(base, 1), Path::new("out/a/run-1.mcap"));
+        assert_eq!(segment_path(base, 12), Path::new("out/a/run-12.mcap"));
+        assert_eq!(segment_path(Path::new("b.mcap"), 3), Path::new("b-3.mcap"));
+    }
+
+    #[test]
+    fn only_files_named_as_later_segments_are_taken_for_them() {
+        let d = std::env::temp_dir().join(format!("rollout-segments-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&d);
+        std::fs::create_dir_all(&d).unwrap();
+        for name in [
+            "run.mcap",
+            "run-1.mcap",
+            "run-12.mcap",
+            "run-x.mcap",
+            "run-.mcap",
+            "run-1.mcap.bak",
+            "run-2.txt",
+            "run1.mcap",
+            "other-3.mcap",
+        ] {
+            std::fs::write(d.join(name), b"").unwrap();
+        }
+        let mut found = later_segments(&d.join("run.mcap"));
+        found.sort();
+        assert_eq!(found, [d.join("run-1.mcap"), d.join("run-12.mcap")]);
+        let _ = std::fs::remove_dir_all(&d);
+    }
+}

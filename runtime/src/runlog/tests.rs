@@ -1,0 +1,301 @@
+//! The run log on its own: a log written from made-up ticks (no plant) is read back as written,
+//! over several segments; a damaged chunk is refused before it is trusted; a log cut short is
+//! read to its last whole chunk.
+
+use std::path::{Path, PathBuf};
+
+use bridge::DeliveryMode;
+use bridge::messages::{NO_TICK, PilotCommand, PlantState, WindSample};
+use plant::controls::Controls;
+use serde_json::json;
+
+use super::*;
+use crate::arrival::{Arrived, Inbox};
+use crate::episodes::Episodes;
+use crate::faults::{Fallback, FaultLog};
+use crate::sim::StepInputs;
+use crate::sink::Row;
+
+const DT_S: f64 = 1e-3;
+
+fn dir(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("rollout-runlog-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+fn meta(segment_ticks: u64) -> RunMeta {
+    RunMeta {
+        mode: "lockstep".into(),
+        overrides: vec!["duration_s=1".into(), "wind.mean_fps=3.5".into()],
+        scenario: (PathBuf::from("configs/s.toml"), "name = \"s\"\n".into()),
+        aircraft: (PathBuf::from("configs/a.toml"), "mass_slug = 90.5\n".into()),
+        pilot: (PathBuf::from("configs/p.toml"), "[gains]\nk = 0.7\n".into()),
+        stale_ticks: 37,
+        fallback: Fallback::Hold,
+        realtime: json!({"table": {"cpus": [1, 2]}, "rt": null}),
+        crate_version: "0.0.0-test".into(),
+        states_every_tick: false,
+        segment_ticks,
+        run_nonce: "test-run".into(),
+    }
+}
+
+/// Made-up inputs of tick `k`: no two ticks alike, values with long decimal expansions.
+fn inputs(k: u64) -> StepInputs {
+    let x = k as f64;
+    StepInputs {
+        tick: k,
+        controls_set: k.is_multiple_of(3),
+        controls: Controls {
+            rudder_rad: (x * 0.37).sin() * 0.1,
+            aileron_rad: -x / 7.0e3,
+            elevator_rad: 1.0 / (x + 3.0),
+            nose_steer_rad: (x * 0.11).cos() * 0.05,
+            brake_left: (x / 1e3).min(1.0),
+            brake_right: 0.1 * std::f64::consts::PI,
+            tail_wheel_locked: k.is_multiple_of(2),
+        },
+        wind_fps: [x * 0.01, -1.5, 1e-9 * x],
+        command_tick: k.checked_sub(1).unwrap_or(NO_TICK),
+        wind_tick: k / 2,
+        fallback: k > 5,
+        rejected_commands: k / 4,
+        clamped_commands: k / 5,
+    }
+}
+
+fn wind(k: u64) -> Arrived<WindSample> {
+    Arrived {
+        msg: WindSample {
+            tick: k,
+            seq: k + 100,
+            wind_x_fps: 0.3 * k as f64,
+            wind_y_fps: -2.0 / 3.0,
+            wind_z_fps: 0.0,
+            state_publish_ns: 5_000 + k,
+            sent_ns: 6_000 + k,
+        },
+        received_ns: 7_000 + k,
+    }
+}
+
+/// What became of tick `k`'s row: due every 5th tick, and every 15th dropped.
+fn row(k: u64) -> Row {
+    match (k.is_multiple_of(5), k.is_multiple_of(15)) {
+        (true, true) => Row::Dropped,
+        (true, false) => Row::Kept,
+        _ => Row::NotDue,
+    }
+}
+
+/// Writes `ticks` made-up ticks (one command and one wind arriving at each) to `base`.
+fn write(base: &Path, meta: &RunMeta, ticks: u64) -> RunEnd {
+    write_ticks(base, meta, 0..ticks)
+}
+
+/// Writes the made-up ticks `ks`, in order, to `base`.
+fn write_ticks(base: &Path, meta: &RunMeta, ks: impl IntoIterator<Item = u64>) -> RunEnd {
+    let mut w = RunLogWriter::start(base, meta, DT_S, DeliveryMode::Lockstep, &[]).unwrap();
+    let mut inbox = Inbox::new();
+    let mut ticks = 0;
+    for k in ks {
+        ticks = k + 1;
+        inbox.clear();
+        inbox.push_command(
+            PilotCommand {
+                tick: k,
+                seq: k,
+                ..PilotCommand::default()
+            },
+            k,
+        );
+        inbox.winds.push(wind(k));
+        let state = PlantState {
+            tick: k,
+            time_s: k as f64 * DT_S,
+            ..PlantState::default()
+        };
+        assert!(w.log_tick(&state, row(k), &inbox, &inputs(k)));
+    }
+    let end = RunEnd {
+        ticks,
+        time_s: ticks as f64 * DT_S,
+        log_dropped_ticks: 0,
+        rows_dropped: 4,
+    };
+    w.finish(&FaultLog::default(), &Episodes::default(), &[], end.clone())
+        .unwrap();
+    end
+}
+
+#[test]
+fn a_log_written_over_several_segments_reads_back_as_written() {
+    let d = dir("roundtrip");
+    let base = d.join("run.mcap");
+    let meta = meta(4);
+    let end = write(&base, &meta, 10);
+    let log = RunLog::read(&base).unwrap();
+    // 10 ticks in files of 4: ticks 0-3, 4-7, 8-9.
+    let names: Vec<_> = log
+        .files
+        .iter()
+        .map(|p| p.file_name().unwrap().to_str().unwrap())
+        .collect();
+    assert_eq!(names, ["run.mcap", "run-1.mcap", "run-2.mcap"]);
+    assert_eq!(log.meta, meta);
+    assert_eq!(log.inputs, (0..10).map(inputs).collect::<Vec<_>>());
+    let winds: Vec<_> = (0..10)
+        .map(|k| LoggedWind {
+            arrival_tick: k,
+            sample: wind(k).msg,
+        })
+        .collect();
+    assert_eq!(log.winds, winds);
+    assert_eq!(log.dropped_rows, [0]);
+    assert_eq!(log.end, Some(end));
+    assert_eq!(log.cut_short, None);
+    // States at the due rows only (0, 5: kept or dropped alike), each with its pose.
+    let count = |t: &str| log.counts.get(t).copied().unwrap_or(0);
+    assert_eq!(
+        [
+            TOPIC_INPUTS,
+            TOPIC_COMMAND,
+            TOPIC_WIND,
+            TOPIC_STATE,
+            TOPIC_POSE,
+            TOPIC_END
+        ]
+        .map(count),
+        [10, 10, 10, 2, 2, 1]
+    );
+    let _ = std::fs::remove_dir_all(&d);
+}
+
+/// The MCAP summary's index of the chunks of the file at `p`.
+fn chunks(p: &Path) -> (Vec<u8>, Vec<mcap::records::ChunkIndex>) {
+    let bytes = std::fs::read(p).unwrap();
+    let summary = mcap::read::Summary::read(&bytes).unwrap().unwrap();
+    (bytes, summary.chunk_indexes)
+}
+
+/// The `rollout` metadata record of the file at `p`: its segment number and first tick.
+fn segment_of(p: &Path) -> (String, String) {
+    let bytes = std::fs::read(p).unwrap();
+    for r in mcap::read::LinearReader::new(&bytes).unwrap() {
+        if let mcap::records::Record::Metadata(m) = r.unwrap()
+            && m.name == "rollout"
+        {
+            return (
+                m.metadata["segment"].clone(),
+                m.metadata["segment_first_tick"].clone(),
+            );
+        }
+    }
+    panic!("{}: no rollout metadata", p.display());
+}
+
+#[test]
+fn segments_are_numbered_in_order_and_start_at_a_multiple_of_their_length() {
+    let d = dir("numbering");
+    let base = d.join("run.mcap");
+    // Ticks 4..=8 lost (as real time may drop them): after tick 3 the next inputs are of
+    // tick 9, which belongs to the ticks 8..=11; that file is the second, not the third.
+    write_ticks(&base, &meta(4), (0..4).chain(9..11));
+    assert_eq!(segment_of(&base), ("0".into(), "0".into()));
+    assert_eq!(
+        segment_of(&segment_path(&base, 1)),
+        ("1".into(), "8".into())
+    );
+    assert!(!segment_path(&base, 2).exists());
+    let log = RunLog::read(&base).unwrap();
+    assert_eq!(log.files.len(), 2);
+    // Replayable to the gap only.
+    assert_eq!(log.inputs, (0..4).map(inputs).collect::<Vec<_>>());
+    let why = log.cut_short.unwrap();
+    assert!(why.contains("tick 4 are missing"), "{why}");
+    let _ = std::fs::remove_dir_all(&d);
+}
+
+#[test]
+fn a_flipped_byte_in_a_chunk_is_refused() {
+    let d = dir("flip");
+    let base = d.join("run.mcap");
+    write(&base, &meta(u64::MAX), 50);
+    let (mut bytes, index) = chunks(&base);
+    assert_eq!(index.len(), 1);
+    let c = &index[0];
+    // A byte in the middle of the compressed data (its offset from the MCAP spec's layout).
+    let at = c.compressed_data_offset().unwrap() + c.compressed_size / 2;
+    bytes[at as usize] ^= 0x10;
+    std::fs::write(&base, &bytes).unwrap();
+    match RunLog::read(&base) {
+        Err(RunLogError::Corrupt { problem, .. }) => {
+            assert!(problem.contains("chunk"), "{problem}")
+        }
+        other => panic!("a damaged chunk was read: {other:?}"),
+    }
+    let _ = std::fs::remove_dir_all(&d);
+}
+
+#[test]
+fn a_chunk_claiming_exabytes_is_refused_before_it_is_decompressed() {
+    let d = dir("claim");
+    let base = d.join("run.mcap");
+    write(&base, &meta(u64::MAX), 50);
+    let (mut bytes, index) = chunks(&base);
+    // The chunk record: opcode (1), record length (8), start and end time (8 + 8), then the
+    // uncompressed size (8, little-endian).
+    let at = index[0].chunk_start_offset as usize + 1 + 8 + 8 + 8;
+    bytes[at..at + 8].copy_from_slice(&(1u64 << 60).to_le_bytes());
+    std::fs::write(&base, &bytes).unwrap();
+    match RunLog::read(&base) {
+        Err(RunLogError::Corrupt { problem, .. }) => {
+            assert!(problem.contains("header is damaged"), "{problem}")
+        }
+        other => panic!("a damaged chunk header was read: {other:?}"),
+    }
+    let _ = std::fs::remove_dir_all(&d);
+}
+
+#[test]
+fn a_log_cut_inside_a_chunk_is_read_to_the_chunks_before_it() {
+    let d = dir("cut");
+    let base = d.join("run.mcap");
+    // Enough ticks for several chunks of CHUNK_BYTES (each tick's messages take about 1 KiB).
+    let ticks = 1500;
+    write(&base, &meta(u64::MAX), ticks);
+    let (bytes, index) = chunks(&base);
+    assert!(index.len() >= 3, "{} chunks", index.len());
+    // Cut a few bytes into the third chunk's data: the first two stay whole.
+    let cut = index[2].compressed_data_offset().unwrap() as usize + 10;
+    std::fs::write(&base, &bytes[..cut]).unwrap();
+    let log = RunLog::read(&base).unwrap();
+    assert!(log.cut_short.is_some());
+    assert_eq!(log.end, None);
+    let n = log.inputs.len() as u64;
+    assert!(n > 0 && n < ticks, "{n} ticks read");
+    assert_eq!(log.inputs, (0..n).map(inputs).collect::<Vec<_>>());
+    let _ = std::fs::remove_dir_all(&d);
+}
+
+#[test]
+fn a_file_that_is_not_a_run_log_is_refused_as_such() {
+    let d = dir("foreign");
+    let p = d.join("run.mcap");
+    std::fs::write(&p, b"not an mcap file at all").unwrap();
+    assert!(matches!(RunLog::read(&p), Err(RunLogError::Corrupt { .. })));
+    // An MCAP file of another profile.
+    let mut w = mcap::WriteOptions::new()
+        .profile("ros2")
+        .create(std::io::BufWriter::new(std::fs::File::create(&p).unwrap()))
+        .unwrap();
+    w.finish().unwrap();
+    drop(w);
+    match RunLog::read(&p) {
+        Err(RunLogError::Foreign { profile, .. }) => assert_eq!(profile, "ros2"),
+        other => panic!("{other:?}"),
+    }
+    let _ = std::fs::remove_dir_all(&d);
+}
