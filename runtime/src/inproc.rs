@@ -3,6 +3,7 @@
 
 use std::path::Path;
 
+use bridge::DeliveryMode;
 use bridge::messages::PlantState;
 use pilot_model::{PilotConfig, PilotContext};
 
@@ -100,7 +101,7 @@ pub fn run_with_context(
         csv: r.recorder.csv,
         summary: r.sim.summary(),
         states: r.recorder.states,
-        faults: r.policy.log,
+        faults: r.policy.into_records().0,
     })
 }
 
@@ -121,7 +122,13 @@ pub fn run_logged(
         serde_json::json!({"table": serde_json::to_value(&sc.realtime).unwrap_or_default()}),
     )?;
     let log = match sc.run_log {
-        true => Some(RunLogWriter::start(log_path, &meta, sc.dt_s, true, &[])?),
+        true => Some(RunLogWriter::start(
+            log_path,
+            &meta,
+            sc.dt_s,
+            DeliveryMode::Lockstep,
+            &[],
+        )?),
         false => None,
     };
     let peers = InProcessPeers::of(sc, pilot_cfg, PilotContext::of(&sc.aircraft));
@@ -137,13 +144,13 @@ pub fn run_logged(
         rows_dropped: stats.dropped,
     };
     if let Some(log) = rec.log.take() {
-        log.finish(&policy.log, &policy.episodes, &[], end)?;
+        log.finish(policy.log(), policy.episodes(), &[], end)?;
     }
     Ok(BatchResult {
         csv: rec.rows.csv,
         summary: sim.summary(),
         states: rec.rows.states,
-        faults: policy.log,
+        faults: policy.into_records().0,
     })
 }
 
