@@ -1,15 +1,13 @@
 //! The wire contract as data: every message layout (field names, offsets, sizes and types,
 //! total size, alignment, iceoryx2 type name), the flags, the QoS, the event ids and the name
 //! formats, read from the Rust definitions themselves (`offset_of!`, `size_of`, the field
-//! types, the `#[type_name]` strings, the QoS consts).
+//! types, each message's `TYPE_NAME` (its `#[type_name]`), the QoS consts).
 //!
 //! Clients in other languages check themselves against it: the Python extension
 //! (`rollout._rollout.wire_contract()`) exports it, and `python/tests` asserts that
 //! `rollout_pilot` equals it field by field; the tests below check `docs/wire.md` against it.
 
 use core::mem::{align_of, offset_of, size_of};
-
-use iceoryx2::prelude::ZeroCopySend;
 
 use crate::messages::{MAX_WHEELS, NO_TICK, PilotCommand, PlantState, WheelState, WindSample};
 use crate::names::{Channel, PROJECT_PREFIX, RUN_ID_MAX_LEN, Role, RunNamespace};
@@ -117,11 +115,14 @@ macro_rules! fields {
     };
 }
 
-fn layout<T: ZeroCopySend>(name: &'static str, fields: Vec<FieldLayout>) -> MessageLayout {
+fn layout<T>(
+    name: &'static str,
+    type_name: &'static str,
+    fields: Vec<FieldLayout>,
+) -> MessageLayout {
     MessageLayout {
         name,
-        // SAFETY: `type_name` only returns the static string set by `#[type_name]`.
-        type_name: unsafe { <T as ZeroCopySend>::type_name() },
+        type_name,
         size: size_of::<T>(),
         align: align_of::<T>(),
         fields,
@@ -134,10 +135,12 @@ pub fn message_layouts() -> Vec<MessageLayout> {
     vec![
         layout::<WheelState>(
             "WheelState",
+            WheelState::TYPE_NAME,
             fields!(WheelState; fz_lbf, fy_lbf, fx_lbf, slip_rad, steer_rad),
         ),
         layout::<PlantState>(
             "PlantState",
+            PlantState::TYPE_NAME,
             fields!(PlantState;
                 tick, time_s, x_ft, y_ft, z_ft, u_fps, v_fps, w_fps, p_rps, q_rps, r_rps,
                 quat_w, quat_x, quat_y, quat_z, bank_rad, pitch_rad, heading_rad,
@@ -149,12 +152,14 @@ pub fn message_layouts() -> Vec<MessageLayout> {
         ),
         layout::<PilotCommand>(
             "PilotCommand",
+            PilotCommand::TYPE_NAME,
             fields!(PilotCommand; tick, seq, rudder_rad, aileron_rad, elevator_rad,
                 nose_steer_rad, brake_left, brake_right, tail_wheel_locked, pilot_pid,
                 state_publish_ns, sent_ns),
         ),
         layout::<WindSample>(
             "WindSample",
+            WindSample::TYPE_NAME,
             fields!(WindSample; tick, seq, wind_x_fps, wind_y_fps, wind_z_fps,
                 state_publish_ns, sent_ns),
         ),
@@ -214,11 +219,11 @@ pub fn backpressure() -> [(&'static str, String); 2] {
     [
         (
             "lockstep",
-            format!("{:?}", DeliveryMode::Lockstep.backpressure_strategy()),
+            DeliveryMode::Lockstep.backpressure_name().to_owned(),
         ),
         (
             "realtime",
-            format!("{:?}", DeliveryMode::RealTime.backpressure_strategy()),
+            DeliveryMode::RealTime.backpressure_name().to_owned(),
         ),
     ]
 }

@@ -1,12 +1,14 @@
 //! Message types exchanged over iceoryx2 shared memory.
 //!
 //! Every type is `#[repr(C)]`, 8-byte aligned, built from `f64`/`u64`/`u32` and fixed-size
-//! arrays only, and carries a versioned iceoryx2 type name. Angles are radians, distances
+//! arrays only, and carries a versioned iceoryx2 type name (its `TYPE_NAME`; with the `ipc`
+//! feature the same string is its `ZeroCopySend` type name, a test checks that they agree). Angles are radians, distances
 //! feet, velocities ft/s, rates rad/s. Byte layouts are documented in `docs/wire.md`;
 //! [`crate::contract`] describes them as data and checks the document against them.
 
 use core::mem::{align_of, size_of};
 
+#[cfg(feature = "ipc")]
 use iceoryx2::prelude::ZeroCopySend;
 
 /// Maximum number of wheels (gear contact points) carried in [`PlantState::wheels`].
@@ -35,8 +37,12 @@ pub mod state_flags {
 
 /// Forces and angles of one wheel in the plant's state sample.
 #[repr(C)]
-#[derive(Debug, Clone, Copy, Default, PartialEq, ZeroCopySend)]
-#[type_name("rollout::WheelState::v1")]
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+#[cfg_attr(
+    feature = "ipc",
+    derive(ZeroCopySend),
+    type_name("rollout::WheelState::v1")
+)]
 pub struct WheelState {
     /// Vertical (normal) tire force, positive pushing the aircraft up, lbf.
     pub fz_lbf: f64,
@@ -54,8 +60,12 @@ pub struct WheelState {
 ///
 /// Runway frame: x along the centerline, y to the right, z down, all in ft.
 #[repr(C)]
-#[derive(Debug, Clone, Copy, PartialEq, ZeroCopySend)]
-#[type_name("rollout::PlantState::v2")]
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(
+    feature = "ipc",
+    derive(ZeroCopySend),
+    type_name("rollout::PlantState::v2")
+)]
 pub struct PlantState {
     /// Plant tick `k`; this sample is the state at time `k * dt`.
     pub tick: u64,
@@ -200,8 +210,12 @@ impl PlantState {
 
 /// Pilot controls answering one plant state sample.
 #[repr(C)]
-#[derive(Debug, Clone, Copy, Default, PartialEq, ZeroCopySend)]
-#[type_name("rollout::PilotCommand::v2")]
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+#[cfg_attr(
+    feature = "ipc",
+    derive(ZeroCopySend),
+    type_name("rollout::PilotCommand::v2")
+)]
 pub struct PilotCommand {
     /// The [`PlantState::tick`] this command answers.
     pub tick: u64,
@@ -232,8 +246,12 @@ pub struct PilotCommand {
 
 /// Wind (gust) sample answering one plant state sample.
 #[repr(C)]
-#[derive(Debug, Clone, Copy, Default, PartialEq, ZeroCopySend)]
-#[type_name("rollout::WindSample::v1")]
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+#[cfg_attr(
+    feature = "ipc",
+    derive(ZeroCopySend),
+    type_name("rollout::WindSample::v1")
+)]
 pub struct WindSample {
     /// The [`PlantState::tick`] this sample answers.
     pub tick: u64,
@@ -249,6 +267,26 @@ pub struct WindSample {
     pub state_publish_ns: u64,
     /// `CLOCK_MONOTONIC` time at which the gust process sent this sample, ns.
     pub sent_ns: u64,
+}
+
+impl WheelState {
+    /// The versioned type name (`rollout::WheelState::v1`).
+    pub const TYPE_NAME: &'static str = "rollout::WheelState::v1";
+}
+
+impl PlantState {
+    /// The versioned type name (`rollout::PlantState::v2`).
+    pub const TYPE_NAME: &'static str = "rollout::PlantState::v2";
+}
+
+impl PilotCommand {
+    /// The versioned type name (`rollout::PilotCommand::v2`).
+    pub const TYPE_NAME: &'static str = "rollout::PilotCommand::v2";
+}
+
+impl WindSample {
+    /// The versioned type name (`rollout::WindSample::v1`).
+    pub const TYPE_NAME: &'static str = "rollout::WindSample::v1";
 }
 
 const _: () = assert!(size_of::<WheelState>() == 40 && align_of::<WheelState>() == 8);
@@ -276,5 +314,36 @@ mod tests {
         assert_eq!(s.active_wheels().len(), MAX_WHEELS);
         assert!(s.has_flag(state_flags::FINISHED));
         assert!(!s.has_flag(state_flags::FALLBACK_ACTIVE | state_flags::FINISHED));
+    }
+
+    /// The name each type declares is the one iceoryx2 sees (the `#[type_name]` of its
+    /// derive), so a peer checked against the contract is checked against the transport.
+    #[test]
+    #[cfg(feature = "ipc")]
+    fn declared_type_names_are_the_transport_type_names() {
+        // SAFETY: `type_name` only returns the static string set by `#[type_name]`.
+        let names = unsafe {
+            [
+                (
+                    WheelState::TYPE_NAME,
+                    <WheelState as ZeroCopySend>::type_name(),
+                ),
+                (
+                    PlantState::TYPE_NAME,
+                    <PlantState as ZeroCopySend>::type_name(),
+                ),
+                (
+                    PilotCommand::TYPE_NAME,
+                    <PilotCommand as ZeroCopySend>::type_name(),
+                ),
+                (
+                    WindSample::TYPE_NAME,
+                    <WindSample as ZeroCopySend>::type_name(),
+                ),
+            ]
+        };
+        for (declared, transport) in names {
+            assert_eq!(declared, transport);
+        }
     }
 }

@@ -1,7 +1,6 @@
 //! Names of a run: the validated run id, its channels and process roles, and the iceoryx2
 //! service, event and node names built from them.
 
-use iceoryx2::prelude::ZeroCopySend;
 use thiserror::Error;
 
 use crate::messages::{PilotCommand, PlantState, WindSample};
@@ -36,14 +35,11 @@ impl Channel {
     }
 
     /// iceoryx2 type name of the channel's payload.
-    pub fn type_name(self) -> &'static str {
-        // SAFETY: `type_name` only returns the static string set by `#[type_name]`.
-        unsafe {
-            match self {
-                Channel::State => <PlantState as ZeroCopySend>::type_name(),
-                Channel::Command => <PilotCommand as ZeroCopySend>::type_name(),
-                Channel::Wind => <WindSample as ZeroCopySend>::type_name(),
-            }
+    pub const fn type_name(self) -> &'static str {
+        match self {
+            Channel::State => PlantState::TYPE_NAME,
+            Channel::Command => PilotCommand::TYPE_NAME,
+            Channel::Wind => WindSample::TYPE_NAME,
         }
     }
 }

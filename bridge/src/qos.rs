@@ -3,6 +3,7 @@
 
 use core::time::Duration;
 
+#[cfg(feature = "ipc")]
 use iceoryx2::prelude::BackpressureStrategy;
 
 use crate::names::Channel;
@@ -129,13 +130,34 @@ pub enum DeliveryMode {
 }
 
 impl DeliveryMode {
+    /// The name of the iceoryx2 strategy implementing this mode (`RetryUntilDelivered`,
+    /// `DiscardData`), as the contract states it.
+    pub const fn backpressure_name(self) -> &'static str {
+        match self {
+            DeliveryMode::Lockstep => "RetryUntilDelivered",
+            DeliveryMode::RealTime => "DiscardData",
+        }
+    }
+
     /// The iceoryx2 strategy implementing this mode.
+    #[cfg(feature = "ipc")]
     pub const fn backpressure_strategy(self) -> BackpressureStrategy {
         match self {
             DeliveryMode::Lockstep => BackpressureStrategy::RetryUntilDelivered,
             DeliveryMode::RealTime => BackpressureStrategy::DiscardData,
         }
     }
+}
+
+/// How a `Receiver` (feature `ipc`) learns that samples arrived.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Wake {
+    /// A listener on the channel's event service: the receiver can wait, and every notify of
+    /// a sender is a datagram to it (a system call on each side).
+    Listen,
+    /// No listener: the receiver only polls (a real-time plant takes what has arrived at each
+    /// tick and never waits), so a sender's notify finds no one to send to and costs nothing.
+    Poll,
 }
 
 #[cfg(test)]
@@ -156,9 +178,21 @@ mod tests {
                 "{c:?}: a few hundred ms at 1 kHz"
             );
         }
+    }
+
+    /// The contract's names of the strategies are iceoryx2's own (the `Debug` of each).
+    #[test]
+    #[cfg(feature = "ipc")]
+    fn backpressure_names_are_the_strategies_of_iceoryx2() {
         assert_eq!(
             DeliveryMode::RealTime.backpressure_strategy(),
             BackpressureStrategy::DiscardData
         );
+        for m in [DeliveryMode::Lockstep, DeliveryMode::RealTime] {
+            assert_eq!(
+                m.backpressure_name(),
+                format!("{:?}", m.backpressure_strategy())
+            );
+        }
     }
 }

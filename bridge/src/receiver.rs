@@ -16,7 +16,7 @@ use thiserror::Error;
 use crate::messages::{PilotCommand, PlantState, WindSample};
 use crate::names::RunNamespace;
 use crate::open::{OpenError, open_event, open_pubsub, port_error};
-use crate::qos::{NOTIFIER_DEAD_EVENT_ID, NOTIFIER_DROPPED_EVENT_ID, SAMPLE_EVENT_ID};
+use crate::qos::{NOTIFIER_DEAD_EVENT_ID, NOTIFIER_DROPPED_EVENT_ID, SAMPLE_EVENT_ID, Wake};
 use crate::wire::WireMessage;
 
 /// Errors of receiving samples and waiting for events on a [`Receiver`].
@@ -100,17 +100,6 @@ impl<T: WireMessage> Debug for Receiver<T> {
             .field("service", &self.service_name)
             .finish_non_exhaustive()
     }
-}
-
-/// How a [`Receiver`] learns that samples arrived.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Wake {
-    /// A listener on the channel's event service: the receiver can wait, and every notify of
-    /// a sender is a datagram to it (a system call on each side).
-    Listen,
-    /// No listener: the receiver only polls (a real-time plant takes what has arrived at each
-    /// tick and never waits), so a sender's notify finds no one to send to and costs nothing.
-    Poll,
 }
 
 impl<T: WireMessage> Receiver<T> {

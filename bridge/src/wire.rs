@@ -2,8 +2,6 @@
 
 use core::fmt::Debug;
 
-use iceoryx2::prelude::ZeroCopySend;
-
 use crate::messages::{PilotCommand, PlantState, WindSample};
 use crate::names::Channel;
 
@@ -12,10 +10,21 @@ mod sealed {
     impl Sealed for crate::messages::PlantState {}
     impl Sealed for crate::messages::PilotCommand {}
     impl Sealed for crate::messages::WindSample {}
+
+    /// What the transport needs of a payload: iceoryx2's `ZeroCopySend` with the `ipc`
+    /// feature, nothing without it.
+    #[cfg(feature = "ipc")]
+    pub use iceoryx2::prelude::ZeroCopySend as Payload;
+    /// What the transport needs of a payload: nothing without the `ipc` feature.
+    #[cfg(not(feature = "ipc"))]
+    pub trait Payload {}
+    #[cfg(not(feature = "ipc"))]
+    impl<T> Payload for T {}
 }
 
-/// A message type bound to its channel. Implemented for the three payload types only.
-pub trait WireMessage: sealed::Sealed + Copy + Debug + ZeroCopySend + 'static {
+/// A message type bound to its channel. Implemented for the three payload types only (with
+/// the `ipc` feature each is also iceoryx2's `ZeroCopySend`).
+pub trait WireMessage: sealed::Sealed + sealed::Payload + Copy + Debug + 'static {
     /// The channel carrying this type.
     const CHANNEL: Channel;
 }
