@@ -1,7 +1,7 @@
 //! A complete minimal pilot: "Write a pilot in 10 minutes: Rust" in `docs/wire.md`.
 //!
 //! It takes the arguments the launcher gives every peer (`--scenario --run-id --mode --out
-//! --set ...`), joins the run's services with `bridge`'s QoS through `runtime::answer`, and
+//! --set ...`), joins the run's services with `bridge`'s QoS through `ipc::answer`, and
 //! answers every plant state with rudder against the heading and the yaw rate, until the plant
 //! flags the state FINISHED. Build and run:
 //!
@@ -16,8 +16,8 @@ use std::process::ExitCode;
 use bridge::Role;
 use bridge::messages::{PilotCommand, PlantState};
 use clap::Parser;
-use runtime::answer::answer_states;
-use runtime::programs::PeerArgs;
+use ipc::answer::answer_states;
+use ipc::programs::PeerArgs;
 use runtime::rt::RtReport;
 
 /// Rudder per radian of heading (nose right) and per rad/s of yaw rate: positive rudder yaws

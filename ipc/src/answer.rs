@@ -10,45 +10,12 @@ use bridge::clock::now_ns;
 use bridge::iceoryx2::prelude::*;
 use bridge::iceoryx2::waitset::WaitSetRunResult;
 use bridge::messages::{PlantState, state_flags};
-use bridge::{BridgeError, DeliveryMode, Receiver, Role, RunNamespace, Sender, WireMessage};
+use bridge::{DeliveryMode, Receiver, Role, RunNamespace, Sender, WireMessage};
 
-use crate::latency::LatencyStats;
-use crate::timing::{PeerTiming, process_usage};
+use runtime::latency::LatencyStats;
+use runtime::timing::{PeerTiming, process_usage};
 
-/// Why a peer process stopped with an error.
-#[derive(Debug, thiserror::Error)]
-pub enum PeerError {
-    /// A transport error.
-    #[error(transparent)]
-    Bridge(#[from] BridgeError),
-    /// The run id is not valid.
-    #[error(transparent)]
-    Namespace(#[from] bridge::NamespaceError),
-    /// The plant published nothing within the timeout.
-    #[error(
-        "no plant state for {timeout_ms} ms after tick {last_tick:?}: the plant is dead or stalled"
-    )]
-    PlantSilent {
-        /// The timeout, ms.
-        timeout_ms: u64,
-        /// The last tick seen, if any.
-        last_tick: Option<u64>,
-    },
-    /// The plant's node disappeared.
-    #[error("the plant process of run `{0}` is gone")]
-    PlantGone(String),
-    /// The WaitSet failed.
-    #[error("waitset: {0}")]
-    WaitSet(String),
-    /// The timing report could not be written.
-    #[error("writing {path}: {source}")]
-    Report {
-        /// The file.
-        path: PathBuf,
-        /// The error.
-        source: std::io::Error,
-    },
-}
+use crate::error::PeerError;
 
 /// How a peer process runs.
 #[derive(Debug, Clone)]
@@ -64,7 +31,7 @@ pub struct PeerOptions {
     /// Binary name, for the report.
     pub binary: String,
     /// The real-time setup applied in this process, for the report.
-    pub rt: crate::rt::RtReport,
+    pub rt: runtime::rt::RtReport,
     /// Wake on this period and answer the newest state, instead of on each state's notify
     /// (`None`). Such a peer holds no listener on the state's event, so the plant's notify
     /// wakes one process fewer a tick; a plant silent for `timeout` is still a fault.

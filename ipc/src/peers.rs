@@ -2,6 +2,7 @@
 //! the plant waits (sleeping on the services' events) for the answers that echo the tick, and
 //! a peer silent past the timeout is an error naming it; in real time it takes whatever has
 //! arrived and never waits. A watcher thread looks for the pilot's node off the tick path.
+//! [`NodeProcesses`] names the run's live processes for the plant's window reports.
 
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -13,9 +14,13 @@ use bridge::iceoryx2::prelude::{Node, ipc};
 use bridge::messages::PlantState;
 use bridge::{CommandReceiver, Role, RunNamespace, StateSender, WindReceiver};
 
-use crate::Mode;
-use crate::error::RuntimeError;
-use crate::tick::{Inbox, Peers};
+use runtime::Mode;
+use runtime::error::RuntimeError;
+use runtime::runlog::LoggedWind;
+use runtime::tick::{Inbox, Peers};
+use runtime::tick_stats::RunProcesses;
+
+use crate::error::IpcError;
 
 /// How often the watcher looks for the pilot's node (a killed process is silent to a publisher).
 pub const DEAD_NODE_SCAN: Duration = Duration::from_millis(250);
@@ -42,7 +47,7 @@ pub struct IpcPeers {
 /// (a closed-loop replay with a pilot program).
 #[derive(Debug)]
 struct RecordedWinds {
-    winds: Vec<crate::runlog::LoggedWind>,
+    winds: Vec<LoggedWind>,
     next: usize,
 }
 
@@ -66,7 +71,7 @@ impl IpcPeers {
         ns: RunNamespace,
         mode: Mode,
         timeout: Duration,
-    ) -> Result<Self, RuntimeError> {
+    ) -> Result<Self, IpcError> {
         Ok(IpcPeers {
             states: StateSender::open(&node, &ns, mode.delivery())?,
             // In real time the plant never waits for an answer: no listeners, so a pilot's or
@@ -85,14 +90,14 @@ impl IpcPeers {
 
     /// Takes the wind from `winds` (a run log's samples, each at its arrival tick) instead of
     /// a gust process: none is waited for or expected.
-    pub fn with_recorded_winds(mut self, winds: Vec<crate::runlog::LoggedWind>) -> Self {
+    pub fn with_recorded_winds(mut self, winds: Vec<LoggedWind>) -> Self {
         self.recorded_winds = Some(RecordedWinds { winds, next: 0 });
         self
     }
 
     /// Waits (sleeping, not spinning) until a pilot and a gust are connected; then, in real
     /// time, starts watching the pilot's node.
-    pub fn wait_for_peers(&mut self, limit: Duration) -> Result<(), RuntimeError> {
+    pub fn wait_for_peers(&mut self, limit: Duration) -> Result<(), IpcError> {
         let t0 = Instant::now();
         loop {
             let recorded = self.recorded_winds.is_some();
@@ -111,7 +116,7 @@ impl IpcPeers {
                     .into_iter()
                     .flatten()
                     .collect();
-                return Err(RuntimeError::PeersMissing {
+                return Err(IpcError::PeersMissing {
                     missing: if missing.is_empty() {
                         "a state subscriber".to_string()
                     } else {
@@ -125,7 +130,7 @@ impl IpcPeers {
     }
 
     /// Sends a last state marked finished, so the peers stop (whatever ended the run).
-    pub fn send_finished(&self, mut last: PlantState) -> Result<(), RuntimeError> {
+    pub fn send_finished(&self, mut last: PlantState) -> Result<(), IpcError> {
         last.flags |= bridge::messages::state_flags::FINISHED;
         last.publish_ns = now_ns();
         self.states.send(&last)?;
@@ -138,7 +143,7 @@ impl IpcPeers {
     }
 
     /// Takes every command and wind sample that has arrived, without waiting.
-    fn take_arrived(&self, inbox: &mut Inbox) -> Result<(), RuntimeError> {
+    fn take_arrived(&self, inbox: &mut Inbox) -> Result<(), IpcError> {
         while let Some(c) = self.commands.try_recv()? {
             inbox.push_command(c, now_ns());
         }
@@ -151,7 +156,7 @@ impl IpcPeers {
     /// Real time: takes what has arrived, without waiting. An answer to tick `k` itself (the
     /// peers answer while the plant steps, but a fast one may beat it) is held for `k + 1`, so
     /// the transport delay is one tick whatever the race.
-    fn take_previous_answers(&mut self, k: u64, inbox: &mut Inbox) -> Result<(), RuntimeError> {
+    fn take_previous_answers(&mut self, k: u64, inbox: &mut Inbox) -> Result<(), IpcError> {
         inbox.commands.append(&mut self.held.commands);
         inbox.winds.append(&mut self.held.winds);
         self.take_arrived(inbox)?;
@@ -166,7 +171,7 @@ impl IpcPeers {
 
     /// Lockstep: takes answers until both the command and the wind sample for `k` are in (the
     /// command only, with recorded winds).
-    fn wait_for_answers(&mut self, k: u64, inbox: &mut Inbox) -> Result<(), RuntimeError> {
+    fn wait_for_answers(&mut self, k: u64, inbox: &mut Inbox) -> Result<(), IpcError> {
         let t_wait = Instant::now();
         if let Some(r) = &mut self.recorded_winds {
             r.deliver(k, inbox);
@@ -186,7 +191,7 @@ impl IpcPeers {
                 } else {
                     ("pilot", Role::Pilot)
                 };
-                return Err(RuntimeError::PeerSilent {
+                return Err(IpcError::PeerSilent {
                     role,
                     tick: k,
                     waited_ms: self.timeout.as_millis(),
@@ -205,15 +210,16 @@ impl IpcPeers {
 impl Peers for IpcPeers {
     fn publish(&mut self, state: &mut PlantState) -> Result<(), RuntimeError> {
         state.publish_ns = now_ns();
-        self.states.send(state)?;
+        self.states.send(state).map_err(IpcError::from)?;
         Ok(())
     }
 
     fn receive(&mut self, k: u64, inbox: &mut Inbox) -> Result<(), RuntimeError> {
-        match self.mode {
+        let r = match self.mode {
             Mode::Lockstep => self.wait_for_answers(k, inbox),
             Mode::Realtime => self.take_previous_answers(k, inbox),
-        }
+        };
+        Ok(r?)
     }
 
     fn stop_requested(&mut self, k: u64) -> bool {
@@ -244,7 +250,7 @@ struct PilotWatch {
 }
 
 impl PilotWatch {
-    fn start(ns: RunNamespace) -> Result<Self, RuntimeError> {
+    fn start(ns: RunNamespace) -> Result<Self, IpcError> {
         let alive = Arc::new(AtomicBool::new(true));
         let stop = Arc::new(AtomicBool::new(false));
         let (a, s) = (alive.clone(), stop.clone());
@@ -280,5 +286,21 @@ impl Drop for PilotWatch {
         if let Some(t) = self.thread.take() {
             let _ = t.join();
         }
+    }
+}
+
+/// The live nodes of a run's namespace: the processes whose CPU and memory the plant's window
+/// reports show.
+#[derive(Debug, Clone)]
+pub struct NodeProcesses(pub RunNamespace);
+
+impl RunProcesses for NodeProcesses {
+    fn live(&self) -> Result<Vec<(String, i32)>, RuntimeError> {
+        let nodes = bridge::list_nodes(&self.0).map_err(IpcError::from)?;
+        Ok(nodes
+            .into_iter()
+            .filter(|n| n.alive)
+            .map(|n| (n.name, n.pid))
+            .collect())
     }
 }

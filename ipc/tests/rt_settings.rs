@@ -14,9 +14,8 @@ use std::os::unix::process::CommandExt;
 use std::process::{Command, ExitStatus};
 use std::sync::Mutex;
 
-use runtime::rt::{
-    RtError, RtMode, RtPart, RtReport, RtSettings, SchedPolicy, apply, parse_cpu_list,
-};
+use ipc::rt::apply;
+use runtime::rt::{RtError, RtMode, RtPart, RtReport, RtSettings, SchedPolicy, parse_cpu_list};
 use serde::{Deserialize, Serialize};
 
 /// The variable that makes a re-executed test apply a case instead of checking one.

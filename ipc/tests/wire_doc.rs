@@ -14,7 +14,7 @@ fn the_ten_minute_rust_pilot_in_wire_md_is_the_example_that_is_built() {
     assert_eq!(
         &block[open..close],
         example,
-        "docs/wire.md and runtime/examples/minimal_pilot.rs differ"
+        "docs/wire.md and ipc/examples/minimal_pilot.rs differ"
     );
 }
 

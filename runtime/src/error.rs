@@ -2,11 +2,9 @@
 
 use std::path::PathBuf;
 
-use bridge::BridgeError;
 use plant::config::ConfigError;
 use plant::dynamics::PlantError;
 
-use crate::answer::PeerError;
 use crate::scenario::Scenario;
 
 /// Why a run, or a process of one, stopped with an error.
@@ -23,21 +21,16 @@ pub enum RuntimeError {
         /// Why.
         source: PlantError,
     },
-    /// A transport error.
+    /// The transport to the peer processes failed: its own error (the `ipc` crate's
+    /// `IpcError`), which this core does not know.
     #[error(transparent)]
-    Bridge(#[from] BridgeError),
-    /// The run id is not a valid namespace.
-    #[error(transparent)]
-    Namespace(#[from] bridge::NamespaceError),
+    Transport(Box<dyn std::error::Error + Send + Sync + 'static>),
     /// The fixed-rate clock could not be set up.
     #[error(transparent)]
     Clock(#[from] bridge::clock::ClockError),
     /// The real-time setup was refused (require mode) or is invalid.
     #[error(transparent)]
     Rt(#[from] crate::rt::RtError),
-    /// A peer process's loop failed.
-    #[error(transparent)]
-    Peer(#[from] PeerError),
     /// A file could not be written or read.
     #[error("{path}: {source}")]
     Io {
@@ -63,34 +56,6 @@ pub enum RuntimeError {
     /// The recorder thread panicked.
     #[error("the recorder thread panicked")]
     RecorderPanicked,
-    /// The pilot or gust did not connect in time.
-    #[error("{missing} did not connect within {waited_ms} ms")]
-    PeersMissing {
-        /// Who is missing.
-        missing: String,
-        /// How long the plant waited, ms.
-        waited_ms: u128,
-    },
-    /// Lockstep: a peer sent nothing for a tick within the timeout.
-    #[error("the {role} process sent nothing for tick {tick} within {waited_ms} ms ({})", if *.alive { "it is alive but silent" } else { "its node is gone: it died or exited" })]
-    PeerSilent {
-        /// `pilot` or `gust`.
-        role: &'static str,
-        /// The tick it did not answer.
-        tick: u64,
-        /// How long the plant waited, ms.
-        waited_ms: u128,
-        /// Whether its node was still alive.
-        alive: bool,
-    },
-    /// A pilot program a replay started could not be started or did not end well.
-    #[error("the pilot program {}: {problem}", program.display())]
-    PilotProgram {
-        /// The program.
-        program: std::path::PathBuf,
-        /// What went wrong.
-        problem: String,
-    },
 }
 
 impl RuntimeError {
@@ -115,16 +80,3 @@ pub fn exit_code<'a>(mut chain: impl Iterator<Item = &'a (dyn std::error::Error 
     };
     if chain.any(config) { 2 } else { 1 }
 }
-
-/// Each port's own error converts into the one transport variant, so `?` works on any port call.
-macro_rules! from_port_errors {
-    ($target:ty: $($t:ty),*) => {
-        $(impl From<$t> for $target {
-            fn from(e: $t) -> Self {
-                Self::Bridge(BridgeError::from(e))
-            }
-        })*
-    };
-}
-from_port_errors!(RuntimeError: bridge::NodeError, bridge::OpenError, bridge::SenderError, bridge::ReceiverError);
-from_port_errors!(PeerError: bridge::NodeError, bridge::OpenError, bridge::SenderError, bridge::ReceiverError);

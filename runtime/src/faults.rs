@@ -146,7 +146,6 @@ pub const DEFAULT_STALE_TICKS: u64 = 50;
 
 /// Controls applied while no fresh command arrives.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-#[cfg_attr(feature = "programs", derive(clap::ValueEnum))]
 pub enum Fallback {
     /// Keep the last applied controls.
     Hold,

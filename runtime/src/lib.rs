@@ -1,31 +1,31 @@
-//! The rollout runtime: everything between the physics ([`plant`]), the control laws
-//! ([`pilot_model`]) and the wire ([`bridge`]).
+//! The rollout runtime's transport-free core: everything between the physics ([`plant`]), the
+//! control laws ([`pilot_model`]) and the wire contract ([`bridge`], without its transport).
 //!
 //! - [`scenario`]: the scenario file (aircraft, pilot file, step, wind, process table);
 //! - [`sim`]: one scenario's plant and its bookkeeping, and the state message of a tick;
-//! - [`tick`]: the one tick loop, over [`tick::Peers`] in process ([`inproc`]) or over
-//!   iceoryx2 ([`ipc`]); [`tasks`]: the pilot and gust that answer it;
+//! - [`tick`]: the one tick loop, over [`tick::Peers`]: in process ([`inproc`]) here, other
+//!   processes over iceoryx2 in the `ipc` crate above this one; [`tasks`]: the pilot and gust
+//!   that answer it;
 //! - [`faults`]: the fault policy and its bounded records, [`episodes`] each outage,
 //!   handover and clock stall one by one; [`tick_stats`] what the loop
 //!   measures, with [`latency`] histograms, [`seq`] loss accounting and [`seen`] each peer's
-//!   timing as the plant measures it; [`timing`] the reports;
+//!   timing as the plant measures it; [`timing`] the reports, [`rt`] the real-time settings
+//!   they name;
 //!   [`record`]: the time-series CSV and its recorders; [`runlog`] the run log (MCAP) and
-//!   [`replay`] a run stepped again from it;
-//! - [`programs`]: the `rollout-plant`, `pilot` and `gust` processes ([`answer`] is the loop
-//!   of a peer process).
+//!   [`replay`] a run stepped again from it.
+//!
+//! No transport, no logging setup and no command line live here (the `ipc` crate has the
+//! iceoryx2 peers, the peer loop, the programs and their clap arguments), so the analysis
+//! library and the Python extension link neither iceoryx2 nor tracing-subscriber nor clap.
 #![deny(missing_docs)]
 
-pub mod answer;
 pub mod arrival;
 pub mod episodes;
 pub mod error;
 pub mod faults;
 pub mod inproc;
-pub mod ipc;
 pub mod jsonl;
 pub mod latency;
-#[cfg(feature = "programs")]
-pub mod programs;
 pub mod record;
 pub mod replay;
 pub mod rt;
@@ -43,7 +43,6 @@ pub use error::RuntimeError;
 
 /// How the plant runs against its peer processes.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-#[cfg_attr(feature = "programs", derive(clap::ValueEnum))]
 pub enum Mode {
     /// Fixed rate at absolute deadlines; never blocks on a peer.
     Realtime,
@@ -76,18 +75,4 @@ impl Mode {
             Mode::Lockstep => "lockstep",
         }
     }
-}
-
-/// Sets up logging to stderr (`RUST_LOG`, else `default_filter`), coloured only when stderr is
-/// a terminal (a log written to a file or a pipe carries no ANSI escapes). The transport's own
-/// log is quieted by `bridge` itself before its first call into iceoryx2.
-pub fn init_logging(default_filter: &str) {
-    use std::io::IsTerminal;
-    let filter = tracing_subscriber::EnvFilter::try_from_default_env()
-        .unwrap_or_else(|_| default_filter.into());
-    tracing_subscriber::fmt()
-        .with_env_filter(filter)
-        .with_writer(std::io::stderr)
-        .with_ansi(std::io::stderr().is_terminal())
-        .init();
 }

@@ -10,6 +10,9 @@
 //!   another aircraft;
 //! - **closed loop** ([`closed_loop`]): a pilot file flies again through the tick loop, in
 //!   process, against the wind samples as they arrived in the run (each at its arrival tick).
+//!
+//! A pilot *program* flown again over iceoryx2 is the `ipc` crate's (`ipc::replay`), through
+//! the same [`fly`].
 
 use std::path::{Path, PathBuf};
 
@@ -173,7 +176,7 @@ pub fn closed_loop(sc: &Scenario, log: &RunLog, pilot: &Path) -> Result<Replayed
 
 /// Runs the tick loop as fast as `peers` answer, under the run's fault policy; what it
 /// produced, and the last state (to tell the peers the run is over).
-fn fly<P: Peers>(
+pub fn fly<P: Peers>(
     sc: &Scenario,
     log: &RunLog,
     peers: &mut P,
@@ -202,80 +205,6 @@ fn fly<P: Peers>(
         states: rec.states,
     });
     (replayed, last)
-}
-
-/// How long a replay's pilot program may take to connect, and to answer one state.
-const PROGRAM_CONNECT: std::time::Duration = std::time::Duration::from_secs(20);
-const PROGRAM_ANSWER: std::time::Duration = std::time::Duration::from_secs(5);
-
-/// Flies a pilot *program* again in closed loop against the recorded wind, in lockstep over
-/// iceoryx2, under the run's fault policy. The program gets what the launcher gives every
-/// pilot, `--scenario DIR/replay-inputs/scenario.toml --run-id ID --mode lockstep --out DIR
-/// --set ...` (the replay's [`overrides`] with `extra`), so any pilot program runs unchanged;
-/// no gust process runs.
-pub fn closed_loop_program(
-    sc: &Scenario,
-    log: &RunLog,
-    program: &Path,
-    dir: &Path,
-    extra: &[String],
-) -> Result<Replayed, RuntimeError> {
-    let fail = |problem: String| RuntimeError::PilotProgram {
-        program: program.to_path_buf(),
-        problem,
-    };
-    let run_id = format!("replay{}", std::process::id());
-    let ns = bridge::RunNamespace::new(&run_id)?;
-    let _ = bridge::cleanup_dead_nodes();
-    let node = bridge::create_node(&ns, bridge::Role::Plant)?;
-    let peers = crate::ipc::IpcPeers::open(node, ns, crate::Mode::Lockstep, PROGRAM_ANSWER)?;
-    let mut peers = peers.with_recorded_winds(log.winds.clone());
-    let mut cmd = std::process::Command::new(program);
-    cmd.arg("--scenario")
-        .arg(dir.join("replay-inputs/scenario.toml"))
-        .args(["--run-id", &run_id, "--mode", "lockstep", "--out"])
-        .arg(dir);
-    for o in overrides(log, extra) {
-        cmd.arg("--set").arg(o);
-    }
-    let mut child = cmd
-        .stdin(std::process::Stdio::null())
-        .spawn()
-        .map_err(|e| fail(format!("could not be started: {e}")))?;
-    let result = match peers.wait_for_peers(PROGRAM_CONNECT) {
-        Err(e) => Err(e),
-        Ok(()) => {
-            let (r, last) = fly(sc, log, &mut peers);
-            if let Some(last) = last {
-                let _ = peers.send_finished(last);
-            }
-            r
-        }
-    };
-    // The program stops on the finished state; one that does not is stopped.
-    let t0 = std::time::Instant::now();
-    let status = loop {
-        match child.try_wait() {
-            Ok(Some(st)) => break Some(st),
-            Ok(None) if t0.elapsed() < PROGRAM_ANSWER => {
-                std::thread::sleep(std::time::Duration::from_millis(10))
-            }
-            _ => {
-                let _ = child.kill();
-                let _ = child.wait();
-                break None;
-            }
-        }
-    };
-    let r = result?;
-    match status {
-        Some(st) if st.success() => Ok(r),
-        Some(st) => Err(fail(format!("ended with {st}"))),
-        None => Err(fail(format!(
-            "did not exit within {} s of the finished state; killed",
-            PROGRAM_ANSWER.as_secs()
-        ))),
-    }
 }
 
 #[cfg(test)]

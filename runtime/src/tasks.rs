@@ -1,6 +1,6 @@
 //! The pilot and the gust as tasks: each answers a plant state with its wire message. The same
 //! task runs linked into `rollout simulate` ([`crate::inproc`]) and inside the `pilot` and
-//! `gust` processes ([`crate::answer`]), so an override means the same in every mode.
+//! `gust` processes (the `ipc` crate's peer loop), so an override means the same in every mode.
 
 use bridge::messages::{PilotCommand, PlantState, WindSample};
 use pilot_model::{Observation, Pilot, PilotConfig, PilotContext};

@@ -8,7 +8,6 @@ use std::path::PathBuf;
 use std::time::{Duration, Instant};
 
 use bridge::messages::{NO_TICK, PilotCommand, WindSample};
-use bridge::{RunNamespace, list_nodes};
 
 use crate::arrival::Arrived;
 use crate::episodes::{EPISODES_KEPT, Peer, ProcessAccount};
@@ -84,12 +83,12 @@ impl TickStats {
     }
 
     /// Also write a [`WindowReport`] line to `file` every `every` of wall time, with the CPU
-    /// and memory of the live processes of `ns`.
+    /// and memory of the live processes of the run (`processes`).
     pub fn with_windows(
         mut self,
         every: Duration,
         path: PathBuf,
-        ns: RunNamespace,
+        processes: Box<dyn RunProcesses>,
     ) -> Result<Self, RuntimeError> {
         let file = std::fs::File::create(&path).map_err(|source| RuntimeError::Io {
             path: path.clone(),
@@ -99,7 +98,7 @@ impl TickStats {
             every,
             file,
             path,
-            ns,
+            processes,
             started: Instant::now(),
             index: 0,
             lateness: LatencyStats::new(),
@@ -412,13 +411,20 @@ impl StatusLine {
     }
 }
 
+/// The live processes of a run, for the CPU and memory of each in a [`WindowReport`]: the
+/// transport knows them (the `ipc` crate lists the live nodes of the run's namespace).
+pub trait RunProcesses: std::fmt::Debug + Send {
+    /// Each live process of the run: its name and process id.
+    fn live(&self) -> Result<Vec<(String, i32)>, RuntimeError>;
+}
+
 /// The running window of a periodic report (soak mode).
 #[derive(Debug)]
 struct Window {
     every: Duration,
     file: std::fs::File,
     path: PathBuf,
-    ns: RunNamespace,
+    processes: Box<dyn RunProcesses>,
     started: Instant,
     index: u64,
     lateness: LatencyStats,
@@ -436,12 +442,12 @@ impl Window {
     fn process_samples(&mut self) -> Result<Vec<ProcessSample>, RuntimeError> {
         let wall = self.started.elapsed().as_secs_f64();
         let mut out = Vec::new();
-        for n in list_nodes(&self.ns)?.into_iter().filter(|n| n.alive) {
-            if let Some((cpu, rss)) = proc_usage(n.pid) {
-                let before = self.cpu_at_start.insert(n.pid, cpu).unwrap_or(cpu);
+        for (name, pid) in self.processes.live()? {
+            if let Some((cpu, rss)) = proc_usage(pid) {
+                let before = self.cpu_at_start.insert(pid, cpu).unwrap_or(cpu);
                 out.push(ProcessSample {
-                    name: n.name,
-                    pid: n.pid,
+                    name,
+                    pid,
                     cpu_share: (cpu - before) / wall,
                     rss_kib: rss,
                 });

@@ -5,19 +5,19 @@ use bridge::messages::WindSample;
 
 use super::PeerArgs;
 use crate::answer::answer_states;
-use crate::error::RuntimeError;
-use crate::scenario::Scenario;
-use crate::tasks::GustTask;
+use crate::error::IpcError;
+use runtime::scenario::Scenario;
+use runtime::tasks::GustTask;
 
 /// Answers plant states with the wind sample for their tick until the plant finishes: in
 /// lockstep every state, in real time the newest one every `processes.gust_period_s` (the
 /// wind needs no wake every tick; 0: every state).
-pub fn run(binary: &str, args: &PeerArgs) -> Result<(), RuntimeError> {
+pub fn run(binary: &str, args: &PeerArgs) -> Result<(), IpcError> {
     let sc = Scenario::load(&args.run.scenario, &args.run.set)?;
     let mut task = GustTask::new(&sc);
     let rt = args.run.apply_rt(&sc, Role::Gust)?;
     let mut opts = args.options(binary, rt.report.clone());
-    if args.run.mode == crate::Mode::Realtime && sc.processes.gust_period_s > 0.0 {
+    if args.run.mode == runtime::Mode::Realtime && sc.processes.gust_period_s > 0.0 {
         opts.every = Some(std::time::Duration::from_secs_f64(
             sc.processes.gust_period_s,
         ));

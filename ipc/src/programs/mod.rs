@@ -11,11 +11,13 @@ use std::time::Duration;
 
 use bridge::Role;
 
-use crate::Mode;
+use runtime::Mode;
+use runtime::rt::{RtMode, RtReport, RtSettings, SchedPolicy};
+use runtime::scenario::Scenario;
+
 use crate::answer::PeerOptions;
-use crate::error::RuntimeError;
-use crate::rt::{self, RtGuard, RtMode, RtSettings, SchedPolicy};
-use crate::scenario::Scenario;
+use crate::error::IpcError;
+use crate::rt::{self, RtGuard};
 
 /// The arguments the launcher gives every process of a run.
 #[derive(Debug, Clone, clap::Args)]
@@ -27,14 +29,14 @@ pub struct RunArgs {
     #[arg(long)]
     pub run_id: String,
     /// realtime (the plant at a fixed rate, never blocking) or lockstep (it waits for every answer).
-    #[arg(long, value_enum, default_value = "realtime")]
+    #[arg(long, value_parser = crate::args::mode(), default_value = "realtime")]
     pub mode: Mode,
     /// Scenario overrides, KEY=VALUE (as for `rollout simulate`).
     #[arg(long = "set", value_name = "KEY=VALUE")]
     pub set: Vec<String>,
     /// Real-time setup from the scenario's `[realtime]` table: off, try (warn on a refusal) or
     /// require (a refusal is an error); default: the table's `mode`.
-    #[arg(long, value_enum)]
+    #[arg(long, value_parser = crate::args::rt_mode())]
     pub rt: Option<RtMode>,
 }
 
@@ -46,7 +48,7 @@ impl RunArgs {
     /// `SCHED_BATCH` (no privilege needed): their wake-up on a published state then never
     /// preempts the plant mid-tick (that cost the plant 8 us of every tick). In lockstep they
     /// keep the default: there the plant waits for them, and they should run at once.
-    pub fn apply_rt(&self, sc: &Scenario, role: Role) -> Result<RtGuard, RuntimeError> {
+    pub fn apply_rt(&self, sc: &Scenario, role: Role) -> Result<RtGuard, IpcError> {
         let mode = self.rt_mode(sc);
         if mode == RtMode::Off
             && self.mode == Mode::Realtime
@@ -91,7 +93,7 @@ pub struct PeerArgs {
 
 impl PeerArgs {
     /// The options of the answering loop; `rt` is what was applied, for its report.
-    pub fn options(&self, binary: &str, rt: crate::rt::RtReport) -> PeerOptions {
+    pub fn options(&self, binary: &str, rt: RtReport) -> PeerOptions {
         PeerOptions {
             rt,
             run_id: self.run.run_id.clone(),
@@ -105,7 +107,7 @@ impl PeerArgs {
 }
 
 /// The exit code of a program's result, after printing its error as `binary: error: ...`.
-pub fn exit(binary: &str, r: Result<(), RuntimeError>) -> ExitCode {
+pub fn exit(binary: &str, r: Result<(), IpcError>) -> ExitCode {
     match r {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {

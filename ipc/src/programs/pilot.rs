@@ -8,12 +8,12 @@ use pilot_model::PilotConfig;
 
 use super::PeerArgs;
 use crate::answer::answer_states;
-use crate::error::RuntimeError;
-use crate::scenario::Scenario;
-use crate::tasks::PilotTask;
+use crate::error::IpcError;
+use runtime::scenario::Scenario;
+use runtime::tasks::PilotTask;
 
 /// Answers every plant state with the pilot's command until the plant finishes.
-pub fn run(binary: &str, args: &PeerArgs) -> Result<(), RuntimeError> {
+pub fn run(binary: &str, args: &PeerArgs) -> Result<(), IpcError> {
     let sc = Scenario::load(&args.run.scenario, &args.run.set)?;
     let cfg = PilotConfig::load(&sc.pilot_path, &sc.pilot_overrides)?;
     let mut task = PilotTask::new(&sc, cfg, std::process::id());

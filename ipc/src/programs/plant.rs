@@ -1,6 +1,6 @@
 //! The `rollout-plant` program: the scenario's plant at a fixed rate (real time) or in
 //! lockstep with its peers, through the one tick loop; the recorder thread writes
-//! `timeseries.csv` and another the run log `run.mcap` ([`crate::runlog`]); at the end
+//! `timeseries.csv` and another the run log `run.mcap` ([`runtime::runlog`]); at the end
 //! `summary.json` and `timing_plant.json`.
 
 use std::path::{Path, PathBuf};
@@ -9,18 +9,20 @@ use std::time::{Duration, Instant};
 use bridge::clock::FixedRateClock;
 use bridge::{Role, RunNamespace};
 
+use runtime::Mode;
+use runtime::error::RuntimeError;
+use runtime::faults::{DEFAULT_STALE_TICKS, Fallback, FaultPolicy};
+use runtime::record::CsvRecorder;
+use runtime::runlog::{Logged, RunEnd, RunLogWriter, RunMeta};
+use runtime::scenario::Scenario;
+use runtime::sim::Sim;
+use runtime::tick::{self, Pace};
+use runtime::tick_stats::TickStats;
+use runtime::timing::{PlantTiming, process_usage};
+
 use super::RunArgs;
-use crate::Mode;
-use crate::error::RuntimeError;
-use crate::faults::{DEFAULT_STALE_TICKS, Fallback, FaultPolicy};
-use crate::ipc::IpcPeers;
-use crate::record::CsvRecorder;
-use crate::runlog::{Logged, RunEnd, RunLogWriter, RunMeta};
-use crate::scenario::Scenario;
-use crate::sim::Sim;
-use crate::tick::{self, Pace};
-use crate::tick_stats::TickStats;
-use crate::timing::{PlantTiming, process_usage};
+use crate::error::IpcError;
+use crate::peers::{IpcPeers, NodeProcesses};
 
 /// The command line of `rollout-plant`.
 #[derive(Debug, Clone, clap::Parser)]
@@ -39,7 +41,7 @@ pub struct PlantArgs {
     #[arg(long, default_value_t = DEFAULT_STALE_TICKS)]
     pub stale_ticks: u64,
     /// What flies the aircraft without a fresh command.
-    #[arg(long, value_enum, default_value = "neutral-brake")]
+    #[arg(long, value_parser = crate::args::fallback(), default_value = "neutral-brake")]
     pub fallback: Fallback,
     /// Also write a timing report every this many seconds of wall time to
     /// OUT/windows_plant.jsonl (0 = only the final report).
@@ -61,12 +63,12 @@ pub struct PlantArgs {
 }
 
 /// Runs the plant process to the end of the scenario (or a stop request).
-pub fn run(args: &PlantArgs) -> Result<(), RuntimeError> {
+pub fn run(args: &PlantArgs) -> Result<(), IpcError> {
     let start = Instant::now();
     let (cpu0, _) = process_usage();
     let sc = Scenario::load(&args.run.scenario, &args.run.set)?;
     let tick_cpus = match &args.tick_cpus {
-        Some(list) => Some(crate::rt::parse_cpu_list(list)?),
+        Some(list) => Some(runtime::rt::parse_cpu_list(list)?),
         None => None,
     };
     let mut sim = Sim::new(&sc).map_err(|e| RuntimeError::plant_setup(&sc, e))?;
@@ -81,7 +83,7 @@ pub fn run(args: &PlantArgs) -> Result<(), RuntimeError> {
     // wake-up then stays on that CPU). The pilot watch keeps every CPU.
     let (mut recorder_cpus, mut writer_cpus) = (Vec::new(), Vec::new());
     if let Some(cpus) = &tick_cpus {
-        let all = crate::rt::current_cpus().unwrap_or_default();
+        let all = runtime::rt::current_cpus().unwrap_or_default();
         writer_cpus = all.into_iter().filter(|c| !cpus.contains(c)).collect();
         recorder_cpus = match args.run.real_time_policy(&sc, Role::Plant) {
             true => writer_cpus.clone(),
@@ -114,7 +116,7 @@ pub fn run(args: &PlantArgs) -> Result<(), RuntimeError> {
         Some(cpus) => {
             let part = crate::rt::set_affinity(cpus);
             if !part.applied {
-                return Err(crate::rt::RtError::Refused {
+                return Err(runtime::rt::RtError::Refused {
                     part: part.part,
                     requested: format!("tick thread on {}", part.requested),
                     detail: part.detail,
@@ -148,11 +150,11 @@ pub fn run(args: &PlantArgs) -> Result<(), RuntimeError> {
         };
         // The launcher's restarts (written while the plant ran), joined with what it saw.
         let path = args.out.join("restarts.jsonl");
-        let lines = crate::timing::restart_lines(&path).unwrap_or_else(|e| {
+        let lines = runtime::timing::restart_lines(&path).unwrap_or_else(|e| {
             tracing::warn!("{}: {e}; the run log keeps no restarts", path.display());
             Vec::new()
         });
-        let restarts = crate::episodes::restart_events(&lines, &policy.episodes);
+        let restarts = runtime::episodes::restart_events(&lines, &policy.episodes);
         log.finish(&policy.log, &policy.episodes, &restarts, end)?;
     }
     recorder.rows.finish()?;
@@ -174,12 +176,12 @@ pub fn run(args: &PlantArgs) -> Result<(), RuntimeError> {
         ..PlantTiming::from_run(&sim, &stats, policy)
     };
     write_json(&args.out.join("timing_plant.json"), &timing)?;
-    result
+    Ok(result?)
 }
 
 /// What the run log keeps of this run: the files, the overrides, the mode, the fault policy
 /// and the real-time settings.
-fn run_meta(args: &PlantArgs, sc: &Scenario) -> Result<RunMeta, RuntimeError> {
+fn run_meta(args: &PlantArgs, sc: &Scenario) -> Result<RunMeta, IpcError> {
     let realtime = serde_json::json!({
         "table": serde_json::to_value(&sc.realtime)?,
         "rt": args.run.rt.map(|m| format!("{m:?}").to_lowercase()),
@@ -199,7 +201,7 @@ fn run_meta(args: &PlantArgs, sc: &Scenario) -> Result<RunMeta, RuntimeError> {
 }
 
 /// Removes what dead nodes left behind, creates the plant's node and waits for the peers.
-fn connect(args: &PlantArgs) -> Result<IpcPeers, RuntimeError> {
+fn connect(args: &PlantArgs) -> Result<IpcPeers, IpcError> {
     let ns = RunNamespace::new(&args.run.run_id)?;
     let cleaned = bridge::cleanup_dead_nodes()?;
     if !cleaned.removed.is_empty() {
@@ -226,7 +228,7 @@ fn tick_stats(args: &PlantArgs, ns: &RunNamespace) -> Result<TickStats, RuntimeE
         stats.with_windows(
             Duration::from_secs_f64(args.report_every_s),
             args.out.join("windows_plant.jsonl"),
-            ns.clone(),
+            Box::new(NodeProcesses(ns.clone())),
         )
     } else {
         Ok(stats)
