@@ -30,7 +30,7 @@ pub struct ProbeArgs {
     pub report_every_s: f64,
     /// Apply the scenario's [realtime] settings to the probe's processes: off, try (a refusal
     /// is a warning) or require (a refusal is an error).
-    #[arg(long, value_enum, default_value = "off")]
+    #[arg(long, value_parser = ipc::args::rt_mode(), default_value = "off")]
     pub rt: RtMode,
     /// The scenario whose [realtime] table --rt applies (read only with --rt try|require).
     #[arg(long, default_value = probe::DEFAULT_SCENARIO)]

@@ -44,7 +44,7 @@ pub fn replay(run: &Path, set: &[String], pilot: Option<&Path>, out: &Path) -> R
         Some(p) if p.extension().is_some_and(|e| e == "toml") => {
             runtime::replay::closed_loop(&sc, &log, p)?
         }
-        Some(p) => runtime::replay::closed_loop_program(&sc, &log, &program(p), out, set)?,
+        Some(p) => ipc::replay::closed_loop_program(&sc, &log, &program(p), out, set)?,
     };
     std::fs::write(out.join("timeseries.csv"), &r.csv)?;
     std::fs::write(

@@ -1,11 +1,11 @@
 //! `pilot-human`: a person flies the rollout. The program takes the `pilot` program's
-//! arguments ([`runtime::programs::PeerArgs`]) and answers every plant state through the same
-//! loop ([`runtime::answer::answer_states`]: stale and finished states, stamps and `seq` as for
+//! arguments ([`ipc::programs::PeerArgs`]) and answers every plant state through the same
+//! loop ([`ipc::answer::answer_states`]: stale and finished states, stamps and `seq` as for
 //! the model pilot) with the positions of the controls, which the keyboard ([`input`]) and a
 //! gamepad ([`gamepad`]) move; a full-screen terminal display ([`display`], [`terminal`])
 //! shows the state at about 20 Hz.
 //!
-//! Its own crate, not a module of `runtime`: the terminal and input-device crates (crossterm,
+//! Its own crate, not a module of `ipc`: the terminal and input-device crates (crossterm,
 //! evdev) stay out of the runtime that the plant and the model pilot link.
 //!
 //! Threads: the main thread answers states (at the plant's rate); a UI thread reads the keys
@@ -29,10 +29,11 @@ use bridge::Role;
 use bridge::messages::{PilotCommand, PlantState};
 use crossterm::event::{self, Event, KeyCode, KeyEvent, KeyEventKind, KeyModifiers};
 use crossterm::{cursor, queue, style, terminal as ct};
+use ipc::IpcError;
+use ipc::answer::answer_states;
+use ipc::programs::PeerArgs;
 use plant::controls::ControlLimits;
 use runtime::RuntimeError;
-use runtime::answer::answer_states;
-use runtime::programs::PeerArgs;
 use runtime::scenario::Scenario;
 
 use crate::gamepad::PadStatus;
@@ -105,7 +106,7 @@ pub fn key_meaning(k: &KeyEvent) -> Option<KeyMeaning> {
 
 /// Answers every plant state with the human pilot's controls until the plant finishes or a
 /// signal (or Q) stops the run.
-pub fn run(binary: &str, args: &PeerArgs) -> Result<(), RuntimeError> {
+pub fn run(binary: &str, args: &PeerArgs) -> Result<(), IpcError> {
     let sc = Scenario::load(&args.run.scenario, &args.run.set)?;
     let limits = sc.aircraft.limits;
     // No terminal, no pilot: say so before connecting.
@@ -183,10 +184,11 @@ pub fn run(binary: &str, args: &PeerArgs) -> Result<(), RuntimeError> {
         return Err(RuntimeError::Thread {
             name: "display",
             source: std::io::Error::other("it panicked"),
-        });
+        }
+        .into());
     }
     if let Some(e) = lock(&shared.ui_error).take() {
-        return Err(tty(e));
+        return Err(tty(e).into());
     }
     if let Some(s) = *lock(&shared.state) {
         eprintln!(

@@ -27,9 +27,10 @@ use anyhow::{Context, Result, bail};
 use bridge::clock::{FixedRateClock, now_ns};
 use bridge::messages::{PilotCommand, PlantState, WindSample, state_flags};
 use bridge::{CommandReceiver, DeliveryMode, Role, RunNamespace, StateSender, WindReceiver};
+use ipc::rt::RtGuard;
 use runtime::Mode;
 use runtime::latency::{LatencyStats, LatencySummary};
-use runtime::rt::{RtGuard, RtMode, RtReport};
+use runtime::rt::{RtMode, RtReport};
 use runtime::scenario::Scenario;
 use serde::{Deserialize, Serialize};
 
@@ -205,7 +206,7 @@ impl RtRequest {
         if let Some(cpu) = pin {
             settings.cpus = vec![cpu];
         }
-        let guard = runtime::rt::apply(&settings, self.mode)
+        let guard = ipc::rt::apply(&settings, self.mode)
             .with_context(|| format!("real-time setup of the probe's {}", role.as_str()))?;
         let report = guard.report.clone();
         Ok((Some(guard), report))
@@ -413,7 +414,7 @@ struct Chain {
 }
 
 /// Lockstep: takes answers until both the command and the wind sample for round `k` are in,
-/// sleeping on the event of the one still missing (`runtime::ipc`'s plant-side wait).
+/// sleeping on the event of the one still missing (`ipc::peers`'s plant-side wait).
 fn wait_for_answers(
     commands: &CommandReceiver,
     winds: &WindReceiver,
@@ -657,7 +658,7 @@ fn answer(
         std::fs::write(p, serde_json::to_string(&report)?)
             .with_context(|| format!("writing {}", p.display()))?;
     }
-    let opts = runtime::answer::PeerOptions {
+    let opts = ipc::answer::PeerOptions {
         run_id: run_id.to_string(),
         mode: mode.delivery(),
         timeout: PEER_TIMEOUT,
@@ -668,16 +669,14 @@ fn answer(
     };
     match role {
         AnswerRole::Pilot => {
-            runtime::answer::answer_states::<PilotCommand, _>(Role::Pilot, &opts, |s| {
-                PilotCommand {
-                    tick: s.tick,
-                    seq: s.tick,
-                    ..PilotCommand::default()
-                }
+            ipc::answer::answer_states::<PilotCommand, _>(Role::Pilot, &opts, |s| PilotCommand {
+                tick: s.tick,
+                seq: s.tick,
+                ..PilotCommand::default()
             })?;
         }
         AnswerRole::Gust => {
-            runtime::answer::answer_states::<WindSample, _>(Role::Gust, &opts, |s| WindSample {
+            ipc::answer::answer_states::<WindSample, _>(Role::Gust, &opts, |s| WindSample {
                 tick: s.tick,
                 seq: s.tick,
                 ..WindSample::default()

@@ -56,7 +56,7 @@ pub fn scenario(name: &str) -> PathBuf {
         .join(format!("{name}.toml"))
 }
 
-/// An example program of the `runtime` crate (`runtime/examples/<name>.rs`). Cargo builds the
+/// An example program of the `ipc` crate (`ipc/examples/<name>.rs`). Cargo builds the
 /// examples of every package it tests without a target filter (`cargo test --workspace`, as
 /// `scripts/test.sh` runs it) into `PROFILE/examples/` beside the binaries, but names them in
 /// no variable; a run that filtered them out is told how to build them.
@@ -64,7 +64,7 @@ pub fn example(name: &str) -> PathBuf {
     let p = bin_dir().join("examples").join(name);
     assert!(
         p.is_file(),
-        "no example {} (cargo test --workspace builds it; alone: cargo build --release -p runtime --example {name})",
+        "no example {} (cargo test --workspace builds it; alone: cargo build --release -p ipc --example {name})",
         p.display()
     );
     p

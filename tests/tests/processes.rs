@@ -427,7 +427,7 @@ fn command_tick_means_the_same_in_the_states_a_peer_receives_and_in_the_csv() {
     let peers = plant_and_gust(&id, &out, ticks);
     let rudder_of = |tick: u64| (tick % 97) as f64 * 1e-3;
     let mut received: Vec<PlantState> = Vec::new();
-    let opts = runtime::answer::PeerOptions {
+    let opts = ipc::answer::PeerOptions {
         run_id: id.clone(),
         mode: bridge::DeliveryMode::Lockstep,
         timeout: Duration::from_secs(20),
@@ -436,7 +436,7 @@ fn command_tick_means_the_same_in_the_states_a_peer_receives_and_in_the_csv() {
         rt: Default::default(),
         every: None,
     };
-    runtime::answer::answer_states::<PilotCommand, _>(Role::Pilot, &opts, |s| {
+    ipc::answer::answer_states::<PilotCommand, _>(Role::Pilot, &opts, |s| {
         received.push(*s);
         PilotCommand {
             tick: s.tick,

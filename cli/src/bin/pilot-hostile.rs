@@ -11,7 +11,7 @@ use std::time::Duration;
 
 use bridge::messages::PilotCommand;
 use bridge::{DeliveryMode, Role};
-use runtime::answer::{PeerOptions, answer_states};
+use ipc::answer::{PeerOptions, answer_states};
 
 fn arg(name: &str) -> Option<String> {
     let args: Vec<String> = std::env::args().collect();

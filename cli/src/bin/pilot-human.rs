@@ -3,11 +3,11 @@
 //! the `human` crate).
 
 use clap::Parser;
-use runtime::programs::{self, PeerArgs};
+use ipc::programs::{self, PeerArgs};
 
 fn main() -> std::process::ExitCode {
     // Warnings only: the display owns the terminal (logs go to the same one).
-    runtime::init_logging("warn");
+    ipc::init_logging("warn");
     let args = PeerArgs::parse();
     programs::exit("pilot-human", human::run("pilot-human", &args))
 }

@@ -1,10 +1,10 @@
-//! `rollout-plant`: the fixed-rate plant process (see `runtime::programs::plant`).
+//! `rollout-plant`: the fixed-rate plant process (see `ipc::programs::plant`).
 
 use clap::Parser;
-use runtime::programs::{self, plant::PlantArgs};
+use ipc::programs::{self, plant::PlantArgs};
 
 fn main() -> std::process::ExitCode {
-    runtime::init_logging("info");
+    ipc::init_logging("info");
     let args = PlantArgs::parse();
     programs::exit("rollout-plant", programs::plant::run(&args))
 }
