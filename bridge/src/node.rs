@@ -204,7 +204,7 @@ pub fn cleanup_dead_nodes() -> Result<DeadNodeCleanup, NodeError> {
 /// Sets iceoryx2's own log level to errors only, unless `IOX2_LOG_LEVEL` says otherwise
 /// (its "no config file, using defaults" warning is expected here: the defaults are used).
 /// Once per process: every function of this module that reaches iceoryx2 calls it first, so
-/// no program needs to (a pilot built on `runtime::answer` alone prints no warning either).
+/// no program needs to (a pilot built on `ipc::answer` alone prints no warning either).
 pub fn quiet_transport_logs() {
     static QUIET: std::sync::Once = std::sync::Once::new();
     QUIET.call_once(|| set_log_level_from_env_or(LogLevel::Error));

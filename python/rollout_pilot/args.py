@@ -1,5 +1,5 @@
 """The command line every peer process gets from the launcher, parsed as the Rust peers parse
-it (``runtime/src/programs/mod.rs``, ``RunArgs`` and ``PeerArgs``)."""
+it (``ipc/src/programs/mod.rs``, ``RunArgs`` and ``PeerArgs``)."""
 
 from __future__ import annotations
 

@@ -1,6 +1,6 @@
 """Running a pilot written as a function ``state -> controls``: the program around it
 (arguments, scenario, real-time setup, the answering loop, exit codes), as
-``runtime/src/programs/pilot.rs``."""
+``ipc/src/programs/pilot.rs``."""
 
 from __future__ import annotations
 
