@@ -13,7 +13,6 @@ use bridge::clock::now_ns;
 use bridge::iceoryx2::prelude::{Node, ipc};
 use bridge::messages::PlantState;
 use bridge::{CommandReceiver, Role, RunNamespace, StateSender, WindReceiver};
-
 use runtime::Mode;
 use runtime::error::RuntimeError;
 use runtime::runlog::LoggedWind;

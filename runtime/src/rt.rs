@@ -76,7 +76,7 @@ pub struct RtSettings {
     /// Lock all current and future pages in memory (`mlockall(MCL_CURRENT | MCL_FUTURE)`).
     pub lock_memory: bool,
     /// `Some(us)`: request a CPU wake-up latency of at most `us` microseconds (`>= 0`) through
-    /// `/dev/cpu_dma_latency`, held for the life of the process that applied it.
+    /// `/dev/cpu_dma_latency`, held while the guard that `ipc::rt::apply` returns lives.
     pub cpu_dma_latency_us: Option<i32>,
     /// The CPUs the calling thread may run on; empty leaves the affinity alone.
     pub cpus: Vec<usize>,

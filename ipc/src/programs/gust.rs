@@ -2,12 +2,12 @@
 
 use bridge::Role;
 use bridge::messages::WindSample;
+use runtime::scenario::Scenario;
+use runtime::tasks::GustTask;
 
 use super::PeerArgs;
 use crate::answer::answer_states;
 use crate::error::IpcError;
-use runtime::scenario::Scenario;
-use runtime::tasks::GustTask;
 
 /// Answers plant states with the wind sample for their tick until the plant finishes: in
 /// lockstep every state, in real time the newest one every `processes.gust_period_s` (the

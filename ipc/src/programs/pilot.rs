@@ -5,12 +5,12 @@
 use bridge::Role;
 use bridge::messages::PilotCommand;
 use pilot_model::PilotConfig;
+use runtime::scenario::Scenario;
+use runtime::tasks::PilotTask;
 
 use super::PeerArgs;
 use crate::answer::answer_states;
 use crate::error::IpcError;
-use runtime::scenario::Scenario;
-use runtime::tasks::PilotTask;
 
 /// Answers every plant state with the pilot's command until the plant finishes.
 pub fn run(binary: &str, args: &PeerArgs) -> Result<(), IpcError> {
