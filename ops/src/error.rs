@@ -5,7 +5,7 @@ use std::path::PathBuf;
 use bridge::BridgeError;
 use plant::config::ConfigError;
 use plant::dynamics::PlantError;
-use runtime::answer::PeerError;
+use ipc::PeerError;
 use runtime::error::RuntimeError;
 use runtime::jsonl::ReportFileError;
 use runtime::rt::RtError;

@@ -32,7 +32,7 @@ pub(super) struct Chain {
 }
 
 /// Lockstep: takes answers until both the command and the wind sample for round `k` are in,
-/// sleeping on the event of the one still missing (`runtime::ipc`'s plant-side wait).
+/// sleeping on the event of the one still missing (`ipc::peers`'s plant-side wait).
 fn wait_for_answers(
     commands: &CommandReceiver,
     winds: &WindReceiver,

@@ -153,7 +153,7 @@ pub(super) fn answer(
         std::fs::write(p, serde_json::to_string(&report)?)
             .map_err(|e| OpsError::io(format!("writing {}", p.display()), e))?;
     }
-    let opts = runtime::answer::PeerOptions {
+    let opts = ipc::answer::PeerOptions {
         run_id: run_id.to_string(),
         mode: mode.delivery(),
         timeout: PEER_TIMEOUT,
@@ -164,7 +164,7 @@ pub(super) fn answer(
     };
     match role {
         AnswerRole::Pilot => {
-            runtime::answer::answer_states::<PilotCommand, _>(Role::Pilot, &opts, |s| {
+            ipc::answer::answer_states::<PilotCommand, _>(Role::Pilot, &opts, |s| {
                 PilotCommand {
                     tick: s.tick,
                     seq: s.tick,
@@ -173,7 +173,7 @@ pub(super) fn answer(
             })?;
         }
         AnswerRole::Gust => {
-            runtime::answer::answer_states::<WindSample, _>(Role::Gust, &opts, |s| WindSample {
+            ipc::answer::answer_states::<WindSample, _>(Role::Gust, &opts, |s| WindSample {
                 tick: s.tick,
                 seq: s.tick,
                 ..WindSample::default()

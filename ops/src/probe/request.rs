@@ -4,7 +4,8 @@ use std::path::PathBuf;
 
 use bridge::Role;
 use runtime::Mode;
-use runtime::rt::{RtGuard, RtMode, RtReport};
+use ipc::rt::RtGuard;
+use runtime::rt::{RtMode, RtReport};
 use runtime::scenario::Scenario;
 
 use super::ProbeOptions;
@@ -68,7 +69,7 @@ impl RtRequest {
         if let Some(cpu) = pin {
             settings.cpus = vec![cpu];
         }
-        let guard = runtime::rt::apply(&settings, self.mode).map_err(|e| {
+        let guard = ipc::rt::apply(&settings, self.mode).map_err(|e| {
             OpsError::rt(
                 format!("real-time setup of the probe's {}", role.as_str()),
                 e,

@@ -5,15 +5,15 @@
 use bridge::Role;
 use bridge::messages::PilotCommand;
 use pilot_model::PilotConfig;
+use runtime::scenario::Scenario;
+use runtime::tasks::PilotTask;
 
 use super::PeerArgs;
 use crate::answer::answer_states;
-use crate::error::RuntimeError;
-use crate::scenario::Scenario;
-use crate::tasks::PilotTask;
+use crate::error::IpcError;
 
 /// Answers every plant state with the pilot's command until the plant finishes.
-pub fn run(binary: &str, args: &PeerArgs) -> Result<(), RuntimeError> {
+pub fn run(binary: &str, args: &PeerArgs) -> Result<(), IpcError> {
     let sc = Scenario::load(&args.run.scenario, &args.run.set)?;
     let cfg = PilotConfig::load(&sc.pilot_path, &sc.pilot_overrides)?;
     let mut task = PilotTask::new(&sc, cfg, std::process::id());
