@@ -119,8 +119,14 @@ mod tests {
                 .ok()
                 .and_then(|m| m.get_one::<Fallback>("f").copied())
         };
-        assert_eq!(got("hold"), Some(Fallback::Hold));
-        assert_eq!(got("neutral-brake"), Some(Fallback::NeutralBrake));
+        for v in FallbackArg::value_variants() {
+            let name = v.to_possible_value().unwrap().get_name().to_owned();
+            assert_eq!(got(&name).map(Fallback::as_str), Some(name.as_str()));
+        }
+        // Every fallback the core knows is one clap takes (the run log reads the same names).
+        for f in Fallback::ALL {
+            assert_eq!(got(f.as_str()), Some(f));
+        }
         assert_eq!(got("neutral_brake"), None);
     }
 }

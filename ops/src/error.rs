@@ -3,9 +3,9 @@
 use std::path::PathBuf;
 
 use bridge::BridgeError;
+use ipc::PeerError;
 use plant::config::ConfigError;
 use plant::dynamics::PlantError;
-use ipc::PeerError;
 use runtime::error::RuntimeError;
 use runtime::jsonl::ReportFileError;
 use runtime::rt::RtError;

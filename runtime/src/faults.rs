@@ -944,11 +944,6 @@ mod tests {
     fn a_fallback_is_named_as_the_command_line_names_it_and_read_back() {
         for f in Fallback::ALL {
             assert_eq!(f.as_str().parse::<Fallback>(), Ok(f));
-            #[cfg(feature = "programs")]
-            assert_eq!(
-                clap::ValueEnum::to_possible_value(&f).unwrap().get_name(),
-                f.as_str()
-            );
         }
         let e = "brake".parse::<Fallback>().unwrap_err().to_string();
         assert_eq!(e, "unknown fallback `brake` (allowed: hold, neutral-brake)");

@@ -164,12 +164,10 @@ pub(super) fn answer(
     };
     match role {
         AnswerRole::Pilot => {
-            ipc::answer::answer_states::<PilotCommand, _>(Role::Pilot, &opts, |s| {
-                PilotCommand {
-                    tick: s.tick,
-                    seq: s.tick,
-                    ..PilotCommand::default()
-                }
+            ipc::answer::answer_states::<PilotCommand, _>(Role::Pilot, &opts, |s| PilotCommand {
+                tick: s.tick,
+                seq: s.tick,
+                ..PilotCommand::default()
             })?;
         }
         AnswerRole::Gust => {

@@ -3,8 +3,8 @@
 use std::path::PathBuf;
 
 use bridge::Role;
-use runtime::Mode;
 use ipc::rt::RtGuard;
+use runtime::Mode;
 use runtime::rt::{RtMode, RtReport};
 use runtime::scenario::Scenario;
 
