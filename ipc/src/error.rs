@@ -29,6 +29,14 @@ pub enum IpcError {
         /// How long the plant waited, ms.
         waited_ms: u128,
     },
+    /// SIGINT or SIGTERM reached the plant while it waited for its peers to connect.
+    #[error("stopped by signal after {waited_ms} ms of waiting for the pilot and gust to connect")]
+    StoppedBeforeStart {
+        /// The signal, when the stop latch saw its number.
+        signal: Option<i32>,
+        /// How long the plant had waited, ms.
+        waited_ms: u128,
+    },
     /// Lockstep: a peer sent nothing for a tick within the timeout.
     #[error("the {role} process sent nothing for tick {tick} within {waited_ms} ms ({})", if *.alive { "it is alive but silent" } else { "its node is gone: it died or exited" })]
     PeerSilent {
@@ -52,10 +60,14 @@ pub enum IpcError {
 }
 
 impl IpcError {
-    /// 2 for bad input (a configuration error is in the chain), 1 for any other failure.
+    /// 2 for bad input (a configuration error is in the chain), 128 + n for a stop by signal n
+    /// before the run began (SIGTERM when its number was not seen), 1 for any other failure.
     pub fn exit_code(&self) -> u8 {
         match self {
             IpcError::Runtime(e) => e.exit_code(),
+            IpcError::StoppedBeforeStart { signal, .. } => {
+                128 + signal.unwrap_or(libc::SIGTERM) as u8
+            }
             _ => 1,
         }
     }
@@ -158,6 +170,12 @@ mod tests {
         };
         let text = missing.to_string();
         assert_eq!(missing.exit_code(), 1);
+        let stopped = |signal| IpcError::StoppedBeforeStart {
+            signal,
+            waited_ms: 5,
+        };
+        assert_eq!(stopped(Some(libc::SIGINT)).exit_code(), 130);
+        assert_eq!(stopped(None).exit_code(), 143);
         let through_core = IpcError::from(RuntimeError::from(missing));
         assert_eq!(through_core.exit_code(), 1);
         assert_eq!(through_core.to_string(), text);

@@ -110,6 +110,12 @@ impl IpcPeers {
                 }
                 return Ok(());
             }
+            if bridge::termination_requested(&self.node) {
+                return Err(IpcError::StoppedBeforeStart {
+                    signal: bridge::termination_signal(),
+                    waited_ms: t0.elapsed().as_millis(),
+                });
+            }
             if t0.elapsed() > limit {
                 let missing: Vec<&str> = [(!pilot).then_some("pilot"), (!gust).then_some("gust")]
                     .into_iter()
