@@ -224,14 +224,14 @@ is_workspace_bin() { grep -qx -- "$1" <<<"$ws_bins"; }
 build_bins
 if [ -n "$remote$only" ] && [ -z "${ROLLOUT_NO_BUILD:-}" ] && command -v cargo >/dev/null 2>&1; then
   echo "$me: building the Zenoh bridge (cargo build --release -p rollout-zenoh)" >&2
-  (cd "$root" && cargo build --release -p rollout-zenoh) || die "build of rollout-zenoh failed"
+  (cd "$root" && cargo build --release -p rollout-zenoh) || fail "build of rollout-zenoh failed"
 fi
 [ -z "$remote$only" ] || [ -x "$bin/rollout-zenoh" ] ||
   die "no bridge $bin/rollout-zenoh (build with: cargo build --release -p rollout-zenoh${ROLLOUT_NO_BUILD:+; ROLLOUT_NO_BUILD is set})"
 for b in rollout rollout-plant; do
   [ -x "$bin/$b" ] || die "no Rust binary $bin/$b (build with: cargo build --release --bins${ROLLOUT_NO_BUILD:+; ROLLOUT_NO_BUILD is set})"
 done
-"$bin/rollout" cleanup >/dev/null || die "could not clean stale iceoryx2 resources"
+"$bin/rollout" cleanup >/dev/null || fail "could not clean stale iceoryx2 resources"
 
 table="$("$bin/rollout" processes "$scenario" "${sets[@]}")" || exit 2
 [ -n "$pilot" ] || pilot="$(sed -n 's/^pilot=//p' <<<"$table")"

@@ -2,7 +2,22 @@
 # Cargo target directory, the build, and ending the processes a script started.
 # The sourcing script sets `me` (its name in messages) and `root` (the workspace) first.
 
+# require_bash MAJOR MINOR: exits 2 naming the version found and the one needed unless
+# MAJOR.MINOR (the running bash's, below) is 5.1 or newer: the scripts use `wait -n -p` and
+# $EPOCHREALTIME, and an older bash would fail every run at its first wait. Written for any
+# bash (and run before anything newer is used).
+require_bash() {
+  if [ "$1" -lt 5 ] || { [ "$1" -eq 5 ] && [ "$2" -lt 1 ]; }; then
+    echo "${me:-rollout}: needs bash 5.1 or newer (for wait -n -p and \$EPOCHREALTIME); found bash $1.$2 (${BASH:-bash})" >&2
+    exit 2
+  fi
+}
+require_bash "${BASH_VERSINFO[0]}" "${BASH_VERSINFO[1]}"
+
+# die MESSAGE: bad input (an option, a value, a file): exit 2.
 die() { echo "$me: $*" >&2; exit 2; }
+# fail MESSAGE: something that ran failed (a build, a check): exit 1.
+fail() { echo "$me: $*" >&2; exit 1; }
 
 # arg "$@" (at an option): dies unless the option has a value: present, not empty, not the next
 # option (a missing value would otherwise take the next option as one).
@@ -38,7 +53,7 @@ bin="${ROLLOUT_BIN_DIR:-$target/release}"
 build_bins() {
   [ -z "${ROLLOUT_NO_BUILD:-}" ] && command -v cargo >/dev/null 2>&1 || return 0
   echo "$me: building the workspace binaries (cargo build --release --bins; ROLLOUT_NO_BUILD=1 skips it)" >&2
-  (cd "$root" && cargo build --release --bins) || die "build failed"
+  (cd "$root" && cargo build --release --bins) || fail "build failed"
 }
 
 # Processes this script started, by pid, with their start time (/proc/PID/stat field 22):

@@ -6,8 +6,11 @@
 //! same test, seeing the variable, applies the case's settings and prints what happened as one
 //! JSON line after [`MARKER`] instead of checking anything (see [`run_child`]). There is no
 //! child-only test that would pass, having done nothing, in a normal run. Unprivileged
-//! children run as uid/gid 65534 when the parent is root. Tests that need root say
-//! `SKIPPED: ...` on the terminal when run without it (see [`skipped`]).
+//! children run as uid/gid 65534 when the parent is root. The tests that only mean something
+//! as root are in [`needs_root`], `#[ignore]`d ("needs root"): `scripts/test.sh` runs them
+//! when it is root and otherwise says it skipped them; run without root they fail naming the
+//! uid. A part a root test cannot check on this machine (no `/dev/cpu_dma_latency`) says
+//! `SKIPPED: ...` on the terminal (see [`skipped`]).
 
 use std::io::Write;
 use std::os::unix::process::CommandExt;
@@ -260,9 +263,16 @@ fn run_child(test: &str, case: &str, unprivileged: bool) -> Option<Child> {
     // Nobody may not be able to reach the build tree (a checkout under /root): run a copy.
     let exe = if dropping { reachable_copy(&exe) } else { exe };
     let mut cmd = Command::new(&exe);
-    cmd.args(["--exact", test, "--nocapture", "--test-threads=1"])
-        .env(CHILD_ENV, case)
-        .env_remove("RUST_LOG");
+    // --include-ignored: the root tests are #[ignore]d, and --exact alone would not run them.
+    cmd.args([
+        "--exact",
+        test,
+        "--include-ignored",
+        "--nocapture",
+        "--test-threads=1",
+    ])
+    .env(CHILD_ENV, case)
+    .env_remove("RUST_LOG");
     // SAFETY: geteuid has no preconditions and cannot fail.
     let mut uid = unsafe { libc::geteuid() };
     if dropping {
@@ -310,21 +320,17 @@ fn skipped(test: &str, what: &str, why: &str) {
     let _ = std::io::stderr().lock().write_all(line.as_bytes());
 }
 
-/// True (and says so, see [`skipped`]) when not root: the root cases need CAP_SYS_NICE for
-/// SCHED_FIFO and root's `/dev/cpu_dma_latency`, and unprivileged they would only repeat the
-/// refusal cases.
-fn skip_unless_root(test: &str) -> bool {
-    if is_root() {
-        return false;
-    }
+/// Fails unless root: the root cases need CAP_SYS_NICE for SCHED_FIFO and root's
+/// `/dev/cpu_dma_latency`, and unprivileged they would only repeat the refusal cases (which
+/// run for everyone). A passing root test is never one that checked nothing.
+fn require_root(test: &str) {
     // SAFETY: geteuid has no preconditions and cannot fail.
     let uid = unsafe { libc::geteuid() };
-    skipped(
-        test,
-        "whole test",
-        &format!("needs root (CAP_SYS_NICE, {LATENCY_DEVICE}); running as uid {uid}"),
+    assert!(
+        is_root(),
+        "{test} needs root (CAP_SYS_NICE, {LATENCY_DEVICE}); running as uid {uid}: \
+         scripts/test.sh runs it only as root"
     );
-    true
 }
 
 fn latency_device_missing(test: &str, report: &RtReport) -> bool {
@@ -343,54 +349,6 @@ fn latency_device_missing(test: &str, report: &RtReport) -> bool {
         );
     }
     missing
-}
-
-#[test]
-fn as_root_fifo_memory_lock_latency_and_affinity_are_applied_and_read_back() {
-    const TEST: &str = "as_root_fifo_memory_lock_latency_and_affinity_are_applied_and_read_back";
-    if skip_unless_root(TEST) {
-        return;
-    }
-    let Some(child) = run_child(TEST, "full_try", false) else {
-        return;
-    };
-    assert!(child.status.success(), "{}", child.status);
-    let report = child.outcome.report.expect("Try mode returns a report");
-    assert_eq!(report.mode, Some(RtMode::Try));
-    let names: Vec<&str> = report.parts.iter().map(|p| p.part.as_str()).collect();
-    assert_eq!(
-        names,
-        ["affinity", "memory_lock", "cpu_dma_latency", "scheduler"]
-    );
-
-    let sched = part(&report, "scheduler");
-    assert!(sched.applied, "{sched:?}");
-    assert_eq!(sched.requested, "fifo 10");
-    assert_eq!(sched.detail, "read back fifo 10");
-    assert_eq!(child.outcome.sched_after, "fifo 10");
-
-    let affinity = part(&report, "affinity");
-    assert!(affinity.applied, "{affinity:?}");
-    assert_eq!(affinity.requested, "cpus 0");
-    assert_eq!(affinity.detail, "read back cpus 0");
-    assert_eq!(child.outcome.cpus_after, [0]);
-
-    let lock = part(&report, "memory_lock");
-    assert!(lock.applied, "{lock:?}");
-    assert_eq!(lock.requested, "mlockall");
-
-    if !latency_device_missing(TEST, &report) {
-        let latency = part(&report, "cpu_dma_latency");
-        assert!(latency.applied, "{latency:?}");
-        assert_eq!(latency.requested, "0 us");
-        assert_eq!(latency.detail, "read back 0 us");
-        assert!(report.all_applied());
-    }
-    assert!(
-        !child.stderr.contains("refused"),
-        "no warning expected:\n{}",
-        child.stderr
-    );
 }
 
 #[test]
@@ -511,40 +469,6 @@ fn off_mode_does_not_even_validate() {
     );
 }
 
-#[test]
-fn as_root_the_guard_holds_the_latency_request_until_dropped() {
-    const TEST: &str = "as_root_the_guard_holds_the_latency_request_until_dropped";
-    if skip_unless_root(TEST) {
-        return;
-    }
-    let Some(child) = run_child(TEST, "latency_held", false) else {
-        return;
-    };
-    assert!(child.status.success(), "{}", child.status);
-    let report = child.outcome.report.expect("Try mode returns a report");
-    if latency_device_missing(TEST, &report) {
-        return;
-    }
-    assert!(part(&report, "cpu_dma_latency").applied, "{report:?}");
-    let [before, held, after] = child.outcome.latency_probe.expect("the probe ran");
-    let (before, held, after) = (
-        before.expect("readable before"),
-        held.expect("readable while held"),
-        after.expect("readable after"),
-    );
-    println!("system-wide latency request: before {before} us, held {held} us, after {after} us");
-    assert_eq!(held, 0, "while the guard lives the request is 0 us");
-    if before == 0 {
-        skipped(
-            TEST,
-            "the release on drop",
-            "another process already holds a 0 us request",
-        );
-    } else {
-        assert_eq!(after, before, "dropping the guard releases the request");
-    }
-}
-
 fn invalid(settings: RtSettings, mode: RtMode) -> String {
     match apply(&settings, mode) {
         Err(RtError::Invalid(why)) => why,
@@ -613,6 +537,96 @@ fn cpu_lists_parse_as_taskset_takes_them() {
                 println!("{bad:?}: {why}");
             }
             other => panic!("{bad:?} should be invalid, got {other:?}"),
+        }
+    }
+}
+
+/// The cases that only mean something as root: `#[ignore]`d ("needs root"), run by
+/// `scripts/test.sh` only as root (`-- --include-ignored`); elsewhere it skips them by this
+/// module's path (`--skip needs_root::`) and says so.
+mod needs_root {
+    use super::*;
+
+    #[test]
+    #[ignore = "needs root: CAP_SYS_NICE for SCHED_FIFO, /dev/cpu_dma_latency; scripts/test.sh runs it as root"]
+    fn as_root_fifo_memory_lock_latency_and_affinity_are_applied_and_read_back() {
+        const TEST: &str =
+            "needs_root::as_root_fifo_memory_lock_latency_and_affinity_are_applied_and_read_back";
+        require_root(TEST);
+        let Some(child) = run_child(TEST, "full_try", false) else {
+            return;
+        };
+        assert!(child.status.success(), "{}", child.status);
+        let report = child.outcome.report.expect("Try mode returns a report");
+        assert_eq!(report.mode, Some(RtMode::Try));
+        let names: Vec<&str> = report.parts.iter().map(|p| p.part.as_str()).collect();
+        assert_eq!(
+            names,
+            ["affinity", "memory_lock", "cpu_dma_latency", "scheduler"]
+        );
+
+        let sched = part(&report, "scheduler");
+        assert!(sched.applied, "{sched:?}");
+        assert_eq!(sched.requested, "fifo 10");
+        assert_eq!(sched.detail, "read back fifo 10");
+        assert_eq!(child.outcome.sched_after, "fifo 10");
+
+        let affinity = part(&report, "affinity");
+        assert!(affinity.applied, "{affinity:?}");
+        assert_eq!(affinity.requested, "cpus 0");
+        assert_eq!(affinity.detail, "read back cpus 0");
+        assert_eq!(child.outcome.cpus_after, [0]);
+
+        let lock = part(&report, "memory_lock");
+        assert!(lock.applied, "{lock:?}");
+        assert_eq!(lock.requested, "mlockall");
+
+        if !latency_device_missing(TEST, &report) {
+            let latency = part(&report, "cpu_dma_latency");
+            assert!(latency.applied, "{latency:?}");
+            assert_eq!(latency.requested, "0 us");
+            assert_eq!(latency.detail, "read back 0 us");
+            assert!(report.all_applied());
+        }
+        assert!(
+            !child.stderr.contains("refused"),
+            "no warning expected:\n{}",
+            child.stderr
+        );
+    }
+
+    #[test]
+    #[ignore = "needs root: CAP_SYS_NICE for SCHED_FIFO, /dev/cpu_dma_latency; scripts/test.sh runs it as root"]
+    fn as_root_the_guard_holds_the_latency_request_until_dropped() {
+        const TEST: &str = "needs_root::as_root_the_guard_holds_the_latency_request_until_dropped";
+        require_root(TEST);
+        let Some(child) = run_child(TEST, "latency_held", false) else {
+            return;
+        };
+        assert!(child.status.success(), "{}", child.status);
+        let report = child.outcome.report.expect("Try mode returns a report");
+        if latency_device_missing(TEST, &report) {
+            return;
+        }
+        assert!(part(&report, "cpu_dma_latency").applied, "{report:?}");
+        let [before, held, after] = child.outcome.latency_probe.expect("the probe ran");
+        let (before, held, after) = (
+            before.expect("readable before"),
+            held.expect("readable while held"),
+            after.expect("readable after"),
+        );
+        println!(
+            "system-wide latency request: before {before} us, held {held} us, after {after} us"
+        );
+        assert_eq!(held, 0, "while the guard lives the request is 0 us");
+        if before == 0 {
+            skipped(
+                TEST,
+                "the release on drop",
+                "another process already holds a 0 us request",
+            );
+        } else {
+            assert_eq!(after, before, "dropping the guard releases the request");
         }
     }
 }

@@ -1,13 +1,17 @@
 //! Helpers for the cross-process tests in `tests/tests/` (integration tests of the `rollout`
 //! package, which builds every binary they start): find the binaries, give each test its own
-//! run id and output directory, start the launcher or single processes.
+//! run id and output directory, start the launcher or single processes, and never leave one
+//! running ([`Proc`]: a deadline on every wait, killed when the test ends or panics).
 #![deny(missing_docs)]
 
 pub mod netns;
+mod proc;
 pub mod pty;
 
+pub use proc::{Guarded, Proc};
+
 use std::path::{Path, PathBuf};
-use std::process::{Child, Command, Output};
+use std::process::{Command, Output};
 use std::sync::atomic::{AtomicU32, Ordering};
 
 /// The repository root.
@@ -201,15 +205,18 @@ pub fn role_pid(out: &Path, role: &str) -> Option<i32> {
 
 /// Waits (up to 60 s) until the launch `child` writing to `out` ticks (its CSV exists) with
 /// all three pids written, then 300 ms more, so that the run has ticks to end.
-pub fn wait_ticking(out: &Path, child: &mut Child) {
+pub fn wait_ticking(out: &Path, child: &mut Proc) {
     let t0 = std::time::Instant::now();
     while !(out.join("timeseries.csv").exists()
         && ["plant", "pilot", "gust"]
             .iter()
             .all(|r| role_pid(out, r).is_some()))
     {
-        if let Some(st) = child.try_wait().unwrap() {
-            panic!("the script ended before the run ticked: {st:?}");
+        if let Some(st) = child.try_wait() {
+            panic!(
+                "the script ended before the run ticked: {st:?}\n{}",
+                child.output_so_far()
+            );
         }
         assert!(
             t0.elapsed() < std::time::Duration::from_secs(60),

@@ -1,8 +1,10 @@
 //! Two hosts on one machine for the remote-pilot tests: a network namespace per side (the
 //! plant's, the pilot's) and one in the middle (the relay's), joined by veth pairs with
 //! addresses of 198.18.0.0/15 only, the benchmarking range; each side's processes run in a
-//! mount namespace of their own with a private /dev/shm and /tmp, so iceoryx2 cannot reach
-//! across. The link's delay, jitter and cuts come from [`Relay`], a TCP relay of the tests' own
+//! mount namespace of their own with a private /dev/shm and /tmp/iceoryx2 (the directories
+//! iceoryx2 keeps its shared memory and its service and node files in: its config's
+//! `root_path` and the shared-memory directory), so iceoryx2 cannot reach across, and nothing
+//! else is hidden: a checkout under /tmp stays visible to both hosts. The link's delay, jitter and cuts come from [`Relay`], a TCP relay of the tests' own
 //! in the middle namespace (this kernel has no netem), and from taking the middle link down.
 //! Everything is removed when the [`Hosts`] is dropped, also when a test fails.
 
@@ -13,6 +15,8 @@ use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, AtomicU32, Ordering};
 use std::time::{Duration, Instant};
 
+use crate::Guarded;
+
 /// The plant's host address (on its link to the relay).
 pub const PLANT_ADDR: Ipv4Addr = Ipv4Addr::new(198, 18, 1, 2);
 /// The relay's address on the plant's link.
@@ -22,13 +26,21 @@ pub const RELAY_PILOT_SIDE: Ipv4Addr = Ipv4Addr::new(198, 18, 2, 1);
 /// The pilot's host address.
 pub const PILOT_ADDR: Ipv4Addr = Ipv4Addr::new(198, 18, 2, 2);
 
+/// The directories iceoryx2 0.10 keeps its state in on Linux, each host's own: its shared
+/// memory (`SHARED_MEMORY_DIRECTORY` of iceoryx2-pal-configuration) and its root path
+/// (`ICEORYX2_ROOT_PATH`, the config's `global.root-path`: services and nodes). A run writes
+/// nothing else under /tmp.
+pub const ICEORYX2_DIRS: [&str; 2] = ["/dev/shm", "/tmp/iceoryx2"];
+
 /// Whether an address is one these tests may use: loopback or 198.18.0.0/15.
 pub fn allowed(ip: Ipv4Addr) -> bool {
     ip.is_loopback() || (ip.octets()[0] == 198 && (ip.octets()[1] & 0xfe) == 18)
 }
 
 fn ip(args: &[&str]) {
-    let o = Command::new("ip").args(args).output().expect("ip runs");
+    let o = Command::new("ip")
+        .args(args)
+        .output_within(Duration::from_secs(30));
     assert!(
         o.status.success(),
         "ip {}: {}",
@@ -44,7 +56,9 @@ pub fn available() -> Result<(), String> {
         return Err("the two-host tests need root (ip netns, mount namespaces)".into());
     }
     for tool in ["ip", "unshare"] {
-        if Command::new(tool).arg("-V").output().is_err() {
+        let on_path = std::env::var_os("PATH")
+            .is_some_and(|p| std::env::split_paths(&p).any(|d| d.join(tool).is_file()));
+        if !on_path {
             return Err(format!("no {tool} on PATH"));
         }
     }
@@ -114,7 +128,7 @@ impl Hosts {
     }
 
     /// A command run on `ns`'s host: in its network namespace and a mount namespace of its
-    /// own with a private /dev/shm and /tmp.
+    /// own with a private /dev/shm and /tmp/iceoryx2 (see [`ICEORYX2_DIRS`]).
     pub fn on(&self, ns: &str, program: &std::path::Path) -> Command {
         let mut c = Command::new("ip");
         c.args([
@@ -128,7 +142,10 @@ impl Hosts {
             "sh",
             "-c",
         ])
-        .arg("mount -t tmpfs none /dev/shm && mount -t tmpfs none /tmp && exec \"$@\"")
+        .arg(format!(
+            "mkdir -p {dirs} && for d in {dirs}; do mount -t tmpfs none \"$d\" || exit 1; done && exec \"$@\"",
+            dirs = ICEORYX2_DIRS.join(" ")
+        ))
         .arg("sh")
         .arg(program);
         c

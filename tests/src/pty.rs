@@ -7,7 +7,9 @@ use std::io::{Read, Write};
 use std::os::fd::FromRawFd;
 use std::os::unix::process::CommandExt;
 use std::path::PathBuf;
-use std::process::{Child, Stdio};
+use std::process::Stdio;
+
+use crate::Proc;
 use std::sync::{Arc, Mutex};
 use std::time::{Duration, Instant};
 
@@ -51,8 +53,8 @@ impl Pty {
 
     /// Starts `cmd` in a new session on the pty's slave side and keeps draining its output,
     /// answering the terminal-attributes query as a terminal without the kitty keyboard
-    /// protocol does.
-    pub fn spawn(&self, mut cmd: std::process::Command) -> Child {
+    /// protocol does. The session's process group is stopped with the [`Proc`].
+    pub fn spawn(&self, mut cmd: std::process::Command) -> Proc {
         let slave = || {
             File::options()
                 .read(true)
@@ -72,7 +74,10 @@ impl Pty {
                 Ok(())
             });
         }
-        let child = cmd.spawn().expect("launcher starts");
+        let what = format!("{cmd:?} (in a pty)");
+        let child = cmd
+            .spawn()
+            .unwrap_or_else(|e| panic!("{what} does not start: {e}"));
         drop(cmd);
         let mut reader = self.master.try_clone().unwrap();
         let mut answer = self.master.try_clone().unwrap();
@@ -93,7 +98,7 @@ impl Pty {
                 }
             }
         });
-        child
+        Proc::adopt(child, what)
     }
 
     /// Everything the child printed so far.

@@ -4,8 +4,12 @@
 
 use std::path::Path;
 use std::process::Command;
+use std::time::Duration;
 
-use rollout_tests::{assert_ok, bin, json, launch_cmd, out_dir, root, run_id, scenario};
+use rollout_tests::{Guarded, assert_ok, bin, json, launch_cmd, out_dir, root, run_id, scenario};
+
+/// Far longer than a 2 s lockstep run or a refused config takes; only a hang reaches it.
+const LIMIT: Duration = Duration::from_secs(120);
 
 #[test]
 fn a_hostile_pilot_is_rejected_or_clamped_counted_and_never_integrated() {
@@ -26,8 +30,7 @@ fn a_hostile_pilot_is_rejected_or_clamped_counted_and_never_integrated() {
             "output_every_steps=1",
         ],
     )
-    .output()
-    .unwrap();
+    .output_within(LIMIT);
     assert_ok(&o);
     let t = json(&out.join("timing.json"));
     let p = &t["plant"];
@@ -117,8 +120,7 @@ fn a_hostile_pilot_for_a_minute_in_real_time_is_counted_exactly_in_a_small_repor
         &out,
         &["--duration-s", "60", "--pilot", "pilot-hostile"],
     )
-    .output()
-    .unwrap();
+    .output_within(Duration::from_secs(300));
     assert_ok(&o);
     let t = json(&out.join("timing.json"));
     let p = &t["plant"];
@@ -169,16 +171,14 @@ fn refused(sc: &Path, set: &[&str], needles: &[&str]) {
         .args(&sets)
         .arg("--out")
         .arg(&out)
-        .output()
-        .unwrap();
+        .output_within(LIMIT);
     let plant = Command::new(bin("rollout-plant"))
         .arg("--scenario")
         .arg(sc)
         .args(["--run-id", &run_id("cfg"), "--out"])
         .arg(&out)
         .args(&sets)
-        .output()
-        .unwrap();
+        .output_within(LIMIT);
     for (who, o) in [("rollout simulate", sim), ("rollout-plant", plant)] {
         let err = String::from_utf8_lossy(&o.stderr);
         assert_eq!(o.status.code(), Some(2), "{who}: {err}");

@@ -2,24 +2,15 @@
 //! controlling terminal is the pty, the test types on the master side as a person would (a
 //! held key is its auto-repeat) and reads the screen, then checks what the plant recorded.
 
-use std::process::{Child, ExitStatus};
-use std::time::{Duration, Instant};
+use std::process::ExitStatus;
+use std::time::Duration;
 
 use rollout_tests::pty::Pty;
-use rollout_tests::{launch_cmd, out_dir, run_id};
+use rollout_tests::{Proc, launch_cmd, out_dir, run_id};
 
-fn wait(child: &mut Child, within: Duration) -> ExitStatus {
-    let t0 = Instant::now();
-    loop {
-        if let Some(st) = child.try_wait().unwrap() {
-            return st;
-        }
-        if t0.elapsed() > within {
-            let _ = child.kill();
-            panic!("the launcher did not finish within {within:?}");
-        }
-        std::thread::sleep(Duration::from_millis(50));
-    }
+/// The launcher's exit status, within `within` (past it, it is stopped and the test fails).
+fn wait(child: Proc, within: Duration) -> ExitStatus {
+    child.wait_timeout(within).status
 }
 
 /// The `rudder_deg` column of a run against its `time_s`.
@@ -37,7 +28,7 @@ fn rudder_deg(out: &std::path::Path) -> Vec<(f64, f64)> {
         .collect()
 }
 
-fn launch(pty: &Pty, id: &str, out: &std::path::Path, duration_s: &str) -> Child {
+fn launch(pty: &Pty, id: &str, out: &std::path::Path, duration_s: &str) -> Proc {
     pty.spawn(launch_cmd(
         "sgs_1_34_centerline",
         id,
@@ -59,11 +50,11 @@ fn holding_left_gives_positive_rudder_that_springs_back_after_release() {
     let id = run_id("hu");
     let out = out_dir(&id);
     let mut pty = Pty::open();
-    let mut child = launch(&pty, &id, &out, "5");
+    let child = launch(&pty, &id, &out, "5");
     pty.wait_for("gamepad:", Duration::from_secs(30));
     // Left arrow, as its auto-repeat sends it (every 30 ms) for a second.
     pty.hold(b"\x1b[D", Duration::from_secs(1), Duration::from_millis(30));
-    let st = wait(&mut child, Duration::from_secs(60));
+    let st = wait(child, Duration::from_secs(60));
     let screen = pty.text();
     assert!(st.success(), "launcher: {st:?}\n{screen}");
     for word in [
@@ -114,10 +105,10 @@ fn q_stops_the_whole_run_and_puts_the_terminal_back() {
     let id = run_id("hq");
     let out = out_dir(&id);
     let mut pty = Pty::open();
-    let mut child = launch(&pty, &id, &out, "30");
+    let child = launch(&pty, &id, &out, "30");
     pty.wait_for("gamepad:", Duration::from_secs(30));
     pty.hold(b"q", Duration::from_millis(1), Duration::from_millis(1));
-    let st = wait(&mut child, Duration::from_secs(20));
+    let st = wait(child, Duration::from_secs(20));
     let screen = pty.text();
     assert_eq!(st.code(), Some(130), "the launcher's Ctrl-C exit\n{screen}");
     assert!(screen.contains("\x1b[?1049l") && screen.contains("\x1b[?25h"));

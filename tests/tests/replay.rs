@@ -8,7 +8,12 @@ use std::path::Path;
 use std::process::{Command, Output, Stdio};
 use std::time::{Duration, Instant};
 
-use rollout_tests::{assert_ok, bin, json, launch_cmd, out_dir, root, run_id, scenario, signal};
+use rollout_tests::{
+    Guarded, assert_ok, bin, json, launch_cmd, out_dir, root, run_id, scenario, signal,
+};
+
+/// Far longer than any run or replay here takes (10 s runs); only a hang reaches it.
+const LIMIT: Duration = Duration::from_secs(180);
 
 fn replay(run: &Path, out: &Path, args: &[&str]) -> Output {
     Command::new(bin("rollout"))
@@ -18,8 +23,7 @@ fn replay(run: &Path, out: &Path, args: &[&str]) -> Output {
         .arg(out)
         .args(args)
         .current_dir(root())
-        .output()
-        .unwrap()
+        .output_within(LIMIT)
 }
 
 fn same_file(a: &Path, b: &Path, name: &str) -> bool {
@@ -42,7 +46,7 @@ fn launch(name: &str, mode: &str, secs: &str, extra: &[&str]) -> (String, std::p
     let out = out_dir(&id);
     let mut args = vec!["--mode", mode, "--duration-s", secs];
     args.extend_from_slice(extra);
-    assert_ok(&launch_cmd(name, &id, &out, &args).output().unwrap());
+    assert_ok(&launch_cmd(name, &id, &out, &args).output_within(LIMIT));
     (id, out)
 }
 
@@ -155,8 +159,7 @@ fn a_real_time_run_with_the_human_operator_killed_and_restarted_replays_to_the_b
     let child = launch_cmd("cessna_182_crosswind", &id, &out, &args)
         .stdout(Stdio::piped())
         .stderr(Stdio::piped())
-        .spawn()
-        .unwrap();
+        .start();
     let t0 = Instant::now();
     let pid = loop {
         let p = std::fs::read_to_string(out.join("pids/pilot"))
@@ -170,7 +173,7 @@ fn a_real_time_run_with_the_human_operator_killed_and_restarted_replays_to_the_b
     };
     std::thread::sleep(Duration::from_secs(3).saturating_sub(t0.elapsed()));
     signal(pid, libc::SIGKILL);
-    assert_ok(&child.wait_with_output().unwrap());
+    assert_ok(&child.wait_timeout(LIMIT));
     let t = json(&out.join("timing.json"));
     assert!(
         t["plant"]["fallback_ticks"].as_u64().unwrap() > 0,
@@ -194,8 +197,7 @@ fn a_log_cut_short_replays_to_its_last_tick_and_a_damaged_or_foreign_one_is_refu
         .arg(scenario("weick_tricycle"))
         .arg("--out")
         .arg(&out)
-        .output()
-        .unwrap();
+        .output_within(LIMIT);
     assert_ok(&o);
     let log = std::fs::read(out.join("run.mcap")).unwrap();
     let cut = out.join("cut.mcap");

@@ -4,79 +4,38 @@
 //! `timing.json`. Every script runs in its own process group under a hang guard that kills the
 //! group, so a regression fails instead of hanging the suite.
 
-use std::os::unix::process::CommandExt;
-use std::process::{Child, Command, ExitStatus, Output, Stdio};
+use std::process::{Command, ExitStatus, Output, Stdio};
 use std::time::{Duration, Instant};
 
 use bridge::RunNamespace;
-use rollout_tests::{json, out_dir, role_pid, run_id, scenario, script_cmd, wait_ticking};
+use rollout_tests::{
+    Guarded, Proc, json, out_dir, role_pid, run_id, scenario, script_cmd, wait_ticking,
+};
 
 /// Longer than any of these runs takes when it works; only a hang reaches it.
 const HANG_GUARD: Duration = Duration::from_secs(90);
 /// A check of the arguments is done long before this.
 const ARGS_GUARD: Duration = Duration::from_secs(20);
 
-/// `scripts/NAME ARGS...` in its own process group, output captured.
-fn spawn(name: &str, args: &[&str]) -> Child {
+/// `scripts/NAME ARGS...` in its own process group (stopped with it), output captured.
+fn spawn(name: &str, args: &[&str]) -> Proc {
     script_cmd(name)
         .args(args)
         .stdin(Stdio::null())
         .stdout(Stdio::piped())
         .stderr(Stdio::piped())
-        .process_group(0)
-        .spawn()
-        .unwrap_or_else(|e| panic!("scripts/{name}: {e}"))
+        .start()
 }
 
-/// Reads a pipe to its end in a thread, so that a full pipe never blocks the script.
-fn drain(pipe: Option<impl std::io::Read + Send + 'static>) -> std::thread::JoinHandle<Vec<u8>> {
-    std::thread::spawn(move || {
-        let mut buf = Vec::new();
-        if let Some(mut p) = pipe {
-            let _ = p.read_to_end(&mut buf);
-        }
-        buf
-    })
-}
-
-/// Waits for `child` at most `limit`; past it kills its whole process group and panics.
-fn finish(mut child: Child, limit: Duration, what: &str) -> Output {
-    let pgid = child.id() as i32;
-    let (out, err) = (drain(child.stdout.take()), drain(child.stderr.take()));
-    let t0 = Instant::now();
-    let status = loop {
-        if let Some(st) = child.try_wait().expect("try_wait") {
-            break Some(st);
-        }
-        if t0.elapsed() > limit {
-            // SAFETY: kill(2) on the process group this test created.
-            unsafe {
-                libc::kill(-pgid, libc::SIGKILL);
-            }
-            let _ = child.wait();
-            break None;
-        }
-        std::thread::sleep(Duration::from_millis(20));
-    };
-    let (stdout, stderr) = (out.join().unwrap(), err.join().unwrap());
-    match status {
-        Some(status) => Output {
-            status,
-            stdout,
-            stderr,
-        },
-        None => panic!(
-            "{what}: still running after {limit:?} (killed)\nstdout:\n{}\nstderr:\n{}",
-            String::from_utf8_lossy(&stdout),
-            String::from_utf8_lossy(&stderr)
-        ),
-    }
+/// Waits for `child` at most `limit`; past it stops its whole process group and panics.
+fn finish(child: Proc, limit: Duration) -> Output {
+    child.wait_timeout(limit)
 }
 
 /// Runs a script that must refuse its arguments: exit 2, stderr naming `names`.
 fn refused(name: &str, args: &[&str], names: &str) {
     let what = format!("scripts/{name} {}", args.join(" "));
-    let o = finish(spawn(name, args), ARGS_GUARD, &what);
+    let o = finish(spawn(name, args), ARGS_GUARD);
     let err = String::from_utf8_lossy(&o.stderr);
     assert_eq!(o.status.code(), Some(2), "{what}: {err}");
     assert!(
@@ -156,7 +115,7 @@ fn a_value_that_is_not_a_number_where_one_is_expected_exits_2_naming_it() {
 #[test]
 fn help_is_the_usage_text_not_the_script() {
     for name in ["launch.sh", "soak.sh", "bench.sh", "test.sh"] {
-        let o = finish(spawn(name, &["--help"]), ARGS_GUARD, name);
+        let o = finish(spawn(name, &["--help"]), ARGS_GUARD);
         let text = String::from_utf8_lossy(&o.stdout);
         assert!(o.status.success(), "{name} --help: {:?}", o.status);
         assert!(text.starts_with("Usage: scripts/"), "{name}: {text}");
@@ -175,7 +134,7 @@ fn help_is_the_usage_text_not_the_script() {
         }
     }
     // Without a scenario the launcher prints the usage on stderr and refuses.
-    let o = finish(spawn("launch.sh", &[]), ARGS_GUARD, "launch.sh");
+    let o = finish(spawn("launch.sh", &[]), ARGS_GUARD);
     assert_eq!(o.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&o.stderr).starts_with("Usage: scripts/launch.sh"));
 }
@@ -242,7 +201,7 @@ fn still_running(procs: &[(i32, u64)]) -> Vec<i32> {
 }
 
 /// Sends `sig` (to the process group when `group`: what Ctrl-C, or Q in pilot-human, does).
-fn send(child: &Child, sig: i32, group: bool) {
+fn send(child: &Proc, sig: i32, group: bool) {
     let pid = child.id() as i32;
     // SAFETY: kill(2) on the child (or its process group) this test created.
     assert_eq!(
@@ -290,7 +249,7 @@ fn stop_a_launch(tag: &str, sig: i32, group: bool, stopped: &[&str]) {
     }
     send(&child, sig, group);
     let what = format!("launch.sh sent signal {sig} (stopped: {stopped:?})");
-    let o = finish(child, HANG_GUARD, &what);
+    let o = finish(child, HANG_GUARD);
     let err = String::from_utf8_lossy(&o.stderr);
     expect_signal_exit(o.status, sig, &what, &err);
     assert_eq!(
@@ -373,14 +332,14 @@ fn a_child_that_ignores_sigterm_is_killed_after_the_timeout() {
         .iter()
         .all(|r| role_pid(&out, r).is_some())
     {
-        assert!(child.try_wait().unwrap().is_none(), "the launch ended");
+        assert!(child.try_wait().is_none(), "the launch ended");
         assert!(t0.elapsed() < Duration::from_secs(60), "nothing started");
         std::thread::sleep(Duration::from_millis(20));
     }
     std::thread::sleep(Duration::from_millis(500));
     let procs = descendants(child.id() as i32);
     send(&child, libc::SIGTERM, false);
-    let o = finish(child, HANG_GUARD, "launch.sh with a gust ignoring SIGTERM");
+    let o = finish(child, HANG_GUARD);
     let err = String::from_utf8_lossy(&o.stderr);
     expect_signal_exit(o.status, libc::SIGTERM, "stubborn", &err);
     assert!(err.contains("sending SIGKILL"), "{err}");
@@ -413,7 +372,7 @@ fn stop_a_soak(chaos: bool) {
                     break 'held;
                 }
             }
-            assert!(child.try_wait().unwrap().is_none(), "the soak ended");
+            assert!(child.try_wait().is_none(), "the soak ended");
             assert!(
                 t0.elapsed() < Duration::from_secs(45),
                 "the injector never stopped a process"
@@ -428,7 +387,7 @@ fn stop_a_soak(chaos: bool) {
     );
     send(&child, libc::SIGTERM, false);
     let what = if chaos { "soak.sh --chaos" } else { "soak.sh" };
-    let o = finish(child, HANG_GUARD, what);
+    let o = finish(child, HANG_GUARD);
     let err = String::from_utf8_lossy(&o.stderr);
     expect_signal_exit(o.status, libc::SIGTERM, what, &err);
     assert_eq!(
@@ -467,10 +426,8 @@ fn the_scripts_find_the_binaries_in_cargo_target_dir() {
         .stdin(Stdio::null())
         .stdout(Stdio::piped())
         .stderr(Stdio::piped())
-        .process_group(0)
-        .spawn()
-        .unwrap();
-    let o = finish(o, ARGS_GUARD, "launch.sh with an empty CARGO_TARGET_DIR");
+        .start();
+    let o = finish(o, ARGS_GUARD);
     let err = String::from_utf8_lossy(&o.stderr);
     assert_eq!(o.status.code(), Some(2), "{err}");
     let want = format!("no Rust binary {}/release/rollout", empty.display());

@@ -6,7 +6,7 @@ use std::path::Path;
 use std::process::Stdio;
 use std::time::Duration;
 
-use rollout_tests::{launch_cmd, out_dir, run_id, signal, wait_alive};
+use rollout_tests::{Guarded, launch_cmd, out_dir, run_id, signal, wait_alive};
 
 fn walk(dir: &Path, out: &mut Vec<(std::path::PathBuf, u32, bool)>) {
     let Ok(rd) = std::fs::read_dir(dir) else {
@@ -59,16 +59,15 @@ fn sockets_of(pid: i32) -> Vec<String> {
 fn shared_memory_is_owner_only_and_no_process_listens_on_the_network() {
     let id = run_id("sec");
     let out = out_dir(&id);
-    let mut child = launch_cmd(
+    let child = launch_cmd(
         "sgs_1_34_bank_into_swerve",
         &id,
         &out,
         &["--duration-s", "4"],
     )
     .stdout(Stdio::null())
-    .stderr(Stdio::null())
-    .spawn()
-    .unwrap();
+    .stderr(Stdio::piped())
+    .start();
     let nodes = wait_alive(&id, 3);
     std::thread::sleep(Duration::from_millis(300));
 
@@ -112,5 +111,5 @@ fn shared_memory_is_owner_only_and_no_process_listens_on_the_network() {
         }
     }
     signal(child.id(), libc::SIGINT);
-    let _ = child.wait();
+    let _ = child.wait_timeout(Duration::from_secs(60));
 }

@@ -6,7 +6,7 @@ use std::path::Path;
 use std::process::Stdio;
 use std::time::{Duration, Instant};
 
-use rollout_tests::{assert_ok, bin, json, launch_cmd, out_dir, run_id, scenario, signal};
+use rollout_tests::{Guarded, assert_ok, bin, json, launch_cmd, out_dir, run_id, scenario, signal};
 use serde_json::Value;
 
 const SCENARIO: &str = "sgs_1_34_bank_into_swerve";
@@ -81,8 +81,7 @@ fn an_on_failure_pilot_killed_three_times_is_restarted_three_times_and_nothing_i
     )
     .stdout(Stdio::piped())
     .stderr(Stdio::piped())
-    .spawn()
-    .unwrap();
+    .start();
     let mut pid = pid_of(&out, "pilot", None, Duration::from_secs(20));
     let t0 = Instant::now();
     let mut killed = Vec::new();
@@ -92,7 +91,8 @@ fn an_on_failure_pilot_killed_three_times_is_restarted_three_times_and_nothing_i
         killed.push(pid);
         pid = pid_of(&out, "pilot", Some(pid), Duration::from_secs(5));
     }
-    let o = launch.wait_with_output().unwrap();
+    // A 20 s run; only a hang reaches the limit.
+    let o = launch.wait_timeout(Duration::from_secs(120));
     assert_ok(&o);
 
     // The launcher: three restarts, each of the process killed, by SIGKILL.
@@ -174,8 +174,7 @@ fn bad_restart_settings_are_refused_naming_the_file_the_key_and_the_range() {
             .arg("processes")
             .arg(&sc)
             .args(["--set", set])
-            .output()
-            .unwrap();
+            .output_within(Duration::from_secs(60));
         let err = String::from_utf8_lossy(&o.stderr);
         assert_eq!(o.status.code(), Some(2), "{set}: {err}");
         let key = set.split('=').next().unwrap();
@@ -186,8 +185,7 @@ fn bad_restart_settings_are_refused_naming_the_file_the_key_and_the_range() {
     let id = run_id("rsbad");
     let out = out_dir(&id);
     let o = launch_cmd(SCENARIO, &id, &out, &["--pilot-restart", "sometimes"])
-        .output()
-        .unwrap();
+        .output_within(Duration::from_secs(60));
     assert_eq!(o.status.code(), Some(2));
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(err.contains("key `processes.pilot_restart`"), "{err}");
@@ -202,8 +200,7 @@ fn a_one_minute_chaos_soak_detects_and_survives_every_fault_and_loses_nothing() 
         .args(["--chaos", "--minutes", "1", "--seed", "7", "--out"])
         .arg(&out)
         .env("RUST_LOG", "error")
-        .output()
-        .unwrap();
+        .output_within(Duration::from_secs(300));
     assert_ok(&o);
     let v = json(&out.join("chaos_report.json"));
     assert_eq!(v["failures"].as_array().unwrap().len(), 0, "{v}");
