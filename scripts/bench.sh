@@ -8,7 +8,7 @@ root="$(cd "$(dirname "$0")/.." && pwd)"
 
 usage() {
   cat <<'EOF'
-Usage: scripts/bench.sh [--out DIR] [--rt]      (default out/bench; about five minutes)
+Usage: scripts/bench.sh [--out DIR] [--install-cyclictest]      (default out/bench; about five minutes)
 
 Benchmarks, each printed beside its floor measured in the same pass, with the ratio, the
 target and a met/missed verdict (`rollout bench-report`).
@@ -18,16 +18,21 @@ beside it (scripts/jsbsim_ground_roll.py in a venv, OUT/jsbsim.json). Then every
 twice, in OUT/plain without real-time settings and in OUT/rt with the scenario's [realtime]
 table applied (`--rt try`: FIFO priorities, mlockall, /dev/cpu_dma_latency, cores). Each pass:
   - the clock probe unpinned (bare deadline loop, iceoryx2 and Unix ping-pong) with cyclictest
-    at 1 kHz beside its sleep loop (installed from Debian's rt-tests if missing),
+    at 1 kHz beside its sleep loop (if it is installed: Debian's rt-tests; the report shows its
+    rows as not measured otherwise),
   - the clock probe on CPU 0 with the lockstep chain (the floor of a lockstep run),
   - a lockstep run (three processes on CPU 0) and a 20 s real-time run of the scenario.
 Writes OUT/bench.md; exits 1 if a measurement failed (the report then shows its rows as not
-measured).
+measured). Each step is named on stderr as it starts; the long ones log to OUT/*.log.
+
+On SIGINT (Ctrl-C), SIGTERM or SIGHUP it stops the step running and cyclictest (which would
+otherwise go on at FIFO 80 in the rt pass) and exits 128 + the signal.
 
 Options (a missing value is an error, exit 2):
-  --out DIR    output directory (default out/bench)
-  --rt         accepted for symmetry with launch.sh and soak.sh; both passes always run
-  -h, --help   this text
+  --out DIR              output directory (default out/bench)
+  --install-cyclictest   install Debian's rt-tests with apt-get (as root) if cyclictest is
+                         missing; nothing is installed without it
+  -h, --help             this text
 
 The workspace binaries are built first (ROLLOUT_NO_BUILD=1 skips it); CARGO_TARGET_DIR is
 respected (the binaries, Criterion's results and the JSBSim venv are in it).
@@ -35,10 +40,11 @@ EOF
 }
 
 out="$root/out/bench"
+install_cyclictest=0
 while [ $# -gt 0 ]; do
   case "$1" in
     --out) arg "$@"; out="$2"; shift 2 ;;
-    --rt) shift ;;
+    --install-cyclictest) install_cyclictest=1; shift ;;
     -h|--help) usage; exit 0 ;;
     *) die "unknown option $1 (see --help)" ;;
   esac
@@ -52,15 +58,42 @@ probe_s=10        # the unpinned probe's parts, and cyclictest beside its sleep 
 probe_cpu0_s=5    # the probe on CPU 0 (then the lockstep chain)
 realtime_s=20     # the real-time run
 
+# What runs in the background (the step, cyclictest), each ended on a signal: a background
+# process of a script ignores SIGINT, so a Ctrl-C reaches it only through here.
+running="" cyclic=""
+stop_running() {
+  [ -z "$running" ] || stop_pids 30 TERM "$running"
+  [ -z "$cyclic" ] || stop_pids 5 TERM "$cyclic"
+}
+on_signal() {
+  trap '' HUP INT TERM
+  echo "bench: SIG$1: stopping" >&2
+  stop_running
+  exit $((128 + $2))
+}
+trap 'on_signal HUP 1' HUP
+trap 'on_signal INT 2' INT
+trap 'on_signal TERM 15' TERM
+trap stop_running EXIT
+
 build_bins
 
 failed=()
-# step NAME CMD...: runs CMD, noting NAME as failed if it exits non-zero.
+# step NAME [--log FILE] CMD...: names the step on stderr, runs CMD (its stdout and stderr into
+# FILE if given) in the background, so that a signal is handled at once, and notes NAME as
+# failed if it exits non-zero.
 step() {
-  local name="$1"; shift
-  echo "bench: $name" >&2
-  if ! "$@"; then
-    echo "bench: $name failed" >&2
+  local name="$1" log="" rc; shift
+  if [ "${1:-}" = --log ]; then log="$2"; shift 2; fi
+  echo "bench: $name${log:+ (log in $log)}" >&2
+  if [ -n "$log" ]; then "$@" >"$log" 2>&1 & else "$@" & fi
+  running=$!
+  track "$running"
+  wait "$running"
+  rc=$?
+  running=""
+  if [ "$rc" -ne 0 ]; then
+    echo "bench: $name failed (exit $rc)" >&2
     failed+=("$name")
   fi
 }
@@ -68,8 +101,8 @@ step() {
 echo "machine: $(nproc) CPUs, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ //'), kernel $(uname -r)" \
   >"$out/machine.txt"
 
-step "criterion plant step (log in OUT/criterion.log)" cargo bench -q -p plant --bench plant_step -- \
-  --warm-up-time 2 --measurement-time 5 >"$out/criterion.log" 2>&1
+step "criterion plant step" --log "$out/criterion.log" cargo bench -q -p plant --bench plant_step -- \
+  --warm-up-time 2 --measurement-time 5
 rm -rf "$out/criterion"
 mkdir -p "$out/criterion"
 [ -d "$target/criterion/plant_rk4_steps" ] && cp -r "$target/criterion/plant_rk4_steps" "$out/criterion/"
@@ -109,23 +142,29 @@ jsbsim_run() {
 }
 step "JSBSim ground roll (log in OUT/jsbsim.log)" jsbsim_run
 
-# cyclictest, from Debian's rt-tests if it is missing.
+# cyclictest (Debian's rt-tests), installed only when asked (--install-cyclictest).
 cyclic_skip=""
 if ! command -v cyclictest >/dev/null 2>&1; then
-  echo "bench: cyclictest missing: installing Debian's rt-tests" >&2
-  if ! { apt-get update -qq >/dev/null 2>&1 &&
-         DEBIAN_FRONTEND=noninteractive apt-get install -y -qq rt-tests >/dev/null 2>&1; } ||
-     ! command -v cyclictest >/dev/null 2>&1; then
-    cyclic_skip="cyclictest is not installed and apt-get install rt-tests failed"
-    echo "bench: $cyclic_skip; going on without it" >&2
+  if [ "$install_cyclictest" = 1 ]; then
+    echo "bench: cyclictest missing: installing Debian's rt-tests (--install-cyclictest)" >&2
+    if ! { apt-get update -qq >/dev/null 2>&1 &&
+           DEBIAN_FRONTEND=noninteractive apt-get install -y -qq rt-tests >/dev/null 2>&1; } ||
+       ! command -v cyclictest >/dev/null 2>&1; then
+      cyclic_skip="cyclictest is not installed and apt-get install rt-tests failed"
+    fi
+  else
+    cyclic_skip="cyclictest is not installed (apt-get install rt-tests, or --install-cyclictest)"
   fi
+  [ -z "$cyclic_skip" ] || echo "bench: $cyclic_skip; going on without it" >&2
 fi
 cyclic_help="$( [ -z "$cyclic_skip" ] && cyclictest --help 2>&1)"
 cyclic_has() { grep -q -- "$1" <<<"$cyclic_help"; }
 
-# run_cyclictest PASS SECONDS FILE: cyclictest at 1 kHz with a 1 us histogram up to 10 ms,
-# its output in FILE after a `# command:` line (or a `# not run:` line).
-run_cyclictest() {
+# start_cyclictest PASS SECONDS FILE: cyclictest at 1 kHz with a 1 us histogram up to 10 ms in
+# the background (its pid in `cyclic`, ended on a signal), its output in FILE after a
+# `# command:` line (or a `# not run:` line); finish_cyclictest FILE waits for it.
+cyclic_args=()
+start_cyclictest() {
   local pass="$1" secs="$2" file="$3"
   if [ -n "$cyclic_skip" ]; then
     echo "# not run: $cyclic_skip" >"$file"
@@ -140,8 +179,19 @@ run_cyclictest() {
     cyclic_has --laptop && args+=(--laptop)
   fi
   echo "# command: cyclictest ${args[*]}" >"$file"
-  if ! cyclictest "${args[@]}" >>"$file" 2>"$file.stderr"; then
-    echo "# not run: cyclictest ${args[*]} failed: $(tail -n1 "$file.stderr")" >"$file"
+  cyclic_args=("${args[@]}")
+  cyclictest "${args[@]}" >>"$file" 2>"$file.stderr" &
+  cyclic=$!
+  track "$cyclic"
+}
+finish_cyclictest() {
+  local file="$1" rc
+  [ -n "$cyclic" ] || return 0
+  wait "$cyclic"
+  rc=$?
+  cyclic=""
+  if [ "$rc" -ne 0 ]; then
+    echo "# not run: cyclictest ${cyclic_args[*]} failed: $(tail -n1 "$file.stderr")" >"$file"
   fi
 }
 
@@ -155,11 +205,10 @@ run_pass() {
     probe_rt=(--rt try --scenario "$scenario")
     launch_rt=(--rt)
   fi
-  run_cyclictest "$name" "$probe_s" "$dir/cyclictest.txt" &
-  local cyclic=$!
-  step "$name: clock probe" env RUST_LOG=warn "$bin/rollout" clockprobe --duration-s "$probe_s" \
+  start_cyclictest "$name" "$probe_s" "$dir/cyclictest.txt"
+  step "$name: clock probe (cyclictest beside it)" env RUST_LOG=warn "$bin/rollout" clockprobe --duration-s "$probe_s" \
     --chain-rounds 0 "${probe_rt[@]}" --out "$dir/floor.json" >/dev/null
-  wait "$cyclic"
+  finish_cyclictest "$dir/cyclictest.txt"
   step "$name: clock probe on CPU 0 with the lockstep chain" env RUST_LOG=warn taskset -c 0 \
     "$bin/rollout" clockprobe --duration-s "$probe_cpu0_s" "${probe_rt[@]}" \
     --out "$dir/floor_cpu0.json" >/dev/null

@@ -161,6 +161,7 @@ if [ -n "$remote$only" ]; then
     esac
   fi
 else
+  # shellcheck disable=SC2015 # all of them unset, or die (which exits)
   [ "${#zenoh_ep[@]}" -eq 0 ] && [ "${#zenoh_tls[@]}" -eq 0 ] && [ "$zenoh_insecure" = 0 ] &&
     [ -z "$zenoh_wait_s" ] || die "--zenoh-* options are for a run with --remote or --only"
 fi

@@ -1,3 +1,4 @@
+# shellcheck shell=bash
 # Shared by scripts/launch.sh, soak.sh and bench.sh (sourced, not run): option values, the
 # Cargo target directory, the build, and ending the processes a script started.
 # The sourcing script sets `me` (its name in messages) and `root` (the workspace) first.
@@ -46,6 +47,7 @@ target="${CARGO_TARGET_DIR:-$root/target}"
 export CARGO_TARGET_DIR="$target"
 # The binaries: ROLLOUT_BIN_DIR (the tests point it at the ones cargo built for them), else
 # the release build in the target directory.
+# shellcheck disable=SC2034 # used by the scripts that source this one
 bin="${ROLLOUT_BIN_DIR:-$target/release}"
 
 # build_bins: builds the workspace binaries (cargo shows its progress; quick when up to date),

@@ -126,8 +126,14 @@ probe=$!
 track "$probe"
 launch "$scenario" --mode realtime --duration-s "$duration" \
   --out "$out" --report-every-s "$window" --set output_every_steps=100 --run-id "soak$$" --rt="$rt" "${pilot[@]}"
-wait "$probe"
-pstatus=$?
+if [ "$status" -ne 0 ]; then
+  # The run is over early: the probe beside it has nothing left to measure against.
+  echo "soak: the run failed (launch.sh exited $status): stopping the clock probe" >&2
+  stop_pids 5 TERM "$probe"
+else
+  wait "$probe"
+  pstatus=$?
+  [ "$pstatus" -eq 0 ] || echo "soak: the clock probe exited with $pstatus" >&2
+fi
 probe=""
-[ "$pstatus" -eq 0 ] || echo "soak: the clock probe exited with $pstatus" >&2
 exec "$bin/rollout" soak-report --out "$out" --scenario "$scenario" --launch-status "$status"

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The project's tests: the Rust workspace, then the Python package's tests (usage: --help).
 set -euo pipefail
-me=test
+me="test"
 root="$(cd "$(dirname "$0")/.." && pwd)"
 # shellcheck source=scripts/lib.sh
 . "$root/scripts/lib.sh"

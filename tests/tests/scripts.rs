@@ -78,7 +78,7 @@ fn every_option_with_its_value_missing_exits_2_naming_it() {
         refused("soak.sh", &["--minutes", "1", opt, "--chaos"], opt);
     }
     refused("bench.sh", &["--out"], "--out");
-    refused("bench.sh", &["--out", "--rt"], "--out");
+    refused("bench.sh", &["--out", "--install-cyclictest"], "--out");
 }
 
 #[test]
@@ -109,6 +109,8 @@ fn a_value_that_is_not_a_number_where_one_is_expected_exits_2_naming_it() {
     refused("launch.sh", &[&sc, "--no-such-option"], "--no-such-option");
     refused("soak.sh", &["--no-such-option"], "--no-such-option");
     refused("bench.sh", &["--no-such-option"], "--no-such-option");
+    // --rt did nothing (both passes always run): it is gone, not silently accepted.
+    refused("bench.sh", &["--rt"], "--rt");
     refused("test.sh", &["--no-such-option"], "--no-such-option");
 }
 
@@ -432,4 +434,81 @@ fn the_scripts_find_the_binaries_in_cargo_target_dir() {
     assert_eq!(o.status.code(), Some(2), "{err}");
     let want = format!("no Rust binary {}/release/rollout", empty.display());
     assert!(err.contains(&want), "{err}");
+}
+
+/// `scripts/lib.sh`'s check of the bash version (every script sources it first), called with
+/// other versions than this bash's: `BASH_VERSINFO` is read-only, so the check takes the
+/// version as its arguments, and lib.sh calls it with the running bash's.
+#[test]
+fn a_bash_older_than_5_1_is_refused_naming_the_version_found_and_the_one_needed() {
+    for (major, minor, ok) in [
+        ("3", "2", false),
+        ("4", "4", false),
+        ("5", "0", false),
+        ("5", "1", true),
+        ("5", "2", true),
+        ("6", "0", true),
+    ] {
+        let o = Command::new("bash")
+            .arg("-c")
+            .arg(r#"me=launch; root="$1"; . "$root/scripts/lib.sh" && require_bash "$2" "$3" && echo went on"#)
+            .arg("bash")
+            .arg(rollout_tests::root())
+            .args([major, minor])
+            .output_within(ARGS_GUARD);
+        let (out, err) = (
+            String::from_utf8_lossy(&o.stdout),
+            String::from_utf8_lossy(&o.stderr),
+        );
+        if ok {
+            assert!(o.status.success(), "bash {major}.{minor}: {err}");
+            assert_eq!(out.trim(), "went on", "bash {major}.{minor}");
+        } else {
+            assert_eq!(o.status.code(), Some(2), "bash {major}.{minor}: {err}");
+            assert!(out.is_empty(), "bash {major}.{minor} went on: {out}");
+            assert!(
+                err.starts_with("launch: needs bash 5.1 or newer")
+                    && err.contains(&format!("found bash {major}.{minor}")),
+                "bash {major}.{minor}: {err}"
+            );
+        }
+    }
+}
+
+/// A soak whose run fails at once (its pilot does not exist) stops the clock probe beside it
+/// instead of waiting out the probe's minute, and fails.
+#[test]
+fn a_soak_whose_launch_fails_at_once_stops_its_probe_and_fails_within_seconds() {
+    let out = out_dir(&run_id("soakfail"));
+    let out_s = out.to_string_lossy().into_owned();
+    let child = spawn(
+        "soak.sh",
+        &[
+            "--minutes",
+            "1",
+            "--pilot",
+            "/nonexistent/pilot",
+            "--out",
+            &out_s,
+        ],
+    );
+    let soak = child.id() as i32;
+    // Well short of the probe's 60 s: a soak still running then waited it out.
+    let o = finish(child, Duration::from_secs(40));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(!o.status.success(), "{err}");
+    assert!(
+        err.contains("/nonexistent/pilot"),
+        "the launch named it: {err}"
+    );
+    assert!(err.contains("stopping the clock probe"), "{err}");
+    // No probe of this soak left (its command line names the soak's output directory).
+    let probes: Vec<String> = std::fs::read_dir("/proc")
+        .unwrap()
+        .flatten()
+        .filter_map(|e| std::fs::read(e.path().join("cmdline")).ok())
+        .map(|c| String::from_utf8_lossy(&c).replace('\0', " "))
+        .filter(|c| c.contains("clockprobe") && c.contains(&out_s))
+        .collect();
+    assert!(probes.is_empty(), "soak {soak} left its probe: {probes:?}");
 }
