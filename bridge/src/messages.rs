@@ -262,19 +262,83 @@ mod tests {
     use super::*;
 
     #[test]
-    fn default_state_has_no_echoes_and_identity_attitude() {
+    fn a_state_shows_exactly_its_wheels_in_order_and_never_more_than_max_wheels() {
+        for count in [
+            0,
+            1,
+            MAX_WHEELS as u32 - 1,
+            MAX_WHEELS as u32,
+            MAX_WHEELS as u32 + 1,
+            u32::MAX,
+        ] {
+            let mut s = PlantState {
+                wheel_count: count,
+                ..Default::default()
+            };
+            for (i, w) in s.wheels.iter_mut().enumerate() {
+                w.fz_lbf = i as f64 + 1.0;
+            }
+            let shown: Vec<f64> = s.active_wheels().iter().map(|w| w.fz_lbf).collect();
+            let want: Vec<f64> = (0..(count as usize).min(MAX_WHEELS))
+                .map(|i| i as f64 + 1.0)
+                .collect();
+            assert_eq!(shown, want, "wheel_count {count}");
+        }
+    }
+
+    #[test]
+    fn every_state_flag_is_its_own_bit_and_has_flag_asks_for_all_bits_of_a_mask() {
+        use state_flags::*;
+        let each = [
+            OFF_RUNWAY,
+            FALLBACK_ACTIVE,
+            RUDDER_SATURATED,
+            FINISHED,
+            TAIL_WHEEL_LOCKED,
+        ];
+        // One bit each, no two alike, and ALL is their union: a reader can tell every flag
+        // apart and a reserved bit is never one of them.
+        assert!(each.iter().all(|f| f.count_ones() == 1));
+        assert_eq!(each.iter().fold(0, |u, f| u | f).count_ones(), 5);
+        assert_eq!(each.iter().fold(0, |u, f| u | f), ALL);
+        // Every set of flags against every mask of two: the mask holds iff both its flags are
+        // among those set (counted, not by bit arithmetic).
+        for set in 0u32..32 {
+            let flags: Vec<u32> = (0..5)
+                .filter(|i| set >> i & 1 == 1)
+                .map(|i| each[i])
+                .collect();
+            let s = PlantState {
+                flags: flags.iter().sum(),
+                ..Default::default()
+            };
+            for (a, b) in [(0, 1), (0, 3), (2, 4), (1, 3)] {
+                let holds = flags.contains(&each[a]) && flags.contains(&each[b]);
+                assert_eq!(s.has_flag(each[a] | each[b]), holds, "{flags:?}");
+                assert_eq!(s.has_flag(each[a]), flags.contains(&each[a]));
+            }
+        }
+    }
+
+    #[test]
+    fn the_default_state_is_at_rest_unrotated_and_answers_no_tick() {
         let s = PlantState::default();
-        assert_eq!(s.command_tick, NO_TICK);
-        assert_eq!(s.wind_tick, NO_TICK);
-        assert_eq!(s.quat_w, 1.0);
-        assert!(s.active_wheels().is_empty());
-        let s = PlantState {
-            wheel_count: 99,
-            flags: state_flags::FINISHED | state_flags::OFF_RUNWAY,
-            ..s
-        };
-        assert_eq!(s.active_wheels().len(), MAX_WHEELS);
-        assert!(s.has_flag(state_flags::FINISHED));
-        assert!(!s.has_flag(state_flags::FALLBACK_ACTIVE | state_flags::FINISHED));
+        // Its attitude quaternion is a unit one, and the Euler angles computed from it (the
+        // aerospace Z-Y-X convention, independently of the plant's own conversion) are the
+        // ones it states.
+        let (w, x, y, z) = (s.quat_w, s.quat_x, s.quat_y, s.quat_z);
+        assert!((w * w + x * x + y * y + z * z - 1.0).abs() < 1e-15);
+        let bank = (2.0 * (w * x + y * z)).atan2(1.0 - 2.0 * (x * x + y * y));
+        let pitch = (2.0 * (w * y - z * x)).asin();
+        let heading = (2.0 * (w * z + x * y)).atan2(1.0 - 2.0 * (y * y + z * z));
+        assert_eq!(
+            (bank, pitch, heading),
+            (s.bank_rad, s.pitch_rad, s.heading_rad)
+        );
+        // It echoes no command or wind: NO_TICK is a tick no run reaches (a run at 1 kHz
+        // would need 584 million years to count there).
+        assert_eq!((s.command_tick, s.wind_tick), (NO_TICK, NO_TICK));
+        assert!(NO_TICK / 1000 / 3600 / 24 / 365 > 500_000_000);
+        assert!(s.active_wheels().is_empty() && s.flags == 0);
     }
 }

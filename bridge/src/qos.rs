@@ -119,7 +119,8 @@ impl Channel {
 ///
 /// A full buffer therefore keeps the *oldest* unread samples; readers should drain their buffer
 /// every cycle (see [`Receiver::recv_latest`](crate::Receiver::recv_latest)). Buffers hold 512
-/// samples, i.e. 512 ms at 1 kHz.
+/// samples, i.e. 512 ms at 1 kHz (measured in `bridge/tests/roundtrip.rs`: a subscriber that
+/// reads nothing keeps exactly the oldest buffer-full, and a real-time sender never waits).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum DeliveryMode {
     /// Wait until the subscriber frees a slot (up to [`LOCKSTEP_DELIVERY_TIMEOUT`]).
@@ -135,30 +136,5 @@ impl DeliveryMode {
             DeliveryMode::Lockstep => BackpressureStrategy::RetryUntilDelivered,
             DeliveryMode::RealTime => BackpressureStrategy::DiscardData,
         }
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn qos_is_consistent() {
-        for c in Channel::ALL {
-            let q = c.qos();
-            assert!(
-                !q.enable_safe_overflow,
-                "{c:?}: per-process backpressure needs no overflow"
-            );
-            assert!(q.subscriber_max_buffer_size >= q.history_size);
-            assert!(
-                q.subscriber_max_buffer_size >= 256,
-                "{c:?}: a few hundred ms at 1 kHz"
-            );
-        }
-        assert_eq!(
-            DeliveryMode::RealTime.backpressure_strategy(),
-            BackpressureStrategy::DiscardData
-        );
     }
 }

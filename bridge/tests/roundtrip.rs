@@ -245,6 +245,46 @@ fn lockstep_state_command_roundtrip() {
     assert_all_removed(&ns);
 }
 
+/// The buffer the QoS promises, measured: a real-time sender never waits for a subscriber that
+/// reads nothing, and that subscriber then holds exactly the first
+/// `subscriber_max_buffer_size` samples (the oldest: each later one is dropped for it alone),
+/// so a reader that falls behind by less than the buffer loses nothing.
+#[test]
+fn a_subscriber_that_reads_nothing_keeps_the_oldest_buffer_full_and_real_time_never_waits() {
+    let _domain = TestDomain::enter();
+    let ns = unique_ns();
+    let plant = bridge::create_node(&ns, Role::Plant).unwrap();
+    let state_tx = StateSender::open(&plant, &ns, DeliveryMode::RealTime).unwrap();
+    let pilot = bridge::create_node(&ns, Role::Pilot).unwrap();
+    let state_rx = StateReceiver::open(&pilot, &ns).unwrap();
+    assert_eq!(state_tx.subscriber_count(), 1);
+    let buffer = Channel::State.qos().subscriber_max_buffer_size as u64;
+    let t0 = Instant::now();
+    for k in 0..buffer + 100 {
+        let state = PlantState {
+            tick: k,
+            ..Default::default()
+        };
+        state_tx.send(&state).unwrap();
+    }
+    // A lockstep send to a full buffer waits up to LOCKSTEP_DELIVERY_TIMEOUT (10 s) for each
+    // of the 100 samples past it; real time never does.
+    assert!(
+        t0.elapsed() < bridge::LOCKSTEP_DELIVERY_TIMEOUT,
+        "the real-time sender waited: {:?}",
+        t0.elapsed()
+    );
+    let mut ticks = Vec::new();
+    while let Some(s) = state_rx.try_recv().unwrap() {
+        ticks.push(s.tick);
+    }
+    assert_eq!(ticks, (0..buffer).collect::<Vec<_>>());
+    // Half a second at the plant's 1 kHz: a reader late by less loses no state.
+    assert!(buffer >= 500, "{buffer} samples");
+    drop((state_rx, pilot, state_tx, plant));
+    assert_all_removed(&ns);
+}
+
 /// An older build's state type: other name, size and layout.
 #[repr(C)]
 #[derive(Debug, Clone, Copy, ZeroCopySend)]
