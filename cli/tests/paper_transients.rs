@@ -307,11 +307,52 @@ fn simulate_takes_side_part_overrides_and_refuses_bad_ones_with_exit_2() {
     }
 }
 
+/// A batch run is a function of its inputs: two separate `rollout simulate` processes (other
+/// address-space layouts, other hash seeds, other allocation histories) and this process write
+/// the same bytes, with seeded Dryden turbulence too.
 #[test]
-fn batch_runs_are_deterministic() {
-    let a = run("sgs_1_34_centerline", &["duration_s=3"]);
-    let b = run("sgs_1_34_centerline", &["duration_s=3"]);
-    assert_eq!(a.csv, b.csv);
+fn batch_runs_in_separate_processes_write_the_same_bytes() {
+    use rollout_tests::Guarded;
+    let dryden = [
+        "duration_s=3",
+        "wind.turbulence_model=dryden",
+        "wind.dryden_w20_fps=25.3",
+        "wind.dryden_height_ft=3",
+        "wind.turbulence_seed=17",
+    ];
+    for set in [&["duration_s=3"][..], &dryden[..]] {
+        let here = run("sgs_1_34_centerline", set);
+        let mut csvs = Vec::new();
+        for n in 0..2 {
+            let out = std::env::temp_dir().join(format!(
+                "rollout-determinism-{}-{n}-{}",
+                std::process::id(),
+                set.len()
+            ));
+            let _ = std::fs::remove_dir_all(&out);
+            let mut c = std::process::Command::new(env!("CARGO_BIN_EXE_rollout"));
+            c.args([
+                "simulate",
+                scenario("sgs_1_34_centerline").to_str().unwrap(),
+            ]);
+            for s in set {
+                c.args(["--set", s]);
+            }
+            let o = c
+                .arg("--out")
+                .arg(&out)
+                .output_within(std::time::Duration::from_secs(120));
+            assert!(o.status.success(), "{o:?}");
+            csvs.push(std::fs::read_to_string(out.join("timeseries.csv")).unwrap());
+            let _ = std::fs::remove_dir_all(&out);
+        }
+        assert!(here.csv.lines().count() > 100, "{set:?}");
+        assert!(csvs[0] == csvs[1], "two processes differ with {set:?}");
+        assert!(
+            csvs[0] == here.csv,
+            "a process and this one differ with {set:?}"
+        );
+    }
 }
 
 fn swerve(set: &[&str], believed_xn_ft: Option<f64>) -> inproc::BatchResult {

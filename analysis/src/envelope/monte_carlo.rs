@@ -57,9 +57,29 @@ mod tests {
     }
 
     #[test]
-    fn seeds_are_fixed() {
-        assert_eq!(mc_seed(1, 2, 3), mc_seed(1, 2, 3));
-        assert_ne!(mc_seed(1, 2, 3), mc_seed(1, 3, 2));
-        assert!(mc_seed(7, 0, 0) <= i64::MAX as u64);
+    fn every_repetition_of_every_case_gets_its_own_valid_seed_and_base_seeds_do_not_overlap() {
+        // A grid of 300 cases x 100 repetitions under two base seeds: no two samples share a
+        // turbulence seed (each repetition is another draw), none of one base seed's appears
+        // under the other (another base seed is another experiment), and each is one the
+        // scenario takes (0..=i64::MAX).
+        let mut all = std::collections::HashMap::new();
+        for base in [1u64, 2] {
+            for case in 0..300usize {
+                for rep in 0..100u32 {
+                    let s = mc_seed(base, case, rep);
+                    assert!(s <= i64::MAX as u64, "{s}");
+                    if let Some(other) = all.insert(s, (base, case, rep)) {
+                        panic!("seed {s} of {:?} is also {other:?}", (base, case, rep));
+                    }
+                }
+            }
+        }
+        assert_eq!(all.len(), 2 * 300 * 100);
+        // The top bit is cleared, the others are used: about half of the seeds have bit 62 set.
+        let high = all.keys().filter(|s| *s >> 62 & 1 == 1).count();
+        assert!(
+            (27_000..33_000).contains(&high),
+            "{high} of 60000 with bit 62"
+        );
     }
 }
