@@ -71,6 +71,17 @@ if [ ! -x "$venv/bin/python3" ]; then
   "$python" -m venv "$venv" || fail "could not create the virtual environment $venv with $python"
 fi
 
+# The toolchain rust-toolchain.toml names: where rustup has none of that name but its stable
+# is that very version (a machine set up before the file), it is linked, never downloaded.
+want="$(sed -n 's/^channel = "\(.*\)"$/\1/p' rust-toolchain.toml)"
+if [ -n "$want" ] && command -v rustup >/dev/null 2>&1 &&
+   ! rustup toolchain list 2>/dev/null | grep -q "^$want"; then
+  if rustc +stable -V 2>/dev/null | grep -q "^rustc $want "; then
+    echo "test: rustup has no toolchain $want (rust-toolchain.toml); linking its stable, which is $want" >&2
+    rustup toolchain link "$want" "$(rustc +stable --print sysroot)" || fail "could not link the toolchain $want"
+  fi
+fi
+
 # What --fast leaves out of the workspace: rollout-zenoh (Zenoh, the two-host tests).
 scope=(--workspace)
 [ "$fast" = 0 ] || scope=(--workspace --exclude rollout-zenoh)
