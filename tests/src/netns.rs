@@ -163,7 +163,17 @@ impl Drop for Hosts {
     fn drop(&mut self) {
         for ns in [&self.plant, &self.relay, &self.pilot] {
             // Deleting a namespace deletes its veths.
-            let _ = Command::new("ip").args(["netns", "del", ns]).output();
+            // At most 10 s each (a Proc still running when dropped is stopped); never a panic
+            // here, where the test may already be unwinding.
+            let mut del = Command::new("ip")
+                .args(["netns", "del", ns])
+                .stdout(std::process::Stdio::null())
+                .stderr(std::process::Stdio::null())
+                .start();
+            let t0 = Instant::now();
+            while del.try_wait().is_none() && t0.elapsed() < Duration::from_secs(10) {
+                std::thread::sleep(Duration::from_millis(10));
+            }
         }
     }
 }
