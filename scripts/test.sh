@@ -73,12 +73,15 @@ fi
 
 # The toolchain rust-toolchain.toml names: where rustup has none of that name but its stable
 # is that very version (a machine set up before the file), it is linked, never downloaded.
+# (RUSTUP_TOOLCHAIN=stable: in this directory rustup would otherwise install the toolchain of
+# rust-toolchain.toml the moment it is asked which toolchains it has.)
 want="$(sed -n 's/^channel = "\(.*\)"$/\1/p' rust-toolchain.toml)"
 if [ -n "$want" ] && command -v rustup >/dev/null 2>&1 &&
-   ! rustup toolchain list 2>/dev/null | grep -q "^$want"; then
-  if rustc +stable -V 2>/dev/null | grep -q "^rustc $want "; then
+   ! RUSTUP_TOOLCHAIN=stable rustup toolchain list 2>/dev/null | grep -q "^$want"; then
+  if RUSTUP_TOOLCHAIN=stable rustc -V 2>/dev/null | grep -q "^rustc $want "; then
     echo "test: rustup has no toolchain $want (rust-toolchain.toml); linking its stable, which is $want" >&2
-    rustup toolchain link "$want" "$(rustc +stable --print sysroot)" || fail "could not link the toolchain $want"
+    RUSTUP_TOOLCHAIN=stable rustup toolchain link "$want" "$(RUSTUP_TOOLCHAIN=stable rustc --print sysroot)" ||
+      fail "could not link the toolchain $want"
   fi
 fi
 
