@@ -71,20 +71,6 @@ if [ ! -x "$venv/bin/python3" ]; then
   "$python" -m venv "$venv" || fail "could not create the virtual environment $venv with $python"
 fi
 
-# The toolchain rust-toolchain.toml names: where rustup has none of that name but its stable
-# is that very version (a machine set up before the file), it is linked, never downloaded.
-# (RUSTUP_TOOLCHAIN=stable: in this directory rustup would otherwise install the toolchain of
-# rust-toolchain.toml the moment it is asked which toolchains it has.)
-want="$(sed -n 's/^channel = "\(.*\)"$/\1/p' rust-toolchain.toml)"
-if [ -n "$want" ] && command -v rustup >/dev/null 2>&1 &&
-   ! RUSTUP_TOOLCHAIN=stable rustup toolchain list 2>/dev/null | grep -q "^$want"; then
-  if RUSTUP_TOOLCHAIN=stable rustc -V 2>/dev/null | grep -q "^rustc $want "; then
-    echo "test: rustup has no toolchain $want (rust-toolchain.toml); linking its stable, which is $want" >&2
-    RUSTUP_TOOLCHAIN=stable rustup toolchain link "$want" "$(RUSTUP_TOOLCHAIN=stable rustc --print sysroot)" ||
-      fail "could not link the toolchain $want"
-  fi
-fi
-
 # What --fast leaves out of the workspace: rollout-zenoh (Zenoh, the two-host tests).
 scope=(--workspace)
 [ "$fast" = 0 ] || scope=(--workspace --exclude rollout-zenoh)
