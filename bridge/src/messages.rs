@@ -338,7 +338,7 @@ mod tests {
         // It echoes no command or wind: NO_TICK is a tick no run reaches (a run at 1 kHz
         // would need 584 million years to count there).
         assert_eq!((s.command_tick, s.wind_tick), (NO_TICK, NO_TICK));
-        assert!(NO_TICK / 1000 / 3600 / 24 / 365 > 500_000_000);
+        const { assert!(NO_TICK / 1000 / 3600 / 24 / 365 > 500_000_000) };
         assert!(s.active_wheels().is_empty() && s.flags == 0);
     }
 }
