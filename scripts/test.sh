@@ -115,6 +115,14 @@ else
   cargo test --release "${scope[@]}" -- --include-ignored --skip needs_root:: || fail "cargo test failed"
 fi
 
+# One build serves every command: the launcher's build of what the tests just built compiles
+# nothing (the workspace's features are unified by the workspace-hack crate, docs/architecture.md).
+echo "test: cargo build --release --bins (the launcher's build) compiles nothing" >&2
+compiled="$(cargo build --release --bins 2>&1 | grep -E '^ +Compiling ' || true)"
+[ -z "$compiled" ] || fail "the launcher's build compiled again what the tests built:
+$compiled
+the workspace's features are no longer unified: run cargo hakari generate && cargo hakari manage-deps (docs/architecture.md)"
+
 # Reinstall the package only when it or the Rust it is built from changed since the last install.
 stamp="$venv/.rollout.stamp"
 if [ ! -f "$stamp" ] || [ -n "$(find python bridge plant pilot_model runtime analysis Cargo.toml Cargo.lock \
@@ -124,8 +132,7 @@ if [ ! -f "$stamp" ] || [ -n "$(find python bridge plant pilot_model runtime ana
 fi
 
 export PATH="$venv/bin:$PATH"
-# cargo test built every binary; a `cargo build --bins` in the Python tests would rebuild the
-# chain with other features (see python/tests/conftest.py).
+# cargo test built every binary the Python tests start (see python/tests/conftest.py).
 export ROLLOUT_NO_BUILD=1
 echo "test: mypy python/rollout_pilot python/rollout examples/python" >&2
 "$venv/bin/python3" -m mypy --config-file python/pyproject.toml python/rollout_pilot python/rollout examples/python \

@@ -29,9 +29,8 @@ def built() -> None:
     """Builds the workspace binaries once (quick when up to date); launches then skip it.
 
     With ``ROLLOUT_NO_BUILD`` set (``scripts/test.sh`` sets it: its ``cargo test`` has just built
-    every binary) nothing is built; a missing binary is then an error naming it. A build here
-    after ``cargo test`` would rebuild the whole chain: ``cargo build --bins`` and ``cargo test``
-    unify the crates' features differently (the dev-dependencies'), so each undoes the other."""
+    every binary, and checked that a ``cargo build --bins`` after it compiles nothing) nothing is
+    built; a missing binary is then an error naming it."""
     if os.environ.get("ROLLOUT_NO_BUILD"):
         for name in ("rollout", "rollout-plant", "pilot", "gust"):
             if not (TARGET / "release" / name).is_file():

@@ -218,3 +218,22 @@ fn a_one_minute_soak_loses_nothing_crashes_nothing_and_does_not_grow() {
     assert!(v["windows"].as_u64().unwrap() >= 5, "{v}");
     assert!(out.join("soak.svg").exists() && out.join("soak.png").exists());
 }
+
+/// A plant stopped while it waits for its pilot and gust to connect ends then, not at its
+/// start timeout: SIGTERM gives exit 143 and names the wait. (It used to wait out
+/// `--start-timeout-ms`, here 60 s, so the 15 s deadline of the wait fails the old binary.)
+#[test]
+fn a_plant_stopped_while_it_waits_for_its_peers_ends_with_143_naming_the_wait() {
+    let id = run_id("sw");
+    let out = out_dir(&id);
+    let plant = spawn("rollout-plant", &id, &out, &["--start-timeout-ms", "60000"]);
+    wait_alive(&id, 1);
+    signal(plant.id(), libc::SIGTERM);
+    let o = plant.wait_timeout(Duration::from_secs(15));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(143), "{err}");
+    assert!(
+        err.contains("stopped by signal") && err.contains("waiting for the pilot and gust"),
+        "{err}"
+    );
+}
