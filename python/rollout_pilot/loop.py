@@ -1,4 +1,4 @@
-"""The loop of a peer process, as ``runtime/src/answer.rs`` ``answer_states``: sleep in a
+"""The loop of a peer process, as ``ipc/src/answer.rs`` ``answer_states``: sleep in a
 ``WaitSet`` on the plant's state listener, answer states, notice a silent or dead plant, stop
 after the state flagged ``FINISHED`` (answering it too) or on SIGINT/SIGTERM, and write
 ``timing_<role>.json`` in the Rust peers' format, its latencies in fixed-size histograms.
@@ -308,7 +308,7 @@ def answer_states(
                 break
             ids, result = waitset.wait_and_process()
             # An interrupted wait is a stop request only if SIGINT/SIGTERM arrived (SIGCONT
-            # after SIGSTOP, for one, also interrupts it), as runtime/src/answer.rs.
+            # after SIGSTOP, for one, also interrupts it), as ipc/src/answer.rs.
             if result == iox2.WaitSetRunResult.TerminationRequest or (
                     result == iox2.WaitSetRunResult.Interrupt and termination_requested(node)):
                 signalled = True

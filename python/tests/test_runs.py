@@ -107,7 +107,7 @@ def test_killed_python_pilot_in_realtime_leaves_the_fallback_at_the_plant_rate(b
 
 
 def test_a_stopped_and_resumed_python_pilot_answers_again_and_takes_the_controls_back(built: None, tmp_path: Path) -> None:
-    # A SIGCONT interrupts the pilot's wait; it is not a stop request (runtime/src/answer.rs).
+    # A SIGCONT interrupts the pilot's wait; it is not a stop request (ipc/src/answer.rs).
     rid = run_id("cont")
     duration_s = 5.0
     p = launch(SCENARIO, tmp_path, rid, "--mode", "realtime", "--pilot", str(PY_PILOT),

@@ -344,7 +344,7 @@ AERO_RANGES = {
     "cn_p_per_rad": (-5.0, 5.0), "cn_da_per_rad": (-5.0, 5.0), "cn_dr_per_rad": (-5.0, 5.0),
     "cy_dr_per_rad": (-5.0, 5.0),
 }
-"""plant/src/aircraft.rs AERO_SCHEMA's ranges."""
+"""plant/src/aircraft/file.rs AERO_SCHEMA's ranges."""
 
 
 def check_aero(lines: list[Line], warnings: list[str]) -> None:

@@ -98,7 +98,7 @@ def aircraft_file(a: AircraftFile) -> str:
     :func:`render_line`, which refuses a non-finite number."""
     out: list[str] = []
     rest, cg = a.rest, a.cg_in
-    out.append(f"# {a.model}: imported from JSBSim {a.version} by rollout-jsbsim (python/rollout/jsbsim.py).")
+    out.append(f"# {a.model}: imported from JSBSim {a.version} by rollout-jsbsim (python/rollout/jsbsim/).")
     out.append(f"# Source: {a.source}")
     out.append("# JSBSim frames: structural x aft, y right, z up, inches; the plant's xn ahead of, yn right")
     out.append("# of, zn below the c.g., ft. Mass and c.g. as JSBSim computes them after run_ic (empty")
