@@ -15,13 +15,9 @@ fn plant_of(name: &str, speed_fps: f64) -> Plant {
     Plant::new(
         &ac,
         &Initial {
-            speed_fps,
-            track_rad: 0.0,
             heading_rad: 0.05,
-            y_ft: 0.0,
-            bank_rad: 0.0,
-            pitch_rad: 0.0,
             settle_pitch: false,
+            ..Initial::rolling(speed_fps)
         },
         &plant::surface::Runway::of(plant::surface::Surface::Dry),
     )

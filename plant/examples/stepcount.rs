@@ -7,13 +7,9 @@ fn main() {
     let p = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../configs/aircraft/sgs_1_34.toml");
     let ac = Aircraft::load(&p).unwrap();
     let ic = Initial {
-        speed_fps: 70.0,
-        track_rad: 0.0,
         heading_rad: 0.05,
-        y_ft: 0.0,
-        bank_rad: 0.0,
-        pitch_rad: 0.0,
         settle_pitch: false,
+        ..Initial::rolling(70.0)
     };
     let start = Plant::new(
         &ac,

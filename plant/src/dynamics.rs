@@ -66,6 +66,23 @@ pub struct Initial {
     pub settle_pitch: bool,
 }
 
+impl Initial {
+    /// Rolling at `speed_fps` along the centerline (on it, aligned with it, wings level), pitch
+    /// and height settled on the gear: the start most runs use, changed field by field with
+    /// `Initial { heading_rad: .., ..Initial::rolling(v) }`.
+    pub fn rolling(speed_fps: f64) -> Initial {
+        Initial {
+            speed_fps,
+            track_rad: 0.0,
+            heading_rad: 0.0,
+            y_ft: 0.0,
+            bank_rad: 0.0,
+            pitch_rad: 0.0,
+            settle_pitch: true,
+        }
+    }
+}
+
 /// The plant: aircraft model, state, clock and inputs.
 #[derive(Debug, Clone)]
 pub struct Plant {
@@ -562,13 +579,8 @@ mod tests {
             .join("../configs/aircraft/sgs_1_34.toml");
         let ac = Aircraft::load(&path).unwrap();
         let ic = Initial {
-            speed_fps: 70.0,
-            track_rad: 0.0,
-            heading_rad: 0.0,
-            y_ft: 0.0,
-            bank_rad: 0.0,
-            pitch_rad: 0.0,
             settle_pitch: false,
+            ..Initial::rolling(70.0)
         };
         let mut plant = Plant::new(&ac, &ic, &Runway::of(Surface::Dry)).unwrap();
         let half_pi = std::f64::consts::FRAC_PI_2;

@@ -85,13 +85,9 @@ pub fn linearize(ac: &Aircraft, runway: &Runway, trim: &Trim) -> Result<Lineariz
     let mut plant = Plant::new(
         ac,
         &Initial {
-            speed_fps,
-            track_rad: 0.0,
-            heading_rad: 0.0,
-            y_ft: 0.0,
-            bank_rad: 0.0,
             pitch_rad,
             settle_pitch,
+            ..Initial::rolling(speed_fps)
         },
         runway,
     )?;

@@ -95,15 +95,7 @@ fn every_shipped_aircraft_loads_and_stands_on_its_gear() {
         );
         // Settled in pitch on its gear, or, for gear with one station on the axis (the
         // sailplane's one main wheel), held level and let go.
-        let standing = Initial {
-            speed_fps: 0.0,
-            track_rad: 0.0,
-            heading_rad: 0.0,
-            y_ft: 0.0,
-            bank_rad: 0.0,
-            pitch_rad: 0.0,
-            settle_pitch: true,
-        };
+        let standing = Initial::rolling(0.0);
         let runway = Runway::of(Surface::Dry);
         let mut plant = match Plant::new(&ac, &standing, &runway) {
             Ok(p) => p,

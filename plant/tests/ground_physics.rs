@@ -18,13 +18,9 @@ fn aircraft(name: &str) -> Aircraft {
 
 fn at_rest(speed_fps: f64, bank_rad: f64, settle_pitch: bool) -> Initial {
     Initial {
-        speed_fps,
-        track_rad: 0.0,
-        heading_rad: 0.0,
-        y_ft: 0.0,
         bank_rad,
-        pitch_rad: 0.0,
         settle_pitch,
+        ..Initial::rolling(speed_fps)
     }
 }
 

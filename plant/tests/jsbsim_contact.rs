@@ -35,15 +35,7 @@ fn err_of(text: &str) -> String {
 }
 
 fn rolling(speed_fps: f64) -> Initial {
-    Initial {
-        speed_fps,
-        track_rad: 0.0,
-        heading_rad: 0.0,
-        y_ft: 0.0,
-        bank_rad: 0.0,
-        pitch_rad: 0.0,
-        settle_pitch: true,
-    }
+    Initial::rolling(speed_fps)
 }
 
 #[test]

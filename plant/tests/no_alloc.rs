@@ -43,13 +43,9 @@ fn stepping_the_plant_does_not_allocate() {
             .join(format!("../configs/aircraft/{name}.toml"));
         let ac = Aircraft::load(&p).unwrap();
         let ic = Initial {
-            speed_fps: 20.0,
-            track_rad: 0.0,
             heading_rad: 0.1,
-            y_ft: 0.0,
-            bank_rad: 0.0,
-            pitch_rad: 0.0,
             settle_pitch: false,
+            ..Initial::rolling(20.0)
         };
         let mut plant = Plant::new(&ac, &ic, &Runway::of(Surface::Dry)).unwrap();
         let before = ALLOCATIONS.load(Ordering::SeqCst);

@@ -20,15 +20,7 @@ fn aircraft(name: &str) -> Aircraft {
 }
 
 fn standing() -> Initial {
-    Initial {
-        speed_fps: 0.0,
-        track_rad: 0.0,
-        heading_rad: 0.0,
-        y_ft: 0.0,
-        bank_rad: 0.0,
-        pitch_rad: 0.0,
-        settle_pitch: true,
-    }
+    Initial::rolling(0.0)
 }
 
 fn braked() -> Controls {

@@ -26,13 +26,8 @@ fn rolling(ac: &Aircraft, speed_fps: f64) -> Plant {
     Plant::new(
         ac,
         &Initial {
-            speed_fps,
-            track_rad: 0.0,
-            heading_rad: 0.0,
-            y_ft: 0.0,
-            bank_rad: 0.0,
-            pitch_rad: 0.0,
             settle_pitch: false,
+            ..Initial::rolling(speed_fps)
         },
         &dry(),
     )
@@ -249,13 +244,8 @@ fn full_brakes_decelerate_no_more_than_the_runway_friction_allows() {
         let runway = Runway::of(surface);
         let run = |brake: f64| {
             let ic = Initial {
-                speed_fps: 40.0,
-                track_rad: 0.0,
-                heading_rad: 0.0,
-                y_ft: 0.0,
-                bank_rad: 0.0,
-                pitch_rad: 0.0,
                 settle_pitch: false,
+                ..Initial::rolling(40.0)
             };
             let mut p = Plant::new(&ac, &ic, &runway).unwrap();
             p.set_controls(Controls {
@@ -338,13 +328,9 @@ fn a_locked_tail_wheel_linearizes_as_the_same_wheel_fixed() {
 #[test]
 fn a_locked_tail_wheel_rolls_exactly_as_a_fixed_one_and_its_caster_state_stays_zero() {
     let ic = Initial {
-        speed_fps: 20.0,
-        track_rad: 0.0,
         heading_rad: 10f64.to_radians(),
-        y_ft: 0.0,
-        bank_rad: 0.0,
-        pitch_rad: 0.0,
         settle_pitch: false,
+        ..Initial::rolling(20.0)
     };
     let mut locked = Plant::new(&lockable_tail(), &ic, &dry()).unwrap();
     let mut fixed = Plant::new(&fixed_tail(), &ic, &dry()).unwrap();
@@ -381,13 +367,9 @@ fn a_locked_tail_wheel_rolls_exactly_as_a_fixed_one_and_its_caster_state_stays_z
 fn the_lock_does_nothing_to_a_caster_not_declared_lockable() {
     let ac = aircraft("weick_tailwheel.toml");
     let ic = Initial {
-        speed_fps: 20.0,
-        track_rad: 0.0,
         heading_rad: 10f64.to_radians(),
-        y_ft: 0.0,
-        bank_rad: 0.0,
-        pitch_rad: 0.0,
         settle_pitch: false,
+        ..Initial::rolling(20.0)
     };
     let mut a = Plant::new(&ac, &ic, &dry()).unwrap();
     let mut b = a.clone();
