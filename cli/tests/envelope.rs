@@ -5,7 +5,9 @@
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
+use std::time::Duration;
 
+use rollout_tests::Guarded;
 use runtime::inproc;
 
 const SCENARIO: &str = "sgs_1_34_bank_into_swerve";
@@ -33,8 +35,7 @@ fn tmp(name: &str) -> PathBuf {
 fn rollout(args: &[&str]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_rollout"))
         .args(args)
-        .output()
-        .expect("running rollout")
+        .output_within(Duration::from_secs(600))
 }
 
 fn ok(args: &[&str]) {

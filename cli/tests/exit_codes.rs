@@ -4,11 +4,13 @@
 
 use std::os::unix::process::ExitStatusExt as _;
 use std::path::{Path, PathBuf};
-use std::process::{Child, Command, ExitStatus, Stdio};
-use std::time::{Duration, Instant};
+use std::process::{Command, ExitStatus, Stdio};
+use std::time::Duration;
+
+use rollout_tests::{Guarded, signal};
 
 fn repo(p: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("..").join(p)
+    rollout_tests::root().join(p)
 }
 
 fn tmp(name: &str) -> PathBuf {
@@ -18,57 +20,23 @@ fn tmp(name: &str) -> PathBuf {
     d
 }
 
-/// A `rollout` child, killed (and reaped) when dropped.
-struct Rollout(Child);
-
-impl Drop for Rollout {
-    fn drop(&mut self) {
-        let _ = self.0.kill();
-        let _ = self.0.wait();
-    }
-}
-
-impl Rollout {
-    fn start(args: &[&str]) -> Rollout {
-        let child = Command::new(env!("CARGO_BIN_EXE_rollout"))
-            .args(args)
-            .current_dir(repo(""))
-            .stdout(Stdio::null())
-            .stderr(Stdio::piped())
-            .spawn()
-            .unwrap();
-        Rollout(child)
-    }
-
-    /// Waits at most `limit` for the exit; panics (the child killed on drop) past it.
-    fn wait(&mut self, limit: Duration) -> ExitStatus {
-        let t0 = Instant::now();
-        loop {
-            if let Some(s) = self.0.try_wait().unwrap() {
-                return s;
-            }
-            assert!(t0.elapsed() < limit, "rollout did not end within {limit:?}");
-            std::thread::sleep(Duration::from_millis(20));
-        }
-    }
-
-    fn stderr(&mut self) -> String {
-        use std::io::Read as _;
-        let mut s = String::new();
-        if let Some(e) = self.0.stderr.as_mut() {
-            e.read_to_string(&mut s).unwrap();
-        }
-        s
-    }
+/// `rollout ARGS`, run from the repository root, its stderr piped.
+fn rollout(args: &[&str]) -> Command {
+    let mut c = Command::new(env!("CARGO_BIN_EXE_rollout"));
+    c.args(args)
+        .current_dir(repo(""))
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped());
+    c
 }
 
 /// Runs `rollout ARGS` to its end (at most 60 s): the exit code and stderr.
 fn run(args: &[&str]) -> (Option<i32>, String) {
-    let mut r = Rollout::start(args);
-    // Read stderr before waiting, so that a full pipe cannot hold the child.
-    let err = r.stderr();
-    let status = r.wait(Duration::from_secs(60));
-    (status.code(), err)
+    let o = rollout(args).output_within(Duration::from_secs(60));
+    (
+        o.status.code(),
+        String::from_utf8_lossy(&o.stderr).into_owned(),
+    )
 }
 
 const SGS: &str = "configs/aircraft/sgs_1_34.toml";
@@ -233,15 +201,11 @@ fn a_run_that_fails_exits_1() {
 
 /// Starts `rollout ARGS`, lets it work for `after`, sends SIGTERM and returns how it ended.
 fn terminated(args: &[&str], after: Duration) -> ExitStatus {
-    let mut r = Rollout::start(args);
+    let mut r = rollout(args).start();
     std::thread::sleep(after);
-    assert!(
-        r.0.try_wait().unwrap().is_none(),
-        "rollout ended before the signal"
-    );
-    // SAFETY: kill(2) on our own child, which is not reaped yet.
-    assert_eq!(unsafe { libc::kill(r.0.id() as i32, libc::SIGTERM) }, 0);
-    r.wait(Duration::from_secs(30))
+    assert!(r.try_wait().is_none(), "rollout ended before the signal");
+    signal(r.id(), libc::SIGTERM);
+    r.wait_timeout(Duration::from_secs(30)).status
 }
 
 #[test]

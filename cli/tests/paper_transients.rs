@@ -2,6 +2,7 @@
 
 use std::path::PathBuf;
 
+use rollout_tests::Guarded;
 use runtime::inproc;
 
 fn scenario(name: &str) -> PathBuf {
@@ -296,8 +297,7 @@ fn simulate_takes_side_part_overrides_and_refuses_bad_ones_with_exit_2() {
         let o = std::process::Command::new(env!("CARGO_BIN_EXE_rollout"))
             .args(["simulate", scenario("sgs_1_34_doublet").to_str().unwrap()])
             .args(["--set", set, "--out", out.to_str().unwrap()])
-            .output()
-            .unwrap();
+            .output_within(std::time::Duration::from_secs(60));
         let err = String::from_utf8_lossy(&o.stderr);
         assert_eq!(o.status.code(), Some(2), "{set}: {err}");
         assert!(

@@ -1,8 +1,10 @@
 //! `rollout sweep` and `rollout envelope` read their ranges with the one `analysis::range::Range`:
 //! the same points (never past TO) and the same refusals.
 
+use rollout_tests::Guarded;
 use std::path::PathBuf;
 use std::process::{Command, Output};
+use std::time::Duration;
 
 fn repo(path: &str) -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
@@ -13,8 +15,7 @@ fn repo(path: &str) -> PathBuf {
 fn rollout(args: &[&str]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_rollout"))
         .args(args)
-        .output()
-        .expect("running rollout")
+        .output_within(Duration::from_secs(60))
 }
 
 /// `rollout sweep xn` of the SGS 1-34 at 60 ft/s over FROM:TO:STEP, with `extra` arguments.

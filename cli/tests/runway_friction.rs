@@ -2,6 +2,7 @@
 
 use std::path::PathBuf;
 
+use rollout_tests::Guarded;
 use runtime::inproc;
 
 fn run(name: &str, set: &[&str]) -> inproc::BatchResult {
@@ -96,8 +97,7 @@ fn simulate(set: &[&str]) -> (Option<i32>, String) {
     let o = cmd
         .arg("--out")
         .arg(&out)
-        .output()
-        .expect("running rollout");
+        .output_within(std::time::Duration::from_secs(120));
     (
         o.status.code(),
         String::from_utf8_lossy(&o.stderr).into_owned(),
