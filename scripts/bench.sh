@@ -65,16 +65,7 @@ stop_running() {
   [ -z "$running" ] || stop_pids 30 TERM "$running"
   [ -z "$cyclic" ] || stop_pids 5 TERM "$cyclic"
 }
-on_signal() {
-  trap '' HUP INT TERM
-  echo "bench: SIG$1: stopping" >&2
-  stop_running
-  exit $((128 + $2))
-}
-trap 'on_signal HUP 1' HUP
-trap 'on_signal INT 2' INT
-trap 'on_signal TERM 15' TERM
-trap stop_running EXIT
+stop_on_signals stop_running
 
 build_bins
 

@@ -171,7 +171,7 @@ case "$mode" in realtime|lockstep) ;; *) die "--mode must be realtime or lockste
 [ -n "$out" ] || out="out/$(basename "$scenario" .toml)-$mode"
 [ -n "$cpus" ] || { [ "$mode" = lockstep ] && cpus=0; }
 
-# Every exit ends what was started; a signal also writes what the run got to (see on_signal).
+# Every exit ends what was started; a signal also writes what the run got to (stop_early).
 started_run=0
 results() {
   [ -z "$only" ] || return 0
@@ -186,23 +186,18 @@ stop_all() {
   stop_pids 10 TERM "${!started_at[@]}"
   [ "$started_run" = 0 ] || "$bin/rollout" cleanup >/dev/null 2>&1
 }
-on_signal() {
-  trap '' HUP INT TERM
-  echo "launch: SIG$1: stopping run $run_id" >&2
+stop_early() {
   stop_all
   if [ "$started_run" = 1 ] && results; then
     echo "launch: run $run_id stopped early; results so far in $out" >&2
   fi
-  exit $((128 + $2))
 }
 on_exit() {
   local p
   for p in "${!started_at[@]}"; do is_live "$p" && { stop_all; break; }; done
 }
-trap 'on_signal HUP 1' HUP
-trap 'on_signal INT 2' INT
-trap 'on_signal TERM 15' TERM
-trap on_exit EXIT
+signal_what="run $run_id"
+stop_on_signals stop_early on_exit
 
 mkdir -p "$out" || die "cannot create $out"
 rm -f "$out"/timing*.json "$out"/summary.json "$out"/timeseries.csv "$out"/timeseries.svg "$out"/timeseries.png \

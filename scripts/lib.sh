@@ -105,6 +105,24 @@ wait_gone() {
   done
 }
 
+# stop_on_signals STOP [ON_EXIT]: on SIGHUP, SIGINT or SIGTERM, says so (`ME: SIGx: stopping`,
+# then `$signal_what` if set), runs STOP (it ends what the script started, and may write what it
+# got to), then exits 128 + the signal; every other exit runs ON_EXIT (STOP if not given).
+stop_on_signals() {
+  _stop_on_signal_fn="$1"
+  trap '_stop_on_signal HUP 1' HUP
+  trap '_stop_on_signal INT 2' INT
+  trap '_stop_on_signal TERM 15' TERM
+  # shellcheck disable=SC2064 # the function named now, run at the exit
+  trap "${2:-$1}" EXIT
+}
+_stop_on_signal() {
+  trap '' HUP INT TERM
+  echo "$me: SIG$1: stopping${signal_what:+ $signal_what}" >&2
+  "$_stop_on_signal_fn"
+  exit $((128 + $2))
+}
+
 # stop_pids TIMEOUT_S SIGNAL PID...: ends those of the PIDs that are live: SIGCONT first to
 # those stopped (a stopped process cannot act on anything else; a running one is not sent it,
 # since a signal after SIGNAL can hide SIGNAL from a handler that keeps only the last one, as

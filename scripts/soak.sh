@@ -79,16 +79,7 @@ stop_helpers() {
   [ -z "$launcher" ] || stop_pids 30 TERM "$launcher"
   [ -z "$probe" ] || stop_pids 5 TERM "$probe"
 }
-on_signal() {
-  trap '' HUP INT TERM
-  echo "soak: SIG$1: stopping" >&2
-  stop_helpers
-  exit $((128 + $2))
-}
-trap 'on_signal HUP 1' HUP
-trap 'on_signal INT 2' INT
-trap 'on_signal TERM 15' TERM
-trap stop_helpers EXIT
+stop_on_signals stop_helpers
 
 mkdir -p "$out" || die "cannot create $out"
 rm -rf "$out"/windows_*.jsonl "$out"/soak_report.* "$out"/soak.* "$out"/chaos_* "$out"/chaos.* "$out/pids"
