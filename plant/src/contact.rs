@@ -271,6 +271,7 @@ impl GearData {
                 fx_lbf: ground.tire.fx_lbf,
                 slip_rad: ground.tire.slip_rad,
                 steer_rad: steer,
+                ..WheelOutput::default()
             },
         }
     }
@@ -617,6 +618,7 @@ impl GearData {
                 fx_lbf: fx,
                 slip_rad: slip,
                 steer_rad: steer,
+                ..WheelOutput::default()
             },
         }
     }

@@ -55,6 +55,14 @@ pub struct WheelOutput {
     pub slip_rad: f64,
     /// Steering or castering angle relative to the body, rad.
     pub steer_rad: f64,
+    /// Wheel angular speed, rad/s, positive rolling forward (0 for a skid, and for a wheel of a
+    /// law without a spin state: `paper`, `jsbsim`).
+    pub omega_radps: f64,
+    /// Longitudinal slip ratio, the paper's S: forward speed less the tire's peripheral speed,
+    /// over the forward speed; positive braking, 1 locked (0 without a spin state).
+    pub slip_ratio: f64,
+    /// Brake torque applied to the wheel, lbf ft (0 unbraked or without a spin state).
+    pub brake_torque_lbf_ft: f64,
 }
 
 /// `a` wrapped into [-pi, pi), rad.
