@@ -15,6 +15,7 @@ use crate::state::{State, WheelOutput, wrap_pi};
 use crate::surface::Runway;
 use crate::tire::V_REG_FPS;
 use crate::units::G_FPS2;
+use crate::wheel::WheelBrake;
 
 /// Contact-point ground speed below which a wheel counts as at rest, ft/s: well below the
 /// speeds where static friction starts to act ([`crate::contact::STICK_FULL_FPS`]) and above
@@ -107,6 +108,10 @@ pub struct Plant {
     wheel_cmd: [WheelCommand; MAX_GEAR],
     wind_fps: DVec3,
     runway: Runway,
+    /// Each brush-law wheel's brake, anti-skid and lock state, by slot.
+    brakes: [WheelBrake; MAX_GEAR],
+    /// Whether any unit has a spinning wheel (`tire_model = "brush"`).
+    spinning: bool,
 }
 
 impl Plant {
@@ -156,6 +161,7 @@ impl Plant {
                 caster_rad: [0.0; MAX_GEAR],
                 caster_rate_rps: [0.0; MAX_GEAR],
                 stick_ft: [DVec2::ZERO; MAX_GEAR],
+                wheel_omega_radps: [0.0; MAX_GEAR],
             },
             time_s: 0.0,
             tick: 0,
@@ -166,6 +172,8 @@ impl Plant {
             wheel_cmd: [WheelCommand::default(); MAX_GEAR],
             wind_fps: DVec3::ZERO,
             runway: *runway,
+            brakes: [WheelBrake::default(); MAX_GEAR],
+            spinning: ac.gear.iter().any(|g| g.wheel.is_some()),
         };
         for i in 0..plant.n_gear {
             if let Some(GearData {
@@ -179,11 +187,150 @@ impl Plant {
             }
         }
         plant.update_wheel_commands();
+        plant.roll_wheels();
         plant.settle()?;
         if ic.settle_pitch {
             plant.settle_pitch(ic, v_runway)?;
         }
         Ok(plant)
+    }
+
+    /// Puts every brush-law wheel in steady free rolling for the state's motion: spin and tread
+    /// as they are after a long roll, unbraked; a wheel at rest is locked by its rolling
+    /// resistance.
+    fn roll_wheels(&mut self) {
+        for i in 0..self.n_gear {
+            let Some(g) = &self.gear[i] else { continue };
+            let Some(w) = &g.wheel else { continue };
+            let (u, v) = self.wheel_ground_velocity(&self.state, i);
+            self.state.stick_ft[i] = w.steady_tread(u, v);
+            self.state.wheel_omega_radps[i] = w.steady_spin(u);
+            let cap = w.brake.map_or(0.0, |b| b.torque_max_lbf_ft);
+            self.brakes[i] = WheelBrake {
+                locked: u.abs() < V_REG_FPS,
+                spin_sign: if u < 0.0 { -1.0 } else { 1.0 },
+                torque_lbf_ft: 0.0,
+                limit_lbf_ft: cap,
+                onset_lbf_ft: cap,
+                ..WheelBrake::default()
+            };
+            if self.brakes[i].locked {
+                self.state.wheel_omega_radps[i] = 0.0;
+            }
+        }
+    }
+
+    /// The contact point's ground velocity along and across unit `i`'s heading at `x`, ft/s,
+    /// with its caster angle or its steering command (the strut's compression left out).
+    fn wheel_ground_velocity(&self, x: &State, i: usize) -> (f64, f64) {
+        let Some(g) = &self.gear[i] else {
+            return (0.0, 0.0);
+        };
+        let m = DMat3::from_quat(x.att);
+        let vp = m * (x.vel_fps + x.omega_rps.cross(g.pos));
+        let steer = match g.mount {
+            Mount::Castering(_) => x.caster_rad[i],
+            _ => self.wheel_cmd[i].steer_rad,
+        };
+        let h = m * DVec3::new(steer.cos(), steer.sin(), 0.0);
+        let len = h.truncate().length();
+        if len < 1e-6 {
+            return (0.0, 0.0);
+        }
+        let fwd = DVec3::new(h.x / len, h.y / len, 0.0);
+        let right = DVec3::new(-fwd.y, fwd.x, 0.0);
+        (vp.dot(fwd), vp.dot(right))
+    }
+
+    /// Each brush-law wheel's brake, anti-skid and lock state, by slot (default for the other
+    /// units).
+    pub fn wheel_brakes(&self) -> &[WheelBrake; MAX_GEAR] {
+        &self.brakes
+    }
+
+    /// Stops every brush-law wheel's spin and relaxes its tread: wheels that meet the runway
+    /// at rest (a touchdown), unlocked so that the ground can spin them up.
+    pub fn stop_wheels(&mut self) {
+        for i in 0..self.n_gear {
+            if self.gear[i].as_ref().is_some_and(|g| g.wheel.is_some()) {
+                self.state.wheel_omega_radps[i] = 0.0;
+                self.state.stick_ft[i] = DVec2::ZERO;
+                self.brakes[i].locked = false;
+                self.brakes[i].spin_sign = 1.0;
+                // The slip the anti-skid saw last: a wheel at rest under a moving aircraft.
+                self.brakes[i].slip_prev = 1.0;
+            }
+        }
+    }
+
+    /// `x` with every brush-law wheel's tread at its steady deflection for the motion at `x`
+    /// (transient slip settled): the quasi-steady tire of the linear model.
+    pub fn with_steady_treads(&self, x: &State) -> State {
+        let mut y = *x;
+        for i in 0..self.n_gear {
+            if let Some(w) = self.gear[i].as_ref().and_then(|g| g.wheel.as_ref()) {
+                let (u, v) = self.wheel_ground_velocity(x, i);
+                y.stick_ft[i] = w.steady_tread(u, v);
+                y.wheel_omega_radps[i] = w.steady_spin(u);
+            }
+        }
+        y
+    }
+
+    /// One step's brake and wheel bookkeeping before the integration: each brake's anti-skid
+    /// and actuator from the slip at the step's start; then each wheel's lock latch from the
+    /// ground's torque at the step's start `k1` (its wheel outputs in `out`). Returns whether
+    /// a latch or a spin sign changed (the step's first derivative must then be taken again).
+    fn latch_wheels(&mut self, out: &[WheelOutput; MAX_GEAR]) -> bool {
+        let mut changed = false;
+        for i in 0..self.n_gear {
+            let Some(w) = self.gear[i].as_ref().and_then(|g| g.wheel.as_ref()) else {
+                continue;
+            };
+            let b = &mut self.brakes[i];
+            let hold = b.torque_lbf_ft + w.mu_roll * out[i].fz_lbf * w.radius_ft;
+            let ground = -w.radius_ft * out[i].fx_lbf;
+            let omega = self.state.wheel_omega_radps[i];
+            if b.locked {
+                if ground.abs() > hold {
+                    b.locked = false;
+                    b.spin_sign = ground.signum();
+                    changed = true;
+                }
+            } else if omega * b.spin_sign <= 0.0 {
+                if ground.abs() <= hold {
+                    b.locked = true;
+                    self.state.wheel_omega_radps[i] = 0.0;
+                } else {
+                    b.spin_sign = if omega != 0.0 {
+                        omega.signum()
+                    } else {
+                        ground.signum()
+                    };
+                }
+                changed = true;
+            }
+        }
+        changed
+    }
+
+    /// Each brake's anti-skid and actuator over a step of `dt_s`, from the slip ratio at the
+    /// step's start.
+    fn run_brakes(&mut self, dt_s: f64) {
+        for i in 0..self.n_gear {
+            let Some(w) = self.gear[i].as_ref().and_then(|g| g.wheel.as_ref()) else {
+                continue;
+            };
+            let Some(brake) = w.brake else { continue };
+            let (u, _) = self.wheel_ground_velocity(&self.state, i);
+            let omega = self.state.wheel_omega_radps[i];
+            let slip = if u.abs() > V_REG_FPS {
+                (u - omega * w.radius_ft) / u
+            } else {
+                0.0
+            };
+            brake.step(&mut self.brakes[i], self.wheel_cmd[i].pedal, slip, u, dt_s);
+        }
     }
 
     /// Newton iteration on (height, pitch) until the runway-vertical force and the pitching
@@ -360,9 +507,20 @@ impl Plant {
 
     /// Advances one fixed RK4 step of `dt_s`.
     pub fn step(&mut self, dt_s: f64) {
+        let k1 = if self.spinning {
+            self.run_brakes(dt_s);
+            let mut out = [WheelOutput::default(); MAX_GEAR];
+            let k1 = self.derivative(&self.state, Some(&mut out));
+            if self.latch_wheels(&out) {
+                self.derivative(&self.state, None)
+            } else {
+                k1
+            }
+        } else {
+            self.derivative(&self.state, None)
+        };
         let x = self.state;
         let n = self.n_gear;
-        let k1 = self.derivative(&x, None);
         let k2 = self.derivative(&x.axpy(0.5 * dt_s, &k1, n), None);
         let k3 = self.derivative(&x.axpy(0.5 * dt_s, &k2, n), None);
         let k4 = self.derivative(&x.axpy(dt_s, &k3, n), None);
@@ -386,6 +544,11 @@ impl Plant {
                     + k4.caster_rate_rps[i]);
             n.stick_ft[i] += dt_s / 6.0
                 * (k1.stick_ft[i] + 2.0 * k2.stick_ft[i] + 2.0 * k3.stick_ft[i] + k4.stick_ft[i]);
+            n.wheel_omega_radps[i] += dt_s / 6.0
+                * (k1.wheel_omega_radps[i]
+                    + 2.0 * k2.wheel_omega_radps[i]
+                    + 2.0 * k3.wheel_omega_radps[i]
+                    + k4.wheel_omega_radps[i]);
             if let Some(GearData {
                 mount: Mount::Castering(c),
                 ..
@@ -432,6 +595,7 @@ impl Plant {
             bank_rad: self.camber_bank_rad(x),
             cmd: &self.wheel_cmd,
             runway: self.runway,
+            brakes: &self.brakes,
         };
         let mut d = State {
             pos_ft: m * x.vel_fps,
@@ -441,6 +605,7 @@ impl Plant {
             caster_rad: [0.0; MAX_GEAR],
             caster_rate_rps: [0.0; MAX_GEAR],
             stick_ft: [DVec2::ZERO; MAX_GEAR],
+            wheel_omega_radps: [0.0; MAX_GEAR],
         };
         // Sum the units in gear order; a unit off the ground adds nothing.
         for (i, g) in self.gear[..self.n_gear].iter().enumerate() {
@@ -451,6 +616,7 @@ impl Plant {
                 moment += load.moment_ft_lbf;
             }
             d.stick_ft[i] = contact.stick_fps;
+            d.wheel_omega_radps[i] = contact.spin_radps2;
             if let Some(cd) = contact.caster {
                 d.caster_rad[i] = cd.angle_rps;
                 d.caster_rate_rps[i] = cd.rate_rps2;

@@ -7,6 +7,7 @@
 
 pub mod aero;
 pub mod aircraft;
+pub mod brush;
 pub mod config;
 pub mod contact;
 pub mod controls;
@@ -19,4 +20,5 @@ pub mod state;
 pub mod surface;
 pub mod tire;
 pub mod units;
+pub mod wheel;
 pub mod wind;

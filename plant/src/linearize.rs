@@ -117,7 +117,8 @@ pub fn linearize(ac: &Aircraft, runway: &Runway, trim: &Trim) -> Result<Lineariz
                 x.caster_rate_rps[i] = 0.0;
             }
         }
-        let d = plant.derivative(&x, None);
+        // Brush-law treads quasi-steady, as the linear model's tire.
+        let d = plant.derivative(&plant.with_steady_treads(&x), None);
         (d.vel_fps.y, d.omega_rps.z)
     };
     let (hv, hr) = (1e-4 * speed_fps.max(1.0), 1e-5);
@@ -159,8 +160,8 @@ pub fn linearize(ac: &Aircraft, runway: &Runway, trim: &Trim) -> Result<Lineariz
         set(&mut xp, k, h);
         set(&mut xm, k, -h);
         let (dp, dm) = (
-            out(&plant.derivative(&xp, None)),
-            out(&plant.derivative(&xm, None)),
+            out(&plant.derivative(&plant.with_steady_treads(&xp), None)),
+            out(&plant.derivative(&plant.with_steady_treads(&xm), None)),
         );
         for r in 0..n {
             full[(r, k)] = (dp[r] - dm[r]) / (2.0 * h);

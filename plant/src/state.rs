@@ -21,8 +21,11 @@ pub struct State {
     /// Castering angle rate of each wheel, rad/s.
     pub caster_rate_rps: [f64; MAX_GEAR],
     /// Deflection of each contact's static friction in its wheel's axes (x along, y across
-    /// the wheel), ft: the tread's displacement from where it stuck ([`crate::contact`]).
+    /// the wheel), ft: the tread's displacement from where it stuck ([`crate::contact`]); under
+    /// the brush law, a rolling unit's tread deflection ([`crate::wheel`]).
     pub stick_ft: [DVec2; MAX_GEAR],
+    /// Spin of each brush-law wheel, rad/s, positive rolling forward (0 for other units).
+    pub wheel_omega_radps: [f64; MAX_GEAR],
 }
 
 impl State {
@@ -37,6 +40,7 @@ impl State {
             s.caster_rad[i] += k * d.caster_rad[i];
             s.caster_rate_rps[i] += k * d.caster_rate_rps[i];
             s.stick_ft[i] += k * d.stick_ft[i];
+            s.wheel_omega_radps[i] += k * d.wheel_omega_radps[i];
         }
         s
     }

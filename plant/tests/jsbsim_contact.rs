@@ -59,6 +59,7 @@ fn the_jsbsim_file_loads_with_the_law_and_its_linear_equivalents() {
         let want = match doc["tire_model"].as_str() {
             Some("jsbsim") => TireLaw::Jsbsim,
             Some("paper") => TireLaw::Paper,
+            Some("brush") => TireLaw::Brush,
             other => panic!("{name}: tire_model {other:?}"),
         };
         assert_eq!(ac.tire_model, want, "{name}");
@@ -71,11 +72,11 @@ fn the_loader_names_file_key_and_range_for_every_misfit() {
     let cases: Vec<(String, &[&str])> = vec![
         (
             t.replace("\ntire_model = \"jsbsim\"\n", "\n"),
-            &["bad.toml", "`tire_model`", "missing", "paper, jsbsim"],
+            &["bad.toml", "`tire_model`", "missing", "paper, brush, jsbsim"],
         ),
         (
             t.replace("\ntire_model = \"jsbsim\"", "\ntire_model = \"pacejka\""),
-            &["bad.toml", "`tire_model`", "paper, jsbsim", "pacejka"],
+            &["bad.toml", "`tire_model`", "paper, brush, jsbsim", "pacejka"],
         ),
         (
             t.replace(
@@ -140,7 +141,7 @@ fn the_loader_names_file_key_and_range_for_every_misfit() {
         }
     }
     // A paper file with a JSBSim key, and a paper file without its tire_model.
-    let paper = std::fs::read_to_string(path("cessna_182.toml")).unwrap();
+    let paper = std::fs::read_to_string(path("sgs_1_34.toml")).unwrap();
     let e = err_of(&paper.replacen("[[gear]]\n", "[[gear]]\nstatic_friction = 0.8\n", 1));
     assert!(
         e.contains("gear[0].static_friction")

@@ -199,7 +199,10 @@ proptest! {
 
 #[test]
 fn a_left_brake_yaws_the_nose_left_and_full_symmetric_brake_does_not_yaw() {
-    let ac = aircraft("cessna_182.toml");
+    // The paper's law, whose brake is a friction ratio acting at once (under the brush law it
+    // is a torque on a spinning wheel: `plant/tests/wheels.rs`).
+    let ac = Aircraft::load_with(&path("cessna_182.toml"), &["tire_model=paper".to_string()])
+        .unwrap_or_else(|e| panic!("{e}"));
     let left = ac.gear.iter().position(|g| g.yn_ft < 0.0).unwrap();
     let mut p = rolling(&ac, 40.0);
     let r_dot = |p: &mut Plant, brake_left: f64, brake_right: f64| {

@@ -260,6 +260,7 @@ fn gear_of(g: &JsbsimGearFile, mount: Mount, contact: JsbsimContact) -> Gear {
             0.0
         },
         anti_skid: braked,
+        wheel: None,
         jsbsim: Some(contact),
     }
 }

@@ -91,6 +91,9 @@ pub enum TireLaw {
     /// JSBSim's `FGLGear` contact ([`crate::jsbsim`]): magic-formula side force, rolling and
     /// brake coefficients bounded independently (a box), strut with rebound damping.
     Jsbsim,
+    /// The brush tire with combined slip on wheels that spin ([`crate::brush`],
+    /// [`crate::wheel`]): slip ratio, brake torque, anti-skid, transient slip.
+    Brush,
 }
 
 impl TireLaw {
@@ -99,6 +102,7 @@ impl TireLaw {
         match self {
             TireLaw::Paper => "paper",
             TireLaw::Jsbsim => "jsbsim",
+            TireLaw::Brush => "brush",
         }
     }
 }
@@ -186,6 +190,9 @@ pub struct Gear {
     pub brake_mu_max: f64,
     /// Whether the brake has anti-skid (false for an unbraked wheel).
     pub anti_skid: bool,
+    /// The spinning wheel of a rolling unit under `tire_model = "brush"` (`None` for a skid
+    /// and under the other laws).
+    pub wheel: Option<crate::wheel::Wheel>,
     /// JSBSim's contact parameters (`tire_model = "jsbsim"`), which then replace the tire,
     /// strut and brake data above in the plant; those carry the law's linear equivalents
     /// (the magic formula's slope as `y_alpha_per_rad`, rolling friction as `mu`, no
@@ -245,21 +252,24 @@ impl Aircraft {
     /// Cross-checks a deserialized file (fields that depend on each other) and converts units.
     pub fn from_file(path: &Path, f: AircraftFile) -> Result<Self, ConfigError> {
         let gear = match (&f.gear, f.tire_model, f.tire_signs) {
-            (GearList::Paper(units), TireLaw::Paper, Some(_)) => units
+            (GearList::Paper(units), law @ (TireLaw::Paper | TireLaw::Brush), Some(_)) => units
                 .iter()
                 .enumerate()
-                .map(|(i, g)| paper::check_gear(path, i, g))
+                .map(|(i, g)| paper::check_gear(path, i, g, law))
                 .collect::<Result<Vec<_>, _>>()?,
             (GearList::Jsbsim(units), TireLaw::Jsbsim, None) => units
                 .iter()
                 .enumerate()
                 .map(|(i, g)| jsbsim::check_jsbsim_gear(path, i, g))
                 .collect::<Result<Vec<_>, _>>()?,
-            (_, TireLaw::Paper, None) => {
+            (_, law @ (TireLaw::Paper | TireLaw::Brush), None) => {
                 return Err(ConfigError::key(
                     path,
                     "tire_signs",
-                    "missing; required with tire_model = \"paper\", must be one of physical, paper_eq5",
+                    format!(
+                        "missing; required with tire_model = \"{}\", must be one of physical, paper_eq5",
+                        law.name()
+                    ),
                 ));
             }
             (_, TireLaw::Jsbsim, Some(_)) => {

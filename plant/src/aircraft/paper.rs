@@ -1,5 +1,8 @@
-//! The paper's tire law (`tire_model = "paper"`): a unit as written, its schema (one
-//! declaration per key, [`file_table!`]), and the checks of the keys its kind needs.
+//! The gear of the paper's tire law (`tire_model = "paper"`) and of the brush law
+//! (`"brush"`), which adds the spinning wheel's keys: a unit as written, its schema (one
+//! declaration per key, [`file_table!`]), and the checks of the keys its kind and its law
+//! need. A file carries both laws' brake keys when it is to run under either (`--set
+//! aircraft.tire_model=...`): each law reads its own and checks the other's ranges only.
 
 use std::path::Path;
 
@@ -10,7 +13,8 @@ use super::schema::{
     SPRING_LBF_PER_FT, STATION_FT, UnitKeys,
 };
 use super::table::file_table;
-use super::{Caster, Gear, GearKind, GearRole, Mount};
+use super::{Caster, Gear, GearKind, GearRole, Mount, TireLaw};
+use crate::wheel::{AntiSkid, Brake, Wheel};
 
 file_table! {
     /// One wheel or skid as written in the file (angles in degrees).
@@ -62,9 +66,28 @@ file_table! {
         pub lockable: Option<bool> = Kind::Bool,
         /// Extra friction ratio at full brake (braked fixed or steerable wheels only).
         pub brake_mu_max: Option<f64> = FRICTION,
-        /// Whether the brake has anti-skid (required with `brake_mu_max`, not allowed
-        /// without): without it a brake asking more than the runway gives locks the wheel.
+        /// Whether the brake has anti-skid (required with a brake, not allowed without):
+        /// without it a brake asking more than the runway gives locks the wheel.
         pub anti_skid: Option<bool> = Kind::Bool,
+        /// Rolling radius, ft (brush law, rolling units).
+        pub wheel_radius_ft: Option<f64> = num(0.05, 10.0, "ft"),
+        /// Polar moment of inertia of wheel, tire and rotating brake parts, slug ft^2 (brush
+        /// law, rolling units).
+        pub wheel_inertia_slug_ft2: Option<f64> = num(1e-4, 1e4, "slug ft^2"),
+        /// Lateral relaxation length, ft (brush law, rolling units).
+        pub relaxation_length_ft: Option<f64> = num(0.01, 20.0, "ft"),
+        /// Longitudinal relaxation length, ft (brush law, rolling units).
+        pub relaxation_length_long_ft: Option<f64> = num(0.01, 20.0, "ft"),
+        /// Longitudinal slip stiffness per unit load, d(Fx/Fz)/dS at zero slip (brush law,
+        /// rolling units).
+        pub slip_stiffness: Option<f64> = num(0.1, 200.0, "per unit slip"),
+        /// Brake torque at full pedal, lbf ft (brush law, braked fixed or steerable wheels).
+        pub brake_torque_max_lbf_ft: Option<f64> = num(0.01, 1e7, "lbf ft"),
+        /// Brake actuator time constant, s (brush law, required with a brake torque).
+        pub brake_time_constant_s: Option<f64> = num(0.001, 5.0, "s"),
+        /// Largest slip ratio the anti-skid lets a wheel reach (brush law, required with
+        /// `anti_skid = true`).
+        pub anti_skid_slip_max: Option<f64> = num(0.01, 0.5, ""),
     }
 }
 
@@ -72,6 +95,20 @@ file_table! {
 const CASTER_KEYS: [&str; 3] = ["caster_omega_rad_per_s", "caster_zeta", "caster_stop_deg"];
 /// The steering keys, in the order they are checked.
 const STEER_KEYS: [&str; 2] = ["steer_max_deg", "steer_deg_per_rudder_deg"];
+/// The spinning wheel's keys, required on a rolling unit under the brush law.
+const WHEEL_KEYS: [&str; 5] = [
+    "wheel_radius_ft",
+    "wheel_inertia_slug_ft2",
+    "relaxation_length_ft",
+    "relaxation_length_long_ft",
+    "slip_stiffness",
+];
+/// The brush law's brake keys.
+const BRAKE_KEYS: [&str; 3] = [
+    "brake_torque_max_lbf_ft",
+    "brake_time_constant_s",
+    "anti_skid_slip_max",
+];
 
 impl GearFile {
     fn caster_values(&self) -> [Option<f64>; 3] {
@@ -85,18 +122,46 @@ impl GearFile {
     fn steer_values(&self) -> [Option<f64>; 2] {
         [self.steer_max_deg, self.steer_deg_per_rudder_deg]
     }
+
+    fn wheel_values(&self) -> [Option<f64>; 5] {
+        [
+            self.wheel_radius_ft,
+            self.wheel_inertia_slug_ft2,
+            self.relaxation_length_ft,
+            self.relaxation_length_long_ft,
+            self.slip_stiffness,
+        ]
+    }
+
+    fn brake_values(&self) -> [Option<f64>; 3] {
+        [
+            self.brake_torque_max_lbf_ft,
+            self.brake_time_constant_s,
+            self.anti_skid_slip_max,
+        ]
+    }
 }
 
-/// Checks one `tire_model = "paper"` unit (the keys its kind needs or forbids: brake, lock,
-/// castering and steering keys) and builds it (radians inside).
-pub(super) fn check_gear(path: &Path, i: usize, g: &GearFile) -> Result<Gear, ConfigError> {
+/// Checks one `tire_model = "paper"` or `"brush"` unit (the keys its kind and law need or
+/// forbid: brake, lock, castering, steering and wheel keys) and builds it (radians inside).
+pub(super) fn check_gear(
+    path: &Path,
+    i: usize,
+    g: &GearFile,
+    law: TireLaw,
+) -> Result<Gear, ConfigError> {
     let at = UnitKeys {
         path,
         index: i,
         kind: g.kind,
         schema: &GEAR_SCHEMA,
     };
-    let anti_skid = check_brake(&at, g)?;
+    let (anti_skid, wheel) = if law == TireLaw::Brush {
+        let wheel = check_wheel(&at, g)?;
+        (wheel.and_then(|w| w.brake).is_some_and(|b| b.anti_skid.is_some()), wheel)
+    } else {
+        (check_brake(&at, g)?, None)
+    };
     if g.kind != GearKind::Castering {
         forbid(&at, "lockable", g.lockable.is_some())?;
     }
@@ -117,8 +182,96 @@ pub(super) fn check_gear(path: &Path, i: usize, g: &GearFile) -> Result<Gear, Co
         strut_damping_lbf_s_per_ft: g.strut_damping_lbf_s_per_ft,
         brake_mu_max: g.brake_mu_max.unwrap_or(0.0),
         anti_skid,
+        wheel,
         jsbsim: None,
     })
+}
+
+/// The spinning wheel of a brush-law unit: every wheel key on a rolling unit (none on a skid),
+/// a positive cornering stiffness, and the brake's keys on a braked unit (none on a castering
+/// wheel), its anti-skid's target with `anti_skid = true`.
+fn check_wheel(at: &UnitKeys, g: &GearFile) -> Result<Option<Wheel>, ConfigError> {
+    if g.kind == GearKind::Skid {
+        forbid_all(at, WHEEL_KEYS, g.wheel_values())?;
+        forbid_all(at, BRAKE_KEYS, g.brake_values())?;
+        forbid(at, "anti_skid", g.anti_skid.is_some())?;
+        return Ok(None);
+    }
+    let need = |k: &str, v: Option<f64>| {
+        v.ok_or_else(|| {
+            at.error(
+                k,
+                format!(
+                    "missing; required on a rolling unit with tire_model = \"brush\", must be in {}",
+                    at.range(k)
+                ),
+            )
+        })
+    };
+    let [radius, inertia, sigma_y, sigma_x, c_x] = WHEEL_KEYS;
+    if g.y_alpha_per_rad <= 0.0 {
+        return Err(at.error(
+            "y_alpha_per_rad",
+            format!(
+                "{} is not positive; a rolling unit with tire_model = \"brush\" needs a cornering stiffness in (0, 50]",
+                g.y_alpha_per_rad
+            ),
+        ));
+    }
+    let [torque, tau, target] = BRAKE_KEYS;
+    let brake = match g.brake_torque_max_lbf_ft {
+        None => {
+            forbid_all(at, [tau, target], [g.brake_time_constant_s, g.anti_skid_slip_max])?;
+            if g.anti_skid.is_some() && g.brake_mu_max.is_none() {
+                return Err(at.error(
+                    "anti_skid",
+                    "not allowed without brake_torque_max_lbf_ft (an unbraked unit)",
+                ));
+            }
+            if g.brake_mu_max.is_some() {
+                return Err(at.error(
+                    torque,
+                    format!(
+                        "missing; a unit with brake_mu_max is braked, and tire_model = \"brush\" needs its torque at full pedal in {}",
+                        at.range(torque)
+                    ),
+                ));
+            }
+            None
+        }
+        Some(t) => {
+            if g.kind == GearKind::Castering {
+                return Err(at.error(torque, "not allowed for kind = \"castering\""));
+            }
+            let anti_skid = g.anti_skid.ok_or_else(|| {
+                at.error(
+                    "anti_skid",
+                    "missing; required with brake_torque_max_lbf_ft, must be true or false (whether the brake has anti-skid)",
+                )
+            })?;
+            let anti_skid = if anti_skid {
+                Some(AntiSkid {
+                    slip_max: need(target, g.anti_skid_slip_max)?,
+                })
+            } else {
+                forbid(at, target, g.anti_skid_slip_max.is_some())?;
+                None
+            };
+            Some(Brake {
+                torque_max_lbf_ft: t,
+                time_constant_s: need(tau, g.brake_time_constant_s)?,
+                anti_skid,
+            })
+        }
+    };
+    Ok(Some(Wheel {
+        radius_ft: need(radius, g.wheel_radius_ft)?,
+        inertia_slug_ft2: need(inertia, g.wheel_inertia_slug_ft2)?,
+        relaxation_length_ft: need(sigma_y, g.relaxation_length_ft)?,
+        relaxation_length_long_ft: need(sigma_x, g.relaxation_length_long_ft)?,
+        slip_stiffness: need(c_x, g.slip_stiffness)?,
+        brake,
+    }))
 }
 
 /// A key the unit's kind does not allow, refused when present.

@@ -38,9 +38,13 @@ pub(super) const FRICTION: Kind = num(0.0, 2.0, "");
 /// A pedal interconnect, deg of wheel per deg of rudder.
 pub(super) const PEDAL_DEG_PER_DEG: Kind = num(0.0, 10.0, "deg per deg");
 
-const TIRE_MODELS: &[&str] = &[TireLaw::Paper.name(), TireLaw::Jsbsim.name()];
+const TIRE_MODELS: &[&str] = &[
+    TireLaw::Paper.name(),
+    TireLaw::Brush.name(),
+    TireLaw::Jsbsim.name(),
+];
 
-/// Schema of a whole `tire_model = "paper"` aircraft file.
+/// Schema of a whole `tire_model = "paper"` or `"brush"` aircraft file.
 pub static AIRCRAFT_SCHEMA: Schema = Schema {
     fields: &[
         req("name", Kind::Str { choices: &[] }),
@@ -104,21 +108,22 @@ pub fn schema_of(path: &Path, table: &toml::Table) -> Result<&'static Schema, Co
             return Err(ConfigError::key(
                 path,
                 "tire_model",
-                "missing; must be one of paper, jsbsim (the paper's tire law, or JSBSim's FGLGear contact)",
+                "missing; must be one of paper, brush, jsbsim (the paper's tire law, the brush tire on spinning wheels, or JSBSim's FGLGear contact)",
             ));
         }
         Some(toml::Value::String(s)) if s == TireLaw::Paper.name() => TireLaw::Paper,
+        Some(toml::Value::String(s)) if s == TireLaw::Brush.name() => TireLaw::Brush,
         Some(toml::Value::String(s)) if s == TireLaw::Jsbsim.name() => TireLaw::Jsbsim,
         Some(other) => {
             return Err(ConfigError::key(
                 path,
                 "tire_model",
-                format!("must be one of paper, jsbsim, got {other}"),
+                format!("must be one of paper, brush, jsbsim, got {other}"),
             ));
         }
     };
     let (schema, own, other): (&'static Schema, &Schema, &Schema) = match law {
-        TireLaw::Paper => (&AIRCRAFT_SCHEMA, &GEAR_SCHEMA, &JSBSIM_GEAR_SCHEMA),
+        TireLaw::Paper | TireLaw::Brush => (&AIRCRAFT_SCHEMA, &GEAR_SCHEMA, &JSBSIM_GEAR_SCHEMA),
         TireLaw::Jsbsim => {
             if table.contains_key("tire_signs") {
                 return Err(ConfigError::key(

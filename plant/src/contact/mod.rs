@@ -8,6 +8,8 @@
 //! The per-wheel functions are `#[inline]`: this module is its own codegen unit, and
 //! without it the calls cost 5-10 % of a plant step against the former inline loop.
 
+mod brush;
+
 use glam::{DMat3, DVec2, DVec3};
 
 use crate::aircraft::{Caster, Gear, MAX_GEAR, Mount};
@@ -18,6 +20,9 @@ use crate::state::{State, WheelOutput, wrap_pi};
 use crate::surface::Runway;
 use crate::tire::{TireForce, TireModel, TireSigns, V_REG_FPS};
 use crate::units::G_FPS2;
+use crate::wheel::WheelBrake;
+
+pub(crate) use brush::WheelData;
 
 /// One gear unit's fixed data, in body axes.
 #[derive(Debug, Clone, Copy)]
@@ -36,6 +41,9 @@ pub(crate) struct GearData {
     pub(crate) brake_mu_max: f64,
     /// JSBSim's contact law, which replaces the tire, strut and brake above when present.
     pub(crate) jsbsim: Option<JsbsimContact>,
+    /// The spinning wheel of the brush law, which replaces the tire's friction circle and the
+    /// brake above when present.
+    pub(crate) wheel: Option<WheelData>,
 }
 
 /// What every gear unit sees at one derivative evaluation: the airframe's motion and the
@@ -55,6 +63,8 @@ pub(crate) struct ContactInputs<'a> {
     /// The runway's peak (static) and sliding friction: no tire or skid force exceeds
     /// `mu_max Fz`; a locked wheel or a sliding skid gets `mu_slide Fz`.
     pub(crate) runway: Runway,
+    /// Each brush-law wheel's brake torque, lock and spin sign over the step, by slot.
+    pub(crate) brakes: &'a [WheelBrake; MAX_GEAR],
 }
 
 /// What the applied controls ask of one gear unit (tiller and pedals, brakes, tail-wheel
@@ -72,6 +82,8 @@ pub(crate) struct WheelCommand {
     brake_mu: f64,
     /// Brake position of the unit's brake group, 0..=1 (`tire_model = "jsbsim"` units).
     brake_pos: f64,
+    /// Pedal of the unit's side, 0..=1 (`tire_model = "brush"` units).
+    pub(crate) pedal: f64,
 }
 
 /// A castering wheel's integrated angle and rate.
@@ -92,7 +104,7 @@ pub(crate) struct CasterDerivative {
     pub(crate) rate_rps2: f64,
     /// Whether the wheel is held against a stop (or locked): it then acts as a wheel fixed
     /// at that angle, and its aligning moment reaches the airframe through the stop.
-    pinned: bool,
+    pub(crate) pinned: bool,
 }
 
 impl CasterDerivative {
@@ -124,13 +136,15 @@ pub(crate) struct Contact {
     pub(crate) stick_fps: DVec2,
     /// What the wheel is doing, for reports.
     pub(crate) wheel: WheelOutput,
+    /// Derivative of the wheel's spin, rad/s^2 (brush-law rolling units).
+    pub(crate) spin_radps2: f64,
 }
 
 impl Contact {
     /// A unit off the ground: no load, only its steering angle to report.
     /// Its static-friction deflection relaxes (the tire unloads).
     #[inline]
-    fn airborne(steer_rad: f64, caster: Option<CasterDerivative>, stick_ft: DVec2) -> Self {
+    pub(crate) fn airborne(steer_rad: f64, caster: Option<CasterDerivative>, stick_ft: DVec2) -> Self {
         Contact {
             load: None,
             caster,
@@ -139,18 +153,19 @@ impl Contact {
                 steer_rad,
                 ..WheelOutput::default()
             },
+            spin_radps2: 0.0,
         }
     }
 }
 
 /// Horizontal force of the ground on the wheel, runway frame, with its tire-axis parts.
-struct GroundForce {
+pub(crate) struct GroundForce {
     /// Runway-frame force, lbf (z = 0).
-    runway_lbf: DVec3,
+    pub(crate) runway_lbf: DVec3,
     /// The same in the wheel's axes, with slip and aligning moment.
-    tire: TireForce,
+    pub(crate) tire: TireForce,
     /// Derivative of the static-friction deflection, ft/s.
-    stick_fps: DVec2,
+    pub(crate) stick_fps: DVec2,
 }
 
 /// Deflection of a contact's static friction at breakaway, ft: the tread moves this far
@@ -192,6 +207,7 @@ pub fn stick_weight(s_fps: f64) -> f64 {
 impl GearData {
     /// The unit's data from its checked description, with the aircraft's tire sign convention.
     pub(crate) fn new(g: &Gear, signs: TireSigns) -> Self {
+        let wheel = g.wheel.map(|w| WheelData::new(&w, g, signs));
         GearData {
             pos: DVec3::new(g.xn_ft, g.yn_ft, g.zn_ft),
             tire: TireModel {
@@ -208,6 +224,7 @@ impl GearData {
             c: g.strut_damping_lbf_s_per_ft,
             brake_mu_max: g.brake_mu_max,
             jsbsim: g.jsbsim,
+            wheel,
         }
     }
 
@@ -233,6 +250,7 @@ impl GearData {
             brake_pos: self
                 .jsbsim
                 .map_or(0.0, |j| j.brake_group.position(c.brake_left, c.brake_right)),
+            pedal: c.brake_at(self.pos.y),
         }
     }
 
@@ -242,6 +260,9 @@ impl GearData {
     pub(crate) fn contact(&self, inp: &ContactInputs, unit: usize) -> Contact {
         if let Some(j) = &self.jsbsim {
             return self.contact_jsbsim(inp, unit, j);
+        }
+        if let Some(w) = &self.wheel {
+            return self.contact_brush(inp, unit, w);
         }
         let cmd = &inp.cmd[unit];
         let stick = inp.x.stick_ft[unit];
@@ -273,19 +294,20 @@ impl GearData {
                 steer_rad: steer,
                 ..WheelOutput::default()
             },
+            spin_radps2: 0.0,
         }
     }
 
     /// How far the extended contact point is below the runway, ft (> 0 in contact).
     #[inline]
-    fn penetration(&self, inp: &ContactInputs) -> f64 {
+    pub(crate) fn penetration(&self, inp: &ContactInputs) -> f64 {
         inp.x.pos_ft.z + inp.m.row(2).dot(self.pos)
     }
 
     /// The wheel's angle to the body and, castering, that angle's derivative; the caster
     /// state is read only here, so that other units skip the loads.
     #[inline]
-    fn steer(
+    pub(crate) fn steer(
         &self,
         inp: &ContactInputs,
         cmd: &WheelCommand,
@@ -309,7 +331,7 @@ impl GearData {
 
     /// Vertical load of the strut, spring plus damper, lbf; the ground only pushes.
     #[inline]
-    fn strut_load(&self, pen: f64, sink_fps: f64) -> f64 {
+    pub(crate) fn strut_load(&self, pen: f64, sink_fps: f64) -> f64 {
         (self.k * pen + self.c * sink_fps).max(0.0)
     }
 
@@ -432,7 +454,7 @@ impl GearData {
     /// Coulomb friction opposing the horizontal motion, regularized near standstill, for a
     /// contact with no usable heading; the coefficient is capped by the surface's sliding one.
     #[inline]
-    fn coulomb_force(&self, inp: &ContactInputs, fz: f64, vp: DVec3, stick: DVec2) -> GroundForce {
+    pub(crate) fn coulomb_force(&self, inp: &ContactInputs, fz: f64, vp: DVec3, stick: DVec2) -> GroundForce {
         let vh = DVec3::new(vp.x, vp.y, 0.0);
         let len = vh.length();
         let scale = self.tire.mu.min(inp.runway.mu_slide) * fz / len.max(V_REG_FPS);
@@ -451,7 +473,7 @@ impl GearData {
     /// steered, or a castering wheel locked or pinned against its stop (`pinned`); a free
     /// castering wheel turns on a pivot, which passes no moment about its axis, only the force.
     #[inline]
-    fn airframe_load(
+    pub(crate) fn airframe_load(
         &self,
         inp: &ContactInputs,
         pinned: bool,
@@ -620,6 +642,7 @@ impl GearData {
                 steer_rad: steer,
                 ..WheelOutput::default()
             },
+            spin_radps2: 0.0,
         }
     }
 }
@@ -633,11 +656,17 @@ pub const STICK_ELASTIC_SHARE: f64 = 0.7;
 /// while the deflection is within [`STICK_ELASTIC_SHARE`] of breakaway or relaxing (moving
 /// back toward zero), rising smoothly (half a cosine) to 1 at breakaway, and 1 beyond it.
 #[inline]
-fn plastic_share(z_ft: f64, v_fps: f64) -> f64 {
+pub(crate) fn plastic_share(z_ft: f64, v_fps: f64) -> f64 {
     if z_ft * v_fps <= 0.0 {
         return 0.0;
     }
-    let r = z_ft.abs() / STICK_BREAKAWAY_FT;
+    plastic_of_ratio(z_ft.abs() / STICK_BREAKAWAY_FT)
+}
+
+/// The plastic share at `r`, a deflection over its breakaway value: 0 up to
+/// [`STICK_ELASTIC_SHARE`], half a cosine to 1 at 1, 1 beyond.
+#[inline]
+pub(crate) fn plastic_of_ratio(r: f64) -> f64 {
     if r <= STICK_ELASTIC_SHARE {
         0.0
     } else if r >= 1.0 {
