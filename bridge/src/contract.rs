@@ -75,7 +75,7 @@ pub struct FieldLayout {
 pub struct MessageLayout {
     /// The Rust struct's name (the message's section title in `docs/wire.md`).
     pub name: &'static str,
-    /// The iceoryx2 payload type name, with its version suffix (`rollout::PlantState::v2`).
+    /// The iceoryx2 payload type name, with its version suffix (`rollout::PlantState::v3`).
     pub type_name: &'static str,
     /// Total size, bytes.
     pub size: usize,
@@ -86,7 +86,7 @@ pub struct MessageLayout {
 }
 
 impl MessageLayout {
-    /// The version of the type name: `2` for `rollout::PlantState::v2`.
+    /// The version of the type name: `3` for `rollout::PlantState::v3`.
     pub fn version(&self) -> u32 {
         self.type_name
             .rsplit_once("::v")
@@ -136,7 +136,8 @@ pub fn message_layouts() -> Vec<MessageLayout> {
         layout::<WheelState>(
             "WheelState",
             WheelState::TYPE_NAME,
-            fields!(WheelState; fz_lbf, fy_lbf, fx_lbf, slip_rad, steer_rad),
+            fields!(WheelState; fz_lbf, fy_lbf, fx_lbf, slip_rad, steer_rad, omega_radps,
+                slip_ratio, brake_torque_lbf_ft),
         ),
         layout::<PlantState>(
             "PlantState",
@@ -377,6 +378,81 @@ mod tests {
                 Some((offset, size, ty, field))
             })
             .collect()
+    }
+
+    /// The bytes of `s` as a peer in another language reads them.
+    fn bytes_of(s: &PlantState) -> &[u8] {
+        // SAFETY: `PlantState` is `#[repr(C)]` of `f64`, `u64` and `u32` fields that tile it
+        // without padding (`fields_tile_every_struct_exactly`), so every byte is initialised;
+        // the slice borrows `s`.
+        unsafe {
+            core::slice::from_raw_parts(
+                (s as *const PlantState).cast::<u8>(),
+                size_of::<PlantState>(),
+            )
+        }
+    }
+
+    #[test]
+    fn every_wheel_field_sits_at_the_byte_docs_wire_md_gives_it() {
+        // Read by a peer's arithmetic: the documented offset of `wheels`, the stride (its size
+        // over MAX_WHEELS) and each documented field offset, not `offset_of!`.
+        let doc = include_str!("../../docs/wire.md");
+        let mut s = PlantState {
+            wheel_count: MAX_WHEELS as u32,
+            rejected_commands: 0x0102_0304_0506_0708,
+            publish_ns: 0x1112_1314_1516_1718,
+            ..PlantState::default()
+        };
+        for (i, w) in s.wheels.iter_mut().enumerate() {
+            let v = |j: usize| (8 * i + j) as f64 + 0.5;
+            *w = WheelState {
+                fz_lbf: v(0),
+                fy_lbf: v(1),
+                fx_lbf: v(2),
+                slip_rad: v(3),
+                steer_rad: v(4),
+                omega_radps: v(5),
+                slip_ratio: v(6),
+                brake_torque_lbf_ft: v(7),
+            };
+        }
+        let b = bytes_of(&s);
+        let at = |o: usize| -> [u8; 8] { b[o..o + 8].try_into().unwrap() };
+        let state = doc_table(doc, "PlantState");
+        let row = |n: &str| state.iter().find(|r| r.3 == n).unwrap().clone();
+        let (wheels_at, wheels_size, _, _) = row("wheels");
+        let stride = wheels_size / MAX_WHEELS;
+        let wheel = doc_table(doc, "WheelState");
+        assert_eq!(wheel.len(), 8, "eight documented WheelState fields");
+        let (last_at, last_size, _, _) = wheel.last().unwrap().clone();
+        assert_eq!(last_at + last_size, stride, "the fields fill the element");
+        for (i, w) in s.wheels.iter().enumerate() {
+            for (off, size, ty, name) in &wheel {
+                assert_eq!((*size, ty.as_str()), (8, "f64"), "{name}");
+                let want = match name.as_str() {
+                    "fz_lbf" => w.fz_lbf,
+                    "fy_lbf" => w.fy_lbf,
+                    "fx_lbf" => w.fx_lbf,
+                    "slip_rad" => w.slip_rad,
+                    "steer_rad" => w.steer_rad,
+                    "omega_radps" => w.omega_radps,
+                    "slip_ratio" => w.slip_ratio,
+                    "brake_torque_lbf_ft" => w.brake_torque_lbf_ft,
+                    other => panic!("docs/wire.md documents a WheelState field `{other}`"),
+                };
+                let o = wheels_at + stride * i + off;
+                assert_eq!(f64::from_ne_bytes(at(o)), want, "wheel {i} `{name}` at {o}");
+            }
+        }
+        // The fields after the array moved with it.
+        for (name, want) in [
+            ("rejected_commands", s.rejected_commands),
+            ("publish_ns", s.publish_ns),
+        ] {
+            let (o, ..) = row(name);
+            assert_eq!(u64::from_ne_bytes(at(o)), want, "`{name}` at {o}");
+        }
     }
 
     #[test]

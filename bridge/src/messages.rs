@@ -35,13 +35,13 @@ pub mod state_flags {
         OFF_RUNWAY | FALLBACK_ACTIVE | RUDDER_SATURATED | FINISHED | TAIL_WHEEL_LOCKED;
 }
 
-/// Forces and angles of one wheel in the plant's state sample.
+/// Forces, angles, spin and brake torque of one wheel in the plant's state sample.
 #[repr(C)]
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
 #[cfg_attr(
     feature = "ipc",
     derive(ZeroCopySend),
-    type_name("rollout::WheelState::v1")
+    type_name("rollout::WheelState::v2")
 )]
 pub struct WheelState {
     /// Vertical (normal) tire force, positive pushing the aircraft up, lbf.
@@ -54,6 +54,14 @@ pub struct WheelState {
     pub slip_rad: f64,
     /// Steering (nose wheel) or castering angle of the wheel relative to the body x axis, rad.
     pub steer_rad: f64,
+    /// Wheel angular speed, rad/s, positive rolling forward (0 for a tire law without a spin
+    /// state).
+    pub omega_radps: f64,
+    /// Longitudinal slip ratio: forward speed less the tire's peripheral speed, over the
+    /// forward speed; positive braking, 1 locked (0 without a spin state).
+    pub slip_ratio: f64,
+    /// Brake torque applied to the wheel, lbf ft (0 unbraked or without a spin state).
+    pub brake_torque_lbf_ft: f64,
 }
 
 /// Plant state at tick `tick`, i.e. at simulated time `tick * dt`. Published once per tick.
@@ -64,7 +72,7 @@ pub struct WheelState {
 #[cfg_attr(
     feature = "ipc",
     derive(ZeroCopySend),
-    type_name("rollout::PlantState::v2")
+    type_name("rollout::PlantState::v3")
 )]
 pub struct PlantState {
     /// Plant tick `k`; this sample is the state at time `k * dt`.
@@ -141,7 +149,8 @@ pub struct PlantState {
     pub flags: u32,
     /// Number of valid entries at the front of `wheels` (at most [`MAX_WHEELS`]).
     pub wheel_count: u32,
-    /// Per-wheel forces and angles; entries at and after `wheel_count` are zero.
+    /// Per-wheel forces, angles, spin and brake torque; entries at and after `wheel_count` are
+    /// zero.
     pub wheels: [WheelState; MAX_WHEELS],
     /// Count of commands refused so far because a control was not finite or the lock field
     /// was neither 0 nor 1.
@@ -270,13 +279,13 @@ pub struct WindSample {
 }
 
 impl WheelState {
-    /// The versioned type name (`rollout::WheelState::v1`).
-    pub const TYPE_NAME: &'static str = "rollout::WheelState::v1";
+    /// The versioned type name (`rollout::WheelState::v2`).
+    pub const TYPE_NAME: &'static str = "rollout::WheelState::v2";
 }
 
 impl PlantState {
-    /// The versioned type name (`rollout::PlantState::v2`).
-    pub const TYPE_NAME: &'static str = "rollout::PlantState::v2";
+    /// The versioned type name (`rollout::PlantState::v3`).
+    pub const TYPE_NAME: &'static str = "rollout::PlantState::v3";
 }
 
 impl PilotCommand {
@@ -289,8 +298,8 @@ impl WindSample {
     pub const TYPE_NAME: &'static str = "rollout::WindSample::v1";
 }
 
-const _: () = assert!(size_of::<WheelState>() == 40 && align_of::<WheelState>() == 8);
-const _: () = assert!(size_of::<PlantState>() == 608 && align_of::<PlantState>() == 8);
+const _: () = assert!(size_of::<WheelState>() == 64 && align_of::<WheelState>() == 8);
+const _: () = assert!(size_of::<PlantState>() == 800 && align_of::<PlantState>() == 8);
 const _: () = assert!(size_of::<PilotCommand>() == 88 && align_of::<PilotCommand>() == 8);
 const _: () = assert!(size_of::<WindSample>() == 56 && align_of::<WindSample>() == 8);
 

@@ -40,8 +40,18 @@ pub const COLUMNS: &[&str] = &[
     "flags",
 ];
 
-/// The per-wheel column suffixes (`w<k>_<suffix>`).
-pub const WHEEL_COLUMNS: &[&str] = &["fz_lbf", "fy_lbf", "fx_lbf", "slip_deg", "steer_deg"];
+/// The per-wheel column suffixes (`w<k>_<suffix>`), every column of wheel `k` before those of
+/// wheel `k + 1`.
+pub const WHEEL_COLUMNS: &[&str] = &[
+    "fz_lbf",
+    "fy_lbf",
+    "fx_lbf",
+    "slip_deg",
+    "steer_deg",
+    "omega_radps",
+    "slip_ratio",
+    "brake_torque_lbf_ft",
+];
 
 /// The header line (with newline) for `wheels` wheels.
 pub fn header(wheels: usize) -> String {
@@ -104,6 +114,9 @@ pub fn row_values(m: &PlantState) -> ([f64; MAX_ROW_VALUES], usize) {
             w.fx_lbf,
             d(w.slip_rad),
             d(w.steer_rad),
+            w.omega_radps,
+            w.slip_ratio,
+            w.brake_torque_lbf_ft,
         ]);
         n += WHEEL_COLUMNS.len();
     }
@@ -141,11 +154,11 @@ pub fn parse_csv(text: &str) -> Result<Vec<PlantState>, CsvError> {
         line: 1,
         problem: "empty file".into(),
     })?;
-    let names: Vec<&str> = head.split(',').collect();
-    let wheels = names.len().saturating_sub(COLUMNS.len()) / WHEEL_COLUMNS.len();
-    if names.len() != COLUMNS.len() + wheels * WHEEL_COLUMNS.len()
-        || names[..COLUMNS.len()] != *COLUMNS
-    {
+    let names = head.split(',').count();
+    let wheels = names.saturating_sub(COLUMNS.len()) / WHEEL_COLUMNS.len();
+    // Every name, the wheels' too: a file of another layout with as many columns (an older
+    // rollout's five per wheel) is refused, not read into the wrong fields.
+    if header(wheels).trim_end() != head {
         return Err(CsvError {
             line: 1,
             problem: format!("not the rollout header: {head}"),
@@ -208,6 +221,7 @@ fn parse_row(line: &str, wheels: usize) -> Result<PlantState, String> {
         let c = &v[COLUMNS.len() + k * WHEEL_COLUMNS.len()..];
         (w.fz_lbf, w.fy_lbf, w.fx_lbf, w.slip_rad, w.steer_rad) =
             (c[0], c[1], c[2], r(c[3]), r(c[4]));
+        (w.omega_radps, w.slip_ratio, w.brake_torque_lbf_ft) = (c[5], c[6], c[7]);
     }
     Ok(m)
 }
@@ -352,6 +366,12 @@ mod tests {
         };
         m.wheels[1].fz_lbf = 300.0;
         m.wheels[1].steer_rad = 0.3;
+        for (k, w) in m.wheels[..2].iter_mut().enumerate() {
+            let k = k as f64;
+            w.omega_radps = 90.5 + k;
+            w.slip_ratio = 0.125 + k / 2.0;
+            w.brake_torque_lbf_ft = 4096.0 * (k + 1.0);
+        }
         let mut csv = header(2);
         push_row(&mut csv, &m);
         let back = parse_csv(&csv).unwrap();
@@ -359,6 +379,30 @@ mod tests {
         let mut again = header(2);
         push_row(&mut again, &back[0]);
         assert_eq!(again, csv);
+        // The wheel's spin, slip ratio and brake torque: each in the column its name gives
+        // (found by name, as any CSV reader finds it), and back into its own field.
+        let names: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
+        let values: Vec<f64> = csv
+            .lines()
+            .nth(1)
+            .unwrap()
+            .split(',')
+            .map(|x| x.parse().unwrap())
+            .collect();
+        let at = |n: &str| values[names.iter().position(|h| *h == n).unwrap()];
+        for k in 0..2 {
+            let (w, b) = (&m.wheels[k], &back[0].wheels[k]);
+            assert_eq!(at(&format!("w{k}_omega_radps")), w.omega_radps);
+            assert_eq!(at(&format!("w{k}_slip_ratio")), w.slip_ratio);
+            assert_eq!(
+                at(&format!("w{k}_brake_torque_lbf_ft")),
+                w.brake_torque_lbf_ft
+            );
+            assert_eq!(
+                (b.omega_radps, b.slip_ratio, b.brake_torque_lbf_ft),
+                (w.omega_radps, w.slip_ratio, w.brake_torque_lbf_ft)
+            );
+        }
         assert_eq!(
             (back[0].tick, back[0].command_tick, back[0].flags),
             (1250, u64::MAX, 21)
@@ -369,6 +413,47 @@ mod tests {
             "each brake in its own column"
         );
         assert!((back[0].nose_wheel_steer_rad - 0.08).abs() < 1e-15);
+    }
+
+    #[test]
+    fn a_wheels_columns_are_together_the_three_spin_columns_after_the_force_and_angle_ones() {
+        let h = header(2);
+        let names: Vec<&str> = h.trim_end().split(',').collect();
+        let per_wheel = [
+            "fz_lbf",
+            "fy_lbf",
+            "fx_lbf",
+            "slip_deg",
+            "steer_deg",
+            "omega_radps",
+            "slip_ratio",
+            "brake_torque_lbf_ft",
+        ];
+        let want: Vec<String> = (0..2)
+            .flat_map(|k| per_wheel.iter().map(move |c| format!("w{k}_{c}")))
+            .collect();
+        assert_eq!(names[..COLUMNS.len()], *COLUMNS);
+        assert_eq!(names[COLUMNS.len()..], want);
+    }
+
+    #[test]
+    fn a_file_of_the_older_five_columns_per_wheel_is_refused_not_misread() {
+        // Eight wheels of five columns are as many as five wheels of eight: only the names
+        // tell the layouts apart.
+        let mut old = COLUMNS.join(",");
+        for k in 0..8 {
+            for c in ["fz_lbf", "fy_lbf", "fx_lbf", "slip_deg", "steer_deg"] {
+                old.push_str(&format!(",w{k}_{c}"));
+            }
+        }
+        assert_eq!(
+            old.split(',').count(),
+            COLUMNS.len() + 5 * WHEEL_COLUMNS.len()
+        );
+        let row = vec!["0"; old.split(',').count()].join(",");
+        let e = parse_csv(&format!("{old}\n{row}\n")).unwrap_err();
+        assert_eq!(e.line, 1, "{e}");
+        assert!(e.problem.contains("not the rollout header"), "{e}");
     }
 
     #[test]

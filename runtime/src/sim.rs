@@ -9,6 +9,7 @@ use bridge::messages::{
 use glam::DVec3;
 use plant::controls::{ClampedFields, ControlLimits, Controls};
 use plant::dynamics::{Plant, PlantError};
+use plant::state::WheelOutput;
 use serde::Serialize;
 use thiserror::Error;
 
@@ -162,6 +163,20 @@ pub struct Sim {
     /// The tick the current spell at rest began, if the aircraft is at rest.
     rest_since_tick: Option<u64>,
     summary: Summary,
+}
+
+/// The wire's view of one wheel: every field of the plant's output, under the same name.
+fn wheel_state(o: &WheelOutput) -> WheelState {
+    WheelState {
+        fz_lbf: o.fz_lbf,
+        fy_lbf: o.fy_lbf,
+        fx_lbf: o.fx_lbf,
+        slip_rad: o.slip_rad,
+        steer_rad: o.steer_rad,
+        omega_radps: o.omega_radps,
+        slip_ratio: o.slip_ratio,
+        brake_torque_lbf_ft: o.brake_torque_lbf_ft,
+    }
 }
 
 impl Sim {
@@ -360,13 +375,7 @@ impl Sim {
         if with_wheels {
             let outs = p.wheel_outputs();
             for (dst, o) in wheels.iter_mut().zip(outs.iter()).take(p.gear_count()) {
-                *dst = WheelState {
-                    fz_lbf: o.fz_lbf,
-                    fy_lbf: o.fy_lbf,
-                    fx_lbf: o.fx_lbf,
-                    slip_rad: o.slip_rad,
-                    steer_rad: o.steer_rad,
-                };
+                *dst = wheel_state(o);
             }
         }
         let mut flags = 0;
@@ -621,6 +630,38 @@ mod tests {
             .join(scenario);
         let set: Vec<String> = overrides.iter().map(|s| s.to_string()).collect();
         Sim::new(&Scenario::load(&path, &set).unwrap()).unwrap()
+    }
+
+    #[test]
+    fn every_field_of_a_wheel_output_reaches_the_wire_under_its_own_name() {
+        // Eight distinct values (powers of two, so no sum or mix of two equals a third): a
+        // field left out, dropped to zero or crossed with another shows as a wrong value.
+        let o = WheelOutput {
+            fz_lbf: 1.0,
+            fy_lbf: 2.0,
+            fx_lbf: 4.0,
+            slip_rad: 8.0,
+            steer_rad: 16.0,
+            omega_radps: 32.0,
+            slip_ratio: 64.0,
+            brake_torque_lbf_ft: 128.0,
+        };
+        let w = wheel_state(&o);
+        assert_eq!(
+            [
+                w.fz_lbf,
+                w.fy_lbf,
+                w.fx_lbf,
+                w.slip_rad,
+                w.steer_rad,
+                w.omega_radps,
+                w.slip_ratio,
+                w.brake_torque_lbf_ft,
+            ],
+            [1.0, 2.0, 4.0, 8.0, 16.0, 32.0, 64.0, 128.0]
+        );
+        // Bytes on the wire: the eight f64 of the element fill it, so none is left at zero.
+        assert_eq!(core::mem::size_of::<WheelState>(), 8 * 8);
     }
 
     #[test]

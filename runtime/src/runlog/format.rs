@@ -4,8 +4,9 @@
 /// The MCAP profile of a rollout run log.
 pub const PROFILE: &str = "rollout";
 
-/// The version of the log's layout; a reader refuses any other.
-pub const FORMAT_VERSION: u32 = 1;
+/// The version of the log's layout; a reader refuses any other. 2: each `/plant/state` wheel
+/// carries `omega_radps`, `slip_ratio` and `brake_torque_lbf_ft` (`rollout::WheelState::v2`).
+pub const FORMAT_VERSION: u32 = 2;
 
 /// Uncompressed bytes per chunk: what a killed plant loses at most (besides the file buffer).
 pub const CHUNK_BYTES: u64 = 256 * 1024;

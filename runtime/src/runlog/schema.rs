@@ -165,7 +165,9 @@ pub(super) fn state_json(s: &PlantState) -> Value {
         .iter()
         .map(|w| {
             json!({"fz_lbf": w.fz_lbf, "fy_lbf": w.fy_lbf, "fx_lbf": w.fx_lbf,
-                   "slip_rad": w.slip_rad, "steer_rad": w.steer_rad})
+                   "slip_rad": w.slip_rad, "steer_rad": w.steer_rad,
+                   "omega_radps": w.omega_radps, "slip_ratio": w.slip_ratio,
+                   "brake_torque_lbf_ft": w.brake_torque_lbf_ft})
         })
         .collect();
     json!({

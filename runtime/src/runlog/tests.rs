@@ -299,3 +299,112 @@ fn a_file_that_is_not_a_run_log_is_refused_as_such() {
     }
     let _ = std::fs::remove_dir_all(&d);
 }
+
+#[test]
+fn a_log_of_the_first_format_version_is_refused_naming_both_versions() {
+    let d = dir("version");
+    let p = d.join("run.mcap");
+    // A version-1 log's head (before the wheels carried their spin): a rollout MCAP file
+    // whose `rollout` metadata says so.
+    let mut w = mcap::WriteOptions::new()
+        .profile(PROFILE)
+        .create(std::io::BufWriter::new(std::fs::File::create(&p).unwrap()))
+        .unwrap();
+    let rollout = [("format_version", "1"), ("crate_version", "0.31.0")]
+        .map(|(k, v)| (k.to_string(), v.to_string()))
+        .into_iter()
+        .collect();
+    w.write_metadata(&mcap::records::Metadata {
+        name: "rollout".into(),
+        metadata: rollout,
+    })
+    .unwrap();
+    w.finish().unwrap();
+    drop(w);
+    let e = RunLog::read(&p).unwrap_err();
+    match &e {
+        RunLogError::Version {
+            found,
+            crate_version,
+            ..
+        } => assert_eq!((found.as_str(), crate_version.as_str()), ("1", "0.31.0")),
+        other => panic!("{other:?}"),
+    }
+    let msg = e.to_string();
+    for part in [
+        p.display().to_string(),
+        "format version 1".into(),
+        format!("reads version {FORMAT_VERSION} only"),
+        "rollout 0.31.0".into(),
+    ] {
+        assert!(msg.contains(&part), "{msg} lacks {part}");
+    }
+    assert_eq!(FORMAT_VERSION, 2, "the wheels' spin is version 2's");
+    let _ = std::fs::remove_dir_all(&d);
+}
+
+#[test]
+fn the_state_channel_keeps_every_wheels_spin_slip_ratio_and_brake_torque() {
+    let d = dir("wheels");
+    let base = d.join("run.mcap");
+    let mut w =
+        RunLogWriter::start(&base, &meta(u64::MAX), DT_S, DeliveryMode::Lockstep, &[]).unwrap();
+    let mut state = PlantState {
+        wheel_count: 3,
+        ..PlantState::default()
+    };
+    for (k, wh) in state.wheels.iter_mut().enumerate() {
+        let k = k as f64;
+        wh.fz_lbf = 1000.0 + k;
+        wh.omega_radps = 0.1 + k;
+        wh.slip_ratio = 1.0 / (k + 3.0);
+        wh.brake_torque_lbf_ft = 2500.0 * k + 0.7;
+    }
+    assert!(w.log_tick(&state, Row::Kept, &Inbox::new(), &inputs(0)));
+    let end = RunEnd {
+        ticks: 1,
+        time_s: DT_S,
+        ..RunEnd::default()
+    };
+    w.finish(&FaultLog::default(), &Episodes::default(), &[], end)
+        .unwrap();
+    let bytes = std::fs::read(&base).unwrap();
+    let mut states = Vec::new();
+    for m in mcap::MessageStream::new(&bytes).unwrap() {
+        let m = m.unwrap();
+        if m.channel.topic == TOPIC_STATE {
+            // The channel's schema names the three fields of a wheel, as numbers.
+            let schema: serde_json::Value =
+                serde_json::from_slice(&m.channel.schema.as_ref().unwrap().data).unwrap();
+            let props = &schema["properties"]["wheels"]["items"]["properties"];
+            for f in ["omega_radps", "slip_ratio", "brake_torque_lbf_ft"] {
+                assert_eq!(props[f]["type"], "number", "{f}: {schema}");
+            }
+            states.push(serde_json::from_slice::<serde_json::Value>(&m.data).unwrap());
+        }
+    }
+    assert_eq!(states.len(), 1);
+    let wheels = states[0]["wheels"].as_array().unwrap();
+    // The valid wheels only, each its own values, read back to the bit.
+    assert_eq!(wheels.len(), 3);
+    for (k, got) in wheels.iter().enumerate() {
+        let want = &state.wheels[k];
+        let f = |n: &str| got[n].as_f64().unwrap();
+        assert_eq!(
+            [
+                f("fz_lbf"),
+                f("omega_radps"),
+                f("slip_ratio"),
+                f("brake_torque_lbf_ft")
+            ],
+            [
+                want.fz_lbf,
+                want.omega_radps,
+                want.slip_ratio,
+                want.brake_torque_lbf_ft
+            ],
+            "wheel {k}"
+        );
+    }
+    let _ = std::fs::remove_dir_all(&d);
+}
