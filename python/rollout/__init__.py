@@ -143,7 +143,9 @@ class Sim:
         """The state of the current tick: the ``timeseries.csv`` columns of :func:`simulate`
         (``time_s``, ``x_ft``, ``y_ft``, ``heading_deg``, ``yaw_rate_dps``,
         ``ground_speed_fps``, ..., per wheel ``w<k>_fz_lbf`` (normal load), ``w<k>_fy_lbf``,
-        ``w<k>_fx_lbf``, ``w<k>_slip_deg``, ``w<k>_steer_deg``) with the values that run
+        ``w<k>_fx_lbf``, ``w<k>_slip_deg``, ``w<k>_steer_deg``, ``w<k>_omega_radps`` (spin,
+        rolling forward), ``w<k>_slip_ratio`` (positive braking, 1 locked),
+        ``w<k>_brake_torque_lbf_ft``) with the values that run
         records, and the state message's other fields (``z_ft``, ``w_fps``,
         ``roll_rate_dps``, ``pitch_rate_dps``, ``quat_*``, ``wind_x_fps``, ``wind_z_fps``,
         ``wheel_count``, ``rejected_commands``)."""

@@ -37,7 +37,10 @@ class StateFlags:
 
 
 class WheelState(ctypes.Structure):
-    """Forces and angles of one wheel (``rollout::WheelState::v1``, 40 bytes)."""
+    """Forces, angles, spin and brake torque of one wheel (``rollout::WheelState::v2``, 64
+    bytes): ``omega_radps`` rad/s rolling forward, ``slip_ratio`` positive braking (1 locked),
+    ``brake_torque_lbf_ft`` the applied brake torque; the three are 0 under a tire law without
+    a spin state."""
 
     _fields_ = [
         ("fz_lbf", ctypes.c_double),
@@ -45,16 +48,19 @@ class WheelState(ctypes.Structure):
         ("fx_lbf", ctypes.c_double),
         ("slip_rad", ctypes.c_double),
         ("steer_rad", ctypes.c_double),
+        ("omega_radps", ctypes.c_double),
+        ("slip_ratio", ctypes.c_double),
+        ("brake_torque_lbf_ft", ctypes.c_double),
     ]
 
     @staticmethod
     def type_name() -> str:
         """The iceoryx2 type name the Rust side declares."""
-        return "rollout::WheelState::v1"
+        return "rollout::WheelState::v2"
 
 
 class PlantState(ctypes.Structure):
-    """Plant state at one tick (``rollout::PlantState::v2``, 608 bytes)."""
+    """Plant state at one tick (``rollout::PlantState::v3``, 800 bytes)."""
 
     _fields_ = [
         ("tick", ctypes.c_uint64),
@@ -100,7 +106,7 @@ class PlantState(ctypes.Structure):
     @staticmethod
     def type_name() -> str:
         """The iceoryx2 type name the Rust side declares."""
-        return "rollout::PlantState::v2"
+        return "rollout::PlantState::v3"
 
     def has_flag(self, flag: int) -> bool:
         """True if every bit of ``flag`` (see :class:`StateFlags`) is set."""
@@ -158,7 +164,7 @@ WIRE_TYPES: dict[str, type[ctypes.Structure]] = {
 }
 """Every wire struct by the name of its ``docs/wire.md`` section."""
 
-for _t, _size in ((WheelState, 40), (PlantState, 608), (PilotCommand, 88), (WindSample, 56)):
+for _t, _size in ((WheelState, 64), (PlantState, 800), (PilotCommand, 88), (WindSample, 56)):
     if ctypes.sizeof(_t) != _size or ctypes.alignment(_t) != 8:
         raise ImportError(
             f"{_t.__name__}: {ctypes.sizeof(_t)} bytes, alignment {ctypes.alignment(_t)}; "

@@ -9,6 +9,7 @@ from __future__ import annotations
 import ctypes
 import importlib.metadata
 import re
+import struct
 import subprocess
 import time
 from pathlib import Path
@@ -58,6 +59,25 @@ def test_struct_equals_the_rust_layout_field_by_field(name: str) -> None:
     for i, (p, r) in enumerate(zip(py["fields"], rust["fields"])):
         assert p == r, f"{name} field {i}"
     assert py == rust
+
+
+def test_a_wheel_carries_its_spin_slip_ratio_and_brake_torque_after_its_angles() -> None:
+    """The three fields of ``WheelState::v2``, at the offsets docs/wire.md gives, in both the
+    Rust export and the ctypes struct; and in the bytes of a ``PlantState``, wheel ``i`` at
+    ``272 + 64 * i`` (a check of the check above, by a peer's own arithmetic)."""
+    new = {"omega_radps": 40, "slip_ratio": 48, "brake_torque_lbf_ft": 56}
+    rust = {f["name"]: (f["offset"], f["type"]) for f in MESSAGES["WheelState"]["fields"]}
+    assert {n: rust.get(n) for n in new} == {n: (o, "f64") for n, o in new.items()}
+    assert (MESSAGES["WheelState"]["size"], MESSAGES["PlantState"]["size"]) == (64, 800)
+    s = messages.PlantState()
+    for i in range(messages.MAX_WHEELS):
+        for j, name in enumerate(new):
+            setattr(s.wheels[i], name, 8.0 * i + j + 0.5)
+    raw = bytes(s)
+    for i in range(messages.MAX_WHEELS):
+        for j, (name, off) in enumerate(new.items()):
+            (got,) = struct.unpack_from("=d", raw, 272 + 64 * i + off)
+            assert got == 8.0 * i + j + 0.5, f"wheel {i} {name}"
 
 
 def test_constants_and_flags_equal_the_rust_ones() -> None:
@@ -161,4 +181,4 @@ def test_a_python_pilot_opens_a_rust_plant_s_services_and_creates_them_alike(bui
     # The values are the documented ones (docs/wire.md, "QoS"): a few, as a check of the check.
     assert rust["PlantState"]["subscriber_max_buffer_size"] == 512 and not rust["PlantState"]["has_safe_overflow"]
     assert rust["PilotCommand"]["max_publishers"] == 2 and rust["plant/state/event"]["event_id_max_value"] == 15
-    assert "rollout::PlantState::v2" in rust["PlantState"]["payload"]
+    assert "rollout::PlantState::v3" in rust["PlantState"]["payload"]
