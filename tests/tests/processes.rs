@@ -488,7 +488,42 @@ fn command_tick_means_the_same_in_the_states_a_peer_receives_and_in_the_csv() {
                 "tick {k}"
             );
         }
+        // Every wheel the peer received is the CSV row's, field for field: the forces, the
+        // spin, the slip ratio and the brake torque to the bit (the CSV prints the shortest
+        // round-trip form), the two angles through the CSV's degrees.
+        assert_eq!(wire.wheel_count, row.wheel_count, "tick {k}");
+        for (i, (w, r)) in wire
+            .active_wheels()
+            .iter()
+            .zip(row.active_wheels())
+            .enumerate()
+        {
+            let exact = |s: &bridge::messages::WheelState| {
+                [
+                    s.fz_lbf,
+                    s.fy_lbf,
+                    s.fx_lbf,
+                    s.omega_radps,
+                    s.slip_ratio,
+                    s.brake_torque_lbf_ft,
+                ]
+            };
+            assert_eq!(exact(w), exact(r), "tick {k} wheel {i}");
+            for (a, b) in [(w.slip_rad, r.slip_rad), (w.steer_rad, r.steer_rad)] {
+                assert!(
+                    (a - b).abs() <= 1e-15 * a.abs().max(1.0),
+                    "tick {k} wheel {i}"
+                );
+            }
+        }
     }
+    // The wheels were there to compare: the aircraft stood on them.
+    assert!(
+        received[..ticks as usize]
+            .iter()
+            .all(|s| s.wheel_count > 0 && s.active_wheels().iter().any(|w| w.fz_lbf > 0.0)),
+        "states without loaded wheels"
+    );
 }
 
 /// The CPUs each thread of `pid` may run on, by thread name (`Cpus_allowed_list`).
