@@ -26,6 +26,27 @@ fn replay(run: &Path, out: &Path, args: &[&str]) -> Output {
         .output_within(LIMIT)
 }
 
+/// The byte ranges of the chunk records of an MCAP file, by the MCAP specification: after the
+/// 8-byte magic, records of an opcode byte, a little-endian u64 content length and the content;
+/// a chunk's opcode is 0x06. Stops at the footer (0x02) or at a record that runs past the end.
+fn chunk_ranges(mcap: &[u8]) -> Vec<std::ops::Range<usize>> {
+    let mut out = Vec::new();
+    let mut at = 8;
+    while at + 9 <= mcap.len() {
+        let op = mcap[at];
+        let len = u64::from_le_bytes(mcap[at + 1..at + 9].try_into().unwrap()) as usize;
+        let end = at + 9 + len;
+        if op == 0x02 || end > mcap.len() {
+            break;
+        }
+        if op == 0x06 {
+            out.push(at..end);
+        }
+        at = end;
+    }
+    out
+}
+
 fn same_file(a: &Path, b: &Path, name: &str) -> bool {
     std::fs::read(a.join(name)).unwrap() == std::fs::read(b.join(name)).unwrap()
 }
@@ -213,10 +234,16 @@ fn a_log_cut_short_replays_to_its_last_tick_and_a_damaged_or_foreign_one_is_refu
         "a prefix of the run"
     );
 
-    // Bytes flipped in the data: a chunk among them (its CRC or its zstd frame fails).
+    // Bytes flipped in the data: a chunk among them (its CRC or its zstd frame fails). Seven
+    // evenly spaced blocks can all miss the chunks (the message indexes between them are a
+    // third of the file, and the spacing can fall in step with the chunks'), so one more
+    // block sits in the middle of the middle chunk, found from the records' own lengths.
     let mut bad = log.clone();
-    for q in 1..8 {
-        let at = bad.len() * q / 8;
+    let chunks = chunk_ranges(&log);
+    assert!(chunks.len() >= 3, "{} chunks", chunks.len());
+    let middle = &chunks[chunks.len() / 2];
+    let in_a_chunk = (middle.start + middle.end) / 2;
+    for at in (1..8).map(|q| log.len() * q / 8).chain([in_a_chunk]) {
         for b in &mut bad[at..at + 64] {
             *b ^= 0x5a;
         }
