@@ -253,8 +253,8 @@ struct PingArgs {
     /// Round trips before those measured.
     #[arg(long, default_value_t = 500)]
     warmup: u64,
-    /// Payload bytes (608: a PlantState).
-    #[arg(long, default_value_t = 608)]
+    /// Payload bytes (default: a PlantState's size, 800).
+    #[arg(long, default_value_t = size_of::<bridge::messages::PlantState>())]
     size_bytes: usize,
 }
 
