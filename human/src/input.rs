@@ -412,6 +412,8 @@ impl InputModel {
             nose_steer_rad: 0.0,
             brake_left: p.brake_left,
             brake_right: p.brake_right,
+            // No key or axis for JSBSim's center brake; the wire does not carry it either.
+            brake_center: 0.0,
             tail_wheel_locked: self.tail_wheel_locked,
         };
         let c = if c.first_non_finite().is_some() {

@@ -196,6 +196,8 @@ impl Pilot {
             nose_steer_rad: 0.0,
             brake_left,
             brake_right,
+            // The pilot brakes by the pedals only; the wire has no center brake to send.
+            brake_center: 0.0,
             tail_wheel_locked: c.tail_wheel_locked,
         });
         controls

@@ -230,9 +230,7 @@ impl GearData {
                 steer_rad.sin_cos()
             },
             brake_mu: c.brake_at(self.pos.y) * self.brake_mu_max,
-            brake_pos: self
-                .jsbsim
-                .map_or(0.0, |j| j.brake_group.position(c.brake_left, c.brake_right)),
+            brake_pos: self.jsbsim.map_or(0.0, |j| j.brake_group.position(c)),
         }
     }
 

@@ -16,6 +16,12 @@ pub struct Controls {
     pub brake_left: f64,
     /// Brake of the wheels right of the centerline (`yn_ft > 0`), 0 (off) to 1 (full).
     pub brake_right: f64,
+    /// Center brake, 0 (off) to 1 (full): JSBSim's `fcs/center-brake-cmd-norm`
+    /// (`FGFCS::SetCBrake`), read only by the `jsbsim` law's CENTER, NOSE and TAIL brake
+    /// groups (see [`crate::jsbsim::BrakeGroup`]); the other laws brake a centerline wheel by
+    /// the pedals' mean ([`Controls::brake_at`]). 0, JSBSim's own default, wherever the
+    /// controls come from a wire command, which does not carry it.
+    pub brake_center: f64,
     /// Whether a lockable castering wheel is locked straight (see [`crate::aircraft::Caster`]).
     pub tail_wheel_locked: bool,
 }
@@ -23,7 +29,7 @@ pub struct Controls {
 impl Controls {
     /// The continuous controls as `(field name, value)` pairs, in struct order (the lock, a
     /// flag, is not among them).
-    pub fn fields(&self) -> [(&'static str, f64); 6] {
+    pub fn fields(&self) -> [(&'static str, f64); 7] {
         [
             ("rudder_rad", self.rudder_rad),
             ("aileron_rad", self.aileron_rad),
@@ -31,6 +37,7 @@ impl Controls {
             ("nose_steer_rad", self.nose_steer_rad),
             ("brake_left", self.brake_left),
             ("brake_right", self.brake_right),
+            ("brake_center", self.brake_center),
         ]
     }
 
@@ -94,15 +101,18 @@ impl ClampedFields {
     pub const BRAKE_LEFT: Self = Self(1 << 4);
     /// `brake_right` was clamped.
     pub const BRAKE_RIGHT: Self = Self(1 << 5);
+    /// `brake_center` was clamped.
+    pub const BRAKE_CENTER: Self = Self(1 << 6);
 
     /// In the order of [`Controls::fields`].
-    const ORDER: [Self; 6] = [
+    const ORDER: [Self; 7] = [
         Self::RUDDER,
         Self::AILERON,
         Self::ELEVATOR,
         Self::NOSE_STEER,
         Self::BRAKE_LEFT,
         Self::BRAKE_RIGHT,
+        Self::BRAKE_CENTER,
     ];
 
     /// True if no field was clamped.
@@ -154,6 +164,7 @@ impl ControlLimits {
             nose_steer_rad: fit(c.nose_steer_rad, n.0, n.1, ClampedFields::NOSE_STEER),
             brake_left: fit(c.brake_left, 0.0, 1.0, ClampedFields::BRAKE_LEFT),
             brake_right: fit(c.brake_right, 0.0, 1.0, ClampedFields::BRAKE_RIGHT),
+            brake_center: fit(c.brake_center, 0.0, 1.0, ClampedFields::BRAKE_CENTER),
             tail_wheel_locked: c.tail_wheel_locked,
         };
         (applied, clamped)
@@ -186,6 +197,7 @@ mod tests {
             nose_steer_rad: 0.0,
             brake_left: 1.0,
             brake_right: 0.0,
+            brake_center: 0.5,
             tail_wheel_locked: true,
         };
         assert_eq!(LIMITS.clamp(&c), (c, ClampedFields::default()));
@@ -200,6 +212,7 @@ mod tests {
             nose_steer_rad: 0.2,
             brake_left: -0.5,
             brake_right: 3.0,
+            brake_center: 1.5,
             tail_wheel_locked: false,
         };
         let (k, f) = LIMITS.clamp(&c);
@@ -209,9 +222,10 @@ mod tests {
                 k.aileron_rad,
                 k.nose_steer_rad,
                 k.brake_left,
-                k.brake_right
+                k.brake_right,
+                k.brake_center
             ),
-            (0.5, -0.3, 0.0, 0.0, 1.0)
+            (0.5, -0.3, 0.0, 0.0, 1.0, 1.0)
         );
         assert_eq!(
             f.names().collect::<Vec<_>>(),
@@ -220,7 +234,8 @@ mod tests {
                 "aileron_rad",
                 "nose_steer_rad",
                 "brake_left",
-                "brake_right"
+                "brake_right",
+                "brake_center"
             ]
         );
     }
@@ -236,6 +251,11 @@ mod tests {
             Some(("elevator_rad", f64::NEG_INFINITY))
         );
         assert_eq!(Controls::default().first_non_finite(), None);
+        let c = Controls {
+            brake_center: f64::NAN,
+            ..Controls::default()
+        };
+        assert_eq!(c.first_non_finite().map(|(n, _)| n), Some("brake_center"));
     }
 
     #[test]
@@ -251,9 +271,11 @@ mod tests {
 
     #[test]
     fn each_side_brakes_its_own_wheels_and_a_centerline_wheel_takes_the_mean() {
+        // JSBSim's center brake is the jsbsim law's alone: the pedals' law ignores it.
         let c = Controls {
             brake_left: 0.8,
             brake_right: 0.2,
+            brake_center: 0.9,
             ..Controls::default()
         };
         assert_eq!(c.brake_at(-4.4), 0.8);

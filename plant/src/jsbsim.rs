@@ -8,6 +8,8 @@
 
 use serde::{Deserialize, Serialize};
 
+use crate::controls::Controls;
+
 /// Stiffness factor B of FGLGear's magic formula, per deg of slip (FGLGear.cpp:228).
 pub const MAGIC_B_PER_DEG: f64 = 0.06;
 /// Shape factor C of FGLGear's magic formula (FGLGear.cpp:229).
@@ -59,29 +61,34 @@ impl Damping {
     }
 }
 
-/// Which brake pedal acts on a unit (`<brake_group>`, FGLGear.cpp:204-217; NOSE and TAIL
-/// are mapped to CENTER there).
+/// Which brake command acts on a unit (`<brake_group>`, FGLGear.cpp:204-217; NOSE and TAIL
+/// are mapped to CENTER there, "not supported by FGFCS").
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum BrakeGroup {
-    /// The left pedal.
+    /// The left brake, `fcs/left-brake-cmd-norm` ([`Controls::brake_left`]).
     Left,
-    /// The right pedal.
+    /// The right brake, `fcs/right-brake-cmd-norm` ([`Controls::brake_right`]).
     Right,
-    /// Both pedals: the plant's center brake is their mean.
+    /// The center brake, `fcs/center-brake-cmd-norm` ([`Controls::brake_center`]); not the
+    /// pedals.
     Center,
     /// No brake.
     None,
 }
 
 impl BrakeGroup {
-    /// The brake position (0..=1) this group takes from the pedals.
+    /// The brake position (0..=1) this group takes from `c`: FGLGear's
+    /// `in.BrakePos[eBrakeGrp]` (FGLGear.cpp:593), the array FGFCS's `SetLBrake`, `SetRBrake`
+    /// and `SetCBrake` write (FGFCS.h:523-531). JSBSim itself has no parking brake: a host
+    /// applies one through these commands (FlightGear's interface as a floor on the left and
+    /// right brakes, the center brake held at 0; JSBSim's examples/FlightGear.cxx:606-621).
     #[inline]
-    pub fn position(self, brake_left: f64, brake_right: f64) -> f64 {
+    pub fn position(self, c: &Controls) -> f64 {
         match self {
-            BrakeGroup::Left => brake_left,
-            BrakeGroup::Right => brake_right,
-            BrakeGroup::Center => 0.5 * (brake_left + brake_right),
+            BrakeGroup::Left => c.brake_left,
+            BrakeGroup::Right => c.brake_right,
+            BrakeGroup::Center => c.brake_center,
             BrakeGroup::None => 0.0,
         }
     }

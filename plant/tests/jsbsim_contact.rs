@@ -244,6 +244,82 @@ fn no_force_leaves_its_box_in_a_steered_braked_rollout_to_rest() {
     }
 }
 
+/// FGLGear's `BrakeFCoeff` at brake position `b` on a dry runway (FGLGear.cpp:590-593):
+/// `rolling + b (static - rolling)`.
+fn fglgear_brake_coeff(j: &plant::jsbsim::JsbsimContact, b: f64) -> f64 {
+    j.rolling_friction + b * (j.static_friction - j.rolling_friction)
+}
+
+#[test]
+fn a_center_group_unit_is_braked_by_the_center_brake_not_the_pedals() {
+    // JSBSim's c182 with its nose wheel in the CENTER brake group: FGLGear reads
+    // `BrakePos[bgCenter]`, which only FGFCS::SetCBrake (`fcs/center-brake-cmd-norm`) writes.
+    let t = text().replacen("brake_group = \"none\"", "brake_group = \"center\"", 1);
+    let ac =
+        Aircraft::from_toml_str(Path::new("center.toml"), &t).unwrap_or_else(|e| panic!("{e}"));
+    let nose = ac.gear[0].jsbsim.unwrap();
+    let main = ac.gear[1].jsbsim.unwrap();
+    assert_eq!(nose.brake_group, plant::jsbsim::BrakeGroup::Center);
+    // Each unit's roll force over its load, 0.2 s into a straight roll at 60 ft/s (fast enough
+    // that the roll force is its bound: tanh(60 / 0.5) = 1).
+    let roll_coeffs = |c: Controls| -> (f64, f64, f64) {
+        let mut p = Plant::new(&ac, &rolling(60.0), &Runway::of(Surface::Dry)).unwrap();
+        p.set_controls(c);
+        for _ in 0..200 {
+            p.step(DT_S);
+        }
+        let w = p.wheel_outputs();
+        assert!(w[..3].iter().all(|o| o.fz_lbf > 100.0), "{w:?}");
+        let k = |i: usize| -w[i].fx_lbf / w[i].fz_lbf;
+        (k(0), k(1), k(2))
+    };
+    let tol = 1e-6;
+    let close = |got: f64, want: f64, what: &str| {
+        assert!((got - want).abs() < tol, "{what}: {got} vs {want}");
+    };
+    // Full pedals: the mains brake to their static friction, the nose only rolls.
+    let (n, l, r) = roll_coeffs(Controls {
+        brake_left: 1.0,
+        brake_right: 1.0,
+        ..Controls::default()
+    });
+    close(n, fglgear_brake_coeff(&nose, 0.0), "nose, pedals");
+    close(l, fglgear_brake_coeff(&main, 1.0), "left main, pedals");
+    close(r, fglgear_brake_coeff(&main, 1.0), "right main, pedals");
+    // The center brake at 0.6: the nose brakes by FGLGear's coefficient, the mains only roll.
+    let (n, l, r) = roll_coeffs(Controls {
+        brake_center: 0.6,
+        ..Controls::default()
+    });
+    close(n, fglgear_brake_coeff(&nose, 0.6), "nose, center brake");
+    assert!(n > 0.4, "the center brake acts: {n}");
+    close(
+        l,
+        fglgear_brake_coeff(&main, 0.0),
+        "left main, center brake",
+    );
+    close(
+        r,
+        fglgear_brake_coeff(&main, 0.0),
+        "right main, center brake",
+    );
+    // Past its range it is clamped like the pedals: 3 brakes as 1.
+    let (c, clamped) = ac.limits.clamp(&Controls {
+        brake_center: 3.0,
+        ..Controls::default()
+    });
+    assert_eq!(
+        (c.brake_center, clamped.names().collect::<Vec<_>>()),
+        (1.0, vec!["brake_center"])
+    );
+    let (n, _, _) = roll_coeffs(c);
+    close(
+        n,
+        fglgear_brake_coeff(&nose, 1.0),
+        "nose, full center brake",
+    );
+}
+
 #[test]
 fn a_castered_wheel_carries_no_side_force() {
     // Launched yawed 3 deg to its track at 60 ft/s: the fixed-in-yaw nose tire slips 3 deg

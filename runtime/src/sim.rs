@@ -93,6 +93,8 @@ pub fn command_controls(c: &PilotCommand) -> Result<Controls, CommandRejection> 
         nose_steer_rad: c.nose_steer_rad,
         brake_left: c.brake_left,
         brake_right: c.brake_right,
+        // PilotCommand does not carry JSBSim's center brake: 0, JSBSim's own default.
+        brake_center: 0.0,
         tail_wheel_locked: false,
     };
     if let Some((field, value)) = controls.first_non_finite() {

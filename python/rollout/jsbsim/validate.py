@@ -9,8 +9,9 @@ Both simulators start from the same condition: on the runway, settled on the gea
 rest height and pitch, the importer's :func:`rollout.jsbsim.fdm.settle_on_gear`; rollout's
 ``settle_pitch``), at U along the centerline, heading 0, no lateral offset, controls neutral,
 no wind, dt 1 ms in both. At t = 1 s a step of size X is applied: rudder (deg, trailing edge
-left), nose-wheel steering (deg at the wheel, right), brakes (fraction, both pedals, the center
-group too) or crosswind (kt, from the left: air moving toward +y).
+left), nose-wheel steering (deg at the wheel, right), brakes (fraction, both pedals; the center
+brake group stays off in both, as rollout's wire command cannot carry JSBSim's center brake) or
+crosswind (kt, from the left: air moving toward +y).
 
 JSBSim is driven through the property its FCS reads (probed, and named in metrics.json); rollout
 (``rollout.Sim``, the plant wrapper every run uses) is given, each tick, JSBSim's realized
@@ -247,8 +248,9 @@ def _drive(f: Fdm, maneuver: str, size: float, steer_unit: Unit | None, rest_h: 
     if maneuver == "brake":
         if not 0.0 < size <= 1.0:
             raise BadInput(f"--size {size:g}: a brake step is a fraction in (0, 1]")
-        return Drive("fcs/left-brake-cmd-norm, fcs/right-brake-cmd-norm, fcs/center-brake-cmd-norm", size,
-                     "all three brake groups (rollout's center brake is the mean of the pedals)")
+        return Drive("fcs/left-brake-cmd-norm, fcs/right-brake-cmd-norm", size,
+                     "both pedals; fcs/center-brake-cmd-norm held at 0 (JSBSim's default), as rollout's "
+                     "center brake is 0 wherever a wire command sets the controls (rollout.Sim's)")
     return Drive("atmosphere/wind-east-fps", size * KT_TO_FPS,
                  "the NED wind's east component (heading 0 is north: east is the runway's right)")
 

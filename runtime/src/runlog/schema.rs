@@ -91,6 +91,9 @@ impl InputsMsg {
                 nose_steer_rad: self.nose_steer_rad,
                 brake_left: self.brake_left,
                 brake_right: self.brake_right,
+                // Not logged: every logged control comes from a wire command or the fallback,
+                // neither of which sets it (0, as `command_controls` gives).
+                brake_center: 0.0,
                 tail_wheel_locked: self.tail_wheel_locked,
             },
             wind_fps: [self.wind_x_fps, self.wind_y_fps, self.wind_z_fps],

@@ -55,6 +55,8 @@ fn inputs(k: u64) -> StepInputs {
             nose_steer_rad: (x * 0.11).cos() * 0.05,
             brake_left: (x / 1e3).min(1.0),
             brake_right: 0.1 * std::f64::consts::PI,
+            // Not in the log: controls come from wire commands, which do not carry it.
+            brake_center: 0.0,
             tail_wheel_locked: k.is_multiple_of(2),
         },
         wind_fps: [x * 0.01, -1.5, 1e-9 * x],
