@@ -461,7 +461,8 @@ struct YawBudget {
     /// Main wheel XN, ft.
     xn_main_ft: f64,
     /// The main wheel's vertical reaction, leaning with the banked airframe: about
-    /// `XN Fz sin(bank)`.
+    /// `XN Fz sin(bank)`. A body-axis term: about the runway's vertical the reaction has no
+    /// moment ([`RunwayYaw::main_vertical`]).
     tilted_reaction: f64,
     /// The main wheel's camber thrust `y_gamma Fz bank`, across the wheel.
     camber_thrust: f64,
@@ -486,6 +487,73 @@ struct YawBudget {
     /// The paper's corrective moment: that ground-parallel part about the main wheel's vertical
     /// axis (the c.g. is `XN` behind the wheel).
     lift_about_main: f64,
+    /// The same moments about the runway's vertical through the c.g.
+    runway: RunwayYaw,
+    /// The parts' moment vector about the c.g. (every unit's `r x F` plus the aerodynamic
+    /// moment), body axes, less the plant's `I omega_dot + omega x I omega`: the tires'
+    /// aligning moments, in all three components.
+    vector_residual: glam::DVec3,
+    /// The body's pitch balance about its y axis, ft lbf, positive nose up: the main wheel's
+    /// vertical reaction (`XN Fz cos(bank)`, nose up for a wheel ahead of the c.g.) ...
+    pitch_reaction: f64,
+    /// ... its rolling friction and brake, acting at the wheel's depth below the c.g. ...
+    pitch_along: f64,
+    /// ... the aerodynamic pitching moment ...
+    pitch_aero: f64,
+    /// ... and what they add to, `(I omega_dot + omega x I omega)_y`.
+    pitch_total: f64,
+}
+
+/// The yawing moments about the runway's vertical (z down) through the c.g., ft lbf,
+/// positive nose right: the component of the same moment vector along the runway's vertical
+/// instead of the body's z axis (what the heading's angular momentum integrates).
+#[derive(Debug, Clone, Copy)]
+struct RunwayYaw {
+    /// The main wheel's vertical reaction: a vertical force has no moment about a vertical
+    /// axis.
+    main_vertical: f64,
+    /// The main wheel's camber thrust, ground-parallel across the wheel.
+    main_camber: f64,
+    /// The main wheel's slip side force.
+    main_slip: f64,
+    /// The main wheel's rolling friction and brake.
+    main_along: f64,
+    /// The tail wheel, all its forces.
+    tail_wheel: f64,
+    /// The nose and wingtip skids, all their forces.
+    skids: f64,
+    /// The aerodynamic pitching moment's elevator part (`cm_de de`, the tail load that holds
+    /// the wheel-ahead airframe level), tilted by the bank: `M_elev (y_body . z_runway)`.
+    pitch_elevator: f64,
+    /// The rest of the pitching moment (`cm_alpha alpha`, the lift's moment about the c.g.
+    /// through the static margin, and `cm_q` damping), tilted the same way.
+    pitch_rest: f64,
+    /// The aerodynamic yawing moment's rudder part, along the runway's vertical.
+    yaw_rudder: f64,
+    /// The rest of the aerodynamic yawing moment, along the runway's vertical.
+    yaw_rest: f64,
+    /// The aerodynamic rolling moment, tilted by the pitch.
+    roll: f64,
+    /// `(I omega_dot + omega x I omega)` along the runway's vertical.
+    total: f64,
+}
+
+impl RunwayYaw {
+    /// What the parts leave unexplained: the tires' aligning moments, and rounding.
+    fn residual(&self) -> f64 {
+        self.total
+            - (self.main_vertical
+                + self.main_camber
+                + self.main_slip
+                + self.main_along
+                + self.tail_wheel
+                + self.skids
+                + self.pitch_elevator
+                + self.pitch_rest
+                + self.yaw_rudder
+                + self.yaw_rest
+                + self.roll)
+    }
 }
 
 impl YawBudget {
@@ -507,7 +575,8 @@ impl YawBudget {
 /// c.g. apart with the plant's own functions: each unit's forces from
 /// `Plant::wheel_outputs`, placed as `plant::contact` places them (ground-plane force along
 /// and across the wheel and the vertical load at the compressed contact point), the
-/// aerodynamics from `plant::aero::loads`, the total from `Plant::derivative`.
+/// aerodynamics from `plant::aero::loads`, the total from `Plant::derivative`; and the same
+/// about the runway's vertical.
 fn yaw_budget(name: &str, set: &[&str], t_s: f64) -> YawBudget {
     use glam::{DMat3, DVec3};
     use plant::aircraft::GearRole;
@@ -543,7 +612,28 @@ fn yaw_budget(name: &str, set: &[&str], t_s: f64) -> YawBudget {
         lift_lbf: 0.0,
         lift_lateral_lbf: 0.0,
         lift_about_main: 0.0,
+        runway: RunwayYaw {
+            main_vertical: 0.0,
+            main_camber: 0.0,
+            main_slip: 0.0,
+            main_along: 0.0,
+            tail_wheel: 0.0,
+            skids: 0.0,
+            pitch_elevator: 0.0,
+            pitch_rest: 0.0,
+            yaw_rudder: 0.0,
+            yaw_rest: 0.0,
+            roll: 0.0,
+            total: 0.0,
+        },
+        vector_residual: DVec3::ZERO,
+        pitch_reaction: 0.0,
+        pitch_along: 0.0,
+        pitch_aero: 0.0,
+        pitch_total: 0.0,
     };
+    // The parts' moment vector, body axes.
+    let mut parts = DVec3::ZERO;
     assert_eq!(ac.gear[0].role, GearRole::Main);
     let mut main_point = DVec3::new(ac.gear[0].xn_ft, 0.0, ac.gear[0].zn_ft);
     for (i, (g, w)) in ac.gear.iter().zip(&wheels).enumerate() {
@@ -554,8 +644,13 @@ fn yaw_budget(name: &str, set: &[&str], t_s: f64) -> YawBudget {
         }
         let point = pos - pen * down;
         let yaw = |f_runway: DVec3| point.cross(mt * f_runway).z;
+        // About the runway's vertical: the arm in runway axes, the force as it is.
+        let point_rw = m * point;
+        let yaw_rw = |f_runway: DVec3| point_rw.cross(f_runway).z;
         let vertical = DVec3::new(0.0, 0.0, -w.fz_lbf);
-        let all = yaw(vertical + right * w.fy_lbf + fwd * w.fx_lbf);
+        let force = vertical + right * w.fy_lbf + fwd * w.fx_lbf;
+        parts += point.cross(mt * force);
+        let all = yaw(force);
         match g.role {
             GearRole::Main => {
                 main_point = point;
@@ -564,10 +659,22 @@ fn yaw_budget(name: &str, set: &[&str], t_s: f64) -> YawBudget {
                 b.camber_thrust = yaw(right * camber);
                 b.slip_side_force = yaw(right * (w.fy_lbf - camber));
                 b.along_wheel = yaw(fwd * w.fx_lbf);
+                b.runway.main_vertical = yaw_rw(vertical);
+                b.runway.main_camber = yaw_rw(right * camber);
+                b.runway.main_slip = yaw_rw(right * (w.fy_lbf - camber));
+                b.runway.main_along = yaw_rw(fwd * w.fx_lbf);
+                b.pitch_reaction = point.cross(mt * vertical).y;
+                b.pitch_along = point.cross(mt * (fwd * w.fx_lbf)).y;
                 assert!(i == 0, "one main wheel");
             }
-            GearRole::Tail => b.tail_wheel += all,
-            _ => b.skids += all,
+            GearRole::Tail => {
+                b.tail_wheel += all;
+                b.runway.tail_wheel += yaw_rw(force);
+            }
+            _ => {
+                b.skids += all;
+                b.runway.skids += yaw_rw(force);
+            }
         }
     }
     let v_air = p.air_velocity_body_fps();
@@ -580,6 +687,21 @@ fn yaw_budget(name: &str, set: &[&str], t_s: f64) -> YawBudget {
     let air0 = plant::aero::loads(&ac, v_air, x.omega_rps, &no_rudder);
     b.aero_rudder = air.moment_ft_lbf.z - air0.moment_ft_lbf.z;
     b.aero_rest = air0.moment_ft_lbf.z;
+    parts += air.moment_ft_lbf;
+    // About the runway's vertical each body component of the aerodynamic moment counts by its
+    // axis's share of the vertical, `down` (the runway's z axis in body axes).
+    let no_elevator = plant::controls::Controls {
+        elevator_rad: 0.0,
+        ..c
+    };
+    let air_e0 = plant::aero::loads(&ac, v_air, x.omega_rps, &no_elevator);
+    let (ma, me0) = (air.moment_ft_lbf, air_e0.moment_ft_lbf);
+    b.runway.pitch_elevator = (ma.y - me0.y) * down.y;
+    b.runway.pitch_rest = me0.y * down.y;
+    b.runway.yaw_rudder = b.aero_rudder * down.z;
+    b.runway.yaw_rest = b.aero_rest * down.z;
+    b.runway.roll = ma.x * down.x;
+    b.pitch_aero = ma.y;
     // The lift: what the wing's C_L adds, less its induced drag, which acts along the velocity
     // in the plane of symmetry; that leaves the part normal to it.
     let mut flat = ac.clone();
@@ -602,7 +724,11 @@ fn yaw_budget(name: &str, set: &[&str], t_s: f64) -> YawBudget {
         DVec3::new(-ms.ixz_slug_ft2, 0.0, ms.izz_slug_ft2),
     );
     let w = x.omega_rps;
-    b.total = (inertia * dx.omega_rps + w.cross(inertia * w)).z;
+    let h_dot = inertia * dx.omega_rps + w.cross(inertia * w);
+    b.total = h_dot.z;
+    b.runway.total = down.dot(h_dot);
+    b.vector_residual = parts - h_dot;
+    b.pitch_total = h_dot.y;
     b
 }
 
@@ -629,7 +755,7 @@ fn bank_into_swerve_keeps_the_sailplane_on_the_runway_with_no_wing_lift_at_all()
 }
 
 #[test]
-fn the_banks_corrective_yaw_is_the_main_wheels_tilted_reaction_not_the_lift() {
+fn in_body_axes_the_banks_corrective_yaw_is_the_main_wheels_tilted_reaction_not_the_wing_lift() {
     for set in [&[][..], &NO_LIFT[..]] {
         let b = yaw_budget("sgs_1_34_bank_into_swerve", set, 20.0);
         // The parts add up to what the plant integrates, within the tires' aligning moments.
@@ -664,6 +790,71 @@ fn the_banks_corrective_yaw_is_the_main_wheels_tilted_reaction_not_the_lift() {
             );
         } else {
             assert!(b.lift_lbf.abs() < 1e-9, "{b:?}");
+        }
+    }
+}
+
+#[test]
+fn in_the_runway_frame_the_banks_yaw_is_the_tilted_pitching_couple() {
+    // One moment vector, two axes: about the body's z axis (leaning with the bank) the main
+    // wheel's vertical reaction has a component; about the runway's vertical it has none, and
+    // the bank yaws the airframe through the nose-down moments that hold the wheel-ahead
+    // airframe level (the elevator's couple, the brake's drag at the wheel's depth), tilted.
+    let level = yaw_budget(
+        "sgs_1_34_bank_into_swerve",
+        &["pilot.swerve.enabled=false"],
+        20.0,
+    );
+    let level_couple = level.runway.pitch_elevator + level.runway.pitch_rest;
+    eprintln!("wings level, 20 s: {level:#?}");
+    for (t, set) in [(18.0, &[][..]), (20.0, &[][..]), (20.0, &NO_LIFT[..])] {
+        let b = yaw_budget("sgs_1_34_bank_into_swerve", set, t);
+        let r = b.runway;
+        eprintln!(
+            "{t} s {set:?}: {b:#?}\nresiduals: body {} runway {}",
+            b.residual(),
+            r.residual()
+        );
+        // Both budgets are of the vector the plant integrates: every component of the parts'
+        // sum is the plant's (I omega_dot + omega x I omega) but for the tires' aligning
+        // moments, so each frame's sum is that vector's component on its axis.
+        assert!(b.vector_residual.length() < 1.0, "{t} s {set:?}: {b:?}");
+        assert!(
+            b.residual().abs() < 1.0,
+            "{t} s {set:?}: body {}",
+            b.residual()
+        );
+        assert!(
+            r.residual().abs() < 1.0,
+            "{t} s {set:?}: runway {}",
+            r.residual()
+        );
+        assert!(b.bank_deg < -9.0, "banked left into the left swerve: {b:?}");
+        // A vertical force has no moment about a vertical axis.
+        assert!(r.main_vertical.abs() < 1e-9, "{r:?}");
+        // The elevator's couple, tilted by the bank, yaws the nose right, against the swerve;
+        // wings level it does next to nothing.
+        let couple = r.pitch_elevator + r.pitch_rest;
+        assert!(
+            r.pitch_elevator > 20.0 && couple > 20.0,
+            "{t} s {set:?}: {r:?}"
+        );
+        assert!(
+            level_couple.abs() < 0.2 * couple,
+            "level {level_couple} vs {couple}"
+        );
+        // Where the airframe does not pitch (18 s: (I omega_dot + omega x I omega)_y is a few
+        // ft lbf), the nose-down moments balance the wheel's nose-up one, so tilted they give
+        // what the body axes book as the tilted reaction.
+        if t == 18.0 {
+            assert!(b.pitch_total.abs() < 0.02 * b.pitch_reaction, "{b:?}");
+            let tilted = couple + r.main_along;
+            assert!(
+                (tilted / b.tilted_reaction - 1.0).abs() < 0.1,
+                "couple {couple} + drag {} vs body axes' tilted reaction {}",
+                r.main_along,
+                b.tilted_reaction
+            );
         }
     }
 }
