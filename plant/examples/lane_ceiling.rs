@@ -138,8 +138,8 @@ struct Aero4 {
     cn_p: F4,
     cn_da: F4,
     cn_dr: F4,
-    cd_area: F4,
-    side_xn: F4,
+    /// Each side-view part's broadside drag area and station.
+    parts: Vec<(F4, F4)>,
     cl: F4,
     cl_alpha: F4,
     cd0: F4,
@@ -169,8 +169,12 @@ impl Aero4 {
             cn_p: s(a.cn_p_per_rad),
             cn_da: s(a.cn_da_per_rad),
             cn_dr: s(a.cn_dr_per_rad),
-            cd_area: s(a.crossflow().cd_area_ft2),
-            side_xn: s(a.crossflow().xn_ft),
+            parts: a
+                .crossflow()
+                .parts()
+                .iter()
+                .map(|p| (s(p.cd_area_ft2), s(p.xn_ft)))
+                .collect(),
             cl: s(a.cl),
             cl_alpha: s(a.cl_alpha_per_rad),
             cd0: s(a.cd0),
@@ -207,11 +211,18 @@ fn loads4(a: &Aero4, (v_air, omega, ctl): In4) -> ([F4; 3], [F4; 3]) {
     let rh = omega[2] * a.b * half_inv;
     let sin_beta = v * inv_speed;
     let lifting = sin_beta * (sym * inv_speed);
-    let crossflow = sin_beta * sin_beta.map(f64::abs);
     let cy = a.cy_beta * lifting + a.cy_r * rh + a.cy_dr * ctl[0];
     let croll = a.croll_beta * lifting + a.croll_p * ph + a.croll_r * rh + a.croll_da * ctl[1];
     let cn = a.cn_beta * lifting + a.cn_r * rh + a.cn_p * ph + a.cn_da * ctl[1] + a.cn_dr * ctl[0];
-    let cross_lbf = -a.cd_area * qbar * crossflow;
+    let (mut cross_sum, mut cross_moment) = (sp(0.0), sp(0.0));
+    for &(cd_area, xn) in &a.parts {
+        let v_i = v + omega[2] * xn;
+        let drag = cd_area * v_i * v_i.map(f64::abs);
+        cross_sum = cross_sum + drag;
+        cross_moment = cross_moment + drag * xn;
+    }
+    let cross_lbf = -half_rho * cross_sum;
+    let cross_ft_lbf = -half_rho * cross_moment;
     let alpha_air = atan2_4(w, u.map(f64::abs));
     let alpha = alpha_air.map(|x| x.clamp(-ALPHA_LIMIT_RAD, ALPHA_LIMIT_RAD));
     let held = alpha.test(alpha_air, |a, b| a != b);
@@ -244,7 +255,7 @@ fn loads4(a: &Aero4, (v_air, omega, ctl): In4) -> ([F4; 3], [F4; 3]) {
     let moment = [
         qs * a.b * croll,
         qs_sym * a.cbar * cm,
-        qs * a.b * cn + cross_lbf * a.side_xn,
+        qs * a.b * cn + cross_ft_lbf,
     ];
     let dead = live.not();
     let f = force.map(|x| F4::select(dead, zero, x));

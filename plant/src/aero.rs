@@ -14,6 +14,12 @@
 //!   Jorgensen, NASA TR R-474, 1977, and Polhamus, NASA TN D-3767, 1966), which is the whole
 //!   side force broadside and has zero slope at zero.
 //!
+//! That is the static form. In the loads each part sees its own cross-flow, the side
+//! velocity of its station `v_i = v + r x_i`, and carries `-rho cd_i A_i |v_i| v_i / 2` there,
+//! so a yaw rate is damped by the parts ahead of and behind the c.g. (quadratic in `r`, zero
+//! slope at zero, so the linear derivatives are unchanged). The parts have no height, so the
+//! roll rate does not enter and they give no rolling moment.
+//!
 //! Both are odd in `beta`, continuous through +/-90 and +/-180 deg, and depend on `beta`
 //! only through `sin(beta) = v/V`, so a tail-first airframe sees the mirror image of the
 //! forward one: with the side area behind the c.g. the yawing moment turns the nose into the
@@ -103,7 +109,6 @@ pub fn loads(ac: &Aircraft, v_air: DVec3, omega: DVec3, c: &Controls) -> AeroLoa
     // |cos(beta)| = sqrt(u^2 + w^2)/V, so neither needs the angle itself.
     let sin_beta = v * inv_speed;
     let lifting = sin_beta * (sym_fps * inv_speed); // sin(beta) |cos(beta)|, slope 1 at zero
-    let crossflow = sin_beta * sin_beta.abs(); // sin(beta) |sin(beta)|, 1 broadside
     let cy = a.cy_beta_per_rad * lifting + a.cy_r_per_rad * rh + a.cy_dr_per_rad * c.rudder_rad;
     let croll = a.croll_beta_per_rad * lifting
         + a.croll_p_per_rad * ph
@@ -114,9 +119,19 @@ pub fn loads(ac: &Aircraft, v_air: DVec3, omega: DVec3, c: &Controls) -> AeroLoa
         + a.cn_p_per_rad * ph
         + a.cn_da_per_rad * c.aileron_rad
         + a.cn_dr_per_rad * c.rudder_rad;
-    // Viscous cross-flow drag of the side-view parts, -q sum(cd_i A_i) broadside, at their
-    // cd*A-weighted centroid (the sums are formed at load).
-    let cross_lbf = -cf.cd_area_ft2 * qbar * crossflow;
+    // Viscous cross-flow drag of the side-view parts, each part at its own station seeing the
+    // side velocity there: (p, q, r) x (x_i, 0, 0) = (0, r x_i, -q x_i), so v_i = v + r x_i
+    // (the cross-flow is taken in Y only). With r = 0 this is -q sum(cd_i A_i) sin|sin| at
+    // the cd*A-weighted centroid.
+    let (mut cross_sum, mut cross_moment) = (0.0, 0.0);
+    for part in cf.parts() {
+        let v_i = v + omega.z * part.xn_ft;
+        let drag = part.cd_area_ft2 * v_i * v_i.abs();
+        cross_sum += drag;
+        cross_moment += drag * part.xn_ft;
+    }
+    let cross_lbf = -half_rho * cross_sum;
+    let cross_ft_lbf = -half_rho * cross_moment;
 
     // Longitudinal terms, in the plane of symmetry.
     let alpha_air = angle_of_attack_rad(v_air);
@@ -149,7 +164,7 @@ pub fn loads(ac: &Aircraft, v_air: DVec3, omega: DVec3, c: &Controls) -> AeroLoa
         moment_ft_lbf: DVec3::new(
             qs * b * croll,
             qs_sym * cbar * cm,
-            qs * b * cn + cross_lbf * cf.xn_ft,
+            qs * b * cn + cross_ft_lbf,
         ),
     }
 }

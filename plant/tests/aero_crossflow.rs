@@ -81,7 +81,9 @@ fn cn90(ac: &Aircraft) -> f64 {
 /// `ac` holding only `parts` as its side view (wing and derivatives unchanged).
 fn with_parts(ac: &Aircraft, parts: Vec<SidePart>) -> Aircraft {
     let mut a = ac.clone();
-    a.aero.set_side_parts(parts);
+    a.aero
+        .set_side_parts(parts)
+        .expect("at most MAX_SIDE_PARTS parts");
     a
 }
 
@@ -737,5 +739,283 @@ fn side_view_figures_in_the_doc() {
             a.croll_beta_per_rad * FRAC_PI_2,
         );
         doc_close(&what("Cl90"), cells[3][1], l90);
+    }
+}
+
+/// A shipped file's side-view parts as `(name, area_ft2, xn_ft, cd)`, read with the toml crate
+/// alone (not the loader).
+fn file_parts(name: &str) -> Vec<(String, f64, f64, f64)> {
+    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("../configs/aircraft")
+        .join(name);
+    let table: toml::Table = std::fs::read_to_string(&path).unwrap().parse().unwrap();
+    table["aero"]["side_parts"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|p| {
+            (
+                p["name"].as_str().unwrap().to_string(),
+                number(p, "area_ft2"),
+                number(p, "xn_ft"),
+                number(p, "cd"),
+            )
+        })
+        .collect()
+}
+
+/// The cross-flow part of the loads at air velocity `v_air` and rates `omega`: those of `ac`
+/// less those of the same aircraft with no side-view parts (the wing's linear rate terms, the
+/// same in both, cancel).
+fn crossflow_loads(ac: &Aircraft, v_air: DVec3, omega: DVec3) -> (DVec3, DVec3) {
+    let bare = with_parts(ac, Vec::new());
+    let c = Controls::default();
+    let all = aero::loads(ac, v_air, omega, &c);
+    let wing = aero::loads(&bare, v_air, omega, &c);
+    (
+        all.force_lbf - wing.force_lbf,
+        all.moment_ft_lbf - wing.moment_ft_lbf,
+    )
+}
+
+/// A yaw rate with the air straight ahead: a part at `x_i` ahead of the c.g. moves sideways at
+/// `r x_i`, so the air meets it from the side at that speed, and its drag
+/// `-rho cd_i A_i |r x_i| (r x_i) / 2` at `x_i` gives the moment `x_i` times that, which
+/// opposes `r` ahead of and behind the c.g. alike. The sum over the file's parts (read here
+/// from the TOML), at any forward airspeed; zero slope at `r = 0` (so the linear `C_n_r` and
+/// the linearized plant are unchanged). The model before gave no cross-flow load at all here.
+#[test]
+fn a_yaw_rate_alone_is_damped_by_each_part_in_its_own_cross_flow() {
+    let half_rho = 0.5 * 0.002_376_9;
+    for name in ["sgs_1_34.toml", "cessna_182.toml", "boeing_747_100.toml"] {
+        let ac = aircraft(name);
+        let parts = file_parts(name);
+        for speed in [15.0, 40.0, 70.0] {
+            for r in [-1.0, -0.5, -0.1, 0.1, 0.5, 1.0] {
+                let (f, m) =
+                    crossflow_loads(&ac, DVec3::new(speed, 0.0, 0.0), DVec3::new(0.0, 0.0, r));
+                let (y, n, y_scale) =
+                    parts
+                        .iter()
+                        .fold((0.0, 0.0, 0.0), |(y, n, s), (_, a, x, cd)| {
+                            let side = r * x;
+                            let d = -half_rho * cd * a * side.abs() * side;
+                            (y + d, n + d * x, s + d.abs())
+                        });
+                assert!(n * r < 0.0, "{name} at r {r}: N {n} does not oppose r");
+                assert!(
+                    (m.z - n).abs() <= 1e-6 * n.abs(),
+                    "{name} at {speed} ft/s, r {r}: N {} vs {n}",
+                    m.z
+                );
+                assert!(
+                    (f.y - y).abs() <= 1e-6 * y_scale,
+                    "{name} at {speed} ft/s, r {r}: Y {} vs {y}",
+                    f.y
+                );
+                // Cross-flow in Y only, and no part has a height: no other component.
+                assert!(f.x == 0.0 && f.z == 0.0 && m.x == 0.0 && m.y == 0.0);
+            }
+        }
+        // Quadratic in r: no slope at zero, where the linear derivatives live. (The central
+        // difference of -c r|r| over +/-h is -c h, 2h = 2e-6 of the secant to 0.5 rad/s; a
+        // term linear in r would make the two equal.)
+        let h = 1e-6;
+        let n_at = |r: f64| {
+            crossflow_loads(&ac, DVec3::new(40.0, 0.0, 0.0), DVec3::new(0.0, 0.0, r))
+                .1
+                .z
+        };
+        let slope = (n_at(h) - n_at(-h)) / (2.0 * h);
+        let at_half = n_at(0.5) / 0.5;
+        assert!(
+            slope.abs() < 1e-5 * at_half.abs(),
+            "{name}: dN/dr at 0 {slope} (secant to 0.5 rad/s {at_half})"
+        );
+    }
+}
+
+/// A side velocity alone, no rotation: every part sees the same `v`, so the cross-flow loads
+/// are what the resultant gave before, `-rho sum(cd_i A_i) |v| v / 2` at the cd*A-weighted
+/// centroid (sums from the TOML), at every sideslip and speed.
+#[test]
+fn a_side_velocity_alone_gives_the_resultant_at_the_cd_area_centroid() {
+    let half_rho = 0.5 * 0.002_376_9;
+    for name in ["sgs_1_34.toml", "cessna_182.toml", "boeing_747_100.toml"] {
+        let ac = aircraft(name);
+        let (cd_area, moment, _) = file_part_sums(name);
+        for speed in [5.0, 15.0, 40.0] {
+            for beta in betas(7.5) {
+                let v_air = air(speed, 0.0, beta);
+                let (f, m) = crossflow_loads(&ac, v_air, DVec3::ZERO);
+                let k = -half_rho * v_air.y.abs() * v_air.y;
+                let scale = half_rho * cd_area * speed * speed;
+                assert!(
+                    (f.y - k * cd_area).abs() <= 1e-6 * scale,
+                    "{name} at {speed} ft/s, {beta}: Y {} vs {}",
+                    f.y,
+                    k * cd_area
+                );
+                assert!(
+                    (m.z - k * moment).abs() <= 1e-6 * scale * moment.abs() / cd_area,
+                    "{name} at {speed} ft/s, {beta}: N {} vs {}",
+                    m.z,
+                    k * moment
+                );
+            }
+        }
+    }
+}
+
+/// Kinematics: in a yaw at rate `r` a part at `x_i` moves sideways at `v + r x_i`, so it must
+/// carry the load it would carry in pure translation at that side velocity. Each part alone,
+/// evaluated without rotation at its own station's side velocity, summed, equals the whole
+/// side view evaluated with the rotation, for swerve-like and ground-loop-like motions.
+#[test]
+fn each_part_under_rotation_carries_its_load_in_translation_at_its_own_velocity() {
+    for ac in winged() {
+        let parts = ac.aero.side_parts().to_vec();
+        for (u, v, r) in [
+            (40.0, 15.0, 0.5),
+            (40.0, 15.0, -0.5),
+            (15.0, -3.0, 1.2),
+            (-10.0, 4.0, -0.8),
+            (20.0, 0.0, 0.3),
+        ] {
+            let (f, m) = crossflow_loads(&ac, DVec3::new(u, v, 0.0), DVec3::new(0.0, 0.0, r));
+            let (mut f_sum, mut m_sum) = (DVec3::ZERO, DVec3::ZERO);
+            for p in &parts {
+                let one = with_parts(&ac, vec![p.clone()]);
+                let v_i = DVec3::new(u, v + r * p.xn_ft, 0.0);
+                let (fi, mi) = crossflow_loads(&one, v_i, DVec3::ZERO);
+                f_sum += fi;
+                m_sum += mi;
+            }
+            let scale = f_sum.y.abs().max(1e-3);
+            assert!(
+                (f - f_sum).length() < 1e-6 * scale,
+                "{} at ({u}, {v}, r {r}): Y {} vs {}",
+                ac.name,
+                f.y,
+                f_sum.y
+            );
+            assert!(
+                (m - m_sum).length() < 1e-6 * m_sum.z.abs().max(1e-3),
+                "{} at ({u}, {v}, r {r}): N {} vs {}",
+                ac.name,
+                m.z,
+                m_sum.z
+            );
+        }
+    }
+}
+
+/// The cross-flow drag is dissipative in any motion: the power it draws, `Y v + N r`, is the
+/// sum over parts of `Y_i (v + r x_i) = -rho cd_i A_i |v_i|^3 / 2 <= 0`. A part's drag taken
+/// from the c.g.'s cross-flow (the model before) breaks it when the tail's local flow reverses:
+/// with the nose swinging into a side velocity faster than `v / |x_fin|`, the fin is pushed
+/// along its own motion.
+#[test]
+fn the_crossflow_drag_never_feeds_energy_into_a_yawing_sideslipping_airframe() {
+    for ac in winged() {
+        let fin = ac
+            .aero
+            .side_parts()
+            .iter()
+            .find(|p| p.name == "fin")
+            .map(|p| p.xn_ft)
+            .expect("a fin");
+        let mut reversed = 0;
+        for v in [-15.0, -5.0, -1.0, 0.0, 2.0, 15.0] {
+            for r in [-1.5, -0.5, -0.05, 0.0, 0.1, 0.5, 1.5] {
+                let (f, m) =
+                    crossflow_loads(&ac, DVec3::new(30.0, v, 0.0), DVec3::new(0.0, 0.0, r));
+                let power = f.y * v + m.z * r;
+                assert!(
+                    power <= 1e-9 * (f.y.abs() * 30.0 + m.z.abs() * r.abs()),
+                    "{} at v {v}, r {r}: Y v + N r = {power}",
+                    ac.name
+                );
+                if (v + r * fin) * v < 0.0 {
+                    reversed += 1;
+                }
+            }
+        }
+        // The grid reaches motions where the fin's flow is reversed against the c.g.'s.
+        assert!(reversed > 0, "{}", ac.name);
+    }
+}
+
+/// The yaw-damping figures docs/physics.md quotes for the cross-flow of the parts, against the
+/// model, with the closed form of the fin alone and the linear `C_n_r` term beside them.
+#[test]
+fn crossflow_yaw_damping_figures_in_the_doc() {
+    let doc = std::fs::read_to_string(
+        PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../docs/physics.md"),
+    )
+    .unwrap();
+    let rows = doc_table(&doc, "| aircraft | r, rad/s | fin's cross-flow N, ft lbf |");
+    assert_eq!(rows.len(), 3);
+    let half_rho = 0.5 * 0.002_376_9;
+    for row in &rows {
+        let name = match row[0].as_str() {
+            "SGS 1-34" => "sgs_1_34.toml",
+            "Cessna 182" => "cessna_182.toml",
+            "Boeing 747-100" => "boeing_747_100.toml",
+            other => panic!("aircraft {other:?}"),
+        };
+        let ac = aircraft(name);
+        let n = |i: usize| doc_numbers(&row[i])[0];
+        let r = n(1).0;
+        let speed = 15.0;
+        let what = |k: &str| format!("{} at r {r}: {k}", row[0]);
+        let (_, a, x, cd) = file_parts(name)
+            .into_iter()
+            .find(|p| p.0 == "fin")
+            .expect("a fin");
+        let fin_closed = -half_rho * cd * a * (r * x).abs() * (r * x) * x;
+        let fin_part: Vec<SidePart> = ac
+            .aero
+            .side_parts()
+            .iter()
+            .filter(|p| p.name == "fin")
+            .cloned()
+            .collect();
+        let om = DVec3::new(0.0, 0.0, r);
+        let ahead = DVec3::new(speed, 0.0, 0.0);
+        let fin_model = crossflow_loads(&with_parts(&ac, fin_part), ahead, om).1.z;
+        assert!((fin_model - fin_closed).abs() < 1e-9 * fin_closed.abs());
+        doc_close(&what("fin N"), n(2), fin_model);
+        doc_close(
+            &what("all parts N"),
+            n(3),
+            crossflow_loads(&ac, ahead, om).1.z,
+        );
+        let ad = &ac.aero;
+        let linear = dynamic_pressure_psf(speed)
+            * ad.wing_area_ft2
+            * ad.span_ft
+            * ad.cn_r_per_rad
+            * r
+            * ad.span_ft
+            / (2.0 * speed);
+        doc_close(&what("linear C_n_r term"), n(4), linear);
+        // A ground loop: 15 ft/s of side velocity (air from the right) with the nose swinging
+        // away from the air at the same rate (r < 0), so the fin, behind the c.g., swings into
+        // it: its cross-flow is v + r x_fin = 15 ft/s + |r x_fin|.
+        let swerve = DVec3::new(40.0, speed, 0.0);
+        let om = DVec3::new(0.0, 0.0, -r.abs());
+        let fin_only = with_parts(
+            &ac,
+            ac.aero
+                .side_parts()
+                .iter()
+                .filter(|p| p.name == "fin")
+                .cloned()
+                .collect(),
+        );
+        let still = crossflow_loads(&fin_only, swerve, DVec3::ZERO).0.y;
+        let turning = crossflow_loads(&fin_only, swerve, om).0.y;
+        doc_close(&what("fin side force ratio"), n(5), turning / still);
     }
 }

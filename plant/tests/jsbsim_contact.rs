@@ -387,7 +387,8 @@ fn the_linear_models_magic_formula_slope_is_the_linearized_plants() {
     a.cy_r_per_rad = 0.0;
     a.cn_beta_per_rad = 0.0;
     a.cn_r_per_rad = 0.0;
-    a.set_side_parts(Vec::new());
+    a.set_side_parts(Vec::new())
+        .expect("no parts is within the limit");
     for u in [20.0, 40.0, 60.0] {
         let lin = linearize(
             &ac,

@@ -238,7 +238,9 @@ fn a_left_brake_yaws_the_nose_left_and_full_symmetric_brake_does_not_yaw() {
 fn full_brakes_decelerate_no_more_than_the_runway_friction_allows() {
     let mut ac = aircraft("cessna_182.toml");
     ac.aero.wing_area_ft2 = 0.0;
-    ac.aero.set_side_parts(Vec::new());
+    ac.aero
+        .set_side_parts(Vec::new())
+        .expect("no parts is within the limit");
     let g = 32.174;
     for surface in Surface::ALL {
         let runway = Runway::of(surface);

@@ -98,22 +98,26 @@ impl Aero {
         &self.side_parts
     }
 
-    /// Replaces the side-view parts and forms their sums again. Not range-checked: the
-    /// schema checks the parts of a file ([`SIDE_PART_SCHEMA`]).
-    pub fn set_side_parts(&mut self, parts: Vec<SidePart>) {
-        self.crossflow = Crossflow::of(&parts);
+    /// Replaces the side-view parts and forms their sums and per-part table again. Not
+    /// range-checked: the schema checks the parts of a file ([`SIDE_PART_SCHEMA`]). More than
+    /// [`MAX_SIDE_PARTS`] parts are refused and leave the aircraft as it was.
+    pub fn set_side_parts(&mut self, parts: Vec<SidePart>) -> Result<(), TooManySideParts> {
+        self.crossflow = Crossflow::of(&parts)?;
         self.side_parts = parts;
+        Ok(())
     }
 
-    /// The cross-flow sums of the side-view parts.
+    /// The cross-flow sums and per-part table of the side-view parts.
     #[inline]
     pub fn crossflow(&self) -> &Crossflow {
         &self.crossflow
     }
 
-    /// Forms the sums of the parts as read (the loader's step after deserializing).
+    /// Forms the sums of the parts as read (the loader's step after deserializing, after the
+    /// schema has held the list to [`MAX_SIDE_PARTS`]).
     pub(super) fn form_crossflow(&mut self) {
-        self.crossflow = Crossflow::of(&self.side_parts);
+        self.crossflow = Crossflow::of(&self.side_parts)
+            .expect("the schema holds aero.side_parts to MAX_SIDE_PARTS entries");
     }
 }
 
@@ -142,12 +146,35 @@ file_table! {
     }
 }
 
-/// The side-view parts summed for the cross-flow drag (formed by [`Crossflow::of`]).
-///
-/// Broadside, part `i` carries the drag `q cd_i A_i` at its own station `x_i`. The resultant
-/// is `q sum(cd_i A_i)`, and its moment about the c.g. `q sum(cd_i A_i x_i)`, so it acts at the
-/// cd*A-weighted centroid, not at the centroid of the area.
+/// More side-view parts than [`MAX_SIDE_PARTS`] given to [`Aero::set_side_parts`] or
+/// [`Crossflow::of`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq, thiserror::Error)]
+#[error("{count} side-view parts: at most {MAX_SIDE_PARTS} are allowed")]
+pub struct TooManySideParts {
+    /// How many parts were given.
+    pub count: usize,
+}
+
+/// One side-view part as the aerodynamics reads it (formed by [`Crossflow::of`]).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct CrossflowPart {
+    /// Broadside drag area `cd_i A_i`, ft^2.
+    pub cd_area_ft2: f64,
+    /// Station of the part's centroid ahead of the c.g., ft (`xn_ft`): where its cross-flow is
+    /// taken and its drag acts.
+    pub xn_ft: f64,
+}
+
+/// The side-view parts as the cross-flow drag reads them (formed by [`Crossflow::of`]): their
+/// sums, and each part's drag area and station in a table of fixed size, so the step reads
+/// them without following the file's list.
+///
+/// Part `i` sees its own cross-flow `v_i = v + r x_i` and carries the drag
+/// `-rho cd_i A_i |v_i| v_i / 2` at its station (`plant::aero::loads`). With no yaw rate every
+/// part sees `v`: the resultant is then `-rho sum(cd_i A_i) |v| v / 2` with the moment
+/// `sum(cd_i A_i x_i)` times the same factor, so it acts at the cd*A-weighted centroid
+/// [`Crossflow::xn_ft`], not at the centroid of the area.
+#[derive(Clone, Copy, PartialEq)]
 pub struct Crossflow {
     /// Total side-view area `sum(A_i)`, ft^2.
     pub side_area_ft2: f64,
@@ -157,23 +184,71 @@ pub struct Crossflow {
     /// Reference coefficient on the total side area, `sum(cd_i A_i) / sum(A_i)` (0 without
     /// parts).
     pub cd: f64,
-    /// Line of action of the cross-flow drag ahead of the c.g., ft:
+    /// Line of action of the cross-flow drag with no yaw rate, ahead of the c.g., ft:
     /// `sum(cd_i A_i x_i) / sum(cd_i A_i)` (0 when no part has drag).
     pub xn_ft: f64,
+    /// The parts, the first `len` used, the rest zero.
+    parts: [CrossflowPart; MAX_SIDE_PARTS],
+    /// How many of `parts` are used.
+    len: usize,
+}
+
+impl Default for Crossflow {
+    fn default() -> Self {
+        Crossflow {
+            side_area_ft2: 0.0,
+            cd_area_ft2: 0.0,
+            cd: 0.0,
+            xn_ft: 0.0,
+            parts: [CrossflowPart::default(); MAX_SIDE_PARTS],
+            len: 0,
+        }
+    }
+}
+
+/// The used parts only (the unused tail of the table is always zero).
+impl std::fmt::Debug for Crossflow {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Crossflow")
+            .field("side_area_ft2", &self.side_area_ft2)
+            .field("cd_area_ft2", &self.cd_area_ft2)
+            .field("cd", &self.cd)
+            .field("xn_ft", &self.xn_ft)
+            .field("parts", &self.parts())
+            .finish()
+    }
 }
 
 impl Crossflow {
-    /// The sums of `parts`.
-    pub fn of(parts: &[SidePart]) -> Self {
+    /// The sums and the per-part table of `parts`; more than [`MAX_SIDE_PARTS`] are refused.
+    pub fn of(parts: &[SidePart]) -> Result<Self, TooManySideParts> {
+        if parts.len() > MAX_SIDE_PARTS {
+            return Err(TooManySideParts { count: parts.len() });
+        }
         let area: f64 = parts.iter().map(|p| p.area_ft2).sum();
         let cd_area: f64 = parts.iter().map(|p| p.cd * p.area_ft2).sum();
         let moment: f64 = parts.iter().map(|p| p.cd * p.area_ft2 * p.xn_ft).sum();
-        Crossflow {
+        let mut table = [CrossflowPart::default(); MAX_SIDE_PARTS];
+        for (slot, p) in table.iter_mut().zip(parts) {
+            *slot = CrossflowPart {
+                cd_area_ft2: p.cd * p.area_ft2,
+                xn_ft: p.xn_ft,
+            };
+        }
+        Ok(Crossflow {
             side_area_ft2: area,
             cd_area_ft2: cd_area,
             cd: if area > 0.0 { cd_area / area } else { 0.0 },
             xn_ft: if cd_area > 0.0 { moment / cd_area } else { 0.0 },
-        }
+            parts: table,
+            len: parts.len(),
+        })
+    }
+
+    /// Each part's drag area and station, in the file's order.
+    #[inline]
+    pub fn parts(&self) -> &[CrossflowPart] {
+        &self.parts[..self.len]
     }
 }
 

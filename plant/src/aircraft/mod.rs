@@ -29,8 +29,8 @@ use crate::jsbsim::JsbsimContact;
 use crate::tire::TireSigns;
 
 pub use file::{
-    Aero, AircraftFile, ControlsFile, Crossflow, GearList, MAX_SIDE_PARTS, Mass, SIDE_PART_SCHEMA,
-    SidePart,
+    Aero, AircraftFile, ControlsFile, Crossflow, CrossflowPart, GearList, MAX_SIDE_PARTS, Mass,
+    SIDE_PART_SCHEMA, SidePart, TooManySideParts,
 };
 pub use jsbsim::{JSBSIM_GEAR_SCHEMA, JsbsimGearFile};
 pub use paper::{GEAR_SCHEMA, GearFile};
