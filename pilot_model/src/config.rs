@@ -175,7 +175,30 @@ pub struct PilotConfig {
     /// The human operator (optional table; absent: the ideal pilot).
     #[serde(default)]
     pub human: HumanConfig,
+    /// Releasing the brakes to regain directional control (optional table; absent: the
+    /// brakes are held whatever the offset).
+    #[serde(default)]
+    pub brake_release: Option<BrakeRelease>,
 }
+
+/// Releasing the brakes when the aircraft drifts off the centerline, as pilots are taught on a
+/// slippery runway (braking takes the tires' grip from cornering): every brake off once the
+/// offset passes `release_offset_ft`, back on once it is within `reapply_offset_ft`.
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BrakeRelease {
+    /// Offset from the centerline at which the pilot lets go of the brakes, ft.
+    pub release_offset_ft: f64,
+    /// Offset within which the pilot brakes again, ft (at most `release_offset_ft`).
+    pub reapply_offset_ft: f64,
+}
+
+static BRAKE_RELEASE: Schema = Schema {
+    fields: &[
+        req("release_offset_ft", num(0.0, 1000.0, "ft")),
+        req("reapply_offset_ft", num(0.0, 1000.0, "ft")),
+    ],
+};
 
 static ELEVATOR: Schema = Schema {
     fields: &[
@@ -264,6 +287,7 @@ pub static PILOT_SCHEMA: Schema = Schema {
         req("tail_wheel_locked", Kind::Bool),
         req("differential_brake", Kind::Table(&DIFFERENTIAL_BRAKE)),
         opt("human", Kind::Table(&HUMAN)),
+        opt("brake_release", Kind::Table(&BRAKE_RELEASE)),
     ],
 };
 
@@ -275,7 +299,20 @@ impl PilotConfig {
             let (k, v) = config::split_override(text)?;
             config::apply_override(&mut table, &PILOT_SCHEMA, k, v, &format!("pilot.{text}"))?;
         }
-        config::from_table(path, table, &PILOT_SCHEMA)
+        let c: PilotConfig = config::from_table(path, table, &PILOT_SCHEMA)?;
+        if let Some(b) = c.brake_release
+            && b.reapply_offset_ft > b.release_offset_ft
+        {
+            return Err(ConfigError::key(
+                path,
+                "brake_release.reapply_offset_ft",
+                format!(
+                    "{} is above brake_release.release_offset_ft = {}; must be in [0, release_offset_ft]",
+                    b.reapply_offset_ft, b.release_offset_ft
+                ),
+            ));
+        }
+        Ok(c)
     }
 }
 

@@ -25,7 +25,7 @@ impl PilotContext {
         let braked = |side: f64| {
             ac.gear
                 .iter()
-                .any(|g| g.brake_mu_max > 0.0 && g.yn_ft * side > 0.0)
+                .any(|g| g.braked() && g.yn_ft * side > 0.0)
         };
         PilotContext {
             main_xn_ft: ac.main_xn_ft().unwrap_or(0.0),
@@ -76,6 +76,8 @@ pub struct Pilot {
     /// The state last answered.
     last: Option<Observation>,
     swerve_triggered_tick: Option<u64>,
+    /// Whether the pilot has let go of the brakes ([`crate::config::BrakeRelease`]).
+    brakes_released: bool,
 }
 
 impl Pilot {
@@ -91,6 +93,7 @@ impl Pilot {
             tick: 0,
             last: None,
             swerve_triggered_tick: None,
+            brakes_released: false,
         }
     }
 
@@ -120,8 +123,21 @@ impl Pilot {
         self.tick_once(s)
     }
 
+    /// Whether the pilot lets go of the brakes at offset `y_ft`, or takes them up again
+    /// ([`crate::config::BrakeRelease`]; never without it).
+    fn release_brakes(&mut self, y_ft: f64) {
+        if let Some(b) = self.cfg.brake_release {
+            if y_ft.abs() > b.release_offset_ft {
+                self.brakes_released = true;
+            } else if y_ft.abs() < b.reapply_offset_ft {
+                self.brakes_released = false;
+            }
+        }
+    }
+
     /// One tick of the laws and the operator on observation `s`.
     fn tick_once(&mut self, s: &Observation) -> Controls {
+        self.release_brakes(s.y_ft);
         let c = &self.cfg;
         let l = &self.ctx.limits;
         let u = s.airspeed_fps.max(1.0);
@@ -206,8 +222,11 @@ impl Pilot {
     /// `(left, right)` brakes for a rudder demand (before the stop): the symmetric brake of the
     /// file, plus, with the centerline loop closed and split brakes, the side the demand yaws
     /// toward (positive rudder yaws left) braked by `k_per_rad` per rad past the stop, up to
-    /// `max`.
+    /// `max`; none while the pilot has let go of them ([`Pilot::release_brakes`]).
     fn brakes(&self, rudder_demand_rad: f64) -> (f64, f64) {
+        if self.brakes_released {
+            return (0.0, 0.0);
+        }
         let c = &self.cfg;
         let d = &c.differential_brake;
         let excess = rudder_demand_rad.abs() - self.ctx.limits.rudder_max_rad.abs();
@@ -271,6 +290,7 @@ mod tests {
                 max: 0.5,
             },
             human: HumanConfig::default(),
+            brake_release: None,
         };
         let ctx = PilotContext {
             main_xn_ft: -1.0,
@@ -292,6 +312,28 @@ mod tests {
             ..Observation::default()
         });
         (c.brake_left, c.brake_right)
+    }
+
+    #[test]
+    fn the_brakes_come_off_past_the_release_offset_and_back_on_within_the_reapply_offset() {
+        let mut p = pilot(true);
+        p.cfg.brake_release = Some(crate::config::BrakeRelease {
+            release_offset_ft: 20.0,
+            reapply_offset_ft: 10.0,
+        });
+        let mut at = |y_ft: f64| {
+            let c = p.command(&Observation {
+                y_ft,
+                airspeed_fps: 50.0,
+                ..Observation::default()
+            });
+            (c.brake_left, c.brake_right)
+        };
+        assert_eq!(at(5.0), (0.1, 0.1));
+        assert_eq!(at(19.0), (0.1, 0.1));
+        assert_eq!(at(-21.0), (0.0, 0.0), "released past 20 ft either side");
+        assert_eq!(at(15.0), (0.0, 0.0), "still off between the offsets");
+        assert_eq!(at(9.0), (0.1, 0.1), "back on within 10 ft");
     }
 
     #[test]

@@ -200,6 +200,17 @@ pub struct Gear {
     pub jsbsim: Option<JsbsimContact>,
 }
 
+impl Gear {
+    /// Whether the unit has a brake under its aircraft's law: a friction ratio (`paper`,
+    /// `jsbsim`) or a torque on its spinning wheel (`brush`).
+    pub fn braked(&self) -> bool {
+        match &self.wheel {
+            Some(w) => w.brake.is_some(),
+            None => self.brake_mu_max > 0.0,
+        }
+    }
+}
+
 /// A checked aircraft (radians inside).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Aircraft {
