@@ -70,9 +70,13 @@ fn less_runway_friction_leaves_a_larger_offset_and_a_longer_stop() {
             off(&snow),
             off(&ice)
         );
+        // Ice is used to its sliding friction and never past its peak: under the brush law a
+        // sliding tire gets the friction of its sliding speed, between the two.
+        let ice_mu = plant::surface::Surface::Ice;
+        let used = peak_friction_used(&ice);
         assert!(
-            peak_friction_used(&ice) > 0.079,
-            "{name}: ice is used to its limit"
+            used > ice_mu.mu_slide() && used <= ice_mu.mu_max() * (1.0 + 1e-9),
+            "{name}: ice used to {used}"
         );
         // Braking is bounded by the same circle: the icy run is still rolling at the end.
         assert!(dry.summary.final_speed_fps < 1.0, "{name}: stops on dry");
@@ -85,27 +89,53 @@ fn less_runway_friction_leaves_a_larger_offset_and_a_longer_stop() {
 }
 
 #[test]
-fn a_brake_without_anti_skid_locks_on_ice_and_one_with_it_holds_the_peak() {
-    // The Cessna brakes 0.6 x 0.5 + 0.02 = 0.32 of its load with no anti-skid: more than ice
-    // gives (0.08), so its mains lock and slide at the sliding coefficient (0.05). The 747's
-    // anti-skid brakes never lock: its mains work at the peak.
+fn a_brake_without_anti_skid_locks_on_ice_and_one_with_it_cycles_about_the_peak() {
+    // The Cessna's pilot asks 0.6 x 800 lbf ft of each main brake, no anti-skid: more than ice
+    // gives back (0.08 x 1200 lbf x 0.67 ft, about 64 lbf ft), so its mains lock and slide at
+    // the friction of their sliding speed, between mu_slide and mu_max. The 747's anti-skid
+    // brakes never lock above 10 kt: they spin down past the peak and back up, over and over.
     let ice = plant::surface::Surface::Ice;
-    // How many of the mains' loaded samples sit at `mu` of their load, of how many.
-    let at = |name: &str, mains: &[usize], mu: f64| {
-        let shares = force_shares(&run(name, "ice"), Some(mains));
-        let n = shares.iter().filter(|&&f| (f - mu).abs() < 1e-9).count();
-        (n, shares.len())
-    };
-    let (locked, n) = at("cessna_182_crosswind", &[0, 1], ice.mu_slide());
+    let cessna = run("cessna_182_crosswind", "ice");
+    let mains: Vec<_> = cessna
+        .states
+        .iter()
+        .flat_map(|s| [s.wheels[0], s.wheels[1]])
+        .filter(|w| w.fz_lbf > 0.0)
+        .collect();
+    let locked = mains.iter().filter(|w| w.omega_radps == 0.0).count();
     assert!(
-        locked > n / 2,
-        "Cessna mains at mu_slide in {locked} of {n} samples"
+        locked > mains.len() / 2,
+        "Cessna mains locked in {locked} of {} samples",
+        mains.len()
     );
-    let (at_peak, n) = at("boeing_747_crosswind", &[1, 2, 3, 4], ice.mu_max());
-    assert!(
-        at_peak > n / 2,
-        "747 mains at the peak in {at_peak} of {n} samples"
-    );
+    for w in mains.iter().filter(|w| w.omega_radps == 0.0) {
+        let share = w.fx_lbf.hypot(w.fy_lbf) / w.fz_lbf;
+        assert!(
+            share > ice.mu_slide() - 1e-9 && share <= ice.mu_max() + 1e-9,
+            "a locked main at {share} of its load"
+        );
+        assert!((w.slip_ratio - 1.0).abs() < 0.05, "locked: {w:?}");
+    }
+    let jumbo = run("boeing_747_crosswind", "ice");
+    let mut cycles = 0;
+    let mut skidding = false;
+    for s in jumbo.states.iter().filter(|s| s.ground_speed_fps > 20.0) {
+        for w in &s.wheels[1..5] {
+            assert!(
+                w.omega_radps > 0.0,
+                "a 747 main locked at {} ft/s",
+                s.ground_speed_fps
+            );
+        }
+        let slip = s.wheels[1].slip_ratio;
+        if !skidding && slip > 0.1 {
+            skidding = true;
+            cycles += 1;
+        } else if skidding && slip < 0.02 {
+            skidding = false;
+        }
+    }
+    assert!(cycles >= 5, "the anti-skid cycled {cycles} times");
 }
 
 #[test]

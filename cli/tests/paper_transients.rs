@@ -184,8 +184,9 @@ fn weick_tailwheel_rolls_backward_only_with_low_rolling_friction_then_circles_on
     }
 }
 
-/// Heading departure after the doublet: (peak |heading|, final |heading|, time |heading| > 90 deg).
-fn doublet(xn: f64) -> (f64, f64, Option<f64>) {
+/// Heading departure after the doublet: (peak |heading|, final |heading|, time |heading| > 90
+/// deg, how far the heading moved over the last 5 s), deg and s.
+fn doublet(xn: f64) -> (f64, f64, Option<f64>, f64) {
     let set = format!("aircraft.gear[0].xn_ft={xn}");
     let r = run("sgs_1_34_doublet", &[&set]);
     let t90 = r
@@ -193,10 +194,18 @@ fn doublet(xn: f64) -> (f64, f64, Option<f64>) {
         .iter()
         .find(|s| s.heading_rad.to_degrees().abs() > 90.0)
         .map(|s| s.time_s);
+    let end = r.states.last().unwrap();
+    let before = r
+        .states
+        .iter()
+        .rev()
+        .find(|s| s.time_s <= end.time_s - 5.0)
+        .unwrap();
     (
         r.summary.peak_heading_deg.abs(),
         r.summary.final_heading_deg.abs(),
         t90,
+        (end.heading_rad - before.heading_rad).to_degrees().abs(),
     )
 }
 
@@ -206,10 +215,13 @@ fn sailplane_doublet_aft_gear_stable_forward_gear_divergent() {
     // with more forward gear locations".
     let xns = [-0.49, 0.49, 1.0, 1.5];
     let runs = xns.map(doublet);
-    for (xn, &(peak, fin, t90)) in xns.iter().zip(&runs).take(2) {
+    // Stable: the heading comes most of the way back and stops moving (heading itself has no
+    // restoring moment in still air, so where it settles depends on the path: with each side
+    // part's own cross-flow the +0.49 ft run overshoots to 13 % of its peak and holds there).
+    for (xn, &(peak, fin, t90, last5)) in xns.iter().zip(&runs).take(2) {
         assert!(
-            fin < 0.1 * peak,
-            "XN {xn}: heading {peak} -> {fin} should recover"
+            fin < 0.2 * peak && last5 < 0.02 * peak,
+            "XN {xn}: heading {peak} -> {fin}, moving {last5} deg in the last 5 s: should recover"
         );
         assert!(t90.is_none());
     }
@@ -226,7 +238,7 @@ fn sailplane_doublet_aft_gear_stable_forward_gear_divergent() {
     // docs/physics.md, paper claims): whether it ends with more or less heading than +0.49 ft
     // is not asserted either way.
     // +1.5 ft ground-loops.
-    let (peak15, _, t90) = runs[3];
+    let (peak15, _, t90, _) = runs[3];
     assert!(
         peak15 > 180.0 && t90.is_some_and(|t| t < 12.0),
         "XN 1.5: peak {peak15}, 90 deg at {t90:?}"
@@ -906,9 +918,11 @@ fn forward_mains_hold_more_crosswind_by_the_tail_wheel_coming_down_not_an_earlie
     assert!(sat(&far) < sat(&near), "{} vs {}", sat(&far), sat(&near));
     // What differs in kind: the elevator cannot hold the tail of the +1.5 ft sailplane up,
     // and its fixed tail wheel, 16 ft behind the c.g., carries load from 13 s on, at about
-    // 40 ft/s; with the wheel 0.25 ft ahead the tail stays up until the sailplane has stopped.
+    // 40 ft/s; with the wheel 0.25 ft ahead the tail stays up until the sailplane has nearly stopped.
     assert!(tail_wheel_down(&far, 30.0).is_some_and(|t| t < 15.0));
-    assert!(tail_wheel_down(&near, 1.0).is_none());
+    // (It touches at 2.6 ft/s, off the runway, nearly stopped: each side part's own
+    // cross-flow damps the swerve's yaw, so the sailplane is slower to stop turning.)
+    assert!(tail_wheel_down(&near, 5.0).is_none());
     // Take the tail wheel's cornering away (it still carries its load): the bank starts at
     // the same instant, and the sailplane leaves.
     let no_tail = swerve_at(1.5, &["aircraft.gear[1].y_alpha_per_rad=0"]);

@@ -22,11 +22,7 @@ impl PilotContext {
     /// The context of an aircraft: its main-gear position, its control limits and whether
     /// its brakes are split left and right.
     pub fn of(ac: &Aircraft) -> Self {
-        let braked = |side: f64| {
-            ac.gear
-                .iter()
-                .any(|g| g.braked() && g.yn_ft * side > 0.0)
-        };
+        let braked = |side: f64| ac.gear.iter().any(|g| g.braked() && g.yn_ft * side > 0.0);
         PilotContext {
             main_xn_ft: ac.main_xn_ft().unwrap_or(0.0),
             limits: ac.limits,

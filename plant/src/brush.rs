@@ -204,7 +204,10 @@ mod tests {
             let s = 0.005 * i as f64;
             let f = T.force(1000.0, &slip(s, 0.0, 0.0), 0.8, 0.6);
             let want = textbook(16.0, s / (1.0 - s), 0.8) * 1000.0;
-            assert!((-f.fx_lbf - want).abs() < 1e-9 * want, "S {s}: {f:?} vs {want}");
+            assert!(
+                (-f.fx_lbf - want).abs() < 1e-9 * want,
+                "S {s}: {f:?} vs {want}"
+            );
             let ta = 0.01 * i as f64;
             let f = T.force(1000.0, &slip(0.0, ta, 0.0), 0.8, 0.6);
             let want = textbook(7.2, ta, 0.8) * 1000.0;

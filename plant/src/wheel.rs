@@ -126,7 +126,8 @@ impl Brake {
             Some(a) if u_fps.abs() >= ANTI_SKID_MIN_FPS => {
                 let rate = (slip - b.slip_prev) / dt_s;
                 if !b.releasing
-                    && (slip > a.slip_max || (slip > ANTI_SKID_SLIP_MIN && rate > ANTI_SKID_RATE_PER_S))
+                    && (slip > a.slip_max
+                        || (slip > ANTI_SKID_SLIP_MIN && rate > ANTI_SKID_RATE_PER_S))
                 {
                     b.releasing = true;
                     b.limit_lbf_ft = b.limit_lbf_ft.min(b.torque_lbf_ft);
@@ -138,7 +139,8 @@ impl Brake {
                 let level = b.onset_lbf_ft;
                 if b.releasing {
                     if rate > 0.0 || slip > a.slip_max {
-                        b.limit_lbf_ft = (b.limit_lbf_ft - level * dt_s / ANTI_SKID_DUMP_S).max(0.0);
+                        b.limit_lbf_ft =
+                            (b.limit_lbf_ft - level * dt_s / ANTI_SKID_DUMP_S).max(0.0);
                     }
                 } else {
                     b.limit_lbf_ft = (b.limit_lbf_ft + level * dt_s / ANTI_SKID_APPLY_S)
@@ -215,7 +217,10 @@ mod tests {
         let onset = s.onset_lbf_ft;
         assert!((onset - held).abs() < 0.1 * held, "{s:?}");
         let want = onset * (1.0 - 40.0 * dt / ANTI_SKID_DUMP_S);
-        assert!((s.limit_lbf_ft - want).abs() < 1e-6 * onset, "{s:?} vs {want}");
+        assert!(
+            (s.limit_lbf_ft - want).abs() < 1e-6 * onset,
+            "{s:?} vs {want}"
+        );
         // The wheel recovers (slip falling): the limit holds until the slip has halved.
         let limit = s.limit_lbf_ft;
         while slip > 0.5 * s.onset_slip + 2.0 * dt {

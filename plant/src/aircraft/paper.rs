@@ -158,7 +158,12 @@ pub(super) fn check_gear(
     };
     let (anti_skid, wheel) = if law == TireLaw::Brush {
         let wheel = check_wheel(&at, g)?;
-        (wheel.and_then(|w| w.brake).is_some_and(|b| b.anti_skid.is_some()), wheel)
+        (
+            wheel
+                .and_then(|w| w.brake)
+                .is_some_and(|b| b.anti_skid.is_some()),
+            wheel,
+        )
     } else {
         (check_brake(&at, g)?, None)
     };
@@ -221,7 +226,11 @@ fn check_wheel(at: &UnitKeys, g: &GearFile) -> Result<Option<Wheel>, ConfigError
     let [torque, tau, target] = BRAKE_KEYS;
     let brake = match g.brake_torque_max_lbf_ft {
         None => {
-            forbid_all(at, [tau, target], [g.brake_time_constant_s, g.anti_skid_slip_max])?;
+            forbid_all(
+                at,
+                [tau, target],
+                [g.brake_time_constant_s, g.anti_skid_slip_max],
+            )?;
             if g.anti_skid.is_some() && g.brake_mu_max.is_none() {
                 return Err(at.error(
                     "anti_skid",

@@ -168,7 +168,10 @@ impl GearData {
         let mut dz = DVec2::new(vs_x - vr * slip.s, v - vr * slip.tan_alpha);
         // Beyond full sliding the tread slides with the ground instead of deflecting further:
         // the outward part of its rate, in the force's metric, goes.
-        let (dx, dy) = (w.tire.c_x * slip.s, w.tire.c_y * slip.tan_alpha + slip.camber_demand);
+        let (dx, dy) = (
+            w.tire.c_x * slip.s,
+            w.tire.c_y * slip.tan_alpha + slip.camber_demand,
+        );
         let share = plastic_of_ratio(bf.psi);
         if share > 0.0 {
             let n = (dx * dx + dy * dy).sqrt();

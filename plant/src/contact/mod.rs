@@ -144,7 +144,11 @@ impl Contact {
     /// A unit off the ground: no load, only its steering angle to report.
     /// Its static-friction deflection relaxes (the tire unloads).
     #[inline]
-    pub(crate) fn airborne(steer_rad: f64, caster: Option<CasterDerivative>, stick_ft: DVec2) -> Self {
+    pub(crate) fn airborne(
+        steer_rad: f64,
+        caster: Option<CasterDerivative>,
+        stick_ft: DVec2,
+    ) -> Self {
         Contact {
             load: None,
             caster,
@@ -452,7 +456,13 @@ impl GearData {
     /// Coulomb friction opposing the horizontal motion, regularized near standstill, for a
     /// contact with no usable heading; the coefficient is capped by the surface's sliding one.
     #[inline]
-    pub(crate) fn coulomb_force(&self, inp: &ContactInputs, fz: f64, vp: DVec3, stick: DVec2) -> GroundForce {
+    pub(crate) fn coulomb_force(
+        &self,
+        inp: &ContactInputs,
+        fz: f64,
+        vp: DVec3,
+        stick: DVec2,
+    ) -> GroundForce {
         let vh = DVec3::new(vp.x, vp.y, 0.0);
         let len = vh.length();
         let scale = self.tire.mu.min(inp.runway.mu_slide) * fz / len.max(V_REG_FPS);
