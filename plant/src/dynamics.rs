@@ -15,7 +15,7 @@ use crate::state::{State, WheelOutput, wrap_pi};
 use crate::surface::Runway;
 use crate::tire::V_REG_FPS;
 use crate::units::G_FPS2;
-use crate::wheel::WheelBrake;
+use crate::wheel::{LOCK_DAMPING_RAMP_S, WheelBrake};
 
 /// Contact-point ground speed below which a wheel counts as at rest, ft/s: well below the
 /// speeds where static friction starts to act ([`crate::contact::STICK_FULL_FPS`]) and above
@@ -206,8 +206,10 @@ impl Plant {
             self.state.stick_ft[i] = w.steady_tread(u, v);
             self.state.wheel_omega_radps[i] = w.steady_spin(u);
             let cap = w.brake.map_or(0.0, |b| b.torque_max_lbf_ft);
+            let locked = u.abs() < V_REG_FPS;
             self.brakes[i] = WheelBrake {
-                locked: u.abs() < V_REG_FPS,
+                locked,
+                lock_ramp: if locked { 1.0 } else { 0.0 },
                 spin_sign: if u < 0.0 { -1.0 } else { 1.0 },
                 torque_lbf_ft: 0.0,
                 limit_lbf_ft: cap,
@@ -256,6 +258,7 @@ impl Plant {
                 self.state.wheel_omega_radps[i] = 0.0;
                 self.state.stick_ft[i] = DVec2::ZERO;
                 self.brakes[i].locked = false;
+                self.brakes[i].lock_ramp = 0.0;
                 self.brakes[i].spin_sign = 1.0;
                 // The slip the anti-skid saw last: a wheel at rest under a moving aircraft.
                 self.brakes[i].slip_prev = 1.0;
@@ -277,36 +280,38 @@ impl Plant {
         y
     }
 
-    /// One step's brake and wheel bookkeeping before the integration: each brake's anti-skid
-    /// and actuator from the slip at the step's start; then each wheel's lock latch from the
-    /// ground's torque at the step's start `k1` (its wheel outputs in `out`). Returns whether
-    /// a latch or a spin sign changed (the step's first derivative must then be taken again).
-    fn latch_wheels(&mut self, out: &[WheelOutput; MAX_GEAR]) -> bool {
+    /// Each wheel's lock latch from the ground's torque at the step's start (its wheel outputs
+    /// in `out`, from the step's first derivative). Returns whether a latch or a spin sign
+    /// changed (the step's first derivative must then be taken again).
+    fn latch_wheels(&mut self, out: &[WheelOutput; MAX_GEAR], dt_s: f64) -> bool {
         let mut changed = false;
-        for i in 0..self.n_gear {
+        for (i, o) in out.iter().enumerate().take(self.n_gear) {
             let Some(w) = self.gear[i].as_ref().and_then(|g| g.wheel.as_ref()) else {
                 continue;
             };
             let b = &mut self.brakes[i];
-            let hold = b.torque_lbf_ft + w.mu_roll * out[i].fz_lbf * w.radius_ft;
-            let ground = -w.radius_ft * out[i].fx_lbf;
+            let hold = b.torque_lbf_ft + w.mu_roll * o.fz_lbf * w.radius_ft;
+            let ground = -w.radius_ft * o.fx_lbf;
             let omega = self.state.wheel_omega_radps[i];
             if b.locked {
                 if ground.abs() > hold {
                     b.locked = false;
+                    b.lock_ramp = 0.0;
                     b.spin_sign = ground.signum();
+                    changed = true;
+                } else if b.lock_ramp < 1.0 {
+                    b.lock_ramp = (b.lock_ramp + dt_s / LOCK_DAMPING_RAMP_S).min(1.0);
                     changed = true;
                 }
             } else if omega * b.spin_sign <= 0.0 {
+                // The spin reached or passed zero during the last step: it restarts from rest,
+                // held by the latch if the friction can hold what the ground asks, else turning
+                // the way the ground drives it.
+                self.state.wheel_omega_radps[i] = 0.0;
                 if ground.abs() <= hold {
                     b.locked = true;
-                    self.state.wheel_omega_radps[i] = 0.0;
                 } else {
-                    b.spin_sign = if omega != 0.0 {
-                        omega.signum()
-                    } else {
-                        ground.signum()
-                    };
+                    b.spin_sign = ground.signum();
                 }
                 changed = true;
             }
@@ -402,19 +407,28 @@ impl Plant {
                 .force_lbf
                 .z
         };
-        let need = self.ac.mass.mass_slug * G_FPS2 - lift;
+        // The weight's share normal to the runway (all of it on a level one).
+        let need = self.ac.mass.mass_slug * G_FPS2 * self.runway.gravity_dir().z - lift;
         let rot = self.state.att;
+        let y_cg = self.state.pos_ft.y;
+        let runway = self.runway;
+        // How far each contact point lies above the ground at c.g. height 0 (the crown's depth
+        // under it added).
+        let depth = |g: &GearData| {
+            let p = rot * g.pos;
+            p.z - runway.crown_ft(y_cg + p.y).0
+        };
         let support = |z: f64| -> f64 {
             self.gear[..self.n_gear]
                 .iter()
                 .flatten()
-                .map(|g| g.k * (z + (rot * g.pos).z).max(0.0))
+                .map(|g| g.k * (z + depth(g)).max(0.0))
                 .sum()
         };
         let deepest = self.gear[..self.n_gear]
             .iter()
             .flatten()
-            .map(|g| (rot * g.pos).z)
+            .map(depth)
             .fold(f64::NEG_INFINITY, f64::max);
         if need.is_nan() || need <= 0.0 || !deepest.is_finite() {
             return Err(PlantError::NoEquilibrium);
@@ -511,7 +525,7 @@ impl Plant {
             self.run_brakes(dt_s);
             let mut out = [WheelOutput::default(); MAX_GEAR];
             let k1 = self.derivative(&self.state, Some(&mut out));
-            if self.latch_wheels(&out) {
+            if self.latch_wheels(&out, dt_s) {
                 self.derivative(&self.state, None)
             } else {
                 k1
@@ -627,8 +641,14 @@ impl Plant {
         }
         let v_air = x.vel_fps - mt * self.wind_fps;
         let air = aero::loads(ac, v_air, x.omega_rps, c);
-        // Weight along the runway vertical, in body axes (the third column of `mt`).
-        force += air.force_lbf + mt.z_axis * (ac.mass.mass_slug * G_FPS2);
+        // Weight along the runway vertical, in body axes (the third column of `mt`); tilted in
+        // the runway's plane on a slope.
+        let weight = if self.runway.slope_pct == 0.0 {
+            mt.z_axis * (ac.mass.mass_slug * G_FPS2)
+        } else {
+            mt * (self.runway.gravity_dir() * (ac.mass.mass_slug * G_FPS2))
+        };
+        force += air.force_lbf + weight;
         moment += air.moment_ft_lbf;
         d.vel_fps = force * self.inv_mass_per_slug - x.omega_rps.cross(x.vel_fps);
         d.omega_rps = self.inertia_inv * (moment - x.omega_rps.cross(self.inertia * x.omega_rps));
@@ -701,7 +721,8 @@ impl Plant {
         let m = DMat3::from_quat(x.att);
         let mut loaded = false;
         for g in self.gear[..self.n_gear].iter().flatten() {
-            loaded |= x.pos_ft.z + m.row(2).dot(g.pos) > 0.0;
+            let y = x.pos_ft.y + m.row(1).dot(g.pos);
+            loaded |= x.pos_ft.z + m.row(2).dot(g.pos) - self.runway.crown_ft(y).0 > 0.0;
             let vp = m * (x.vel_fps + x.omega_rps.cross(g.pos));
             if vp.truncate().length_squared() >= REST_SPEED_FPS * REST_SPEED_FPS {
                 return false;

@@ -82,9 +82,55 @@ pub struct Runway {
     pub mu_max: f64,
     /// Sliding (dynamic) friction coefficient: a locked wheel or a sliding skid, `<= mu_max`.
     pub mu_slide: f64,
+    /// Longitudinal slope, % (rise per 100 ft along the centerline, positive uphill toward
+    /// +x). The runway frame lies in the runway's plane: gravity tilts in it.
+    pub slope_pct: f64,
+    /// Cross slope, % (a crown: the surface falls this much per 100 ft from the centerline to
+    /// either edge; negative rises), its ridge rounded over [`CROWN_ROUNDING_FT`].
+    pub cross_slope_pct: f64,
 }
 
+/// The largest longitudinal or cross slope a runway may have, % (the plant's small-slope
+/// geometry holds well within it; FAA AC 150/5300-13 allows 1.5 % crowns and 1-2 %
+/// longitudinal grades).
+pub const MAX_SLOPE_PCT: f64 = 5.0;
+
+/// Half-width of the rounded ridge of a crowned runway, ft: the surface's cross slope turns
+/// smoothly through zero over it, so that a wheel on the centerline sees no step in its
+/// ground normal.
+pub const CROWN_ROUNDING_FT: f64 = 2.0;
+
 impl Runway {
+    /// This runway with the slopes `slope_pct` and `cross_slope_pct`.
+    pub fn with_slopes(self, slope_pct: f64, cross_slope_pct: f64) -> Runway {
+        Runway {
+            slope_pct,
+            cross_slope_pct,
+            ..self
+        }
+    }
+
+    /// How far below the runway frame's plane the surface lies `y_ft` right of the centerline,
+    /// ft (z down), and its slope `dz/dy` there: `c (sqrt(y^2 + r^2) - r)`, `c` the cross slope,
+    /// `r` [`CROWN_ROUNDING_FT`].
+    #[inline]
+    pub fn crown_ft(&self, y_ft: f64) -> (f64, f64) {
+        if self.cross_slope_pct == 0.0 {
+            return (0.0, 0.0);
+        }
+        let c = 0.01 * self.cross_slope_pct;
+        let h = (y_ft * y_ft + CROWN_ROUNDING_FT * CROWN_ROUNDING_FT).sqrt();
+        (c * (h - CROWN_ROUNDING_FT), c * y_ft / h)
+    }
+
+    /// Unit vector of gravity in the runway frame: straight down (z) on a level runway, tilted
+    /// toward -x on an upslope.
+    pub fn gravity_dir(&self) -> glam::DVec3 {
+        let s = 0.01 * self.slope_pct;
+        let k = 1.0 / (1.0 + s * s).sqrt();
+        glam::DVec3::new(-s * k, 0.0, k)
+    }
+
     /// JSBSim's `staticFFactor` of this runway for `tire_model = "jsbsim"`: its peak friction
     /// relative to dry, `mu_max / 0.80`, so that JSBSim's coefficients (written for its default
     /// ground, factor 1) apply unchanged on dry and scale with the surface's grip elsewhere.
@@ -105,6 +151,8 @@ impl Runway {
         Runway {
             mu_max: surface.mu_max(),
             mu_slide: surface.mu_slide(),
+            slope_pct: 0.0,
+            cross_slope_pct: 0.0,
         }
     }
 }

@@ -228,7 +228,9 @@ impl TireModel {
         brake_mu: f64,
         runway: &Runway,
     ) -> TireForce {
-        let Runway { mu_max, mu_slide } = *runway;
+        let Runway {
+            mu_max, mu_slide, ..
+        } = *runway;
         let slip = fastmath::atan2(v_fps, u_fps.abs().max(V_REG_FPS));
         let alpha = slip.clamp(-self.alpha_max_rad, self.alpha_max_rad);
         let travel = fastmath::tanh(u_fps / V_REG_FPS);
@@ -281,7 +283,12 @@ mod tests {
     use super::*;
 
     fn rw(mu_max: f64, mu_slide: f64) -> Runway {
-        Runway { mu_max, mu_slide }
+        Runway {
+            mu_max,
+            mu_slide,
+            slope_pct: 0.0,
+            cross_slope_pct: 0.0,
+        }
     }
 
     fn cond() -> WheelCondition {

@@ -91,6 +91,18 @@ pub const ANTI_SKID_MIN_FPS: f64 = 16.9;
 /// it), ft/s: at speed the relaxation damps the tread, at rest nothing else would.
 pub const TREAD_DAMPING_FPS: f64 = 3.0;
 
+/// Damping ratio of the airframe on its treads at low speed (across every wheel, and along a
+/// locked one), from the tread rubber's hysteresis. Assumed: light enough that a skid ending
+/// at the stop lets go of its force at under a hundredth of the load per millisecond
+/// (`2 zeta sqrt(K / g)` times the deceleration), heavy enough that the airframe settles in a
+/// few swings.
+pub const TREAD_DAMPING_RATIO: f64 = 0.4;
+
+/// Time over which a locked wheel's tread takes up the airframe's damping, s: on a free wheel
+/// the tread damping is sized for the wheel's spin on it (far lighter, or the explicit step
+/// would not hold), and a step between the two at the lock would jolt the force.
+pub const LOCK_DAMPING_RAMP_S: f64 = 0.1;
+
 /// The brake, anti-skid and lock state of one wheel, kept between steps.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct WheelBrake {
@@ -99,6 +111,9 @@ pub struct WheelBrake {
     pub locked: bool,
     /// Sign of the spin the friction torque opposes during the step (+1 rolling forward).
     pub spin_sign: f64,
+    /// How far a locked wheel's tread has taken up the airframe's damping, 0..1
+    /// ([`LOCK_DAMPING_RAMP_S`]); 0 on a free wheel.
+    pub lock_ramp: f64,
     /// Brake torque applied, lbf ft.
     pub torque_lbf_ft: f64,
     /// The anti-skid's torque limit, lbf ft (the capacity when it does not act).

@@ -104,6 +104,7 @@ fn a_push_above_the_static_friction_slides_the_aircraft_at_the_sliding_limit() {
     let runway = Runway {
         mu_max: 0.01,
         mu_slide: 0.008,
+        ..Runway::of(Surface::Dry)
     };
     let mut p = Plant::new(&ac, &standing(), &runway).unwrap();
     p.set_controls(braked());

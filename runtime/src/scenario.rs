@@ -49,11 +49,21 @@ pub struct RunwayTable {
     /// Sliding (dynamic) friction coefficient of a `custom` surface, at most `mu_max` (not
     /// allowed with a named one).
     pub mu_slide: Option<f64>,
+    /// Longitudinal slope, % (positive uphill in the direction of the roll).
+    pub slope_pct: f64,
+    /// Cross slope, % (a crown: the surface falls this much from the centerline to each
+    /// edge; 1-1.5 is usual).
+    pub cross_slope_pct: f64,
 }
 
 /// The runway of a `[runway]` table: a named surface's friction or the custom `mu_max` and
 /// `mu_slide`.
 fn check_runway(path: &Path, t: &RunwayTable) -> Result<Runway, ConfigError> {
+    Ok(check_surface(path, t)?.with_slopes(t.slope_pct, t.cross_slope_pct))
+}
+
+/// The friction of a `[runway]` table.
+fn check_surface(path: &Path, t: &RunwayTable) -> Result<Runway, ConfigError> {
     let custom_only = |key: &str| {
         ConfigError::key(
             path,
@@ -93,7 +103,11 @@ fn check_runway(path: &Path, t: &RunwayTable) -> Result<Runway, ConfigError> {
                     ),
                 ));
             }
-            Ok(Runway { mu_max, mu_slide })
+            Ok(Runway {
+                mu_max,
+                mu_slide,
+                ..Runway::of(Surface::Dry)
+            })
         }
     }
 }
@@ -337,6 +351,22 @@ static RUNWAY_SCHEMA: Schema = Schema {
         ),
         opt("mu_max", num(0.01, 2.0, "")),
         opt("mu_slide", num(0.01, 2.0, "")),
+        req(
+            "slope_pct",
+            num(
+                -plant::surface::MAX_SLOPE_PCT,
+                plant::surface::MAX_SLOPE_PCT,
+                "%",
+            ),
+        ),
+        req(
+            "cross_slope_pct",
+            num(
+                -plant::surface::MAX_SLOPE_PCT,
+                plant::surface::MAX_SLOPE_PCT,
+                "%",
+            ),
+        ),
     ],
 };
 

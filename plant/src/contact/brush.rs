@@ -9,7 +9,7 @@ use crate::brush::{BrushTire, Slip, travel_sign};
 use crate::state::WheelOutput;
 use crate::tire::{TireForce, TireSigns, V_REG_FPS};
 use crate::units::G_FPS2;
-use crate::wheel::{Brake, TREAD_DAMPING_FPS, Wheel};
+use crate::wheel::{Brake, TREAD_DAMPING_FPS, TREAD_DAMPING_RATIO, Wheel};
 
 /// A brush-law wheel's data, with the quotients the step uses worked out once.
 #[derive(Debug, Clone, Copy)]
@@ -110,7 +110,7 @@ impl GearData {
             return c;
         }
         let vp = inp.m * vp_body;
-        let fz = self.strut_load(pen, vp.z);
+        let fz = self.strut_load(pen, self.sink_rate(inp, vp));
         let heading = if steer == 0.0 {
             inp.m.x_axis
         } else {
@@ -197,15 +197,18 @@ impl GearData {
             f64::INFINITY
         };
         let (mut fx, mut fy) = (bf.fx_lbf, bf.fy_lbf);
-        // Low-speed damping of the tread: critical for the airframe on a locked wheel's tread
-        // and across the wheel, half critical for the wheel's spin on its tread along it.
+        // Low-speed damping of the tread: TREAD_DAMPING_RATIO for the airframe on a locked
+        // wheel's tread (taken up over LOCK_DAMPING_RAMP_S after the lock) and across the wheel,
+        // half critical for the wheel's spin on its tread along it.
         let fade = 1.0 - au / TREAD_DAMPING_FPS;
         if fade > 0.0 {
-            let c_y = 2.0 * (w.k_y_per_ft / G_FPS2).sqrt();
+            let c_y = 2.0 * TREAD_DAMPING_RATIO * (w.k_y_per_ft / G_FPS2).sqrt();
+            let c_wheel = (w.k_x_per_ft * w.inertia_slug_ft2 / (r * r * fz.max(1e-9))).sqrt();
             let c_x = if wb.locked {
-                2.0 * (w.k_x_per_ft / G_FPS2).sqrt()
+                let c_air = 2.0 * TREAD_DAMPING_RATIO * (w.k_x_per_ft / G_FPS2).sqrt();
+                c_wheel + wb.lock_ramp * (c_air - c_wheel)
             } else {
-                (w.k_x_per_ft * w.inertia_slug_ft2 / (r * r * fz.max(1e-9))).sqrt()
+                c_wheel
             };
             fx -= fade * fz * c_x * dz.x;
             fy -= fade * fz * c_y * dz.y;

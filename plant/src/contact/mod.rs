@@ -280,7 +280,7 @@ impl GearData {
             return Contact::airborne(steer, caster_d, stick);
         }
         let vp = inp.m * vp_body;
-        let fz = self.strut_load(pen, vp.z);
+        let fz = self.strut_load(pen, self.sink_rate(inp, vp));
         let ground = self.ground_force(inp, cmd, steer, fz, vp, stick);
         let pinned = caster_d.is_none_or(|c| c.pinned);
         let load = self.airframe_load(inp, pinned, pen, fz, &ground);
@@ -300,10 +300,55 @@ impl GearData {
         }
     }
 
-    /// How far the extended contact point is below the runway, ft (> 0 in contact).
+    /// How far the extended contact point is below the runway, ft (> 0 in contact), measured
+    /// along the ground's normal, and the ground's cross slope `dz/dy` under it (0 on a runway
+    /// without a crown).
     #[inline]
     pub(crate) fn penetration(&self, inp: &ContactInputs) -> f64 {
-        inp.x.pos_ft.z + inp.m.row(2).dot(self.pos)
+        let z = inp.x.pos_ft.z + inp.m.row(2).dot(self.pos);
+        if inp.runway.cross_slope_pct == 0.0 {
+            return z;
+        }
+        let (depth, tilt) = inp
+            .runway
+            .crown_ft(inp.x.pos_ft.y + inp.m.row(1).dot(self.pos));
+        (z - depth) / (1.0 + tilt * tilt).sqrt()
+    }
+
+    /// The ground's cross slope `dz/dy` under the unit (0 without a crown).
+    #[inline]
+    pub(crate) fn ground_tilt(&self, inp: &ContactInputs) -> f64 {
+        if inp.runway.cross_slope_pct == 0.0 {
+            return 0.0;
+        }
+        inp.runway
+            .crown_ft(inp.x.pos_ft.y + inp.m.row(1).dot(self.pos))
+            .1
+    }
+
+    /// The rate at which the contact point sinks into the ground, ft/s, from its runway-frame
+    /// velocity `vp`: along the ground's normal on a crowned runway.
+    #[inline]
+    pub(crate) fn sink_rate(&self, inp: &ContactInputs, vp: DVec3) -> f64 {
+        let tilt = self.ground_tilt(inp);
+        if tilt == 0.0 {
+            vp.z
+        } else {
+            (vp.z - tilt * vp.y) / (1.0 + tilt * tilt).sqrt()
+        }
+    }
+
+    /// The ground's push `fz` on the contact, runway frame: along the ground's normal (straight
+    /// up without a crown).
+    #[inline]
+    pub(crate) fn normal_force(&self, inp: &ContactInputs, fz: f64) -> DVec3 {
+        let tilt = self.ground_tilt(inp);
+        if tilt == 0.0 {
+            DVec3::new(0.0, 0.0, -fz)
+        } else {
+            let k = fz / (1.0 + tilt * tilt).sqrt();
+            DVec3::new(0.0, tilt * k, -k)
+        }
     }
 
     /// The wheel's angle to the body and, castering, that angle's derivative; the caster
@@ -489,7 +534,7 @@ impl GearData {
         fz: f64,
         g: &GroundForce,
     ) -> Load {
-        let force = inp.mt * (g.runway_lbf + DVec3::new(0.0, 0.0, -fz));
+        let force = inp.mt * (g.runway_lbf + self.normal_force(inp, fz));
         // Runway-frame vertical expressed in body axes.
         let down = inp.mt.z_axis;
         let point = self.pos - pen * down;
@@ -634,7 +679,7 @@ impl GearData {
         } else {
             -STICK_RELAX_PER_S * stick
         };
-        let force = inp.mt * (fwd * fx + right * fy + DVec3::new(0.0, 0.0, -fz));
+        let force = inp.mt * (fwd * fx + right * fy + self.normal_force(inp, fz));
         Contact {
             load: Some(Load {
                 force_lbf: force,

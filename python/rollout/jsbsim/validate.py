@@ -78,6 +78,8 @@ settle_pitch = true
 [runway]
 width_ft = 1000.0
 surface = "dry"
+slope_pct = 0.0
+cross_slope_pct = 0.0
 
 [wind]
 crosswind_fps = 0.0
