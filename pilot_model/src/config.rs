@@ -182,22 +182,18 @@ pub struct PilotConfig {
 }
 
 /// Releasing the brakes when the aircraft drifts off the centerline, as pilots are taught on a
-/// slippery runway (braking takes the tires' grip from cornering): every brake off once the
-/// offset passes `release_offset_ft`, back on once it is within `reapply_offset_ft`.
+/// slippery runway (braking takes the tires' grip from cornering): the symmetric brake is off
+/// while the offset, past `offset_ft`, still grows, and back on as soon as it shrinks (the
+/// differential brake past the rudder stop keeps steering).
 #[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct BrakeRelease {
-    /// Offset from the centerline at which the pilot lets go of the brakes, ft.
-    pub release_offset_ft: f64,
-    /// Offset within which the pilot brakes again, ft (at most `release_offset_ft`).
-    pub reapply_offset_ft: f64,
+    /// Offset from the centerline beyond which a growing offset releases the brakes, ft.
+    pub offset_ft: f64,
 }
 
 static BRAKE_RELEASE: Schema = Schema {
-    fields: &[
-        req("release_offset_ft", num(0.0, 1000.0, "ft")),
-        req("reapply_offset_ft", num(0.0, 1000.0, "ft")),
-    ],
+    fields: &[req("offset_ft", num(0.0, 1000.0, "ft"))],
 };
 
 static ELEVATOR: Schema = Schema {
@@ -299,20 +295,7 @@ impl PilotConfig {
             let (k, v) = config::split_override(text)?;
             config::apply_override(&mut table, &PILOT_SCHEMA, k, v, &format!("pilot.{text}"))?;
         }
-        let c: PilotConfig = config::from_table(path, table, &PILOT_SCHEMA)?;
-        if let Some(b) = c.brake_release
-            && b.reapply_offset_ft > b.release_offset_ft
-        {
-            return Err(ConfigError::key(
-                path,
-                "brake_release.reapply_offset_ft",
-                format!(
-                    "{} is above brake_release.release_offset_ft = {}; must be in [0, release_offset_ft]",
-                    b.reapply_offset_ft, b.release_offset_ft
-                ),
-            ));
-        }
-        Ok(c)
+        config::from_table(path, table, &PILOT_SCHEMA)
     }
 }
 

@@ -74,6 +74,8 @@ pub struct Pilot {
     swerve_triggered_tick: Option<u64>,
     /// Whether the pilot has let go of the brakes ([`crate::config::BrakeRelease`]).
     brakes_released: bool,
+    /// The offset the pilot saw last, ft.
+    last_offset_ft: f64,
 }
 
 impl Pilot {
@@ -90,6 +92,7 @@ impl Pilot {
             last: None,
             swerve_triggered_tick: None,
             brakes_released: false,
+            last_offset_ft: 0.0,
         }
     }
 
@@ -119,15 +122,13 @@ impl Pilot {
         self.tick_once(s)
     }
 
-    /// Whether the pilot lets go of the brakes at offset `y_ft`, or takes them up again
-    /// ([`crate::config::BrakeRelease`]; never without it).
+    /// Whether the pilot lets go of the brakes at offset `y_ft`: while the offset, past the
+    /// file's, still grows ([`crate::config::BrakeRelease`]; never without it).
     fn release_brakes(&mut self, y_ft: f64) {
+        let growing = y_ft.abs() > self.last_offset_ft.abs();
+        self.last_offset_ft = y_ft;
         if let Some(b) = self.cfg.brake_release {
-            if y_ft.abs() > b.release_offset_ft {
-                self.brakes_released = true;
-            } else if y_ft.abs() < b.reapply_offset_ft {
-                self.brakes_released = false;
-            }
+            self.brakes_released = growing && y_ft.abs() > b.offset_ft;
         }
     }
 
@@ -218,22 +219,21 @@ impl Pilot {
     /// `(left, right)` brakes for a rudder demand (before the stop): the symmetric brake of the
     /// file, plus, with the centerline loop closed and split brakes, the side the demand yaws
     /// toward (positive rudder yaws left) braked by `k_per_rad` per rad past the stop, up to
-    /// `max`; none while the pilot has let go of them ([`Pilot::release_brakes`]).
+    /// `max`; with the symmetric brake off while the pilot has let go of the brakes
+    /// ([`Pilot::release_brakes`]), the differential part still steering.
     fn brakes(&self, rudder_demand_rad: f64) -> (f64, f64) {
-        if self.brakes_released {
-            return (0.0, 0.0);
-        }
         let c = &self.cfg;
+        let base = if self.brakes_released { 0.0 } else { c.brake };
         let d = &c.differential_brake;
         let excess = rudder_demand_rad.abs() - self.ctx.limits.rudder_max_rad.abs();
         if !(c.rudder.centerline && self.ctx.split_brakes && excess > 0.0) {
-            return (c.brake, c.brake);
+            return (base, base);
         }
         let extra = (d.k_per_rad * excess).min(d.max);
         if rudder_demand_rad > 0.0 {
-            (c.brake + extra, c.brake)
+            (base + extra, base)
         } else {
-            (c.brake, c.brake + extra)
+            (base, base + extra)
         }
     }
 }
@@ -311,12 +311,9 @@ mod tests {
     }
 
     #[test]
-    fn the_brakes_come_off_past_the_release_offset_and_back_on_within_the_reapply_offset() {
+    fn the_brakes_come_off_while_the_offset_past_the_file_s_grows_and_back_on_as_it_shrinks() {
         let mut p = pilot(true);
-        p.cfg.brake_release = Some(crate::config::BrakeRelease {
-            release_offset_ft: 20.0,
-            reapply_offset_ft: 10.0,
-        });
+        p.cfg.brake_release = Some(crate::config::BrakeRelease { offset_ft: 20.0 });
         let mut at = |y_ft: f64| {
             let c = p.command(&Observation {
                 y_ft,
@@ -326,10 +323,11 @@ mod tests {
             (c.brake_left, c.brake_right)
         };
         assert_eq!(at(5.0), (0.1, 0.1));
-        assert_eq!(at(19.0), (0.1, 0.1));
-        assert_eq!(at(-21.0), (0.0, 0.0), "released past 20 ft either side");
-        assert_eq!(at(15.0), (0.0, 0.0), "still off between the offsets");
-        assert_eq!(at(9.0), (0.1, 0.1), "back on within 10 ft");
+        assert_eq!(at(19.0), (0.1, 0.1), "growing, inside the offset");
+        assert_eq!(at(-21.0), (0.0, 0.0), "past 20 ft either side and growing");
+        assert_eq!(at(-25.0), (0.0, 0.0));
+        assert_eq!(at(-24.0), (0.1, 0.1), "shrinking: back on");
+        assert_eq!(at(-24.5), (0.0, 0.0), "growing again");
     }
 
     #[test]
