@@ -22,6 +22,7 @@ pub fn simulate(scenario: &Path, overrides: &[String], out: &Path) -> Result<()>
         serde_json::to_string_pretty(&r.summary)? + "\n",
     )?;
     plot_run(&sc.name, &wheel_names(&sc), &r.states, out)?;
+    plot_wheels(&sc, &r.states, out)?;
     println!("{}", serde_json::to_string(&r.summary)?);
     Ok(())
 }
@@ -110,7 +111,93 @@ pub fn plot_recorded(scenario: &Path, overrides: &[String], out: &Path) -> Resul
     let text =
         std::fs::read_to_string(&path).with_context(|| format!("reading {}", path.display()))?;
     let states = runtime::record::parse_csv(&text).with_context(|| path.display().to_string())?;
-    plot_run(&sc.name, &wheel_names(&sc), &states, out)
+    plot_run(&sc.name, &wheel_names(&sc), &states, out)?;
+    plot_wheels(&sc, &states, out)
+}
+
+/// Plots the braked wheels of a brush-law aircraft (`wheels.svg`, `wheels.png`): each one's slip
+/// ratio, the brake torque its pedal asks and the torque applied (the anti-skid's work is the
+/// gap), and each wheel's side force over its load. Nothing for an aircraft without a braked
+/// spinning wheel.
+fn plot_wheels(sc: &Scenario, states: &[bridge::messages::PlantState], out: &Path) -> Result<()> {
+    let braked: Vec<(usize, &plant::aircraft::Gear, f64)> = sc
+        .aircraft
+        .gear
+        .iter()
+        .enumerate()
+        .filter_map(|(k, g)| {
+            let b = g.wheel.and_then(|w| w.brake)?;
+            Some((k, g, b.torque_max_lbf_ft))
+        })
+        .collect();
+    if braked.is_empty() {
+        return Ok(());
+    }
+    let series = |f: &dyn Fn(&bridge::messages::PlantState) -> f64| -> Vec<(f64, f64)> {
+        states.iter().map(|s| (s.time_s, f(s))).collect()
+    };
+    let mut slip = Vec::new();
+    let mut torque = Vec::new();
+    for &(k, g, cap) in &braked {
+        slip.push((g.name.clone(), series(&|s| s.wheels[k].slip_ratio)));
+        let left = g.yn_ft < 0.0;
+        torque.push((
+            format!("{} asked", g.name),
+            series(&|s| {
+                let pedal = if left { s.brake_left } else { s.brake_right };
+                pedal * cap
+            }),
+        ));
+        torque.push((
+            format!("{} applied", g.name),
+            series(&|s| s.wheels[k].brake_torque_lbf_ft),
+        ));
+    }
+    let side = sc
+        .aircraft
+        .gear
+        .iter()
+        .enumerate()
+        .filter(|(_, g)| g.wheel.is_some())
+        .map(|(k, g)| {
+            let pts = series(&|s| {
+                let w = &s.wheels[k];
+                if w.fz_lbf > 0.0 {
+                    w.fy_lbf / w.fz_lbf
+                } else {
+                    0.0
+                }
+            });
+            (g.name.clone(), pts)
+        })
+        .collect();
+    plot::save_time_history(
+        &TimeHistory {
+            title: format!("{}: wheels", sc.name),
+            panels: vec![
+                Panel {
+                    y_label: "Slip ratio".into(),
+                    lines: slip,
+                },
+                Panel {
+                    y_label: "Brake torque, lbf ft".into(),
+                    lines: torque,
+                },
+                Panel {
+                    y_label: "Side force / load".into(),
+                    lines: side,
+                },
+                Panel {
+                    y_label: "Offset, ft; speed, ft/s".into(),
+                    lines: vec![
+                        ("c.g. offset".into(), series(&|s| s.y_ft)),
+                        ("ground speed".into(), series(&|s| s.ground_speed_fps)),
+                    ],
+                },
+            ],
+        },
+        &out.join("wheels"),
+    )
 }
 
 /// Plots a run in the style of the paper's time histories.
