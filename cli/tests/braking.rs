@@ -79,7 +79,10 @@ fn on_ice_in_a_crosswind_braking_costs_cornering_and_letting_go_of_the_brakes_ho
         (braked_x - calm_x).abs() < 0.2 * calm_x,
         "crosswind stop {braked_x} ft against {calm_x} calm"
     );
-    assert!(fx_xw > 0.6 * fx_calm && fx_xw > fy_xw, "{fx_xw} {fy_xw} {fx_calm}");
+    assert!(
+        fx_xw > 0.6 * fx_calm && fx_xw > fy_xw,
+        "{fx_xw} {fy_xw} {fx_calm}"
+    );
     // Braking takes the grip the side force needs: braked, the aircraft drifts further
     // downwind than with the brakes off.
     assert!(

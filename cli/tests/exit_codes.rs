@@ -253,3 +253,88 @@ fn a_command_that_catches_sigterm_exits_128_plus_15() {
     );
     assert_eq!(s.code(), Some(143), "{s:?}");
 }
+
+#[test]
+fn a_bad_wheel_or_runway_slope_exits_2_naming_the_file_the_key_and_the_range() {
+    // The Cessna 182 (brush law): its first main's torque capacity and inertia removed, its
+    // relaxation length and inertia not positive, and a runway sloping 6 %.
+    let dir = tmp("wheels");
+    let text = std::fs::read_to_string(repo("configs/aircraft/cessna_182.toml")).unwrap();
+    let first = |key: &str, line: &str| {
+        let mut done = false;
+        let edited: Vec<&str> = text
+            .lines()
+            .map(|l| {
+                if !done && l.starts_with(key) {
+                    done = true;
+                    line
+                } else {
+                    l
+                }
+            })
+            .collect();
+        assert!(done, "{key}");
+        let path = dir.join(format!("{key}_{}.toml", line.len()));
+        std::fs::write(&path, edited.join("\n") + "\n").unwrap();
+        path
+    };
+    let scenario = repo("configs/scenarios/cessna_182_crosswind.toml");
+    let cases = [
+        (
+            first("brake_torque_max_lbf_ft", ""),
+            "gear[0].brake_torque_max_lbf_ft",
+            "missing",
+            "[0.01, 10000000]",
+        ),
+        (
+            first("wheel_inertia_slug_ft2", ""),
+            "gear[0].wheel_inertia_slug_ft2",
+            "missing",
+            "[0.0001, 10000]",
+        ),
+        (
+            first("relaxation_length_ft", "relaxation_length_ft = 0.0"),
+            "gear[0].relaxation_length_ft",
+            "got 0",
+            "[0.01, 20]",
+        ),
+        (
+            first("wheel_inertia_slug_ft2", "wheel_inertia_slug_ft2 = -0.1"),
+            "gear[0].wheel_inertia_slug_ft2",
+            "got -0.1",
+            "[0.0001, 10000]",
+        ),
+    ];
+    for (file, key, what, range) in &cases {
+        let set = format!("aircraft={}", file.display());
+        let (code, err) = run(&[
+            "simulate",
+            scenario.to_str().unwrap(),
+            "--out",
+            dir.join("out").to_str().unwrap(),
+            "--set",
+            &set,
+        ]);
+        assert_eq!(code, Some(2), "{key}: {err}");
+        for part in [file.to_str().unwrap(), key, what, range] {
+            assert!(err.contains(part), "{key}: `{part}` not in {err}");
+        }
+    }
+    let (code, err) = run(&[
+        "simulate",
+        scenario.to_str().unwrap(),
+        "--out",
+        dir.join("out").to_str().unwrap(),
+        "--set",
+        "runway.slope_pct=6",
+    ]);
+    assert_eq!(code, Some(2), "{err}");
+    for part in [
+        "cessna_182_crosswind.toml",
+        "runway.slope_pct",
+        "[-5, 5]",
+        "6",
+    ] {
+        assert!(err.contains(part), "`{part}` not in {err}");
+    }
+}

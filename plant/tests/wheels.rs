@@ -384,3 +384,93 @@ fn at_zero_slip_the_brush_law_has_the_paper_laws_slopes_so_the_linear_model_hold
         }
     }
 }
+
+/// The Cessna 182 with its nose wheel a free caster (the review's experiment: omega 20 rad/s,
+/// zeta 0.5, 30 deg stops) instead of steered by the pedals.
+fn cessna_with_free_caster() -> Aircraft {
+    let text = std::fs::read_to_string(path("cessna_182.toml")).unwrap();
+    let text = text
+        .replace("kind = \"steerable\"", "kind = \"castering\"")
+        .replace(
+            "steer_max_deg = 11.0               # POH 182T: about 11 deg each side through the pedals",
+            "caster_omega_rad_per_s = 20.0\ncaster_zeta = 0.5\ncaster_stop_deg = 30.0",
+        )
+        .replace(
+            "steer_deg_per_rudder_deg = 0.46    # assumed: linear linkage, full pedal (24 deg rudder) gives 11 deg",
+            "",
+        );
+    Aircraft::from_toml_str(&path("cessna_182.toml"), &text).unwrap_or_else(|e| panic!("{e}"))
+}
+
+#[test]
+fn a_free_caster_at_rest_passes_no_more_side_force_than_its_rolling_friction() {
+    // Parked braked in a 30 kt crosswind: a steered nose wheel holds its share of the side
+    // load; a free caster turns on its pivot instead and passes at most mu Fz (the paper's
+    // Eq. 8: castering wheels contribute mu where fixed ones contribute y_alpha).
+    let park = |ac: &Aircraft| {
+        let mut p = Plant::new(ac, &Initial::rolling(0.0), &Runway::of(Surface::Dry)).unwrap();
+        p.set_controls(brakes(1.0));
+        for k in 0..20_000 {
+            let ramp = (k as f64 * DT_S / 2.0).min(1.0);
+            p.set_wind(DVec3::new(0.0, 50.6 * ramp, 0.0));
+            p.step(DT_S);
+        }
+        let w = p.wheel_outputs()[2];
+        (w.fy_lbf.abs() / w.fz_lbf, p)
+    };
+    let steered = park(&aircraft("cessna_182.toml", &[]));
+    let caster = park(&cessna_with_free_caster());
+    let mu = caster.1.aircraft().gear[2].mu;
+    eprintln!(
+        "nose side force: steered {:.4} Fz, free caster {:.4} Fz (its mu {mu})",
+        steered.0, caster.0
+    );
+    assert!(caster.0 <= mu * (1.0 + 1e-6), "caster {} Fz", caster.0);
+    assert!(steered.0 > 2.0 * mu, "steered {} Fz", steered.0);
+    // Held, not drifting: the mains take what the caster does not.
+    assert!(caster.1.at_rest());
+}
+
+#[test]
+fn camber_thrust_needs_a_rolling_tire() {
+    // Banked 3 deg right (held: no settling), no wind: the mains' side force summed over 0.2 s
+    // with their camber slope against without it. Rolling, camber pushes right, toward the
+    // lean; parked with the brakes set, the two runs are the same to the bit: a tire that does
+    // not roll has no camber thrust.
+    let side = |speed: f64, y_gamma: &str| {
+        // Brakes that bite at once, so that the mains are held from the first tick.
+        let set: Vec<String> = (0..2)
+            .flat_map(|i| {
+                [
+                    format!("gear[{i}].y_gamma_per_rad={y_gamma}"),
+                    format!("gear[{i}].brake_time_constant_s=0.001"),
+                ]
+            })
+            .collect();
+        let set: Vec<&str> = set.iter().map(String::as_str).collect();
+        let ac = aircraft("cessna_182.toml", &set);
+        let ic = Initial {
+            bank_rad: 3f64.to_radians(),
+            settle_pitch: false,
+            ..Initial::rolling(speed)
+        };
+        let mut p = Plant::new(&ac, &ic, &Runway::of(Surface::Dry)).unwrap();
+        if speed == 0.0 {
+            p.set_controls(brakes(1.0));
+        }
+        let mut sum = 0.0;
+        for _ in 0..200 {
+            p.step(DT_S);
+            let w = p.wheel_outputs();
+            sum += w[0].fy_lbf + w[1].fy_lbf;
+        }
+        sum
+    };
+    let rolling = side(40.0, "0.5") - side(40.0, "0");
+    assert!(rolling > 0.0, "rolling: camber adds {rolling} lbf");
+    assert_eq!(
+        side(0.0, "0.5").to_bits(),
+        side(0.0, "0").to_bits(),
+        "camber on the braked mains at rest"
+    );
+}

@@ -226,25 +226,25 @@ fn check_wheel(at: &UnitKeys, g: &GearFile) -> Result<Option<Wheel>, ConfigError
     let [torque, tau, target] = BRAKE_KEYS;
     let brake = match g.brake_torque_max_lbf_ft {
         None => {
-            forbid_all(
-                at,
-                [tau, target],
-                [g.brake_time_constant_s, g.anti_skid_slip_max],
-            )?;
-            if g.anti_skid.is_some() && g.brake_mu_max.is_none() {
-                return Err(at.error(
-                    "anti_skid",
-                    "not allowed without brake_torque_max_lbf_ft (an unbraked unit)",
-                ));
-            }
-            if g.brake_mu_max.is_some() {
+            if g.brake_mu_max.is_some() || g.brake_time_constant_s.is_some() {
                 return Err(at.error(
                     torque,
                     format!(
-                        "missing; a unit with brake_mu_max is braked, and tire_model = \"brush\" needs its torque at full pedal in {}",
+                        "missing; a braked unit (it has brake_mu_max or brake_time_constant_s) needs with tire_model = \"brush\" its torque at full pedal in {}",
                         at.range(torque)
                     ),
                 ));
+            }
+            for (k, present) in [
+                (target, g.anti_skid_slip_max.is_some()),
+                ("anti_skid", g.anti_skid.is_some()),
+            ] {
+                if present {
+                    return Err(at.error(
+                        k,
+                        "not allowed without brake_torque_max_lbf_ft (an unbraked unit)",
+                    ));
+                }
             }
             None
         }

@@ -156,16 +156,20 @@ impl GearData {
         let slip = Slip {
             s: z.x / w.sigma_x_ft,
             tan_alpha: z.y / w.sigma_y_ft,
-            // A tire that does not roll has no camber thrust: it builds up as it rolls.
-            camber_demand: -w.camber_per_rad * inp.bank_rad * au / (au + V_REG_FPS),
+            // The camber thrust lives in the tread (below): none on a tire that does not roll.
+            camber_demand: 0.0,
             travel,
             vs_x_fps: vs_x,
             vs_y_fps: v,
             roll_fps: vr,
         };
         let bf = w.tire.force(fz, &slip, mu_max, mu_slide);
-        // The tread: slip velocity in, relaxation as the wheel rolls out.
-        let mut dz = DVec2::new(vs_x - vr * slip.s, v - vr * slip.tan_alpha);
+        // The tread: slip velocity in, relaxation as the wheel rolls out. Camber deflects the
+        // tread as it rolls through the patch, toward the lean, by the slip equivalent of its
+        // thrust, `s y_gamma gamma / y_alpha`: it builds up over the relaxation length, and a
+        // tire that does not roll has none.
+        let camber_slip = w.camber_per_rad * inp.bank_rad / w.tire.c_y;
+        let mut dz = DVec2::new(vs_x - vr * slip.s, v - vr * (slip.tan_alpha + camber_slip));
         // Beyond full sliding the tread slides with the ground instead of deflecting further:
         // the outward part of its rate, in the force's metric, goes.
         let (dx, dy) = (
