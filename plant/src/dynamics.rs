@@ -203,7 +203,7 @@ impl Plant {
             let Some(g) = &self.gear[i] else { continue };
             let Some(w) = &g.wheel else { continue };
             let (u, v) = self.wheel_ground_velocity(&self.state, i);
-            self.state.stick_ft[i] = w.steady_tread(u, v);
+            self.state.stick_ft[i] = w.steady_tread(u, v, self.camber_bank_rad(&self.state));
             self.state.wheel_omega_radps[i] = w.steady_spin(u);
             let cap = w.brake.map_or(0.0, |b| b.torque_max_lbf_ft);
             let locked = u.abs() < V_REG_FPS;
@@ -273,7 +273,7 @@ impl Plant {
         for i in 0..self.n_gear {
             if let Some(w) = self.gear[i].as_ref().and_then(|g| g.wheel.as_ref()) {
                 let (u, v) = self.wheel_ground_velocity(x, i);
-                y.stick_ft[i] = w.steady_tread(u, v);
+                y.stick_ft[i] = w.steady_tread(u, v, self.camber_bank_rad(x));
                 y.wheel_omega_radps[i] = w.steady_spin(u);
             }
         }

@@ -59,9 +59,10 @@ impl WheelData {
     }
 
     /// The tread deflection of a wheel rolling steadily at `u_fps` along and `v_fps` across
-    /// its heading, ft: the free-rolling theoretical slip that balances the rolling resistance
-    /// (linear brush, `C_x sigma_x = mu`), and the slip of the motion over the rolling speed.
-    pub(crate) fn steady_tread(&self, u_fps: f64, v_fps: f64) -> DVec2 {
+    /// its heading, banked `bank_rad`, ft: the free-rolling theoretical slip that balances the
+    /// rolling resistance (linear brush, `C_x sigma_x = mu`), and across the wheel the slip of
+    /// the motion over the rolling speed less the camber's slip equivalent.
+    pub(crate) fn steady_tread(&self, u_fps: f64, v_fps: f64, bank_rad: f64) -> DVec2 {
         let au = u_fps.abs();
         if au < V_REG_FPS {
             return DVec2::ZERO;
@@ -70,7 +71,7 @@ impl WheelData {
         let vr = au / (1.0 + sigma);
         DVec2::new(
             u_fps.signum() * self.sigma_x_ft * sigma,
-            self.sigma_y_ft * v_fps / vr,
+            self.sigma_y_ft * (v_fps / vr - self.camber_per_rad * bank_rad / self.tire.c_y),
         )
     }
 
