@@ -290,7 +290,7 @@ fn a_bad_wheel_or_runway_slope_exits_2_naming_the_file_the_key_and_the_range() {
             first("wheel_inertia_slug_ft2", ""),
             "gear[0].wheel_inertia_slug_ft2",
             "missing",
-            "[0.0001, 10000]",
+            "[0.000001, 10000]",
         ),
         (
             first("relaxation_length_ft", "relaxation_length_ft = 0.0"),
@@ -302,7 +302,7 @@ fn a_bad_wheel_or_runway_slope_exits_2_naming_the_file_the_key_and_the_range() {
             first("wheel_inertia_slug_ft2", "wheel_inertia_slug_ft2 = -0.1"),
             "gear[0].wheel_inertia_slug_ft2",
             "got -0.1",
-            "[0.0001, 10000]",
+            "[0.000001, 10000]",
         ),
     ];
     for (file, key, what, range) in &cases {

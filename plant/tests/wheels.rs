@@ -178,7 +178,7 @@ fn a_cessna_without_anti_skid_on_wet_locks_its_mains_and_they_stay_locked_to_the
 
 #[test]
 fn lift_locks_a_lightly_loaded_wheel_that_the_same_pedal_does_not_lock_at_lower_speed() {
-    // Pedal 0.3: 240 lbf ft of brake on each main, on wet. At 40 ft/s a main carries about
+    // Pedal 0.63: 240 lbf ft of brake on each main, on wet. At 40 ft/s a main carries about
     // 840 lbf while braking (the braking moves load to the nose) and returns more than that:
     // it rolls. At 85 ft/s the wing's lift has taken another tenth of its load: the same
     // brake holds more than the ground gives back, and it locks at speed.
@@ -186,7 +186,7 @@ fn lift_locks_a_lightly_loaded_wheel_that_the_same_pedal_does_not_lock_at_lower_
     let run = |speed: f64| {
         let mut p = Plant::new(&ac, &Initial::rolling(speed), &Runway::of(Surface::Wet)).unwrap();
         let lift_free = p.wheel_outputs()[0].fz_lbf;
-        p.set_controls(brakes(0.3));
+        p.set_controls(brakes(0.63));
         while p.ground_velocity_fps().x > 10.0 {
             p.step(DT_S);
             if p.wheel_brakes()[0].locked {

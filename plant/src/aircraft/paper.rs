@@ -73,7 +73,7 @@ file_table! {
         pub wheel_radius_ft: Option<f64> = num(0.05, 10.0, "ft"),
         /// Polar moment of inertia of wheel, tire and rotating brake parts, slug ft^2 (brush
         /// law, rolling units).
-        pub wheel_inertia_slug_ft2: Option<f64> = num(1e-4, 1e4, "slug ft^2"),
+        pub wheel_inertia_slug_ft2: Option<f64> = num(1e-6, 1e4, "slug ft^2"),
         /// Lateral relaxation length, ft (brush law, rolling units).
         pub relaxation_length_ft: Option<f64> = num(0.01, 20.0, "ft"),
         /// Longitudinal relaxation length, ft (brush law, rolling units).
