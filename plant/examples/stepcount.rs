@@ -1,11 +1,14 @@
 //! Steps the SGS 1-34 plant 200,000 times (or `BATCHES` x 1,000), the criterion benchmark's work (`benches/plant_step.rs`:
 //! 1,000 steps from the 70 ft/s start, repeated), for instruction counts under callgrind.
+//! Further arguments are `KEY=VALUE` overrides of the aircraft file (`tire_model=brush` steps
+//! it on spinning wheels).
 use plant::aircraft::Aircraft;
 use plant::dynamics::{Initial, Plant};
 use std::path::PathBuf;
 fn main() {
     let p = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../configs/aircraft/sgs_1_34.toml");
-    let ac = Aircraft::load(&p).unwrap();
+    let set: Vec<String> = std::env::args().skip(2).collect();
+    let ac = Aircraft::load_with(&p, &set).unwrap();
     let ic = Initial {
         heading_rad: 0.05,
         settle_pitch: false,
