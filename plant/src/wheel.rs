@@ -13,7 +13,7 @@
 //!   of fixed stiffness `C / sigma` per unit load, which holds a parked aircraft.
 //! - **Brake**: a torque capacity; the pedal (and the anti-skid) command a torque through a
 //!   first-order actuator.
-//! - **Anti-skid**: a slip-ratio controller ([`AntiSkid`]).
+//! - **Anti-skid**: a wheel-deceleration controller with pressure-bias modulation ([`AntiSkid`]).
 
 /// The wheel of a rolling unit (fixed, steerable or castering) under the brush law.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -62,9 +62,9 @@ pub struct AntiSkid {
 }
 
 /// Growth of the slip ratio, per second, past which the anti-skid releases. Assumed: a wheel
-/// decelerating 1.5 times its synchronous speed per second faster than the aircraft (a
-/// deceleration detector's threshold of that order); steady braking on the stable side of the
-/// curve grows the slip by well under 0.1 per second.
+/// losing half of its synchronous speed per second relative to the aircraft (a deceleration
+/// detector's threshold of that order); braking on the stable side of the curve, the torque
+/// ramping as the anti-skid re-applies, grows the slip by well under 0.1 per second.
 pub const ANTI_SKID_RATE_PER_S: f64 = 0.5;
 
 /// Slip ratio below which the anti-skid does not release for a growing slip (the wheel's own
