@@ -43,9 +43,6 @@ pub struct Slip {
     /// Lateral theoretical slip `sigma_y` as the tread carries it: positive for a contact
     /// moving to the wheel's right, which the force resists (pushes left).
     pub tan_alpha: f64,
-    /// Lateral slip equivalent of the camber thrust, per unit load, added to the lateral
-    /// demand `C_y tan(alpha)` (negative for a thrust to the right).
-    pub camber_demand: f64,
     /// Smooth sign of the rolling direction, -1..1 (`tanh(u / V_REG)`).
     pub travel: f64,
     /// The patch's sliding velocity along the wheel, ft/s: forward speed less peripheral speed.
@@ -93,8 +90,7 @@ impl BrushTire {
         let vs = vs2.sqrt();
         let mu = friction_at(mu_max, mu_slide, vs);
         let a = self.c_x * sl.s;
-        let b_slip = self.c_y * sl.tan_alpha;
-        let b = b_slip + sl.camber_demand;
+        let b = self.c_y * sl.tan_alpha;
         let n2 = a * a + b * b;
         if n2 == 0.0 || fz_lbf <= 0.0 || mu <= 0.0 {
             return BrushForce {
@@ -137,7 +133,7 @@ impl BrushTire {
         // Share of the linear demand the tire gives (1 at small slip): the aligning moment is
         // the slip part of the side force acting the trail behind the contact centre.
         let k = f / (n * fz_lbf);
-        let mz = self.trail_ft * trail_fraction(psi) * b_slip * fz_lbf * k * sl.travel;
+        let mz = self.trail_ft * trail_fraction(psi) * b * fz_lbf * k * sl.travel;
         BrushForce {
             fx_lbf: -f * dir_x,
             fy_lbf: -f * dir_y,
@@ -171,7 +167,6 @@ mod tests {
         Slip {
             s: s / (1.0 - s),
             tan_alpha: tan_alpha / (1.0 - s),
-            camber_demand: 0.0,
             travel: 1.0,
             vs_x_fps: s * u,
             vs_y_fps: tan_alpha * u,
@@ -253,7 +248,6 @@ mod tests {
         let sl = Slip {
             s: 3.0 * 0.08 / 16.0,
             tan_alpha: 0.0,
-            camber_demand: 0.0,
             travel: 1.0,
             vs_x_fps: u,
             vs_y_fps: u * alpha.tan(),

@@ -157,8 +157,6 @@ impl GearData {
         let slip = Slip {
             s: z.x / w.sigma_x_ft,
             tan_alpha: z.y / w.sigma_y_ft,
-            // The camber thrust lives in the tread (below): none on a tire that does not roll.
-            camber_demand: 0.0,
             travel,
             vs_x_fps: vs_x,
             vs_y_fps: v,
@@ -173,10 +171,7 @@ impl GearData {
         let mut dz = DVec2::new(vs_x - vr * slip.s, v - vr * (slip.tan_alpha + camber_slip));
         // Beyond full sliding the tread slides with the ground instead of deflecting further:
         // the outward part of its rate, in the force's metric, goes.
-        let (dx, dy) = (
-            w.tire.c_x * slip.s,
-            w.tire.c_y * slip.tan_alpha + slip.camber_demand,
-        );
+        let (dx, dy) = (w.tire.c_x * slip.s, w.tire.c_y * slip.tan_alpha);
         let share = plastic_of_ratio(bf.psi);
         if share > 0.0 {
             let n = (dx * dx + dy * dy).sqrt();
