@@ -1,8 +1,8 @@
 //! Braking on a slippery runway in a crosswind (issue 32): the 747-100 on ice, full brake with
 //! anti-skid, calm and in a 30 ft/s crosswind. Braking takes the tires' grip from cornering,
 //! so the braked aircraft drifts further downwind than one rolling free, stops about as soon
-//! as in calm air, and a pilot who lets go of the brakes while the drift grows holds it less
-//! far out.
+//! as in calm air, and a pilot who lets go of the brakes while the drift grows gets the
+//! cornering back and holds it less far out.
 
 use std::path::PathBuf;
 
@@ -96,6 +96,33 @@ fn on_ice_in_a_crosswind_braking_costs_cornering_and_letting_go_of_the_brakes_ho
     assert!(downwind_ft(&release) < downwind_ft(&braked));
     assert!(!release.summary.left_runway && release.summary.rest_time_s.is_some());
     assert!(cycles >= 10, "{cycles} anti-skid cycles");
+    // In that run, the cornering comes back while the brakes are off: the mains' side force
+    // over their load, above 60 ft/s, with the brakes released against with them on.
+    let (off, on) = (side_share(&release, false), side_share(&release, true));
+    eprintln!("mains' side force / load in the release run: brakes off {off:.4}, on {on:.4}");
+    assert!(off > 1.3 * on, "brakes off {off}, on {on}");
+}
+
+/// The four main bogies' mean side force over their load above 60 ft/s, over the ticks with
+/// the pedals down (`braked`) or up.
+fn side_share(r: &inproc::BatchResult, braked: bool) -> f64 {
+    let (mut sum, mut n) = (0.0, 0.0);
+    for s in r
+        .states
+        .iter()
+        .filter(|s| s.ground_speed_fps > 60.0 && (s.brake_left > 0.5) == braked)
+    {
+        for w in s.wheels[1..5].iter().filter(|w| w.fz_lbf > 0.0) {
+            sum += w.fy_lbf.abs() / w.fz_lbf;
+            n += 1.0;
+        }
+    }
+    assert!(
+        n > 0.0,
+        "no tick with the brakes {}",
+        if braked { "on" } else { "off" }
+    );
+    sum / n
 }
 
 /// How many times the first main bogie's anti-skid let its wheel spin back up from a skid
