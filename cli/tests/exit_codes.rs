@@ -41,21 +41,31 @@ fn run(args: &[&str]) -> (Option<i32>, String) {
 
 const SGS: &str = "configs/aircraft/sgs_1_34.toml";
 
+/// A copy in `dir` of the shipped file `src` with its first line starting with `key` replaced by
+/// `line` (removed if empty), named after both.
+fn edited(dir: &Path, src: &str, key: &str, line: &str) -> PathBuf {
+    let text = std::fs::read_to_string(repo(src)).unwrap();
+    let mut done = false;
+    let lines: Vec<&str> = text
+        .lines()
+        .map(|l| {
+            if !done && l.starts_with(key) {
+                done = true;
+                line
+            } else {
+                l
+            }
+        })
+        .collect();
+    assert!(done, "{src} has a {key} line");
+    let path = dir.join(format!("{key}_{}.toml", line.len()));
+    std::fs::write(&path, lines.join("\n") + "\n").unwrap();
+    path
+}
+
 /// The shipped sailplane with its `mass_slug` line replaced by `line` (removed if empty).
 fn aircraft_with_mass(dir: &Path, line: &str) -> PathBuf {
-    let text = std::fs::read_to_string(repo(SGS)).unwrap();
-    let edited: Vec<&str> = text
-        .lines()
-        .map(|l| if l.starts_with("mass_slug") { line } else { l })
-        .collect();
-    assert_ne!(
-        edited.join("\n"),
-        text.trim_end(),
-        "the file has a mass_slug line"
-    );
-    let path = dir.join("aircraft.toml");
-    std::fs::write(&path, edited.join("\n") + "\n").unwrap();
-    path
+    edited(dir, SGS, "mass_slug", line)
 }
 
 #[test]
@@ -259,25 +269,8 @@ fn a_bad_wheel_or_runway_slope_exits_2_naming_the_file_the_key_and_the_range() {
     // The Cessna 182 (brush law): its first main's torque capacity and inertia removed, its
     // relaxation length and inertia not positive, and a runway sloping 6 %.
     let dir = tmp("wheels");
-    let text = std::fs::read_to_string(repo("configs/aircraft/cessna_182.toml")).unwrap();
-    let first = |key: &str, line: &str| {
-        let mut done = false;
-        let edited: Vec<&str> = text
-            .lines()
-            .map(|l| {
-                if !done && l.starts_with(key) {
-                    done = true;
-                    line
-                } else {
-                    l
-                }
-            })
-            .collect();
-        assert!(done, "{key}");
-        let path = dir.join(format!("{key}_{}.toml", line.len()));
-        std::fs::write(&path, edited.join("\n") + "\n").unwrap();
-        path
-    };
+    let cessna = "configs/aircraft/cessna_182.toml";
+    let first = |key: &str, line: &str| edited(&dir, cessna, key, line);
     let scenario = repo("configs/scenarios/cessna_182_crosswind.toml");
     let cases = [
         (

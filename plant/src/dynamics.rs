@@ -196,15 +196,16 @@ impl Plant {
     }
 
     /// Puts every brush-law wheel in steady free rolling for the state's motion: spin and tread
-    /// as they are after a long roll, unbraked; a wheel at rest is locked by its rolling
-    /// resistance.
+    /// as they are after a long roll ([`Plant::with_steady_treads`]), unbraked; a wheel at rest
+    /// is locked by its rolling resistance.
     fn roll_wheels(&mut self) {
+        self.state = self.with_steady_treads(&self.state);
+        let m = DMat3::from_quat(self.state.att);
         for i in 0..self.n_gear {
-            let Some(g) = &self.gear[i] else { continue };
-            let Some(w) = &g.wheel else { continue };
-            let (u, v) = self.wheel_ground_velocity(&self.state, i);
-            self.state.stick_ft[i] = w.steady_tread(u, v, self.camber_bank_rad(&self.state));
-            self.state.wheel_omega_radps[i] = w.steady_spin(u);
+            let Some(w) = self.gear[i].as_ref().and_then(|g| g.wheel.as_ref()) else {
+                continue;
+            };
+            let (u, _) = self.wheel_ground_velocity(&self.state, &m, i);
             let cap = w.brake.map_or(0.0, |b| b.torque_max_lbf_ft);
             let locked = u.abs() < V_REG_FPS;
             self.brakes[i] = WheelBrake {
@@ -216,31 +217,29 @@ impl Plant {
                 onset_lbf_ft: cap,
                 ..WheelBrake::default()
             };
-            if self.brakes[i].locked {
+            if locked {
                 self.state.wheel_omega_radps[i] = 0.0;
             }
         }
     }
 
-    /// The contact point's ground velocity along and across unit `i`'s heading at `x`, ft/s,
-    /// with its caster angle or its steering command (the strut's compression left out).
-    fn wheel_ground_velocity(&self, x: &State, i: usize) -> (f64, f64) {
+    /// The contact point's ground velocity along and across unit `i`'s heading at `x` (body to
+    /// runway rotation `m`), ft/s, the heading as the contact takes it
+    /// ([`GearData::ground_axes`]) with its caster angle or its steering command (the strut's
+    /// compression left out).
+    fn wheel_ground_velocity(&self, x: &State, m: &DMat3, i: usize) -> (f64, f64) {
         let Some(g) = &self.gear[i] else {
             return (0.0, 0.0);
         };
-        let m = DMat3::from_quat(x.att);
-        let vp = m * (x.vel_fps + x.omega_rps.cross(g.pos));
+        let cmd = &self.wheel_cmd[i];
         let steer = match g.mount {
             Mount::Castering(_) => x.caster_rad[i],
-            _ => self.wheel_cmd[i].steer_rad,
+            _ => cmd.steer_rad,
         };
-        let h = m * DVec3::new(steer.cos(), steer.sin(), 0.0);
-        let len = h.truncate().length();
-        if len < 1e-6 {
+        let Some((fwd, right)) = g.ground_axes(m, cmd, steer) else {
             return (0.0, 0.0);
-        }
-        let fwd = DVec3::new(h.x / len, h.y / len, 0.0);
-        let right = DVec3::new(-fwd.y, fwd.x, 0.0);
+        };
+        let vp = *m * (x.vel_fps + x.omega_rps.cross(g.pos));
         (vp.dot(fwd), vp.dot(right))
     }
 
@@ -270,9 +269,10 @@ impl Plant {
     /// (transient slip settled): the quasi-steady tire of the linear model.
     pub fn with_steady_treads(&self, x: &State) -> State {
         let mut y = *x;
+        let m = DMat3::from_quat(x.att);
         for i in 0..self.n_gear {
             if let Some(w) = self.gear[i].as_ref().and_then(|g| g.wheel.as_ref()) {
-                let (u, v) = self.wheel_ground_velocity(x, i);
+                let (u, v) = self.wheel_ground_velocity(x, &m, i);
                 y.stick_ft[i] = w.steady_tread(u, v, self.camber_bank_rad(x));
                 y.wheel_omega_radps[i] = w.steady_spin(u);
             }
@@ -322,12 +322,13 @@ impl Plant {
     /// Each brake's anti-skid and actuator over a step of `dt_s`, from the slip ratio at the
     /// step's start.
     fn run_brakes(&mut self, dt_s: f64) {
+        let m = DMat3::from_quat(self.state.att);
         for i in 0..self.n_gear {
             let Some(w) = self.gear[i].as_ref().and_then(|g| g.wheel.as_ref()) else {
                 continue;
             };
             let Some(brake) = w.brake else { continue };
-            let (u, _) = self.wheel_ground_velocity(&self.state, i);
+            let (u, _) = self.wheel_ground_velocity(&self.state, &m, i);
             let omega = self.state.wheel_omega_radps[i];
             let slip = if u.abs() > V_REG_FPS {
                 (u - omega * w.radius_ft) / u

@@ -340,6 +340,13 @@ static INITIAL_SCHEMA: Schema = Schema {
     ],
 };
 
+/// A runway's longitudinal or cross slope, % (`plant::surface::MAX_SLOPE_PCT` either way).
+const SLOPE_PCT: Kind = num(
+    -plant::surface::MAX_SLOPE_PCT,
+    plant::surface::MAX_SLOPE_PCT,
+    "%",
+);
+
 static RUNWAY_SCHEMA: Schema = Schema {
     fields: &[
         req("width_ft", num(1.0, 1000.0, "ft")),
@@ -351,22 +358,8 @@ static RUNWAY_SCHEMA: Schema = Schema {
         ),
         opt("mu_max", num(0.01, 2.0, "")),
         opt("mu_slide", num(0.01, 2.0, "")),
-        req(
-            "slope_pct",
-            num(
-                -plant::surface::MAX_SLOPE_PCT,
-                plant::surface::MAX_SLOPE_PCT,
-                "%",
-            ),
-        ),
-        req(
-            "cross_slope_pct",
-            num(
-                -plant::surface::MAX_SLOPE_PCT,
-                plant::surface::MAX_SLOPE_PCT,
-                "%",
-            ),
-        ),
+        req("slope_pct", SLOPE_PCT),
+        req("cross_slope_pct", SLOPE_PCT),
     ],
 };
 

@@ -1,10 +1,10 @@
 //! A rolling unit under the brush law: the strut as for the paper's law, the spinning wheel
 //! and its tread ([`crate::wheel`]) feeding the brush tire ([`crate::brush`]).
 
-use glam::{DVec2, DVec3};
+use glam::DVec2;
 
 use super::{Contact, ContactInputs, GearData, GroundForce, plastic_of_ratio, stick_weight};
-use crate::aircraft::{Gear, Mount};
+use crate::aircraft::Gear;
 use crate::brush::{BrushTire, Slip, travel_sign};
 use crate::state::WheelOutput;
 use crate::tire::{TireForce, TireSigns, V_REG_FPS};
@@ -92,7 +92,7 @@ impl GearData {
         let z = inp.x.stick_ft[unit];
         let omega = inp.x.wheel_omega_radps[unit];
         let wb = &inp.brakes[unit];
-        let pen = self.penetration(inp);
+        let under = self.ground(inp);
         let vp_body = inp.x.vel_fps + inp.x.omega_rps.cross(self.pos);
         let (steer, caster_d) = self.steer(inp, cmd, unit, vp_body);
         // Off the ground only the brake turns the wheel.
@@ -103,7 +103,7 @@ impl GearData {
                 -wb.spin_sign * hold * w.inv_inertia
             }
         };
-        if pen <= 0.0 {
+        if under.pen_ft <= 0.0 {
             let mut c = Contact::airborne(steer, caster_d, z);
             c.spin_radps2 = spin_free(wb.torque_lbf_ft);
             c.wheel.omega_radps = omega;
@@ -111,23 +111,12 @@ impl GearData {
             return c;
         }
         let vp = inp.m * vp_body;
-        let fz = self.strut_load(pen, self.sink_rate(inp, vp));
-        let heading = if steer == 0.0 {
-            inp.m.x_axis
-        } else {
-            let (sn, cs) = if matches!(self.mount, Mount::Castering(_)) {
-                steer.sin_cos()
-            } else {
-                cmd.steer_sin_cos
-            };
-            inp.m * DVec3::new(cs, sn, 0.0)
-        };
-        let fwd_len = heading.truncate().length();
-        if fwd_len < 1e-6 {
+        let fz = self.strut_load(under.pen_ft, under.sink_rate(vp));
+        let Some((fwd, right)) = self.ground_axes(&inp.m, cmd, steer) else {
             let g = self.coulomb_force(inp, fz, vp, z);
             let pinned = caster_d.is_none_or(|c| c.pinned);
-            let mut c = Contact {
-                load: Some(self.airframe_load(inp, pinned, pen, fz, &g)),
+            return Contact {
+                load: Some(self.airframe_load(inp, pinned, &under, fz, &g)),
                 caster: caster_d,
                 stick_fps: g.stick_fps,
                 wheel: WheelOutput {
@@ -137,14 +126,9 @@ impl GearData {
                     brake_torque_lbf_ft: wb.torque_lbf_ft,
                     ..WheelOutput::default()
                 },
-                spin_radps2: 0.0,
+                spin_radps2: spin_free(wb.torque_lbf_ft + w.mu_roll * fz * w.radius_ft),
             };
-            c.spin_radps2 = spin_free(wb.torque_lbf_ft + w.mu_roll * fz * w.radius_ft);
-            return c;
-        }
-        let inv_len = 1.0 / fwd_len;
-        let fwd = DVec3::new(heading.x * inv_len, heading.y * inv_len, 0.0);
-        let right = DVec3::new(-fwd.y, fwd.x, 0.0);
+        };
         let (u, v) = (vp.dot(fwd), vp.dot(right));
         let au = u.abs();
         let r = w.radius_ft;
@@ -241,7 +225,7 @@ impl GearData {
             stick_fps: dz,
         };
         let pinned = caster_d.is_none_or(|c| c.pinned);
-        let load = self.airframe_load(inp, pinned, pen, fz, &g);
+        let load = self.airframe_load(inp, pinned, &under, fz, &g);
         Contact {
             load: Some(load),
             caster: caster_d,

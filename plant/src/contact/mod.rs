@@ -172,6 +172,41 @@ pub(crate) struct GroundForce {
     pub(crate) stick_fps: DVec2,
 }
 
+/// The ground under one unit at one evaluation.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Ground {
+    /// How far the extended contact point is below the ground, along its normal, ft (> 0 in
+    /// contact).
+    pub(crate) pen_ft: f64,
+    /// The ground's cross slope `dz/dy` there (0 without a crown).
+    pub(crate) tilt: f64,
+}
+
+impl Ground {
+    /// The rate at which the contact point sinks into the ground, ft/s, from its runway-frame
+    /// velocity `vp`: along the ground's normal on a crowned runway.
+    #[inline]
+    pub(crate) fn sink_rate(&self, vp: DVec3) -> f64 {
+        if self.tilt == 0.0 {
+            vp.z
+        } else {
+            (vp.z - self.tilt * vp.y) / (1.0 + self.tilt * self.tilt).sqrt()
+        }
+    }
+
+    /// The ground's push `fz` on the contact, runway frame: along the ground's normal
+    /// (straight up without a crown).
+    #[inline]
+    pub(crate) fn normal_force(&self, fz: f64) -> DVec3 {
+        if self.tilt == 0.0 {
+            DVec3::new(0.0, 0.0, -fz)
+        } else {
+            let k = fz / (1.0 + self.tilt * self.tilt).sqrt();
+            DVec3::new(0.0, self.tilt * k, -k)
+        }
+    }
+}
+
 /// Deflection of a contact's static friction at breakaway, ft: the tread moves this far
 /// under a push of the whole friction limit before it slides (about 9 mm, the order of an
 /// aircraft tire's lateral deflection before its footprint slips).
@@ -268,22 +303,22 @@ impl GearData {
         }
         let cmd = &inp.cmd[unit];
         let stick = inp.x.stick_ft[unit];
-        let pen = self.penetration(inp);
+        let under = self.ground(inp);
         let castering = matches!(self.mount, Mount::Castering(_));
-        if pen <= 0.0 && !castering {
+        if under.pen_ft <= 0.0 && !castering {
             // Nothing else to evaluate: only a castering wheel moves while off the ground.
             return Contact::airborne(cmd.steer_rad, None, stick);
         }
         let vp_body = inp.x.vel_fps + inp.x.omega_rps.cross(self.pos);
         let (steer, caster_d) = self.steer(inp, cmd, unit, vp_body);
-        if pen <= 0.0 {
+        if under.pen_ft <= 0.0 {
             return Contact::airborne(steer, caster_d, stick);
         }
         let vp = inp.m * vp_body;
-        let fz = self.strut_load(pen, self.sink_rate(inp, vp));
+        let fz = self.strut_load(under.pen_ft, under.sink_rate(vp));
         let ground = self.ground_force(inp, cmd, steer, fz, vp, stick);
         let pinned = caster_d.is_none_or(|c| c.pinned);
-        let load = self.airframe_load(inp, pinned, pen, fz, &ground);
+        let load = self.airframe_load(inp, pinned, &under, fz, &ground);
         Contact {
             load: Some(load),
             caster: caster_d,
@@ -300,55 +335,54 @@ impl GearData {
         }
     }
 
-    /// How far the extended contact point is below the runway, ft (> 0 in contact), measured
-    /// along the ground's normal, and the ground's cross slope `dz/dy` under it (0 on a runway
-    /// without a crown).
+    /// The ground under the unit: how far the extended contact point is below it and the
+    /// ground's cross slope there, worked out once per evaluation.
     #[inline]
-    pub(crate) fn penetration(&self, inp: &ContactInputs) -> f64 {
+    pub(crate) fn ground(&self, inp: &ContactInputs) -> Ground {
         let z = inp.x.pos_ft.z + inp.m.row(2).dot(self.pos);
         if inp.runway.cross_slope_pct == 0.0 {
-            return z;
+            return Ground {
+                pen_ft: z,
+                tilt: 0.0,
+            };
         }
         let (depth, tilt) = inp
             .runway
             .crown_ft(inp.x.pos_ft.y + inp.m.row(1).dot(self.pos));
-        (z - depth) / (1.0 + tilt * tilt).sqrt()
-    }
-
-    /// The ground's cross slope `dz/dy` under the unit (0 without a crown).
-    #[inline]
-    pub(crate) fn ground_tilt(&self, inp: &ContactInputs) -> f64 {
-        if inp.runway.cross_slope_pct == 0.0 {
-            return 0.0;
+        Ground {
+            pen_ft: (z - depth) / (1.0 + tilt * tilt).sqrt(),
+            tilt,
         }
-        inp.runway
-            .crown_ft(inp.x.pos_ft.y + inp.m.row(1).dot(self.pos))
-            .1
     }
 
-    /// The rate at which the contact point sinks into the ground, ft/s, from its runway-frame
-    /// velocity `vp`: along the ground's normal on a crowned runway.
+    /// The wheel's rolling direction and its right, horizontal unit vectors of the runway
+    /// frame, for a wheel at `steer` to the body (a caster's angle is state, a steered wheel's
+    /// the command's); `None` when the heading is (nearly) vertical.
     #[inline]
-    pub(crate) fn sink_rate(&self, inp: &ContactInputs, vp: DVec3) -> f64 {
-        let tilt = self.ground_tilt(inp);
-        if tilt == 0.0 {
-            vp.z
+    pub(crate) fn ground_axes(
+        &self,
+        m: &DMat3,
+        cmd: &WheelCommand,
+        steer: f64,
+    ) -> Option<(DVec3, DVec3)> {
+        // The body X axis when unsteered.
+        let heading = if steer == 0.0 {
+            m.x_axis
         } else {
-            (vp.z - tilt * vp.y) / (1.0 + tilt * tilt).sqrt()
+            let (sn, cs) = if matches!(self.mount, Mount::Castering(_)) {
+                steer.sin_cos()
+            } else {
+                cmd.steer_sin_cos
+            };
+            *m * DVec3::new(cs, sn, 0.0)
+        };
+        let fwd_len = heading.truncate().length();
+        if fwd_len < 1e-6 {
+            return None;
         }
-    }
-
-    /// The ground's push `fz` on the contact, runway frame: along the ground's normal (straight
-    /// up without a crown).
-    #[inline]
-    pub(crate) fn normal_force(&self, inp: &ContactInputs, fz: f64) -> DVec3 {
-        let tilt = self.ground_tilt(inp);
-        if tilt == 0.0 {
-            DVec3::new(0.0, 0.0, -fz)
-        } else {
-            let k = fz / (1.0 + tilt * tilt).sqrt();
-            DVec3::new(0.0, tilt * k, -k)
-        }
+        let inv_len = 1.0 / fwd_len;
+        let fwd = DVec3::new(heading.x * inv_len, heading.y * inv_len, 0.0);
+        Some((fwd, DVec3::new(-fwd.y, fwd.x, 0.0)))
     }
 
     /// The wheel's angle to the body and, castering, that angle's derivative; the caster
@@ -395,25 +429,9 @@ impl GearData {
         vp: DVec3,
         stick: DVec2,
     ) -> GroundForce {
-        // The wheel's rolling direction in the runway frame; the body X axis when unsteered.
-        let heading = if steer == 0.0 {
-            inp.m.x_axis
-        } else {
-            // A caster's angle is state; a steered wheel's is the command's.
-            let (sn, cs) = if matches!(self.mount, Mount::Castering(_)) {
-                steer.sin_cos()
-            } else {
-                cmd.steer_sin_cos
-            };
-            inp.m * DVec3::new(cs, sn, 0.0)
-        };
-        let fwd_len = heading.truncate().length();
-        if fwd_len < 1e-6 {
+        let Some((fwd, right)) = self.ground_axes(&inp.m, cmd, steer) else {
             return self.coulomb_force(inp, fz, vp, stick);
-        }
-        let inv_len = 1.0 / fwd_len;
-        let fwd = DVec3::new(heading.x * inv_len, heading.y * inv_len, 0.0);
-        let right = DVec3::new(-fwd.y, fwd.x, 0.0);
+        };
         let (u, v) = (vp.dot(fwd), vp.dot(right));
         let rolling = !matches!(self.mount, Mount::Skid);
         // No libm `hypot` in the step: the speeds here are far from overflow.
@@ -530,14 +548,14 @@ impl GearData {
         &self,
         inp: &ContactInputs,
         pinned: bool,
-        pen: f64,
+        under: &Ground,
         fz: f64,
         g: &GroundForce,
     ) -> Load {
-        let force = inp.mt * (g.runway_lbf + self.normal_force(inp, fz));
+        let force = inp.mt * (g.runway_lbf + under.normal_force(fz));
         // Runway-frame vertical expressed in body axes.
         let down = inp.mt.z_axis;
-        let point = self.pos - pen * down;
+        let point = self.pos - under.pen_ft * down;
         let aligning = if pinned { g.tire.mz_ft_lbf } else { 0.0 };
         Load {
             force_lbf: force,
@@ -588,7 +606,8 @@ impl GearData {
     fn contact_jsbsim(&self, inp: &ContactInputs, unit: usize, j: &JsbsimContact) -> Contact {
         let cmd = &inp.cmd[unit];
         let stick = inp.x.stick_ft[unit];
-        let pen = self.penetration(inp);
+        let under = self.ground(inp);
+        let pen = under.pen_ft;
         // The strut's direction (body z) against the runway vertical: FGLGear's LGearProj.
         let proj = inp.m.z_axis.z;
         let bogey = j.contact_type == ContactType::Bogey;
@@ -679,7 +698,7 @@ impl GearData {
         } else {
             -STICK_RELAX_PER_S * stick
         };
-        let force = inp.mt * (fwd * fx + right * fy + self.normal_force(inp, fz));
+        let force = inp.mt * (fwd * fx + right * fy + under.normal_force(fz));
         Contact {
             load: Some(Load {
                 force_lbf: force,
