@@ -353,6 +353,7 @@ mod tests {
                 aileron_max_rad: 0.3,
                 elevator_max_rad: 0.4,
                 nose_steer_max_rad: 0.0,
+                autobrake_levels: 0,
             },
             state: Some(state),
             commanded: Controls {

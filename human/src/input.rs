@@ -415,6 +415,7 @@ impl InputModel {
             // No key or axis for JSBSim's center brake; the wire does not carry it either.
             brake_center: 0.0,
             tail_wheel_locked: self.tail_wheel_locked,
+            ..Controls::default()
         };
         let c = if c.first_non_finite().is_some() {
             Controls {
@@ -446,6 +447,7 @@ mod tests {
         aileron_max_rad: 0.3,
         elevator_max_rad: 0.4,
         nose_steer_max_rad: 0.0,
+        autobrake_levels: 0,
     };
 
     /// Presses `a` every `every_s` from `from_s` to `to_s` (auto-repeat) and advances to `to_s`;

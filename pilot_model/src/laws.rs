@@ -212,6 +212,7 @@ impl Pilot {
             // The pilot brakes by the pedals only; the wire has no center brake to send.
             brake_center: 0.0,
             tail_wheel_locked: c.tail_wheel_locked,
+            ..Controls::default()
         });
         controls
     }
@@ -295,6 +296,7 @@ mod tests {
                 aileron_max_rad: 0.3,
                 elevator_max_rad: 0.3,
                 nose_steer_max_rad: 0.2,
+                autobrake_levels: 0,
             },
             split_brakes,
         };

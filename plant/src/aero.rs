@@ -36,6 +36,7 @@ use glam::DVec3;
 use crate::aircraft::Aircraft;
 use crate::controls::Controls;
 use crate::fastmath;
+use crate::spoilers::Spoilers;
 use crate::units::RHO_SL_SLUG_PER_FT3;
 
 /// Airspeed below which aerodynamic forces are taken as zero, ft/s.
@@ -80,11 +81,47 @@ pub fn angle_of_attack_rad(v_air: DVec3) -> f64 {
     fastmath::atan2(v_air.z, v_air.x.abs())
 }
 
+/// What the landing's systems add to the aerodynamics: the ground spoilers' deployment and
+/// the rudder's effectiveness left by the reversers' efflux.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct AeroExtras {
+    /// Spoiler deployment, 0..1.
+    pub spoiler: f64,
+    /// The spoilers' increments (none: no change).
+    pub spoilers: Option<Spoilers>,
+    /// Factor on the rudder's side force and yawing moment, 0..1.
+    pub rudder_factor: f64,
+}
+
+impl AeroExtras {
+    /// No spoilers out, the rudder fully effective.
+    pub const NONE: AeroExtras = AeroExtras {
+        spoiler: 0.0,
+        spoilers: None,
+        rudder_factor: 1.0,
+    };
+}
+
 /// Aerodynamic loads for air velocity `v_air` (body axes, ft/s: body velocity minus
 /// wind) and body rates `omega` (rad/s).
 #[inline]
 pub fn loads(ac: &Aircraft, v_air: DVec3, omega: DVec3, c: &Controls) -> AeroLoads {
+    loads_with(ac, v_air, omega, c, &AeroExtras::NONE)
+}
+
+/// [`loads`] with the spoilers' lift, drag and pitching-moment increments, each times their
+/// deployment, and the rudder's terms times `rudder_factor`. With [`AeroExtras::NONE`] it is
+/// [`loads`], bit for bit.
+#[inline]
+pub fn loads_with(
+    ac: &Aircraft,
+    v_air: DVec3,
+    omega: DVec3,
+    c: &Controls,
+    x: &AeroExtras,
+) -> AeroLoads {
     let a = &ac.aero;
+    let rudder_rad = c.rudder_rad * x.rudder_factor;
     let speed = v_air.length();
     let cf = a.crossflow();
     if speed < MIN_AIRSPEED_FPS || (a.wing_area_ft2 == 0.0 && cf.cd_area_ft2 == 0.0) {
@@ -109,7 +146,7 @@ pub fn loads(ac: &Aircraft, v_air: DVec3, omega: DVec3, c: &Controls) -> AeroLoa
     // |cos(beta)| = sqrt(u^2 + w^2)/V, so neither needs the angle itself.
     let sin_beta = v * inv_speed;
     let lifting = sin_beta * (sym_fps * inv_speed); // sin(beta) |cos(beta)|, slope 1 at zero
-    let cy = a.cy_beta_per_rad * lifting + a.cy_r_per_rad * rh + a.cy_dr_per_rad * c.rudder_rad;
+    let cy = a.cy_beta_per_rad * lifting + a.cy_r_per_rad * rh + a.cy_dr_per_rad * rudder_rad;
     let croll = a.croll_beta_per_rad * lifting
         + a.croll_p_per_rad * ph
         + a.croll_r_per_rad * rh
@@ -118,7 +155,7 @@ pub fn loads(ac: &Aircraft, v_air: DVec3, omega: DVec3, c: &Controls) -> AeroLoa
         + a.cn_r_per_rad * rh
         + a.cn_p_per_rad * ph
         + a.cn_da_per_rad * c.aileron_rad
-        + a.cn_dr_per_rad * c.rudder_rad;
+        + a.cn_dr_per_rad * rudder_rad;
     // Viscous cross-flow drag of the side-view parts, each part at its own station seeing the
     // side velocity there: (p, q, r) x (x_i, 0, 0) = (0, r x_i, -q x_i), so v_i = v + r x_i
     // (the cross-flow is taken in Y only). With r = 0 this is -q sum(cd_i A_i) sin|sin| at
@@ -146,10 +183,19 @@ pub fn loads(ac: &Aircraft, v_air: DVec3, omega: DVec3, c: &Controls) -> AeroLoa
     } else {
         (0.0, 1.0)
     };
-    let cl = a.cl + a.cl_alpha_per_rad * alpha;
-    let cd = a.cd0 + a.cd_k * cl * cl;
-    let cm =
+    let mut cl = a.cl + a.cl_alpha_per_rad * alpha;
+    let mut cd = a.cd0 + a.cd_k * cl * cl;
+    let mut cm =
         a.cm0 + a.cm_alpha_per_rad * alpha + a.cm_q_per_rad * qh + a.cm_de_per_rad * c.elevator_rad;
+    if let Some(sp) = x.spoilers
+        && x.spoiler != 0.0
+    {
+        // The increments at full deployment, proportional to it; the induced drag follows the
+        // wing's own lift (the spoilers' drag increment is measured with it).
+        cl += sp.cl_full * x.spoiler;
+        cd += sp.cd_full * x.spoiler;
+        cm += sp.cm_full * x.spoiler;
+    }
     let qs = qbar * s;
     let qs_sym = qbar_sym * s;
     // Drag against the velocity in the plane of symmetry: q_sym S cd (u, 0, w)/|(u, 0, w)|,

@@ -1,5 +1,8 @@
 //! The controls the plant applies and the one place they are clamped to the aircraft's limits.
 
+/// The most engines an aircraft may have (matches the wire format).
+pub const MAX_ENGINES: usize = 4;
+
 /// Control-surface deflections and wheel commands, rad (brakes 0..1).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct Controls {
@@ -24,12 +27,26 @@ pub struct Controls {
     pub brake_center: f64,
     /// Whether a lockable castering wheel is locked straight (see [`crate::aircraft::Caster`]).
     pub tail_wheel_locked: bool,
+    /// Each engine's power lever, 0 (idle) to 1 (maximum), in the aircraft file's engine order:
+    /// forward thrust with its reverse lever down, reverse thrust with it up
+    /// ([`crate::engine::Engine::advance`]). Entries past the aircraft's engines are ignored.
+    pub throttle: [f64; MAX_ENGINES],
+    /// Each engine's reverse lever: up (true) asks its reverser deployed.
+    pub reverse: [bool; MAX_ENGINES],
+    /// Spoiler (speed-brake) lever, 0 (down) to 1 (up).
+    pub spoiler: f64,
+    /// Whether the spoiler lever is armed: the ground spoilers deploy at touchdown
+    /// ([`crate::spoilers::Spoilers::target`]).
+    pub spoilers_armed: bool,
+    /// Autobrake selector: 0 off, `n` the aircraft's `n`th level ([`crate::autobrake`]);
+    /// above the aircraft's levels it is clamped to its highest.
+    pub autobrake: u32,
 }
 
 impl Controls {
-    /// The continuous controls as `(field name, value)` pairs, in struct order (the lock, a
-    /// flag, is not among them).
-    pub fn fields(&self) -> [(&'static str, f64); 7] {
+    /// The continuous controls as `(field name, value)` pairs, in struct order (the flags and
+    /// the autobrake selector are not among them).
+    pub fn fields(&self) -> [(&'static str, f64); 12] {
         [
             ("rudder_rad", self.rudder_rad),
             ("aileron_rad", self.aileron_rad),
@@ -38,7 +55,20 @@ impl Controls {
             ("brake_left", self.brake_left),
             ("brake_right", self.brake_right),
             ("brake_center", self.brake_center),
+            ("throttle[0]", self.throttle[0]),
+            ("throttle[1]", self.throttle[1]),
+            ("throttle[2]", self.throttle[2]),
+            ("throttle[3]", self.throttle[3]),
+            ("spoiler", self.spoiler),
         ]
+    }
+
+    /// Whether every power lever of the first `engines` engines is at idle (at or below
+    /// [`crate::engine::IDLE_LEVER`]).
+    pub fn levers_idle(&self, engines: usize) -> bool {
+        self.throttle[..engines.min(MAX_ENGINES)]
+            .iter()
+            .all(|&t| t <= crate::engine::IDLE_LEVER)
     }
 
     /// The first non-finite field, if any, as `(name, value)`.
@@ -82,6 +112,8 @@ pub struct ControlLimits {
     pub elevator_max_rad: f64,
     /// Tiller command of the steerable wheel, +/- rad (0 when no wheel steers).
     pub nose_steer_max_rad: f64,
+    /// The highest autobrake level (0 without an autobrake).
+    pub autobrake_levels: u32,
 }
 
 /// Bit set naming the fields [`ControlLimits::clamp`] changed.
@@ -103,9 +135,15 @@ impl ClampedFields {
     pub const BRAKE_RIGHT: Self = Self(1 << 5);
     /// `brake_center` was clamped.
     pub const BRAKE_CENTER: Self = Self(1 << 6);
+    /// `throttle[0]` was clamped (`THROTTLE_0 << i` for engine `i`).
+    pub const THROTTLE_0: Self = Self(1 << 7);
+    /// `spoiler` was clamped.
+    pub const SPOILER: Self = Self(1 << 11);
+    /// `autobrake` was clamped to the aircraft's highest level.
+    pub const AUTOBRAKE: Self = Self(1 << 12);
 
     /// In the order of [`Controls::fields`].
-    const ORDER: [Self; 7] = [
+    const ORDER: [Self; 12] = [
         Self::RUDDER,
         Self::AILERON,
         Self::ELEVATOR,
@@ -113,6 +151,11 @@ impl ClampedFields {
         Self::BRAKE_LEFT,
         Self::BRAKE_RIGHT,
         Self::BRAKE_CENTER,
+        Self(1 << 7),
+        Self(1 << 8),
+        Self(1 << 9),
+        Self(1 << 10),
+        Self::SPOILER,
     ];
 
     /// True if no field was clamped.
@@ -132,12 +175,13 @@ impl ClampedFields {
             .zip(Controls::default().fields())
             .filter(move |(f, _)| self.contains(*f))
             .map(|(_, (n, _))| n)
+            .chain(self.contains(Self::AUTOBRAKE).then_some("autobrake"))
     }
 }
 
 impl ControlLimits {
-    /// `c` with every field inside its limit, and which fields had to be moved; the tail-wheel
-    /// lock passes unchanged. NaN stays NaN: refuse non-finite controls before (see
+    /// `c` with every field inside its limit, and which fields had to be moved; the flags
+    /// (tail-wheel lock, reverse levers, spoiler arming) pass unchanged. NaN stays NaN: refuse non-finite controls before (see
     /// [`Controls::first_non_finite`]).
     pub fn clamp(&self, c: &Controls) -> (Controls, ClampedFields) {
         let mut clamped = ClampedFields::default();
@@ -166,7 +210,22 @@ impl ControlLimits {
             brake_right: fit(c.brake_right, 0.0, 1.0, ClampedFields::BRAKE_RIGHT),
             brake_center: fit(c.brake_center, 0.0, 1.0, ClampedFields::BRAKE_CENTER),
             tail_wheel_locked: c.tail_wheel_locked,
+            throttle: [0, 1, 2, 3].map(|i| {
+                fit(
+                    c.throttle[i],
+                    0.0,
+                    1.0,
+                    ClampedFields(ClampedFields::THROTTLE_0.0 << i),
+                )
+            }),
+            reverse: c.reverse,
+            spoiler: fit(c.spoiler, 0.0, 1.0, ClampedFields::SPOILER),
+            spoilers_armed: c.spoilers_armed,
+            autobrake: c.autobrake.min(self.autobrake_levels),
         };
+        if applied.autobrake != c.autobrake {
+            clamped.0 |= ClampedFields::AUTOBRAKE.0;
+        }
         (applied, clamped)
     }
 
@@ -186,6 +245,7 @@ mod tests {
         aileron_max_rad: 0.3,
         elevator_max_rad: 0.4,
         nose_steer_max_rad: 0.0,
+        autobrake_levels: 0,
     };
 
     #[test]
@@ -199,6 +259,7 @@ mod tests {
             brake_right: 0.0,
             brake_center: 0.5,
             tail_wheel_locked: true,
+            ..Controls::default()
         };
         assert_eq!(LIMITS.clamp(&c), (c, ClampedFields::default()));
     }
@@ -214,6 +275,7 @@ mod tests {
             brake_right: 3.0,
             brake_center: 1.5,
             tail_wheel_locked: false,
+            ..Controls::default()
         };
         let (k, f) = LIMITS.clamp(&c);
         assert_eq!(

@@ -6,14 +6,19 @@
 
 use glam::{DMat3, DQuat, DVec2, DVec3, EulerRot};
 
-use crate::aero;
-use crate::aircraft::{Aircraft, MAX_GEAR, Mount};
+use crate::aero::{self, AeroExtras};
+use crate::aircraft::{Aircraft, GearRole, MAX_GEAR, Mount};
+use crate::autobrake::{AutobrakeInputs, AutobrakeState};
 use crate::contact::{ContactInputs, GearData, WheelCommand};
 use crate::controls::{ClampedFields, Controls};
+use crate::engine::{self, EngineCommand, EngineState, MAX_ENGINES};
+use crate::failures::{Failures, free_nose_mount};
 use crate::fastmath;
+use crate::spoilers::SpoilerInputs;
 use crate::state::{State, WheelOutput, wrap_pi};
 use crate::surface::Runway;
 use crate::tire::V_REG_FPS;
+use crate::touchdown::{Touchdown, TouchdownError};
 use crate::units::G_FPS2;
 use crate::wheel::{LOCK_DAMPING_RAMP_S, WheelBrake};
 
@@ -44,6 +49,32 @@ pub enum PlantError {
     /// A non-finite initial condition.
     #[error("initial condition `{0}` is not finite")]
     NotFinite(&'static str),
+    /// The touchdown cannot be flown.
+    #[error(transparent)]
+    Touchdown(#[from] TouchdownError),
+    /// At the touchdown attitude a unit other than a main wheel is below the main wheels.
+    #[error(
+        "at the touchdown attitude gear unit `{unit}` is {below_ft:.2} ft below the lowest main wheel: it would touch first"
+    )]
+    NotOnMains {
+        /// The unit's name.
+        unit: String,
+        /// How far below the lowest main-gear contact point it is, ft.
+        below_ft: f64,
+    },
+    /// The aircraft has no main-gear unit to touch down on.
+    #[error("the aircraft has no main-gear unit to touch down on")]
+    NoMains,
+    /// A failure names an engine or gear unit the aircraft does not have.
+    #[error("failure of {what} {index}: the aircraft has {count}")]
+    NoSuchUnit {
+        /// `engine` or `gear unit`.
+        what: &'static str,
+        /// The slot named.
+        index: usize,
+        /// How many the aircraft has.
+        count: usize,
+    },
 }
 
 /// Initial condition of a run (radians inside).
@@ -112,6 +143,31 @@ pub struct Plant {
     brakes: [WheelBrake; MAX_GEAR],
     /// Whether any unit has a spinning wheel (`tire_model = "brush"`).
     spinning: bool,
+    /// Whether the aircraft has engines, spoilers, an autobrake or a failure set: the landing's
+    /// systems then run each step. Without them the step is the former one, bit for bit.
+    systems: bool,
+    /// Each engine's spool, reverser and failure state, by engine.
+    engines: [EngineState; MAX_ENGINES],
+    /// Ground spoilers' deployment, 0..1.
+    spoiler_pos: f64,
+    /// Whether the spoilers' auto-deployment has fired.
+    spoilers_deployed: bool,
+    /// The autobrake's loop state.
+    autobrake: AutobrakeState,
+    /// The pedal the autobrake sends to every braked wheel, 0..1.
+    autobrake_pedal: f64,
+    /// Deceleration the brakes give at full pedal at the aircraft's weight, ft/s^2 (the
+    /// autobrake loop's scale).
+    full_decel_fps2: f64,
+    /// The failures set.
+    failures: Failures,
+    /// Whether every main-gear unit carried load at the last step's start.
+    mains_on_ground: bool,
+    /// Whether any main-gear unit carried load at the last step's start.
+    any_main_on_ground: bool,
+    /// The tick of the first main-wheel contact (`None` before it, or for a start on the
+    /// wheels, the first tick).
+    touchdown_tick: Option<u64>,
 }
 
 impl Plant {
@@ -134,6 +190,97 @@ impl Plant {
                 return Err(PlantError::NotFinite(name));
             }
         }
+        let att = DQuat::from_euler(EulerRot::ZYX, ic.heading_rad, ic.pitch_rad, ic.bank_rad);
+        let v_runway = DVec3::new(ic.track_rad.cos(), ic.track_rad.sin(), 0.0) * ic.speed_fps;
+        let vel = att.inverse() * v_runway;
+        let mut plant = Self::assemble(ac, att, vel, ic.y_ft, ic.heading_rad);
+        plant.runway = *runway;
+        plant.update_wheel_commands();
+        plant.roll_wheels();
+        plant.settle()?;
+        if ic.settle_pitch {
+            plant.settle_pitch(ic, v_runway)?;
+        }
+        // On the wheels from the start: the mains are down at tick 0.
+        plant.observe_ground(&plant.wheel_outputs());
+        if plant.any_main_on_ground {
+            plant.touchdown_tick = Some(0);
+        }
+        Ok(plant)
+    }
+
+    /// Builds a plant at a touchdown on `runway` in the runway-frame wind `wind_fps` of the
+    /// first instant: the lowest main-gear contact point (strut extended) on the runway, the
+    /// ground velocity that flies the airspeed along the track ([`Touchdown`]), no body rates,
+    /// every brush-law wheel at rest, engines at idle, reversers stowed, spoilers retracted.
+    pub fn touchdown(
+        ac: &Aircraft,
+        td: &Touchdown,
+        runway: &Runway,
+        wind_fps: DVec3,
+    ) -> Result<Self, PlantError> {
+        if ac.gear.len() > MAX_GEAR {
+            return Err(PlantError::TooManyGear(ac.gear.len()));
+        }
+        let v_runway = td.ground_velocity_fps(wind_fps)?;
+        let att = td.attitude();
+        let vel = att.inverse() * v_runway;
+        let mut plant = Self::assemble(ac, att, vel, td.y_ft, td.track_rad + td.crab_rad);
+        plant.runway = *runway;
+        plant.wind_fps = wind_fps;
+        // How far below the c.g. each contact point is (the crown's depth under it taken off).
+        let depth = |g: &GearData| {
+            let p = att * g.pos;
+            p.z - runway.crown_ft(td.y_ft + p.y).0
+        };
+        let main_depth = ac
+            .gear
+            .iter()
+            .zip(&plant.gear)
+            .filter(|(g, _)| g.role == GearRole::Main)
+            .filter_map(|(_, d)| d.as_ref().map(depth))
+            .fold(f64::NEG_INFINITY, f64::max);
+        if !main_depth.is_finite() {
+            return Err(PlantError::NoMains);
+        }
+        for (g, d) in ac.gear.iter().zip(&plant.gear) {
+            let Some(d) = d else { continue };
+            let below = depth(d) - main_depth;
+            if g.role != GearRole::Main && below > 0.0 {
+                return Err(PlantError::NotOnMains {
+                    unit: g.name.clone(),
+                    below_ft: below,
+                });
+            }
+        }
+        plant.state.pos_ft.z = -main_depth;
+        plant.update_wheel_commands();
+        plant.roll_wheels();
+        plant.stop_wheels();
+        Ok(plant)
+    }
+
+    /// Records which main-gear units carry load in `out` (the wheel outputs at a step's
+    /// start), and the tick of the first main-wheel contact.
+    fn observe_ground(&mut self, out: &[WheelOutput; MAX_GEAR]) {
+        let mut all = true;
+        let mut any = false;
+        for (g, o) in self.ac.gear.iter().zip(out) {
+            if g.role == GearRole::Main {
+                all &= o.fz_lbf > 0.0;
+                any |= o.fz_lbf > 0.0;
+            }
+        }
+        self.mains_on_ground = all && any;
+        self.any_main_on_ground = any;
+        if any && self.touchdown_tick.is_none() {
+            self.touchdown_tick = Some(self.tick);
+        }
+    }
+
+    /// The plant at attitude `att` and body velocity `vel` (the c.g. at height 0, `y_ft` right
+    /// of the centerline), castering wheels aligned with their motion; everything else at rest.
+    fn assemble(ac: &Aircraft, att: DQuat, vel: DVec3, y_ft: f64, heading_rad: f64) -> Plant {
         let mut gear = [None; MAX_GEAR];
         for (slot, g) in gear.iter_mut().zip(&ac.gear) {
             *slot = Some(GearData::new(g, ac.tire_signs));
@@ -143,9 +290,6 @@ impl Plant {
             DVec3::new(0.0, ac.mass.iyy_slug_ft2, 0.0),
             DVec3::new(-ac.mass.ixz_slug_ft2, 0.0, ac.mass.izz_slug_ft2),
         );
-        let att = DQuat::from_euler(EulerRot::ZYX, ic.heading_rad, ic.pitch_rad, ic.bank_rad);
-        let v_runway = DVec3::new(ic.track_rad.cos(), ic.track_rad.sin(), 0.0) * ic.speed_fps;
-        let vel = att.inverse() * v_runway;
         let mut plant = Plant {
             ac: ac.clone(),
             gear,
@@ -154,7 +298,7 @@ impl Plant {
             inertia_inv: inertia.inverse(),
             inv_mass_per_slug: 1.0 / ac.mass.mass_slug,
             state: State {
-                pos_ft: DVec3::new(0.0, ic.y_ft, 0.0),
+                pos_ft: DVec3::new(0.0, y_ft, 0.0),
                 att,
                 vel_fps: vel,
                 omega_rps: DVec3::ZERO,
@@ -165,15 +309,29 @@ impl Plant {
             },
             time_s: 0.0,
             tick: 0,
-            heading_unwrapped: ic.heading_rad,
-            heading_wrapped: wrap_pi(ic.heading_rad),
+            heading_unwrapped: heading_rad,
+            heading_wrapped: wrap_pi(heading_rad),
             camber: ac.gear.iter().any(|g| g.y_gamma_per_rad != 0.0),
             controls: Controls::default(),
             wheel_cmd: [WheelCommand::default(); MAX_GEAR],
             wind_fps: DVec3::ZERO,
-            runway: *runway,
+            runway: Runway::of(crate::surface::Surface::Dry),
             brakes: [WheelBrake::default(); MAX_GEAR],
             spinning: ac.gear.iter().any(|g| g.wheel.is_some()),
+            systems: !ac.engines.is_empty() || ac.spoilers.is_some() || ac.autobrake.is_some(),
+            engines: [EngineState::default(); MAX_ENGINES],
+            spoiler_pos: 0.0,
+            spoilers_deployed: false,
+            autobrake: AutobrakeState {
+                last_speed_fps: f64::NAN,
+                ..AutobrakeState::default()
+            },
+            autobrake_pedal: 0.0,
+            full_decel_fps2: full_brake_decel_fps2(ac),
+            failures: Failures::default(),
+            mains_on_ground: false,
+            any_main_on_ground: false,
+            touchdown_tick: None,
         };
         for i in 0..plant.n_gear {
             if let Some(GearData {
@@ -186,13 +344,7 @@ impl Plant {
                 plant.state.caster_rad[i] = vp.y.atan2(vp.x).clamp(-c.stop_rad, c.stop_rad);
             }
         }
-        plant.update_wheel_commands();
-        plant.roll_wheels();
-        plant.settle()?;
-        if ic.settle_pitch {
-            plant.settle_pitch(ic, v_runway)?;
-        }
-        Ok(plant)
+        plant
     }
 
     /// Puts every brush-law wheel in steady free rolling for the state's motion: spin and tread
@@ -458,6 +610,133 @@ impl Plant {
         &self.ac
     }
 
+    /// Sets the failures of the run (before its first step): reversers that stay stowed,
+    /// engines that fail at the first main-wheel contact, brakes that give no torque, and a
+    /// steerable wheel that casters freely ([`free_nose_mount`]). A failure of an engine or a
+    /// gear unit the aircraft does not have is refused.
+    pub fn set_failures(&mut self, f: Failures) -> Result<(), PlantError> {
+        let ne = self.ac.engines.len();
+        for i in 0..MAX_ENGINES {
+            if (f.reverser_inop[i] || f.engine_fails_at_touchdown[i]) && i >= ne {
+                return Err(PlantError::NoSuchUnit {
+                    what: "engine",
+                    index: i,
+                    count: ne,
+                });
+            }
+        }
+        for i in self.n_gear..MAX_GEAR {
+            if f.brake_inop[i] {
+                return Err(PlantError::NoSuchUnit {
+                    what: "gear unit",
+                    index: i,
+                    count: self.n_gear,
+                });
+            }
+        }
+        self.failures = f;
+        for (e, s) in self.engines.iter_mut().zip(f.reverser_inop) {
+            e.reverser_inop = s;
+        }
+        if f.nose_steering_inop {
+            for i in 0..self.n_gear {
+                if let Some(g) = self.gear[i].as_mut()
+                    && matches!(g.mount, Mount::Steerable { .. })
+                {
+                    g.mount = free_nose_mount(g.mount);
+                }
+            }
+        }
+        self.systems |= !f.is_none();
+        self.update_wheel_commands();
+        Ok(())
+    }
+
+    /// The failures set.
+    pub fn failures(&self) -> Failures {
+        self.failures
+    }
+
+    /// Each engine's spool, reverser and failure state, in the aircraft's engine order.
+    pub fn engine_states(&self) -> &[EngineState] {
+        &self.engines[..self.ac.engines.len()]
+    }
+
+    /// Each engine's net thrust along its axis at the current state, lbf (negative in reverse).
+    pub fn engine_thrust_lbf(&self) -> [f64; MAX_ENGINES] {
+        let u_air = self.air_velocity_body_fps().x;
+        let mut t = [0.0; MAX_ENGINES];
+        for (i, e) in self.ac.engines.iter().enumerate() {
+            t[i] = e.thrust_lbf(&self.engines[i], u_air);
+        }
+        t
+    }
+
+    /// The ground spoilers' deployment, 0 (retracted) to 1.
+    pub fn spoiler_position(&self) -> f64 {
+        self.spoiler_pos
+    }
+
+    /// The autobrake's state (engaged, disarmed, the pedal it sends).
+    pub fn autobrake_state(&self) -> AutobrakeState {
+        self.autobrake
+    }
+
+    /// Whether every main-gear unit carried load at the last step's start.
+    pub fn mains_on_ground(&self) -> bool {
+        self.mains_on_ground
+    }
+
+    /// The tick of the first main-wheel contact: 0 for a start on the wheels, `None` before a
+    /// touchdown's first contact.
+    pub fn touchdown_tick(&self) -> Option<u64> {
+        self.touchdown_tick
+    }
+
+    /// The landing's systems over a step of `dt_s`: the engines' reversers and spools (an
+    /// engine set to fail at touchdown fails at the first main-wheel contact), the spoilers'
+    /// logic and travel, and the autobrake, whose pedal (with the failed brakes) is written
+    /// into each unit's wheel command.
+    fn run_systems(&mut self, dt_s: f64) {
+        let c = self.controls;
+        let ne = self.ac.engines.len();
+        let down = self.touchdown_tick.is_some();
+        for i in 0..ne {
+            if down && self.failures.engine_fails_at_touchdown[i] {
+                self.engines[i].failed = true;
+            }
+            let cmd = EngineCommand {
+                lever: c.throttle[i],
+                reverse: c.reverse[i],
+            };
+            self.ac.engines[i].advance(&mut self.engines[i], cmd, dt_s);
+        }
+        let levers_idle = c.levers_idle(ne);
+        if let Some(sp) = self.ac.spoilers {
+            let inp = SpoilerInputs {
+                lever: c.spoiler,
+                armed: c.spoilers_armed,
+                mains_on_ground: self.mains_on_ground,
+                levers_idle,
+                reverse_asked: c.reverse[..ne].iter().any(|&r| r),
+            };
+            let target = sp.target(&inp, &mut self.spoilers_deployed);
+            self.spoiler_pos = sp.travel(self.spoiler_pos, target, dt_s);
+        }
+        if let Some(ab) = &self.ac.autobrake {
+            let inp = AutobrakeInputs {
+                level: c.autobrake,
+                pilot_pedal: c.brake_left.max(c.brake_right),
+                mains_on_ground: self.mains_on_ground,
+                levers_idle,
+                speed_fps: self.ground_velocity_fps().truncate().length(),
+                full_decel_fps2: self.full_decel_fps2,
+            };
+            self.autobrake_pedal = ab.step(&mut self.autobrake, &inp, dt_s);
+        }
+        self.update_wheel_commands();
+    }
+
     /// Sets the controls applied from now on, clamped to the aircraft's limits; returns
     /// which fields had to be clamped. A lock puts every lockable castering wheel straight at
     /// once: its castering angle and rate are set to zero (and held there while locked).
@@ -477,9 +756,21 @@ impl Plant {
     /// Works out what the applied controls ask of each gear unit, in place (`set_controls`
     /// runs twice a tick).
     fn update_wheel_commands(&mut self) {
-        for (slot, g) in self.wheel_cmd.iter_mut().zip(&self.gear[..self.n_gear]) {
+        for (i, (slot, g)) in self
+            .wheel_cmd
+            .iter_mut()
+            .zip(&self.gear[..self.n_gear])
+            .enumerate()
+        {
             if let Some(g) = g {
                 *slot = g.command(&self.controls);
+                if self.systems {
+                    *slot = g.with_brake_systems(
+                        *slot,
+                        self.autobrake_pedal,
+                        self.failures.brake_inop[i],
+                    );
+                }
             }
         }
     }
@@ -522,11 +813,19 @@ impl Plant {
 
     /// Advances one fixed RK4 step of `dt_s`.
     pub fn step(&mut self, dt_s: f64) {
-        let k1 = if self.spinning {
-            self.run_brakes(dt_s);
+        if self.systems {
+            self.run_systems(dt_s);
+        }
+        let k1 = if self.spinning || self.systems {
+            if self.spinning {
+                self.run_brakes(dt_s);
+            }
             let mut out = [WheelOutput::default(); MAX_GEAR];
             let k1 = self.derivative(&self.state, Some(&mut out));
-            if self.latch_wheels(&out, dt_s) {
+            if self.systems {
+                self.observe_ground(&out);
+            }
+            if self.spinning && self.latch_wheels(&out, dt_s) {
                 self.derivative(&self.state, None)
             } else {
                 k1
@@ -641,7 +940,20 @@ impl Plant {
             }
         }
         let v_air = x.vel_fps - mt * self.wind_fps;
-        let air = aero::loads(ac, v_air, x.omega_rps, c);
+        let air = if self.systems {
+            let ne = ac.engines.len();
+            let p = engine::propulsion(&ac.engines, &self.engines[..ne], v_air.x);
+            force += p.force_lbf;
+            moment += p.moment_ft_lbf;
+            let extras = AeroExtras {
+                spoiler: self.spoiler_pos,
+                spoilers: ac.spoilers,
+                rudder_factor: p.rudder_factor,
+            };
+            aero::loads_with(ac, v_air, x.omega_rps, c, &extras)
+        } else {
+            aero::loads(ac, v_air, x.omega_rps, c)
+        };
         // Weight along the runway vertical, in body axes (the third column of `mt`); tilted in
         // the runway's plane on a slope.
         let weight = if self.runway.slope_pct == 0.0 {
@@ -752,6 +1064,23 @@ impl Plant {
         }
         wrap_pi(v.y.atan2(v.x) - self.heading_unwrapped)
     }
+}
+
+/// Deceleration the brakes give at full pedal at the aircraft's weight on a level runway,
+/// ft/s^2: the brush law's torques at their wheels' radii over the mass, or the other laws'
+/// brake friction on the weight (0 without brakes). The autobrake loop's scale only.
+fn full_brake_decel_fps2(ac: &Aircraft) -> f64 {
+    let brush: f64 = ac
+        .gear
+        .iter()
+        .filter_map(|g| g.wheel.as_ref())
+        .filter_map(|w| w.brake.map(|b| b.torque_max_lbf_ft / w.radius_ft))
+        .sum();
+    if brush > 0.0 {
+        return brush / ac.mass.mass_slug;
+    }
+    let mu = ac.gear.iter().map(|g| g.brake_mu_max).fold(0.0, f64::max);
+    mu * G_FPS2
 }
 
 #[cfg(test)]

@@ -7,18 +7,23 @@
 
 pub mod aero;
 pub mod aircraft;
+pub mod autobrake;
 pub mod brush;
 pub mod config;
 pub mod contact;
 pub mod controls;
 pub mod dynamics;
+pub mod engine;
+pub mod failures;
 pub mod fastmath;
 pub mod jsbsim;
 pub mod linear;
 pub mod linearize;
+pub mod spoilers;
 pub mod state;
 pub mod surface;
 pub mod tire;
+pub mod touchdown;
 pub mod units;
 pub mod wheel;
 pub mod wind;

@@ -170,10 +170,11 @@ pub fn linearize(ac: &Aircraft, runway: &Runway, trim: &Trim) -> Result<Lineariz
     // Rudder column: the same quasi-static derivative with the pedals moved either way.
     let hd = 1e-5;
     let mut at = |rudder_rad: f64| {
-        plant.set_controls(Controls {
-            rudder_rad,
-            ..controls
-        });
+        // A field assignment rather than `Controls { rudder_rad, ..controls }`: rustc 1.95
+        // ICEs (broken MIR) on the struct update of a struct with array fields in this closure.
+        let mut c = controls;
+        c.rudder_rad = rudder_rad;
+        plant.set_controls(c);
         f(&plant, 0.0, 0.0)
     };
     let (dp, dm) = (at(hd), at(-hd));

@@ -97,6 +97,7 @@ pub fn command_controls(c: &PilotCommand) -> Result<Controls, CommandRejection> 
         // PilotCommand does not carry JSBSim's center brake: 0, JSBSim's own default.
         brake_center: 0.0,
         tail_wheel_locked: false,
+        ..Controls::default()
     };
     if let Some((field, value)) = controls.first_non_finite() {
         return Err(CommandRejection::NonFinite { field, value });
@@ -507,6 +508,7 @@ mod tests {
         aileron_max_rad: 0.4,
         elevator_max_rad: 0.3,
         nose_steer_max_rad: 1.2,
+        autobrake_levels: 0,
     };
 
     #[test]

@@ -12,6 +12,7 @@ const LIMITS: ControlLimits = ControlLimits {
     aileron_max_rad: 0.35,
     elevator_max_rad: 0.5,
     nose_steer_max_rad: 1.2,
+    autobrake_levels: 0,
 };
 
 fn any_bits() -> impl Strategy<Value = f64> {

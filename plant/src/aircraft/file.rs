@@ -10,6 +10,7 @@ use crate::tire::TireSigns;
 use super::TireLaw;
 use super::jsbsim::JsbsimGearFile;
 use super::paper::GearFile;
+use super::systems::{AutobrakeFile, EngineFile, SpoilersFile};
 use super::table::file_table;
 
 /// The gear list of a file, of either law (the schema has already picked which).
@@ -309,4 +310,11 @@ pub struct AircraftFile {
     pub controls: ControlsFile,
     /// The wheels and skids.
     pub gear: GearList,
+    /// The engines (`[[engines]]`; none when absent).
+    #[serde(default)]
+    pub engines: Vec<EngineFile>,
+    /// The ground spoilers (`[spoilers]`; none when absent).
+    pub spoilers: Option<SpoilersFile>,
+    /// The autobrake (`[autobrake]`; none when absent).
+    pub autobrake: Option<AutobrakeFile>,
 }

@@ -17,15 +17,19 @@ mod file;
 mod jsbsim;
 mod paper;
 mod schema;
+mod systems;
 mod table;
 
 use std::path::Path;
 
 use serde::Deserialize;
 
+use crate::autobrake::Autobrake;
 use crate::config::{self, ConfigError};
 use crate::controls::{ControlLimits, Controls};
+use crate::engine::Engine;
 use crate::jsbsim::JsbsimContact;
+use crate::spoilers::Spoilers;
 use crate::tire::TireSigns;
 
 pub use file::{
@@ -35,6 +39,10 @@ pub use file::{
 pub use jsbsim::{JSBSIM_GEAR_SCHEMA, JsbsimGearFile};
 pub use paper::{GEAR_SCHEMA, GearFile};
 pub use schema::{AIRCRAFT_SCHEMA, JSBSIM_AIRCRAFT_SCHEMA, schema_of};
+pub use systems::{
+    AUTOBRAKE_LEVEL_SCHEMA, AUTOBRAKE_SCHEMA, AutobrakeFile, AutobrakeLevelFile, ENGINE_SCHEMA,
+    EngineFile, MAX_AUTOBRAKE_LEVELS, MAX_ENGINES, SPOILERS_SCHEMA, SpoilersFile,
+};
 
 /// The most wheels and skids an aircraft may have (matches the wire format).
 pub const MAX_GEAR: usize = 8;
@@ -229,6 +237,12 @@ pub struct Aircraft {
     pub limits: ControlLimits,
     /// Wheels and skids.
     pub gear: Vec<Gear>,
+    /// Engines, in the file's order (the order of the command's power levers).
+    pub engines: Vec<Engine>,
+    /// Ground spoilers, if any.
+    pub spoilers: Option<Spoilers>,
+    /// Autobrake, if any.
+    pub autobrake: Option<Autobrake>,
 }
 
 impl Aircraft {
@@ -300,6 +314,30 @@ impl Aircraft {
         };
         let mut aero = f.aero;
         aero.form_crossflow();
+        let engines = f
+            .engines
+            .iter()
+            .enumerate()
+            .map(|(i, e)| Engine::from_file(path, i, e))
+            .collect::<Result<Vec<_>, _>>()?;
+        check_engine_stations(path, &engines, &gear, &aero)?;
+        let spoilers = f
+            .spoilers
+            .as_ref()
+            .map(|s| Spoilers::from_file(path, s))
+            .transpose()?;
+        let autobrake = f
+            .autobrake
+            .as_ref()
+            .map(|a| Autobrake::from_file(path, a))
+            .transpose()?;
+        if autobrake.is_some() && !gear.iter().any(|g| g.braked()) {
+            return Err(ConfigError::key(
+                path,
+                "autobrake",
+                "an autobrake needs a braked wheel; no [[gear]] unit has a brake",
+            ));
+        }
         Ok(Aircraft {
             name: f.name,
             tire_model: f.tire_model,
@@ -311,8 +349,12 @@ impl Aircraft {
                 aileron_max_rad: f.controls.aileron_max_deg.to_radians(),
                 elevator_max_rad: f.controls.elevator_max_deg.to_radians(),
                 nose_steer_max_rad: nose_steer_max_rad(&gear),
+                autobrake_levels: autobrake.as_ref().map_or(0, |a| a.levels.len() as u32),
             },
             gear,
+            engines,
+            spoilers,
+            autobrake,
         })
     }
 
@@ -337,6 +379,52 @@ impl Aircraft {
         let xs: Vec<f64> = self.main_gear().map(|i| self.gear[i].xn_ft).collect();
         (!xs.is_empty()).then(|| xs.iter().sum::<f64>() / xs.len() as f64)
     }
+}
+
+/// The airframe's box, body axes from the c.g., ft: `(min, max)` corners. Fore and aft it
+/// spans the gear's and side parts' stations widened by a mean chord each way; across, the
+/// wing's span; up, half the span above the c.g.; down, the lowest contact point (an engine
+/// below it would strike the runway first).
+pub fn airframe_box_ft(gear: &[Gear], aero: &Aero) -> (glam::DVec3, glam::DVec3) {
+    let xs = gear
+        .iter()
+        .map(|g| g.xn_ft)
+        .chain(aero.side_parts().iter().map(|p| p.xn_ft));
+    let (lo, hi) = xs.fold((0.0f64, 0.0f64), |(lo, hi), x| (lo.min(x), hi.max(x)));
+    let half_span = 0.5 * aero.span_ft;
+    let depth = gear.iter().map(|g| g.zn_ft).fold(0.0, f64::max);
+    (
+        glam::DVec3::new(lo - aero.chord_ft, -half_span, -half_span),
+        glam::DVec3::new(hi + aero.chord_ft, half_span, depth),
+    )
+}
+
+/// Refuses an engine whose thrust point lies outside [`airframe_box_ft`].
+fn check_engine_stations(
+    path: &Path,
+    engines: &[Engine],
+    gear: &[Gear],
+    aero: &Aero,
+) -> Result<(), ConfigError> {
+    let (lo, hi) = airframe_box_ft(gear, aero);
+    for (i, e) in engines.iter().enumerate() {
+        for (k, v, a, b) in [
+            ("xn_ft", e.pos_ft.x, lo.x, hi.x),
+            ("yn_ft", e.pos_ft.y, lo.y, hi.y),
+            ("zn_ft", e.pos_ft.z, lo.z, hi.z),
+        ] {
+            if !(a..=b).contains(&v) {
+                return Err(ConfigError::key(
+                    path,
+                    format!("engines[{i}].{k}"),
+                    format!(
+                        "{v} ft is outside the airframe's box, which allows [{a:.2}, {b:.2}] ft (the gear and side parts' stations widened by a chord, the span, above the lowest contact point)"
+                    ),
+                ));
+            }
+        }
+    }
+    Ok(())
 }
 
 /// The steering limit of the steerable wheel, rad (0 when no wheel steers).

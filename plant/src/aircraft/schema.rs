@@ -3,11 +3,12 @@
 
 use std::path::Path;
 
-use crate::config::{ConfigError, Kind, Schema, num, req};
+use crate::config::{ConfigError, Kind, Schema, num, opt, req};
 
 use super::file::{AERO_SCHEMA, CONTROLS_SCHEMA, MASS_SCHEMA};
 use super::jsbsim::JSBSIM_GEAR_SCHEMA;
 use super::paper::GEAR_SCHEMA;
+use super::systems::{AUTOBRAKE_SCHEMA, ENGINE_SCHEMA, MAX_ENGINES, SPOILERS_SCHEMA};
 use super::{GearKind, MAX_GEAR, TireLaw};
 
 /// A unit's name for reports: any string.
@@ -72,6 +73,9 @@ pub static AIRCRAFT_SCHEMA: Schema = Schema {
                 max_len: MAX_GEAR,
             },
         ),
+        ENGINES,
+        opt("spoilers", Kind::Table(&SPOILERS_SCHEMA)),
+        opt("autobrake", Kind::Table(&AUTOBRAKE_SCHEMA)),
     ],
 };
 
@@ -97,8 +101,21 @@ pub static JSBSIM_AIRCRAFT_SCHEMA: Schema = Schema {
                 max_len: MAX_GEAR,
             },
         ),
+        ENGINES,
+        opt("spoilers", Kind::Table(&SPOILERS_SCHEMA)),
+        opt("autobrake", Kind::Table(&AUTOBRAKE_SCHEMA)),
     ],
 };
+
+/// The optional `[[engines]]` array, under either law.
+const ENGINES: crate::config::Field = opt(
+    "engines",
+    Kind::TableArray {
+        schema: &ENGINE_SCHEMA,
+        min_len: 0,
+        max_len: MAX_ENGINES,
+    },
+);
 
 /// The schema of a raw aircraft table, picked by its `tire_model`; a missing or unknown
 /// `tire_model`, and a key of the other law, are refused with the file and key named.

@@ -5,7 +5,7 @@
 
 use crate::jsbsim::BrakeGroup;
 
-use super::{GearKind, GearRole, SidePart};
+use super::{AutobrakeLevelFile, GearKind, GearRole, SidePart};
 
 /// Whether a file key of this type must be present: `Option<T>` and arrays of tables may be
 /// absent (an array field carries `#[serde(default)]`), every other value is required.
@@ -30,7 +30,15 @@ macro_rules! required {
     };
 }
 
-required!(f64, bool, String, GearRole, GearKind, BrakeGroup);
+required!(
+    f64,
+    bool,
+    String,
+    GearRole,
+    GearKind,
+    BrakeGroup,
+    Vec<AutobrakeLevelFile>
+);
 
 /// Declares a file table once: each field line `name: Type = Kind` gives the struct field
 /// (with its doc and attributes), and the schema entry keyed by the field's name, in the same

@@ -291,6 +291,31 @@ impl GearData {
         }
     }
 
+    /// `cmd` with the autobrake's pedal `autobrake` (the larger of it and the pilot's acts) and,
+    /// for a failed brake (`inop`), no braking at all, under every law.
+    pub(crate) fn with_brake_systems(
+        &self,
+        mut cmd: WheelCommand,
+        autobrake: f64,
+        inop: bool,
+    ) -> WheelCommand {
+        if inop {
+            cmd.brake_mu = 0.0;
+            cmd.brake_pos = 0.0;
+            cmd.pedal = 0.0;
+        } else if autobrake > cmd.pedal {
+            cmd.pedal = autobrake;
+            cmd.brake_mu = autobrake * self.brake_mu_max;
+            if self
+                .jsbsim
+                .is_some_and(|j| j.brake_group != crate::jsbsim::BrakeGroup::None)
+            {
+                cmd.brake_pos = cmd.brake_pos.max(autobrake);
+            }
+        }
+        cmd
+    }
+
     /// The unit's contribution at `inp`; `unit` is its slot in the state's caster and
     /// static-friction arrays and in `inp.cmd`.
     #[inline]

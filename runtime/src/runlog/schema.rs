@@ -95,6 +95,7 @@ impl InputsMsg {
                 // neither of which sets it (0, as `command_controls` gives).
                 brake_center: 0.0,
                 tail_wheel_locked: self.tail_wheel_locked,
+                ..Controls::default()
             },
             wind_fps: [self.wind_x_fps, self.wind_y_fps, self.wind_z_fps],
             command_tick: self.command_tick,

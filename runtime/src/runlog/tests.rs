@@ -58,6 +58,7 @@ fn inputs(k: u64) -> StepInputs {
             // Not in the log: controls come from wire commands, which do not carry it.
             brake_center: 0.0,
             tail_wheel_locked: k.is_multiple_of(2),
+            ..Controls::default()
         },
         wind_fps: [x * 0.01, -1.5, 1e-9 * x],
         command_tick: k.checked_sub(1).unwrap_or(NO_TICK),
