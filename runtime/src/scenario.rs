@@ -11,8 +11,10 @@ use crate::rt::{RtError, RtMode, RtSettings, SchedPolicy, parse_cpu_list};
 
 use plant::aircraft::Aircraft;
 use plant::config::{self, ConfigError, Kind, Schema, num, opt, req};
-use plant::dynamics::Initial;
+use plant::dynamics::{Initial, Plant, PlantError};
+use plant::failures::Failures;
 use plant::surface::{Runway, Surface};
+use plant::touchdown::{MAX_CRAB_DEG, MAX_SINK_FPS, Touchdown};
 use plant::wind::WindProfile;
 
 /// Initial condition as written (degrees).
@@ -35,6 +37,41 @@ pub struct InitialFile {
     pub settle_pitch: bool,
 }
 
+/// A touchdown as written (`[touchdown]`, degrees): the run starts at the first main-wheel
+/// contact ([`plant::touchdown`]).
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TouchdownFile {
+    /// True airspeed, ft/s.
+    pub airspeed_fps: f64,
+    /// Sink rate, ft/s.
+    pub sink_fps: f64,
+    /// Crab, heading minus track, deg.
+    pub crab_deg: f64,
+    /// Track over the runway, deg from the centerline.
+    pub track_deg: f64,
+    /// Pitch attitude, deg.
+    pub pitch_deg: f64,
+    /// Bank, deg.
+    pub bank_deg: f64,
+    /// Lateral offset, ft (positive right).
+    pub y_ft: f64,
+}
+
+/// The failures as written (`[failures]`): engines and gear units by name.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FailuresFile {
+    /// Engines whose reverser does not deploy.
+    pub reverser_inop: Vec<String>,
+    /// Engines that fail at the first main-wheel contact.
+    pub engine_fails_at_touchdown: Vec<String>,
+    /// Gear units whose brake does not work.
+    pub brake_inop: Vec<String>,
+    /// Whether the nose-wheel steering is lost (the steerable wheel casters freely).
+    pub nose_steering_inop: bool,
+}
+
 /// The `[runway]` table as written.
 #[derive(Debug, Clone, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -54,6 +91,86 @@ pub struct RunwayTable {
     /// Cross slope, % (a crown: the surface falls this much from the centerline to each
     /// edge; 1-1.5 is usual).
     pub cross_slope_pct: f64,
+}
+
+/// The failures of a `[failures]` table: each name must be one of the aircraft's engines (for
+/// the reverser, only one that has a reverser) or gear units (for the brake, only a braked one).
+fn check_failures(path: &Path, ac: &Aircraft, f: &FailuresFile) -> Result<Failures, ConfigError> {
+    let mut out = Failures::default();
+    let engines: Vec<&str> = ac.engines.iter().map(|e| e.name.as_str()).collect();
+    let units: Vec<&str> = ac.gear.iter().map(|g| g.name.as_str()).collect();
+    let list = |names: &[&str]| {
+        if names.is_empty() {
+            "none".to_string()
+        } else {
+            names.join(", ")
+        }
+    };
+    for (key, names, slots) in [
+        ("reverser_inop", &f.reverser_inop, &mut out.reverser_inop),
+        (
+            "engine_fails_at_touchdown",
+            &f.engine_fails_at_touchdown,
+            &mut out.engine_fails_at_touchdown,
+        ),
+    ] {
+        for n in names {
+            let Some(i) = engines.iter().position(|e| e == n) else {
+                return Err(ConfigError::key(
+                    path,
+                    format!("failures.{key}"),
+                    format!(
+                        "`{n}` is not an engine of {}; its engines: {}",
+                        ac.name,
+                        list(&engines)
+                    ),
+                ));
+            };
+            if key == "reverser_inop" && ac.engines[i].reverser.is_none() {
+                return Err(ConfigError::key(
+                    path,
+                    format!("failures.{key}"),
+                    format!("engine `{n}` of {} has no reverser", ac.name),
+                ));
+            }
+            slots[i] = true;
+        }
+    }
+    for n in &f.brake_inop {
+        let Some(i) = units.iter().position(|u| u == n) else {
+            return Err(ConfigError::key(
+                path,
+                "failures.brake_inop",
+                format!(
+                    "`{n}` is not a gear unit of {}; its units: {}",
+                    ac.name,
+                    list(&units)
+                ),
+            ));
+        };
+        if !ac.gear[i].braked() {
+            return Err(ConfigError::key(
+                path,
+                "failures.brake_inop",
+                format!("gear unit `{n}` of {} has no brake", ac.name),
+            ));
+        }
+        out.brake_inop[i] = true;
+    }
+    if f.nose_steering_inop
+        && !ac
+            .gear
+            .iter()
+            .any(|g| matches!(g.mount, plant::aircraft::Mount::Steerable { .. }))
+    {
+        return Err(ConfigError::key(
+            path,
+            "failures.nose_steering_inop",
+            format!("{} has no steerable wheel", ac.name),
+        ));
+    }
+    out.nose_steering_inop = f.nose_steering_inop;
+    Ok(out)
 }
 
 /// The runway of a `[runway]` table: a named surface's friction or the custom `mu_max` and
@@ -319,7 +436,9 @@ struct ScenarioFile {
     end_after_rest_s: Option<f64>,
     output_every_steps: i64,
     runway: RunwayTable,
-    initial: InitialFile,
+    initial: Option<InitialFile>,
+    touchdown: Option<TouchdownFile>,
+    failures: Option<FailuresFile>,
     wind: WindProfile,
     processes: ProcessTable,
     realtime: RealtimeTable,
@@ -346,6 +465,27 @@ const SLOPE_PCT: Kind = num(
     plant::surface::MAX_SLOPE_PCT,
     "%",
 );
+
+static TOUCHDOWN_SCHEMA: Schema = Schema {
+    fields: &[
+        req("airspeed_fps", num(1.0, 1000.0, "ft/s")),
+        req("sink_fps", num(0.0, MAX_SINK_FPS, "ft/s")),
+        req("crab_deg", num(-MAX_CRAB_DEG, MAX_CRAB_DEG, "deg")),
+        req("track_deg", num(-30.0, 30.0, "deg")),
+        req("pitch_deg", num(-10.0, 20.0, "deg")),
+        req("bank_deg", num(-15.0, 15.0, "deg")),
+        req("y_ft", num(-1000.0, 1000.0, "ft")),
+    ],
+};
+
+static FAILURES_SCHEMA: Schema = Schema {
+    fields: &[
+        req("reverser_inop", Kind::StrList),
+        req("engine_fails_at_touchdown", Kind::StrList),
+        req("brake_inop", Kind::StrList),
+        req("nose_steering_inop", Kind::Bool),
+    ],
+};
 
 static RUNWAY_SCHEMA: Schema = Schema {
     fields: &[
@@ -482,7 +622,10 @@ pub static SCENARIO_SCHEMA: Schema = Schema {
             },
         ),
         req("runway", Kind::Table(&RUNWAY_SCHEMA)),
-        req("initial", Kind::Table(&INITIAL_SCHEMA)),
+        // Exactly one of the two starts: rolling on the wheels, or at touchdown.
+        opt("initial", Kind::Table(&INITIAL_SCHEMA)),
+        opt("touchdown", Kind::Table(&TOUCHDOWN_SCHEMA)),
+        opt("failures", Kind::Table(&FAILURES_SCHEMA)),
         req("wind", Kind::Table(&WIND_SCHEMA)),
         req("processes", Kind::Table(&PROCESS_SCHEMA)),
         req("realtime", Kind::Table(&REALTIME_SCHEMA)),
@@ -542,8 +685,14 @@ pub struct Scenario {
     pub runway: Runway,
     /// The surface's name as written (`dry`, ..., `custom`).
     pub runway_surface: String,
-    /// Initial condition (radians).
+    /// Initial condition (radians): the rolling start of `[initial]`, or, for a touchdown,
+    /// the rolling start at the touchdown's airspeed, track, heading, bank and pitch (the
+    /// operating point the analyses linearize about; the run itself starts at `touchdown`).
     pub initial: Initial,
+    /// The touchdown the run starts at (`[touchdown]`), if it does not start rolling.
+    pub touchdown: Option<Touchdown>,
+    /// The failures set (`[failures]`; none when absent).
+    pub failures: Failures,
     /// Wind.
     pub wind: WindProfile,
     /// The process table.
@@ -600,7 +749,66 @@ impl Scenario {
             .map_err(|e| ConfigError::key(path, format!("wind.{}", e.key), e.problem))?;
         check_realtime(path, &f.realtime)?;
         let runway = check_runway(path, &f.runway)?;
-        let i = f.initial;
+        let (initial, touchdown) = match (f.initial, f.touchdown) {
+            (Some(i), None) => (
+                Initial {
+                    speed_fps: i.speed_fps,
+                    track_rad: i.track_deg.to_radians(),
+                    heading_rad: i.heading_deg.to_radians(),
+                    y_ft: i.y_ft,
+                    bank_rad: i.bank_deg.to_radians(),
+                    pitch_rad: i.pitch_deg.to_radians(),
+                    settle_pitch: i.settle_pitch,
+                },
+                None,
+            ),
+            (None, Some(t)) => {
+                let td = Touchdown {
+                    airspeed_fps: t.airspeed_fps,
+                    sink_fps: t.sink_fps,
+                    crab_rad: t.crab_deg.to_radians(),
+                    track_rad: t.track_deg.to_radians(),
+                    pitch_rad: t.pitch_deg.to_radians(),
+                    bank_rad: t.bank_deg.to_radians(),
+                    y_ft: t.y_ft,
+                };
+                let initial = Initial {
+                    speed_fps: t.airspeed_fps,
+                    track_rad: td.track_rad,
+                    heading_rad: td.track_rad + td.crab_rad,
+                    y_ft: t.y_ft,
+                    bank_rad: td.bank_rad,
+                    pitch_rad: td.pitch_rad,
+                    settle_pitch: true,
+                };
+                (initial, Some(td))
+            }
+            (Some(_), Some(_)) => {
+                return Err(ConfigError::key(
+                    path,
+                    "touchdown",
+                    "not allowed with [initial]: a run starts either rolling ([initial]) or at touchdown ([touchdown])",
+                ));
+            }
+            (None, None) => {
+                return Err(ConfigError::key(
+                    path,
+                    "initial",
+                    "missing; a scenario needs [initial] (a rolling start) or [touchdown] (a start at the first main-wheel contact)",
+                ));
+            }
+        };
+        let failures = match &f.failures {
+            Some(ff) => check_failures(path, &aircraft, ff)?,
+            None => Failures::default(),
+        };
+        if touchdown.is_some() && w.crosswind_ramp_s > 0.0 {
+            return Err(ConfigError::key(
+                path,
+                "wind.crosswind_ramp_s",
+                "must be 0 with [touchdown]: the aircraft arrives in the crosswind, which the touchdown's ground velocity is solved in",
+            ));
+        }
         Ok(Scenario {
             name: f.name,
             description: f.description,
@@ -616,15 +824,9 @@ impl Scenario {
             runway_width_ft: f.runway.width_ft,
             runway,
             runway_surface: f.runway.surface,
-            initial: Initial {
-                speed_fps: i.speed_fps,
-                track_rad: i.track_deg.to_radians(),
-                heading_rad: i.heading_deg.to_radians(),
-                y_ft: i.y_ft,
-                bank_rad: i.bank_deg.to_radians(),
-                pitch_rad: i.pitch_deg.to_radians(),
-                settle_pitch: i.settle_pitch,
-            },
+            initial,
+            touchdown,
+            failures,
             wind: f.wind,
             processes: f.processes,
             realtime: f.realtime,
@@ -632,6 +834,22 @@ impl Scenario {
             run_log_states_every_tick: f.run_log_states.as_deref() == Some("ticks"),
             run_log_segment_s: f.run_log_segment_s.unwrap_or(RUN_LOG_SEGMENT_S),
         })
+    }
+
+    /// The plant at the scenario's start (rolling or at touchdown), its failures set.
+    pub fn plant(&self) -> Result<Plant, PlantError> {
+        let mut p = match &self.touchdown {
+            None => Plant::new(&self.aircraft, &self.initial, &self.runway)?,
+            Some(td) => {
+                // The deterministic wind of the first instant (turbulence has not started).
+                let wind = glam::DVec3::new(0.0, self.wind.deterministic_at(0.0), 0.0);
+                Plant::touchdown(&self.aircraft, td, &self.runway, wind)?
+            }
+        };
+        if !self.failures.is_none() {
+            p.set_failures(self.failures)?;
+        }
+        Ok(p)
     }
 
     /// Number of plant steps in the run.

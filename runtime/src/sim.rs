@@ -185,7 +185,7 @@ fn wheel_state(o: &WheelOutput) -> WheelState {
 impl Sim {
     /// Sets up the plant of a scenario at its initial condition.
     pub fn new(sc: &Scenario) -> Result<Self, PlantError> {
-        let plant = Plant::new(&sc.aircraft, &sc.initial, &sc.runway)?;
+        let plant = sc.plant()?;
         Ok(Sim {
             plant,
             name: sc.name.clone(),

@@ -37,11 +37,10 @@ pub fn rk4_step_in_process_us(scenario: &Path) -> Result<f64> {
     let sc = runtime::scenario::Scenario::load(scenario, &[])?;
     let mut per_step: Vec<f64> = (0..RK4_BATCHES)
         .map(|_| -> Result<f64> {
-            let mut plant = plant::dynamics::Plant::new(&sc.aircraft, &sc.initial, &sc.runway)
-                .map_err(|source| OpsError::PlantSetup {
-                    scenario: sc.name.clone(),
-                    source,
-                })?;
+            let mut plant = sc.plant().map_err(|source| OpsError::PlantSetup {
+                scenario: sc.name.clone(),
+                source,
+            })?;
             let t0 = std::time::Instant::now();
             for _ in 0..RK4_BATCH_STEPS {
                 plant.step(sc.dt_s);
