@@ -44,6 +44,8 @@ pub struct AutobrakeState {
     pub integral: f64,
     /// Ground speed at the last step, ft/s (NaN before the first).
     pub last_speed_fps: f64,
+    /// Time since it engaged, s.
+    pub engaged_s: f64,
 }
 
 /// What the autobrake reads each step.
@@ -62,6 +64,11 @@ pub struct AutobrakeInputs {
     /// Deceleration the brakes give at full pedal, ft/s^2 (the loop's scale).
     pub full_decel_fps2: f64,
 }
+
+/// Time over which the autobrake's deceleration target rises from zero to its level once engaged,
+/// s: assumed, the gentle onset a transport's autobrake gives (Boeing 737 FCOM, "Autobrake
+/// System": the deceleration is applied progressively).
+pub const ONSET_S: f64 = 1.5;
 
 /// Ground speed below which the autobrake holds its pedal (the aircraft is nearly stopped and
 /// the deceleration is no longer measured well), ft/s.
@@ -110,8 +117,10 @@ impl Autobrake {
                 return 0.0;
             }
             s.engaged = true;
+            s.engaged_s = 0.0;
         }
-        let target = self.levels[level - 1].decel_fps2;
+        s.engaged_s += dt_s;
+        let target = self.levels[level - 1].decel_fps2 * (s.engaged_s / ONSET_S).min(1.0);
         let full = i.full_decel_fps2.max(1e-6);
         if measured.is_finite() && i.speed_fps > HOLD_SPEED_FPS {
             let e = (target - measured) / full;

@@ -413,6 +413,8 @@ impl Plant {
                 self.brakes[i].spin_sign = 1.0;
                 // The slip the anti-skid saw last: a wheel at rest under a moving aircraft.
                 self.brakes[i].slip_prev = 1.0;
+                self.brakes[i].touchdown_protected = true;
+                self.brakes[i].spun_up_s = 0.0;
             }
         }
     }

@@ -87,6 +87,13 @@ pub const ANTI_SKID_HEADROOM: f64 = 0.5;
 /// where transport anti-skid systems drop out).
 pub const ANTI_SKID_MIN_FPS: f64 = 16.9;
 
+/// How long a wheel that touched down at rest must roll spun up (its slip below the anti-skid's
+/// backstop) before the anti-skid lets its brake act, s (touchdown protection): assumed, about
+/// the time the struts take to settle after the first contact, as a transport's anti-skid holds
+/// the brakes released at touchdown until the wheels have spun up (Boeing 737 FCOM, "Antiskid
+/// Protection": touchdown protection).
+pub const SPIN_UP_SETTLE_S: f64 = 1.0;
+
 /// Below this rolling speed the tread's low-speed damping acts (fading linearly to zero at
 /// it), ft/s: at speed the relaxation damps the tread, at rest nothing else would.
 pub const TREAD_DAMPING_FPS: f64 = 3.0;
@@ -127,6 +134,12 @@ pub struct WheelBrake {
     /// The applied torque at the last skid's onset, lbf ft (the capacity before the first):
     /// the level the dump and re-apply rates scale with.
     pub onset_lbf_ft: f64,
+    /// Touchdown protection: set when the wheel meets the runway at rest
+    /// ([`crate::dynamics::Plant::stop_wheels`]); the anti-skid holds the brake off until the
+    /// wheel has spun up and rolled for [`SPIN_UP_SETTLE_S`].
+    pub touchdown_protected: bool,
+    /// How long the protected wheel has rolled with its slip below the anti-skid's backstop, s.
+    pub spun_up_s: f64,
 }
 
 impl Brake {
@@ -137,6 +150,22 @@ impl Brake {
     pub fn step(&self, b: &mut WheelBrake, pedal: f64, slip: f64, u_fps: f64, dt_s: f64) {
         let cap = self.torque_max_lbf_ft;
         let asked = pedal.clamp(0.0, 1.0) * cap;
+        if let Some(a) = self.anti_skid
+            && b.touchdown_protected
+        {
+            b.spun_up_s = if slip <= a.slip_max {
+                b.spun_up_s + dt_s
+            } else {
+                0.0
+            };
+            b.slip_prev = slip;
+            if b.spun_up_s < SPIN_UP_SETTLE_S {
+                let k = 1.0 - (-dt_s / self.time_constant_s).exp();
+                b.torque_lbf_ft -= k * b.torque_lbf_ft;
+                return;
+            }
+            b.touchdown_protected = false;
+        }
         let command = match self.anti_skid {
             Some(a) if u_fps.abs() >= ANTI_SKID_MIN_FPS => {
                 let rate = (slip - b.slip_prev) / dt_s;

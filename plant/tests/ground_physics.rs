@@ -31,7 +31,10 @@ fn dry() -> Runway {
 #[test]
 fn the_static_balance_puts_the_eq_10_share_on_the_nose_wheel() {
     for name in ["boeing_747_100.toml", "cessna_182.toml"] {
-        let ac = aircraft(name);
+        let mut ac = aircraft(name);
+        // Eq. 10 balances weight on the gear alone: the engines' idle thrust, whose line lies
+        // below the c.g., would add its own pitching moment.
+        ac.engines.clear();
         let plant = Plant::new(&ac, &at_rest(0.0, 0.0, true), &dry()).unwrap();
         let out = plant.wheel_outputs();
         let total: f64 = out.iter().map(|w| w.fz_lbf).sum();

@@ -18,9 +18,13 @@ fn path(name: &str) -> PathBuf {
         .join(name)
 }
 
+/// The aircraft on its wheels alone: its engines, whose idle thrust would push it, taken off
+/// (these are the wheels' claims; `landing.rs` has the engines').
 fn aircraft(name: &str, set: &[&str]) -> Aircraft {
     let set: Vec<String> = set.iter().map(|s| s.to_string()).collect();
-    Aircraft::load_with(&path(name), &set).unwrap_or_else(|e| panic!("{e}"))
+    let mut ac = Aircraft::load_with(&path(name), &set).unwrap_or_else(|e| panic!("{e}"));
+    ac.engines.clear();
+    ac
 }
 
 fn brakes(pedal: f64) -> Controls {

@@ -93,6 +93,19 @@ pub struct RunwayTable {
     pub cross_slope_pct: f64,
 }
 
+/// A plant error at a touchdown as a config error naming the key to change.
+fn touchdown_error(path: &Path, e: PlantError) -> ConfigError {
+    let key = match &e {
+        PlantError::Touchdown(plant::touchdown::TouchdownError::OutOfRange(k)) => {
+            format!("touchdown.{k}")
+        }
+        PlantError::Touchdown(_) => "touchdown.airspeed_fps".to_string(),
+        PlantError::NotOnMains { .. } => "touchdown.pitch_deg".to_string(),
+        _ => "touchdown".to_string(),
+    };
+    ConfigError::key(path, key, e.to_string())
+}
+
 /// The failures of a `[failures]` table: each name must be one of the aircraft's engines (for
 /// the reverser, only one that has a reverser) or gear units (for the brake, only a braked one).
 fn check_failures(path: &Path, ac: &Aircraft, f: &FailuresFile) -> Result<Failures, ConfigError> {
@@ -809,7 +822,7 @@ impl Scenario {
                 "must be 0 with [touchdown]: the aircraft arrives in the crosswind, which the touchdown's ground velocity is solved in",
             ));
         }
-        Ok(Scenario {
+        let sc = Scenario {
             name: f.name,
             description: f.description,
             path: path.to_path_buf(),
@@ -833,7 +846,12 @@ impl Scenario {
             run_log: f.run_log.unwrap_or(true),
             run_log_states_every_tick: f.run_log_states.as_deref() == Some("ticks"),
             run_log_segment_s: f.run_log_segment_s.unwrap_or(RUN_LOG_SEGMENT_S),
-        })
+        };
+        // A touchdown that cannot be flown is bad input: say which key.
+        if sc.touchdown.is_some() {
+            sc.plant().map_err(|e| touchdown_error(path, e))?;
+        }
+        Ok(sc)
     }
 
     /// The plant at the scenario's start (rolling or at touchdown), its failures set.
