@@ -253,6 +253,7 @@ impl Plant {
                 });
             }
         }
+        plant.state.pos_ft.x = td.x_ft;
         plant.state.pos_ft.z = -main_depth;
         plant.update_wheel_commands();
         plant.roll_wheels();

@@ -33,6 +33,9 @@ pub struct Touchdown {
     pub bank_rad: f64,
     /// Lateral offset of the c.g. from the centerline, ft.
     pub y_ft: f64,
+    /// Distance of the c.g. along the runway at touchdown, ft (from the threshold, say: where
+    /// the runway frame's x starts).
+    pub x_ft: f64,
 }
 
 /// Why a touchdown cannot be set up.
@@ -80,6 +83,7 @@ impl Touchdown {
             ("pitch", self.pitch_rad),
             ("bank", self.bank_rad),
             ("y_ft", self.y_ft),
+            ("x_ft", self.x_ft),
         ] {
             if !v.is_finite() {
                 return Err(TouchdownError::OutOfRange(k));
@@ -128,6 +132,7 @@ mod tests {
             pitch_rad: 0.05,
             bank_rad: 0.0,
             y_ft: 0.0,
+            x_ft: 0.0,
         };
         let vg = td.ground_velocity_fps(wind).unwrap();
         let air = vg - wind;
@@ -149,6 +154,7 @@ mod tests {
             pitch_rad: 0.0,
             bank_rad: 0.0,
             y_ft: 0.0,
+            x_ft: 0.0,
         };
         assert!(matches!(
             td.ground_velocity_fps(DVec3::new(0.0, 30.0, 0.0)),

@@ -64,9 +64,17 @@ fn the_static_balance_puts_the_eq_10_share_on_the_nose_wheel() {
         let (xn, xm) = (mean_xn(GearRole::Nose), mean_xn(GearRole::Main));
         // Eq. 10: Fz_nose XN_nose + Fz_main XN_main = 0.
         let eq10 = -xm / (xn - xm);
+        // The struts push along the body's Z axis: at the settled pitch theta their runway-
+        // horizontal part, W tan(theta), is held by the tires' static friction a c.g. height h
+        // below the c.g., a pitching moment that moves W h tan(theta) / (XN_nose - XN_main) of
+        // the weight between the units (0.2 deg on the 747's soft struts: about 1 % of the
+        // nose's share).
+        let (_, pitch) = plant.bank_pitch_rad();
+        let h = ac.gear.iter().map(|g| g.zn_ft).fold(0.0, f64::max);
+        let friction_shift = h * pitch.tan().abs() / (xn - xm);
         let nose = share(GearRole::Nose);
         assert!(
-            (nose - eq10).abs() < 0.01 * eq10,
+            (nose - eq10).abs() < 0.002 * eq10 + 1.5 * friction_shift,
             "{name}: nose carries {:.3} %, Eq. 10 {:.3} %",
             100.0 * nose,
             100.0 * eq10

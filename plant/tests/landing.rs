@@ -189,6 +189,7 @@ fn touchdown_747(sink_fps: f64) -> Touchdown {
         pitch_rad: 6f64.to_radians(),
         bank_rad: 0.0,
         y_ft: 0.0,
+        x_ft: 0.0,
     }
 }
 

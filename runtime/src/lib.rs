@@ -26,6 +26,7 @@ pub mod error;
 pub mod faults;
 pub mod inproc;
 pub mod jsonl;
+pub mod landing;
 pub mod latency;
 pub mod record;
 pub mod replay;

@@ -56,6 +56,9 @@ pub struct TouchdownFile {
     pub bank_deg: f64,
     /// Lateral offset, ft (positive right).
     pub y_ft: f64,
+    /// Distance along the runway at touchdown, ft (from the threshold: the summary's touchdown
+    /// point and stop point are measured from there).
+    pub x_ft: f64,
 }
 
 /// The failures as written (`[failures]`): engines and gear units by name.
@@ -488,6 +491,7 @@ static TOUCHDOWN_SCHEMA: Schema = Schema {
         req("pitch_deg", num(-10.0, 20.0, "deg")),
         req("bank_deg", num(-15.0, 15.0, "deg")),
         req("y_ft", num(-1000.0, 1000.0, "ft")),
+        req("x_ft", num(0.0, 20_000.0, "ft")),
     ],
 };
 
@@ -784,6 +788,7 @@ impl Scenario {
                     pitch_rad: t.pitch_deg.to_radians(),
                     bank_rad: t.bank_deg.to_radians(),
                     y_ft: t.y_ft,
+                    x_ft: t.x_ft,
                 };
                 let initial = Initial {
                     speed_fps: t.airspeed_fps,

@@ -59,6 +59,8 @@ pub struct Summary {
     pub peak_lateral_offset_rolling_ft: f64,
     /// Whether the run ended early, `end_after_rest_s` after the aircraft came to rest.
     pub ended_at_rest: bool,
+    /// The landing's summary, for a run that starts at touchdown (`None` for a rolling start).
+    pub landing: Option<crate::landing::LandingSummary>,
     /// Commands refused for a non-finite control or a lock field neither 0 nor 1.
     pub rejected_commands: u64,
     /// Commands with a value clamped to its limit.
@@ -166,6 +168,8 @@ pub struct Sim {
     /// The tick the current spell at rest began, if the aircraft is at rest.
     rest_since_tick: Option<u64>,
     summary: Summary,
+    /// The landing's tracker, for a run that starts at touchdown.
+    landing: Option<crate::landing::LandingTracker>,
 }
 
 /// The wire's view of one wheel: every field of the plant's output, under the same name.
@@ -187,7 +191,6 @@ impl Sim {
     pub fn new(sc: &Scenario) -> Result<Self, PlantError> {
         let plant = sc.plant()?;
         Ok(Sim {
-            plant,
             name: sc.name.clone(),
             dt_s: sc.dt_s,
             steps: sc.steps(),
@@ -225,7 +228,13 @@ impl Sim {
                 ended_at_rest: false,
                 rejected_commands: 0,
                 clamped_commands: 0,
+                landing: None,
             },
+            landing: sc
+                .touchdown
+                .is_some()
+                .then(|| crate::landing::LandingTracker::new(&plant, sc.runway_width_ft)),
+            plant,
         })
     }
 
@@ -479,6 +488,9 @@ impl Sim {
             sm.rudder_saturation_time_s.get_or_insert(t);
             sm.rudder_saturated_s += self.dt_s;
         }
+        if let Some(l) = self.landing.as_mut() {
+            l.observe(&self.plant, t);
+        }
         self.plant.step(self.dt_s);
     }
 
@@ -495,6 +507,10 @@ impl Sim {
         s.scenario = self.name.clone();
         s.rest_time_s = self.rest_since_tick.map(|k| k as f64 * self.dt_s);
         s.ended_at_rest = self.plant.tick < self.steps && self.rested_enough();
+        s.landing = self
+            .landing
+            .as_ref()
+            .map(|l| l.summary(&self.plant, s.rest_time_s.is_some()));
         s
     }
 }
