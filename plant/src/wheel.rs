@@ -177,7 +177,13 @@ impl Brake {
                     b.limit_lbf_ft = b.limit_lbf_ft.min(b.torque_lbf_ft);
                     b.onset_lbf_ft = b.torque_lbf_ft.max(1e-6 * cap);
                     b.onset_slip = slip;
-                } else if b.releasing && slip < 0.5 * b.onset_slip.min(a.slip_max) {
+                } else if b.releasing
+                    && (slip < 0.5 * b.onset_slip.min(a.slip_max)
+                        || (rate >= 0.0 && slip < b.onset_slip.min(a.slip_max)))
+                {
+                    // The wheel has recovered: its slip has halved, or has stopped falling
+                    // below where the skid began (the torque held gives a steady slip above
+                    // half of it, which waiting for the half would hold for ever).
                     b.releasing = false;
                 }
                 let level = b.onset_lbf_ft;
