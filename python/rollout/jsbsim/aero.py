@@ -191,8 +191,49 @@ def control_derivatives(roll: Roll, surfaces: Surfaces) -> ControlDerivatives:
     return ControlDerivatives(d_dr, d_de, d_da, surfaces.aileron_definition())
 
 
-def aero_lines(roll: Roll, d: Derivatives, polar: tuple[float, float, str], ctl: ControlDerivatives) -> list[Line]:
-    """The [aero] keys, each with the property and the difference it came from."""
+@dataclass
+class AlphaFit:
+    """The longitudinal coefficients fitted by least squares over a range of angle of attack
+    (:func:`alpha_fit`): ``CL = cl + cl_alpha alpha``, ``Cm = cm0 + cm_alpha alpha``,
+    ``CD = cd0 + cd_k CL^2``, and the largest residual of each as a note."""
+
+    cl: float
+    cl_alpha: float
+    cm0: float
+    cm_alpha: float
+    cd0: float
+    cd_k: float
+    note: str
+
+
+def _line_fit(xs: list[float], ys: list[float]) -> tuple[float, float, float]:
+    """Intercept, slope and largest |residual| of the least-squares line of ``ys`` on ``xs``."""
+    mx, my = sum(xs) / len(xs), sum(ys) / len(ys)
+    sxx = sum((x - mx) ** 2 for x in xs)
+    b = sum((x - mx) * (y - my) for x, y in zip(xs, ys)) / sxx if sxx > 0 else 0.0
+    a = my - b * mx
+    return a, b, max(abs(y - a - b * x) for x, y in zip(xs, ys))
+
+
+def alpha_fit(roll: Roll, lo_deg: float, hi_deg: float) -> AlphaFit:
+    """Least squares of JSBSim's CL and Cm on body alpha, and of CD on CL^2, over ``lo_deg`` to
+    ``hi_deg`` in 1 deg steps, on the gear at the rest height and pitch (the touchdown range: the
+    plant's lift is linear in alpha up to 20 deg, so the fit replaces the slope at one attitude)."""
+    n = int(round(hi_deg - lo_deg)) + 1
+    alphas = [math.radians(lo_deg + (hi_deg - lo_deg) * i / (n - 1)) for i in range(n)]
+    pts = [roll.coeffs(roll.st(alpha=a)) for a in alphas]
+    cl, cl_a, r_cl = _line_fit(alphas, [p["CL"] for p in pts])
+    cm0, cm_a, r_cm = _line_fit(alphas, [p["Cm"] for p in pts])
+    cd0, k, r_cd = _line_fit([p["CL"] ** 2 for p in pts], [p["CD"] for p in pts])
+    note = (f"least squares over body alpha {lo_deg:g} to {hi_deg:g} deg in 1 deg steps on the gear (largest "
+            f"residual: CL {r_cl:.3g}, Cm {r_cm:.3g}, CD {r_cd:.3g})")
+    return AlphaFit(cl, cl_a, cm0, cm_a, cd0, k, note)
+
+
+def aero_lines(roll: Roll, d: Derivatives, polar: tuple[float, float, str], ctl: ControlDerivatives,
+               fit: AlphaFit | None = None) -> list[Line]:
+    """The [aero] keys, each with the property and the difference it came from; with ``fit``, the
+    lift, drag and pitching-moment keys from it."""
     hc = CONTROL_STEP
     c0, d_beta, d_p, d_r, d_q, d_a = d.c0, d.beta, d.p, d.r, d.q, d.alpha
     d_dr, d_de, d_da = ctl.rudder, ctl.elevator, ctl.aileron
@@ -208,7 +249,7 @@ def aero_lines(roll: Roll, d: Derivatives, polar: tuple[float, float, str], ctl:
     da_s = f"per rad of {ctl.aileron_definition}, fcs/aileron-cmd-norm +/-{hc} (positive rolls right)"
     cl_alpha = d_a["CL"]
     cm_alpha = d_a["Cm"]
-    return [
+    lines = [
         Line("span_ft", toml_float(roll.span), "metrics/bw-ft (<metrics><wingspan>)"),
         Line("wing_area_ft2", toml_float(roll.area), "metrics/Sw-sqft (<metrics><wingarea>)"),
         Line("chord_ft", toml_float(roll.chord), "metrics/cbarw-ft (<metrics><chord>)"),
@@ -234,6 +275,16 @@ def aero_lines(roll: Roll, d: Derivatives, polar: tuple[float, float, str], ctl:
         Line("croll_r_per_rad", toml_float(d_r["Cl"]), "d moments/l-aero-lbsft/(qSb), " + r_s),
         Line("croll_da_per_rad", toml_float(d_da["Cl"]), "d moments/l-aero-lbsft/(qSb) " + da_s),
     ]
+    if fit is not None:
+        by = {"cl": (fit.cl, "forces/fwz-aero-lbs/(qS) at zero body alpha, "), "cl_alpha_per_rad": (fit.cl_alpha, "d forces/fwz-aero-lbs/(qS), "),
+              "cd0": (fit.cd0, "forces/fwx-aero-lbs/(qS) on CL^2, "), "cd_k": (fit.cd_k, "forces/fwx-aero-lbs/(qS) on CL^2, "),
+              "cm0": (fit.cm0, "moments/m-aero-lbsft/(qSc) at zero body alpha, "),
+              "cm_alpha_per_rad": (fit.cm_alpha, "d moments/m-aero-lbsft/(qSc), ")}
+        for line in lines:
+            if line.key in by:
+                v, what = by[line.key]
+                line.value, line.comment = toml_float(v), what + fit.note
+    return lines
 
 
 def side_parts(roll: Roll, xml_root: ET.Element, d: Derivatives, notes: list[str]) -> list[list[Line]]:
@@ -306,27 +357,51 @@ def control_limits(roll: Roll, surfaces: Surfaces, aileron_definition: str) -> l
     return ctl
 
 
+def set_flaps(roll: Roll, flaps: float) -> None:
+    """Moves JSBSim's flaps to ``fcs/flap-cmd-norm`` = ``flaps`` (each run_ic advances the FCS one
+    step, so the flap channel's own travel is run out); refused without a flap channel."""
+    f = roll.f
+    if not (f.has("fcs/flap-cmd-norm") and f.has("fcs/flap-pos-norm")):
+        refuse("--landing: the aircraft has no fcs/flap-cmd-norm -> fcs/flap-pos-norm channel")
+    f["fcs/flap-cmd-norm"] = flaps
+    for _ in range(20_000):
+        roll.probe.set_state(roll.st())
+        if abs(f["fcs/flap-pos-norm"] - flaps) < 1e-9:
+            return
+    refuse(f"fcs/flap-cmd-norm {flaps:g}: fcs/flap-pos-norm stays at {f['fcs/flap-pos-norm']:g}")
+
+
 def aero_tables(f: Fdm, rest: Rest, speed_kt: float, xml_root: ET.Element,
-                warnings: list[str]) -> tuple[list[Line], list[list[Line]], list[Line], list[str]]:
+                warnings: list[str], landing: tuple[float, float, float] | None = None
+                ) -> tuple[list[Line], list[list[Line]], list[Line], list[str], Roll]:
     """The [aero] keys, the side parts, the [controls] keys and the notes for the header, from
     JSBSim's aerodynamics at ``speed_kt`` on the rest attitude ``rest``; values just outside the
-    plant's ranges are held at the bound and warned of in ``warnings``."""
+    plant's ranges are held at the bound and warned of in ``warnings``. ``landing`` = (flaps,
+    alpha_lo_deg, alpha_hi_deg): the flaps set first and the longitudinal keys fitted over that
+    range of alpha (:func:`alpha_fit`). Also returns the probe (its FCS state as left)."""
     roll = Roll(f, rest, speed_kt)
     for k in COMMANDS:
         f[k] = 0.0
     if f.has("fcs/throttle-cmd-norm"):
         f["fcs/throttle-cmd-norm"] = 0.0
+    if landing is not None:
+        set_flaps(roll, landing[0])
     surfaces = Surfaces(roll.settle())
     d = derivatives(roll)
     polar = drag_polar(roll, d.c0)
     ctl_d = control_derivatives(roll, surfaces)
-    aero = aero_lines(roll, d, polar, ctl_d)
+    fit = alpha_fit(roll, landing[1], landing[2]) if landing is not None else None
+    aero = aero_lines(roll, d, polar, ctl_d, fit)
     notes = [f"JSBSim terms in p (CYp {d.p['CY']:.4g}), alpha-dot, q on lift (CLq) and the "
              "controls' lift and drag: the plant's model has no place for them"]
     check_aero(aero, warnings)
     side = side_parts(roll, xml_root, d, notes)
     ctl = control_limits(roll, surfaces, ctl_d.aileron_definition)
-    return aero, side, ctl, notes
+    if landing is not None:
+        notes.append(f"the landing configuration: fcs/flap-cmd-norm {landing[0]:g} (fcs/flap-pos-norm run out to it) "
+                     "for every aero value; lift, drag and pitching moment fitted over body alpha "
+                     f"{landing[1]:g} to {landing[2]:g} deg (the touchdown range), the rest at the ground attitude")
+    return aero, side, ctl, notes, roll
 
 
 SIDE_FIT_MAX_DEG = 30.0

@@ -25,6 +25,10 @@ def main(argv: list[str] | None = None) -> int:
     imp.add_argument("--speed-kt", type=float, default=40.0, help="ground-roll speed of the aero derivatives (default 40)")
     imp.add_argument("--tire-model", choices=("jsbsim", "paper"), default="jsbsim",
                      help="jsbsim: FGLGear's law (default); paper: the paper's tire law on the same contacts")
+    imp.add_argument("--no-systems", action="store_true",
+                     help="leave out the [[engines]] and [spoilers] tables (measured in JSBSim otherwise)")
+    imp.add_argument("--landing", action="store_true",
+                     help="the landing configuration: full flaps, lift/drag/moment fitted over alpha 0..10 deg")
     sur = sub.add_parser("survey", help="import every aircraft JSBSim ships and tabulate what rollout says of each")
     sur.add_argument("names", metavar="NAME", nargs="*", help="aircraft to survey (default: all the jsbsim package ships)")
     sur.add_argument("--out", required=True, type=Path, help="directory for the imported files, survey.json and survey.md")
@@ -48,7 +52,7 @@ def main(argv: list[str] | None = None) -> int:
     if a.command == "validate":
         return validate.run(a)
     try:
-        text, warnings = import_aircraft(a.aircraft, a.speed_kt, a.tire_model)
+        text, warnings = import_aircraft(a.aircraft, a.speed_kt, a.tire_model, not a.no_systems, a.landing)
     except ImportRefused as e:
         print(f"rollout-jsbsim: {e}", file=sys.stderr)
         return 2

@@ -12,6 +12,7 @@ from .common import MAX_GEAR, refuse
 from .fdm import Fdm, resolve, settle_on_gear, stdout_to_stderr
 from .gear import ROLE_RULE, gear_lines, roles, steering
 from .render import AircraftFile, Line, aircraft_file, toml_float
+from .systems import engine_tables, spoiler_table
 from .xml import Contact, empty_weight, parse_contacts, unmapped_elements
 
 MASS_PROPS = ("mass-slugs", "ixx-slugs_ft2", "iyy-slugs_ft2", "izz-slugs_ft2", "ixz-slugs_ft2",
@@ -19,8 +20,16 @@ MASS_PROPS = ("mass-slugs", "ixx-slugs_ft2", "iyy-slugs_ft2", "izz-slugs_ft2", "
 """The inertia/ properties read after the initial condition."""
 
 
-def import_aircraft(name_or_xml: str, speed_kt: float = 40.0, tire_model: str = "jsbsim") -> tuple[str, list[str]]:
-    """Imports an aircraft; returns the TOML text and the warnings printed on stderr.
+LANDING = (1.0, 0.0, 10.0)
+"""``--landing``: fcs/flap-cmd-norm 1 (full flaps) and the longitudinal aero fitted over body alpha
+0 to 10 deg (the touchdown range)."""
+
+
+def import_aircraft(name_or_xml: str, speed_kt: float = 40.0, tire_model: str = "jsbsim", systems: bool = True,
+                    landing: bool = False) -> tuple[str, list[str]]:
+    """Imports an aircraft; returns the TOML text and the warnings printed on stderr. ``systems``:
+    the [[engines]] and [spoilers] tables too (:mod:`.systems`); ``landing``: the landing
+    configuration's aero (:data:`LANDING`).
 
     Raises :class:`ImportRefused` with the reason when the aircraft cannot be imported."""
     import jsbsim
@@ -38,7 +47,7 @@ def import_aircraft(name_or_xml: str, speed_kt: float = 40.0, tire_model: str = 
     try:
         with stdout_to_stderr():
             text = _with_jsbsim(root_dir, xml_path, model, root, kept, dropped, unmapped,
-                                warnings, speed_kt, str(jsbsim.__version__), tire_model)
+                                warnings, speed_kt, str(jsbsim.__version__), tire_model, systems, landing)
     except jsbsim.BaseError as e:
         refuse(f"{model}: not importable: JSBSim stops with: {str(e).strip()}")
     return text, warnings
@@ -95,7 +104,7 @@ def source_of(xml_path: Path) -> str:
 
 def _with_jsbsim(root_dir: Path, xml_path: Path, model: str, root: ET.Element, kept: list[Contact],
                  dropped: list[Contact], unmapped: list[str], warnings: list[str], speed_kt: float,
-                 version: str, tire_model: str = "jsbsim") -> str:
+                 version: str, tire_model: str = "jsbsim", systems: bool = False, landing: bool = False) -> str:
     """The part of the import that runs JSBSim, and the output text (``tire_model`` "jsbsim":
     FGLGear's law as JSBSim has it; "paper": the same contacts in the paper's tire law, see
     :func:`rollout.jsbsim.gear.paper_gear`)."""
@@ -119,10 +128,21 @@ def _with_jsbsim(root_dir: Path, xml_path: Path, model: str, root: ET.Element, k
     gear = [gear_lines(c, role[c.index], rest.wow[c.index], cg, steer, tire_model) for c in kept]
 
     # Aerodynamics.
-    aero, side, ctl, aero_notes = aero_tables(f, rest, speed_kt, root, warnings)
+    aero, side, ctl, aero_notes, roll = aero_tables(f, rest, speed_kt, root, warnings, LANDING if landing else None)
     unmapped.extend(aero_notes)
+
+    # Engines and spoilers.
+    engines: list[list[Line]] = []
+    spoilers: list[Line] = []
+    if systems:
+        spoilers = spoiler_table(f, roll.probe, roll.st(), root, unmapped)
+        engines = engine_tables(Fdm(root_dir, model), rest, root, root_dir, str(xml_path), cg, unmapped)
+        if engines:
+            unmapped[:] = [u for u in unmapped if not u.startswith("<propulsion>: engines [")]
+            unmapped.append("<propulsion>: the tanks: their initial fuel is in the mass below (no fuel burn)")
 
     return aircraft_file(AircraftFile(
         model=model, version=version, source=source_of(xml_path), speed_kt=speed_kt, rest=rest,
         gear_rule=ROLE_RULE, unmapped=unmapped, dropped=dropped, tire_model=tire_model,
-        mass=mass_lines(mass), cg_in=cg, aero=aero, side_parts=side, controls=ctl, gear=gear))
+        mass=mass_lines(mass), cg_in=cg, aero=aero, side_parts=side, controls=ctl, gear=gear,
+        engines=engines, spoilers=spoilers, landing=landing))

@@ -7,7 +7,7 @@ from __future__ import annotations
 
 import json
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import TYPE_CHECKING
 
 from .common import MAX_GEAR, refuse
@@ -90,6 +90,12 @@ class AircraftFile:
     """The [controls] keys."""
     gear: list[list[Line]]
     """Each [[gear]] table's keys."""
+    engines: list[list[Line]] = field(default_factory=list)
+    """Each [[engines]] table's keys."""
+    spoilers: list[Line] = field(default_factory=list)
+    """The [spoilers] keys (none: no table)."""
+    landing: bool = False
+    """Whether the aero is the landing configuration's (``--landing``)."""
 
 
 def aircraft_file(a: AircraftFile) -> str:
@@ -105,6 +111,13 @@ def aircraft_file(a: AircraftFile) -> str:
     out.append("# weight, point masses, initial fuel); aero by central differences of JSBSim's own forces and")
     out.append(f"# moments at {a.speed_kt:g} kt on the gear (rest pitch {rest.theta_deg:.3f} deg, h-agl "
                f"{rest.h_agl_ft:.3f} ft, as JSBSim settles it).")
+    if a.landing:
+        out.append("# Landing configuration (rollout-jsbsim import --landing): full flaps; lift, drag and pitching")
+        out.append("# moment by least squares over the touchdown range of alpha (the [aero] comments say which).")
+    if a.engines or a.spoilers:
+        out.append("# Engines and spoilers measured in JSBSim (python/rollout/jsbsim/systems.py): thrust-lbs at rest and")
+        out.append("# over 0-150 kt, the throttle step's spool, reverse at reverser-angle-rad = pi; the spoilers'")
+        out.append("# increments at the import state. Values marked ASSUMED are not JSBSim's (it has no such thing).")
     out.append(f"# Gear {a.gear_rule}.")
     out.append("# Not imported:")
     for u in a.unmapped:
@@ -137,4 +150,12 @@ def aircraft_file(a: AircraftFile) -> str:
         out.append("")
         out.append("[[gear]]")
         out.extend(render_line(x) for x in g)
+    for e in a.engines:
+        out.append("")
+        out.append("[[engines]]")
+        out.extend(render_line(x) for x in e)
+    if a.spoilers:
+        out.append("")
+        out.append("[spoilers]")
+        out.extend(render_line(x) for x in a.spoilers)
     return "\n".join(out) + "\n"

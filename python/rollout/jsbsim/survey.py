@@ -82,8 +82,9 @@ def survey_one(name: str, out: Path, speed_kt: float, timeout_s: float) -> dict[
     """Imports one aircraft in a child process and, when it imports, loads it in the linear
     model; returns its record."""
     dest = out / f"{name}.toml"
+    # --no-systems: the survey's maneuvers fly with JSBSim's engines off, so rollout's aircraft has none.
     cmd = [sys.executable, "-m", "rollout.jsbsim", "import", name, "--out", str(dest),
-           "--speed-kt", f"{speed_kt:g}"]
+           "--speed-kt", f"{speed_kt:g}", "--no-systems"]
     rec: dict[str, Any] = {"aircraft": name}
     p, why = _child(cmd, timeout_s, "the import")
     if p is None:

@@ -288,7 +288,8 @@ def validate(name: str, maneuver: str, speed_kt: float, size: float, out: Path, 
     out.mkdir(parents=True, exist_ok=True)
     root_dir, xml_path, model = resolve(name)
     if aircraft is None:
-        text, warnings = import_aircraft(name, speed_kt)
+        # The step maneuvers fly with JSBSim's engines off: an aircraft without [[engines]].
+        text, warnings = import_aircraft(name, speed_kt, systems=False)
         for w in warnings:
             print(f"rollout-jsbsim: warning: {w}", file=sys.stderr)
         aircraft = out / f"{model}.toml"
