@@ -42,10 +42,17 @@ import numpy as np
 
 from .common import KT_TO_FPS, ImportRefused, refuse
 from .fdm import Fdm, resolve, settle_on_gear, stdout_to_stderr
+from . import landing
 from .importer import import_aircraft
 
-MANEUVERS = ("rudder-step", "steer-step", "brake", "crosswind")
-"""The maneuvers, each a step at :data:`STEP_TIME_S`."""
+STEP_MANEUVERS = ("rudder-step", "steer-step", "brake", "crosswind")
+"""The step maneuvers, each a step at :data:`STEP_TIME_S`."""
+
+LANDING_MANEUVERS = ("landing", "landing-one-reverser")
+"""The landings from touchdown (:mod:`rollout.jsbsim.landing`)."""
+
+MANEUVERS = STEP_MANEUVERS + LANDING_MANEUVERS
+"""Every maneuver."""
 
 STEP_TIME_S = 1.0
 """When the step is applied, s."""
@@ -277,8 +284,8 @@ def validate(name: str, maneuver: str, speed_kt: float, size: float, out: Path, 
 
     import rollout
 
-    if maneuver not in MANEUVERS:
-        raise BadInput(f"--maneuver {maneuver!r}: one of {', '.join(MANEUVERS)}")
+    if maneuver not in STEP_MANEUVERS:
+        raise BadInput(f"--maneuver {maneuver!r}: one of {', '.join(STEP_MANEUVERS)} (the landings: validate_landing)")
     if not (math.isfinite(speed_kt) and 0.0 < speed_kt <= 250.0):
         raise BadInput(f"--speed-kt {speed_kt:g}: must be in (0, 250]")
     if not (math.isfinite(duration_s) and STEP_TIME_S < duration_s <= 120.0):
@@ -435,6 +442,102 @@ def validate(name: str, maneuver: str, speed_kt: float, size: float, out: Path, 
     return metrics
 
 
+def ac_text_is_landing(aircraft: Path) -> bool:
+    """Whether the aircraft file is the importer's landing configuration (its header says so)."""
+    return "# Landing configuration (rollout-jsbsim import --landing)" in aircraft.read_text()
+
+
+def validate_landing(name: str, maneuver: str, st: landing.Setup, out: Path, aircraft: Path | None) -> dict[str, Any]:
+    """The landing (:mod:`rollout.jsbsim.landing`) in both simulators; writes the outputs and
+    returns metrics.json. The rollout aircraft is ``aircraft`` or the landing configuration
+    imported here (``rollout-jsbsim import NAME --landing``, engines and spoilers with it)."""
+    import jsbsim
+
+    if maneuver not in LANDING_MANEUVERS:
+        raise BadInput(f"--maneuver {maneuver!r}: one of {', '.join(LANDING_MANEUVERS)}")
+    checks = (("--speed-kt", st.speed_kt, 60.0, 250.0), ("--size (crosswind, kt)", st.crosswind_kt, -40.0, 40.0),
+              ("--sink-fps", st.sink_fps, 0.0, 20.0), ("--crab-deg", st.crab_deg, -30.0, 30.0),
+              ("--pitch-deg", st.pitch_deg, -10.0, 20.0), ("--brake", st.brake, 0.0, 1.0),
+              ("--end-speed-kt", st.end_speed_kt, 5.0, st.speed_kt - 10.0), ("--duration-s", st.duration_s, 5.0, 200.0))
+    for flag, v, lo, hi in checks:
+        if not (math.isfinite(v) and lo <= v <= hi):
+            raise BadInput(f"{flag} {v:g}: must be in [{lo:g}, {hi:g}]")
+    if (maneuver == "landing-one-reverser") != (st.failed_reverser is not None):
+        raise BadInput("--failed-reverser left|right goes with --maneuver landing-one-reverser, and only with it")
+    out.mkdir(parents=True, exist_ok=True)
+    root_dir, xml_path, model = resolve(name)
+    if aircraft is None:
+        text, warnings = import_aircraft(name, 40.0, systems=True, landing=True)
+        for w in warnings:
+            print(f"rollout-jsbsim: warning: {w}", file=sys.stderr)
+        aircraft = out / f"{model}_landing.toml"
+        aircraft.write_text(text)
+        imported = True
+    else:
+        if not aircraft.is_file():
+            raise BadInput(f"--aircraft {aircraft}: no such file")
+        imported = False
+    try:
+        ac = tomllib.loads(aircraft.read_text())
+    except tomllib.TOMLDecodeError as e:
+        raise BadInput(f"{aircraft}: not TOML: {e}") from None
+    names = [str(e.get("name")) for e in ac.get("engines", [])]
+    if st.failed_reverser is not None and st.failed_reverser not in names:
+        raise BadInput(f"--failed-reverser {st.failed_reverser!r}: the aircraft's engines are {names}")
+    gear: list[dict[str, Any]] = list(ac.get("gear", []))
+    with stdout_to_stderr():
+        try:
+            f = Fdm(root_dir, model)
+            f["ic/h-agl-ft"] = 20.0
+            f["ic/vc-kts"] = 0.0
+            f.run_ic()
+            rest = settle_on_gear(f)
+        except jsbsim.BaseError as e:
+            refuse(f"{model}: JSBSim stops with: {str(e).strip()}")
+        units = _match_units(f, gear)
+        # JSBSim lands with full flaps (the importer's --landing configuration), run out on the
+        # ground before the touchdown (each run_ic advances the FCS).
+        f["fcs/flap-cmd-norm"] = 1.0
+        for _ in range(20_000):
+            if f["fcs/flap-pos-norm"] >= 1.0 - 1e-9:
+                break
+            f.run_ic()
+        else:
+            raise BadInput("JSBSim's fcs/flap-pos-norm does not reach fcs/flap-cmd-norm 1")
+    landing_config = ac_text_is_landing(aircraft)
+    pilot = landing.pilot_file(landing.repo_root(), out, st.brake, rest.theta_deg)
+    pilot_cfg = landing.load_pilot(pilot)
+    scenario = out / "scenario.toml"
+    scenario.write_text(landing.scenario_text(model, maneuver, aircraft, pilot, st))
+    with stdout_to_stderr():
+        try:
+            jr = landing.fly_jsbsim(f, rest, ac, [(u.jsb_index, u.rollout_index) for u in units], st, pilot_cfg)
+        except landing.LandingError as e:
+            raise BadInput(str(e)) from None
+    rr, summary = landing.fly_rollout(scenario)
+    end_fps = st.end_speed_kt * KT_TO_FPS
+    metrics = landing.landing_metrics(jr, rr, end_fps)
+    metrics.update({
+        "aircraft": model, "jsbsim_xml": str(xml_path), "rollout_aircraft": str(aircraft),
+        "rollout_aircraft_imported_here": imported, "rollout_tire_model": ac.get("tire_model", "paper"),
+        "rollout_aircraft_landing_configuration": landing_config,
+        "jsbsim_flaps": "fcs/flap-cmd-norm 1 (full), run out before the touchdown",
+        "jsbsim_version": str(jsbsim.__version__), "maneuver": maneuver,
+        "touchdown": {"airspeed_kt": st.speed_kt, "crosswind_kt_from_left": st.crosswind_kt, "sink_fps": st.sink_fps,
+                      "crab_deg": st.crab_deg, "pitch_deg": st.pitch_deg, "bank_deg": 0.0, "track_deg": 0.0},
+        "brake": st.brake, "end_speed_kt": st.end_speed_kt, "failed_reverser": st.failed_reverser, "dt_s": landing.DT_S,
+        "pilot": {"file": str(pilot), "nose_lowering_delay_s": landing.NOSE_DELAY_S,
+                  "nose_lowering_rate_deg_per_s": landing.NOSE_RATE_DPS, "brake_delay_s": landing.BRAKE_DELAY_S,
+                  "reverse_idle_speed_kt": landing.REVERSE_IDLE_KT, "reverse_stow_speed_kt": landing.REVERSE_STOW_KT,
+                  "rudder": "locked at 0 in both", "jsbsim": "the same laws in Python (rollout.jsbsim.landing.MirrorPilot)"},
+        "rollout_summary": summary,
+    })
+    (out / "metrics.json").write_text(json.dumps(metrics, indent=2) + "\n")
+    landing.write_outputs(out, jr, rr, f"{model}: {maneuver} at {st.speed_kt:g} kt, {st.crosswind_kt:g} kt crosswind"
+                          + (f", {st.failed_reverser} reverser failed" if st.failed_reverser else ""))
+    return metrics
+
+
 def _metrics(rows: list[dict[str, float]], units: list[Unit], gear: list[dict[str, Any]], jsb_static: list[float],
              ro_static: list[float], jsb_weight: float, ro_weight: float, jsb_mass: float,
              prop_fx: list[float]) -> dict[str, Any]:
@@ -580,13 +683,21 @@ def add_parser(sub: Any) -> None:
     v = sub.add_parser("validate", help="run the same maneuver in JSBSim and in rollout and compare them")
     v.add_argument("aircraft_name", metavar="NAME", help="a JSBSim aircraft (shipped name or XML path)")
     v.add_argument("--maneuver", required=True, choices=MANEUVERS)
-    v.add_argument("--speed-kt", required=True, type=float, help="initial ground speed, kt")
+    v.add_argument("--speed-kt", required=True, type=float, help="initial ground speed, kt (a landing: touchdown airspeed)")
     v.add_argument("--size", required=True, type=float,
-                   help="the step: rudder deg, wheel deg, brake fraction or crosswind kt")
+                   help="the step: rudder deg, wheel deg, brake fraction or crosswind kt (a landing: its crosswind, kt)")
     v.add_argument("--out", required=True, type=Path, help="the output folder")
     v.add_argument("--aircraft", type=Path, default=None,
                    help="the rollout aircraft file (default: imported from NAME into OUT/NAME.toml)")
-    v.add_argument("--duration-s", type=float, default=10.0, help="run length, s (default 10)")
+    v.add_argument("--duration-s", type=float, default=None, help="run length, s (default 10; a landing 60)")
+    g = v.add_argument_group("landing (--maneuver landing, landing-one-reverser)")
+    g.add_argument("--sink-fps", type=float, default=3.0, help="touchdown sink rate, ft/s (default 3)")
+    g.add_argument("--crab-deg", type=float, default=-5.0, help="touchdown crab, heading minus track, deg (default -5: into a wind from the left)")
+    g.add_argument("--pitch-deg", type=float, default=4.0, help="touchdown pitch, deg (default 4)")
+    g.add_argument("--brake", type=float, default=0.3, help="both pedals after the nose is down (default 0.3)")
+    g.add_argument("--end-speed-kt", type=float, default=40.0, help="the run's end: ground speed, kt (default 40)")
+    g.add_argument("--failed-reverser", choices=("left", "right"), default=None,
+                   help="the engine whose reverser does not deploy (landing-one-reverser)")
 
 
 def run(a: argparse.Namespace) -> int:
@@ -594,7 +705,15 @@ def run(a: argparse.Namespace) -> int:
     import rollout
 
     try:
-        m = validate(a.aircraft_name, a.maneuver, a.speed_kt, a.size, a.out, a.aircraft, a.duration_s)
+        if a.maneuver in LANDING_MANEUVERS:
+            st = landing.Setup(a.speed_kt, a.size, a.sink_fps, a.crab_deg, a.pitch_deg, a.brake, a.end_speed_kt,
+                               60.0 if a.duration_s is None else a.duration_s, a.failed_reverser)
+            lm = validate_landing(a.aircraft_name, a.maneuver, st, a.out, a.aircraft)
+            print(f"rollout-jsbsim: wrote {a.out}/compare.csv, compare.svg, compare.png, metrics.json", file=sys.stderr)
+            print(json.dumps({**lm["difference_rel_to_jsbsim"], "targets": lm["targets"]}))
+            return 0
+        m = validate(a.aircraft_name, a.maneuver, a.speed_kt, a.size, a.out, a.aircraft,
+                     10.0 if a.duration_s is None else a.duration_s)
     except (BadInput, ImportRefused, rollout.RolloutError, OSError) as e:
         print(f"rollout-jsbsim: {e}", file=sys.stderr)
         return 2
