@@ -7,11 +7,13 @@ Both start at touchdown: the main wheels at first contact (strut extended), sink
 kt from the left (air moving toward +y), the engines running at idle. rollout flies the scenario
 ``[touchdown]`` (and ``[failures] reverser_inop`` for one reverser) through
 :func:`rollout.simulate` with the pilot file written here: ``configs/pilots/locked.toml``'s laws
-(rudder locked at 0, wings held level, the elevator's pitch loop) and a ``[landing]`` table:
+(wings held level, the elevator's pitch loop, the rudder closed on the centerline with that file's
+gains from touchdown: de-crab) and a ``[landing]`` table:
 spoilers armed, no autobrake, the nose lowered :data:`NOSE_DELAY_S` after the mains at
 :data:`NOSE_RATE_DPS`, brakes at ``--brake`` from :data:`BRAKE_DELAY_S` after the nose wheel is
-down, full reverse from nose-down, idle reverse below :data:`REVERSE_IDLE_KT`, never modulated for
-heading (its loss heading is past any the run reaches). JSBSim is flown by :class:`MirrorPilot`,
+down, full reverse from nose-down, idle reverse below :data:`REVERSE_IDLE_KT`, and idle while
+directional control is being lost (heading past :data:`REVERSE_LOSS_DEG` or the rudder at its
+stop) until it is regained (within :data:`REVERSE_REGAIN_DEG`, off the stop). JSBSim is flown by :class:`MirrorPilot`,
 the same laws in Python on JSBSim's state, and the plant's systems' logic mirrored on JSBSim's
 (:class:`MirrorSystems`): the reverser has no travel time in JSBSim, so its angle is driven as
 ``acos(1 - 2 d)`` with ``d`` the plant's linear travel over the aircraft file's
@@ -51,8 +53,14 @@ REVERSE_IDLE_KT = 60.0
 """``[landing] reverse_idle_speed_fps`` (kt here): idle reverse below this ground speed."""
 REVERSE_STOW_KT = 30.0
 """``[landing] reverse_stow_speed_fps`` (kt here): reverse levers down below this ground speed."""
+REVERSE_LOSS_DEG = 5.0
+"""``[landing] reverse_loss_heading_deg``: idle reverse past this heading (or the rudder at its stop)."""
+REVERSE_REGAIN_DEG = 2.0
+"""``[landing] reverse_regain_heading_deg``: full reverse again once back within it, off the stop."""
 IDLE_LEVER = 0.05
 """plant::engine::IDLE_LEVER: a power lever at or below it counts as idle."""
+RUDDER_SATURATION_FRACTION = 0.98
+"""plant::controls::RUDDER_SATURATION_FRACTION: the rudder counts as at its stop past this share of it."""
 
 TARGETS = {"deceleration": 0.05, "heading": 0.10, "lateral_offset": 0.10}
 """Issue 33 item 7's targets, as fractions of JSBSim's value."""
@@ -83,6 +91,8 @@ class Obs:
 
     pitch_rad: float
     q_rps: float
+    r_rps: float
+    y_ft: float
     bank_rad: float
     p_rps: float
     heading_rad: float
@@ -99,6 +109,7 @@ class Out:
 
     elevator_rad: float
     aileron_rad: float
+    rudder_rad: float
     brake: float
     reverse: list[bool]
     lever: list[float]
@@ -107,8 +118,9 @@ class Out:
 
 @dataclass
 class MirrorPilot:
-    """pilot_model's laws with a ``[landing]`` table, rudder locked at ``locked_deg`` and no
-    de-crab, no into-wind aileron, autobrake off (the parts a locked landing pilot uses), run on
+    """pilot_model's laws with a ``[landing]`` table: the rudder's centerline loop (from touchdown
+    with de-crab, else from nose-down), no into-wind aileron, no differential
+    braking, autobrake off, no operator model (the parts this landing pilot uses), run on
     an :class:`Obs` once per tick of ``dt_s``: the elevator's pitch loop on the nose-lowering
     target (``pilot_model::laws::nose_lowering_target_rad``) with the gain schedule, the aileron's
     wings-level loop, the symmetric brake from ``brake_delay_s`` after the nose is down, and the
@@ -117,6 +129,7 @@ class MirrorPilot:
     cfg: dict[str, Any]
     elevator_max_rad: float
     aileron_max_rad: float
+    rudder_max_rad: float
     engines: int
     reversers: list[bool]
     dt_s: float
@@ -144,6 +157,14 @@ class MirrorPilot:
         brake = 0.0
         if nose_down and (self.tick - self.nose_tick) * self.dt_s >= ld["brake_delay_s"]:
             brake = float(c["brake"])
+        # Rudder: closed on the centerline when the file says so (e > 0 asks for a yaw to the
+        # left), from touchdown with de-crab, else from nose-down (held at locked_deg before).
+        r = c["rudder"]
+        if (nose_down or ld["decrab"]) and r["centerline"]:
+            e = r["k_offset_rad_per_ft"] * s.y_ft + r["k_heading_rad_per_rad"] * s.heading_rad + r["k_yaw_rate_rad_per_rps"] * s.r_rps
+        else:
+            e = math.radians(r["locked_deg"])
+        rudder = min(max(e, -self.rudder_max_rad), self.rudder_max_rad)
         a = c["aileron"]
         wings = -factor * (a["kp_rad_per_rad"] * (s.bank_rad - math.radians(a["bank_target_deg"]))
                            + a["kd_rad_per_rps"] * s.p_rps)
@@ -163,20 +184,32 @@ class MirrorPilot:
             self.integral += err * self.dt_s
         elevator = min(max(unsat, -self.elevator_max_rad), self.elevator_max_rad)
         self.tick += 1
-        # Reverse phases (the heading modulation is off: its loss heading is never reached).
+        # The reverse technique (pilot_model::laws::ReversePhase::next): full reverse after the
+        # nose is down, idle reverse while directional control is being lost (heading past the
+        # loss heading, or the rudder at its stop) until regained, idle below the idle speed,
+        # levers down below the stow speed.
         v = s.ground_speed_fps
+        saturated = self.rudder_max_rad > 0.0 and abs(rudder) >= RUDDER_SATURATION_FRACTION * self.rudder_max_rad
+        h = abs(s.heading_rad)
         if ld["reverse"] == "none" or (self.phase == "waiting" and not nose_down):
-            pass
+            self.phase = "waiting"
         elif self.phase == "stowed" or v < ld["reverse_stow_speed_fps"]:
             self.phase = "stowed"
         elif self.phase == "idle" or ld["reverse"] == "idle" or v < ld["reverse_idle_speed_fps"]:
             self.phase = "idle"
         else:
-            self.phase = "full"
-        up, lever = {"waiting": (False, 0.0), "full": (True, 1.0), "idle": (True, 0.0),
-                     "stowed": (False, 0.0)}[self.phase]
+            lost = saturated or h > math.radians(ld["reverse_loss_heading_deg"])
+            regained = not saturated and h < math.radians(ld["reverse_regain_heading_deg"])
+            if self.phase == "idle_for_control" and not regained:
+                pass
+            elif self.phase in ("waiting", "full") and lost:
+                self.phase = "idle_for_control"
+            else:
+                self.phase = "full"
+        up, lever = {"waiting": (False, 0.0), "full": (True, 1.0), "idle_for_control": (True, 0.0),
+                     "idle": (True, 0.0), "stowed": (False, 0.0)}[self.phase]
         rev = [up and r for r in self.reversers]
-        return Out(elevator, aileron, brake, rev, [lever if r else 0.0 for r in rev], bool(ld["spoilers_armed"]))
+        return Out(elevator, aileron, rudder, brake, rev, [lever if r else 0.0 for r in rev], bool(ld["spoilers_armed"]))
 
 
 @dataclass
@@ -209,39 +242,43 @@ class MirrorSystems:
 
 PILOT_LANDING = """
 # Written by rollout-jsbsim validate --maneuver landing: configs/pilots/locked.toml's laws
-# (rudder locked at 0, wings level, the pitch loop) with the landing technique below; JSBSim
-# is flown by the same laws (python/rollout/jsbsim/landing.py, MirrorPilot).
+# (wings level, the pitch loop; the rudder closed on the centerline with locked.toml's gains from
+# touchdown: de-crab) with the landing technique below; JSBSim is flown by the same laws
+# (python/rollout/jsbsim/landing.py, MirrorPilot).
 [landing]
 spoilers_armed = true
 autobrake = 0
 brake_delay_s = {brake_delay}
 nose_lowering_delay_s = {nose_delay}
 nose_lowering_rate_deg_per_s = {nose_rate}
-decrab = false
+decrab = true
 aileron_into_wind_rad_per_rad = 0.0
 reverse = "full"
 reverse_idle_speed_fps = {idle_fps!r}
 reverse_stow_speed_fps = {stow_fps!r}
-reverse_loss_heading_deg = 90.0
-reverse_regain_heading_deg = 1.0
+reverse_loss_heading_deg = {loss}
+reverse_regain_heading_deg = {regain}
 """
 
 
 def pilot_file(root: Path, out: Path, brake: float, ground_pitch_deg: float) -> Path:
     """The landing pilot: locked.toml with ``brake``, the pitch target at the ground attitude,
-    and the ``[landing]`` table."""
+    the rudder closed on the centerline (from touchdown: de-crab) and the ``[landing]`` table."""
     text = (root / "configs" / "pilots" / "locked.toml").read_text()
     text = text.replace('name = "locked"', 'name = "locked_landing"', 1)
     lines = []
     for ln in text.splitlines():
         if ln.startswith("brake = "):
             ln = f"brake = {brake!r}"
+        elif ln.startswith("centerline = "):
+            ln = "centerline = true"
         elif ln.startswith("pitch_target_deg = "):
             ln = f"pitch_target_deg = {round(ground_pitch_deg, 4)!r}"
         lines.append(ln)
     text = "\n".join(lines) + "\n" + PILOT_LANDING.format(
         brake_delay=BRAKE_DELAY_S, nose_delay=NOSE_DELAY_S, nose_rate=NOSE_RATE_DPS,
-        idle_fps=REVERSE_IDLE_KT * KT_TO_FPS, stow_fps=REVERSE_STOW_KT * KT_TO_FPS)
+        idle_fps=REVERSE_IDLE_KT * KT_TO_FPS, stow_fps=REVERSE_STOW_KT * KT_TO_FPS, loss=REVERSE_LOSS_DEG,
+        regain=REVERSE_REGAIN_DEG)
     p = out / "pilot_landing.toml"
     p.write_text(text)
     return p
@@ -374,23 +411,32 @@ def fly_jsbsim(f: Fdm, rest: Rest, ac: dict[str, Any], units: list[tuple[int, in
                            f"{math.hypot(vn, st.sink_fps):.2f} asked")
     ctl = ac["controls"]
     pilot = MirrorPilot(pilot_cfg, math.radians(float(ctl["elevator_max_deg"])), math.radians(float(ctl["aileron_max_deg"])),
-                        2, [bool(e.get("reverser", False)) for e in engines], DT_S)
+                        math.radians(float(ctl["rudder_max_deg"])), 2, [bool(e.get("reverser", False)) for e in engines], DT_S)
     systems = MirrorSystems([float(e["reverse_deploy_s"]) for e in engines], inop)
     main_j = [j for j, k in units if gear[k].get("role") == "main"]
     nose_j = [j for j, k in units if gear[k].get("role") == "nose"]
     el_range = math.radians(float(ctl["elevator_max_deg"]))
     ai_range = math.radians(float(ctl["aileron_max_deg"]))
+    ru_range = math.radians(float(ctl["rudder_max_deg"]))
+    # JSBSim's 737 FCS adds its yaw damper (fcs/yaw-damper-final, above Mach 0.1) to the pedals;
+    # rollout's rudder is the pilot's alone: the pedal command takes the damper's last output
+    # away, so JSBSim's rudder is the pilot's too (one step of lag, recorded as rudder_error_deg).
+    damper = "fcs/yaw-damper-final" if f.has("fcs/yaw-damper-final") else None
     e0, n0 = f["position/from-start-neu-e-ft"], f["position/from-start-neu-n-ft"]
     rows: list[dict[str, float]] = []
     end_fps = st.end_speed_kt * KT_TO_FPS
     for k in range(int(round(st.duration_s / DT_S)) + 1):
         loads = _jsbsim_loads(f)
         mains = [loads[j] > 0.0 for j in main_j]
-        s = Obs(math.radians(f["attitude/theta-deg"]), f["velocities/q-rad_sec"], math.radians(f["attitude/phi-deg"]),
+        y = f["position/from-start-neu-e-ft"] - e0
+        s = Obs(math.radians(f["attitude/theta-deg"]), f["velocities/q-rad_sec"], f["velocities/r-rad_sec"], y,
+                math.radians(f["attitude/phi-deg"]),
                 f["velocities/p-rad_sec"], math.radians(_wrap(f["attitude/psi-deg"])), f["velocities/vt-fps"],
                 f["velocities/vg-fps"], mains, any(loads[j] > 0.0 for j in nose_j))
+        if rows:
+            rows[-1]["rudder_error_deg"] = f["fcs/rudder-pos-deg"] - rows[-1]["rudder_cmd_deg"]
         rows.append({"time_s": k * DT_S, "heading_deg": math.degrees(s.heading_rad),
-                     "lateral_offset_ft": f["position/from-start-neu-e-ft"] - e0,
+                     "lateral_offset_ft": y, "rudder_deg": f["fcs/rudder-pos-deg"],
                      "x_ft": f["position/from-start-neu-n-ft"] - n0, "ground_speed_fps": s.ground_speed_fps,
                      "pitch_deg": math.degrees(s.pitch_rad), "spoiler": f["fcs/spoiler-pos-norm"],
                      "thrust_left_lbf": f["propulsion/engine[0]/thrust-lbs"], "thrust_right_lbf": f["propulsion/engine[1]/thrust-lbs"],
@@ -401,7 +447,8 @@ def fly_jsbsim(f: Fdm, rest: Rest, ac: dict[str, Any], units: list[tuple[int, in
         o = pilot.command(s)
         f["fcs/elevator-cmd-norm"] = o.elevator_rad / el_range
         f["fcs/aileron-cmd-norm"] = o.aileron_rad / ai_range
-        f["fcs/rudder-cmd-norm"] = 0.0
+        f["fcs/rudder-cmd-norm"] = o.rudder_rad / ru_range - (f[damper] if damper else 0.0)
+        rows[-1]["rudder_cmd_deg"] = math.degrees(o.rudder_rad)
         f["fcs/left-brake-cmd-norm"] = f["fcs/right-brake-cmd-norm"] = o.brake
         systems.step(f, o, all(mains), DT_S)
         f.run()
@@ -448,6 +495,8 @@ def landing_metrics(jr: list[dict[str, float]], rr: list[dict[str, float]], end_
             "distance_to_end_speed_ft": rows[-1]["x_ft"] - rows[0]["x_ft"],
             "mean_deceleration_fps2": (rows[0]["ground_speed_fps"] - rows[-1]["ground_speed_fps"]) / t if t > 0 else None,
             "peak_heading_deg": max((r["heading_deg"] for r in rows), key=abs),
+            "peak_heading_time_s": max(rows, key=lambda r: abs(r["heading_deg"]))["time_s"],
+            "peak_lateral_offset_time_s": max(rows, key=lambda r: abs(r["lateral_offset_ft"]))["time_s"],
             "peak_lateral_offset_ft": max((r["lateral_offset_ft"] for r in rows), key=abs),
         }
     j, o = out["jsbsim"], out["rollout"]
@@ -464,6 +513,11 @@ def landing_metrics(jr: list[dict[str, float]], rr: list[dict[str, float]], end_
         "heading_within_10pct_of_jsbsim_peak": h is not None and abs(h) <= TARGETS["heading"],
         "lateral_offset_within_10pct_of_jsbsim_peak": y is not None and abs(y) <= TARGETS["lateral_offset"],
     }
+    if "rudder_error_deg" in jr[1]:
+        out["jsbsim"]["rudder_max_error_deg"] = max(abs(r.get("rudder_error_deg", 0.0)) for r in jr)
+        out["jsbsim"]["rudder_error_note"] = ("JSBSim's rudder position less the pilot's command: its yaw damper taken "
+                                             "away through the pedals except at the stop, where its clipped summer "
+                                             "cannot be countered")
     out["how"] = ("mean deceleration: (ground speed at touchdown - end speed reached) / each simulator's own time to "
                   "it; peaks: the signed value of largest magnitude from touchdown to the end speed; differences "
                   "(rollout - JSBSim) / |JSBSim|")
@@ -480,8 +534,8 @@ def write_outputs(out: Path, jr: list[dict[str, float]], rr: list[dict[str, floa
         w.writerow(["time_s"] + [f"jsbsim_{c}" for c in cols] + [f"rollout_{c}" for c in rcols])
         for k in range(n):
             t = (jr[k] if k < len(jr) else rr[k])["time_s"]
-            w.writerow([repr(t)] + [repr(jr[k][c]) if k < len(jr) else "" for c in cols]
-                       + [repr(rr[k][c]) if k < len(rr) else "" for c in rcols])
+            w.writerow([repr(t)] + [repr(jr[k].get(c, "")) if k < len(jr) else "" for c in cols]
+                       + [repr(rr[k].get(c, "")) if k < len(rr) else "" for c in rcols])
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
