@@ -34,7 +34,7 @@ def fly(tmp: Path, failed: str | None) -> list[dict[str, float]]:
     ac = tomllib.loads(AIRCRAFT.read_text())
     root, _, model = resolve("737")
     with stdout_to_stderr():
-        f = Fdm(root, model)
+        f = Fdm(root, model, landing.DT_S)
         f["ic/h-agl-ft"] = 20.0
         f["ic/vc-kts"] = 0.0
         f.run_ic()

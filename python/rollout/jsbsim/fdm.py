@@ -48,16 +48,22 @@ def resolve(name_or_xml: str) -> tuple[Path, Path, str]:
 class Fdm:
     """A JSBSim FGFDMExec with typed property access (the jsbsim package's own types)."""
 
-    def __init__(self, root: Path, model: str) -> None:
+    def __init__(self, root: Path, model: str, dt_s: float = 1.0 / 120.0) -> None:
+        """Loads ``model`` with the time step ``dt_s``, set before loading: JSBSim's FCS
+        components take their step (a kinematic's travel, a lag, a rate limit) from the
+        executive's at load time, so a later ``set_dt`` leaves them at the old one (measured:
+        the 737's 0.6 s spoiler travel takes 72 steps whatever the step)."""
         import jsbsim
         self.version = str(jsbsim.__version__)
+        self.dt_s = dt_s
         self.fdm = jsbsim.FGFDMExec(str(root))
         self.fdm.set_debug_level(0)
+        self.fdm.set_dt(dt_s)
         if not self.fdm.load_model(model):
             refuse(f"JSBSim could not load {model} from {root}")
         self.fdm.disable_output()
         self.fdm.disable_input()
-        self.fdm.set_dt(1.0 / 120.0)
+        self.fdm.set_dt(dt_s)
 
     def __getitem__(self, key: str) -> float:
         return float(self.fdm[key])
@@ -175,7 +181,7 @@ def settle_on_gear(f: Fdm) -> Rest:
             f[k] = 0.0
     for b in ("left", "right", "center"):
         f[f"fcs/{b}-brake-cmd-norm"] = 1.0
-    for _ in range(960):
+    for _ in range(int(round(8.0 / f.dt_s))):
         f.run()
     if abs(f["velocities/u-fps"]) > 0.5 or abs(f["velocities/q-rad_sec"]) > 0.01:
         refuse(f"JSBSim's aircraft did not come to rest on its gear (u {f['velocities/u-fps']:.2f} ft/s)")

@@ -155,7 +155,7 @@ class MirrorPilot:
         factor = min(max((sch["reference_speed_fps"] / u) ** 2, 1.0), sch["max_factor"])
         # Brakes: the file's symmetric brake from brake_delay_s after the nose is down.
         brake = 0.0
-        if nose_down and (self.tick - self.nose_tick) * self.dt_s >= ld["brake_delay_s"]:
+        if self.nose_tick is not None and (self.tick - self.nose_tick) * self.dt_s >= ld["brake_delay_s"]:
             brake = float(c["brake"])
         # Rudder: closed on the centerline when the file says so (e > 0 asks for a yaw to the
         # left), from touchdown with de-crab, else from nose-down (held at locked_deg before).
@@ -425,7 +425,7 @@ def fly_jsbsim(f: Fdm, rest: Rest, ac: dict[str, Any], units: list[tuple[int, in
     e0, n0 = f["position/from-start-neu-e-ft"], f["position/from-start-neu-n-ft"]
     rows: list[dict[str, float]] = []
     end_fps = st.end_speed_kt * KT_TO_FPS
-    for k in range(int(round(st.duration_s / DT_S)) + 1):
+    for tick in range(int(round(st.duration_s / DT_S)) + 1):
         loads = _jsbsim_loads(f)
         mains = [loads[j] > 0.0 for j in main_j]
         y = f["position/from-start-neu-e-ft"] - e0
@@ -435,7 +435,7 @@ def fly_jsbsim(f: Fdm, rest: Rest, ac: dict[str, Any], units: list[tuple[int, in
                 f["velocities/vg-fps"], mains, any(loads[j] > 0.0 for j in nose_j))
         if rows:
             rows[-1]["rudder_error_deg"] = f["fcs/rudder-pos-deg"] - rows[-1]["rudder_cmd_deg"]
-        rows.append({"time_s": k * DT_S, "heading_deg": math.degrees(s.heading_rad),
+        rows.append({"time_s": tick * DT_S, "heading_deg": math.degrees(s.heading_rad),
                      "lateral_offset_ft": y, "rudder_deg": f["fcs/rudder-pos-deg"],
                      "x_ft": f["position/from-start-neu-n-ft"] - n0, "ground_speed_fps": s.ground_speed_fps,
                      "pitch_deg": math.degrees(s.pitch_rad), "spoiler": f["fcs/spoiler-pos-norm"],

@@ -256,6 +256,7 @@ def engine_tables(f: Fdm, rest: Rest, root: ET.Element, root_dir: Path, xml_path
             + "; only a <turbine_engine> on a direct thruster is (a turbofan); the tanks' initial fuel is in the mass")
         return []
     ms = measure_engines(f, rest, len(th))
+    names: tuple[str, ...]
     if len(th) == 2 and th[0].xyz_in[1] < th[1].xyz_in[1]:
         names = ENGINE_NAMES[2]
     else:

@@ -487,7 +487,7 @@ def validate_landing(name: str, maneuver: str, st: landing.Setup, out: Path, air
     gear: list[dict[str, Any]] = list(ac.get("gear", []))
     with stdout_to_stderr():
         try:
-            f = Fdm(root_dir, model)
+            f = Fdm(root_dir, model, landing.DT_S)
             f["ic/h-agl-ft"] = 20.0
             f["ic/vc-kts"] = 0.0
             f.run_ic()
