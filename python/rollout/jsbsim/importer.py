@@ -136,9 +136,10 @@ def _with_jsbsim(root_dir: Path, xml_path: Path, model: str, root: ET.Element, k
     spoilers: list[Line] = []
     if systems:
         spoilers = spoiler_table(f, roll.probe, roll.st(), root, unmapped)
+        # The plain "not imported" line gives way to what the engine import says.
+        unmapped[:] = [u for u in unmapped if not u.startswith("<propulsion>: engines [")]
         engines = engine_tables(Fdm(root_dir, model), rest, root, root_dir, str(xml_path), cg, unmapped)
         if engines:
-            unmapped[:] = [u for u in unmapped if not u.startswith("<propulsion>: engines [")]
             unmapped.append("<propulsion>: the tanks: their initial fuel is in the mass below (no fuel burn)")
 
     return aircraft_file(AircraftFile(
