@@ -2,6 +2,7 @@
 
 use std::path::Path;
 
+use plant::aircraft::Aircraft;
 use plant::config::{self, ConfigError, Kind, Schema, num, opt, req};
 use serde::Deserialize;
 
@@ -179,6 +180,62 @@ pub struct PilotConfig {
     /// brakes are held whatever the offset).
     #[serde(default)]
     pub brake_release: Option<BrakeRelease>,
+    /// The landing technique from the first main-wheel contact (optional table; absent: the
+    /// pilot flies as on a rolling start, power levers at idle, no spoilers, no autobrake).
+    #[serde(default)]
+    pub landing: Option<Landing>,
+}
+
+/// What the pilot does with the reversers ([`Landing::reverse`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum ReverseUse {
+    /// The reverse levers stay down.
+    None,
+    /// Idle reverse from the nose-wheel touchdown (reversers up, power levers at idle).
+    Idle,
+    /// Full reverse from the nose-wheel touchdown, idle reverse below
+    /// [`Landing::reverse_idle_speed_fps`].
+    Full,
+}
+
+/// The landing technique (`[landing]`): spoilers and autobrake set before touchdown, the nose
+/// held and lowered, de-crab, into-wind aileron, reverse thrust as the flight-crew manuals teach
+/// it and the brakes. Every key is required when the table is present.
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Landing {
+    /// Whether the spoiler lever is armed (the ground spoilers deploy at touchdown).
+    pub spoilers_armed: bool,
+    /// Autobrake selector: 0 off (manual braking with the file's `brake`), `n` the aircraft's
+    /// `n`th level (the pedals then stay off).
+    pub autobrake: u32,
+    /// Manual braking (autobrake 0) starts this long after the nose wheel is down, s.
+    pub brake_delay_s: f64,
+    /// The nose is held at the touchdown pitch this long after the first main-wheel load, s.
+    pub nose_lowering_delay_s: f64,
+    /// Rate at which the pitch target then moves to `[elevator] pitch_target_deg`, deg/s.
+    pub nose_lowering_rate_deg_per_s: f64,
+    /// `true`: the rudder loop (centerline, heading, yaw rate) aligns the heading from the
+    /// first tick; `false`: the rudder is held at `[rudder] locked_deg` until the nose wheel is
+    /// down.
+    pub decrab: bool,
+    /// Aileron per rad of aerodynamic sideslip, into the wind, rad/rad (added to the
+    /// wings-level loop: with the wind from the left, a roll-left aileron).
+    pub aileron_into_wind_rad_per_rad: f64,
+    /// Reverse thrust: none, idle or full.
+    pub reverse: ReverseUse,
+    /// Full reverse comes back to idle reverse below this ground speed (and is never
+    /// re-applied below it), ft/s.
+    pub reverse_idle_speed_fps: f64,
+    /// The reverse levers go down below this ground speed, ft/s.
+    pub reverse_stow_speed_fps: f64,
+    /// Directional control counts as being lost past this heading from the runway (or with the
+    /// rudder at its stop): full reverse goes to idle reverse, deg.
+    pub reverse_loss_heading_deg: f64,
+    /// Full reverse is re-applied once the heading is back within this, with the rudder off its
+    /// stop, deg.
+    pub reverse_regain_heading_deg: f64,
 }
 
 /// Releasing the brakes when the aircraft drifts off the centerline, as pilots are taught on a
@@ -194,6 +251,34 @@ pub struct BrakeRelease {
 
 static BRAKE_RELEASE: Schema = Schema {
     fields: &[req("offset_ft", num(0.0, 1000.0, "ft"))],
+};
+
+static LANDING: Schema = Schema {
+    fields: &[
+        req("spoilers_armed", Kind::Bool),
+        req(
+            "autobrake",
+            Kind::Int {
+                min: 0,
+                max: plant::aircraft::MAX_AUTOBRAKE_LEVELS as i64,
+            },
+        ),
+        req("brake_delay_s", num(0.0, 60.0, "s")),
+        req("nose_lowering_delay_s", num(0.0, 30.0, "s")),
+        req("nose_lowering_rate_deg_per_s", num(0.1, 20.0, "deg/s")),
+        req("decrab", Kind::Bool),
+        req("aileron_into_wind_rad_per_rad", num(0.0, 20.0, "rad/rad")),
+        req(
+            "reverse",
+            Kind::Str {
+                choices: &["none", "idle", "full"],
+            },
+        ),
+        req("reverse_idle_speed_fps", num(0.0, 500.0, "ft/s")),
+        req("reverse_stow_speed_fps", num(0.0, 500.0, "ft/s")),
+        req("reverse_loss_heading_deg", num(0.0, 90.0, "deg")),
+        req("reverse_regain_heading_deg", num(0.0, 90.0, "deg")),
+    ],
 };
 
 static ELEVATOR: Schema = Schema {
@@ -284,6 +369,7 @@ pub static PILOT_SCHEMA: Schema = Schema {
         req("differential_brake", Kind::Table(&DIFFERENTIAL_BRAKE)),
         opt("human", Kind::Table(&HUMAN)),
         opt("brake_release", Kind::Table(&BRAKE_RELEASE)),
+        opt("landing", Kind::Table(&LANDING)),
     ],
 };
 
@@ -295,7 +381,67 @@ impl PilotConfig {
             let (k, v) = config::split_override(text)?;
             config::apply_override(&mut table, &PILOT_SCHEMA, k, v, &format!("pilot.{text}"))?;
         }
-        config::from_table(path, table, &PILOT_SCHEMA)
+        let cfg: PilotConfig = config::from_table(path, table, &PILOT_SCHEMA)?;
+        cfg.check(path)?;
+        Ok(cfg)
+    }
+
+    /// The checks across keys: a `[landing]` table's reverse speeds in order (stow below
+    /// idle), its regain heading within its loss heading, and de-crab only with the rudder
+    /// loop on the centerline.
+    pub fn check(&self, path: &Path) -> Result<(), ConfigError> {
+        let Some(l) = &self.landing else {
+            return Ok(());
+        };
+        if l.reverse_stow_speed_fps > l.reverse_idle_speed_fps {
+            return Err(ConfigError::key(
+                path,
+                "landing.reverse_stow_speed_fps",
+                format!(
+                    "{} ft/s is above landing.reverse_idle_speed_fps ({} ft/s); must be in [0, reverse_idle_speed_fps]",
+                    l.reverse_stow_speed_fps, l.reverse_idle_speed_fps
+                ),
+            ));
+        }
+        if l.reverse_regain_heading_deg > l.reverse_loss_heading_deg {
+            return Err(ConfigError::key(
+                path,
+                "landing.reverse_regain_heading_deg",
+                format!(
+                    "{} deg is above landing.reverse_loss_heading_deg ({} deg); must be in [0, reverse_loss_heading_deg]",
+                    l.reverse_regain_heading_deg, l.reverse_loss_heading_deg
+                ),
+            ));
+        }
+        if l.decrab && !self.rudder.centerline {
+            return Err(ConfigError::key(
+                path,
+                "landing.decrab",
+                "true needs rudder.centerline = true (the de-crab is the centerline loop's heading term)",
+            ));
+        }
+        Ok(())
+    }
+
+    /// The checks of the pilot file against the aircraft it flies: an autobrake level the
+    /// aircraft has (none above 0 on one without an autobrake; above its highest the plant
+    /// would clamp it, so it is refused here).
+    pub fn check_aircraft(&self, path: &Path, ac: &Aircraft) -> Result<(), ConfigError> {
+        let Some(l) = &self.landing else {
+            return Ok(());
+        };
+        let levels = ac.limits.autobrake_levels;
+        if l.autobrake > levels {
+            return Err(ConfigError::key(
+                path,
+                "landing.autobrake",
+                format!(
+                    "{} is past the levels of {} ({levels}); must be in [0, {levels}]",
+                    l.autobrake, ac.name
+                ),
+            ));
+        }
+        Ok(())
     }
 }
 

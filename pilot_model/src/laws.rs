@@ -1,9 +1,9 @@
 //! The control laws.
 
-use plant::aircraft::Aircraft;
-use plant::controls::{ControlLimits, Controls};
+use plant::aircraft::{Aircraft, GearRole, MAX_GEAR};
+use plant::controls::{ControlLimits, Controls, MAX_ENGINES};
 
-use crate::config::PilotConfig;
+use crate::config::{Landing, PilotConfig, ReverseUse};
 use crate::human::Operator;
 
 /// What a pilot knows about the aircraft it flies.
@@ -16,17 +16,49 @@ pub struct PilotContext {
     /// Whether braked wheels sit on both sides of the centerline, so that braking one side
     /// yaws the aircraft (a single centerline wheel brake cannot).
     pub split_brakes: bool,
+    /// Which gear units (by index, the aircraft file's order, as in
+    /// [`Observation::wheel_fz_lbf`]) are main gear: any of them loaded is "mains down".
+    pub main_wheels: [bool; MAX_GEAR],
+    /// Which gear units carry the nose down: the nose units, or for an aircraft without one the
+    /// tail units (a tail-dragger), or without either the mains. Any of them loaded is "nose
+    /// wheel down".
+    pub nose_wheels: [bool; MAX_GEAR],
+    /// How many engines the aircraft has (at most [`MAX_ENGINES`]).
+    pub engines: usize,
+    /// Which engines have a reverser (thrust reverser or reversing propeller).
+    pub reversers: [bool; MAX_ENGINES],
 }
 
 impl PilotContext {
-    /// The context of an aircraft: its main-gear position, its control limits and whether
-    /// its brakes are split left and right.
+    /// The context of an aircraft: its main-gear position, its control limits, whether
+    /// its brakes are split left and right, which units are the mains and the nose (or tail)
+    /// and which of its engines have reversers.
     pub fn of(ac: &Aircraft) -> Self {
         let braked = |side: f64| ac.gear.iter().any(|g| g.braked() && g.yn_ft * side > 0.0);
+        let mask = |role: GearRole| {
+            let mut m = [false; MAX_GEAR];
+            for (slot, g) in m.iter_mut().zip(&ac.gear) {
+                *slot = g.role == role;
+            }
+            m
+        };
+        let main_wheels = mask(GearRole::Main);
+        let nose_wheels = [mask(GearRole::Nose), mask(GearRole::Tail)]
+            .into_iter()
+            .find(|m| m.contains(&true))
+            .unwrap_or(main_wheels);
+        let mut reversers = [false; MAX_ENGINES];
+        for (r, e) in reversers.iter_mut().zip(&ac.engines) {
+            *r = e.reverser.is_some();
+        }
         PilotContext {
             main_xn_ft: ac.main_xn_ft().unwrap_or(0.0),
             limits: ac.limits,
             split_brakes: braked(-1.0) && braked(1.0),
+            main_wheels,
+            nose_wheels,
+            engines: ac.engines.len().min(MAX_ENGINES),
+            reversers,
         }
     }
 }
@@ -50,8 +82,151 @@ pub struct Observation {
     pub q_rps: f64,
     /// Airspeed, ft/s.
     pub airspeed_fps: f64,
+    /// Horizontal speed over the runway, ft/s (read by the `[landing]` reverse logic only).
+    pub ground_speed_fps: f64,
+    /// Aerodynamic sideslip, rad, positive with the air coming from the right
+    /// ([`plant::aero::sideslip_rad`]; read by the `[landing]` into-wind aileron only).
+    pub sideslip_rad: f64,
+    /// Vertical tire force of each gear unit, lbf, positive carrying the aircraft, by the
+    /// aircraft file's unit order (read by the `[landing]` technique only).
+    pub wheel_fz_lbf: [f64; MAX_GEAR],
     /// The plant tick of the state: the pilot's clock (see [`Pilot::command`]).
     pub tick: u64,
+}
+
+impl Observation {
+    /// What the pilot sees of a plant's current state (one derivative evaluation for the
+    /// wheels' loads), as the runtime's wire state gives it.
+    pub fn of_plant(p: &plant::dynamics::Plant) -> Self {
+        let x = &p.state;
+        let (bank_rad, pitch_rad) = p.bank_pitch_rad();
+        let outs = p.wheel_outputs();
+        let mut wheel_fz_lbf = [0.0; MAX_GEAR];
+        for (f, o) in wheel_fz_lbf.iter_mut().zip(&outs).take(p.gear_count()) {
+            *f = o.fz_lbf;
+        }
+        Observation {
+            y_ft: x.pos_ft.y,
+            heading_rad: p.heading_rad(),
+            r_rps: x.omega_rps.z,
+            bank_rad,
+            p_rps: x.omega_rps.x,
+            pitch_rad,
+            q_rps: x.omega_rps.y,
+            airspeed_fps: p.air_velocity_body_fps().length(),
+            ground_speed_fps: p.ground_velocity_fps().truncate().length(),
+            sideslip_rad: plant::aero::sideslip_rad(p.air_velocity_body_fps()),
+            wheel_fz_lbf,
+            tick: p.tick,
+        }
+    }
+
+    /// Whether any unit marked in `units` carries load.
+    fn any_loaded(&self, units: &[bool; MAX_GEAR]) -> bool {
+        self.wheel_fz_lbf
+            .iter()
+            .zip(units)
+            .any(|(&f, &on)| on && f > 0.0)
+    }
+}
+
+/// Where the pilot's reverse technique is ([`ReversePhase::next`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum ReversePhase {
+    /// Before the nose wheel is down (or with `reverse = "none"`): reverse levers down.
+    #[default]
+    Waiting,
+    /// Full reverse: reverse levers up, power levers at 1.
+    Full,
+    /// Idle reverse because directional control is being lost (heading past
+    /// `reverse_loss_heading_deg` or the rudder at its stop); full reverse comes back once it
+    /// is regained.
+    IdleForControl,
+    /// Idle reverse for the rest of the landing (`reverse = "idle"`, or below
+    /// `reverse_idle_speed_fps`).
+    Idle,
+    /// Reverse levers down below `reverse_stow_speed_fps`, for the rest of the landing.
+    Stowed,
+}
+
+impl ReversePhase {
+    /// The phase after one tick: with the nose wheel down (`nose_down`), at ground speed
+    /// `speed_fps`, heading `heading_rad` from the runway and the rudder at its stop or not.
+    /// Full reverse after the nose is down; idle reverse when directional control is being lost
+    /// (past the loss heading or at the rudder stop), full again once the heading is back within
+    /// the regain heading with the rudder off its stop; idle reverse below the idle speed, never
+    /// re-applied; levers down below the stow speed.
+    pub fn next(
+        self,
+        l: &Landing,
+        nose_down: bool,
+        speed_fps: f64,
+        heading_rad: f64,
+        rudder_saturated: bool,
+    ) -> Self {
+        use ReversePhase::*;
+        if l.reverse == ReverseUse::None || (self == Waiting && !nose_down) {
+            return Waiting;
+        }
+        if self == Stowed || speed_fps < l.reverse_stow_speed_fps {
+            return Stowed;
+        }
+        if self == Idle || l.reverse == ReverseUse::Idle || speed_fps < l.reverse_idle_speed_fps {
+            return Idle;
+        }
+        let h = heading_rad.abs();
+        let lost = rudder_saturated || h > l.reverse_loss_heading_deg.to_radians();
+        let regained = !rudder_saturated && h < l.reverse_regain_heading_deg.to_radians();
+        match self {
+            IdleForControl if !regained => IdleForControl,
+            Waiting | Full if lost => IdleForControl,
+            _ => Full,
+        }
+    }
+
+    /// `(reverse lever up, power lever)` of the phase.
+    pub fn levers(self) -> (bool, f64) {
+        match self {
+            ReversePhase::Waiting | ReversePhase::Stowed => (false, 0.0),
+            ReversePhase::Full => (true, 1.0),
+            ReversePhase::IdleForControl | ReversePhase::Idle => (true, 0.0),
+        }
+    }
+}
+
+/// The landing technique's state: what the pilot has seen since the first tick.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+struct LandingState {
+    /// The pitch of the first tick, held until the nose is lowered, rad.
+    touchdown_pitch_rad: Option<f64>,
+    /// The pilot's tick at which a main unit first carried load.
+    mains_tick: Option<u64>,
+    /// The pilot's tick at which the nose (or tail) first carried load.
+    nose_tick: Option<u64>,
+    /// The reverse technique's phase.
+    reverse: ReversePhase,
+}
+
+/// The pitch target of the nose lowering, rad: `touchdown_rad` until `delay_s` after the
+/// mains' load (`since_mains_s` is the time since it, `None` before), then moving toward
+/// `ground_rad` at `rate_rad_per_s`, and `ground_rad` once there.
+pub fn nose_lowering_target_rad(
+    touchdown_rad: f64,
+    ground_rad: f64,
+    since_mains_s: Option<f64>,
+    delay_s: f64,
+    rate_rad_per_s: f64,
+) -> f64 {
+    let Some(t) = since_mains_s.map(|t| t - delay_s).filter(|t| *t > 0.0) else {
+        return touchdown_rad;
+    };
+    let d = ground_rad - touchdown_rad;
+    let moved = rate_rad_per_s * t;
+    if moved >= d.abs() {
+        ground_rad
+    } else {
+        touchdown_rad + moved.copysign(d)
+    }
 }
 
 /// The most skipped ticks [`Pilot::command`] runs the laws through before an answer: 100 s at
@@ -76,6 +251,8 @@ pub struct Pilot {
     brakes_released: bool,
     /// The offset the pilot saw last, ft.
     last_offset_ft: f64,
+    /// The landing technique's state (used only with a `[landing]` table).
+    landing: LandingState,
 }
 
 impl Pilot {
@@ -93,7 +270,44 @@ impl Pilot {
             swerve_triggered_tick: None,
             brakes_released: false,
             last_offset_ft: 0.0,
+            landing: LandingState::default(),
         }
+    }
+
+    /// The reverse technique's phase (always [`ReversePhase::Waiting`] without a `[landing]`
+    /// table).
+    pub fn reverse_phase(&self) -> ReversePhase {
+        self.landing.reverse
+    }
+
+    /// The ticks since a main unit first carried load and since the nose (or tail) did, as
+    /// the `[landing]` technique saw them (`None` before, and always without the table).
+    pub fn touchdown_ticks(&self) -> (Option<u64>, Option<u64>) {
+        (self.landing.mains_tick, self.landing.nose_tick)
+    }
+
+    /// Whether the pilot reads the wheels' loads ([`Observation::wheel_fz_lbf`]): only with a
+    /// `[landing]` table.
+    pub fn reads_wheels(&self) -> bool {
+        self.cfg.landing.is_some()
+    }
+
+    /// Notes what the landing technique watches at pilot tick `tick`: the touchdown pitch
+    /// (first tick), the first main-wheel load and the first nose-wheel load.
+    fn observe_landing(&mut self, s: &Observation, tick: u64) {
+        let st = &mut self.landing;
+        st.touchdown_pitch_rad.get_or_insert(s.pitch_rad);
+        if st.mains_tick.is_none() && s.any_loaded(&self.ctx.main_wheels) {
+            st.mains_tick = Some(tick);
+        }
+        if st.nose_tick.is_none() && s.any_loaded(&self.ctx.nose_wheels) {
+            st.nose_tick = Some(tick);
+        }
+    }
+
+    /// Seconds from pilot tick `from` to `tick`.
+    fn since_s(&self, from: Option<u64>, tick: u64) -> Option<f64> {
+        from.map(|t0| (tick - t0) as f64 * self.dt_s)
     }
 
     /// Whether bank-into-swerve has been triggered.
@@ -135,6 +349,11 @@ impl Pilot {
     /// One tick of the laws and the operator on observation `s`.
     fn tick_once(&mut self, s: &Observation) -> Controls {
         self.release_brakes(s.y_ft);
+        let landing = self.cfg.landing;
+        if landing.is_some() {
+            self.observe_landing(s, self.tick);
+        }
+        let nose_down = self.landing.nose_tick.is_some();
         let c = &self.cfg;
         let l = &self.ctx.limits;
         let u = s.airspeed_fps.max(1.0);
@@ -147,15 +366,21 @@ impl Pilot {
         let e = r.k_offset_rad_per_ft * s.y_ft
             + r.k_heading_rad_per_rad * s.heading_rad
             + r.k_yaw_rate_rad_per_rps * s.r_rps;
-        let demand = self.human.rudder.shape(if r.centerline {
-            e
-        } else {
-            r.locked_deg.to_radians()
-        });
+        // Landing: de-crab closes the loop from the first tick; without it the rudder is held
+        // at `locked_deg` until the nose wheel is down.
+        let closed = match landing {
+            Some(ld) if !ld.decrab && !nose_down => false,
+            _ => r.centerline,
+        };
+        let demand = self
+            .human
+            .rudder
+            .shape(if closed { e } else { r.locked_deg.to_radians() });
         let rudder = self.human.rudder.move_toward(demand, l.rudder_max_rad);
         // At or past the stop either way: the clamp below cannot change the verdict.
         let saturated = l.rudder_saturated(rudder);
-        let (brake_left, brake_right) = self.brakes(demand);
+        let base = self.symmetric_brake(landing.as_ref(), nose_down);
+        let (brake_left, brake_right) = self.brakes(demand, base);
 
         // Bank into swerve: decided once the rudder is at its stop and a swerve has begun,
         // latched, and started the operator's reaction time later.
@@ -183,12 +408,27 @@ impl Pilot {
         };
 
         let a = &c.aileron;
-        let aileron = self.human.aileron.shape(
-            -factor * (a.kp_rad_per_rad * (s.bank_rad - bank_cmd) + a.kd_rad_per_rps * s.p_rps),
-        );
+        let mut wings =
+            -factor * (a.kp_rad_per_rad * (s.bank_rad - bank_cmd) + a.kd_rad_per_rps * s.p_rps);
+        if let Some(ld) = &landing {
+            // Into the wind: the air from the left (negative sideslip) asks for a roll left
+            // (negative aileron).
+            wings += ld.aileron_into_wind_rad_per_rad * s.sideslip_rad;
+        }
+        let aileron = self.human.aileron.shape(wings);
         let aileron = self.human.aileron.move_toward(aileron, l.aileron_max_rad);
         let el = &c.elevator;
-        let pitch_err = s.pitch_rad - el.pitch_target_deg.to_radians();
+        let pitch_target_rad = match (&landing, self.landing.touchdown_pitch_rad) {
+            (Some(ld), Some(td)) => nose_lowering_target_rad(
+                td,
+                el.pitch_target_deg.to_radians(),
+                self.since_s(self.landing.mains_tick, tick),
+                ld.nose_lowering_delay_s,
+                ld.nose_lowering_rate_deg_per_s.to_radians(),
+            ),
+            _ => el.pitch_target_deg.to_radians(),
+        };
+        let pitch_err = s.pitch_rad - pitch_target_rad;
         let unsat = factor * (el.kp_rad_per_rad * pitch_err + el.kd_rad_per_rps * s.q_rps)
             + el.ki_rad_per_rad_s * self.pitch_integral_rad_s;
         // Integrate only while the elevator is inside its limits (no wind-up).
@@ -200,6 +440,28 @@ impl Pilot {
             .human
             .elevator
             .move_toward(elevator, l.elevator_max_rad);
+        // Landing: power levers at idle and reverse as the phase says, on the engines there are
+        // (reverse levers only on those with a reverser); spoilers armed and autobrake as set.
+        let mut systems = Controls::default();
+        if let Some(ld) = &landing {
+            self.landing.reverse = self.landing.reverse.next(
+                ld,
+                nose_down,
+                s.ground_speed_fps,
+                s.heading_rad,
+                saturated,
+            );
+            let (up, lever) = self.landing.reverse.levers();
+            for i in 0..self.ctx.engines {
+                let up = up && self.ctx.reversers[i];
+                systems.reverse[i] = up;
+                systems.throttle[i] = if up { lever } else { 0.0 };
+            }
+            systems.spoilers_armed = ld.spoilers_armed;
+            systems.autobrake = ld.autobrake;
+        }
+        let l = &self.ctx.limits;
+        let c = &self.cfg;
         // The pilot's own stops are the aircraft's: the plant's clamp then changes nothing.
         // No tiller: a steerable wheel follows the pedals through its interconnect.
         let (controls, _) = l.clamp(&Controls {
@@ -212,19 +474,40 @@ impl Pilot {
             // The pilot brakes by the pedals only; the wire has no center brake to send.
             brake_center: 0.0,
             tail_wheel_locked: c.tail_wheel_locked,
-            ..Controls::default()
+            ..systems
         });
         controls
     }
 
-    /// `(left, right)` brakes for a rudder demand (before the stop): the symmetric brake of the
-    /// file, plus, with the centerline loop closed and split brakes, the side the demand yaws
-    /// toward (positive rudder yaws left) braked by `k_per_rad` per rad past the stop, up to
-    /// `max`; with the symmetric brake off while the pilot has let go of the brakes
-    /// ([`Pilot::release_brakes`]), the differential part still steering.
-    fn brakes(&self, rudder_demand_rad: f64) -> (f64, f64) {
+    /// The symmetric brake on both sides, 0..1: without a `[landing]` table the file's `brake`
+    /// throughout; with it, the file's `brake` from `brake_delay_s` after the nose wheel is down
+    /// with the autobrake off, and none with it on (the autobrake brakes). Off either way while
+    /// the pilot has let go of the brakes ([`Pilot::release_brakes`]).
+    fn symmetric_brake(&self, landing: Option<&Landing>, nose_down: bool) -> f64 {
+        if self.brakes_released {
+            return 0.0;
+        }
+        match landing {
+            None => self.cfg.brake,
+            Some(ld) if ld.autobrake > 0 => 0.0,
+            Some(ld) => {
+                let since = self.since_s(self.landing.nose_tick, self.tick);
+                if nose_down && since.is_some_and(|t| t >= ld.brake_delay_s) {
+                    self.cfg.brake
+                } else {
+                    0.0
+                }
+            }
+        }
+    }
+
+    /// `(left, right)` brakes for a rudder demand (before the stop): the symmetric brake
+    /// `base` ([`Pilot::symmetric_brake`]), plus, with the centerline loop closed and split
+    /// brakes, the side the demand yaws toward (positive rudder yaws left) braked by
+    /// `k_per_rad` per rad past the stop, up to `max` (the differential part steers also while
+    /// the symmetric brake is off).
+    fn brakes(&self, rudder_demand_rad: f64, base: f64) -> (f64, f64) {
         let c = &self.cfg;
-        let base = if self.brakes_released { 0.0 } else { c.brake };
         let d = &c.differential_brake;
         let excess = rudder_demand_rad.abs() - self.ctx.limits.rudder_max_rad.abs();
         if !(c.rudder.centerline && self.ctx.split_brakes && excess > 0.0) {
@@ -288,6 +571,7 @@ mod tests {
             },
             human: HumanConfig::default(),
             brake_release: None,
+            landing: None,
         };
         let ctx = PilotContext {
             main_xn_ft: -1.0,
@@ -299,6 +583,11 @@ mod tests {
                 autobrake_levels: 0,
             },
             split_brakes,
+            // Units 0 and 1 the mains, unit 2 the nose; two engines, the first with a reverser.
+            main_wheels: [true, true, false, false, false, false, false, false],
+            nose_wheels: [false, false, true, false, false, false, false, false],
+            engines: 2,
+            reversers: [true, false, false, false],
         };
         Pilot::new(cfg, ctx, 0.001)
     }

@@ -57,10 +57,10 @@ impl Peers for InProcessPeers {
         Ok(())
     }
 
-    /// The linked pilot and gust read neither the wheels' forces nor their angles
-    /// ([`PilotTask::answer`], [`GustTask::answer`]).
+    /// The linked gust reads no wheels ([`GustTask::answer`]); the linked pilot reads their
+    /// loads only with a `[landing]` table ([`PilotTask::reads_wheels`]).
     fn reads_wheels(&self) -> bool {
-        false
+        self.pilot.reads_wheels()
     }
 }
 

@@ -156,7 +156,7 @@ impl Peers for ReplayPeers {
     }
 
     fn reads_wheels(&self) -> bool {
-        false
+        self.pilot.reads_wheels()
     }
 }
 

@@ -3,14 +3,27 @@
 //! `gust` processes (the `ipc` crate's peer loop), so an override means the same in every mode.
 
 use bridge::messages::{PilotCommand, PlantState, WindSample};
+use glam::{DQuat, DVec3};
 use pilot_model::{Observation, Pilot, PilotConfig, PilotContext};
+use plant::aircraft::MAX_GEAR;
 use plant::controls::Controls;
 use plant::wind::WindGenerator;
 
 use crate::scenario::Scenario;
 
-/// What the pilot sees of a state message.
+/// What the pilot sees of a state message. The aerodynamic sideslip is worked out from the
+/// body velocity over the ground, the attitude and the runway-frame wind the state carries (the
+/// state's own `sideslip_rad` is the sideslip over the ground, the angle from the heading to the
+/// track); the wheels' loads are those of the state's `wheel_count` units.
 pub fn observation(s: &PlantState) -> Observation {
+    let att = DQuat::from_xyzw(s.quat_x, s.quat_y, s.quat_z, s.quat_w);
+    let wind = DVec3::new(s.wind_x_fps, s.wind_y_fps, s.wind_z_fps);
+    let v_air = DVec3::new(s.u_fps, s.v_fps, s.w_fps) - att.inverse() * wind;
+    let mut wheel_fz_lbf = [0.0; MAX_GEAR];
+    let n = (s.wheel_count as usize).min(MAX_GEAR);
+    for (f, w) in wheel_fz_lbf.iter_mut().zip(&s.wheels).take(n) {
+        *f = w.fz_lbf;
+    }
     Observation {
         y_ft: s.y_ft,
         heading_rad: s.heading_rad,
@@ -20,6 +33,9 @@ pub fn observation(s: &PlantState) -> Observation {
         pitch_rad: s.pitch_rad,
         q_rps: s.q_rps,
         airspeed_fps: s.airspeed_fps,
+        ground_speed_fps: s.ground_speed_fps,
+        sideslip_rad: plant::aero::sideslip_rad(v_air),
+        wheel_fz_lbf,
         tick: s.tick,
     }
 }
@@ -46,6 +62,12 @@ impl PilotTask {
             seq: 0,
             pid,
         }
+    }
+
+    /// Whether the pilot reads the wheels' loads in the states it answers (only a pilot with a
+    /// `[landing]` table does): a linked pilot's peers then work the wheels out every tick.
+    pub fn reads_wheels(&self) -> bool {
+        self.pilot.reads_wheels()
     }
 
     /// The command answering a state.
