@@ -876,4 +876,324 @@ mod tests {
         let rho = c1 / c0;
         assert!((rho - (-1.0f64).exp()).abs() < 0.05, "rho(0.1 s) = {rho}");
     }
+
+    fn landing() -> Landing {
+        Landing {
+            spoilers_armed: true,
+            autobrake: 0,
+            brake_delay_s: 0.5,
+            nose_lowering_delay_s: 1.0,
+            nose_lowering_rate_deg_per_s: 2.0,
+            decrab: true,
+            aileron_into_wind_rad_per_rad: 0.0,
+            reverse: ReverseUse::Full,
+            reverse_idle_speed_fps: 100.0,
+            reverse_stow_speed_fps: 30.0,
+            reverse_loss_heading_deg: 5.0,
+            reverse_regain_heading_deg: 2.0,
+        }
+    }
+
+    /// The test pilot with `l` as its `[landing]` table.
+    fn landing_pilot(l: Landing) -> Pilot {
+        let mut p = pilot(true);
+        p.cfg.landing = Some(l);
+        p.ctx.limits.autobrake_levels = 5;
+        Pilot::new(p.cfg.clone(), p.ctx, 0.001)
+    }
+
+    /// An observation at tick `tick`: the mains (units 0, 1) loaded from `mains_tick`, the nose
+    /// (unit 2) from `nose_tick`, at 200 ft/s.
+    fn rolling(tick: u64, mains_tick: u64, nose_tick: u64) -> Observation {
+        let mut wheel_fz_lbf = [0.0; MAX_GEAR];
+        if tick >= mains_tick {
+            wheel_fz_lbf[0] = 1000.0;
+            wheel_fz_lbf[1] = 1000.0;
+        }
+        if tick >= nose_tick {
+            wheel_fz_lbf[2] = 100.0;
+        }
+        Observation {
+            tick,
+            airspeed_fps: 200.0,
+            ground_speed_fps: 200.0,
+            wheel_fz_lbf,
+            ..Observation::default()
+        }
+    }
+
+    #[test]
+    fn reverse_is_full_once_the_nose_is_down_idle_while_control_is_lost_and_again_full_once_regained()
+     {
+        use ReversePhase::*;
+        let l = landing();
+        let deg = |d: f64| d.to_radians();
+        // (nose down, ground speed, heading, rudder at its stop) -> phase, in sequence.
+        let steps = [
+            ((false, 200.0, 0.0, false), Waiting),
+            ((false, 200.0, 8.0, true), Waiting),
+            ((true, 200.0, 0.0, false), Full),
+            ((true, 190.0, 4.9, false), Full),
+            ((true, 180.0, -5.1, false), IdleForControl),
+            // Hysteresis: back inside the loss heading but not yet inside the regain heading.
+            ((true, 170.0, 3.0, false), IdleForControl),
+            ((true, 160.0, 1.9, true), IdleForControl),
+            ((true, 150.0, -1.9, false), Full),
+            // The rudder at its stop alone is a loss of directional control.
+            ((true, 140.0, 0.0, true), IdleForControl),
+            ((true, 130.0, 0.0, false), Full),
+            // Below the idle speed: idle reverse, not re-applied whatever follows.
+            ((true, 99.0, 0.0, false), Idle),
+            ((true, 101.0, 0.0, false), Idle),
+            ((true, 50.0, 10.0, true), Idle),
+            // Below the stow speed: levers down for good.
+            ((true, 29.0, 0.0, false), Stowed),
+            ((true, 40.0, 0.0, false), Stowed),
+        ];
+        let mut phase = Waiting;
+        for (i, ((nose, v, h, sat), want)) in steps.into_iter().enumerate() {
+            phase = phase.next(&l, nose, v, deg(h), sat);
+            assert_eq!(phase, want, "step {i}");
+        }
+        // Lost directional control below the idle speed goes to idle reverse for good.
+        let lost = Full.next(&l, true, 150.0, deg(6.0), false);
+        assert_eq!(lost, IdleForControl);
+        assert_eq!(lost.next(&l, true, 90.0, 0.0, false), Idle);
+        // Lost at the nose-wheel touchdown: reversers up at idle.
+        assert_eq!(Waiting.next(&l, true, 150.0, deg(6.0), false), IdleForControl);
+        // Already slow at the nose-wheel touchdown.
+        assert_eq!(Waiting.next(&l, true, 90.0, 0.0, false), Idle);
+        assert_eq!(Waiting.next(&l, true, 20.0, 0.0, false), Stowed);
+        // Idle reverse: never full.
+        let idle = Landing {
+            reverse: ReverseUse::Idle,
+            ..l
+        };
+        assert_eq!(Waiting.next(&idle, true, 200.0, 0.0, false), Idle);
+        assert_eq!(Idle.next(&idle, true, 20.0, 0.0, false), Stowed);
+        // No reverse: the levers stay down.
+        let none = Landing {
+            reverse: ReverseUse::None,
+            ..l
+        };
+        assert_eq!(Waiting.next(&none, true, 200.0, 0.0, false), Waiting);
+        assert_eq!(Full.levers(), (true, 1.0));
+        assert_eq!(IdleForControl.levers(), (true, 0.0));
+        assert_eq!(Idle.levers(), (true, 0.0));
+        assert_eq!(Waiting.levers(), (false, 0.0));
+        assert_eq!(Stowed.levers(), (false, 0.0));
+    }
+
+    #[test]
+    fn the_levers_move_only_on_engines_there_are_and_reverse_only_where_a_reverser_is() {
+        let mut p = landing_pilot(Landing {
+            autobrake: 2,
+            ..landing()
+        });
+        let before = p.command(&rolling(0, 0, 10));
+        assert_eq!(before.throttle, [0.0; 4]);
+        assert_eq!(before.reverse, [false; 4]);
+        assert!(before.spoilers_armed);
+        assert_eq!(before.autobrake, 2);
+        let c = (1..=10)
+            .map(|k| p.command(&rolling(k, 0, 10)))
+            .last()
+            .unwrap();
+        assert_eq!(p.reverse_phase(), ReversePhase::Full);
+        // Engine 0 has the reverser; engine 1 has none (its lever stays at idle); engines 2
+        // and 3 do not exist.
+        assert_eq!(c.reverse, [true, false, false, false]);
+        assert_eq!(c.throttle, [1.0, 0.0, 0.0, 0.0]);
+    }
+
+    #[test]
+    fn the_nose_is_held_then_lowered_at_the_file_s_rate_to_the_ground_attitude() {
+        // Elevator = pitch - target (kp 1, no other term): held at a constant 5 deg pitch the
+        // pilot's elevator is the distance the target has come down.
+        let mut p = pilot(true);
+        p.cfg.elevator.kp_rad_per_rad = 1.0;
+        p.cfg.elevator.pitch_target_deg = -1.0;
+        p.cfg.landing = Some(landing());
+        p.ctx.limits.elevator_max_rad = 1.0;
+        let mut p = Pilot::new(p.cfg.clone(), p.ctx, 0.001);
+        let td = 5.0f64.to_radians();
+        let (mains, delay, rate) = (200u64, 1000u64, 2.0f64.to_radians());
+        let lowered: Vec<f64> = (0..6000)
+            .map(|k| {
+                let o = Observation {
+                    pitch_rad: td,
+                    ..rolling(k, mains, u64::MAX)
+                };
+                p.command(&o).elevator_rad
+            })
+            .collect();
+        // Held until the delay after the mains' first load.
+        assert!(lowered[..=(mains + delay) as usize].iter().all(|&e| e == 0.0));
+        // Then down at the rate: 2 deg/s for (6 deg / 2 deg/s) = 3 s.
+        for k in [1500usize, 2500, 3500] {
+            let t = (k as u64 - mains - delay) as f64 * 0.001;
+            assert!((lowered[k] - rate * t).abs() < 1e-12, "{k}: {}", lowered[k]);
+        }
+        let slope = (lowered[3000] - lowered[2000]) / 1.0;
+        assert!((slope - rate).abs() < 1e-9, "{slope}");
+        // At the ground attitude (-1 deg) from 3 s on, and held there.
+        let done = (mains + delay + 3000) as usize;
+        assert!(
+            lowered[done + 1..]
+                .iter()
+                .all(|&e| (e - 6.0f64.to_radians()).abs() < 1e-12)
+        );
+        assert!(lowered[done - 100] < 6.0f64.to_radians() - 1e-3);
+    }
+
+    #[test]
+    fn the_pitch_of_the_first_tick_is_the_one_held() {
+        let mut p = pilot(true);
+        p.cfg.elevator.kp_rad_per_rad = 1.0;
+        p.cfg.landing = Some(landing());
+        let mut p = Pilot::new(p.cfg.clone(), p.ctx, 0.001);
+        let first = Observation {
+            pitch_rad: 0.08,
+            ..rolling(0, 0, u64::MAX)
+        };
+        assert_eq!(p.command(&first).elevator_rad, 0.0);
+        // Pitched 0.01 rad down from it: 0.01 rad of nose-up (negative) elevator.
+        let c = p.command(&Observation {
+            pitch_rad: 0.07,
+            ..rolling(1, 0, u64::MAX)
+        });
+        assert!((c.elevator_rad + 0.01).abs() < 1e-12, "{}", c.elevator_rad);
+    }
+
+    #[test]
+    fn without_decrab_the_rudder_is_held_until_the_nose_wheel_is_down() {
+        // Heading 0.1 rad: the loop asks for 0.1 rad of rudder.
+        let run = |decrab: bool| {
+            let mut p = landing_pilot(Landing {
+                decrab,
+                ..landing()
+            });
+            p.cfg.rudder.locked_deg = 2.0;
+            let mut p = Pilot::new(p.cfg.clone(), p.ctx, 0.001);
+            (0..20)
+                .map(|k| {
+                    p.command(&Observation {
+                        heading_rad: 0.1,
+                        ..rolling(k, 0, 10)
+                    })
+                    .rudder_rad
+                })
+                .collect::<Vec<_>>()
+        };
+        let locked = run(false);
+        assert!(locked[..10].iter().all(|&r| r == 2.0f64.to_radians()));
+        assert!(locked[10..].iter().all(|&r| (r - 0.1).abs() < 1e-12));
+        assert!(run(true).iter().all(|&r| (r - 0.1).abs() < 1e-12));
+    }
+
+    #[test]
+    fn manual_brakes_start_the_delay_after_the_nose_wheel_and_the_autobrake_keeps_the_pedals_off() {
+        // Nose down at tick 100, brake_delay_s 0.5: the file's 0.1 from tick 600.
+        let mut p = landing_pilot(landing());
+        let brakes: Vec<(f64, f64)> = (0..1000)
+            .map(|k| {
+                let c = p.command(&rolling(k, 0, 100));
+                (c.brake_left, c.brake_right)
+            })
+            .collect();
+        assert!(brakes[..600].iter().all(|&b| b == (0.0, 0.0)));
+        assert!(brakes[600..].iter().all(|&b| b == (0.1, 0.1)));
+        // Autobrake: no symmetric pedal; past the rudder stop the differential brake as before.
+        let mut p = landing_pilot(Landing {
+            autobrake: 3,
+            ..landing()
+        });
+        for k in 0..1000 {
+            let c = p.command(&rolling(k, 0, 100));
+            assert_eq!((c.brake_left, c.brake_right), (0.0, 0.0), "{k}");
+        }
+        let c = p.command(&Observation {
+            heading_rad: 0.5,
+            ..rolling(1000, 0, 100)
+        });
+        assert!(
+            (c.brake_left - 0.2).abs() < 1e-12 && c.brake_right == 0.0,
+            "{c:?}"
+        );
+    }
+
+    #[test]
+    fn the_into_wind_aileron_rolls_toward_the_wind() {
+        let mut p = landing_pilot(Landing {
+            aileron_into_wind_rad_per_rad: 0.5,
+            ..landing()
+        });
+        // Air from the left: negative sideslip; into the wind is a roll left (negative).
+        let c = p.command(&Observation {
+            sideslip_rad: -0.1,
+            ..rolling(0, 0, 0)
+        });
+        assert!((c.aileron_rad + 0.05).abs() < 1e-12, "{}", c.aileron_rad);
+    }
+
+    #[test]
+    fn without_a_landing_table_the_new_observations_change_nothing() {
+        // Wheels, ground speed and sideslip differ; the controls are the same, bit for bit,
+        // and carry no lever, spoiler or autobrake.
+        let (mut a, mut b) = (pilot(true), pilot(true));
+        for k in 0..3000u64 {
+            let base = stepped(k, 400, 0.3);
+            let other = Observation {
+                sideslip_rad: 0.2,
+                ground_speed_fps: 10.0,
+                ..rolling(k, 0, 100)
+            };
+            let ca = a.command(&base);
+            let cb = b.command(&Observation {
+                sideslip_rad: other.sideslip_rad,
+                ground_speed_fps: other.ground_speed_fps,
+                wheel_fz_lbf: other.wheel_fz_lbf,
+                ..base
+            });
+            assert_eq!(ca, cb, "{k}");
+            assert_eq!(
+                Controls {
+                    rudder_rad: 0.0,
+                    aileron_rad: 0.0,
+                    elevator_rad: 0.0,
+                    brake_left: 0.0,
+                    brake_right: 0.0,
+                    tail_wheel_locked: false,
+                    ..ca
+                },
+                Controls::default()
+            );
+        }
+        assert!(!a.reads_wheels());
+        assert_eq!(a.touchdown_ticks(), (None, None));
+    }
+
+    #[test]
+    fn the_context_knows_the_mains_the_nose_or_the_tail_and_the_engines() {
+        let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../configs/aircraft");
+        let ctx = |f: &str| PilotContext::of(&Aircraft::load(&dir.join(f)).unwrap());
+        // The 747: nose unit 0, four mains.
+        let c = ctx("boeing_747_100.toml");
+        assert_eq!(&c.main_wheels[..5], &[false, true, true, true, true]);
+        assert_eq!(&c.nose_wheels[..5], &[true, false, false, false, false]);
+        // The Weick tail-dragger: no nose, so its tail wheel carries the "nose" down.
+        let ac = Aircraft::load(&dir.join("weick_tailwheel.toml")).unwrap();
+        let c = PilotContext::of(&ac);
+        for (i, g) in ac.gear.iter().enumerate() {
+            assert_eq!(c.main_wheels[i], g.role == GearRole::Main);
+            assert_eq!(c.nose_wheels[i], g.role == GearRole::Tail);
+        }
+        // The JSBSim c172x has a nose wheel and a tail skid: the nose wheel alone counts.
+        let ac = Aircraft::load(&dir.join("jsbsim_c172x.toml")).unwrap();
+        let c = PilotContext::of(&ac);
+        for (i, g) in ac.gear.iter().enumerate() {
+            assert_eq!(c.nose_wheels[i], g.role == GearRole::Nose, "{}", g.name);
+        }
+        assert_eq!(c.engines, ac.engines.len());
+    }
 }
