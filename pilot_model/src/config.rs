@@ -538,4 +538,152 @@ mod tests {
             "{e}"
         );
     }
+
+    #[test]
+    fn the_landing_pilots_load_with_their_table_and_the_others_without() {
+        for name in ["transport_landing", "light_crosswind_landing"] {
+            let c = PilotConfig::load(&pilots().join(format!("{name}.toml")), &[])
+                .unwrap_or_else(|e| panic!("{e}"));
+            let l = c.landing.unwrap_or_else(|| panic!("{name}"));
+            assert!(l.decrab && c.rudder.centerline, "{name}");
+        }
+        let t = PilotConfig::load(&pilots().join("transport_landing.toml"), &[]).unwrap();
+        let l = t.landing.unwrap();
+        // 60 kt in ft/s (1 kt = 1.68781 ft/s), the manuals' idle-reverse speed.
+        assert!((l.reverse_idle_speed_fps - 60.0 * 1.687_81).abs() < 0.05);
+        assert_eq!((l.reverse, l.autobrake), (ReverseUse::Full, 3));
+        let light = PilotConfig::load(&pilots().join("light_crosswind_landing.toml"), &[]);
+        let l = light.unwrap().landing.unwrap();
+        assert_eq!(
+            (l.reverse, l.autobrake, l.spoilers_armed),
+            (ReverseUse::None, 0, false)
+        );
+        for name in ["locked", "centerline", "swerve", "boeing_747_centerline"] {
+            let c = PilotConfig::load(&pilots().join(format!("{name}.toml")), &[]).unwrap();
+            assert!(c.landing.is_none(), "{name}");
+        }
+    }
+
+    #[test]
+    fn landing_keys_are_required_ranged_and_checked_against_each_other() {
+        let path = pilots().join("transport_landing.toml");
+        let text = std::fs::read_to_string(&path).unwrap();
+        let err = |t: String| {
+            let table = config::parse_table(Path::new("bad.toml"), &t).unwrap();
+            let cfg: Result<PilotConfig, _> =
+                config::from_table(Path::new("bad.toml"), table, &PILOT_SCHEMA);
+            match cfg {
+                Err(e) => e.to_string(),
+                Ok(c) => c.check(Path::new("bad.toml")).unwrap_err().to_string(),
+            }
+        };
+        let line = |key: &str| {
+            text.lines()
+                .find(|l| l.starts_with(&format!("{key} ")))
+                .unwrap_or_else(|| panic!("{key}"))
+                .to_string()
+        };
+        for key in [
+            "spoilers_armed",
+            "autobrake",
+            "brake_delay_s",
+            "nose_lowering_delay_s",
+            "nose_lowering_rate_deg_per_s",
+            "decrab",
+            "aileron_into_wind_rad_per_rad",
+            "reverse",
+            "reverse_idle_speed_fps",
+            "reverse_stow_speed_fps",
+            "reverse_loss_heading_deg",
+            "reverse_regain_heading_deg",
+        ] {
+            let e = err(text.replace(&line(key), ""));
+            assert!(
+                e.contains("bad.toml")
+                    && e.contains(&format!("landing.{key}"))
+                    && e.contains("missing"),
+                "{e}"
+            );
+        }
+        let e = err(text.replace(&line("reverse"), "reverse = \"half\""));
+        assert!(
+            e.contains("landing.reverse") && e.contains("none") && e.contains("full"),
+            "{e}"
+        );
+        let e = err(text.replace(&line("autobrake"), "autobrake = 9"));
+        assert!(
+            e.contains("landing.autobrake") && e.contains("[0, 8]"),
+            "{e}"
+        );
+        let e = err(text.replace(
+            &line("nose_lowering_rate_deg_per_s"),
+            "nose_lowering_rate_deg_per_s = 0",
+        ));
+        assert!(
+            e.contains("landing.nose_lowering_rate_deg_per_s") && e.contains("[0.1, 20] deg/s"),
+            "{e}"
+        );
+        let e = err(text.replace(&line("decrab"), "decrab = \"yes\""));
+        assert!(
+            e.contains("landing.decrab") && e.contains("true or false"),
+            "{e}"
+        );
+        let e = err(format!("{text}\nextra_s = 1.0\n"));
+        assert!(
+            e.contains("landing.extra_s") && e.contains("unknown key"),
+            "{e}"
+        );
+        // Across keys.
+        let e = err(text.replace(
+            &line("reverse_stow_speed_fps"),
+            "reverse_stow_speed_fps = 120.0",
+        ));
+        assert!(
+            e.contains("landing.reverse_stow_speed_fps") && e.contains("reverse_idle_speed_fps"),
+            "{e}"
+        );
+        let e = err(text.replace(
+            &line("reverse_regain_heading_deg"),
+            "reverse_regain_heading_deg = 6.0",
+        ));
+        assert!(
+            e.contains("landing.reverse_regain_heading_deg")
+                && e.contains("reverse_loss_heading_deg"),
+            "{e}"
+        );
+        let e = err(text.replace("centerline = true", "centerline = false"));
+        assert!(
+            e.contains("landing.decrab") && e.contains("rudder.centerline"),
+            "{e}"
+        );
+        // Through `load`, an override is checked the same way.
+        let e = PilotConfig::load(&path, &["landing.reverse_regain_heading_deg=6".into()])
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("transport_landing.toml") && e.contains("reverse_regain_heading_deg"),
+            "{e}"
+        );
+    }
+
+    #[test]
+    fn an_autobrake_level_the_aircraft_does_not_have_is_refused() {
+        let path = pilots().join("transport_landing.toml");
+        let c = PilotConfig::load(&path, &[]).unwrap();
+        let ac_path = pilots().join("../aircraft/boeing_747_100.toml");
+        let mut ac = Aircraft::load(&ac_path).unwrap();
+        ac.limits.autobrake_levels = 0;
+        let e = c.check_aircraft(&path, &ac).unwrap_err().to_string();
+        assert!(
+            e.contains("transport_landing.toml")
+                && e.contains("landing.autobrake")
+                && e.contains("[0, 0]"),
+            "{e}"
+        );
+        ac.limits.autobrake_levels = 3;
+        c.check_aircraft(&path, &ac).unwrap();
+        let light = PilotConfig::load(&pilots().join("light_crosswind_landing.toml"), &[]).unwrap();
+        ac.limits.autobrake_levels = 0;
+        light.check_aircraft(&path, &ac).unwrap();
+    }
 }

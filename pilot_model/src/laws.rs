@@ -960,7 +960,10 @@ mod tests {
         assert_eq!(lost, IdleForControl);
         assert_eq!(lost.next(&l, true, 90.0, 0.0, false), Idle);
         // Lost at the nose-wheel touchdown: reversers up at idle.
-        assert_eq!(Waiting.next(&l, true, 150.0, deg(6.0), false), IdleForControl);
+        assert_eq!(
+            Waiting.next(&l, true, 150.0, deg(6.0), false),
+            IdleForControl
+        );
         // Already slow at the nose-wheel touchdown.
         assert_eq!(Waiting.next(&l, true, 90.0, 0.0, false), Idle);
         assert_eq!(Waiting.next(&l, true, 20.0, 0.0, false), Stowed);
@@ -1028,7 +1031,11 @@ mod tests {
             })
             .collect();
         // Held until the delay after the mains' first load.
-        assert!(lowered[..=(mains + delay) as usize].iter().all(|&e| e == 0.0));
+        assert!(
+            lowered[..=(mains + delay) as usize]
+                .iter()
+                .all(|&e| e == 0.0)
+        );
         // Then down at the rate: 2 deg/s for (6 deg / 2 deg/s) = 3 s.
         for k in [1500usize, 2500, 3500] {
             let t = (k as u64 - mains - delay) as f64 * 0.001;
