@@ -130,3 +130,78 @@ impl GustTask {
         sample
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use std::path::PathBuf;
+
+    use super::*;
+    use crate::sim::Sim;
+
+    fn root() -> PathBuf {
+        PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("..")
+    }
+
+    /// The wire's state, read back into what the pilot sees, is what the pilot would see of
+    /// the plant itself: the aerodynamic sideslip rebuilt from the body velocity, the attitude
+    /// and the wind (not the state's ground sideslip), the wheels' loads by unit.
+    #[test]
+    fn the_observation_of_a_state_is_the_pilot_s_view_of_the_plant() {
+        let path = root().join("configs/scenarios/boeing_747_crosswind.toml");
+        let sc = Scenario::load(&path, &[]).unwrap();
+        let mut sim = Sim::new(&sc).unwrap();
+        // The wind from the left (blowing toward +y) and some rudder.
+        sim.plant.set_wind(glam::DVec3::new(-5.0, 30.0, 0.0));
+        sim.apply_controls(
+            Controls {
+                rudder_rad: -0.1,
+                ..Controls::default()
+            },
+            0,
+        );
+        for _ in 0..1500 {
+            sim.advance();
+        }
+        let s = sim.state_message();
+        let o = observation(&s);
+        assert_eq!(o, Observation::of_plant(&sim.plant));
+        assert!(
+            o.sideslip_rad < 0.0,
+            "air from the left: {}",
+            o.sideslip_rad
+        );
+        assert!(
+            (o.sideslip_rad - s.sideslip_rad).abs() > 0.05,
+            "aerodynamic {} against ground {}",
+            o.sideslip_rad,
+            s.sideslip_rad
+        );
+        // The nose and the mains on the right carry load (the wind lifts the left wing gear).
+        assert!(o.wheel_fz_lbf[0] > 0.0 && o.wheel_fz_lbf[2..5].iter().all(|&f| f > 0.0));
+        assert!(o.wheel_fz_lbf[5..].iter().all(|&f| f == 0.0));
+    }
+
+    /// A linked pilot with a `[landing]` table reads the wheels on every tick, rows due or not
+    /// (the in-process and replay peers ask the pilot), and acts on them: its brakes come on
+    /// after the nose wheel's load. A pilot without the table reads none (the ticks with no
+    /// row due skip working them out, as before).
+    #[test]
+    fn a_linked_landing_pilot_reads_the_wheels_on_every_tick() {
+        use crate::tick::Peers;
+        let path = root().join("configs/scenarios/boeing_747_crosswind.toml");
+        let sc = Scenario::load(&path, &["duration_s=2".into()]).unwrap();
+        let ctx = PilotContext::of(&sc.aircraft);
+        let pilot = root().join("configs/pilots/light_crosswind_landing.toml");
+        let cfg = PilotConfig::load(&pilot, &[]).unwrap();
+        assert!(crate::inproc::InProcessPeers::of(&sc, &cfg, ctx).reads_wheels());
+        let last = *crate::inproc::run(&sc, &cfg)
+            .unwrap()
+            .states
+            .last()
+            .unwrap();
+        assert_eq!((last.brake_left, last.brake_right), (cfg.brake, cfg.brake));
+        let plain = root().join("configs/pilots/boeing_747_centerline.toml");
+        let plain = PilotConfig::load(&plain, &[]).unwrap();
+        assert!(!crate::inproc::InProcessPeers::of(&sc, &plain, ctx).reads_wheels());
+    }
+}
