@@ -81,6 +81,7 @@ pub struct BatchResult {
 pub fn load(path: &Path, overrides: &[String]) -> Result<(Scenario, PilotConfig), RuntimeError> {
     let sc = Scenario::load(path, overrides)?;
     let pilot = PilotConfig::load(&sc.pilot_path, &sc.pilot_overrides)?;
+    pilot.check_aircraft(&sc.pilot_path, &sc.aircraft)?;
     Ok((sc, pilot))
 }
 

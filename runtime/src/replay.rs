@@ -164,6 +164,7 @@ impl Peers for ReplayPeers {
 /// against the recorded wind, under the run's fault policy.
 pub fn closed_loop(sc: &Scenario, log: &RunLog, pilot: &Path) -> Result<Replayed, RuntimeError> {
     let cfg = PilotConfig::load(pilot, &sc.pilot_overrides)?;
+    cfg.check_aircraft(pilot, &sc.aircraft)?;
     let task = PilotTask::with_context(sc, cfg, PilotContext::of(&sc.aircraft), std::process::id());
     let mut peers = ReplayPeers {
         pilot: task,

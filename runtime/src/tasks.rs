@@ -204,4 +204,20 @@ mod tests {
         let plain = PilotConfig::load(&plain, &[]).unwrap();
         assert!(!crate::inproc::InProcessPeers::of(&sc, &plain, ctx).reads_wheels());
     }
+
+    /// A pilot asking an autobrake level the scenario's aircraft does not have is refused at
+    /// load, naming the pilot file and the key.
+    #[test]
+    fn loading_a_scenario_refuses_an_autobrake_level_its_aircraft_lacks() {
+        // The Weick tricycle has no autobrake; the transport pilot asks level 3.
+        let path = root().join("configs/scenarios/weick_tricycle.toml");
+        let set = ["pilot=../pilots/transport_landing.toml".to_string()];
+        let e = crate::inproc::load(&path, &set).unwrap_err().to_string();
+        assert!(
+            e.contains("transport_landing.toml") && e.contains("landing.autobrake"),
+            "{e}"
+        );
+        let set = ["pilot=../pilots/light_crosswind_landing.toml".to_string()];
+        crate::inproc::load(&path, &set).unwrap();
+    }
 }

@@ -16,6 +16,7 @@ use crate::error::IpcError;
 pub fn run(binary: &str, args: &PeerArgs) -> Result<(), IpcError> {
     let sc = Scenario::load(&args.run.scenario, &args.run.set)?;
     let cfg = PilotConfig::load(&sc.pilot_path, &sc.pilot_overrides)?;
+    cfg.check_aircraft(&sc.pilot_path, &sc.aircraft)?;
     let mut task = PilotTask::new(&sc, cfg, std::process::id());
     let rt = args.run.apply_rt(&sc, Role::Pilot)?;
     let report = answer_states::<PilotCommand, _>(
