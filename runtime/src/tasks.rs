@@ -3,14 +3,27 @@
 //! `gust` processes (the `ipc` crate's peer loop), so an override means the same in every mode.
 
 use bridge::messages::{PilotCommand, PlantState, WindSample};
+use glam::{DQuat, DVec3};
 use pilot_model::{Observation, Pilot, PilotConfig, PilotContext};
+use plant::aircraft::MAX_GEAR;
 use plant::controls::Controls;
 use plant::wind::WindGenerator;
 
 use crate::scenario::Scenario;
 
-/// What the pilot sees of a state message.
+/// What the pilot sees of a state message. The aerodynamic sideslip is worked out from the
+/// body velocity over the ground, the attitude and the runway-frame wind the state carries (the
+/// state's own `sideslip_rad` is the sideslip over the ground, the angle from the heading to the
+/// track); the wheels' loads are those of the state's `wheel_count` units.
 pub fn observation(s: &PlantState) -> Observation {
+    let att = DQuat::from_xyzw(s.quat_x, s.quat_y, s.quat_z, s.quat_w);
+    let wind = DVec3::new(s.wind_x_fps, s.wind_y_fps, s.wind_z_fps);
+    let v_air = DVec3::new(s.u_fps, s.v_fps, s.w_fps) - att.inverse() * wind;
+    let mut wheel_fz_lbf = [0.0; MAX_GEAR];
+    let n = (s.wheel_count as usize).min(MAX_GEAR);
+    for (f, w) in wheel_fz_lbf.iter_mut().zip(&s.wheels).take(n) {
+        *f = w.fz_lbf;
+    }
     Observation {
         y_ft: s.y_ft,
         heading_rad: s.heading_rad,
@@ -20,6 +33,9 @@ pub fn observation(s: &PlantState) -> Observation {
         pitch_rad: s.pitch_rad,
         q_rps: s.q_rps,
         airspeed_fps: s.airspeed_fps,
+        ground_speed_fps: s.ground_speed_fps,
+        sideslip_rad: plant::aero::sideslip_rad(v_air),
+        wheel_fz_lbf,
         tick: s.tick,
     }
 }
@@ -46,6 +62,12 @@ impl PilotTask {
             seq: 0,
             pid,
         }
+    }
+
+    /// Whether the pilot reads the wheels' loads in the states it answers (only a pilot with a
+    /// `[landing]` table does): a linked pilot's peers then work the wheels out every tick.
+    pub fn reads_wheels(&self) -> bool {
+        self.pilot.reads_wheels()
     }
 
     /// The command answering a state.
@@ -106,5 +128,96 @@ impl GustTask {
         };
         self.seq += 1;
         sample
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use std::path::PathBuf;
+
+    use super::*;
+    use crate::sim::Sim;
+
+    fn root() -> PathBuf {
+        PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("..")
+    }
+
+    /// The wire's state, read back into what the pilot sees, is what the pilot would see of
+    /// the plant itself: the aerodynamic sideslip rebuilt from the body velocity, the attitude
+    /// and the wind (not the state's ground sideslip), the wheels' loads by unit.
+    #[test]
+    fn the_observation_of_a_state_is_the_pilot_s_view_of_the_plant() {
+        let path = root().join("configs/scenarios/boeing_747_crosswind.toml");
+        let sc = Scenario::load(&path, &[]).unwrap();
+        let mut sim = Sim::new(&sc).unwrap();
+        // The wind from the left (blowing toward +y) and some rudder.
+        sim.plant.set_wind(glam::DVec3::new(-5.0, 30.0, 0.0));
+        sim.apply_controls(
+            Controls {
+                rudder_rad: -0.1,
+                ..Controls::default()
+            },
+            0,
+        );
+        for _ in 0..1500 {
+            sim.advance();
+        }
+        let s = sim.state_message();
+        let o = observation(&s);
+        assert_eq!(o, Observation::of_plant(&sim.plant));
+        assert!(
+            o.sideslip_rad < 0.0,
+            "air from the left: {}",
+            o.sideslip_rad
+        );
+        assert!(
+            (o.sideslip_rad - s.sideslip_rad).abs() > 0.05,
+            "aerodynamic {} against ground {}",
+            o.sideslip_rad,
+            s.sideslip_rad
+        );
+        // The nose and the mains on the right carry load (the wind lifts the left wing gear).
+        assert!(o.wheel_fz_lbf[0] > 0.0 && o.wheel_fz_lbf[2..5].iter().all(|&f| f > 0.0));
+        assert!(o.wheel_fz_lbf[5..].iter().all(|&f| f == 0.0));
+    }
+
+    /// A linked pilot with a `[landing]` table reads the wheels on every tick, rows due or not
+    /// (the in-process and replay peers ask the pilot), and acts on them: its brakes come on
+    /// after the nose wheel's load. A pilot without the table reads none (the ticks with no
+    /// row due skip working them out, as before).
+    #[test]
+    fn a_linked_landing_pilot_reads_the_wheels_on_every_tick() {
+        use crate::tick::Peers;
+        let path = root().join("configs/scenarios/boeing_747_crosswind.toml");
+        let sc = Scenario::load(&path, &["duration_s=2".into()]).unwrap();
+        let ctx = PilotContext::of(&sc.aircraft);
+        let pilot = root().join("configs/pilots/light_crosswind_landing.toml");
+        let cfg = PilotConfig::load(&pilot, &[]).unwrap();
+        assert!(crate::inproc::InProcessPeers::of(&sc, &cfg, ctx).reads_wheels());
+        let last = *crate::inproc::run(&sc, &cfg)
+            .unwrap()
+            .states
+            .last()
+            .unwrap();
+        assert_eq!((last.brake_left, last.brake_right), (cfg.brake, cfg.brake));
+        let plain = root().join("configs/pilots/boeing_747_centerline.toml");
+        let plain = PilotConfig::load(&plain, &[]).unwrap();
+        assert!(!crate::inproc::InProcessPeers::of(&sc, &plain, ctx).reads_wheels());
+    }
+
+    /// A pilot asking an autobrake level the scenario's aircraft does not have is refused at
+    /// load, naming the pilot file and the key.
+    #[test]
+    fn loading_a_scenario_refuses_an_autobrake_level_its_aircraft_lacks() {
+        // The Weick tricycle has no autobrake; the transport pilot asks level 3.
+        let path = root().join("configs/scenarios/weick_tricycle.toml");
+        let set = ["pilot=../pilots/transport_landing.toml".to_string()];
+        let e = crate::inproc::load(&path, &set).unwrap_err().to_string();
+        assert!(
+            e.contains("transport_landing.toml") && e.contains("landing.autobrake"),
+            "{e}"
+        );
+        let set = ["pilot=../pilots/light_crosswind_landing.toml".to_string()];
+        crate::inproc::load(&path, &set).unwrap();
     }
 }
