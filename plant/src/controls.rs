@@ -63,12 +63,16 @@ impl Controls {
         ]
     }
 
-    /// Whether every power lever of the first `engines` engines is at idle (at or below
-    /// [`crate::engine::IDLE_LEVER`]).
+    /// Whether every forward thrust lever of the first `engines` engines is at idle (at or
+    /// below [`crate::engine::IDLE_LEVER`]): an engine whose reverse lever is up counts as idle
+    /// (its forward lever is, on a transport's interlocked quadrant), so reverse thrust neither
+    /// disarms the autobrake nor keeps the spoilers down.
     pub fn levers_idle(&self, engines: usize) -> bool {
-        self.throttle[..engines.min(MAX_ENGINES)]
+        let n = engines.min(MAX_ENGINES);
+        self.throttle[..n]
             .iter()
-            .all(|&t| t <= crate::engine::IDLE_LEVER)
+            .zip(&self.reverse[..n])
+            .all(|(&t, &r)| r || t <= crate::engine::IDLE_LEVER)
     }
 
     /// The first non-finite field, if any, as `(name, value)`.
