@@ -331,3 +331,88 @@ fn a_bad_wheel_or_runway_slope_exits_2_naming_the_file_the_key_and_the_range() {
         assert!(err.contains(part), "`{part}` not in {err}");
     }
 }
+
+#[test]
+fn a_bad_touchdown_engine_or_failure_exits_2_naming_the_file_the_key_and_the_range() {
+    let dir = tmp("landing");
+    let out = dir.join("out");
+    let out = out.to_str().unwrap();
+    let b747 = repo("configs/scenarios/boeing_747_ice_reverse.toml");
+    let b747 = b747.to_str().unwrap();
+    // Out of range on the scenario or the aircraft, through --set.
+    for (set, file, key, range) in [
+        (
+            "touchdown.sink_fps=25",
+            "boeing_747_ice_reverse.toml",
+            "touchdown.sink_fps",
+            "[0, 20]",
+        ),
+        (
+            "touchdown.crab_deg=35",
+            "boeing_747_ice_reverse.toml",
+            "touchdown.crab_deg",
+            "[-30, 30]",
+        ),
+        (
+            "aircraft.engines[0].xn_ft=300",
+            "boeing_747_100.toml",
+            "engines[0].xn_ft",
+            "outside the airframe's box",
+        ),
+        (
+            "aircraft.engines[1].reverse_efficiency=1.5",
+            "boeing_747_100.toml",
+            "engines[1].reverse_efficiency",
+            "[0, 1]",
+        ),
+    ] {
+        let (code, err) = run(&["simulate", b747, "--out", out, "--set", set]);
+        assert_eq!(code, Some(2), "{set}: {err}");
+        for part in [file, key, range] {
+            assert!(err.contains(part), "{set}: `{part}` not in {err}");
+        }
+    }
+    // A failure naming a unit the aircraft does not have: the scenario file edited (its aircraft
+    // and pilot given by absolute path, as the copy lives elsewhere).
+    let src = "configs/scenarios/boeing_737_one_reverser.toml";
+    let aircraft = format!(
+        "aircraft={}",
+        repo("configs/aircraft/jsbsim_737_landing.toml").display()
+    );
+    let pilot = format!(
+        "pilot={}",
+        repo("configs/pilots/boeing_737_landing.toml").display()
+    );
+    for (key, line, names) in [
+        (
+            "reverser_inop",
+            "reverser_inop = [\"center\"]",
+            "left, right",
+        ),
+        (
+            "brake_inop",
+            "brake_inop = [\"Tail Skid\"]",
+            "Nose Gear, Left Main Gear, Right Main Gear",
+        ),
+    ] {
+        let file = edited(&dir, src, key, line);
+        let (code, err) = run(&[
+            "simulate",
+            file.to_str().unwrap(),
+            "--out",
+            out,
+            "--set",
+            &aircraft,
+            "--set",
+            &pilot,
+        ]);
+        assert_eq!(code, Some(2), "{key}: {err}");
+        for part in [
+            file.file_name().unwrap().to_str().unwrap(),
+            &format!("failures.{key}"),
+            names,
+        ] {
+            assert!(err.contains(part), "{key}: `{part}` not in {err}");
+        }
+    }
+}
