@@ -9,7 +9,10 @@
 
 use core::mem::{align_of, offset_of, size_of};
 
-use crate::messages::{MAX_WHEELS, NO_TICK, PilotCommand, PlantState, WheelState, WindSample};
+use crate::messages::{
+    EngineState, MAX_ENGINES, MAX_WHEELS, NO_TICK, PilotCommand, PlantState, WheelState,
+    WindSample,
+};
 use crate::names::{Channel, PROJECT_PREFIX, RUN_ID_MAX_LEN, Role, RunNamespace};
 use crate::qos::{
     ChannelQos, DeliveryMode, EVENT_ID_MAX_VALUE, LOCKSTEP_DELIVERY_TIMEOUT,
@@ -25,7 +28,7 @@ pub const ICEORYX2_VERSION: &str = "0.10.0";
 pub const RUN_ID_CHARS: &str = "[A-Za-z0-9_-]";
 
 /// The type of a field on the wire, as `docs/wire.md` writes it (`u32`, `u64`, `f64`,
-/// `WheelState[8]`).
+/// `WheelState[8]`, `EngineState[4]`).
 pub trait WireField {
     /// The type's name in the contract.
     fn wire_type() -> String;
@@ -49,6 +52,11 @@ impl WireField for f64 {
 impl WireField for WheelState {
     fn wire_type() -> String {
         "WheelState".into()
+    }
+}
+impl WireField for EngineState {
+    fn wire_type() -> String {
+        "EngineState".into()
     }
 }
 impl<T: WireField, const N: usize> WireField for [T; N] {
@@ -130,7 +138,7 @@ fn layout<T>(
 }
 
 /// Every message layout: `WheelState` (inside `PlantState`), `PlantState`, `PilotCommand`,
-/// `WindSample`. A test checks that the fields tile each struct exactly (no field left out).
+/// `WindSample`, then `EngineState` (inside `PlantState`). A test checks that the fields tile each struct exactly (no field left out).
 pub fn message_layouts() -> Vec<MessageLayout> {
     vec![
         layout::<WheelState>(
@@ -147,15 +155,17 @@ pub fn message_layouts() -> Vec<MessageLayout> {
                 quat_w, quat_x, quat_y, quat_z, bank_rad, pitch_rad, heading_rad,
                 ground_speed_fps, airspeed_fps, sideslip_rad, rudder_rad, aileron_rad,
                 elevator_rad, nose_steer_rad, nose_wheel_steer_rad, brake_left, brake_right,
+                brake_center, throttle, spoiler, spoiler_pos, autobrake_pedal,
                 wind_x_fps, wind_y_fps, wind_z_fps,
-                command_tick, wind_tick, flags, wheel_count, wheels, rejected_commands,
-                publish_ns),
+                command_tick, wind_tick, flags, wheel_count, reverse_bits, spoilers_armed,
+                autobrake, engine_count, wheels, engines, rejected_commands, publish_ns),
         ),
         layout::<PilotCommand>(
             "PilotCommand",
             PilotCommand::TYPE_NAME,
             fields!(PilotCommand; tick, seq, rudder_rad, aileron_rad, elevator_rad,
-                nose_steer_rad, brake_left, brake_right, tail_wheel_locked, pilot_pid,
+                nose_steer_rad, brake_left, brake_right, brake_center, throttle, spoiler,
+                reverse, tail_wheel_locked, spoilers_armed, autobrake, pilot_pid,
                 state_publish_ns, sent_ns),
         ),
         layout::<WindSample>(
@@ -163,6 +173,11 @@ pub fn message_layouts() -> Vec<MessageLayout> {
             WindSample::TYPE_NAME,
             fields!(WindSample; tick, seq, wind_x_fps, wind_y_fps, wind_z_fps,
                 state_publish_ns, sent_ns),
+        ),
+        layout::<EngineState>(
+            "EngineState",
+            EngineState::TYPE_NAME,
+            fields!(EngineState; thrust_lbf, spool, reverser_pos, failed, reverser_inop),
         ),
     ]
 }
@@ -176,15 +191,22 @@ pub fn state_flags() -> Vec<(&'static str, u32)> {
         ("RUDDER_SATURATED", RUDDER_SATURATED),
         ("FINISHED", FINISHED),
         ("TAIL_WHEEL_LOCKED", TAIL_WHEEL_LOCKED),
+        ("AUTOBRAKE_ENGAGED", AUTOBRAKE_ENGAGED),
+        ("AUTOBRAKE_DISARMED", AUTOBRAKE_DISARMED),
+        ("MAINS_ON_GROUND", MAINS_ON_GROUND),
+        ("TOUCHED_DOWN", TOUCHED_DOWN),
     ]
 }
 
 /// Union of every defined flag.
 pub const STATE_FLAGS_ALL: u32 = crate::messages::state_flags::ALL;
 
-/// Constants of the messages: `MAX_WHEELS`, `NO_TICK`.
-pub const MESSAGE_CONSTANTS: [(&str, u64); 2] =
-    [("MAX_WHEELS", MAX_WHEELS as u64), ("NO_TICK", NO_TICK)];
+/// Constants of the messages: `MAX_WHEELS`, `MAX_ENGINES`, `NO_TICK`.
+pub const MESSAGE_CONSTANTS: [(&str, u64); 3] = [
+    ("MAX_WHEELS", MAX_WHEELS as u64),
+    ("MAX_ENGINES", MAX_ENGINES as u64),
+    ("NO_TICK", NO_TICK),
+];
 
 /// Event ids and port settings shared by every channel.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -327,6 +349,13 @@ mod tests {
         assert_eq!(ty("flags"), "u32");
         assert_eq!(ty("x_ft"), "f64");
         assert_eq!(ty("wheels"), format!("WheelState[{MAX_WHEELS}]"));
+        assert_eq!(ty("engines"), format!("EngineState[{MAX_ENGINES}]"));
+        assert_eq!(ty("throttle"), format!("f64[{MAX_ENGINES}]"));
+        assert_eq!(ty("reverse_bits"), "u32");
+        let command = &message_layouts()[2];
+        let cty = |n: &str| command.fields.iter().find(|f| f.name == n).unwrap().ty.clone();
+        assert_eq!(cty("reverse"), format!("u32[{MAX_ENGINES}]"));
+        assert_eq!(cty("throttle"), format!("f64[{MAX_ENGINES}]"));
     }
 
     #[test]
@@ -452,6 +481,158 @@ mod tests {
         ] {
             let (o, ..) = row(name);
             assert_eq!(u64::from_ne_bytes(at(o)), want, "`{name}` at {o}");
+        }
+    }
+
+    /// The bytes of any wire message, as a peer in another language reads them.
+    fn raw<T>(m: &T) -> &[u8] {
+        // SAFETY: every wire message is `#[repr(C)]` of `f64`, `u64`, `u32` and arrays of
+        // them (or of such structs) that tile it without padding
+        // (`fields_tile_every_struct_exactly`), so every byte is initialised; the slice
+        // borrows `m`.
+        unsafe { core::slice::from_raw_parts((m as *const T).cast::<u8>(), size_of::<T>()) }
+    }
+
+    /// Each scalar of a documented row read from `b` at `base + offset` by its documented
+    /// type (`f64`, `u32`, `u64` and arrays of them), as f64 (exact for the test's values).
+    fn read_row(b: &[u8], base: usize, (off, size, ty, _): &(usize, usize, String, String)) -> Vec<f64> {
+        let scalar = ty.split('[').next().unwrap();
+        let width = if scalar == "u32" { 4 } else { 8 };
+        (0..size / width)
+            .map(|i| {
+                let o = base + off + i * width;
+                match scalar {
+                    "f64" => f64::from_ne_bytes(b[o..o + 8].try_into().unwrap()),
+                    "u64" => u64::from_ne_bytes(b[o..o + 8].try_into().unwrap()) as f64,
+                    "u32" => f64::from(u32::from_ne_bytes(b[o..o + 4].try_into().unwrap())),
+                    other => panic!("no scalar type {other}"),
+                }
+            })
+            .collect()
+    }
+
+    #[test]
+    fn every_new_control_and_engine_field_sits_at_the_byte_docs_wire_md_gives_it() {
+        // Distinct values in every field (no two alike), read back by a peer's arithmetic
+        // from the documented offsets and types: a field missing from the table, misplaced or
+        // of another width reads another field's value.
+        let doc = include_str!("../../docs/wire.md");
+        let c = PilotCommand {
+            tick: 1,
+            seq: 2,
+            rudder_rad: 3.5,
+            aileron_rad: 4.5,
+            elevator_rad: 5.5,
+            nose_steer_rad: 6.5,
+            brake_left: 0.125,
+            brake_right: 0.25,
+            brake_center: 0.375,
+            throttle: [0.7, 0.71, 0.72, 0.73],
+            spoiler: 0.875,
+            reverse: [1, 0, 1, 7],
+            tail_wheel_locked: 9,
+            spoilers_armed: 10,
+            autobrake: 11,
+            pilot_pid: 12,
+            state_publish_ns: 13,
+            sent_ns: 14,
+        };
+        let want_c = |n: &str| -> Vec<f64> {
+            match n {
+                "tick" => vec![1.0],
+                "seq" => vec![2.0],
+                "rudder_rad" => vec![3.5],
+                "aileron_rad" => vec![4.5],
+                "elevator_rad" => vec![5.5],
+                "nose_steer_rad" => vec![6.5],
+                "brake_left" => vec![0.125],
+                "brake_right" => vec![0.25],
+                "brake_center" => vec![0.375],
+                "throttle" => c.throttle.to_vec(),
+                "spoiler" => vec![0.875],
+                "reverse" => vec![1.0, 0.0, 1.0, 7.0],
+                "tail_wheel_locked" => vec![9.0],
+                "spoilers_armed" => vec![10.0],
+                "autobrake" => vec![11.0],
+                "pilot_pid" => vec![12.0],
+                "state_publish_ns" => vec![13.0],
+                "sent_ns" => vec![14.0],
+                other => panic!("docs/wire.md documents a PilotCommand field `{other}`"),
+            }
+        };
+        let rows = doc_table(doc, "PilotCommand");
+        assert_eq!(rows.len(), 18, "eighteen documented PilotCommand fields");
+        for r in &rows {
+            assert_eq!(read_row(raw(&c), 0, r), want_c(&r.3), "`{}` at {}", r.3, r.0);
+        }
+
+        let mut s = PlantState {
+            brake_center: 0.0625,
+            throttle: [0.7, 0.6, 0.5, 0.4],
+            spoiler: 0.3,
+            spoiler_pos: 0.2,
+            autobrake_pedal: 0.1,
+            wind_x_fps: -1.5,
+            wind_z_fps: -2.5,
+            flags: 0x1ff,
+            reverse_bits: 0b1010,
+            spoilers_armed: 1,
+            autobrake: 3,
+            engine_count: MAX_ENGINES as u32,
+            rejected_commands: 77,
+            publish_ns: 88,
+            ..PlantState::default()
+        };
+        for (i, e) in s.engines.iter_mut().enumerate() {
+            let v = |j: usize| (5 * i + j) as f64 + 0.5;
+            *e = EngineState {
+                thrust_lbf: v(0) * -1000.0,
+                spool: v(1),
+                reverser_pos: v(2),
+                failed: (2 * i) as u32 + 100,
+                reverser_inop: (2 * i) as u32 + 101,
+            };
+        }
+        let b = raw(&s);
+        let state = doc_table(doc, "PlantState");
+        let row = |n: &str| state.iter().find(|r| r.3 == n).unwrap().clone();
+        for (name, want) in [
+            ("brake_center", vec![0.0625]),
+            ("throttle", s.throttle.to_vec()),
+            ("spoiler", vec![0.3]),
+            ("spoiler_pos", vec![0.2]),
+            ("autobrake_pedal", vec![0.1]),
+            ("wind_x_fps", vec![-1.5]),
+            ("wind_z_fps", vec![-2.5]),
+            ("flags", vec![f64::from(0x1ffu32)]),
+            ("reverse_bits", vec![10.0]),
+            ("spoilers_armed", vec![1.0]),
+            ("autobrake", vec![3.0]),
+            ("engine_count", vec![MAX_ENGINES as f64]),
+            ("rejected_commands", vec![77.0]),
+            ("publish_ns", vec![88.0]),
+        ] {
+            assert_eq!(read_row(b, 0, &row(name)), want, "`{name}`");
+        }
+        let (engines_at, engines_size, _, _) = row("engines");
+        let stride = engines_size / MAX_ENGINES;
+        let engine = doc_table(doc, "EngineState");
+        assert_eq!(engine.len(), 5, "five documented EngineState fields");
+        let (last_at, last_size, _, _) = engine.last().unwrap().clone();
+        assert_eq!(last_at + last_size, stride, "the fields fill the element");
+        for (i, e) in s.engines.iter().enumerate() {
+            for r in &engine {
+                let want = match r.3.as_str() {
+                    "thrust_lbf" => e.thrust_lbf,
+                    "spool" => e.spool,
+                    "reverser_pos" => e.reverser_pos,
+                    "failed" => f64::from(e.failed),
+                    "reverser_inop" => f64::from(e.reverser_inop),
+                    other => panic!("docs/wire.md documents an EngineState field `{other}`"),
+                };
+                let base = engines_at + stride * i;
+                assert_eq!(read_row(b, base, r), vec![want], "engine {i} `{}`", r.3);
+            }
         }
     }
 

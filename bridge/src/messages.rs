@@ -14,6 +14,10 @@ use iceoryx2::prelude::ZeroCopySend;
 /// Maximum number of wheels (gear contact points) carried in [`PlantState::wheels`].
 pub const MAX_WHEELS: usize = 8;
 
+/// Maximum number of engines carried in [`PlantState::engines`] (and power and reverse levers
+/// in [`PilotCommand`]); the plant's `plant::controls::MAX_ENGINES`.
+pub const MAX_ENGINES: usize = 4;
+
 /// Tick value meaning "none yet" in [`PlantState::command_tick`] and [`PlantState::wind_tick`].
 pub const NO_TICK: u64 = u64::MAX;
 
@@ -30,9 +34,27 @@ pub mod state_flags {
     /// A lockable tail (castering) wheel is locked straight this tick: the applied command
     /// asks for the lock and the aircraft has such a wheel.
     pub const TAIL_WHEEL_LOCKED: u32 = 1 << 4;
+    /// The autobrake is engaged this tick: it sends its brake pedal
+    /// ([`PlantState::autobrake_pedal`]).
+    pub const AUTOBRAKE_ENGAGED: u32 = 1 << 5;
+    /// The autobrake has been disarmed (by the pilot's pedals or a power lever) for the rest
+    /// of the run.
+    pub const AUTOBRAKE_DISARMED: u32 = 1 << 6;
+    /// Every main-gear unit carried load at the start of the step that led to this tick.
+    pub const MAINS_ON_GROUND: u32 = 1 << 7;
+    /// The main wheels have touched down: set from the first main-wheel contact on (from
+    /// tick 0 for a run that starts on its wheels).
+    pub const TOUCHED_DOWN: u32 = 1 << 8;
     /// Union of every defined flag; other bits are reserved and zero.
-    pub const ALL: u32 =
-        OFF_RUNWAY | FALLBACK_ACTIVE | RUDDER_SATURATED | FINISHED | TAIL_WHEEL_LOCKED;
+    pub const ALL: u32 = OFF_RUNWAY
+        | FALLBACK_ACTIVE
+        | RUDDER_SATURATED
+        | FINISHED
+        | TAIL_WHEEL_LOCKED
+        | AUTOBRAKE_ENGAGED
+        | AUTOBRAKE_DISARMED
+        | MAINS_ON_GROUND
+        | TOUCHED_DOWN;
 }
 
 /// Forces, angles, spin and brake torque of one wheel in the plant's state sample.
@@ -64,6 +86,28 @@ pub struct WheelState {
     pub brake_torque_lbf_ft: f64,
 }
 
+/// Thrust, spool, reverser and failure of one engine in the plant's state sample.
+#[repr(C)]
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+#[cfg_attr(
+    feature = "ipc",
+    derive(ZeroCopySend),
+    type_name("rollout::EngineState::v1")
+)]
+pub struct EngineState {
+    /// Net thrust along the engine's thrust line at this tick, lbf, positive forward
+    /// (negative in reverse).
+    pub thrust_lbf: f64,
+    /// Spool (power fraction), 0 (idle) to 1 (maximum).
+    pub spool: f64,
+    /// Reverser position, 0 (stowed) to 1 (deployed).
+    pub reverser_pos: f64,
+    /// 1 if the engine has failed (no thrust, spooling down), else 0.
+    pub failed: u32,
+    /// 1 if the engine's reverser does not deploy (a failure), else 0.
+    pub reverser_inop: u32,
+}
+
 /// Plant state at tick `tick`, i.e. at simulated time `tick * dt`. Published once per tick.
 ///
 /// Runway frame: x along the centerline, y to the right, z down, all in ft.
@@ -72,7 +116,7 @@ pub struct WheelState {
 #[cfg_attr(
     feature = "ipc",
     derive(ZeroCopySend),
-    type_name("rollout::PlantState::v3")
+    type_name("rollout::PlantState::v4")
 )]
 pub struct PlantState {
     /// Plant tick `k`; this sample is the state at time `k * dt`.
@@ -132,6 +176,18 @@ pub struct PlantState {
     pub brake_left: f64,
     /// Right brake actually applied this tick (wheels right of the centerline), 0 to 1.
     pub brake_right: f64,
+    /// Center brake (JSBSim's `fcs/center-brake-cmd-norm`) actually applied this tick, 0 to 1.
+    pub brake_center: f64,
+    /// Each engine's power lever actually applied this tick, 0 (idle) to 1 (maximum), in the
+    /// aircraft file's engine order; entries at and after `engine_count` are as commanded but
+    /// act on nothing.
+    pub throttle: [f64; MAX_ENGINES],
+    /// Spoiler (speed-brake) lever actually applied this tick, 0 (down) to 1 (up).
+    pub spoiler: f64,
+    /// Ground spoilers' deployment this tick, 0 (retracted) to 1 (0 without spoilers).
+    pub spoiler_pos: f64,
+    /// Brake pedal the autobrake sends this tick, 0 to 1 (0 when not engaged).
+    pub autobrake_pedal: f64,
     /// Runway-frame wind applied this tick, x component, ft/s.
     pub wind_x_fps: f64,
     /// Runway-frame wind applied this tick, y component, ft/s.
@@ -149,11 +205,24 @@ pub struct PlantState {
     pub flags: u32,
     /// Number of valid entries at the front of `wheels` (at most [`MAX_WHEELS`]).
     pub wheel_count: u32,
+    /// The reverse levers actually applied this tick: bit `i` set when engine `i`'s lever is
+    /// up (asking for reverse); bits at and after [`MAX_ENGINES`] are zero.
+    pub reverse_bits: u32,
+    /// The spoiler arming actually applied this tick: 1 armed, 0 not.
+    pub spoilers_armed: u32,
+    /// The autobrake selector actually applied this tick: 0 off, `n` the aircraft's `n`th
+    /// level (clamped to its highest).
+    pub autobrake: u32,
+    /// Number of valid entries at the front of `engines` (at most [`MAX_ENGINES`]).
+    pub engine_count: u32,
     /// Per-wheel forces, angles, spin and brake torque; entries at and after `wheel_count` are
     /// zero.
     pub wheels: [WheelState; MAX_WHEELS],
-    /// Count of commands refused so far because a control was not finite or the lock field
-    /// was neither 0 nor 1.
+    /// Per-engine thrust, spool, reverser and failure; entries at and after `engine_count`
+    /// are zero.
+    pub engines: [EngineState; MAX_ENGINES],
+    /// Count of commands refused so far because a control was not finite or a flag field
+    /// (`reverse`, `tail_wheel_locked`, `spoilers_armed`) was neither 0 nor 1.
     pub rejected_commands: u64,
     /// `CLOCK_MONOTONIC` time of publication, ns (0 in the in-process batch mode).
     pub publish_ns: u64,
@@ -191,6 +260,11 @@ impl Default for PlantState {
             nose_wheel_steer_rad: 0.0,
             brake_left: 0.0,
             brake_right: 0.0,
+            brake_center: 0.0,
+            throttle: [0.0; MAX_ENGINES],
+            spoiler: 0.0,
+            spoiler_pos: 0.0,
+            autobrake_pedal: 0.0,
             wind_x_fps: 0.0,
             wind_y_fps: 0.0,
             wind_z_fps: 0.0,
@@ -198,7 +272,12 @@ impl Default for PlantState {
             wind_tick: NO_TICK,
             flags: 0,
             wheel_count: 0,
+            reverse_bits: 0,
+            spoilers_armed: 0,
+            autobrake: 0,
+            engine_count: 0,
             wheels: [WheelState::default(); MAX_WHEELS],
+            engines: [EngineState::default(); MAX_ENGINES],
             rejected_commands: 0,
             publish_ns: 0,
         }
@@ -209,6 +288,17 @@ impl PlantState {
     /// The valid wheels, `wheels[..wheel_count]` (clamped to [`MAX_WHEELS`]).
     pub fn active_wheels(&self) -> &[WheelState] {
         &self.wheels[..(self.wheel_count as usize).min(MAX_WHEELS)]
+    }
+
+    /// The valid engines, `engines[..engine_count]` (clamped to [`MAX_ENGINES`]).
+    pub fn active_engines(&self) -> &[EngineState] {
+        &self.engines[..(self.engine_count as usize).min(MAX_ENGINES)]
+    }
+
+    /// Whether engine `i`'s reverse lever is up in the applied controls (bit `i` of
+    /// `reverse_bits`; false for `i` at or past [`MAX_ENGINES`]).
+    pub fn reverse_lever_up(&self, i: usize) -> bool {
+        i < MAX_ENGINES && self.reverse_bits >> i & 1 == 1
     }
 
     /// True if every bit of `flag` (see [`state_flags`]) is set.
@@ -223,7 +313,7 @@ impl PlantState {
 #[cfg_attr(
     feature = "ipc",
     derive(ZeroCopySend),
-    type_name("rollout::PilotCommand::v2")
+    type_name("rollout::PilotCommand::v3")
 )]
 pub struct PilotCommand {
     /// The [`PlantState::tick`] this command answers.
@@ -243,8 +333,25 @@ pub struct PilotCommand {
     pub brake_left: f64,
     /// Right brake command (wheels right of the centerline), 0 (released) to 1 (full).
     pub brake_right: f64,
+    /// Center brake command (JSBSim's `fcs/center-brake-cmd-norm`, read by the `jsbsim` tire
+    /// law's CENTER, NOSE and TAIL brake groups), 0 (released) to 1 (full).
+    pub brake_center: f64,
+    /// Each engine's power lever, 0 (idle) to 1 (maximum), in the aircraft file's engine
+    /// order: forward thrust with its reverse lever down, reverse thrust with it up.
+    pub throttle: [f64; MAX_ENGINES],
+    /// Spoiler (speed-brake) lever, 0 (down) to 1 (up).
+    pub spoiler: f64,
+    /// Each engine's reverse lever: 0 down, 1 up (reverse); any other value refuses the
+    /// command.
+    pub reverse: [u32; MAX_ENGINES],
     /// Tail-wheel lock: 0 free, 1 locked; any other value refuses the command.
     pub tail_wheel_locked: u32,
+    /// Spoiler arming: 0 not armed, 1 armed (the ground spoilers deploy at touchdown); any
+    /// other value refuses the command.
+    pub spoilers_armed: u32,
+    /// Autobrake selector: 0 off, `n` the aircraft's `n`th level (a higher one is clamped to
+    /// its highest).
+    pub autobrake: u32,
     /// OS process id of the sending pilot.
     pub pilot_pid: u32,
     /// The answered state's [`PlantState::publish_ns`], echoed, ns.
@@ -283,14 +390,19 @@ impl WheelState {
     pub const TYPE_NAME: &'static str = "rollout::WheelState::v2";
 }
 
+impl EngineState {
+    /// The versioned type name (`rollout::EngineState::v1`).
+    pub const TYPE_NAME: &'static str = "rollout::EngineState::v1";
+}
+
 impl PlantState {
-    /// The versioned type name (`rollout::PlantState::v3`).
-    pub const TYPE_NAME: &'static str = "rollout::PlantState::v3";
+    /// The versioned type name (`rollout::PlantState::v4`).
+    pub const TYPE_NAME: &'static str = "rollout::PlantState::v4";
 }
 
 impl PilotCommand {
-    /// The versioned type name (`rollout::PilotCommand::v2`).
-    pub const TYPE_NAME: &'static str = "rollout::PilotCommand::v2";
+    /// The versioned type name (`rollout::PilotCommand::v3`).
+    pub const TYPE_NAME: &'static str = "rollout::PilotCommand::v3";
 }
 
 impl WindSample {
@@ -299,8 +411,9 @@ impl WindSample {
 }
 
 const _: () = assert!(size_of::<WheelState>() == 64 && align_of::<WheelState>() == 8);
-const _: () = assert!(size_of::<PlantState>() == 800 && align_of::<PlantState>() == 8);
-const _: () = assert!(size_of::<PilotCommand>() == 88 && align_of::<PilotCommand>() == 8);
+const _: () = assert!(size_of::<EngineState>() == 32 && align_of::<EngineState>() == 8);
+const _: () = assert!(size_of::<PlantState>() == 1008 && align_of::<PlantState>() == 8);
+const _: () = assert!(size_of::<PilotCommand>() == 160 && align_of::<PilotCommand>() == 8);
 const _: () = assert!(size_of::<WindSample>() == 56 && align_of::<WindSample>() == 8);
 
 #[cfg(test)]
@@ -342,16 +455,21 @@ mod tests {
             RUDDER_SATURATED,
             FINISHED,
             TAIL_WHEEL_LOCKED,
+            AUTOBRAKE_ENGAGED,
+            AUTOBRAKE_DISARMED,
+            MAINS_ON_GROUND,
+            TOUCHED_DOWN,
         ];
+        let n = each.len();
         // One bit each, no two alike, and ALL is their union: a reader can tell every flag
         // apart and a reserved bit is never one of them.
         assert!(each.iter().all(|f| f.count_ones() == 1));
-        assert_eq!(each.iter().fold(0, |u, f| u | f).count_ones(), 5);
+        assert_eq!(each.iter().fold(0, |u, f| u | f).count_ones() as usize, n);
         assert_eq!(each.iter().fold(0, |u, f| u | f), ALL);
         // Every set of flags against every mask of two: the mask holds iff both its flags are
         // among those set (counted, not by bit arithmetic).
-        for set in 0u32..32 {
-            let flags: Vec<u32> = (0..5)
+        for set in 0u32..1 << n {
+            let flags: Vec<u32> = (0..n)
                 .filter(|i| set >> i & 1 == 1)
                 .map(|i| each[i])
                 .collect();
@@ -359,10 +477,40 @@ mod tests {
                 flags: flags.iter().sum(),
                 ..Default::default()
             };
-            for (a, b) in [(0, 1), (0, 3), (2, 4), (1, 3)] {
+            for (a, b) in [(0, 1), (0, 3), (2, 4), (1, 3), (5, 6), (7, 8), (4, 8)] {
                 let holds = flags.contains(&each[a]) && flags.contains(&each[b]);
                 assert_eq!(s.has_flag(each[a] | each[b]), holds, "{flags:?}");
                 assert_eq!(s.has_flag(each[a]), flags.contains(&each[a]));
+            }
+        }
+    }
+
+    #[test]
+    fn a_state_shows_exactly_its_engines_and_each_reverse_lever_by_its_own_bit() {
+        for count in [0, 1, 2, MAX_ENGINES as u32, MAX_ENGINES as u32 + 1, u32::MAX] {
+            let mut s = PlantState {
+                engine_count: count,
+                ..Default::default()
+            };
+            for (i, e) in s.engines.iter_mut().enumerate() {
+                e.thrust_lbf = 1000.0 * (i as f64 + 1.0);
+            }
+            let shown: Vec<f64> = s.active_engines().iter().map(|e| e.thrust_lbf).collect();
+            let want: Vec<f64> = (0..(count as usize).min(MAX_ENGINES))
+                .map(|i| 1000.0 * (i as f64 + 1.0))
+                .collect();
+            assert_eq!(shown, want, "engine_count {count}");
+        }
+        // Every combination of levers: engine i reads up exactly when its lever was set,
+        // whatever the others; no engine past MAX_ENGINES is ever up.
+        for set in 0u32..1 << MAX_ENGINES {
+            let up: Vec<usize> = (0..MAX_ENGINES).filter(|i| set & (1 << i) != 0).collect();
+            let s = PlantState {
+                reverse_bits: up.iter().map(|i| 1u32 << i).sum(),
+                ..Default::default()
+            };
+            for i in 0..MAX_ENGINES + 2 {
+                assert_eq!(s.reverse_lever_up(i), up.contains(&i), "{up:?} engine {i}");
             }
         }
     }
@@ -387,6 +535,7 @@ mod tests {
         assert_eq!((s.command_tick, s.wind_tick), (NO_TICK, NO_TICK));
         const { assert!(NO_TICK / 1000 / 3600 / 24 / 365 > 500_000_000) };
         assert!(s.active_wheels().is_empty() && s.flags == 0);
+        assert!(s.active_engines().is_empty() && s.reverse_bits == 0);
     }
 
     /// The name each type declares is the one iceoryx2 sees (the `#[type_name]` of its
@@ -400,6 +549,10 @@ mod tests {
                 (
                     WheelState::TYPE_NAME,
                     <WheelState as ZeroCopySend>::type_name(),
+                ),
+                (
+                    EngineState::TYPE_NAME,
+                    <EngineState as ZeroCopySend>::type_name(),
                 ),
                 (
                     PlantState::TYPE_NAME,

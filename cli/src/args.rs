@@ -61,7 +61,7 @@ pub struct ProbeArgs {
 /// Which answer one of the probe's answering processes sends.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
 pub enum AnswerRole {
-    /// A `PilotCommand` (88 bytes), with the pilot's real-time settings.
+    /// A `PilotCommand` (160 bytes), with the pilot's real-time settings.
     Pilot,
     /// A `WindSample` (56 bytes), with the gust's real-time settings.
     Gust,

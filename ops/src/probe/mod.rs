@@ -2,10 +2,10 @@
 //!
 //! - a bare absolute-deadline sleep loop at the plant rate (the plant's clock, nothing else),
 //! - a bare iceoryx2 ping-pong at the same rate with the plant's message sizes: this process
-//!   publishes a `PlantState` (800 bytes) and notifies, a child process answers with a
-//!   `PilotCommand` (88 bytes) from the pilot's own loop,
+//!   publishes a `PlantState` (1008 bytes) and notifies, a child process answers with a
+//!   `PilotCommand` (160 bytes) from the pilot's own loop,
 //! - a Unix-socket ping-pong between two threads, as a second transport floor,
-//! - the lockstep chain: one state out, a `PilotCommand` (88 bytes) and a `WindSample`
+//! - the lockstep chain: one state out, a `PilotCommand` (160 bytes) and a `WindSample`
 //!   (56 bytes) back from two answering processes, back to back with no sleep, all three on one
 //!   CPU, with the plant's lockstep wait (take what arrived, else sleep on the missing one's
 //!   event): the floor of a lockstep run.
@@ -97,7 +97,7 @@ pub struct ProbeOptions {
 /// Which answer one of the probe's answering processes sends.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum AnswerRole {
-    /// A `PilotCommand` (88 bytes), with the pilot's real-time settings.
+    /// A `PilotCommand` (160 bytes), with the pilot's real-time settings.
     Pilot,
     /// A `WindSample` (56 bytes), with the gust's real-time settings.
     Gust,
