@@ -10,8 +10,7 @@
 use core::mem::{align_of, offset_of, size_of};
 
 use crate::messages::{
-    EngineState, MAX_ENGINES, MAX_WHEELS, NO_TICK, PilotCommand, PlantState, WheelState,
-    WindSample,
+    EngineState, MAX_ENGINES, MAX_WHEELS, NO_TICK, PilotCommand, PlantState, WheelState, WindSample,
 };
 use crate::names::{Channel, PROJECT_PREFIX, RUN_ID_MAX_LEN, Role, RunNamespace};
 use crate::qos::{
@@ -353,7 +352,15 @@ mod tests {
         assert_eq!(ty("throttle"), format!("f64[{MAX_ENGINES}]"));
         assert_eq!(ty("reverse_bits"), "u32");
         let command = &message_layouts()[2];
-        let cty = |n: &str| command.fields.iter().find(|f| f.name == n).unwrap().ty.clone();
+        let cty = |n: &str| {
+            command
+                .fields
+                .iter()
+                .find(|f| f.name == n)
+                .unwrap()
+                .ty
+                .clone()
+        };
         assert_eq!(cty("reverse"), format!("u32[{MAX_ENGINES}]"));
         assert_eq!(cty("throttle"), format!("f64[{MAX_ENGINES}]"));
     }
@@ -495,7 +502,11 @@ mod tests {
 
     /// Each scalar of a documented row read from `b` at `base + offset` by its documented
     /// type (`f64`, `u32`, `u64` and arrays of them), as f64 (exact for the test's values).
-    fn read_row(b: &[u8], base: usize, (off, size, ty, _): &(usize, usize, String, String)) -> Vec<f64> {
+    fn read_row(
+        b: &[u8],
+        base: usize,
+        (off, size, ty, _): &(usize, usize, String, String),
+    ) -> Vec<f64> {
         let scalar = ty.split('[').next().unwrap();
         let width = if scalar == "u32" { 4 } else { 8 };
         (0..size / width)
@@ -563,7 +574,13 @@ mod tests {
         let rows = doc_table(doc, "PilotCommand");
         assert_eq!(rows.len(), 18, "eighteen documented PilotCommand fields");
         for r in &rows {
-            assert_eq!(read_row(raw(&c), 0, r), want_c(&r.3), "`{}` at {}", r.3, r.0);
+            assert_eq!(
+                read_row(raw(&c), 0, r),
+                want_c(&r.3),
+                "`{}` at {}",
+                r.3,
+                r.0
+            );
         }
 
         let mut s = PlantState {

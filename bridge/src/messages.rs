@@ -487,7 +487,14 @@ mod tests {
 
     #[test]
     fn a_state_shows_exactly_its_engines_and_each_reverse_lever_by_its_own_bit() {
-        for count in [0, 1, 2, MAX_ENGINES as u32, MAX_ENGINES as u32 + 1, u32::MAX] {
+        for count in [
+            0,
+            1,
+            2,
+            MAX_ENGINES as u32,
+            MAX_ENGINES as u32 + 1,
+            u32::MAX,
+        ] {
             let mut s = PlantState {
                 engine_count: count,
                 ..Default::default()

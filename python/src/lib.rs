@@ -50,7 +50,7 @@ fn simulate(py: Python<'_>, scenario: PathBuf, overrides: Vec<String>) -> PyResu
         .detach(|| -> anyhow::Result<_> {
             let (sc, pilot) = inproc::load(&scenario, &overrides)?;
             let r = inproc::run(&sc, &pilot)?;
-            let header = runtime::record::header(sc.aircraft.gear.len());
+            let header = runtime::record::header(sc.aircraft.gear.len(), sc.aircraft.engines.len());
             let columns: Vec<String> = header.trim_end().split(',').map(String::from).collect();
             let mut values = Vec::with_capacity(r.states.len() * columns.len() * 8);
             for s in &r.states {

@@ -11,7 +11,7 @@ use std::path::PathBuf;
 use bridge::messages::{PilotCommand, PlantState, WindSample};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
-use runtime::record::{self, COLUMNS, WHEEL_COLUMNS};
+use runtime::record;
 use runtime::scenario::Scenario;
 
 use crate::{RolloutError, py_err};
@@ -89,7 +89,8 @@ impl Sim {
             brake_left: brake_left.unwrap_or(now.brake_left),
             brake_right: brake_right.unwrap_or(now.brake_right),
             tail_wheel_locked: u32::from(tail_wheel_locked.unwrap_or(now.tail_wheel_locked)),
-            ..PilotCommand::default()
+            // The levers, the spoiler arming, the autobrake and the center brake as they are.
+            ..runtime::sim::controls_command(&now)
         };
         let tick = cmd.tick;
         let (controls, clamped) = self
@@ -143,23 +144,17 @@ impl Sim {
     }
 
     /// The state message of the current tick as a dict: the `timeseries.csv` columns of
-    /// `rollout simulate` (angles in degrees, `w<k>_*` per wheel) with the values that run
-    /// records, then the message's other fields (`z_ft`, `w_fps`, `roll_rate_dps`,
-    /// `pitch_rate_dps`, `quat_*`, `wind_x_fps`, `wind_z_fps`, `wheel_count`,
+    /// `rollout simulate` (angles in degrees, `w<k>_*` per wheel, `e<i>_*` per engine) with
+    /// the values that run records, then the message's other fields (`z_ft`, `w_fps`,
+    /// `roll_rate_dps`, `pitch_rate_dps`, `quat_*`, `wind_x_fps`, `wind_z_fps`, `wheel_count`,
     /// `rejected_commands`).
     fn state<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let s = self.sim.state_message();
         let (v, n) = record::row_values(&s);
         let d = PyDict::new(py);
-        for (name, x) in COLUMNS.iter().zip(&v) {
-            d.set_item(*name, *x)?;
-        }
-        let wheels = (n - COLUMNS.len()) / WHEEL_COLUMNS.len();
-        for k in 0..wheels {
-            for (j, c) in WHEEL_COLUMNS.iter().enumerate() {
-                let x = v[COLUMNS.len() + k * WHEEL_COLUMNS.len() + j];
-                d.set_item(format!("w{k}_{c}"), x)?;
-            }
+        let header = record::header(s.wheel_count as usize, s.engine_count as usize);
+        for (name, x) in header.trim_end().split(',').zip(&v[..n]) {
+            d.set_item(name, *x)?;
         }
         for (name, x) in extra_fields(&s) {
             d.set_item(name, x)?;

@@ -133,7 +133,7 @@ pub fn run_logged(
     };
     let peers = InProcessPeers::of(sc, pilot_cfg, PilotContext::of(&sc.aircraft));
     let mut rec = Logged {
-        rows: MemoryRecorder::new(sc.aircraft.gear.len()),
+        rows: MemoryRecorder::new(sc.aircraft.gear.len(), sc.aircraft.engines.len()),
         log,
     };
     let (sim, policy, stats) = run_into(sc, peers, &mut rec)?;
@@ -180,7 +180,7 @@ pub struct InProcessRun {
 /// Runs a scenario to its end in this process against any peers (the default fault policy,
 /// every due row kept in memory).
 pub fn run_with_peers<P: Peers>(sc: &Scenario, peers: P) -> Result<InProcessRun, RuntimeError> {
-    let mut recorder = MemoryRecorder::new(sc.aircraft.gear.len());
+    let mut recorder = MemoryRecorder::new(sc.aircraft.gear.len(), sc.aircraft.engines.len());
     let (sim, policy, stats) = run_into(sc, peers, &mut recorder)?;
     Ok(InProcessRun {
         sim,

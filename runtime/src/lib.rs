@@ -37,6 +37,8 @@ pub mod seq;
 pub mod sim;
 pub mod sink;
 pub mod tasks;
+#[cfg(test)]
+mod test_aircraft;
 pub mod tick;
 pub mod tick_stats;
 pub mod timing;

@@ -7,7 +7,7 @@ use std::io::Write as _;
 use std::path::{Path, PathBuf};
 
 use bridge::DeliveryMode;
-use bridge::messages::{MAX_WHEELS, NO_TICK, PlantState};
+use bridge::messages::{EngineState, MAX_ENGINES, MAX_WHEELS, NO_TICK, PlantState};
 
 use crate::error::RuntimeError;
 use crate::sink::Record;
@@ -38,6 +38,12 @@ pub const COLUMNS: &[&str] = &[
     "command_tick",
     "wind_tick",
     "flags",
+    "brake_center",
+    "spoiler",
+    "spoilers_armed",
+    "spoiler_pos",
+    "autobrake",
+    "autobrake_pedal",
 ];
 
 /// The per-wheel column suffixes (`w<k>_<suffix>`), every column of wheel `k` before those of
@@ -53,20 +59,38 @@ pub const WHEEL_COLUMNS: &[&str] = &[
     "brake_torque_lbf_ft",
 ];
 
-/// The header line (with newline) for `wheels` wheels.
-pub fn header(wheels: usize) -> String {
+/// The per-engine column suffixes (`e<i>_<suffix>`), after every wheel's, every column of
+/// engine `i` before those of engine `i + 1`: the applied power lever, the applied reverse
+/// lever (1 up), and the engine's net thrust, spool, reverser position and failure (1 failed).
+pub const ENGINE_COLUMNS: &[&str] = &[
+    "throttle",
+    "reverse",
+    "thrust_lbf",
+    "spool",
+    "reverser_pos",
+    "failed",
+];
+
+/// The header line (with newline) for `wheels` wheels and `engines` engines.
+pub fn header(wheels: usize, engines: usize) -> String {
     let mut s = COLUMNS.join(",");
     for k in 0..wheels {
         for c in WHEEL_COLUMNS {
             let _ = write!(s, ",w{k}_{c}");
         }
     }
+    for i in 0..engines {
+        for c in ENGINE_COLUMNS {
+            let _ = write!(s, ",e{i}_{c}");
+        }
+    }
     s.push('\n');
     s
 }
 
-/// The most values one row holds (every wheel slot filled).
-pub const MAX_ROW_VALUES: usize = COLUMNS.len() + MAX_WHEELS * WHEEL_COLUMNS.len();
+/// The most values one row holds (every wheel and engine slot filled).
+pub const MAX_ROW_VALUES: usize =
+    COLUMNS.len() + MAX_WHEELS * WHEEL_COLUMNS.len() + MAX_ENGINES * ENGINE_COLUMNS.len();
 
 /// A tick as a row value: [`NO_TICK`] (none yet) is -1.
 fn tick_value(t: u64) -> f64 {
@@ -103,6 +127,12 @@ pub fn row_values(m: &PlantState) -> ([f64; MAX_ROW_VALUES], usize) {
         tick_value(m.command_tick),
         tick_value(m.wind_tick),
         f64::from(m.flags),
+        m.brake_center,
+        m.spoiler,
+        f64::from(m.spoilers_armed),
+        m.spoiler_pos,
+        f64::from(m.autobrake),
+        m.autobrake_pedal,
     ];
     v[..COLUMNS.len()].copy_from_slice(&fixed);
     let mut n = COLUMNS.len();
@@ -119,6 +149,17 @@ pub fn row_values(m: &PlantState) -> ([f64; MAX_ROW_VALUES], usize) {
             w.brake_torque_lbf_ft,
         ]);
         n += WHEEL_COLUMNS.len();
+    }
+    for (i, e) in m.active_engines().iter().enumerate() {
+        v[n..n + ENGINE_COLUMNS.len()].copy_from_slice(&[
+            m.throttle[i],
+            f64::from(u8::from(m.reverse_lever_up(i))),
+            e.thrust_lbf,
+            e.spool,
+            e.reverser_pos,
+            f64::from(e.failed),
+        ]);
+        n += ENGINE_COLUMNS.len();
     }
     (v, n)
 }
@@ -154,11 +195,18 @@ pub fn parse_csv(text: &str) -> Result<Vec<PlantState>, CsvError> {
         line: 1,
         problem: "empty file".into(),
     })?;
-    let names = head.split(',').count();
-    let wheels = names.saturating_sub(COLUMNS.len()) / WHEEL_COLUMNS.len();
-    // Every name, the wheels' too: a file of another layout with as many columns (an older
-    // rollout's five per wheel) is refused, not read into the wrong fields.
-    if header(wheels).trim_end() != head {
+    let names: Vec<&str> = head.split(',').collect();
+    let count = |first: &dyn Fn(usize) -> String| {
+        (0..)
+            .take_while(|k| names.contains(&first(*k).as_str()))
+            .count()
+    };
+    let wheels = count(&|k| format!("w{k}_{}", WHEEL_COLUMNS[0])).min(MAX_WHEELS);
+    let engines = count(&|i| format!("e{i}_{}", ENGINE_COLUMNS[0])).min(MAX_ENGINES);
+    // Every name, the wheels' and engines' too: a file of another layout with as many columns
+    // (an older rollout's five per wheel, or one without the landing's columns) is refused,
+    // not read into the wrong fields.
+    if header(wheels, engines).trim_end() != head {
         return Err(CsvError {
             line: 1,
             problem: format!("not the rollout header: {head}"),
@@ -167,7 +215,7 @@ pub fn parse_csv(text: &str) -> Result<Vec<PlantState>, CsvError> {
     lines
         .enumerate()
         .map(|(i, l)| {
-            parse_row(l, wheels).map_err(|problem| CsvError {
+            parse_row(l, wheels, engines).map_err(|problem| CsvError {
                 line: i + 2,
                 problem,
             })
@@ -175,17 +223,14 @@ pub fn parse_csv(text: &str) -> Result<Vec<PlantState>, CsvError> {
         .collect()
 }
 
-fn parse_row(line: &str, wheels: usize) -> Result<PlantState, String> {
+fn parse_row(line: &str, wheels: usize, engines: usize) -> Result<PlantState, String> {
     let v: Vec<f64> = line
         .split(',')
         .map(|x| x.parse::<f64>().map_err(|e| format!("`{x}`: {e}")))
         .collect::<Result<_, _>>()?;
-    if v.len() != COLUMNS.len() + wheels * WHEEL_COLUMNS.len() {
-        return Err(format!(
-            "{} fields, expected {}",
-            v.len(),
-            COLUMNS.len() + wheels * WHEEL_COLUMNS.len()
-        ));
+    let want = COLUMNS.len() + wheels * WHEEL_COLUMNS.len() + engines * ENGINE_COLUMNS.len();
+    if v.len() != want {
+        return Err(format!("{} fields, expected {want}", v.len()));
     }
     let r = f64::to_radians;
     let tick = |x: f64| if x < 0.0 { u64::MAX } else { x as u64 };
@@ -214,7 +259,14 @@ fn parse_row(line: &str, wheels: usize) -> Result<PlantState, String> {
         command_tick: tick(v[21]),
         wind_tick: tick(v[22]),
         flags: v[23] as u32,
+        brake_center: v[24],
+        spoiler: v[25],
+        spoilers_armed: v[26] as u32,
+        spoiler_pos: v[27],
+        autobrake: v[28] as u32,
+        autobrake_pedal: v[29],
         wheel_count: wheels as u32,
+        engine_count: engines as u32,
         ..PlantState::default()
     };
     for (k, w) in m.wheels.iter_mut().take(wheels).enumerate() {
@@ -222,6 +274,21 @@ fn parse_row(line: &str, wheels: usize) -> Result<PlantState, String> {
         (w.fz_lbf, w.fy_lbf, w.fx_lbf, w.slip_rad, w.steer_rad) =
             (c[0], c[1], c[2], r(c[3]), r(c[4]));
         (w.omega_radps, w.slip_ratio, w.brake_torque_lbf_ft) = (c[5], c[6], c[7]);
+    }
+    let first_engine = COLUMNS.len() + wheels * WHEEL_COLUMNS.len();
+    for i in 0..engines {
+        let c = &v[first_engine + i * ENGINE_COLUMNS.len()..];
+        m.throttle[i] = c[0];
+        if c[1] != 0.0 {
+            m.reverse_bits |= 1 << i;
+        }
+        m.engines[i] = EngineState {
+            thrust_lbf: c[2],
+            spool: c[3],
+            reverser_pos: c[4],
+            failed: c[5] as u32,
+            reverser_inop: 0,
+        };
     }
     Ok(m)
 }
@@ -236,10 +303,10 @@ pub struct MemoryRecorder {
 }
 
 impl MemoryRecorder {
-    /// An empty recording of a plant with `wheels` wheels.
-    pub fn new(wheels: usize) -> Self {
+    /// An empty recording of a plant with `wheels` wheels and `engines` engines.
+    pub fn new(wheels: usize, engines: usize) -> Self {
         MemoryRecorder {
-            csv: header(wheels),
+            csv: header(wheels, engines),
             states: Vec::new(),
         }
     }
@@ -278,10 +345,12 @@ pub struct CsvRecorder {
 }
 
 impl CsvRecorder {
-    /// Creates `path` and starts the writer thread, on `cpus` (empty: the caller's).
+    /// Creates `path` and starts the writer thread, on `cpus` (empty: the caller's), for a
+    /// plant with `wheels` wheels and `engines` engines.
     pub fn start(
         path: &Path,
         wheels: usize,
+        engines: usize,
         delivery: DeliveryMode,
         cpus: &[usize],
     ) -> Result<Self, RuntimeError> {
@@ -301,7 +370,7 @@ impl CsvRecorder {
                     tracing::debug!("recorder: cpus {cpus:?} refused: {e}");
                 }
                 let mut w = std::io::BufWriter::new(file);
-                w.write_all(header(wheels).as_bytes())?;
+                w.write_all(header(wheels, engines).as_bytes())?;
                 let mut line = String::new();
                 for m in rx {
                     line.clear();
@@ -372,11 +441,11 @@ mod tests {
             w.slip_ratio = 0.125 + k / 2.0;
             w.brake_torque_lbf_ft = 4096.0 * (k + 1.0);
         }
-        let mut csv = header(2);
+        let mut csv = header(2, 0);
         push_row(&mut csv, &m);
         let back = parse_csv(&csv).unwrap();
         assert_eq!(back.len(), 1);
-        let mut again = header(2);
+        let mut again = header(2, 0);
         push_row(&mut again, &back[0]);
         assert_eq!(again, csv);
         // The wheel's spin, slip ratio and brake torque: each in the column its name gives
@@ -417,7 +486,7 @@ mod tests {
 
     #[test]
     fn a_wheels_columns_are_together_the_three_spin_columns_after_the_force_and_angle_ones() {
-        let h = header(2);
+        let h = header(2, 0);
         let names: Vec<&str> = h.trim_end().split(',').collect();
         let per_wheel = [
             "fz_lbf",
@@ -459,9 +528,105 @@ mod tests {
     #[test]
     fn a_foreign_or_damaged_file_is_refused_with_its_line() {
         assert_eq!(parse_csv("a,b\n1,2\n").unwrap_err().line, 1);
-        let mut csv = header(1);
+        let mut csv = header(1, 1);
         csv.push_str("1,2,3\n");
         let e = parse_csv(&csv).unwrap_err();
         assert_eq!(e.line, 2, "{e}");
+    }
+
+    #[test]
+    fn the_landings_columns_each_carry_their_own_field_and_read_back_into_it() {
+        // Distinct values in every new field, two engines of three wheels: each found in the
+        // column its name gives (by name, as any CSV reader finds it), read back to the bit.
+        let mut m = PlantState {
+            tick: 7,
+            brake_center: 0.125,
+            throttle: [0.7, 0.35, 0.9, 0.8],
+            spoiler: 0.25,
+            spoilers_armed: 1,
+            spoiler_pos: 0.625,
+            autobrake: 2,
+            autobrake_pedal: 0.4375,
+            reverse_bits: 0b10,
+            wheel_count: 3,
+            engine_count: 2,
+            ..PlantState::default()
+        };
+        m.wheels[2].fz_lbf = 1234.5;
+        m.engines[0] = EngineState {
+            thrust_lbf: 5123.25,
+            spool: 0.6875,
+            reverser_pos: 0.0,
+            failed: 0,
+            reverser_inop: 0,
+        };
+        m.engines[1] = EngineState {
+            thrust_lbf: -812.5,
+            spool: 0.03125,
+            reverser_pos: 0.75,
+            failed: 1,
+            reverser_inop: 0,
+        };
+        let mut csv = header(3, 2);
+        push_row(&mut csv, &m);
+        let names: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
+        let values: Vec<f64> = csv
+            .lines()
+            .nth(1)
+            .unwrap()
+            .split(',')
+            .map(|x| x.parse().unwrap())
+            .collect();
+        assert_eq!(names.len(), values.len());
+        let at = |n: &str| {
+            values[names
+                .iter()
+                .position(|h| *h == n)
+                .unwrap_or_else(|| panic!("no column {n}"))]
+        };
+        for (name, want) in [
+            ("brake_center", 0.125),
+            ("spoiler", 0.25),
+            ("spoilers_armed", 1.0),
+            ("spoiler_pos", 0.625),
+            ("autobrake", 2.0),
+            ("autobrake_pedal", 0.4375),
+            ("w2_fz_lbf", 1234.5),
+            ("e0_throttle", 0.7),
+            ("e0_reverse", 0.0),
+            ("e0_thrust_lbf", 5123.25),
+            ("e0_spool", 0.6875),
+            ("e0_reverser_pos", 0.0),
+            ("e0_failed", 0.0),
+            ("e1_throttle", 0.35),
+            ("e1_reverse", 1.0),
+            ("e1_thrust_lbf", -812.5),
+            ("e1_spool", 0.03125),
+            ("e1_reverser_pos", 0.75),
+            ("e1_failed", 1.0),
+        ] {
+            assert_eq!(at(name), want, "{name}");
+        }
+        // Only the aircraft's engines: no third engine's columns (its lever is on the wire).
+        assert!(!names.iter().any(|n| n.starts_with("e2_")));
+        let back = &parse_csv(&csv).unwrap()[0];
+        assert_eq!((back.wheel_count, back.engine_count), (3, 2));
+        assert_eq!(back.active_engines(), &m.engines[..2]);
+        assert_eq!(&back.throttle[..2], &m.throttle[..2]);
+        assert_eq!(back.reverse_bits, m.reverse_bits);
+        assert_eq!(
+            (back.brake_center, back.spoiler, back.spoilers_armed),
+            (0.125, 0.25, 1)
+        );
+        assert_eq!(
+            (back.spoiler_pos, back.autobrake, back.autobrake_pedal),
+            (0.625, 2, 0.4375)
+        );
+        let mut again = header(3, 2);
+        push_row(&mut again, back);
+        assert_eq!(again, csv);
+        // Engine columns without the landing's fixed ones (a layout of none) are refused.
+        let foreign = csv.replacen(",autobrake_pedal", ",x", 1);
+        assert_eq!(parse_csv(&foreign).unwrap_err().line, 1);
     }
 }

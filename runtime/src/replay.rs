@@ -96,7 +96,7 @@ pub fn overrides(log: &RunLog, extra: &[String]) -> Vec<String> {
 /// Steps the scenario with the recorded inputs of every tick the log holds.
 pub fn open_loop(sc: &Scenario, log: &RunLog) -> Result<Replayed, RuntimeError> {
     let mut sim = Sim::new(sc).map_err(|e| RuntimeError::plant_setup(sc, e))?;
-    let mut rec = MemoryRecorder::new(sc.aircraft.gear.len());
+    let mut rec = MemoryRecorder::new(sc.aircraft.gear.len(), sc.aircraft.engines.len());
     // The rows the run's recorder dropped are dropped again, so its CSV comes back whole.
     let mut dropped = log.dropped_rows.iter().peekable();
     for i in &log.inputs {
@@ -186,7 +186,7 @@ pub fn fly<P: Peers>(
         Ok(sim) => sim,
         Err(e) => return (Err(RuntimeError::plant_setup(sc, e)), None),
     };
-    let mut rec = MemoryRecorder::new(sc.aircraft.gear.len());
+    let mut rec = MemoryRecorder::new(sc.aircraft.gear.len(), sc.aircraft.engines.len());
     let mut stats = TickStats::counting();
     let run = tick::run(
         &mut sim,
@@ -269,7 +269,7 @@ mod tests {
         .unwrap();
         let mut rec = Logged {
             rows: Dropping {
-                rows: MemoryRecorder::new(sc.aircraft.gear.len()),
+                rows: MemoryRecorder::new(sc.aircraft.gear.len(), sc.aircraft.engines.len()),
                 every: drop_every,
                 seen: 0,
             },
@@ -345,5 +345,145 @@ mod tests {
         assert!(!segment_path(&base, 3).exists());
         let _ = std::fs::remove_dir_all(&a);
         let _ = std::fs::remove_dir_all(&b);
+    }
+
+    /// The scenario's pilot and gust, with the landing's levers moved by the tick: forward
+    /// power with the spoilers armed, then reverse at idle with the spoiler lever half up,
+    /// then reverse power, then the levers down and the autobrake on with the center brake.
+    struct Levers(InProcessPeers);
+
+    impl Peers for Levers {
+        fn publish(&mut self, state: &mut PlantState) -> Result<(), RuntimeError> {
+            self.0.publish(state)
+        }
+
+        fn receive(&mut self, k: u64, inbox: &mut Inbox) -> Result<(), RuntimeError> {
+            self.0.receive(k, inbox)?;
+            for a in &mut inbox.commands {
+                let c = &mut a.msg;
+                match k {
+                    0..1000 => {
+                        c.throttle = [0.7, 0.0, 0.0, 0.0];
+                        c.spoilers_armed = 1;
+                    }
+                    1000..2000 => {
+                        c.reverse = [1, 0, 0, 0];
+                        c.spoiler = 0.5;
+                    }
+                    2000..3000 => {
+                        c.reverse = [1, 0, 0, 0];
+                        c.throttle = [0.6, 0.0, 0.0, 0.0];
+                        c.spoiler = 1.0;
+                    }
+                    _ => {
+                        c.autobrake = 2;
+                        c.brake_center = 0.3;
+                    }
+                }
+            }
+            Ok(())
+        }
+
+        fn reads_wheels(&self) -> bool {
+            false
+        }
+    }
+
+    #[test]
+    fn a_run_moving_the_landings_levers_replays_open_loop_to_the_byte() {
+        let d = dir("levers");
+        let (sc, o) =
+            crate::test_aircraft::scenario(&d, &["duration_s=4.5", "initial.speed_fps=60"]);
+        let pilot = PilotConfig::load(&sc.pilot_path, &sc.pilot_overrides).unwrap();
+        let meta = RunMeta::of(
+            &sc,
+            &o,
+            "in-process",
+            50,
+            Fallback::NeutralBrake,
+            Value::Null,
+        )
+        .unwrap();
+        let log = RunLogWriter::start(
+            &d.join("run.mcap"),
+            &meta,
+            sc.dt_s,
+            bridge::DeliveryMode::Lockstep,
+            &[],
+        )
+        .unwrap();
+        let mut rec = Logged {
+            rows: MemoryRecorder::new(sc.aircraft.gear.len(), sc.aircraft.engines.len()),
+            log: Some(log),
+        };
+        let mut peers = Levers(InProcessPeers::of(
+            &sc,
+            &pilot,
+            PilotContext::of(&sc.aircraft),
+        ));
+        let mut sim = Sim::new(&sc).unwrap();
+        let mut policy = FaultPolicy::new(50, Fallback::NeutralBrake);
+        let mut stats = TickStats::counting();
+        tick::run(
+            &mut sim,
+            &mut peers,
+            &mut rec,
+            &mut policy,
+            &mut stats,
+            &mut Pace::Free,
+        )
+        .unwrap();
+        let end = RunEnd {
+            ticks: sim.tick(),
+            time_s: sim.plant.time_s,
+            log_dropped_ticks: 0,
+            rows_dropped: 0,
+        };
+        rec.log
+            .take()
+            .unwrap()
+            .finish(policy.log(), policy.episodes(), &[], end)
+            .unwrap();
+        let states = &rec.rows.states;
+        // Every lever moved in the run: forward and reverse thrust, the spoilers out, the
+        // autobrake engaged (the replay has something to get right).
+        assert!(
+            states
+                .iter()
+                .any(|s| s.throttle[0] == 0.7 && s.engines[0].thrust_lbf > 100.0)
+        );
+        assert!(
+            states
+                .iter()
+                .any(|s| s.reverse_lever_up(0) && s.engines[0].thrust_lbf < -50.0)
+        );
+        assert!(
+            states
+                .iter()
+                .any(|s| s.spoiler == 1.0 && s.spoiler_pos > 0.9)
+        );
+        assert!(
+            states
+                .iter()
+                .any(|s| s.autobrake == 2 && s.autobrake_pedal > 0.0)
+        );
+        assert!(states.iter().any(|s| s.brake_center == 0.3));
+
+        let log = RunLog::read(&d.join("run.mcap")).unwrap();
+        assert!(
+            log.inputs
+                .iter()
+                .any(|i| i.controls.throttle[0] == 0.6 && i.controls.reverse[0])
+        );
+        let r = open_loop(&sc, &log).unwrap();
+        assert_eq!(
+            r.csv, rec.rows.csv,
+            "the replay's CSV is the run's to the byte"
+        );
+        assert_eq!(r.states, rec.rows.states);
+        // Without the levers it is another run: they are what the replay reproduced.
+        let plain = crate::inproc::run(&sc, &pilot).unwrap();
+        assert_ne!(plain.csv, r.csv);
+        let _ = std::fs::remove_dir_all(&d);
     }
 }

@@ -4,7 +4,8 @@
 //! applies the inputs and calls [`Sim::advance`].
 
 use bridge::messages::{
-    MAX_WHEELS, NO_TICK, PilotCommand, PlantState, WheelState, WindSample, state_flags,
+    EngineState, MAX_ENGINES, MAX_WHEELS, NO_TICK, PilotCommand, PlantState, WheelState,
+    WindSample, state_flags,
 };
 use glam::DVec3;
 use plant::controls::{ClampedFields, ControlLimits, Controls};
@@ -59,7 +60,7 @@ pub struct Summary {
     pub peak_lateral_offset_rolling_ft: f64,
     /// Whether the run ended early, `end_after_rest_s` after the aircraft came to rest.
     pub ended_at_rest: bool,
-    /// Commands refused for a non-finite control or a lock field neither 0 nor 1.
+    /// Commands refused for a non-finite control or a flag field neither 0 nor 1.
     pub rejected_commands: u64,
     /// Commands with a value clamped to its limit.
     pub clamped_commands: u64,
@@ -76,41 +77,103 @@ pub enum CommandRejection {
         /// The offending value.
         value: f64,
     },
-    /// The tail-wheel lock field is neither 0 (free) nor 1 (locked).
-    #[error("pilot command field `tail_wheel_locked` is {value}; must be 0 (free) or 1 (locked)")]
-    BadLock {
+    /// A flag field (`reverse[i]`, `tail_wheel_locked`, `spoilers_armed`) is neither 0 nor 1.
+    #[error("pilot command field `{field}` is {value}; must be {allowed}")]
+    BadFlag {
+        /// Name of the offending field (`reverse[2]`, `tail_wheel_locked`, `spoilers_armed`).
+        field: &'static str,
         /// The offending value.
         value: u32,
+        /// What the two allowed values mean (`0 (free) or 1 (locked)`).
+        allowed: &'static str,
     },
 }
 
-/// The controls a wire command carries: a non-finite control is refused first (by name), then
-/// a lock field neither 0 nor 1.
+// The wire carries as many levers and engines as the plant has.
+const _: () = assert!(MAX_ENGINES == plant::controls::MAX_ENGINES);
+
+/// The names of the reverse levers' fields, by engine.
+const REVERSE_FIELDS: [&str; MAX_ENGINES] =
+    ["reverse[0]", "reverse[1]", "reverse[2]", "reverse[3]"];
+
+/// A wire flag: 0 false, 1 true, anything else refused naming `field`.
+fn flag(field: &'static str, value: u32, allowed: &'static str) -> Result<bool, CommandRejection> {
+    match value {
+        0 => Ok(false),
+        1 => Ok(true),
+        value => Err(CommandRejection::BadFlag {
+            field,
+            value,
+            allowed,
+        }),
+    }
+}
+
+/// The controls a wire command carries, every field of them: a non-finite control is refused
+/// first (by name), then a flag field neither 0 nor 1, in wire order (`reverse[0..3]`,
+/// `tail_wheel_locked`, `spoilers_armed`).
 pub fn command_controls(c: &PilotCommand) -> Result<Controls, CommandRejection> {
-    let mut controls = Controls {
+    let controls = Controls {
         rudder_rad: c.rudder_rad,
         aileron_rad: c.aileron_rad,
         elevator_rad: c.elevator_rad,
         nose_steer_rad: c.nose_steer_rad,
         brake_left: c.brake_left,
         brake_right: c.brake_right,
-        // PilotCommand does not carry JSBSim's center brake: 0, JSBSim's own default.
-        brake_center: 0.0,
+        brake_center: c.brake_center,
         tail_wheel_locked: false,
-        ..Controls::default()
+        throttle: c.throttle,
+        reverse: [false; MAX_ENGINES],
+        spoiler: c.spoiler,
+        spoilers_armed: false,
+        autobrake: c.autobrake,
     };
     if let Some((field, value)) = controls.first_non_finite() {
         return Err(CommandRejection::NonFinite { field, value });
     }
-    controls.tail_wheel_locked = match c.tail_wheel_locked {
-        0 => false,
-        1 => true,
-        value => return Err(CommandRejection::BadLock { value }),
-    };
-    Ok(controls)
+    let mut reverse = [false; MAX_ENGINES];
+    for (i, r) in reverse.iter_mut().enumerate() {
+        *r = flag(REVERSE_FIELDS[i], c.reverse[i], "0 (down) or 1 (up)")?;
+    }
+    Ok(Controls {
+        reverse,
+        tail_wheel_locked: flag(
+            "tail_wheel_locked",
+            c.tail_wheel_locked,
+            "0 (free) or 1 (locked)",
+        )?,
+        spoilers_armed: flag(
+            "spoilers_armed",
+            c.spoilers_armed,
+            "0 (not armed) or 1 (armed)",
+        )?,
+        ..controls
+    })
 }
 
-/// Refuses a command with a non-finite control or a lock field neither 0 nor 1 (a non-finite
+/// The wire command carrying controls `c`, every field of them (the inverse of
+/// [`command_controls`]); `tick`, `seq`, `pilot_pid` and the stamps are 0 for the caller to
+/// set.
+pub fn controls_command(c: &Controls) -> PilotCommand {
+    PilotCommand {
+        rudder_rad: c.rudder_rad,
+        aileron_rad: c.aileron_rad,
+        elevator_rad: c.elevator_rad,
+        nose_steer_rad: c.nose_steer_rad,
+        brake_left: c.brake_left,
+        brake_right: c.brake_right,
+        brake_center: c.brake_center,
+        throttle: c.throttle,
+        spoiler: c.spoiler,
+        reverse: c.reverse.map(u32::from),
+        tail_wheel_locked: u32::from(c.tail_wheel_locked),
+        spoilers_armed: u32::from(c.spoilers_armed),
+        autobrake: c.autobrake,
+        ..PilotCommand::default()
+    }
+}
+
+/// Refuses a command with a non-finite control or a flag field neither 0 nor 1 (a non-finite
 /// control is named first); otherwise its controls clamped to `limits` and which fields the
 /// clamp moved.
 pub fn check_command(
@@ -397,6 +460,30 @@ impl Sim {
         if p.tail_wheel_locked() {
             flags |= state_flags::TAIL_WHEEL_LOCKED;
         }
+        let ab = p.autobrake_state();
+        if ab.engaged {
+            flags |= state_flags::AUTOBRAKE_ENGAGED;
+        }
+        if ab.disarmed {
+            flags |= state_flags::AUTOBRAKE_DISARMED;
+        }
+        if p.mains_on_ground() {
+            flags |= state_flags::MAINS_ON_GROUND;
+        }
+        if p.touchdown_tick().is_some() {
+            flags |= state_flags::TOUCHED_DOWN;
+        }
+        let mut engines = [EngineState::default(); MAX_ENGINES];
+        let thrust = p.engine_thrust_lbf();
+        for (i, (dst, e)) in engines.iter_mut().zip(p.engine_states()).enumerate() {
+            *dst = EngineState {
+                thrust_lbf: thrust[i],
+                spool: e.spool,
+                reverser_pos: e.reverser_pos,
+                failed: u32::from(e.failed),
+                reverser_inop: u32::from(e.reverser_inop),
+            };
+        }
         PlantState {
             tick: p.tick,
             time_s: p.time_s,
@@ -426,6 +513,11 @@ impl Sim {
             nose_wheel_steer_rad: p.nose_wheel_steer_rad(),
             brake_left: c.brake_left,
             brake_right: c.brake_right,
+            brake_center: c.brake_center,
+            throttle: c.throttle,
+            spoiler: c.spoiler,
+            spoiler_pos: p.spoiler_position(),
+            autobrake_pedal: ab.pedal,
             wind_x_fps: w.x,
             wind_y_fps: w.y,
             wind_z_fps: w.z,
@@ -433,7 +525,15 @@ impl Sim {
             wind_tick: self.wind_tick,
             flags,
             wheel_count: p.gear_count() as u32,
+            reverse_bits: (0..MAX_ENGINES)
+                .filter(|&i| c.reverse[i])
+                .map(|i| 1 << i)
+                .sum(),
+            spoilers_armed: u32::from(c.spoilers_armed),
+            autobrake: c.autobrake,
+            engine_count: p.engine_states().len().min(MAX_ENGINES) as u32,
             wheels,
+            engines,
             rejected_commands: self.rejected,
             publish_ns: 0,
         }
@@ -574,22 +674,189 @@ mod tests {
     }
 
     #[test]
-    fn a_lock_other_than_0_or_1_is_refused_with_the_allowed_values() {
+    fn a_flag_other_than_0_or_1_is_refused_naming_the_field_and_the_allowed_values() {
+        let lock = |value| PilotCommand {
+            tail_wheel_locked: value,
+            ..Default::default()
+        };
+        let lever = |i: usize, value| {
+            let mut c = PilotCommand::default();
+            c.reverse[i] = value;
+            c
+        };
+        let armed = |value| PilotCommand {
+            spoilers_armed: value,
+            ..Default::default()
+        };
         for value in [2, 7, u32::MAX] {
-            let cmd = PilotCommand {
-                tail_wheel_locked: value,
-                ..Default::default()
-            };
-            let err = check_command(&cmd, &LIMITS).unwrap_err();
-            assert_eq!(err, CommandRejection::BadLock { value });
-            let text = err.to_string();
-            assert!(
-                text.contains("tail_wheel_locked")
-                    && text.contains(&value.to_string())
-                    && text.contains("0 (free) or 1 (locked)"),
-                "{text}"
-            );
+            let mut cases = vec![
+                (lock(value), "tail_wheel_locked", "0 (free) or 1 (locked)"),
+                (armed(value), "spoilers_armed", "0 (not armed) or 1 (armed)"),
+            ];
+            for (i, name) in ["reverse[0]", "reverse[1]", "reverse[2]", "reverse[3]"]
+                .into_iter()
+                .enumerate()
+            {
+                cases.push((lever(i, value), name, "0 (down) or 1 (up)"));
+            }
+            for (cmd, field, allowed) in cases {
+                let err = check_command(&cmd, &LIMITS).unwrap_err();
+                assert_eq!(
+                    err,
+                    CommandRejection::BadFlag {
+                        field,
+                        value,
+                        allowed
+                    }
+                );
+                let text = err.to_string();
+                assert!(
+                    text.contains(&format!("`{field}`"))
+                        && text.contains(&value.to_string())
+                        && text.contains(allowed),
+                    "{text}"
+                );
+            }
         }
+        // Two bad flags: the first in wire order is named (reverse before the lock before
+        // the arming); a bad flag beside a non-finite control names the control.
+        let both = PilotCommand {
+            tail_wheel_locked: 3,
+            spoilers_armed: 4,
+            ..lever(2, 5)
+        };
+        let err = check_command(&both, &LIMITS).unwrap_err();
+        assert!(
+            matches!(
+                err,
+                CommandRejection::BadFlag {
+                    field: "reverse[2]",
+                    value: 5,
+                    ..
+                }
+            ),
+            "{err}"
+        );
+        let lock_and_arm = PilotCommand {
+            spoilers_armed: 4,
+            ..lock(3)
+        };
+        let err = check_command(&lock_and_arm, &LIMITS).unwrap_err();
+        assert!(
+            matches!(
+                err,
+                CommandRejection::BadFlag {
+                    field: "tail_wheel_locked",
+                    ..
+                }
+            ),
+            "{err}"
+        );
+        let nan_throttle = PilotCommand {
+            throttle: [0.0, 0.0, f64::NAN, 0.0],
+            ..lever(0, 9)
+        };
+        let err = check_command(&nan_throttle, &LIMITS).unwrap_err();
+        assert!(
+            matches!(
+                err,
+                CommandRejection::NonFinite {
+                    field: "throttle[2]",
+                    ..
+                }
+            ),
+            "{err}"
+        );
+    }
+
+    /// A command whose every control field holds its own value (powers of two and flags
+    /// alternating, so a field crossed with another, dropped or left at its default shows).
+    fn distinct_command() -> PilotCommand {
+        PilotCommand {
+            tick: 41,
+            seq: 42,
+            rudder_rad: 1.0 / 2.0,
+            aileron_rad: 1.0 / 4.0,
+            elevator_rad: 1.0 / 8.0,
+            nose_steer_rad: 1.0 / 16.0,
+            brake_left: 1.0 / 32.0,
+            brake_right: 1.0 / 64.0,
+            brake_center: 1.0 / 128.0,
+            throttle: [0.7, 1.0 / 256.0, 1.0 / 512.0, 1.0 / 1024.0],
+            spoiler: 1.0 / 2048.0,
+            reverse: [1, 0, 1, 0],
+            tail_wheel_locked: 1,
+            spoilers_armed: 1,
+            autobrake: 3,
+            pilot_pid: 43,
+            state_publish_ns: 44,
+            sent_ns: 45,
+        }
+    }
+
+    #[test]
+    fn every_control_field_of_a_command_reaches_the_controls_under_its_own_name() {
+        let cmd = distinct_command();
+        let c = command_controls(&cmd).unwrap();
+        assert_eq!(
+            c,
+            Controls {
+                rudder_rad: 0.5,
+                aileron_rad: 0.25,
+                elevator_rad: 0.125,
+                nose_steer_rad: 0.0625,
+                brake_left: 0.03125,
+                brake_right: 0.015625,
+                brake_center: 0.0078125,
+                tail_wheel_locked: true,
+                throttle: [0.7, 0.00390625, 0.001953125, 0.0009765625],
+                reverse: [true, false, true, false],
+                spoiler: 0.00048828125,
+                spoilers_armed: true,
+                autobrake: 3,
+            }
+        );
+        // The other way: the command built from those controls carries every one back (the
+        // stamps and numbers are the caller's).
+        assert_eq!(
+            PilotCommand {
+                tick: 41,
+                seq: 42,
+                pilot_pid: 43,
+                state_publish_ns: 44,
+                sent_ns: 45,
+                ..controls_command(&c)
+            },
+            cmd
+        );
+        // Each flag by itself: the other levers stay down.
+        for i in 0..MAX_ENGINES {
+            let mut one = PilotCommand::default();
+            one.reverse[i] = 1;
+            let c = command_controls(&one).unwrap();
+            let want: Vec<bool> = (0..MAX_ENGINES).map(|j| j == i).collect();
+            assert_eq!(c.reverse.to_vec(), want);
+            assert!(!c.spoilers_armed && !c.tail_wheel_locked);
+        }
+        // Clamped like the surfaces: levers and the spoiler to 0..1, the selector to the
+        // aircraft's highest level (0 here: no autobrake).
+        let (c, clamped) = check_command(
+            &PilotCommand {
+                throttle: [1.5, -0.5, 0.5, 0.5],
+                spoiler: 2.0,
+                ..cmd
+            },
+            &LIMITS,
+        )
+        .unwrap();
+        assert_eq!(
+            (c.throttle, c.spoiler, c.autobrake),
+            ([1.0, 0.0, 0.5, 0.5], 1.0, 0)
+        );
+        assert_eq!(
+            clamped.names().collect::<Vec<_>>(),
+            ["throttle[0]", "throttle[1]", "spoiler", "autobrake"]
+        );
     }
 
     #[test]
@@ -744,7 +1011,11 @@ mod tests {
         };
         assert!(matches!(
             sim.check_command(&bad),
-            Err(CommandRejection::BadLock { value: 2 })
+            Err(CommandRejection::BadFlag {
+                field: "tail_wheel_locked",
+                value: 2,
+                ..
+            })
         ));
         let nan = PilotCommand {
             brake_right: f64::NAN,
@@ -757,6 +1028,91 @@ mod tests {
         assert!(
             s.has_flag(state_flags::TAIL_WHEEL_LOCKED),
             "the refused commands change nothing"
+        );
+    }
+
+    #[test]
+    fn the_state_reports_the_applied_levers_and_what_the_engine_spoilers_and_autobrake_do() {
+        let d = crate::test_aircraft::dir("sim-state");
+        let (sc, _) = crate::test_aircraft::scenario(&d, &["initial.speed_fps=60"]);
+        let run = |cmd: &PilotCommand, seconds: f64| {
+            let mut sim = Sim::new(&sc).unwrap();
+            let (c, _) = sim.check_command(cmd).unwrap();
+            sim.apply_controls(c, 0);
+            for _ in 0..(seconds / sim.dt_s()).round() as u64 {
+                sim.advance();
+            }
+            sim.state_message()
+        };
+        // Power: after 3 s (7.5 spool time constants of 0.4 s) the spool is at the lever to
+        // within e^-7.5 of its travel, the thrust between the idle and the maximum, and the
+        // aircraft faster than at idle.
+        let forward = PilotCommand {
+            throttle: [0.7, 0.9, 0.9, 0.9],
+            ..Default::default()
+        };
+        let idle = run(&PilotCommand::default(), 3.0);
+        let s = run(&forward, 3.0);
+        assert_eq!(
+            s.throttle,
+            [0.7, 0.9, 0.9, 0.9],
+            "every lever echoed as applied"
+        );
+        assert_eq!((s.engine_count, s.active_engines().len()), (1, 1));
+        let e = s.engines[0];
+        assert!(
+            (e.spool - 0.7).abs() < 0.7 * (-7.5f64).exp() + 1e-9,
+            "{e:?}"
+        );
+        assert!(60.0 < e.thrust_lbf && e.thrust_lbf < 900.0, "{e:?}");
+        assert!(idle.engines[0].thrust_lbf < e.thrust_lbf);
+        assert!(s.ground_speed_fps > idle.ground_speed_fps + 1.0);
+        assert_eq!((e.failed, e.reverser_inop), (0, 0));
+        assert!(s.engines[1..].iter().all(|e| *e == EngineState::default()));
+        // Reverse: the lever up at idle deploys the sleeves in their 0.3 s; the thrust turns
+        // aft. The lever's bit is engine 0's alone.
+        let reverse = PilotCommand {
+            reverse: [1, 0, 0, 0],
+            ..Default::default()
+        };
+        let s = run(&reverse, 1.0);
+        assert_eq!(s.reverse_bits, 0b1);
+        assert!(s.reverse_lever_up(0) && !s.reverse_lever_up(1));
+        assert_eq!(s.engines[0].reverser_pos, 1.0);
+        assert!(s.engines[0].thrust_lbf < 0.0, "{:?}", s.engines[0]);
+        // Spoilers: the lever and the arming echoed, the panels out; the autobrake selector
+        // beyond the aircraft's two levels applied as its highest, engaged on the ground with
+        // the levers at idle, sending a pedal; the run started on its wheels.
+        let spoilers = PilotCommand {
+            spoiler: 1.0,
+            spoilers_armed: 1,
+            autobrake: 5,
+            brake_center: 0.25,
+            ..Default::default()
+        };
+        let s = run(&spoilers, 2.0);
+        assert_eq!((s.spoiler, s.spoilers_armed, s.autobrake), (1.0, 1, 2));
+        assert_eq!(s.brake_center, 0.25, "the center brake is carried");
+        assert!(s.spoiler_pos > 0.99, "{}", s.spoiler_pos);
+        assert!(s.has_flag(state_flags::AUTOBRAKE_ENGAGED), "{:#x}", s.flags);
+        assert!(!s.has_flag(state_flags::AUTOBRAKE_DISARMED));
+        assert!(s.autobrake_pedal > 0.0 && s.autobrake_pedal <= 1.0);
+        assert!(s.has_flag(state_flags::MAINS_ON_GROUND | state_flags::TOUCHED_DOWN));
+        // Without the lever nothing is out, no autobrake.
+        assert_eq!((idle.spoiler_pos, idle.autobrake_pedal), (0.0, 0.0));
+        assert!(!idle.has_flag(state_flags::AUTOBRAKE_ENGAGED));
+        let _ = std::fs::remove_dir_all(&d);
+    }
+
+    #[test]
+    fn an_aircraft_without_engines_reports_none() {
+        let sim = sim_of("sgs_1_34_centerline.toml", &[]);
+        let s = sim.state_message();
+        assert_eq!(s.engine_count, 0);
+        assert!(s.engines.iter().all(|e| *e == EngineState::default()));
+        assert!(
+            s.has_flag(state_flags::TOUCHED_DOWN),
+            "a start on the wheels"
         );
     }
 }

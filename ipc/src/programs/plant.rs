@@ -92,6 +92,7 @@ pub fn run(args: &PlantArgs) -> Result<(), IpcError> {
     let rows = CsvRecorder::start(
         &args.out.join("timeseries.csv"),
         sim.plant.gear_count(),
+        sim.plant.engine_states().len(),
         args.run.mode.delivery(),
         &recorder_cpus,
     )?;

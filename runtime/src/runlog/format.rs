@@ -6,7 +6,10 @@ pub const PROFILE: &str = "rollout";
 
 /// The version of the log's layout; a reader refuses any other. 2: each `/plant/state` wheel
 /// carries `omega_radps`, `slip_ratio` and `brake_torque_lbf_ft` (`rollout::WheelState::v2`).
-pub const FORMAT_VERSION: u32 = 2;
+/// 3: `/inputs` and `/pilot/command` carry the center brake, the power and reverse levers, the
+/// spoiler lever and arming and the autobrake selector (`rollout::PilotCommand::v3`), and
+/// `/plant/state` the landing's systems and each engine (`rollout::PlantState::v4`).
+pub const FORMAT_VERSION: u32 = 3;
 
 /// Uncompressed bytes per chunk: what a killed plant loses at most (besides the file buffer).
 pub const CHUNK_BYTES: u64 = 256 * 1024;

@@ -2,7 +2,7 @@
 //! commands and wind samples as they arrived, the plant state and its Foxglove pose, and the
 //! end record.
 
-use bridge::messages::{PilotCommand, PlantState, WindSample};
+use bridge::messages::{MAX_ENGINES, PilotCommand, PlantState, WindSample};
 use plant::controls::Controls;
 use serde::{Deserialize, Serialize};
 use serde_json::{Value, json};
@@ -40,7 +40,13 @@ pub(super) struct InputsMsg {
     nose_steer_rad: f64,
     brake_left: f64,
     brake_right: f64,
+    brake_center: f64,
     tail_wheel_locked: bool,
+    throttle: [f64; MAX_ENGINES],
+    reverse: [bool; MAX_ENGINES],
+    spoiler: f64,
+    spoilers_armed: bool,
+    autobrake: u32,
     wind_x_fps: f64,
     wind_y_fps: f64,
     wind_z_fps: f64,
@@ -67,7 +73,13 @@ impl InputsMsg {
             nose_steer_rad: c.nose_steer_rad,
             brake_left: c.brake_left,
             brake_right: c.brake_right,
+            brake_center: c.brake_center,
             tail_wheel_locked: c.tail_wheel_locked,
+            throttle: c.throttle,
+            reverse: c.reverse,
+            spoiler: c.spoiler,
+            spoilers_armed: c.spoilers_armed,
+            autobrake: c.autobrake,
             wind_x_fps: i.wind_fps[0],
             wind_y_fps: i.wind_fps[1],
             wind_z_fps: i.wind_fps[2],
@@ -91,11 +103,13 @@ impl InputsMsg {
                 nose_steer_rad: self.nose_steer_rad,
                 brake_left: self.brake_left,
                 brake_right: self.brake_right,
-                // Not logged: every logged control comes from a wire command or the fallback,
-                // neither of which sets it (0, as `command_controls` gives).
-                brake_center: 0.0,
+                brake_center: self.brake_center,
                 tail_wheel_locked: self.tail_wheel_locked,
-                ..Controls::default()
+                throttle: self.throttle,
+                reverse: self.reverse,
+                spoiler: self.spoiler,
+                spoilers_armed: self.spoilers_armed,
+                autobrake: self.autobrake,
             },
             wind_fps: [self.wind_x_fps, self.wind_y_fps, self.wind_z_fps],
             command_tick: self.command_tick,
@@ -143,7 +157,9 @@ pub(super) fn command_json(k: u64, a: &Arrived<PilotCommand>) -> Value {
         "rudder_rad": c.rudder_rad, "aileron_rad": c.aileron_rad,
         "elevator_rad": c.elevator_rad, "nose_steer_rad": c.nose_steer_rad,
         "brake_left": c.brake_left, "brake_right": c.brake_right,
-        "tail_wheel_locked": c.tail_wheel_locked, "pilot_pid": c.pilot_pid,
+        "brake_center": c.brake_center, "throttle": c.throttle, "spoiler": c.spoiler,
+        "reverse": c.reverse, "tail_wheel_locked": c.tail_wheel_locked,
+        "spoilers_armed": c.spoilers_armed, "autobrake": c.autobrake, "pilot_pid": c.pilot_pid,
         "state_publish_ns": c.state_publish_ns, "sent_ns": c.sent_ns,
     })
 }
@@ -174,7 +190,16 @@ pub(super) fn state_json(s: &PlantState) -> Value {
                    "brake_torque_lbf_ft": w.brake_torque_lbf_ft})
         })
         .collect();
-    json!({
+    let engines: Vec<Value> = s
+        .active_engines()
+        .iter()
+        .map(|e| {
+            json!({"thrust_lbf": e.thrust_lbf, "spool": e.spool, "reverser_pos": e.reverser_pos,
+                   "failed": e.failed, "reverser_inop": e.reverser_inop})
+        })
+        .collect();
+    // Two objects joined (one `json!` of every field passes the macro's recursion limit).
+    let mut v = json!({
         "tick": s.tick, "time_s": s.time_s, "x_ft": s.x_ft, "y_ft": s.y_ft, "z_ft": s.z_ft,
         "u_fps": s.u_fps, "v_fps": s.v_fps, "w_fps": s.w_fps,
         "p_rps": s.p_rps, "q_rps": s.q_rps, "r_rps": s.r_rps,
@@ -185,11 +210,21 @@ pub(super) fn state_json(s: &PlantState) -> Value {
         "aileron_rad": s.aileron_rad, "elevator_rad": s.elevator_rad,
         "nose_steer_rad": s.nose_steer_rad, "nose_wheel_steer_rad": s.nose_wheel_steer_rad,
         "brake_left": s.brake_left, "brake_right": s.brake_right,
+    });
+    let rest = json!({
+        "brake_center": s.brake_center, "throttle": s.throttle, "spoiler": s.spoiler,
+        "spoiler_pos": s.spoiler_pos, "autobrake_pedal": s.autobrake_pedal,
         "wind_x_fps": s.wind_x_fps, "wind_y_fps": s.wind_y_fps, "wind_z_fps": s.wind_z_fps,
         "command_tick": s.command_tick, "wind_tick": s.wind_tick, "flags": s.flags,
-        "wheel_count": s.wheel_count, "wheels": wheels,
+        "wheel_count": s.wheel_count, "reverse_bits": s.reverse_bits,
+        "spoilers_armed": s.spoilers_armed, "autobrake": s.autobrake,
+        "engine_count": s.engine_count, "wheels": wheels, "engines": engines,
         "rejected_commands": s.rejected_commands,
-    })
+    });
+    if let (Value::Object(head), Value::Object(tail)) = (&mut v, rest) {
+        head.extend(tail);
+    }
+    v
 }
 
 /// Foxglove's `foxglove.PoseInFrame` of a state: metres, frame `runway` with x down the
@@ -238,6 +273,7 @@ pub(super) fn schema_of(v: &Value, title: Option<&str>) -> Value {
 pub(super) fn channels() -> Vec<(&'static str, &'static str, Option<Value>)> {
     let sample_state = PlantState {
         wheel_count: 1,
+        engine_count: 1,
         ..PlantState::default()
     };
     let floats = |v: Value| v; // samples below write floats as floats (0.0)

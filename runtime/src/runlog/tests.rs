@@ -55,10 +55,13 @@ fn inputs(k: u64) -> StepInputs {
             nose_steer_rad: (x * 0.11).cos() * 0.05,
             brake_left: (x / 1e3).min(1.0),
             brake_right: 0.1 * std::f64::consts::PI,
-            // Not in the log: controls come from wire commands, which do not carry it.
-            brake_center: 0.0,
+            brake_center: (x * 0.013).sin().abs(),
             tail_wheel_locked: k.is_multiple_of(2),
-            ..Controls::default()
+            throttle: [0.7, 1.0 / (x + 7.0), (x * 0.29).cos().abs(), x / (x + 1.0)],
+            reverse: [k.is_multiple_of(2), k.is_multiple_of(3), false, k % 4 == 1],
+            spoiler: 1.0 / 3.0 + x * 1e-4,
+            spoilers_armed: k.is_multiple_of(5),
+            autobrake: (k % 4) as u32,
         },
         wind_fps: [x * 0.01, -1.5, 1e-9 * x],
         command_tick: k.checked_sub(1).unwrap_or(NO_TICK),
@@ -304,11 +307,11 @@ fn a_file_that_is_not_a_run_log_is_refused_as_such() {
 }
 
 #[test]
-fn a_log_of_the_first_format_version_is_refused_naming_both_versions() {
+fn a_log_of_an_older_format_version_is_refused_naming_both_versions() {
     let d = dir("version");
     let p = d.join("run.mcap");
-    // A version-1 log's head (before the wheels carried their spin): a rollout MCAP file
-    // whose `rollout` metadata says so.
+    // A version-1 log's head (before the wheels carried their spin, before the landing's
+    // controls): a rollout MCAP file whose `rollout` metadata says so.
     let mut w = mcap::WriteOptions::new()
         .profile(PROFILE)
         .create(std::io::BufWriter::new(std::fs::File::create(&p).unwrap()))
@@ -342,7 +345,7 @@ fn a_log_of_the_first_format_version_is_refused_naming_both_versions() {
     ] {
         assert!(msg.contains(&part), "{msg} lacks {part}");
     }
-    assert_eq!(FORMAT_VERSION, 2, "the wheels' spin is version 2's");
+    assert_eq!(FORMAT_VERSION, 3, "the landing's controls are version 3's");
     let _ = std::fs::remove_dir_all(&d);
 }
 
@@ -409,5 +412,120 @@ fn the_state_channel_keeps_every_wheels_spin_slip_ratio_and_brake_torque() {
             "wheel {k}"
         );
     }
+    let _ = std::fs::remove_dir_all(&d);
+}
+
+#[test]
+fn the_state_and_command_channels_keep_the_landings_controls_and_every_engine() {
+    let d = dir("engines");
+    let base = d.join("run.mcap");
+    let mut w =
+        RunLogWriter::start(&base, &meta(u64::MAX), DT_S, DeliveryMode::Lockstep, &[]).unwrap();
+    let mut state = PlantState {
+        engine_count: 2,
+        throttle: [0.7, 0.55, 0.0, 0.0],
+        reverse_bits: 0b10,
+        spoiler: 0.375,
+        spoiler_pos: 0.8125,
+        autobrake: 2,
+        autobrake_pedal: 0.3,
+        brake_center: 0.15,
+        spoilers_armed: 1,
+        ..PlantState::default()
+    };
+    for (i, e) in state.engines.iter_mut().enumerate() {
+        let i = i as f64;
+        e.thrust_lbf = 4000.0 - 9000.0 * i + 0.1;
+        e.spool = 0.6 + i / 10.0;
+        e.reverser_pos = i / 4.0;
+        e.failed = i as u32;
+    }
+    let mut inbox = Inbox::new();
+    inbox.push_command(
+        PilotCommand {
+            throttle: [0.7, 0.55, 0.25, 0.125],
+            reverse: [0, 1, 1, 0],
+            spoiler: 0.375,
+            spoilers_armed: 1,
+            autobrake: 2,
+            brake_center: 0.15,
+            ..PilotCommand::default()
+        },
+        0,
+    );
+    assert!(w.log_tick(&state, Row::Kept, &inbox, &inputs(0)));
+    let end = RunEnd {
+        ticks: 1,
+        time_s: DT_S,
+        ..RunEnd::default()
+    };
+    w.finish(&FaultLog::default(), &Episodes::default(), &[], end)
+        .unwrap();
+    let bytes = std::fs::read(&base).unwrap();
+    let (mut states, mut commands) = (Vec::new(), Vec::new());
+    for m in mcap::MessageStream::new(&bytes).unwrap() {
+        let m = m.unwrap();
+        let v = serde_json::from_slice::<serde_json::Value>(&m.data).unwrap();
+        let schema: serde_json::Value =
+            serde_json::from_slice(&m.channel.schema.as_ref().unwrap().data).unwrap();
+        if m.channel.topic == TOPIC_STATE {
+            let props = &schema["properties"]["engines"]["items"]["properties"];
+            for f in ["thrust_lbf", "spool", "reverser_pos"] {
+                assert_eq!(props[f]["type"], "number", "{f}: {schema}");
+            }
+            assert_eq!(props["failed"]["type"], "integer", "{schema}");
+            states.push(v);
+        } else if m.channel.topic == TOPIC_COMMAND {
+            assert_eq!(schema["properties"]["throttle"]["items"]["type"], "number");
+            assert_eq!(schema["properties"]["reverse"]["items"]["type"], "integer");
+            commands.push(v);
+        }
+    }
+    let (s, c) = (&states[0], &commands[0]);
+    // The valid engines only, each its own values, read back to the bit.
+    let engines = s["engines"].as_array().unwrap();
+    assert_eq!(engines.len(), 2);
+    for (i, got) in engines.iter().enumerate() {
+        let want = &state.engines[i];
+        let f = |n: &str| got[n].as_f64().unwrap();
+        assert_eq!(
+            [f("thrust_lbf"), f("spool"), f("reverser_pos"), f("failed")],
+            [
+                want.thrust_lbf,
+                want.spool,
+                want.reverser_pos,
+                f64::from(want.failed)
+            ],
+            "engine {i}"
+        );
+    }
+    let f = |v: &serde_json::Value, n: &str| v[n].as_f64().unwrap();
+    assert_eq!(
+        [
+            f(s, "spoiler"),
+            f(s, "spoiler_pos"),
+            f(s, "autobrake"),
+            f(s, "autobrake_pedal"),
+            f(s, "brake_center"),
+            f(s, "spoilers_armed"),
+            f(s, "reverse_bits"),
+            s["throttle"][0].as_f64().unwrap(),
+        ]
+        .map(|x| x.to_bits()),
+        [0.375, 0.8125, 2.0, 0.3, 0.15, 1.0, 2.0, 0.7].map(f64::to_bits)
+    );
+    assert_eq!(s["throttle"][1].as_f64(), Some(0.55));
+    // The command as it arrived: every lever.
+    assert_eq!(c["throttle"], json!([0.7, 0.55, 0.25, 0.125]));
+    assert_eq!(c["reverse"], json!([0, 1, 1, 0]));
+    assert_eq!(
+        [
+            f(c, "spoiler"),
+            f(c, "spoilers_armed"),
+            f(c, "autobrake"),
+            f(c, "brake_center")
+        ],
+        [0.375, 1.0, 2.0, 0.15]
+    );
     let _ = std::fs::remove_dir_all(&d);
 }
