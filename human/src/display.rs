@@ -291,6 +291,73 @@ pub fn render(v: &View) -> Vec<String> {
         if c.tail_wheel_locked { "ON" } else { "off" },
         if locked_now { "locked" } else { "not locked" }
     ));
+    let applied = s
+        .map(|s| format!("applied {:.2}", s.throttle[0]))
+        .unwrap_or_else(|| "applied -".into());
+    l.push(format!(
+        "power         {} {:.2} {}  {applied}   (R reverse levers {})",
+        fill_bar(c.throttle[0], 10),
+        c.throttle[0],
+        if c.reverse[0] { "REVERSE" } else { "forward" },
+        if c.reverse[0] { "up" } else { "down" },
+    ));
+    if let Some(s) = &s {
+        let engines: Vec<String> = s
+            .active_engines()
+            .iter()
+            .enumerate()
+            .map(|(i, e)| {
+                format!(
+                    "e{i} {:+7.0} lbf spool {:.2} reverser {:.2}{}",
+                    e.thrust_lbf,
+                    e.spool,
+                    e.reverser_pos,
+                    if e.failed != 0 { " FAILED" } else { "" }
+                )
+            })
+            .collect();
+        l.push(if engines.is_empty() {
+            "engines  none".to_string()
+        } else {
+            format!("engines  {}", engines.join("   "))
+        });
+    } else {
+        l.push("engines  -".into());
+    }
+    let deployed = s
+        .map(|s| format!("{:.2}", s.spoiler_pos))
+        .unwrap_or_else(|| "-".into());
+    l.push(format!(
+        "spoilers lever {} {:.2}   armed: {}   deployed {deployed}",
+        fill_bar(c.spoiler, 8),
+        c.spoiler,
+        if c.spoilers_armed { "ON" } else { "off" },
+    ));
+    let autobrake_now = if flags & state_flags::AUTOBRAKE_DISARMED != 0 {
+        "disarmed".to_string()
+    } else if flags & state_flags::AUTOBRAKE_ENGAGED != 0 {
+        format!(
+            "engaged, pedal {:.2}",
+            s.map(|s| s.autobrake_pedal).unwrap_or(0.0)
+        )
+    } else {
+        "not engaged".to_string()
+    };
+    l.push(format!(
+        "autobrake {} of {} ({})   {}",
+        if c.autobrake == 0 {
+            "off".to_string()
+        } else {
+            c.autobrake.to_string()
+        },
+        lim.autobrake_levels,
+        if lim.autobrake_levels == 0 {
+            "none on this aircraft"
+        } else {
+            "B cycles"
+        },
+        autobrake_now
+    ));
     l.push(String::new());
     l.push(v.gamepad.clone());
     l.push(if v.release_events {
@@ -305,6 +372,10 @@ pub fn render(v: &View) -> Vec<String> {
         "Left/Right pedals (Left = left pedal, nose left)   Up/Down push/pull   A/D roll".into(),
     );
     l.push("Space both brakes   Z left brake   C right brake   L tail-wheel lock   Q quit".into());
+    l.push(
+        "+/- power levers   R reverse levers   ]/[ spoiler lever up/down   S arm spoilers   B autobrake"
+            .into(),
+    );
     if v.stopping {
         l.push("stopping the run...".into());
     }
@@ -339,10 +410,17 @@ mod tests {
 
     #[test]
     fn the_frame_names_every_control_and_the_fallback_flag() {
-        let state = PlantState {
-            flags: state_flags::FALLBACK_ACTIVE,
+        let mut state = PlantState {
+            flags: state_flags::FALLBACK_ACTIVE | state_flags::AUTOBRAKE_ENGAGED,
+            throttle: [0.6; 4],
+            spoiler_pos: 0.75,
+            autobrake_pedal: 0.4,
+            engine_count: 2,
             ..PlantState::default()
         };
+        state.engines[0].thrust_lbf = 1234.0;
+        state.engines[1].thrust_lbf = -567.0;
+        state.engines[1].failed = 1;
         let v = View {
             scenario: "s",
             aircraft: "a",
@@ -353,11 +431,16 @@ mod tests {
                 aileron_max_rad: 0.3,
                 elevator_max_rad: 0.4,
                 nose_steer_max_rad: 0.0,
-                autobrake_levels: 0,
+                autobrake_levels: 3,
             },
             state: Some(state),
             commanded: Controls {
                 rudder_rad: 0.25,
+                throttle: [0.6; 4],
+                reverse: [true; 4],
+                spoiler: 0.5,
+                spoilers_armed: true,
+                autobrake: 2,
                 ..Controls::default()
             },
             sim_per_wall: Some(1.0),
@@ -387,6 +470,13 @@ mod tests {
             "gamepad: none",
             "tick 0",
             "left pedal: nose left",
+            "power         [######    ] 0.60 REVERSE  applied 0.60",
+            "e0   +1234 lbf",
+            "e1    -567 lbf",
+            "FAILED",
+            "spoilers lever [####    ] 0.50   armed: ON   deployed 0.75",
+            "autobrake 2 of 3 (B cycles)   engaged, pedal 0.40",
+            "+/- power levers",
         ] {
             assert!(text.contains(word), "{word} missing from\n{text}");
         }

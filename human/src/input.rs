@@ -9,8 +9,12 @@
 //! auto-repeat starts (within [`HoldTiming::first_hold_s`], a bit longer than the usual
 //! auto-repeat delays of 250 to 660 ms); after a repeat the key stays held for
 //! [`HoldTiming::repeat_hold_s`].
+//!
+//! The landing's levers are not sprung: the power levers (all engines together) and the
+//! spoiler lever move one step per press or auto-repeat and stay; the reverse levers and the
+//! spoilers' arming toggle and the autobrake selector cycles, on the press.
 
-use plant::controls::{ControlLimits, Controls};
+use plant::controls::{ControlLimits, Controls, MAX_ENGINES};
 
 /// What a key (or gamepad button) asks for.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -35,7 +39,29 @@ pub enum Action {
     BrakeRight,
     /// Lock or free the tail wheel (on the press only).
     ToggleTailWheelLock,
+    /// Every power lever one [`POWER_STEP`] up (per press or auto-repeat).
+    PowerUp,
+    /// Every power lever one [`POWER_STEP`] down, to idle.
+    PowerDown,
+    /// Every reverse lever up, or down (on the press only); the power levers go to idle
+    /// first, as the reverse levers only lift from idle.
+    ToggleReverse,
+    /// The spoiler lever one [`SPOILER_STEP`] up (per press or auto-repeat).
+    SpoilerUp,
+    /// The spoiler lever one [`SPOILER_STEP`] down.
+    SpoilerDown,
+    /// Arm or disarm the ground spoilers (on the press only).
+    ToggleSpoilersArmed,
+    /// The autobrake selector to its next level, past the highest back to off (on the press
+    /// only; see [`InputModel::set_autobrake_levels`]).
+    CycleAutobrake,
 }
+
+/// Power-lever travel per press, of the full 0..1.
+pub const POWER_STEP: f64 = 0.1;
+
+/// Spoiler-lever travel per press, of the full 0..1.
+pub const SPOILER_STEP: f64 = 0.25;
 
 /// The held actions, in [`InputModel`]'s key table order.
 const HELD: [Action; 9] = [
@@ -236,7 +262,24 @@ pub struct InputModel {
     keyboard: KeyPositions,
     pad: PadAxes,
     tail_wheel_locked: bool,
+    levers: Levers,
+    autobrake_levels: u32,
     now_s: Option<f64>,
+}
+
+/// The landing's levers, where the keys left them.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Levers {
+    /// Every engine's power lever, 0 (idle) to 1 (maximum).
+    pub throttle: f64,
+    /// Every engine's reverse lever up.
+    pub reverse: bool,
+    /// The spoiler lever, 0 (down) to 1 (up).
+    pub spoiler: f64,
+    /// The ground spoilers armed.
+    pub spoilers_armed: bool,
+    /// The autobrake selector, 0 off.
+    pub autobrake: u32,
 }
 
 impl Default for InputModel {
@@ -246,7 +289,8 @@ impl Default for InputModel {
 }
 
 impl InputModel {
-    /// Every control centred (brakes off, tail wheel free), with these timings and rates.
+    /// Every control centred (brakes off, tail wheel free, power at idle, reverse and spoiler
+    /// levers down, spoilers unarmed, autobrake off), with these timings and rates.
     pub fn new(timing: HoldTiming, rates: Rates) -> Self {
         InputModel {
             timing,
@@ -256,6 +300,8 @@ impl InputModel {
             keyboard: KeyPositions::default(),
             pad: PadAxes::default(),
             tail_wheel_locked: false,
+            levers: Levers::default(),
+            autobrake_levels: 0,
             now_s: None,
         }
     }
@@ -271,14 +317,44 @@ impl InputModel {
         self.release_events
     }
 
+    /// The number of autobrake levels the selector cycles through (the aircraft's
+    /// [`ControlLimits::autobrake_levels`]; 0, the default, keeps it off).
+    pub fn set_autobrake_levels(&mut self, levels: u32) {
+        self.autobrake_levels = levels;
+        self.levers.autobrake = self.levers.autobrake.min(levels);
+    }
+
     /// A key event at `now_s` (the model is first advanced to it).
     pub fn key(&mut self, action: Action, phase: KeyPhase, now_s: f64) {
         self.advance(now_s);
         let t = self.now_s.unwrap_or(now_s);
-        if action == Action::ToggleTailWheelLock {
-            if phase == KeyPhase::Press {
-                self.tail_wheel_locked = !self.tail_wheel_locked;
+        let press = phase == KeyPhase::Press;
+        let stepped = phase != KeyPhase::Release;
+        let l = &mut self.levers;
+        let step = |v: f64, by: f64| ((v + by).clamp(0.0, 1.0) * 1e9).round() / 1e9;
+        match action {
+            Action::ToggleTailWheelLock if press => {
+                self.tail_wheel_locked = !self.tail_wheel_locked
             }
+            Action::PowerUp if stepped => l.throttle = step(l.throttle, POWER_STEP),
+            Action::PowerDown if stepped => l.throttle = step(l.throttle, -POWER_STEP),
+            Action::SpoilerUp if stepped => l.spoiler = step(l.spoiler, SPOILER_STEP),
+            Action::SpoilerDown if stepped => l.spoiler = step(l.spoiler, -SPOILER_STEP),
+            Action::ToggleReverse if press => {
+                l.throttle = 0.0;
+                l.reverse = !l.reverse;
+            }
+            Action::ToggleSpoilersArmed if press => l.spoilers_armed = !l.spoilers_armed,
+            Action::CycleAutobrake if press => {
+                l.autobrake = if l.autobrake >= self.autobrake_levels {
+                    0
+                } else {
+                    l.autobrake + 1
+                };
+            }
+            _ => {}
+        }
+        if !HELD.contains(&action) {
             return;
         }
         let Some(k) = HELD.iter().position(|a| *a == action) else {
@@ -387,6 +463,11 @@ impl InputModel {
         self.tail_wheel_locked
     }
 
+    /// The landing's levers.
+    pub fn levers(&self) -> Levers {
+        self.levers
+    }
+
     /// Keyboard and gamepad together, normalised: surfaces add (then -1..1), each brake is the
     /// larger of the two.
     pub fn positions(&self) -> KeyPositions {
@@ -402,9 +483,19 @@ impl InputModel {
 
     /// The controls in the aircraft's units: each position times its limit, through
     /// [`ControlLimits::clamp`]; no tiller (the pedals steer a steerable wheel through the
-    /// aircraft's interconnect).
+    /// aircraft's interconnect); the levers as they stand, the same for every engine.
     pub fn controls(&self, limits: &ControlLimits) -> Controls {
         let p = self.positions();
+        let l = self.levers;
+        let levers = Controls {
+            tail_wheel_locked: self.tail_wheel_locked,
+            throttle: [l.throttle; MAX_ENGINES],
+            reverse: [l.reverse; MAX_ENGINES],
+            spoiler: l.spoiler,
+            spoilers_armed: l.spoilers_armed,
+            autobrake: l.autobrake,
+            ..Controls::default()
+        };
         let c = Controls {
             rudder_rad: p.pedals * limits.rudder_max_rad.abs(),
             aileron_rad: p.aileron * limits.aileron_max_rad.abs(),
@@ -412,16 +503,12 @@ impl InputModel {
             nose_steer_rad: 0.0,
             brake_left: p.brake_left,
             brake_right: p.brake_right,
-            // No key or axis for JSBSim's center brake; the wire does not carry it either.
+            // No key or axis for JSBSim's center brake (the jsbsim law's alone): released.
             brake_center: 0.0,
-            tail_wheel_locked: self.tail_wheel_locked,
-            ..Controls::default()
+            ..levers
         };
         let c = if c.first_non_finite().is_some() {
-            Controls {
-                tail_wheel_locked: self.tail_wheel_locked,
-                ..Controls::default()
-            }
+            levers
         } else {
             c
         };
@@ -617,5 +704,102 @@ mod tests {
         assert!(close(c.brake_left, 0.3));
         assert_eq!(c.brake_right, 0.0, "an infinite trigger counts as released");
         assert_eq!(c.nose_steer_rad, 0.0);
+    }
+
+    #[test]
+    fn the_power_and_spoiler_levers_step_per_press_and_stay_where_they_are_left() {
+        let mut m = InputModel::default();
+        m.advance(0.0);
+        // Three presses and an auto-repeat: four steps of a tenth, kept long after.
+        for (i, phase) in [
+            KeyPhase::Press,
+            KeyPhase::Press,
+            KeyPhase::Repeat,
+            KeyPhase::Press,
+        ]
+        .into_iter()
+        .enumerate()
+        {
+            m.key(Action::PowerUp, phase, 0.1 * i as f64);
+        }
+        m.key(Action::PowerUp, KeyPhase::Release, 0.5);
+        m.advance(30.0);
+        let c = m.controls(&LIMITS);
+        assert_eq!(
+            c.throttle, [0.4; MAX_ENGINES],
+            "every engine's lever together"
+        );
+        m.key(Action::PowerDown, KeyPhase::Press, 31.0);
+        assert_eq!(m.controls(&LIMITS).throttle[3], 0.3);
+        // Never past the stops.
+        for k in 0..20 {
+            m.key(Action::PowerUp, KeyPhase::Press, 32.0 + f64::from(k));
+        }
+        assert_eq!(m.levers().throttle, 1.0);
+        for k in 0..20 {
+            m.key(Action::PowerDown, KeyPhase::Press, 60.0 + f64::from(k));
+        }
+        assert_eq!(m.levers().throttle, 0.0);
+        // The spoiler lever in quarters, from down to up and back.
+        let mut seen = vec![m.controls(&LIMITS).spoiler];
+        for k in 0..5 {
+            m.key(Action::SpoilerUp, KeyPhase::Press, 100.0 + f64::from(k));
+            seen.push(m.controls(&LIMITS).spoiler);
+        }
+        assert_eq!(seen, [0.0, 0.25, 0.5, 0.75, 1.0, 1.0]);
+        m.key(Action::SpoilerDown, KeyPhase::Press, 110.0);
+        assert_eq!(m.controls(&LIMITS).spoiler, 0.75);
+        // None of this touched the sprung controls.
+        let c = m.controls(&LIMITS);
+        assert_eq!(
+            (c.rudder_rad, c.brake_left, c.elevator_rad),
+            (0.0, 0.0, 0.0)
+        );
+    }
+
+    #[test]
+    fn reverse_and_arming_toggle_on_the_press_and_the_autobrake_cycles_through_its_levels() {
+        let mut m = InputModel::default();
+        m.set_release_events(true);
+        m.advance(0.0);
+        m.key(Action::PowerUp, KeyPhase::Press, 0.0);
+        m.key(Action::PowerUp, KeyPhase::Press, 0.1);
+        // Reverse up: the power levers to idle first; a repeat or release changes nothing.
+        m.key(Action::ToggleReverse, KeyPhase::Press, 1.0);
+        m.key(Action::ToggleReverse, KeyPhase::Repeat, 1.1);
+        m.key(Action::ToggleReverse, KeyPhase::Release, 1.2);
+        let c = m.controls(&LIMITS);
+        assert_eq!((c.reverse, c.throttle[0]), ([true; MAX_ENGINES], 0.0));
+        // Reverse power with the lever up, then the levers down again at idle.
+        m.key(Action::PowerUp, KeyPhase::Press, 2.0);
+        assert_eq!(m.controls(&LIMITS).throttle[0], 0.1);
+        m.key(Action::ToggleReverse, KeyPhase::Press, 3.0);
+        let c = m.controls(&LIMITS);
+        assert_eq!((c.reverse, c.throttle[0]), ([false; MAX_ENGINES], 0.0));
+        m.key(Action::ToggleSpoilersArmed, KeyPhase::Press, 4.0);
+        m.key(Action::ToggleSpoilersArmed, KeyPhase::Release, 4.1);
+        assert!(m.controls(&LIMITS).spoilers_armed);
+        m.key(Action::ToggleSpoilersArmed, KeyPhase::Press, 5.0);
+        assert!(!m.controls(&LIMITS).spoilers_armed);
+        // No autobrake on the aircraft: the selector stays off.
+        m.key(Action::CycleAutobrake, KeyPhase::Press, 6.0);
+        assert_eq!(m.controls(&LIMITS).autobrake, 0);
+        // Three levels: 1, 2, 3, then off again; a repeat does not move it.
+        let three = ControlLimits {
+            autobrake_levels: 3,
+            ..LIMITS
+        };
+        m.set_autobrake_levels(3);
+        let mut seen = Vec::new();
+        for k in 0..5 {
+            m.key(Action::CycleAutobrake, KeyPhase::Press, 7.0 + f64::from(k));
+            m.key(Action::CycleAutobrake, KeyPhase::Repeat, 7.5 + f64::from(k));
+            seen.push(m.controls(&three).autobrake);
+        }
+        assert_eq!(seen, [1, 2, 3, 0, 1]);
+        // Fewer levels later: the selector within them.
+        m.key(Action::CycleAutobrake, KeyPhase::Press, 20.0);
+        m.set_autobrake_levels(1);
+        assert_eq!(m.levers().autobrake, 1);
     }
 }

@@ -79,7 +79,9 @@ pub enum KeyMeaning {
 
 /// The meaning of a key, if it has one: arrows for the pedals (Left/Right) and the elevator
 /// (Up pushes), A/D aileron, Space both brakes, Z/C left/right brake, L the tail-wheel lock,
-/// Q or Ctrl-C quit.
+/// `+` (or `=`) / `-` the power levers up / down a step, R the reverse levers, `]` / `[` the
+/// spoiler lever up / down a step, S the spoilers' arming, B the autobrake selector, Q or
+/// Ctrl-C quit.
 pub fn key_meaning(k: &KeyEvent) -> Option<KeyMeaning> {
     use KeyMeaning::{Control, Quit};
     if k.modifiers.contains(KeyModifiers::CONTROL) {
@@ -97,11 +99,29 @@ pub fn key_meaning(k: &KeyEvent) -> Option<KeyMeaning> {
             'z' => Control(Action::BrakeLeft),
             'c' => Control(Action::BrakeRight),
             'l' => Control(Action::ToggleTailWheelLock),
+            '+' | '=' => Control(Action::PowerUp),
+            '-' => Control(Action::PowerDown),
+            'r' => Control(Action::ToggleReverse),
+            ']' => Control(Action::SpoilerUp),
+            '[' => Control(Action::SpoilerDown),
+            's' => Control(Action::ToggleSpoilersArmed),
+            'b' => Control(Action::CycleAutobrake),
             'q' => Quit,
             _ => return None,
         },
         _ => return None,
     })
+}
+
+/// The command answering state `s` with controls `c`, every control field of them
+/// ([`runtime::sim::controls_command`]), numbered `seq` and signed by `pid`.
+pub fn command(s: &PlantState, c: &plant::controls::Controls, seq: u64, pid: u32) -> PilotCommand {
+    PilotCommand {
+        tick: s.tick,
+        seq,
+        pilot_pid: pid,
+        ..runtime::sim::controls_command(c)
+    }
 }
 
 /// Answers every plant state with the human pilot's controls until the plant finishes or a
@@ -115,8 +135,10 @@ pub fn run(binary: &str, args: &PeerArgs) -> Result<(), IpcError> {
         source,
     };
     terminal::open_tty().map_err(tty)?;
+    let mut model = InputModel::new(HoldTiming::default(), Rates::default());
+    model.set_autobrake_levels(limits.autobrake_levels);
     let shared = Arc::new(Shared {
-        model: Mutex::new(InputModel::new(HoldTiming::default(), Rates::default())),
+        model: Mutex::new(model),
         state: Mutex::new(None),
         pad: Arc::new(Mutex::new(PadStatus::default())),
         started: AtomicBool::new(false),
@@ -170,7 +192,7 @@ pub fn run(binary: &str, args: &PeerArgs) -> Result<(), IpcError> {
             };
             *lock(&shared.state) = Some(*s);
             shared.started.store(true, Ordering::SeqCst);
-            let cmd = runtime::tasks::pilot_command(s, &c, seq, pid);
+            let cmd = command(s, &c, seq, pid);
             seq += 1;
             cmd
         },
@@ -392,6 +414,19 @@ mod tests {
             key(KeyCode::Char('l'), none),
             Some(Control(Action::ToggleTailWheelLock))
         );
+        for (c, a) in [
+            ('+', Action::PowerUp),
+            ('=', Action::PowerUp),
+            ('-', Action::PowerDown),
+            ('r', Action::ToggleReverse),
+            ('R', Action::ToggleReverse),
+            (']', Action::SpoilerUp),
+            ('[', Action::SpoilerDown),
+            ('s', Action::ToggleSpoilersArmed),
+            ('b', Action::CycleAutobrake),
+        ] {
+            assert_eq!(key(KeyCode::Char(c), none), Some(Control(a)), "{c}");
+        }
         assert_eq!(key(KeyCode::Char('q'), none), Some(Quit));
         assert_eq!(key(KeyCode::Char('c'), KeyModifiers::CONTROL), Some(Quit));
         assert_eq!(key(KeyCode::Char('x'), none), None);
@@ -414,9 +449,42 @@ mod tests {
             tail_wheel_locked: true,
             ..Controls::default()
         };
-        let cmd = runtime::tasks::pilot_command(&s, &c, 7, 99);
+        let cmd = command(&s, &c, 7, 99);
         assert_eq!((cmd.tick, cmd.seq, cmd.pilot_pid), (42, 7, 99));
         assert_eq!((cmd.rudder_rad, cmd.brake_right), (0.1, 0.5));
         assert_eq!(cmd.tail_wheel_locked, 1);
+        // The levers the keys set, on the wire: what the plant reads back is what was keyed.
+        let mut m = InputModel::default();
+        let limits = ControlLimits {
+            rudder_max_rad: 0.5,
+            aileron_max_rad: 0.3,
+            elevator_max_rad: 0.4,
+            nose_steer_max_rad: 0.0,
+            autobrake_levels: 2,
+        };
+        m.set_autobrake_levels(limits.autobrake_levels);
+        for (i, a) in [
+            Action::ToggleReverse,
+            Action::PowerUp,
+            Action::PowerUp,
+            Action::SpoilerUp,
+            Action::ToggleSpoilersArmed,
+            Action::CycleAutobrake,
+            Action::CycleAutobrake,
+        ]
+        .into_iter()
+        .enumerate()
+        {
+            m.key(a, KeyPhase::Press, i as f64);
+        }
+        let cmd = command(&s, &m.controls(&limits), 8, 99);
+        assert_eq!(cmd.throttle, [0.2; 4]);
+        assert_eq!(cmd.reverse, [1; 4]);
+        assert_eq!(
+            (cmd.spoiler, cmd.spoilers_armed, cmd.autobrake),
+            (0.25, 1, 2)
+        );
+        let back = runtime::sim::command_controls(&cmd).unwrap();
+        assert_eq!(back, m.controls(&limits));
     }
 }
