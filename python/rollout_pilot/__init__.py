@@ -12,14 +12,15 @@
 from .args import PeerArgs, parse_args
 from .config import ConfigError, ControlLimits, PilotContext, Scenario, load_scenario
 from .loop import PeerError, answer_states, now_ns
-from .messages import MAX_WHEELS, NO_TICK, PilotCommand, PlantState, StateFlags, WheelState, WindSample
+from .messages import (MAX_ENGINES, MAX_WHEELS, NO_TICK, EngineState, PilotCommand, PlantState, StateFlags,
+                       WheelState, WindSample)
 from .names import Channel, Role, RunNamespace
 from .pilot import Controls, Law, PilotTask, run_pilot
 
 __all__ = [
     "PeerArgs", "parse_args", "ConfigError", "ControlLimits", "PilotContext", "Scenario",
     "load_scenario", "PeerError",
-    "answer_states", "now_ns", "MAX_WHEELS", "NO_TICK", "PilotCommand", "PlantState",
-    "StateFlags", "WheelState", "WindSample", "Channel", "Role", "RunNamespace", "Controls",
+    "answer_states", "now_ns", "MAX_ENGINES", "MAX_WHEELS", "NO_TICK", "EngineState", "PilotCommand",
+    "PlantState", "StateFlags", "WheelState", "WindSample", "Channel", "Role", "RunNamespace", "Controls",
     "Law", "PilotTask", "run_pilot",
 ]

@@ -15,6 +15,10 @@ import ctypes
 MAX_WHEELS: int = 8
 """Maximum number of wheels carried in ``PlantState.wheels``."""
 
+MAX_ENGINES: int = 4
+"""Maximum number of engines carried in ``PlantState.engines`` (and of power and reverse
+levers in ``PilotCommand``)."""
+
 NO_TICK: int = 2**64 - 1
 """Tick value meaning "none yet" in ``PlantState.command_tick`` and ``wind_tick``."""
 
@@ -32,7 +36,16 @@ class StateFlags:
     """The run is over: the plant publishes no further state after this sample."""
     TAIL_WHEEL_LOCKED: int = 1 << 4
     """A lockable tail wheel is locked straight this tick."""
-    ALL: int = OFF_RUNWAY | FALLBACK_ACTIVE | RUDDER_SATURATED | FINISHED | TAIL_WHEEL_LOCKED
+    AUTOBRAKE_ENGAGED: int = 1 << 5
+    """The autobrake is engaged this tick (it sends ``PlantState.autobrake_pedal``)."""
+    AUTOBRAKE_DISARMED: int = 1 << 6
+    """The autobrake has been disarmed for the rest of the run."""
+    MAINS_ON_GROUND: int = 1 << 7
+    """Every main-gear unit carried load at the start of the step that led to this tick."""
+    TOUCHED_DOWN: int = 1 << 8
+    """The main wheels have touched down (from tick 0 for a run that starts on its wheels)."""
+    ALL: int = (OFF_RUNWAY | FALLBACK_ACTIVE | RUDDER_SATURATED | FINISHED | TAIL_WHEEL_LOCKED
+                | AUTOBRAKE_ENGAGED | AUTOBRAKE_DISARMED | MAINS_ON_GROUND | TOUCHED_DOWN)
     """Union of every defined flag; other bits are reserved and zero."""
 
 
@@ -59,8 +72,27 @@ class WheelState(ctypes.Structure):
         return "rollout::WheelState::v2"
 
 
+class EngineState(ctypes.Structure):
+    """Thrust, spool, reverser and failure of one engine (``rollout::EngineState::v1``, 32
+    bytes): ``thrust_lbf`` along the thrust line, forward positive (negative in reverse);
+    ``spool`` and ``reverser_pos`` 0..1; ``failed`` and ``reverser_inop`` 0 or 1."""
+
+    _fields_ = [
+        ("thrust_lbf", ctypes.c_double),
+        ("spool", ctypes.c_double),
+        ("reverser_pos", ctypes.c_double),
+        ("failed", ctypes.c_uint32),
+        ("reverser_inop", ctypes.c_uint32),
+    ]
+
+    @staticmethod
+    def type_name() -> str:
+        """The iceoryx2 type name the Rust side declares."""
+        return "rollout::EngineState::v1"
+
+
 class PlantState(ctypes.Structure):
-    """Plant state at one tick (``rollout::PlantState::v3``, 800 bytes)."""
+    """Plant state at one tick (``rollout::PlantState::v4``, 1008 bytes)."""
 
     _fields_ = [
         ("tick", ctypes.c_uint64),
@@ -91,6 +123,11 @@ class PlantState(ctypes.Structure):
         ("nose_wheel_steer_rad", ctypes.c_double),
         ("brake_left", ctypes.c_double),
         ("brake_right", ctypes.c_double),
+        ("brake_center", ctypes.c_double),
+        ("throttle", ctypes.c_double * MAX_ENGINES),
+        ("spoiler", ctypes.c_double),
+        ("spoiler_pos", ctypes.c_double),
+        ("autobrake_pedal", ctypes.c_double),
         ("wind_x_fps", ctypes.c_double),
         ("wind_y_fps", ctypes.c_double),
         ("wind_z_fps", ctypes.c_double),
@@ -98,7 +135,12 @@ class PlantState(ctypes.Structure):
         ("wind_tick", ctypes.c_uint64),
         ("flags", ctypes.c_uint32),
         ("wheel_count", ctypes.c_uint32),
+        ("reverse_bits", ctypes.c_uint32),
+        ("spoilers_armed", ctypes.c_uint32),
+        ("autobrake", ctypes.c_uint32),
+        ("engine_count", ctypes.c_uint32),
         ("wheels", WheelState * MAX_WHEELS),
+        ("engines", EngineState * MAX_ENGINES),
         ("rejected_commands", ctypes.c_uint64),
         ("publish_ns", ctypes.c_uint64),
     ]
@@ -106,15 +148,20 @@ class PlantState(ctypes.Structure):
     @staticmethod
     def type_name() -> str:
         """The iceoryx2 type name the Rust side declares."""
-        return "rollout::PlantState::v3"
+        return "rollout::PlantState::v4"
 
     def has_flag(self, flag: int) -> bool:
         """True if every bit of ``flag`` (see :class:`StateFlags`) is set."""
         return bool(self.flags & flag == flag)
 
+    def reverse_lever_up(self, i: int) -> bool:
+        """Whether engine ``i``'s reverse lever is up in the applied controls (bit ``i`` of
+        ``reverse_bits``)."""
+        return 0 <= i < MAX_ENGINES and bool(self.reverse_bits >> i & 1)
+
 
 class PilotCommand(ctypes.Structure):
-    """Pilot controls answering one state (``rollout::PilotCommand::v2``, 88 bytes)."""
+    """Pilot controls answering one state (``rollout::PilotCommand::v3``, 160 bytes)."""
 
     _fields_ = [
         ("tick", ctypes.c_uint64),
@@ -125,7 +172,13 @@ class PilotCommand(ctypes.Structure):
         ("nose_steer_rad", ctypes.c_double),
         ("brake_left", ctypes.c_double),
         ("brake_right", ctypes.c_double),
+        ("brake_center", ctypes.c_double),
+        ("throttle", ctypes.c_double * MAX_ENGINES),
+        ("spoiler", ctypes.c_double),
+        ("reverse", ctypes.c_uint32 * MAX_ENGINES),
         ("tail_wheel_locked", ctypes.c_uint32),
+        ("spoilers_armed", ctypes.c_uint32),
+        ("autobrake", ctypes.c_uint32),
         ("pilot_pid", ctypes.c_uint32),
         ("state_publish_ns", ctypes.c_uint64),
         ("sent_ns", ctypes.c_uint64),
@@ -134,7 +187,7 @@ class PilotCommand(ctypes.Structure):
     @staticmethod
     def type_name() -> str:
         """The iceoryx2 type name the Rust side declares."""
-        return "rollout::PilotCommand::v2"
+        return "rollout::PilotCommand::v3"
 
 
 class WindSample(ctypes.Structure):
@@ -161,10 +214,12 @@ WIRE_TYPES: dict[str, type[ctypes.Structure]] = {
     "PlantState": PlantState,
     "PilotCommand": PilotCommand,
     "WindSample": WindSample,
+    "EngineState": EngineState,
 }
 """Every wire struct by the name of its ``docs/wire.md`` section."""
 
-for _t, _size in ((WheelState, 64), (PlantState, 800), (PilotCommand, 88), (WindSample, 56)):
+for _t, _size in ((WheelState, 64), (EngineState, 32), (PlantState, 1008), (PilotCommand, 160),
+                  (WindSample, 56)):
     if ctypes.sizeof(_t) != _size or ctypes.alignment(_t) != 8:
         raise ImportError(
             f"{_t.__name__}: {ctypes.sizeof(_t)} bytes, alignment {ctypes.alignment(_t)}; "

@@ -64,11 +64,11 @@ def test_struct_equals_the_rust_layout_field_by_field(name: str) -> None:
 def test_a_wheel_carries_its_spin_slip_ratio_and_brake_torque_after_its_angles() -> None:
     """The three fields of ``WheelState::v2``, at the offsets docs/wire.md gives, in both the
     Rust export and the ctypes struct; and in the bytes of a ``PlantState``, wheel ``i`` at
-    ``272 + 64 * i`` (a check of the check above, by a peer's own arithmetic)."""
+    ``352 + 64 * i`` (a check of the check above, by a peer's own arithmetic)."""
     new = {"omega_radps": 40, "slip_ratio": 48, "brake_torque_lbf_ft": 56}
     rust = {f["name"]: (f["offset"], f["type"]) for f in MESSAGES["WheelState"]["fields"]}
     assert {n: rust.get(n) for n in new} == {n: (o, "f64") for n, o in new.items()}
-    assert (MESSAGES["WheelState"]["size"], MESSAGES["PlantState"]["size"]) == (64, 800)
+    assert (MESSAGES["WheelState"]["size"], MESSAGES["PlantState"]["size"]) == (64, 1008)
     s = messages.PlantState()
     for i in range(messages.MAX_WHEELS):
         for j, name in enumerate(new):
@@ -76,12 +76,62 @@ def test_a_wheel_carries_its_spin_slip_ratio_and_brake_torque_after_its_angles()
     raw = bytes(s)
     for i in range(messages.MAX_WHEELS):
         for j, (name, off) in enumerate(new.items()):
-            (got,) = struct.unpack_from("=d", raw, 272 + 64 * i + off)
+            (got,) = struct.unpack_from("=d", raw, 352 + 64 * i + off)
             assert got == 8.0 * i + j + 0.5, f"wheel {i} {name}"
 
 
+def test_the_landings_controls_and_engines_sit_at_the_documented_bytes() -> None:
+    """``PilotCommand::v3``'s new fields and ``PlantState::v4``'s, set through the ctypes
+    structs and read back from their bytes at docs/wire.md's offsets (a peer's arithmetic),
+    each its own value; the Rust export has the same offsets and types."""
+    command = {"brake_center": (64, "=d", [0.375]), "throttle": (72, "=4d", [0.7, 0.6, 0.5, 0.4]),
+               "spoiler": (104, "=d", [0.875]), "reverse": (112, "=4I", [1, 0, 1, 0]),
+               "tail_wheel_locked": (128, "=I", [1]), "spoilers_armed": (132, "=I", [1]),
+               "autobrake": (136, "=I", [3]), "pilot_pid": (140, "=I", [4242])}
+    c = messages.PilotCommand()
+    for name, (_, _, v) in command.items():
+        field = getattr(c, name)
+        if isinstance(field, ctypes.Array):
+            for i, x in enumerate(v):
+                field[i] = x
+        else:
+            setattr(c, name, v[0])
+    raw = bytes(c)
+    rust = {f["name"]: f["offset"] for f in MESSAGES["PilotCommand"]["fields"]}
+    for name, (off, fmt, v) in command.items():
+        assert rust[name] == off, name
+        assert list(struct.unpack_from(fmt, raw, off)) == v, name
+    state = {"brake_center": (224, "=d", [0.125]), "throttle": (232, "=4d", [0.7, 0.0, 0.25, 0.5]),
+             "spoiler": (264, "=d", [0.75]), "spoiler_pos": (272, "=d", [0.625]),
+             "autobrake_pedal": (280, "=d", [0.3125]), "reverse_bits": (336, "=I", [0b101]),
+             "spoilers_armed": (340, "=I", [1]), "autobrake": (344, "=I", [2]),
+             "engine_count": (348, "=I", [2])}
+    s = messages.PlantState()
+    for name, (_, _, v) in state.items():
+        field = getattr(s, name)
+        if isinstance(field, ctypes.Array):
+            for i, x in enumerate(v):
+                field[i] = x
+        else:
+            setattr(s, name, v[0])
+    for i in range(messages.MAX_ENGINES):
+        e = s.engines[i]
+        e.thrust_lbf, e.spool, e.reverser_pos, e.failed, e.reverser_inop = -1000.0 * i - 0.5, 0.1 * i, 0.2 * i, i, 10 + i
+    raw = bytes(s)
+    rust = {f["name"]: f["offset"] for f in MESSAGES["PlantState"]["fields"]}
+    for name, (off, fmt, v) in state.items():
+        assert rust[name] == off, name
+        assert list(struct.unpack_from(fmt, raw, off)) == v, name
+    assert rust["engines"] == 864 and MESSAGES["EngineState"]["size"] == 32
+    for i in range(messages.MAX_ENGINES):
+        got = struct.unpack_from("=dddII", raw, 864 + 32 * i)
+        assert got == (-1000.0 * i - 0.5, 0.1 * i, 0.2 * i, i, 10 + i), f"engine {i}"
+    assert [s.reverse_lever_up(i) for i in range(messages.MAX_ENGINES + 1)] == [True, False, True, False, False]
+
+
 def test_constants_and_flags_equal_the_rust_ones() -> None:
-    assert CONTRACT["constants"] == {"MAX_WHEELS": messages.MAX_WHEELS, "NO_TICK": messages.NO_TICK}
+    assert CONTRACT["constants"] == {"MAX_WHEELS": messages.MAX_WHEELS, "MAX_ENGINES": messages.MAX_ENGINES,
+                                     "NO_TICK": messages.NO_TICK}
     py_flags = {k: v for k, v in vars(messages.StateFlags).items() if k.isupper() and k != "ALL"}
     assert py_flags == CONTRACT["state_flags"]
     assert messages.StateFlags.ALL == CONTRACT["state_flags_all"]
@@ -181,4 +231,23 @@ def test_a_python_pilot_opens_a_rust_plant_s_services_and_creates_them_alike(bui
     # The values are the documented ones (docs/wire.md, "QoS"): a few, as a check of the check.
     assert rust["PlantState"]["subscriber_max_buffer_size"] == 512 and not rust["PlantState"]["has_safe_overflow"]
     assert rust["PilotCommand"]["max_publishers"] == 2 and rust["plant/state/event"]["event_id_max_value"] == 15
-    assert "rollout::PlantState::v3" in rust["PlantState"]["payload"]
+    assert "rollout::PlantState::v4" in rust["PlantState"]["payload"]
+    assert "rollout::PilotCommand::v3" in rust["PilotCommand"]["payload"]
+
+
+def test_the_python_pilot_sends_idle_levers_unless_told_and_every_lever_it_is_told() -> None:
+    """``rollout_pilot.pilot.command``: a law that names only the surfaces sends the power
+    levers at idle, the reverse levers down, the spoilers down and unarmed, the autobrake off
+    and the center brake released; one that names the levers sends each in its own field."""
+    from rollout_pilot.pilot import Controls, command
+    plain = command(Controls(0.1, 0.2, 0.3, 0.4, 0.5, 0.6, True), tick=7, seq=8, pid=9)
+    assert (plain.tick, plain.seq, plain.pilot_pid, plain.tail_wheel_locked) == (7, 8, 9, 1)
+    assert (plain.rudder_rad, plain.brake_right) == (0.1, 0.6)
+    assert list(plain.throttle) == [0.0] * 4 and list(plain.reverse) == [0] * 4
+    assert (plain.spoiler, plain.spoilers_armed, plain.autobrake, plain.brake_center) == (0.0, 0, 0, 0.0)
+    told = command(Controls(0.0, 0.0, 0.0, 0.0, 0.0, 0.0, False, throttle=(0.7, 0.5, 0.25, 0.125),
+                            reverse=(True, False, False, True), spoiler=0.75, spoilers_armed=True,
+                            autobrake=2, brake_center=0.375), tick=1, seq=2, pid=3)
+    assert list(told.throttle) == [0.7, 0.5, 0.25, 0.125] and list(told.reverse) == [1, 0, 0, 1]
+    assert (told.spoiler, told.spoilers_armed, told.autobrake, told.brake_center) == (0.75, 1, 2, 0.375)
+    assert told.tail_wheel_locked == 0
