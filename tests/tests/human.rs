@@ -29,20 +29,48 @@ fn rudder_deg(out: &std::path::Path) -> Vec<(f64, f64)> {
 }
 
 fn launch(pty: &Pty, id: &str, out: &std::path::Path, duration_s: &str) -> Proc {
-    pty.spawn(launch_cmd(
-        "sgs_1_34_centerline",
-        id,
-        out,
-        &[
-            "--mode",
-            "lockstep",
-            "--pace",
-            "--pilot",
-            "pilot-human",
-            "--duration-s",
-            duration_s,
-        ],
-    ))
+    launch_with(pty, id, out, duration_s, &[])
+}
+
+fn launch_with(
+    pty: &Pty,
+    id: &str,
+    out: &std::path::Path,
+    duration_s: &str,
+    extra: &[&str],
+) -> Proc {
+    let mut args = vec![
+        "--mode",
+        "lockstep",
+        "--pace",
+        "--pilot",
+        "pilot-human",
+        "--duration-s",
+        duration_s,
+    ];
+    args.extend_from_slice(extra);
+    pty.spawn(launch_cmd("sgs_1_34_centerline", id, out, &args))
+}
+
+/// The named columns of every row of a run's `timeseries.csv`.
+fn columns(out: &std::path::Path, names: &[&str]) -> Vec<Vec<f64>> {
+    let csv = std::fs::read_to_string(out.join("timeseries.csv")).unwrap();
+    let mut lines = csv.lines();
+    let head: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let at: Vec<usize> = names
+        .iter()
+        .map(|n| {
+            head.iter()
+                .position(|h| h == n)
+                .unwrap_or_else(|| panic!("no column {n}"))
+        })
+        .collect();
+    lines
+        .map(|l| {
+            let c: Vec<&str> = l.split(',').collect();
+            at.iter().map(|&i| c[i].parse().unwrap()).collect()
+        })
+        .collect()
 }
 
 #[test]
@@ -112,4 +140,62 @@ fn q_stops_the_whole_run_and_puts_the_terminal_back() {
     let screen = pty.text();
     assert_eq!(st.code(), Some(130), "the launcher's Ctrl-C exit\n{screen}");
     assert!(screen.contains("\x1b[?1049l") && screen.contains("\x1b[?25h"));
+}
+
+#[test]
+fn the_lever_keys_reach_the_plants_applied_controls_and_the_display() {
+    let id = run_id("hl");
+    let out = out_dir(&id);
+    let ac = rollout_tests::engine_aircraft(&out);
+    let aircraft = format!("aircraft={}", ac.display());
+    let mut pty = Pty::open();
+    let child = launch_with(&pty, &id, &out, "6", &["--set", &aircraft]);
+    pty.wait_for("gamepad:", Duration::from_secs(30));
+    let press = |pty: &mut Pty, key: &[u8]| {
+        pty.hold(key, Duration::from_millis(1), Duration::from_millis(150))
+    };
+    // Power up three steps (0.3 forward), then reverse (the levers to idle first) and two
+    // steps of reverse power; the spoiler lever a quarter up, armed; the autobrake to 1 then 2.
+    for _ in 0..3 {
+        press(&mut pty, b"+");
+    }
+    std::thread::sleep(Duration::from_millis(300));
+    for k in [&b"r"[..], b"+", b"+", b"]", b"s", b"b", b"b"] {
+        press(&mut pty, k);
+    }
+    let st = child.wait_timeout(Duration::from_secs(60)).status;
+    let screen = pty.text();
+    assert!(st.success(), "launcher: {st:?}\n{screen}");
+    for word in [
+        "power",
+        "engines  e0",
+        "spoilers lever",
+        "autobrake",
+        "+/- power levers",
+    ] {
+        assert!(screen.contains(word), "the display lacks {word}");
+    }
+    let rows = columns(
+        &out,
+        &[
+            "e0_throttle",
+            "e0_reverse",
+            "spoiler",
+            "spoilers_armed",
+            "autobrake",
+            "e0_reverser_pos",
+        ],
+    );
+    // Forward 0.3 was applied for a while, with the reverse lever down.
+    assert!(
+        rows.iter()
+            .any(|r| (r[0] - 0.3).abs() < 1e-12 && r[1] == 0.0),
+        "power 0.3 forward never applied"
+    );
+    // At the end: reverse 0.2, the reverser out, spoiler lever 0.25 and armed, autobrake 2.
+    let end = rows.last().unwrap();
+    assert!((end[0] - 0.2).abs() < 1e-12, "{end:?}");
+    assert_eq!(&end[1..], &[1.0, 0.25, 1.0, 2.0, 1.0], "{end:?}");
+    // The levers moved in the order keyed: reverse never up while forward power was applied.
+    assert!(rows.iter().all(|r| r[1] == 0.0 || r[0] <= 0.2 + 1e-12));
 }

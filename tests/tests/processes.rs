@@ -526,6 +526,140 @@ fn command_tick_means_the_same_in_the_states_a_peer_receives_and_in_the_csv() {
     );
 }
 
+#[test]
+fn the_landings_levers_a_pilot_process_sends_arrive_in_the_plants_state_and_the_csv() {
+    // This test is the pilot of an aircraft with an engine, spoilers and an autobrake: power
+    // 0.7 and the spoilers armed, then reverse at idle with the spoiler lever up and the
+    // autobrake on. Every applied lever is read back from the state it was sent and from the
+    // CSV row of the same tick, and the engine's state is the CSV's to the bit.
+    let id = run_id("lv");
+    let out = out_dir(&id);
+    let ac = rollout_tests::engine_aircraft(&out);
+    let aircraft = format!("aircraft={}", ac.display());
+    let ticks = 1500u64;
+    let duration = format!("duration_s={}", ticks as f64 / 1000.0);
+    let args = [
+        "--mode",
+        "lockstep",
+        "--set",
+        &duration,
+        "--set",
+        "output_every_steps=1",
+        "--set",
+        &aircraft,
+    ];
+    let start = |bin: &str| {
+        process_cmd(bin, "sgs_1_34_centerline", &id, &out, &args)
+            .stdout(Stdio::null())
+            .stderr(Stdio::piped())
+            .start()
+    };
+    let peers = [start("rollout-plant"), start("gust")];
+    let lever = |tick: u64| -> PilotCommand {
+        if tick < 800 {
+            PilotCommand {
+                throttle: [0.7, 0.0, 0.0, 0.0],
+                spoilers_armed: 1,
+                ..Default::default()
+            }
+        } else {
+            PilotCommand {
+                reverse: [1, 0, 0, 0],
+                spoiler: 1.0,
+                autobrake: 2,
+                brake_center: 0.25,
+                ..Default::default()
+            }
+        }
+    };
+    let mut received: Vec<PlantState> = Vec::new();
+    let opts = ipc::answer::PeerOptions {
+        run_id: id.clone(),
+        mode: bridge::DeliveryMode::Lockstep,
+        timeout: Duration::from_secs(20),
+        out: None,
+        binary: "test-pilot".into(),
+        rt: Default::default(),
+        every: None,
+    };
+    ipc::answer::answer_states::<PilotCommand, _>(Role::Pilot, &opts, |s| {
+        received.push(*s);
+        PilotCommand {
+            tick: s.tick,
+            seq: s.tick,
+            pilot_pid: std::process::id(),
+            ..lever(s.tick)
+        }
+    })
+    .unwrap();
+    wait_ok(peers);
+    let csv = std::fs::read_to_string(out.join("timeseries.csv")).unwrap();
+    let head: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
+    for c in [
+        "e0_throttle",
+        "e0_reverse",
+        "e0_thrust_lbf",
+        "spoiler",
+        "autobrake",
+    ] {
+        assert!(head.contains(&c), "no column {c}: {head:?}");
+    }
+    assert!(
+        !head.contains(&"e1_throttle"),
+        "one engine, one engine's columns"
+    );
+    let rows = runtime::record::parse_csv(&csv).unwrap();
+    assert_eq!(rows.len() as u64, ticks);
+    for (k, (wire, row)) in received.iter().zip(&rows).enumerate().skip(1) {
+        let sent = lever(k as u64 - 1);
+        // The command of tick k - 1 is what the state of tick k reports as applied.
+        assert_eq!(wire.throttle, sent.throttle, "tick {k}");
+        assert_eq!(row.throttle[0], sent.throttle[0], "tick {k}: CSV");
+        let bits = u32::from(sent.reverse[0] == 1);
+        assert_eq!(
+            (wire.reverse_bits, row.reverse_bits),
+            (bits, bits),
+            "tick {k}"
+        );
+        for s in [wire, row] {
+            assert_eq!(
+                (s.spoiler, s.spoilers_armed, s.autobrake, s.brake_center),
+                (
+                    sent.spoiler,
+                    sent.spoilers_armed,
+                    sent.autobrake,
+                    sent.brake_center
+                ),
+                "tick {k}"
+            );
+        }
+        assert_eq!(wire.engine_count, 1, "tick {k}");
+        let e = |s: &PlantState| {
+            let e = s.engines[0];
+            [e.thrust_lbf, e.spool, e.reverser_pos, f64::from(e.failed)]
+        };
+        assert_eq!(
+            e(wire),
+            e(row),
+            "tick {k}: engine on the wire and in the CSV"
+        );
+        assert_eq!(
+            (wire.spoiler_pos, wire.autobrake_pedal, wire.flags),
+            (row.spoiler_pos, row.autobrake_pedal, row.flags),
+            "tick {k}"
+        );
+    }
+    // The levers acted: power spooled the engine up toward 0.7 (a 0.4 s time constant: past
+    // 0.6 by 0.8 s), reverse turned the thrust aft, the spoilers came out and the autobrake
+    // engaged, at its highest level (2, the aircraft's).
+    let at = |k: usize| &received[k];
+    assert!(at(799).engines[0].spool > 0.6, "{:?}", at(799).engines[0]);
+    assert!(at(799).engines[0].thrust_lbf > 400.0);
+    assert!(at(1499).engines[0].reverser_pos == 1.0 && at(1499).engines[0].thrust_lbf < 0.0);
+    assert!(at(1499).spoiler_pos > 0.9);
+    assert!(at(1499).has_flag(bridge::messages::state_flags::AUTOBRAKE_ENGAGED));
+}
+
 /// The CPUs each thread of `pid` may run on, by thread name (`Cpus_allowed_list`).
 fn thread_cpus(pid: i32) -> Vec<(String, String)> {
     let mut out = Vec::new();

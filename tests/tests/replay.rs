@@ -2,14 +2,18 @@
 //! real-time run of the Cessna in Dryden turbulence (with and without a pilot killed and
 //! restarted mid-run) give back their timeseries.csv and summary.json to the byte; the same
 //! pilot file in closed loop gives back the lockstep run; another aircraft changes the run;
-//! a log cut short, a damaged one and a foreign file are told apart.
+//! a log cut short, a damaged one and a foreign file are told apart; a lockstep run of an
+//! aircraft with an engine, spoilers and an autobrake whose pilot moves every lever replays
+//! to the byte.
 
 use std::path::Path;
 use std::process::{Command, Output, Stdio};
 use std::time::{Duration, Instant};
 
+use bridge::Role;
+use bridge::messages::{PilotCommand, PlantState};
 use rollout_tests::{
-    Guarded, assert_ok, bin, json, launch_cmd, out_dir, root, run_id, scenario, signal,
+    Guarded, assert_ok, bin, json, launch_cmd, out_dir, process_cmd, root, run_id, scenario, signal,
 };
 
 /// Far longer than any run or replay here takes (10 s runs); only a hang reaches it.
@@ -288,4 +292,84 @@ fn a_log_cut_short_replays_to_its_last_tick_and_a_damaged_or_foreign_one_is_refu
         String::from_utf8_lossy(&o.stderr).contains("no MCAP magic"),
         "{o:?}"
     );
+}
+
+#[test]
+fn a_lockstep_run_moving_the_landings_levers_replays_to_the_byte() {
+    // The plant and the gust as processes, this test the pilot: forward power with the
+    // spoilers armed, reverse at idle, reverse power with the spoiler lever up, then the levers
+    // down with the autobrake and the center brake on.
+    let id = run_id("rl");
+    let out = out_dir(&id);
+    let ac = rollout_tests::engine_aircraft(&out);
+    let aircraft = format!("aircraft={}", ac.display());
+    let args = [
+        "--mode",
+        "lockstep",
+        "--set",
+        "duration_s=4",
+        "--set",
+        "initial.speed_fps=60",
+        "--set",
+        &aircraft,
+    ];
+    let start = |b: &str| {
+        process_cmd(b, "sgs_1_34_centerline", &id, &out, &args)
+            .stdout(Stdio::null())
+            .stderr(Stdio::piped())
+            .start()
+    };
+    let peers = [start("rollout-plant"), start("gust")];
+    let opts = ipc::answer::PeerOptions {
+        run_id: id.clone(),
+        mode: bridge::DeliveryMode::Lockstep,
+        timeout: Duration::from_secs(20),
+        out: None,
+        binary: "test-pilot".into(),
+        rt: Default::default(),
+        every: None,
+    };
+    let mut last = PlantState::default();
+    let (mut forward, mut reverse, mut autobrake) = (0.0f64, 0.0f64, false);
+    ipc::answer::answer_states::<PilotCommand, _>(Role::Pilot, &opts, |s| {
+        last = *s;
+        let thrust = s.engines[0].thrust_lbf;
+        forward = forward.max(thrust);
+        reverse = reverse.min(thrust);
+        autobrake |= s.autobrake_pedal > 0.0;
+        let k = s.tick;
+        let mut c = PilotCommand {
+            tick: k,
+            seq: k,
+            pilot_pid: std::process::id(),
+            rudder_rad: 0.01 * (k as f64 * 1e-3).sin(),
+            ..Default::default()
+        };
+        match k {
+            0..1000 => (c.throttle[0], c.spoilers_armed) = (0.7, 1),
+            1000..2000 => (c.reverse[0], c.spoiler) = (1, 0.5),
+            2000..3000 => (c.reverse[0], c.throttle[0], c.spoiler) = (1, 0.6, 1.0),
+            _ => (c.autobrake, c.brake_center) = (2, 0.3),
+        }
+        c
+    })
+    .unwrap();
+    for p in peers {
+        assert_ok(&p.wait_timeout(LIMIT));
+    }
+    // The levers acted (the replay has them to get right).
+    assert!(last.has_flag(bridge::messages::state_flags::FINISHED));
+    assert!(forward > 300.0 && reverse < -50.0, "{forward} {reverse}");
+    assert!(autobrake, "the autobrake never engaged");
+    let csv = std::fs::read_to_string(out.join("timeseries.csv")).unwrap();
+    assert!(
+        csv.lines()
+            .next()
+            .unwrap()
+            .contains(",e0_throttle,e0_reverse,")
+    );
+    let rep = out.join("replayed");
+    assert_ok(&replay(&out, &rep, &[]));
+    assert_identical(&out, &rep);
+    let _ = std::fs::remove_dir_all(&out);
 }
