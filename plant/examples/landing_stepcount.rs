@@ -38,7 +38,10 @@ fn rate(start: &Plant, c: Controls, batches: u32) -> f64 {
 fn main() {
     let batches: u32 = std::env::args()
         .nth(1)
-        .map(|a| a.parse().expect("landing_stepcount [BATCHES of 1,000 steps]"))
+        .map(|a| {
+            a.parse()
+                .expect("landing_stepcount [BATCHES of 1,000 steps]")
+        })
         .unwrap_or(100);
     let dry = Runway::of(Surface::Dry);
     let sgs = load("sgs_1_34.toml");
@@ -89,8 +92,14 @@ fn main() {
         best[1] = best[1].max(rate(&bare_start, Controls::default(), batches));
         best[2] = best[2].max(rate(&landing_start, c, batches));
     }
-    println!("SGS 1-34 (paper law)                 {:.3} M steps/s", best[0]);
-    println!("747-100, brush law, no systems       {:.3} M steps/s", best[1]);
+    println!(
+        "SGS 1-34 (paper law)                 {:.3} M steps/s",
+        best[0]
+    );
+    println!(
+        "747-100, brush law, no systems       {:.3} M steps/s",
+        best[1]
+    );
     println!(
         "747-100, landing: 4 engines in reverse, spoilers, autobrake {:.3} M steps/s ({:.2}x the bare 747's cost)",
         best[2],

@@ -6,9 +6,13 @@ use plant::aircraft::GearRole;
 use plant::dynamics::Plant;
 use serde::Serialize;
 
-/// How long after the first main-wheel contact the touchdown's strut and spin-up loads are
-/// watched, s: the impact and the spin-up are over well within it.
+/// How long after the first main-wheel contact the touchdown's strut loads are watched, s: the
+/// impact is over well within it.
 pub const TOUCHDOWN_WINDOW_S: f64 = 3.0;
+
+/// How long after the first main-wheel contact the wheels' spin-up is watched, s: on ice a
+/// lightly loaded wheel takes seconds to spin up.
+pub const SPIN_UP_WINDOW_S: f64 = 30.0;
 
 /// Fraction of the ground speed a main wheel's rim speed must reach to count as spun up.
 pub const SPUN_UP_FRACTION: f64 = 0.98;
@@ -33,14 +37,17 @@ pub struct LandingSummary {
     pub veer_off_x_ft: Option<f64>,
     /// When it did, s.
     pub veer_off_time_s: Option<f64>,
-    /// Largest load on one main-gear unit in the touchdown window, lbf.
+    /// Largest load on one main-gear unit in the 3 s after the first contact
+    /// ([`TOUCHDOWN_WINDOW_S`]), lbf.
     pub peak_strut_load_lbf: f64,
     /// The same over the aircraft's weight.
     pub peak_strut_load_per_weight: f64,
     /// Largest spin-up drag on one main-gear wheel (before it has spun up), lbf (`None` under a
     /// law whose wheels do not spin: `paper`, `jsbsim`).
     pub peak_spin_up_load_lbf: Option<f64>,
-    /// Time from the first main-wheel contact until every main wheel had spun up, s.
+    /// Time from the first main-wheel contact until every main wheel had spun up (its rim speed
+    /// at [`SPUN_UP_FRACTION`] of the ground speed), s; `None` if one had not within
+    /// [`SPIN_UP_WINDOW_S`] or the wheels do not spin.
     pub spin_up_time_s: Option<f64>,
 }
 
@@ -89,8 +96,11 @@ impl LandingTracker {
         let x = plant.state.pos_ft.x;
         let y = plant.state.pos_ft.y;
         let down = self.s.touchdown_time_s;
+        let spinning = self.s.spin_up_time_s.is_none()
+            && self.radius_ft.iter().any(|r| r.is_some())
+            && down.is_none_or(|t0| t_s - t0 <= SPIN_UP_WINDOW_S);
         let in_window = down.is_none_or(|t0| t_s - t0 <= TOUCHDOWN_WINDOW_S);
-        if in_window || self.s.time_to_nose_down_s.is_none() {
+        if in_window || spinning || self.s.time_to_nose_down_s.is_none() {
             let out = plant.wheel_outputs();
             if down.is_none() && self.mains.iter().any(|&i| out[i].fz_lbf > 0.0) {
                 self.s.touchdown_time_s = Some(t_s);
@@ -102,11 +112,13 @@ impl LandingTracker {
                 {
                     self.s.time_to_nose_down_s = Some(t_s - t0);
                 }
-                if t_s - t0 <= TOUCHDOWN_WINDOW_S {
+                if t_s - t0 <= SPIN_UP_WINDOW_S {
                     let u = plant.ground_velocity_fps().truncate().length();
                     for &i in &self.mains {
                         let o = &out[i];
-                        self.s.peak_strut_load_lbf = self.s.peak_strut_load_lbf.max(o.fz_lbf);
+                        if t_s - t0 <= TOUCHDOWN_WINDOW_S {
+                            self.s.peak_strut_load_lbf = self.s.peak_strut_load_lbf.max(o.fz_lbf);
+                        }
                         if let Some(r) = self.radius_ft[i]
                             && !self.spun[i]
                         {
