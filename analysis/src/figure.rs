@@ -76,3 +76,19 @@ pub struct MetricFigure {
     /// Vertical lines (legend text, x).
     pub vlines: Vec<(String, f64)>,
 }
+
+/// The crosswind limit against runway friction beside a reference's step curves.
+pub struct CrosswindLimitFigure {
+    /// Title text.
+    pub title: String,
+    /// The friction axis, with how a reported coefficient maps onto it.
+    pub x_label: String,
+    /// The crosswind axis with its unit.
+    pub y_label: String,
+    /// The model's limits: (legend text, (mu, kt) in increasing mu).
+    pub series: Vec<(String, Vec<(f64, f64)>)>,
+    /// Step curves (legend text, corner points): the reference's table on the same axis.
+    pub steps: Vec<(String, Vec<(f64, f64)>)>,
+    /// The largest crosswind the search tried, kt (a limit here means "at least").
+    pub top_kt: f64,
+}

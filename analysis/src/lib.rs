@@ -7,6 +7,7 @@
 #![deny(missing_docs)]
 
 pub mod conditions;
+pub mod crosswind_limit;
 pub mod envelope;
 pub mod error;
 pub mod figure;

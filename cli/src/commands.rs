@@ -7,7 +7,7 @@ use clap::{Args, Parser, Subcommand};
 use plant::linear::LoadSplit;
 
 use crate::args::{ChaosArgs, ProbeArgs};
-use crate::{analysis, envelope, launcher, reports, simulate};
+use crate::{analysis, crosswind_limit, envelope, launcher, reports, simulate};
 
 /// The `rollout` command line.
 #[derive(Parser)]
@@ -95,6 +95,12 @@ enum Command {
     /// stays/leaves map; Monte Carlo seeds, shards (`--shard I/N`, 0-based, grid index mod N ==
     /// I) and `envelope merge`.
     Envelope(envelope::EnvelopeArgs),
+    /// The largest 90 deg crosswind a touchdown scenario's pilot keeps on the runway against
+    /// the tire's friction, with and without reverse, by bisection (crosswind_limit.csv,
+    /// summary.json, a plot beside Airbus's recommended maximum crosswind by reported friction);
+    /// `--certification`: each aircraft's dry limit against CS / 14 CFR 25.237 and 23.233;
+    /// `--braking`: the effective braking coefficient beside ESDU 71026's.
+    CrosswindLimit(crosswind_limit::CrosswindLimitArgs),
     /// Plot the timeseries.csv of a multi-process run (as `simulate` plots its own).
     PlotRun {
         /// Scenario file of the run.
@@ -222,6 +228,7 @@ pub fn run(cli: Cli) -> Result<()> {
         Command::Linearize(a) => analysis::linearize(&a.scenario, &a.set, a.speed_fps, a.json),
         Command::PilotLoop(a) => analysis::pilot_loop(&a.scenario, &a.set, a.speed_fps, a.json),
         Command::Envelope(args) => envelope::envelope(&args),
+        Command::CrosswindLimit(args) => crosswind_limit::crosswind_limit(&args),
         Command::Simulate { scenario, set, out } => simulate::simulate(&scenario, &set, &out),
         Command::Replay {
             run,

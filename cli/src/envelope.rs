@@ -81,10 +81,10 @@ pub struct RunArgs {
 }
 
 /// A rayon pool of `threads` workers (None: all cores) for the library's parallel maps.
-struct Pool(rayon::ThreadPool);
+pub(crate) struct Pool(rayon::ThreadPool);
 
 impl Pool {
-    fn new(threads: Option<usize>) -> Result<Pool> {
+    pub(crate) fn new(threads: Option<usize>) -> Result<Pool> {
         let pool = rayon::ThreadPoolBuilder::new()
             .num_threads(threads.unwrap_or(0))
             .build()

@@ -5,6 +5,7 @@
 pub mod analysis;
 pub mod args;
 pub mod commands;
+pub mod crosswind_limit;
 pub mod envelope;
 pub mod exit;
 pub mod launcher;

@@ -6,7 +6,9 @@ use std::ops::Range;
 use std::path::Path;
 use std::sync::Once;
 
-use analysis::figure::{EnvelopeFigure, LocusSeries, MetricFigure, Panel, RootLocus, TimeHistory};
+use analysis::figure::{
+    CrosswindLimitFigure, EnvelopeFigure, LocusSeries, MetricFigure, Panel, RootLocus, TimeHistory,
+};
 use anyhow::{Context, Result, anyhow};
 use plotters::coord::Shift;
 use plotters::coord::types::RangedCoordf64;
@@ -86,6 +88,8 @@ pub trait AnyArea {
     fn envelope(&self, fig: &EnvelopeFigure) -> Result<()>;
     /// Draws a metric against one varied key.
     fn metric(&self, fig: &MetricFigure) -> Result<()>;
+    /// Draws the crosswind limit against runway friction.
+    fn crosswind_limit(&self, fig: &CrosswindLimitFigure) -> Result<()>;
 }
 
 /// A backend-specific drawing area.
@@ -109,6 +113,10 @@ where
     }
     fn metric(&self, fig: &MetricFigure) -> Result<()> {
         render_metric(&self.0, fig).map_err(|e| anyhow!("drawing: {e:?}"))?;
+        self.0.present().map_err(|e| anyhow!("writing plot: {e:?}"))
+    }
+    fn crosswind_limit(&self, fig: &CrosswindLimitFigure) -> Result<()> {
+        render_crosswind_limit(&self.0, fig).map_err(|e| anyhow!("drawing: {e:?}"))?;
         self.0.present().map_err(|e| anyhow!("writing plot: {e:?}"))
     }
 }
@@ -635,5 +643,73 @@ fn render_metric<DB: DrawingBackend>(
             .legend(legend_line(BLUE.stroke_width(3)));
     }
     draw_legend(&mut chart, SeriesLabelPosition::UpperLeft, 13)?;
+    Ok(())
+}
+
+/// Writes the crosswind limit against friction to `stem.svg` and `stem.png`.
+pub fn save_crosswind_limit(fig: &CrosswindLimitFigure, stem: &Path) -> Result<()> {
+    save_both(stem, |area| area.crosswind_limit(fig))
+}
+
+/// The model's limit lines with dots, the reference's step curves (the first solid, the others
+/// dashed), the search's top as a dotted line.
+fn render_crosswind_limit<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    fig: &CrosswindLimitFigure,
+) -> Drawn<DB::ErrorType> {
+    area.fill(&WHITE)?;
+    let all = fig
+        .series
+        .iter()
+        .chain(&fig.steps)
+        .flat_map(|(_, p)| p.iter());
+    let (x1, y1) = all.fold((0.1f64, fig.top_kt), |(x, y), p| (x.max(p.0), y.max(p.1)));
+    let mut chart = ChartBuilder::on(area)
+        .caption(&fig.title, ("sans-serif", 22))
+        .margin(12)
+        .x_label_area_size(50)
+        .y_label_area_size(70)
+        .build_cartesian_2d(0.0..x1 * 1.02, 0.0..y1 * 1.08)?;
+    chart
+        .configure_mesh()
+        .x_desc(&fig.x_label)
+        .y_desc(&fig.y_label)
+        .label_style(("sans-serif", 14))
+        .axis_desc_style(("sans-serif", 16))
+        .light_line_style(RGBColor(235, 235, 235))
+        .draw()?;
+    for (k, (name, pts)) in fig.series.iter().enumerate() {
+        let color = Palette99::pick(k).to_rgba();
+        chart
+            .draw_series(LineSeries::new(pts.iter().copied(), color.stroke_width(2)))?
+            .label(name.clone())
+            .legend(legend_line(color.stroke_width(3)));
+        chart.draw_series(pts.iter().map(|&p| Circle::new(p, 4, color.filled())))?;
+    }
+    for (k, (name, pts)) in fig.steps.iter().enumerate() {
+        let style = if k == 0 {
+            BLACK.stroke_width(3)
+        } else {
+            RGBColor(120, 120, 120).stroke_width(2)
+        };
+        if k == 0 {
+            chart.draw_series(LineSeries::new(pts.iter().copied(), style))?
+        } else {
+            chart.draw_series(DashedLineSeries::new(pts.iter().copied(), 8, 6, style))?
+        }
+        .label(name.clone())
+        .legend(legend_line(style));
+    }
+    let top = RGBColor(0, 120, 200).stroke_width(1);
+    chart
+        .draw_series(DashedLineSeries::new(
+            [(0.0, fig.top_kt), (x1, fig.top_kt)],
+            3,
+            5,
+            top,
+        ))?
+        .label(format!("top of the search, {:.1} kt", fig.top_kt))
+        .legend(legend_line(top));
+    draw_legend(&mut chart, SeriesLabelPosition::LowerRight, 13)?;
     Ok(())
 }

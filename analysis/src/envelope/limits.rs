@@ -33,9 +33,8 @@ pub fn limits(grid: &Grid, rows: &[Row], par: &impl Parallel) -> Result<Vec<Limi
         .ok_or(AnalysisError::Usage("no varied key"))?;
     let m = last.values.len();
     par.try_map(grid.cases / m, |r| {
-        let row = &rows[r * m..(r + 1) * m];
-        let first = row.iter().position(|x| x.leaves());
-        let monotone = first.is_none_or(|j| row[j..].iter().all(|x| x.leaves()));
+        let row: Vec<bool> = rows[r * m..(r + 1) * m].iter().map(Row::leaves).collect();
+        let (first, monotone) = first_leaving(&row);
         let mut lim = Limit {
             at: grid.values(r * m)[..grid.vary.len() - 1].to_vec(),
             grid_stays: first.and_then(|j| j.checked_sub(1)).map(|j| last.values[j]),
@@ -49,23 +48,83 @@ pub fn limits(grid: &Grid, rows: &[Row], par: &impl Parallel) -> Result<Vec<Limi
             lim.grid_stays = last.values.last().copied();
         }
         if let (Some(tol), Some(lo), Some(hi)) = (grid.refine, lim.grid_stays, lim.grid_leaves) {
-            let (mut lo, mut hi) = (lo, hi);
             let mut base = grid.overrides(r * m);
             base.pop();
-            while hi - lo > tol {
-                let mid = 0.5 * (lo + hi);
+            let b = bisect(lo, hi, tol, |mid| {
                 let mut o = base.clone();
                 o.push(format!("{}={mid}", last.key));
-                lim.refine_runs += 1;
-                if run_one(&grid.scenario, &o)?.left_runway {
-                    hi = mid;
-                } else {
-                    lo = mid;
-                }
-            }
-            lim.refined_stays = Some(lo);
-            lim.refined_leaves = Some(hi);
+                Ok(run_one(&grid.scenario, &o)?.left_runway)
+            })?;
+            lim.refined_stays = Some(b.stays);
+            lim.refined_leaves = Some(b.leaves);
+            lim.refine_runs = b.runs;
         }
         Ok(lim)
     })
+}
+
+/// Where a row of verdicts (in the order of its increasing values; `true`: leaves the runway)
+/// first leaves, and whether every later value leaves too (the row is monotone).
+pub fn first_leaving(leaves: &[bool]) -> (Option<usize>, bool) {
+    let first = leaves.iter().position(|&l| l);
+    (first, first.is_none_or(|j| leaves[j..].iter().all(|&l| l)))
+}
+
+/// The end of a bisection: the last value that stayed, the first that left, the runs taken.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Bisection {
+    /// The largest value found to stay.
+    pub stays: f64,
+    /// The smallest value found to leave (within the tolerance above `stays`).
+    pub leaves: f64,
+    /// How many values were tried.
+    pub runs: u32,
+}
+
+/// Halves the bracket from `stays` (stays) to `leaves` (leaves) until it is no wider than
+/// `tol`, trying its midpoint with `leaves_at` (`Ok(true)`: the value leaves).
+pub fn bisect(
+    stays: f64,
+    leaves: f64,
+    tol: f64,
+    mut leaves_at: impl FnMut(f64) -> Result<bool>,
+) -> Result<Bisection> {
+    let (mut lo, mut hi, mut runs) = (stays, leaves, 0);
+    while hi - lo > tol {
+        let mid = 0.5 * (lo + hi);
+        runs += 1;
+        if leaves_at(mid)? {
+            hi = mid;
+        } else {
+            lo = mid;
+        }
+    }
+    Ok(Bisection {
+        stays: lo,
+        leaves: hi,
+        runs,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_bisection_closes_on_a_known_threshold_within_the_tolerance() {
+        let threshold = 13.37;
+        let b = bisect(0.0, 40.0, 0.25, |x| Ok(x > threshold)).unwrap();
+        assert!(b.stays <= threshold && threshold < b.leaves, "{b:?}");
+        assert!(b.leaves - b.stays <= 0.25);
+        // 40 / 2^n <= 0.25 first at n = 8.
+        assert_eq!(b.runs, 8);
+    }
+
+    #[test]
+    fn a_row_that_stays_again_after_leaving_is_not_monotone() {
+        assert_eq!(first_leaving(&[false, false, true, true]), (Some(2), true));
+        assert_eq!(first_leaving(&[false, true, false, true]), (Some(1), false));
+        assert_eq!(first_leaving(&[false, false]), (None, true));
+        assert_eq!(first_leaving(&[true]), (Some(0), true));
+    }
 }

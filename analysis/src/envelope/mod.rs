@@ -27,7 +27,7 @@ pub use csv::{
     write_envelope,
 };
 pub use grid::{parse_shard, parse_vary};
-pub use limits::{Limit, limits};
+pub use limits::{Bisection, Limit, bisect, first_leaving, limits};
 pub use monte_carlo::{mc_seed, wilson95};
 pub use runner::run_one;
 pub use summary::{EnvelopeSummary, finish};
