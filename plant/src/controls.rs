@@ -22,8 +22,8 @@ pub struct Controls {
     /// Center brake, 0 (off) to 1 (full): JSBSim's `fcs/center-brake-cmd-norm`
     /// (`FGFCS::SetCBrake`), read only by the `jsbsim` law's CENTER, NOSE and TAIL brake
     /// groups (see [`crate::jsbsim::BrakeGroup`]); the other laws brake a centerline wheel by
-    /// the pedals' mean ([`Controls::brake_at`]). 0, JSBSim's own default, wherever the
-    /// controls come from a wire command, which does not carry it.
+    /// the pedals' mean ([`Controls::brake_at`]). The wire command carries it
+    /// (`PilotCommand::v3`); JSBSim's own default is 0.
     pub brake_center: f64,
     /// Whether a lockable castering wheel is locked straight (see [`crate::aircraft::Caster`]).
     pub tail_wheel_locked: bool,

@@ -85,15 +85,8 @@ pub fn pilot_command(s: &PlantState, c: &Controls, seq: u64, pid: u32) -> PilotC
     PilotCommand {
         tick: s.tick,
         seq,
-        rudder_rad: c.rudder_rad,
-        aileron_rad: c.aileron_rad,
-        elevator_rad: c.elevator_rad,
-        nose_steer_rad: c.nose_steer_rad,
-        brake_left: c.brake_left,
-        brake_right: c.brake_right,
-        tail_wheel_locked: u32::from(c.tail_wheel_locked),
         pilot_pid: pid,
-        ..PilotCommand::default()
+        ..crate::sim::controls_command(c)
     }
 }
 
