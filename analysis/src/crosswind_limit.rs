@@ -545,7 +545,7 @@ impl FrictionSweep {
         let hi = mus.iter().copied().fold(0.45f64, f64::max);
         crate::figure::CrosswindLimitFigure {
             title: format!(
-                "{}: largest crosswind kept on the runway from touchdown",
+                "{}: largest crosswind kept on the runway from touchdown, by runway friction",
                 self.base.aircraft
             ),
             x_label: "runway friction: tire mu_max = reported friction coefficient".into(),

@@ -652,7 +652,7 @@ pub fn save_crosswind_limit(fig: &CrosswindLimitFigure, stem: &Path) -> Result<(
 }
 
 /// The model's limit lines with dots, the reference's step curves (the first solid, the others
-/// dashed), the search's top as a dotted line.
+/// dashed), the search's top as a dashed line where it is near them.
 fn render_crosswind_limit<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     fig: &CrosswindLimitFigure,
@@ -663,7 +663,10 @@ fn render_crosswind_limit<DB: DrawingBackend>(
         .iter()
         .chain(&fig.steps)
         .flat_map(|(_, p)| p.iter());
-    let (x1, y1) = all.fold((0.1f64, fig.top_kt), |(x, y), p| (x.max(p.0), y.max(p.1)));
+    let (x1, y1) = all.fold((0.1f64, 1.0f64), |(x, y), p| (x.max(p.0), y.max(p.1)));
+    // The search's top only where it is near the curves (far above, it would flatten them).
+    let show_top = fig.top_kt <= 1.3 * y1;
+    let y1 = if show_top { y1.max(fig.top_kt) } else { y1 };
     let mut chart = ChartBuilder::on(area)
         .caption(&fig.title, ("sans-serif", 22))
         .margin(12)
@@ -700,16 +703,18 @@ fn render_crosswind_limit<DB: DrawingBackend>(
         .label(name.clone())
         .legend(legend_line(style));
     }
-    let top = RGBColor(0, 120, 200).stroke_width(1);
-    chart
-        .draw_series(DashedLineSeries::new(
-            [(0.0, fig.top_kt), (x1, fig.top_kt)],
-            3,
-            5,
-            top,
-        ))?
-        .label(format!("top of the search, {:.1} kt", fig.top_kt))
-        .legend(legend_line(top));
+    if show_top {
+        let top = RGBColor(0, 120, 200).stroke_width(1);
+        chart
+            .draw_series(DashedLineSeries::new(
+                [(0.0, fig.top_kt), (x1, fig.top_kt)],
+                3,
+                5,
+                top,
+            ))?
+            .label(format!("top of the search, {:.1} kt", fig.top_kt))
+            .legend(legend_line(top));
+    }
     draw_legend(&mut chart, SeriesLabelPosition::LowerRight, 13)?;
     Ok(())
 }
