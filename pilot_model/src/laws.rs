@@ -380,7 +380,14 @@ impl Pilot {
         // At or past the stop either way: the clamp below cannot change the verdict.
         let saturated = l.rudder_saturated(rudder);
         let base = self.symmetric_brake(landing.as_ref(), nose_down);
-        let (brake_left, brake_right) = self.brakes(demand, base);
+        // Landing: no wheel braking of any kind before the nose wheel is down (the de-crab's
+        // rudder at its stop would otherwise brake one side in the first hundredth of a second,
+        // and disarm the autobrake).
+        let (brake_left, brake_right) = if landing.is_some() && !nose_down {
+            (0.0, 0.0)
+        } else {
+            self.brakes(demand, base)
+        };
 
         // Bank into swerve: decided once the rudder is at its stop and a swerve has begun,
         // latched, and started the operator's reaction time later.

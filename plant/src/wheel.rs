@@ -179,11 +179,12 @@ impl Brake {
                     b.onset_slip = slip;
                 } else if b.releasing
                     && (slip < 0.5 * b.onset_slip.min(a.slip_max)
-                        || (rate >= 0.0 && slip < b.onset_slip.min(a.slip_max)))
+                        || (rate <= 0.0 && slip < 0.5 * a.slip_max))
                 {
-                    // The wheel has recovered: its slip has halved, or has stopped falling
-                    // below where the skid began (the torque held gives a steady slip above
-                    // half of it, which waiting for the half would hold for ever).
+                    // The wheel has recovered: its slip has halved, or it no longer grows and
+                    // lies well inside the backstop (a held torque gives a steady slip, which
+                    // may stay above half the onset's: a rate alarm at a pedal's step trips at
+                    // a slip of 0.005 and the slip then settles at 0.008 under the torque held).
                     b.releasing = false;
                 }
                 let level = b.onset_lbf_ft;
