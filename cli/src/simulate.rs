@@ -23,6 +23,7 @@ pub fn simulate(scenario: &Path, overrides: &[String], out: &Path) -> Result<()>
     )?;
     plot_run(&sc.name, &wheel_names(&sc), &r.states, out)?;
     plot_wheels(&sc, &r.states, out)?;
+    plot_landing(&sc, &r.states, out)?;
     println!("{}", serde_json::to_string(&r.summary)?);
     Ok(())
 }
@@ -112,7 +113,8 @@ pub fn plot_recorded(scenario: &Path, overrides: &[String], out: &Path) -> Resul
         std::fs::read_to_string(&path).with_context(|| format!("reading {}", path.display()))?;
     let states = runtime::record::parse_csv(&text).with_context(|| path.display().to_string())?;
     plot_run(&sc.name, &wheel_names(&sc), &states, out)?;
-    plot_wheels(&sc, &states, out)
+    plot_wheels(&sc, &states, out)?;
+    plot_landing(&sc, &states, out)
 }
 
 /// Plots the braked wheels of a brush-law aircraft (`wheels.svg`, `wheels.png`): each one's slip
@@ -144,8 +146,9 @@ fn plot_wheels(sc: &Scenario, states: &[bridge::messages::PlantState], out: &Pat
         torque.push((
             format!("{} asked", g.name),
             series(&|s| {
+                // The pilot's pedal or the autobrake's, whichever is larger.
                 let pedal = if left { s.brake_left } else { s.brake_right };
-                pedal * cap
+                pedal.max(s.autobrake_pedal) * cap
             }),
         ));
         torque.push((
@@ -197,6 +200,89 @@ fn plot_wheels(sc: &Scenario, states: &[bridge::messages::PlantState], out: &Pat
             ],
         },
         &out.join("wheels"),
+    )
+}
+
+/// Plots the landing's systems and the gear's loads (`landing.svg`, `landing.png`) for a run
+/// that starts at touchdown or an aircraft with engines: each engine's net thrust; the
+/// reversers' positions, the spoilers' deployment and the autobrake's pedal; the loads on the
+/// main and on the other units; heading, pitch and rudder. Nothing otherwise.
+fn plot_landing(sc: &Scenario, states: &[bridge::messages::PlantState], out: &Path) -> Result<()> {
+    let ac = &sc.aircraft;
+    if sc.touchdown.is_none() && ac.engines.is_empty() {
+        return Ok(());
+    }
+    let series = |f: &dyn Fn(&bridge::messages::PlantState) -> f64| -> Vec<(f64, f64)> {
+        states.iter().map(|s| (s.time_s, f(s))).collect()
+    };
+    let thrust = ac
+        .engines
+        .iter()
+        .enumerate()
+        .map(|(i, e)| (e.name.clone(), series(&|s| s.engines[i].thrust_lbf)))
+        .collect();
+    let mut fractions: Vec<(String, Vec<(f64, f64)>)> = ac
+        .engines
+        .iter()
+        .enumerate()
+        .filter(|(_, e)| e.reverser.is_some())
+        .map(|(i, e)| {
+            (
+                format!("{} reverser", e.name),
+                series(&|s| s.engines[i].reverser_pos),
+            )
+        })
+        .collect();
+    if ac.spoilers.is_some() {
+        fractions.push(("spoilers".into(), series(&|s| s.spoiler_pos)));
+    }
+    if ac.autobrake.is_some() {
+        fractions.push(("autobrake pedal".into(), series(&|s| s.autobrake_pedal)));
+    }
+    fractions.push((
+        "pilot's pedals (mean)".into(),
+        series(&|s| 0.5 * (s.brake_left + s.brake_right)),
+    ));
+    let load = |main: bool| {
+        let units: Vec<usize> = ac
+            .gear
+            .iter()
+            .enumerate()
+            .filter(|(_, g)| (g.role == plant::aircraft::GearRole::Main) == main)
+            .map(|(k, _)| k)
+            .collect();
+        series(&|s| units.iter().map(|&k| s.wheels[k].fz_lbf).sum())
+    };
+    plot::save_time_history(
+        &TimeHistory {
+            title: format!("{}: landing", sc.name),
+            panels: vec![
+                Panel {
+                    y_label: "Net thrust, lbf".into(),
+                    lines: thrust,
+                },
+                Panel {
+                    y_label: "Reverser, spoilers, pedal (0-1)".into(),
+                    lines: fractions,
+                },
+                Panel {
+                    y_label: "Gear load, lbf".into(),
+                    lines: vec![
+                        ("main gear".into(), load(true)),
+                        ("nose / tail".into(), load(false)),
+                    ],
+                },
+                Panel {
+                    y_label: "deg".into(),
+                    lines: vec![
+                        ("heading".into(), series(&|s| s.heading_rad.to_degrees())),
+                        ("pitch".into(), series(&|s| s.pitch_rad.to_degrees())),
+                        ("rudder".into(), series(&|s| s.rudder_rad.to_degrees())),
+                    ],
+                },
+            ],
+        },
+        &out.join("landing"),
     )
 }
 

@@ -557,8 +557,16 @@ def write_outputs(out: Path, jr: list[dict[str, float]], rr: list[dict[str, floa
 
 
 def repo_root() -> Path:
-    """The repository (for configs/pilots/locked.toml): this file's ../../.. ."""
-    return Path(__file__).resolve().parents[3]
+    """The repository (for configs/pilots/locked.toml): this file's ../../.. in a source tree,
+    else the working directory or the nearest of its parents that has the file (an installed
+    package lives in a virtual environment, away from the repository)."""
+    rel = Path("configs") / "pilots" / "locked.toml"
+    here = Path(__file__).resolve().parents[3]
+    for d in [here, *([Path.cwd().resolve(), *Path.cwd().resolve().parents])]:
+        if (d / rel).is_file():
+            return d
+    raise FileNotFoundError(
+        f"{rel} not found beside {here} nor in {Path.cwd()} or a parent: run rollout-jsbsim from the repository")
 
 
 def scenario_text(model: str, maneuver: str, aircraft: Path, pilot: Path, st: Setup) -> str:
