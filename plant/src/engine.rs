@@ -2,8 +2,12 @@
 //! spool, reverse thrust through a reverser that travels in a set time, and the reverser
 //! efflux's loss of rudder effectiveness.
 //!
-//! The power fraction `s` (0 idle, 1 maximum) lags the power lever with the engine's spool
-//! time constant; the gross static thrust is `G = T_idle + (T_max - T_idle) s`.
+//! The spool speed `n` (0 idle, 1 maximum) runs toward the power lever at a constant rate, the
+//! engine's acceleration (and deceleration) limit: idle to maximum in `spool_up_s`, back in
+//! `spool_down_s`. The gross static thrust above idle goes as the square of the spool speed, as a
+//! fan's static thrust does: `G = T_idle + (T_max - T_idle) n^2`. So the thrust rises slowly at
+//! first and fast near the top, the S of a turbofan's spool-up (JSBSim's FGTurbine rate-limits
+//! N2 the same way), where a first-order lag would give most of its thrust at once.
 //!
 //! - A **turbofan**'s net thrust is `G (1 - k V)`: the gross thrust less the ram drag of the
 //!   air it swallows, linear in airspeed. With the reverser deployed a fraction `d`, the part
@@ -69,8 +73,10 @@ pub struct Engine {
     /// Propeller: the speed where the power's thrust equals the static thrust, ft/s
     /// (`550 eta_p P_max / T_max`; infinite for a turbofan).
     pub prop_speed_fps: f64,
-    /// Time constant of the spool, s.
-    pub spool_time_constant_s: f64,
+    /// Spool-up time, idle to maximum, s.
+    pub spool_up_s: f64,
+    /// Spool-down time, maximum to idle, s.
+    pub spool_down_s: f64,
     /// The reverser, if any.
     pub reverser: Option<Reverser>,
 }
@@ -87,7 +93,7 @@ pub struct EngineCommand {
 /// One engine's state, advanced once a step ([`Engine::advance`]).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct EngineState {
-    /// Power fraction, 0 (idle) to 1 (maximum).
+    /// Spool speed, 0 (idle) to 1 (maximum); the thrust above idle goes as its square.
     pub spool: f64,
     /// Reverser position, 0 (stowed) to 1 (deployed).
     pub reverser_pos: f64,
@@ -189,14 +195,15 @@ impl Engine {
             thrust_idle_lbf: f.thrust_idle_lbf,
             lapse_per_fps: f.thrust_lapse_per_fps,
             prop_speed_fps,
-            spool_time_constant_s: f.spool_time_constant_s,
+            spool_up_s: f.spool_up_s,
+            spool_down_s: f.spool_down_s,
             reverser,
         })
     }
 
     /// Advances `s` over a step of `dt_s` under `cmd`: the reverser travels toward what the
-    /// lever asks (it stays stowed when inoperative), the spool lags its demand (idle while
-    /// the reverser does not match the lever, zero once failed).
+    /// lever asks (it stays stowed when inoperative), the spool runs toward its demand at its
+    /// rate limit (idle while the reverser does not match the lever, zero once failed).
     pub fn advance(&self, s: &mut EngineState, cmd: EngineCommand, dt_s: f64) {
         let want = match self.reverser {
             Some(r) if cmd.reverse && !s.reverser_inop => {
@@ -215,15 +222,20 @@ impl Engine {
         } else {
             cmd.lever.clamp(0.0, 1.0)
         };
-        s.spool += (demand - s.spool) * (1.0 - (-dt_s / self.spool_time_constant_s).exp());
+        s.spool = if demand > s.spool {
+            (s.spool + dt_s / self.spool_up_s).min(demand)
+        } else {
+            (s.spool - dt_s / self.spool_down_s).max(demand)
+        };
     }
 
-    /// Gross static thrust at power fraction `spool`, lbf (0 once failed).
+    /// Gross static thrust at spool speed `spool`, lbf: `T_idle + (T_max - T_idle) n^2` (0 once
+    /// failed).
     pub fn gross_lbf(&self, s: &EngineState) -> f64 {
         if s.failed {
             0.0
         } else {
-            self.thrust_idle_lbf + (self.thrust_max_lbf - self.thrust_idle_lbf) * s.spool
+            self.thrust_idle_lbf + (self.thrust_max_lbf - self.thrust_idle_lbf) * s.spool * s.spool
         }
     }
 
@@ -298,7 +310,8 @@ mod tests {
             thrust_idle_lbf: 1_000.0,
             lapse_per_fps: 0.001,
             prop_speed_fps: f64::INFINITY,
-            spool_time_constant_s: 1.5,
+            spool_up_s: 5.0,
+            spool_down_s: 3.0,
             reverser: Some(Reverser {
                 efficiency: 0.4,
                 deploy_s: 2.0,
@@ -308,21 +321,42 @@ mod tests {
     }
 
     #[test]
-    fn the_spool_follows_the_first_order_lag_to_within_a_step() {
-        // 14 CFR 33.73: idle to 95 % in 3 time constants for a first-order lag.
+    fn the_thrust_reaches_95_percent_of_its_rise_at_the_square_law_s_time() {
+        // Thrust above idle as the square of a spool speed that ramps in spool_up_s: 95 % of
+        // the rise at spool_up_s sqrt(0.95); back down to 5 % at spool_down_s (1 - sqrt(0.05)).
         let e = fan();
         let mut s = EngineState::default();
         let dt = 0.001;
-        let cmd = EngineCommand {
+        let at = |e: &Engine, s: &EngineState| {
+            (e.gross_lbf(s) - e.thrust_idle_lbf) / (e.thrust_max_lbf - e.thrust_idle_lbf)
+        };
+        let up = EngineCommand {
             lever: 1.0,
             reverse: false,
         };
         let mut t = 0.0;
-        while s.spool < 0.95 {
-            e.advance(&mut s, cmd, dt);
+        // A quarter of the way in time, a sixteenth of the thrust: the S of a spool-up.
+        while t < 0.25 * e.spool_up_s - 0.5 * dt {
+            e.advance(&mut s, up, dt);
             t += dt;
         }
-        let closed = -(0.05f64).ln() * e.spool_time_constant_s;
+        assert!((at(&e, &s) - 1.0 / 16.0).abs() < 1e-3, "{}", at(&e, &s));
+        while at(&e, &s) < 0.95 {
+            e.advance(&mut s, up, dt);
+            t += dt;
+        }
+        let closed = e.spool_up_s * 0.95f64.sqrt();
+        assert!((t - closed).abs() <= 1.5 * dt, "{t} vs {closed}");
+        while s.spool < 1.0 {
+            e.advance(&mut s, up, dt);
+        }
+        let down = EngineCommand::default();
+        let mut t = 0.0;
+        while at(&e, &s) > 0.05 {
+            e.advance(&mut s, down, dt);
+            t += dt;
+        }
+        let closed = e.spool_down_s * (1.0 - 0.05f64.sqrt());
         assert!((t - closed).abs() <= 1.5 * dt, "{t} vs {closed}");
     }
 

@@ -106,10 +106,11 @@ fn drift(reverse: bool, seconds: f64) -> (f64, f64) {
 fn reverse_along_a_weathervaned_body_axis_adds_downwind_drift() {
     // The body axis points 5 deg left of the track (into the wind): reverse thrust along it has
     // a component sin(5 deg) of its size toward the downwind side (+y).
-    let (plain, h0) = drift(false, 8.0);
-    let (rev, h1) = drift(true, 8.0);
+    // 12 s: the reversers deploy in 2 s and the engines spool up in about 5 more.
+    let (plain, h0) = drift(false, 12.0);
+    let (rev, h1) = drift(true, 12.0);
     eprintln!(
-        "rudder at zero, weathervaned into 30 ft/s: offset after 8 s {plain:.2} ft without \
+        "rudder at zero, weathervaned into 30 ft/s: offset after 12 s {plain:.2} ft without \
          reverse (heading {:.2} deg), {rev:.2} ft with full reverse ({:.2} deg)",
         h0.to_degrees(),
         h1.to_degrees()

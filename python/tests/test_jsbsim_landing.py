@@ -107,6 +107,10 @@ def test_the_landing_metrics_file_has_every_row_and_both_reach_the_end_speed(
                                  "lateral_offset_within_10pct_of_jsbsim_peak"}
     for f in ("compare.csv", "compare.svg", "compare.png", "scenario.toml", "pilot_landing.toml"):
         assert (out / f).is_file(), f
+    # docs/validation.md's rows: the deceleration within 5 % and the peak offset within 10 % of
+    # JSBSim's in both cases (the one-reverser peak heading misses, and is not asked here).
+    assert m["targets"]["deceleration_within_5pct"], d
+    assert m["targets"]["lateral_offset_within_10pct_of_jsbsim_peak"], d
     if failed == "left":
         # The right reverser alone pulls rollout's aircraft right as it does JSBSim's.
         assert m["rollout"]["peak_lateral_offset_ft"] > 0.0 and m["jsbsim"]["peak_lateral_offset_ft"] > 0.0

@@ -132,19 +132,28 @@ def test_static_thrust_lapse_and_reverse_follow_jsbsim_within_the_plant_s_model(
     assert e["reverse_deploy_s"] > 0.0
 
 
-def test_the_spool_constant_loses_jsbsim_s_impulse(b737: dict[str, Any]) -> None:
+def test_the_square_law_spool_follows_jsbsim_s_steps_where_it_was_not_fitted(b737: dict[str, Any]) -> None:
+    # The importer fits spool_up_s at 95 % of the rise and spool_down_s at 5 % of it; the shape
+    # between (thrust above idle as the square of a ramp) is checked here at the half-way points
+    # and by the impulse each step loses, against JSBSim's own responses.
     e = b737["engines"][0]
+    up, down = e["spool_up_s"], e["spool_down_s"]
     j = Jsb()
     idle = j.throttle(0.0, 20.0)[-1]
     resp = j.throttle(1.0, 20.0)
     full = resp[-1]
-    # The impulse JSBSim's thrust lacks against an instant step, over 20 s.
-    lost = sum(full - y for y in resp) / 120.0
-    tau = e["spool_time_constant_s"]
-    lag_lost = (full - idle) * tau * (1.0 - math.exp(-20.0 / tau))
-    assert lag_lost == pytest.approx(lost, rel=0.02)
-    # And it is a turbofan's seconds, not a step: JSBSim's N2 is rate limited (60 -> 100 % in ~6 s).
-    assert 2.0 < tau < 10.0
+    fall = j.throttle(0.0, 20.0)
+    span = full - idle
+    dt = 1.0 / 120.0
+    t50 = next(k for k, y in enumerate(resp) if y >= idle + 0.5 * span) * dt
+    assert t50 == pytest.approx(up * math.sqrt(0.5), rel=0.1)
+    t50d = next(k for k, y in enumerate(fall) if y <= idle + 0.5 * span) * dt
+    assert t50d == pytest.approx(down * (1.0 - math.sqrt(0.5)), rel=0.15)
+    # The impulse JSBSim's thrust lacks against an instant step: the square law's is 2 up / 3 of the rise.
+    lost = sum(full - y for y in resp) * dt / span
+    assert lost == pytest.approx(up * 2.0 / 3.0, rel=0.15)
+    # A turbofan's seconds, not a step: JSBSim's N2 is rate limited (60 -> 100 % in ~6 s).
+    assert 2.0 < up < 12.0
 
 
 def test_the_spoilers_are_jsbsim_s_lift_factor_and_drag_term_and_its_travel(b737: dict[str, Any]) -> None:

@@ -46,8 +46,11 @@ file_table! {
         pub power_max_hp: f64 = num(0.0, 2e4, "hp"),
         /// Propeller: propulsive efficiency at speed (0 for a turbofan).
         pub propeller_efficiency: f64 = num(0.0, 1.0, ""),
-        /// Time constant of the spool (the power fraction's first-order lag), s.
-        pub spool_time_constant_s: f64 = num(0.01, 30.0, "s"),
+        /// Time for the spool to run from idle to maximum at its acceleration limit, s (the
+        /// spool speed moves at a constant rate; the thrust above idle goes as its square).
+        pub spool_up_s: f64 = num(0.01, 60.0, "s"),
+        /// Time for the spool to run down from maximum to idle, s.
+        pub spool_down_s: f64 = num(0.01, 60.0, "s"),
         /// Whether the engine has a reverser (a thrust reverser or a reversing propeller).
         pub reverser: bool = Kind::Bool,
         /// Reverser: the fraction of the gross thrust turned forward, 0..1 (0 without one).

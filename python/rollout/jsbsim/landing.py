@@ -302,6 +302,7 @@ track_deg = 0.0
 pitch_deg = {pitch_deg!r}
 bank_deg = 0.0
 y_ft = 0.0
+x_ft = 0.0
 {failures}
 [runway]
 width_ft = 1000.0
@@ -471,9 +472,11 @@ def fly_rollout(scenario: Path) -> tuple[list[dict[str, float]], dict[str, Any]]
         r = {"time_s": float(ts["time_s"][k]), "heading_deg": float(ts["heading_deg"][k]),
              "lateral_offset_ft": float(ts["y_ft"][k]), "x_ft": float(ts["x_ft"][k]),
              "ground_speed_fps": float(ts["ground_speed_fps"][k]), "pitch_deg": float(ts["pitch_deg"][k])}
-        for c in ("spoiler", "thrust0_lbf", "thrust1_lbf", "brake_left"):
+        # The CSV's names: the spoilers' deployment, each engine's net thrust, the left pedal.
+        for name, c in (("spoiler", "spoiler_pos"), ("thrust_left_lbf", "e0_thrust_lbf"),
+                        ("thrust_right_lbf", "e1_thrust_lbf"), ("brake_left", "brake_left")):
             if c in cols:
-                r[c] = float(ts[c][k])
+                r[name] = float(ts[c][k])
         rows.append(r)
     return rows, dict(run.summary)
 

@@ -7,8 +7,10 @@ thruster's ``<location>`` and ``<orient>``; its idle and maximum static thrust, 
 airspeed and its reverse thrust *measured* in JSBSim (``propulsion/engine[i]/thrust-lbs``, the
 engine running through ``propulsion/set-running``, spooled at rest with the brakes on, then
 re-initialized at each airspeed of :data:`FIT_SPEEDS_KT`: JSBSim's ``run_ic`` keeps a running
-engine at its throttle's steady state while the tables are looked up at the new Mach); the spool time constant of the first-order lag
-that loses the impulse JSBSim's response to a throttle step from idle to full at rest loses. A ``direct``
+engine at its throttle's steady state while the tables are looked up at the new Mach); the
+spool's up and down times from JSBSim's responses to throttle steps at rest (the plant's spool
+speed ramps at a constant rate with the thrust above idle as its square, as JSBSim's FGTurbine
+rate-limits N2; :func:`spool_fit`). A ``direct``
 thruster reverses by ``propulsion/engine[i]/reverser-angle-rad`` = pi (FGThruster multiplies the
 thrust by its cosine): JSBSim's full reverse is the whole net thrust turned back, with no travel
 time. The plant's full reverse is ``-G (eta + k V)`` (plant/src/engine.rs), so ``eta`` is the
@@ -28,6 +30,7 @@ import math
 import xml.etree.ElementTree as ET
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
 from .common import KT_TO_FPS, refuse
 from .fdm import Fdm, Probe, Rest, State
@@ -129,6 +132,7 @@ class EngineMeasure:
     idle_at_speed_lbf: list[float]
     step_t_s: list[float]
     step_lbf: list[float]
+    down_lbf: list[float]
 
 
 def _ic(f: Fdm, rest: Rest, speed_fps: float) -> None:
@@ -195,12 +199,21 @@ def measure_engines(f: Fdm, rest: Rest, n: int) -> list[EngineMeasure]:
         refuse(f"JSBSim's brakes did not hold the aircraft at full thrust (u {f['velocities/u-fps']:.2f} ft/s): "
                "cannot measure the static thrust")
     full = [thrust(i) for i in range(n)]
+    # The step back to idle, on the same time base; then the levers at full again for the
+    # speed runs (run_ic starts a running engine at its throttle).
+    levers(0.0)
+    down: list[list[float]] = [[] for _ in range(n)]
+    for _ in t:
+        f.run()
+        for i in range(n):
+            down[i].append(thrust(i))
+    levers(1.0)
     fwd = speeds(False)
     rev = speeds(True)
     levers(0.0)
     for b in ("left", "right", "center"):
         f[f"fcs/{b}-brake-cmd-norm"] = 0.0
-    return [EngineMeasure(idle[i], full[i], fwd[i], rev[i], idle_v[i], t, resp[i]) for i in range(n)]
+    return [EngineMeasure(idle[i], full[i], fwd[i], rev[i], idle_v[i], t, resp[i], down[i]) for i in range(n)]
 
 
 def lapse_fit(m: EngineMeasure) -> float:
@@ -219,23 +232,30 @@ def reverse_efficiency(m: EngineMeasure, k: float) -> float:
     return sum(-t / g - k * v for v, t in zip(vs, m.reverse_lbf)) / len(vs)
 
 
-def spool_fit(m: EngineMeasure) -> tuple[float, float]:
-    """The time constant ``tau`` of the first-order lag ``T = T_i + (T_m - T_i)(1 - exp(-t/tau))`` that
-    loses the same impulse as JSBSim's response to the throttle step: ``tau`` = the area between
-    the response and its final value over the step, ``integral (T_m - T) dt / (T_m - T_i)`` (a lag's
-    area is its ``tau``; what the speed lost over a run depends on is the thrust's integral), and
-    the lag's rms difference from the response as a fraction of ``T_m - T_i``."""
+def _first(ts: list[float], ys: list[float], hit: Any) -> float:
+    return next((t for t, y in zip(ts, ys) if hit(y)), float("nan"))
+
+
+def spool_fit(m: EngineMeasure) -> tuple[float, float, float, float]:
+    """The plant's spool (a spool speed ramping at a constant rate, the thrust above idle as its
+    square) fitted to JSBSim's throttle steps at rest: ``spool_up_s`` from the time the step up
+    takes to 95 % of its rise (``T sqrt(0.95)``), ``spool_down_s`` from the time the step down takes
+    to fall to 5 % of it (``T (1 - sqrt(0.05))``); and each model's rms difference from JSBSim's
+    response as a fraction of the rise."""
     span = m.max_lbf - m.idle_lbf
-    dt = m.step_t_s[0]
-    tau = sum((m.max_lbf - y) * dt for y in m.step_lbf) / span
-    rms = math.sqrt(sum((y - (m.idle_lbf + span * (1.0 - math.exp(-t / tau)))) ** 2
-                        for t, y in zip(m.step_t_s, m.step_lbf)) / len(m.step_t_s)) / span
-    return tau, rms
+    up = _first(m.step_t_s, m.step_lbf, lambda y: y >= m.idle_lbf + 0.95 * span) / math.sqrt(0.95)
+    down = _first(m.step_t_s, m.down_lbf, lambda y: y <= m.idle_lbf + 0.05 * span) / (1.0 - math.sqrt(0.05))
 
+    def rise(t: float) -> float:
+        return min(1.0, t / up) ** 2
 
-def _t63(m: EngineMeasure) -> float:
-    target = m.idle_lbf + 0.632 * (m.max_lbf - m.idle_lbf)
-    return next((t for t, y in zip(m.step_t_s, m.step_lbf) if y >= target), float("nan"))
+    def fall(t: float) -> float:
+        return max(0.0, 1.0 - t / down) ** 2
+
+    n = len(m.step_t_s)
+    rms_up = math.sqrt(sum((y - (m.idle_lbf + span * rise(t))) ** 2 for t, y in zip(m.step_t_s, m.step_lbf)) / n) / span
+    rms_down = math.sqrt(sum((y - (m.idle_lbf + span * fall(t))) ** 2 for t, y in zip(m.step_t_s, m.down_lbf)) / n) / span
+    return up, down, rms_up, rms_down
 
 
 ENGINE_NAMES = {2: ("left", "right")}
@@ -267,7 +287,7 @@ def engine_tables(f: Fdm, rest: Rest, root: ET.Element, root_dir: Path, xml_path
     for t, m, name in zip(th, ms, names):
         k = lapse_fit(m)
         eta = reverse_efficiency(m, k)
-        tau, rms = spool_fit(m)
+        up, down, rms_up, rms_down = spool_fit(m)
         v_hi = FIT_SPEEDS_KT[-1]
         x, y, z = t.xyz_in
         roll, pitch, yaw = t.orient_deg
@@ -287,10 +307,11 @@ def engine_tables(f: Fdm, rest: Rest, root: ET.Element, root_dir: Path, xml_path
             Line("thrust_lapse_per_fps", toml_float(k), "T = G (1 - k V) at throttle 1, " + fit),
             Line("power_max_hp", "0.0", "a turbofan"),
             Line("propeller_efficiency", "0.0", "a turbofan"),
-            Line("spool_time_constant_s", toml_float(tau), "the first-order lag losing the impulse JSBSim's thrust-lbs "
-                 f"loses after a throttle step 0 -> 1 at rest (area above the response over {SPOOL_RECORD_S:g} s / step); "
-                 f"JSBSim's N2 is rate limited, not first order: the lag is {100 * rms:.1f} % rms of the step off it, "
-                 f"63 % reached at {_t63(m):.2f} s"),
+            Line("spool_up_s", toml_float(up), "95 % of JSBSim's thrust-lbs rise after a throttle step 0 -> 1 at rest at "
+                 f"spool_up_s sqrt(0.95) (the plant's spool speed ramps, thrust above idle as its square); the "
+                 f"square law is {100 * rms_up:.1f} % rms of the rise off JSBSim's response over {SPOOL_RECORD_S:g} s"),
+            Line("spool_down_s", toml_float(down), "JSBSim's thrust-lbs back within 5 % of idle after the step 1 -> 0 at "
+                 f"spool_down_s (1 - sqrt(0.05)); the square law {100 * rms_down:.1f} % rms of the rise off it"),
             Line("reverser", "true", f"a direct thruster: JSBSim reverses it by propulsion/engine[{t.index}]/reverser-angle-rad"),
             Line("reverse_efficiency", toml_float(eta), "least squares of -T_rev(V)/G - k V (the plant's full reverse "
                  f"-G (eta + k V)) with reverser-angle-rad = pi at throttle 1, {fit}; JSBSim turns the whole net thrust "
