@@ -159,7 +159,9 @@ pub struct PlantState {
     pub ground_speed_fps: f64,
     /// True airspeed, ft/s.
     pub airspeed_fps: f64,
-    /// Aerodynamic sideslip angle, rad.
+    /// Sideslip over the ground, rad: the angle from the body heading to the horizontal direction
+    /// of motion over the runway (`Plant::ground_sideslip_rad`; the aerodynamic sideslip follows
+    /// from the body velocity, attitude and wind).
     pub sideslip_rad: f64,
     /// Rudder deflection actually applied this tick, rad.
     pub rudder_rad: f64,
