@@ -95,7 +95,7 @@ fn on_ice_in_a_crosswind_braking_costs_cornering_and_letting_go_of_the_brakes_ho
     // aircraft still stops. (Whether it stays on the runway is the pilot's: this pilot brakes
     // again as soon as the drift stops growing, heading back across the centerline, and since
     // the anti-skid re-applies once the wheel has recovered it overshoots upwind past the edge;
-    // docs/validation.md, "Braking on ice in a crosswind".)
+    // docs/physics.md, the anti-skid's table.)
     assert!(downwind_ft(&release) < downwind_ft(&braked));
     assert!(release.summary.rest_time_s.is_some());
     eprintln!(
