@@ -30,6 +30,10 @@ otherwise go on at FIFO 80 in the rt pass) and exits 128 + the signal.
 
 Options (a missing value is an error, exit 2):
   --out DIR              output directory (default out/bench)
+  --scenario FILE        the scenario of the lockstep and real-time runs (default
+                         configs/scenarios/sgs_1_34_bank_into_swerve.toml; a landing such as
+                         configs/scenarios/boeing_747_ice_reverse.toml times the plant with its
+                         engines, spoilers and autobrake)
   --install-cyclictest   install Debian's rt-tests with apt-get (as root) if cyclictest is
                          missing; nothing is installed without it
   -h, --help             this text
@@ -41,9 +45,11 @@ EOF
 
 out="$root/out/bench"
 install_cyclictest=0
+scenario="configs/scenarios/sgs_1_34_bank_into_swerve.toml"
 while [ $# -gt 0 ]; do
   case "$1" in
     --out) arg "$@"; out="$2"; shift 2 ;;
+    --scenario) arg "$@"; scenario="$2"; shift 2 ;;
     --install-cyclictest) install_cyclictest=1; shift ;;
     -h|--help) usage; exit 0 ;;
     *) die "unknown option $1 (see --help)" ;;
@@ -52,8 +58,8 @@ done
 mkdir -p "$out" || die "cannot create $out"
 out="$(cd "$out" && pwd)"
 cd "$root" || die "cannot enter $root"
+[ -f "$scenario" ] || die "--scenario $scenario: no such file"
 
-scenario="configs/scenarios/sgs_1_34_bank_into_swerve.toml"
 probe_s=10        # the unpinned probe's parts, and cyclictest beside its sleep loop
 probe_cpu0_s=5    # the probe on CPU 0 (then the lockstep chain)
 realtime_s=20     # the real-time run
