@@ -27,6 +27,8 @@ pub struct PilotContext {
     pub engines: usize,
     /// Which engines have a reverser (thrust reverser or reversing propeller).
     pub reversers: [bool; MAX_ENGINES],
+    /// The pedal above which the aircraft's autobrake disarms (`None` without an autobrake).
+    pub autobrake_disarm_pedal: Option<f64>,
 }
 
 impl PilotContext {
@@ -59,6 +61,7 @@ impl PilotContext {
             nose_wheels,
             engines: ac.engines.len().min(MAX_ENGINES),
             reversers,
+            autobrake_disarm_pedal: ac.autobrake.as_ref().map(|a| a.disarm_pedal),
         }
     }
 }
@@ -249,6 +252,8 @@ pub struct Pilot {
     swerve_triggered_tick: Option<u64>,
     /// Whether the pilot has let go of the brakes ([`crate::config::BrakeRelease`]).
     brakes_released: bool,
+    /// Whether the pilot's own pedal has disarmed the autobrake (it then brakes by hand).
+    autobrake_overridden: bool,
     /// The offset the pilot saw last, ft.
     last_offset_ft: f64,
     /// The landing technique's state (used only with a `[landing]` table).
@@ -269,6 +274,7 @@ impl Pilot {
             last: None,
             swerve_triggered_tick: None,
             brakes_released: false,
+            autobrake_overridden: false,
             last_offset_ft: 0.0,
             landing: LandingState::default(),
         }
@@ -388,6 +394,14 @@ impl Pilot {
         } else {
             self.brakes(demand, base)
         };
+        // A differential brake past the autobrake's disarm pedal has disarmed it: from then on
+        // the pilot brakes by hand (the file's `brake`), as a crew does.
+        if let (Some(ld), Some(disarm)) = (landing.as_ref(), self.ctx.autobrake_disarm_pedal)
+            && ld.autobrake > 0
+            && brake_left.max(brake_right) > disarm
+        {
+            self.autobrake_overridden = true;
+        }
 
         // Bank into swerve: decided once the rudder is at its stop and a swerve has begun,
         // latched, and started the operator's reaction time later.
@@ -488,7 +502,7 @@ impl Pilot {
 
     /// The symmetric brake on both sides, 0..1: without a `[landing]` table the file's `brake`
     /// throughout; with it, the file's `brake` from `brake_delay_s` after the nose wheel is down
-    /// with the autobrake off, and none with it on (the autobrake brakes). Off either way while
+    /// with the autobrake off or disarmed by the pilot's own pedal, and none while it brakes. Off either way while
     /// the pilot has let go of the brakes ([`Pilot::release_brakes`]).
     fn symmetric_brake(&self, landing: Option<&Landing>, nose_down: bool) -> f64 {
         if self.brakes_released {
@@ -496,7 +510,7 @@ impl Pilot {
         }
         match landing {
             None => self.cfg.brake,
-            Some(ld) if ld.autobrake > 0 => 0.0,
+            Some(ld) if ld.autobrake > 0 && !self.autobrake_overridden => 0.0,
             Some(ld) => {
                 let since = self.since_s(self.landing.nose_tick, self.tick);
                 if nose_down && since.is_some_and(|t| t >= ld.brake_delay_s) {
@@ -595,6 +609,7 @@ mod tests {
             nose_wheels: [false, false, true, false, false, false, false, false],
             engines: 2,
             reversers: [true, false, false, false],
+            autobrake_disarm_pedal: Some(0.25),
         };
         Pilot::new(cfg, ctx, 0.001)
     }
@@ -1134,6 +1149,15 @@ mod tests {
             (c.brake_left - 0.2).abs() < 1e-12 && c.brake_right == 0.0,
             "{c:?}"
         );
+        // A differential brake past the disarm pedal (0.25) has disarmed the autobrake: the
+        // pilot brakes by hand from then on, the file's 0.1 on both sides.
+        let c = p.command(&Observation {
+            heading_rad: 1.0,
+            ..rolling(1001, 0, 100)
+        });
+        assert!(c.brake_left > 0.25, "{c:?}");
+        let c = p.command(&rolling(1002, 0, 100));
+        assert_eq!((c.brake_left, c.brake_right), (0.1, 0.1));
     }
 
     #[test]

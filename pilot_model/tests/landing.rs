@@ -144,6 +144,7 @@ fn touchdown_747(crab_deg: f64, pitch_deg: f64) -> Plant {
         pitch_rad: pitch_deg.to_radians(),
         bank_rad: 0.0,
         y_ft: 0.0,
+        x_ft: 0.0,
     };
     Plant::touchdown(&ac, &td, &Runway::of(Surface::Dry), wind).unwrap()
 }
