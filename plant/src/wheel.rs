@@ -67,6 +67,11 @@ pub struct AntiSkid {
 /// ramping as the anti-skid re-applies, grows the slip by well under 0.1 per second.
 pub const ANTI_SKID_RATE_PER_S: f64 = 0.5;
 
+/// Slip-ratio rate, per second, slower than which a recovering wheel counts as settled: the end
+/// of a release whose slip has stopped falling short of half its onset's (a tenth of
+/// [`ANTI_SKID_RATE_PER_S`], assumed).
+pub const ANTI_SKID_SETTLED_PER_S: f64 = 0.05;
+
 /// Slip ratio below which the anti-skid does not release for a growing slip (the wheel's own
 /// vibration on its tread). Assumed.
 pub const ANTI_SKID_SLIP_MIN: f64 = 0.005;
@@ -179,12 +184,13 @@ impl Brake {
                     b.onset_slip = slip;
                 } else if b.releasing
                     && (slip < 0.5 * b.onset_slip.min(a.slip_max)
-                        || (rate <= 0.0 && slip < 0.5 * a.slip_max))
+                        || ((-ANTI_SKID_SETTLED_PER_S..=0.0).contains(&rate)
+                            && slip < 0.5 * a.slip_max))
                 {
-                    // The wheel has recovered: its slip has halved, or it no longer grows and
-                    // lies well inside the backstop (a held torque gives a steady slip, which
-                    // may stay above half the onset's: a rate alarm at a pedal's step trips at
-                    // a slip of 0.005 and the slip then settles at 0.008 under the torque held).
+                    // The wheel has recovered: its slip has halved, or it has settled (neither
+                    // growing nor falling faster than the settled rate) well inside the backstop. A held torque gives a steady
+                    // slip, which may stay above half the onset's: a rate alarm at a pedal's
+                    // step trips at a slip of 0.005 and the slip then settles at 0.008.
                     b.releasing = false;
                 }
                 let level = b.onset_lbf_ft;
