@@ -102,7 +102,8 @@ impl Autobrake {
             f64::NAN
         };
         s.last_speed_fps = i.speed_fps;
-        if i.pilot_pedal > self.disarm_pedal || (s.engaged && !i.levers_idle) {
+        // Only an armed autobrake (a level selected) can be disarmed.
+        if i.level > 0 && (i.pilot_pedal > self.disarm_pedal || (s.engaged && !i.levers_idle)) {
             s.disarmed = true;
         }
         let level = i.level as usize;

@@ -1,6 +1,6 @@
-//! A test aircraft with the landing's systems (no shipped aircraft has engines yet): the
-//! Cessna 182 of `configs/aircraft` with one reversible turbofan on its centerline, ground
-//! spoilers and a two-level autobrake, written beside a test's outputs.
+//! A test aircraft with all the landing's systems: the Cessna 182 of `configs/aircraft` with its
+//! propeller replaced by one reversible turbofan on its centerline, ground spoilers and a
+//! two-level autobrake, written beside a test's outputs.
 
 use std::path::{Path, PathBuf};
 
@@ -50,7 +50,9 @@ decel_fps2 = 7.0
 /// Writes the aircraft into `dir` and returns its path.
 pub(crate) fn write(dir: &Path) -> PathBuf {
     let root = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("..");
-    let base = std::fs::read_to_string(root.join("configs/aircraft/cessna_182.toml")).unwrap();
+    let file = std::fs::read_to_string(root.join("configs/aircraft/cessna_182.toml")).unwrap();
+    // The file's own [[engines]] (its propeller) come last: everything before them.
+    let base = file.split("\n[[engines]]").next().unwrap_or(&file);
     std::fs::create_dir_all(dir).unwrap();
     let p = dir.join("cessna_182_engine.toml");
     std::fs::write(&p, format!("{base}{SYSTEMS}")).unwrap();

@@ -270,12 +270,14 @@ name = "2"
 decel_fps2 = 7.0
 "#;
 
-/// A test aircraft with the landing's systems (no shipped aircraft has engines yet): the
-/// shipped Cessna 182 with [`ENGINE_SYSTEMS`], written into `dir`; its absolute path, for
-/// `--set aircraft=PATH`.
+/// A test aircraft with all the landing's systems: the shipped Cessna 182 with its propeller
+/// replaced by [`ENGINE_SYSTEMS`] (engine 0 is then the reversible turbofan), written into
+/// `dir`; its absolute path, for `--set aircraft=PATH`.
 pub fn engine_aircraft(dir: &Path) -> PathBuf {
-    let base = std::fs::read_to_string(root().join("configs/aircraft/cessna_182.toml"))
+    let file = std::fs::read_to_string(root().join("configs/aircraft/cessna_182.toml"))
         .expect("the shipped Cessna 182");
+    // The file's own [[engines]] come last: everything before them.
+    let base = file.split("\n[[engines]]").next().unwrap_or(&file);
     let p = dir.join("cessna_182_engine.toml");
     std::fs::write(&p, format!("{base}{ENGINE_SYSTEMS}")).expect("write the test aircraft");
     p
