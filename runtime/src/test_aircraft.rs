@@ -6,46 +6,8 @@ use std::path::{Path, PathBuf};
 
 use crate::scenario::Scenario;
 
-/// The systems appended to the Cessna 182's file.
-pub(crate) const SYSTEMS: &str = r#"
-[[engines]]
-name = "center"
-kind = "turbofan"
-xn_ft = 2.0
-yn_ft = 0.0
-zn_ft = 0.0
-thrust_pitch_deg = 0.0
-thrust_yaw_deg = 0.0
-thrust_max_lbf = 900.0
-thrust_idle_lbf = 60.0
-thrust_lapse_per_fps = 0.001
-power_max_hp = 0.0
-propeller_efficiency = 0.0
-spool_up_s = 1.0
-spool_down_s = 1.0
-reverser = true
-reverse_efficiency = 0.5
-reverse_deploy_s = 0.3
-reverse_rudder_loss = 0.2
-
-[spoilers]
-cl_full = -0.4
-cd_full = 0.08
-cm_full = 0.0
-deploy_s = 0.5
-
-[autobrake]
-integral_time_s = 1.0
-disarm_pedal = 0.9
-
-[[autobrake.levels]]
-name = "1"
-decel_fps2 = 4.0
-
-[[autobrake.levels]]
-name = "2"
-decel_fps2 = 7.0
-"#;
+/// The systems appended to the Cessna 182's file (the cross-process tests' own aircraft too).
+pub(crate) const SYSTEMS: &str = include_str!("../../tests/fixtures/engine_systems.toml");
 
 /// Writes the aircraft into `dir` and returns its path.
 pub(crate) fn write(dir: &Path) -> PathBuf {
@@ -55,7 +17,7 @@ pub(crate) fn write(dir: &Path) -> PathBuf {
     let base = file.split("\n[[engines]]").next().unwrap_or(&file);
     std::fs::create_dir_all(dir).unwrap();
     let p = dir.join("cessna_182_engine.toml");
-    std::fs::write(&p, format!("{base}{SYSTEMS}")).unwrap();
+    std::fs::write(&p, format!("{base}\n{SYSTEMS}")).unwrap();
     p
 }
 

@@ -230,45 +230,7 @@ pub fn wait_ticking(out: &Path, child: &mut Proc) {
 /// The systems [`engine_aircraft`] adds to the Cessna 182 (the same as the `runtime` crate's
 /// own test aircraft): one reversible turbofan on the centerline, ground spoilers and a
 /// two-level autobrake.
-const ENGINE_SYSTEMS: &str = r#"
-[[engines]]
-name = "center"
-kind = "turbofan"
-xn_ft = 2.0
-yn_ft = 0.0
-zn_ft = 0.0
-thrust_pitch_deg = 0.0
-thrust_yaw_deg = 0.0
-thrust_max_lbf = 900.0
-thrust_idle_lbf = 60.0
-thrust_lapse_per_fps = 0.001
-power_max_hp = 0.0
-propeller_efficiency = 0.0
-spool_up_s = 1.0
-spool_down_s = 1.0
-reverser = true
-reverse_efficiency = 0.5
-reverse_deploy_s = 0.3
-reverse_rudder_loss = 0.2
-
-[spoilers]
-cl_full = -0.4
-cd_full = 0.08
-cm_full = 0.0
-deploy_s = 0.5
-
-[autobrake]
-integral_time_s = 1.0
-disarm_pedal = 0.9
-
-[[autobrake.levels]]
-name = "1"
-decel_fps2 = 4.0
-
-[[autobrake.levels]]
-name = "2"
-decel_fps2 = 7.0
-"#;
+const ENGINE_SYSTEMS: &str = include_str!("../fixtures/engine_systems.toml");
 
 /// A test aircraft with all the landing's systems: the shipped Cessna 182 with its propeller
 /// replaced by [`ENGINE_SYSTEMS`] (engine 0 is then the reversible turbofan), written into
@@ -279,6 +241,6 @@ pub fn engine_aircraft(dir: &Path) -> PathBuf {
     // The file's own [[engines]] come last: everything before them.
     let base = file.split("\n[[engines]]").next().unwrap_or(&file);
     let p = dir.join("cessna_182_engine.toml");
-    std::fs::write(&p, format!("{base}{ENGINE_SYSTEMS}")).expect("write the test aircraft");
+    std::fs::write(&p, format!("{base}\n{ENGINE_SYSTEMS}")).expect("write the test aircraft");
     p
 }
