@@ -60,6 +60,10 @@ pub struct LandingTracker {
     mains: Vec<usize>,
     others: Vec<usize>,
     radius_ft: Vec<Option<f64>>,
+    /// Whether any unit has a spinning wheel (the spin-up is watched at all).
+    any_wheel: bool,
+    /// The main units with a spinning wheel, whose spin-up ends the watch.
+    spinning_mains: Vec<usize>,
     spun: Vec<bool>,
 }
 
@@ -75,17 +79,26 @@ impl LandingTracker {
                 .map(|(i, _)| i)
                 .collect()
         };
+        let radius_ft: Vec<Option<f64>> = ac
+            .gear
+            .iter()
+            .map(|g| g.wheel.map(|w| w.radius_ft))
+            .collect();
+        let mains = role(true);
+        let spinning_mains = mains
+            .iter()
+            .copied()
+            .filter(|&i| radius_ft[i].is_some())
+            .collect();
         LandingTracker {
             s: LandingSummary::default(),
             half_width_ft: 0.5 * width_ft,
             weight_lbf: ac.mass.mass_slug * plant::units::G_FPS2,
-            mains: role(true),
+            mains,
             others: role(false),
-            radius_ft: ac
-                .gear
-                .iter()
-                .map(|g| g.wheel.map(|w| w.radius_ft))
-                .collect(),
+            any_wheel: radius_ft.iter().any(|r| r.is_some()),
+            spinning_mains,
+            radius_ft,
             spun: vec![false; ac.gear.len()],
         }
     }
@@ -97,7 +110,7 @@ impl LandingTracker {
         let y = plant.state.pos_ft.y;
         let down = self.s.touchdown_time_s;
         let spinning = self.s.spin_up_time_s.is_none()
-            && self.radius_ft.iter().any(|r| r.is_some())
+            && self.any_wheel
             && down.is_none_or(|t0| t_s - t0 <= SPIN_UP_WINDOW_S);
         let in_window = down.is_none_or(|t0| t_s - t0 <= TOUCHDOWN_WINDOW_S);
         if in_window || spinning || self.s.time_to_nose_down_s.is_none() {
@@ -131,15 +144,9 @@ impl LandingTracker {
                             }
                         }
                     }
-                    let wheels: Vec<usize> = self
-                        .mains
-                        .iter()
-                        .copied()
-                        .filter(|&i| self.radius_ft[i].is_some())
-                        .collect();
                     if self.s.spin_up_time_s.is_none()
-                        && !wheels.is_empty()
-                        && wheels.iter().all(|&i| self.spun[i])
+                        && !self.spinning_mains.is_empty()
+                        && self.spinning_mains.iter().all(|&i| self.spun[i])
                     {
                         self.s.spin_up_time_s = Some(t_s - t0);
                     }
