@@ -698,8 +698,8 @@ impl Plant {
 
     /// The landing's systems over a step of `dt_s`: the engines' reversers and spools (an
     /// engine set to fail at touchdown fails at the first main-wheel contact), the spoilers'
-    /// logic and travel, and the autobrake, whose pedal (with the failed brakes) is written
-    /// into each unit's wheel command.
+    /// logic and travel, and the autobrake, whose pedal, when it moves, is written into each
+    /// unit's wheel command.
     fn run_systems(&mut self, dt_s: f64) {
         let c = self.controls;
         let ne = self.ac.engines.len();
@@ -735,9 +735,14 @@ impl Plant {
                 speed_fps: self.ground_velocity_fps().truncate().length(),
                 full_decel_fps2: self.full_decel_fps2,
             };
-            self.autobrake_pedal = ab.step(&mut self.autobrake, &inp, dt_s);
+            let pedal = ab.step(&mut self.autobrake, &inp, dt_s);
+            // The wheel commands follow the controls (set_controls) and the failures
+            // (set_failures) already: only a moved autobrake pedal changes them here.
+            if pedal != self.autobrake_pedal {
+                self.autobrake_pedal = pedal;
+                self.update_wheel_commands();
+            }
         }
-        self.update_wheel_commands();
     }
 
     /// Sets the controls applied from now on, clamped to the aircraft's limits; returns
