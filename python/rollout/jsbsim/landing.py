@@ -37,7 +37,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from .common import KT_TO_FPS
+from .common import KT_TO_FPS, SCENARIO_TAIL
 from .fdm import Fdm, Rest
 
 DT_S = 0.001
@@ -304,44 +304,7 @@ bank_deg = 0.0
 y_ft = 0.0
 x_ft = 0.0
 {failures}
-[runway]
-width_ft = 1000.0
-surface = "dry"
-slope_pct = 0.0
-cross_slope_pct = 0.0
-
-[wind]
-crosswind_fps = {wind_fps!r}
-crosswind_ramp_s = 0.0
-doublet_fps = 0.0
-doublet_start_s = 0.0
-doublet_end_s = 0.0
-gust_fps = 0.0
-gust_start_s = 0.0
-gust_length_s = 0.0
-turbulence_model = "none"
-turbulence_sigma_fps = 0.0
-turbulence_time_constant_s = 0.0
-dryden_w20_fps = 0.0
-dryden_height_ft = 0.0
-turbulence_seed = 0
-
-[processes]
-pilot = "pilot"
-gust = "gust"
-
-[realtime]
-mode = "off"
-policy = "fifo"
-plant_priority = 80
-pilot_priority = 79
-gust_priority = 78
-lock_memory = true
-cpu_dma_latency_us = 0
-plant_cpus = "0"
-pilot_cpus = "1"
-gust_cpus = "1"
-"""
+""" + SCENARIO_TAIL
 
 
 def _mains_height_ft(gear: list[dict[str, Any]], pitch_rad: float) -> float:

@@ -40,7 +40,7 @@ from typing import Any
 
 import numpy as np
 
-from .common import KT_TO_FPS, ImportRefused, refuse
+from .common import KT_TO_FPS, SCENARIO_TAIL, ImportRefused, refuse
 from .fdm import Fdm, resolve, settle_on_gear, stdout_to_stderr
 from . import landing
 from .importer import import_aircraft
@@ -82,44 +82,7 @@ bank_deg = 0.0
 pitch_deg = {pitch_deg!r}
 settle_pitch = true
 
-[runway]
-width_ft = 1000.0
-surface = "dry"
-slope_pct = 0.0
-cross_slope_pct = 0.0
-
-[wind]
-crosswind_fps = 0.0
-crosswind_ramp_s = 0.0
-doublet_fps = 0.0
-doublet_start_s = 0.0
-doublet_end_s = 0.0
-gust_fps = 0.0
-gust_start_s = 0.0
-gust_length_s = 0.0
-turbulence_model = "none"
-turbulence_sigma_fps = 0.0
-turbulence_time_constant_s = 0.0
-dryden_w20_fps = 0.0
-dryden_height_ft = 0.0
-turbulence_seed = 0
-
-[processes]
-pilot = "pilot"
-gust = "gust"
-
-[realtime]
-mode = "off"
-policy = "fifo"
-plant_priority = 80
-pilot_priority = 79
-gust_priority = 78
-lock_memory = true
-cpu_dma_latency_us = 0
-plant_cpus = "0"
-pilot_cpus = "1"
-gust_cpus = "1"
-"""
+""" + SCENARIO_TAIL
 
 
 class BadInput(Exception):
@@ -337,7 +300,7 @@ def validate(name: str, maneuver: str, speed_kt: float, size: float, out: Path, 
     scenario = out / "scenario.toml"
     scenario.write_text(SCENARIO.format(name=model, maneuver=maneuver, size=size, speed_kt=speed_kt,
                                         aircraft=json.dumps(str(aircraft.resolve())), dt=DT_S, duration=duration_s,
-                                        speed_fps=speed_fps, pitch_deg=rest.theta_deg))
+                                        speed_fps=speed_fps, pitch_deg=rest.theta_deg, wind_fps=0.0))
     # rollout's static loads: the same scenario at rest, 2 s to settle, the last 0.1 s averaged.
     rest_sim = rollout.Sim(scenario, {"initial.speed_fps": 0.0, "duration_s": 2.0})
     rest_sim.advance(1900)
