@@ -14,7 +14,8 @@ from collections.abc import Callable
 from dataclasses import dataclass, field
 
 from .common import KT_TO_FPS, refuse
-from .fdm import CONTROL_PROPS, Fdm, Probe, Rest, State
+from .fcs import Channel, Controls, Graph, path_nodes, trace_fdm
+from .fdm import Fdm, Probe, Rest, State
 from .render import Line, toml_float, toml_string
 from .xml import beta_table_extent
 
@@ -23,10 +24,14 @@ Coeffs = dict[str, float]
 their derivatives."""
 
 COMMANDS = ("fcs/rudder-cmd-norm", "fcs/elevator-cmd-norm", "fcs/aileron-cmd-norm", "fcs/steer-cmd-norm")
-"""The pilot's commands, held at 0 for the probes (and the throttle where there is one)."""
+"""FGFCS's pilot commands, held at 0 for the probes with the traced ones (:mod:`.fcs`; and the
+throttle where there is one)."""
 
 CONTROL_STEP = 0.1
 """The command step of the control derivatives: +/- this, normalized."""
+
+CONTROL_STEPS = (CONTROL_STEP, 1.0)
+"""The command steps tried in turn until the surface moves (a dead band in the FCS)."""
 
 
 class Roll:
@@ -60,9 +65,10 @@ class Roll:
         cp, cm = self.coeffs(make(h)), self.coeffs(make(-h))
         return {k: (cp[k] - cm[k]) / (2.0 * h) for k in cp}
 
-    def settle(self) -> dict[str, float]:
-        """The FCS's surface positions settled at the reference state (:meth:`Probe.settle_controls`)."""
-        return self.probe.settle_controls(self.st())
+    def settle(self, props: list[str] | None = None) -> dict[str, float]:
+        """The FCS's properties ``props`` (default: FGFCS's own surface positions) settled at the
+        reference state (:meth:`Probe.settle_controls`)."""
+        return self.probe.settle_controls(self.st()) if props is None else self.probe.settle_controls(self.st(), props)
 
 
 @dataclass
@@ -120,75 +126,115 @@ def drag_polar(roll: Roll, c0: Coeffs) -> tuple[float, float, str]:
 
 @dataclass
 class Surfaces:
-    """The surface positions each command moves, rad, from the FCS's settled positions; the
-    ailerons' as the plant's one aileron angle, with which sides moved recorded."""
+    """The channels traced from what JSBSim's aerodynamics reads (:func:`rollout.jsbsim.fcs.trace_fdm`)
+    and the properties the probes settle: every channel's surface positions."""
 
-    base: dict[str, float]
-    """The settled positions at zero command."""
-    moved: dict[str, float] = field(default_factory=dict)
-    """The largest movement seen of each aileron (``left``, ``right``), rad."""
+    controls: Controls
 
-    @staticmethod
-    def rudder(ps: dict[str, float]) -> float:
-        """The rudder's position."""
-        return ps["fcs/rudder-pos-rad"]
+    def channel(self, name: str) -> Channel:
+        """The channel ``name``, refused in one line when the aerodynamics reads no surface of it."""
+        return self.controls.channel(name)
 
-    @staticmethod
-    def elevator(ps: dict[str, float]) -> float:
-        """The elevator's position."""
-        return ps["fcs/elevator-pos-rad"]
+    def props(self) -> list[str]:
+        """Every surface position the plant's angles are read from."""
+        out: list[str] = []
+        for ch in self.controls.channels.values():
+            out += [p for p in ch.props() if p not in out]
+        return out
 
-    def aileron(self, ps: dict[str, float]) -> float:
-        """The aileron angle: half the difference of the two sides' movements, or the
-        difference when one side moves."""
-        lft = ps["fcs/left-aileron-pos-rad"] - self.base["fcs/left-aileron-pos-rad"]
-        rgt = ps["fcs/right-aileron-pos-rad"] - self.base["fcs/right-aileron-pos-rad"]
-        self.moved["left"] = max(self.moved.get("left", 0.0), abs(lft))
-        self.moved["right"] = max(self.moved.get("right", 0.0), abs(rgt))
-        if abs(lft) > 1e-9 and abs(rgt) > 1e-9:
-            return 0.5 * (lft - rgt)
-        return lft - rgt
-
+    @property
     def aileron_definition(self) -> str:
-        """How :meth:`aileron` was taken, by the sides that moved."""
-        both = self.moved.get("left", 0) > 1e-9 and self.moved.get("right", 0) > 1e-9
-        return ("(fcs/left-aileron-pos-rad - fcs/right-aileron-pos-rad)/2" if both
-                else "fcs/left-aileron-pos-rad - fcs/right-aileron-pos-rad (one side moves)")
+        """How the plant's aileron angle is taken from what the aerodynamics reads."""
+        return self.channel("aileron").definition()
 
 
-def control_derivative(roll: Roll, cmd: str, h: float, pos: Callable[[dict[str, float]], float]) -> Coeffs:
-    """The coefficients' derivative per rad of the surface position ``pos`` that JSBSim's
-    command ``cmd`` stepped to +/-``h`` produces; refused if the step moves no surface."""
+def frozen_diagnosis(roll: Roll, ch: Channel, g: Graph) -> str:
+    """Why ``ch``'s surface stays put under its command: the components between the command and
+    the surface whose output holds while an input moves (command +1 against -1, the FCS run to
+    rest each time)."""
     f = roll.f
-    out: list[tuple[Coeffs, float]] = []
-    for s in (h, -h):
-        f[cmd] = s
-        ps = roll.settle()
-        out.append((roll.coeffs(roll.st()), pos(ps)))
-    f[cmd] = 0.0
-    roll.settle()
-    dpos = out[0][1] - out[1][1]
-    if abs(dpos) < 1e-9:
-        refuse(f"{cmd} +/-{h} moved none of {', '.join(CONTROL_PROPS)}: cannot find the surface JSBSim's aerodynamics reads")
-    return {k: (out[0][0][k] - out[1][0][k]) / dpos for k in out[0][0]}
+    nodes = sorted(set().union(*(path_nodes(g, ch.command, p) for p in ch.props())) - {ch.command})
+    vals = []
+    for c in (1.0, -1.0):
+        f[ch.command] = c
+        roll.settle(nodes)
+        vals.append({n: f[n] if f.has(n) else 0.0 for n in nodes})
+    f[ch.command] = 0.0
+    roll.settle(nodes)
+    moved = {n for n in nodes if abs(vals[0][n] - vals[1][n]) > 1e-9} | {ch.command}
+    stuck = []
+    for n in nodes:
+        # A component whose output holds while an input moves, and nothing after it on the way
+        # to the surface moves (an integrator at its clip with a moving summer after it is not it).
+        if n in moved or any(m in moved for m in nodes if m != n and g.depends(m, n)):
+            continue
+        for w in g.writers.get(n, []):
+            if any(i in moved for i in w.inputs):
+                stuck.append(f"{w.where} (input {', '.join(i for i in w.inputs if i in moved)} moves, output {n} "
+                             f"stays at {vals[0][n]:g}{'; ' + w.note if w.note else ''})")
+    return "; ".join(stuck) if stuck else "no component between them moves"
+
+
+def control_derivative(roll: Roll, ch: Channel, props: list[str]) -> tuple[Coeffs | None, float]:
+    """The coefficients' derivative per rad of ``ch``'s angle (:meth:`Channel.angle_rad`) that
+    stepping its command to +/- each of :data:`CONTROL_STEPS` in turn produces, with the step
+    that moved it; None when no step moves the surface (the FCS run to rest each time)."""
+    f = roll.f
+    h = CONTROL_STEPS[-1]
+    for h in CONTROL_STEPS:
+        out: list[tuple[Coeffs, float]] = []
+        for s in (h, -h):
+            f[ch.command] = s
+            roll.settle(props)
+            out.append((roll.coeffs(roll.st()), ch.angle_rad(f)))
+        f[ch.command] = 0.0
+        roll.settle(props)
+        dpos = out[0][1] - out[1][1]
+        if abs(dpos) >= 1e-9:
+            return {k: (out[0][0][k] - out[1][0][k]) / dpos for k in out[0][0]}, h
+    return None, h
 
 
 @dataclass
 class ControlDerivatives:
-    """The derivatives per rad of rudder, elevator and aileron, and how the aileron was taken."""
+    """The derivatives per rad of rudder, elevator and aileron, how each angle was taken and the
+    command step, and the channels JSBSim's FCS never moves (with why)."""
 
     rudder: Coeffs
     elevator: Coeffs
     aileron: Coeffs
     aileron_definition: str
+    sources: dict[str, str] = field(default_factory=dict)
+    """Each channel's "per rad of ..." source, for the [aero] comments."""
+    frozen: dict[str, str] = field(default_factory=dict)
+    """The channels whose surface no command step moves, and the diagnosis."""
+
+
+SENSE = {"rudder": "JSBSim's positive rudder: trailing edge left, as the plant's",
+         "elevator": "positive trailing edge down", "aileron": "positive rolls right"}
+"""Each channel's sign convention, JSBSim's and the plant's."""
 
 
 def control_derivatives(roll: Roll, surfaces: Surfaces) -> ControlDerivatives:
-    """Rudder, elevator and aileron derivatives (:func:`control_derivative`), in this order."""
-    d_dr = control_derivative(roll, "fcs/rudder-cmd-norm", CONTROL_STEP, surfaces.rudder)
-    d_de = control_derivative(roll, "fcs/elevator-cmd-norm", CONTROL_STEP, surfaces.elevator)
-    d_da = control_derivative(roll, "fcs/aileron-cmd-norm", CONTROL_STEP, surfaces.aileron)
-    return ControlDerivatives(d_dr, d_de, d_da, surfaces.aileron_definition())
+    """Rudder, elevator and aileron derivatives (:func:`control_derivative`), in this order; a
+    channel whose surface JSBSim's FCS never moves gets zero derivatives (the plant's limit of 0
+    deg then holds its surface at 0 too, :func:`control_limits`)."""
+    props = surfaces.props()
+    out: dict[str, Coeffs] = {}
+    sources: dict[str, str] = {}
+    frozen: dict[str, str] = {}
+    for name in ("rudder", "elevator", "aileron"):
+        ch = surfaces.channel(name)
+        d, h = control_derivative(roll, ch, props)
+        if d is None:
+            frozen[name] = frozen_diagnosis(roll, ch, surfaces.controls.graph)
+            d = {k: 0.0 for k in ("CY", "CL", "CD", "Cl", "Cm", "Cn", "qbar")}
+            sources[name] = (f"0: {ch.command} +/-{h:g} moves none of {', '.join(ch.props())} (JSBSim's FCS holds "
+                             "the surface: the header says where)")
+        else:
+            sources[name] = f"per rad of {ch.definition()}, {ch.command} +/-{h:g} ({SENSE[name]})"
+        out[name] = d
+    return ControlDerivatives(out["rudder"], out["elevator"], out["aileron"], surfaces.aileron_definition, sources, frozen)
 
 
 @dataclass
@@ -244,9 +290,9 @@ def aero_lines(roll: Roll, d: Derivatives, polar: tuple[float, float, str], ctl:
     r_s = "central difference of r b/2V +/-0.01 (ic/r-rad_sec)"
     q_s = "central difference of q c/2V +/-0.01 (ic/q-rad_sec)"
     a_s = "central difference of alpha +/-1 deg about alpha0 (ic/w-fps)"
-    dr_s = f"per rad of fcs/rudder-pos-rad, fcs/rudder-cmd-norm +/-{hc} (JSBSim's positive rudder: trailing edge left, as the plant's)"
-    de_s = f"per rad of fcs/elevator-pos-rad, fcs/elevator-cmd-norm +/-{hc} (positive trailing edge down)"
-    da_s = f"per rad of {ctl.aileron_definition}, fcs/aileron-cmd-norm +/-{hc} (positive rolls right)"
+    dr_s = ctl.sources.get("rudder", f"per rad of fcs/rudder-pos-rad, fcs/rudder-cmd-norm +/-{hc} ({SENSE['rudder']})")
+    de_s = ctl.sources.get("elevator", f"per rad of fcs/elevator-pos-rad, fcs/elevator-cmd-norm +/-{hc} ({SENSE['elevator']})")
+    da_s = ctl.sources.get("aileron", f"per rad of {ctl.aileron_definition}, fcs/aileron-cmd-norm +/-{hc} ({SENSE['aileron']})")
     cl_alpha = d_a["CL"]
     cm_alpha = d_a["Cm"]
     lines = [
@@ -335,24 +381,32 @@ def side_parts(roll: Roll, xml_root: ET.Element, d: Derivatives, notes: list[str
     return side
 
 
-def control_limits(roll: Roll, surfaces: Surfaces, aileron_definition: str) -> list[Line]:
-    """The [controls] keys: the surface positions the FCS gives at full command, the larger
-    side as the plant's symmetric limit; refused outside the plant's 0..60 deg."""
+def control_limits(roll: Roll, surfaces: Surfaces, ctl_d: ControlDerivatives) -> list[Line]:
+    """The [controls] keys: each channel's angle (:meth:`Channel.angle_rad`) the FCS gives at
+    full command (its command +/-1, the FCS run to rest), the larger side as the plant's
+    symmetric limit; 0 for a channel the FCS never moves (``ctl_d.frozen``: the plant then holds
+    that surface at 0, as JSBSim does); refused outside the plant's 0..60 deg."""
     f = roll.f
+    props = surfaces.props()
     ctl: list[Line] = []
-    for key, cmd, pos, label in (("rudder_max_deg", "fcs/rudder-cmd-norm", surfaces.rudder, "fcs/rudder-pos-rad"),
-                                 ("aileron_max_deg", "fcs/aileron-cmd-norm", surfaces.aileron, aileron_definition),
-                                 ("elevator_max_deg", "fcs/elevator-cmd-norm", surfaces.elevator, "fcs/elevator-pos-rad")):
+    for key, name in (("rudder_max_deg", "rudder"), ("aileron_max_deg", "aileron"), ("elevator_max_deg", "elevator")):
+        ch = surfaces.channel(name)
         ends = []
         for s in (1.0, -1.0):
-            f[cmd] = s
-            ends.append(math.degrees(pos(roll.settle())))
-        f[cmd] = 0.0
-        roll.settle()
+            f[ch.command] = s
+            roll.settle(props)
+            ends.append(math.degrees(ch.angle_rad(f)))
+        f[ch.command] = 0.0
+        roll.settle(props)
         m = max(abs(e) for e in ends)
+        label = ch.definition()
+        if name in ctl_d.frozen and m < 1e-9:
+            ctl.append(Line(key, "0.0", f"{ch.command} +1/-1 leaves {', '.join(ch.props())} unmoved (JSBSim's FCS "
+                             f"holds the surface: the header says where): the plant's {name} held at 0 too"))
+            continue
         if not 0.0 < m <= 60.0:
-            refuse(f"{cmd} +/-1 gives {label} {ends[0]:.3g}/{ends[1]:.3g} deg: outside the plant's 0..60 deg")
-        ctl.append(Line(key, toml_float(m), f"{label} at {cmd} +1/-1: {ends[0]:.3g}/{ends[1]:.3g} deg (the FCS's "
+            refuse(f"{ch.command} +/-1 gives the {name} angle {ends[0]:.3g}/{ends[1]:.3g} deg ({label}): outside the plant's 0..60 deg")
+        ctl.append(Line(key, toml_float(m), f"{label}, at {ch.command} +1/-1: {ends[0]:.3g}/{ends[1]:.3g} deg (the FCS's "
                          "<range>/<clipto>); the plant's limit is symmetric: the larger"))
     return ctl
 
@@ -380,13 +434,17 @@ def aero_tables(f: Fdm, rest: Rest, speed_kt: float, xml_root: ET.Element,
     alpha_lo_deg, alpha_hi_deg): the flaps set first and the longitudinal keys fitted over that
     range of alpha (:func:`alpha_fit`). Also returns the probe (its FCS state as left)."""
     roll = Roll(f, rest, speed_kt)
-    for k in COMMANDS:
+    controls = trace_fdm(f)
+    for k in dict.fromkeys(COMMANDS + tuple(controls.commands())):
         f[k] = 0.0
     if f.has("fcs/throttle-cmd-norm"):
         f["fcs/throttle-cmd-norm"] = 0.0
     if landing is not None:
         set_flaps(roll, landing[0])
-    surfaces = Surfaces(roll.settle())
+    surfaces = Surfaces(controls)
+    for name in ("rudder", "elevator", "aileron"):
+        surfaces.channel(name)
+    roll.settle(surfaces.props())
     d = derivatives(roll)
     polar = drag_polar(roll, d.c0)
     ctl_d = control_derivatives(roll, surfaces)
@@ -394,9 +452,13 @@ def aero_tables(f: Fdm, rest: Rest, speed_kt: float, xml_root: ET.Element,
     aero = aero_lines(roll, d, polar, ctl_d, fit)
     notes = [f"JSBSim terms in p (CYp {d.p['CY']:.4g}), alpha-dot, q on lift (CLq) and the "
              "controls' lift and drag: the plant's model has no place for them"]
+    notes += [f"controls (traced from what <aerodynamics> reads): {surfaces.channel(n).describe()}"
+              for n in ("rudder", "aileron", "elevator")]
+    notes += [f"controls: JSBSim's FCS never moves the {n} surface: {why}; its derivatives and limit are 0"
+              for n, why in ctl_d.frozen.items()]
     check_aero(aero, warnings)
     side = side_parts(roll, xml_root, d, notes)
-    ctl = control_limits(roll, surfaces, ctl_d.aileron_definition)
+    ctl = control_limits(roll, surfaces, ctl_d)
     if landing is not None:
         notes.append(f"the landing configuration: fcs/flap-cmd-norm {landing[0]:g} (fcs/flap-pos-norm run out to it) "
                      "for every aero value; lift, drag and pitching moment fitted over body alpha "

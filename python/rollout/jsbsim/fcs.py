@@ -90,6 +90,8 @@ class Writer:
     inputs: list[str]
     where: str
     """The file and element, for messages."""
+    note: str = ""
+    """What JSBSim 1.3.3 makes of it where that is not what its XML says (an actuator's zero lag)."""
 
 
 @dataclass
@@ -217,7 +219,13 @@ def _channels(doc: ET.Element, where: str, g: Graph) -> None:
             ins = set(_texts(comp))
             if gate:
                 ins.add(canon(gate))
-            g.add(Writer(comp.tag, outs, sorted(ins), f"{where}: <{comp.tag} name=\"{name}\"> in channel \"{ch.get('name')}\""))
+            note = ""
+            lag = comp.find("lag")
+            if comp.tag == "actuator" and lag is not None and _NUMBER.match((lag.text or "").strip()) \
+                    and float((lag.text or "").strip()) == 0.0:
+                note = ("its <lag> is 0: JSBSim 1.3.3's FGActuator runs its lag filter with a zero time constant, "
+                        "which holds the output at its first value")
+            g.add(Writer(comp.tag, outs, sorted(ins), f"{where}: <{comp.tag} name=\"{name}\"> in channel \"{ch.get('name')}\"", note))
 
 
 def _fgfcs_ties(g: Graph) -> None:
@@ -266,7 +274,7 @@ COMMAND_NAMES = {
 """The pilot's commands of each channel, in the order preferred: JSBSim's FGFCS command, then
 FlightGear's control property (a leaf when JSBSim runs alone)."""
 
-UNIT_NOTE = {"rad": "rad", "deg": "deg (converted to rad)",
+UNIT_NOTE = {"rad": "rad", "deg": "deg, converted to rad",
              "norm": "normalized: 1 taken as 1 rad (the FCS writes no -pos-rad/-pos-deg of this surface)"}
 """How each unit of surface position becomes the plant's angle."""
 
@@ -343,8 +351,8 @@ class Channel:
             s = f"-{term(self.right)} (the aerodynamics reads the right side only)"
         else:
             s = term(self.other)
-        units = sorted(set(self.units().values()))
-        return s + "; " + ", ".join(f"{UNIT_NOTE[u]}" for u in units)
+        units = sorted(set(self.units().values()) - {"rad"})
+        return s + "".join(f" ({UNIT_NOTE[u]})" for u in units)
 
     def describe(self) -> str:
         """One line for the file's header: command, what the aerodynamics reads, the angle."""
@@ -394,6 +402,11 @@ def _angle_prop(g: Graph, stem: str, unit: str) -> str:
         if unit == u or g.written(p):
             return p
     return f"{stem}-pos-{unit}"
+
+
+def path_nodes(g: Graph, cmd: str, prop: str) -> set[str]:
+    """The properties on the paths from ``cmd`` to ``prop`` (both included)."""
+    return {n for n in g.upstream(prop) if g.depends(n, cmd)}
 
 
 def trace_channel(g: Graph, name: str) -> Channel | None:

@@ -116,6 +116,13 @@ class Rest:
 
 CONTROL_PROPS = ("fcs/rudder-pos-rad", "fcs/elevator-pos-rad", "fcs/left-aileron-pos-rad",
                  "fcs/right-aileron-pos-rad")
+"""FGFCS's own surface positions: what :meth:`Probe.settle_controls` watches when it is not
+given the traced ones (:mod:`rollout.jsbsim.fcs`)."""
+
+SETTLE_MAX_S = 60.0
+"""The longest the FCS is run (in its own time step, one per run_ic) for its surface positions
+to settle under a constant command: an integrating fly-by-wire law winds up to its clip in
+seconds; one still moving after this never settles."""
 
 
 class Probe:
@@ -136,17 +143,23 @@ class Probe:
         f["ic/p-rad_sec"], f["ic/q-rad_sec"], f["ic/r-rad_sec"] = s.p, s.q, s.r
         f.run_ic()
 
-    def settle_controls(self, s: State) -> dict[str, float]:
-        """Runs the IC until the FCS's surface positions stop moving (actuators with lags and
-        rate limits advance one step per run_ic); returns them."""
+    def settle_controls(self, s: State, props: tuple[str, ...] | list[str] = CONTROL_PROPS) -> dict[str, float]:
+        """Runs the IC until the FCS's properties ``props`` (the surface positions the
+        aerodynamics reads) stop moving: actuators with lags and rate limits, filters and
+        integrators advance one FCS step per run_ic, for at most :data:`SETTLE_MAX_S`; returns
+        them, refused naming the ones still moving."""
         last: dict[str, float] = {}
-        for _ in range(400):
+        moving: list[str] = list(props)
+        for _ in range(max(1, int(round(SETTLE_MAX_S / self.f.dt_s)))):
             self.set_state(s)
-            now = {k: self.f[k] for k in CONTROL_PROPS}
-            if last and all(abs(now[k] - last[k]) < 1e-9 for k in now):
-                return now
+            now = {k: self.f[k] for k in props}
+            if last:
+                moving = [k for k in now if abs(now[k] - last[k]) >= 1e-9]
+                if not moving:
+                    return now
             last = now
-        refuse("JSBSim's FCS surface positions did not settle under a constant command")
+        refuse(f"JSBSim's FCS did not settle under a constant command: {', '.join(moving)} still moving after "
+               f"{SETTLE_MAX_S:g} s of its time steps")
 
     def coeffs(self, s: State) -> dict[str, float]:
         """JSBSim's aerodynamic loads at ``s`` as coefficients of the plant (body axes, about the

@@ -7,6 +7,7 @@ from __future__ import annotations
 import math
 
 from .common import KT_TO_FPS, refuse
+from .fcs import trace_fdm, trace_steering
 from .fdm import Fdm, Rest
 from .render import Line, toml_float, toml_string
 from .xml import Contact
@@ -109,51 +110,59 @@ def check_gear(c: Contact, kind: str) -> None:
 
 
 def steering(f: Fdm, kept: list[Contact], rest: Rest) -> dict[int, tuple[float, str]]:
-    """The pedal interconnect of each steerable BOGEY, probed in JSBSim: fcs/rudder-cmd-norm
-    stepped to +/-0.5 (fcs/steer-cmd-norm 0) at a 30 kt roll, fcs/steer-pos-deg[i] read against
-    fcs/rudder-pos-deg. The plant's interconnect: wheel = tiller - k rudder (positive rudder
-    is trailing edge left, JSBSim's fcs/rudder-pos convention too, positive wheel right)."""
+    """The pedal interconnect of each steerable BOGEY, probed in JSBSim: the rudder command the
+    aerodynamics' rudder traces to (:mod:`.fcs`) stepped to +/-0.5 (the tiller, fcs/steer-cmd-norm,
+    at 0) at a 30 kt roll, each wheel's fcs/steer-pos-deg[i] (what FGLGear turns it by) read
+    against the plant's rudder angle (:meth:`rollout.jsbsim.fcs.Channel.angle_rad`). The plant's
+    interconnect: wheel = tiller - k rudder (positive rudder is trailing edge left, JSBSim's
+    convention too, positive wheel right)."""
     out: dict[int, tuple[float, str]] = {}
     steerable = [c for c in kept if c.bogey and not c.castered and c.max_steer_deg != 0.0]
     if not steerable:
         return out
+    controls = trace_fdm(f)
+    rudder = controls.channel("rudder")
+    wheels = {s.unit: s for s in trace_steering(controls.graph, [c.index for c in steerable])}
     f["ic/h-agl-ft"] = rest.h_agl_ft
     f["ic/theta-deg"] = rest.theta_deg
     f["ic/u-fps"], f["ic/v-fps"], f["ic/w-fps"] = 30.0 * KT_TO_FPS, 0.0, 0.0
     f["ic/p-rad_sec"] = f["ic/q-rad_sec"] = f["ic/r-rad_sec"] = 0.0
 
-    def at(rudder: float, tiller: float) -> tuple[float, dict[int, float]]:
-        f["fcs/rudder-cmd-norm"] = rudder
+    def at(pedal: float, tiller: float) -> tuple[float, dict[int, float]]:
+        f[rudder.command] = pedal
         f["fcs/steer-cmd-norm"] = tiller
         f.run_ic()
         for _ in range(60):
             f.run()
-        return f["fcs/rudder-pos-deg"], {c.index: f[f"fcs/steer-pos-deg[{c.index}]"] for c in steerable}
+        return math.degrees(rudder.angle_rad(f)), {c.index: f[f"fcs/steer-pos-deg[{c.index}]"] for c in steerable}
 
     rp, sp = at(0.5, 0.0)
     rm, sm = at(-0.5, 0.0)
     _, st = at(0.0, 0.5)
     at(0.0, 0.0)
+    angle = rudder.definition()
     for c in steerable:
         dr = rp - rm
         ds = sp[c.index] - sm[c.index]
         tiller = st[c.index]
+        w = wheels[c.index]
         tnote = (f"fcs/steer-cmd-norm 0.5 gives fcs/steer-pos-deg[{c.index}] {tiller:.3g} (JSBSim's tiller: "
-                 "cmd x max_steer)" if abs(tiller) > 1e-6 else
+                 f"{w.writer})" if abs(tiller) > 1e-6 else
                  f"fcs/steer-cmd-norm 0.5 leaves fcs/steer-pos-deg[{c.index}] at 0: the aircraft's FCS/systems "
-                 "overwrite it (e.g. an autopilot <switch> with <output>fcs/steer-cmd-norm)")
-        if dr == 0.0:
-            refuse("fcs/rudder-cmd-norm +/-0.5 did not move fcs/rudder-pos-deg: cannot find the pedal channel")
-        k = -ds / dr
-        if abs(k) < 1e-6:
-            out[c.index] = (0.0, f"JSBSim probe: fcs/rudder-cmd-norm +/-0.5 (rudder {rp:.3g}/{rm:.3g} deg) leaves "
+                 f"overwrite it ({w.writer})")
+        if abs(ds) < 1e-6:
+            out[c.index] = (0.0, f"JSBSim probe: {rudder.command} +/-0.5 (rudder {rp:.3g}/{rm:.3g} deg) leaves "
                                  f"fcs/steer-pos-deg[{c.index}] unmoved: the pedals do not steer; {tnote}")
-        elif not 0.0 <= k <= 10.0:
+            continue
+        if abs(dr) < 1e-9:
+            refuse(f"contact {c.name!r}: {rudder.command} +/-0.5 turns fcs/steer-pos-deg[{c.index}] by {ds:.3g} deg "
+                   f"but leaves the rudder ({angle}) unmoved: the plant steers a wheel by the rudder's angle")
+        k = -ds / dr
+        if not 0.0 <= k <= 10.0:
             refuse(f"contact {c.name!r}: JSBSim's pedal-to-wheel ratio {k:g} (wheel right per deg of "
                    "trailing-edge-left rudder) is outside the plant's 0..10 (a tail wheel steered opposite the pedals?)")
-        else:
-            out[c.index] = (k, f"JSBSim probe: -d fcs/steer-pos-deg[{c.index}] / d fcs/rudder-pos-deg over "
-                               f"rudder-cmd-norm +/-0.5; {tnote}")
+        out[c.index] = (k, f"JSBSim probe: -d fcs/steer-pos-deg[{c.index}] / d rudder over {rudder.command} "
+                           f"+/-0.5, the rudder's angle {angle}; {tnote}")
     return out
 
 
