@@ -514,5 +514,5 @@ def trace_controls(xml_path: Path, root_dir: Path) -> Controls:
 
 def trace_fdm(f) -> Controls:  # noqa: ANN001 - an Fdm
     """:func:`trace_controls` of the aircraft a loaded :class:`rollout.jsbsim.fdm.Fdm` holds."""
-    ac = Path(f.fdm.get_full_aircraft_path())
-    return trace_controls(ac / f"{ac.name}.xml", Path(f.fdm.get_root_dir()))
+    ac = str(f.fdm.get_full_aircraft_path())
+    return _trace_cached(str(Path(ac) / f"{Path(ac).name}.xml"), str(f.fdm.get_root_dir()))

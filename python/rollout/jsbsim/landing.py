@@ -38,6 +38,7 @@ from pathlib import Path
 from typing import Any
 
 from .common import KT_TO_FPS, SCENARIO_TAIL
+from .fcs import trace_fdm
 from .fdm import Fdm, Rest
 
 DT_S = 0.001
@@ -357,8 +358,12 @@ def fly_jsbsim(f: Fdm, rest: Rest, ac: dict[str, Any], units: list[tuple[int, in
     f["ic/psi-true-deg"] = st.crab_deg
     f["ic/vn-fps"], f["ic/ve-fps"], f["ic/vd-fps"] = vn, 0.0, st.sink_fps
     f["ic/p-rad_sec"] = f["ic/q-rad_sec"] = f["ic/r-rad_sec"] = 0.0
-    for k in ("fcs/rudder-cmd-norm", "fcs/steer-cmd-norm", "fcs/aileron-cmd-norm", "fcs/elevator-cmd-norm",
-              "fcs/left-brake-cmd-norm", "fcs/right-brake-cmd-norm", "fcs/center-brake-cmd-norm", "fcs/spoiler-cmd-norm"):
+    # The commands the aerodynamics' surfaces trace to (rollout.jsbsim.fcs), and their angles.
+    traced = trace_fdm(f)
+    ch_el, ch_ai, ch_ru = traced.channel("elevator"), traced.channel("aileron"), traced.channel("rudder")
+    for k in dict.fromkeys(("fcs/rudder-cmd-norm", "fcs/steer-cmd-norm", "fcs/aileron-cmd-norm", "fcs/elevator-cmd-norm",
+                            "fcs/left-brake-cmd-norm", "fcs/right-brake-cmd-norm", "fcs/center-brake-cmd-norm",
+                            "fcs/spoiler-cmd-norm") + tuple(traced.commands())):
         f[k] = 0.0
     for i in range(2):
         f[f"fcs/throttle-cmd-norm[{i}]"] = 0.0
@@ -397,10 +402,11 @@ def fly_jsbsim(f: Fdm, rest: Rest, ac: dict[str, Any], units: list[tuple[int, in
                 math.radians(f["attitude/phi-deg"]),
                 f["velocities/p-rad_sec"], math.radians(_wrap(f["attitude/psi-deg"])), f["velocities/vt-fps"],
                 f["velocities/vg-fps"], mains, any(loads[j] > 0.0 for j in nose_j))
+        rudder_deg = math.degrees(ch_ru.angle_rad(f))
         if rows:
-            rows[-1]["rudder_error_deg"] = f["fcs/rudder-pos-deg"] - rows[-1]["rudder_cmd_deg"]
+            rows[-1]["rudder_error_deg"] = rudder_deg - rows[-1]["rudder_cmd_deg"]
         rows.append({"time_s": tick * DT_S, "heading_deg": math.degrees(s.heading_rad),
-                     "lateral_offset_ft": y, "rudder_deg": f["fcs/rudder-pos-deg"],
+                     "lateral_offset_ft": y, "rudder_deg": rudder_deg,
                      "x_ft": f["position/from-start-neu-n-ft"] - n0, "ground_speed_fps": s.ground_speed_fps,
                      "pitch_deg": math.degrees(s.pitch_rad), "spoiler": f["fcs/spoiler-pos-norm"],
                      "thrust_left_lbf": f["propulsion/engine[0]/thrust-lbs"], "thrust_right_lbf": f["propulsion/engine[1]/thrust-lbs"],
@@ -409,9 +415,10 @@ def fly_jsbsim(f: Fdm, rest: Rest, ac: dict[str, Any], units: list[tuple[int, in
         if s.ground_speed_fps < end_fps:
             break
         o = pilot.command(s)
-        f["fcs/elevator-cmd-norm"] = o.elevator_rad / el_range
-        f["fcs/aileron-cmd-norm"] = o.aileron_rad / ai_range
-        f["fcs/rudder-cmd-norm"] = o.rudder_rad / ru_range - (f[damper] if damper else 0.0)
+        # A channel JSBSim's FCS never moves has a range of 0 (the plant holds it at 0): its command stays 0.
+        f[ch_el.command] = o.elevator_rad / el_range if el_range > 0.0 else 0.0
+        f[ch_ai.command] = o.aileron_rad / ai_range if ai_range > 0.0 else 0.0
+        f[ch_ru.command] = (o.rudder_rad / ru_range if ru_range > 0.0 else 0.0) - (f[damper] if damper else 0.0)
         rows[-1]["rudder_cmd_deg"] = math.degrees(o.rudder_rad)
         f["fcs/left-brake-cmd-norm"] = f["fcs/right-brake-cmd-norm"] = o.brake
         systems.step(f, o, all(mains), DT_S)

@@ -34,6 +34,7 @@ import math
 import sys
 import tomllib
 import xml.etree.ElementTree as ET
+from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -41,6 +42,7 @@ from typing import Any
 import numpy as np
 
 from .common import KT_TO_FPS, SCENARIO_TAIL, ImportRefused, refuse
+from .fcs import trace_fdm
 from .fdm import Fdm, resolve, settle_on_gear, stdout_to_stderr
 from . import landing
 from .importer import import_aircraft
@@ -108,17 +110,56 @@ class Unit:
     role: str
 
 
-def _cmd_gain(f: Fdm, cmd: str, pos: str, rest_h: float, rest_theta: float, speed_fps: float) -> float:
-    """d(pos)/d(cmd) of JSBSim's FCS, from a command of +/-0.5 held for 0.5 s of roll."""
+def _cmd_gain(f: Fdm, cmd: str, pos: str | Callable[[Fdm], float], rest_h: float, rest_theta: float,
+              speed_fps: float) -> float:
+    """d(pos)/d(cmd) of JSBSim's FCS, from a command of +/-0.5 held for 0.5 s of roll; ``pos`` a
+    property or a reader of the traced surface's angle (deg)."""
+    read = (lambda g: g[pos]) if isinstance(pos, str) else pos
     out = []
     for c in (0.5, -0.5):
         _ic(f, rest_h, rest_theta, speed_fps)
         f[cmd] = c
         for _ in range(500):
             f.run()
-        out.append(f[pos])
+        out.append(read(f))
     f[cmd] = 0.0
     return (out[0] - out[1]) / 1.0
+
+
+def _solve_cmd(f: Fdm, cmd: str, read: Callable[[Fdm], float], target: float, rest_h: float, rest_theta: float,
+               speed_fps: float) -> tuple[float, float]:
+    """The command in -1..1 whose realized ``read`` (after 0.5 s of roll, as :func:`_cmd_gain`) is
+    ``target``, by bisection to 0.1 % (the FCS may clip the command before its full travel),
+    with the travel at full command of that sign; :class:`BadInput` when ``target`` is beyond it."""
+    def at(c: float) -> float:
+        _ic(f, rest_h, rest_theta, speed_fps)
+        f[cmd] = c
+        for _ in range(500):
+            f.run()
+        v = read(f)
+        f[cmd] = 0.0
+        return v
+
+    sign = 1.0 if at(1.0) * target > 0.0 else -1.0
+    full = at(sign)
+    if abs(full) < abs(target) * (1.0 - 1e-3):
+        raise BadInput(f"a step of {target:g} deg needs more than {cmd} {sign:+g}: the travel there is {full:.4g} deg")
+    lo, hi = 0.0, sign
+    for _ in range(40):
+        mid = 0.5 * (lo + hi)
+        v = at(mid)
+        if abs(v - target) <= 1e-3 * abs(target):
+            return mid, full
+        if abs(v) < abs(target):
+            lo = mid
+        else:
+            hi = mid
+    return 0.5 * (lo + hi), full
+
+
+def _rudder_deg(f: Fdm) -> float:
+    """The plant's rudder angle, deg, from the surface JSBSim's aerodynamics reads (:mod:`.fcs`)."""
+    return math.degrees(trace_fdm(f).channel("rudder").angle_rad(f))
 
 
 def _ic(f: Fdm, h: float, theta_deg: float, speed_fps: float) -> None:
@@ -132,8 +173,9 @@ def _ic(f: Fdm, h: float, theta_deg: float, speed_fps: float) -> None:
     f["ic/p-rad_sec"] = f["ic/q-rad_sec"] = f["ic/r-rad_sec"] = 0.0
     for k in ("atmosphere/wind-north-fps", "atmosphere/wind-east-fps", "atmosphere/wind-down-fps"):
         f[k] = 0.0
-    for k in ("fcs/rudder-cmd-norm", "fcs/steer-cmd-norm", "fcs/aileron-cmd-norm", "fcs/elevator-cmd-norm",
-              "fcs/left-brake-cmd-norm", "fcs/right-brake-cmd-norm", "fcs/center-brake-cmd-norm"):
+    for k in dict.fromkeys(("fcs/rudder-cmd-norm", "fcs/steer-cmd-norm", "fcs/aileron-cmd-norm", "fcs/elevator-cmd-norm",
+                            "fcs/left-brake-cmd-norm", "fcs/right-brake-cmd-norm", "fcs/center-brake-cmd-norm")
+                           + tuple(trace_fdm(f).commands())):
         f[k] = 0.0
     for k in ("fcs/throttle-cmd-norm", "fcs/mixture-cmd-norm"):
         if f.has(k):
@@ -187,15 +229,19 @@ def _steer_props(f: Fdm, unit: Unit) -> str:
 def _drive(f: Fdm, maneuver: str, size: float, steer_unit: Unit | None, rest_h: float, rest_theta: float,
            speed_fps: float) -> Drive:
     """The JSBSim property that gives the step, probed in JSBSim's own FCS."""
+    rudder = trace_fdm(f).channel("rudder")
     if maneuver == "rudder-step":
-        g = _cmd_gain(f, "fcs/rudder-cmd-norm", "fcs/rudder-pos-deg", rest_h, rest_theta, speed_fps)
+        g = _cmd_gain(f, rudder.command, _rudder_deg, rest_h, rest_theta, speed_fps)
         if abs(g) < 1e-9:
-            raise BadInput("fcs/rudder-cmd-norm does not move fcs/rudder-pos-deg: no rudder channel to drive")
-        v = size / g
-        if abs(v) > 1.0:
-            raise BadInput(f"a rudder step of {size:g} deg needs fcs/rudder-cmd-norm {v:.3g}: the rudder's travel "
-                           f"is {abs(g):.3g} deg")
-        return Drive("fcs/rudder-cmd-norm", v, f"{abs(g):.4g} deg of fcs/rudder-pos-deg per unit command (probed)")
+            raise BadInput(f"{rudder.command} does not move the rudder the aerodynamics reads ({rudder.definition()}): "
+                           "JSBSim's FCS holds it (the imported file's header names the component); no rudder step")
+        try:
+            v, full = _solve_cmd(f, rudder.command, _rudder_deg, size, rest_h, rest_theta, speed_fps)
+        except BadInput as e:
+            raise BadInput(f"rudder step: {e} (the rudder the aerodynamics reads: {rudder.definition()})") from None
+        return Drive(rudder.command, v, f"the command that moves the rudder ({rudder.definition()}) by {size:g} deg "
+                                        f"after 0.5 s (probed, bisection; {full:.4g} deg at full command, "
+                                        f"{abs(g):.4g} deg per unit over +/-0.5)")
     if maneuver == "steer-step":
         if steer_unit is None:
             raise BadInput("the aircraft has no steerable wheel (kind = \"steerable\"): no steer-step")
@@ -204,13 +250,13 @@ def _drive(f: Fdm, maneuver: str, size: float, steer_unit: Unit | None, rest_h: 
         how = "fcs/steer-cmd-norm"
         note = f"{abs(g):.4g} deg of {pos} per unit fcs/steer-cmd-norm (probed)"
         if abs(g) < 1e-6:
-            g = _cmd_gain(f, "fcs/rudder-cmd-norm", pos, rest_h, rest_theta, speed_fps)
-            how = "fcs/rudder-cmd-norm"
+            g = _cmd_gain(f, rudder.command, pos, rest_h, rest_theta, speed_fps)
+            how = rudder.command
             note = (f"the FCS overwrites fcs/steer-cmd-norm ({pos} does not move with it); the pedal channel "
-                    f"steers: {abs(g):.4g} deg of {pos} per unit fcs/rudder-cmd-norm (probed), the rudder "
+                    f"steers: {abs(g):.4g} deg of {pos} per unit {rudder.command} (probed), the rudder "
                     "surface moving with it (in both simulators)")
             if abs(g) < 1e-6:
-                raise BadInput(f"neither fcs/steer-cmd-norm nor fcs/rudder-cmd-norm moves {pos}: the aircraft's "
+                raise BadInput(f"neither fcs/steer-cmd-norm nor {rudder.command} moves {pos}: the aircraft's "
                                "systems write fcs/steer-cmd-norm every step (e.g. an autopilot <switch> with "
                                "<output>fcs/steer-cmd-norm</output>) and its pedals do not steer; no steer-step")
         v = size / g
@@ -315,6 +361,7 @@ def validate(name: str, maneuver: str, speed_kt: float, size: float, out: Path, 
     sim = rollout.Sim(scenario)
 
     steer_k = float(gear[steer_unit.rollout_index].get("steer_deg_per_rudder_deg", 0.0)) if steer_unit else 0.0
+    rudder_ch = trace_fdm(f).channel("rudder")
     rows: list[dict[str, float]] = []
     prop_fx: list[float] = []
     has_prop = f.has("forces/fbx-prop-lbs")
@@ -346,7 +393,7 @@ def validate(name: str, maneuver: str, speed_kt: float, size: float, out: Path, 
             f.run()
             # An aircraft with no <propulsion> (the Shuttle, the gliders) has no such property.
             prop_fx.append(f["forces/fbx-prop-lbs"] if has_prop else 0.0)
-            rudder = f["fcs/rudder-pos-deg"]
+            rudder = math.degrees(rudder_ch.angle_rad(f))
             wheel = f[_steer_props(f, steer_unit)] if steer_unit else 0.0
             bl, br = f["fcs/left-brake-cmd-norm"], f["fcs/right-brake-cmd-norm"]
             row["input_rudder_deg"] = rudder
@@ -392,7 +439,8 @@ def validate(name: str, maneuver: str, speed_kt: float, size: float, out: Path, 
                               "speed_fps": speed_fps, "heading_deg": 0.0, "lateral_offset_ft": 0.0,
                               "rollout": "settle_pitch = true from the same pitch"},
         "jsbsim_driven": {"property": drive.prop, "value_after_step": drive.value, "how": drive.note},
-        "rollout_driven": ("rollout.Sim, each tick: rudder_deg = JSBSim's fcs/rudder-pos-deg of that step; "
+        "rollout_driven": ("rollout.Sim, each tick: rudder_deg = JSBSim's rudder angle of that step (the surface its "
+                           f"aerodynamics reads: {rudder_ch.definition()}); "
                            "nose_steer_deg so that the steered wheel's angle equals JSBSim's "
                            f"fcs/steer-pos-deg[i] (tiller = wheel + {steer_k:g} x rudder); brakes = JSBSim's "
                            "brake commands; wind_y_fps = JSBSim's atmosphere/wind-east-fps"),
