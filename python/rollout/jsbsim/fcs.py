@@ -42,8 +42,16 @@ from collections.abc import Iterable
 from dataclasses import dataclass, field
 from functools import lru_cache
 from pathlib import Path
+from typing import Protocol
 
 from .common import refuse
+from .fdm import Fdm
+
+
+class Values(Protocol):
+    """JSBSim's properties by name (an :class:`rollout.jsbsim.fdm.Fdm`)."""
+
+    def __getitem__(self, key: str) -> float: ...
 
 CHANNELS = ("rudder", "aileron", "elevator")
 """The channels the plant has a surface for."""
@@ -317,7 +325,7 @@ class Channel:
             return "right"
         return "one piece"
 
-    def angle_rad(self, f) -> float:  # noqa: ANN001 - an Fdm (anything indexable by property)
+    def angle_rad(self, f: Values) -> float:
         """The plant's angle of this channel, rad, from JSBSim's current values."""
         def a(p: str) -> float:
             v = float(f[p])
@@ -512,7 +520,7 @@ def trace_controls(xml_path: Path, root_dir: Path) -> Controls:
     return _trace_cached(str(Path(xml_path).resolve()), str(Path(root_dir).resolve()))
 
 
-def trace_fdm(f) -> Controls:  # noqa: ANN001 - an Fdm
+def trace_fdm(f: Fdm) -> Controls:
     """:func:`trace_controls` of the aircraft a loaded :class:`rollout.jsbsim.fdm.Fdm` holds."""
     ac = str(f.fdm.get_full_aircraft_path())
     return _trace_cached(str(Path(ac) / f"{Path(ac).name}.xml"), str(f.fdm.get_root_dir()))
