@@ -212,3 +212,26 @@ def test_rudder_step_within_5pct_of_jsbsim(name: str, tmp_path: Path) -> None:
     for c in ("heading_deg", "lateral_offset_ft"):
         assert m["channels"][c]["peak_difference_rel_to_jsbsim_peak"] <= 0.05, (c, m["channels"][c])
     assert not math.isnan(m["deceleration"]["difference_rel_to_jsbsim"])
+
+
+def test_an_airship_s_own_commands_are_traced_and_its_missing_aileron_is_absent() -> None:
+    # ZLT-NT's aerodynamics (Systems/datcom_aero.xml) reads fcs/rudder-pos-deg, set from the
+    # pilot's and copilot's fcs/*/yaw-cmd-norm; no aileron.
+    c = trace_controls(xml("ZLT-NT"), JSB_ROOT)
+    assert str(JSB_ROOT / "aircraft" / "ZLT-NT" / "Systems" / "datcom_aero.xml") in c.graph.files
+    ru = c.channel("rudder")
+    assert ru.command == "fcs/pilot/yaw-cmd-norm" and ru.read == ["fcs/rudder-pos-deg"]
+    assert c.get("aileron") is None and "aileron" in c.missing
+    f = fdm("ZLT-NT")
+    zero = held(f, ru.command, 0.0, ["fcs/rudder-pos-deg"])
+    step = held(f, ru.command, 0.5, ["fcs/rudder-pos-deg"])
+    assert abs(step["fcs/rudder-pos-deg"] - zero["fcs/rudder-pos-deg"]) > 1.0
+    assert ru.angle_rad(f) == pytest.approx(math.radians(step["fcs/rudder-pos-deg"]), rel=1e-9)
+
+
+def test_an_aircraft_whose_aerodynamics_reads_no_control_is_refused(tmp_path: Path) -> None:
+    p = subprocess.run([str(TOOL), "import", "ball", "--no-systems", "--out", str(tmp_path / "ball.toml")],
+                       capture_output=True, text=True, timeout=300)
+    assert p.returncode == 2
+    assert "the aerodynamics read no control surface" in p.stderr
+    assert not (tmp_path / "ball.toml").exists()

@@ -131,9 +131,10 @@ class Surfaces:
 
     controls: Controls
 
-    def channel(self, name: str) -> Channel:
-        """The channel ``name``, refused in one line when the aerodynamics reads no surface of it."""
-        return self.controls.channel(name)
+    def channel(self, name: str) -> Channel | None:
+        """The channel ``name``, or None when the aerodynamics reads no surface of it (the plant
+        then holds its surface at 0: zero derivatives, a limit of 0 deg)."""
+        return self.controls.get(name)
 
     def props(self) -> list[str]:
         """Every surface position the plant's angles are read from."""
@@ -145,7 +146,8 @@ class Surfaces:
     @property
     def aileron_definition(self) -> str:
         """How the plant's aileron angle is taken from what the aerodynamics reads."""
-        return self.channel("aileron").definition()
+        ch = self.channel("aileron")
+        return ch.definition() if ch is not None else "no aileron (the aerodynamics reads none)"
 
 
 def frozen_diagnosis(roll: Roll, ch: Channel, g: Graph) -> str:
@@ -225,6 +227,10 @@ def control_derivatives(roll: Roll, surfaces: Surfaces) -> ControlDerivatives:
     frozen: dict[str, str] = {}
     for name in ("rudder", "elevator", "aileron"):
         ch = surfaces.channel(name)
+        if ch is None:
+            out[name] = {k: 0.0 for k in ("CY", "CL", "CD", "Cl", "Cm", "Cn", "qbar")}
+            sources[name] = f"0: {surfaces.controls.absence(name)}"
+            continue
         d, h = control_derivative(roll, ch, props)
         if d is None:
             frozen[name] = frozen_diagnosis(roll, ch, surfaces.controls.graph)
@@ -391,6 +397,9 @@ def control_limits(roll: Roll, surfaces: Surfaces, ctl_d: ControlDerivatives) ->
     ctl: list[Line] = []
     for key, name in (("rudder_max_deg", "rudder"), ("aileron_max_deg", "aileron"), ("elevator_max_deg", "elevator")):
         ch = surfaces.channel(name)
+        if ch is None:
+            ctl.append(Line(key, "0.0", f"{surfaces.controls.absence(name)}: the plant's {name} held at 0"))
+            continue
         ends = []
         for s in (1.0, -1.0):
             f[ch.command] = s
@@ -442,8 +451,9 @@ def aero_tables(f: Fdm, rest: Rest, speed_kt: float, xml_root: ET.Element,
     if landing is not None:
         set_flaps(roll, landing[0])
     surfaces = Surfaces(controls)
-    for name in ("rudder", "elevator", "aileron"):
-        surfaces.channel(name)
+    if not controls.channels:
+        refuse("the aerodynamics read no control surface: no property the <aerodynamics> functions read depends "
+               "on a rudder, aileron or elevator command")
     roll.settle(surfaces.props())
     d = derivatives(roll)
     polar = drag_polar(roll, d.c0)
@@ -452,8 +462,9 @@ def aero_tables(f: Fdm, rest: Rest, speed_kt: float, xml_root: ET.Element,
     aero = aero_lines(roll, d, polar, ctl_d, fit)
     notes = [f"JSBSim terms in p (CYp {d.p['CY']:.4g}), alpha-dot, q on lift (CLq) and the "
              "controls' lift and drag: the plant's model has no place for them"]
-    notes += [f"controls (traced from what <aerodynamics> reads): {surfaces.channel(n).describe()}"
-              for n in ("rudder", "aileron", "elevator")]
+    notes += [f"controls (traced from what <aerodynamics> reads): {ch.describe()}" if ch is not None else
+              f"controls: {controls.absence(n)}: the plant's {n} is held at 0 (limit 0 deg, derivatives 0)"
+              for n, ch in ((n, surfaces.channel(n)) for n in ("rudder", "aileron", "elevator"))]
     notes += [f"controls: JSBSim's FCS never moves the {n} surface: {why}; its derivatives and limit are 0"
               for n, why in ctl_d.frozen.items()]
     check_aero(aero, warnings)

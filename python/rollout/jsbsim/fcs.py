@@ -280,7 +280,8 @@ COMMAND_NAMES = {
     "elevator": ("fcs/elevator-cmd-norm", "controls/flight/elevator"),
 }
 """The pilot's commands of each channel, in the order preferred: JSBSim's FGFCS command, then
-FlightGear's control property (a leaf when JSBSim runs alone)."""
+FlightGear's control property (a leaf when JSBSim runs alone); failing both, another command
+leaf behind the channel's surface (:func:`_other_command`)."""
 
 UNIT_NOTE = {"rad": "rad", "deg": "deg, converted to rad",
              "norm": "normalized: 1 taken as 1 rad (the FCS writes no -pos-rad/-pos-deg of this surface)"}
@@ -417,12 +418,32 @@ def path_nodes(g: Graph, cmd: str, prop: str) -> set[str]:
     return {n for n in g.upstream(prop) if g.depends(n, cmd)}
 
 
+AXIS = {"rudder": "yaw", "aileron": "roll", "elevator": "pitch"}
+"""The axis each channel moves the aircraft about, as command names often say it."""
+
+
+def _other_command(g: Graph, name: str, leaves: dict[str, set[str]]) -> str | None:
+    """A command of another name (an airship's ``fcs/pilot/yaw-cmd-norm``): a leaf ``*-cmd-norm``
+    or ``controls/...`` behind a surface the aerodynamics reads that is named for the channel;
+    the one named for the channel or its axis, not a trim, not a copilot's, first."""
+    cands: set[str] = set()
+    for p, ls in leaves.items():
+        m = _SURFACE.match(p)
+        if m and name in m.group("stem").split("/")[-1]:
+            cands |= {x for x in ls if x.endswith("-cmd-norm") or x.startswith("controls/")}
+    if not cands:
+        return None
+    return min(cands, key=lambda x: (name not in x and AXIS[name] not in x, "trim" in x, "copilot" in x, x))
+
+
 def trace_channel(g: Graph, name: str) -> Channel | None:
     """The channel ``name`` as the aerodynamics reads it; None when no property it reads
     depends on one of the channel's commands."""
     leaves = {p: g.leaves(p) for p in sorted(g.aero_reads)}
     every = set().union(*leaves.values()) if leaves else set()
     cmd = next((c for c in COMMAND_NAMES[name] if c in every), None)
+    if cmd is None:
+        cmd = _other_command(g, name, leaves)
     if cmd is None:
         return None
     read = [p for p in sorted(g.aero_reads) if cmd in leaves[p]]
@@ -492,9 +513,17 @@ class Controls:
     def channel(self, name: str) -> Channel:
         """The channel ``name``; refused (one line) when the aerodynamics reads no surface of it."""
         if name not in self.channels:
-            refuse(f"the aerodynamics read no {name} surface (no property the <aerodynamics> functions read "
-                   f"depends on {' or '.join(COMMAND_NAMES[name])})")
+            refuse(self.absence(name))
         return self.channels[name]
+
+    def get(self, name: str) -> Channel | None:
+        """The channel ``name``, or None when the aerodynamics reads no surface of it."""
+        return self.channels.get(name)
+
+    def absence(self, name: str) -> str:
+        """Why channel ``name`` has no surface, in words."""
+        return (f"the aerodynamics read no {name} surface (no property the <aerodynamics> functions read "
+                f"depends on {' or '.join(COMMAND_NAMES[name])} or another {name} command)")
 
     def commands(self) -> list[str]:
         """The traced command leaves (for zeroing)."""

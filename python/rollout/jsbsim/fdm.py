@@ -148,6 +148,9 @@ class Probe:
         aerodynamics reads) stop moving: actuators with lags and rate limits, filters and
         integrators advance one FCS step per run_ic, for at most :data:`SETTLE_MAX_S`; returns
         them, refused naming the ones still moving."""
+        if not props:
+            self.set_state(s)
+            return {}
         last: dict[str, float] = {}
         moving: list[str] = list(props)
         for _ in range(max(1, int(round(SETTLE_MAX_S / self.f.dt_s)))):

@@ -121,26 +121,28 @@ def steering(f: Fdm, kept: list[Contact], rest: Rest) -> dict[int, tuple[float, 
     if not steerable:
         return out
     controls = trace_fdm(f)
-    rudder = controls.channel("rudder")
+    rudder = controls.get("rudder")
+    pedal = rudder.command if rudder is not None else "fcs/rudder-cmd-norm"
     wheels = {s.unit: s for s in trace_steering(controls.graph, [c.index for c in steerable])}
     f["ic/h-agl-ft"] = rest.h_agl_ft
     f["ic/theta-deg"] = rest.theta_deg
     f["ic/u-fps"], f["ic/v-fps"], f["ic/w-fps"] = 30.0 * KT_TO_FPS, 0.0, 0.0
     f["ic/p-rad_sec"] = f["ic/q-rad_sec"] = f["ic/r-rad_sec"] = 0.0
 
-    def at(pedal: float, tiller: float) -> tuple[float, dict[int, float]]:
-        f[rudder.command] = pedal
+    def at(pedal_cmd: float, tiller: float) -> tuple[float, dict[int, float]]:
+        f[pedal] = pedal_cmd
         f["fcs/steer-cmd-norm"] = tiller
         f.run_ic()
         for _ in range(60):
             f.run()
-        return math.degrees(rudder.angle_rad(f)), {c.index: f[f"fcs/steer-pos-deg[{c.index}]"] for c in steerable}
+        return (math.degrees(rudder.angle_rad(f)) if rudder is not None else 0.0,
+                {c.index: f[f"fcs/steer-pos-deg[{c.index}]"] for c in steerable})
 
     rp, sp = at(0.5, 0.0)
     rm, sm = at(-0.5, 0.0)
     _, st = at(0.0, 0.5)
     at(0.0, 0.0)
-    angle = rudder.definition()
+    angle = rudder.definition() if rudder is not None else controls.absence("rudder")
     for c in steerable:
         dr = rp - rm
         ds = sp[c.index] - sm[c.index]
@@ -151,17 +153,17 @@ def steering(f: Fdm, kept: list[Contact], rest: Rest) -> dict[int, tuple[float, 
                  f"fcs/steer-cmd-norm 0.5 leaves fcs/steer-pos-deg[{c.index}] at 0: the aircraft's FCS/systems "
                  f"overwrite it ({w.writer})")
         if abs(ds) < 1e-6:
-            out[c.index] = (0.0, f"JSBSim probe: {rudder.command} +/-0.5 (rudder {rp:.3g}/{rm:.3g} deg) leaves "
+            out[c.index] = (0.0, f"JSBSim probe: {pedal} +/-0.5 (rudder {rp:.3g}/{rm:.3g} deg) leaves "
                                  f"fcs/steer-pos-deg[{c.index}] unmoved: the pedals do not steer; {tnote}")
             continue
         if abs(dr) < 1e-9:
-            refuse(f"contact {c.name!r}: {rudder.command} +/-0.5 turns fcs/steer-pos-deg[{c.index}] by {ds:.3g} deg "
+            refuse(f"contact {c.name!r}: {pedal} +/-0.5 turns fcs/steer-pos-deg[{c.index}] by {ds:.3g} deg "
                    f"but leaves the rudder ({angle}) unmoved: the plant steers a wheel by the rudder's angle")
         k = -ds / dr
         if not 0.0 <= k <= 10.0:
             refuse(f"contact {c.name!r}: JSBSim's pedal-to-wheel ratio {k:g} (wheel right per deg of "
                    "trailing-edge-left rudder) is outside the plant's 0..10 (a tail wheel steered opposite the pedals?)")
-        out[c.index] = (k, f"JSBSim probe: -d fcs/steer-pos-deg[{c.index}] / d rudder over {rudder.command} "
+        out[c.index] = (k, f"JSBSim probe: -d fcs/steer-pos-deg[{c.index}] / d rudder over {pedal} "
                            f"+/-0.5, the rudder's angle {angle}; {tnote}")
     return out
 

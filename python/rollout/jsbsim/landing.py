@@ -360,7 +360,7 @@ def fly_jsbsim(f: Fdm, rest: Rest, ac: dict[str, Any], units: list[tuple[int, in
     f["ic/p-rad_sec"] = f["ic/q-rad_sec"] = f["ic/r-rad_sec"] = 0.0
     # The commands the aerodynamics' surfaces trace to (rollout.jsbsim.fcs), and their angles.
     traced = trace_fdm(f)
-    ch_el, ch_ai, ch_ru = traced.channel("elevator"), traced.channel("aileron"), traced.channel("rudder")
+    ch_el, ch_ai, ch_ru = traced.get("elevator"), traced.get("aileron"), traced.get("rudder")
     for k in dict.fromkeys(("fcs/rudder-cmd-norm", "fcs/steer-cmd-norm", "fcs/aileron-cmd-norm", "fcs/elevator-cmd-norm",
                             "fcs/left-brake-cmd-norm", "fcs/right-brake-cmd-norm", "fcs/center-brake-cmd-norm",
                             "fcs/spoiler-cmd-norm") + tuple(traced.commands())):
@@ -402,7 +402,7 @@ def fly_jsbsim(f: Fdm, rest: Rest, ac: dict[str, Any], units: list[tuple[int, in
                 math.radians(f["attitude/phi-deg"]),
                 f["velocities/p-rad_sec"], math.radians(_wrap(f["attitude/psi-deg"])), f["velocities/vt-fps"],
                 f["velocities/vg-fps"], mains, any(loads[j] > 0.0 for j in nose_j))
-        rudder_deg = math.degrees(ch_ru.angle_rad(f))
+        rudder_deg = math.degrees(ch_ru.angle_rad(f)) if ch_ru is not None else 0.0
         if rows:
             rows[-1]["rudder_error_deg"] = rudder_deg - rows[-1]["rudder_cmd_deg"]
         rows.append({"time_s": tick * DT_S, "heading_deg": math.degrees(s.heading_rad),
@@ -415,10 +415,13 @@ def fly_jsbsim(f: Fdm, rest: Rest, ac: dict[str, Any], units: list[tuple[int, in
         if s.ground_speed_fps < end_fps:
             break
         o = pilot.command(s)
-        # A channel JSBSim's FCS never moves has a range of 0 (the plant holds it at 0): its command stays 0.
-        f[ch_el.command] = o.elevator_rad / el_range if el_range > 0.0 else 0.0
-        f[ch_ai.command] = o.aileron_rad / ai_range if ai_range > 0.0 else 0.0
-        f[ch_ru.command] = (o.rudder_rad / ru_range if ru_range > 0.0 else 0.0) - (f[damper] if damper else 0.0)
+        # A channel the aerodynamics does not read, or JSBSim's FCS never moves, has a range of 0
+        # (the plant holds it at 0): its command stays 0.
+        for ch, cmd_rad, rng in ((ch_el, o.elevator_rad, el_range), (ch_ai, o.aileron_rad, ai_range)):
+            if ch is not None:
+                f[ch.command] = cmd_rad / rng if rng > 0.0 else 0.0
+        if ch_ru is not None:
+            f[ch_ru.command] = (o.rudder_rad / ru_range if ru_range > 0.0 else 0.0) - (f[damper] if damper else 0.0)
         rows[-1]["rudder_cmd_deg"] = math.degrees(o.rudder_rad)
         f["fcs/left-brake-cmd-norm"] = f["fcs/right-brake-cmd-norm"] = o.brake
         systems.step(f, o, all(mains), DT_S)

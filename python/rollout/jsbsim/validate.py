@@ -229,8 +229,10 @@ def _steer_props(f: Fdm, unit: Unit) -> str:
 def _drive(f: Fdm, maneuver: str, size: float, steer_unit: Unit | None, rest_h: float, rest_theta: float,
            speed_fps: float) -> Drive:
     """The JSBSim property that gives the step, probed in JSBSim's own FCS."""
-    rudder = trace_fdm(f).channel("rudder")
+    rudder_or_none = trace_fdm(f).get("rudder")
+    pedal = rudder_or_none.command if rudder_or_none is not None else "fcs/rudder-cmd-norm"
     if maneuver == "rudder-step":
+        rudder = trace_fdm(f).channel("rudder")
         g = _cmd_gain(f, rudder.command, _rudder_deg, rest_h, rest_theta, speed_fps)
         if abs(g) < 1e-9:
             raise BadInput(f"{rudder.command} does not move the rudder the aerodynamics reads ({rudder.definition()}): "
@@ -250,13 +252,13 @@ def _drive(f: Fdm, maneuver: str, size: float, steer_unit: Unit | None, rest_h: 
         how = "fcs/steer-cmd-norm"
         note = f"{abs(g):.4g} deg of {pos} per unit fcs/steer-cmd-norm (probed)"
         if abs(g) < 1e-6:
-            g = _cmd_gain(f, rudder.command, pos, rest_h, rest_theta, speed_fps)
-            how = rudder.command
+            g = _cmd_gain(f, pedal, pos, rest_h, rest_theta, speed_fps)
+            how = pedal
             note = (f"the FCS overwrites fcs/steer-cmd-norm ({pos} does not move with it); the pedal channel "
-                    f"steers: {abs(g):.4g} deg of {pos} per unit {rudder.command} (probed), the rudder "
+                    f"steers: {abs(g):.4g} deg of {pos} per unit {pedal} (probed), the rudder "
                     "surface moving with it (in both simulators)")
             if abs(g) < 1e-6:
-                raise BadInput(f"neither fcs/steer-cmd-norm nor {rudder.command} moves {pos}: the aircraft's "
+                raise BadInput(f"neither fcs/steer-cmd-norm nor {pedal} moves {pos}: the aircraft's "
                                "systems write fcs/steer-cmd-norm every step (e.g. an autopilot <switch> with "
                                "<output>fcs/steer-cmd-norm</output>) and its pedals do not steer; no steer-step")
         v = size / g
@@ -361,7 +363,7 @@ def validate(name: str, maneuver: str, speed_kt: float, size: float, out: Path, 
     sim = rollout.Sim(scenario)
 
     steer_k = float(gear[steer_unit.rollout_index].get("steer_deg_per_rudder_deg", 0.0)) if steer_unit else 0.0
-    rudder_ch = trace_fdm(f).channel("rudder")
+    rudder_ch = trace_fdm(f).get("rudder")
     rows: list[dict[str, float]] = []
     prop_fx: list[float] = []
     has_prop = f.has("forces/fbx-prop-lbs")
@@ -393,7 +395,7 @@ def validate(name: str, maneuver: str, speed_kt: float, size: float, out: Path, 
             f.run()
             # An aircraft with no <propulsion> (the Shuttle, the gliders) has no such property.
             prop_fx.append(f["forces/fbx-prop-lbs"] if has_prop else 0.0)
-            rudder = math.degrees(rudder_ch.angle_rad(f))
+            rudder = math.degrees(rudder_ch.angle_rad(f)) if rudder_ch is not None else 0.0
             wheel = f[_steer_props(f, steer_unit)] if steer_unit else 0.0
             bl, br = f["fcs/left-brake-cmd-norm"], f["fcs/right-brake-cmd-norm"]
             row["input_rudder_deg"] = rudder
@@ -440,7 +442,7 @@ def validate(name: str, maneuver: str, speed_kt: float, size: float, out: Path, 
                               "rollout": "settle_pitch = true from the same pitch"},
         "jsbsim_driven": {"property": drive.prop, "value_after_step": drive.value, "how": drive.note},
         "rollout_driven": ("rollout.Sim, each tick: rudder_deg = JSBSim's rudder angle of that step (the surface its "
-                           f"aerodynamics reads: {rudder_ch.definition()}); "
+                           f"aerodynamics reads: {rudder_ch.definition() if rudder_ch else 'none'}); "
                            "nose_steer_deg so that the steered wheel's angle equals JSBSim's "
                            f"fcs/steer-pos-deg[i] (tiller = wheel + {steer_k:g} x rudder); brakes = JSBSim's "
                            "brake commands; wind_y_fps = JSBSim's atmosphere/wind-east-fps"),
