@@ -1,11 +1,14 @@
-"""JSBSim itself: the aircraft found (:func:`resolve`), loaded (:class:`Fdm`), settled on its
-gear (:func:`settle_on_gear`) and probed at a set state on the runway (:class:`Probe`)."""
+"""JSBSim itself: the aircraft found (:func:`resolve`), loaded (:class:`Fdm`, with the
+properties only FlightGear would give it, :func:`absent_properties`), settled on its gear
+(:func:`settle_on_gear`) and probed at a set state on the runway (:class:`Probe`)."""
 
 from __future__ import annotations
 
 import contextlib
 import os
+import re
 import sys
+import xml.etree.ElementTree as ET
 from collections.abc import Iterator
 from dataclasses import dataclass
 from pathlib import Path
@@ -45,6 +48,96 @@ def resolve(name_or_xml: str) -> tuple[Path, Path, str]:
     return root, xml, name_or_xml
 
 
+@dataclass(frozen=True)
+class Absent:
+    """A property the aircraft's XML reads that nothing in JSBSim standalone creates (FlightGear's
+    side of the tree, or a name no part of the aircraft writes), and the neutral value given it."""
+
+    name: str
+    value: float
+    why: str
+
+    def note(self) -> str:
+        """The line of the imported file's header that names it."""
+        where = ("" if self.name.startswith("/") else
+                 " (a name in JSBSim's own tree that no part of the aircraft writes)")
+        return (f"FlightGear property {self.name} absent from JSBSim standalone{where}: set to "
+                f"{self.value:g} ({self.why})")
+
+
+MISSING_PROPERTY = re.compile(r"The property (\S+) does not exist")
+"""JSBSim's message (FGPropertyValue::GetValue) when a function reads a property nobody created.
+FGPropertyValue binds late: the model loads, and the first run_ic or run that evaluates the
+function throws."""
+
+_ABSENT: dict[tuple[str, str], tuple[Absent, ...]] = {}
+
+
+def absent_properties(root: Path, model: str) -> tuple[Absent, ...]:
+    """The properties ``model`` reads that JSBSim standalone lacks, found by loading it in a
+    scratch executive, running the initial condition and 20 steps, and on each "The property X
+    does not exist" creating X and starting again (cached per aircraft). Each gets the neutral
+    value of :func:`neutral_value`."""
+    key = (str(root), model)
+    if key in _ABSENT:
+        return _ABSENT[key]
+    import jsbsim
+    found: list[Absent] = []
+    for _ in range(200):
+        fdm = jsbsim.FGFDMExec(str(root))
+        fdm.set_debug_level(0)
+        _create(fdm, found)
+        try:
+            if not fdm.load_model(model):
+                refuse(f"JSBSim could not load {model} from {root}")
+            fdm["ic/h-agl-ft"] = 20.0
+            fdm["ic/vc-kts"] = 0.0
+            fdm.run_ic()
+            for _ in range(20):
+                fdm.run()
+        except jsbsim.BaseError as e:
+            m = MISSING_PROPERTY.search(str(e))
+            if m is None or any(a.name == m.group(1) for a in found):
+                raise
+            value, why = neutral_value(root, model, m.group(1))
+            found.append(Absent(m.group(1), value, why))
+            continue
+        break
+    else:
+        refuse(f"{model}: more than 200 properties absent from JSBSim standalone")
+    _ABSENT[key] = tuple(found)
+    return _ABSENT[key]
+
+
+def _create(fdm: object, absent: "list[Absent] | tuple[Absent, ...]") -> None:
+    """Creates each absent property in ``fdm``'s tree, at its neutral value."""
+    pm = fdm.get_property_manager()  # type: ignore[attr-defined]
+    for a in absent:
+        pm.get_node(a.name, True).set_double_value(a.value)
+
+
+def neutral_value(root: Path, model: str, name: str) -> tuple[float, str]:
+    """The neutral value of an absent property and why, from how the aircraft's XML (its folder
+    and JSBSim's systems folder) reads it: 1 where it is the divisor of a <quotient> (0 would
+    make the quotient infinite; 1 leaves the dividend as it is), else 0 (a switch's condition on
+    it false, a gain or command nil, a FlightGear control at rest)."""
+    for xml in _aircraft_xml_files(root, model):
+        try:
+            tree = ET.parse(xml)
+        except ET.ParseError:
+            continue
+        for q in tree.getroot().iter("quotient"):
+            kids = list(q)
+            if len(kids) >= 2 and kids[1].tag == "property" and (kids[1].text or "").strip() == name:
+                return 1.0, f"the divisor of a <quotient> in {xml.relative_to(root)}: 1 keeps it finite"
+    return 0.0, "no part of the aircraft divides by it: a condition on it is false, a gain or command on it nil"
+
+
+def _aircraft_xml_files(root: Path, model: str) -> list[Path]:
+    """Every XML file JSBSim may read for ``model``: its folder, recursively, and the systems folder."""
+    return sorted((root / "aircraft" / model).rglob("*.xml")) + sorted((root / "systems").glob("*.xml"))
+
+
 class Fdm:
     """A JSBSim FGFDMExec with typed property access (the jsbsim package's own types)."""
 
@@ -52,12 +145,16 @@ class Fdm:
         """Loads ``model`` with the time step ``dt_s``, set before loading: JSBSim's FCS
         components take their step (a kinematic's travel, a lag, a rate limit) from the
         executive's at load time, so a later ``set_dt`` leaves them at the old one (measured:
-        the 737's 0.6 s spoiler travel takes 72 steps whatever the step)."""
+        the 737's 0.6 s spoiler travel takes 72 steps whatever the step). The properties only
+        FlightGear gives the aircraft (:func:`absent_properties`) are created first, at their
+        neutral values: :attr:`absent`."""
         import jsbsim
         self.version = str(jsbsim.__version__)
         self.dt_s = dt_s
+        self.absent = absent_properties(root, model)
         self.fdm = jsbsim.FGFDMExec(str(root))
         self.fdm.set_debug_level(0)
+        _create(self.fdm, self.absent)
         self.fdm.set_dt(dt_s)
         if not self.fdm.load_model(model):
             refuse(f"JSBSim could not load {model} from {root}")

@@ -109,6 +109,7 @@ def _with_jsbsim(root_dir: Path, xml_path: Path, model: str, root: ET.Element, k
     FGLGear's law as JSBSim has it; "paper": the same contacts in the paper's tire law, see
     :func:`rollout.jsbsim.gear.paper_gear`)."""
     f = Fdm(root_dir, model)
+    unmapped.extend(a.note() for a in f.absent)
     if f.units() != len(kept) + len(dropped):
         refuse(f"JSBSim loaded {f.units()} contact units, the XML lists {len(kept) + len(dropped)}")
     # Mass properties after the initial condition (empty weight, point masses, initial fuel).
