@@ -5,6 +5,7 @@ properties only FlightGear would give it, :func:`absent_properties`), settled on
 from __future__ import annotations
 
 import contextlib
+import math
 import os
 import re
 import sys
@@ -14,6 +15,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from .common import refuse
+from .xml import read_aircraft
 
 
 @contextlib.contextmanager
@@ -116,26 +118,49 @@ def _create(fdm: object, absent: "list[Absent] | tuple[Absent, ...]") -> None:
         pm.get_node(a.name, True).set_double_value(a.value)
 
 
+def aircraft_tree(root: Path, model: str) -> ET.Element:
+    """The aircraft's XML as JSBSim reads it, its included sections in place
+    (:func:`rollout.jsbsim.xml.read_aircraft`; cached per aircraft)."""
+    key = (str(root), model)
+    if key not in _TREES:
+        _TREES[key] = read_aircraft(root / "aircraft" / model / f"{model}.xml", root)
+    return _TREES[key]
+
+
+_TREES: dict[tuple[str, str], ET.Element] = {}
+
+
 def neutral_value(root: Path, model: str, name: str) -> tuple[float, str]:
-    """The neutral value of an absent property and why, from how the aircraft's XML (its folder
-    and JSBSim's systems folder) reads it: 1 where it is the divisor of a <quotient> (0 would
-    make the quotient infinite; 1 leaves the dividend as it is), else 0 (a switch's condition on
-    it false, a gain or command nil, a FlightGear control at rest)."""
-    for xml in _aircraft_xml_files(root, model):
-        try:
-            tree = ET.parse(xml)
-        except ET.ParseError:
-            continue
-        for q in tree.getroot().iter("quotient"):
-            kids = list(q)
-            if len(kids) >= 2 and kids[1].tag == "property" and (kids[1].text or "").strip() == name:
-                return 1.0, f"the divisor of a <quotient> in {xml.relative_to(root)}: 1 keeps it finite"
+    """The neutral value of an absent property and why, from how the aircraft's XML (with its
+    included sections) reads it: 1 where it is the divisor of a <quotient> (0 would make the
+    quotient infinite; 1 leaves the dividend as it is), else 0 (a switch's condition on it
+    false, a gain or command nil, a FlightGear control at rest)."""
+    for q in aircraft_tree(root, model).iter("quotient"):
+        kids = list(q)
+        if len(kids) >= 2 and kids[1].tag == "property" and (kids[1].text or "").strip() == name:
+            return 1.0, "the divisor of a <quotient>: 1 keeps it finite and leaves the dividend as it is"
     return 0.0, "no part of the aircraft divides by it: a condition on it is false, a gain or command on it nil"
 
 
-def _aircraft_xml_files(root: Path, model: str) -> list[Path]:
-    """Every XML file JSBSim may read for ``model``: its folder, recursively, and the systems folder."""
-    return sorted((root / "aircraft" / model).rglob("*.xml")) + sorted((root / "systems").glob("*.xml"))
+GEAR_POS = "gear/gear-pos-norm"
+"""FGLGear's retraction state: a retractable unit carries no load below 0.99."""
+GEAR_CMD = "gear/gear-cmd-norm"
+"""JSBSim's gear command, 1 (down) after loading."""
+
+
+def gear_down_commands(root: Path, model: str) -> list[str]:
+    """The commands of the aircraft's gear channel other than :data:`GEAR_CMD`: the <input> of
+    each FCS component whose <output> is :data:`GEAR_POS` (L410's kinematic reads
+    /controls/gear/gear-down-cond, a FlightGear control its XML declares at 0: the gear
+    retracts in JSBSim standalone)."""
+    out: list[str] = []
+    for el in aircraft_tree(root, model).iter():
+        if any((o.text or "").strip() == GEAR_POS for o in el.findall("output")):
+            for i in el.findall("input"):
+                name = (i.text or "").strip().lstrip("-")
+                if name and name != GEAR_CMD and name not in out:
+                    out.append(name)
+    return out
 
 
 class Fdm:
@@ -158,6 +183,15 @@ class Fdm:
         self.fdm.set_dt(dt_s)
         if not self.fdm.load_model(model):
             refuse(f"JSBSim could not load {model} from {root}")
+        self.notes = [a.note() for a in self.absent]
+        """What the loading set that the aircraft's XML does not, for the file's header."""
+        for cmd in gear_down_commands(root, model):
+            was = float(self.fdm[cmd])
+            self.fdm[cmd] = 1.0
+            if was != 1.0:
+                self.notes.append(f"the gear down: {cmd}, the command of the FCS component writing {GEAR_POS}, "
+                                  f"set to 1 (as JSBSim's own {GEAR_CMD} is after loading); at {was:g}, its "
+                                  "value after loading, the gear retracts")
         self.fdm.disable_output()
         self.fdm.disable_input()
         self.fdm.set_dt(dt_s)
@@ -278,9 +312,12 @@ def settle_on_gear(f: Fdm) -> Rest:
             f[k] = 0.0
     for b in ("left", "right", "center"):
         f[f"fcs/{b}-brake-cmd-norm"] = 1.0
-    for _ in range(int(round(8.0 / f.dt_s))):
+    for k in range(int(round(8.0 / f.dt_s))):
         f.run()
-    if abs(f["velocities/u-fps"]) > 0.5 or abs(f["velocities/q-rad_sec"]) > 0.01:
+        if not all(math.isfinite(f[p]) for p in ("velocities/u-fps", "velocities/w-fps", "attitude/theta-deg")):
+            refuse(f"JSBSim's state went NaN {k * f.dt_s:.3g} s after the drop onto the gear (its step {f.dt_s:g} s)")
+    # Written so that a NaN fails too.
+    if not (abs(f["velocities/u-fps"]) <= 0.5 and abs(f["velocities/q-rad_sec"]) <= 0.01):
         refuse(f"JSBSim's aircraft did not come to rest on its gear (u {f['velocities/u-fps']:.2f} ft/s)")
     n = f.units()
     rest = Rest(f["attitude/theta-deg"], f["position/h-agl-ft"],

@@ -13,7 +13,7 @@ from .fdm import Fdm, resolve, settle_on_gear, stdout_to_stderr
 from .gear import ROLE_RULE, gear_lines, roles, steering
 from .render import AircraftFile, Line, aircraft_file, toml_float
 from .systems import engine_tables, spoiler_table
-from .xml import Contact, empty_weight, parse_contacts, unmapped_elements
+from .xml import Contact, check_tables, empty_weight, parse_contacts, read_aircraft, unmapped_elements
 
 MASS_PROPS = ("mass-slugs", "ixx-slugs_ft2", "iyy-slugs_ft2", "izz-slugs_ft2", "ixz-slugs_ft2",
               "cg-x-in", "cg-y-in", "cg-z-in")
@@ -34,13 +34,9 @@ def import_aircraft(name_or_xml: str, speed_kt: float = 40.0, tire_model: str = 
     Raises :class:`ImportRefused` with the reason when the aircraft cannot be imported."""
     import jsbsim
     root_dir, xml_path, model = resolve(name_or_xml)
-    try:
-        tree = ET.parse(xml_path)
-    except ET.ParseError as e:
-        refuse(f"{xml_path}: not well-formed XML: {e}")
-    root = tree.getroot()
-    ew = empty_weight(root, str(xml_path))
-    contacts, unmapped = parse_contacts(root, ew, str(xml_path))
+    root = read_aircraft(xml_path, root_dir)
+    check_tables(root, str(xml_path))
+    contacts, unmapped = parse_contacts(root, empty_weight(root, str(xml_path)), str(xml_path))
     unmapped = unmapped_elements(root) + unmapped
     warnings: list[str] = []
     kept, dropped = keep_contacts(contacts, str(xml_path), warnings)
@@ -109,7 +105,7 @@ def _with_jsbsim(root_dir: Path, xml_path: Path, model: str, root: ET.Element, k
     FGLGear's law as JSBSim has it; "paper": the same contacts in the paper's tire law, see
     :func:`rollout.jsbsim.gear.paper_gear`)."""
     f = Fdm(root_dir, model)
-    unmapped.extend(a.note() for a in f.absent)
+    unmapped.extend(f.notes)
     if f.units() != len(kept) + len(dropped):
         refuse(f"JSBSim loaded {f.units()} contact units, the XML lists {len(kept) + len(dropped)}")
     # Mass properties after the initial condition (empty weight, point masses, initial fuel).

@@ -1,15 +1,136 @@
-"""The aircraft XML as the importer reads it: units converted as JSBSim's FGXMLElement converts
-them, every <contact> of <ground_reactions> with FGLGear's defaults (:func:`parse_contacts`),
-what the plant has no place for (:func:`unmapped_elements`), and the sideslip extent of the
-aerodynamic tables (:func:`beta_table_extent`). Parsed with :mod:`xml.etree`; JSBSim is not run."""
+"""The aircraft XML as the importer reads it: the file with the sections it includes
+(:func:`read_aircraft`), its tables checked (:func:`check_tables`), units converted as JSBSim's
+FGXMLElement converts them, every <contact> of <ground_reactions> with FGLGear's defaults
+(:func:`parse_contacts`), what the plant has no place for (:func:`unmapped_elements`), and the
+sideslip extent of the aerodynamic tables (:func:`beta_table_extent`). Parsed with
+:mod:`xml.etree`; JSBSim is not run."""
 
 from __future__ import annotations
 
 import math
 import xml.etree.ElementTree as ET
 from dataclasses import dataclass, field
+from pathlib import Path
 
 from .common import refuse
+
+
+# --- The file and what it includes, as FGFDMExec::ReadFile and FGModel::Upload read them. ---
+
+SYSTEM_TAGS = ("system", "flight_control", "autopilot")
+"""Sections whose ``file`` is looked for in the aircraft's folder, its Systems/ folder and
+JSBSim's systems/ folder (FGFCS::FindFullPathName); the others only in the aircraft's folder
+(FGModel::FindFullPathName)."""
+
+
+def _parse(path: Path, what: str) -> ET.Element:
+    """The root element of an XML file, refused (naming it and why) when it cannot be read."""
+    try:
+        return ET.parse(path).getroot()
+    except ET.ParseError as e:
+        refuse(f"{path}: {what} is not well-formed XML: {e}")
+    except OSError as e:
+        refuse(f"{path}: {what} cannot be read: {e.strerror or e}")
+
+
+def read_aircraft(xml_path: Path, root_dir: Path) -> ET.Element:
+    """The aircraft's <fdm_config> with every top-level section that names a ``file`` replaced
+    by that file's element, as JSBSim reads it (an <output> is left: its file is an output
+    directive, not a section). Refuses a file that is not well-formed, an included file that is
+    missing or of another element, and a root that is not <fdm_config>: the JSBSim 1.x format
+    (<FDM_CONFIG>) JSBSim 1.3.3 does not load."""
+    root = _parse(xml_path, "the aircraft file")
+    if root.tag != "fdm_config":
+        empty = [c.tag for c in root if c.tag.isupper() and len(c) == 0 and not (c.text or "").strip()]
+        refuse(f"{xml_path}: the root element is <{root.tag}> (version {root.get('VERSION', root.get('version', '?'))!r}), "
+               "not <fdm_config>: the JSBSim 1.x format, which JSBSim 1.3.3 does not load (it needs <fdm_config> "
+               "version 2.0)" + (f"; its {', '.join(f'<{t}>' for t in empty)} are empty: a template" if empty else ""))
+    folder = xml_path.parent
+    for i, el in enumerate(list(root)):
+        name = el.get("file")
+        if name is None or el.tag == "output":
+            continue
+        dirs = [folder] + ([folder / "Systems", root_dir / "systems"] if el.tag in SYSTEM_TAGS else [])
+        names = [name] if name.lower().endswith(".xml") else [name + ".xml", name]
+        found = next((d / n for d in dirs for n in names if (d / n).is_file()), None)
+        if found is None:
+            refuse(f"{xml_path}: <{el.tag} file=\"{name}\">: the included file is missing (looked for "
+                   f"{' or '.join(names)} in {', '.join(str(d) for d in dirs)})")
+        sub = _parse(found, f"<{el.tag} file=\"{name}\">")
+        if sub.tag != el.tag:
+            refuse(f"{found}: <{el.tag} file=\"{name}\"> includes a file whose root is <{sub.tag}>, not <{el.tag}>")
+        for k, v in el.attrib.items():
+            if k != "file":
+                sub.set(k, v)
+        root.remove(el)
+        root.insert(i, sub)
+    return root
+
+
+TABLE_SECTIONS = ("aerodynamics", "ground_reactions", "flight_control", "system", "autopilot")
+"""The sections whose <table>s JSBSim evaluates while the importer probes it."""
+
+
+def _floats(words: list[str], where: str) -> list[float]:
+    try:
+        return [float(w) for w in words]
+    except ValueError:
+        refuse(f"{where}: {' '.join(words)!r} is not a row of numbers")
+
+
+def _rising(keys: list[float], where: str, what: str) -> None:
+    for a, b in zip(keys, keys[1:]):
+        if not b > a:
+            refuse(f"{where}: its {what} do not rise ({b:g} after {a:g}): FGTable looks its breakpoints "
+                   "up in rising order")
+
+
+def check_tables(root: ET.Element, xml_path: str) -> None:
+    """Every <table> of :data:`TABLE_SECTIONS`: its row breakpoints, its column breakpoints and
+    the breakPoint of its <tableData> pages must each rise, and every entry be a number;
+    refused otherwise, naming the table (its name or the function holding it) and why."""
+    for sec in root:
+        if sec.tag not in TABLE_SECTIONS:
+            continue
+        parents = {c: p for p in sec.iter() for c in p}
+        for n, t in enumerate(sec.iter("table")):
+            owner = t
+            while owner is not None and owner.get("name") is None:
+                owner = parents.get(owner)
+            label = (f"<table> in <{owner.tag} name=\"{owner.get('name')}\">" if owner is not None and owner is not t
+                     else f"<table name=\"{t.get('name')}\">" if owner is t else f"table {n + 1}")
+            where = f"{xml_path}: <{sec.tag}>: {label}"
+            _check_pages(t, len(t.findall("independentVar")), where)
+
+
+def _check_pages(el: ET.Element, dims: int, where: str) -> None:
+    """The <tableData> under ``el`` (a <table>, or a page of a table of 3 or more variables whose
+    pages hold pages): their breakPoints rise, and each 1- or 2-variable page is checked."""
+    pages = el.findall("tableData")
+    if not pages:
+        refuse(f"{where}: no <tableData>")
+    if len(pages) > 1 or dims > 2:
+        _rising(_floats([p.get("breakPoint", "") for p in pages], where), where, "<tableData breakPoint>s")
+    for page in pages:
+        if page.findall("tableData"):
+            _check_pages(page, dims - 1, where)
+            continue
+        rows = [r.split() for r in (page.text or "").strip().splitlines() if r.strip()]
+        if not rows:
+            refuse(f"{where}: an empty <tableData>")
+        if dims <= 1:
+            for r in rows:
+                if len(r) != 2:
+                    refuse(f"{where}: a row of {len(r)} numbers in a table of one variable (breakpoint, value)")
+            _rising([_floats(r, where)[0] for r in rows], where, "row breakpoints")
+            continue
+        cols = _floats(rows[0], where)
+        _rising(cols, where, "column breakpoints")
+        body = [_floats(r, where) for r in rows[1:]]
+        for r in body:
+            if len(r) != len(cols) + 1:
+                refuse(f"{where}: a row of {len(r)} numbers under {len(cols)} column breakpoints")
+        _rising([r[0] for r in body], where, "row breakpoints")
 
 
 # --- Units, as JSBSim's FGXMLElement converts them (src/input_output/FGXMLElement.cpp). ---
@@ -165,7 +286,7 @@ def parse_contacts(root: ET.Element, empty_weight_lbs: float, xml_path: str) -> 
     <ground_reactions> and a contact with an element it does not understand."""
     gr = root.find("ground_reactions")
     if gr is None:
-        refuse(f"{xml_path}: no <ground_reactions> element: nothing to roll on")
+        refuse(f"{xml_path}: no landing gear: no <ground_reactions> element")
     for child in gr:
         # <documentation> and <description> are prose (JSBSim's FGXMLElement skips them).
         if child.tag in ("documentation", "description"):
@@ -176,7 +297,7 @@ def parse_contacts(root: ET.Element, empty_weight_lbs: float, xml_path: str) -> 
     contacts = [parse_contact(el, i, empty_weight_lbs, xml_path, unmapped)
                 for i, el in enumerate(gr.findall("contact"))]
     if not contacts:
-        refuse(f"{xml_path}: <ground_reactions> has no <contact>")
+        refuse(f"{xml_path}: no landing gear: <ground_reactions> has no <contact>")
     return contacts, unmapped
 
 
@@ -334,10 +455,11 @@ def _damping(el: ET.Element, where: str) -> Law:
 
 
 def empty_weight(root: ET.Element, xml_path: str) -> float:
-    """<mass_balance><emptywt> in lbs (FGLGear's STRUCTURE defaults use it)."""
+    """<mass_balance><emptywt> in lbs (FGLGear's STRUCTURE defaults use it); 0, FGMassBalance's
+    default, without one (measured: inertia/empty-weight-lbs 0 for J246, whose mass is point masses)."""
     e = root.find("mass_balance/emptywt")
     if e is None:
-        refuse(f"{xml_path}: no <mass_balance><emptywt>")
+        return 0.0
     return convert(e, "LBS", f"{xml_path}: <mass_balance>")[0]
 
 
