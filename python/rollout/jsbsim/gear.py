@@ -89,16 +89,23 @@ def paper_gear(c: Contact, kind: str, yn_ft: float) -> list[Line]:
     return out
 
 
+FRICTION_MAX = 10.0
+"""The largest friction coefficient a unit takes (the plant's jsbsim-law range; JSBSim has none:
+the Camel's tail skid, a BOGEY, has <static_friction> 5)."""
+
+
 def check_gear(c: Contact, kind: str) -> None:
-    """The schema's ranges on a unit; refused (naming the element) outside them."""
+    """The schema's ranges on a unit; refused (naming the element) outside them. The frictions
+    need no order: FGLGear reads <dynamic_friction> only for a STRUCTURE point that slides (a
+    BOGEY's friction is the magic formula on <static_friction> and the brake law on
+    <rolling_friction> and <static_friction>, FGLGear::ComputeJacobian), and the plant's law
+    does the same (plant/src/contact/mod.rs), so the A320's and wrightFlyer1903's BOGEYs with
+    dynamic above static import as JSBSim has them."""
     where = f"contact {c.name!r} (gear/unit[{c.index}])"
     for k, v in (("static_friction", c.static_friction), ("dynamic_friction", c.dynamic_friction),
                  ("rolling_friction", c.rolling_friction)):
-        if not 0.0 <= v <= 2.0:
-            refuse(f"{where}: <{k}> {v:g} outside 0..2")
-    if c.rolling_friction > c.static_friction or c.dynamic_friction > c.static_friction:
-        refuse(f"{where}: <rolling_friction> {c.rolling_friction:g} or <dynamic_friction> "
-               f"{c.dynamic_friction:g} exceeds <static_friction> {c.static_friction:g}")
+        if not 0.0 <= v <= FRICTION_MAX:
+            refuse(f"{where}: <{k}> {v:g} outside 0..{FRICTION_MAX:g}")
     if not 1e-3 <= c.spring <= 1e9:
         refuse(f"{where}: spring {c.spring:g} lbf/ft ({c.spring_src}) outside 1e-3..1e9")
     for law in (c.damping, c.rebound):
