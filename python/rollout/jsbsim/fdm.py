@@ -176,16 +176,25 @@ class Fdm:
         import jsbsim
         self.version = str(jsbsim.__version__)
         self.dt_s = dt_s
+        self.root = root
+        self.model = model
         self.absent = absent_properties(root, model)
-        self.fdm = jsbsim.FGFDMExec(str(root))
+        self.notes: list[str] = []
+        """What the loading set that the aircraft's XML does not, for the file's header."""
+        self.reload()
+
+    def reload(self) -> None:
+        """A fresh executive of the same aircraft, loaded as :meth:`__init__` loads it (after a
+        state gone NaN, which run_ic does not clear)."""
+        import jsbsim
+        self.fdm = jsbsim.FGFDMExec(str(self.root))
         self.fdm.set_debug_level(0)
         _create(self.fdm, self.absent)
-        self.fdm.set_dt(dt_s)
-        if not self.fdm.load_model(model):
-            refuse(f"JSBSim could not load {model} from {root}")
+        self.fdm.set_dt(self.dt_s)
+        if not self.fdm.load_model(self.model):
+            refuse(f"JSBSim could not load {self.model} from {self.root}")
         self.notes = [a.note() for a in self.absent]
-        """What the loading set that the aircraft's XML does not, for the file's header."""
-        for cmd in gear_down_commands(root, model):
+        for cmd in gear_down_commands(self.root, self.model):
             was = float(self.fdm[cmd])
             self.fdm[cmd] = 1.0
             if was != 1.0:
@@ -194,7 +203,7 @@ class Fdm:
                                   "value after loading, the gear retracts")
         self.fdm.disable_output()
         self.fdm.disable_input()
-        self.fdm.set_dt(dt_s)
+        self.fdm.set_dt(self.dt_s)
 
     def __getitem__(self, key: str) -> float:
         return float(self.fdm[key])
@@ -243,6 +252,10 @@ class Rest:
     theta_deg: float
     h_agl_ft: float
     wow: list[bool]
+    phi_deg: float = 0.0
+    """The bank at rest (0 for an aircraft standing on its gear; a tail-sitter dropped level falls over)."""
+    note: str = ""
+    """How the rest was found where it is not the plain drop (:func:`settle_on_gear`), for the header."""
 
 
 CONTROL_PROPS = ("fcs/rudder-pos-rad", "fcs/elevator-pos-rad", "fcs/left-aileron-pos-rad",
@@ -297,12 +310,52 @@ class Probe:
         }
 
 
+SETTLE_FINE_DT_S = 1e-3
+"""The step of the second drop when JSBSim's own step does not bring the aircraft to rest: the
+validation's step (measured: the F450's 3 lbf on springs of 205 lbf/ft with 7 lbf s/ft of damping
+diverges at 1/120 s, and rests at 1/250 s and below, at the same attitude)."""
+
+
 def settle_on_gear(f: Fdm) -> Rest:
     """JSBSim's own rest attitude: dropped from just above the runway at zero speed with the
-    engines off and the brakes on, then run for 8 s."""
+    engines off and the brakes on, then run for 8 s, at the executive's step; where that does not
+    come to rest (a state gone NaN, still moving), dropped again at :data:`SETTLE_FINE_DT_S` (the
+    step is then named in :attr:`Rest.note`). Refused if neither comes to rest."""
+    why = _drop(f)
+    note = ""
+    if why and f.dt_s > SETTLE_FINE_DT_S:
+        if "NaN" in why:
+            f.reload()
+        f.fdm.set_dt(SETTLE_FINE_DT_S)
+        try:
+            fine = _drop(f)
+        finally:
+            f.fdm.set_dt(f.dt_s)
+        if fine:
+            refuse(f"{why}; dropped again at a {SETTLE_FINE_DT_S:g} s step: {fine}")
+        note = (f"JSBSim's rest found at a {SETTLE_FINE_DT_S:g} s step; at the executive's {f.dt_s:.4g} s: {why} "
+                "(the gear's springs and dampers too stiff for that step, on this mass)")
+    elif why:
+        refuse(why)
+    n = f.units()
+    rest = Rest(f["attitude/theta-deg"], f["position/h-agl-ft"],
+                [f.has(f"gear/unit[{i}]/WOW") and bool(f[f"gear/unit[{i}]/WOW"]) for i in range(n)],
+                f["attitude/phi-deg"], note)
+    for b in ("left", "right", "center"):
+        f[f"fcs/{b}-brake-cmd-norm"] = 0.0
+    return rest
+
+
+def _drop(f: Fdm) -> str:
+    """One drop of :func:`settle_on_gear` at the executive's current step; "" when the aircraft
+    comes to rest (u within 0.5 ft/s, q within 0.01 rad/s after 8 s), else why not."""
+    dt = float(f.fdm.get_delta_t())
     f["ic/vc-kts"] = 0.0
     f["ic/theta-deg"] = 0.0
     f["ic/phi-deg"] = 0.0
+    f["ic/psi-true-deg"] = 0.0
+    f["ic/u-fps"] = f["ic/v-fps"] = f["ic/w-fps"] = 0.0
+    f["ic/p-rad_sec"] = f["ic/q-rad_sec"] = f["ic/r-rad_sec"] = 0.0
     f["ic/h-agl-ft"] = 20.0
     f.run_ic()
     f["ic/h-agl-ft"] = _touch_height(f)
@@ -312,19 +365,49 @@ def settle_on_gear(f: Fdm) -> Rest:
             f[k] = 0.0
     for b in ("left", "right", "center"):
         f[f"fcs/{b}-brake-cmd-norm"] = 1.0
-    for k in range(int(round(8.0 / f.dt_s))):
+    for k in range(int(round(8.0 / dt))):
         f.run()
         if not all(math.isfinite(f[p]) for p in ("velocities/u-fps", "velocities/w-fps", "attitude/theta-deg")):
-            refuse(f"JSBSim's state went NaN {k * f.dt_s:.3g} s after the drop onto the gear (its step {f.dt_s:g} s)")
+            return f"JSBSim's state went NaN {k * dt:.3g} s after the drop onto the gear (step {dt:.4g} s)"
     # Written so that a NaN fails too.
     if not (abs(f["velocities/u-fps"]) <= 0.5 and abs(f["velocities/q-rad_sec"]) <= 0.01):
-        refuse(f"JSBSim's aircraft did not come to rest on its gear (u {f['velocities/u-fps']:.2f} ft/s)")
-    n = f.units()
-    rest = Rest(f["attitude/theta-deg"], f["position/h-agl-ft"],
-                [f.has(f"gear/unit[{i}]/WOW") and bool(f[f"gear/unit[{i}]/WOW"]) for i in range(n)])
-    for b in ("left", "right", "center"):
-        f[f"fcs/{b}-brake-cmd-norm"] = 0.0
-    return rest
+        return (f"JSBSim's aircraft did not come to rest on its gear (u {f['velocities/u-fps']:.2f} ft/s, "
+                f"q {f['velocities/q-rad_sec']:.3g} rad/s 8 s after the drop, step {dt:.4g} s)")
+    return ""
+
+
+SUPPORTS = {"gear": "its gear", "buoyancy": "buoyancy (<buoyant_forces>: gas cells)",
+            "external": "its <external_reactions> (a flying boat's hull hydrodynamics, a tether)",
+            "aero": "its aerodynamics", "prop": "its propulsion"}
+"""JSBSim's force groups (forces/fb[xyz]-NAME-lbs) and what each is."""
+
+
+def support_lbf(f: Fdm) -> dict[str, float]:
+    """How much of the aircraft each force group holds up at the current state: its force
+    along the local vertical (up), lbf, from the body forces and the pitch and bank."""
+    th, ph = math.radians(f["attitude/theta-deg"]), math.radians(f["attitude/phi-deg"])
+    out: dict[str, float] = {}
+    for g in SUPPORTS:
+        keys = [f"forces/fb{a}-{g}-lbs" for a in "xyz"]
+        if not all(f.has(k) for k in keys):
+            continue
+        fx, fy, fz = (f[k] for k in keys)
+        out[g] = -(-math.sin(th) * fx + math.cos(th) * math.sin(ph) * fy + math.cos(th) * math.cos(ph) * fz)
+    return out
+
+
+def touching(f: Fdm) -> list[int]:
+    """The contact units on the ground (a BOGEY's gear/unit[i]/WOW, a STRUCTURE point's contact/unit[i]/WOW)."""
+    return [i for i in range(f.units())
+            if any(f.has(k) and f[k] for k in (f"gear/unit[{i}]/WOW", f"contact/unit[{i}]/WOW"))]
+
+
+GEAR_SHARE_MIN = 0.9
+"""The least share of the weight the contacts must carry at rest: on its gear, JSBSim's aircraft
+rests with 99.7 % of it there (737, X15, ah1s, Boeing314, pogo-jsbsim measured)."""
+
+BANK_MAX_DEG = 10.0
+"""The largest bank at rest of an aircraft standing on its gear."""
 
 
 def _touch_height(f: Fdm) -> float:

@@ -4,16 +4,17 @@ aerodynamics, and the aircraft file's text put together (:func:`rollout.jsbsim.r
 
 from __future__ import annotations
 
+import math
 import xml.etree.ElementTree as ET
 from pathlib import Path
 
 from .aero import aero_tables
 from .common import MAX_GEAR, refuse
-from .fdm import Fdm, resolve, settle_on_gear, stdout_to_stderr
+from .fdm import BANK_MAX_DEG, GEAR_SHARE_MIN, SUPPORTS, Fdm, Rest, resolve, settle_on_gear, stdout_to_stderr, support_lbf, touching
 from .gear import ROLE_RULE, gear_lines, roles, steering
 from .render import AircraftFile, Line, aircraft_file, toml_float
 from .systems import engine_tables, spoiler_table
-from .xml import Contact, check_tables, empty_weight, parse_contacts, read_aircraft, unmapped_elements
+from .xml import Contact, check_tables, empty_weight, parse_contacts, read_aircraft, tilted_wheels, unmapped_elements
 
 MASS_PROPS = ("mass-slugs", "ixx-slugs_ft2", "iyy-slugs_ft2", "izz-slugs_ft2", "ixz-slugs_ft2",
               "cg-x-in", "cg-y-in", "cg-z-in")
@@ -74,6 +75,41 @@ def keep_contacts(contacts: list[Contact], xml_path: str, warnings: list[str]) -
     return kept, dropped
 
 
+def on_gear(f: Fdm, rest: Rest, contacts: list[Contact], root: ET.Element) -> None:
+    """Refuses an aircraft that JSBSim does not rest on its gear, measured at its rest: one that
+    falls over (banked beyond :data:`BANK_MAX_DEG`: a tail-sitter dropped level), one whose
+    contacts carry less than :data:`GEAR_SHARE_MIN` of its weight (an airship on its buoyancy, a
+    flying boat floating on its hull's hydrodynamics), naming what holds it up; then one on wheels
+    turned from the body axes, which the plant's wheels (along the body x axis) cannot be."""
+    by_index = {c.index: c for c in contacts}
+    down = [by_index[i].name for i in touching(f) if i in by_index]
+    tilted = tilted_wheels(contacts)
+    if abs(rest.phi_deg) > BANK_MAX_DEG:
+        why = ""
+        if tilted:
+            pitch = sorted({round(math.degrees(c.orientation_rad[1]), 3) for c in tilted})
+            why = (f"; its wheels ({', '.join(c.name for c in tilted)}) are pitched {', '.join(f'{p:g}' for p in pitch)} deg "
+                   "(<orientation>) from the body axes: they roll with the nose up, a tail-sitter")
+        refuse(f"dropped level onto its contacts, JSBSim's aircraft falls over: it comes to rest banked "
+               f"{rest.phi_deg:.1f} deg, pitched {rest.theta_deg:.1f} deg, on {', '.join(down) or 'none'}{why}")
+    weight = f["inertia/weight-lbs"]
+    held = support_lbf(f)
+    gear = held.get("gear", 0.0)
+    if gear < GEAR_SHARE_MIN * weight:
+        others = sorted(((v, k) for k, v in held.items() if k != "gear"), reverse=True)
+        what = (f"{SUPPORTS[others[0][1]]} holds {others[0][0]:.4g} lbf" if others and others[0][0] > 0.0
+                else "nothing else holds it")
+        extra = ("" if any(c.bogey for c in contacts) or root.find("buoyant_forces") is not None else
+                 f"; its {len(contacts)} contacts are STRUCTURE points only, no wheel")
+        gear = max(gear, 0.0)
+        refuse(f"JSBSim's aircraft does not rest on its gear: at rest its contacts carry {gear:.4g} lbf of its "
+               f"{weight:.4g} lbf weight ({100.0 * gear / weight:.1f} %; touching: {', '.join(down) or 'none'}, "
+               f"{rest.h_agl_ft:.3g} ft above the runway); {what}{extra}")
+    for c in tilted:
+        refuse(f"contact {c.name!r} (gear/unit[{c.index}]): <orientation> {tuple(round(a, 6) for a in c.orientation_rad)} "
+               "rad turns the wheel from the body axes, and it rests on it: the plant's wheels roll along the body x axis")
+
+
 def mass_lines(mass: dict[str, float]) -> list[Line]:
     """The [mass] keys from the inertia/ properties."""
     ixz_prop = mass["ixz-slugs_ft2"]
@@ -115,6 +151,9 @@ def _with_jsbsim(root_dir: Path, xml_path: Path, model: str, root: ET.Element, k
     mass = {k: f[f"inertia/{k}"] for k in MASS_PROPS}
     cg = (mass["cg-x-in"], mass["cg-y-in"], mass["cg-z-in"])
     rest = settle_on_gear(f)
+    on_gear(f, rest, kept + dropped, root)
+    if rest.note:
+        unmapped.append(rest.note)
     span = f["metrics/bw-ft"]
 
     # Gear.

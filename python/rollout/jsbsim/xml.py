@@ -228,6 +228,8 @@ class Contact:
     brake_group: str
     brake_src: str
     notes: list[str] = field(default_factory=list)
+    orientation_rad: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    """<orientation> (roll, pitch, yaw), rad: a BOGEY's wheel axes turned from the body's."""
 
 
 def _strut_force(el: ET.Element, index: int, where: str) -> tuple[float, Law, Law]:
@@ -298,7 +300,41 @@ def parse_contacts(root: ET.Element, empty_weight_lbs: float, xml_path: str) -> 
                 for i, el in enumerate(gr.findall("contact"))]
     if not contacts:
         refuse(f"{xml_path}: no landing gear: <ground_reactions> has no <contact>")
+    stance(contacts, root, xml_path)
     return contacts, unmapped
+
+
+def stance(contacts: list[Contact], root: ET.Element, xml_path: str) -> None:
+    """Refuses contacts that cannot hold the aircraft up: all at one point (a ball, a balloon's
+    one contact, gear written as a placeholder at the c.g.), or all on one straight line (a bomb's
+    two points along its body: nothing holds it in roll; a paraglider pilot's two feet side by side:
+    nothing holds it in pitch). Whatever the attitude, a body on a point or a line turns freely
+    about it."""
+    pts = [c.xyz_in for c in contacts]
+    names = ", ".join(c.name for c in contacts)
+    floats = "; it floats on <buoyant_forces> (a balloon)" if root.find("buoyant_forces") is not None else ""
+    x0 = pts[0]
+    rel = [tuple(p[k] - x0[k] for k in range(3)) for p in pts[1:]]
+    far = max(rel, key=lambda d: math.hypot(*d), default=(0.0, 0.0, 0.0))
+    span = math.hypot(*far)
+    if span < 1e-6:
+        what = f"its one <contact> ({names}) is" if len(pts) == 1 else f"all {len(pts)} of its <contact>s ({names}) are"
+        refuse(f"{xml_path}: cannot stand on its gear: {what} at one point ({x0[0]:g}, {x0[1]:g}, {x0[2]:g}) in: "
+               f"nothing holds it in pitch or roll{floats}")
+    u = tuple(d / span for d in far)
+    off = max(math.hypot(*(d[1] * u[2] - d[2] * u[1], d[2] * u[0] - d[0] * u[2], d[0] * u[1] - d[1] * u[0]))
+              for d in rel)
+    if off < 1e-6:
+        axis = max(range(3), key=lambda k: abs(u[k]))
+        holds = {0: "fore and aft: nothing holds it in roll", 1: "side by side: nothing holds it in pitch",
+                 2: "one above another: nothing holds it in pitch or roll"}[axis]
+        refuse(f"{xml_path}: cannot stand on its gear: its {len(pts)} <contact>s ({names}) lie on one line, "
+               f"{holds}{floats}")
+
+
+def tilted_wheels(contacts: list[Contact]) -> list[Contact]:
+    """The BOGEYs whose <orientation> turns the wheel from the body axes."""
+    return [c for c in contacts if c.bogey and any(c.orientation_rad)]
 
 
 def parse_contact(el: ET.Element, i: int, empty_weight_lbs: float, xml_path: str, unmapped: list[str]) -> Contact:
@@ -321,22 +357,20 @@ def parse_contact(el: ET.Element, i: int, empty_weight_lbs: float, xml_path: str
         refuse(f"{where}: <table name=\"{t.get('name', '')}\"> (a CORNERING_COEFF side-force table): "
                "the jsbsim tire model has Pacejka's law only and cannot represent it")
     ori = el.find("orientation")
-    if ori is not None:
-        angles = _triplet_in_rad(ori, where)
-        if any(a != 0.0 for a in angles) and bogey:
-            refuse(f"{where}: <orientation> {angles} rad: a tilted wheel cannot be represented")
+    angles = _triplet_in_rad(ori, where) if ori is not None else (0.0, 0.0, 0.0)
     spring, spring_src, damping, rebound = _strut(el, i, name, bogey, empty_weight_lbs, where, unmapped)
     fr, fsrc = _friction(el, bogey, where)
     max_steer, castered, steer_src = _steering(el, where)
     group, bsrc = _brake_group(el, where)
     unit = Contact(i, name, bogey, xyz, spring, spring_src, damping, rebound,
                    fr["static_friction"], fr["dynamic_friction"], fr["rolling_friction"], fsrc,
-                   max_steer, castered, steer_src, group, bsrc)
+                   max_steer, castered, steer_src, group, bsrc, orientation_rad=angles)
     rt = el.find("retractable")
     if rt is not None and _number(rt, where) != 0.0:
         unmapped.append(f"contact {name!r}: <retractable>1: imported down and locked (the plant has no gear retraction)")
-    if ori is not None:
-        unmapped.append(f"contact {name!r}: <orientation> all zero: nothing to map")
+    if ori is not None and (not bogey or not any(angles)):
+        unmapped.append(f"contact {name!r}: <orientation> " + ("all zero: nothing to map" if not any(angles) else
+                        "on a STRUCTURE point: FGLGear compresses it along the ground normal whatever its axes"))
     if not bogey and el.find("max_steer") is not None:
         unmapped.append(f"contact {name!r}: <max_steer> on a STRUCTURE point: FGLGear does not steer it")
     return unit
