@@ -35,7 +35,8 @@ def main(argv: list[str] | None = None) -> int:
     sur.add_argument("--speed-kt", type=float, default=40.0, help="import and linear-model speed (default 40)")
     sur.add_argument("--timeout-s", type=float, default=120.0, help="limit of one import or validation (default 120)")
     sur.add_argument("--validate", action="store_true",
-                     help="also fly each imported aircraft against JSBSim (a rudder step and a half brake)")
+                     help="also fly each imported aircraft against JSBSim (a rudder step, a half brake, a 10 kt crosswind) "
+                          "and tabulate each target met or missed")
     validate.add_parser(sub)
     a = ap.parse_args(argv)
     try:

@@ -8,7 +8,10 @@ or hangs costs only its row), writing ``DIR/NAME.toml``. An imported file is the
 Rust loader through the linear model (``rollout.roots`` at the import speed, balanced loads,
 paper Eq. 10): its gear layout and whether its rollout is directionally stable. Writes
 ``DIR/survey.json`` (one record per aircraft) and ``DIR/survey.md`` (the table), and prints the
-table. A row says why an aircraft did not import, in the importer's words.
+table. A row says why an aircraft did not import, in the importer's words. ``--validate`` also
+flies each imported aircraft against JSBSim (:data:`MANEUVERS`: a rudder step, a half brake, a
+crosswind) and adds a second table with a row for every aircraft, each target of
+docs/validation.md met or missed (:data:`TARGETS`).
 """
 
 from __future__ import annotations
@@ -25,8 +28,22 @@ from .common import KT_TO_FPS
 VALIDATE_SPEED_KT = 30.0
 """The speed of the survey's validation maneuvers: a ground roll every aircraft makes on its
 gear (a tail-dragger still three-point, a jet well below rotation)."""
-MANEUVERS = (("rudder-step", 10.0), ("brake", 0.5))
-"""The survey's validation maneuvers and their sizes (deg of rudder, brake fraction)."""
+MANEUVERS = (("rudder-step", 10.0), ("brake", 0.5), ("crosswind", 10.0))
+"""The survey's validation maneuvers and their sizes (deg of rudder, brake fraction, kt of
+crosswind from the left: 10 kt across the 30 kt roll)."""
+
+TARGETS = {
+    "rudder-step": ("static_gear_loads_within_1pct", "heading_within_5pct_of_jsbsim_peak",
+                    "lateral_offset_within_5pct_of_jsbsim_peak"),
+    "brake": ("deceleration_within_3pct",),
+    "crosswind": ("deceleration_within_3pct", "heading_within_5pct_of_jsbsim_peak",
+                  "lateral_offset_within_5pct_of_jsbsim_peak"),
+}
+"""The targets of docs/validation.md each maneuver is held to, as ``validate`` writes them in
+metrics.json's ``targets`` (True met, False missed, None not applicable: a peak below 0.05 deg or
+0.05 ft): the static loads once (the same rest in every maneuver), the deceleration where the
+maneuver changes it (the brake, the crosswind's drag), the heading and offset where it turns the
+aircraft (the rudder, the crosswind)."""
 
 
 def shipped_aircraft() -> list[str]:
@@ -106,9 +123,11 @@ def survey_one(name: str, out: Path, speed_kt: float, timeout_s: float) -> dict[
 
 
 def validate_one(rec: dict[str, Any], out: Path, timeout_s: float) -> None:
-    """Flies an imported aircraft's survey maneuvers against JSBSim; adds their metrics (or why
-    a maneuver could not be flown) to its record."""
+    """Flies an imported aircraft's survey maneuvers against JSBSim; adds their metrics and
+    targets (or why a maneuver could not be flown) to its record, and ``targets``: each target of
+    :data:`TARGETS` met (True), missed (False), not applicable (None) or not flown (its error)."""
     name = rec["aircraft"]
+    targets: dict[str, Any] = {}
     for maneuver, size in MANEUVERS:
         dest = out / "validate" / f"{name}_{maneuver}"
         cmd = [sys.executable, "-m", "rollout.jsbsim", "validate", name, "--maneuver", maneuver,
@@ -117,6 +136,8 @@ def validate_one(rec: dict[str, Any], out: Path, timeout_s: float) -> None:
         p, why = _child(cmd, timeout_s, f"the {maneuver}")
         if p is None:
             rec[maneuver] = {"error": why}
+            for t in TARGETS[maneuver]:
+                targets.setdefault(f"{maneuver}: {t}", f"not flown: {why}")
             continue
         m = json.loads((dest / "metrics.json").read_text())
         ch = m["channels"]
@@ -128,35 +149,76 @@ def validate_one(rec: dict[str, Any], out: Path, timeout_s: float) -> None:
             "lateral_rel": ch["lateral_offset_ft"]["peak_difference_rel_to_jsbsim_peak"],
             "heading_peak_deg": ch["heading_deg"]["jsbsim_peak"],
             "lateral_peak_ft": ch["lateral_offset_ft"]["jsbsim_peak"],
+            "targets": {t: m["targets"][t] for t in TARGETS[maneuver]},
         }
+        for t in TARGETS[maneuver]:
+            targets[f"{maneuver}: {t}"] = m["targets"][t]
+    rec["targets"] = targets
+    flown = [v for v in targets.values() if isinstance(v, bool)]
+    rec["targets_met"] = sum(flown)
+    rec["targets_missed"] = len(flown) - sum(flown)
 
 
 def _pct(x: float | None) -> str:
     return "n/a" if x is None else f"{100.0 * x:.1f} %"
 
 
+def _mark(v: Any) -> str:
+    """A target's cell mark: met, missed, n/a (not applicable) or not flown."""
+    if v is True:
+        return "met"
+    if v is False:
+        return "missed"
+    return "n/a" if v is None else "not flown"
+
+
+def _cell(r: dict[str, Any], maneuver: str, what: str) -> str:
+    """One figure of a maneuver with its target's mark: ``what`` is ``decel``, ``heading`` or ``lateral``."""
+    m = r.get(maneuver, {})
+    if "error" in m:
+        return f"not flown: {m['error']}"
+    key = {"decel": "deceleration_within_3pct", "heading": "heading_within_5pct_of_jsbsim_peak",
+           "lateral": "lateral_offset_within_5pct_of_jsbsim_peak"}[what]
+    mark = _mark(m.get("targets", {}).get(key))
+    if what == "decel":
+        return f"{_pct(m.get('decel_rel'))} ({mark})"
+    # As validate's targets: no relative figure of a peak below 0.05 deg or 0.05 ft.
+    peak, unit = (m["heading_peak_deg"], "deg") if what == "heading" else (m["lateral_peak_ft"], "ft")
+    rel = m["heading_rel"] if what == "heading" else m["lateral_rel"]
+    return f"{'n/a' if abs(peak) < 0.05 else _pct(rel)} ({peak:.2f} {unit}; {mark})"
+
+
 def validate_table(records: list[dict[str, Any]]) -> str:
-    """The Markdown table of a survey's validation."""
-    rows = [f"| aircraft | static loads, largest unit difference | brake 0.5 at {VALIDATE_SPEED_KT:g} kt: "
-            "deceleration | rudder 10 deg: heading (JSBSim's peak) | rudder 10 deg: lateral offset (JSBSim's peak) |",
-            "|---|---|---|---|---|"]
+    """The Markdown table of a survey's validation: a row for every aircraft, each figure with its
+    target met or missed (static loads 1 %, deceleration 3 %, heading and offset 5 % of JSBSim's
+    peak), an aircraft that did not import with its reason."""
+    kt = f"{VALIDATE_SPEED_KT:g} kt"
+    rows = [f"| aircraft | static loads, largest unit difference (1 %) | brake 0.5 at {kt}: deceleration (3 %) | "
+            f"rudder 10 deg: heading, JSBSim's peak (5 %) | rudder 10 deg: lateral offset (5 %) | "
+            f"crosswind 10 kt: deceleration (3 %) | crosswind 10 kt: heading (5 %) | crosswind 10 kt: lateral offset (5 %) | "
+            "targets met / missed |",
+            "|---|---|---|---|---|---|---|---|---|"]
     for r in records:
         if not r["imported"]:
+            rows.append(f"| {r['aircraft']} | not imported: {r['reason']} | | | | | | | |")
             continue
-        rs, br = r.get("rudder-step", {}), r.get("brake", {})
-        if "error" in rs and "error" in br:
-            rows.append(f"| {r['aircraft']} | not flown: {rs['error']} | | | |")
+        if "targets" not in r:
+            rows.append(f"| {r['aircraft']} | not flown | | | | | | | |")
             continue
-        loads = rs.get("static_load_max_rel", br.get("static_load_max_rel"))
-        dec = f"not flown: {br['error']}" if "error" in br else _pct(br.get("decel_rel"))
-        if "error" in rs:
-            hdg, lat = f"not flown: {rs['error']}", ""
-        else:
-            # As validate's targets: no relative figure of a peak below 0.05 deg or 0.05 ft.
-            small_h, small_y = abs(rs["heading_peak_deg"]) < 0.05, abs(rs["lateral_peak_ft"]) < 0.05
-            hdg = f"{'n/a' if small_h else _pct(rs['heading_rel'])} ({rs['heading_peak_deg']:.2f} deg)"
-            lat = f"{'n/a' if small_y else _pct(rs['lateral_rel'])} ({rs['lateral_peak_ft']:.2f} ft)"
-        rows.append(f"| {r['aircraft']} | {_pct(loads)} | {dec} | {hdg} | {lat} |")
+        rs = r.get("rudder-step", {})
+        loads = next((r[m].get("static_load_max_rel") for m, _ in MANEUVERS if "error" not in r.get(m, {"error": 1})), None)
+        lmark = _mark(rs.get("targets", {}).get("static_gear_loads_within_1pct")) if "error" not in rs else "not flown"
+        rows.append(f"| {r['aircraft']} | {_pct(loads)} ({lmark}) | {_cell(r, 'brake', 'decel')} | "
+                    f"{_cell(r, 'rudder-step', 'heading')} | {_cell(r, 'rudder-step', 'lateral')} | "
+                    f"{_cell(r, 'crosswind', 'decel')} | {_cell(r, 'crosswind', 'heading')} | "
+                    f"{_cell(r, 'crosswind', 'lateral')} | {r['targets_met']} / {r['targets_missed']} |")
+    flown = [r for r in records if "targets" in r]
+    met = sum(r["targets_met"] for r in flown)
+    missed = sum(r["targets_missed"] for r in flown)
+    allmet = sum(1 for r in flown if r["targets_missed"] == 0 and r["targets_met"] > 0)
+    rows.append("")
+    rows.append(f"{len(flown)} aircraft flown; {met} targets met, {missed} missed; {allmet} of them meet every "
+                "target that applies.")
     return "\n".join(rows) + "\n"
 
 
@@ -184,7 +246,7 @@ def table(records: list[dict[str, Any]], speed_kt: float) -> str:
 def survey(out: Path, names: list[str], speed_kt: float, timeout_s: float,
            validate: bool = False) -> list[dict[str, Any]]:
     """Runs the survey into ``out``; returns the records (also written as survey.json and
-    survey.md, and with ``validate`` survey-validate.md)."""
+    survey.md, and with ``validate`` the validation table, in survey.md and survey-validate.md)."""
     out.mkdir(parents=True, exist_ok=True)
     records = []
     for name in names or shipped_aircraft():
@@ -196,10 +258,10 @@ def survey(out: Path, names: list[str], speed_kt: float, timeout_s: float,
         records.append(rec)
     (out / "survey.json").write_text(json.dumps({"speed_kt": speed_kt, "aircraft": records}, indent=1) + "\n")
     md = table(records, speed_kt)
-    (out / "survey.md").write_text(md)
-    print(md, end="")
     if validate:
         vmd = validate_table(records)
         (out / "survey-validate.md").write_text(vmd)
-        print("\n" + vmd, end="")
+        md += f"\nAgainst JSBSim at {VALIDATE_SPEED_KT:g} kt (rollout-jsbsim validate; the targets of docs/validation.md):\n\n" + vmd
+    (out / "survey.md").write_text(md)
+    print(md, end="")
     return records
