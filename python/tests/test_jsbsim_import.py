@@ -1,7 +1,7 @@
 """``rollout-jsbsim import``: JSBSim's c172x imported and checked against the
 XML's own numbers, recomputed here from the XML independently of the importer's code; the
-derivatives' signs against physics; broken XMLs refused with the element named; the 8-contact
-rule; the output against the schema of tire_model = "jsbsim"; the Rust loader; the survey."""
+derivatives' signs against physics; broken XMLs refused with the element named; more than 8
+contacts; the output against the schema of tire_model = "jsbsim"; the Rust loader; the survey."""
 
 from __future__ import annotations
 
@@ -216,7 +216,9 @@ def test_unknown_unit_is_refused_naming_it(tmp_path: Path) -> None:
     assert p.returncode == 2 and "FURLONG/FORTNIGHT" in p.stderr
 
 
-def test_more_than_eight_contacts_keeps_every_bogey_and_names_the_dropped(tmp_path: Path) -> None:
+def test_nine_contacts_are_all_kept(tmp_path: Path) -> None:
+    # More than the plant's old 8 units: every one kept now (MAX_GEAR 20; the 21st dropped is
+    # test_jsbsim_survey.py's), in file order, the N/M spring converted.
     def more(root: ET.Element) -> None:
         gr = root.find("ground_reactions")
         assert gr is not None
@@ -235,23 +237,28 @@ def test_more_than_eight_contacts_keeps_every_bogey_and_names_the_dropped(tmp_pa
     assert p.returncode == 0, p.stderr
     doc = tomllib.loads(out.read_text())
     names = [g["name"] for g in doc["gear"]]
-    assert len(names) == 8 and names[:3] == ["Nose Gear", "Left Main Gear", "Right Main Gear"]
-    assert names[-2:] == ["EXTRA_0", "EXTRA_1"]
+    assert len(names) == 9 and names[:3] == ["Nose Gear", "Left Main Gear", "Right Main Gear"]
+    assert names[-3:] == ["EXTRA_0", "EXTRA_1", "EXTRA_2"]
     assert doc["gear"][-1]["strut_stiffness_lbf_per_ft"] == pytest.approx(10000.0)  # N/M converted
-    assert "EXTRA_2" in p.stderr and "not imported" in p.stderr
-    assert "EXTRA_2" in out.read_text().split("\nname =")[0]  # in the header comment
+    assert "not imported" not in p.stderr
 
 
-def test_more_than_eight_bogeys_is_refused(tmp_path: Path) -> None:
-    # JSBSim's pa28 has 9 BOGEY contacts (its tips and tail bumpers are BOGEYs).
-    p = run_import("pa28", tmp_path / "pa28.toml")
-    assert p.returncode == 2 and "9 BOGEY" in p.stderr
+def test_nine_bogeys_import(tmp_path: Path) -> None:
+    # JSBSim's pa28 has 9 BOGEY contacts (its tips and tail bumpers are BOGEYs): every one imported.
+    out = tmp_path / "pa28.toml"
+    p = run_import("pa28", out, "--no-systems")
+    assert p.returncode == 0, p.stderr
+    bogeys = [c for c in ET.parse(JSB_ROOT / "aircraft" / "pa28" / "pa28.xml").getroot().iter("contact")
+              if c.get("type") == "BOGEY"]
+    assert len(bogeys) == 9
+    assert [g["name"] for g in tomllib.loads(out.read_text())["gear"]] == [c.get("name") for c in bogeys]
 
 
-def test_an_aircraft_needing_flightgear_properties_is_reported(tmp_path: Path) -> None:
+def test_an_aircraft_needing_flightgear_properties_gets_past_jsbsim(tmp_path: Path) -> None:
+    # fokker100 stopped JSBSim with "/sim/model/pushback/position-norm does not exist" (survey0):
+    # the property is created at its neutral value, and JSBSim runs the aircraft.
     p = run_import("fokker100", tmp_path / "f100.toml")
-    assert p.returncode == 2
-    assert "not importable" in p.stderr and "/sim/model/pushback/position-norm" in p.stderr
+    assert "does not exist" not in p.stderr and "not importable" not in p.stderr and "Traceback" not in p.stderr
 
 
 def test_castering_mains_are_carried_through(tmp_path: Path) -> None:
@@ -279,13 +286,13 @@ def test_the_imported_file_loads_in_the_rust_plant(c172x: tuple[dict[str, Any], 
 
 def test_the_survey_tabulates_what_imports_and_why_the_rest_does_not(tmp_path: Path) -> None:
     # One aircraft that imports (c172x: a tricycle on fixed mains, stable at 40 kt), one that
-    # JSBSim cannot load without FlightGear (fokker100), one whose mains caster (c182: the
-    # castering terms of paper Eq. 8 leave nothing behind the c.g. to resist yaw: divergent).
+    # cannot stand on its contacts (mk82, a bomb: two points on its axis), one whose mains caster
+    # (c182: the castering terms of paper Eq. 8 leave nothing behind the c.g. to resist yaw: divergent).
     from rollout.jsbsim.survey import survey
-    recs = {r["aircraft"]: r for r in survey(tmp_path, ["c172x", "fokker100", "c182"], 40.0, 120.0)}
+    recs = {r["aircraft"]: r for r in survey(tmp_path, ["c172x", "mk82", "c182"], 40.0, 120.0)}
     assert recs["c172x"]["imported"] and recs["c172x"]["loads"] and recs["c172x"]["stable"]
     assert recs["c172x"]["main_kinds"] == ["fixed"]
-    assert not recs["fokker100"]["imported"] and "pushback" in recs["fokker100"]["reason"]
+    assert not recs["mk82"]["imported"] and "lie on one line" in recs["mk82"]["reason"]
     assert recs["c182"]["main_kinds"] == ["castering"] and recs["c182"]["stable"] is False
     assert max(re for re, _ in recs["c182"]["roots"]) > 0.0
     md = (tmp_path / "survey.md").read_text()
@@ -316,11 +323,15 @@ def test_the_paper_law_import_has_the_jsbsim_law_s_linear_model(tmp_path: Path) 
 
 def test_the_survey_validates_what_imports_against_jsbsim(tmp_path: Path) -> None:
     # The 737 flown against JSBSim by the survey: its static loads within the 1 % target, the
-    # rudder step's heading and offset within 5 % of JSBSim's peaks (docs/validation.md).
+    # rudder step's heading and offset within 5 % of JSBSim's peaks, the crosswind's deceleration
+    # within 3 % and its heading and offset within 5 % (docs/validation.md), each marked met.
     from rollout.jsbsim.survey import survey
     (rec,) = survey(tmp_path, ["737"], 40.0, 300.0, validate=True)
-    rs, br = rec["rudder-step"], rec["brake"]
-    assert "error" not in rs and "error" not in br, rec
+    rs, br, cw = rec["rudder-step"], rec["brake"], rec["crosswind"]
+    assert "error" not in rs and "error" not in br and "error" not in cw, rec
     assert rs["static_load_max_rel"] < 0.01 and abs(br["decel_rel"]) < 0.03
     assert rs["heading_rel"] < 0.05 and rs["lateral_rel"] < 0.05
+    assert abs(cw["decel_rel"]) < 0.03 and cw["heading_rel"] < 0.05 and cw["lateral_rel"] < 0.05
+    assert rec["targets_missed"] == 0 and rec["targets_met"] == 7 and all(v is True for v in rec["targets"].values())
     assert "| 737 |" in (tmp_path / "survey-validate.md").read_text()
+    assert "| 737 |" in (tmp_path / "survey.md").read_text().split("Against JSBSim")[1]

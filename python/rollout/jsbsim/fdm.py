@@ -32,6 +32,27 @@ def stdout_to_stderr() -> Iterator[None]:
         os.close(saved)
 
 
+@contextlib.contextmanager
+def silenced() -> Iterator[None]:
+    """JSBSim's messages (stdout and stderr, fds 1 and 2) discarded: the scratch loads of
+    :func:`absent_properties`, whose "does not exist" messages are what they look for."""
+    sys.stdout.flush()
+    sys.stderr.flush()
+    saved = [os.dup(1), os.dup(2)]
+    null = os.open(os.devnull, os.O_WRONLY)
+    os.dup2(null, 1)
+    os.dup2(null, 2)
+    try:
+        yield
+    finally:
+        sys.stdout.flush()
+        sys.stderr.flush()
+        os.dup2(saved[0], 1)
+        os.dup2(saved[1], 2)
+        for fd in (*saved, null):
+            os.close(fd)
+
+
 def resolve(name_or_xml: str) -> tuple[Path, Path, str]:
     """(root dir, aircraft XML, model name) of a shipped aircraft name or an XML path."""
     import jsbsim
@@ -86,17 +107,18 @@ def absent_properties(root: Path, model: str) -> tuple[Absent, ...]:
     import jsbsim
     found: list[Absent] = []
     for _ in range(200):
-        fdm = jsbsim.FGFDMExec(str(root))
-        fdm.set_debug_level(0)
-        _create(fdm, found)
         try:
-            if not fdm.load_model(model):
-                refuse(f"JSBSim could not load {model} from {root}")
-            fdm["ic/h-agl-ft"] = 20.0
-            fdm["ic/vc-kts"] = 0.0
-            fdm.run_ic()
-            for _ in range(20):
-                fdm.run()
+            with silenced():
+                fdm = jsbsim.FGFDMExec(str(root))
+                fdm.set_debug_level(0)
+                _create(fdm, found)
+                if not fdm.load_model(model):
+                    refuse(f"JSBSim could not load {model} from {root}")
+                fdm["ic/h-agl-ft"] = 20.0
+                fdm["ic/vc-kts"] = 0.0
+                fdm.run_ic()
+                for _ in range(20):
+                    fdm.run()
         except jsbsim.BaseError as e:
             m = MISSING_PROPERTY.search(str(e))
             if m is None or any(a.name == m.group(1) for a in found):
