@@ -101,7 +101,7 @@ def on_gear(f: Fdm, rest: Rest, contacts: list[Contact], root: ET.Element) -> No
                 else "nothing else holds it")
         extra = ("" if any(c.bogey for c in contacts) or root.find("buoyant_forces") is not None else
                  f"; its {len(contacts)} contacts are STRUCTURE points only, no wheel")
-        gear = max(gear, 0.0)
+        gear = gear if gear > 0.0 else 0.0  # not -0
         refuse(f"JSBSim's aircraft does not rest on its gear: at rest its contacts carry {gear:.4g} lbf of its "
                f"{weight:.4g} lbf weight ({100.0 * gear / weight:.1f} %; touching: {', '.join(down) or 'none'}, "
                f"{rest.h_agl_ft:.3g} ft above the runway); {what}{extra}")
