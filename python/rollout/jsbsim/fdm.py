@@ -382,15 +382,15 @@ def _drop(f: Fdm) -> str:
     f.run_ic()
     f["ic/h-agl-ft"] = _touch_height(f)
     f.run_ic()
-    for k in ("fcs/throttle-cmd-norm", "fcs/mixture-cmd-norm"):
-        if f.has(k):
-            f[k] = 0.0
+    for cmd in ("fcs/throttle-cmd-norm", "fcs/mixture-cmd-norm"):
+        if f.has(cmd):
+            f[cmd] = 0.0
     for b in ("left", "right", "center"):
         f[f"fcs/{b}-brake-cmd-norm"] = 1.0
-    for k in range(int(round(8.0 / dt))):
+    for step in range(int(round(8.0 / dt))):
         f.run()
         if not all(math.isfinite(f[p]) for p in ("velocities/u-fps", "velocities/w-fps", "attitude/theta-deg")):
-            return f"JSBSim's state went NaN {k * dt:.3g} s after the drop onto the gear (step {dt:.4g} s)"
+            return f"JSBSim's state went NaN {step * dt:.3g} s after the drop onto the gear (step {dt:.4g} s)"
     # Written so that a NaN fails too.
     if not (abs(f["velocities/u-fps"]) <= 0.5 and abs(f["velocities/q-rad_sec"]) <= 0.01):
         return (f"JSBSim's aircraft did not come to rest on its gear (u {f['velocities/u-fps']:.2f} ft/s, "

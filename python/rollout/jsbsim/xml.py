@@ -94,7 +94,7 @@ def check_tables(root: ET.Element, xml_path: str) -> None:
             continue
         parents = {c: p for p in sec.iter() for c in p}
         for n, t in enumerate(sec.iter("table")):
-            owner = t
+            owner: ET.Element | None = t
             while owner is not None and owner.get("name") is None:
                 owner = parents.get(owner)
             label = (f"<table> in <{owner.tag} name=\"{owner.get('name')}\">" if owner is not None and owner is not t
@@ -124,13 +124,13 @@ def _check_pages(el: ET.Element, dims: int, where: str) -> None:
                     refuse(f"{where}: a row of {len(r)} numbers in a table of one variable (breakpoint, value)")
             _rising([_floats(r, where)[0] for r in rows], where, "row breakpoints")
             continue
-        cols = _floats(rows[0], where)
-        _rising(cols, where, "column breakpoints")
+        col_keys = _floats(rows[0], where)
+        _rising(col_keys, where, "column breakpoints")
         body = [_floats(r, where) for r in rows[1:]]
-        for r in body:
-            if len(r) != len(cols) + 1:
-                refuse(f"{where}: a row of {len(r)} numbers under {len(cols)} column breakpoints")
-        _rising([r[0] for r in body], where, "row breakpoints")
+        for nums in body:
+            if len(nums) != len(col_keys) + 1:
+                refuse(f"{where}: a row of {len(nums)} numbers under {len(col_keys)} column breakpoints")
+        _rising([nums[0] for nums in body], where, "row breakpoints")
 
 
 # --- Units, as JSBSim's FGXMLElement converts them (src/input_output/FGXMLElement.cpp). ---
