@@ -33,7 +33,7 @@
 
 use glam::DVec3;
 
-use crate::aircraft::Aircraft;
+use crate::aircraft::{Aero, Aircraft};
 use crate::controls::Controls;
 use crate::fastmath;
 use crate::spoilers::Spoilers;
@@ -146,12 +146,34 @@ pub fn loads_with(
     // |cos(beta)| = sqrt(u^2 + w^2)/V, so neither needs the angle itself.
     let sin_beta = v * inv_speed;
     let lifting = sin_beta * (sym_fps * inv_speed); // sin(beta) |cos(beta)|, slope 1 at zero
-    let cy = a.cy_beta_per_rad * lifting + a.cy_r_per_rad * rh + a.cy_dr_per_rad * rudder_rad;
-    let croll = a.croll_beta_per_rad * lifting
+    // The static sideslip terms: the lifting terms, or the table's (read at the mirror of
+    // |beta| into [0, 90] deg, atan2(|v|, sqrt(u^2 + w^2)), so tail-first flow reads
+    // 180 - |beta|) with its drag increment.
+    let (cy_beta, croll_beta, cn_beta, cd_beta) = match a.sideslip() {
+        None => (
+            a.cy_beta_per_rad * lifting,
+            a.croll_beta_per_rad * lifting,
+            a.cn_beta_per_rad * lifting,
+            None,
+        ),
+        Some(t) => {
+            let k = t
+                .curves()
+                .at(fastmath::atan2(v.abs(), sym_fps), sin_beta, lifting);
+            (
+                k.cy.unwrap_or(a.cy_beta_per_rad * lifting),
+                k.croll.unwrap_or(a.croll_beta_per_rad * lifting),
+                k.cn.unwrap_or(a.cn_beta_per_rad * lifting),
+                Some(k.cd),
+            )
+        }
+    };
+    let cy = cy_beta + a.cy_r_per_rad * rh + a.cy_dr_per_rad * rudder_rad;
+    let croll = croll_beta
         + a.croll_p_per_rad * ph
         + a.croll_r_per_rad * rh
         + a.croll_da_per_rad * c.aileron_rad;
-    let cn = a.cn_beta_per_rad * lifting
+    let cn = cn_beta
         + a.cn_r_per_rad * rh
         + a.cn_p_per_rad * ph
         + a.cn_da_per_rad * c.aileron_rad
@@ -172,21 +194,23 @@ pub fn loads_with(
 
     // Longitudinal terms, in the plane of symmetry.
     let alpha_air = angle_of_attack_rad(v_air);
-    let alpha = alpha_air.clamp(-ALPHA_LIMIT_RAD, ALPHA_LIMIT_RAD);
-    // sin and cos of alpha: within the linear range they are w and |u| over the speed in the
-    // plane of symmetry (alpha = atan2(w, |u|)), beyond it those of the held limit.
-    let (sin_alpha, cos_alpha) = if alpha != alpha_air {
-        (alpha.signum() * SIN_ALPHA_LIMIT, COS_ALPHA_LIMIT)
-    } else if sym_fps > 0.0 {
-        let inv_sym = 1.0 / sym_fps;
-        (w * inv_sym, u.abs() * inv_sym)
-    } else {
-        (0.0, 1.0)
-    };
-    let mut cl = a.cl + a.cl_alpha_per_rad * alpha;
-    let mut cd = a.cd0 + a.cd_k * cl * cl;
-    let mut cm =
-        a.cm0 + a.cm_alpha_per_rad * alpha + a.cm_q_per_rad * qh + a.cm_de_per_rad * c.elevator_rad;
+    // sin and cos of alpha_air are w and |u| over the speed in the plane of symmetry
+    // (alpha = atan2(w, |u|)).
+    let wing = wing_at(a, alpha_air, || {
+        if sym_fps > 0.0 {
+            let inv_sym = 1.0 / sym_fps;
+            (w * inv_sym, u.abs() * inv_sym)
+        } else {
+            (0.0, 1.0)
+        }
+    });
+    let (sin_alpha, cos_alpha) = (wing.sin_alpha, wing.cos_alpha);
+    let mut cl = wing.cl;
+    let mut cd = wing.cd;
+    if let Some(d) = cd_beta {
+        cd += d;
+    }
+    let mut cm = wing.cm + a.cm_q_per_rad * qh + a.cm_de_per_rad * c.elevator_rad;
     if let Some(sp) = x.spoilers
         && x.spoiler != 0.0
     {
@@ -212,5 +236,89 @@ pub fn loads_with(
             qs_sym * cbar * cm,
             qs * b * cn + cross_ft_lbf,
         ),
+    }
+}
+
+/// The wing's static longitudinal coefficients at one angle of attack, and the direction of
+/// its lift (see [`wing_coefficients`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct WingCoefficients {
+    /// Lift coefficient.
+    pub cl: f64,
+    /// Drag coefficient (the polar or the table's; no sideslip increment, no spoilers).
+    pub cd: f64,
+    /// Static pitching moment coefficient (no pitch-rate or elevator term).
+    pub cm: f64,
+    /// Sine of the angle of attack the lift is normal to.
+    pub sin_alpha: f64,
+    /// Its cosine.
+    pub cos_alpha: f64,
+}
+
+/// The wing's static lift, drag and pitching-moment coefficients at body angle of attack
+/// `alpha_rad` (the plant's `atan2(w, |u|)`), no spoilers, no sideslip: the one function the
+/// loads and everything else that needs the plant's lift read.
+///
+/// Without `[aero.alpha]`: `CL = cl + cl_alpha alpha`, `CD = cd0 + cd_k CL^2`,
+/// `Cm = cm0 + cm_alpha alpha`, alpha held at +/- [`ALPHA_LIMIT_RAD`] (and the lift's direction
+/// with it). With it, each column the table has replaces its term, interpolated linearly and
+/// held at the ends (the lift's direction too, beyond the table's ends); `cd` absent, the
+/// polar is on the table's `CL`.
+pub fn wing_coefficients(a: &Aero, alpha_rad: f64) -> WingCoefficients {
+    wing_at(a, alpha_rad, || alpha_rad.sin_cos())
+}
+
+/// [`wing_coefficients`] with the sine and cosine of the air's angle of attack from
+/// `sin_cos_air` (called only where the lift is normal to the air).
+#[inline(always)]
+fn wing_at(
+    a: &Aero,
+    alpha_air: f64,
+    sin_cos_air: impl Fn() -> (f64, f64) + Copy,
+) -> WingCoefficients {
+    // The linear lift's alpha, held at the limit, and the direction of its lift.
+    let linear = || {
+        let alpha = alpha_air.clamp(-ALPHA_LIMIT_RAD, ALPHA_LIMIT_RAD);
+        let dir = if alpha != alpha_air {
+            (alpha.signum() * SIN_ALPHA_LIMIT, COS_ALPHA_LIMIT)
+        } else {
+            sin_cos_air()
+        };
+        (alpha, dir)
+    };
+    match a.alpha() {
+        None => {
+            let (alpha, (sin_alpha, cos_alpha)) = linear();
+            let cl = a.cl + a.cl_alpha_per_rad * alpha;
+            WingCoefficients {
+                cl,
+                cd: a.cd0 + a.cd_k * cl * cl,
+                cm: a.cm0 + a.cm_alpha_per_rad * alpha,
+                sin_alpha,
+                cos_alpha,
+            }
+        }
+        Some(t) => {
+            let t = t.curves();
+            let p = t.place(alpha_air);
+            let alpha_lin = alpha_air.clamp(-ALPHA_LIMIT_RAD, ALPHA_LIMIT_RAD);
+            let (cl, (sin_alpha, cos_alpha)) = match t.cl(p) {
+                Some(cl) => {
+                    let (s, c) = sin_cos_air();
+                    (cl, t.lift_direction(alpha_air, s, c))
+                }
+                None => {
+                    let (alpha, dir) = linear();
+                    (a.cl + a.cl_alpha_per_rad * alpha, dir)
+                }
+            };
+            WingCoefficients {
+                cl,
+                cd: t.cd(p).unwrap_or(a.cd0 + a.cd_k * cl * cl),
+                cm: t.cm(p).unwrap_or(a.cm0 + a.cm_alpha_per_rad * alpha_lin),
+                sin_alpha,
+                cos_alpha,
+            }
+        }
     }
 }

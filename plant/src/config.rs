@@ -88,6 +88,20 @@ pub enum Kind {
     },
     /// An array of strings.
     StrList,
+    /// An array of finite numbers, each in `[min, max]`, with a length range (a table's
+    /// breakpoints or one of its columns).
+    NumList {
+        /// Smallest allowed element.
+        min: f64,
+        /// Largest allowed element.
+        max: f64,
+        /// Unit text for messages; empty when dimensionless.
+        unit: &'static str,
+        /// Fewest elements allowed.
+        min_len: usize,
+        /// Most elements allowed.
+        max_len: usize,
+    },
     /// A sub-table checked against another schema.
     Table(&'static Schema),
     /// An array of tables, each checked against another schema, with a length range.
@@ -118,6 +132,22 @@ impl Kind {
             Kind::Str { choices: [] } => "a string".to_string(),
             Kind::Str { choices } => format!("one of {}", choices.join(", ")),
             Kind::StrList => "an array of strings".to_string(),
+            Kind::NumList {
+                min,
+                max,
+                unit,
+                min_len,
+                max_len,
+            } => {
+                let u = if unit.is_empty() {
+                    String::new()
+                } else {
+                    format!(" {unit}")
+                };
+                format!(
+                    "an array of {min_len} to {max_len} finite numbers, each in [{min}, {max}]{u}"
+                )
+            }
             Kind::Table(_) => "a table".to_string(),
             Kind::TableArray {
                 min_len, max_len, ..
@@ -158,6 +188,23 @@ pub const fn opt(key: &'static str, kind: Kind) -> Field {
 /// A numeric kind with a unit.
 pub const fn num(min: f64, max: f64, unit: &'static str) -> Kind {
     Kind::Num { min, max, unit }
+}
+
+/// An array of `min_len` to `max_len` numbers, each in `[min, max]`, with a unit.
+pub const fn num_list(
+    min: f64,
+    max: f64,
+    unit: &'static str,
+    min_len: usize,
+    max_len: usize,
+) -> Kind {
+    Kind::NumList {
+        min,
+        max,
+        unit,
+        min_len,
+        max_len,
+    }
 }
 
 /// The keys allowed in one TOML table.
@@ -250,6 +297,30 @@ fn check_value(
         (Kind::StrList, toml::Value::Array(items)) => {
             if let Some(bad_item) = items.iter().find(|i| !i.is_str()) {
                 return Err(bad(format!("{bad_item}")));
+            }
+        }
+        (
+            Kind::NumList {
+                min,
+                max,
+                min_len,
+                max_len,
+                ..
+            },
+            toml::Value::Array(items),
+        ) => {
+            if items.len() < min_len || items.len() > max_len {
+                return Err(bad(format!("{} elements", items.len())));
+            }
+            for (i, item) in items.iter().enumerate() {
+                let x = match item {
+                    toml::Value::Float(x) => *x,
+                    toml::Value::Integer(n) => *n as f64,
+                    other => return Err(bad(format!("{other} at index {i}"))),
+                };
+                if !x.is_finite() || x < min || x > max {
+                    return Err(bad(format!("{x} at index {i}")));
+                }
             }
         }
         (Kind::Table(schema), toml::Value::Table(t)) => check_table(file, path, t, schema)?,

@@ -149,10 +149,14 @@ pub fn aero_derivatives(ac: &Aircraft, speed_fps: f64) -> AeroDerivatives {
     }
 }
 
-/// Total tire load `m g - q S C_L`, lbf.
+/// Total tire load `m g - q S C_L`, lbf, with `C_L` the plant's lift coefficient at zero body
+/// angle of attack, the rollout attitude ([`crate::aero::wing_coefficients`]: `cl`, or the
+/// `[aero.alpha]` table's value at 0).
 pub fn total_tire_load_lbf(ac: &Aircraft, speed_fps: f64) -> f64 {
     ac.mass.mass_slug * G_FPS2
-        - dynamic_pressure_psf(speed_fps) * ac.aero.wing_area_ft2 * ac.aero.cl
+        - dynamic_pressure_psf(speed_fps)
+            * ac.aero.wing_area_ft2
+            * crate::aero::wing_coefficients(&ac.aero, 0.0).cl
 }
 
 /// The vertical load on each wheel (lbf, in gear order) under a load split.

@@ -8,6 +8,9 @@ use crate::config::{Kind, num};
 use crate::tire::TireSigns;
 
 use super::TireLaw;
+use super::aero_tables::{
+    ALPHA_SCHEMA, AeroTableError, AlphaTable, SIDESLIP_SCHEMA, SideslipTable,
+};
 use super::jsbsim::JsbsimGearFile;
 use super::paper::GearFile;
 use super::systems::{AutobrakeFile, EngineFile, SpoilersFile};
@@ -46,8 +49,9 @@ file_table! {
         pub cy_r_per_rad: f64 = num(-10.0, 10.0, "per rad"),
         /// Mean aerodynamic chord, ft.
         pub chord_ft: f64 = num(0.0, 200.0, "ft"),
-        /// Lift-curve slope, per rad of body angle of attack.
-        pub cl_alpha_per_rad: f64 = num(0.0, 10.0, "per rad"),
+        /// Lift-curve slope, per rad of body angle of attack (negative where the attitude is
+        /// past the stall, as the p51d's three-point attitude is).
+        pub cl_alpha_per_rad: f64 = num(-10.0, 10.0, "per rad"),
         /// Drag coefficient at zero lift.
         pub cd0: f64 = num(0.0, 1.0, ""),
         /// Induced-drag factor k in `CD = cd0 + k CL^2`.
@@ -86,6 +90,14 @@ file_table! {
             min_len: 0,
             max_len: MAX_SIDE_PARTS,
         },
+        /// Static coefficients against sideslip (`[aero.sideslip]`; absent: the lifting terms
+        /// and no drag rise). Read through [`Aero::sideslip`], set with [`Aero::set_sideslip`].
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        sideslip: Option<SideslipTable> = Kind::Table(&SIDESLIP_SCHEMA),
+        /// Longitudinal coefficients against body angle of attack (`[aero.alpha]`; absent: the
+        /// linear lift and the polar). Read through [`Aero::alpha`], set with [`Aero::set_alpha`].
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        alpha: Option<AlphaTable> = Kind::Table(&ALPHA_SCHEMA),
     }
     derived {
         /// The sums of `side_parts` that the aerodynamics reads, formed once at load.
@@ -119,6 +131,43 @@ impl Aero {
     pub(super) fn form_crossflow(&mut self) {
         self.crossflow = Crossflow::of(&self.side_parts)
             .expect("the schema holds aero.side_parts to MAX_SIDE_PARTS entries");
+    }
+
+    /// The sideslip table, if any.
+    #[inline]
+    pub fn sideslip(&self) -> Option<&SideslipTable> {
+        self.sideslip.as_ref()
+    }
+
+    /// The angle-of-attack table, if any.
+    #[inline]
+    pub fn alpha(&self) -> Option<&AlphaTable> {
+        self.alpha.as_ref()
+    }
+
+    /// Checks and sets the sideslip table (`None` removes it). A table that does not hold
+    /// together is refused and leaves the aircraft as it was.
+    pub fn set_sideslip(&mut self, table: Option<SideslipTable>) -> Result<(), AeroTableError> {
+        self.sideslip = table.map(|mut t| t.form().map(|()| t)).transpose()?;
+        Ok(())
+    }
+
+    /// Checks and sets the angle-of-attack table (`None` removes it). A table that does not
+    /// hold together is refused and leaves the aircraft as it was.
+    pub fn set_alpha(&mut self, table: Option<AlphaTable>) -> Result<(), AeroTableError> {
+        self.alpha = table.map(|mut t| t.form().map(|()| t)).transpose()?;
+        Ok(())
+    }
+
+    /// Checks the tables as read and forms their curves (the loader's step after the schema).
+    pub(super) fn form_tables(&mut self) -> Result<(), AeroTableError> {
+        if let Some(t) = &mut self.sideslip {
+            t.form()?;
+        }
+        if let Some(t) = &mut self.alpha {
+            t.form()?;
+        }
+        Ok(())
     }
 }
 

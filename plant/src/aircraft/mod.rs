@@ -11,8 +11,11 @@
 //! - `schema`: the schema of a whole file per law ([`schema_of`] picks it);
 //! - `table`: `file_table!`, which declares each key once, giving the serde field and the
 //!   schema entry (range, unit, required or optional) together;
+//! - `aero_tables`: the optional `[aero.sideslip]` and `[aero.alpha]` tables, as written and
+//!   checked ([`SideslipTable`], [`AlphaTable`]);
 //! - here: the checked [`Aircraft`] and [`Gear`] (radians inside).
 
+mod aero_tables;
 mod file;
 mod jsbsim;
 mod paper;
@@ -32,6 +35,11 @@ use crate::jsbsim::JsbsimContact;
 use crate::spoilers::Spoilers;
 use crate::tire::TireSigns;
 
+pub use aero_tables::{
+    ALPHA_SCHEMA, AeroTableError, AlphaCurves, AlphaTable, Breakpoints, MAX_TABLE_POINTS,
+    OddColumn, Place, SIDESLIP_SCHEMA, SideslipCoefficients, SideslipCurves, SideslipTable,
+    interpolate,
+};
 pub use file::{
     Aero, AircraftFile, ControlsFile, Crossflow, CrossflowPart, GearList, MAX_SIDE_PARTS, Mass,
     SIDE_PART_SCHEMA, SidePart, TooManySideParts,
@@ -314,6 +322,8 @@ impl Aircraft {
         };
         let mut aero = f.aero;
         aero.form_crossflow();
+        aero.form_tables()
+            .map_err(|e| ConfigError::key(path, format!("aero.{}", e.key), e.problem))?;
         let engines = f
             .engines
             .iter()

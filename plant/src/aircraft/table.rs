@@ -12,10 +12,22 @@ use super::{AutobrakeLevelFile, GearKind, GearRole, SidePart};
 pub(crate) trait Presence {
     /// True when the schema requires the key.
     const REQUIRED: bool;
+
+    /// Whether this value is an absent optional key (left out of the `Debug` form, as the
+    /// file leaves it out).
+    #[inline]
+    fn absent(&self) -> bool {
+        false
+    }
 }
 
 impl<T> Presence for Option<T> {
     const REQUIRED: bool = false;
+
+    #[inline]
+    fn absent(&self) -> bool {
+        self.is_none()
+    }
 }
 
 impl Presence for Vec<SidePart> {
@@ -34,6 +46,7 @@ required!(
     f64,
     bool,
     String,
+    Vec<f64>,
     GearRole,
     GearKind,
     BrakeGroup,
@@ -44,7 +57,9 @@ required!(
 /// (with its doc and attributes), and the schema entry keyed by the field's name, in the same
 /// order (the order the checks run and messages list the keys). `Option<T>` fields are
 /// optional keys, the rest required (see [`Presence`]). Fields after `derived` are formed at
-/// load, not read from the file (`#[serde(skip)]`, no schema entry).
+/// load, not read from the file (`#[serde(skip)]`, no schema entry). The `Debug` form is the
+/// derived one except that an absent optional key is left out (so a new optional table does
+/// not change how the files that lack it print).
 macro_rules! file_table {
     (
         $(#[$meta:meta])*
@@ -67,7 +82,7 @@ macro_rules! file_table {
         )?
     ) => {
         $(#[$meta])*
-        #[derive(Debug, Clone, PartialEq, serde::Deserialize, serde::Serialize)]
+        #[derive(Clone, PartialEq, serde::Deserialize, serde::Serialize)]
         #[serde(deny_unknown_fields)]
         pub struct $name {
             $(
@@ -79,6 +94,21 @@ macro_rules! file_table {
                 #[serde(skip)]
                 $derived_vis $derived: $derived_ty,
             )*)?
+        }
+
+        impl std::fmt::Debug for $name {
+            fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+                let mut s = f.debug_struct(stringify!($name));
+                $(
+                    if !$crate::aircraft::table::Presence::absent(&self.$field) {
+                        s.field(stringify!($field), &self.$field);
+                    }
+                )*
+                $($(
+                    s.field(stringify!($derived), &self.$derived);
+                )*)?
+                s.finish()
+            }
         }
 
         $(#[$schema_meta])*
