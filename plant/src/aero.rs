@@ -33,7 +33,7 @@
 
 use glam::DVec3;
 
-use crate::aircraft::{Aero, Aircraft};
+use crate::aircraft::{Aero, Aircraft, AlphaCurves, SideslipCurves};
 use crate::controls::Controls;
 use crate::fastmath;
 use crate::spoilers::Spoilers;
@@ -120,6 +120,48 @@ pub fn loads_with(
     c: &Controls,
     x: &AeroExtras,
 ) -> AeroLoads {
+    // Two instances of one body: without tables the compiler sees no table code at all, so
+    // that path costs what it did before the tables.
+    if ac.aero.sideslip().is_none() && ac.aero.alpha().is_none() {
+        loads_plain(ac, v_air, omega, c, x)
+    } else {
+        loads_tabled(ac, v_air, omega, c, x)
+    }
+}
+
+/// [`loads_with`] for an aircraft without tables, out of line.
+#[inline(never)]
+fn loads_plain(
+    ac: &Aircraft,
+    v_air: DVec3,
+    omega: DVec3,
+    c: &Controls,
+    x: &AeroExtras,
+) -> AeroLoads {
+    loads_of::<false>(ac, v_air, omega, c, x)
+}
+
+/// [`loads_with`] for an aircraft with a table, out of line.
+#[inline(never)]
+fn loads_tabled(
+    ac: &Aircraft,
+    v_air: DVec3,
+    omega: DVec3,
+    c: &Controls,
+    x: &AeroExtras,
+) -> AeroLoads {
+    loads_of::<true>(ac, v_air, omega, c, x)
+}
+
+/// [`loads_with`], reading the tables only when `TABLES`.
+#[inline(always)]
+fn loads_of<const TABLES: bool>(
+    ac: &Aircraft,
+    v_air: DVec3,
+    omega: DVec3,
+    c: &Controls,
+    x: &AeroExtras,
+) -> AeroLoads {
     let a = &ac.aero;
     let rudder_rad = c.rudder_rad * x.rudder_factor;
     let speed = v_air.length();
@@ -149,7 +191,7 @@ pub fn loads_with(
     // The static sideslip terms: the lifting terms, or the table's (read at the mirror of
     // |beta| into [0, 90] deg, atan2(|v|, sqrt(u^2 + w^2)), so tail-first flow reads
     // 180 - |beta|) with its drag increment.
-    let (cy_beta, croll_beta, cn_beta, cd_beta) = match a.sideslip() {
+    let (cy_beta, croll_beta, cn_beta, cd_beta) = match a.sideslip().filter(|_| TABLES) {
         None => (
             a.cy_beta_per_rad * lifting,
             a.croll_beta_per_rad * lifting,
@@ -157,15 +199,8 @@ pub fn loads_with(
             None,
         ),
         Some(t) => {
-            let k = t
-                .curves()
-                .at(fastmath::atan2(v.abs(), sym_fps), sin_beta, lifting);
-            (
-                k.cy.unwrap_or(a.cy_beta_per_rad * lifting),
-                k.croll.unwrap_or(a.croll_beta_per_rad * lifting),
-                k.cn.unwrap_or(a.cn_beta_per_rad * lifting),
-                Some(k.cd),
-            )
+            let (cy, croll, cn, cd) = sideslip_terms(a, t.curves(), v, sym_fps, sin_beta, lifting);
+            (cy, croll, cn, Some(cd))
         }
     };
     let cy = cy_beta + a.cy_r_per_rad * rh + a.cy_dr_per_rad * rudder_rad;
@@ -196,7 +231,7 @@ pub fn loads_with(
     let alpha_air = angle_of_attack_rad(v_air);
     // sin and cos of alpha_air are w and |u| over the speed in the plane of symmetry
     // (alpha = atan2(w, |u|)).
-    let wing = wing_at(a, alpha_air, || {
+    let wing = wing_at::<TABLES>(a, alpha_air, || {
         if sym_fps > 0.0 {
             let inv_sym = 1.0 / sym_fps;
             (w * inv_sym, u.abs() * inv_sym)
@@ -265,30 +300,27 @@ pub struct WingCoefficients {
 /// held at the ends (the lift's direction too, beyond the table's ends); `cd` absent, the
 /// polar is on the table's `CL`.
 pub fn wing_coefficients(a: &Aero, alpha_rad: f64) -> WingCoefficients {
-    wing_at(a, alpha_rad, || alpha_rad.sin_cos())
+    wing_at::<true>(a, alpha_rad, || alpha_rad.sin_cos())
 }
 
 /// [`wing_coefficients`] with the sine and cosine of the air's angle of attack from
-/// `sin_cos_air` (called only where the lift is normal to the air).
+/// `sin_cos_air` (called only where the lift is normal to the air); the table read only when
+/// `TABLES` (the caller has found none otherwise).
 #[inline(always)]
-fn wing_at(
+fn wing_at<const TABLES: bool>(
     a: &Aero,
     alpha_air: f64,
-    sin_cos_air: impl Fn() -> (f64, f64) + Copy,
+    sin_cos_air: impl FnOnce() -> (f64, f64),
 ) -> WingCoefficients {
-    // The linear lift's alpha, held at the limit, and the direction of its lift.
-    let linear = || {
-        let alpha = alpha_air.clamp(-ALPHA_LIMIT_RAD, ALPHA_LIMIT_RAD);
-        let dir = if alpha != alpha_air {
-            (alpha.signum() * SIN_ALPHA_LIMIT, COS_ALPHA_LIMIT)
-        } else {
-            sin_cos_air()
-        };
-        (alpha, dir)
-    };
-    match a.alpha() {
+    match a.alpha().filter(|_| TABLES) {
         None => {
-            let (alpha, (sin_alpha, cos_alpha)) = linear();
+            // The linear lift, alpha held at the limit, and the direction of its lift.
+            let alpha = alpha_air.clamp(-ALPHA_LIMIT_RAD, ALPHA_LIMIT_RAD);
+            let (sin_alpha, cos_alpha) = if alpha != alpha_air {
+                (alpha.signum() * SIN_ALPHA_LIMIT, COS_ALPHA_LIMIT)
+            } else {
+                sin_cos_air()
+            };
             let cl = a.cl + a.cl_alpha_per_rad * alpha;
             WingCoefficients {
                 cl,
@@ -299,26 +331,61 @@ fn wing_at(
             }
         }
         Some(t) => {
-            let t = t.curves();
-            let p = t.place(alpha_air);
-            let alpha_lin = alpha_air.clamp(-ALPHA_LIMIT_RAD, ALPHA_LIMIT_RAD);
-            let (cl, (sin_alpha, cos_alpha)) = match t.cl(p) {
-                Some(cl) => {
-                    let (s, c) = sin_cos_air();
-                    (cl, t.lift_direction(alpha_air, s, c))
-                }
-                None => {
-                    let (alpha, dir) = linear();
-                    (a.cl + a.cl_alpha_per_rad * alpha, dir)
-                }
-            };
-            WingCoefficients {
-                cl,
-                cd: t.cd(p).unwrap_or(a.cd0 + a.cd_k * cl * cl),
-                cm: t.cm(p).unwrap_or(a.cm0 + a.cm_alpha_per_rad * alpha_lin),
-                sin_alpha,
-                cos_alpha,
-            }
+            let (s, c) = sin_cos_air();
+            wing_tabled(a, t.curves(), alpha_air, s, c)
         }
+    }
+}
+
+/// The static sideslip terms `(CY, Cl, Cn, dCD)` with a sideslip table, read at the mirror of
+/// `|beta|` into `[0, pi/2]`, `atan2(|v|, sqrt(u^2 + w^2))`; a column the table lacks keeps
+/// the lifting term. Out of line, so that the path without a table stays as it was.
+#[inline(never)]
+fn sideslip_terms(
+    a: &Aero,
+    t: &SideslipCurves,
+    v: f64,
+    sym_fps: f64,
+    sin_beta: f64,
+    lifting: f64,
+) -> (f64, f64, f64, f64) {
+    let k = t.at(fastmath::atan2(v.abs(), sym_fps), sin_beta, lifting);
+    (
+        k.cy.unwrap_or(a.cy_beta_per_rad * lifting),
+        k.croll.unwrap_or(a.croll_beta_per_rad * lifting),
+        k.cn.unwrap_or(a.cn_beta_per_rad * lifting),
+        k.cd,
+    )
+}
+
+/// [`wing_coefficients`] with an angle-of-attack table, the air's angle of attack having
+/// sine and cosine `(sin_air, cos_air)`. Out of line, as [`sideslip_terms`].
+#[inline(never)]
+fn wing_tabled(
+    a: &Aero,
+    t: &AlphaCurves,
+    alpha_air: f64,
+    sin_air: f64,
+    cos_air: f64,
+) -> WingCoefficients {
+    let p = t.place(alpha_air);
+    let alpha_lin = alpha_air.clamp(-ALPHA_LIMIT_RAD, ALPHA_LIMIT_RAD);
+    let (cl, (sin_alpha, cos_alpha)) = match t.cl(p) {
+        Some(cl) => (cl, t.lift_direction(alpha_air, sin_air, cos_air)),
+        None => {
+            let dir = if alpha_lin != alpha_air {
+                (alpha_lin.signum() * SIN_ALPHA_LIMIT, COS_ALPHA_LIMIT)
+            } else {
+                (sin_air, cos_air)
+            };
+            (a.cl + a.cl_alpha_per_rad * alpha_lin, dir)
+        }
+    };
+    WingCoefficients {
+        cl,
+        cd: t.cd(p).unwrap_or(a.cd0 + a.cd_k * cl * cl),
+        cm: t.cm(p).unwrap_or(a.cm0 + a.cm_alpha_per_rad * alpha_lin),
+        sin_alpha,
+        cos_alpha,
     }
 }
