@@ -92,6 +92,93 @@ fn a_bad_config_file_exits_2_naming_the_file_the_key_and_the_range() {
     }
 }
 
+/// The shipped c172x with `tables` appended (its `[aero.sideslip]` or `[aero.alpha]`), written
+/// to `dir` as `NAME.toml`.
+fn c172x_with(dir: &Path, name: &str, tables: &str) -> PathBuf {
+    let text = std::fs::read_to_string(repo("configs/aircraft/jsbsim_c172x.toml")).unwrap();
+    let path = dir.join(format!("{name}.toml"));
+    std::fs::write(&path, text + "\n" + tables + "\n").unwrap();
+    path
+}
+
+#[test]
+fn a_bad_aero_table_exits_2_naming_the_file_the_key_and_why() {
+    let dir = tmp("aero_tables");
+    let cases = [
+        (
+            "not_rising",
+            "[aero.sideslip]\nbeta_deg = [0.0, 10.0, 5.0]\ncd = [0.0, 0.0297, 0.0149]",
+            "aero.sideslip.beta_deg",
+            "must be strictly rising",
+        ),
+        (
+            "lengths",
+            "[aero.sideslip]\nbeta_deg = [0.0, 5.0, 10.0]\ncy = [0.0, -0.03]",
+            "aero.sideslip.cy",
+            "has 2 values but beta_deg has 3",
+        ),
+        (
+            "not_finite",
+            "[aero.alpha]\nalpha_deg = [-5.0, 0.0, 10.0]\ncl = [0.0, nan, 1.2]",
+            "aero.alpha.cl",
+            "got NaN at index 1",
+        ),
+        (
+            "nonzero",
+            "[aero.sideslip]\nbeta_deg = [0.0, 5.0]\ncn = [0.002, 0.01]",
+            "aero.sideslip.cn",
+            "must be 0 at beta_deg = 0",
+        ),
+        (
+            "range",
+            "[aero.sideslip]\nbeta_deg = [0.0, 45.0, 120.0]\ncd = [0.0, 0.1, 0.2]",
+            "aero.sideslip.beta_deg",
+            "each in [0, 90] deg, got 120 at index 2",
+        ),
+        (
+            "one_point",
+            "[aero.alpha]\nalpha_deg = [0.0]\ncl = [0.3]",
+            "aero.alpha.alpha_deg",
+            "an array of 2 to 256 finite numbers",
+        ),
+        (
+            "unknown",
+            "[aero.alpha]\nalpha_deg = [0.0, 5.0]\ncz = [0.0, 0.1]",
+            "aero.alpha.cz",
+            "unknown key; allowed keys here: alpha_deg, cl, cd, cm",
+        ),
+    ];
+    for (name, tables, key, why) in cases {
+        let file = c172x_with(&dir, name, tables);
+        let (code, err) = run(&[
+            "roots",
+            "--aircraft",
+            file.to_str().unwrap(),
+            "--speed-fps",
+            "40",
+        ]);
+        assert_eq!(code, Some(2), "{name}: {err}");
+        for part in [file.to_str().unwrap(), key, why] {
+            assert!(err.contains(part), "{name}: `{part}` not in {err}");
+        }
+    }
+    // The same tables, well formed, load and run.
+    let good = c172x_with(
+        &dir,
+        "good",
+        "[aero.sideslip]\nbeta_deg = [0.0, 5.0, 10.0]\ncd = [0.0, 0.0149, 0.0297]\n\n\
+         [aero.alpha]\nalpha_deg = [-5.0, 0.0, 10.0]\ncl = [-0.2, 0.27, 1.2]",
+    );
+    let (code, err) = run(&[
+        "roots",
+        "--aircraft",
+        good.to_str().unwrap(),
+        "--speed-fps",
+        "40",
+    ]);
+    assert_eq!(code, Some(0), "{err}");
+}
+
 #[test]
 fn a_bad_range_exits_2() {
     let (code, err) = run(&[
