@@ -30,6 +30,13 @@
 //! cross-flow lifts nothing and the side force is not counted twice (once as the side
 //! component of drag, once as cross-flow). The rate and control terms keep the full dynamic
 //! pressure, as before. `docs/physics.md, "Aerodynamics"` gives every equation and its source.
+//!
+//! An aircraft may carry tables (`[aero.sideslip]`, `[aero.alpha]`,
+//! [`crate::aircraft::SideslipTable`], [`crate::aircraft::AlphaTable`]): the sideslip table's
+//! columns replace the lifting terms and add a drag increment, read in the mirror of `|beta|`
+//! into [0, 90] deg; the alpha table's replace the linear lift, the polar and the static
+//! pitching moment ([`wing_coefficients`], which everything that needs the plant's lift reads).
+//! Without tables the loads are computed by an instance of the same body with no table code.
 
 use glam::DVec3;
 

@@ -36,9 +36,8 @@ use crate::spoilers::Spoilers;
 use crate::tire::TireSigns;
 
 pub use aero_tables::{
-    ALPHA_SCHEMA, AeroTableError, AlphaCurves, AlphaTable, Breakpoints, MAX_TABLE_POINTS,
-    OddColumn, Place, SIDESLIP_SCHEMA, SideslipCoefficients, SideslipCurves, SideslipTable,
-    interpolate,
+    ALPHA_SCHEMA, AeroTableError, AlphaCurves, AlphaTable, Breakpoints, MAX_TABLE_POINTS, Place,
+    SIDESLIP_SCHEMA, SideslipCoefficients, SideslipCurves, SideslipTable, interpolate,
 };
 pub use file::{
     Aero, AircraftFile, ControlsFile, Crossflow, CrossflowPart, GearList, MAX_SIDE_PARTS, Mass,
