@@ -271,13 +271,19 @@ fn loads_of<const TABLES: bool>(
     let fore = if u < 0.0 { -1.0 } else { 1.0 };
     let lift_dir = DVec3::new(fore * sin_alpha, 0.0, -cos_alpha);
     let force = drag + qs_sym * cl * lift_dir + DVec3::new(0.0, qs * cy + cross_lbf, 0.0);
+    let mut moment = DVec3::new(
+        qs * b * croll,
+        qs_sym * cbar * cm,
+        qs * b * cn + cross_ft_lbf,
+    );
+    if let Some(y) = a.ref_yn_ft {
+        // The force acts at (0, y, 0) from the c.g.: (0, y, 0) x F = (y F_z, 0, -y F_x).
+        moment.x += y * force.z;
+        moment.z -= y * force.x;
+    }
     AeroLoads {
         force_lbf: force,
-        moment_ft_lbf: DVec3::new(
-            qs * b * croll,
-            qs_sym * cbar * cm,
-            qs * b * cn + cross_ft_lbf,
-        ),
+        moment_ft_lbf: moment,
     }
 }
 

@@ -80,6 +80,13 @@ file_table! {
         pub cn_dr_per_rad: f64 = num(-5.0, 5.0, "per rad"),
         /// Side force due to rudder, per rad.
         pub cy_dr_per_rad: f64 = num(-5.0, 5.0, "per rad"),
+        /// Lateral station of the aerodynamic reference point, the point the lift, drag and
+        /// side force act at, ft right of the c.g. (absent: on the c.g., the usual case). A
+        /// c.g. off the plane of symmetry (JSBSim's c172x: 4.2 in right, from its seats and
+        /// tanks) leaves the drag and lift a yawing and rolling moment about it at zero
+        /// sideslip, `(y F_z, 0, -y F_x)`, that no derivative holds (`docs/physics.md`,
+        /// "The aerodynamic reference point off the c.g.").
+        pub ref_yn_ft: Option<f64> = num(-50.0, 50.0, "ft"),
         /// The side view as parts (fuselage sections, fin, nacelles, gear), each with its own
         /// broadside cross-flow drag coefficient (`[[aero.side_parts]]`; absent or empty for a
         /// model with no aerodynamic body). Read through [`Aero::side_parts`]; the loader forms
