@@ -82,7 +82,7 @@ pub struct FieldLayout {
 pub struct MessageLayout {
     /// The Rust struct's name (the message's section title in `docs/wire.md`).
     pub name: &'static str,
-    /// The iceoryx2 payload type name, with its version suffix (`rollout::PlantState::v4`).
+    /// The iceoryx2 payload type name, with its version suffix (`rollout::PlantState::v5`).
     pub type_name: &'static str,
     /// Total size, bytes.
     pub size: usize,
@@ -93,7 +93,7 @@ pub struct MessageLayout {
 }
 
 impl MessageLayout {
-    /// The version of the type name: `4` for `rollout::PlantState::v4`.
+    /// The version of the type name: `5` for `rollout::PlantState::v5`.
     pub fn version(&self) -> u32 {
         self.type_name
             .rsplit_once("::v")

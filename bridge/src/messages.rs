@@ -12,7 +12,7 @@ use core::mem::{align_of, size_of};
 use iceoryx2::prelude::ZeroCopySend;
 
 /// Maximum number of wheels (gear contact points) carried in [`PlantState::wheels`].
-pub const MAX_WHEELS: usize = 8;
+pub const MAX_WHEELS: usize = 20;
 
 /// Maximum number of engines carried in [`PlantState::engines`] (and power and reverse levers
 /// in [`PilotCommand`]); the plant's `plant::controls::MAX_ENGINES`.
@@ -116,7 +116,7 @@ pub struct EngineState {
 #[cfg_attr(
     feature = "ipc",
     derive(ZeroCopySend),
-    type_name("rollout::PlantState::v4")
+    type_name("rollout::PlantState::v5")
 )]
 pub struct PlantState {
     /// Plant tick `k`; this sample is the state at time `k * dt`.
@@ -398,8 +398,8 @@ impl EngineState {
 }
 
 impl PlantState {
-    /// The versioned type name (`rollout::PlantState::v4`).
-    pub const TYPE_NAME: &'static str = "rollout::PlantState::v4";
+    /// The versioned type name (`rollout::PlantState::v5`).
+    pub const TYPE_NAME: &'static str = "rollout::PlantState::v5";
 }
 
 impl PilotCommand {
@@ -414,7 +414,7 @@ impl WindSample {
 
 const _: () = assert!(size_of::<WheelState>() == 64 && align_of::<WheelState>() == 8);
 const _: () = assert!(size_of::<EngineState>() == 32 && align_of::<EngineState>() == 8);
-const _: () = assert!(size_of::<PlantState>() == 1008 && align_of::<PlantState>() == 8);
+const _: () = assert!(size_of::<PlantState>() == 1776 && align_of::<PlantState>() == 8);
 const _: () = assert!(size_of::<PilotCommand>() == 160 && align_of::<PilotCommand>() == 8);
 const _: () = assert!(size_of::<WindSample>() == 56 && align_of::<WindSample>() == 8);
 

@@ -14,7 +14,10 @@ use std::time::{Duration, Instant, SystemTime, UNIX_EPOCH};
 
 use bridge::clock::now_ns;
 use bridge::iceoryx2::prelude::*;
-use bridge::messages::{NO_TICK, PilotCommand, PlantState, state_flags};
+use bridge::messages::{
+    EngineState, MAX_ENGINES, MAX_WHEELS, NO_TICK, PilotCommand, PlantState, WheelState,
+    state_flags,
+};
 use bridge::{
     BridgeError, Channel, CommandReceiver, CommandSender, DeliveryMode, NodeError, OpenError, Role,
     RunNamespace, StateReceiver, StateSender,
@@ -425,5 +428,111 @@ fn foreign_qos_and_second_launch_are_refused() {
     );
 
     drop((plant, foreign_service, foreign));
+    assert_all_removed(&ns);
+}
+
+/// The largest aircraft JSBSim ships (the Camel: 16 BOGEY and 3 STRUCTURE contacts) fits the
+/// wire: a state with every one of the 20 wheel slots filled crosses iceoryx2 bit for bit,
+/// each wheel its own values and the fields after the wheels (the engines, the two counters)
+/// intact.
+#[test]
+fn a_state_with_twenty_wheels_crosses_the_wire_bit_for_bit() {
+    let _domain = TestDomain::enter();
+    assert_eq!(MAX_WHEELS, 20, "the Camel's 19 contact units and one to spare");
+    let ns = unique_ns();
+    let plant = bridge::create_node(&ns, Role::Plant).unwrap();
+    let state_tx = StateSender::open(&plant, &ns, DeliveryMode::Lockstep).unwrap();
+    let pilot = bridge::create_node(&ns, Role::Pilot).unwrap();
+    let state_rx = StateReceiver::open(&pilot, &ns).unwrap();
+    let mut sent = PlantState {
+        tick: 7,
+        wheel_count: MAX_WHEELS as u32,
+        engine_count: MAX_ENGINES as u32,
+        rejected_commands: 0x0102_0304_0506_0708,
+        publish_ns: 0x1112_1314_1516_1718,
+        ..PlantState::default()
+    };
+    // Values no two alike, none a round number, so a shifted or truncated array shows.
+    let v = |i: usize, j: usize| (i * 8 + j) as f64 * 1.25 + 1.0 / 3.0;
+    for (i, w) in sent.wheels.iter_mut().enumerate() {
+        *w = WheelState {
+            fz_lbf: v(i, 0),
+            fy_lbf: -v(i, 1),
+            fx_lbf: v(i, 2),
+            slip_rad: -v(i, 3),
+            steer_rad: v(i, 4),
+            omega_radps: v(i, 5),
+            slip_ratio: -v(i, 6),
+            brake_torque_lbf_ft: v(i, 7),
+        };
+    }
+    for (i, e) in sent.engines.iter_mut().enumerate() {
+        *e = EngineState {
+            thrust_lbf: -v(100 + i, 0),
+            spool: v(100 + i, 1),
+            reverser_pos: v(100 + i, 2),
+            failed: i as u32 % 2,
+            reverser_inop: 1 - i as u32 % 2,
+        };
+    }
+    assert_eq!(state_tx.send(&sent).unwrap(), 1);
+    let got = state_rx.try_recv().unwrap().expect("the state arrived");
+    let bits = |s: &PlantState| -> Vec<u64> {
+        s.wheels
+            .iter()
+            .flat_map(|w| {
+                [
+                    w.fz_lbf,
+                    w.fy_lbf,
+                    w.fx_lbf,
+                    w.slip_rad,
+                    w.steer_rad,
+                    w.omega_radps,
+                    w.slip_ratio,
+                    w.brake_torque_lbf_ft,
+                ]
+            })
+            .map(f64::to_bits)
+            .collect()
+    };
+    assert_eq!(bits(&got), bits(&sent));
+    assert_eq!(got.active_wheels().len(), 20);
+    assert_eq!(got.active_wheels()[19].fz_lbf, v(19, 0));
+    assert_eq!(got, sent);
+    drop((state_rx, pilot, state_tx, plant));
+    assert_all_removed(&ns);
+}
+
+/// A build of the previous state type, `rollout::PlantState::v4`: the same fields with 8 wheel
+/// slots, 1008 bytes. Its name and size both differ from this build's, so it is refused
+/// rather than read with the engines and counters at the wrong offsets.
+#[repr(C)]
+#[derive(Debug, Clone, Copy, ZeroCopySend)]
+#[type_name("rollout::PlantState::v4")]
+struct PlantStateV4([u64; 1008 / 8]);
+
+#[test]
+fn a_peer_of_the_eight_wheel_state_v4_is_refused() {
+    let _domain = TestDomain::enter();
+    assert_eq!(size_of::<PlantStateV4>(), 1008);
+    assert_ne!(size_of::<PlantState>(), 1008);
+    let other = NodeBuilder::new().create::<ipc::Service>().unwrap();
+    let node = bridge::create_node(&unique_ns(), Role::Monitor).unwrap();
+    let ns = unique_ns();
+    let old = create_state_service::<PlantStateV4>(&other, &ns);
+    match StateReceiver::open(&node, &ns).unwrap_err() {
+        OpenError::IncompatibleType {
+            expected,
+            expected_size,
+            found,
+            ..
+        } => {
+            assert_eq!(expected, "rollout::PlantState::v5");
+            assert_eq!(expected_size, size_of::<PlantState>());
+            assert!(found.contains("rollout::PlantState::v4"), "{found}");
+        }
+        e => panic!("expected IncompatibleType, got {e:?}"),
+    }
+    drop((node, old, other));
     assert_all_removed(&ns);
 }

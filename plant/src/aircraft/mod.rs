@@ -45,7 +45,7 @@ pub use systems::{
 };
 
 /// The most wheels and skids an aircraft may have (matches the wire format).
-pub const MAX_GEAR: usize = 8;
+pub const MAX_GEAR: usize = 20;
 
 /// Where a gear unit sits on the airframe, used by the load-split rules.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, serde::Serialize)]
