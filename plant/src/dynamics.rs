@@ -115,6 +115,29 @@ impl Initial {
     }
 }
 
+/// The RK4 step's working states, kept between steps: a step writes only the aircraft's own
+/// units of their [`MAX_GEAR`]-long arrays (the rest stay zero), where fresh states would be
+/// zeroed and copied whole four times a step.
+#[derive(Debug, Clone)]
+struct RkScratch {
+    /// The four slopes.
+    k: [State; 4],
+    /// The state a slope is taken at.
+    x: State,
+    /// Each wheel's output at the step's start.
+    wheels: [WheelOutput; MAX_GEAR],
+}
+
+impl RkScratch {
+    fn new() -> Box<RkScratch> {
+        Box::new(RkScratch {
+            k: [State::ZERO; 4],
+            x: State::ZERO,
+            wheels: [WheelOutput::default(); MAX_GEAR],
+        })
+    }
+}
+
 /// The plant: aircraft model, state, clock and inputs.
 #[derive(Debug, Clone)]
 pub struct Plant {
@@ -168,6 +191,9 @@ pub struct Plant {
     /// The tick of the first main-wheel contact (`None` before it, or for a start on the
     /// wheels, the first tick).
     touchdown_tick: Option<u64>,
+    /// The step's working states: taken by [`Plant::step`] while it runs (so that the
+    /// derivative can read the plant while writing them), `Some` between steps.
+    rk: Option<Box<RkScratch>>,
 }
 
 impl Plant {
@@ -333,6 +359,7 @@ impl Plant {
             mains_on_ground: false,
             any_main_on_ground: false,
             touchdown_tick: None,
+            rk: Some(RkScratch::new()),
         };
         for i in 0..plant.n_gear {
             if let Some(GearData {
@@ -824,49 +851,51 @@ impl Plant {
         if self.systems {
             self.run_systems(dt_s);
         }
-        let k1 = if self.spinning || self.systems {
+        let mut rk = self.rk.take().unwrap_or_else(RkScratch::new);
+        let RkScratch { k, x, wheels } = &mut *rk;
+        let [k1, k2, k3, k4] = k;
+        if self.spinning || self.systems {
             if self.spinning {
                 self.run_brakes(dt_s);
             }
-            let mut out = [WheelOutput::default(); MAX_GEAR];
-            let k1 = self.derivative(&self.state, Some(&mut out));
+            self.derivative_into(&self.state, Some(wheels), k1);
             if self.systems {
-                self.observe_ground(&out);
+                self.observe_ground(wheels);
             }
-            if self.spinning && self.latch_wheels(&out, dt_s) {
-                self.derivative(&self.state, None)
-            } else {
-                k1
+            if self.spinning && self.latch_wheels(wheels, dt_s) {
+                self.derivative_into(&self.state, None, k1);
             }
         } else {
-            self.derivative(&self.state, None)
-        };
-        let x = self.state;
+            self.derivative_into(&self.state, None, k1);
+        }
         let n = self.n_gear;
-        let k2 = self.derivative(&x.axpy(0.5 * dt_s, &k1, n), None);
-        let k3 = self.derivative(&x.axpy(0.5 * dt_s, &k2, n), None);
-        let k4 = self.derivative(&x.axpy(dt_s, &k3, n), None);
-        let mut n = x;
-        n.pos_ft += dt_s / 6.0 * (k1.pos_ft + 2.0 * k2.pos_ft + 2.0 * k3.pos_ft + k4.pos_ft);
-        n.att =
-            (x.att + (k1.att + k2.att * 2.0 + k3.att * 2.0 + k4.att) * (dt_s / 6.0)).normalize();
-        n.vel_fps += dt_s / 6.0 * (k1.vel_fps + 2.0 * k2.vel_fps + 2.0 * k3.vel_fps + k4.vel_fps);
-        n.omega_rps +=
+        self.state.axpy_into(0.5 * dt_s, k1, n, x);
+        self.derivative_into(x, None, k2);
+        self.state.axpy_into(0.5 * dt_s, k2, n, x);
+        self.derivative_into(x, None, k3);
+        self.state.axpy_into(dt_s, k3, n, x);
+        self.derivative_into(x, None, k4);
+        let s = &mut self.state;
+        s.pos_ft += dt_s / 6.0 * (k1.pos_ft + 2.0 * k2.pos_ft + 2.0 * k3.pos_ft + k4.pos_ft);
+        s.att =
+            (s.att + (k1.att + k2.att * 2.0 + k3.att * 2.0 + k4.att) * (dt_s / 6.0)).normalize();
+        s.vel_fps += dt_s / 6.0 * (k1.vel_fps + 2.0 * k2.vel_fps + 2.0 * k3.vel_fps + k4.vel_fps);
+        s.omega_rps +=
             dt_s / 6.0 * (k1.omega_rps + 2.0 * k2.omega_rps + 2.0 * k3.omega_rps + k4.omega_rps);
-        for i in 0..self.n_gear {
-            n.caster_rad[i] += dt_s / 6.0
+        for i in 0..n {
+            s.caster_rad[i] += dt_s / 6.0
                 * (k1.caster_rad[i]
                     + 2.0 * k2.caster_rad[i]
                     + 2.0 * k3.caster_rad[i]
                     + k4.caster_rad[i]);
-            n.caster_rate_rps[i] += dt_s / 6.0
+            s.caster_rate_rps[i] += dt_s / 6.0
                 * (k1.caster_rate_rps[i]
                     + 2.0 * k2.caster_rate_rps[i]
                     + 2.0 * k3.caster_rate_rps[i]
                     + k4.caster_rate_rps[i]);
-            n.stick_ft[i] += dt_s / 6.0
+            s.stick_ft[i] += dt_s / 6.0
                 * (k1.stick_ft[i] + 2.0 * k2.stick_ft[i] + 2.0 * k3.stick_ft[i] + k4.stick_ft[i]);
-            n.wheel_omega_radps[i] += dt_s / 6.0
+            s.wheel_omega_radps[i] += dt_s / 6.0
                 * (k1.wheel_omega_radps[i]
                     + 2.0 * k2.wheel_omega_radps[i]
                     + 2.0 * k3.wheel_omega_radps[i]
@@ -877,19 +906,19 @@ impl Plant {
             }) = self.gear[i]
             {
                 // Hard stop: the wheel stays at the stop and loses its outward rate.
-                if n.caster_rad[i] > c.stop_rad {
-                    n.caster_rad[i] = c.stop_rad;
-                    n.caster_rate_rps[i] = n.caster_rate_rps[i].min(0.0);
-                } else if n.caster_rad[i] < -c.stop_rad {
-                    n.caster_rad[i] = -c.stop_rad;
-                    n.caster_rate_rps[i] = n.caster_rate_rps[i].max(0.0);
+                if s.caster_rad[i] > c.stop_rad {
+                    s.caster_rad[i] = c.stop_rad;
+                    s.caster_rate_rps[i] = s.caster_rate_rps[i].min(0.0);
+                } else if s.caster_rad[i] < -c.stop_rad {
+                    s.caster_rad[i] = -c.stop_rad;
+                    s.caster_rate_rps[i] = s.caster_rate_rps[i].max(0.0);
                 }
             }
         }
-        self.state = n;
+        self.rk = Some(rk);
         self.time_s = (self.tick + 1) as f64 * dt_s;
         self.tick += 1;
-        let q = n.att;
+        let q = self.state.att;
         let yaw = fastmath::atan2(
             2.0 * (q.w * q.z + q.x * q.y),
             1.0 - 2.0 * (q.y * q.y + q.z * q.z),
@@ -899,7 +928,20 @@ impl Plant {
     }
 
     /// The state derivative at `x`; also fills `out` with each wheel's forces when given.
-    pub fn derivative(&self, x: &State, mut out: Option<&mut [WheelOutput; MAX_GEAR]>) -> State {
+    pub fn derivative(&self, x: &State, out: Option<&mut [WheelOutput; MAX_GEAR]>) -> State {
+        let mut d = State::ZERO;
+        self.derivative_into(x, out, &mut d);
+        d
+    }
+
+    /// [`Plant::derivative`] written into `d`: every field but the per-unit slots past the
+    /// aircraft's units, which are left as they are (zero in every state the plant builds).
+    fn derivative_into(
+        &self,
+        x: &State,
+        mut out: Option<&mut [WheelOutput; MAX_GEAR]>,
+        d: &mut State,
+    ) {
         let ac = &self.ac;
         // One rotation matrix per evaluation: cheaper than rotating by the quaternion
         // a dozen times.
@@ -919,19 +961,18 @@ impl Plant {
             runway: self.runway,
             brakes: &self.brakes,
         };
-        let mut d = State {
-            pos_ft: m * x.vel_fps,
-            att: x.att * DQuat::from_xyzw(x.omega_rps.x, x.omega_rps.y, x.omega_rps.z, 0.0) * 0.5,
-            vel_fps: DVec3::ZERO,
-            omega_rps: DVec3::ZERO,
-            caster_rad: [0.0; MAX_GEAR],
-            caster_rate_rps: [0.0; MAX_GEAR],
-            stick_ft: [DVec2::ZERO; MAX_GEAR],
-            wheel_omega_radps: [0.0; MAX_GEAR],
-        };
-        // Sum the units in gear order; a unit off the ground adds nothing.
+        d.pos_ft = m * x.vel_fps;
+        d.att = x.att * DQuat::from_xyzw(x.omega_rps.x, x.omega_rps.y, x.omega_rps.z, 0.0) * 0.5;
+        // Sum the units in gear order; a unit off the ground adds nothing. Every slot of the
+        // aircraft's units is written (`d` may hold an earlier derivative).
         for (i, g) in self.gear[..self.n_gear].iter().enumerate() {
-            let Some(g) = g else { continue };
+            let Some(g) = g else {
+                d.stick_ft[i] = DVec2::ZERO;
+                d.wheel_omega_radps[i] = 0.0;
+                d.caster_rad[i] = 0.0;
+                d.caster_rate_rps[i] = 0.0;
+                continue;
+            };
             let contact = g.contact(&inputs, i);
             if let Some(load) = contact.load {
                 force += load.force_lbf;
@@ -939,10 +980,8 @@ impl Plant {
             }
             d.stick_ft[i] = contact.stick_fps;
             d.wheel_omega_radps[i] = contact.spin_radps2;
-            if let Some(cd) = contact.caster {
-                d.caster_rad[i] = cd.angle_rps;
-                d.caster_rate_rps[i] = cd.rate_rps2;
-            }
+            (d.caster_rad[i], d.caster_rate_rps[i]) =
+                contact.caster.map_or((0.0, 0.0), |cd| (cd.angle_rps, cd.rate_rps2));
             if let Some(o) = out.as_deref_mut() {
                 o[i] = contact.wheel;
             }
@@ -973,7 +1012,6 @@ impl Plant {
         moment += air.moment_ft_lbf;
         d.vel_fps = force * self.inv_mass_per_slug - x.omega_rps.cross(x.vel_fps);
         d.omega_rps = self.inertia_inv * (moment - x.omega_rps.cross(self.inertia * x.omega_rps));
-        d
     }
 
     /// Bank at `x` for the tires' camber thrust; skipped (0) when no tire has any, to save

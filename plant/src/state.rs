@@ -29,20 +29,33 @@ pub struct State {
 }
 
 impl State {
-    /// `self + k d`, over the first `n` caster slots (the others stay as they are: zero).
-    pub(crate) fn axpy(&self, k: f64, d: &State, n: usize) -> State {
-        let mut s = *self;
-        s.pos_ft += k * d.pos_ft;
-        s.att = self.att + d.att * k;
-        s.vel_fps += k * d.vel_fps;
-        s.omega_rps += k * d.omega_rps;
+    /// Every component zero (the attitude quaternion too): the start of a derivative, whose
+    /// per-unit entries past the aircraft's units stay zero.
+    pub(crate) const ZERO: State = State {
+        pos_ft: DVec3::ZERO,
+        att: DQuat::from_xyzw(0.0, 0.0, 0.0, 0.0),
+        vel_fps: DVec3::ZERO,
+        omega_rps: DVec3::ZERO,
+        caster_rad: [0.0; MAX_GEAR],
+        caster_rate_rps: [0.0; MAX_GEAR],
+        stick_ft: [DVec2::ZERO; MAX_GEAR],
+        wheel_omega_radps: [0.0; MAX_GEAR],
+    };
+
+    /// `out = self + k d`, over the first `n` per-unit slots: the slots past them are left as
+    /// they are in `out` (zero in every state the plant builds), so a step touches only the
+    /// aircraft's own units of the [`MAX_GEAR`]-long arrays.
+    pub(crate) fn axpy_into(&self, k: f64, d: &State, n: usize, out: &mut State) {
+        out.pos_ft = self.pos_ft + k * d.pos_ft;
+        out.att = self.att + d.att * k;
+        out.vel_fps = self.vel_fps + k * d.vel_fps;
+        out.omega_rps = self.omega_rps + k * d.omega_rps;
         for i in 0..n {
-            s.caster_rad[i] += k * d.caster_rad[i];
-            s.caster_rate_rps[i] += k * d.caster_rate_rps[i];
-            s.stick_ft[i] += k * d.stick_ft[i];
-            s.wheel_omega_radps[i] += k * d.wheel_omega_radps[i];
+            out.caster_rad[i] = self.caster_rad[i] + k * d.caster_rad[i];
+            out.caster_rate_rps[i] = self.caster_rate_rps[i] + k * d.caster_rate_rps[i];
+            out.stick_ft[i] = self.stick_ft[i] + k * d.stick_ft[i];
+            out.wheel_omega_radps[i] = self.wheel_omega_radps[i] + k * d.wheel_omega_radps[i];
         }
-        s
     }
 }
 

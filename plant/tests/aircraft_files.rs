@@ -501,7 +501,7 @@ fn zero_wheels_and_syntax_errors_are_refused() {
     let text = sgs_text();
     let head = &text[..text.find("[[gear]]").unwrap()];
     let e = err_of(&format!("gear = []\n{head}"));
-    assert!(e.contains("gear") && e.contains("1 to 8"), "{e}");
+    assert!(e.contains("gear") && e.contains("1 to 20"), "{e}");
     let e = err_of(head);
     assert!(e.contains("`gear`") && e.contains("missing"), "{e}");
     let e = err_of("name = ");

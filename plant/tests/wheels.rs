@@ -75,7 +75,7 @@ fn energy(p: &Plant) -> f64 {
 /// The largest one-tick change of any loaded wheel's horizontal force, as a share of its load,
 /// and when.
 struct Steps {
-    last: Option<[plant::state::WheelOutput; 8]>,
+    last: Option<[plant::state::WheelOutput; plant::aircraft::MAX_GEAR]>,
     worst: f64,
     at_s: f64,
 }
