@@ -438,7 +438,10 @@ fn foreign_qos_and_second_launch_are_refused() {
 #[test]
 fn a_state_with_twenty_wheels_crosses_the_wire_bit_for_bit() {
     let _domain = TestDomain::enter();
-    assert_eq!(MAX_WHEELS, 20, "the Camel's 19 contact units and one to spare");
+    assert_eq!(
+        MAX_WHEELS, 20,
+        "the Camel's 19 contact units and one to spare"
+    );
     let ns = unique_ns();
     let plant = bridge::create_node(&ns, Role::Plant).unwrap();
     let state_tx = StateSender::open(&plant, &ns, DeliveryMode::Lockstep).unwrap();

@@ -980,8 +980,9 @@ impl Plant {
             }
             d.stick_ft[i] = contact.stick_fps;
             d.wheel_omega_radps[i] = contact.spin_radps2;
-            (d.caster_rad[i], d.caster_rate_rps[i]) =
-                contact.caster.map_or((0.0, 0.0), |cd| (cd.angle_rps, cd.rate_rps2));
+            (d.caster_rad[i], d.caster_rate_rps[i]) = contact
+                .caster
+                .map_or((0.0, 0.0), |cd| (cd.angle_rps, cd.rate_rps2));
             if let Some(o) = out.as_deref_mut() {
                 o[i] = contact.wheel;
             }

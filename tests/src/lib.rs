@@ -244,3 +244,26 @@ pub fn engine_aircraft(dir: &Path) -> PathBuf {
     std::fs::write(&p, format!("{base}\n{ENGINE_SYSTEMS}")).expect("write the test aircraft");
     p
 }
+
+/// The gear of [`split_747_aircraft`]: the 747-100's with each main bogie as four wheels.
+pub const SPLIT_747_GEAR: &str = include_str!("../fixtures/boeing_747_100_split_gear.toml");
+
+/// The shipped 747-100 with `gear` (`[[gear]]` tables) in place of its own gear tables, written
+/// into `dir` as `name`; its absolute path, for `--set aircraft=PATH`.
+pub fn aircraft_747_with_gear(dir: &Path, name: &str, gear: &str) -> PathBuf {
+    let file = std::fs::read_to_string(root().join("configs/aircraft/boeing_747_100.toml"))
+        .expect("the shipped 747-100");
+    // Its gear tables sit between the first `[[gear]]` and the first `[[engines]]`.
+    let gear_at = file.find("\n[[gear]]").expect("the 747's gear") + 1;
+    let engines_at = file.find("\n[[engines]]").expect("the 747's engines") + 1;
+    let p = dir.join(name);
+    let text = format!("{}{gear}\n{}", &file[..gear_at], &file[engines_at..]);
+    std::fs::write(&p, text).expect("write the test aircraft");
+    p
+}
+
+/// The shipped 747-100 on 17 units ([`SPLIT_747_GEAR`]: the nose and each main bogie as four
+/// quarter wheels at its station), written into `dir`.
+pub fn split_747_aircraft(dir: &Path) -> PathBuf {
+    aircraft_747_with_gear(dir, "boeing_747_100_split.toml", SPLIT_747_GEAR)
+}

@@ -737,3 +737,151 @@ fn lockstep_shares_cpu_0_between_the_ticks_and_leaves_the_run_log_writer_the_oth
         );
     }
 }
+
+/// The static load of each unit of `ac` (lbf) rolling at 230 ft/s on a dry runway, settled in
+/// height and pitch.
+fn static_loads_lbf(ac: &std::path::Path) -> Vec<f64> {
+    use plant::dynamics::{Initial, Plant};
+    use plant::surface::{Runway, Surface};
+    let ac = plant::aircraft::Aircraft::load(ac).unwrap();
+    let p = Plant::new(&ac, &Initial::rolling(230.0), &Runway::of(Surface::Dry)).unwrap();
+    let out = p.wheel_outputs();
+    out[..p.gear_count()].iter().map(|w| w.fz_lbf).collect()
+}
+
+#[test]
+fn a_747_on_17_wheels_carries_each_bogies_load_and_runs_alike_in_three_processes_and_one() {
+    // The 747-100 with each main bogie as four quarter wheels at its station (the nose, then
+    // four wheels per bogie in the shipped file's order): more units than the 8 the wire held.
+    let id = run_id("w17");
+    let out = out_dir(&id);
+    let split = rollout_tests::split_747_aircraft(&out);
+    let shipped = root().join("configs/aircraft/boeing_747_100.toml");
+    let (whole, quarters) = (static_loads_lbf(&shipped), static_loads_lbf(&split));
+    assert_eq!((whole.len(), quarters.len()), (5, 17));
+    // Four quarter springs at one station carry what the one spring did: the static load of
+    // every original unit is the sum of its four, to rounding, and every quarter carries a
+    // quarter (the nose is the same unit in both).
+    assert!((quarters[0] - whole[0]).abs() <= 1e-9 * whole[0], "nose");
+    for (j, w) in whole.iter().enumerate().skip(1) {
+        let four = &quarters[1 + 4 * (j - 1)..1 + 4 * j];
+        let sum: f64 = four.iter().sum();
+        assert!(
+            *w > 1e4 && (sum - w).abs() <= 1e-9 * w,
+            "bogie {j}: {sum} vs {w}"
+        );
+        for q in four {
+            assert!((q - w / 4.0).abs() <= 1e-9 * w, "bogie {j}: {q} vs {w}/4");
+        }
+    }
+    // The crosswind landing's first 3 s, every tick in the CSV: the three processes in
+    // lockstep write the in-process run's bytes, every one of the 17 wheels in it.
+    let aircraft = format!("aircraft={}", split.display());
+    let set = [aircraft.as_str(), "duration_s=3", "output_every_steps=1"];
+    let mut args = vec!["--mode", "lockstep"];
+    args.extend(set.iter().flat_map(|s| ["--set", *s]));
+    let o = launch_cmd("boeing_747_crosswind", &id, &out, &args)
+        .output_within(Duration::from_secs(300));
+    assert_ok(&o);
+    let scenario = root().join("configs/scenarios/boeing_747_crosswind.toml");
+    let overrides: Vec<String> = set.iter().map(|s| s.to_string()).collect();
+    let (sc, pilot) = runtime::inproc::load(&scenario, &overrides).unwrap();
+    let batch = runtime::inproc::run(&sc, &pilot).unwrap();
+    let multi = std::fs::read_to_string(out.join("timeseries.csv")).unwrap();
+    assert_eq!(multi.lines().count(), 3001, "a header and a row per tick of the 3 s");
+    assert!(
+        multi == batch.csv,
+        "the lockstep CSV differs from the in-process CSV"
+    );
+    let head: Vec<&str> = multi.lines().next().unwrap().split(',').collect();
+    assert!(head.contains(&"w16_brake_torque_lbf_ft") && !head.contains(&"w17_fz_lbf"));
+    // The states a peer receives carry the same 17 wheels: the CSV read back.
+    let rows = runtime::record::parse_csv(&multi).unwrap();
+    assert!(rows.iter().all(|r| r.wheel_count == 17));
+    // And the split aircraft rolls as the shipped one: each bogie's four quarters together
+    // carry its load and the track is the same, all along the 3 s, to rounding (measured
+    // over the whole 45 s landing: 5e-13 ft, 3e-15 deg, 6e-10 lbf).
+    let whole_overrides = vec![
+        "duration_s=3".to_string(),
+        "output_every_steps=1".to_string(),
+    ];
+    let (sc, pilot) = runtime::inproc::load(&scenario, &whole_overrides).unwrap();
+    let shipped_rows =
+        runtime::record::parse_csv(&runtime::inproc::run(&sc, &pilot).unwrap().csv).unwrap();
+    assert_eq!(shipped_rows.len(), rows.len());
+    for (a, b) in shipped_rows.iter().zip(&rows) {
+        assert!((a.x_ft - b.x_ft).abs() < 1e-9, "tick {}: x", a.tick);
+        assert!((a.y_ft - b.y_ft).abs() < 1e-9, "tick {}: y", a.tick);
+        assert!(
+            (a.heading_rad - b.heading_rad).abs() < 1e-12,
+            "tick {}",
+            a.tick
+        );
+        for j in 1..5 {
+            let sum: f64 = b.wheels[1 + 4 * (j - 1)..1 + 4 * j]
+                .iter()
+                .map(|w| w.fz_lbf)
+                .sum();
+            let w = a.wheels[j].fz_lbf;
+            assert!(
+                (sum - w).abs() <= 1e-9 * w.abs().max(1e3),
+                "tick {} bogie {j}: {sum} vs {w}",
+                a.tick
+            );
+        }
+    }
+}
+
+#[test]
+fn an_aircraft_of_21_units_is_refused_naming_the_limit() {
+    // The 17-unit 747 and four more quarter wheels: one past the 20 units the wire carries.
+    // The plant process and `rollout simulate` both refuse it as bad input (exit 2), naming
+    // the file, the key and the limit.
+    let id = run_id("w21");
+    let out = out_dir(&id);
+    let extra = rollout_tests::SPLIT_747_GEAR
+        .split("[[gear]]\n")
+        .last()
+        .unwrap()
+        .replace("name = \"wing_right_4\"", "name = \"extra\"");
+    let gear = format!(
+        "{}{}",
+        rollout_tests::SPLIT_747_GEAR,
+        format!("\n[[gear]]\n{extra}").repeat(4)
+    );
+    assert_eq!(gear.matches("[[gear]]").count(), 21);
+    let ac = rollout_tests::aircraft_747_with_gear(&out, "boeing_747_100_21.toml", &gear);
+    let aircraft = format!("aircraft={}", ac.display());
+    let want = |err: &str| {
+        assert!(
+            err.contains("boeing_747_100_21.toml")
+                && err.contains("`gear`")
+                && err.contains("21 elements")
+                && err.contains("1 to 20"),
+            "{err}"
+        )
+    };
+    let o = std::process::Command::new(rollout_tests::bin("rollout"))
+        .arg("simulate")
+        .arg(rollout_tests::scenario("boeing_747_crosswind"))
+        .args(["--set", &aircraft, "--out"])
+        .arg(out.join("simulate"))
+        .current_dir(root())
+        .output_within(Duration::from_secs(60));
+    assert_eq!(o.status.code(), Some(2), "{o:?}");
+    want(&String::from_utf8_lossy(&o.stderr));
+    let o = process_cmd(
+        "rollout-plant",
+        "boeing_747_crosswind",
+        &id,
+        &out,
+        &["--mode", "lockstep", "--set", &aircraft],
+    )
+    .output_within(Duration::from_secs(60));
+    assert_eq!(o.status.code(), Some(2), "{o:?}");
+    want(&String::from_utf8_lossy(&o.stderr));
+    // Twenty units, the limit itself, load.
+    let twenty = gear[..gear.rfind("\n[[gear]]").unwrap()].to_string();
+    let ac = rollout_tests::aircraft_747_with_gear(&out, "boeing_747_100_20.toml", &twenty);
+    assert_eq!(plant::aircraft::Aircraft::load(&ac).unwrap().gear.len(), 20);
+}
