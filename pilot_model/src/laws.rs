@@ -605,8 +605,8 @@ mod tests {
             },
             split_brakes,
             // Units 0 and 1 the mains, unit 2 the nose; two engines, the first with a reverser.
-            main_wheels: [true, true, false, false, false, false, false, false],
-            nose_wheels: [false, false, true, false, false, false, false, false],
+            main_wheels: std::array::from_fn(|i| i < 2),
+            nose_wheels: std::array::from_fn(|i| i == 2),
             engines: 2,
             reversers: [true, false, false, false],
             autobrake_disarm_pedal: Some(0.25),

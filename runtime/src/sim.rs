@@ -93,6 +93,8 @@ pub enum CommandRejection {
 
 // The wire carries as many levers and engines as the plant has.
 const _: () = assert!(MAX_ENGINES == plant::controls::MAX_ENGINES);
+// And a wheel slot for every unit an aircraft file may hold, none that no aircraft could fill.
+const _: () = assert!(MAX_WHEELS == plant::aircraft::MAX_GEAR);
 
 /// The names of the reverse levers' fields, by engine.
 const REVERSE_FIELDS: [&str; MAX_ENGINES] =
