@@ -5,6 +5,7 @@ rule; the output against the schema of tire_model = "jsbsim"; the Rust loader; t
 
 from __future__ import annotations
 
+import copy
 import math
 import os
 import shutil
@@ -18,6 +19,8 @@ from typing import Any
 import pytest
 
 jsbsim = pytest.importorskip("jsbsim")
+
+from rollout.jsbsim import MAX_GEAR  # noqa: E402  (after the skip: the importer needs jsbsim)
 
 TOOL = Path(sys.executable).parent / "rollout-jsbsim"
 JSB_ROOT = Path(jsbsim.get_default_root_dir())
@@ -216,11 +219,15 @@ def test_unknown_unit_is_refused_naming_it(tmp_path: Path) -> None:
     assert p.returncode == 2 and "FURLONG/FORTNIGHT" in p.stderr
 
 
-def test_more_than_eight_contacts_keeps_every_bogey_and_names_the_dropped(tmp_path: Path) -> None:
+def test_more_than_max_gear_contacts_keeps_every_bogey_and_names_the_dropped(tmp_path: Path) -> None:
+    # c172x's 3 BOGEY and 3 STRUCTURE contacts and MAX_GEAR - 5 more STRUCTURE points: one
+    # contact past the limit, the last STRUCTURE point.
+    n_extra = MAX_GEAR - 5
+
     def more(root: ET.Element) -> None:
         gr = root.find("ground_reactions")
         assert gr is not None
-        for i in range(3):
+        for i in range(n_extra):
             c = ET.SubElement(gr, "contact", type="STRUCTURE", name=f"EXTRA_{i}")
             loc = ET.SubElement(c, "location", unit="IN")
             for a, v in zip("xyz", (100.0 + 10 * i, 0.0, 60.0)):
@@ -229,23 +236,39 @@ def test_more_than_eight_contacts_keeps_every_bogey_and_names_the_dropped(tmp_pa
             ET.SubElement(c, "dynamic_friction").text = "0.2"
             ET.SubElement(c, "spring_coeff", unit="N/M").text = "145939"
             ET.SubElement(c, "damping_coeff", unit="LBS/FT/SEC").text = "1000"
-    xml = _copy_root(tmp_path, "nine", more)
-    out = tmp_path / "nine.toml"
+    xml = _copy_root(tmp_path, "many", more)
+    out = tmp_path / "many.toml"
     p = run_import(xml, out)
     assert p.returncode == 0, p.stderr
     doc = tomllib.loads(out.read_text())
     names = [g["name"] for g in doc["gear"]]
-    assert len(names) == 8 and names[:3] == ["Nose Gear", "Left Main Gear", "Right Main Gear"]
-    assert names[-2:] == ["EXTRA_0", "EXTRA_1"]
+    assert len(names) == MAX_GEAR and names[:3] == ["Nose Gear", "Left Main Gear", "Right Main Gear"]
+    assert names[-2:] == [f"EXTRA_{n_extra - 3}", f"EXTRA_{n_extra - 2}"]
     assert doc["gear"][-1]["strut_stiffness_lbf_per_ft"] == pytest.approx(10000.0)  # N/M converted
-    assert "EXTRA_2" in p.stderr and "not imported" in p.stderr
-    assert "EXTRA_2" in out.read_text().split("\nname =")[0]  # in the header comment
+    dropped = f"EXTRA_{n_extra - 1}"
+    assert dropped in p.stderr and "not imported" in p.stderr
+    assert dropped in out.read_text().split("\nname =")[0]  # in the header comment
 
 
-def test_more_than_eight_bogeys_is_refused(tmp_path: Path) -> None:
-    # JSBSim's pa28 has 9 BOGEY contacts (its tips and tail bumpers are BOGEYs).
+def test_nine_bogeys_import_and_more_than_max_gear_bogeys_are_refused(tmp_path: Path) -> None:
+    # JSBSim's pa28 has 9 BOGEY contacts (its tips and tail bumpers are BOGEYs): within the
+    # limit since issue 34.
     p = run_import("pa28", tmp_path / "pa28.toml")
-    assert p.returncode == 2 and "9 BOGEY" in p.stderr
+    assert p.returncode == 0, p.stderr
+    assert len(tomllib.loads((tmp_path / "pa28.toml").read_text())["gear"]) == 9
+
+    # c172x's nose gear copied until there are MAX_GEAR + 1 BOGEYs: refused, naming both.
+    def bogeys(root: ET.Element) -> None:
+        gr = root.find("ground_reactions")
+        assert gr is not None
+        nose = next(c for c in gr.findall("contact") if c.get("name") == "Nose Gear")
+        have = sum(c.get("type") == "BOGEY" for c in gr.findall("contact"))
+        for i in range(MAX_GEAR + 1 - have):
+            c = copy.deepcopy(nose)
+            c.set("name", f"BOGEY_{i}")
+            gr.append(c)
+    p = run_import(_copy_root(tmp_path, "bogeys", bogeys), tmp_path / "bogeys.toml")
+    assert p.returncode == 2 and f"{MAX_GEAR + 1} BOGEY" in p.stderr and f"at most {MAX_GEAR}" in p.stderr
 
 
 def test_an_aircraft_needing_flightgear_properties_is_reported(tmp_path: Path) -> None:
