@@ -12,7 +12,7 @@ from __future__ import annotations
 
 import ctypes
 
-MAX_WHEELS: int = 8
+MAX_WHEELS: int = 20
 """Maximum number of wheels carried in ``PlantState.wheels``."""
 
 MAX_ENGINES: int = 4
@@ -92,7 +92,7 @@ class EngineState(ctypes.Structure):
 
 
 class PlantState(ctypes.Structure):
-    """Plant state at one tick (``rollout::PlantState::v4``, 1008 bytes)."""
+    """Plant state at one tick (``rollout::PlantState::v5``, 1776 bytes)."""
 
     _fields_ = [
         ("tick", ctypes.c_uint64),
@@ -148,7 +148,7 @@ class PlantState(ctypes.Structure):
     @staticmethod
     def type_name() -> str:
         """The iceoryx2 type name the Rust side declares."""
-        return "rollout::PlantState::v4"
+        return "rollout::PlantState::v5"
 
     def has_flag(self, flag: int) -> bool:
         """True if every bit of ``flag`` (see :class:`StateFlags`) is set."""
@@ -218,7 +218,7 @@ WIRE_TYPES: dict[str, type[ctypes.Structure]] = {
 }
 """Every wire struct by the name of its ``docs/wire.md`` section."""
 
-for _t, _size in ((WheelState, 64), (EngineState, 32), (PlantState, 1008), (PilotCommand, 160),
+for _t, _size in ((WheelState, 64), (EngineState, 32), (PlantState, 1776), (PilotCommand, 160),
                   (WindSample, 56)):
     if ctypes.sizeof(_t) != _size or ctypes.alignment(_t) != 8:
         raise ImportError(

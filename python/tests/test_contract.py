@@ -64,24 +64,29 @@ def test_struct_equals_the_rust_layout_field_by_field(name: str) -> None:
 def test_a_wheel_carries_its_spin_slip_ratio_and_brake_torque_after_its_angles() -> None:
     """The three fields of ``WheelState::v2``, at the offsets docs/wire.md gives, in both the
     Rust export and the ctypes struct; and in the bytes of a ``PlantState``, wheel ``i`` at
-    ``352 + 64 * i`` (a check of the check above, by a peer's own arithmetic)."""
+    ``352 + 64 * i`` for every one of the 20 (a check of the check above, by a peer's own
+    arithmetic), and the two counters after the last wheel and the engines at 1760 and 1768."""
     new = {"omega_radps": 40, "slip_ratio": 48, "brake_torque_lbf_ft": 56}
     rust = {f["name"]: (f["offset"], f["type"]) for f in MESSAGES["WheelState"]["fields"]}
     assert {n: rust.get(n) for n in new} == {n: (o, "f64") for n, o in new.items()}
-    assert (MESSAGES["WheelState"]["size"], MESSAGES["PlantState"]["size"]) == (64, 1008)
+    assert (MESSAGES["WheelState"]["size"], MESSAGES["PlantState"]["size"]) == (64, 1776)
+    # The Camel, the largest aircraft JSBSim ships, has 19 contact units.
+    assert messages.MAX_WHEELS == 20
     s = messages.PlantState()
     for i in range(messages.MAX_WHEELS):
         for j, name in enumerate(new):
             setattr(s.wheels[i], name, 8.0 * i + j + 0.5)
+    s.rejected_commands, s.publish_ns = 0x0102030405060708, 0x1112131415161718
     raw = bytes(s)
     for i in range(messages.MAX_WHEELS):
         for j, (name, off) in enumerate(new.items()):
             (got,) = struct.unpack_from("=d", raw, 352 + 64 * i + off)
             assert got == 8.0 * i + j + 0.5, f"wheel {i} {name}"
+    assert struct.unpack_from("=QQ", raw, 1760) == (0x0102030405060708, 0x1112131415161718)
 
 
 def test_the_landings_controls_and_engines_sit_at_the_documented_bytes() -> None:
-    """``PilotCommand::v3``'s new fields and ``PlantState::v4``'s, set through the ctypes
+    """``PilotCommand::v3``'s new fields and ``PlantState::v4``'s (at ``PlantState::v5``'s offsets), set through the ctypes
     structs and read back from their bytes at docs/wire.md's offsets (a peer's arithmetic),
     each its own value; the Rust export has the same offsets and types."""
     command = {"brake_center": (64, "=d", [0.375]), "throttle": (72, "=4d", [0.7, 0.6, 0.5, 0.4]),
@@ -122,9 +127,9 @@ def test_the_landings_controls_and_engines_sit_at_the_documented_bytes() -> None
     for name, (off, fmt, v) in state.items():
         assert rust[name] == off, name
         assert list(struct.unpack_from(fmt, raw, off)) == v, name
-    assert rust["engines"] == 864 and MESSAGES["EngineState"]["size"] == 32
+    assert rust["engines"] == 1632 and MESSAGES["EngineState"]["size"] == 32
     for i in range(messages.MAX_ENGINES):
-        got = struct.unpack_from("=dddII", raw, 864 + 32 * i)
+        got = struct.unpack_from("=dddII", raw, 1632 + 32 * i)
         assert got == (-1000.0 * i - 0.5, 0.1 * i, 0.2 * i, i, 10 + i), f"engine {i}"
     assert [s.reverse_lever_up(i) for i in range(messages.MAX_ENGINES + 1)] == [True, False, True, False, False]
 
@@ -231,7 +236,7 @@ def test_a_python_pilot_opens_a_rust_plant_s_services_and_creates_them_alike(bui
     # The values are the documented ones (docs/wire.md, "QoS"): a few, as a check of the check.
     assert rust["PlantState"]["subscriber_max_buffer_size"] == 512 and not rust["PlantState"]["has_safe_overflow"]
     assert rust["PilotCommand"]["max_publishers"] == 2 and rust["plant/state/event"]["event_id_max_value"] == 15
-    assert "rollout::PlantState::v4" in rust["PlantState"]["payload"]
+    assert "rollout::PlantState::v5" in rust["PlantState"]["payload"]
     assert "rollout::PilotCommand::v3" in rust["PilotCommand"]["payload"]
 
 
@@ -251,3 +256,12 @@ def test_the_python_pilot_sends_idle_levers_unless_told_and_every_lever_it_is_to
     assert list(told.throttle) == [0.7, 0.5, 0.25, 0.125] and list(told.reverse) == [1, 0, 0, 1]
     assert (told.spoiler, told.spoilers_armed, told.autobrake, told.brake_center) == (0.75, 1, 2, 0.375)
     assert told.tail_wheel_locked == 0
+
+
+def test_the_importers_gear_limit_is_the_wires() -> None:
+    """``rollout-jsbsim`` keeps at most as many contact units as an aircraft file may hold, and
+    that is the wire's wheel slots (``plant::aircraft::MAX_GEAR`` equals ``MAX_WHEELS``, a
+    compile-time assertion in ``runtime``)."""
+    from rollout.jsbsim import MAX_GEAR
+
+    assert MAX_GEAR == CONTRACT["constants"]["MAX_WHEELS"] == messages.MAX_WHEELS == 20

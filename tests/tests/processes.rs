@@ -788,7 +788,11 @@ fn a_747_on_17_wheels_carries_each_bogies_load_and_runs_alike_in_three_processes
     let (sc, pilot) = runtime::inproc::load(&scenario, &overrides).unwrap();
     let batch = runtime::inproc::run(&sc, &pilot).unwrap();
     let multi = std::fs::read_to_string(out.join("timeseries.csv")).unwrap();
-    assert_eq!(multi.lines().count(), 3001, "a header and a row per tick of the 3 s");
+    assert_eq!(
+        multi.lines().count(),
+        3001,
+        "a header and a row per tick of the 3 s"
+    );
     assert!(
         multi == batch.csv,
         "the lockstep CSV differs from the in-process CSV"

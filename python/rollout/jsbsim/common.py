@@ -6,7 +6,7 @@ from __future__ import annotations
 
 from typing import NoReturn
 
-MAX_GEAR = 8
+MAX_GEAR = 20
 """plant::aircraft::MAX_GEAR: the most contact units an aircraft file may hold."""
 
 KT_TO_FPS = 1.6878098571011957

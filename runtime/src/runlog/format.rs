@@ -8,7 +8,9 @@ pub const PROFILE: &str = "rollout";
 /// carries `omega_radps`, `slip_ratio` and `brake_torque_lbf_ft` (`rollout::WheelState::v2`).
 /// 3: `/inputs` and `/pilot/command` carry the center brake, the power and reverse levers, the
 /// spoiler lever and arming and the autobrake selector (`rollout::PilotCommand::v3`), and
-/// `/plant/state` the landing's systems and each engine (`rollout::PlantState::v4`).
+/// `/plant/state` the landing's systems and each engine (`rollout::PlantState::v4`). Still 3 for
+/// `rollout::PlantState::v5` (20 wheel slots instead of 8): `/plant/state` holds the
+/// `wheel_count` valid wheels, not the slots, so its records are unchanged.
 pub const FORMAT_VERSION: u32 = 3;
 
 /// Uncompressed bytes per chunk: what a killed plant loses at most (besides the file buffer).

@@ -351,12 +351,19 @@ fn a_log_of_an_older_format_version_is_refused_naming_both_versions() {
 
 #[test]
 fn the_state_channel_keeps_every_wheels_spin_slip_ratio_and_brake_torque() {
-    let d = dir("wheels");
+    // Three wheels, and all 20 of the largest aircraft the wire carries.
+    for count in [3, bridge::messages::MAX_WHEELS] {
+        logs_every_wheel(count);
+    }
+}
+
+fn logs_every_wheel(count: usize) {
+    let d = dir(&format!("wheels{count}"));
     let base = d.join("run.mcap");
     let mut w =
         RunLogWriter::start(&base, &meta(u64::MAX), DT_S, DeliveryMode::Lockstep, &[]).unwrap();
     let mut state = PlantState {
-        wheel_count: 3,
+        wheel_count: count as u32,
         ..PlantState::default()
     };
     for (k, wh) in state.wheels.iter_mut().enumerate() {
@@ -392,7 +399,7 @@ fn the_state_channel_keeps_every_wheels_spin_slip_ratio_and_brake_torque() {
     assert_eq!(states.len(), 1);
     let wheels = states[0]["wheels"].as_array().unwrap();
     // The valid wheels only, each its own values, read back to the bit.
-    assert_eq!(wheels.len(), 3);
+    assert_eq!(wheels.len(), count);
     for (k, got) in wheels.iter().enumerate() {
         let want = &state.wheels[k];
         let f = |n: &str| got[n].as_f64().unwrap();
