@@ -253,7 +253,7 @@ struct PingArgs {
     /// Round trips before those measured.
     #[arg(long, default_value_t = 500)]
     warmup: u64,
-    /// Payload bytes (default: a PlantState's size, 1008).
+    /// Payload bytes (default: a PlantState's size, 1776).
     #[arg(long, default_value_t = size_of::<bridge::messages::PlantState>())]
     size_bytes: usize,
 }

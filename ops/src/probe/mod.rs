@@ -2,7 +2,7 @@
 //!
 //! - a bare absolute-deadline sleep loop at the plant rate (the plant's clock, nothing else),
 //! - a bare iceoryx2 ping-pong at the same rate with the plant's message sizes: this process
-//!   publishes a `PlantState` (1008 bytes) and notifies, a child process answers with a
+//!   publishes a `PlantState` (1776 bytes) and notifies, a child process answers with a
 //!   `PilotCommand` (160 bytes) from the pilot's own loop,
 //! - a Unix-socket ping-pong between two threads, as a second transport floor,
 //! - the lockstep chain: one state out, a `PilotCommand` (160 bytes) and a `WindSample`
