@@ -271,5 +271,5 @@ fn malformed_and_contradictory_configs_exit_2_naming_file_key_and_range() {
             "nowheels.toml",
         ),
     );
-    refused(&f, &[], &["nowheels.toml", "gear", "1 to 8"]);
+    refused(&f, &[], &["nowheels.toml", "gear", "1 to 20"]);
 }
