@@ -5,6 +5,7 @@ contacts; the output against the schema of tire_model = "jsbsim"; the Rust loade
 
 from __future__ import annotations
 
+import copy
 import math
 import os
 import shutil
@@ -18,6 +19,8 @@ from typing import Any
 import pytest
 
 jsbsim = pytest.importorskip("jsbsim")
+
+from rollout.jsbsim import MAX_GEAR  # noqa: E402  (after the skip: the importer needs jsbsim)
 
 TOOL = Path(sys.executable).parent / "rollout-jsbsim"
 JSB_ROOT = Path(jsbsim.get_default_root_dir())
@@ -216,13 +219,15 @@ def test_unknown_unit_is_refused_naming_it(tmp_path: Path) -> None:
     assert p.returncode == 2 and "FURLONG/FORTNIGHT" in p.stderr
 
 
-def test_nine_contacts_are_all_kept(tmp_path: Path) -> None:
-    # More than the plant's old 8 units: every one kept now (MAX_GEAR 20; the 21st dropped is
-    # test_jsbsim_survey.py's), in file order, the N/M spring converted.
+def test_more_than_max_gear_contacts_keeps_every_bogey_and_names_the_dropped(tmp_path: Path) -> None:
+    # c172x's 3 BOGEY and 3 STRUCTURE contacts and MAX_GEAR - 5 more STRUCTURE points: one
+    # contact past the limit, the last STRUCTURE point.
+    n_extra = MAX_GEAR - 5
+
     def more(root: ET.Element) -> None:
         gr = root.find("ground_reactions")
         assert gr is not None
-        for i in range(3):
+        for i in range(n_extra):
             c = ET.SubElement(gr, "contact", type="STRUCTURE", name=f"EXTRA_{i}")
             loc = ET.SubElement(c, "location", unit="IN")
             for a, v in zip("xyz", (100.0 + 10 * i, 0.0, 60.0)):
@@ -231,27 +236,39 @@ def test_nine_contacts_are_all_kept(tmp_path: Path) -> None:
             ET.SubElement(c, "dynamic_friction").text = "0.2"
             ET.SubElement(c, "spring_coeff", unit="N/M").text = "145939"
             ET.SubElement(c, "damping_coeff", unit="LBS/FT/SEC").text = "1000"
-    xml = _copy_root(tmp_path, "nine", more)
-    out = tmp_path / "nine.toml"
+    xml = _copy_root(tmp_path, "many", more)
+    out = tmp_path / "many.toml"
     p = run_import(xml, out)
     assert p.returncode == 0, p.stderr
     doc = tomllib.loads(out.read_text())
     names = [g["name"] for g in doc["gear"]]
-    assert len(names) == 9 and names[:3] == ["Nose Gear", "Left Main Gear", "Right Main Gear"]
-    assert names[-3:] == ["EXTRA_0", "EXTRA_1", "EXTRA_2"]
+    assert len(names) == MAX_GEAR and names[:3] == ["Nose Gear", "Left Main Gear", "Right Main Gear"]
+    assert names[-2:] == [f"EXTRA_{n_extra - 3}", f"EXTRA_{n_extra - 2}"]
     assert doc["gear"][-1]["strut_stiffness_lbf_per_ft"] == pytest.approx(10000.0)  # N/M converted
-    assert "not imported" not in p.stderr
+    dropped = f"EXTRA_{n_extra - 1}"
+    assert dropped in p.stderr and "not imported" in p.stderr
+    assert dropped in out.read_text().split("\nname =")[0]  # in the header comment
 
 
-def test_nine_bogeys_import(tmp_path: Path) -> None:
-    # JSBSim's pa28 has 9 BOGEY contacts (its tips and tail bumpers are BOGEYs): every one imported.
-    out = tmp_path / "pa28.toml"
-    p = run_import("pa28", out, "--no-systems")
+def test_nine_bogeys_import_and_more_than_max_gear_bogeys_are_refused(tmp_path: Path) -> None:
+    # JSBSim's pa28 has 9 BOGEY contacts (its tips and tail bumpers are BOGEYs): within the
+    # limit since issue 34.
+    p = run_import("pa28", tmp_path / "pa28.toml")
     assert p.returncode == 0, p.stderr
-    bogeys = [c for c in ET.parse(JSB_ROOT / "aircraft" / "pa28" / "pa28.xml").getroot().iter("contact")
-              if c.get("type") == "BOGEY"]
-    assert len(bogeys) == 9
-    assert [g["name"] for g in tomllib.loads(out.read_text())["gear"]] == [c.get("name") for c in bogeys]
+    assert len(tomllib.loads((tmp_path / "pa28.toml").read_text())["gear"]) == 9
+
+    # c172x's nose gear copied until there are MAX_GEAR + 1 BOGEYs: refused, naming both.
+    def bogeys(root: ET.Element) -> None:
+        gr = root.find("ground_reactions")
+        assert gr is not None
+        nose = next(c for c in gr.findall("contact") if c.get("name") == "Nose Gear")
+        have = sum(c.get("type") == "BOGEY" for c in gr.findall("contact"))
+        for i in range(MAX_GEAR + 1 - have):
+            c = copy.deepcopy(nose)
+            c.set("name", f"BOGEY_{i}")
+            gr.append(c)
+    p = run_import(_copy_root(tmp_path, "bogeys", bogeys), tmp_path / "bogeys.toml")
+    assert p.returncode == 2 and f"{MAX_GEAR + 1} BOGEY" in p.stderr and f"at most {MAX_GEAR}" in p.stderr
 
 
 def test_an_aircraft_needing_flightgear_properties_gets_past_jsbsim(tmp_path: Path) -> None:
