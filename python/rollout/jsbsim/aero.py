@@ -16,7 +16,7 @@ from dataclasses import dataclass, field
 from .common import KT_TO_FPS, refuse
 from .fdm import CONTROL_PROPS, Fdm, Probe, Rest, State
 from .render import Line, toml_float, toml_string
-from .xml import beta_table_extent
+from .xml import beta_breakpoints_deg, beta_table_extent
 
 Coeffs = dict[str, float]
 """The plant's coefficients (``CY``, ``CL``, ``CD``, ``Cl``, ``Cm``, ``Cn``) and ``qbar``, or
@@ -287,8 +287,28 @@ def aero_lines(roll: Roll, d: Derivatives, polar: tuple[float, float, str], ctl:
     return lines
 
 
-def side_parts(roll: Roll, xml_root: ET.Element, d: Derivatives, notes: list[str]) -> list[list[Line]]:
-    """The [[aero.side_parts]] tables: one cross-flow part, or none (said in ``notes``).
+@dataclass
+class CrossFlow:
+    """The one cross-flow part as the plant takes it: its drag area over the wing area
+    (``cd A / S``, cd 1) and its station ``xn_ft`` ahead of the c.g."""
+
+    cda_per_s: float
+    xn_ft: float
+
+    def cy(self, beta: float) -> float:
+        """Its side-force coefficient at sideslip ``beta``, rad, without rates:
+        ``-(cd A/S) sin(beta)|sin(beta)|``."""
+        return -self.cda_per_s * math.sin(beta) * abs(math.sin(beta))
+
+    def cn(self, beta: float, span_ft: float) -> float:
+        """Its yawing-moment coefficient at ``beta``: its side force at its station, over the span."""
+        return self.cy(beta) * self.xn_ft / span_ft
+
+
+def side_parts(roll: Roll, xml_root: ET.Element, d: Derivatives, notes: list[str]
+               ) -> tuple[list[list[Line]], CrossFlow | None]:
+    """The [[aero.side_parts]] tables (one cross-flow part, or none, said in ``notes``) and that
+    part as the plant takes it.
 
     The plant's side force is C_Y_beta sin(beta)|cos(beta)| (the lifting surfaces) minus the
     cross-flow drag q sum(cd A) sin(beta)|sin(beta)| of its side-view parts, acting at their
@@ -299,6 +319,7 @@ def side_parts(roll: Roll, xml_root: ET.Element, d: Derivatives, notes: list[str
     (2 to :data:`SIDE_FIT_MAX_DEG`), force and yawing moment; none if that is nothing."""
     c0, d_beta = d.c0, d.beta
     side: list[list[Line]] = []
+    part: CrossFlow | None = None
     beta_max = beta_table_extent(xml_root)
     fit_max = SIDE_FIT_MAX_DEG if beta_max is None else min(SIDE_FIT_MAX_DEG, beta_max)
     betas = [math.radians(deg) for deg in range(2, int(fit_max) + 1, 2)]
@@ -324,6 +345,7 @@ def side_parts(roll: Roll, xml_root: ET.Element, d: Derivatives, notes: list[str
         xn = -roll.span * sum(r * x for r, x in zip(rn, s2)) / (cda_per_s * s4)
         if not -500.0 <= xn <= 500.0:
             refuse(f"the cross-flow part's station {xn:g} ft (fitted over {span_s}) is outside the plant's +/-500 ft")
+        part = CrossFlow(float(toml_float(cd_a)) / roll.area, float(toml_float(xn)))
         side.append([
             Line("name", toml_string("jsbsim_crossflow"), "JSBSim's side force beyond its C_Y_beta, as one cross-flow part"),
             Line("area_ft2", toml_float(cd_a), "with cd 1: least squares of forces/fby-aero-lbs/(qS) - C_Y0 - "
@@ -332,7 +354,247 @@ def side_parts(roll: Roll, xml_root: ET.Element, d: Derivatives, notes: list[str
                  f"on the part's moment over {span_s}"),
             Line("cd", "1.0", "1 by construction: area_ft2 is the drag area cd*A"),
         ])
-    return side
+    return side, part
+
+
+def plane_coeffs(roll: Roll, s: State) -> Coeffs:
+    """JSBSim's aerodynamic loads at ``s`` in the plant's definition (plant/src/aero.rs): drag
+    ``CD`` and lift ``CL`` are its body forces ``forces/fb{x,z}-aero-lbs`` projected on the
+    velocity in the plane of symmetry ``(u, 0, w)`` and normal to it (upward), and they and
+    ``Cm`` are over that plane's dynamic pressure ``qbar (u^2 + w^2)/V^2``; the side force
+    ``CY`` (body axes), ``Cl`` and ``Cn`` are over the full ``qbar``. At zero sideslip these
+    are :meth:`Probe.coeffs`' values."""
+    roll.probe.set_state(s)
+    f = roll.f
+    sym2 = s.u * s.u + s.w * s.w
+    v2 = sym2 + s.v * s.v
+    qs = f["aero/qbar-psf"] * roll.area
+    qs_sym = qs * sym2 / v2
+    fx, fz = f["forces/fbx-aero-lbs"], f["forces/fbz-aero-lbs"]
+    sym = math.sqrt(sym2)
+    sin_a, cos_a = s.w / sym, abs(s.u) / sym
+    fore = -1.0 if s.u < 0.0 else 1.0
+    return {
+        "CD": -(fx * s.u + fz * s.w) / (sym * qs_sym),
+        "CL": (fore * fx * sin_a - fz * cos_a) / qs_sym,
+        "CY": f["forces/fby-aero-lbs"] / qs,
+        "Cl": f["moments/l-aero-lbsft"] / (qs * roll.span),
+        "Cm": f["moments/m-aero-lbsft"] / (qs_sym * roll.chord),
+        "Cn": f["moments/n-aero-lbsft"] / (qs * roll.span),
+        "qbar": f["aero/qbar-psf"],
+    }
+
+
+SIDESLIP_STEP_DEG = 2.0
+"""The spacing of the [aero.sideslip] breakpoints, deg; JSBSim's own sideslip breakpoints
+within the range are added (:func:`sideslip_breakpoints`)."""
+
+SIDE_TABLE_TOLERANCE = 0.02
+"""A side coefficient (cy, cn, croll) is tabulated when the plant's derivative model of it (the
+lifting term ``C_beta sin(beta)|cos(beta)|`` plus the cross-flow part) is off JSBSim at some
+breakpoint by more than this fraction of JSBSim's largest |value| over the breakpoints (and by
+more than :data:`TABLE_FLOOR`); the drag increment when its largest |value| exceeds this fraction
+of the drag at zero sideslip."""
+
+TABLE_FLOOR = 1e-4
+"""Coefficient differences below this are not tabulated, whatever their relative size."""
+
+
+def sideslip_breakpoints(xml_root: ET.Element) -> tuple[list[float], str]:
+    """The [aero.sideslip] breakpoints, deg: 0 to :data:`SIDE_FIT_MAX_DEG` (or the end of
+    JSBSim's sideslip tables, beyond which JSBSim holds its tables' end values, if sooner) every
+    :data:`SIDESLIP_STEP_DEG`, with that end and JSBSim's own breakpoints in the range added
+    (a kink of JSBSim's tables falls on a breakpoint) and points within 0.25 deg of one of
+    JSBSim's dropped; and how they were chosen."""
+    jsb = beta_breakpoints_deg(xml_root)
+    end = SIDE_FIT_MAX_DEG if not jsb else min(SIDE_FIT_MAX_DEG, jsb[-1])
+    own = [b for b in jsb if 0.0 < b <= end]
+    grid = [SIDESLIP_STEP_DEG * i for i in range(int(end / SIDESLIP_STEP_DEG + 1e-9) + 1)]
+    pts = sorted(set(own) | {b for b in grid if all(abs(b - o) > 0.25 for o in own)} | {end})
+    pts = [round(b, 4) for b in pts]
+    how = (f"every {SIDESLIP_STEP_DEG:g} deg from 0 to {end:g} deg"
+           + (f" (JSBSim's sideslip tables end at {jsb[-1]:g} deg)" if jsb and jsb[-1] < SIDE_FIT_MAX_DEG else "")
+           + (f", with JSBSim's own sideslip breakpoints {', '.join(f'{b:g}' for b in own)} deg" if own else
+              ", JSBSim's aerodynamics having no sideslip table" if not jsb else ""))
+    return pts, how
+
+
+def toml_array(xs: list[float]) -> str:
+    """A TOML array of floats (:func:`toml_float`); a non-finite value is refused by
+    :func:`rollout.jsbsim.render.render_line`."""
+    return "[" + ", ".join(toml_float(x) for x in xs) + "]"
+
+
+@dataclass
+class Samples:
+    """JSBSim's loads in the plant's definition (:func:`plane_coeffs`) at the tables'
+    breakpoints, at the probe speed on the gear: over sideslip at the ground attitude
+    (:func:`sideslip_breakpoints`) and over body alpha at zero sideslip (:data:`ALPHA_TABLE_DEG`)."""
+
+    beta_deg: list[float]
+    beta_how: str
+    """How the sideslip breakpoints were chosen."""
+    beta: list[Coeffs]
+    alpha_deg: list[float]
+    alpha: list[Coeffs]
+
+
+def samples(roll: Roll, xml_root: ET.Element) -> Samples:
+    """The :class:`Samples`. Taken before the control derivatives step the commands: JSBSim's
+    actuators can keep an offset after a step and back (c172x's elevator actuator, with its
+    0.05 rad hysteresis width, stays at -0.022 rad after +/-0.1 of command, not its 0.002 rad
+    bias), which would move the drag by 3 % of its zero-sideslip value."""
+    betas_deg, how = sideslip_breakpoints(xml_root)
+    beta = [plane_coeffs(roll, roll.st(beta=math.radians(b))) for b in betas_deg]
+    lo, hi, step = ALPHA_TABLE_DEG
+    alphas = [lo + step * i for i in range(int(round((hi - lo) / step)) + 1)]
+    alpha = [plane_coeffs(roll, roll.st(alpha=math.radians(a))) for a in alphas]
+    roll.coeffs(roll.st())  # back at the reference state (a stall hysteresis of the FCS reset)
+    return Samples(betas_deg, how, beta, alphas, alpha)
+
+
+def sideslip_table(roll: Roll, aero: list[Line], part: CrossFlow | None, smp: Samples,
+                   notes: list[str]) -> list[Line]:
+    """The [aero.sideslip] keys (none: no table), at the ground attitude and the probe speed,
+    from JSBSim's loads in the plant's definition (:func:`plane_coeffs`) at
+    :func:`sideslip_breakpoints`:
+
+    - ``cd``: the drag increment over zero sideslip, ``CD(beta) - CD(0)``: the plant adds it to
+      its polar (or its [aero.alpha] cd), which has no sideslip in it;
+    - ``cy``, ``cn``, ``croll``: JSBSim's less its value at zero sideslip (the plant has no
+      such term) and less the cross-flow part's own contribution (which the plant adds on top).
+
+    Each column is written by the criterion of :data:`SIDE_TABLE_TOLERANCE` (said in ``notes``
+    with the numbers); none of them: no table."""
+    betas_deg, how, pts = smp.beta_deg, smp.beta_how, smp.beta
+    betas = [math.radians(b) for b in betas_deg]
+    c0 = pts[0]
+    cols: dict[str, list[float]] = {}
+    said: list[str] = []
+    # Drag: the increment the plant lacks.
+    inc = [p["CD"] - c0["CD"] for p in pts]
+    big = max(abs(x) for x in inc)
+    if big > max(SIDE_TABLE_TOLERANCE * abs(c0["CD"]), TABLE_FLOOR):
+        cols["cd"] = inc
+        said.append(f"cd (JSBSim's drag rises {big:.4g} over its {c0['CD']:.4g} at zero sideslip)")
+    else:
+        notes.append(f"[aero.sideslip] cd: not written: JSBSim's drag changes at most {big:.3g} over the "
+                     f"sideslip breakpoints, under {SIDE_TABLE_TOLERANCE:.0%} of its {c0['CD']:.4g} at zero sideslip")
+    # Side force and moments: JSBSim less its zero-sideslip value and the cross-flow part.
+    k = {line.key: float(line.value) for line in aero}
+    for key, jkey in (("cy", "CY"), ("cn", "Cn"), ("croll", "Cl")):
+        slope = k[f"{key}_beta_per_rad"]
+        crossflow = [0.0 if part is None else part.cy(b) if key == "cy" else part.cn(b, roll.span) if key == "cn" else 0.0
+                     for b in betas]
+        jsb = [p[jkey] - c0[jkey] for p in pts]
+        table = [j - c for j, c in zip(jsb, crossflow)]
+        model = [slope * math.sin(b) * abs(math.cos(b)) + c for b, c in zip(betas, crossflow)]
+        err = max(abs(m - j) for m, j in zip(model, jsb))
+        peak = max(abs(j) for j in jsb)
+        worst = betas_deg[max(range(len(betas)), key=lambda i: abs(model[i] - jsb[i]))]
+        measured = (f"{key}: the derivative model ({key}_beta_per_rad sin(beta)|cos(beta)|"
+                    f"{' + the cross-flow part' if part is not None and key != 'croll' else ''}) is off JSBSim's "
+                    f"{jkey} by up to {err:.3g} (at {worst:g} deg), {err / peak if peak > 0 else 0.0:.1%} of its largest "
+                    f"|{jkey}| {peak:.3g}")
+        if err > max(SIDE_TABLE_TOLERANCE * peak, TABLE_FLOOR):
+            cols[key] = [0.0] + table[1:]
+            said.append(measured)
+        else:
+            notes.append(f"[aero.sideslip] {measured}: under {SIDE_TABLE_TOLERANCE:.0%}, not tabulated")
+    if not cols:
+        return []
+    src = (f"JSBSim's forces/fb*-aero-lbs, moments/*-aero-lbsft at {roll.v / KT_TO_FPS:g} kt on the gear "
+           f"(alpha0 {roll.rest.theta_deg:.3f} deg)")
+    lines = [Line("beta_deg", toml_array(betas_deg), "breakpoints: " + how)]
+    comment = {
+        "cd": "drag on (u,0,w) over q_sym S (plant/src/aero.rs), less its value at beta 0: the increment over the polar; " + src,
+        "cy": "forces/fby-aero-lbs/(qS) less its beta-0 value and the cross-flow part's -(cd A/S) sin(beta)|sin(beta)|; " + src,
+        "cn": "moments/n-aero-lbsft/(qSb) less its beta-0 value and the cross-flow part's moment; " + src,
+        "croll": "moments/l-aero-lbsft/(qSb) less its beta-0 value; " + src,
+    }
+    for key in ("cd", "cy", "cn", "croll"):
+        if key in cols:
+            vals = cols[key]
+            vals[0] = 0.0
+            lines.append(Line(key, toml_array(vals), comment[key]))
+    notes.append(f"[aero.sideslip]: {'; '.join(said)}: tabulated (tabulated when the plant's model is off JSBSim by "
+                 f"more than {SIDE_TABLE_TOLERANCE:.0%} of the coefficient's largest value over the breakpoints)")
+    return lines
+
+
+def _held_slopes(roll: Roll, k: dict[str, float]) -> dict[str, tuple[float, str]]:
+    """``cl_alpha_per_rad`` and ``cm_alpha_per_rad`` held within the file's ranges
+    (:data:`AERO_RANGES`) where JSBSim's slope at the ground attitude is outside them (p51d's lift
+    slope is negative there), with ``cl`` and ``cm0`` moved so that the line still passes through
+    JSBSim's value at alpha0; each with the reason, for the comment. Used where [aero.alpha]
+    carries the real shape: the plant then reads the table, the keys only the linear model."""
+    out: dict[str, tuple[float, str]] = {}
+    a0 = roll.a0
+    for slope, icpt in (("cl_alpha_per_rad", "cl"), ("cm_alpha_per_rad", "cm0")):
+        lo, hi = AERO_RANGES[slope]
+        v = k[slope]
+        if lo <= v <= hi:
+            continue
+        h = min(max(v, lo), hi)
+        at_a0 = k[icpt] + v * a0
+        why = (f"JSBSim's slope at alpha0 is {v:.4g}/rad, outside the file's {lo:g}..{hi:g}: held at {h:g} "
+               f"([aero.alpha] carries the shape; the plant reads the table), ")
+        out[slope] = (h, why)
+        out[icpt] = (at_a0 - h * a0, f"JSBSim's value at alpha0 {math.degrees(a0):.3f} deg ({at_a0:.4g}) less "
+                     f"{slope} (held at {h:g}) x alpha0: the line passes through JSBSim at the ground attitude")
+    return out
+
+
+ALPHA_TABLE_DEG = (-5.0, 20.0, 1.0)
+"""The [aero.alpha] breakpoints: body alpha from, to and step, deg (the touchdown range: a
+nose-wheel aircraft pitched down to a tail-dragger in its three-point attitude and a flare)."""
+
+ALPHA_TABLE_TOLERANCE = {"CL": 0.05, "CD": 0.005, "Cm": 0.02}
+"""The [aero.alpha] table is written when the plant's linear model (``cl + cl_alpha alpha``,
+``cd0 + cd_k CL^2``, ``cm0 + cm_alpha alpha``, from the derivative keys as written) is off
+JSBSim by more than this, in any one coefficient, anywhere over :data:`ALPHA_TABLE_DEG`."""
+
+
+def alpha_table(roll: Roll, aero: list[Line], smp: Samples, notes: list[str]) -> list[Line]:
+    """The [aero.alpha] keys (none: no table): JSBSim's CL, CD and Cm against body alpha
+    (:class:`Samples`), written when the linear keys in ``aero`` miss them by more than
+    :data:`ALPHA_TABLE_TOLERANCE` (said in ``notes`` with the numbers); where it is written, the
+    lift and moment slopes outside the file's ranges are held (:func:`_held_slopes`)."""
+    alphas, pts = smp.alpha_deg, smp.alpha
+    k = {line.key: float(line.value) for line in aero}
+    held = _held_slopes(roll, k)
+    k.update({key: v for key, (v, _) in held.items()})
+    errs: dict[str, tuple[float, float]] = {}
+    for i, (a_deg, p) in enumerate(zip(alphas, pts)):
+        a = math.radians(a_deg)
+        cl = k["cl"] + k["cl_alpha_per_rad"] * a
+        lin = {"CL": cl, "CD": k["cd0"] + k["cd_k"] * cl * cl, "Cm": k["cm0"] + k["cm_alpha_per_rad"] * a}
+        for c, v in lin.items():
+            e = abs(v - p[c])
+            if c not in errs or e > errs[c][0]:
+                errs[c] = (e, a_deg)
+    lo, hi, step = ALPHA_TABLE_DEG
+    measured = ", ".join(f"{c} by up to {e:.3g} (at {a:g} deg; tolerance {ALPHA_TABLE_TOLERANCE[c]:g})"
+                         for c, (e, a) in errs.items())
+    if all(e <= ALPHA_TABLE_TOLERANCE[c] for c, (e, _) in errs.items()):
+        notes.append(f"[aero.alpha]: not written: over body alpha {lo:g} to {hi:g} deg the linear keys miss JSBSim's "
+                     + measured)
+        return []
+    notes.append(f"[aero.alpha]: over body alpha {lo:g} to {hi:g} deg the linear keys miss JSBSim's {measured}: "
+                 "tabulated (the plant reads the table; the keys stay for the linear model)")
+    for line in aero:
+        if line.key in held:
+            v, why = held[line.key]
+            line.value = toml_float(v)
+            line.comment = why + line.comment if line.key.endswith("_per_rad") else why
+    src = (f"JSBSim's forces/fb*-aero-lbs, moments/m-aero-lbsft at {roll.v / KT_TO_FPS:g} kt on the gear at the rest "
+           f"height and pitch, body alpha set by ic/w-fps, beta 0")
+    return [
+        Line("alpha_deg", toml_array(alphas), f"breakpoints: body alpha {lo:g} to {hi:g} deg every {step:g} deg"),
+        Line("cl", toml_array([p["CL"] for p in pts]), "lift normal to (u,0,w) over qS; " + src),
+        Line("cd", toml_array([p["CD"] for p in pts]), "drag along (u,0,w) over qS; " + src),
+        Line("cm", toml_array([p["Cm"] for p in pts]), "moments/m-aero-lbsft/(qSc); " + src),
+    ]
 
 
 def control_limits(roll: Roll, surfaces: Surfaces, aileron_definition: str) -> list[Line]:
@@ -371,14 +633,23 @@ def set_flaps(roll: Roll, flaps: float) -> None:
     refuse(f"fcs/flap-cmd-norm {flaps:g}: fcs/flap-pos-norm stays at {f['fcs/flap-pos-norm']:g}")
 
 
+@dataclass
+class Subtables:
+    """The [aero.sideslip] and [aero.alpha] keys (an empty list: no such table)."""
+
+    sideslip: list[Line]
+    alpha: list[Line]
+
+
 def aero_tables(f: Fdm, rest: Rest, speed_kt: float, xml_root: ET.Element,
                 warnings: list[str], landing: tuple[float, float, float] | None = None
-                ) -> tuple[list[Line], list[list[Line]], list[Line], list[str], Roll]:
-    """The [aero] keys, the side parts, the [controls] keys and the notes for the header, from
+                ) -> tuple[list[Line], list[list[Line]], list[Line], list[str], Roll, Subtables]:
+    """The [aero] keys, the side parts, the [controls] keys, the notes for the header, the probe
+    (its FCS state as left) and the [aero.sideslip] and [aero.alpha] tables, from
     JSBSim's aerodynamics at ``speed_kt`` on the rest attitude ``rest``; values just outside the
     plant's ranges are held at the bound and warned of in ``warnings``. ``landing`` = (flaps,
     alpha_lo_deg, alpha_hi_deg): the flaps set first and the longitudinal keys fitted over that
-    range of alpha (:func:`alpha_fit`). Also returns the probe (its FCS state as left)."""
+    range of alpha (:func:`alpha_fit`)."""
     roll = Roll(f, rest, speed_kt)
     for k in COMMANDS:
         f[k] = 0.0
@@ -389,19 +660,23 @@ def aero_tables(f: Fdm, rest: Rest, speed_kt: float, xml_root: ET.Element,
     surfaces = Surfaces(roll.settle())
     d = derivatives(roll)
     polar = drag_polar(roll, d.c0)
-    ctl_d = control_derivatives(roll, surfaces)
+    # Every probe of the static aerodynamics before the commands are stepped (:func:`samples`).
     fit = alpha_fit(roll, landing[1], landing[2]) if landing is not None else None
-    aero = aero_lines(roll, d, polar, ctl_d, fit)
     notes = [f"JSBSim terms in p (CYp {d.p['CY']:.4g}), alpha-dot, q on lift (CLq) and the "
              "controls' lift and drag: the plant's model has no place for them"]
+    side, part = side_parts(roll, xml_root, d, notes)
+    smp = samples(roll, xml_root)
+    ctl_d = control_derivatives(roll, surfaces)
+    aero = aero_lines(roll, d, polar, ctl_d, fit)
+    alpha = alpha_table(roll, aero, smp, notes)
     check_aero(aero, warnings)
-    side = side_parts(roll, xml_root, d, notes)
+    sideslip = sideslip_table(roll, aero, part, smp, notes)
     ctl = control_limits(roll, surfaces, ctl_d.aileron_definition)
     if landing is not None:
         notes.append(f"the landing configuration: fcs/flap-cmd-norm {landing[0]:g} (fcs/flap-pos-norm run out to it) "
                      "for every aero value; lift, drag and pitching moment fitted over body alpha "
                      f"{landing[1]:g} to {landing[2]:g} deg (the touchdown range), the rest at the ground attitude")
-    return aero, side, ctl, notes, roll
+    return aero, side, ctl, notes, roll, Subtables(sideslip, alpha)
 
 
 SIDE_FIT_MAX_DEG = 30.0

@@ -128,7 +128,7 @@ def _with_jsbsim(root_dir: Path, xml_path: Path, model: str, root: ET.Element, k
     gear = [gear_lines(c, role[c.index], rest.wow[c.index], cg, steer, tire_model) for c in kept]
 
     # Aerodynamics.
-    aero, side, ctl, aero_notes, roll = aero_tables(f, rest, speed_kt, root, warnings, LANDING if landing else None)
+    aero, side, ctl, aero_notes, roll, sub = aero_tables(f, rest, speed_kt, root, warnings, LANDING if landing else None)
     unmapped.extend(aero_notes)
 
     # Engines and spoilers.
@@ -145,5 +145,5 @@ def _with_jsbsim(root_dir: Path, xml_path: Path, model: str, root: ET.Element, k
     return aircraft_file(AircraftFile(
         model=model, version=version, source=source_of(xml_path), speed_kt=speed_kt, rest=rest,
         gear_rule=ROLE_RULE, unmapped=unmapped, dropped=dropped, tire_model=tire_model,
-        mass=mass_lines(mass), cg_in=cg, aero=aero, side_parts=side, controls=ctl, gear=gear,
+        mass=mass_lines(mass), cg_in=cg, aero=aero, sideslip=sub.sideslip, alpha=sub.alpha, side_parts=side, controls=ctl, gear=gear,
         engines=engines, spoilers=spoilers, landing=landing))

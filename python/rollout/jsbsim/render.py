@@ -50,7 +50,8 @@ def toml_string(x: str) -> str:
 def render_line(line: Line) -> str:
     """``key = value  # comment``; a non-finite number (JSBSim's tables or a perturbation gave
     NaN or infinity) is refused, naming the key and where it came from."""
-    if line.value in ("nan", "inf", "-inf"):
+    if line.value in ("nan", "inf", "-inf") or (line.value.startswith("[") and any(
+            x.strip(" []") in ("nan", "inf", "-inf") for x in line.value.split(","))):
         refuse(f"{line.key}: JSBSim gives {line.value} ({line.comment})")
     text = f"{line.key} = {line.value}"
     return f"{text:<40} # {line.comment}" if line.comment else text
@@ -96,6 +97,10 @@ class AircraftFile:
     """The [spoilers] keys (none: no table)."""
     landing: bool = False
     """Whether the aero is the landing configuration's (``--landing``)."""
+    sideslip: list[Line] = field(default_factory=list)
+    """The [aero.sideslip] keys (none: no table)."""
+    alpha: list[Line] = field(default_factory=list)
+    """The [aero.alpha] keys (none: no table)."""
 
 
 def aircraft_file(a: AircraftFile) -> str:
@@ -139,6 +144,11 @@ def aircraft_file(a: AircraftFile) -> str:
     out.append("")
     out.append("[aero]")
     out.extend(render_line(x) for x in a.aero)
+    for table, lines in (("aero.sideslip", a.sideslip), ("aero.alpha", a.alpha)):
+        if lines:
+            out.append("")
+            out.append(f"[{table}]")
+            out.extend(render_line(x) for x in lines)
     for part in a.side_parts:
         out.append("")
         out.append("[[aero.side_parts]]")

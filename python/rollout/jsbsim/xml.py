@@ -357,9 +357,10 @@ def unmapped_elements(root: ET.Element) -> list[str]:
                    "aileron and elevator limits, the pedal-to-wheel steering and the brakes")
     aero = root.find("aerodynamics")
     if aero is not None:
-        out.append("<aerodynamics>: linearized at the ground-roll state below; its nonlinearity "
-                   "(tables in alpha and beta, ground effect in height, flaps, alpha-dot terms, "
-                   "stall hysteresis) is not carried")
+        out.append("<aerodynamics>: linearized at the ground-roll state below, with its shape in sideslip "
+                   "([aero.sideslip]) and in alpha ([aero.alpha]) tabulated where the notes below say; "
+                   "ground effect in height, flaps, alpha-dot terms, stall hysteresis and the lift and "
+                   "pitching moment against sideslip are not carried")
     return out
 
 
@@ -370,10 +371,18 @@ BETA_VARS = {"aero/beta-rad": 180.0 / math.pi, "aero/mag-beta-rad": 180.0 / math
 def beta_table_extent(root: ET.Element) -> float | None:
     """The largest |sideslip| breakpoint, deg, of the <aerodynamics> tables looked up in
     sideslip (None when no table is): beyond it FGTable holds the end value."""
-    best: float | None = None
+    keys = beta_breakpoints_deg(root)
+    return keys[-1] if keys else None
+
+
+def beta_breakpoints_deg(root: ET.Element) -> list[float]:
+    """Every |sideslip| breakpoint, deg, rising and without repeats, of the <aerodynamics>
+    tables looked up in sideslip (``aero/beta-rad``, ``aero/mag-beta-deg``, ...); empty when no
+    table is."""
+    found: set[float] = set()
     aero = root.find("aerodynamics")
     if aero is None:
-        return None
+        return []
     for t in aero.iter("table"):
         ivs = t.findall("independentVar")
         data = t.find("tableData")
@@ -394,6 +403,5 @@ def beta_table_extent(root: ET.Element) -> float | None:
                     keys = [float(r[0]) for r in rows[1:]]
             except (ValueError, IndexError):
                 continue
-            ext = max(abs(k) for k in keys) * BETA_VARS[var]
-            best = ext if best is None else max(best, ext)
-    return best
+            found.update(abs(k) * BETA_VARS[var] for k in keys)
+    return sorted(found)

@@ -1,0 +1,283 @@
+"""The [aero.sideslip] and [aero.alpha] tables of ``rollout-jsbsim import`` against JSBSim.
+
+The independent path: a fresh JSBSim FGFDMExec (not the importer's, which has stepped its FCS)
+set to each state here and its body forces and moments read, against the plant's aerodynamic
+formula (plant/src/aero.rs with the tables as the aircraft-file format defines them),
+evaluated here on the imported file: :func:`plant_static_loads`, written from the format and
+plant/src/aero.rs, not from the importer. Where the Rust loader knows the tables, the same
+is checked through ``rollout.Sim`` (the plant itself, from its accelerations).
+"""
+
+from __future__ import annotations
+
+import math
+import subprocess
+import sys
+import tomllib
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pytest
+
+jsbsim = pytest.importorskip("jsbsim")
+
+TOOL = Path(sys.executable).parent / "rollout-jsbsim"
+RHO = 0.0023769  # plant/src/units.rs RHO_SL_SLUG_PER_FT3 (JSBSim's at sea level, 0.00237689)
+SPEED_KT = 30.0
+KT = 1.6878098571011957
+
+
+def import_file(name: str, out: Path, *extra: str) -> dict[str, Any]:
+    """``rollout-jsbsim import NAME`` at :data:`SPEED_KT`, parsed; with the header's rest pitch
+    and height."""
+    p = subprocess.run([str(TOOL), "import", name, "--out", str(out), "--speed-kt", str(SPEED_KT), *extra],
+                       capture_output=True, text=True, timeout=300)
+    assert p.returncode == 0, p.stderr
+    text = out.read_text()
+    doc = tomllib.loads(text)
+    head = next(line for line in text.splitlines() if "rest pitch" in line)
+    doc["_rest"] = (float(head.split("rest pitch ")[1].split(" deg")[0]), float(head.split("h-agl ")[1].split(" ft")[0]))
+    doc["_text"] = text
+    return doc
+
+
+# -- the plant's formula, from the format (docs/jsbsim.md, "Aerodynamic tables") and aero.rs --
+
+def _odd(table: list[float], bps: list[float], b_deg: float) -> float:
+    """An odd sideslip column at ``b_deg``: linear in |beta| within the breakpoints, the
+    lifting shape scaled to meet the last beyond them, mirrored tail-first."""
+    a = abs(b_deg)
+    if a > 90.0:
+        a = 180.0 - a
+    end = bps[-1]
+    if a <= end:
+        v = float(np.interp(a, bps, table))
+    else:
+        e = math.radians(end)
+        v = table[-1] * math.sin(math.radians(a)) * math.cos(math.radians(a)) / (math.sin(e) * math.cos(e))
+    return v if b_deg >= 0.0 else -v
+
+
+def plant_static_loads(doc: dict[str, Any], u: float, v: float, w: float) -> tuple[np.ndarray, np.ndarray]:
+    """The plant's aerodynamic force (lbf) and moment (ft lbf), body axes, at air velocity
+    (u, v, w) ft/s, no rates, controls neutral, no spoilers."""
+    a = doc["aero"]
+    s, b, c = a["wing_area_ft2"], a["span_ft"], a["chord_ft"]
+    speed = math.sqrt(u * u + v * v + w * w)
+    sym = math.hypot(u, w)
+    q, q_sym = 0.5 * RHO * speed ** 2, 0.5 * RHO * sym ** 2
+    sin_b = v / speed
+    beta_deg = math.degrees(math.atan2(v, sym if u >= 0 else -sym))
+    lifting = sin_b * sym / speed
+    alpha = math.atan2(w, abs(u))
+    ss, al = a.get("sideslip"), a.get("alpha")
+    if al is not None and "cl" in al:
+        cl = float(np.interp(math.degrees(alpha), al["alpha_deg"], al["cl"]))
+    else:
+        cl = a["cl"] + a["cl_alpha_per_rad"] * max(min(alpha, math.radians(20)), -math.radians(20))
+    if al is not None and "cd" in al:
+        cd = float(np.interp(math.degrees(alpha), al["alpha_deg"], al["cd"]))
+    else:
+        cd = a["cd0"] + a["cd_k"] * cl * cl
+    if al is not None and "cm" in al:
+        cm = float(np.interp(math.degrees(alpha), al["alpha_deg"], al["cm"]))
+    else:
+        cm = a["cm0"] + a["cm_alpha_per_rad"] * alpha
+    if ss is not None and "cd" in ss:
+        ab = abs(beta_deg)
+        cd += float(np.interp(180.0 - ab if ab > 90.0 else ab, ss["beta_deg"], ss["cd"]))
+    def side(key: str) -> float:
+        if ss is not None and key in ss:
+            return _odd(ss[key], ss["beta_deg"], beta_deg)
+        return a[f"{key}_beta_per_rad"] * lifting
+    cy, cn, croll = side("cy"), side("cn"), side("croll")
+    cross = sum(p["cd"] * p["area_ft2"] * v * abs(v) for p in a.get("side_parts", []))
+    cross_m = sum(p["cd"] * p["area_ft2"] * v * abs(v) * p["xn_ft"] for p in a.get("side_parts", []))
+    fore = -1.0 if u < 0 else 1.0
+    lift_dir = np.array([fore * w / sym, 0.0, -abs(u) / sym])
+    drag = -0.5 * RHO * s * cd * sym * np.array([u, 0.0, w])
+    force = drag + q_sym * s * cl * lift_dir + np.array([0.0, q * s * cy - 0.5 * RHO * cross, 0.0])
+    moment = np.array([q * s * b * croll, q_sym * s * c * cm, q * s * b * cn - 0.5 * RHO * cross_m])
+    return force, moment
+
+
+# -- JSBSim, fresh --
+
+class Jsb:
+    """A fresh FGFDMExec of ``name`` with its commands at zero, probed at states on the gear."""
+
+    def __init__(self, name: str, rest: tuple[float, float], flaps: float = 0.0) -> None:
+        self.f = jsbsim.FGFDMExec(str(jsbsim.get_default_root_dir()))
+        self.f.set_debug_level(0)
+        self.f.set_dt(1.0 / 120.0)
+        assert self.f.load_model(name)
+        self.f.disable_output()
+        self.theta, self.h = rest
+        for k in ("fcs/throttle-cmd-norm", "fcs/mixture-cmd-norm"):
+            try:
+                self.f[k] = 0.0
+            except KeyError:
+                pass
+        if flaps:
+            self.f["fcs/flap-cmd-norm"] = flaps
+        # Each run_ic steps the FCS once: run its actuators out (c172x's elevator lags to its bias).
+        surfaces = ("fcs/elevator-pos-rad", "fcs/rudder-pos-rad", "fcs/left-aileron-pos-rad", "fcs/flap-pos-norm")
+        last = None
+        for _ in range(20000):
+            self.loads(50.0, 0.0, 0.0)
+            now = [self.f[k] for k in surfaces]
+            if now == last:
+                break
+            last = now
+
+    def loads(self, u: float, v: float, w: float) -> tuple[np.ndarray, np.ndarray]:
+        """JSBSim's aerodynamic body force and moment (about the c.g.) at body velocity (u, v, w),
+        scaled to the plant's dynamic pressure (JSBSim's air at the c.g.'s 4 ft is 1.2e-4 thinner
+        than the plant's sea-level :data:`RHO`): its coefficients on the plant's q."""
+        f = self.f
+        f["ic/h-agl-ft"], f["ic/theta-deg"], f["ic/phi-deg"], f["ic/psi-true-deg"] = self.h, self.theta, 0.0, 0.0
+        f["ic/u-fps"], f["ic/v-fps"], f["ic/w-fps"] = u, v, w
+        f["ic/p-rad_sec"] = f["ic/q-rad_sec"] = f["ic/r-rad_sec"] = 0.0
+        assert f.run_ic()
+        k = 0.5 * RHO * (u * u + v * v + w * w) / f["aero/qbar-psf"]
+        return (k * np.array([f["forces/fbx-aero-lbs"], f["forces/fby-aero-lbs"], f["forces/fbz-aero-lbs"]]),
+                k * np.array([f["moments/l-aero-lbsft"], f["moments/m-aero-lbsft"], f["moments/n-aero-lbsft"]]))
+
+
+def velocity(alpha_deg: float, beta_deg: float, speed: float) -> tuple[float, float, float]:
+    a, b = math.radians(alpha_deg), math.radians(beta_deg)
+    return speed * math.cos(a) * math.cos(b), speed * math.sin(b), speed * math.sin(a) * math.cos(b)
+
+
+@pytest.fixture(scope="module")
+def c172x(tmp_path_factory: pytest.TempPathFactory) -> dict[str, Any]:
+    return import_file("c172x", tmp_path_factory.mktemp("aero") / "c172x.toml")
+
+
+def _compare(doc: dict[str, Any], jsb: Jsb, alpha_deg: float, beta_deg: float) -> dict[str, float]:
+    """Plant minus JSBSim at one state, over q S (force) and q S b (moments): the drag (along
+    the velocity in the plane of symmetry), the lift (normal to it), the side force, the rolling,
+    pitching and yawing moments. JSBSim's side force, rolling and yawing moments at zero
+    sideslip (the c172x's 0.0037 of rolling moment) are taken off: the plant has no such term."""
+    speed = SPEED_KT * KT
+    u, v, w = velocity(alpha_deg, beta_deg, speed)
+    fp, mp = plant_static_loads(doc, u, v, w)
+    fj, mj = jsb.loads(u, v, w)
+    f0, m0 = jsb.loads(*velocity(alpha_deg, 0.0, speed))
+    fj[1] -= f0[1]
+    mj[0] -= m0[0]
+    mj[2] -= m0[2]
+    a = doc["aero"]
+    qs = 0.5 * RHO * speed ** 2 * a["wing_area_ft2"]
+    sym = math.hypot(u, w)
+    drag = lambda F: -(F[0] * u + F[2] * w) / sym
+    lift = lambda F: (F[0] * w - F[2] * u) / sym
+    return {"drag": (drag(fp) - drag(fj)) / qs, "lift": (lift(fp) - lift(fj)) / qs, "side": (fp[1] - fj[1]) / qs,
+            "roll": (mp[0] - mj[0]) / (qs * a["span_ft"]), "pitch": (mp[1] - mj[1]) / (qs * a["chord_ft"]),
+            "yaw": (mp[2] - mj[2]) / (qs * a["span_ft"]), "cd_jsb": drag(fj) / qs}
+
+
+def test_c172x_sideslip_table_reproduces_jsbsim_at_its_breakpoints(c172x: dict[str, Any]) -> None:
+    ss = c172x["aero"]["sideslip"]
+    jsb = Jsb("c172x", c172x["_rest"])
+    theta = c172x["_rest"][0]
+    assert ss["beta_deg"][0] == 0.0 and all(b2 > b1 for b1, b2 in zip(ss["beta_deg"], ss["beta_deg"][1:]))
+    for b in ss["beta_deg"]:
+        d = _compare(c172x, jsb, theta, b)
+        # The drag along the plane of symmetry (what decelerates the aircraft) and the tabulated
+        # moments: JSBSim's to round-off at the breakpoints (6 digits written); the side force,
+        # not tabulated, within the criterion's 2 % of its largest value (0.135).
+        assert abs(d["drag"]) < 5e-5, (b, d)
+        assert abs(d["yaw"]) < 5e-5 and abs(d["roll"]) < 5e-5, (b, d)
+        assert abs(d["side"]) < 0.02 * 0.135, (b, d)
+    # Between the breakpoints the linear interpolation holds JSBSim's drag to 2 % of its rise.
+    rise = _compare(c172x, jsb, theta, ss["beta_deg"][-1])["cd_jsb"] - _compare(c172x, jsb, theta, 0.0)["cd_jsb"]
+    for b1, b2 in zip(ss["beta_deg"], ss["beta_deg"][1:]):
+        d = _compare(c172x, jsb, theta, 0.5 * (b1 + b2))
+        assert abs(d["drag"]) < 0.02 * rise, (b1, b2, d)
+
+
+def test_c172x_drag_rises_with_sideslip_as_jsbsim_s_cdbeta_says(c172x: dict[str, Any]) -> None:
+    # JSBSim's c172x has CDbeta = 0.17 |beta| (aero/coefficient/CDbeta, x qbar-area): the
+    # increment the plant now has is positive and near that slope at small sideslip (where the
+    # projection on the plane of symmetry barely moves it).
+    ss = c172x["aero"]["sideslip"]
+    i = ss["beta_deg"].index(2.0)
+    per_rad = ss["cd"][i] / math.radians(2.0)
+    assert 0.15 < per_rad < 0.18
+    assert all(x > 0 for x in ss["cd"][1:])
+
+
+def test_c172x_alpha_table_reproduces_jsbsim_lift_drag_and_moment(c172x: dict[str, Any]) -> None:
+    al = c172x["aero"]["alpha"]
+    jsb = Jsb("c172x", c172x["_rest"])
+    assert al["alpha_deg"][0] == -5.0 and al["alpha_deg"][-1] == 20.0
+    for a in al["alpha_deg"]:
+        d = _compare(c172x, jsb, a, 0.0)
+        # The lift to 2e-4: the header's rest height, rounded to 1e-3 ft, moves JSBSim's ground
+        # effect by up to 1e-4 of CL here.
+        assert abs(d["lift"]) < 2e-4 and abs(d["drag"]) < 5e-5 and abs(d["pitch"]) < 5e-5, (a, d)
+    # The plant without the table (its linear lift held at 20 deg) misses JSBSim's stall by more
+    # than the criterion's 0.05 in CL: why the table is there.
+    a = c172x["aero"]
+    cl20 = a["cl"] + a["cl_alpha_per_rad"] * math.radians(20)
+    assert abs(cl20 - al["cl"][-1]) > 0.05
+
+
+def test_side_columns_follow_the_stated_criterion(c172x: dict[str, Any]) -> None:
+    # Recomputed here from a fresh JSBSim: a column is tabulated when the derivative model
+    # (C_beta sin(beta)|cos(beta)| plus the cross-flow part) misses JSBSim by more than 2 % of
+    # JSBSim's largest value over the breakpoints.
+    a = c172x["aero"]
+    ss = a["sideslip"]
+    jsb = Jsb("c172x", c172x["_rest"])
+    theta = c172x["_rest"][0]
+    speed = SPEED_KT * KT
+    qs = 0.5 * RHO * speed ** 2 * a["wing_area_ft2"]
+    parts = a.get("side_parts", [])
+    f0, m0 = jsb.loads(*velocity(theta, 0.0, speed))
+    worst = {"cy": [0.0, 0.0], "cn": [0.0, 0.0], "croll": [0.0, 0.0]}
+    for bd in ss["beta_deg"]:
+        b = math.radians(bd)
+        fj, mj = jsb.loads(*velocity(theta, bd, speed))
+        sb2 = math.sin(b) * abs(math.sin(b))
+        cross = -sum(p["cd"] * p["area_ft2"] for p in parts) * sb2 / a["wing_area_ft2"]
+        cross_n = -sum(p["cd"] * p["area_ft2"] * p["xn_ft"] for p in parts) * sb2 / (a["wing_area_ft2"] * a["span_ft"])
+        lift = math.sin(b) * abs(math.cos(b))
+        j = {"cy": (fj[1] - f0[1]) / qs, "cn": (mj[2] - m0[2]) / (qs * a["span_ft"]), "croll": (mj[0] - m0[0]) / (qs * a["span_ft"])}
+        model = {"cy": a["cy_beta_per_rad"] * lift + cross, "cn": a["cn_beta_per_rad"] * lift + cross_n,
+                 "croll": a["croll_beta_per_rad"] * lift}
+        for k in worst:
+            worst[k][0] = max(worst[k][0], abs(model[k] - j[k]))
+            worst[k][1] = max(worst[k][1], abs(j[k]))
+    for k, (err, peak) in worst.items():
+        if err > 0.025 * peak:
+            assert k in ss, (k, err, peak)
+        elif err < 0.015 * peak:
+            assert k not in ss, (k, err, peak)
+    # c172x: its roll with sideslip is far from the lifting shape (9-10 %), its side force within 1 %.
+    assert "croll" in ss and "cy" not in ss
+
+
+def test_a_negative_lift_slope_at_the_ground_attitude_imports_with_the_table(tmp_path: Path) -> None:
+    # p51d rests tail-down past its lift peak in ground effect: JSBSim's slope there is negative,
+    # outside the file's 0..10 (the refusal of before); the table carries the shape and the key is
+    # held at the bound, the line still through JSBSim's lift at the ground attitude.
+    doc = import_file("p51d", tmp_path / "p51d.toml")
+    a = doc["aero"]
+    assert "alpha" in a
+    al = a["alpha"]
+    theta = doc["_rest"][0]
+    assert a["cl_alpha_per_rad"] == 0.0
+    jsb = Jsb("p51d", doc["_rest"])
+    speed = SPEED_KT * KT
+    f0, _ = jsb.loads(*velocity(theta, 0.0, speed))
+    u, _, w = velocity(theta, 0.0, speed)
+    cl_rest = (f0[0] * w - f0[2] * u) / speed / (0.5 * RHO * speed ** 2 * a["wing_area_ft2"])
+    assert abs(a["cl"] + a["cl_alpha_per_rad"] * math.radians(theta) - cl_rest) < 1e-3
+    i = min(range(len(al["alpha_deg"])), key=lambda k: abs(al["alpha_deg"][k] - theta))
+    assert al["cl"][i + 1] < al["cl"][i - 1]  # JSBSim's lift falls with alpha there
+    for ad in al["alpha_deg"]:
+        d = _compare(doc, jsb, ad, 0.0)
+        assert abs(d["lift"]) < 2e-4 and abs(d["drag"]) < 5e-5, (ad, d)
