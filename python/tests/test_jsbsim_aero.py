@@ -119,6 +119,9 @@ class Jsb:
                 self.f[k] = 0.0
             except KeyError:
                 pass
+        # The accelerations held at zero: a probe on the gear at a lift that is not the rolling
+        # aircraft's would accelerate, and JSBSim's alpha-dot terms read that (docs/jsbsim.md).
+        self.f["forces/hold-down"] = 1.0
         if flaps:
             self.f["fcs/flap-cmd-norm"] = flaps
         # Each run_ic steps the FCS once: run its actuators out (c172x's elevator lags to its bias).
@@ -260,16 +263,23 @@ def test_side_columns_follow_the_stated_criterion(c172x: dict[str, Any]) -> None
     assert "croll" in ss and "cy" not in ss
 
 
+def test_c172x_pitch_damping_is_the_xml_s_cmq(c172x: dict[str, Any]) -> None:
+    # c172x.xml's only pitch-rate term is Cmq = -12.4 (x qbar S cbar ci2vel q); its lift's CLq
+    # at the arm from the aero reference point to the c.g. makes the 1 % left. Without the
+    # hold-down the probe's alpha-dot (JSBSim's Cmadot -5.2) made it -17.3.
+    assert abs(c172x["aero"]["cm_q_per_rad"] / -12.4 - 1.0) < 0.02
+
+
 def test_a_negative_lift_slope_at_the_ground_attitude_imports_with_the_table(tmp_path: Path) -> None:
-    # p51d rests tail-down past its lift peak in ground effect: JSBSim's slope there is negative,
-    # outside the file's 0..10 (the refusal of before); the table carries the shape and the key is
-    # held at the bound, the line still through JSBSim's lift at the ground attitude.
+    # p51d rests tail-down past its lift peak in ground effect: JSBSim's slope there is negative
+    # (outside the file's old 0..10: the refusal of before); the table carries the shape and the
+    # key is the slope there, the line through JSBSim's lift at the ground attitude.
     doc = import_file("p51d", tmp_path / "p51d.toml")
     a = doc["aero"]
     assert "alpha" in a
     al = a["alpha"]
     theta = doc["_rest"][0]
-    assert a["cl_alpha_per_rad"] == 0.0
+    assert -10.0 < a["cl_alpha_per_rad"] < 0.0
     jsb = Jsb("p51d", doc["_rest"])
     speed = SPEED_KT * KT
     f0, _ = jsb.loads(*velocity(theta, 0.0, speed))

@@ -419,6 +419,21 @@ def sideslip_breakpoints(xml_root: ET.Element) -> tuple[list[float], str]:
     return pts, how
 
 
+TABLE_RANGES = {"sideslip.cd": (-1.0, 2.0), "sideslip.cy": (-10.0, 10.0), "sideslip.cn": (-5.0, 5.0),
+                "sideslip.croll": (-5.0, 5.0), "alpha.cl": (-4.0, 4.0), "alpha.cd": (0.0, 2.0),
+                "alpha.cm": (-2.0, 2.0)}
+"""plant/src/aircraft/aero_tables.rs's column ranges."""
+
+
+def check_column(key: str, xs: list[float], source: str) -> None:
+    """Refuses a table column with a value outside the plant's range (:data:`TABLE_RANGES`) or
+    not finite, naming the key, the breakpoint's index and the source."""
+    lo, hi = TABLE_RANGES[key]
+    for i, x in enumerate(xs):
+        if not (math.isfinite(x) and lo <= x <= hi):
+            refuse(f"[aero.{key}][{i}] = {x:g} ({source}) is outside the plant's {lo:g}..{hi:g}")
+
+
 def toml_array(xs: list[float]) -> str:
     """A TOML array of floats (:func:`toml_float`); a non-finite value is refused by
     :func:`rollout.jsbsim.render.render_line`."""
@@ -516,6 +531,7 @@ def sideslip_table(roll: Roll, aero: list[Line], part: CrossFlow | None, smp: Sa
         if key in cols:
             vals = cols[key]
             vals[0] = 0.0
+            check_column(f"sideslip.{key}", vals, comment[key])
             lines.append(Line(key, toml_array(vals), comment[key]))
     notes.append(f"[aero.sideslip]: {'; '.join(said)}: tabulated (tabulated when the plant's model is off JSBSim by "
                  f"more than {SIDE_TABLE_TOLERANCE:.0%} of the coefficient's largest value over the breakpoints)")
@@ -589,6 +605,8 @@ def alpha_table(roll: Roll, aero: list[Line], smp: Samples, notes: list[str]) ->
             line.comment = why + line.comment if line.key.endswith("_per_rad") else why
     src = (f"JSBSim's forces/fb*-aero-lbs, moments/m-aero-lbsft at {roll.v / KT_TO_FPS:g} kt on the gear at the rest "
            f"height and pitch, body alpha set by ic/w-fps, beta 0")
+    for key, c in (("cl", "CL"), ("cd", "CD"), ("cm", "Cm")):
+        check_column(f"alpha.{key}", [p[c] for p in pts], src)
     return [
         Line("alpha_deg", toml_array(alphas), f"breakpoints: body alpha {lo:g} to {hi:g} deg every {step:g} deg"),
         Line("cl", toml_array([p["CL"] for p in pts]), "lift normal to (u,0,w) over qS; " + src),
@@ -649,7 +667,29 @@ def aero_tables(f: Fdm, rest: Rest, speed_kt: float, xml_root: ET.Element,
     JSBSim's aerodynamics at ``speed_kt`` on the rest attitude ``rest``; values just outside the
     plant's ranges are held at the bound and warned of in ``warnings``. ``landing`` = (flaps,
     alpha_lo_deg, alpha_hi_deg): the flaps set first and the longitudinal keys fitted over that
-    range of alpha (:func:`alpha_fit`)."""
+    range of alpha (:func:`alpha_fit`).
+
+    JSBSim's accelerations are held at zero throughout (``forces/hold-down``, :data:`HOLD_DOWN`)
+    and released at the end."""
+    f[HOLD_DOWN] = 1.0
+    try:
+        return _aero_tables(f, rest, speed_kt, xml_root, warnings, landing)
+    finally:
+        f[HOLD_DOWN] = 0.0
+
+
+HOLD_DOWN = "forces/hold-down"
+"""JSBSim's hold-down (FGAccelerations: the body accelerations zeroed). Without it a probe's
+state, held at the rest height whatever its lift, accelerates vertically, and JSBSim's
+``aero/alphadot-rad_sec`` (from those accelerations) feeds its alpha-dot terms: on c172x at
+30 kt 0.08 rad/s at alpha -5 deg and -0.27 at 10 deg, 40 % of its pitching moment there
+(CLadot, Cmadot). A rolling aircraft has no alpha-dot, nor has the plant such a term."""
+
+
+def _aero_tables(f: Fdm, rest: Rest, speed_kt: float, xml_root: ET.Element,
+                 warnings: list[str], landing: tuple[float, float, float] | None
+                 ) -> tuple[list[Line], list[list[Line]], list[Line], list[str], Roll, Subtables]:
+    """:func:`aero_tables` under the hold-down."""
     roll = Roll(f, rest, speed_kt)
     for k in COMMANDS:
         f[k] = 0.0
@@ -687,7 +727,7 @@ crosswind flies up to about atan(crosswind / ground speed), 27 deg at 20 ft/s an
 AERO_RANGES = {
     "span_ft": (0.0, 1000.0), "wing_area_ft2": (0.0, 1e5), "cl": (-2.0, 4.0),
     "cn_beta_per_rad": (-5.0, 5.0), "cn_r_per_rad": (-5.0, 5.0), "cy_beta_per_rad": (-10.0, 10.0),
-    "cy_r_per_rad": (-10.0, 10.0), "chord_ft": (0.0, 200.0), "cl_alpha_per_rad": (0.0, 10.0),
+    "cy_r_per_rad": (-10.0, 10.0), "chord_ft": (0.0, 200.0), "cl_alpha_per_rad": (-10.0, 10.0),
     "cd0": (0.0, 1.0), "cd_k": (0.0, 1.0), "cm0": (-1.0, 1.0), "cm_alpha_per_rad": (-10.0, 10.0),
     "cm_q_per_rad": (-100.0, 0.0), "cm_de_per_rad": (-10.0, 10.0), "croll_beta_per_rad": (-5.0, 5.0),
     "croll_p_per_rad": (-5.0, 0.0), "croll_r_per_rad": (-5.0, 5.0), "croll_da_per_rad": (-5.0, 5.0),
@@ -695,6 +735,10 @@ AERO_RANGES = {
     "cy_dr_per_rad": (-5.0, 5.0),
 }
 """plant/src/aircraft/file.rs AERO_SCHEMA's ranges."""
+
+
+ROUND_OFF = 1e-12
+"""A derivative smaller than this is the round-off of a term JSBSim does not have: written 0."""
 
 
 def check_aero(lines: list[Line], warnings: list[str]) -> None:
@@ -706,6 +750,9 @@ def check_aero(lines: list[Line], warnings: list[str]) -> None:
         v = float(line.value)
         if not math.isfinite(v):
             refuse(f"[aero] {line.key}: JSBSim gives {v} ({line.comment})")
+        if 0.0 < abs(v) < ROUND_OFF:
+            line.value = "0.0"  # a difference of two equal loads (737's cn_da: 3e-30)
+            continue
         if lo <= v <= hi:
             continue
         bound = lo if v < lo else hi
