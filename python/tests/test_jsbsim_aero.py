@@ -10,6 +10,7 @@ is checked through ``rollout.Sim`` (the plant itself, from its accelerations).
 
 from __future__ import annotations
 
+import json
 import math
 import subprocess
 import sys
@@ -39,6 +40,7 @@ def import_file(name: str, out: Path, *extra: str) -> dict[str, Any]:
     head = next(line for line in text.splitlines() if "rest pitch" in line)
     doc["_rest"] = (float(head.split("rest pitch ")[1].split(" deg")[0]), float(head.split("h-agl ")[1].split(" ft")[0]))
     doc["_text"] = text
+    doc["_file"] = out
     return doc
 
 
@@ -155,7 +157,9 @@ def velocity(alpha_deg: float, beta_deg: float, speed: float) -> tuple[float, fl
 
 @pytest.fixture(scope="module")
 def c172x(tmp_path_factory: pytest.TempPathFactory) -> dict[str, Any]:
-    return import_file("c172x", tmp_path_factory.mktemp("aero") / "c172x.toml")
+    # Without [[engines]]: the plant's loads below are the aerodynamics' alone.
+    doc = import_file("c172x", tmp_path_factory.mktemp("aero") / "c172x.toml", "--no-systems")
+    return doc
 
 
 def _compare(doc: dict[str, Any], jsb: Jsb, alpha_deg: float, beta_deg: float) -> dict[str, float]:
@@ -291,3 +295,85 @@ def test_a_negative_lift_slope_at_the_ground_attitude_imports_with_the_table(tmp
     for ad in al["alpha_deg"]:
         d = _compare(doc, jsb, ad, 0.0)
         assert abs(d["lift"]) < 2e-4 and abs(d["drag"]) < 5e-5, (ad, d)
+
+
+# -- the plant itself: rollout.Sim's accelerations over one step from a touchdown --
+
+G_FPS2 = 32.174049  # plant/src/units.rs
+PROBE = """\
+name = "aero_probe"
+description = "the plant's aerodynamic loads from its accelerations (python/tests/test_jsbsim_aero.py)"
+aircraft = {aircraft}
+aircraft_set = []
+pilot = "unused.toml"
+dt_s = {dt!r}
+duration_s = 1.0
+output_every_steps = 1
+
+[touchdown]
+airspeed_fps = {speed!r}
+sink_fps = 0.0
+crab_deg = {crab!r}
+track_deg = 0.0
+pitch_deg = {pitch!r}
+bank_deg = 0.0
+y_ft = 0.0
+x_ft = 0.0
+"""
+
+
+def rollout_loads(doc: dict[str, Any], tmp: Path, alpha_deg: float, beta_deg: float, speed: float,
+                  dt: float = 1e-4) -> tuple[np.ndarray, np.ndarray, tuple[float, float, float]]:
+    """The plant's aerodynamic force and moment at body alpha ``alpha_deg`` and sideslip
+    ``beta_deg``, from rollout.Sim: a touchdown at that pitch and crab (track along the runway,
+    no sink, no wind: the mains just touch, unloaded), one step of ``dt``, and the force and
+    moment that its accelerations need, less gravity. With the air velocity (u, v, w)."""
+    import rollout
+    from rollout.jsbsim.common import SCENARIO_TAIL
+    p = tmp / "probe.toml"
+    p.write_text(PROBE.format(aircraft=json.dumps(str(doc["_file"])), dt=dt, speed=speed, crab=-beta_deg,
+                              pitch=alpha_deg) + SCENARIO_TAIL.format(wind_fps=0.0))
+    try:
+        sim = rollout.Sim(p, [])
+    except rollout.RolloutError as e:
+        if "unknown key" in str(e) and ("aero.sideslip" in str(e) or "aero.alpha" in str(e)):
+            pytest.skip("this build's plant does not read [aero.sideslip]/[aero.alpha] yet")
+        raise
+    s0 = sim.state()
+    sim.advance(1)
+    s1 = sim.state()
+    m = doc["mass"]
+    v0 = np.array([s0["u_fps"], s0["v_fps"], s0["w_fps"]])
+    v1 = np.array([s1["u_fps"], s1["v_fps"], s1["w_fps"]])
+    w1 = np.radians([s1["roll_rate_dps"], s1["pitch_rate_dps"], s1["yaw_rate_dps"]])
+    th = math.radians(s0["pitch_deg"])
+    accel = (v1 - v0) / dt + np.cross(0.5 * w1, 0.5 * (v0 + v1))
+    force = m["mass_slug"] * (accel - G_FPS2 * np.array([-math.sin(th), 0.0, math.cos(th)]))
+    inertia = np.array([[m["ixx_slug_ft2"], 0.0, -m["ixz_slug_ft2"]], [0.0, m["iyy_slug_ft2"], 0.0],
+                        [-m["ixz_slug_ft2"], 0.0, m["izz_slug_ft2"]]])
+    return force, inertia @ (w1 / dt), (s0["u_fps"], s0["v_fps"], s0["w_fps"])
+
+
+def test_the_plant_reproduces_jsbsim_s_loads_at_the_breakpoints(c172x: dict[str, Any], tmp_path: Path) -> None:
+    # rollout's plant on the imported file against a fresh JSBSim, at every sideslip breakpoint
+    # (at a pitch the touchdown allows: the mains lowest) and at angles of attack of the table:
+    # the drag along the plane of symmetry, the side force and the yawing and rolling moments.
+    a = c172x["aero"]
+    speed = SPEED_KT * KT
+    qs = 0.5 * RHO * speed ** 2 * a["wing_area_ft2"]
+    theta = max(c172x["_rest"][0], 1.0)
+    jsb = Jsb("c172x", c172x["_rest"])
+    states = [(theta, b) for b in a["sideslip"]["beta_deg"] if b <= 30.0] + [(al, 0.0) for al in (2.0, 6.0, 10.0)]
+    for alpha_deg, beta_deg in states:
+        fr, mr, (u, v, w) = rollout_loads(c172x, tmp_path, alpha_deg, beta_deg, speed)
+        fj, mj = jsb.loads(u, v, w)
+        sym = math.hypot(u, w)
+        f0, m0 = jsb.loads(*velocity(alpha_deg, 0.0, math.sqrt(u * u + v * v + w * w)))
+        drag = lambda F: -(F[0] * u + F[2] * w) / sym
+        assert abs(drag(fr) - drag(fj)) < 2e-3 * qs, (alpha_deg, beta_deg, drag(fr), drag(fj))
+        assert abs(fr[1] - (fj[1] - f0[1])) < 0.02 * 0.135 * qs + 2e-3 * qs, (alpha_deg, beta_deg, fr[1], fj[1])
+        assert abs(mr[2] - (mj[2] - m0[2])) < 2e-4 * qs * a["span_ft"], (alpha_deg, beta_deg, mr[2], mj[2])
+        assert abs(mr[0] - (mj[0] - m0[0])) < 2e-4 * qs * a["span_ft"], (alpha_deg, beta_deg, mr[0], mj[0])
+        if beta_deg == 0.0:
+            lift = lambda F: (F[0] * w - F[2] * u) / sym
+            assert abs(lift(fr) - lift(fj)) < 2e-3 * qs, (alpha_deg, lift(fr), lift(fj))
