@@ -1,15 +1,136 @@
-"""The aircraft XML as the importer reads it: units converted as JSBSim's FGXMLElement converts
-them, every <contact> of <ground_reactions> with FGLGear's defaults (:func:`parse_contacts`),
-what the plant has no place for (:func:`unmapped_elements`), and the sideslip extent of the
-aerodynamic tables (:func:`beta_table_extent`). Parsed with :mod:`xml.etree`; JSBSim is not run."""
+"""The aircraft XML as the importer reads it: the file with the sections it includes
+(:func:`read_aircraft`), its tables checked (:func:`check_tables`), units converted as JSBSim's
+FGXMLElement converts them, every <contact> of <ground_reactions> with FGLGear's defaults
+(:func:`parse_contacts`), what the plant has no place for (:func:`unmapped_elements`), and the
+sideslip extent of the aerodynamic tables (:func:`beta_table_extent`). Parsed with
+:mod:`xml.etree`; JSBSim is not run."""
 
 from __future__ import annotations
 
 import math
 import xml.etree.ElementTree as ET
 from dataclasses import dataclass, field
+from pathlib import Path
 
 from .common import refuse
+
+
+# --- The file and what it includes, as FGFDMExec::ReadFile and FGModel::Upload read them. ---
+
+SYSTEM_TAGS = ("system", "flight_control", "autopilot")
+"""Sections whose ``file`` is looked for in the aircraft's folder, its Systems/ folder and
+JSBSim's systems/ folder (FGFCS::FindFullPathName); the others only in the aircraft's folder
+(FGModel::FindFullPathName)."""
+
+
+def _parse(path: Path, what: str) -> ET.Element:
+    """The root element of an XML file, refused (naming it and why) when it cannot be read."""
+    try:
+        return ET.parse(path).getroot()
+    except ET.ParseError as e:
+        refuse(f"{path}: {what} is not well-formed XML: {e}")
+    except OSError as e:
+        refuse(f"{path}: {what} cannot be read: {e.strerror or e}")
+
+
+def read_aircraft(xml_path: Path, root_dir: Path) -> ET.Element:
+    """The aircraft's <fdm_config> with every top-level section that names a ``file`` replaced
+    by that file's element, as JSBSim reads it (an <output> is left: its file is an output
+    directive, not a section). Refuses a file that is not well-formed, an included file that is
+    missing or of another element, and a root that is not <fdm_config>: the JSBSim 1.x format
+    (<FDM_CONFIG>) JSBSim 1.3.3 does not load."""
+    root = _parse(xml_path, "the aircraft file")
+    if root.tag != "fdm_config":
+        empty = [c.tag for c in root if c.tag.isupper() and len(c) == 0 and not (c.text or "").strip()]
+        refuse(f"{xml_path}: the root element is <{root.tag}> (version {root.get('VERSION', root.get('version', '?'))!r}), "
+               "not <fdm_config>: the JSBSim 1.x format, which JSBSim 1.3.3 does not load (it needs <fdm_config> "
+               "version 2.0)" + (f"; its {', '.join(f'<{t}>' for t in empty)} are empty: a template" if empty else ""))
+    folder = xml_path.parent
+    for i, el in enumerate(list(root)):
+        name = el.get("file")
+        if name is None or el.tag == "output":
+            continue
+        dirs = [folder] + ([folder / "Systems", root_dir / "systems"] if el.tag in SYSTEM_TAGS else [])
+        names = [name] if name.lower().endswith(".xml") else [name + ".xml", name]
+        found = next((d / n for d in dirs for n in names if (d / n).is_file()), None)
+        if found is None:
+            refuse(f"{xml_path}: <{el.tag} file=\"{name}\">: the included file is missing (looked for "
+                   f"{' or '.join(names)} in {', '.join(str(d) for d in dirs)})")
+        sub = _parse(found, f"<{el.tag} file=\"{name}\">")
+        if sub.tag != el.tag:
+            refuse(f"{found}: <{el.tag} file=\"{name}\"> includes a file whose root is <{sub.tag}>, not <{el.tag}>")
+        for k, v in el.attrib.items():
+            if k != "file":
+                sub.set(k, v)
+        root.remove(el)
+        root.insert(i, sub)
+    return root
+
+
+TABLE_SECTIONS = ("aerodynamics", "ground_reactions", "flight_control", "system", "autopilot")
+"""The sections whose <table>s JSBSim evaluates while the importer probes it."""
+
+
+def _floats(words: list[str], where: str) -> list[float]:
+    try:
+        return [float(w) for w in words]
+    except ValueError:
+        refuse(f"{where}: {' '.join(words)!r} is not a row of numbers")
+
+
+def _rising(keys: list[float], where: str, what: str) -> None:
+    for a, b in zip(keys, keys[1:]):
+        if not b > a:
+            refuse(f"{where}: its {what} do not rise ({b:g} after {a:g}): FGTable looks its breakpoints "
+                   "up in rising order")
+
+
+def check_tables(root: ET.Element, xml_path: str) -> None:
+    """Every <table> of :data:`TABLE_SECTIONS`: its row breakpoints, its column breakpoints and
+    the breakPoint of its <tableData> pages must each rise, and every entry be a number;
+    refused otherwise, naming the table (its name or the function holding it) and why."""
+    for sec in root:
+        if sec.tag not in TABLE_SECTIONS:
+            continue
+        parents = {c: p for p in sec.iter() for c in p}
+        for n, t in enumerate(sec.iter("table")):
+            owner: ET.Element | None = t
+            while owner is not None and owner.get("name") is None:
+                owner = parents.get(owner)
+            label = (f"<table> in <{owner.tag} name=\"{owner.get('name')}\">" if owner is not None and owner is not t
+                     else f"<table name=\"{t.get('name')}\">" if owner is t else f"table {n + 1}")
+            where = f"{xml_path}: <{sec.tag}>: {label}"
+            _check_pages(t, len(t.findall("independentVar")), where)
+
+
+def _check_pages(el: ET.Element, dims: int, where: str) -> None:
+    """The <tableData> under ``el`` (a <table>, or a page of a table of 3 or more variables whose
+    pages hold pages): their breakPoints rise, and each 1- or 2-variable page is checked."""
+    pages = el.findall("tableData")
+    if not pages:
+        refuse(f"{where}: no <tableData>")
+    if len(pages) > 1 or dims > 2:
+        _rising(_floats([p.get("breakPoint", "") for p in pages], where), where, "<tableData breakPoint>s")
+    for page in pages:
+        if page.findall("tableData"):
+            _check_pages(page, dims - 1, where)
+            continue
+        rows = [r.split() for r in (page.text or "").strip().splitlines() if r.strip()]
+        if not rows:
+            refuse(f"{where}: an empty <tableData>")
+        if dims <= 1:
+            for r in rows:
+                if len(r) != 2:
+                    refuse(f"{where}: a row of {len(r)} numbers in a table of one variable (breakpoint, value)")
+            _rising([_floats(r, where)[0] for r in rows], where, "row breakpoints")
+            continue
+        col_keys = _floats(rows[0], where)
+        _rising(col_keys, where, "column breakpoints")
+        body = [_floats(r, where) for r in rows[1:]]
+        for nums in body:
+            if len(nums) != len(col_keys) + 1:
+                refuse(f"{where}: a row of {len(nums)} numbers under {len(col_keys)} column breakpoints")
+        _rising([nums[0] for nums in body], where, "row breakpoints")
 
 
 # --- Units, as JSBSim's FGXMLElement converts them (src/input_output/FGXMLElement.cpp). ---
@@ -107,6 +228,8 @@ class Contact:
     brake_group: str
     brake_src: str
     notes: list[str] = field(default_factory=list)
+    orientation_rad: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    """<orientation> (roll, pitch, yaw), rad: a BOGEY's wheel axes turned from the body's."""
 
 
 def _strut_force(el: ET.Element, index: int, where: str) -> tuple[float, Law, Law]:
@@ -165,7 +288,7 @@ def parse_contacts(root: ET.Element, empty_weight_lbs: float, xml_path: str) -> 
     <ground_reactions> and a contact with an element it does not understand."""
     gr = root.find("ground_reactions")
     if gr is None:
-        refuse(f"{xml_path}: no <ground_reactions> element: nothing to roll on")
+        refuse(f"{xml_path}: no landing gear: no <ground_reactions> element")
     for child in gr:
         # <documentation> and <description> are prose (JSBSim's FGXMLElement skips them).
         if child.tag in ("documentation", "description"):
@@ -176,8 +299,42 @@ def parse_contacts(root: ET.Element, empty_weight_lbs: float, xml_path: str) -> 
     contacts = [parse_contact(el, i, empty_weight_lbs, xml_path, unmapped)
                 for i, el in enumerate(gr.findall("contact"))]
     if not contacts:
-        refuse(f"{xml_path}: <ground_reactions> has no <contact>")
+        refuse(f"{xml_path}: no landing gear: <ground_reactions> has no <contact>")
+    stance(contacts, root, xml_path)
     return contacts, unmapped
+
+
+def stance(contacts: list[Contact], root: ET.Element, xml_path: str) -> None:
+    """Refuses contacts that cannot hold the aircraft up: all at one point (a ball, a balloon's
+    one contact, gear written as a placeholder at the c.g.), or all on one straight line (a bomb's
+    two points along its body: nothing holds it in roll; a paraglider pilot's two feet side by side:
+    nothing holds it in pitch). Whatever the attitude, a body on a point or a line turns freely
+    about it."""
+    pts = [c.xyz_in for c in contacts]
+    names = ", ".join(c.name for c in contacts)
+    floats = "; it floats on <buoyant_forces> (a balloon)" if root.find("buoyant_forces") is not None else ""
+    x0 = pts[0]
+    rel = [tuple(p[k] - x0[k] for k in range(3)) for p in pts[1:]]
+    far = max(rel, key=lambda d: math.hypot(*d), default=(0.0, 0.0, 0.0))
+    span = math.hypot(*far)
+    if span < 1e-6:
+        what = f"its one <contact> ({names}) is" if len(pts) == 1 else f"all {len(pts)} of its <contact>s ({names}) are"
+        refuse(f"{xml_path}: cannot stand on its gear: {what} at one point ({x0[0]:g}, {x0[1]:g}, {x0[2]:g}) in: "
+               f"nothing holds it in pitch or roll{floats}")
+    u = tuple(d / span for d in far)
+    off = max(math.hypot(*(d[1] * u[2] - d[2] * u[1], d[2] * u[0] - d[0] * u[2], d[0] * u[1] - d[1] * u[0]))
+              for d in rel)
+    if off < 1e-6:
+        axis = max(range(3), key=lambda k: abs(u[k]))
+        holds = {0: "fore and aft: nothing holds it in roll", 1: "side by side: nothing holds it in pitch",
+                 2: "one above another: nothing holds it in pitch or roll"}[axis]
+        refuse(f"{xml_path}: cannot stand on its gear: its {len(pts)} <contact>s ({names}) lie on one line, "
+               f"{holds}{floats}")
+
+
+def tilted_wheels(contacts: list[Contact]) -> list[Contact]:
+    """The BOGEYs whose <orientation> turns the wheel from the body axes."""
+    return [c for c in contacts if c.bogey and any(c.orientation_rad)]
 
 
 def parse_contact(el: ET.Element, i: int, empty_weight_lbs: float, xml_path: str, unmapped: list[str]) -> Contact:
@@ -200,22 +357,20 @@ def parse_contact(el: ET.Element, i: int, empty_weight_lbs: float, xml_path: str
         refuse(f"{where}: <table name=\"{t.get('name', '')}\"> (a CORNERING_COEFF side-force table): "
                "the jsbsim tire model has Pacejka's law only and cannot represent it")
     ori = el.find("orientation")
-    if ori is not None:
-        angles = _triplet_in_rad(ori, where)
-        if any(a != 0.0 for a in angles) and bogey:
-            refuse(f"{where}: <orientation> {angles} rad: a tilted wheel cannot be represented")
+    angles = _triplet_in_rad(ori, where) if ori is not None else (0.0, 0.0, 0.0)
     spring, spring_src, damping, rebound = _strut(el, i, name, bogey, empty_weight_lbs, where, unmapped)
     fr, fsrc = _friction(el, bogey, where)
     max_steer, castered, steer_src = _steering(el, where)
     group, bsrc = _brake_group(el, where)
     unit = Contact(i, name, bogey, xyz, spring, spring_src, damping, rebound,
                    fr["static_friction"], fr["dynamic_friction"], fr["rolling_friction"], fsrc,
-                   max_steer, castered, steer_src, group, bsrc)
+                   max_steer, castered, steer_src, group, bsrc, orientation_rad=angles)
     rt = el.find("retractable")
     if rt is not None and _number(rt, where) != 0.0:
         unmapped.append(f"contact {name!r}: <retractable>1: imported down and locked (the plant has no gear retraction)")
-    if ori is not None:
-        unmapped.append(f"contact {name!r}: <orientation> all zero: nothing to map")
+    if ori is not None and (not bogey or not any(angles)):
+        unmapped.append(f"contact {name!r}: <orientation> " + ("all zero: nothing to map" if not any(angles) else
+                        "on a STRUCTURE point: FGLGear compresses it along the ground normal whatever its axes"))
     if not bogey and el.find("max_steer") is not None:
         unmapped.append(f"contact {name!r}: <max_steer> on a STRUCTURE point: FGLGear does not steer it")
     return unit
@@ -334,10 +489,11 @@ def _damping(el: ET.Element, where: str) -> Law:
 
 
 def empty_weight(root: ET.Element, xml_path: str) -> float:
-    """<mass_balance><emptywt> in lbs (FGLGear's STRUCTURE defaults use it)."""
+    """<mass_balance><emptywt> in lbs (FGLGear's STRUCTURE defaults use it); 0, FGMassBalance's
+    default, without one (measured: inertia/empty-weight-lbs 0 for J246, whose mass is point masses)."""
     e = root.find("mass_balance/emptywt")
     if e is None:
-        refuse(f"{xml_path}: no <mass_balance><emptywt>")
+        return 0.0
     return convert(e, "LBS", f"{xml_path}: <mass_balance>")[0]
 
 
