@@ -486,6 +486,27 @@ def check_column(key: str, xs: list[float], source: str) -> None:
             refuse(f"[aero.{key}][{i}] = {x:g} ({source}) is outside the plant's {lo:g}..{hi:g}")
 
 
+def in_range_run(cols: dict[str, list[float]], table: str, keep: int) -> tuple[int, int, str]:
+    """The longest run of breakpoints ``[i, j)`` around index ``keep`` where every column of
+    ``cols`` is within the plant's range (:data:`TABLE_RANGES`, ``table.column``), and a note
+    naming what ends it where it is shorter than the table (empty when it is not): f15's drag
+    increment passes the plant's 2 beyond 26 deg of sideslip."""
+    n = len(next(iter(cols.values())))
+    ok = [all(math.isfinite(c[i]) and TABLE_RANGES[f"{table}.{k}"][0] <= c[i] <= TABLE_RANGES[f"{table}.{k}"][1]
+              for k, c in cols.items()) for i in range(n)]
+    i = j = keep
+    if not ok[keep]:
+        return keep, keep, "; ".join(f"{k} {c[keep]:.4g} at breakpoint {keep}" for k, c in cols.items()
+                                     if not TABLE_RANGES[f"{table}.{k}"][0] <= c[keep] <= TABLE_RANGES[f"{table}.{k}"][1])
+    while i > 0 and ok[i - 1]:
+        i -= 1
+    while j < n and ok[j]:
+        j += 1
+    out = [f"{k} {c[b]:.4g} at breakpoint {b}" for b in (i - 1, j) if 0 <= b < n
+           for k, c in cols.items() if not (TABLE_RANGES[f"{table}.{k}"][0] <= c[b] <= TABLE_RANGES[f"{table}.{k}"][1])]
+    return i, j, ("; ".join(out) + " outside the plant's range: the table ends before it" if out else "")
+
+
 def toml_array(xs: list[float]) -> str:
     """A TOML array of floats (:func:`toml_float`); a non-finite value is refused by
     :func:`rollout.jsbsim.render.render_line`."""
@@ -570,6 +591,14 @@ def sideslip_table(roll: Roll, aero: list[Line], part: CrossFlow | None, smp: Sa
             notes.append(f"[aero.sideslip] {measured}: under {SIDE_TABLE_TOLERANCE:.0%}, not tabulated")
     if not cols:
         return []
+    for key in cols:
+        cols[key][0] = 0.0
+    _, j, cut = in_range_run(cols, "sideslip", 0)
+    if cut:
+        betas_deg = betas_deg[:j]
+        cols = {key: c[:j] for key, c in cols.items()}
+        how += f" (to {betas_deg[-1]:g} deg: {cut})"
+        notes.append(f"[aero.sideslip]: ends at {betas_deg[-1]:g} deg: {cut}")
     src = (f"JSBSim's forces/fb*-aero-lbs, moments/*-aero-lbsft at {roll.v / KT_TO_FPS:g} kt on the gear "
            f"(alpha0 {roll.rest.theta_deg:.3f} deg)")
     lines = [Line("beta_deg", toml_array(betas_deg), "breakpoints: " + how)]
@@ -582,7 +611,6 @@ def sideslip_table(roll: Roll, aero: list[Line], part: CrossFlow | None, smp: Sa
     for key in ("cd", "cy", "cn", "croll"):
         if key in cols:
             vals = cols[key]
-            vals[0] = 0.0
             check_column(f"sideslip.{key}", vals, comment[key])
             lines.append(Line(key, toml_array(vals), comment[key]))
     notes.append(f"[aero.sideslip]: {'; '.join(said)}: tabulated (tabulated when the plant's model is off JSBSim by "
@@ -591,11 +619,12 @@ def sideslip_table(roll: Roll, aero: list[Line], part: CrossFlow | None, smp: Sa
 
 
 def _held_slopes(roll: Roll, k: dict[str, float]) -> dict[str, tuple[float, str]]:
-    """``cl_alpha_per_rad`` and ``cm_alpha_per_rad`` held within the file's ranges
-    (:data:`AERO_RANGES`) where JSBSim's slope at the ground attitude is outside them (p51d's lift
-    slope is negative there), with ``cl`` and ``cm0`` moved so that the line still passes through
-    JSBSim's value at alpha0; each with the reason, for the comment. Used where [aero.alpha]
-    carries the real shape: the plant then reads the table, the keys only the linear model."""
+    """``cl_alpha_per_rad`` and ``cm_alpha_per_rad`` held at the file's bound (:data:`AERO_RANGES`)
+    where JSBSim's slope at the ground attitude is outside it (c172x's lift slope 10.26/rad,
+    fokker50's pitching-moment slope +17/rad in ground effect), with ``cl`` and ``cm0`` moved so
+    that the line still passes through JSBSim's value at alpha0; each with the reason, for the
+    comment. Used where [aero.alpha] carries the real shape: the plant then reads the table (whose
+    values are checked against the plant's ranges), the keys only the linear model."""
     out: dict[str, tuple[float, str]] = {}
     a0 = roll.a0
     for slope, icpt in (("cl_alpha_per_rad", "cl"), ("cm_alpha_per_rad", "cm0")):
@@ -657,10 +686,20 @@ def alpha_table(roll: Roll, aero: list[Line], smp: Samples, notes: list[str]) ->
             line.comment = why + line.comment if line.key.endswith("_per_rad") else why
     src = (f"JSBSim's forces/fb*-aero-lbs, moments/m-aero-lbsft at {roll.v / KT_TO_FPS:g} kt on the gear at the rest "
            f"height and pitch, body alpha set by ic/w-fps, beta 0")
+    cols = {key: [p[c] for p in pts] for key, c in (("cl", "CL"), ("cd", "CD"), ("cm", "Cm"))}
+    near = min(range(len(alphas)), key=lambda i: abs(alphas[i] - math.degrees(roll.a0)))
+    i, j, cut = in_range_run(cols, "alpha", near)
+    how = f"breakpoints: body alpha {lo:g} to {hi:g} deg every {step:g} deg"
+    if cut:
+        if j - i < 2:
+            refuse(f"[aero.alpha]: JSBSim's coefficients at the ground attitude are outside the plant's ranges ({cut})")
+        alphas, pts = alphas[i:j], pts[i:j]
+        how += f" (from {alphas[0]:g} to {alphas[-1]:g} deg: {cut})"
+        notes.append(f"[aero.alpha]: from {alphas[0]:g} to {alphas[-1]:g} deg: {cut}")
     for key, c in (("cl", "CL"), ("cd", "CD"), ("cm", "Cm")):
         check_column(f"alpha.{key}", [p[c] for p in pts], src)
     return [
-        Line("alpha_deg", toml_array(alphas), f"breakpoints: body alpha {lo:g} to {hi:g} deg every {step:g} deg"),
+        Line("alpha_deg", toml_array(alphas), how),
         Line("cl", toml_array([p["CL"] for p in pts]), "lift normal to (u,0,w) over qS; " + src),
         Line("cd", toml_array([p["CD"] for p in pts]), "drag along (u,0,w) over qS; " + src),
         Line("cm", toml_array([p["Cm"] for p in pts]), "moments/m-aero-lbsft/(qSc); " + src),
