@@ -30,10 +30,17 @@
 //! cross-flow lifts nothing and the side force is not counted twice (once as the side
 //! component of drag, once as cross-flow). The rate and control terms keep the full dynamic
 //! pressure, as before. `docs/physics.md, "Aerodynamics"` gives every equation and its source.
+//!
+//! An aircraft may carry tables (`[aero.sideslip]`, `[aero.alpha]`,
+//! [`crate::aircraft::SideslipTable`], [`crate::aircraft::AlphaTable`]): the sideslip table's
+//! columns replace the lifting terms and add a drag increment, read in the mirror of `|beta|`
+//! into [0, 90] deg; the alpha table's replace the linear lift, the polar and the static
+//! pitching moment ([`wing_coefficients`], which everything that needs the plant's lift reads).
+//! Without tables the loads are computed by an instance of the same body with no table code.
 
 use glam::DVec3;
 
-use crate::aircraft::Aircraft;
+use crate::aircraft::{Aero, Aircraft, AlphaCurves, SideslipCurves};
 use crate::controls::Controls;
 use crate::fastmath;
 use crate::spoilers::Spoilers;
@@ -120,6 +127,48 @@ pub fn loads_with(
     c: &Controls,
     x: &AeroExtras,
 ) -> AeroLoads {
+    // Two instances of one body: without tables the compiler sees no table code at all, so
+    // that path costs what it did before the tables.
+    if ac.aero.sideslip().is_none() && ac.aero.alpha().is_none() {
+        loads_plain(ac, v_air, omega, c, x)
+    } else {
+        loads_tabled(ac, v_air, omega, c, x)
+    }
+}
+
+/// [`loads_with`] for an aircraft without tables, out of line.
+#[inline(never)]
+fn loads_plain(
+    ac: &Aircraft,
+    v_air: DVec3,
+    omega: DVec3,
+    c: &Controls,
+    x: &AeroExtras,
+) -> AeroLoads {
+    loads_of::<false>(ac, v_air, omega, c, x)
+}
+
+/// [`loads_with`] for an aircraft with a table, out of line.
+#[inline(never)]
+fn loads_tabled(
+    ac: &Aircraft,
+    v_air: DVec3,
+    omega: DVec3,
+    c: &Controls,
+    x: &AeroExtras,
+) -> AeroLoads {
+    loads_of::<true>(ac, v_air, omega, c, x)
+}
+
+/// [`loads_with`], reading the tables only when `TABLES`.
+#[inline(always)]
+fn loads_of<const TABLES: bool>(
+    ac: &Aircraft,
+    v_air: DVec3,
+    omega: DVec3,
+    c: &Controls,
+    x: &AeroExtras,
+) -> AeroLoads {
     let a = &ac.aero;
     let rudder_rad = c.rudder_rad * x.rudder_factor;
     let speed = v_air.length();
@@ -146,12 +195,27 @@ pub fn loads_with(
     // |cos(beta)| = sqrt(u^2 + w^2)/V, so neither needs the angle itself.
     let sin_beta = v * inv_speed;
     let lifting = sin_beta * (sym_fps * inv_speed); // sin(beta) |cos(beta)|, slope 1 at zero
-    let cy = a.cy_beta_per_rad * lifting + a.cy_r_per_rad * rh + a.cy_dr_per_rad * rudder_rad;
-    let croll = a.croll_beta_per_rad * lifting
+    // The static sideslip terms: the lifting terms, or the table's (read at the mirror of
+    // |beta| into [0, 90] deg, atan2(|v|, sqrt(u^2 + w^2)), so tail-first flow reads
+    // 180 - |beta|) with its drag increment.
+    let (cy_beta, croll_beta, cn_beta, cd_beta) = match a.sideslip().filter(|_| TABLES) {
+        None => (
+            a.cy_beta_per_rad * lifting,
+            a.croll_beta_per_rad * lifting,
+            a.cn_beta_per_rad * lifting,
+            None,
+        ),
+        Some(t) => {
+            let (cy, croll, cn, cd) = sideslip_terms(a, t.curves(), v, sym_fps, sin_beta, lifting);
+            (cy, croll, cn, Some(cd))
+        }
+    };
+    let cy = cy_beta + a.cy_r_per_rad * rh + a.cy_dr_per_rad * rudder_rad;
+    let croll = croll_beta
         + a.croll_p_per_rad * ph
         + a.croll_r_per_rad * rh
         + a.croll_da_per_rad * c.aileron_rad;
-    let cn = a.cn_beta_per_rad * lifting
+    let cn = cn_beta
         + a.cn_r_per_rad * rh
         + a.cn_p_per_rad * ph
         + a.cn_da_per_rad * c.aileron_rad
@@ -172,21 +236,23 @@ pub fn loads_with(
 
     // Longitudinal terms, in the plane of symmetry.
     let alpha_air = angle_of_attack_rad(v_air);
-    let alpha = alpha_air.clamp(-ALPHA_LIMIT_RAD, ALPHA_LIMIT_RAD);
-    // sin and cos of alpha: within the linear range they are w and |u| over the speed in the
-    // plane of symmetry (alpha = atan2(w, |u|)), beyond it those of the held limit.
-    let (sin_alpha, cos_alpha) = if alpha != alpha_air {
-        (alpha.signum() * SIN_ALPHA_LIMIT, COS_ALPHA_LIMIT)
-    } else if sym_fps > 0.0 {
-        let inv_sym = 1.0 / sym_fps;
-        (w * inv_sym, u.abs() * inv_sym)
-    } else {
-        (0.0, 1.0)
-    };
-    let mut cl = a.cl + a.cl_alpha_per_rad * alpha;
-    let mut cd = a.cd0 + a.cd_k * cl * cl;
-    let mut cm =
-        a.cm0 + a.cm_alpha_per_rad * alpha + a.cm_q_per_rad * qh + a.cm_de_per_rad * c.elevator_rad;
+    // sin and cos of alpha_air are w and |u| over the speed in the plane of symmetry
+    // (alpha = atan2(w, |u|)).
+    let wing = wing_at::<TABLES>(a, alpha_air, || {
+        if sym_fps > 0.0 {
+            let inv_sym = 1.0 / sym_fps;
+            (w * inv_sym, u.abs() * inv_sym)
+        } else {
+            (0.0, 1.0)
+        }
+    });
+    let (sin_alpha, cos_alpha) = (wing.sin_alpha, wing.cos_alpha);
+    let mut cl = wing.cl;
+    let mut cd = wing.cd;
+    if let Some(d) = cd_beta {
+        cd += d;
+    }
+    let mut cm = wing.cm + a.cm_q_per_rad * qh + a.cm_de_per_rad * c.elevator_rad;
     if let Some(sp) = x.spoilers
         && x.spoiler != 0.0
     {
@@ -212,5 +278,121 @@ pub fn loads_with(
             qs_sym * cbar * cm,
             qs * b * cn + cross_ft_lbf,
         ),
+    }
+}
+
+/// The wing's static longitudinal coefficients at one angle of attack, and the direction of
+/// its lift (see [`wing_coefficients`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct WingCoefficients {
+    /// Lift coefficient.
+    pub cl: f64,
+    /// Drag coefficient (the polar or the table's; no sideslip increment, no spoilers).
+    pub cd: f64,
+    /// Static pitching moment coefficient (no pitch-rate or elevator term).
+    pub cm: f64,
+    /// Sine of the angle of attack the lift is normal to.
+    pub sin_alpha: f64,
+    /// Its cosine.
+    pub cos_alpha: f64,
+}
+
+/// The wing's static lift, drag and pitching-moment coefficients at body angle of attack
+/// `alpha_rad` (the plant's `atan2(w, |u|)`), no spoilers, no sideslip: the one function the
+/// loads and everything else that needs the plant's lift read.
+///
+/// Without `[aero.alpha]`: `CL = cl + cl_alpha alpha`, `CD = cd0 + cd_k CL^2`,
+/// `Cm = cm0 + cm_alpha alpha`, alpha held at +/- [`ALPHA_LIMIT_RAD`] (and the lift's direction
+/// with it). With it, each column the table has replaces its term, interpolated linearly and
+/// held at the ends (the lift's direction too, beyond the table's ends); `cd` absent, the
+/// polar is on the table's `CL`.
+pub fn wing_coefficients(a: &Aero, alpha_rad: f64) -> WingCoefficients {
+    wing_at::<true>(a, alpha_rad, || alpha_rad.sin_cos())
+}
+
+/// [`wing_coefficients`] with the sine and cosine of the air's angle of attack from
+/// `sin_cos_air` (called only where the lift is normal to the air); the table read only when
+/// `TABLES` (the caller has found none otherwise).
+#[inline(always)]
+fn wing_at<const TABLES: bool>(
+    a: &Aero,
+    alpha_air: f64,
+    sin_cos_air: impl FnOnce() -> (f64, f64),
+) -> WingCoefficients {
+    match a.alpha().filter(|_| TABLES) {
+        None => {
+            // The linear lift, alpha held at the limit, and the direction of its lift.
+            let alpha = alpha_air.clamp(-ALPHA_LIMIT_RAD, ALPHA_LIMIT_RAD);
+            let (sin_alpha, cos_alpha) = if alpha != alpha_air {
+                (alpha.signum() * SIN_ALPHA_LIMIT, COS_ALPHA_LIMIT)
+            } else {
+                sin_cos_air()
+            };
+            let cl = a.cl + a.cl_alpha_per_rad * alpha;
+            WingCoefficients {
+                cl,
+                cd: a.cd0 + a.cd_k * cl * cl,
+                cm: a.cm0 + a.cm_alpha_per_rad * alpha,
+                sin_alpha,
+                cos_alpha,
+            }
+        }
+        Some(t) => {
+            let (s, c) = sin_cos_air();
+            wing_tabled(a, t.curves(), alpha_air, s, c)
+        }
+    }
+}
+
+/// The static sideslip terms `(CY, Cl, Cn, dCD)` with a sideslip table, read at the mirror of
+/// `|beta|` into `[0, pi/2]`, `atan2(|v|, sqrt(u^2 + w^2))`; a column the table lacks keeps
+/// the lifting term. Out of line, so that the path without a table stays as it was.
+#[inline(never)]
+fn sideslip_terms(
+    a: &Aero,
+    t: &SideslipCurves,
+    v: f64,
+    sym_fps: f64,
+    sin_beta: f64,
+    lifting: f64,
+) -> (f64, f64, f64, f64) {
+    let k = t.at(fastmath::atan2(v.abs(), sym_fps), sin_beta, lifting);
+    (
+        k.cy.unwrap_or(a.cy_beta_per_rad * lifting),
+        k.croll.unwrap_or(a.croll_beta_per_rad * lifting),
+        k.cn.unwrap_or(a.cn_beta_per_rad * lifting),
+        k.cd,
+    )
+}
+
+/// [`wing_coefficients`] with an angle-of-attack table, the air's angle of attack having
+/// sine and cosine `(sin_air, cos_air)`. Out of line, as [`sideslip_terms`].
+#[inline(never)]
+fn wing_tabled(
+    a: &Aero,
+    t: &AlphaCurves,
+    alpha_air: f64,
+    sin_air: f64,
+    cos_air: f64,
+) -> WingCoefficients {
+    let p = t.place(alpha_air);
+    let alpha_lin = alpha_air.clamp(-ALPHA_LIMIT_RAD, ALPHA_LIMIT_RAD);
+    let (cl, (sin_alpha, cos_alpha)) = match t.cl(p) {
+        Some(cl) => (cl, t.lift_direction(alpha_air, sin_air, cos_air)),
+        None => {
+            let dir = if alpha_lin != alpha_air {
+                (alpha_lin.signum() * SIN_ALPHA_LIMIT, COS_ALPHA_LIMIT)
+            } else {
+                (sin_air, cos_air)
+            };
+            (a.cl + a.cl_alpha_per_rad * alpha_lin, dir)
+        }
+    };
+    WingCoefficients {
+        cl,
+        cd: t.cd(p).unwrap_or(a.cd0 + a.cd_k * cl * cl),
+        cm: t.cm(p).unwrap_or(a.cm0 + a.cm_alpha_per_rad * alpha_lin),
+        sin_alpha,
+        cos_alpha,
     }
 }
