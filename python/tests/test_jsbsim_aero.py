@@ -322,23 +322,46 @@ x_ft = 0.0
 """
 
 
+def _rotate_to_body(q: tuple[float, float, float, float], x: np.ndarray) -> np.ndarray:
+    """The runway-frame vector ``x`` in body axes, for the attitude quaternion ``q`` (w, x, y, z;
+    body to runway frame)."""
+    w, a, b, c = q
+    r = np.array([[1 - 2 * (b * b + c * c), 2 * (a * b - w * c), 2 * (a * c + w * b)],
+                  [2 * (a * b + w * c), 1 - 2 * (a * a + c * c), 2 * (b * c - w * a)],
+                  [2 * (a * c - w * b), 2 * (b * c + w * a), 1 - 2 * (a * a + b * b)]])
+    return r.T @ x
+
+
 def rollout_loads(doc: dict[str, Any], tmp: Path, alpha_deg: float, beta_deg: float, speed: float,
-                  dt: float = 1e-4) -> tuple[np.ndarray, np.ndarray, tuple[float, float, float]]:
-    """The plant's aerodynamic force and moment at body alpha ``alpha_deg`` and sideslip
-    ``beta_deg``, from rollout.Sim: a touchdown at that pitch and crab (track along the runway,
-    no sink, no wind: the mains just touch, unloaded), one step of ``dt``, and the force and
-    moment that its accelerations need, less gravity. With the air velocity (u, v, w)."""
+                  dt: float = 1e-5) -> tuple[np.ndarray, np.ndarray, tuple[float, float, float]]:
+    """The plant's aerodynamic force and moment near body alpha ``alpha_deg`` and sideslip
+    ``beta_deg``, from rollout.Sim: a touchdown crabbed by the sideslip (track along the runway,
+    no sink: the mains just touch, unloaded) at the pitch nearest ``alpha_deg``, in 0.5 deg
+    steps, at which the mains touch first, a vertical wind that brings the air's angle to ``alpha_deg``, one step of
+    ``dt``, and the force and moment its accelerations need, less gravity; with the air velocity
+    (u, v, w) in body axes that the plant saw. (Over the step the mains' dampers take up the
+    sink the step starts: c172x's carry 0.6 lbf after 1e-4 s, 0.06 lbf after the smallest step
+    1e-5 s, which this neglects.)"""
     import rollout
     from rollout.jsbsim.common import SCENARIO_TAIL
     p = tmp / "probe.toml"
-    p.write_text(PROBE.format(aircraft=json.dumps(str(doc["_file"])), dt=dt, speed=speed, crab=-beta_deg,
-                              pitch=alpha_deg) + SCENARIO_TAIL.format(wind_fps=0.0))
-    try:
-        sim = rollout.Sim(p, [])
-    except rollout.RolloutError as e:
-        if "unknown key" in str(e) and ("aero.sideslip" in str(e) or "aero.alpha" in str(e)):
-            pytest.skip("this build's plant does not read [aero.sideslip]/[aero.alpha] yet")
-        raise
+    tries = sorted((alpha_deg + 0.5 * k for k in range(-60, 61) if -10.0 <= alpha_deg + 0.5 * k <= 20.0),
+                   key=lambda x: abs(x - alpha_deg))
+    for pitch in tries:
+        p.write_text(PROBE.format(aircraft=json.dumps(str(doc["_file"])), dt=dt, speed=speed, crab=-beta_deg,
+                                  pitch=pitch) + SCENARIO_TAIL.format(wind_fps=0.0))
+        try:
+            sim = rollout.Sim(p, [])
+            break
+        except rollout.RolloutError as e:
+            if "would touch first" not in str(e):
+                raise
+    else:
+        raise AssertionError(f"no touchdown pitch within -10..20 deg has the mains touch first ({alpha_deg} deg)")
+    th, ta = math.radians(pitch), math.tan(math.radians(alpha_deg))
+    pre = sim.state()
+    # A wind wd down is (-wd sin(theta), 0, wd cos(theta)) in body axes, wings level.
+    sim.apply_wind(wind_z_fps=(pre["w_fps"] - pre["u_fps"] * ta) / (math.cos(th) + math.sin(th) * ta))
     s0 = sim.state()
     sim.advance(1)
     s1 = sim.state()
@@ -346,34 +369,41 @@ def rollout_loads(doc: dict[str, Any], tmp: Path, alpha_deg: float, beta_deg: fl
     v0 = np.array([s0["u_fps"], s0["v_fps"], s0["w_fps"]])
     v1 = np.array([s1["u_fps"], s1["v_fps"], s1["w_fps"]])
     w1 = np.radians([s1["roll_rate_dps"], s1["pitch_rate_dps"], s1["yaw_rate_dps"]])
-    th = math.radians(s0["pitch_deg"])
+    q0 = (s0["quat_w"], s0["quat_x"], s0["quat_y"], s0["quat_z"])
+    wind = _rotate_to_body(q0, np.array([s0["wind_x_fps"], s0["wind_y_fps"], s0["wind_z_fps"]]))
     accel = (v1 - v0) / dt + np.cross(0.5 * w1, 0.5 * (v0 + v1))
-    force = m["mass_slug"] * (accel - G_FPS2 * np.array([-math.sin(th), 0.0, math.cos(th)]))
+    gravity = _rotate_to_body(q0, np.array([0.0, 0.0, G_FPS2]))
+    force = m["mass_slug"] * (accel - gravity)
     inertia = np.array([[m["ixx_slug_ft2"], 0.0, -m["ixz_slug_ft2"]], [0.0, m["iyy_slug_ft2"], 0.0],
                         [-m["ixz_slug_ft2"], 0.0, m["izz_slug_ft2"]]])
-    return force, inertia @ (w1 / dt), (s0["u_fps"], s0["v_fps"], s0["w_fps"])
+    air = v0 - wind
+    return force, inertia @ (w1 / dt), (float(air[0]), float(air[1]), float(air[2]))
 
 
 def test_the_plant_reproduces_jsbsim_s_loads_at_the_breakpoints(c172x: dict[str, Any], tmp_path: Path) -> None:
-    # rollout's plant on the imported file against a fresh JSBSim, at every sideslip breakpoint
-    # (at a pitch the touchdown allows: the mains lowest) and at angles of attack of the table:
-    # the drag along the plane of symmetry, the side force and the yawing and rolling moments.
+    # rollout's plant on the imported file against a fresh JSBSim, at the sideslip breakpoints at
+    # the ground attitude and at angles of attack of the table: the drag along the plane of
+    # symmetry, the side force, the yawing and rolling moments, and at the alpha breakpoints the
+    # lift and pitching moment.
     a = c172x["aero"]
     speed = SPEED_KT * KT
     qs = 0.5 * RHO * speed ** 2 * a["wing_area_ft2"]
-    theta = max(c172x["_rest"][0], 1.0)
+    theta = c172x["_rest"][0]
     jsb = Jsb("c172x", c172x["_rest"])
-    states = [(theta, b) for b in a["sideslip"]["beta_deg"] if b <= 30.0] + [(al, 0.0) for al in (2.0, 6.0, 10.0)]
+    states = [(theta, b) for b in a["sideslip"]["beta_deg"]] + [(al, 0.0) for al in (-4.0, 2.0, 6.0, 10.0, 16.0)]
     for alpha_deg, beta_deg in states:
         fr, mr, (u, v, w) = rollout_loads(c172x, tmp_path, alpha_deg, beta_deg, speed)
-        fj, mj = jsb.loads(u, v, w)
+        air = math.sqrt(u * u + v * v + w * w)
         sym = math.hypot(u, w)
-        f0, m0 = jsb.loads(*velocity(alpha_deg, 0.0, math.sqrt(u * u + v * v + w * w)))
+        assert abs(math.degrees(math.atan2(w, u)) - alpha_deg) < 1e-6 and abs(math.degrees(math.atan2(v, sym)) - beta_deg) < 0.01
+        fj, mj = jsb.loads(u, v, w)
+        f0, m0 = jsb.loads(*velocity(alpha_deg, 0.0, air))
         drag = lambda F: -(F[0] * u + F[2] * w) / sym
-        assert abs(drag(fr) - drag(fj)) < 2e-3 * qs, (alpha_deg, beta_deg, drag(fr), drag(fj))
-        assert abs(fr[1] - (fj[1] - f0[1])) < 0.02 * 0.135 * qs + 2e-3 * qs, (alpha_deg, beta_deg, fr[1], fj[1])
+        lift = lambda F: (F[0] * w - F[2] * u) / sym
+        assert abs(drag(fr) - drag(fj)) < 2e-4 * qs, (alpha_deg, beta_deg, drag(fr), drag(fj))
+        assert abs(fr[1] - (fj[1] - f0[1])) < 0.02 * 0.135 * qs, (alpha_deg, beta_deg, fr[1], fj[1])
         assert abs(mr[2] - (mj[2] - m0[2])) < 2e-4 * qs * a["span_ft"], (alpha_deg, beta_deg, mr[2], mj[2])
         assert abs(mr[0] - (mj[0] - m0[0])) < 2e-4 * qs * a["span_ft"], (alpha_deg, beta_deg, mr[0], mj[0])
-        if beta_deg == 0.0:
-            lift = lambda F: (F[0] * w - F[2] * u) / sym
-            assert abs(lift(fr) - lift(fj)) < 2e-3 * qs, (alpha_deg, lift(fr), lift(fj))
+        if alpha_deg in a["alpha"]["alpha_deg"]:  # the lift and moment at the alpha table's breakpoints
+            assert abs(lift(fr) - lift(fj)) < 5e-4 * qs, (alpha_deg, lift(fr), lift(fj))
+            assert abs(mr[1] - mj[1]) < 5e-4 * qs * a["chord_ft"], (alpha_deg, mr[1], mj[1])
