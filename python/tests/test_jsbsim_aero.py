@@ -267,11 +267,11 @@ def test_side_columns_follow_the_stated_criterion(c172x: dict[str, Any]) -> None
     assert "croll" in ss and "cy" not in ss
 
 
-def test_c172x_pitch_damping_is_the_xml_s_cmq(c172x: dict[str, Any]) -> None:
-    # c172x.xml's only pitch-rate term is Cmq = -12.4 (x qbar S cbar ci2vel q); its lift's CLq
-    # at the arm from the aero reference point to the c.g. makes the 1 % left. Without the
-    # hold-down the probe's alpha-dot (JSBSim's Cmadot -5.2) made it -17.3.
-    assert abs(c172x["aero"]["cm_q_per_rad"] / -12.4 - 1.0) < 0.02
+def test_c172x_pitch_damping_is_the_xml_s_cmq_and_cmadot(c172x: dict[str, Any]) -> None:
+    # On the runway alpha-dot = q: c172x.xml's Cmq -12.4 and Cmadot -5.2 (each x qbar S cbar
+    # ci2vel), -17.6 together; its lift's CLq and CLadot at the arm from the aero reference point
+    # to the c.g. make the 2 % left.
+    assert abs(c172x["aero"]["cm_q_per_rad"] / -17.6 - 1.0) < 0.03
 
 
 def test_a_negative_lift_slope_at_the_ground_attitude_imports_with_the_table(tmp_path: Path) -> None:

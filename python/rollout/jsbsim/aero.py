@@ -94,12 +94,22 @@ ALPHA_STEP_RAD = math.radians(1.0)
 
 def derivatives(roll: Roll) -> Derivatives:
     """The reference coefficients and their central differences (in this order in JSBSim: the
-    FCS's state carries from one probe to the next)."""
+    FCS's state carries from one probe to the next). The pitch rate's with JSBSim's hold-down
+    released (:data:`HOLD_DOWN`): on the runway the flight path is level, so the angle of attack
+    turns with the pitch, alpha-dot = q, and JSBSim's kinematics give just that (its w-dot
+    carries q u), so ``cm_q`` holds its alpha-dot term too (c172x: Cmq -12.4 and Cmadot -5.2 of
+    the XML, -17.3 together; the 737's -27 and -16). Without it the 737's landing from 130 kt
+    decelerated 12 % more than JSBSim's (its nose down sooner), with it 1.3 %."""
     c0 = roll.coeffs(roll.st())
     d_beta = roll.diff(lambda h: roll.st(beta=h), BETA_STEP_RAD)
     d_p = roll.diff(lambda h: roll.st(p=h * 2.0 * roll.v / roll.span), RATE_STEP)
     d_r = roll.diff(lambda h: roll.st(r=h * 2.0 * roll.v / roll.span), RATE_STEP)
-    d_q = roll.diff(lambda h: roll.st(q=h * 2.0 * roll.v / roll.chord), RATE_STEP)
+    held = roll.f[HOLD_DOWN]
+    roll.f[HOLD_DOWN] = 0.0
+    try:
+        d_q = roll.diff(lambda h: roll.st(q=h * 2.0 * roll.v / roll.chord), RATE_STEP)
+    finally:
+        roll.f[HOLD_DOWN] = held
     d_a = roll.diff(lambda h: roll.st(alpha=roll.a0 + h), ALPHA_STEP_RAD)
     return Derivatives(c0, d_beta, d_p, d_r, d_q, d_a)
 
@@ -294,7 +304,8 @@ def aero_lines(roll: Roll, d: Derivatives, polar: tuple[float, float, str], ctl:
     beta_s = f"central difference of beta +/-1 deg at alpha0 (ic/v-fps)"
     p_s = "central difference of p b/2V +/-0.01 (ic/p-rad_sec)"
     r_s = "central difference of r b/2V +/-0.01 (ic/r-rad_sec)"
-    q_s = "central difference of q c/2V +/-0.01 (ic/q-rad_sec)"
+    q_s = ("central difference of q c/2V +/-0.01 (ic/q-rad_sec), alpha-dot = q as on the runway (JSBSim's "
+           "hold-down released: its alpha-dot terms in)")
     a_s = "central difference of alpha +/-1 deg about alpha0 (ic/w-fps)"
     dr_s = ctl.sources.get("rudder", f"per rad of fcs/rudder-pos-rad, fcs/rudder-cmd-norm +/-{hc} ({SENSE['rudder']})")
     de_s = ctl.sources.get("elevator", f"per rad of fcs/elevator-pos-rad, fcs/elevator-cmd-norm +/-{hc} ({SENSE['elevator']})")
@@ -785,7 +796,9 @@ HOLD_DOWN = "forces/hold-down"
 state, held at the rest height whatever its lift, accelerates vertically, and JSBSim's
 ``aero/alphadot-rad_sec`` (from those accelerations) feeds its alpha-dot terms: on c172x at
 30 kt 0.08 rad/s at alpha -5 deg and -0.27 at 10 deg, 40 % of its pitching moment there
-(CLadot, Cmadot). A rolling aircraft has no alpha-dot, nor has the plant such a term."""
+(CLadot, Cmadot). A rolling aircraft has no alpha-dot at a steady attitude, nor has the plant
+such a term; where it pitches, alpha-dot = q, which the pitch-rate probe keeps
+(:func:`derivatives`)."""
 
 
 def _aero_tables(f: Fdm, rest: Rest, speed_kt: float, xml_root: ET.Element,
