@@ -17,7 +17,7 @@ from .common import KT_TO_FPS, refuse
 from .fcs import Channel, Controls, Graph, path_nodes, trace_fdm
 from .fdm import Fdm, Probe, Rest, State
 from .render import Line, toml_float, toml_string
-from .xml import beta_table_extent
+from .xml import beta_breakpoints_deg, beta_table_extent
 
 Coeffs = dict[str, float]
 """The plant's coefficients (``CY``, ``CL``, ``CD``, ``Cl``, ``Cm``, ``Cn``) and ``qbar``, or
@@ -94,12 +94,22 @@ ALPHA_STEP_RAD = math.radians(1.0)
 
 def derivatives(roll: Roll) -> Derivatives:
     """The reference coefficients and their central differences (in this order in JSBSim: the
-    FCS's state carries from one probe to the next)."""
+    FCS's state carries from one probe to the next). The pitch rate's with JSBSim's hold-down
+    released (:data:`HOLD_DOWN`): on the runway the flight path is level, so the angle of attack
+    turns with the pitch, alpha-dot = q, and JSBSim's kinematics give just that (its w-dot
+    carries q u), so ``cm_q`` holds its alpha-dot term too (c172x: Cmq -12.4 and Cmadot -5.2 of
+    the XML, -17.3 together; the 737's -27 and -16). Without it the 737's landing from 130 kt
+    decelerated 12 % more than JSBSim's (its nose down sooner), with it 1.3 %."""
     c0 = roll.coeffs(roll.st())
     d_beta = roll.diff(lambda h: roll.st(beta=h), BETA_STEP_RAD)
     d_p = roll.diff(lambda h: roll.st(p=h * 2.0 * roll.v / roll.span), RATE_STEP)
     d_r = roll.diff(lambda h: roll.st(r=h * 2.0 * roll.v / roll.span), RATE_STEP)
-    d_q = roll.diff(lambda h: roll.st(q=h * 2.0 * roll.v / roll.chord), RATE_STEP)
+    held = roll.f[HOLD_DOWN]
+    roll.f[HOLD_DOWN] = 0.0
+    try:
+        d_q = roll.diff(lambda h: roll.st(q=h * 2.0 * roll.v / roll.chord), RATE_STEP)
+    finally:
+        roll.f[HOLD_DOWN] = held
     d_a = roll.diff(lambda h: roll.st(alpha=roll.a0 + h), ALPHA_STEP_RAD)
     return Derivatives(c0, d_beta, d_p, d_r, d_q, d_a)
 
@@ -294,7 +304,8 @@ def aero_lines(roll: Roll, d: Derivatives, polar: tuple[float, float, str], ctl:
     beta_s = f"central difference of beta +/-1 deg at alpha0 (ic/v-fps)"
     p_s = "central difference of p b/2V +/-0.01 (ic/p-rad_sec)"
     r_s = "central difference of r b/2V +/-0.01 (ic/r-rad_sec)"
-    q_s = "central difference of q c/2V +/-0.01 (ic/q-rad_sec)"
+    q_s = ("central difference of q c/2V +/-0.01 (ic/q-rad_sec), alpha-dot = q as on the runway (JSBSim's "
+           "hold-down released: its alpha-dot terms in)")
     a_s = "central difference of alpha +/-1 deg about alpha0 (ic/w-fps)"
     dr_s = ctl.sources.get("rudder", f"per rad of fcs/rudder-pos-rad, fcs/rudder-cmd-norm +/-{hc} ({SENSE['rudder']})")
     de_s = ctl.sources.get("elevator", f"per rad of fcs/elevator-pos-rad, fcs/elevator-cmd-norm +/-{hc} ({SENSE['elevator']})")
@@ -339,8 +350,28 @@ def aero_lines(roll: Roll, d: Derivatives, polar: tuple[float, float, str], ctl:
     return lines
 
 
-def side_parts(roll: Roll, xml_root: ET.Element, d: Derivatives, notes: list[str]) -> list[list[Line]]:
-    """The [[aero.side_parts]] tables: one cross-flow part, or none (said in ``notes``).
+@dataclass
+class CrossFlow:
+    """The one cross-flow part as the plant takes it: its drag area over the wing area
+    (``cd A / S``, cd 1) and its station ``xn_ft`` ahead of the c.g."""
+
+    cda_per_s: float
+    xn_ft: float
+
+    def cy(self, beta: float) -> float:
+        """Its side-force coefficient at sideslip ``beta``, rad, without rates:
+        ``-(cd A/S) sin(beta)|sin(beta)|``."""
+        return -self.cda_per_s * math.sin(beta) * abs(math.sin(beta))
+
+    def cn(self, beta: float, span_ft: float) -> float:
+        """Its yawing-moment coefficient at ``beta``: its side force at its station, over the span."""
+        return self.cy(beta) * self.xn_ft / span_ft
+
+
+def side_parts(roll: Roll, xml_root: ET.Element, d: Derivatives, notes: list[str]
+               ) -> tuple[list[list[Line]], CrossFlow | None]:
+    """The [[aero.side_parts]] tables (one cross-flow part, or none, said in ``notes``) and that
+    part as the plant takes it.
 
     The plant's side force is C_Y_beta sin(beta)|cos(beta)| (the lifting surfaces) minus the
     cross-flow drag q sum(cd A) sin(beta)|sin(beta)| of its side-view parts, acting at their
@@ -351,6 +382,7 @@ def side_parts(roll: Roll, xml_root: ET.Element, d: Derivatives, notes: list[str
     (2 to :data:`SIDE_FIT_MAX_DEG`), force and yawing moment; none if that is nothing."""
     c0, d_beta = d.c0, d.beta
     side: list[list[Line]] = []
+    part: CrossFlow | None = None
     beta_max = beta_table_extent(xml_root)
     fit_max = SIDE_FIT_MAX_DEG if beta_max is None else min(SIDE_FIT_MAX_DEG, beta_max)
     betas = [math.radians(deg) for deg in range(2, int(fit_max) + 1, 2)]
@@ -376,6 +408,7 @@ def side_parts(roll: Roll, xml_root: ET.Element, d: Derivatives, notes: list[str
         xn = -roll.span * sum(r * x for r, x in zip(rn, s2)) / (cda_per_s * s4)
         if not -500.0 <= xn <= 500.0:
             refuse(f"the cross-flow part's station {xn:g} ft (fitted over {span_s}) is outside the plant's +/-500 ft")
+        part = CrossFlow(float(toml_float(cd_a)) / roll.area, float(toml_float(xn)))
         side.append([
             Line("name", toml_string("jsbsim_crossflow"), "JSBSim's side force beyond its C_Y_beta, as one cross-flow part"),
             Line("area_ft2", toml_float(cd_a), "with cd 1: least squares of forces/fby-aero-lbs/(qS) - C_Y0 - "
@@ -384,7 +417,304 @@ def side_parts(roll: Roll, xml_root: ET.Element, d: Derivatives, notes: list[str
                  f"on the part's moment over {span_s}"),
             Line("cd", "1.0", "1 by construction: area_ft2 is the drag area cd*A"),
         ])
-    return side
+    return side, part
+
+
+def plane_coeffs(roll: Roll, s: State) -> Coeffs:
+    """JSBSim's aerodynamic loads at ``s`` in the plant's definition (plant/src/aero.rs): drag
+    ``CD`` and lift ``CL`` are its body forces ``forces/fb{x,z}-aero-lbs`` projected on the
+    velocity in the plane of symmetry ``(u, 0, w)`` and normal to it (upward), and they and
+    ``Cm`` are over that plane's dynamic pressure ``qbar (u^2 + w^2)/V^2``; the side force
+    ``CY`` (body axes), ``Cl`` and ``Cn`` are over the full ``qbar``. At zero sideslip these
+    are :meth:`Probe.coeffs`' values."""
+    roll.probe.set_state(s)
+    f = roll.f
+    sym2 = s.u * s.u + s.w * s.w
+    v2 = sym2 + s.v * s.v
+    qs = f["aero/qbar-psf"] * roll.area
+    qs_sym = qs * sym2 / v2
+    fx, fz = f["forces/fbx-aero-lbs"], f["forces/fbz-aero-lbs"]
+    sym = math.sqrt(sym2)
+    sin_a, cos_a = s.w / sym, abs(s.u) / sym
+    fore = -1.0 if s.u < 0.0 else 1.0
+    return {
+        "CD": -(fx * s.u + fz * s.w) / (sym * qs_sym),
+        "CL": (fore * fx * sin_a - fz * cos_a) / qs_sym,
+        "CY": f["forces/fby-aero-lbs"] / qs,
+        "Cl": f["moments/l-aero-lbsft"] / (qs * roll.span),
+        "Cm": f["moments/m-aero-lbsft"] / (qs_sym * roll.chord),
+        "Cn": f["moments/n-aero-lbsft"] / (qs * roll.span),
+        "qbar": f["aero/qbar-psf"],
+    }
+
+
+SIDESLIP_STEP_DEG = 2.0
+"""The spacing of the [aero.sideslip] breakpoints, deg; JSBSim's own sideslip breakpoints
+within the range are added (:func:`sideslip_breakpoints`)."""
+
+SIDE_TABLE_TOLERANCE = 0.02
+"""A side coefficient (cy, cn, croll) is tabulated when the plant's derivative model of it (the
+lifting term ``C_beta sin(beta)|cos(beta)|`` plus the cross-flow part) is off JSBSim at some
+breakpoint by more than this fraction of JSBSim's largest |value| over the breakpoints (and by
+more than :data:`TABLE_FLOOR`); the drag increment when its largest |value| exceeds this fraction
+of the drag at zero sideslip."""
+
+TABLE_FLOOR = 1e-4
+"""Coefficient differences below this are not tabulated, whatever their relative size."""
+
+
+def sideslip_breakpoints(xml_root: ET.Element) -> tuple[list[float], str]:
+    """The [aero.sideslip] breakpoints, deg: 0 to :data:`SIDE_FIT_MAX_DEG` (or the end of
+    JSBSim's sideslip tables, beyond which JSBSim holds its tables' end values, if sooner) every
+    :data:`SIDESLIP_STEP_DEG`, with that end and JSBSim's own breakpoints in the range added
+    (a kink of JSBSim's tables falls on a breakpoint) and points within 0.25 deg of one of
+    JSBSim's dropped; and how they were chosen."""
+    jsb = beta_breakpoints_deg(xml_root)
+    end = SIDE_FIT_MAX_DEG if not jsb else min(SIDE_FIT_MAX_DEG, jsb[-1])
+    own = [b for b in jsb if 0.0 < b <= end]
+    grid = [SIDESLIP_STEP_DEG * i for i in range(int(end / SIDESLIP_STEP_DEG + 1e-9) + 1)]
+    pts = sorted(set(own) | {b for b in grid if all(abs(b - o) > 0.25 for o in own)} | {end})
+    pts = [round(b, 4) for b in pts]
+    how = (f"every {SIDESLIP_STEP_DEG:g} deg from 0 to {end:g} deg"
+           + (f" (JSBSim's sideslip tables end at {jsb[-1]:g} deg)" if jsb and jsb[-1] < SIDE_FIT_MAX_DEG else "")
+           + (f", with JSBSim's own sideslip breakpoints {', '.join(f'{b:g}' for b in own)} deg" if own else
+              ", JSBSim's aerodynamics having no sideslip table" if not jsb else ""))
+    return pts, how
+
+
+TABLE_RANGES = {"sideslip.cd": (-1.0, 2.0), "sideslip.cy": (-10.0, 10.0), "sideslip.cn": (-5.0, 5.0),
+                "sideslip.croll": (-5.0, 5.0), "alpha.cl": (-4.0, 4.0), "alpha.cd": (0.0, 2.0),
+                "alpha.cm": (-2.0, 2.0)}
+"""plant/src/aircraft/aero_tables.rs's column ranges."""
+
+
+def check_column(key: str, xs: list[float], source: str) -> None:
+    """Refuses a table column with a value outside the plant's range (:data:`TABLE_RANGES`) or
+    not finite, naming the key, the breakpoint's index and the source."""
+    lo, hi = TABLE_RANGES[key]
+    for i, x in enumerate(xs):
+        if not (math.isfinite(x) and lo <= x <= hi):
+            refuse(f"[aero.{key}][{i}] = {x:g} ({source}) is outside the plant's {lo:g}..{hi:g}")
+
+
+def in_range_run(cols: dict[str, list[float]], table: str, keep: int) -> tuple[int, int, str]:
+    """The longest run of breakpoints ``[i, j)`` around index ``keep`` where every column of
+    ``cols`` is within the plant's range (:data:`TABLE_RANGES`, ``table.column``), and a note
+    naming what ends it where it is shorter than the table (empty when it is not): f15's drag
+    increment passes the plant's 2 beyond 26 deg of sideslip."""
+    n = len(next(iter(cols.values())))
+    ok = [all(math.isfinite(c[i]) and TABLE_RANGES[f"{table}.{k}"][0] <= c[i] <= TABLE_RANGES[f"{table}.{k}"][1]
+              for k, c in cols.items()) for i in range(n)]
+    i = j = keep
+    if not ok[keep]:
+        return keep, keep, "; ".join(f"{k} {c[keep]:.4g} at breakpoint {keep}" for k, c in cols.items()
+                                     if not TABLE_RANGES[f"{table}.{k}"][0] <= c[keep] <= TABLE_RANGES[f"{table}.{k}"][1])
+    while i > 0 and ok[i - 1]:
+        i -= 1
+    while j < n and ok[j]:
+        j += 1
+    out = [f"{k} {c[b]:.4g} at breakpoint {b}" for b in (i - 1, j) if 0 <= b < n
+           for k, c in cols.items() if not (TABLE_RANGES[f"{table}.{k}"][0] <= c[b] <= TABLE_RANGES[f"{table}.{k}"][1])]
+    return i, j, ("; ".join(out) + " outside the plant's range: the table ends before it" if out else "")
+
+
+def toml_array(xs: list[float]) -> str:
+    """A TOML array of floats (:func:`toml_float`); a non-finite value is refused by
+    :func:`rollout.jsbsim.render.render_line`."""
+    return "[" + ", ".join(toml_float(x) for x in xs) + "]"
+
+
+@dataclass
+class Samples:
+    """JSBSim's loads in the plant's definition (:func:`plane_coeffs`) at the tables'
+    breakpoints, at the probe speed on the gear: over sideslip at the ground attitude
+    (:func:`sideslip_breakpoints`) and over body alpha at zero sideslip (:data:`ALPHA_TABLE_DEG`)."""
+
+    beta_deg: list[float]
+    beta_how: str
+    """How the sideslip breakpoints were chosen."""
+    beta: list[Coeffs]
+    alpha_deg: list[float]
+    alpha: list[Coeffs]
+
+
+def samples(roll: Roll, xml_root: ET.Element) -> Samples:
+    """The :class:`Samples`. Taken before the control derivatives step the commands: JSBSim's
+    actuators can keep an offset after a step and back (c172x's elevator actuator, with its
+    0.05 rad hysteresis width, stays at -0.022 rad after +/-0.1 of command, not its 0.002 rad
+    bias), which would move the drag by 3 % of its zero-sideslip value."""
+    betas_deg, how = sideslip_breakpoints(xml_root)
+    beta = [plane_coeffs(roll, roll.st(beta=math.radians(b))) for b in betas_deg]
+    lo, hi, step = ALPHA_TABLE_DEG
+    alphas = [lo + step * i for i in range(int(round((hi - lo) / step)) + 1)]
+    alpha = [plane_coeffs(roll, roll.st(alpha=math.radians(a))) for a in alphas]
+    roll.coeffs(roll.st())  # back at the reference state (a stall hysteresis of the FCS reset)
+    return Samples(betas_deg, how, beta, alphas, alpha)
+
+
+def sideslip_table(roll: Roll, aero: list[Line], part: CrossFlow | None, smp: Samples,
+                   notes: list[str]) -> list[Line]:
+    """The [aero.sideslip] keys (none: no table), at the ground attitude and the probe speed,
+    from JSBSim's loads in the plant's definition (:func:`plane_coeffs`) at
+    :func:`sideslip_breakpoints`:
+
+    - ``cd``: the drag increment over zero sideslip, ``CD(beta) - CD(0)``: the plant adds it to
+      its polar (or its [aero.alpha] cd), which has no sideslip in it;
+    - ``cy``, ``cn``, ``croll``: JSBSim's less its value at zero sideslip (the plant has no
+      such term) and less the cross-flow part's own contribution (which the plant adds on top).
+
+    Each column is written by the criterion of :data:`SIDE_TABLE_TOLERANCE` (said in ``notes``
+    with the numbers); none of them: no table."""
+    betas_deg, how, pts = smp.beta_deg, smp.beta_how, smp.beta
+    betas = [math.radians(b) for b in betas_deg]
+    c0 = pts[0]
+    cols: dict[str, list[float]] = {}
+    said: list[str] = []
+    # Drag: the increment the plant lacks.
+    inc = [p["CD"] - c0["CD"] for p in pts]
+    big = max(abs(x) for x in inc)
+    if big > max(SIDE_TABLE_TOLERANCE * abs(c0["CD"]), TABLE_FLOOR):
+        cols["cd"] = inc
+        said.append(f"cd (JSBSim's drag rises {big:.4g} over its {c0['CD']:.4g} at zero sideslip)")
+    else:
+        notes.append(f"[aero.sideslip] cd: not written: JSBSim's drag changes at most {big:.3g} over the "
+                     f"sideslip breakpoints, under {SIDE_TABLE_TOLERANCE:.0%} of its {c0['CD']:.4g} at zero sideslip")
+    # Side force and moments: JSBSim less its zero-sideslip value and the cross-flow part.
+    k = {line.key: float(line.value) for line in aero}
+    for key, jkey in (("cy", "CY"), ("cn", "Cn"), ("croll", "Cl")):
+        slope = k[f"{key}_beta_per_rad"]
+        crossflow = [0.0 if part is None else part.cy(b) if key == "cy" else part.cn(b, roll.span) if key == "cn" else 0.0
+                     for b in betas]
+        jsb = [p[jkey] - c0[jkey] for p in pts]
+        table = [j - c for j, c in zip(jsb, crossflow)]
+        model = [slope * math.sin(b) * abs(math.cos(b)) + c for b, c in zip(betas, crossflow)]
+        err = max(abs(m - j) for m, j in zip(model, jsb))
+        peak = max(abs(j) for j in jsb)
+        worst = betas_deg[max(range(len(betas)), key=lambda i: abs(model[i] - jsb[i]))]
+        measured = (f"{key}: the derivative model ({key}_beta_per_rad sin(beta)|cos(beta)|"
+                    f"{' + the cross-flow part' if part is not None and key != 'croll' else ''}) is off JSBSim's "
+                    f"{jkey} by up to {err:.3g} (at {worst:g} deg), {err / peak if peak > 0 else 0.0:.1%} of its largest "
+                    f"|{jkey}| {peak:.3g}")
+        if err > max(SIDE_TABLE_TOLERANCE * peak, TABLE_FLOOR):
+            cols[key] = [0.0] + table[1:]
+            said.append(measured)
+        else:
+            notes.append(f"[aero.sideslip] {measured}: under {SIDE_TABLE_TOLERANCE:.0%}, not tabulated")
+    if not cols:
+        return []
+    for key in cols:
+        cols[key][0] = 0.0
+    _, j, cut = in_range_run(cols, "sideslip", 0)
+    if cut:
+        betas_deg = betas_deg[:j]
+        cols = {key: c[:j] for key, c in cols.items()}
+        how += f" (to {betas_deg[-1]:g} deg: {cut})"
+        notes.append(f"[aero.sideslip]: ends at {betas_deg[-1]:g} deg: {cut}")
+    src = (f"JSBSim's forces/fb*-aero-lbs, moments/*-aero-lbsft at {roll.v / KT_TO_FPS:g} kt on the gear "
+           f"(alpha0 {roll.rest.theta_deg:.3f} deg)")
+    lines = [Line("beta_deg", toml_array(betas_deg), "breakpoints: " + how)]
+    comment = {
+        "cd": "drag on (u,0,w) over q_sym S (plant/src/aero.rs), less its value at beta 0: the increment over the polar; " + src,
+        "cy": "forces/fby-aero-lbs/(qS) less its beta-0 value and the cross-flow part's -(cd A/S) sin(beta)|sin(beta)|; " + src,
+        "cn": "moments/n-aero-lbsft/(qSb) less its beta-0 value and the cross-flow part's moment; " + src,
+        "croll": "moments/l-aero-lbsft/(qSb) less its beta-0 value; " + src,
+    }
+    for key in ("cd", "cy", "cn", "croll"):
+        if key in cols:
+            vals = cols[key]
+            check_column(f"sideslip.{key}", vals, comment[key])
+            lines.append(Line(key, toml_array(vals), comment[key]))
+    notes.append(f"[aero.sideslip]: {'; '.join(said)}: tabulated (tabulated when the plant's model is off JSBSim by "
+                 f"more than {SIDE_TABLE_TOLERANCE:.0%} of the coefficient's largest value over the breakpoints)")
+    return lines
+
+
+def _held_slopes(roll: Roll, k: dict[str, float]) -> dict[str, tuple[float, str]]:
+    """``cl_alpha_per_rad`` and ``cm_alpha_per_rad`` held at the file's bound (:data:`AERO_RANGES`)
+    where JSBSim's slope at the ground attitude is outside it (c172x's lift slope 10.26/rad,
+    fokker50's pitching-moment slope +17/rad in ground effect), with ``cl`` and ``cm0`` moved so
+    that the line still passes through JSBSim's value at alpha0; each with the reason, for the
+    comment. Used where [aero.alpha] carries the real shape: the plant then reads the table (whose
+    values are checked against the plant's ranges), the keys only the linear model."""
+    out: dict[str, tuple[float, str]] = {}
+    a0 = roll.a0
+    for slope, icpt in (("cl_alpha_per_rad", "cl"), ("cm_alpha_per_rad", "cm0")):
+        lo, hi = AERO_RANGES[slope]
+        v = k[slope]
+        if lo <= v <= hi:
+            continue
+        h = min(max(v, lo), hi)
+        at_a0 = k[icpt] + v * a0
+        why = (f"JSBSim's slope at alpha0 is {v:.4g}/rad, outside the file's {lo:g}..{hi:g}: held at {h:g} "
+               f"([aero.alpha] carries the shape; the plant reads the table), ")
+        out[slope] = (h, why)
+        out[icpt] = (at_a0 - h * a0, f"JSBSim's value at alpha0 {math.degrees(a0):.3f} deg ({at_a0:.4g}) less "
+                     f"{slope} (held at {h:g}) x alpha0: the line passes through JSBSim at the ground attitude")
+    return out
+
+
+ALPHA_TABLE_DEG = (-5.0, 20.0, 1.0)
+"""The [aero.alpha] breakpoints: body alpha from, to and step, deg (the touchdown range: a
+nose-wheel aircraft pitched down to a tail-dragger in its three-point attitude and a flare)."""
+
+ALPHA_TABLE_TOLERANCE = {"CL": 0.05, "CD": 0.005, "Cm": 0.02}
+"""The [aero.alpha] table is written when the plant's linear model (``cl + cl_alpha alpha``,
+``cd0 + cd_k CL^2``, ``cm0 + cm_alpha alpha``, from the derivative keys as written) is off
+JSBSim by more than this, in any one coefficient, anywhere over :data:`ALPHA_TABLE_DEG`."""
+
+
+def alpha_table(roll: Roll, aero: list[Line], smp: Samples, notes: list[str]) -> list[Line]:
+    """The [aero.alpha] keys (none: no table): JSBSim's CL, CD and Cm against body alpha
+    (:class:`Samples`), written when the linear keys in ``aero`` miss them by more than
+    :data:`ALPHA_TABLE_TOLERANCE` (said in ``notes`` with the numbers); where it is written, the
+    lift and moment slopes outside the file's ranges are held (:func:`_held_slopes`)."""
+    alphas, pts = smp.alpha_deg, smp.alpha
+    k = {line.key: float(line.value) for line in aero}
+    held = _held_slopes(roll, k)
+    k.update({key: v for key, (v, _) in held.items()})
+    errs: dict[str, tuple[float, float]] = {}
+    for i, (a_deg, p) in enumerate(zip(alphas, pts)):
+        a = math.radians(a_deg)
+        cl = k["cl"] + k["cl_alpha_per_rad"] * a
+        lin = {"CL": cl, "CD": k["cd0"] + k["cd_k"] * cl * cl, "Cm": k["cm0"] + k["cm_alpha_per_rad"] * a}
+        for c, v in lin.items():
+            e = abs(v - p[c])
+            if c not in errs or e > errs[c][0]:
+                errs[c] = (e, a_deg)
+    lo, hi, step = ALPHA_TABLE_DEG
+    measured = ", ".join(f"{c} by up to {e:.3g} (at {a:g} deg; tolerance {ALPHA_TABLE_TOLERANCE[c]:g})"
+                         for c, (e, a) in errs.items())
+    if all(e <= ALPHA_TABLE_TOLERANCE[c] for c, (e, _) in errs.items()):
+        notes.append(f"[aero.alpha]: not written: over body alpha {lo:g} to {hi:g} deg the linear keys miss JSBSim's "
+                     + measured)
+        return []
+    notes.append(f"[aero.alpha]: over body alpha {lo:g} to {hi:g} deg the linear keys miss JSBSim's {measured}: "
+                 "tabulated (the plant reads the table; the keys stay for the linear model)")
+    for line in aero:
+        if line.key in held:
+            v, why = held[line.key]
+            line.value = toml_float(v)
+            line.comment = why + line.comment if line.key.endswith("_per_rad") else why
+    src = (f"JSBSim's forces/fb*-aero-lbs, moments/m-aero-lbsft at {roll.v / KT_TO_FPS:g} kt on the gear at the rest "
+           f"height and pitch, body alpha set by ic/w-fps, beta 0")
+    cols = {key: [p[c] for p in pts] for key, c in (("cl", "CL"), ("cd", "CD"), ("cm", "Cm"))}
+    near = min(range(len(alphas)), key=lambda i: abs(alphas[i] - math.degrees(roll.a0)))
+    i, j, cut = in_range_run(cols, "alpha", near)
+    how = f"breakpoints: body alpha {lo:g} to {hi:g} deg every {step:g} deg"
+    if cut:
+        if j - i < 2:
+            refuse(f"[aero.alpha]: JSBSim's coefficients at the ground attitude are outside the plant's ranges ({cut})")
+        alphas, pts = alphas[i:j], pts[i:j]
+        how += f" (from {alphas[0]:g} to {alphas[-1]:g} deg: {cut})"
+        notes.append(f"[aero.alpha]: from {alphas[0]:g} to {alphas[-1]:g} deg: {cut}")
+    for key, c in (("cl", "CL"), ("cd", "CD"), ("cm", "Cm")):
+        check_column(f"alpha.{key}", [p[c] for p in pts], src)
+    return [
+        Line("alpha_deg", toml_array(alphas), how),
+        Line("cl", toml_array([p["CL"] for p in pts]), "lift normal to (u,0,w) over qS; " + src),
+        Line("cd", toml_array([p["CD"] for p in pts]), "drag along (u,0,w) over qS; " + src),
+        Line("cm", toml_array([p["Cm"] for p in pts]), "moments/m-aero-lbsft/(qSc); " + src),
+    ]
 
 
 def control_limits(roll: Roll, surfaces: Surfaces, ctl_d: ControlDerivatives) -> list[Line]:
@@ -434,14 +764,47 @@ def set_flaps(roll: Roll, flaps: float) -> None:
     refuse(f"fcs/flap-cmd-norm {flaps:g}: fcs/flap-pos-norm stays at {f['fcs/flap-pos-norm']:g}")
 
 
+@dataclass
+class Subtables:
+    """The [aero.sideslip] and [aero.alpha] keys (an empty list: no such table)."""
+
+    sideslip: list[Line]
+    alpha: list[Line]
+
+
 def aero_tables(f: Fdm, rest: Rest, speed_kt: float, xml_root: ET.Element,
                 warnings: list[str], landing: tuple[float, float, float] | None = None
-                ) -> tuple[list[Line], list[list[Line]], list[Line], list[str], Roll]:
-    """The [aero] keys, the side parts, the [controls] keys and the notes for the header, from
+                ) -> tuple[list[Line], list[list[Line]], list[Line], list[str], Roll, Subtables]:
+    """The [aero] keys, the side parts, the [controls] keys, the notes for the header, the probe
+    (its FCS state as left) and the [aero.sideslip] and [aero.alpha] tables, from
     JSBSim's aerodynamics at ``speed_kt`` on the rest attitude ``rest``; values just outside the
     plant's ranges are held at the bound and warned of in ``warnings``. ``landing`` = (flaps,
     alpha_lo_deg, alpha_hi_deg): the flaps set first and the longitudinal keys fitted over that
-    range of alpha (:func:`alpha_fit`). Also returns the probe (its FCS state as left)."""
+    range of alpha (:func:`alpha_fit`).
+
+    JSBSim's accelerations are held at zero throughout (``forces/hold-down``, :data:`HOLD_DOWN`)
+    and released at the end."""
+    f[HOLD_DOWN] = 1.0
+    try:
+        return _aero_tables(f, rest, speed_kt, xml_root, warnings, landing)
+    finally:
+        f[HOLD_DOWN] = 0.0
+
+
+HOLD_DOWN = "forces/hold-down"
+"""JSBSim's hold-down (FGAccelerations: the body accelerations zeroed). Without it a probe's
+state, held at the rest height whatever its lift, accelerates vertically, and JSBSim's
+``aero/alphadot-rad_sec`` (from those accelerations) feeds its alpha-dot terms: on c172x at
+30 kt 0.08 rad/s at alpha -5 deg and -0.27 at 10 deg, 40 % of its pitching moment there
+(CLadot, Cmadot). A rolling aircraft has no alpha-dot at a steady attitude, nor has the plant
+such a term; where it pitches, alpha-dot = q, which the pitch-rate probe keeps
+(:func:`derivatives`)."""
+
+
+def _aero_tables(f: Fdm, rest: Rest, speed_kt: float, xml_root: ET.Element,
+                 warnings: list[str], landing: tuple[float, float, float] | None
+                 ) -> tuple[list[Line], list[list[Line]], list[Line], list[str], Roll, Subtables]:
+    """:func:`aero_tables` under the hold-down."""
     roll = Roll(f, rest, speed_kt)
     controls = trace_fdm(f)
     for k in dict.fromkeys(COMMANDS + tuple(controls.commands())):
@@ -457,24 +820,28 @@ def aero_tables(f: Fdm, rest: Rest, speed_kt: float, xml_root: ET.Element,
     roll.settle(surfaces.props())
     d = derivatives(roll)
     polar = drag_polar(roll, d.c0)
-    ctl_d = control_derivatives(roll, surfaces)
+    # Every probe of the static aerodynamics before the commands are stepped (:func:`samples`).
     fit = alpha_fit(roll, landing[1], landing[2]) if landing is not None else None
-    aero = aero_lines(roll, d, polar, ctl_d, fit)
     notes = [f"JSBSim terms in p (CYp {d.p['CY']:.4g}), alpha-dot, q on lift (CLq) and the "
              "controls' lift and drag: the plant's model has no place for them"]
+    side, part = side_parts(roll, xml_root, d, notes)
+    smp = samples(roll, xml_root)
+    ctl_d = control_derivatives(roll, surfaces)
+    aero = aero_lines(roll, d, polar, ctl_d, fit)
     notes += [f"controls (traced from what <aerodynamics> reads): {ch.describe()}" if ch is not None else
               f"controls: {controls.absence(n)}: the plant's {n} is held at 0 (limit 0 deg, derivatives 0)"
               for n, ch in ((n, surfaces.channel(n)) for n in ("rudder", "aileron", "elevator"))]
     notes += [f"controls: JSBSim's FCS never moves the {n} surface: {why}; its derivatives and limit are 0"
               for n, why in ctl_d.frozen.items()]
+    alpha = alpha_table(roll, aero, smp, notes)
     check_aero(aero, warnings)
-    side = side_parts(roll, xml_root, d, notes)
+    sideslip = sideslip_table(roll, aero, part, smp, notes)
     ctl = control_limits(roll, surfaces, ctl_d)
     if landing is not None:
         notes.append(f"the landing configuration: fcs/flap-cmd-norm {landing[0]:g} (fcs/flap-pos-norm run out to it) "
                      "for every aero value; lift, drag and pitching moment fitted over body alpha "
                      f"{landing[1]:g} to {landing[2]:g} deg (the touchdown range), the rest at the ground attitude")
-    return aero, side, ctl, notes, roll
+    return aero, side, ctl, notes, roll, Subtables(sideslip, alpha)
 
 
 SIDE_FIT_MAX_DEG = 30.0
@@ -485,7 +852,7 @@ crosswind flies up to about atan(crosswind / ground speed), 27 deg at 20 ft/s an
 AERO_RANGES = {
     "span_ft": (0.0, 1000.0), "wing_area_ft2": (0.0, 1e5), "cl": (-2.0, 4.0),
     "cn_beta_per_rad": (-5.0, 5.0), "cn_r_per_rad": (-5.0, 5.0), "cy_beta_per_rad": (-10.0, 10.0),
-    "cy_r_per_rad": (-10.0, 10.0), "chord_ft": (0.0, 200.0), "cl_alpha_per_rad": (0.0, 10.0),
+    "cy_r_per_rad": (-10.0, 10.0), "chord_ft": (0.0, 200.0), "cl_alpha_per_rad": (-10.0, 10.0),
     "cd0": (0.0, 1.0), "cd_k": (0.0, 1.0), "cm0": (-1.0, 1.0), "cm_alpha_per_rad": (-10.0, 10.0),
     "cm_q_per_rad": (-100.0, 0.0), "cm_de_per_rad": (-10.0, 10.0), "croll_beta_per_rad": (-5.0, 5.0),
     "croll_p_per_rad": (-5.0, 0.0), "croll_r_per_rad": (-5.0, 5.0), "croll_da_per_rad": (-5.0, 5.0),
@@ -493,6 +860,10 @@ AERO_RANGES = {
     "cy_dr_per_rad": (-5.0, 5.0),
 }
 """plant/src/aircraft/file.rs AERO_SCHEMA's ranges."""
+
+
+ROUND_OFF = 1e-12
+"""A derivative smaller than this is the round-off of a term JSBSim does not have: written 0."""
 
 
 def check_aero(lines: list[Line], warnings: list[str]) -> None:
@@ -504,6 +875,9 @@ def check_aero(lines: list[Line], warnings: list[str]) -> None:
         v = float(line.value)
         if not math.isfinite(v):
             refuse(f"[aero] {line.key}: JSBSim gives {v} ({line.comment})")
+        if 0.0 < abs(v) < ROUND_OFF:
+            line.value = "0.0"  # a difference of two equal loads (737's cn_da: 3e-30)
+            continue
         if lo <= v <= hi:
             continue
         bound = lo if v < lo else hi
