@@ -15,7 +15,7 @@ from dataclasses import dataclass, field
 
 from .common import KT_TO_FPS, refuse
 from .fcs import Channel, Controls, Graph, path_nodes, trace_fdm
-from .fdm import Fdm, Probe, Rest, State
+from .fdm import moments_about_ref, ref_yn_ft, Fdm, Probe, Rest, State
 from .render import Line, toml_float, toml_string
 from .xml import beta_breakpoints_deg, beta_table_extent
 
@@ -316,6 +316,12 @@ def aero_lines(roll: Roll, d: Derivatives, polar: tuple[float, float, str], ctl:
         Line("span_ft", toml_float(roll.span), "metrics/bw-ft (<metrics><wingspan>)"),
         Line("wing_area_ft2", toml_float(roll.area), "metrics/Sw-sqft (<metrics><wingarea>)"),
         Line("chord_ft", toml_float(roll.chord), "metrics/cbarw-ft (<metrics><chord>)"),
+    ]
+    y_ref = ref_yn_ft(roll.f)
+    if abs(y_ref) > 1e-9:
+        lines.append(Line("ref_yn_ft", toml_float(y_ref), "metrics/aero-rp-y-in less inertia/cg-y-in: the c.g. off "
+                          "JSBSim's AERORP sideways; every rolling and yawing coefficient here is taken about that point"))
+    lines += [
         Line("cl", toml_float(c0["CL"] - cl_alpha * a0), f"forces/fwz-aero-lbs/(qS) at alpha0 {roll.rest.theta_deg:.3f} deg "
              f"({c0['CL']:.4f}) less cl_alpha x alpha0: the plant's cl is at zero body alpha"),
         Line("cl_alpha_per_rad", toml_float(cl_alpha), "d forces/fwz-aero-lbs/(qS), " + a_s),
@@ -437,13 +443,14 @@ def plane_coeffs(roll: Roll, s: State) -> Coeffs:
     sym = math.sqrt(sym2)
     sin_a, cos_a = s.w / sym, abs(s.u) / sym
     fore = -1.0 if s.u < 0.0 else 1.0
+    roll_m, yaw_m = moments_about_ref(f)
     return {
         "CD": -(fx * s.u + fz * s.w) / (sym * qs_sym),
         "CL": (fore * fx * sin_a - fz * cos_a) / qs_sym,
         "CY": f["forces/fby-aero-lbs"] / qs,
-        "Cl": f["moments/l-aero-lbsft"] / (qs * roll.span),
+        "Cl": roll_m / (qs * roll.span),
         "Cm": f["moments/m-aero-lbsft"] / (qs_sym * roll.chord),
-        "Cn": f["moments/n-aero-lbsft"] / (qs * roll.span),
+        "Cn": yaw_m / (qs * roll.span),
         "qbar": f["aero/qbar-psf"],
     }
 
@@ -857,7 +864,7 @@ AERO_RANGES = {
     "cm_q_per_rad": (-100.0, 0.0), "cm_de_per_rad": (-10.0, 10.0), "croll_beta_per_rad": (-5.0, 5.0),
     "croll_p_per_rad": (-5.0, 0.0), "croll_r_per_rad": (-5.0, 5.0), "croll_da_per_rad": (-5.0, 5.0),
     "cn_p_per_rad": (-5.0, 5.0), "cn_da_per_rad": (-5.0, 5.0), "cn_dr_per_rad": (-5.0, 5.0),
-    "cy_dr_per_rad": (-5.0, 5.0),
+    "cy_dr_per_rad": (-5.0, 5.0), "ref_yn_ft": (-50.0, 50.0),
 }
 """plant/src/aircraft/file.rs AERO_SCHEMA's ranges."""
 

@@ -331,21 +331,40 @@ class Probe:
                f"{SETTLE_MAX_S:g} s of its time steps")
 
     def coeffs(self, s: State) -> dict[str, float]:
-        """JSBSim's aerodynamic loads at ``s`` as coefficients of the plant (body axes, about the
-        c.g.; lift and drag in wind axes), with the dynamic pressure."""
+        """JSBSim's aerodynamic loads at ``s`` as coefficients of the plant (body axes; lift and
+        drag in wind axes), the rolling and yawing moments about the reference point
+        (:func:`moments_about_ref`), with the dynamic pressure."""
         self.set_state(s)
         f = self.f
         qs = f["aero/qbar-psf"] * f["metrics/Sw-sqft"]
         b, c = f["metrics/bw-ft"], f["metrics/cbarw-ft"]
+        roll_m, yaw_m = moments_about_ref(f)
         return {
             "CY": f["forces/fby-aero-lbs"] / qs,
             "CL": f["forces/fwz-aero-lbs"] / qs,
             "CD": f["forces/fwx-aero-lbs"] / qs,
-            "Cl": f["moments/l-aero-lbsft"] / (qs * b),
+            "Cl": roll_m / (qs * b),
             "Cm": f["moments/m-aero-lbsft"] / (qs * c),
-            "Cn": f["moments/n-aero-lbsft"] / (qs * b),
+            "Cn": yaw_m / (qs * b),
             "qbar": f["aero/qbar-psf"],
         }
+
+
+def ref_yn_ft(f: Fdm) -> float:
+    """The lateral station of JSBSim's aerodynamic reference point, ft right of the c.g.
+    (``metrics/aero-rp-y-in`` less ``inertia/cg-y-in``, both structural, y to the right): the
+    plant's ``[aero] ref_yn_ft``."""
+    return (f["metrics/aero-rp-y-in"] - f["inertia/cg-y-in"]) / 12.0
+
+
+def moments_about_ref(f: Fdm) -> tuple[float, float]:
+    """JSBSim's aerodynamic rolling and yawing moments (``moments/{l,n}-aero-lbsft``, about the
+    c.g.) taken about the point :func:`ref_yn_ft` beside it, where the plant applies the
+    coefficients: less ``(0, y, 0) x F`` = ``(y F_z, 0, -y F_x)`` of the body forces
+    ``forces/fb{x,z}-aero-lbs``. The pitching moment does not change (a lateral offset)."""
+    y = ref_yn_ft(f)
+    return (f["moments/l-aero-lbsft"] - y * f["forces/fbz-aero-lbs"],
+            f["moments/n-aero-lbsft"] + y * f["forces/fbx-aero-lbs"])
 
 
 SETTLE_FINE_DT_S = 1e-3
