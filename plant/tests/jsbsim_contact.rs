@@ -122,12 +122,8 @@ fn the_loader_names_file_key_and_range_for_every_misfit() {
             &["bad.toml", "gear[1].steer_max_deg", "not allowed for kind = \"castering\""],
         ),
         (
-            t.replacen("rolling_friction = 0.02", "rolling_friction = 0.9", 1),
-            &["bad.toml", "gear[0].rolling_friction", "at most static_friction"],
-        ),
-        (
-            t.replacen("static_friction = 0.8", "static_friction = 2.5", 1),
-            &["bad.toml", "gear[0].static_friction", "[0, 2]"],
+            t.replacen("static_friction = 0.8", "static_friction = 10.5", 1),
+            &["bad.toml", "gear[0].static_friction", "[0, 10]"],
         ),
         (
             t.replacen("brake_group = \"left\"", "brake_group = \"nose\"", 1),
@@ -140,6 +136,18 @@ fn the_loader_names_file_key_and_range_for_every_misfit() {
             assert!(e.contains(w), "{e:?} lacks {w:?}");
         }
     }
+    // FGLGear's frictions in no order (JSBSim's A320 has a dynamic friction above its static,
+    // its wrightFlyer1903 skids too): they load, and a rolling friction above the static one
+    // is braked toward the static (FGLGear.cpp:590-593).
+    let ac = Aircraft::from_toml_str(
+        Path::new("order.toml"),
+        &t.replacen("rolling_friction = 0.02", "rolling_friction = 0.9", 1)
+            .replacen("dynamic_friction = 0.5", "dynamic_friction = 0.95", 1),
+    )
+    .unwrap_or_else(|e| panic!("{e}"));
+    let j = ac.gear[0].jsbsim.expect("a jsbsim unit");
+    assert_eq!((j.rolling_friction, j.dynamic_friction), (0.9, 0.95));
+    assert!(fglgear_brake_coeff(&j, 1.0) < fglgear_brake_coeff(&j, 0.0));
     // A paper file with a JSBSim key, and a paper file without its tire_model.
     let paper = std::fs::read_to_string(path("sgs_1_34.toml")).unwrap();
     let e = err_of(&paper.replacen("[[gear]]\n", "[[gear]]\nstatic_friction = 0.8\n", 1));

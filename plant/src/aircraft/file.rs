@@ -56,8 +56,10 @@ file_table! {
         pub cd0: f64 = num(0.0, 1.0, ""),
         /// Induced-drag factor k in `CD = cd0 + k CL^2`.
         pub cd_k: f64 = num(0.0, 1.0, ""),
-        /// Pitching moment at zero angle of attack and elevator.
-        pub cm0: f64 = num(-1.0, 1.0, ""),
+        /// Pitching moment at zero angle of attack and elevator (up to 2 either way: the
+        /// Boeing 314's 1.28 on its beaching gear is JSBSim's hull-in-water moments acting on
+        /// the runway).
+        pub cm0: f64 = num(-2.0, 2.0, ""),
         /// Pitching moment due to angle of attack, per rad.
         pub cm_alpha_per_rad: f64 = num(-10.0, 10.0, "per rad"),
         /// Pitch damping, per rad (pitch rate made dimensionless by c/2V).

@@ -9,7 +9,7 @@ use crate::config::{ConfigError, num};
 use crate::jsbsim::{self, BrakeGroup, ContactType, Damping, DampingLaw, JsbsimContact};
 
 use super::schema::{
-    DAMPING_LBF_S_PER_FT, DEPTH_FT, FRICTION, KIND, NAME, PEDAL_DEG_PER_DEG, ROLE,
+    DAMPING_LBF_S_PER_FT, DEPTH_FT, JSBSIM_FRICTION, KIND, NAME, PEDAL_DEG_PER_DEG, ROLE,
     SPRING_LBF_PER_FT, STATION_FT, UnitKeys,
 };
 use super::table::file_table;
@@ -50,11 +50,11 @@ file_table! {
         /// `<damping_coeff_rebound type="SQUARE">`, lbf s^2/ft^2.
         pub strut_rebound_damping_lbf_s2_per_ft2: Option<f64> = DAMPING_LBF_S2_PER_FT2,
         /// `<static_friction>`.
-        pub static_friction: f64 = FRICTION,
+        pub static_friction: f64 = JSBSIM_FRICTION,
         /// `<dynamic_friction>`.
-        pub dynamic_friction: f64 = FRICTION,
+        pub dynamic_friction: f64 = JSBSIM_FRICTION,
         /// `<rolling_friction>`.
-        pub rolling_friction: f64 = FRICTION,
+        pub rolling_friction: f64 = JSBSIM_FRICTION,
         /// `<brake_group>`.
         pub brake_group: BrakeGroup = crate::config::Kind::Str {
             choices: &["left", "right", "center", "none"],
@@ -99,7 +99,6 @@ pub(super) fn check_jsbsim_gear(
             g.strut_rebound_damping_lbf_s2_per_ft2,
         ),
     )?;
-    check_friction_order(&at, g)?;
     let mount = check_steering(&at, g)?;
     Ok(gear_of(g, mount, contact_of(g, damping, rebound)))
 }
@@ -136,25 +135,6 @@ fn one_damping_law(
             ),
         )),
     }
-}
-
-/// Rolling and dynamic friction at most the static friction (FGLGear's order).
-fn check_friction_order(at: &UnitKeys, g: &JsbsimGearFile) -> Result<(), ConfigError> {
-    for (k, v) in [
-        ("rolling_friction", g.rolling_friction),
-        ("dynamic_friction", g.dynamic_friction),
-    ] {
-        if v > g.static_friction {
-            return Err(at.error(
-                k,
-                format!(
-                    "must be at most static_friction ({}), got {v}",
-                    g.static_friction
-                ),
-            ));
-        }
-    }
-    Ok(())
 }
 
 /// The steering keys: both required for a steerable unit, with a limit in (0, 360) deg (0 is

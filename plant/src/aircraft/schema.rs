@@ -36,6 +36,10 @@ pub(super) const SPRING_LBF_PER_FT: Kind = num(1e-3, 1e9, "lbf/ft");
 pub(super) const DAMPING_LBF_S_PER_FT: Kind = num(0.0, 1e9, "lbf s/ft");
 /// A friction ratio.
 pub(super) const FRICTION: Kind = num(0.0, 2.0, "");
+/// An FGLGear friction coefficient: in no order among themselves (FGLGear reads the dynamic
+/// one only for a sliding STRUCTURE point, and a rolling one above the static is braked
+/// toward the static), up to 10 (the Camel's tail skid has a static friction of 5).
+pub(super) const JSBSIM_FRICTION: Kind = num(0.0, 10.0, "");
 /// A pedal interconnect, deg of wheel per deg of rudder.
 pub(super) const PEDAL_DEG_PER_DEG: Kind = num(0.0, 10.0, "deg per deg");
 

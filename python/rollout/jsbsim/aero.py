@@ -190,14 +190,18 @@ def frozen_diagnosis(roll: Roll, ch: Channel, g: Graph) -> str:
 def control_derivative(roll: Roll, ch: Channel, props: list[str]) -> tuple[Coeffs | None, float]:
     """The coefficients' derivative per rad of ``ch``'s angle (:meth:`Channel.angle_rad`) that
     stepping its command to +/- each of :data:`CONTROL_STEPS` in turn produces, with the step
-    that moved it; None when no step moves the surface (the FCS run to rest each time)."""
+    that moved it; None when no step moves the surface (the FCS run to rest each time). A
+    surface that does not come to rest under the step (an FCS that integrates the command, as
+    the Pterosaur's pitch PID with its ki of 0.0005 does) is read where the settling time leaves
+    it: the loads and the angle are read at the same instant, and the aerodynamics depend on the
+    angle, not on how it got there."""
     f = roll.f
     h = CONTROL_STEPS[-1]
     for h in CONTROL_STEPS:
         out: list[tuple[Coeffs, float]] = []
         for s in (h, -h):
             f[ch.command] = s
-            roll.settle(props)
+            roll.probe.settle_controls(roll.st(), props, require=False)
             out.append((roll.coeffs(roll.st()), ch.angle_rad(f)))
         f[ch.command] = 0.0
         roll.settle(props)
@@ -724,6 +728,11 @@ def alpha_table(roll: Roll, aero: list[Line], smp: Samples, notes: list[str]) ->
     ]
 
 
+LIMIT_SETTLE_MAX_S = 600.0
+"""The longest FCS time a full command is run to find the surface's end (:func:`control_limits`):
+the Pterosaur's pitch PID (ki 0.0005) takes 106 s from one clip to the other."""
+
+
 def control_limits(roll: Roll, surfaces: Surfaces, ctl_d: ControlDerivatives) -> list[Line]:
     """The [controls] keys: each channel's angle (:meth:`Channel.angle_rad`) the FCS gives at
     full command (its command +/-1, the FCS run to rest), the larger side as the plant's
@@ -740,7 +749,9 @@ def control_limits(roll: Roll, surfaces: Surfaces, ctl_d: ControlDerivatives) ->
         ends = []
         for s in (1.0, -1.0):
             f[ch.command] = s
-            roll.settle(props)
+            # A full command ends at the FCS's clip, which an integrating FCS (the Pterosaur's
+            # pitch PID) takes minutes of its time to reach from the other side.
+            roll.probe.settle_controls(roll.st(), props, max_s=LIMIT_SETTLE_MAX_S)
             ends.append(math.degrees(ch.angle_rad(f)))
         f[ch.command] = 0.0
         roll.settle(props)
@@ -860,7 +871,7 @@ AERO_RANGES = {
     "span_ft": (0.0, 1000.0), "wing_area_ft2": (0.0, 1e5), "cl": (-2.0, 4.0),
     "cn_beta_per_rad": (-5.0, 5.0), "cn_r_per_rad": (-5.0, 5.0), "cy_beta_per_rad": (-10.0, 10.0),
     "cy_r_per_rad": (-10.0, 10.0), "chord_ft": (0.0, 200.0), "cl_alpha_per_rad": (-10.0, 10.0),
-    "cd0": (0.0, 1.0), "cd_k": (0.0, 1.0), "cm0": (-1.0, 1.0), "cm_alpha_per_rad": (-10.0, 10.0),
+    "cd0": (0.0, 1.0), "cd_k": (0.0, 1.0), "cm0": (-2.0, 2.0), "cm_alpha_per_rad": (-10.0, 10.0),
     "cm_q_per_rad": (-100.0, 0.0), "cm_de_per_rad": (-10.0, 10.0), "croll_beta_per_rad": (-5.0, 5.0),
     "croll_p_per_rad": (-5.0, 0.0), "croll_r_per_rad": (-5.0, 5.0), "croll_da_per_rad": (-5.0, 5.0),
     "cn_p_per_rad": (-5.0, 5.0), "cn_da_per_rad": (-5.0, 5.0), "cn_dr_per_rad": (-5.0, 5.0),

@@ -37,6 +37,7 @@ def main(argv: list[str] | None = None) -> int:
     sur.add_argument("--validate", action="store_true",
                      help="also fly each imported aircraft against JSBSim (a rudder step, a half brake, a 10 kt crosswind) "
                           "and tabulate each target met or missed")
+    sur.add_argument("--jobs", type=int, default=1, help="aircraft surveyed at a time, each in processes of its own (default 1)")
     validate.add_parser(sub)
     a = ap.parse_args(argv)
     try:
@@ -45,10 +46,10 @@ def main(argv: list[str] | None = None) -> int:
         print("rollout-jsbsim: the jsbsim package is not installed (pip install 'rollout[jsbsim]')", file=sys.stderr)
         return 2
     if a.command == "survey":
-        if not (a.speed_kt > 0 and a.timeout_s > 0):
-            print("rollout-jsbsim: survey: --speed-kt and --timeout-s must be positive", file=sys.stderr)
+        if not (a.speed_kt > 0 and a.timeout_s > 0 and a.jobs > 0):
+            print("rollout-jsbsim: survey: --speed-kt, --timeout-s and --jobs must be positive", file=sys.stderr)
             return 2
-        survey(a.out, a.names, a.speed_kt, a.timeout_s, a.validate)
+        survey(a.out, a.names, a.speed_kt, a.timeout_s, a.validate, a.jobs)
         return 0
     if a.command == "validate":
         return validate.run(a)

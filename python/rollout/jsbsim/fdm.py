@@ -309,17 +309,20 @@ class Probe:
         f["ic/p-rad_sec"], f["ic/q-rad_sec"], f["ic/r-rad_sec"] = s.p, s.q, s.r
         f.run_ic()
 
-    def settle_controls(self, s: State, props: tuple[str, ...] | list[str] = CONTROL_PROPS) -> dict[str, float]:
+    def settle_controls(self, s: State, props: tuple[str, ...] | list[str] = CONTROL_PROPS,
+                        require: bool = True, max_s: float | None = None) -> dict[str, float]:
         """Runs the IC until the FCS's properties ``props`` (the surface positions the
         aerodynamics reads) stop moving: actuators with lags and rate limits, filters and
-        integrators advance one FCS step per run_ic, for at most :data:`SETTLE_MAX_S`; returns
-        them, refused naming the ones still moving."""
+        integrators advance one FCS step per run_ic, for at most ``max_s`` (default
+        :data:`SETTLE_MAX_S`) of FCS time; returns them, refused naming the ones still moving
+        (``require``; else returned as they are)."""
         if not props:
             self.set_state(s)
             return {}
         last: dict[str, float] = {}
         moving: list[str] = list(props)
-        for _ in range(max(1, int(round(SETTLE_MAX_S / self.f.dt_s)))):
+        limit_s = SETTLE_MAX_S if max_s is None else max_s
+        for _ in range(max(1, int(round(limit_s / self.f.dt_s)))):
             self.set_state(s)
             now = {k: self.f[k] for k in props}
             if last:
@@ -327,8 +330,10 @@ class Probe:
                 if not moving:
                     return now
             last = now
+        if not require:
+            return last
         refuse(f"JSBSim's FCS did not settle under a constant command: {', '.join(moving)} still moving after "
-               f"{SETTLE_MAX_S:g} s of its time steps")
+               f"{limit_s:g} s of its time steps")
 
     def coeffs(self, s: State) -> dict[str, float]:
         """JSBSim's aerodynamic loads at ``s`` as coefficients of the plant (body axes; lift and

@@ -75,6 +75,28 @@ def keep_contacts(contacts: list[Contact], xml_path: str, warnings: list[str]) -
     return kept, dropped
 
 
+def rotors(root: ET.Element, xml_path: Path, root_dir: Path) -> list[str]:
+    """The thruster files of ``<propulsion>`` that are rotors (a ``<rotor>`` root element, JSBSim's
+    FGRotor), looked for as FGPropulsion does: the aircraft's ``Engines/`` folder, then the
+    root's ``engine/``."""
+    out: list[str] = []
+    prop = root.find("propulsion")
+    for th in ([] if prop is None else prop.iter("thruster")):
+        name = th.get("file", "")
+        if not name:
+            continue
+        fname = name if name.endswith(".xml") else name + ".xml"
+        for d in (xml_path.parent / "Engines", root_dir / "engine"):
+            if (d / fname).is_file():
+                try:
+                    if ET.parse(d / fname).getroot().tag == "rotor":
+                        out.append(name)
+                except ET.ParseError as e:
+                    refuse(f"{d / fname}: not well-formed XML: {e}")
+                break
+    return out
+
+
 def on_gear(f: Fdm, rest: Rest, contacts: list[Contact], root: ET.Element) -> None:
     """Refuses an aircraft that JSBSim does not rest on its gear, measured at its rest: one that
     falls over (banked beyond :data:`BANK_MAX_DEG`: a tail-sitter dropped level), one whose
@@ -152,6 +174,11 @@ def _with_jsbsim(root_dir: Path, xml_path: Path, model: str, root: ET.Element, k
     cg = (mass["cg-x-in"], mass["cg-y-in"], mass["cg-z-in"])
     rest = settle_on_gear(f)
     on_gear(f, rest, kept + dropped, root)
+    lifting_rotors = rotors(root, xml_path, root_dir)
+    if lifting_rotors:
+        refuse(f"a rotorcraft: its lift and its control are its rotors' (<thruster file> {', '.join(lifting_rotors)}: "
+               "JSBSim's FGRotor), which the plant has no model of; it stands on its gear, but a rollout is a "
+               "wing's")
     if rest.note:
         unmapped.append(rest.note)
     span = f["metrics/bw-ft"]

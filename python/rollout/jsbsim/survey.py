@@ -20,6 +20,7 @@ import json
 import subprocess
 import sys
 import tomllib
+from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 from typing import Any
 
@@ -31,6 +32,9 @@ gear (a tail-dragger still three-point, a jet well below rotation)."""
 MANEUVERS = (("rudder-step", 10.0), ("brake", 0.5), ("crosswind", 10.0))
 """The survey's validation maneuvers and their sizes (deg of rudder, brake fraction, kt of
 crosswind from the left: 10 kt across the 30 kt roll)."""
+RUDDER_SHARE = 0.8
+"""The rudder step on an aircraft whose rudder travels less than :data:`MANEUVERS`' 10 deg: this
+share of its travel (``[controls] rudder_max_deg``), so the FCS's clip does not shape it."""
 
 TARGETS = {
     "rudder-step": ("static_gear_loads_within_1pct", "heading_within_5pct_of_jsbsim_peak",
@@ -128,7 +132,12 @@ def validate_one(rec: dict[str, Any], out: Path, timeout_s: float) -> None:
     :data:`TARGETS` met (True), missed (False), not applicable (None) or not flown (its error)."""
     name = rec["aircraft"]
     targets: dict[str, Any] = {}
+    rudder_max = float(tomllib.loads((out / rec["file"]).read_text())["controls"]["rudder_max_deg"])
     for maneuver, size in MANEUVERS:
+        if maneuver == "rudder-step" and size > RUDDER_SHARE * rudder_max > 0.0:
+            # A rudder that travels less than the step (the 787-8's 3.6 deg): the step is its share of the travel.
+            size = round(RUDDER_SHARE * rudder_max, 2)
+            rec["rudder_step_deg"] = size
         dest = out / "validate" / f"{name}_{maneuver}"
         cmd = [sys.executable, "-m", "rollout.jsbsim", "validate", name, "--maneuver", maneuver,
                "--speed-kt", f"{VALIDATE_SPEED_KT:g}", "--size", f"{size:g}", "--aircraft",
@@ -194,7 +203,7 @@ def validate_table(records: list[dict[str, Any]]) -> str:
     peak), an aircraft that did not import with its reason."""
     kt = f"{VALIDATE_SPEED_KT:g} kt"
     rows = [f"| aircraft | static loads, largest unit difference (1 %) | brake 0.5 at {kt}: deceleration (3 %) | "
-            f"rudder 10 deg: heading, JSBSim's peak (5 %) | rudder 10 deg: lateral offset (5 %) | "
+            f"rudder 10 deg (*: 80 % of a shorter travel): heading, JSBSim's peak (5 %) | rudder: lateral offset (5 %) | "
             f"crosswind 10 kt: deceleration (3 %) | crosswind 10 kt: heading (5 %) | crosswind 10 kt: lateral offset (5 %) | "
             "targets met / missed |",
             "|---|---|---|---|---|---|---|---|---|"]
@@ -208,7 +217,8 @@ def validate_table(records: list[dict[str, Any]]) -> str:
         rs = r.get("rudder-step", {})
         loads = next((r[m].get("static_load_max_rel") for m, _ in MANEUVERS if "error" not in r.get(m, {"error": 1})), None)
         lmark = _mark(rs.get("targets", {}).get("static_gear_loads_within_1pct")) if "error" not in rs else "not flown"
-        rows.append(f"| {r['aircraft']} | {_pct(loads)} ({lmark}) | {_cell(r, 'brake', 'decel')} | "
+        name = r["aircraft"] + (f" (rudder {r['rudder_step_deg']:g} deg*)" if "rudder_step_deg" in r else "")
+        rows.append(f"| {name} | {_pct(loads)} ({lmark}) | {_cell(r, 'brake', 'decel')} | "
                     f"{_cell(r, 'rudder-step', 'heading')} | {_cell(r, 'rudder-step', 'lateral')} | "
                     f"{_cell(r, 'crosswind', 'decel')} | {_cell(r, 'crosswind', 'heading')} | "
                     f"{_cell(r, 'crosswind', 'lateral')} | {r['targets_met']} / {r['targets_missed']} |")
@@ -244,18 +254,22 @@ def table(records: list[dict[str, Any]], speed_kt: float) -> str:
 
 
 def survey(out: Path, names: list[str], speed_kt: float, timeout_s: float,
-           validate: bool = False) -> list[dict[str, Any]]:
+           validate: bool = False, jobs: int = 1) -> list[dict[str, Any]]:
     """Runs the survey into ``out``; returns the records (also written as survey.json and
     survey.md, and with ``validate`` the validation table, in survey.md and survey-validate.md)."""
     out.mkdir(parents=True, exist_ok=True)
-    records = []
-    for name in names or shipped_aircraft():
+
+    def one(name: str) -> dict[str, Any]:
         rec = survey_one(name, out, speed_kt, timeout_s)
         if validate and rec["imported"]:
             validate_one(rec, out, timeout_s)
         print(f"rollout-jsbsim survey: {name}: "
               + ("imported" if rec["imported"] else f"not imported: {rec['reason']}"), file=sys.stderr)
-        records.append(rec)
+        return rec
+
+    # Each aircraft runs in child processes of its own: ``jobs`` of them at a time, the records in name order.
+    with ThreadPoolExecutor(max_workers=max(1, jobs)) as pool:
+        records = list(pool.map(one, names or shipped_aircraft()))
     (out / "survey.json").write_text(json.dumps({"speed_kt": speed_kt, "aircraft": records}, indent=1) + "\n")
     md = table(records, speed_kt)
     if validate:
