@@ -32,6 +32,12 @@ gear (a tail-dragger still three-point, a jet well below rotation)."""
 MANEUVERS = (("rudder-step", 10.0), ("brake", 0.5), ("crosswind", 10.0))
 """The survey's validation maneuvers and their sizes (deg of rudder, brake fraction, kt of
 crosswind from the left: 10 kt across the 30 kt roll)."""
+SLOWER_KT = (20.0, 15.0, 10.0)
+"""The speeds tried in turn for an aircraft that cannot roll on its wheels at :data:`VALIDATE_SPEED_KT`
+(:data:`OFF_ITS_WHEELS`), every maneuver of it at the first that can."""
+OFF_ITS_WHEELS = ("lift exceeds weight", "no pitch attitude balances")
+"""The refusals of rollout's initial state that say the aircraft is not on its wheels at that speed:
+airborne, or balanced on no attitude with its tail on the ground."""
 RUDDER_SHARE = 0.8
 """The rudder step on an aircraft whose rudder travels less than :data:`MANEUVERS`' 10 deg: this
 share of its travel (``[controls] rudder_max_deg``), so the FCS's clip does not shape it."""
@@ -132,6 +138,7 @@ def validate_one(rec: dict[str, Any], out: Path, timeout_s: float) -> None:
     :data:`TARGETS` met (True), missed (False), not applicable (None) or not flown (its error)."""
     name = rec["aircraft"]
     targets: dict[str, Any] = {}
+    speed_kt = VALIDATE_SPEED_KT
     rudder_max = float(tomllib.loads((out / rec["file"]).read_text())["controls"]["rudder_max_deg"])
     for maneuver, size in MANEUVERS:
         if maneuver == "rudder-step" and size > RUDDER_SHARE * rudder_max > 0.0:
@@ -139,10 +146,18 @@ def validate_one(rec: dict[str, Any], out: Path, timeout_s: float) -> None:
             size = round(RUDDER_SHARE * rudder_max, 2)
             rec["rudder_step_deg"] = size
         dest = out / "validate" / f"{name}_{maneuver}"
-        cmd = [sys.executable, "-m", "rollout.jsbsim", "validate", name, "--maneuver", maneuver,
-               "--speed-kt", f"{VALIDATE_SPEED_KT:g}", "--size", f"{size:g}", "--aircraft",
-               str(out / rec["file"]), "--out", str(dest)]
-        p, why = _child(cmd, timeout_s, f"the {maneuver}")
+        while True:
+            cmd = [sys.executable, "-m", "rollout.jsbsim", "validate", name, "--maneuver", maneuver,
+                   "--speed-kt", f"{speed_kt:g}", "--size", f"{size:g}", "--aircraft",
+                   str(out / rec["file"]), "--out", str(dest)]
+            p, why = _child(cmd, timeout_s, f"the {maneuver}")
+            slower = [v for v in SLOWER_KT if v < speed_kt]
+            if p is not None or not slower or not any(k in why for k in OFF_ITS_WHEELS):
+                break
+            # Airborne at this speed (the Wright Flyer at 30 kt) or rolling tail up (the Dr.I): every
+            # maneuver of this aircraft flies slower.
+            speed_kt = slower[0]
+            rec["validate_speed_kt"] = speed_kt
         if p is None:
             rec[maneuver] = {"error": why}
             for t in TARGETS[maneuver]:
@@ -217,7 +232,9 @@ def validate_table(records: list[dict[str, Any]]) -> str:
         rs = r.get("rudder-step", {})
         loads = next((r[m].get("static_load_max_rel") for m, _ in MANEUVERS if "error" not in r.get(m, {"error": 1})), None)
         lmark = _mark(rs.get("targets", {}).get("static_gear_loads_within_1pct")) if "error" not in rs else "not flown"
-        name = r["aircraft"] + (f" (rudder {r['rudder_step_deg']:g} deg*)" if "rudder_step_deg" in r else "")
+        notes = ([f"rudder {r['rudder_step_deg']:g} deg*"] if "rudder_step_deg" in r else []) + \
+            ([f"at {r['validate_speed_kt']:g} kt"] if "validate_speed_kt" in r else [])
+        name = r["aircraft"] + (f" ({', '.join(notes)})" if notes else "")
         rows.append(f"| {name} | {_pct(loads)} ({lmark}) | {_cell(r, 'brake', 'decel')} | "
                     f"{_cell(r, 'rudder-step', 'heading')} | {_cell(r, 'rudder-step', 'lateral')} | "
                     f"{_cell(r, 'crosswind', 'decel')} | {_cell(r, 'crosswind', 'heading')} | "
