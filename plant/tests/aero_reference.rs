@@ -10,9 +10,16 @@ use plant::aircraft::Aircraft;
 use plant::controls::Controls;
 use std::path::PathBuf;
 
+/// JSBSim's c172x with its reference point moved onto the c.g. (the file has it 0.352 ft left).
 fn c172x() -> Aircraft {
     let p = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../configs/aircraft/jsbsim_c172x.toml");
-    Aircraft::load(&p).unwrap_or_else(|e| panic!("{e}"))
+    let mut ac = Aircraft::load(&p).unwrap_or_else(|e| panic!("{e}"));
+    assert!(
+        ac.aero.ref_yn_ft.is_some(),
+        "the import writes the c172x's offset"
+    );
+    ac.aero.ref_yn_ft = None;
+    ac
 }
 
 #[test]

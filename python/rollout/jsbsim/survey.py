@@ -17,6 +17,7 @@ docs/validation.md met or missed (:data:`TARGETS`).
 from __future__ import annotations
 
 import json
+import re
 import subprocess
 import sys
 import tomllib
@@ -91,9 +92,14 @@ def _child(cmd: list[str], timeout_s: float, what: str) -> tuple[subprocess.Comp
 
 
 def _layout(text: str) -> dict[str, Any]:
-    """The gear of an imported file: counts by role and kind, and the wheel that is not a main."""
+    """The gear of an imported file: counts by role and kind, and the wheel that is not a main:
+    among the units that touch the runway at rest (the importer's role comment, JSBSim's WOW),
+    so a nose-over point ahead of a tail-dragger's mains (the Camel's propeller tip) does not
+    make it a tricycle."""
     gear = tomllib.loads(text).get("gear", [])
-    roles = [g["role"] for g in gear]
+    wow = re.findall(r'^role = "\w+"\s+#.*JSBSim WOW at rest: (True|False)', text, flags=re.M)
+    down = [w == "True" for w in wow] if len(wow) == len(gear) else [True] * len(gear)
+    roles = [g["role"] for g, d in zip(gear, down) if d]
     kinds = {g["name"]: g["kind"] for g in gear}
     mains = [g for g in gear if g["role"] == "main"]
     aux = "nose" if "nose" in roles else ("tail" if "tail" in roles else "none")
