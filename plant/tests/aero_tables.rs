@@ -25,8 +25,31 @@ fn path(name: &str) -> PathBuf {
         .join(name)
 }
 
+/// A shipped aircraft without its own aero tables and reference-point offset (the JSBSim
+/// imports carry both): the table-free aircraft the tests build their tables on.
 fn aircraft(name: &str) -> Aircraft {
-    Aircraft::load(&path(name)).unwrap_or_else(|e| panic!("{e}"))
+    Aircraft::from_toml_str(Path::new(name), &table_free_text(name))
+        .unwrap_or_else(|e| panic!("{e}"))
+}
+
+/// A shipped aircraft file's text without its `[aero.sideslip]` and `[aero.alpha]` tables and
+/// its `ref_yn_ft`.
+fn table_free_text(name: &str) -> String {
+    let text = std::fs::read_to_string(path(name)).unwrap();
+    let mut out = String::new();
+    let mut skipping = false;
+    for line in text.lines() {
+        let t = line.trim_start();
+        if t.starts_with('[') {
+            skipping = t.starts_with("[aero.sideslip]") || t.starts_with("[aero.alpha]");
+        }
+        if skipping || t.starts_with("ref_yn_ft") {
+            continue;
+        }
+        out.push_str(line);
+        out.push('\n');
+    }
+    out
 }
 
 /// Air velocity at `speed` with wind-axis angles `alpha` and `beta` (rad).
@@ -434,7 +457,7 @@ fn the_c172x_drag_rise_in_a_crosswind_adds_the_drag_impulse_of_its_sideslip() {
 }
 
 fn with_lines(name: &str, extra: &str) -> Result<Aircraft, String> {
-    let text = std::fs::read_to_string(path(name)).unwrap() + extra;
+    let text = table_free_text(name) + extra;
     Aircraft::from_toml_str(Path::new(name), &text).map_err(|e| e.to_string())
 }
 
@@ -451,7 +474,7 @@ fn the_tables_load_from_the_file_and_round_trip_through_its_serialized_form() {
     assert_eq!(al.alpha_deg, vec![-10.0, 0.0, 10.0, 16.0]);
     assert_eq!(al.cd, None);
     // The file's serialized form loads back to the same aircraft.
-    let text = std::fs::read_to_string(path("jsbsim_c172x.toml")).unwrap() + extra;
+    let text = table_free_text("jsbsim_c172x.toml") + extra;
     let table = plant::config::parse_table(Path::new("c172x"), &text).unwrap();
     let schema = plant::aircraft::schema_of(Path::new("c172x"), &table).unwrap();
     let file: AircraftFile = plant::config::from_table(Path::new("c172x"), table, schema).unwrap();
@@ -466,7 +489,8 @@ fn the_tables_load_from_the_file_and_round_trip_through_its_serialized_form() {
     let plain = toml::to_string(
         &plant::config::from_table::<AircraftFile>(
             Path::new("c172x"),
-            plant::config::read_table(&path("jsbsim_c172x.toml")).unwrap(),
+            plant::config::parse_table(Path::new("c172x"), &table_free_text("jsbsim_c172x.toml"))
+                .unwrap(),
             &plant::aircraft::JSBSIM_AIRCRAFT_SCHEMA,
         )
         .unwrap(),
