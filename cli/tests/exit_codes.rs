@@ -94,10 +94,23 @@ fn a_bad_config_file_exits_2_naming_the_file_the_key_and_the_range() {
 
 /// The shipped c172x with `tables` appended (its `[aero.sideslip]` or `[aero.alpha]`), written
 /// to `dir` as `NAME.toml`.
+/// The shipped c172x import with `tables` in place of its own aero tables.
 fn c172x_with(dir: &Path, name: &str, tables: &str) -> PathBuf {
     let text = std::fs::read_to_string(repo("configs/aircraft/jsbsim_c172x.toml")).unwrap();
+    let mut own = false;
+    let kept: String = text
+        .lines()
+        .filter(|l| {
+            let t = l.trim_start();
+            if t.starts_with('[') {
+                own = t.starts_with("[aero.sideslip]") || t.starts_with("[aero.alpha]");
+            }
+            !own
+        })
+        .map(|l| format!("{l}\n"))
+        .collect();
     let path = dir.join(format!("{name}.toml"));
-    std::fs::write(&path, text + "\n" + tables + "\n").unwrap();
+    std::fs::write(&path, kept + "\n" + tables + "\n").unwrap();
     path
 }
 
