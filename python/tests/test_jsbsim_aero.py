@@ -101,6 +101,8 @@ def plant_static_loads(doc: dict[str, Any], u: float, v: float, w: float) -> tup
     drag = -0.5 * RHO * s * cd * sym * np.array([u, 0.0, w])
     force = drag + q_sym * s * cl * lift_dir + np.array([0.0, q * s * cy - 0.5 * RHO * cross, 0.0])
     moment = np.array([q * s * b * croll, q_sym * s * c * cm, q * s * b * cn - 0.5 * RHO * cross_m])
+    y = a.get("ref_yn_ft", 0.0)  # the forces act at (0, y, 0): (y Fz, 0, -y Fx) about the c.g.
+    moment += np.array([y * force[2], 0.0, -y * force[0]])
     return force, moment
 
 
@@ -166,15 +168,19 @@ def _compare(doc: dict[str, Any], jsb: Jsb, alpha_deg: float, beta_deg: float) -
     """Plant minus JSBSim at one state, over q S (force) and q S b (moments): the drag (along
     the velocity in the plane of symmetry), the lift (normal to it), the side force, the rolling,
     pitching and yawing moments. JSBSim's side force, rolling and yawing moments at zero
-    sideslip (the c172x's 0.0037 of rolling moment) are taken off: the plant has no such term."""
+    sideslip (the c172x's 0.0037 of rolling moment) are taken off both: the plant has no such
+    term but its reference point's (``ref_yn_ft``), which the comparison at sideslip keeps."""
     speed = SPEED_KT * KT
     u, v, w = velocity(alpha_deg, beta_deg, speed)
     fp, mp = plant_static_loads(doc, u, v, w)
+    _, mp0 = plant_static_loads(doc, *velocity(alpha_deg, 0.0, speed))
     fj, mj = jsb.loads(u, v, w)
     f0, m0 = jsb.loads(*velocity(alpha_deg, 0.0, speed))
     fj[1] -= f0[1]
     mj[0] -= m0[0]
     mj[2] -= m0[2]
+    mp[0] -= mp0[0]
+    mp[2] -= mp0[2]
     a = doc["aero"]
     qs = 0.5 * RHO * speed ** 2 * a["wing_area_ft2"]
     sym = math.hypot(u, w)
@@ -182,7 +188,8 @@ def _compare(doc: dict[str, Any], jsb: Jsb, alpha_deg: float, beta_deg: float) -
     lift = lambda F: (F[0] * w - F[2] * u) / sym
     return {"drag": (drag(fp) - drag(fj)) / qs, "lift": (lift(fp) - lift(fj)) / qs, "side": (fp[1] - fj[1]) / qs,
             "roll": (mp[0] - mj[0]) / (qs * a["span_ft"]), "pitch": (mp[1] - mj[1]) / (qs * a["chord_ft"]),
-            "yaw": (mp[2] - mj[2]) / (qs * a["span_ft"]), "cd_jsb": drag(fj) / qs}
+            "yaw": (mp[2] - mj[2]) / (qs * a["span_ft"]), "cd_jsb": drag(fj) / qs,
+            "side_jsb": fj[1] / qs, "roll_jsb": mj[0] / (qs * a["span_ft"]), "yaw_jsb": mj[2] / (qs * a["span_ft"])}
 
 
 def test_c172x_sideslip_table_reproduces_jsbsim_at_its_breakpoints(c172x: dict[str, Any]) -> None:
@@ -190,14 +197,20 @@ def test_c172x_sideslip_table_reproduces_jsbsim_at_its_breakpoints(c172x: dict[s
     jsb = Jsb("c172x", c172x["_rest"])
     theta = c172x["_rest"][0]
     assert ss["beta_deg"][0] == 0.0 and all(b2 > b1 for b1, b2 in zip(ss["beta_deg"], ss["beta_deg"][1:]))
-    for b in ss["beta_deg"]:
-        d = _compare(c172x, jsb, theta, b)
+    ds = {b: _compare(c172x, jsb, theta, b) for b in ss["beta_deg"]}
+    for b, d in ds.items():
         # The drag along the plane of symmetry (what decelerates the aircraft) and the tabulated
-        # moments: JSBSim's to round-off at the breakpoints (6 digits written); the side force,
-        # not tabulated, within the criterion's 2 % of its largest value (0.135).
+        # columns: JSBSim's to round-off at the breakpoints (6 digits written); a column not
+        # tabulated within the importer's criterion, 2 % of JSBSim's largest value over the range.
         assert abs(d["drag"]) < 5e-5, (b, d)
-        assert abs(d["yaw"]) < 5e-5 and abs(d["roll"]) < 5e-5, (b, d)
-        assert abs(d["side"]) < 0.02 * 0.135, (b, d)
+        # The rolling moment also carries the reference point's arm times the lift the plant's
+        # form misses in sideslip (cos^2 beta of JSBSim's, docs/jsbsim.md: not carried).
+        y_arm = abs(c172x["aero"].get("ref_yn_ft", 0.0)) / c172x["aero"]["span_ft"]
+        for what, col in (("side", "cy"), ("roll", "croll"), ("yaw", "cn")):
+            tol = 5e-5 if col in ss else 0.02 * max(abs(x[f"{what}_jsb"]) for x in ds.values())
+            if what == "roll":
+                tol += y_arm * abs(d["lift"])
+            assert abs(d[what]) < tol, (b, what, d)
     # Between the breakpoints the linear interpolation holds JSBSim's drag to 2 % of its rise.
     rise = _compare(c172x, jsb, theta, ss["beta_deg"][-1])["cd_jsb"] - _compare(c172x, jsb, theta, 0.0)["cd_jsb"]
     for b1, b2 in zip(ss["beta_deg"], ss["beta_deg"][1:]):
@@ -391,6 +404,11 @@ def test_the_plant_reproduces_jsbsim_s_loads_at_the_breakpoints(c172x: dict[str,
     theta = c172x["_rest"][0]
     jsb = Jsb("c172x", c172x["_rest"])
     states = [(theta, b) for b in a["sideslip"]["beta_deg"]] + [(al, 0.0) for al in (-4.0, 2.0, 6.0, 10.0, 16.0)]
+    # JSBSim's largest rolling and yawing moment increments over the sideslip breakpoints.
+    max_moment = np.zeros(3)
+    for b in a["sideslip"]["beta_deg"]:
+        mb = jsb.loads(*velocity(theta, b, speed))[1] - jsb.loads(*velocity(theta, 0.0, speed))[1]
+        max_moment = np.maximum(max_moment, np.abs(mb))
     for alpha_deg, beta_deg in states:
         fr, mr, (u, v, w) = rollout_loads(c172x, tmp_path, alpha_deg, beta_deg, speed)
         air = math.sqrt(u * u + v * v + w * w)
@@ -398,12 +416,23 @@ def test_the_plant_reproduces_jsbsim_s_loads_at_the_breakpoints(c172x: dict[str,
         assert abs(math.degrees(math.atan2(w, u)) - alpha_deg) < 1e-6 and abs(math.degrees(math.atan2(v, sym)) - beta_deg) < 0.01
         fj, mj = jsb.loads(u, v, w)
         f0, m0 = jsb.loads(*velocity(alpha_deg, 0.0, air))
+        # At zero sideslip the plant's only rolling and yawing moment is its reference point's.
+        _, mr0, _ = rollout_loads(c172x, tmp_path, alpha_deg, 0.0, speed)
+        mr = mr - np.array([mr0[0], 0.0, mr0[2]])
         drag = lambda F: -(F[0] * u + F[2] * w) / sym
         lift = lambda F: (F[0] * w - F[2] * u) / sym
         assert abs(drag(fr) - drag(fj)) < 2e-4 * qs, (alpha_deg, beta_deg, drag(fr), drag(fj))
         assert abs(fr[1] - (fj[1] - f0[1])) < 0.02 * 0.135 * qs, (alpha_deg, beta_deg, fr[1], fj[1])
-        assert abs(mr[2] - (mj[2] - m0[2])) < 2e-4 * qs * a["span_ft"], (alpha_deg, beta_deg, mr[2], mj[2])
-        assert abs(mr[0] - (mj[0] - m0[0])) < 2e-4 * qs * a["span_ft"], (alpha_deg, beta_deg, mr[0], mj[0])
+        # A tabulated moment to 2e-4; one not tabulated within the importer's criterion, 2 % of
+        # JSBSim's largest over the range (docs/jsbsim.md); the rolling moment also carries the
+        # reference point's arm times the lift the plant's form misses in sideslip.
+        ss = a["sideslip"]
+        big = 0.02 * max_moment
+        tol_n = 2e-4 * qs * a["span_ft"] if "cn" in ss else big[2]
+        tol_l = (2e-4 * qs * a["span_ft"] if "croll" in ss else big[0]) + \
+            abs(a.get("ref_yn_ft", 0.0)) * abs(lift(fr) - lift(fj))
+        assert abs(mr[2] - (mj[2] - m0[2])) < tol_n, (alpha_deg, beta_deg, mr[2], mj[2])
+        assert abs(mr[0] - (mj[0] - m0[0])) < tol_l, (alpha_deg, beta_deg, mr[0], mj[0])
         if alpha_deg in a["alpha"]["alpha_deg"]:  # the lift and moment at the alpha table's breakpoints
             assert abs(lift(fr) - lift(fj)) < 5e-4 * qs, (alpha_deg, lift(fr), lift(fj))
             assert abs(mr[1] - mj[1]) < 5e-4 * qs * a["chord_ft"], (alpha_deg, mr[1], mj[1])

@@ -230,8 +230,10 @@ def test_an_airship_s_own_commands_are_traced_and_its_missing_aileron_is_absent(
 
 
 def test_an_aircraft_whose_aerodynamics_reads_no_control_is_refused(tmp_path: Path) -> None:
-    p = subprocess.run([str(TOOL), "import", "ball", "--no-systems", "--out", str(tmp_path / "ball.toml")],
+    # The F450 quadcopter stands on its legs (the ball, the first example, is now refused earlier:
+    # it cannot stand on one contact); its four propellers are its controls.
+    p = subprocess.run([str(TOOL), "import", "F450", "--no-systems", "--out", str(tmp_path / "f450.toml")],
                        capture_output=True, text=True, timeout=300)
     assert p.returncode == 2
     assert "the aerodynamics read no control surface" in p.stderr
-    assert not (tmp_path / "ball.toml").exists()
+    assert not (tmp_path / "f450.toml").exists()

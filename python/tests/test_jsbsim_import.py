@@ -34,7 +34,7 @@ AERO = {"span_ft", "wing_area_ft2", "cl", "cn_beta_per_rad", "cn_r_per_rad", "cy
         "cy_r_per_rad", "chord_ft", "cl_alpha_per_rad", "cd0", "cd_k", "cm0", "cm_alpha_per_rad",
         "cm_q_per_rad", "cm_de_per_rad", "croll_beta_per_rad", "croll_p_per_rad", "croll_r_per_rad",
         "croll_da_per_rad", "cn_p_per_rad", "cn_da_per_rad", "cn_dr_per_rad", "cy_dr_per_rad",
-        "side_parts", "sideslip", "alpha"}
+        "side_parts", "sideslip", "alpha", "ref_yn_ft"}
 SIDE = {"name", "area_ft2", "xn_ft", "cd"}
 CONTROLS = {"rudder_max_deg", "aileron_max_deg", "elevator_max_deg"}
 GEAR_REQ = {"name", "role", "kind", "xn_ft", "yn_ft", "zn_ft", "strut_stiffness_lbf_per_ft",
@@ -149,7 +149,7 @@ def test_output_is_toml_with_only_schema_keys_and_commented(c172x: tuple[dict[st
     assert doc["tire_model"] == "jsbsim"
     assert doc["source"] == "JSBSim 1.3.3, the jsbsim package's aircraft/c172x/c172x.xml"
     assert set(doc["mass"]) == MASS
-    assert set(doc["aero"]) <= AERO and set(doc["aero"]) >= AERO - {"side_parts", "sideslip", "alpha"}
+    assert set(doc["aero"]) <= AERO and set(doc["aero"]) >= AERO - {"side_parts", "sideslip", "alpha", "ref_yn_ft"}
     for p in doc["aero"].get("side_parts", []):
         assert set(p) == SIDE
     assert set(doc["controls"]) == CONTROLS
