@@ -117,16 +117,39 @@ pub fn plot_recorded(scenario: &Path, overrides: &[String], out: &Path) -> Resul
     plot_landing(&sc, &states, out)
 }
 
+/// Each gear unit's legend label, `None` for a unit at the same station as an earlier one (a
+/// bogie's wheels side by side, up to 20 units: one line per station keeps the legends
+/// readable): the first unit's name, with how many more share its station.
+fn station_labels(gear: &[plant::aircraft::Gear]) -> Vec<Option<String>> {
+    let key = |g: &plant::aircraft::Gear| (g.xn_ft.to_bits(), g.yn_ft.to_bits());
+    gear.iter()
+        .enumerate()
+        .map(|(k, g)| {
+            if gear[..k].iter().any(|e| key(e) == key(g)) {
+                return None;
+            }
+            let more = gear[k + 1..].iter().filter(|e| key(e) == key(g)).count();
+            Some(if more == 0 {
+                g.name.clone()
+            } else {
+                format!("{} (+{more} at its station)", g.name)
+            })
+        })
+        .collect()
+}
+
 /// Plots the braked wheels of a brush-law aircraft (`wheels.svg`, `wheels.png`): each one's slip
 /// ratio, the brake torque its pedal asks and the torque applied (the anti-skid's work is the
 /// gap), and each wheel's side force over its load. Nothing for an aircraft without a braked
 /// spinning wheel.
 fn plot_wheels(sc: &Scenario, states: &[bridge::messages::PlantState], out: &Path) -> Result<()> {
+    let stations = station_labels(&sc.aircraft.gear);
     let braked: Vec<(usize, &plant::aircraft::Gear, f64)> = sc
         .aircraft
         .gear
         .iter()
         .enumerate()
+        .filter(|(k, _)| stations[*k].is_some())
         .filter_map(|(k, g)| {
             let b = g.wheel.and_then(|w| w.brake)?;
             Some((k, g, b.torque_max_lbf_ft))
@@ -141,10 +164,11 @@ fn plot_wheels(sc: &Scenario, states: &[bridge::messages::PlantState], out: &Pat
     let mut slip = Vec::new();
     let mut torque = Vec::new();
     for &(k, g, cap) in &braked {
-        slip.push((g.name.clone(), series(&|s| s.wheels[k].slip_ratio)));
+        let name = stations[k].clone().unwrap_or_default();
+        slip.push((name.clone(), series(&|s| s.wheels[k].slip_ratio)));
         let left = g.yn_ft < 0.0;
         torque.push((
-            format!("{} asked", g.name),
+            format!("{name} asked"),
             series(&|s| {
                 // The pilot's pedal or the autobrake's, whichever is larger.
                 let pedal = if left { s.brake_left } else { s.brake_right };
@@ -152,7 +176,7 @@ fn plot_wheels(sc: &Scenario, states: &[bridge::messages::PlantState], out: &Pat
             }),
         ));
         torque.push((
-            format!("{} applied", g.name),
+            format!("{name} applied"),
             series(&|s| s.wheels[k].brake_torque_lbf_ft),
         ));
     }
@@ -161,8 +185,8 @@ fn plot_wheels(sc: &Scenario, states: &[bridge::messages::PlantState], out: &Pat
         .gear
         .iter()
         .enumerate()
-        .filter(|(_, g)| g.wheel.is_some())
-        .map(|(k, g)| {
+        .filter(|(k, g)| g.wheel.is_some() && stations[*k].is_some())
+        .map(|(k, _)| {
             let pts = series(&|s| {
                 let w = &s.wheels[k];
                 if w.fz_lbf > 0.0 {
@@ -171,7 +195,7 @@ fn plot_wheels(sc: &Scenario, states: &[bridge::messages::PlantState], out: &Pat
                     0.0
                 }
             });
-            (g.name.clone(), pts)
+            (stations[k].clone().unwrap_or_default(), pts)
         })
         .collect();
     plot::save_time_history(
