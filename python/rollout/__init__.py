@@ -36,7 +36,7 @@ from ._rollout import Grid, RolloutError
 RolloutError.__module__ = __name__
 
 __all__ = ["RolloutError", "Run", "Sim", "simulate", "roots", "sweep_xn", "sweep_speed", "envelope_case", "Grid",
-           "override_args", "wire_contract"]
+           "override_args", "wire_contract", "fgnetfdm_decode"]
 
 Overrides = Union[Mapping[str, Any], Iterable[str], None]
 """``{KEY: VALUE}``, ``["KEY=VALUE", ...]`` or None."""
@@ -232,6 +232,14 @@ def wire_contract() -> dict[str, Any]:
     (loaned samples, lockstep delivery timeout, backpressure strategy by mode)."""
     contract: dict[str, Any] = json.loads(_rollout.wire_contract())
     return contract
+
+
+def fgnetfdm_decode(packet: bytes) -> dict[str, Any]:
+    """A FlightGear native FDM packet (``FGNetFDM`` version 24, ``net_fdm.hxx``, network byte
+    order) as rollout-view reads it: each field by its header name, a number or a list. A packet
+    of another size or version raises :class:`RolloutError`."""
+    fields: dict[str, Any] = json.loads(_rollout.fgnetfdm_decode(packet))
+    return fields
 
 
 def read_run(out: Union[str, PathLike[str]]) -> dict[str, Any]:

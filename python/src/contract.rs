@@ -174,3 +174,31 @@ pub fn load_scenario(py: Python<'_>, path: PathBuf, overrides: Vec<String>) -> P
     py.detach(|| scenario_json(&path, &overrides).map(|v| v.to_string()))
         .map_err(py_err)
 }
+
+/// A FlightGear native FDM packet (`FGNetFDM` v24) read by `rollout_view`, as JSON: each field
+/// by its `net_fdm.hxx` name, a number or a list (see `rollout.fgnetfdm_decode()`); a packet of
+/// another size or version raises `RolloutError` with why.
+#[pyfunction]
+pub fn fgnetfdm_decode(packet: &[u8]) -> PyResult<String> {
+    use rollout_view::fgnetfdm::{NetFdm, Value};
+    let n = NetFdm::decode(packet).map_err(|e| RolloutError::new_err(e.to_string()))?;
+    let fields = n
+        .fields()
+        .into_iter()
+        .map(|(name, v)| {
+            let mut xs: Vec<serde_json::Value> = match v {
+                Value::U32(x) => x.into_iter().map(|x| json!(x)).collect(),
+                Value::I32(x) => x.into_iter().map(|x| json!(x)).collect(),
+                Value::F32(x) => x.into_iter().map(|x| json!(f64::from(x))).collect(),
+                Value::F64(x) => x.into_iter().map(|x| json!(x)).collect(),
+            };
+            let value = if xs.len() == 1 {
+                xs.remove(0)
+            } else {
+                json!(xs)
+            };
+            (name.to_string(), value)
+        })
+        .collect::<serde_json::Map<_, _>>();
+    Ok(serde_json::Value::Object(fields).to_string())
+}

@@ -359,5 +359,6 @@ fn _rollout(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(contract::wire_contract, m)?)?;
     m.add_function(wrap_pyfunction!(contract::run_names, m)?)?;
     m.add_function(wrap_pyfunction!(contract::load_scenario, m)?)?;
+    m.add_function(wrap_pyfunction!(contract::fgnetfdm_decode, m)?)?;
     Ok(())
 }
