@@ -13,7 +13,7 @@ from .common import MAX_GEAR, refuse
 from .fdm import BANK_MAX_DEG, GEAR_SHARE_MIN, SUPPORTS, Fdm, Rest, resolve, settle_on_gear, stdout_to_stderr, support_lbf, touching
 from .gear import ROLE_RULE, gear_lines, roles, steering
 from .render import AircraftFile, Line, aircraft_file, toml_float
-from .systems import engine_tables, spoiler_table
+from .systems import engine_tables, propulsion_file_tag, spoiler_table
 from .xml import Contact, check_tables, empty_weight, parse_contacts, read_aircraft, tilted_wheels, unmapped_elements
 
 MASS_PROPS = ("mass-slugs", "ixx-slugs_ft2", "iyy-slugs_ft2", "izz-slugs_ft2", "ixz-slugs_ft2",
@@ -77,24 +77,10 @@ def keep_contacts(contacts: list[Contact], xml_path: str, warnings: list[str]) -
 
 def rotors(root: ET.Element, xml_path: Path, root_dir: Path) -> list[str]:
     """The thruster files of ``<propulsion>`` that are rotors (a ``<rotor>`` root element, JSBSim's
-    FGRotor), looked for as FGPropulsion does: the aircraft's ``Engines/`` folder, then the
-    root's ``engine/``."""
-    out: list[str] = []
+    FGRotor), found as JSBSim finds them (:func:`rollout.jsbsim.systems.propulsion_file_tag`)."""
     prop = root.find("propulsion")
-    for th in ([] if prop is None else prop.iter("thruster")):
-        name = th.get("file", "")
-        if not name:
-            continue
-        fname = name if name.endswith(".xml") else name + ".xml"
-        for d in (xml_path.parent / "Engines", root_dir / "engine"):
-            if (d / fname).is_file():
-                try:
-                    if ET.parse(d / fname).getroot().tag == "rotor":
-                        out.append(name)
-                except ET.ParseError as e:
-                    refuse(f"{d / fname}: not well-formed XML: {e}")
-                break
-    return out
+    return [th.get("file", "") for th in ([] if prop is None else prop.iter("thruster"))
+            if th.get("file") and propulsion_file_tag(th.get("file", ""), root_dir, xml_path) == "rotor"]
 
 
 def on_gear(f: Fdm, rest: Rest, contacts: list[Contact], root: ET.Element) -> None:

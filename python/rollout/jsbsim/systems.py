@@ -89,9 +89,29 @@ def _triplet(el: ET.Element | None, names: tuple[str, str, str], scale: dict[str
     return out[0], out[1], out[2]
 
 
+PROPULSION_DIRS = ("Engines", "engines", "Engine", "engine")
+"""The aircraft folder's subfolders JSBSim looks in for an engine or thruster file, in its order,
+before the root's ``engine/`` (FGPropulsion::FindFullPathName)."""
+
+
+def propulsion_file_tag(name: str, root_dir: Path, xml_path: str | Path) -> str | None:
+    """The root element of the engine or thruster file ``name`` (``.xml`` added when missing)
+    where JSBSim finds it: the aircraft folder's :data:`PROPULSION_DIRS`, then ``ROOT/engine/``;
+    None when there is none. Refused if the file is not well-formed."""
+    fname = name if name.endswith(".xml") else name + ".xml"
+    folder = Path(xml_path).parent
+    for cand in [folder / d / fname for d in PROPULSION_DIRS] + [root_dir / "engine" / fname]:
+        if cand.is_file():
+            try:
+                return ET.parse(cand).getroot().tag
+            except ET.ParseError as err:
+                refuse(f"{cand}: not well-formed XML: {err}")
+    return None
+
+
 def parse_thrusters(root: ET.Element, root_dir: Path, xml_path: str) -> list[Thruster]:
-    """Every ``<engine>`` of ``<propulsion>`` with its engine file's kind (the root element of
-    ``ROOT/engine/FILE.xml``, or of the aircraft folder's ``Engines/FILE.xml``) and its thruster."""
+    """Every ``<engine>`` of ``<propulsion>`` with its engine file's kind (its root element, the
+    file found as JSBSim finds it: :func:`propulsion_file_tag`) and its thruster."""
     prop = root.find("propulsion")
     if prop is None:
         return []
@@ -101,14 +121,7 @@ def parse_thrusters(root: ET.Element, root_dir: Path, xml_path: str) -> list[Thr
     for i, e in enumerate(prop.findall("engine")):
         name = e.get("file", "")
         where = f"{xml_path}: <engine file=\"{name}\"> (propulsion/engine[{i}])"
-        kind = "?"
-        for cand in (root_dir / "engine" / f"{name}.xml", Path(xml_path).parent / "Engines" / f"{name}.xml"):
-            if cand.is_file():
-                try:
-                    kind = ET.parse(cand).getroot().tag
-                except ET.ParseError as err:
-                    refuse(f"{cand}: not well-formed XML: {err}")
-                break
+        kind = propulsion_file_tag(name, root_dir, xml_path) or "?"
         th = e.find("thruster")
         tfile = th.get("file", "?") if th is not None else "?"
         loc = th.find("location") if th is not None else None
