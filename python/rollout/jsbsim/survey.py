@@ -92,11 +92,13 @@ def _child(cmd: list[str], timeout_s: float, what: str) -> tuple[subprocess.Comp
 
 
 def _layout(text: str) -> dict[str, Any]:
-    """The gear of an imported file: counts by role and kind, and the wheel that is not a main:
+    """The gear of an imported file (and its rudder's travel, for the survey's rudder step):
+    counts by role and kind, and the wheel that is not a main:
     among the units that touch the runway at rest (the importer's role comment, JSBSim's WOW),
     so a nose-over point ahead of a tail-dragger's mains (the Camel's propeller tip) does not
     make it a tricycle."""
-    gear = tomllib.loads(text).get("gear", [])
+    doc = tomllib.loads(text)
+    gear = doc.get("gear", [])
     wow = re.findall(r'^role = "\w+"\s+#.*JSBSim WOW at rest: (True|False)', text, flags=re.M)
     down = [w == "True" for w in wow] if len(wow) == len(gear) else [True] * len(gear)
     roles = [g["role"] for g, d in zip(gear, down) if d]
@@ -104,6 +106,7 @@ def _layout(text: str) -> dict[str, Any]:
     mains = [g for g in gear if g["role"] == "main"]
     aux = "nose" if "nose" in roles else ("tail" if "tail" in roles else "none")
     return {
+        "rudder_max_deg": float(doc["controls"]["rudder_max_deg"]),
         "units": len(gear),
         "layout": {"nose": "tricycle", "tail": "tail wheel", "none": "no nose or tail wheel"}[aux],
         "main_kinds": sorted({g["kind"] for g in mains}),
@@ -145,7 +148,7 @@ def validate_one(rec: dict[str, Any], out: Path, timeout_s: float) -> None:
     name = rec["aircraft"]
     targets: dict[str, Any] = {}
     speed_kt = VALIDATE_SPEED_KT
-    rudder_max = float(tomllib.loads((out / rec["file"]).read_text())["controls"]["rudder_max_deg"])
+    rudder_max = rec["rudder_max_deg"]
     for maneuver, size in MANEUVERS:
         if maneuver == "rudder-step" and size > RUDDER_SHARE * rudder_max > 0.0:
             # A rudder that travels less than the step (the 787-8's 3.6 deg): the step is its share of the travel.
