@@ -41,6 +41,17 @@ fn run(args: &[&str]) -> (Option<i32>, String) {
 
 const SGS: &str = "configs/aircraft/sgs_1_34.toml";
 
+/// `rollout roots` on the aircraft file `file` at 40 ft/s: exit code and stderr.
+fn roots_at_40_fps(file: &Path) -> (Option<i32>, String) {
+    run(&[
+        "roots",
+        "--aircraft",
+        file.to_str().unwrap(),
+        "--speed-fps",
+        "40",
+    ])
+}
+
 /// A copy in `dir` of the shipped file `src` with its first line starting with `key` replaced by
 /// `line` (removed if empty), named after both.
 fn edited(dir: &Path, src: &str, key: &str, line: &str) -> PathBuf {
@@ -73,13 +84,7 @@ fn a_bad_config_file_exits_2_naming_the_file_the_key_and_the_range() {
     let dir = tmp("config");
     for (line, what) in [("mass_slug = -5.0", "got -5"), ("", "missing")] {
         let file = aircraft_with_mass(&dir, line);
-        let (code, err) = run(&[
-            "roots",
-            "--aircraft",
-            file.to_str().unwrap(),
-            "--speed-fps",
-            "40",
-        ]);
+        let (code, err) = roots_at_40_fps(&file);
         assert_eq!(code, Some(2), "{what}: {err}");
         for part in [
             file.to_str().unwrap(),
@@ -92,9 +97,8 @@ fn a_bad_config_file_exits_2_naming_the_file_the_key_and_the_range() {
     }
 }
 
-/// The shipped c172x with `tables` appended (its `[aero.sideslip]` or `[aero.alpha]`), written
-/// to `dir` as `NAME.toml`.
-/// The shipped c172x import with `tables` in place of its own aero tables.
+/// The shipped c172x import with `tables` in place of its own aero tables, written to `dir` as
+/// `NAME.toml`.
 fn c172x_with(dir: &Path, name: &str, tables: &str) -> PathBuf {
     let text = std::fs::read_to_string(repo("configs/aircraft/jsbsim_c172x.toml")).unwrap();
     let mut own = false;
@@ -163,13 +167,7 @@ fn a_bad_aero_table_exits_2_naming_the_file_the_key_and_why() {
     ];
     for (name, tables, key, why) in cases {
         let file = c172x_with(&dir, name, tables);
-        let (code, err) = run(&[
-            "roots",
-            "--aircraft",
-            file.to_str().unwrap(),
-            "--speed-fps",
-            "40",
-        ]);
+        let (code, err) = roots_at_40_fps(&file);
         assert_eq!(code, Some(2), "{name}: {err}");
         for part in [file.to_str().unwrap(), key, why] {
             assert!(err.contains(part), "{name}: `{part}` not in {err}");
@@ -182,13 +180,7 @@ fn a_bad_aero_table_exits_2_naming_the_file_the_key_and_why() {
         "[aero.sideslip]\nbeta_deg = [0.0, 5.0, 10.0]\ncd = [0.0, 0.0149, 0.0297]\n\n\
          [aero.alpha]\nalpha_deg = [-5.0, 0.0, 10.0]\ncl = [-0.2, 0.27, 1.2]",
     );
-    let (code, err) = run(&[
-        "roots",
-        "--aircraft",
-        good.to_str().unwrap(),
-        "--speed-fps",
-        "40",
-    ]);
+    let (code, err) = roots_at_40_fps(&good);
     assert_eq!(code, Some(0), "{err}");
 }
 
