@@ -142,12 +142,12 @@ impl RkScratch {
 #[derive(Debug, Clone)]
 pub struct Plant {
     ac: Aircraft,
-    gear: [Option<GearData>; MAX_GEAR],
-    n_gear: usize,
-    inertia: DMat3,
-    inertia_inv: DMat3,
+    pub(crate) gear: [Option<GearData>; MAX_GEAR],
+    pub(crate) n_gear: usize,
+    pub(crate) inertia: DMat3,
+    pub(crate) inertia_inv: DMat3,
     /// `1 / mass`, 1/slug: a multiplication in each derivative instead of three divisions.
-    inv_mass_per_slug: f64,
+    pub(crate) inv_mass_per_slug: f64,
     /// The integrated state.
     pub state: State,
     /// Simulated time, s.
@@ -156,19 +156,19 @@ pub struct Plant {
     pub tick: u64,
     heading_unwrapped: f64,
     heading_wrapped: f64,
-    camber: bool,
-    controls: Controls,
+    pub(crate) camber: bool,
+    pub(crate) controls: Controls,
     /// What `controls` ask of each gear unit, by slot (kept with `controls`).
-    wheel_cmd: [WheelCommand; MAX_GEAR],
-    wind_fps: DVec3,
-    runway: Runway,
+    pub(crate) wheel_cmd: [WheelCommand; MAX_GEAR],
+    pub(crate) wind_fps: DVec3,
+    pub(crate) runway: Runway,
     /// Each brush-law wheel's brake, anti-skid and lock state, by slot.
     brakes: [WheelBrake; MAX_GEAR],
     /// Whether any unit has a spinning wheel (`tire_model = "brush"`).
-    spinning: bool,
+    pub(crate) spinning: bool,
     /// Whether the aircraft has engines, spoilers, an autobrake or a failure set: the landing's
     /// systems then run each step. Without them the step is the former one, bit for bit.
-    systems: bool,
+    pub(crate) systems: bool,
     /// Each engine's spool, reverser and failure state, by engine.
     engines: [EngineState; MAX_ENGINES],
     /// Ground spoilers' deployment, 0..1.
@@ -916,6 +916,12 @@ impl Plant {
             }
         }
         self.rk = Some(rk);
+        self.end_step(dt_s);
+    }
+
+    /// The end of a step of `dt_s` whose state is integrated: the clock, the tick and the
+    /// unwrapped heading.
+    pub(crate) fn end_step(&mut self, dt_s: f64) {
         self.time_s = (self.tick + 1) as f64 * dt_s;
         self.tick += 1;
         let q = self.state.att;
@@ -925,6 +931,18 @@ impl Plant {
         );
         self.heading_unwrapped += wrap_pi(yaw - self.heading_wrapped);
         self.heading_wrapped = yaw;
+    }
+
+    /// Whether [`crate::batch::step_all`] steps this plant in lanes with others of its shape
+    /// (the paper's tire law on every unit, no aero table, none of the landing's systems);
+    /// else it steps alone, through [`Plant::step`]. Either way the result is the same.
+    pub fn steps_in_lanes(&self) -> bool {
+        self.lane_shape().is_some()
+    }
+
+    /// The shape the lanes' step branches on, if this plant steps in lanes.
+    pub(crate) fn lane_shape(&self) -> Option<crate::batch::Shape> {
+        crate::batch::Shape::of(self)
     }
 
     /// The state derivative at `x`; also fills `out` with each wheel's forces when given.

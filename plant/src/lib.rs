@@ -8,6 +8,7 @@
 pub mod aero;
 pub mod aircraft;
 pub mod autobrake;
+pub mod batch;
 pub mod brush;
 pub mod config;
 pub mod contact;

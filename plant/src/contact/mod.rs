@@ -77,9 +77,9 @@ pub(crate) struct WheelCommand {
     /// Steering angle of a non-castering unit, rad (0 when it does not steer).
     pub(crate) steer_rad: f64,
     /// `sin` and `cos` of `steer_rad`.
-    steer_sin_cos: (f64, f64),
+    pub(crate) steer_sin_cos: (f64, f64),
     /// Extra friction ratio from the brakes: the unit's side's brake times `brake_mu_max`.
-    brake_mu: f64,
+    pub(crate) brake_mu: f64,
     /// Brake position of the unit's brake group, 0..=1 (`tire_model = "jsbsim"` units).
     brake_pos: f64,
     /// Pedal of the unit's side, 0..=1 (`tire_model = "brush"` units).

@@ -1,0 +1,355 @@
+//! The batched plant: several cases stepped at once, one per SIMD lane, each bit for bit what
+//! [`Plant::step`] gives it.
+//!
+//! The lanes hold the state and every parameter of each case as structure of arrays
+//! ([`lanes::L`]), and the step's arithmetic is the scalar step's, operation for operation in
+//! the same order ([`vec`] is glam's over lanes, [`fast`] the plant's `atan2`), so each lane
+//! rounds as the scalar plant does. A branch of the scalar step becomes a per-lane select:
+//! both sides computed where the lanes disagree, one side where they agree. What has no lane
+//! form (a libm `tanh`, `sin_cos` or `cos`) is called lane by lane, as the scalar step calls it.
+//!
+//! A case steps in lanes when its aircraft has the paper's tire law on every unit, no aero
+//! table and none of the landing's systems (engines, spoilers, autobrake, failures): see
+//! [`Plant::steps_in_lanes`]. The others step through [`Plant::step`] one by one in
+//! [`step_all`], so any set of plants can be stepped by it.
+//!
+//! The lane width is chosen at run time for the processor ([`lane_width`]): 8 with AVX-512,
+//! 4 with AVX2, 2 (SSE2) otherwise.
+
+mod derivative;
+mod fast;
+pub mod lanes;
+mod vec;
+
+use glam::DVec2;
+
+use crate::aircraft::{MAX_GEAR, Mount};
+use crate::dynamics::Plant;
+use crate::state::State;
+use lanes::L;
+use vec::{Q, V2, V3};
+
+pub use derivative::Shape;
+
+/// How a unit is held in yaw, as the lanes' step branches on it (every lane alike).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub(crate) enum UnitKind {
+    /// Fixed in yaw.
+    Fixed,
+    /// Castering with its own dynamics.
+    Castering,
+    /// Steered by the controls.
+    Steerable,
+    /// A skid.
+    Skid,
+}
+
+impl UnitKind {
+    fn of(m: &Mount) -> Option<UnitKind> {
+        match m {
+            Mount::Fixed => Some(UnitKind::Fixed),
+            Mount::Castering(_) => Some(UnitKind::Castering),
+            Mount::Steerable { .. } => Some(UnitKind::Steerable),
+            Mount::Skid => Some(UnitKind::Skid),
+            Mount::Aligned => None,
+        }
+    }
+}
+
+/// The lane widths the batched step is built for.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum LaneWidth {
+    /// Two lanes (SSE2, any x86-64; the portable build elsewhere).
+    Two,
+    /// Four lanes (AVX2).
+    Four,
+    /// Eight lanes (AVX-512F).
+    Eight,
+}
+
+impl LaneWidth {
+    /// Lanes per instruction.
+    pub fn lanes(self) -> usize {
+        match self {
+            LaneWidth::Two => 2,
+            LaneWidth::Four => 4,
+            LaneWidth::Eight => 8,
+        }
+    }
+
+    /// The instruction set the width is built for.
+    pub fn isa(self) -> &'static str {
+        match self {
+            LaneWidth::Two => "sse2",
+            LaneWidth::Four => "avx2",
+            LaneWidth::Eight => "avx512f",
+        }
+    }
+
+    /// The width of `lanes` lanes, if the step is built for it and this processor runs it.
+    pub fn of(lanes: usize) -> Option<LaneWidth> {
+        let w = match lanes {
+            2 => LaneWidth::Two,
+            4 => LaneWidth::Four,
+            8 => LaneWidth::Eight,
+            _ => return None,
+        };
+        (w.lanes() <= LaneWidth::best().lanes()).then_some(w)
+    }
+
+    /// The widest this processor runs.
+    pub fn best() -> LaneWidth {
+        #[cfg(target_arch = "x86_64")]
+        {
+            if std::arch::is_x86_feature_detected!("avx512f") {
+                return LaneWidth::Eight;
+            }
+            if std::arch::is_x86_feature_detected!("avx2") {
+                return LaneWidth::Four;
+            }
+        }
+        LaneWidth::Two
+    }
+}
+
+/// The lane width [`step_all`] uses on this processor: `ROLLOUT_LANES` (2, 4 or 8) when set
+/// and run by it, else [`LaneWidth::best`].
+pub fn lane_width() -> LaneWidth {
+    static W: std::sync::OnceLock<LaneWidth> = std::sync::OnceLock::new();
+    *W.get_or_init(|| {
+        std::env::var("ROLLOUT_LANES")
+            .ok()
+            .and_then(|s| s.trim().parse().ok())
+            .and_then(LaneWidth::of)
+            .unwrap_or_else(LaneWidth::best)
+    })
+}
+
+/// Steps every plant one RK4 step of `dt_s`, each exactly as [`Plant::step`] would: the
+/// plants that step in lanes ([`Plant::steps_in_lanes`]) in groups of one shape, as many per
+/// instruction as [`lane_width`] gives (a group short of a full batch fills its spare lanes
+/// with a copy of its first plant, whose result is dropped); the others one by one.
+pub fn step_all(plants: &mut [&mut Plant], dt_s: f64) {
+    step_all_with(plants, dt_s, lane_width());
+}
+
+/// [`step_all`] at lane width `w`.
+pub fn step_all_with(plants: &mut [&mut Plant], dt_s: f64, w: LaneWidth) {
+    let mut order: Vec<(Shape, usize)> = Vec::with_capacity(plants.len());
+    for (i, p) in plants.iter_mut().enumerate() {
+        match p.lane_shape() {
+            Some(s) => order.push((s, i)),
+            None => p.step(dt_s),
+        }
+    }
+    order.sort();
+    let mut start = 0;
+    while start < order.len() {
+        let shape = order[start].0;
+        let mut end = start;
+        while end < order.len() && end - start < w.lanes() && order[end].0 == shape {
+            end += 1;
+        }
+        let idx: Vec<usize> = order[start..end].iter().map(|o| o.1).collect();
+        step_group(plants, &idx, &shape, dt_s, w);
+        start = end;
+    }
+}
+
+/// Steps the plants `idx` (at most `w` lanes, one shape) together.
+fn step_group(plants: &mut [&mut Plant], idx: &[usize], shape: &Shape, dt_s: f64, w: LaneWidth) {
+    match w {
+        LaneWidth::Two => lanes_2(plants, idx, shape, dt_s),
+        #[cfg(target_arch = "x86_64")]
+        LaneWidth::Four => {
+            // SAFETY: `LaneWidth::of` and `best` hand out `Four` only where the processor
+            // has AVX2.
+            unsafe { lanes_4_avx2(plants, idx, shape, dt_s) }
+        }
+        #[cfg(target_arch = "x86_64")]
+        LaneWidth::Eight => {
+            // SAFETY: `LaneWidth::of` and `best` hand out `Eight` only where the processor
+            // has AVX-512F.
+            unsafe { lanes_8_avx512(plants, idx, shape, dt_s) }
+        }
+        #[cfg(not(target_arch = "x86_64"))]
+        _ => lanes_2(plants, idx, shape, dt_s),
+    }
+}
+
+fn lanes_2(plants: &mut [&mut Plant], idx: &[usize], shape: &Shape, dt_s: f64) {
+    step_lanes::<2>(plants, idx, shape, dt_s);
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn lanes_4_avx2(plants: &mut [&mut Plant], idx: &[usize], shape: &Shape, dt_s: f64) {
+    step_lanes::<4>(plants, idx, shape, dt_s);
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx512f")]
+fn lanes_8_avx512(plants: &mut [&mut Plant], idx: &[usize], shape: &Shape, dt_s: f64) {
+    step_lanes::<8>(plants, idx, shape, dt_s);
+}
+
+/// The integrated state of `N` lanes (the first `n` units of each per-unit array used).
+#[derive(Clone, Copy)]
+pub(crate) struct LaneState<const N: usize> {
+    pub(crate) pos: V3<N>,
+    pub(crate) att: Q<N>,
+    pub(crate) vel: V3<N>,
+    pub(crate) omega: V3<N>,
+    pub(crate) caster: [L<N>; MAX_GEAR],
+    pub(crate) caster_rate: [L<N>; MAX_GEAR],
+    pub(crate) stick: [V2<N>; MAX_GEAR],
+    pub(crate) wheel_omega: [L<N>; MAX_GEAR],
+}
+
+impl<const N: usize> LaneState<N> {
+    const ZERO: LaneState<N> = LaneState {
+        pos: V3::ZERO,
+        att: Q {
+            x: L::ZERO,
+            y: L::ZERO,
+            z: L::ZERO,
+            w: L::ZERO,
+        },
+        vel: V3::ZERO,
+        omega: V3::ZERO,
+        caster: [L::ZERO; MAX_GEAR],
+        caster_rate: [L::ZERO; MAX_GEAR],
+        stick: [V2::ZERO; MAX_GEAR],
+        wheel_omega: [L::ZERO; MAX_GEAR],
+    };
+
+    #[inline(always)]
+    fn gather(s: &[&State; N], n: usize) -> LaneState<N> {
+        let mut x = LaneState::ZERO;
+        x.pos = V3::gather(|j| s[j].pos_ft);
+        x.att = Q::gather(|j| s[j].att);
+        x.vel = V3::gather(|j| s[j].vel_fps);
+        x.omega = V3::gather(|j| s[j].omega_rps);
+        for i in 0..n {
+            x.caster[i] = L(std::array::from_fn(|j| s[j].caster_rad[i]));
+            x.caster_rate[i] = L(std::array::from_fn(|j| s[j].caster_rate_rps[i]));
+            x.stick[i] = V2::gather(|j| s[j].stick_ft[i]);
+            x.wheel_omega[i] = L(std::array::from_fn(|j| s[j].wheel_omega_radps[i]));
+        }
+        x
+    }
+
+    #[inline(always)]
+    fn scatter(&self, j: usize, n: usize, s: &mut State) {
+        s.pos_ft = self.pos.lane(j);
+        s.att = self.att.lane(j);
+        s.vel_fps = self.vel.lane(j);
+        s.omega_rps = self.omega.lane(j);
+        for i in 0..n {
+            s.caster_rad[i] = self.caster[i].0[j];
+            s.caster_rate_rps[i] = self.caster_rate[i].0[j];
+            s.stick_ft[i] = DVec2::new(self.stick[i].x.0[j], self.stick[i].y.0[j]);
+            s.wheel_omega_radps[i] = self.wheel_omega[i].0[j];
+        }
+    }
+
+    /// `State::axpy_into`: `out = self + k d` over the first `n` units.
+    #[inline(always)]
+    fn axpy_into(&self, k: f64, d: &LaneState<N>, n: usize, out: &mut LaneState<N>) {
+        out.pos = self.pos + k * d.pos;
+        out.att = self.att.plus(d.att.scale(k));
+        out.vel = self.vel + k * d.vel;
+        out.omega = self.omega + k * d.omega;
+        for i in 0..n {
+            out.caster[i] = self.caster[i] + k * d.caster[i];
+            out.caster_rate[i] = self.caster_rate[i] + k * d.caster_rate[i];
+            out.stick[i] = self.stick[i].axpy(k, d.stick[i]);
+            out.wheel_omega[i] = self.wheel_omega[i] + k * d.wheel_omega[i];
+        }
+    }
+}
+
+/// RK4's weighted sum of one component, as [`Plant::step`] writes it:
+/// `x + dt/6 (k1 + 2 k2 + 2 k3 + k4)`.
+#[inline(always)]
+fn rk_sum<const N: usize>(h6: f64, x: L<N>, k: [L<N>; 4]) -> L<N> {
+    x + h6 * (k[0] + 2.0 * k[1] + 2.0 * k[2] + k[3])
+}
+
+#[inline(always)]
+fn rk_sum3<const N: usize>(h6: f64, x: V3<N>, k: [V3<N>; 4]) -> V3<N> {
+    x + h6 * (k[0] + 2.0 * k[1] + 2.0 * k[2] + k[3])
+}
+
+/// One RK4 step of the plants `idx` in `N` lanes.
+#[inline(always)]
+fn step_lanes<const N: usize>(plants: &mut [&mut Plant], idx: &[usize], shape: &Shape, dt_s: f64) {
+    debug_assert!(!idx.is_empty() && idx.len() <= N);
+    let lane = |j: usize| idx[j.min(idx.len() - 1)];
+    let n = shape.n_gear;
+    let (params, x0) = {
+        let ps: [&Plant; N] = std::array::from_fn(|j| &*plants[lane(j)]);
+        let states: [&State; N] = std::array::from_fn(|j| &ps[j].state);
+        (
+            derivative::Params::gather(&ps, shape),
+            LaneState::gather(&states, n),
+        )
+    };
+    let mut k1 = LaneState::ZERO;
+    let mut k2 = LaneState::ZERO;
+    let mut k3 = LaneState::ZERO;
+    let mut k4 = LaneState::ZERO;
+    let mut x = LaneState::ZERO;
+    derivative::derivative(&params, shape, &x0, &mut k1);
+    x0.axpy_into(0.5 * dt_s, &k1, n, &mut x);
+    derivative::derivative(&params, shape, &x, &mut k2);
+    x0.axpy_into(0.5 * dt_s, &k2, n, &mut x);
+    derivative::derivative(&params, shape, &x, &mut k3);
+    x0.axpy_into(dt_s, &k3, n, &mut x);
+    derivative::derivative(&params, shape, &x, &mut k4);
+    let h6 = dt_s / 6.0;
+    let mut s = x0;
+    s.pos = rk_sum3(h6, s.pos, [k1.pos, k2.pos, k3.pos, k4.pos]);
+    // (s.att + (k1 + k2 2 + k3 2 + k4) (dt/6)).normalize()
+    let ksum = k1
+        .att
+        .plus(k2.att.scale(2.0))
+        .plus(k3.att.scale(2.0))
+        .plus(k4.att);
+    s.att = s.att.plus(ksum.scale(h6)).normalize();
+    s.vel = rk_sum3(h6, s.vel, [k1.vel, k2.vel, k3.vel, k4.vel]);
+    s.omega = rk_sum3(h6, s.omega, [k1.omega, k2.omega, k3.omega, k4.omega]);
+    for i in 0..n {
+        s.caster[i] = rk_sum(h6, s.caster[i], [k1.caster[i], k2.caster[i], k3.caster[i], k4.caster[i]]);
+        s.caster_rate[i] = rk_sum(
+            h6,
+            s.caster_rate[i],
+            [k1.caster_rate[i], k2.caster_rate[i], k3.caster_rate[i], k4.caster_rate[i]],
+        );
+        let st = [k1.stick[i], k2.stick[i], k3.stick[i], k4.stick[i]];
+        s.stick[i] = V2::new(
+            rk_sum(h6, s.stick[i].x, st.map(|v| v.x)),
+            rk_sum(h6, s.stick[i].y, st.map(|v| v.y)),
+        );
+        s.wheel_omega[i] = rk_sum(
+            h6,
+            s.wheel_omega[i],
+            [k1.wheel_omega[i], k2.wheel_omega[i], k3.wheel_omega[i], k4.wheel_omega[i]],
+        );
+        if shape.units[i] == UnitKind::Castering {
+            let stop = params.gear[i].stop;
+            let over = s.caster[i].gt(stop);
+            let under = s.caster[i].lt(-stop);
+            s.caster[i] = over.select(stop, under.select(-stop, s.caster[i]));
+            s.caster_rate[i] = over.select(
+                s.caster_rate[i].min_s(0.0),
+                under.select(s.caster_rate[i].max_s(0.0), s.caster_rate[i]),
+            );
+        }
+    }
+    for (j, &p) in idx.iter().enumerate() {
+        let plant = &mut *plants[p];
+        s.scatter(j, n, &mut plant.state);
+        plant.end_step(dt_s);
+    }
+}
