@@ -1,11 +1,12 @@
 //! The state derivative of `N` lanes: [`crate::dynamics::Plant`]'s derivative for the paper's
 //! tire law, operation for operation (`plant::contact`, `plant::tire`, `plant::aero`).
 
+use super::LANE_UNITS;
 use crate::aero::MIN_AIRSPEED_FPS;
-use crate::aircraft::{MAX_GEAR, Mount};
-use crate::contact::{STICK_OFF_FPS, STICK_RELAX_PER_S, plastic_share, stick_weight};
+use crate::aircraft::Mount;
+use crate::contact::{STICK_OFF_FPS, STICK_RELAX_PER_S, plastic_share};
 use crate::dynamics::Plant;
-use crate::tire::{V_REG_FPS, trail_fraction};
+use crate::tire::V_REG_FPS;
 use crate::units::{G_FPS2, RHO_SL_SLUG_PER_FT3};
 
 use super::fast;
@@ -19,7 +20,7 @@ use super::{LaneState, UnitKind};
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]
 pub struct Shape {
     pub(crate) n_gear: usize,
-    pub(crate) units: [UnitKind; MAX_GEAR],
+    pub(crate) units: [UnitKind; LANE_UNITS],
     pub(crate) camber: bool,
     pub(crate) crossflow_parts: usize,
     pub(crate) ref_yn: bool,
@@ -31,10 +32,16 @@ impl Shape {
     /// The shape of `p`, if it steps in lanes.
     pub(crate) fn of(p: &Plant) -> Option<Shape> {
         let ac = p.aircraft();
-        if p.n_gear == 0 || p.systems || p.spinning || ac.aero.sideslip().is_some() || ac.aero.alpha().is_some() {
+        if p.n_gear == 0
+            || p.n_gear > LANE_UNITS
+            || p.systems
+            || p.spinning
+            || ac.aero.sideslip().is_some()
+            || ac.aero.alpha().is_some()
+        {
             return None;
         }
-        let mut units = [UnitKind::Fixed; MAX_GEAR];
+        let mut units = [UnitKind::Fixed; LANE_UNITS];
         for (i, u) in units.iter_mut().enumerate().take(p.n_gear) {
             let g = p.gear[i].as_ref()?;
             if g.jsbsim.is_some() || g.wheel.is_some() {
@@ -113,7 +120,7 @@ struct AeroLanes<const N: usize> {
 
 /// Everything but the state a derivative of `N` lanes reads.
 pub(crate) struct Params<const N: usize> {
-    pub(crate) gear: [GearLanes<N>; MAX_GEAR],
+    pub(crate) gear: [GearLanes<N>; LANE_UNITS],
     aero: AeroLanes<N>,
     mass_g: L<N>,
     inv_mass: L<N>,
@@ -129,6 +136,86 @@ pub(crate) struct Params<const N: usize> {
     elevator: L<N>,
 }
 
+impl<const N: usize> GearLanes<N> {
+    const ZERO: GearLanes<N> = GearLanes {
+        pos: V3::ZERO,
+        k: L::ZERO,
+        c: L::ZERO,
+        y_alpha: L::ZERO,
+        alpha_max: L::ZERO,
+        mu: L::ZERO,
+        n_alpha: L::ZERO,
+        y_gamma: L::ZERO,
+        aligning: L::ZERO,
+        camber_sign: L::ZERO,
+        anti_skid: B([0; N]),
+        omega: L::ZERO,
+        zeta: L::ZERO,
+        stop: L::ZERO,
+        locked: B([0; N]),
+        steer_rad: L::ZERO,
+        steer_sin: L::ZERO,
+        steer_cos: L::ZERO,
+        brake_mu: L::ZERO,
+    };
+}
+
+const fn m3_zero<const N: usize>() -> M3<N> {
+    M3 {
+        x_axis: V3::ZERO,
+        y_axis: V3::ZERO,
+        z_axis: V3::ZERO,
+    }
+}
+
+impl<const N: usize> Params<N> {
+    /// Every parameter zero: the scratch before its first gather.
+    pub(crate) const ZERO: Params<N> = Params {
+        gear: [GearLanes::ZERO; LANE_UNITS],
+        aero: AeroLanes {
+            wing_area: L::ZERO,
+            span: L::ZERO,
+            chord: L::ZERO,
+            cd_area: L::ZERO,
+            cy_beta: L::ZERO,
+            croll_beta: L::ZERO,
+            cn_beta: L::ZERO,
+            cy_r: L::ZERO,
+            cy_dr: L::ZERO,
+            croll_p: L::ZERO,
+            croll_r: L::ZERO,
+            croll_da: L::ZERO,
+            cn_r: L::ZERO,
+            cn_p: L::ZERO,
+            cn_da: L::ZERO,
+            cn_dr: L::ZERO,
+            cl: L::ZERO,
+            cl_alpha: L::ZERO,
+            cd0: L::ZERO,
+            cd_k: L::ZERO,
+            cm0: L::ZERO,
+            cm_alpha: L::ZERO,
+            cm_q: L::ZERO,
+            cm_de: L::ZERO,
+            part_cd_area: [L::ZERO; crate::aircraft::MAX_SIDE_PARTS],
+            part_xn: [L::ZERO; crate::aircraft::MAX_SIDE_PARTS],
+            ref_yn: L::ZERO,
+        },
+        mass_g: L::ZERO,
+        inv_mass: L::ZERO,
+        inertia: m3_zero(),
+        inertia_inv: m3_zero(),
+        mu_max: L::ZERO,
+        mu_slide: L::ZERO,
+        cross_slope: L::ZERO,
+        gravity_dir: V3::ZERO,
+        wind: V3::ZERO,
+        rudder: L::ZERO,
+        aileron: L::ZERO,
+        elevator: L::ZERO,
+    };
+}
+
 /// Lane `j` of `f(plant j)`.
 #[inline(always)]
 fn g<const N: usize>(ps: &[&Plant; N], f: impl Fn(&Plant) -> f64) -> L<N> {
@@ -137,13 +224,13 @@ fn g<const N: usize>(ps: &[&Plant; N], f: impl Fn(&Plant) -> f64) -> L<N> {
 
 #[inline(always)]
 fn gb<const N: usize>(ps: &[&Plant; N], f: impl Fn(&Plant) -> bool) -> B<N> {
-    B(std::array::from_fn(|j| f(ps[j])))
+    B::from_fn(|j| f(ps[j]))
 }
 
 impl<const N: usize> Params<N> {
-    /// The parameters of plants `ps`, all of shape `shape`.
+    /// The parameters of plants `ps`, all of shape `shape`, written in place.
     #[inline(always)]
-    pub(crate) fn gather(ps: &[&Plant; N], shape: &Shape) -> Params<N> {
+    pub(crate) fn gather(&mut self, ps: &[&Plant; N], shape: &Shape) {
         let unit = |i: usize| {
             let gd = |p: &Plant| p.gear[i].expect("a lane's unit");
             let caster = |p: &Plant, f: fn(&crate::aircraft::Caster) -> f64| match gd(p).mount {
@@ -172,17 +259,15 @@ impl<const N: usize> Params<N> {
                 brake_mu: g(ps, |p| p.wheel_cmd[i].brake_mu),
             }
         };
-        let first = unit(0);
-        let mut gear = [first; MAX_GEAR];
-        for (i, gl) in gear.iter_mut().enumerate().take(shape.n_gear).skip(1) {
-            *gl = unit(i);
+        for i in 0..shape.n_gear {
+            self.gear[i] = unit(i);
         }
         let a = |f: fn(&crate::aircraft::Aero) -> f64| g(ps, |p| f(&p.aircraft().aero));
         let parts = shape.crossflow_parts;
         let part = |k: usize, f: fn(&crate::aircraft::CrossflowPart) -> f64| {
             g(ps, |p| f(&p.aircraft().aero.crossflow().parts()[k]))
         };
-        let aero = AeroLanes {
+        self.aero = AeroLanes {
             wing_area: a(|a| a.wing_area_ft2),
             span: a(|a| a.span_ft),
             chord: a(|a| a.chord_ft),
@@ -208,29 +293,33 @@ impl<const N: usize> Params<N> {
             cm_q: a(|a| a.cm_q_per_rad),
             cm_de: a(|a| a.cm_de_per_rad),
             part_cd_area: std::array::from_fn(|k| {
-                if k < parts { part(k, |p| p.cd_area_ft2) } else { L::ZERO }
+                if k < parts {
+                    part(k, |p| p.cd_area_ft2)
+                } else {
+                    L::ZERO
+                }
             }),
             part_xn: std::array::from_fn(|k| {
-                if k < parts { part(k, |p| p.xn_ft) } else { L::ZERO }
+                if k < parts {
+                    part(k, |p| p.xn_ft)
+                } else {
+                    L::ZERO
+                }
             }),
             ref_yn: a(|a| a.ref_yn_ft.unwrap_or(0.0)),
         };
-        Params {
-            gear,
-            aero,
-            mass_g: g(ps, |p| p.aircraft().mass.mass_slug * G_FPS2),
-            inv_mass: g(ps, |p| p.inv_mass_per_slug),
-            inertia: M3::gather(|j| ps[j].inertia),
-            inertia_inv: M3::gather(|j| ps[j].inertia_inv),
-            mu_max: g(ps, |p| p.runway.mu_max),
-            mu_slide: g(ps, |p| p.runway.mu_slide),
-            cross_slope: g(ps, |p| p.runway.cross_slope_pct),
-            gravity_dir: V3::gather(|j| ps[j].runway.gravity_dir()),
-            wind: V3::gather(|j| ps[j].wind_fps),
-            rudder: g(ps, |p| p.controls.rudder_rad),
-            aileron: g(ps, |p| p.controls.aileron_rad),
-            elevator: g(ps, |p| p.controls.elevator_rad),
-        }
+        self.mass_g = g(ps, |p| p.aircraft().mass.mass_slug * G_FPS2);
+        self.inv_mass = g(ps, |p| p.inv_mass_per_slug);
+        self.inertia = M3::gather(|j| ps[j].inertia);
+        self.inertia_inv = M3::gather(|j| ps[j].inertia_inv);
+        self.mu_max = g(ps, |p| p.runway.mu_max);
+        self.mu_slide = g(ps, |p| p.runway.mu_slide);
+        self.cross_slope = g(ps, |p| p.runway.cross_slope_pct);
+        self.gravity_dir = V3::gather(|j| ps[j].runway.gravity_dir());
+        self.wind = V3::gather(|j| ps[j].wind_fps);
+        self.rudder = g(ps, |p| p.controls.rudder_rad);
+        self.aileron = g(ps, |p| p.controls.aileron_rad);
+        self.elevator = g(ps, |p| p.controls.elevator_rad);
     }
 }
 
@@ -261,10 +350,7 @@ fn crown<const N: usize>(cross_slope: L<N>, y: L<N>) -> (L<N>, L<N>) {
     let h = (y * y + R * R).sqrt();
     let depth = c * (h - R);
     let tilt = c * y / h;
-    (
-        flat.select(L::ZERO, depth),
-        flat.select(L::ZERO, tilt),
-    )
+    (flat.select(L::ZERO, depth), flat.select(L::ZERO, tilt))
 }
 
 /// `Ground::sink_rate`.
@@ -284,6 +370,25 @@ fn normal_force<const N: usize>(tilt: L<N>, fz: L<N>) -> V3<N> {
         level.select(L::ZERO, tilt * k),
         level.select(-fz, -k),
     )
+}
+
+/// `tire::trail_fraction` over lanes.
+#[inline(always)]
+fn trail<const N: usize>(x: L<N>) -> L<N> {
+    let slid = x.ge_s(1.0);
+    let x = x.max_s(0.0);
+    let r = 1.0 - x;
+    slid.select(L::ZERO, r * r * r / (r + x * x / 3.0))
+}
+
+/// `contact::stick_weight` over lanes.
+#[inline(always)]
+fn stick_w<const N: usize>(s: L<N>) -> L<N> {
+    use crate::contact::STICK_FULL_FPS;
+    let t = (STICK_OFF_FPS - s) / (STICK_OFF_FPS - STICK_FULL_FPS);
+    let blend = t * t * (3.0 - 2.0 * t);
+    s.le_s(STICK_FULL_FPS)
+        .select(L::splat(1.0), s.ge_s(STICK_OFF_FPS).select(L::ZERO, blend))
 }
 
 /// `TireModel::forces` over lanes: `(fx, fy, mz)`.
@@ -311,7 +416,7 @@ fn tire_forces<const N: usize>(
     let inside = (fx * fx + fy * fy).le(limit2);
     let cap = (t.y_alpha * t.alpha_max * fz).min((limit2 - fx * fx).sqrt());
     let x = cap.gt_s(0.0).select(fy_slip.abs() / cap, L::splat(1.0));
-    let mz_in = mz_full * x.map(trail_fraction);
+    let mz_in = mz_full * trail(x);
     if inside.all() {
         return (fx, fy, mz_in);
     }
@@ -379,10 +484,7 @@ fn static_friction<const N: usize>(
     let len2 = f.length_squared();
     let over = len2.gt(limit * limit);
     let scale = limit / len2.sqrt();
-    let f = V2::new(
-        over.select(f.x * scale, f.x),
-        over.select(f.y * scale, f.y),
-    );
+    let f = V2::new(over.select(f.x * scale, f.x), over.select(f.y * scale, f.y));
     (f, dz)
 }
 
@@ -427,8 +529,7 @@ fn contact<const N: usize>(
         let sp = vp_body.truncate().length();
         let eq = fast::atan2(vp_body.y, vp_body.x);
         let s = sp / (sp + V_REG_FPS);
-        let acc = s * (t.omega * t.omega) * fast::wrap(eq - psi)
-            - 2.0 * t.zeta * t.omega * rate;
+        let acc = s * (t.omega * t.omega) * fast::wrap(eq - psi) - 2.0 * t.zeta * t.omega * rate;
         let pinned = (psi.ge(t.stop).and(acc.gt_s(0.0)).and(rate.ge_s(0.0)))
             .or(psi.le(-t.stop).and(acc.lt_s(0.0)).and(rate.le_s(0.0)));
         let acc = pinned.select(L::ZERO, acc);
@@ -460,7 +561,7 @@ fn contact<const N: usize>(
             let mut sn = L::ZERO;
             let mut cs = L::ZERO;
             for j in 0..N {
-                if !unsteered.0[j] {
+                if !unsteered.lane(j) {
                     (sn.0[j], cs.0[j]) = steer.0[j].sin_cos();
                 }
             }
@@ -486,7 +587,7 @@ fn contact<const N: usize>(
         (k * u, k * v, L::ZERO)
     };
     let moving = speed2.ge_s(STICK_OFF_FPS * STICK_OFF_FPS);
-    let w = moving.select(L::ZERO, speed2.sqrt().map(stick_weight));
+    let w = moving.select(L::ZERO, stick_w(speed2.sqrt()));
     let sticks = w.gt_s(0.0);
     let mut stick_fps = relaxed;
     if sticks.any() {
@@ -573,7 +674,7 @@ fn aero_loads<const N: usize>(
     let cross_ft_lbf = -half_rho * cross_moment;
     let alpha_air = fast::atan2(w, u.abs());
     let alpha = alpha_air.clamp(L::splat(-ALPHA_LIMIT_RAD), L::splat(ALPHA_LIMIT_RAD));
-    let held: B<N> = B(std::array::from_fn(|i| alpha.0[i] != alpha_air.0[i]));
+    let held = alpha.eq(alpha_air).not();
     let has_sym = sym.gt_s(0.0);
     let inv_sym = 1.0 / sym;
     let sin_alpha = held.select(

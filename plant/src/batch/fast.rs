@@ -1,10 +1,8 @@
 //! [`crate::fastmath`] and the plant's angle wrap over lanes, each lane's result the scalar
 //! function's to the bit.
 
-use std::array;
-
 use super::lanes::{B, L};
-use crate::fastmath::{self, ATAN_POLY, OCTANT, TAN_PI_8};
+use crate::fastmath::{ATAN_POLY, OCTANT, TAN_PI_8};
 use crate::state::wrap_pi;
 
 /// [`fastmath::atan2`] lane by lane: its polynomial on every lane at once, the standard
@@ -15,9 +13,11 @@ pub fn atan2<const N: usize>(y: L<N>, x: L<N>) -> L<N> {
     let steep = ay.gt(ax);
     let lo = steep.select(ax, ay);
     let hi = steep.select(ay, ax);
-    let special: B<N> = B(array::from_fn(|i| {
-        !(hi.0[i] > 0.0 && hi.0[i] < f64::INFINITY && lo.0[i] >= 0.0)
-    }));
+    let special = hi
+        .gt_s(0.0)
+        .and(hi.lt_s(f64::INFINITY))
+        .and(lo.ge_s(0.0))
+        .not();
     let fold = lo.gt(TAN_PI_8 * hi);
     let t = fold.select((lo - hi) / (lo + hi), lo / hi);
     let neg_x = x.lt_s(0.0);
@@ -35,25 +35,20 @@ pub fn atan2<const N: usize>(y: L<N>, x: L<N>) -> L<N> {
     let r2 = q4 + ATAN_POLY[10] * z2;
     let p = (r0 + r1 * z4) + r2 * z8;
     let a = t + tz * p;
-    let mut k_hi = L::ZERO;
-    let mut k_lo = L::ZERO;
-    let mut neg = B::splat(false);
-    for i in 0..N {
-        let f = usize::from(fold.0[i]);
-        let (j, n) = match (steep.0[i], neg_x.0[i]) {
-            (false, false) => (f, false),
-            (true, false) => (2 - f, true),
-            (false, true) => (4 - f, true),
-            (true, true) => (2 + f, false),
-        };
-        (k_hi.0[i], k_lo.0[i]) = OCTANT[j];
-        neg.0[i] = n;
-    }
+    // K = j pi/4 and the sign of atan(t) from the octant, as the scalar match chooses them:
+    // (steep, x < 0) = (no, no): j = f; (yes, no): 2 - f, negated; (no, yes): 4 - f, negated;
+    // (yes, yes): 2 + f.
+    let o = |j: usize| (L::splat(OCTANT[j].0), L::splat(OCTANT[j].1));
+    let pick = |m: B<N>, a: (L<N>, L<N>), b: (L<N>, L<N>)| (m.select(a.0, b.0), m.select(a.1, b.1));
+    let right = pick(steep, pick(fold, o(1), o(2)), pick(fold, o(1), o(0)));
+    let left = pick(steep, pick(fold, o(3), o(2)), pick(fold, o(3), o(4)));
+    let (k_hi, k_lo) = pick(neg_x, left, right);
+    let neg = B(std::array::from_fn(|i| steep.0[i] ^ neg_x.0[i]));
     let r = (neg.select(-a, a) + k_lo) + k_hi;
-    let mut out = L(array::from_fn(|i| if y.0[i].is_sign_negative() { -r.0[i] } else { r.0[i] }));
+    let mut out = y.sign_negative().select(-r, r);
     if special.any() {
         for i in 0..N {
-            if special.0[i] {
+            if special.lane(i) {
                 out.0[i] = y.0[i].atan2(x.0[i]);
             }
         }
@@ -64,7 +59,18 @@ pub fn atan2<const N: usize>(y: L<N>, x: L<N>) -> L<N> {
 /// [`fastmath::tanh`] lane by lane: `+/-1` from 20 on without the call, libm's between.
 #[inline(always)]
 pub fn tanh<const N: usize>(x: L<N>) -> L<N> {
-    x.map(fastmath::tanh)
+    let high = x.ge_s(20.0);
+    let low = x.le_s(-20.0);
+    let mut out = high.select(L::splat(1.0), L::splat(-1.0));
+    let mid = high.or(low).not();
+    if mid.any() {
+        for i in 0..N {
+            if mid.lane(i) {
+                out.0[i] = x.0[i].tanh();
+            }
+        }
+    }
+    out
 }
 
 /// The plant's angle wrap into `[-pi, pi)` lane by lane (every lane of a step is in range:
@@ -72,15 +78,17 @@ pub fn tanh<const N: usize>(x: L<N>) -> L<N> {
 #[inline(always)]
 pub fn wrap<const N: usize>(a: L<N>) -> L<N> {
     use std::f64::consts::PI;
-    let inside: B<N> = B(array::from_fn(|i| (-PI..PI).contains(&a.0[i])));
+    let inside = a.ge_s(-PI).and(a.lt_s(PI));
     if inside.all() { a } else { a.map(wrap_pi) }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::fastmath;
     use rand_chacha::ChaCha8Rng;
     use rand_chacha::rand_core::{Rng, SeedableRng};
+    use std::array;
 
     fn unit(rng: &mut ChaCha8Rng) -> f64 {
         (rng.next_u64() >> 11) as f64 / (1u64 << 53) as f64
@@ -89,7 +97,15 @@ mod tests {
     #[test]
     fn atan2_over_lanes_is_the_scalar_function_to_the_bit_special_cases_included() {
         let mut rng = ChaCha8Rng::seed_from_u64(36);
-        let specials = [0.0, -0.0, f64::INFINITY, f64::NEG_INFINITY, f64::NAN, 1e-300, -1e300];
+        let specials = [
+            0.0,
+            -0.0,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::NAN,
+            1e-300,
+            -1e300,
+        ];
         for k in 0..20_000 {
             let pick = |rng: &mut ChaCha8Rng| -> f64 {
                 if rng.next_u64() % 10 == 0 {

@@ -13,8 +13,8 @@
 //! [`Plant::steps_in_lanes`]. The others step through [`Plant::step`] one by one in
 //! [`step_all`], so any set of plants can be stepped by it.
 //!
-//! The lane width is chosen at run time for the processor ([`lane_width`]): 8 with AVX-512,
-//! 4 with AVX2, 2 (SSE2) otherwise.
+//! The lane width is chosen at run time for the processor ([`lane_width`]): 8 with AVX-512F,
+//! 4 with AVX2; without either each plant steps alone.
 
 mod derivative;
 mod fast;
@@ -23,7 +23,7 @@ mod vec;
 
 use glam::DVec2;
 
-use crate::aircraft::{MAX_GEAR, Mount};
+use crate::aircraft::Mount;
 use crate::dynamics::Plant;
 use crate::state::State;
 use lanes::L;
@@ -59,8 +59,9 @@ impl UnitKind {
 /// The lane widths the batched step is built for.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum LaneWidth {
-    /// Two lanes (SSE2, any x86-64; the portable build elsewhere).
-    Two,
+    /// One lane: a processor without AVX2 steps each plant alone ([`Plant::step`]; SSE2's two
+    /// lanes were measured slower than the scalar step, `docs/bench.md`).
+    One,
     /// Four lanes (AVX2).
     Four,
     /// Eight lanes (AVX-512F).
@@ -71,7 +72,7 @@ impl LaneWidth {
     /// Lanes per instruction.
     pub fn lanes(self) -> usize {
         match self {
-            LaneWidth::Two => 2,
+            LaneWidth::One => 1,
             LaneWidth::Four => 4,
             LaneWidth::Eight => 8,
         }
@@ -80,7 +81,7 @@ impl LaneWidth {
     /// The instruction set the width is built for.
     pub fn isa(self) -> &'static str {
         match self {
-            LaneWidth::Two => "sse2",
+            LaneWidth::One => "none",
             LaneWidth::Four => "avx2",
             LaneWidth::Eight => "avx512f",
         }
@@ -89,7 +90,7 @@ impl LaneWidth {
     /// The width of `lanes` lanes, if the step is built for it and this processor runs it.
     pub fn of(lanes: usize) -> Option<LaneWidth> {
         let w = match lanes {
-            2 => LaneWidth::Two,
+            1 => LaneWidth::One,
             4 => LaneWidth::Four,
             8 => LaneWidth::Eight,
             _ => return None,
@@ -108,11 +109,11 @@ impl LaneWidth {
                 return LaneWidth::Four;
             }
         }
-        LaneWidth::Two
+        LaneWidth::One
     }
 }
 
-/// The lane width [`step_all`] uses on this processor: `ROLLOUT_LANES` (2, 4 or 8) when set
+/// The lane width [`step_all`] uses on this processor: `ROLLOUT_LANES` (1, 4 or 8) when set
 /// and run by it, else [`LaneWidth::best`].
 pub fn lane_width() -> LaneWidth {
     static W: std::sync::OnceLock<LaneWidth> = std::sync::OnceLock::new();
@@ -156,42 +157,101 @@ pub fn step_all_with(plants: &mut [&mut Plant], dt_s: f64, w: LaneWidth) {
     }
 }
 
-/// Steps the plants `idx` (at most `w` lanes, one shape) together.
-fn step_group(plants: &mut [&mut Plant], idx: &[usize], shape: &Shape, dt_s: f64, w: LaneWidth) {
-    match w {
-        LaneWidth::Two => lanes_2(plants, idx, shape, dt_s),
-        #[cfg(target_arch = "x86_64")]
-        LaneWidth::Four => {
-            // SAFETY: `LaneWidth::of` and `best` hand out `Four` only where the processor
-            // has AVX2.
-            unsafe { lanes_4_avx2(plants, idx, shape, dt_s) }
-        }
-        #[cfg(target_arch = "x86_64")]
-        LaneWidth::Eight => {
-            // SAFETY: `LaneWidth::of` and `best` hand out `Eight` only where the processor
-            // has AVX-512F.
-            unsafe { lanes_8_avx512(plants, idx, shape, dt_s) }
-        }
-        #[cfg(not(target_arch = "x86_64"))]
-        _ => lanes_2(plants, idx, shape, dt_s),
+/// The working states and parameters of one lane width, kept between steps (a step writes
+/// every part it reads, so nothing is zeroed or copied whole).
+pub(crate) struct Scratch<const N: usize> {
+    params: derivative::Params<N>,
+    x0: LaneState<N>,
+    k: [LaneState<N>; 4],
+    x: LaneState<N>,
+}
+
+impl<const N: usize> Scratch<N> {
+    fn new() -> Box<Scratch<N>> {
+        Box::new(Scratch {
+            params: derivative::Params::ZERO,
+            x0: LaneState::ZERO,
+            k: [LaneState::ZERO; 4],
+            x: LaneState::ZERO,
+        })
     }
 }
 
-fn lanes_2(plants: &mut [&mut Plant], idx: &[usize], shape: &Shape, dt_s: f64) {
-    step_lanes::<2>(plants, idx, shape, dt_s);
+thread_local! {
+    static SCRATCH_4: std::cell::RefCell<Box<Scratch<4>>> = std::cell::RefCell::new(Scratch::new());
+    static SCRATCH_8: std::cell::RefCell<Box<Scratch<8>>> = std::cell::RefCell::new(Scratch::new());
 }
 
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2")]
-fn lanes_4_avx2(plants: &mut [&mut Plant], idx: &[usize], shape: &Shape, dt_s: f64) {
-    step_lanes::<4>(plants, idx, shape, dt_s);
+/// Steps the plants `idx` (at most `w` lanes, one shape) together.
+fn step_group(plants: &mut [&mut Plant], idx: &[usize], shape: &Shape, dt_s: f64, w: LaneWidth) {
+    match w {
+        #[cfg(target_arch = "x86_64")]
+        LaneWidth::Four => SCRATCH_4.with_borrow_mut(|s| {
+            // SAFETY: `LaneWidth::of` and `best` hand out `Four` only where the processor
+            // has AVX2.
+            unsafe { lanes_4(s, plants, idx, shape, dt_s) }
+        }),
+        #[cfg(target_arch = "x86_64")]
+        LaneWidth::Eight => SCRATCH_8.with_borrow_mut(|s| {
+            // SAFETY: `LaneWidth::of` and `best` hand out `Eight` only where the processor
+            // has AVX-512F.
+            unsafe { lanes_8(s, plants, idx, shape, dt_s) }
+        }),
+        _ => {
+            for &i in idx {
+                plants[i].step(dt_s);
+            }
+        }
+    }
 }
 
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx512f")]
-fn lanes_8_avx512(plants: &mut [&mut Plant], idx: &[usize], shape: &Shape, dt_s: f64) {
-    step_lanes::<8>(plants, idx, shape, dt_s);
+/// The step and the derivative of one lane width, each compiled for its instruction set (the
+/// derivative out of line: the step calls it four times).
+macro_rules! width {
+    ($lanes:ident, $deriv:ident, $n:literal, $feature:literal) => {
+        /// The step of this width.
+        ///
+        /// # Safety
+        /// The processor must have the width's instruction set.
+        #[cfg(target_arch = "x86_64")]
+        #[target_feature(enable = $feature)]
+        unsafe fn $lanes(
+            s: &mut Scratch<$n>,
+            plants: &mut [&mut Plant],
+            idx: &[usize],
+            shape: &Shape,
+            dt_s: f64,
+        ) {
+            step_lanes::<$n>(s, plants, idx, shape, dt_s, $deriv);
+        }
+
+        /// The derivative of this width.
+        ///
+        /// # Safety
+        /// The processor must have the width's instruction set.
+        #[cfg(target_arch = "x86_64")]
+        #[target_feature(enable = $feature)]
+        #[inline(never)]
+        unsafe fn $deriv(
+            p: &derivative::Params<$n>,
+            shape: &Shape,
+            x: &LaneState<$n>,
+            d: &mut LaneState<$n>,
+        ) {
+            derivative::derivative::<$n>(p, shape, x, d);
+        }
+    };
 }
+
+width!(lanes_4, derivative_4, 4, "avx2");
+width!(lanes_8, derivative_8, 8, "avx512f");
+
+/// A derivative of `N` lanes compiled for its instruction set.
+type Derivative<const N: usize> =
+    unsafe fn(&derivative::Params<N>, &Shape, &LaneState<N>, &mut LaneState<N>);
+
+/// Most units a plant stepping in lanes has (the shipped aircraft have up to 6).
+pub(crate) const LANE_UNITS: usize = 8;
 
 /// The integrated state of `N` lanes (the first `n` units of each per-unit array used).
 #[derive(Clone, Copy)]
@@ -200,10 +260,10 @@ pub(crate) struct LaneState<const N: usize> {
     pub(crate) att: Q<N>,
     pub(crate) vel: V3<N>,
     pub(crate) omega: V3<N>,
-    pub(crate) caster: [L<N>; MAX_GEAR],
-    pub(crate) caster_rate: [L<N>; MAX_GEAR],
-    pub(crate) stick: [V2<N>; MAX_GEAR],
-    pub(crate) wheel_omega: [L<N>; MAX_GEAR],
+    pub(crate) caster: [L<N>; LANE_UNITS],
+    pub(crate) caster_rate: [L<N>; LANE_UNITS],
+    pub(crate) stick: [V2<N>; LANE_UNITS],
+    pub(crate) wheel_omega: [L<N>; LANE_UNITS],
 }
 
 impl<const N: usize> LaneState<N> {
@@ -217,15 +277,14 @@ impl<const N: usize> LaneState<N> {
         },
         vel: V3::ZERO,
         omega: V3::ZERO,
-        caster: [L::ZERO; MAX_GEAR],
-        caster_rate: [L::ZERO; MAX_GEAR],
-        stick: [V2::ZERO; MAX_GEAR],
-        wheel_omega: [L::ZERO; MAX_GEAR],
+        caster: [L::ZERO; LANE_UNITS],
+        caster_rate: [L::ZERO; LANE_UNITS],
+        stick: [V2::ZERO; LANE_UNITS],
+        wheel_omega: [L::ZERO; LANE_UNITS],
     };
 
     #[inline(always)]
-    fn gather(s: &[&State; N], n: usize) -> LaneState<N> {
-        let mut x = LaneState::ZERO;
+    fn gather(x: &mut LaneState<N>, s: &[&State; N], n: usize) {
         x.pos = V3::gather(|j| s[j].pos_ft);
         x.att = Q::gather(|j| s[j].att);
         x.vel = V3::gather(|j| s[j].vel_fps);
@@ -236,7 +295,6 @@ impl<const N: usize> LaneState<N> {
             x.stick[i] = V2::gather(|j| s[j].stick_ft[i]);
             x.wheel_omega[i] = L(std::array::from_fn(|j| s[j].wheel_omega_radps[i]));
         }
-        x
     }
 
     #[inline(always)]
@@ -283,32 +341,40 @@ fn rk_sum3<const N: usize>(h6: f64, x: V3<N>, k: [V3<N>; 4]) -> V3<N> {
 
 /// One RK4 step of the plants `idx` in `N` lanes.
 #[inline(always)]
-fn step_lanes<const N: usize>(plants: &mut [&mut Plant], idx: &[usize], shape: &Shape, dt_s: f64) {
+fn step_lanes<const N: usize>(
+    sc: &mut Scratch<N>,
+    plants: &mut [&mut Plant],
+    idx: &[usize],
+    shape: &Shape,
+    dt_s: f64,
+    deriv: Derivative<N>,
+) {
     debug_assert!(!idx.is_empty() && idx.len() <= N);
     let lane = |j: usize| idx[j.min(idx.len() - 1)];
     let n = shape.n_gear;
-    let (params, x0) = {
+    {
         let ps: [&Plant; N] = std::array::from_fn(|j| &*plants[lane(j)]);
         let states: [&State; N] = std::array::from_fn(|j| &ps[j].state);
-        (
-            derivative::Params::gather(&ps, shape),
-            LaneState::gather(&states, n),
-        )
-    };
-    let mut k1 = LaneState::ZERO;
-    let mut k2 = LaneState::ZERO;
-    let mut k3 = LaneState::ZERO;
-    let mut k4 = LaneState::ZERO;
-    let mut x = LaneState::ZERO;
-    derivative::derivative(&params, shape, &x0, &mut k1);
-    x0.axpy_into(0.5 * dt_s, &k1, n, &mut x);
-    derivative::derivative(&params, shape, &x, &mut k2);
-    x0.axpy_into(0.5 * dt_s, &k2, n, &mut x);
-    derivative::derivative(&params, shape, &x, &mut k3);
-    x0.axpy_into(dt_s, &k3, n, &mut x);
-    derivative::derivative(&params, shape, &x, &mut k4);
+        sc.params.gather(&ps, shape);
+        LaneState::gather(&mut sc.x0, &states, n);
+    }
+    let Scratch {
+        params,
+        x0,
+        k: [k1, k2, k3, k4],
+        x,
+    } = sc;
+    // SAFETY: `deriv` is the derivative of this step's width, whose instruction set the
+    // caller checked.
+    unsafe { deriv(params, shape, x0, k1) };
+    x0.axpy_into(0.5 * dt_s, k1, n, x);
+    unsafe { deriv(params, shape, x, k2) };
+    x0.axpy_into(0.5 * dt_s, k2, n, x);
+    unsafe { deriv(params, shape, x, k3) };
+    x0.axpy_into(dt_s, k3, n, x);
+    unsafe { deriv(params, shape, x, k4) };
     let h6 = dt_s / 6.0;
-    let mut s = x0;
+    let s = x0;
     s.pos = rk_sum3(h6, s.pos, [k1.pos, k2.pos, k3.pos, k4.pos]);
     // (s.att + (k1 + k2 2 + k3 2 + k4) (dt/6)).normalize()
     let ksum = k1
@@ -320,11 +386,20 @@ fn step_lanes<const N: usize>(plants: &mut [&mut Plant], idx: &[usize], shape: &
     s.vel = rk_sum3(h6, s.vel, [k1.vel, k2.vel, k3.vel, k4.vel]);
     s.omega = rk_sum3(h6, s.omega, [k1.omega, k2.omega, k3.omega, k4.omega]);
     for i in 0..n {
-        s.caster[i] = rk_sum(h6, s.caster[i], [k1.caster[i], k2.caster[i], k3.caster[i], k4.caster[i]]);
+        s.caster[i] = rk_sum(
+            h6,
+            s.caster[i],
+            [k1.caster[i], k2.caster[i], k3.caster[i], k4.caster[i]],
+        );
         s.caster_rate[i] = rk_sum(
             h6,
             s.caster_rate[i],
-            [k1.caster_rate[i], k2.caster_rate[i], k3.caster_rate[i], k4.caster_rate[i]],
+            [
+                k1.caster_rate[i],
+                k2.caster_rate[i],
+                k3.caster_rate[i],
+                k4.caster_rate[i],
+            ],
         );
         let st = [k1.stick[i], k2.stick[i], k3.stick[i], k4.stick[i]];
         s.stick[i] = V2::new(
@@ -334,7 +409,12 @@ fn step_lanes<const N: usize>(plants: &mut [&mut Plant], idx: &[usize], shape: &
         s.wheel_omega[i] = rk_sum(
             h6,
             s.wheel_omega[i],
-            [k1.wheel_omega[i], k2.wheel_omega[i], k3.wheel_omega[i], k4.wheel_omega[i]],
+            [
+                k1.wheel_omega[i],
+                k2.wheel_omega[i],
+                k3.wheel_omega[i],
+                k4.wheel_omega[i],
+            ],
         );
         if shape.units[i] == UnitKind::Castering {
             let stop = params.gear[i].stop;

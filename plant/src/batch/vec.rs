@@ -349,8 +349,8 @@ impl<const N: usize> Q<N> {
     /// `DQuat::normalize`: the components times `1 / sqrt(x^2 + y^2 + z^2 + w^2)`.
     #[inline(always)]
     pub fn normalize(self) -> Q<N> {
-        let len = ((self.x * self.x) + (self.y * self.y) + (self.z * self.z) + (self.w * self.w))
-            .sqrt();
+        let len =
+            ((self.x * self.x) + (self.y * self.y) + (self.z * self.z) + (self.w * self.w)).sqrt();
         self.scale_l(1.0 / len)
     }
 }
