@@ -13,6 +13,11 @@ pub trait Parallel: Sync {
     where
         T: Send,
         F: Fn(usize) -> Result<T> + Sync + Send;
+
+    /// How many maps it runs at once (what a caller splits its work by).
+    fn threads(&self) -> usize {
+        1
+    }
 }
 
 /// One case after the other on the calling thread.
@@ -34,17 +39,26 @@ impl Parallel for Serial {
 #[derive(Debug, Clone, Copy, Default)]
 pub struct Threads(pub Option<usize>);
 
+impl Threads {
+    /// The threads it starts: the number given, else one per core.
+    fn count(&self) -> usize {
+        self.0
+            .filter(|&t| t > 0)
+            .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |p| p.get()))
+    }
+}
+
 impl Parallel for Threads {
+    fn threads(&self) -> usize {
+        self.count()
+    }
+
     fn try_map<T, F>(&self, n: usize, f: F) -> Result<Vec<T>>
     where
         T: Send,
         F: Fn(usize) -> Result<T> + Sync + Send,
     {
-        let threads = self
-            .0
-            .filter(|&t| t > 0)
-            .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |p| p.get()))
-            .min(n.max(1));
+        let threads = self.count().min(n.max(1));
         let next = AtomicUsize::new(0);
         let slots: Mutex<Vec<Option<Result<T>>>> = Mutex::new((0..n).map(|_| None).collect());
         let failed = std::sync::atomic::AtomicBool::new(false);

@@ -8,7 +8,7 @@ use std::time::Instant;
 
 use analysis::AnalysisError;
 use analysis::envelope::figure::{self, Figure};
-use analysis::envelope::{Grid, Row, finish, parse_shard, shards};
+use analysis::envelope::{Grid, PlantMode, Row, finish, parse_shard, shards};
 use analysis::parallel::Parallel;
 use anyhow::{Context, Result, anyhow};
 use clap::{Args, Subcommand};
@@ -78,6 +78,15 @@ pub struct RunArgs {
     /// Run only shard I of N (0-based; cases with grid index mod N == I): `I/N`.
     #[arg(long, value_name = "I/N")]
     pub shard: Option<String>,
+    /// The plant that steps the runs: `batched` (several runs per SIMD instruction) or
+    /// `scalar` (one at a time, for comparison); the rows are the same to the bit.
+    #[arg(long, value_name = "batched|scalar", default_value = "batched", value_parser = parse_plant)]
+    pub plant: PlantMode,
+}
+
+/// `--plant`'s value.
+fn parse_plant(s: &str) -> Result<PlantMode, String> {
+    PlantMode::from_name(s).ok_or_else(|| format!("`{s}`: the plant is `batched` or `scalar`"))
 }
 
 /// A rayon pool of `threads` workers (None: all cores) for the library's parallel maps.
@@ -101,18 +110,28 @@ impl Parallel for Pool {
     {
         self.0.install(|| (0..n).into_par_iter().map(f).collect())
     }
+
+    fn threads(&self) -> usize {
+        self.0.current_num_threads()
+    }
 }
 
-/// Runs `cases` on a pool of `threads` (None: all cores), in order, with progress on stderr.
-fn run_cases(grid: &Grid, cases: &[usize], threads: Option<usize>) -> Result<Vec<Row>> {
+/// Runs `cases` on `plant` on a pool of `threads` (None: all cores), in order, with progress
+/// in runs on stderr.
+fn run_cases(
+    grid: &Grid,
+    cases: &[usize],
+    plant: PlantMode,
+    threads: Option<usize>,
+) -> Result<Vec<Row>> {
     let pool = Pool::new(threads)?;
-    let total = cases.len();
+    let total = cases.len() * grid.monte_carlo.max(1) as usize;
     let tty = std::io::stderr().is_terminal();
     let bar = if tty {
         let b = indicatif::ProgressBar::new(total as u64);
         b.set_style(
             indicatif::ProgressStyle::with_template(
-                "{bar:40} {pos}/{len} cases, {per_sec}, ETA {eta}",
+                "{bar:40} {pos}/{len} runs, {per_sec}, ETA {eta}",
             )
             .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
         );
@@ -123,24 +142,29 @@ fn run_cases(grid: &Grid, cases: &[usize], threads: Option<usize>) -> Result<Vec
     let done = AtomicUsize::new(0);
     let start = Instant::now();
     let step = (total / 10).max(1);
-    let rows = pool.try_map(total, |i| {
-        let r = grid.run_case(cases[i]);
+    let progress = || {
         let n = done.fetch_add(1, Ordering::Relaxed) + 1;
         bar.inc(1);
         if !tty && (n.is_multiple_of(step) || n == total) {
             let t = start.elapsed().as_secs_f64();
             let eta = t / n as f64 * (total - n) as f64;
-            eprintln!("envelope: {n}/{total} cases, {t:.1} s, ETA {eta:.1} s");
+            eprintln!("envelope: {n}/{total} runs, {t:.1} s, ETA {eta:.1} s");
         }
-        r
-    });
+    };
+    let rows = grid.run_cases(cases, plant, &pool, &progress);
     bar.finish_and_clear();
     Ok(rows?)
 }
 
 /// Writes envelope.csv, envelope.json, summary.json and the plot of a complete grid.
-fn finish_and_plot(grid: &Grid, rows: &[Row], out: &Path, threads: Option<usize>) -> Result<()> {
-    let summary = finish(grid, rows, out, &Pool::new(threads)?)?;
+fn finish_and_plot(
+    grid: &Grid,
+    rows: &[Row],
+    out: &Path,
+    plant: PlantMode,
+    threads: Option<usize>,
+) -> Result<()> {
+    let summary = finish(grid, rows, out, plant, &Pool::new(threads)?)?;
     let stem = out.join("envelope");
     match figure::figure(grid, rows, &summary)? {
         Some(Figure::Metric(fig)) => plot::save_metric(&fig, &stem),
@@ -153,7 +177,7 @@ fn finish_and_plot(grid: &Grid, rows: &[Row], out: &Path, threads: Option<usize>
 pub fn envelope(args: &EnvelopeArgs) -> Result<()> {
     if let Some(MergeCommand::Merge { parts, out }) = &args.merge {
         let (grid, rows) = shards::join(parts)?;
-        return finish_and_plot(&grid, &rows, out, None);
+        return finish_and_plot(&grid, &rows, out, PlantMode::default(), None);
     }
     let a = &args.run;
     let scenario = a
@@ -170,7 +194,7 @@ pub fn envelope(args: &EnvelopeArgs) -> Result<()> {
         .unwrap_or((0, 1));
     let cases = shards::shard_cases(&grid, si, sn);
     let start = Instant::now();
-    let rows = run_cases(&grid, &cases, a.threads)?;
+    let rows = run_cases(&grid, &cases, a.plant, a.threads)?;
     let t = start.elapsed().as_secs_f64();
     // A Monte Carlo cell is `monte_carlo` runs: the rate is of runs, each one plant run.
     let runs = cases.len() * grid.monte_carlo.max(1) as usize;
@@ -180,12 +204,17 @@ pub fn envelope(args: &EnvelopeArgs) -> Result<()> {
         String::new()
     };
     eprintln!(
-        "envelope: {} cases{seeds} in {t:.2} s ({:.1} runs/s)",
+        "envelope: {} cases{seeds} in {t:.2} s ({:.1} runs/s, {} plant{})",
         cases.len(),
-        runs as f64 / t.max(1e-9)
+        runs as f64 / t.max(1e-9),
+        a.plant.name(),
+        match a.plant {
+            PlantMode::Batched => format!(", {} lanes", plant::batch::lane_width().lanes()),
+            PlantMode::Scalar => String::new(),
+        }
     );
     if sn == 1 {
-        finish_and_plot(&grid, &rows, out, a.threads)?;
+        finish_and_plot(&grid, &rows, out, a.plant, a.threads)?;
         eprintln!("envelope: total {:.2} s", start.elapsed().as_secs_f64());
     } else {
         shards::write_shard(grid, si, sn, &cases, &rows, out)?;

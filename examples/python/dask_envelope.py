@@ -4,12 +4,13 @@
 
     dask_envelope.py SCENARIO --vary KEY=FROM:TO:STEP... --out DIR [--set KEY=VALUE...]
                      [--monte-carlo N] [--seed S] [--refine T]
-                     [--scheduler ADDRESS | --workers N] [--chunk C]
+                     [--scheduler ADDRESS | --workers N] [--chunk C] [--plant batched|scalar]
 
 The grid is the command's (``rollout.Grid``: the same checks, case order and overrides); the
 cases go to the cluster in chunks of C, each worker running its chunk through the rollout
 library with the GIL released, and the rows come back in case order to be written by the same
-code as ``rollout envelope``: ``DIR/envelope.csv`` is byte-identical to the command's with the
+code as ``rollout envelope``. Each chunk runs on the batched plant (several runs per SIMD
+instruction) unless ``--plant scalar``; the rows are the same to the bit: ``DIR/envelope.csv`` is byte-identical to the command's with the
 same arguments (and so are its grid, ``envelope.json``, and ``summary.json``; ``rollout envelope
 merge DIR --out DIR`` reads the CSV and ``envelope.json`` back and draws the plots; a
 ``--refine`` bisection runs here, on the client, as the command runs it after the grid). Without ``--scheduler`` a
@@ -30,9 +31,9 @@ from typing import Any
 import rollout
 
 
-def run_chunk(grid: rollout.Grid, cases: list[int]) -> list[dict[str, Any]]:
-    """The rows of ``cases``, run one after the other on a worker."""
-    return grid.run_cases(cases)
+def run_chunk(grid: rollout.Grid, cases: list[int], plant: str = "batched") -> list[dict[str, Any]]:
+    """The rows of ``cases``, run on a worker's one thread on ``plant``."""
+    return grid.run_cases(cases, plant)
 
 
 def parse_args(argv: list[str] | None = None) -> argparse.Namespace:
@@ -54,6 +55,8 @@ def parse_args(argv: list[str] | None = None) -> argparse.Namespace:
                        help="workers of the LocalCluster (default: all cores)")
     p.add_argument("--chunk", type=int, default=None, metavar="C",
                    help="cases per task (default: about 8 tasks per worker)")
+    p.add_argument("--plant", choices=["batched", "scalar"], default="batched",
+                   help="the plant that steps the runs (default: batched)")
     return p.parse_args(argv)
 
 
@@ -79,7 +82,7 @@ def main(argv: list[str] | None = None) -> int:
         chunks = [list(range(i, min(i + chunk, grid.cases))) for i in range(0, grid.cases, chunk)]
         start = time.perf_counter()
         g = client.scatter(grid, broadcast=True)
-        futures = client.map(run_chunk, [g] * len(chunks), chunks, pure=False)
+        futures = client.map(run_chunk, [g] * len(chunks), chunks, [a.plant] * len(chunks), pure=False)
         try:
             rows = [row for part in client.gather(futures) for row in part]
         except rollout.RolloutError as e:
@@ -93,7 +96,7 @@ def main(argv: list[str] | None = None) -> int:
         if cluster is not None:
             cluster.close()
     try:
-        grid.write(rows, a.out)
+        grid.write(rows, a.out, a.plant)
     except rollout.RolloutError as e:
         print(f"dask_envelope: error: {e}", file=sys.stderr)
         return 1

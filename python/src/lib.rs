@@ -15,7 +15,7 @@ use std::path::PathBuf;
 
 use analysis::conditions::{SWEEP_COLUMNS, sweep_row};
 use analysis::envelope::{self, Outcome, Row, Tally};
-use analysis::parallel::Threads;
+use analysis::parallel::{Serial, Threads};
 use plant::linear::{LoadSplit, SweepVar};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
@@ -204,6 +204,13 @@ fn envelope_case<'py>(
     row_dict(py, &Row::Single(o))
 }
 
+/// The plant named `"batched"` or `"scalar"`.
+fn plant_mode(name: &str) -> PyResult<envelope::PlantMode> {
+    envelope::PlantMode::from_name(name).ok_or_else(|| {
+        RolloutError::new_err(format!("plant `{name}`: it is \"batched\" or \"scalar\""))
+    })
+}
+
 /// The arguments a grid was built from (what pickling it carries).
 #[derive(Clone)]
 struct GridArgs {
@@ -278,30 +285,38 @@ impl Grid {
         Ok(self.grid.overrides(case))
     }
 
-    /// Runs `cases` one after the other, the GIL released; one row dict per case.
+    /// Runs `cases` on this thread, the GIL released, on `plant` (`"batched"`: several runs
+    /// per SIMD instruction; `"scalar"`: one at a time; the rows are the same to the bit); one
+    /// row dict per case.
+    #[pyo3(signature = (cases, plant="batched"))]
     fn run_cases<'py>(
         &self,
         py: Python<'py>,
         cases: Vec<usize>,
+        plant: &str,
     ) -> PyResult<Vec<Bound<'py, PyDict>>> {
         for &c in &cases {
             self.check(c)?;
         }
+        let mode = plant_mode(plant)?;
         let rows = py
-            .detach(|| {
-                cases
-                    .iter()
-                    .map(|&c| self.grid.run_case(c))
-                    .collect::<Result<Vec<Row>, _>>()
-            })
+            .detach(|| self.grid.run_cases(&cases, mode, &Serial, &|| {}))
             .map_err(py_err)?;
         rows.iter().map(|r| row_dict(py, r)).collect()
     }
 
     /// Writes the envelope.csv, envelope.json and summary.json `rollout envelope` writes into
     /// `out` from the rows of every case, in case order (the plots are the command's: this module
-    /// links no plotting).
-    fn write(&self, py: Python<'_>, rows: Vec<Bound<'_, PyDict>>, out: PathBuf) -> PyResult<()> {
+    /// links no plotting); a `--refine` bisection runs on `plant`.
+    #[pyo3(signature = (rows, out, plant="batched"))]
+    fn write(
+        &self,
+        py: Python<'_>,
+        rows: Vec<Bound<'_, PyDict>>,
+        out: PathBuf,
+        plant: &str,
+    ) -> PyResult<()> {
+        let mode = plant_mode(plant)?;
         if rows.len() != self.grid.cases {
             return Err(RolloutError::new_err(format!(
                 "{} rows for a grid of {} cases",
@@ -310,7 +325,9 @@ impl Grid {
             )));
         }
         let rows = rows.iter().map(dict_row).collect::<PyResult<Vec<Row>>>()?;
-        py.detach(|| envelope::finish(&self.grid, &rows, &out, &Threads(None)).map(|_| ()))
+        py.detach(|| {
+            envelope::finish(&self.grid, &rows, &out, mode, &Threads(None)).map(|_| ())
+        })
             .map_err(py_err)
     }
 

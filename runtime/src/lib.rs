@@ -22,6 +22,7 @@
 #![deny(missing_docs)]
 
 pub mod arrival;
+pub mod batched;
 pub mod episodes;
 pub mod error;
 pub mod faults;

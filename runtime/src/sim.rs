@@ -552,6 +552,13 @@ impl Sim {
 
     /// Steps the plant to the next tick and updates the summary.
     pub fn advance(&mut self) {
+        self.observe();
+        self.plant.step(self.dt_s);
+    }
+
+    /// [`Sim::advance`] but the plant's step: the summary and the landing's record of the
+    /// state before it (a batched run steps the plants of several runs together next).
+    pub fn observe(&mut self) {
         let t = self.plant.time_s;
         let y = self.plant.state.pos_ft.y;
         let psi = self.plant.heading_rad().to_degrees();
@@ -593,7 +600,6 @@ impl Sim {
         if let Some(l) = self.landing.as_mut() {
             l.observe(&self.plant, t);
         }
-        self.plant.step(self.dt_s);
     }
 
     /// The summary so far.

@@ -80,43 +80,10 @@ pub fn run<P: Peers, R: Record>(
     policy.start_clock();
     stats.start_clock();
     while !sim.done() {
-        if let Pace::Deadlines(clock) = pace {
-            let wake = clock.wait_next();
-            stats.note_lateness(wake.lateness_ns);
-            if wake.skipped > 0 && wake.lateness_ns >= STALL_MIN_NS {
-                policy.on_stall(now(sim), wake.lateness_ns, wake.skipped);
-            }
-        }
-        let k = sim.tick();
-        if peers.stop_requested(k) {
-            tracing::info!("stopped by signal at tick {k}");
+        let Some(mut phases) = until_step(sim, peers, recorder, policy, stats, pace, &mut inbox)?
+        else {
             break;
-        }
-        stats.maybe_report_window(pace.missed_and_overruns())?;
-        stats.maybe_show_status(sim, pace.missed_and_overruns().0, policy.in_fallback());
-        let mut phases = PhaseClock::start(stats.measures_phases());
-        let record_due = sim.record_due();
-        let mut state = sim.state_message_with(record_due || peers.reads_wheels());
-        phases.lap(stats, Phase::State);
-        peers.publish(&mut state)?;
-        stats.note_published(k, state.publish_ns);
-        phases.lap(stats, Phase::Publish);
-        inbox.clear();
-        peers.receive(k, &mut inbox)?;
-        take_answers(sim, &inbox, peers.pilot_alive(), policy, stats);
-        phases.lap(stats, Phase::Receive);
-        let row = if record_due {
-            let kept = recorder.record(&state);
-            stats.note_row(kept);
-            if kept { Row::Kept } else { Row::Dropped }
-        } else {
-            Row::NotDue
         };
-        if recorder.logs() {
-            let inputs = sim.step_inputs();
-            stats.note_log(recorder.log_tick(&state, row, &inbox, &inputs));
-        }
-        phases.lap(stats, Phase::Record);
         sim.advance();
         phases.lap(stats, Phase::Step);
         stats.note_tick_cost(phases.total_ns());
@@ -125,8 +92,59 @@ pub fn run<P: Peers, R: Record>(
     Ok(())
 }
 
+/// One tick of [`run`] up to the plant's step: the pace's wait, the state published, the
+/// answers taken, the row recorded. `None` when a stop was requested (the tick is not run).
+pub(crate) fn until_step<P: Peers, R: Record>(
+    sim: &mut Sim,
+    peers: &mut P,
+    recorder: &mut R,
+    policy: &mut FaultPolicy,
+    stats: &mut TickStats,
+    pace: &mut Pace,
+    inbox: &mut Inbox,
+) -> Result<Option<PhaseClock>, RuntimeError> {
+    if let Pace::Deadlines(clock) = pace {
+        let wake = clock.wait_next();
+        stats.note_lateness(wake.lateness_ns);
+        if wake.skipped > 0 && wake.lateness_ns >= STALL_MIN_NS {
+            policy.on_stall(now(sim), wake.lateness_ns, wake.skipped);
+        }
+    }
+    let k = sim.tick();
+    if peers.stop_requested(k) {
+        tracing::info!("stopped by signal at tick {k}");
+        return Ok(None);
+    }
+    stats.maybe_report_window(pace.missed_and_overruns())?;
+    stats.maybe_show_status(sim, pace.missed_and_overruns().0, policy.in_fallback());
+    let mut phases = PhaseClock::start(stats.measures_phases());
+    let record_due = sim.record_due();
+    let mut state = sim.state_message_with(record_due || peers.reads_wheels());
+    phases.lap(stats, Phase::State);
+    peers.publish(&mut state)?;
+    stats.note_published(k, state.publish_ns);
+    phases.lap(stats, Phase::Publish);
+    inbox.clear();
+    peers.receive(k, inbox)?;
+    take_answers(sim, inbox, peers.pilot_alive(), policy, stats);
+    phases.lap(stats, Phase::Receive);
+    let row = if record_due {
+        let kept = recorder.record(&state);
+        stats.note_row(kept);
+        if kept { Row::Kept } else { Row::Dropped }
+    } else {
+        Row::NotDue
+    };
+    if recorder.logs() {
+        let inputs = sim.step_inputs();
+        stats.note_log(recorder.log_tick(&state, row, inbox, &inputs));
+    }
+    phases.lap(stats, Phase::Record);
+    Ok(Some(phases))
+}
+
 /// Lap times of one tick's phases (nothing read when phases are not measured).
-struct PhaseClock {
+pub(crate) struct PhaseClock {
     on: bool,
     start_ns: u64,
     last_ns: u64,

@@ -2,7 +2,8 @@
 
 use serde::Serialize;
 
-use super::{Grid, Row, run_one};
+use super::runner::{PlantMode, run_many};
+use super::{Grid, Row};
 use crate::error::{AnalysisError, Result};
 use crate::parallel::Parallel;
 
@@ -25,42 +26,85 @@ pub struct Limit {
     pub monotone: bool,
 }
 
-/// The limits of the last key along every row, refined by bisection with `grid.refine`.
-pub fn limits(grid: &Grid, rows: &[Row], par: &impl Parallel) -> Result<Vec<Limit>> {
+/// The limits of the last key along every row, refined by bisection with `grid.refine` on
+/// `plant`: every row's bracket halved once per round, the midpoints of all rows run side by
+/// side as `par` runs them (each row's bisection is [`bisect`]'s, step for step).
+pub fn limits(
+    grid: &Grid,
+    rows: &[Row],
+    plant: PlantMode,
+    par: &impl Parallel,
+) -> Result<Vec<Limit>> {
     let last = grid
         .vary
         .last()
         .ok_or(AnalysisError::Usage("no varied key"))?;
     let m = last.values.len();
-    par.try_map(grid.cases / m, |r| {
-        let row: Vec<bool> = rows[r * m..(r + 1) * m].iter().map(Row::leaves).collect();
-        let (first, monotone) = first_leaving(&row);
-        let mut lim = Limit {
-            at: grid.values(r * m)[..grid.vary.len() - 1].to_vec(),
-            grid_stays: first.and_then(|j| j.checked_sub(1)).map(|j| last.values[j]),
-            grid_leaves: first.map(|j| last.values[j]),
-            refined_stays: None,
-            refined_leaves: None,
-            refine_runs: 0,
-            monotone,
-        };
-        if first.is_none() {
-            lim.grid_stays = last.values.last().copied();
-        }
-        if let (Some(tol), Some(lo), Some(hi)) = (grid.refine, lim.grid_stays, lim.grid_leaves) {
+    let mut lims: Vec<Limit> = (0..grid.cases / m)
+        .map(|r| {
+            let row: Vec<bool> = rows[r * m..(r + 1) * m].iter().map(Row::leaves).collect();
+            let (first, monotone) = first_leaving(&row);
+            let mut lim = Limit {
+                at: grid.values(r * m)[..grid.vary.len() - 1].to_vec(),
+                grid_stays: first.and_then(|j| j.checked_sub(1)).map(|j| last.values[j]),
+                grid_leaves: first.map(|j| last.values[j]),
+                refined_stays: None,
+                refined_leaves: None,
+                refine_runs: 0,
+                monotone,
+            };
+            if first.is_none() {
+                lim.grid_stays = last.values.last().copied();
+            }
+            lim
+        })
+        .collect();
+    let Some(tol) = grid.refine else {
+        return Ok(lims);
+    };
+    // (row, the row's overrides but the last key, stays, leaves)
+    let mut open: Vec<(usize, Vec<String>, f64, f64)> = lims
+        .iter()
+        .enumerate()
+        .filter_map(|(r, l)| {
+            let (lo, hi) = (l.grid_stays?, l.grid_leaves?);
             let mut base = grid.overrides(r * m);
             base.pop();
-            let b = bisect(lo, hi, tol, |mid| {
+            Some((r, base, lo, hi))
+        })
+        .collect();
+    for (r, _, lo, hi) in &open {
+        lims[*r].refined_stays = Some(*lo);
+        lims[*r].refined_leaves = Some(*hi);
+    }
+    loop {
+        open.retain(|(_, _, lo, hi)| hi - lo > tol);
+        if open.is_empty() {
+            return Ok(lims);
+        }
+        let mids: Vec<f64> = open.iter().map(|(_, _, lo, hi)| 0.5 * (lo + hi)).collect();
+        let runs: Vec<Vec<String>> = open
+            .iter()
+            .zip(&mids)
+            .map(|((_, base, ..), mid)| {
                 let mut o = base.clone();
                 o.push(format!("{}={mid}", last.key));
-                Ok(run_one(&grid.scenario, &o)?.left_runway)
-            })?;
-            lim.refined_stays = Some(b.stays);
-            lim.refined_leaves = Some(b.leaves);
-            lim.refine_runs = b.runs;
+                o
+            })
+            .collect();
+        let outcomes = run_many(&grid.scenario, &runs, plant, par, &|| {})?;
+        for ((r, _, lo, hi), (mid, o)) in open.iter_mut().zip(mids.iter().zip(&outcomes)) {
+            if o.left_runway {
+                *hi = *mid;
+            } else {
+                *lo = *mid;
+            }
+            let l = &mut lims[*r];
+            l.refine_runs += 1;
+            l.refined_stays = Some(*lo);
+            l.refined_leaves = Some(*hi);
         }
-        Ok(lim)
-    })
+    }
 }
 
 /// Where a row of verdicts (in the order of its increasing values; `true`: leaves the runway)

@@ -29,7 +29,7 @@ pub use csv::{
 pub use grid::{parse_shard, parse_vary};
 pub use limits::{Bisection, Limit, bisect, first_leaving, limits};
 pub use monte_carlo::{mc_seed, wilson95};
-pub use runner::run_one;
+pub use runner::{PlantMode, run_many, run_one};
 pub use summary::{EnvelopeSummary, finish};
 
 /// The most runs (cases times Monte Carlo repetitions) one envelope may ask for.

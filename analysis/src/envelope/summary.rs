@@ -4,6 +4,7 @@ use std::path::{Path, PathBuf};
 
 use serde::Serialize;
 
+use super::runner::PlantMode;
 use super::{Grid, Header, Limit, Row, limits, write_envelope};
 use crate::error::{AnalysisError, Result};
 use crate::parallel::Parallel;
@@ -32,11 +33,12 @@ pub struct EnvelopeSummary {
 }
 
 /// Writes envelope.csv, envelope.json and summary.json of a complete grid (the limits' bisection runs on
-/// `par`) and returns the summary.
+/// `plant`, side by side as `par` runs them) and returns the summary.
 pub fn finish(
     grid: &Grid,
     rows: &[Row],
     out: &Path,
+    plant: PlantMode,
     par: &impl Parallel,
 ) -> Result<EnvelopeSummary> {
     std::fs::create_dir_all(out).map_err(|e| AnalysisError::create_dir(out, e))?;
@@ -47,7 +49,7 @@ pub fn finish(
     };
     let cases: Vec<usize> = (0..grid.cases).collect();
     write_envelope(out, &header, &cases, rows)?;
-    let limits = limits(grid, rows, par)?;
+    let limits = limits(grid, rows, plant, par)?;
     let n = grid.vary.len();
     let summary = EnvelopeSummary {
         scenario: grid.scenario.clone(),
