@@ -110,7 +110,7 @@ impl Case {
     /// New controls and wind every 50 steps: rudder, aileron, elevator, tiller, brakes (hard
     /// enough to lock an unbraked-anti-skid wheel on ice), the tail-wheel lock.
     fn drive(&mut self, k: u64) {
-        if k % 50 != 0 {
+        if !k.is_multiple_of(50) {
             return;
         }
         let r = &mut self.rng;

@@ -325,9 +325,7 @@ impl Grid {
             )));
         }
         let rows = rows.iter().map(dict_row).collect::<PyResult<Vec<Row>>>()?;
-        py.detach(|| {
-            envelope::finish(&self.grid, &rows, &out, mode, &Threads(None)).map(|_| ())
-        })
+        py.detach(|| envelope::finish(&self.grid, &rows, &out, mode, &Threads(None)).map(|_| ()))
             .map_err(py_err)
     }
 

@@ -235,9 +235,6 @@ pub struct Sim {
     summary: Summary,
     /// The landing's tracker, for a run that starts at touchdown.
     landing: Option<crate::landing::LandingTracker>,
-    /// The bank the state message of a tick worked out, with its tick: [`Sim::observe`] reads
-    /// it rather than taking the same `atan2` again (the attitude does not change between).
-    bank_of_tick: std::cell::Cell<(u64, f64)>,
 }
 
 /// The wire's view of one wheel: every field of the plant's output, under the same name.
@@ -273,7 +270,6 @@ impl Sim {
             controls_set_tick: NO_TICK,
             end_after_rest_ticks: sc.end_after_rest_ticks(),
             rest_since_tick: None,
-            bank_of_tick: std::cell::Cell::new((NO_TICK, 0.0)),
             summary: Summary {
                 scenario: sc.name.clone(),
                 runway_surface: sc.runway_surface.clone(),
@@ -449,7 +445,6 @@ impl Sim {
         let p = &self.plant;
         let s = &p.state;
         let (bank, pitch) = p.bank_pitch_rad();
-        self.bank_of_tick.set((p.tick, bank));
         let c = p.controls();
         let w = p.wind();
         let vg = p.ground_velocity_fps();
@@ -567,10 +562,7 @@ impl Sim {
         let t = self.plant.time_s;
         let y = self.plant.state.pos_ft.y;
         let psi = self.plant.heading_rad().to_degrees();
-        let bank = match self.bank_of_tick.get() {
-            (k, bank) if k == self.plant.tick => bank,
-            _ => self.plant.bank_rad(),
-        };
+        let bank = self.plant.bank_rad();
         let at_rest = self.plant.at_rest();
         match (at_rest, self.rest_since_tick) {
             (true, None) => self.rest_since_tick = Some(self.plant.tick),

@@ -421,7 +421,7 @@ fn tire_forces<const N: usize>(
         return (fx, fy, mz_in);
     }
     let braked = brake_mu.gt_s(0.0);
-    let locks = braked.and(t.anti_skid.not()).and(grip.gt(mu_max));
+    let locks = braked.and(!t.anti_skid).and(grip.gt(mu_max));
     let held = braked.and(t.anti_skid);
     // Locked: sliding along the contact-patch velocity.
     let speed = (u * u + v * v).sqrt().max_s(V_REG_FPS);
@@ -674,7 +674,7 @@ fn aero_loads<const N: usize>(
     let cross_ft_lbf = -half_rho * cross_moment;
     let alpha_air = fast::atan2(w, u.abs());
     let alpha = alpha_air.clamp(L::splat(-ALPHA_LIMIT_RAD), L::splat(ALPHA_LIMIT_RAD));
-    let held = alpha.eq(alpha_air).not();
+    let held = !alpha.eq(alpha_air);
     let has_sym = sym.gt_s(0.0);
     let inv_sym = 1.0 / sym;
     let sin_alpha = held.select(

@@ -13,11 +13,7 @@ pub fn atan2<const N: usize>(y: L<N>, x: L<N>) -> L<N> {
     let steep = ay.gt(ax);
     let lo = steep.select(ax, ay);
     let hi = steep.select(ay, ax);
-    let special = hi
-        .gt_s(0.0)
-        .and(hi.lt_s(f64::INFINITY))
-        .and(lo.ge_s(0.0))
-        .not();
+    let special = !hi.gt_s(0.0).and(hi.lt_s(f64::INFINITY)).and(lo.ge_s(0.0));
     let fold = lo.gt(TAN_PI_8 * hi);
     let t = fold.select((lo - hi) / (lo + hi), lo / hi);
     let neg_x = x.lt_s(0.0);
@@ -62,7 +58,7 @@ pub fn tanh<const N: usize>(x: L<N>) -> L<N> {
     let high = x.ge_s(20.0);
     let low = x.le_s(-20.0);
     let mut out = high.select(L::splat(1.0), L::splat(-1.0));
-    let mid = high.or(low).not();
+    let mid = !high.or(low);
     if mid.any() {
         for i in 0..N {
             if mid.lane(i) {
@@ -108,7 +104,7 @@ mod tests {
         ];
         for k in 0..20_000 {
             let pick = |rng: &mut ChaCha8Rng| -> f64 {
-                if rng.next_u64() % 10 == 0 {
+                if rng.next_u64().is_multiple_of(10) {
                     specials[(rng.next_u64() % specials.len() as u64) as usize]
                 } else {
                     (2.0 * unit(rng) - 1.0) * 10f64.powf(16.0 * unit(rng) - 8.0)

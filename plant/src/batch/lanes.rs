@@ -294,10 +294,13 @@ impl<const N: usize> B<N> {
     pub fn or(self, o: B<N>) -> B<N> {
         B(each(|i| self.0[i] | o.0[i]))
     }
+}
 
+impl<const N: usize> std::ops::Not for B<N> {
+    type Output = B<N>;
     /// The opposite condition.
     #[inline(always)]
-    pub fn not(self) -> B<N> {
+    fn not(self) -> B<N> {
         B(each(|i| !self.0[i]))
     }
 }

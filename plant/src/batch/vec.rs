@@ -415,7 +415,7 @@ impl<const N: usize> M3<N> {
     #[inline(always)]
     pub fn mul_vec3(&self, v: V3<N>) -> V3<N> {
         let mut res = self.x_axis * v.x;
-        res = res + self.y_axis * v.y;
+        res += self.y_axis * v.y;
         res + self.z_axis * v.z
     }
 }
