@@ -81,6 +81,11 @@ fn every_option_with_its_value_missing_exits_2_naming_it() {
     }
     refused("bench.sh", &["--out"], "--out");
     refused("bench.sh", &["--out", "--install-cyclictest"], "--out");
+    for opt in ["--pairs", "--out", "--scenario", "--duration-s", "--set"] {
+        refused("record_cost.sh", &[opt], opt);
+        refused("record_cost.sh", &[opt, "--rt"], opt);
+        refused("record_cost.sh", &[opt, ""], opt);
+    }
 }
 
 #[test]
@@ -114,6 +119,12 @@ fn a_value_that_is_not_a_number_where_one_is_expected_exits_2_naming_it() {
     refused("launch.sh", &[&sc, "--no-such-option"], "--no-such-option");
     refused("soak.sh", &["--no-such-option"], "--no-such-option");
     refused("bench.sh", &["--no-such-option"], "--no-such-option");
+    refused("record_cost.sh", &["--no-such-option"], "--no-such-option");
+    refused("record_cost.sh", &["--pairs", "two"], "--pairs");
+    refused("record_cost.sh", &["--pairs", "0"], "--pairs");
+    refused("record_cost.sh", &["--duration-s", "20s"], "--duration-s");
+    // The pairs vary the log themselves: an override of it would make both sides alike.
+    refused("record_cost.sh", &["--set", "run_log=true"], "run_log");
     // --rt did nothing (both passes always run): it is gone, not silently accepted.
     refused("bench.sh", &["--rt"], "--rt");
     refused("test.sh", &["--no-such-option"], "--no-such-option");
@@ -121,7 +132,13 @@ fn a_value_that_is_not_a_number_where_one_is_expected_exits_2_naming_it() {
 
 #[test]
 fn help_is_the_usage_text_not_the_script() {
-    for name in ["launch.sh", "soak.sh", "bench.sh", "test.sh"] {
+    for name in [
+        "launch.sh",
+        "soak.sh",
+        "bench.sh",
+        "test.sh",
+        "record_cost.sh",
+    ] {
         let o = finish(spawn(name, &["--help"]), ARGS_GUARD);
         let text = String::from_utf8_lossy(&o.stdout);
         assert!(o.status.success(), "{name} --help: {:?}", o.status);
