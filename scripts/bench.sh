@@ -8,13 +8,16 @@ root="$(cd "$(dirname "$0")/.." && pwd)"
 
 usage() {
   cat <<'EOF'
-Usage: scripts/bench.sh [--out DIR] [--install-cyclictest]      (default out/bench; about five minutes)
+Usage: scripts/bench.sh [--out DIR] [--install-cyclictest]      (default out/bench; about ten minutes)
 
 Benchmarks, each printed beside its floor measured in the same pass, with the ratio, the
 target and a met/missed verdict (`rollout bench-report`).
 
-Criterion on the plant step runs once (OUT/criterion), with JSBSim's steps/s on a ground roll
-beside it (scripts/jsbsim_ground_roll.py in a venv, OUT/jsbsim.json). Then everything else runs
+Criterion on the plant step runs once (OUT/criterion: the scalar plant and the batched one),
+with JSBSim's steps/s on a ground roll beside it (scripts/jsbsim_ground_roll.py in a venv,
+OUT/jsbsim.json). The sweeps run once: `rollout envelope` on the README's grid and a 1,000-run
+Monte Carlo, on one thread and on every core, `--plant scalar` beside `--plant batched`, with
+their peak RSS (OUT/sweep.json). Then everything else runs
 twice, in OUT/plain without real-time settings and in OUT/rt with the scenario's [realtime]
 table applied (`--rt try`: FIFO priorities, mlockall, /dev/cpu_dma_latency, cores). Each pass:
   - the clock probe unpinned (bare deadline loop, iceoryx2 and Unix ping-pong) with cyclictest
@@ -145,6 +148,56 @@ jsbsim_run() {
   mv "$out/jsbsim.json.tmp" "$out/jsbsim.json"
 }
 step "JSBSim ground roll (log in OUT/jsbsim.log)" jsbsim_run
+
+# Sweeps on the scalar and on the batched plant, side by side (OUT/sweep.json, logs in
+# OUT/sweep.log): the README's envelope grid and a 1,000-run Monte Carlo, each on one thread and
+# on every core, scalar then batched, with each run's peak RSS (/usr/bin/time). The rate is the
+# command's own `runs/s` (the grid's runs, not the plots).
+sweep_run() {
+  local log="$out/sweep.log" job plant threads
+  local sc=configs/scenarios/sgs_1_34_bank_into_swerve.toml
+  local grid=(--vary 'aircraft.gear[0].xn_ft=-0.5:1.5:0.25' --vary wind.crosswind_fps=5:25:2.5)
+  local mc=(--set wind.turbulence_model=dryden --set wind.dryden_w20_fps=25.3
+    --set wind.dryden_height_ft=4 --vary wind.crosswind_fps=15:15:1 --monte-carlo 1000)
+  : >"$log"
+  for job in grid monte_carlo; do
+    for threads in 1 "$(nproc)"; do
+      for plant in scalar batched; do
+        local args=("${grid[@]}")
+        [ "$job" = monte_carlo ] && args=("${mc[@]}")
+        echo "# sweep $job $plant $threads" >>"$log"
+        /usr/bin/time -f "# peak_rss_kib %M" "$bin/rollout" envelope "$sc" "${args[@]}" \
+          --threads "$threads" --plant "$plant" --out "$out/sweep/$job-$plant-$threads" >>"$log" 2>&1 ||
+          return 1
+      done
+    done
+  done
+  python3 - "$log" "$out/sweep.json" <<'PY'
+import json, re, sys
+runs, cur = [], None
+for line in open(sys.argv[1]):
+    m = re.match(r"# sweep (\S+) (\S+) (\d+)", line)
+    if m:
+        cur = {"job": m[1], "plant": m[2], "threads": int(m[3])}
+        runs.append(cur)
+        continue
+    m = re.search(r"envelope: .*= (\d+) runs in ([0-9.]+) s|envelope: (\d+) cases in ([0-9.]+) s", line)
+    if m and cur is not None:
+        cur["runs"] = int(m[1] or m[3])
+        cur["seconds"] = float(m[2] or m[4])
+        m2 = re.search(r"(\d+) lanes", line)
+        cur["lanes"] = int(m2[1]) if m2 else 1
+    m = re.match(r"# peak_rss_kib (\d+)", line)
+    if m and cur is not None:
+        cur["peak_rss_kib"] = int(m[1])
+bad = [r for r in runs if "seconds" not in r or "peak_rss_kib" not in r]
+if bad:
+    sys.exit(f"sweep: no rate or RSS in {bad}")
+json.dump({"runs": runs}, open(sys.argv[2], "w"), indent=1)
+PY
+}
+rm -f "$out/sweep.json"
+step "sweeps: scalar and batched plant (log in OUT/sweep.log)" sweep_run
 
 # cyclictest (Debian's rt-tests), installed only when asked (--install-cyclictest).
 cyclic_skip=""

@@ -5,7 +5,7 @@ use std::fmt::Write as _;
 use std::path::Path;
 
 use super::STEPS_PER_ITERATION;
-use super::parse::{Jsbsim, criterion_mean_ns, plant_steps_per_s};
+use super::parse::{Jsbsim, SweepRun, criterion_mean_ns, plant_steps_per_s};
 use super::rows::{Pass, Row, ratio};
 use crate::error::{Result, chain};
 use crate::probe::rt_summary;
@@ -135,6 +135,11 @@ pub fn inprocess_table(criterion: &Path) -> String {
     for (name, dir) in [
         ("sgs_1_34", "plant_rk4_steps/sgs_1_34"),
         ("weick_tricycle", "plant_rk4_steps/weick_tricycle"),
+        ("sgs_1_34, batched", "plant_rk4_steps/sgs_1_34_batched"),
+        (
+            "weick_tricycle, batched",
+            "plant_rk4_steps/weick_tricycle_batched",
+        ),
     ] {
         match criterion_mean_ns(&criterion.join(dir)) {
             Ok(ns) => {
@@ -158,9 +163,93 @@ pub fn inprocess_table(criterion: &Path) -> String {
     md
 }
 
+/// The sweeps on the scalar and the batched plant side by side: runs per second per core, the
+/// ratio against the 2x target, the scaling to every core and the peak RSS with the memory of
+/// each run in flight.
+pub(crate) fn sweep_table(sweeps: &Result<Vec<SweepRun>>) -> String {
+    let runs = match sweeps {
+        Ok(r) => r,
+        Err(e) => return format!("not measured ({})\n", chain(e)),
+    };
+    let find = |job: &str, plant: &str, threads: u32| {
+        runs.iter()
+            .find(|r| r.job == job && r.plant == plant && r.threads == threads)
+    };
+    let rate = |r: &SweepRun| r.runs as f64 / r.seconds.max(1e-9);
+    let mut md = String::from(
+        "| sweep | threads | scalar runs/s | batched runs/s (lanes) | batched/scalar | target | peak RSS scalar / batched |\n|---|---|---|---|---|---|---|\n",
+    );
+    let all = runs.iter().map(|r| r.threads).max().unwrap_or(1);
+    for job in ["grid", "monte_carlo"] {
+        let name = match job {
+            "grid" => "README grid (81 runs)",
+            _ => "Monte Carlo (1,000 runs)",
+        };
+        let threads: &[u32] = if all == 1 { &[1] } else { &[1, all] };
+        for &t in threads {
+            let (Some(s), Some(b)) = (find(job, "scalar", t), find(job, "batched", t)) else {
+                let _ = writeln!(
+                    md,
+                    "| {name} | {t} | not measured | not measured | - | - | - |"
+                );
+                continue;
+            };
+            let q = rate(b) / rate(s);
+            let target = if t == 1 {
+                format!("2x: {}", if q >= 2.0 { "met" } else { "missed" })
+            } else {
+                "-".into()
+            };
+            let _ = writeln!(
+                md,
+                "| {name} | {t} | {:.1} | {:.1} ({}) | {q:.2}x | {target} | {} / {} KiB |",
+                rate(s),
+                rate(b),
+                b.lanes,
+                grouped(s.peak_rss_kib as i64),
+                grouped(b.peak_rss_kib as i64)
+            );
+        }
+    }
+    let scaling = |plant: &str| -> String {
+        ["grid", "monte_carlo"]
+            .iter()
+            .filter_map(|job| {
+                let one = find(job, plant, 1)?;
+                let many = find(job, plant, all)?;
+                Some(format!("{job} {:.2}x", rate(many) / rate(one)))
+            })
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
+    let _ = writeln!(
+        md,
+        "\nScaling from 1 thread to {all}: scalar {}; batched {}.",
+        scaling("scalar"),
+        scaling("batched")
+    );
+    if let (Some(s), Some(b)) = (
+        find("monte_carlo", "scalar", 1),
+        find("monte_carlo", "batched", 1),
+    ) {
+        let in_flight = 4 * b.lanes.max(1) as i64;
+        let _ = writeln!(
+            md,
+            "Memory per run in flight (one thread, Monte Carlo: the batched sweep keeps {in_flight} runs in flight, 4 per lane, the scalar one 1): {} KiB.",
+            grouped((b.peak_rss_kib as i64 - s.peak_rss_kib as i64) / (in_flight - 1).max(1))
+        );
+    }
+    md
+}
+
 /// JSBSim's aircraft beside the plant's two, with the ratio plant/JSBSim.
 pub(crate) fn jsbsim_table(criterion: &Path, jsbsim: &Result<Jsbsim>) -> String {
-    let plants = ["sgs_1_34", "weick_tricycle"];
+    let plants = [
+        "sgs_1_34",
+        "weick_tricycle",
+        "sgs_1_34_batched",
+        "weick_tricycle_batched",
+    ];
     let rates: Vec<Result<f64>> = plants
         .iter()
         .map(|p| plant_steps_per_s(criterion, p))
@@ -171,7 +260,9 @@ pub(crate) fn jsbsim_table(criterion: &Path, jsbsim: &Result<Jsbsim>) -> String 
     for p in plants {
         let _ = write!(md, " plant {p} steps/s (criterion) | ratio plant/JSBSim |");
     }
-    md += "\n|---|---|---|---|---|---|---|\n";
+    md += "\n|---|---|---|";
+    md += &"---|---|".repeat(plants.len());
+    md.push('\n');
     let plant_cells = |jsb: Option<f64>| -> String {
         rates
             .iter()
@@ -416,6 +507,49 @@ mod tests {
         // The tricycle's criterion file is missing: its columns are not measured.
         assert!(t.contains("not measured (reading"), "{t}");
         std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn the_sweep_table_sets_the_plants_side_by_side_and_judges_the_ratio() {
+        let run = |job: &str, plant: &str, threads: u32, seconds: f64, rss: u64| SweepRun {
+            job: job.into(),
+            plant: plant.into(),
+            threads,
+            runs: 100,
+            seconds,
+            lanes: if plant == "batched" { 8 } else { 1 },
+            peak_rss_kib: rss,
+        };
+        let runs = vec![
+            run("grid", "scalar", 1, 10.0, 9_000),
+            run("grid", "batched", 1, 4.0, 12_100),
+            run("grid", "scalar", 2, 5.0, 9_000),
+            run("grid", "batched", 2, 2.5, 15_000),
+            run("monte_carlo", "scalar", 1, 10.0, 9_000),
+            run("monte_carlo", "batched", 1, 8.0, 12_100),
+        ];
+        let md = sweep_table(&Ok(runs));
+        assert!(
+            md.contains("| README grid (81 runs) | 1 | 10.0 | 25.0 (8) | 2.50x | 2x: met |"),
+            "{md}"
+        );
+        assert!(
+            md.contains("| Monte Carlo (1,000 runs) | 1 | 10.0 | 12.5 (8) | 1.25x | 2x: missed |"),
+            "{md}"
+        );
+        assert!(
+            md.contains("| Monte Carlo (1,000 runs) | 2 | not measured |"),
+            "{md}"
+        );
+        assert!(md.contains("scalar grid 2.00x; batched grid 1.60x"), "{md}");
+        // (12,100 - 9,000) / (32 - 1) KiB
+        assert!(md.contains("one thread, Monte Carlo"), "{md}");
+        assert!(md.contains(": 100 KiB."), "{md}");
+        let missing = sweep_table(&Err(crate::error::OpsError::Data("no sweep.json".into())));
+        assert!(
+            missing.starts_with("not measured (no sweep.json)"),
+            "{missing}"
+        );
     }
 
     #[test]

@@ -97,7 +97,10 @@ pub fn report(out: &Path, criterion: &Path) -> Result<String> {
     md += &markdown::jsbsim_table(criterion, &parse::read_jsbsim(&out.join("jsbsim.json")));
     md += "\nJSBSim: `scripts/jsbsim_ground_roll.py` (Python bindings; only the `fdm.run()` loop \
            timed, 10,000 steps after a 1,000-step warm-up, 5 repeats; outputs and inputs off). \
-           Plant: criterion's mean over 1,000 RK4 steps per iteration.\n";
+           Plant: criterion's mean over 1,000 RK4 steps per iteration (batched: 1,000 steps of one \
+           full batch of cases together, per case).\n";
+    md += "\n## Sweeps: the scalar and the batched plant (same run)\n\n";
+    md += &markdown::sweep_table(&parse::read_sweeps(&out.join("sweep.json")));
     for (name, dir) in list {
         let p = rows::Pass::load(&name, &dir);
         let _ = writeln!(md, "\n## {}\n", pass_title(&p.name));

@@ -183,6 +183,35 @@ pub(crate) fn plant_steps_per_s(criterion: &Path, aircraft: &str) -> Result<f64>
     Ok(STEPS_PER_ITERATION / (ns * 1e-9))
 }
 
+/// One sweep of `OUT/sweep.json` (`scripts/bench.sh`): a `rollout envelope` run.
+#[derive(Debug, Clone, PartialEq, serde::Deserialize)]
+pub(crate) struct SweepRun {
+    /// `grid` (the README's) or `monte_carlo` (1,000 runs).
+    pub(crate) job: String,
+    /// `scalar` or `batched`.
+    pub(crate) plant: String,
+    pub(crate) threads: u32,
+    pub(crate) runs: u64,
+    pub(crate) seconds: f64,
+    /// The batched plant's lane width (1 for the scalar plant).
+    pub(crate) lanes: u32,
+    pub(crate) peak_rss_kib: u64,
+}
+
+/// `OUT/sweep.json`.
+pub(crate) fn read_sweeps(path: &Path) -> Result<Vec<SweepRun>> {
+    let v: serde_json::Value = read(path)?;
+    let runs: Vec<SweepRun> =
+        serde_json::from_value(v["runs"].clone()).map_err(|source| OpsError::Parse {
+            path: path.to_path_buf(),
+            source,
+        })?;
+    if runs.is_empty() {
+        return Err(OpsError::Data(format!("{} lists no sweep", path.display())));
+    }
+    Ok(runs)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
