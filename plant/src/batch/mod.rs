@@ -19,6 +19,8 @@
 mod derivative;
 mod fast;
 pub mod lanes;
+#[cfg(test)]
+mod tests;
 mod vec;
 
 use glam::DVec2;

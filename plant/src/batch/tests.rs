@@ -6,13 +6,13 @@
 
 use std::path::PathBuf;
 
+use crate::aircraft::Aircraft;
+use crate::batch::{self, LaneWidth};
+use crate::controls::Controls;
+use crate::dynamics::{Initial, Plant};
+use crate::state::State;
+use crate::surface::{Runway, Surface};
 use glam::DVec3;
-use plant::aircraft::Aircraft;
-use plant::batch::{self, LaneWidth};
-use plant::controls::Controls;
-use plant::dynamics::{Initial, Plant};
-use plant::state::State;
-use plant::surface::{Runway, Surface};
 
 fn aircraft(name: &str) -> Aircraft {
     let p = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
@@ -39,7 +39,7 @@ fn bits(s: &State) -> Vec<u64> {
         v.extend([x.x, x.y, x.z].map(f64::to_bits));
     }
     v.extend([s.att.x, s.att.y, s.att.z, s.att.w].map(f64::to_bits));
-    for i in 0..plant::aircraft::MAX_GEAR {
+    for i in 0..crate::aircraft::MAX_GEAR {
         v.extend(
             [
                 s.caster_rad[i],
