@@ -54,10 +54,10 @@ pub const MIN_AIRSPEED_FPS: f64 = 1.0;
 pub const ALPHA_LIMIT_RAD: f64 = 0.349_065_850_398_865_9;
 
 /// `sin(ALPHA_LIMIT_RAD)`, sin 20 deg.
-const SIN_ALPHA_LIMIT: f64 = 0.342_020_143_325_668_7;
+pub(crate) const SIN_ALPHA_LIMIT: f64 = 0.342_020_143_325_668_7;
 
 /// `cos(ALPHA_LIMIT_RAD)`, cos 20 deg.
-const COS_ALPHA_LIMIT: f64 = 0.939_692_620_785_908_4;
+pub(crate) const COS_ALPHA_LIMIT: f64 = 0.939_692_620_785_908_4;
 
 /// Aerodynamic force and moment in body axes.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]

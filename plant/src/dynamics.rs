@@ -937,12 +937,7 @@ impl Plant {
     /// (the paper's tire law on every unit, no aero table, none of the landing's systems);
     /// else it steps alone, through [`Plant::step`]. Either way the result is the same.
     pub fn steps_in_lanes(&self) -> bool {
-        self.lane_shape().is_some()
-    }
-
-    /// The shape the lanes' step branches on, if this plant steps in lanes.
-    pub(crate) fn lane_shape(&self) -> Option<crate::batch::Shape> {
-        crate::batch::Shape::of(self)
+        crate::batch::Shape::of(self).is_some()
     }
 
     /// The state derivative at `x`; also fills `out` with each wheel's forces when given.

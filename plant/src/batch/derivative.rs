@@ -29,7 +29,7 @@ pub struct Shape {
 }
 
 impl Shape {
-    /// The shape of `p`, if it steps in lanes.
+    /// The shape of `p`, if it steps in lanes (see [`Plant::steps_in_lanes`]).
     pub(crate) fn of(p: &Plant) -> Option<Shape> {
         let ac = p.aircraft();
         if p.n_gear == 0
@@ -341,26 +341,24 @@ struct Frame<const N: usize> {
     bank: L<N>,
 }
 
-/// `Runway::crown_ft` over lanes: depth and cross slope at `y`.
+/// `Runway::crown_ft` over lanes: depth and cross slope at `y`, on a runway with a cross
+/// slope in every lane (the shape's `crown`).
 #[inline(always)]
 fn crown<const N: usize>(cross_slope: L<N>, y: L<N>) -> (L<N>, L<N>) {
     use crate::surface::CROWN_ROUNDING_FT as R;
-    let flat = cross_slope.eq_s(0.0);
     let c = 0.01 * cross_slope;
     let h = (y * y + R * R).sqrt();
-    let depth = c * (h - R);
-    let tilt = c * y / h;
-    (flat.select(L::ZERO, depth), flat.select(L::ZERO, tilt))
+    (c * (h - R), c * y / h)
 }
 
-/// `Ground::sink_rate`.
+/// `Ground::sink_rate` on a crowned runway (without a crown it is `vp.z`).
 #[inline(always)]
 fn sink_rate<const N: usize>(tilt: L<N>, vp: V3<N>) -> L<N> {
     let level = tilt.eq_s(0.0);
     level.select(vp.z, (vp.z - tilt * vp.y) / (1.0 + tilt * tilt).sqrt())
 }
 
-/// `Ground::normal_force`.
+/// `Ground::normal_force` on a crowned runway (without a crown it is `(0, 0, -fz)`).
 #[inline(always)]
 fn normal_force<const N: usize>(tilt: L<N>, fz: L<N>) -> V3<N> {
     let level = tilt.eq_s(0.0);
@@ -551,7 +549,8 @@ fn contact<const N: usize>(
         };
     }
     let vp = fr.m.mul_vec3(vp_body);
-    let fz = (t.k * pen + t.c * sink_rate(tilt, vp)).max_s(0.0);
+    let sink = if crowned { sink_rate(tilt, vp) } else { vp.z };
+    let fz = (t.k * pen + t.c * sink).max_s(0.0);
     // The wheel's axes on the ground.
     let unsteered = steer.eq_s(0.0);
     let heading = if unsteered.all() {
@@ -608,7 +607,12 @@ fn contact<const N: usize>(
         stick_fps = V2::select(vertical, relaxed, stick_fps);
     }
     // The load on the airframe, at the compressed contact point.
-    let force = fr.mt.mul_vec3(runway_lbf + normal_force(tilt, fz));
+    let normal = if crowned {
+        normal_force(tilt, fz)
+    } else {
+        V3::new(L::ZERO, L::ZERO, -fz)
+    };
+    let force = fr.mt.mul_vec3(runway_lbf + normal);
     let dn = fr.mt.z_axis;
     let point = t.pos - pen * dn;
     let aligning = pinned.select(mz, L::ZERO);
@@ -631,9 +635,7 @@ fn aero_loads<const N: usize>(
     v_air: V3<N>,
     omega: V3<N>,
 ) -> (V3<N>, V3<N>) {
-    use crate::aero::ALPHA_LIMIT_RAD;
-    const SIN_ALPHA_LIMIT: f64 = 0.342_020_143_325_668_7;
-    const COS_ALPHA_LIMIT: f64 = 0.939_692_620_785_908_4;
+    use crate::aero::{ALPHA_LIMIT_RAD, COS_ALPHA_LIMIT, SIN_ALPHA_LIMIT};
     let a = &p.aero;
     let rudder = p.rudder * 1.0;
     let speed = v_air.length();

@@ -1,6 +1,6 @@
 //! `N` f64 lanes and their per-lane conditions: each operation is the scalar one applied lane
 //! by lane in a loop the compiler turns into SIMD instructions, so that each lane's result is
-//! the scalar expression's to the bit (IEEE add, sub, mul, div, sqrt, min, max and floor are
+//! the scalar expression's to the bit (IEEE add, sub, mul, div, sqrt, min and max are
 //! exact per lane; nothing is fused or reassociated).
 
 use std::ops::{Add, AddAssign, Div, Mul, MulAssign, Neg, Sub, SubAssign};
@@ -130,12 +130,6 @@ impl<const N: usize> L<N> {
     #[inline(always)]
     pub fn sqrt(self) -> L<N> {
         L(each(|i| self.0[i].sqrt()))
-    }
-
-    /// `f64::floor` lane by lane.
-    #[inline(always)]
-    pub fn floor(self) -> L<N> {
-        L(each(|i| self.0[i].floor()))
     }
 
     /// `f64::min` lane by lane.

@@ -2,7 +2,7 @@
 //! [`Plant::step`] gives it.
 //!
 //! The lanes hold the state and every parameter of each case as structure of arrays
-//! ([`lanes::L`]), and the step's arithmetic is the scalar step's, operation for operation in
+//! (`lanes::L`), and the step's arithmetic is the scalar step's, operation for operation in
 //! the same order ([`vec`] is glam's over lanes, [`fast`] the plant's `atan2`), so each lane
 //! rounds as the scalar plant does. A branch of the scalar step becomes a per-lane select:
 //! both sides computed where the lanes disagree, one side where they agree. What has no lane
@@ -18,7 +18,7 @@
 
 mod derivative;
 mod fast;
-pub mod lanes;
+mod lanes;
 #[cfg(test)]
 mod tests;
 mod vec;
@@ -31,7 +31,7 @@ use crate::state::State;
 use lanes::L;
 use vec::{Q, V2, V3};
 
-pub use derivative::Shape;
+pub(crate) use derivative::Shape;
 
 /// How a unit is held in yaw, as the lanes' step branches on it (every lane alike).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]
@@ -131,7 +131,7 @@ pub fn lane_width() -> LaneWidth {
 /// Steps every plant one RK4 step of `dt_s`, each exactly as [`Plant::step`] would: the
 /// plants that step in lanes ([`Plant::steps_in_lanes`]) in groups of one shape, as many per
 /// instruction as [`lane_width`] gives (a group short of a full batch fills its spare lanes
-/// with a copy of its first plant, whose result is dropped); the others one by one.
+/// with its last plant's data, whose results there are dropped); the others one by one.
 pub fn step_all(plants: &mut [&mut Plant], dt_s: f64) {
     step_all_with(plants, dt_s, lane_width());
 }
@@ -140,7 +140,7 @@ pub fn step_all(plants: &mut [&mut Plant], dt_s: f64) {
 pub fn step_all_with(plants: &mut [&mut Plant], dt_s: f64, w: LaneWidth) {
     let mut order: Vec<(Shape, usize)> = Vec::with_capacity(plants.len());
     for (i, p) in plants.iter_mut().enumerate() {
-        match p.lane_shape() {
+        match Shape::of(p) {
             Some(s) => order.push((s, i)),
             None => p.step(dt_s),
         }

@@ -85,12 +85,6 @@ impl<const N: usize> V3<N> {
         }
     }
 
-    /// `DVec3::length_squared`.
-    #[inline(always)]
-    pub fn length_squared(self) -> L<N> {
-        self.dot(self)
-    }
-
     /// `DVec3::length`.
     #[inline(always)]
     pub fn length(self) -> L<N> {
