@@ -9,8 +9,8 @@ use pilot_model::{PilotConfig, PilotContext};
 
 use crate::arrival::Inbox;
 use crate::error::RuntimeError;
-use crate::faults::{DEFAULT_STALE_TICKS, Fallback, FaultPolicy};
-use crate::inproc::InProcessPeers;
+use crate::faults::FaultPolicy;
+use crate::inproc::{self, InProcessPeers};
 use crate::record::DiscardRecorder;
 use crate::scenario::Scenario;
 use crate::sim::{Sim, Summary};
@@ -30,11 +30,8 @@ struct Slot {
 
 impl Slot {
     fn start(index: usize, sc: &Scenario, pilot: &PilotConfig) -> Result<Slot, RuntimeError> {
-        let sim = Sim::new(sc).map_err(|e| RuntimeError::plant_setup(sc, e))?;
-        let mut policy = FaultPolicy::new(DEFAULT_STALE_TICKS, Fallback::NeutralBrake);
-        let mut stats = TickStats::counting();
-        policy.start_clock();
-        stats.start_clock();
+        let (sim, mut policy, mut stats) = inproc::setup(sc)?;
+        tick::start(&mut policy, &mut stats);
         Ok(Slot {
             index,
             sim,
@@ -47,15 +44,18 @@ impl Slot {
 
     /// The summary of a run that has ended.
     fn finish(mut self) -> (usize, Summary) {
-        self.stats.end_status();
+        tick::end(&mut self.stats);
         (self.index, self.sim.summary())
     }
 }
 
-/// How many runs [`run_summaries`] keeps in flight by default: four per lane, so that runs
-/// of one shape fill the lanes while others start and end.
+/// Runs [`default_in_flight`] keeps in flight per lane, so that runs of one shape fill the
+/// lanes while others start and end.
+pub const IN_FLIGHT_PER_LANE: usize = 4;
+
+/// How many runs [`run_summaries`] keeps in flight by default: [`IN_FLIGHT_PER_LANE`] per lane.
 pub fn default_in_flight() -> usize {
-    4 * plant::batch::lane_width().lanes()
+    IN_FLIGHT_PER_LANE * plant::batch::lane_width().lanes()
 }
 
 /// Why a case of [`run_summaries`] gave no summary.
@@ -91,11 +91,10 @@ where
     };
     let mut slots: Vec<Option<Slot>> = (0..in_flight.max(1)).map(|_| None).collect();
     let mut pace = Pace::Free;
-    let mut stepping: Vec<usize> = Vec::with_capacity(slots.len());
     let mut exhausted = false;
     loop {
-        stepping.clear();
-        for (k, slot) in slots.iter_mut().enumerate() {
+        // Each slot ends this pass with a run whose tick is due for its step, or empty.
+        for slot in slots.iter_mut() {
             loop {
                 if slot.is_none() {
                     if exhausted {
@@ -136,7 +135,6 @@ where
                 ) {
                     Ok(Some(_)) => {
                         s.sim.observe();
-                        stepping.push(k);
                         break;
                     }
                     Ok(None) => {
@@ -150,15 +148,13 @@ where
                 }
             }
         }
-        if stepping.is_empty() {
+        if slots.iter().all(Option::is_none) {
             break;
         }
         // One call per time step (a sweep may vary `dt_s`), the plants in slot order.
         let mut plants: Vec<(u64, &mut plant::dynamics::Plant)> = slots
             .iter_mut()
-            .enumerate()
-            .filter(|(k, _)| stepping.contains(k))
-            .filter_map(|(_, s)| s.as_mut())
+            .flatten()
             .map(|s| (s.sim.dt_s().to_bits(), &mut s.sim.plant))
             .collect();
         plants.sort_by_key(|p| p.0);

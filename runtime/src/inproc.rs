@@ -198,9 +198,7 @@ fn run_into<P: Peers, R: Record>(
     mut peers: P,
     recorder: &mut R,
 ) -> Result<(Sim, FaultPolicy, TickStats), RuntimeError> {
-    let mut sim = Sim::new(sc).map_err(|e| RuntimeError::plant_setup(sc, e))?;
-    let mut policy = FaultPolicy::new(DEFAULT_STALE_TICKS, Fallback::NeutralBrake);
-    let mut stats = TickStats::counting();
+    let (mut sim, mut policy, mut stats) = setup(sc)?;
     tick::run(
         &mut sim,
         &mut peers,
@@ -210,6 +208,14 @@ fn run_into<P: Peers, R: Record>(
         &mut Pace::Free,
     )?;
     Ok((sim, policy, stats))
+}
+
+/// The plant, the fault policy (the default) and the counters of an in-process run of `sc`
+/// (a batched sweep's runs are set up by it too, `crate::batched`).
+pub(crate) fn setup(sc: &Scenario) -> Result<(Sim, FaultPolicy, TickStats), RuntimeError> {
+    let sim = Sim::new(sc).map_err(|e| RuntimeError::plant_setup(sc, e))?;
+    let policy = FaultPolicy::new(DEFAULT_STALE_TICKS, Fallback::NeutralBrake);
+    Ok((sim, policy, TickStats::counting()))
 }
 
 #[cfg(test)]

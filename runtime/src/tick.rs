@@ -77,8 +77,7 @@ pub fn run<P: Peers, R: Record>(
     pace: &mut Pace,
 ) -> Result<(), RuntimeError> {
     let mut inbox = Inbox::new();
-    policy.start_clock();
-    stats.start_clock();
+    start(policy, stats);
     while !sim.done() {
         let Some(mut phases) = until_step(sim, peers, recorder, policy, stats, pace, &mut inbox)?
         else {
@@ -88,8 +87,19 @@ pub fn run<P: Peers, R: Record>(
         phases.lap(stats, Phase::Step);
         stats.note_tick_cost(phases.total_ns());
     }
-    stats.end_status();
+    end(stats);
     Ok(())
+}
+
+/// What [`run`] does before its first tick: the policy's and the counters' clocks started.
+pub(crate) fn start(policy: &mut FaultPolicy, stats: &mut TickStats) {
+    policy.start_clock();
+    stats.start_clock();
+}
+
+/// What [`run`] does after its last tick: the status line ended.
+pub(crate) fn end(stats: &mut TickStats) {
+    stats.end_status();
 }
 
 /// One tick of [`run`] up to the plant's step: the pace's wait, the state published, the

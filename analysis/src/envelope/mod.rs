@@ -1,7 +1,7 @@
 //! The envelope: a grid of in-process runs over one or two (or more) scenario keys, with Monte
 //! Carlo turbulence seeds, shards and their merge, the limit of the last key along each row
 //! (refined by bisection) and the data of its stays/leaves map. One job per file: [`grid`]
-//! (the `--vary` and `--shard` arguments, the cases), [`runner`] (one case), [`monte_carlo`]
+//! (the `--vary` and `--shard` arguments, the cases), [`runner`] (the runs, on the scalar or the batched plant), [`monte_carlo`]
 //! (seeds, the Wilson interval), [`limits`] (each row's limit, its bisection), [`csv`]
 //! (envelope.csv and its sidecar envelope.json written and read), [`shards`] (which cases a shard runs, the merge),
 //! [`summary`] (summary.json, the written result) and [`figure`] (what the map shows).

@@ -81,16 +81,6 @@ impl Grid {
         Row::Monte(t)
     }
 
-    /// Runs grid case `case` (all its seeds under Monte Carlo) on the scalar plant.
-    pub fn run_case(&self, case: usize) -> Result<Row> {
-        let outcomes = self
-            .runs(case)
-            .iter()
-            .map(|o| run_one(&self.scenario, o))
-            .collect::<Result<Vec<_>>>()?;
-        Ok(self.row_of(&outcomes))
-    }
-
     /// Runs `cases` on `plant`, side by side as `par` runs them, calling `done` as each run
     /// ends; the rows in the order of `cases`.
     pub fn run_cases(

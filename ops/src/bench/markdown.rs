@@ -232,10 +232,11 @@ pub(crate) fn sweep_table(sweeps: &Result<Vec<SweepRun>>) -> String {
         find("monte_carlo", "scalar", 1),
         find("monte_carlo", "batched", 1),
     ) {
-        let in_flight = 4 * b.lanes.max(1) as i64;
+        let in_flight = (runtime::batched::IN_FLIGHT_PER_LANE * b.lanes.max(1) as usize) as i64;
         let _ = writeln!(
             md,
-            "Memory per run in flight (one thread, Monte Carlo: the batched sweep keeps {in_flight} runs in flight, 4 per lane, the scalar one 1): {} KiB.",
+            "Memory per run in flight (one thread, Monte Carlo: the batched sweep keeps {in_flight} runs in flight, {} per lane, the scalar one 1): {} KiB.",
+            runtime::batched::IN_FLIGHT_PER_LANE,
             grouped((b.peak_rss_kib as i64 - s.peak_rss_kib as i64) / (in_flight - 1).max(1))
         );
     }
