@@ -346,48 +346,52 @@ pub fn view_table(p: &Pass) -> String {
             us(y)
         )
     };
-    md += &lat(
-        "tick lateness p50",
-        a.tick_lateness_us.p50_us,
-        b.tick_lateness_us.p50_us,
-        None,
-    );
-    md += &lat(
-        "tick lateness p99",
-        a.tick_lateness_us.p99_us,
-        b.tick_lateness_us.p99_us,
-        Some(1.2),
-    );
-    md += &lat(
-        "tick lateness p99.9",
-        a.tick_lateness_us.p999_us,
-        b.tick_lateness_us.p999_us,
-        None,
-    );
-    md += &lat(
-        "tick lateness max",
-        a.tick_lateness_us.max_us,
-        b.tick_lateness_us.max_us,
-        None,
-    );
-    md += &lat(
-        "per-tick compute p50",
-        a.step_compute_us.p50_us,
-        b.step_compute_us.p50_us,
-        None,
-    );
-    md += &lat(
-        "per-tick compute p99",
-        a.step_compute_us.p99_us,
-        b.step_compute_us.p99_us,
-        Some(1.2),
-    );
-    md += &lat(
-        "publish p50",
-        a.phases_us.publish.p50_us,
-        b.phases_us.publish.p50_us,
-        Some(1.2),
-    );
+    for (name, x, y, target) in [
+        (
+            "tick lateness p50",
+            a.tick_lateness_us.p50_us,
+            b.tick_lateness_us.p50_us,
+            None,
+        ),
+        (
+            "tick lateness p99",
+            a.tick_lateness_us.p99_us,
+            b.tick_lateness_us.p99_us,
+            Some(1.2),
+        ),
+        (
+            "tick lateness p99.9",
+            a.tick_lateness_us.p999_us,
+            b.tick_lateness_us.p999_us,
+            None,
+        ),
+        (
+            "tick lateness max",
+            a.tick_lateness_us.max_us,
+            b.tick_lateness_us.max_us,
+            None,
+        ),
+        (
+            "per-tick compute p50",
+            a.step_compute_us.p50_us,
+            b.step_compute_us.p50_us,
+            None,
+        ),
+        (
+            "per-tick compute p99",
+            a.step_compute_us.p99_us,
+            b.step_compute_us.p99_us,
+            Some(1.2),
+        ),
+        (
+            "publish p50",
+            a.phases_us.publish.p50_us,
+            b.phases_us.publish.p50_us,
+            Some(1.2),
+        ),
+    ] {
+        md += &lat(name, x, y, target);
+    }
     // Missed ticks and overruns are shown, not judged: one stall of this VM's host misses
     // dozens of ticks in either run. Lost answers are judged: none, with the viewer too.
     let count = |name: &str, x: u64, y: u64, judged: bool| {
@@ -402,15 +406,19 @@ pub fn view_table(p: &Pass) -> String {
             grouped(y as i64)
         )
     };
-    md += &count(
-        "missed deadlines (missed ticks)",
-        a.missed_ticks,
-        b.missed_ticks,
-        false,
-    );
-    md += &count("overruns", a.overruns, b.overruns, false);
-    md += &count("lost commands", a.commands.lost, b.commands.lost, true);
-    md += &count("lost wind samples", a.winds.lost, b.winds.lost, true);
+    for (name, x, y, judged) in [
+        (
+            "missed deadlines (missed ticks)",
+            a.missed_ticks,
+            b.missed_ticks,
+            false,
+        ),
+        ("overruns", a.overruns, b.overruns, false),
+        ("lost commands", a.commands.lost, b.commands.lost, true),
+        ("lost wind samples", a.winds.lost, b.winds.lost, true),
+    ] {
+        md += &count(name, x, y, judged);
+    }
     match &p.view {
         Ok(v) => {
             let n = |k: &str| v[k].as_u64().map_or("-".to_string(), |x| grouped(x as i64));
