@@ -777,6 +777,23 @@ impl Plant {
     /// once: its castering angle and rate are set to zero (and held there while locked).
     pub fn set_controls(&mut self, c: Controls) -> ClampedFields {
         let (applied, clamped) = self.ac.limits.clamp(&c);
+        self.put_controls(applied);
+        clamped
+    }
+
+    /// [`Plant::set_controls`] of controls already clamped to the aircraft's limits (a
+    /// command checked with them, as the tick loop checks every command): the same, without
+    /// clamping them a second time.
+    pub fn set_clamped_controls(&mut self, c: Controls) {
+        debug_assert_eq!(
+            self.ac.limits.clamp(&c).0,
+            c,
+            "controls outside the aircraft's limits"
+        );
+        self.put_controls(c);
+    }
+
+    fn put_controls(&mut self, applied: Controls) {
         self.controls = applied;
         self.update_wheel_commands();
         for i in 0..self.n_gear {
@@ -785,7 +802,6 @@ impl Plant {
                 self.state.caster_rate_rps[i] = 0.0;
             }
         }
-        clamped
     }
 
     /// Works out what the applied controls ask of each gear unit, in place (`set_controls`
@@ -922,13 +938,19 @@ impl Plant {
     /// The end of a step of `dt_s` whose state is integrated: the clock, the tick and the
     /// unwrapped heading.
     pub(crate) fn end_step(&mut self, dt_s: f64) {
-        self.time_s = (self.tick + 1) as f64 * dt_s;
-        self.tick += 1;
         let q = self.state.att;
         let yaw = fastmath::atan2(
             2.0 * (q.w * q.z + q.x * q.y),
             1.0 - 2.0 * (q.y * q.y + q.z * q.z),
         );
+        self.end_step_at(dt_s, yaw);
+    }
+
+    /// [`Plant::end_step`] with the new attitude's yaw worked out (the batched step works out
+    /// every lane's at once).
+    pub(crate) fn end_step_at(&mut self, dt_s: f64, yaw: f64) {
+        self.time_s = (self.tick + 1) as f64 * dt_s;
+        self.tick += 1;
         self.heading_unwrapped += wrap_pi(yaw - self.heading_wrapped);
         self.heading_wrapped = yaw;
     }

@@ -133,8 +133,8 @@ where
                     &mut pace,
                     &mut s.inbox,
                 ) {
-                    Ok(Some(_)) => {
-                        s.sim.observe();
+                    Ok(Some(t)) => {
+                        s.sim.observe_with_bank(t.bank_rad);
                         break;
                     }
                     Ok(None) => {

@@ -13,17 +13,15 @@ pub const LATENCY_SIGFIG: u8 = 3;
 
 /// Latency distribution in nanoseconds (HDR histogram, 3 significant digits), with exact
 /// count, mean and maximum.
-#[derive(Debug, Clone)]
+///
+/// The histogram (about 200 KiB at these bounds) is allocated by [`LatencyStats::new`], or
+/// by the first value recorded into a [`LatencyStats::default`]: a run that measures
+/// nothing (an in-process sweep case) allocates nothing.
+#[derive(Debug, Clone, Default)]
 pub struct LatencyStats {
-    hist: Histogram<u64>,
+    hist: Option<Histogram<u64>>,
     sum_ns: u128,
     max_ns: u64,
-}
-
-impl Default for LatencyStats {
-    fn default() -> Self {
-        Self::new()
-    }
 }
 
 /// Percentiles of a [`LatencyStats`], µs. All zero when nothing was recorded.
@@ -68,7 +66,8 @@ pub enum Phase {
     Step,
 }
 
-/// Per-phase cost histograms of the tick loop.
+/// Per-phase cost histograms of the tick loop (allocated when first recorded into, or all at
+/// once by [`PhaseStats::new`]).
 #[derive(Debug, Clone, Default)]
 pub struct PhaseStats {
     /// [`Phase::State`].
@@ -84,6 +83,17 @@ pub struct PhaseStats {
 }
 
 impl PhaseStats {
+    /// Every phase's histogram allocated now.
+    pub fn new() -> Self {
+        PhaseStats {
+            state: LatencyStats::new(),
+            publish: LatencyStats::new(),
+            receive: LatencyStats::new(),
+            record: LatencyStats::new(),
+            step: LatencyStats::new(),
+        }
+    }
+
     /// Records `ns` for `phase`.
     pub fn record_ns(&mut self, phase: Phase, ns: u64) {
         match phase {
@@ -125,20 +135,29 @@ pub struct PhaseSummary {
 }
 
 impl LatencyStats {
-    /// An empty histogram covering 1 ns to [`LATENCY_MAX_NS`].
+    /// An empty histogram covering 1 ns to [`LATENCY_MAX_NS`], allocated now (a real-time
+    /// loop allocates nothing on its first tick).
     pub fn new() -> Self {
         Self {
-            hist: Histogram::new_with_bounds(1, LATENCY_MAX_NS, LATENCY_SIGFIG)
-                .expect("constant histogram bounds are valid"),
+            hist: Some(Self::empty()),
             sum_ns: 0,
             max_ns: 0,
         }
     }
 
+    fn empty() -> Histogram<u64> {
+        Histogram::new_with_bounds(1, LATENCY_MAX_NS, LATENCY_SIGFIG)
+            .expect("constant histogram bounds are valid")
+    }
+
+    fn hist_mut(&mut self) -> &mut Histogram<u64> {
+        self.hist.get_or_insert_with(Self::empty)
+    }
+
     /// Records one latency in nanoseconds (saturating at [`LATENCY_MAX_NS`]).
     pub fn record_ns(&mut self, ns: u64) {
         let ns = ns.min(LATENCY_MAX_NS);
-        self.hist.saturating_record(ns);
+        self.hist_mut().saturating_record(ns);
         self.sum_ns += u128::from(ns);
         self.max_ns = self.max_ns.max(ns);
     }
@@ -150,24 +169,25 @@ impl LatencyStats {
 
     /// Adds every value recorded in `other`.
     pub fn merge(&mut self, other: &LatencyStats) {
-        self.hist
-            .add(&other.hist)
-            .expect("histograms with identical bounds always add");
+        if let Some(h) = &other.hist {
+            self.hist_mut()
+                .add(h)
+                .expect("histograms with identical bounds always add");
+        }
         self.sum_ns += other.sum_ns;
         self.max_ns = self.max_ns.max(other.max_ns);
     }
 
     /// Number of recorded values.
     pub fn count(&self) -> u64 {
-        self.hist.len()
+        self.hist.as_ref().map_or(0, Histogram::len)
     }
 
     /// Value at `quantile` (0..=1) in ns, within 0.1 %; 0 when empty.
     pub fn quantile_ns(&self, quantile: f64) -> u64 {
-        if self.hist.is_empty() {
-            0
-        } else {
-            self.hist.value_at_quantile(quantile).min(self.max_ns)
+        match &self.hist {
+            Some(h) if !h.is_empty() => h.value_at_quantile(quantile).min(self.max_ns),
+            _ => 0,
         }
     }
 
@@ -190,7 +210,9 @@ impl LatencyStats {
 
     /// Forgets every recorded value.
     pub fn reset(&mut self) {
-        self.hist.reset();
+        if let Some(h) = &mut self.hist {
+            h.reset();
+        }
         self.sum_ns = 0;
         self.max_ns = 0;
     }

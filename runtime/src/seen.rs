@@ -116,6 +116,16 @@ pub struct PeerSeen {
 }
 
 impl PeerSeen {
+    /// Its histograms allocated now (a real-time loop allocates nothing on its first tick);
+    /// [`PeerSeen::default`] allocates each when first recorded into.
+    pub fn new() -> Self {
+        PeerSeen {
+            response: LatencyStats::new(),
+            loop_latency: LatencyStats::new(),
+            ..PeerSeen::default()
+        }
+    }
+
     /// Accounts for one received answer; returns its response latency, ns, when its stamps
     /// are believable. `published` is the plant's memory of its publication times.
     pub fn note(&mut self, a: &AnswerStamps, published: &PublishTimes) -> Option<u64> {

@@ -375,6 +375,14 @@ impl Sim {
         self.command_tick = tick;
     }
 
+    /// [`Sim::apply_controls`] of controls [`Sim::check_command`] gave (already clamped to the
+    /// aircraft's limits, so not clamped again).
+    pub fn apply_checked_controls(&mut self, c: Controls, tick: u64) {
+        self.plant.set_clamped_controls(c);
+        self.controls_set_tick = self.plant.tick;
+        self.command_tick = tick;
+    }
+
     /// Applies fallback controls (no pilot command behind them).
     pub fn apply_fallback_controls(&mut self, c: Controls) {
         self.plant.set_controls(c);
@@ -556,13 +564,25 @@ impl Sim {
         self.plant.step(self.dt_s);
     }
 
+    /// [`Sim::advance`] with the tick's bank known ([`Sim::observe_with_bank`]).
+    pub fn advance_with_bank(&mut self, bank_rad: f64) {
+        self.observe_with_bank(bank_rad);
+        self.plant.step(self.dt_s);
+    }
+
     /// [`Sim::advance`] but the plant's step: the summary and the landing's record of the
     /// state before it (a batched run steps the plants of several runs together next).
     pub fn observe(&mut self) {
+        self.observe_with_bank(self.plant.bank_rad());
+    }
+
+    /// [`Sim::observe`] with the bank of the current state already worked out (the tick's
+    /// state message carries it: `bank_rad` is [`plant::dynamics::Plant::bank_rad`]).
+    pub fn observe_with_bank(&mut self, bank: f64) {
+        debug_assert_eq!(bank.to_bits(), self.plant.bank_rad().to_bits());
         let t = self.plant.time_s;
         let y = self.plant.state.pos_ft.y;
         let psi = self.plant.heading_rad().to_degrees();
-        let bank = self.plant.bank_rad();
         let at_rest = self.plant.at_rest();
         match (at_rest, self.rest_since_tick) {
             (true, None) => self.rest_since_tick = Some(self.plant.tick),

@@ -79,11 +79,14 @@ pub fn run<P: Peers, R: Record>(
     let mut inbox = Inbox::new();
     start(policy, stats);
     while !sim.done() {
-        let Some(mut phases) = until_step(sim, peers, recorder, policy, stats, pace, &mut inbox)?
+        let Some(UntilStep {
+            mut phases,
+            bank_rad,
+        }) = until_step(sim, peers, recorder, policy, stats, pace, &mut inbox)?
         else {
             break;
         };
-        sim.advance();
+        sim.advance_with_bank(bank_rad);
         phases.lap(stats, Phase::Step);
         stats.note_tick_cost(phases.total_ns());
     }
@@ -102,6 +105,15 @@ pub(crate) fn end(stats: &mut TickStats) {
     stats.end_status();
 }
 
+/// A tick run up to the plant's step ([`until_step`]).
+pub(crate) struct UntilStep {
+    /// The lap times so far.
+    pub(crate) phases: PhaseClock,
+    /// The tick's bank as its state message carries it, for [`Sim::observe_with_bank`] (the
+    /// answers taken change the inputs, not the state).
+    pub(crate) bank_rad: f64,
+}
+
 /// One tick of [`run`] up to the plant's step: the pace's wait, the state published, the
 /// answers taken, the row recorded. `None` when a stop was requested (the tick is not run).
 pub(crate) fn until_step<P: Peers, R: Record>(
@@ -112,7 +124,7 @@ pub(crate) fn until_step<P: Peers, R: Record>(
     stats: &mut TickStats,
     pace: &mut Pace,
     inbox: &mut Inbox,
-) -> Result<Option<PhaseClock>, RuntimeError> {
+) -> Result<Option<UntilStep>, RuntimeError> {
     if let Pace::Deadlines(clock) = pace {
         let wake = clock.wait_next();
         stats.note_lateness(wake.lateness_ns);
@@ -150,7 +162,10 @@ pub(crate) fn until_step<P: Peers, R: Record>(
         stats.note_log(recorder.log_tick(&state, row, inbox, &inputs));
     }
     phases.lap(stats, Phase::Record);
-    Ok(Some(phases))
+    Ok(Some(UntilStep {
+        phases,
+        bank_rad: state.bank_rad,
+    }))
 }
 
 /// Lap times of one tick's phases (nothing read when phases are not measured).
@@ -247,7 +262,7 @@ fn apply(sim: &mut Sim, effect: PilotEffect) {
             command_tick,
             ends_fallback,
         } => {
-            sim.apply_controls(controls, command_tick);
+            sim.apply_checked_controls(controls, command_tick);
             if ends_fallback {
                 sim.set_fallback(false);
             }

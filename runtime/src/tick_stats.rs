@@ -69,15 +69,24 @@ pub struct TickStats {
 }
 
 impl TickStats {
-    /// Counters only: the phase clocks are not read (in-process runs).
+    /// Counters only: the phase clocks are not read and no histogram is allocated until a
+    /// value is recorded into it (in-process runs).
     pub fn counting() -> Self {
         TickStats::default()
     }
 
-    /// Counters and the per-phase cost of every tick (the plant process).
+    /// Counters and the per-phase cost of every tick, every histogram allocated now (the
+    /// plant process).
     pub fn measuring() -> Self {
         TickStats {
             measure_phases: true,
+            lateness: LatencyStats::new(),
+            compute: LatencyStats::new(),
+            phases: PhaseStats::new(),
+            loop_latency: LatencyStats::new(),
+            wind_latency: LatencyStats::new(),
+            pilot_seen: PeerSeen::new(),
+            gust_seen: PeerSeen::new(),
             ..TickStats::default()
         }
     }

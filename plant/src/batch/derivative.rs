@@ -232,23 +232,26 @@ impl<const N: usize> Params<N> {
     #[inline(always)]
     pub(crate) fn gather(&mut self, ps: &[&Plant; N], shape: &Shape) {
         let unit = |i: usize| {
-            let gd = |p: &Plant| p.gear[i].expect("a lane's unit");
-            let caster = |p: &Plant, f: fn(&crate::aircraft::Caster) -> f64| match gd(p).mount {
-                Mount::Castering(c) => f(&c),
-                _ => 0.0,
-            };
+            fn unit_of(p: &Plant, i: usize) -> &crate::contact::GearData {
+                p.gear[i].as_ref().expect("a lane's unit")
+            }
+            let caster =
+                |p: &Plant, f: fn(&crate::aircraft::Caster) -> f64| match unit_of(p, i).mount {
+                    Mount::Castering(c) => f(&c),
+                    _ => 0.0,
+                };
             GearLanes {
-                pos: V3::gather(|j| gd(ps[j]).pos),
-                k: g(ps, |p| gd(p).k),
-                c: g(ps, |p| gd(p).c),
-                y_alpha: g(ps, |p| gd(p).tire.y_alpha_per_rad),
-                alpha_max: g(ps, |p| gd(p).tire.alpha_max_rad),
-                mu: g(ps, |p| gd(p).tire.mu),
-                n_alpha: g(ps, |p| gd(p).tire.n_alpha_ft_per_rad),
-                y_gamma: g(ps, |p| gd(p).tire.y_gamma_per_rad),
-                aligning: g(ps, |p| gd(p).tire.signs.aligning()),
-                camber_sign: g(ps, |p| gd(p).tire.signs.camber()),
-                anti_skid: gb(ps, |p| gd(p).tire.anti_skid),
+                pos: V3::gather(|j| unit_of(ps[j], i).pos),
+                k: g(ps, |p| unit_of(p, i).k),
+                c: g(ps, |p| unit_of(p, i).c),
+                y_alpha: g(ps, |p| unit_of(p, i).tire.y_alpha_per_rad),
+                alpha_max: g(ps, |p| unit_of(p, i).tire.alpha_max_rad),
+                mu: g(ps, |p| unit_of(p, i).tire.mu),
+                n_alpha: g(ps, |p| unit_of(p, i).tire.n_alpha_ft_per_rad),
+                y_gamma: g(ps, |p| unit_of(p, i).tire.y_gamma_per_rad),
+                aligning: g(ps, |p| unit_of(p, i).tire.signs.aligning()),
+                camber_sign: g(ps, |p| unit_of(p, i).tire.signs.camber()),
+                anti_skid: gb(ps, |p| unit_of(p, i).tire.anti_skid),
                 omega: g(ps, |p| caster(p, |c| c.omega_rad_per_s)),
                 zeta: g(ps, |p| caster(p, |c| c.zeta)),
                 stop: g(ps, |p| caster(p, |c| c.stop_rad)),
@@ -267,47 +270,37 @@ impl<const N: usize> Params<N> {
         let part = |k: usize, f: fn(&crate::aircraft::CrossflowPart) -> f64| {
             g(ps, |p| f(&p.aircraft().aero.crossflow().parts()[k]))
         };
-        self.aero = AeroLanes {
-            wing_area: a(|a| a.wing_area_ft2),
-            span: a(|a| a.span_ft),
-            chord: a(|a| a.chord_ft),
-            cd_area: a(|a| a.crossflow().cd_area_ft2),
-            cy_beta: a(|a| a.cy_beta_per_rad),
-            croll_beta: a(|a| a.croll_beta_per_rad),
-            cn_beta: a(|a| a.cn_beta_per_rad),
-            cy_r: a(|a| a.cy_r_per_rad),
-            cy_dr: a(|a| a.cy_dr_per_rad),
-            croll_p: a(|a| a.croll_p_per_rad),
-            croll_r: a(|a| a.croll_r_per_rad),
-            croll_da: a(|a| a.croll_da_per_rad),
-            cn_r: a(|a| a.cn_r_per_rad),
-            cn_p: a(|a| a.cn_p_per_rad),
-            cn_da: a(|a| a.cn_da_per_rad),
-            cn_dr: a(|a| a.cn_dr_per_rad),
-            cl: a(|a| a.cl),
-            cl_alpha: a(|a| a.cl_alpha_per_rad),
-            cd0: a(|a| a.cd0),
-            cd_k: a(|a| a.cd_k),
-            cm0: a(|a| a.cm0),
-            cm_alpha: a(|a| a.cm_alpha_per_rad),
-            cm_q: a(|a| a.cm_q_per_rad),
-            cm_de: a(|a| a.cm_de_per_rad),
-            part_cd_area: std::array::from_fn(|k| {
-                if k < parts {
-                    part(k, |p| p.cd_area_ft2)
-                } else {
-                    L::ZERO
-                }
-            }),
-            part_xn: std::array::from_fn(|k| {
-                if k < parts {
-                    part(k, |p| p.xn_ft)
-                } else {
-                    L::ZERO
-                }
-            }),
-            ref_yn: a(|a| a.ref_yn_ft.unwrap_or(0.0)),
-        };
+        // Field by field: the crossflow parts' arrays are written only as far as they are used.
+        let ae = &mut self.aero;
+        ae.wing_area = a(|a| a.wing_area_ft2);
+        ae.span = a(|a| a.span_ft);
+        ae.chord = a(|a| a.chord_ft);
+        ae.cd_area = a(|a| a.crossflow().cd_area_ft2);
+        ae.cy_beta = a(|a| a.cy_beta_per_rad);
+        ae.croll_beta = a(|a| a.croll_beta_per_rad);
+        ae.cn_beta = a(|a| a.cn_beta_per_rad);
+        ae.cy_r = a(|a| a.cy_r_per_rad);
+        ae.cy_dr = a(|a| a.cy_dr_per_rad);
+        ae.croll_p = a(|a| a.croll_p_per_rad);
+        ae.croll_r = a(|a| a.croll_r_per_rad);
+        ae.croll_da = a(|a| a.croll_da_per_rad);
+        ae.cn_r = a(|a| a.cn_r_per_rad);
+        ae.cn_p = a(|a| a.cn_p_per_rad);
+        ae.cn_da = a(|a| a.cn_da_per_rad);
+        ae.cn_dr = a(|a| a.cn_dr_per_rad);
+        ae.cl = a(|a| a.cl);
+        ae.cl_alpha = a(|a| a.cl_alpha_per_rad);
+        ae.cd0 = a(|a| a.cd0);
+        ae.cd_k = a(|a| a.cd_k);
+        ae.cm0 = a(|a| a.cm0);
+        ae.cm_alpha = a(|a| a.cm_alpha_per_rad);
+        ae.cm_q = a(|a| a.cm_q_per_rad);
+        ae.cm_de = a(|a| a.cm_de_per_rad);
+        ae.ref_yn = a(|a| a.ref_yn_ft.unwrap_or(0.0));
+        for k in 0..parts {
+            ae.part_cd_area[k] = part(k, |p| p.cd_area_ft2);
+            ae.part_xn[k] = part(k, |p| p.xn_ft);
+        }
         self.mass_g = g(ps, |p| p.aircraft().mass.mass_slug * G_FPS2);
         self.inv_mass = g(ps, |p| p.inv_mass_per_slug);
         self.inertia = M3::gather(|j| ps[j].inertia);

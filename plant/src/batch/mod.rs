@@ -429,9 +429,15 @@ fn step_lanes<const N: usize>(
             );
         }
     }
+    // Each lane's yaw as `Plant::end_step` works it out, all lanes at once.
+    let q = s.att;
+    let yaw = fast::atan2(
+        2.0 * (q.w * q.z + q.x * q.y),
+        1.0 - 2.0 * (q.y * q.y + q.z * q.z),
+    );
     for (j, &p) in idx.iter().enumerate() {
         let plant = &mut *plants[p];
         s.scatter(j, n, &mut plant.state);
-        plant.end_step(dt_s);
+        plant.end_step_at(dt_s, yaw.0[j]);
     }
 }
