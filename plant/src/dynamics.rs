@@ -194,6 +194,17 @@ pub struct Plant {
     /// The step's working states: taken by [`Plant::step`] while it runs (so that the
     /// derivative can read the plant while writing them), `Some` between steps.
     rk: Option<Box<RkScratch>>,
+    /// Names this plant's parameters as they stand (the aircraft, its gear units, the mass
+    /// and the runway; not the controls or the wind): a new number from [`next_params_key`]
+    /// whenever any of them changes, so that [`crate::batch`] may keep them gathered into
+    /// lanes between steps. A clone has its original's parameters, and its key.
+    pub(crate) params_key: u64,
+}
+
+/// A number no plant's [`Plant::params_key`] has had.
+fn next_params_key() -> u64 {
+    static NEXT: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(1);
+    NEXT.fetch_add(1, std::sync::atomic::Ordering::Relaxed)
 }
 
 impl Plant {
@@ -360,6 +371,7 @@ impl Plant {
             any_main_on_ground: false,
             touchdown_tick: None,
             rk: Some(RkScratch::new()),
+            params_key: next_params_key(),
         };
         for i in 0..plant.n_gear {
             if let Some(GearData {
@@ -678,6 +690,7 @@ impl Plant {
             }
         }
         self.systems |= !f.is_none();
+        self.params_key = next_params_key();
         self.update_wheel_commands();
         Ok(())
     }

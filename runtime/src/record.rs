@@ -320,7 +320,7 @@ impl Record for MemoryRecorder {
     }
 }
 
-/// Takes every row and keeps none: a run wanted for its summary alone
+/// Keeps no row (and is handed none, [`Record::keeps_rows`]): a run wanted for its summary alone
 /// ([`crate::inproc::run_summary`]).
 #[derive(Debug, Clone, Copy, Default)]
 pub struct DiscardRecorder;
@@ -328,6 +328,9 @@ pub struct DiscardRecorder;
 impl Record for DiscardRecorder {
     fn record(&mut self, _state: &PlantState) -> bool {
         true
+    }
+    fn keeps_rows(&self) -> bool {
+        false
     }
 }
 

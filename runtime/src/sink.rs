@@ -23,6 +23,11 @@ pub enum Row {
 pub trait Record {
     /// Takes one row; false if it had to be dropped (a recorder that is not keeping up).
     fn record(&mut self, state: &PlantState) -> bool;
+    /// Whether this recorder keeps the rows it is handed. One that does not (a run for its
+    /// summary alone) is handed none, and no tick works out the wheels for a row.
+    fn keeps_rows(&self) -> bool {
+        true
+    }
     /// Whether this recorder keeps the run log ([`Record::log_tick`] every tick).
     fn logs(&self) -> bool {
         false

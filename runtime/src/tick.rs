@@ -140,7 +140,7 @@ pub(crate) fn until_step<P: Peers, R: Record>(
     stats.maybe_report_window(pace.missed_and_overruns())?;
     stats.maybe_show_status(sim, pace.missed_and_overruns().0, policy.in_fallback());
     let mut phases = PhaseClock::start(stats.measures_phases());
-    let record_due = sim.record_due();
+    let record_due = sim.record_due() && recorder.keeps_rows();
     let mut state = sim.state_message_with(record_due || peers.reads_wheels());
     phases.lap(stats, Phase::State);
     peers.publish(&mut state)?;

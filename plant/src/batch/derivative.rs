@@ -119,6 +119,7 @@ struct AeroLanes<const N: usize> {
 }
 
 /// Everything but the state a derivative of `N` lanes reads.
+#[derive(Clone)]
 pub(crate) struct Params<const N: usize> {
     pub(crate) gear: [GearLanes<N>; LANE_UNITS],
     aero: AeroLanes<N>,
@@ -228,10 +229,12 @@ fn gb<const N: usize>(ps: &[&Plant; N], f: impl Fn(&Plant) -> bool) -> B<N> {
 }
 
 impl<const N: usize> Params<N> {
-    /// The parameters of plants `ps`, all of shape `shape`, written in place.
+    /// The parameters of plants `ps`, all of shape `shape`, written in place: everything
+    /// but the inputs ([`Params::gather_inputs`]), all of it named by the plants'
+    /// `params_key`s.
     #[inline(always)]
-    pub(crate) fn gather(&mut self, ps: &[&Plant; N], shape: &Shape) {
-        let unit = |i: usize| {
+    pub(crate) fn gather_parameters(&mut self, ps: &[&Plant; N], shape: &Shape) {
+        for i in 0..shape.n_gear {
             fn unit_of(p: &Plant, i: usize) -> &crate::contact::GearData {
                 p.gear[i].as_ref().expect("a lane's unit")
             }
@@ -240,31 +243,70 @@ impl<const N: usize> Params<N> {
                     Mount::Castering(c) => f(&c),
                     _ => 0.0,
                 };
-            GearLanes {
-                pos: V3::gather(|j| unit_of(ps[j], i).pos),
-                k: g(ps, |p| unit_of(p, i).k),
-                c: g(ps, |p| unit_of(p, i).c),
-                y_alpha: g(ps, |p| unit_of(p, i).tire.y_alpha_per_rad),
-                alpha_max: g(ps, |p| unit_of(p, i).tire.alpha_max_rad),
-                mu: g(ps, |p| unit_of(p, i).tire.mu),
-                n_alpha: g(ps, |p| unit_of(p, i).tire.n_alpha_ft_per_rad),
-                y_gamma: g(ps, |p| unit_of(p, i).tire.y_gamma_per_rad),
-                aligning: g(ps, |p| unit_of(p, i).tire.signs.aligning()),
-                camber_sign: g(ps, |p| unit_of(p, i).tire.signs.camber()),
-                anti_skid: gb(ps, |p| unit_of(p, i).tire.anti_skid),
-                omega: g(ps, |p| caster(p, |c| c.omega_rad_per_s)),
-                zeta: g(ps, |p| caster(p, |c| c.zeta)),
-                stop: g(ps, |p| caster(p, |c| c.stop_rad)),
-                locked: gb(ps, |p| p.wheel_cmd[i].locked),
-                steer_rad: g(ps, |p| p.wheel_cmd[i].steer_rad),
-                steer_sin: g(ps, |p| p.wheel_cmd[i].steer_sin_cos.0),
-                steer_cos: g(ps, |p| p.wheel_cmd[i].steer_sin_cos.1),
-                brake_mu: g(ps, |p| p.wheel_cmd[i].brake_mu),
+            let u = &mut self.gear[i];
+            u.pos = V3::gather(|j| unit_of(ps[j], i).pos);
+            u.k = g(ps, |p| unit_of(p, i).k);
+            u.c = g(ps, |p| unit_of(p, i).c);
+            u.y_alpha = g(ps, |p| unit_of(p, i).tire.y_alpha_per_rad);
+            u.alpha_max = g(ps, |p| unit_of(p, i).tire.alpha_max_rad);
+            u.mu = g(ps, |p| unit_of(p, i).tire.mu);
+            u.n_alpha = g(ps, |p| unit_of(p, i).tire.n_alpha_ft_per_rad);
+            u.y_gamma = g(ps, |p| unit_of(p, i).tire.y_gamma_per_rad);
+            u.aligning = g(ps, |p| unit_of(p, i).tire.signs.aligning());
+            u.camber_sign = g(ps, |p| unit_of(p, i).tire.signs.camber());
+            u.anti_skid = gb(ps, |p| unit_of(p, i).tire.anti_skid);
+            u.omega = g(ps, |p| caster(p, |c| c.omega_rad_per_s));
+            u.zeta = g(ps, |p| caster(p, |c| c.zeta));
+            u.stop = g(ps, |p| caster(p, |c| c.stop_rad));
+        }
+        self.gather_aero(ps, shape);
+        self.mass_g = g(ps, |p| p.aircraft().mass.mass_slug * G_FPS2);
+        self.inv_mass = g(ps, |p| p.inv_mass_per_slug);
+        self.inertia = M3::gather(|j| ps[j].inertia);
+        self.inertia_inv = M3::gather(|j| ps[j].inertia_inv);
+        self.mu_max = g(ps, |p| p.runway.mu_max);
+        self.mu_slide = g(ps, |p| p.runway.mu_slide);
+        self.cross_slope = g(ps, |p| p.runway.cross_slope_pct);
+        self.gravity_dir = V3::gather(|j| ps[j].runway.gravity_dir());
+    }
+
+    /// The inputs of plants `ps` (each unit's command, the wind, the control surfaces),
+    /// written in place: what changes from step to step.
+    #[inline(always)]
+    pub(crate) fn gather_inputs(&mut self, ps: &[&Plant; N], shape: &Shape) {
+        for i in 0..shape.n_gear {
+            let u = &mut self.gear[i];
+            u.locked = gb(ps, |p| p.wheel_cmd[i].locked);
+            u.steer_rad = g(ps, |p| p.wheel_cmd[i].steer_rad);
+            u.steer_sin = g(ps, |p| p.wheel_cmd[i].steer_sin_cos.0);
+            u.steer_cos = g(ps, |p| p.wheel_cmd[i].steer_sin_cos.1);
+            u.brake_mu = g(ps, |p| p.wheel_cmd[i].brake_mu);
+        }
+        self.wind = V3::gather(|j| ps[j].wind_fps);
+        self.rudder = g(ps, |p| p.controls.rudder_rad);
+        self.aileron = g(ps, |p| p.controls.aileron_rad);
+        self.elevator = g(ps, |p| p.controls.elevator_rad);
+    }
+
+    /// Whether `self` and `o` hold the same bits (a debug build's check of a kept gather).
+    #[cfg(debug_assertions)]
+    pub(crate) fn same_bits(&self, o: &Params<N>) -> bool {
+        let bytes = |p: &Params<N>| {
+            // SAFETY: `Params` is made of `f64` and `u64` arrays only (no padding, every byte
+            // initialised: each starts as `Params::ZERO`), read as bytes for as long as `p`
+            // is borrowed.
+            unsafe {
+                std::slice::from_raw_parts(
+                    (p as *const Params<N>).cast::<u8>(),
+                    std::mem::size_of::<Params<N>>(),
+                )
             }
         };
-        for i in 0..shape.n_gear {
-            self.gear[i] = unit(i);
-        }
+        bytes(self) == bytes(o)
+    }
+
+    #[inline(always)]
+    fn gather_aero(&mut self, ps: &[&Plant; N], shape: &Shape) {
         let a = |f: fn(&crate::aircraft::Aero) -> f64| g(ps, |p| f(&p.aircraft().aero));
         let parts = shape.crossflow_parts;
         let part = |k: usize, f: fn(&crate::aircraft::CrossflowPart) -> f64| {
@@ -301,18 +343,6 @@ impl<const N: usize> Params<N> {
             ae.part_cd_area[k] = part(k, |p| p.cd_area_ft2);
             ae.part_xn[k] = part(k, |p| p.xn_ft);
         }
-        self.mass_g = g(ps, |p| p.aircraft().mass.mass_slug * G_FPS2);
-        self.inv_mass = g(ps, |p| p.inv_mass_per_slug);
-        self.inertia = M3::gather(|j| ps[j].inertia);
-        self.inertia_inv = M3::gather(|j| ps[j].inertia_inv);
-        self.mu_max = g(ps, |p| p.runway.mu_max);
-        self.mu_slide = g(ps, |p| p.runway.mu_slide);
-        self.cross_slope = g(ps, |p| p.runway.cross_slope_pct);
-        self.gravity_dir = V3::gather(|j| ps[j].runway.gravity_dir());
-        self.wind = V3::gather(|j| ps[j].wind_fps);
-        self.rudder = g(ps, |p| p.controls.rudder_rad);
-        self.aileron = g(ps, |p| p.controls.aileron_rad);
-        self.elevator = g(ps, |p| p.controls.elevator_rad);
     }
 }
 

@@ -162,7 +162,7 @@ pub fn step_all_with(plants: &mut [&mut Plant], dt_s: f64, w: LaneWidth) {
 /// The working states and parameters of one lane width, kept between steps (a step writes
 /// every part it reads, so nothing is zeroed or copied whole).
 pub(crate) struct Scratch<const N: usize> {
-    params: derivative::Params<N>,
+    params: ParamsCache<N>,
     x0: LaneState<N>,
     k: [LaneState<N>; 4],
     x: LaneState<N>,
@@ -171,11 +171,67 @@ pub(crate) struct Scratch<const N: usize> {
 impl<const N: usize> Scratch<N> {
     fn new() -> Box<Scratch<N>> {
         Box::new(Scratch {
-            params: derivative::Params::ZERO,
+            params: ParamsCache::default(),
             x0: LaneState::ZERO,
             k: [LaneState::ZERO; 4],
             x: LaneState::ZERO,
         })
+    }
+}
+
+/// Groups whose parameters [`ParamsCache`] keeps gathered: a sweep's runs in flight fill
+/// about four groups of each shape.
+const KEPT_GROUPS: usize = 8;
+
+/// The parameters of the last groups stepped, gathered into lanes, each under its plants'
+/// `params_key`s in lane order and its shape: a group stepped again finds them there and
+/// gathers only its inputs.
+#[derive(Default)]
+struct ParamsCache<const N: usize> {
+    /// Shape, keys, the step it was last used at, and the parameters.
+    kept: Vec<(Shape, [u64; N], u64, Box<derivative::Params<N>>)>,
+    steps: u64,
+}
+
+impl<const N: usize> ParamsCache<N> {
+    /// The parameters and inputs of `ps` (of shape `shape`), in lanes.
+    #[inline(always)]
+    fn of(&mut self, ps: &[&Plant; N], shape: &Shape) -> &derivative::Params<N> {
+        self.steps += 1;
+        let keys: [u64; N] = std::array::from_fn(|j| ps[j].params_key);
+        let i = match self.kept.iter().position(|e| e.1 == keys && e.0 == *shape) {
+            Some(i) => {
+                #[cfg(debug_assertions)]
+                {
+                    let mut fresh = (*self.kept[i].3).clone();
+                    fresh.gather_parameters(ps, shape);
+                    debug_assert!(
+                        fresh.same_bits(&self.kept[i].3),
+                        "a plant's parameters changed under its params_key"
+                    );
+                }
+                i
+            }
+            None => {
+                let i = if self.kept.len() < KEPT_GROUPS {
+                    self.kept
+                        .push((*shape, keys, 0, Box::new(derivative::Params::ZERO)));
+                    self.kept.len() - 1
+                } else {
+                    let oldest = self.kept.iter().enumerate().min_by_key(|e| e.1.2);
+                    oldest.map_or(0, |e| e.0)
+                };
+                let e = &mut self.kept[i];
+                e.0 = *shape;
+                e.1 = keys;
+                e.3.gather_parameters(ps, shape);
+                i
+            }
+        };
+        let e = &mut self.kept[i];
+        e.2 = self.steps;
+        e.3.gather_inputs(ps, shape);
+        &e.3
     }
 }
 
@@ -354,18 +410,18 @@ fn step_lanes<const N: usize>(
     debug_assert!(!idx.is_empty() && idx.len() <= N);
     let lane = |j: usize| idx[j.min(idx.len() - 1)];
     let n = shape.n_gear;
-    {
-        let ps: [&Plant; N] = std::array::from_fn(|j| &*plants[lane(j)]);
-        let states: [&State; N] = std::array::from_fn(|j| &ps[j].state);
-        sc.params.gather(&ps, shape);
-        LaneState::gather(&mut sc.x0, &states, n);
-    }
     let Scratch {
         params,
         x0,
         k: [k1, k2, k3, k4],
         x,
     } = sc;
+    let params = {
+        let ps: [&Plant; N] = std::array::from_fn(|j| &*plants[lane(j)]);
+        let states: [&State; N] = std::array::from_fn(|j| &ps[j].state);
+        LaneState::gather(x0, &states, n);
+        params.of(&ps, shape)
+    };
     // SAFETY: `deriv` is the derivative of this step's width, whose instruction set the
     // caller checked.
     unsafe { deriv(params, shape, x0, k1) };
