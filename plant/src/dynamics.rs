@@ -199,6 +199,8 @@ pub struct Plant {
     /// whenever any of them changes, so that [`crate::batch`] may keep them gathered into
     /// lanes between steps. A clone has its original's parameters, and its key.
     pub(crate) params_key: u64,
+    /// [`crate::batch::Shape::of`] this plant and the `params_key` it was worked out for.
+    shape_memo: Option<(u64, Option<crate::batch::Shape>)>,
 }
 
 /// A number no plant's [`Plant::params_key`] has had.
@@ -372,6 +374,7 @@ impl Plant {
             touchdown_tick: None,
             rk: Some(RkScratch::new()),
             params_key: next_params_key(),
+            shape_memo: None,
         };
         for i in 0..plant.n_gear {
             if let Some(GearData {
@@ -966,6 +969,22 @@ impl Plant {
         self.tick += 1;
         self.heading_unwrapped += wrap_pi(yaw - self.heading_wrapped);
         self.heading_wrapped = yaw;
+    }
+
+    /// [`crate::batch::Shape::of`] this plant, worked out once for its parameters as they
+    /// stand (the shape follows from them alone).
+    pub(crate) fn lane_shape(&mut self) -> Option<crate::batch::Shape> {
+        match self.shape_memo {
+            Some((key, shape)) if key == self.params_key => {
+                debug_assert_eq!(shape, crate::batch::Shape::of(self));
+                shape
+            }
+            _ => {
+                let shape = crate::batch::Shape::of(self);
+                self.shape_memo = Some((self.params_key, shape));
+                shape
+            }
+        }
     }
 
     /// Whether [`crate::batch::step_all`] steps this plant in lanes with others of its shape

@@ -140,7 +140,7 @@ pub fn step_all(plants: &mut [&mut Plant], dt_s: f64) {
 pub fn step_all_with(plants: &mut [&mut Plant], dt_s: f64, w: LaneWidth) {
     let mut order: Vec<(Shape, usize)> = Vec::with_capacity(plants.len());
     for (i, p) in plants.iter_mut().enumerate() {
-        match Shape::of(p) {
+        match p.lane_shape() {
             Some(s) => order.push((s, i)),
             None => p.step(dt_s),
         }
