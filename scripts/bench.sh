@@ -15,9 +15,10 @@ target and a met/missed verdict (`rollout bench-report`).
 
 Criterion on the plant step runs once (OUT/criterion: the scalar plant and the batched one),
 with JSBSim's steps/s on a ground roll beside it (scripts/jsbsim_ground_roll.py in a venv,
-OUT/jsbsim.json). The sweeps run once: `rollout envelope` on the README's grid and a 1,000-run
-Monte Carlo, on one thread and on every core, `--plant scalar` beside `--plant batched`, with
-their peak RSS (OUT/sweep.json). Then everything else runs
+OUT/jsbsim.json). The sweeps run in rounds (--sweep-rounds): each round runs `rollout envelope`
+on the README's grid and a 1,000-run Monte Carlo, on one thread and on every core, `--plant
+scalar` then `--plant batched`, with their peak RSS (OUT/sweep.json); the report gives the
+medians over the rounds and the median of the rounds' ratios. Then everything else runs
 twice, in OUT/plain without real-time settings and in OUT/rt with the scenario's [realtime]
 table applied (`--rt try`: FIFO priorities, mlockall, /dev/cpu_dma_latency, cores). Each pass:
   - the clock probe unpinned (bare deadline loop, iceoryx2 and Unix ping-pong) with cyclictest
@@ -42,6 +43,8 @@ Options (a missing value is an error, exit 2):
                          engines, spoilers and autobrake)
   --install-cyclictest   install Debian's rt-tests with apt-get (as root) if cyclictest is
                          missing; nothing is installed without it
+  --sweep-rounds N       rounds of the sweeps (default 3; a shared host's speed drifts, so
+                         each scalar sweep is timed right beside its batched one)
   -h, --help             this text
 
 The workspace binaries are built first (ROLLOUT_NO_BUILD=1 skips it); CARGO_TARGET_DIR is
@@ -51,12 +54,14 @@ EOF
 
 out="$root/out/bench"
 install_cyclictest=0
+sweep_rounds=3
 scenario="configs/scenarios/sgs_1_34_bank_into_swerve.toml"
 while [ $# -gt 0 ]; do
   case "$1" in
     --out) arg "$@"; out="$2"; shift 2 ;;
     --scenario) arg "$@"; scenario="$2"; shift 2 ;;
     --install-cyclictest) install_cyclictest=1; shift ;;
+    --sweep-rounds) arg "$@"; sweep_rounds="$2"; shift 2 ;;
     -h|--help) usage; exit 0 ;;
     *) die "unknown option $1 (see --help)" ;;
   esac
@@ -65,6 +70,9 @@ mkdir -p "$out" || die "cannot create $out"
 out="$(cd "$out" && pwd)"
 cd "$root" || die "cannot enter $root"
 [ -f "$scenario" ] || die "--scenario $scenario: no such file"
+case "$sweep_rounds" in
+  ''|*[!0-9]*|0) echo "bench: --sweep-rounds $sweep_rounds: a whole number from 1" >&2; exit 2 ;;
+esac
 
 probe_s=10        # the unpinned probe's parts, and cyclictest beside its sleep loop
 probe_cpu0_s=5    # the probe on CPU 0 (then the lockstep chain)
@@ -151,24 +159,26 @@ step "JSBSim ground roll (log in OUT/jsbsim.log)" jsbsim_run
 
 # Sweeps on the scalar and on the batched plant, side by side (OUT/sweep.json, logs in
 # OUT/sweep.log): the README's envelope grid and a 1,000-run Monte Carlo, each on one thread and
-# on every core, scalar then batched, with each run's peak RSS (/usr/bin/time). The rate is the
-# command's own `runs/s` (the grid's runs, not the plots).
+# on every core, scalar then batched, with each run's peak RSS (/usr/bin/time), in
+# $sweep_rounds rounds. The rate is the command's own `runs/s` (the grid's runs, not the plots).
 sweep_run() {
-  local log="$out/sweep.log" job plant threads
+  local log="$out/sweep.log" job plant threads round
   local sc=configs/scenarios/sgs_1_34_bank_into_swerve.toml
   local grid=(--vary 'aircraft.gear[0].xn_ft=-0.5:1.5:0.25' --vary wind.crosswind_fps=5:25:2.5)
   local mc=(--set wind.turbulence_model=dryden --set wind.dryden_w20_fps=25.3
     --set wind.dryden_height_ft=4 --vary wind.crosswind_fps=15:15:1 --monte-carlo 1000)
   : >"$log"
-  for job in grid monte_carlo; do
-    for threads in 1 "$(nproc)"; do
-      for plant in scalar batched; do
-        local args=("${grid[@]}")
-        [ "$job" = monte_carlo ] && args=("${mc[@]}")
-        echo "# sweep $job $plant $threads" >>"$log"
-        /usr/bin/time -f "# peak_rss_kib %M" "$bin/rollout" envelope "$sc" "${args[@]}" \
-          --threads "$threads" --plant "$plant" --out "$out/sweep/$job-$plant-$threads" >>"$log" 2>&1 ||
-          return 1
+  for round in $(seq 0 $((sweep_rounds - 1))); do
+    for job in grid monte_carlo; do
+      for threads in 1 "$(nproc)"; do
+        for plant in scalar batched; do
+          local args=("${grid[@]}")
+          [ "$job" = monte_carlo ] && args=("${mc[@]}")
+          echo "# sweep $job $plant $threads $round" >>"$log"
+          /usr/bin/time -f "# peak_rss_kib %M" "$bin/rollout" envelope "$sc" "${args[@]}" \
+            --threads "$threads" --plant "$plant" --out "$out/sweep/$job-$plant-$threads" >>"$log" 2>&1 ||
+            return 1
+        done
       done
     done
   done
@@ -176,9 +186,9 @@ sweep_run() {
 import json, re, sys
 runs, cur = [], None
 for line in open(sys.argv[1]):
-    m = re.match(r"# sweep (\S+) (\S+) (\d+)", line)
+    m = re.match(r"# sweep (\S+) (\S+) (\d+) (\d+)", line)
     if m:
-        cur = {"job": m[1], "plant": m[2], "threads": int(m[3])}
+        cur = {"job": m[1], "plant": m[2], "threads": int(m[3]), "round": int(m[4])}
         runs.append(cur)
         continue
     m = re.search(r"envelope: .*= (\d+) runs in ([0-9.]+) s|envelope: (\d+) cases in ([0-9.]+) s", line)

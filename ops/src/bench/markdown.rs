@@ -171,13 +171,45 @@ pub(crate) fn sweep_table(sweeps: &Result<Vec<SweepRun>>) -> String {
         Ok(r) => r,
         Err(e) => return format!("not measured ({})\n", chain(e)),
     };
-    let find = |job: &str, plant: &str, threads: u32| {
-        runs.iter()
-            .find(|r| r.job == job && r.plant == plant && r.threads == threads)
-    };
     let rate = |r: &SweepRun| r.runs as f64 / r.seconds.max(1e-9);
-    let mut md = String::from(
-        "| sweep | threads | scalar runs/s | batched runs/s (lanes) | batched/scalar | target | peak RSS scalar / batched |\n|---|---|---|---|---|---|---|\n",
+    let of = |job: &str, plant: &str, threads: u32| -> Vec<&SweepRun> {
+        runs.iter()
+            .filter(|r| r.job == job && r.plant == plant && r.threads == threads)
+            .collect()
+    };
+    let median = |mut v: Vec<f64>| -> Option<f64> {
+        v.sort_by(f64::total_cmp);
+        let n = v.len();
+        (n > 0).then(|| {
+            if n % 2 == 1 {
+                v[n / 2]
+            } else {
+                0.5 * (v[n / 2 - 1] + v[n / 2])
+            }
+        })
+    };
+    // The median rate over the rounds.
+    let median_rate = |job: &str, plant: &str, threads: u32| {
+        median(of(job, plant, threads).into_iter().map(rate).collect())
+    };
+    // Each round's batched rate over its scalar one (the two ran one after the other).
+    let pair_ratios = |job: &str, threads: u32| -> Vec<f64> {
+        of(job, "batched", threads)
+            .into_iter()
+            .filter_map(|b| {
+                let s = of(job, "scalar", threads)
+                    .into_iter()
+                    .find(|s| s.round == b.round)?;
+                Some(rate(b) / rate(s))
+            })
+            .collect()
+    };
+    let peak = |job: &str, plant: &str, threads: u32| {
+        of(job, plant, threads).iter().map(|r| r.peak_rss_kib).max()
+    };
+    let rounds = runs.iter().map(|r| r.round).max().unwrap_or(0) + 1;
+    let mut md = format!(
+        "{rounds} round(s), each running every sweep once, the scalar plant then the batched one: the rates are medians over the rounds, the ratio the median of the rounds' ratios (min-max).\n\n| sweep | threads | scalar runs/s | batched runs/s (lanes) | batched/scalar | target | peak RSS scalar / batched |\n|---|---|---|---|---|---|---|\n"
     );
     let all = runs.iter().map(|r| r.threads).max().unwrap_or(1);
     for job in ["grid", "monte_carlo"] {
@@ -187,27 +219,31 @@ pub(crate) fn sweep_table(sweeps: &Result<Vec<SweepRun>>) -> String {
         };
         let threads: &[u32] = if all == 1 { &[1] } else { &[1, all] };
         for &t in threads {
-            let (Some(s), Some(b)) = (find(job, "scalar", t), find(job, "batched", t)) else {
+            let ratios = pair_ratios(job, t);
+            let (Some(s), Some(b), Some(q)) = (
+                median_rate(job, "scalar", t),
+                median_rate(job, "batched", t),
+                median(ratios.clone()),
+            ) else {
                 let _ = writeln!(
                     md,
                     "| {name} | {t} | not measured | not measured | - | - | - |"
                 );
                 continue;
             };
-            let q = rate(b) / rate(s);
+            let lo = ratios.iter().copied().fold(f64::INFINITY, f64::min);
+            let hi = ratios.iter().copied().fold(0.0, f64::max);
             let target = if t == 1 {
                 format!("2x: {}", if q >= 2.0 { "met" } else { "missed" })
             } else {
                 "-".into()
             };
+            let lanes = of(job, "batched", t).first().map_or(1, |r| r.lanes);
             let _ = writeln!(
                 md,
-                "| {name} | {t} | {:.1} | {:.1} ({}) | {q:.2}x | {target} | {} / {} KiB |",
-                rate(s),
-                rate(b),
-                b.lanes,
-                grouped(s.peak_rss_kib as i64),
-                grouped(b.peak_rss_kib as i64)
+                "| {name} | {t} | {s:.1} | {b:.1} ({lanes}) | {q:.2}x ({lo:.2}-{hi:.2}) | {target} | {} / {} KiB |",
+                grouped(peak(job, "scalar", t).unwrap_or(0) as i64),
+                grouped(peak(job, "batched", t).unwrap_or(0) as i64)
             );
         }
     }
@@ -215,9 +251,9 @@ pub(crate) fn sweep_table(sweeps: &Result<Vec<SweepRun>>) -> String {
         ["grid", "monte_carlo"]
             .iter()
             .filter_map(|job| {
-                let one = find(job, plant, 1)?;
-                let many = find(job, plant, all)?;
-                Some(format!("{job} {:.2}x", rate(many) / rate(one)))
+                let one = median_rate(job, plant, 1)?;
+                let many = median_rate(job, plant, all)?;
+                Some(format!("{job} {:.2}x", many / one))
             })
             .collect::<Vec<_>>()
             .join(", ")
@@ -228,16 +264,17 @@ pub(crate) fn sweep_table(sweeps: &Result<Vec<SweepRun>>) -> String {
         scaling("scalar"),
         scaling("batched")
     );
-    if let (Some(s), Some(b)) = (
-        find("monte_carlo", "scalar", 1),
-        find("monte_carlo", "batched", 1),
+    if let (Some(s), Some(b), Some(lanes)) = (
+        peak("monte_carlo", "scalar", 1),
+        peak("monte_carlo", "batched", 1),
+        of("monte_carlo", "batched", 1).first().map(|r| r.lanes),
     ) {
-        let in_flight = (runtime::batched::IN_FLIGHT_PER_LANE * b.lanes.max(1) as usize) as i64;
+        let in_flight = (runtime::batched::IN_FLIGHT_PER_LANE * lanes.max(1) as usize) as i64;
         let _ = writeln!(
             md,
             "Memory per run in flight (one thread, Monte Carlo: the batched sweep keeps {in_flight} runs in flight, {} per lane, the scalar one 1): {} KiB.",
             runtime::batched::IN_FLIGHT_PER_LANE,
-            grouped((b.peak_rss_kib as i64 - s.peak_rss_kib as i64) / (in_flight - 1).max(1))
+            grouped((b as i64 - s as i64) / (in_flight - 1).max(1))
         );
     }
     md
@@ -528,7 +565,9 @@ mod tests {
             seconds,
             lanes: if plant == "batched" { 8 } else { 1 },
             peak_rss_kib: rss,
+            round: 0,
         };
+        let round = |r: u32, run: SweepRun| SweepRun { round: r, ..run };
         let runs = vec![
             run("grid", "scalar", 1, 10.0, 9_000),
             run("grid", "batched", 1, 4.0, 12_100),
@@ -536,14 +575,26 @@ mod tests {
             run("grid", "batched", 2, 2.5, 15_000),
             run("monte_carlo", "scalar", 1, 10.0, 9_000),
             run("monte_carlo", "batched", 1, 8.0, 12_100),
+            // Two more rounds of the grid on one thread, on a slower then a faster host:
+            // the pair ratios are 2.5, 2.0 and 3.0, their median 2.5; the rates' medians
+            // are 10 and 25 runs/s.
+            round(1, run("grid", "scalar", 1, 20.0, 9_100)),
+            round(1, run("grid", "batched", 1, 10.0, 12_000)),
+            round(2, run("grid", "scalar", 1, 5.0, 9_000)),
+            round(2, run("grid", "batched", 1, 5.0 / 3.0, 12_000)),
         ];
         let md = sweep_table(&Ok(runs));
+        assert!(md.starts_with("3 round(s)"), "{md}");
         assert!(
-            md.contains("| README grid (81 runs) | 1 | 10.0 | 25.0 (8) | 2.50x | 2x: met |"),
+            md.contains(
+                "| README grid (81 runs) | 1 | 10.0 | 25.0 (8) | 2.50x (2.00-3.00) | 2x: met | 9,100 / 12,100 KiB |"
+            ),
             "{md}"
         );
         assert!(
-            md.contains("| Monte Carlo (1,000 runs) | 1 | 10.0 | 12.5 (8) | 1.25x | 2x: missed |"),
+            md.contains(
+                "| Monte Carlo (1,000 runs) | 1 | 10.0 | 12.5 (8) | 1.25x (1.25-1.25) | 2x: missed |"
+            ),
             "{md}"
         );
         assert!(

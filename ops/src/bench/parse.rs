@@ -196,6 +196,10 @@ pub(crate) struct SweepRun {
     /// The batched plant's lane width (1 for the scalar plant).
     pub(crate) lanes: u32,
     pub(crate) peak_rss_kib: u64,
+    /// The round it ran in: each round runs every sweep once, the scalar plant then the
+    /// batched one (0 in a file of one round).
+    #[serde(default)]
+    pub(crate) round: u32,
 }
 
 /// `OUT/sweep.json`.
