@@ -16,9 +16,10 @@ target and a met/missed verdict (`rollout bench-report`).
 Criterion on the plant step runs once (OUT/criterion: the scalar plant and the batched one),
 with JSBSim's steps/s on a ground roll beside it (scripts/jsbsim_ground_roll.py in a venv,
 OUT/jsbsim.json). The sweeps run in rounds (--sweep-rounds): each round runs `rollout envelope`
-on the README's grid and a 1,000-run Monte Carlo, on one thread and on every core, `--plant
-scalar` then `--plant batched`, with their peak RSS (OUT/sweep.json); the report gives the
-medians over the rounds and the median of the rounds' ratios. Then everything else runs
+on the README's grid (three times) and a 1,000-run Monte Carlo, on one thread and on every core,
+each time `--plant scalar` then `--plant batched`, with their peak RSS (OUT/sweep.json); the
+report gives the medians over these pairs and the median of the pairs' ratios. Then everything
+else runs
 twice, in OUT/plain without real-time settings and in OUT/rt with the scenario's [realtime]
 table applied (`--rt try`: FIFO priorities, mlockall, /dev/cpu_dma_latency, cores). Each pass:
   - the clock probe unpinned (bare deadline loop, iceoryx2 and Unix ping-pong) with cyclictest
@@ -44,7 +45,7 @@ Options (a missing value is an error, exit 2):
   --install-cyclictest   install Debian's rt-tests with apt-get (as root) if cyclictest is
                          missing; nothing is installed without it
   --sweep-rounds N       rounds of the sweeps (default 3; a shared host's speed drifts, so
-                         each scalar sweep is timed right beside its batched one)
+                         each scalar sweep is timed right beside its batched one, as a pair)
   -h, --help             this text
 
 The workspace binaries are built first (ROLLOUT_NO_BUILD=1 skips it); CARGO_TARGET_DIR is
@@ -168,16 +169,22 @@ sweep_run() {
   local mc=(--set wind.turbulence_model=dryden --set wind.dryden_w20_fps=25.3
     --set wind.dryden_height_ft=4 --vary wind.crosswind_fps=15:15:1 --monte-carlo 1000)
   : >"$log"
+  # The grid takes seconds where the Monte Carlo takes a minute: three pairs of it a round.
+  local pair pairs
   for round in $(seq 0 $((sweep_rounds - 1))); do
     for job in grid monte_carlo; do
+      pairs=1
+      [ "$job" = grid ] && pairs=3
       for threads in 1 "$(nproc)"; do
-        for plant in scalar batched; do
-          local args=("${grid[@]}")
-          [ "$job" = monte_carlo ] && args=("${mc[@]}")
-          echo "# sweep $job $plant $threads $round" >>"$log"
-          /usr/bin/time -f "# peak_rss_kib %M" "$bin/rollout" envelope "$sc" "${args[@]}" \
-            --threads "$threads" --plant "$plant" --out "$out/sweep/$job-$plant-$threads" >>"$log" 2>&1 ||
-            return 1
+        for pair in $(seq 0 $((pairs - 1))); do
+          for plant in scalar batched; do
+            local args=("${grid[@]}")
+            [ "$job" = monte_carlo ] && args=("${mc[@]}")
+            echo "# sweep $job $plant $threads $((round * pairs + pair))" >>"$log"
+            /usr/bin/time -f "# peak_rss_kib %M" "$bin/rollout" envelope "$sc" "${args[@]}" \
+              --threads "$threads" --plant "$plant" --out "$out/sweep/$job-$plant-$threads" >>"$log" 2>&1 ||
+              return 1
+          done
         done
       done
     done

@@ -207,9 +207,8 @@ pub(crate) fn sweep_table(sweeps: &Result<Vec<SweepRun>>) -> String {
     let peak = |job: &str, plant: &str, threads: u32| {
         of(job, plant, threads).iter().map(|r| r.peak_rss_kib).max()
     };
-    let rounds = runs.iter().map(|r| r.round).max().unwrap_or(0) + 1;
-    let mut md = format!(
-        "{rounds} round(s), each running every sweep once, the scalar plant then the batched one: the rates are medians over the rounds, the ratio the median of the rounds' ratios (min-max).\n\n| sweep | threads | scalar runs/s | batched runs/s (lanes) | batched/scalar | target | peak RSS scalar / batched |\n|---|---|---|---|---|---|---|\n"
+    let mut md = String::from(
+        "Each sweep ran in pairs, the scalar plant then the batched one: the rates are medians over the pairs, the ratio the median of the pairs' ratios (their min-max of the number of pairs).\n\n| sweep | threads | scalar runs/s | batched runs/s (lanes) | batched/scalar | target | peak RSS scalar / batched |\n|---|---|---|---|---|---|---|\n",
     );
     let all = runs.iter().map(|r| r.threads).max().unwrap_or(1);
     for job in ["grid", "monte_carlo"] {
@@ -241,7 +240,8 @@ pub(crate) fn sweep_table(sweeps: &Result<Vec<SweepRun>>) -> String {
             let lanes = of(job, "batched", t).first().map_or(1, |r| r.lanes);
             let _ = writeln!(
                 md,
-                "| {name} | {t} | {s:.1} | {b:.1} ({lanes}) | {q:.2}x ({lo:.2}-{hi:.2}) | {target} | {} / {} KiB |",
+                "| {name} | {t} | {s:.1} | {b:.1} ({lanes}) | {q:.2}x ({lo:.2}-{hi:.2} of {}) | {target} | {} / {} KiB |",
+                ratios.len(),
                 grouped(peak(job, "scalar", t).unwrap_or(0) as i64),
                 grouped(peak(job, "batched", t).unwrap_or(0) as i64)
             );
@@ -584,16 +584,16 @@ mod tests {
             round(2, run("grid", "batched", 1, 5.0 / 3.0, 12_000)),
         ];
         let md = sweep_table(&Ok(runs));
-        assert!(md.starts_with("3 round(s)"), "{md}");
+        assert!(md.starts_with("Each sweep ran in pairs"), "{md}");
         assert!(
             md.contains(
-                "| README grid (81 runs) | 1 | 10.0 | 25.0 (8) | 2.50x (2.00-3.00) | 2x: met | 9,100 / 12,100 KiB |"
+                "| README grid (81 runs) | 1 | 10.0 | 25.0 (8) | 2.50x (2.00-3.00 of 3) | 2x: met | 9,100 / 12,100 KiB |"
             ),
             "{md}"
         );
         assert!(
             md.contains(
-                "| Monte Carlo (1,000 runs) | 1 | 10.0 | 12.5 (8) | 1.25x (1.25-1.25) | 2x: missed |"
+                "| Monte Carlo (1,000 runs) | 1 | 10.0 | 12.5 (8) | 1.25x (1.25-1.25 of 1) | 2x: missed |"
             ),
             "{md}"
         );

@@ -196,8 +196,8 @@ pub(crate) struct SweepRun {
     /// The batched plant's lane width (1 for the scalar plant).
     pub(crate) lanes: u32,
     pub(crate) peak_rss_kib: u64,
-    /// The round it ran in: each round runs every sweep once, the scalar plant then the
-    /// batched one (0 in a file of one round).
+    /// The pair it belongs to: a scalar and a batched run of one sweep with the same number
+    /// ran one after the other (0 in a file of one round).
     #[serde(default)]
     pub(crate) round: u32,
 }
