@@ -67,13 +67,13 @@ while [ $# -gt 0 ]; do
     *) die "unknown option $1 (see --help)" ;;
   esac
 done
+case "$sweep_rounds" in
+  ''|*[!0-9]*|0) echo "bench: --sweep-rounds $sweep_rounds: a whole number from 1" >&2; exit 2 ;;
+esac
 mkdir -p "$out" || die "cannot create $out"
 out="$(cd "$out" && pwd)"
 cd "$root" || die "cannot enter $root"
 [ -f "$scenario" ] || die "--scenario $scenario: no such file"
-case "$sweep_rounds" in
-  ''|*[!0-9]*|0) echo "bench: --sweep-rounds $sweep_rounds: a whole number from 1" >&2; exit 2 ;;
-esac
 
 probe_s=10        # the unpinned probe's parts, and cyclictest beside its sleep loop
 probe_cpu0_s=5    # the probe on CPU 0 (then the lockstep chain)

@@ -81,6 +81,7 @@ fn every_option_with_its_value_missing_exits_2_naming_it() {
     }
     refused("bench.sh", &["--out"], "--out");
     refused("bench.sh", &["--out", "--install-cyclictest"], "--out");
+    refused("bench.sh", &["--sweep-rounds"], "--sweep-rounds");
     for opt in ["--pairs", "--out", "--scenario", "--duration-s", "--set"] {
         refused("record_cost.sh", &[opt], opt);
         refused("record_cost.sh", &[opt, "--rt"], opt);
@@ -119,6 +120,8 @@ fn a_value_that_is_not_a_number_where_one_is_expected_exits_2_naming_it() {
     refused("launch.sh", &[&sc, "--no-such-option"], "--no-such-option");
     refused("soak.sh", &["--no-such-option"], "--no-such-option");
     refused("bench.sh", &["--no-such-option"], "--no-such-option");
+    refused("bench.sh", &["--sweep-rounds", "two"], "--sweep-rounds");
+    refused("bench.sh", &["--sweep-rounds", "0"], "--sweep-rounds");
     refused("record_cost.sh", &["--no-such-option"], "--no-such-option");
     refused("record_cost.sh", &["--pairs", "two"], "--pairs");
     refused("record_cost.sh", &["--pairs", "0"], "--pairs");
