@@ -204,7 +204,7 @@ pub struct Plant {
 }
 
 /// A number no plant's [`Plant::params_key`] has had.
-fn next_params_key() -> u64 {
+pub(crate) fn next_params_key() -> u64 {
     static NEXT: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(1);
     NEXT.fetch_add(1, std::sync::atomic::Ordering::Relaxed)
 }
@@ -976,7 +976,12 @@ impl Plant {
     pub(crate) fn lane_shape(&mut self) -> Option<crate::batch::Shape> {
         match self.shape_memo {
             Some((key, shape)) if key == self.params_key => {
-                debug_assert_eq!(shape, crate::batch::Shape::of(self));
+                #[cfg(any(test, debug_assertions))]
+                assert_eq!(
+                    shape,
+                    crate::batch::Shape::of(self),
+                    "a plant's shape changed under its params_key"
+                );
                 shape
             }
             _ => {

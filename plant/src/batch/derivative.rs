@@ -288,8 +288,8 @@ impl<const N: usize> Params<N> {
         self.elevator = g(ps, |p| p.controls.elevator_rad);
     }
 
-    /// Whether `self` and `o` hold the same bits (a debug build's check of a kept gather).
-    #[cfg(debug_assertions)]
+    /// Whether `self` and `o` hold the same bits (the check of a kept gather).
+    #[cfg(any(test, debug_assertions))]
     pub(crate) fn same_bits(&self, o: &Params<N>) -> bool {
         let bytes = |p: &Params<N>| {
             // SAFETY: `Params` is made of `f64` and `u64` arrays only (no padding, every byte

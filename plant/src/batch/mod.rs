@@ -201,11 +201,12 @@ impl<const N: usize> ParamsCache<N> {
         let keys: [u64; N] = std::array::from_fn(|j| ps[j].params_key);
         let i = match self.kept.iter().position(|e| e.1 == keys && e.0 == *shape) {
             Some(i) => {
-                #[cfg(debug_assertions)]
+                // A debug build and the plant's own tests check every kept gather.
+                #[cfg(any(test, debug_assertions))]
                 {
                     let mut fresh = (*self.kept[i].3).clone();
                     fresh.gather_parameters(ps, shape);
-                    debug_assert!(
+                    assert!(
                         fresh.same_bits(&self.kept[i].3),
                         "a plant's parameters changed under its params_key"
                     );

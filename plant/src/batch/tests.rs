@@ -235,3 +235,66 @@ fn plants_of_several_aircraft_in_one_call_each_step_as_alone() {
         }
     }
 }
+
+#[test]
+fn a_parameter_changed_under_a_new_key_is_gathered_again_and_one_changed_without_is_caught() {
+    // The kept gather needs lanes; a processor with no lane width steps each plant alone.
+    let Some(w) = LaneWidth::of(8).or_else(|| LaneWidth::of(4)) else {
+        return;
+    };
+    let ac = aircraft("sgs_1_34.toml");
+    let make = || -> Vec<Case> {
+        (0..w.lanes() as u64)
+            .filter_map(|s| Case::new(&ac, s))
+            .collect()
+    };
+    let (mut scalar, mut batched) = (make(), make());
+    let dt = 0.002;
+    let run = |scalar: &mut Vec<Case>, batched: &mut Vec<Case>, ks: std::ops::Range<u64>| {
+        for k in ks {
+            for c in scalar.iter_mut().chain(batched.iter_mut()) {
+                c.drive(k);
+                // Braking throughout, so that the runway's friction shows in every step.
+                let mut c2 = c.plant.controls();
+                c2.brake_left = 1.0;
+                c2.brake_right = 1.0;
+                c.plant.set_controls(c2);
+            }
+            for c in scalar.iter_mut() {
+                c.plant.step(dt);
+            }
+            let mut lanes: Vec<&mut Plant> = batched.iter_mut().map(|c| &mut c.plant).collect();
+            batch::step_all_with(&mut lanes, dt, w);
+            for (i, (a, b)) in scalar.iter().zip(batched.iter()).enumerate() {
+                assert_eq!(
+                    bits(&a.plant.state),
+                    bits(&b.plant.state),
+                    "case {i}, step {k}"
+                );
+            }
+        }
+    };
+    run(&mut scalar, &mut batched, 0..100);
+    // Ice under the first case, on both sides, under a new key: the lanes gather it again and
+    // stay the scalar plant's.
+    for cases in [&mut scalar, &mut batched] {
+        let p = &mut cases[0].plant;
+        p.runway.mu_max = 0.05;
+        p.runway.mu_slide = 0.04;
+        p.params_key = crate::dynamics::next_params_key();
+    }
+    run(&mut scalar, &mut batched, 100..200);
+    // Changed again under the same key: the kept gather would be stale, and the check says so.
+    batched[0].plant.runway.mu_max = 0.5;
+    let stepped = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+        let mut lanes: Vec<&mut Plant> = batched.iter_mut().map(|c| &mut c.plant).collect();
+        batch::step_all_with(&mut lanes, dt, w);
+    }));
+    let why = stepped.expect_err("a stale kept gather went unnoticed");
+    let why = why
+        .downcast_ref::<&str>()
+        .map(|s| s.to_string())
+        .or_else(|| why.downcast_ref::<String>().cloned())
+        .unwrap_or_default();
+    assert!(why.contains("params_key"), "{why}");
+}
