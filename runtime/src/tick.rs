@@ -2,8 +2,9 @@
 //! (iceoryx2 peers). Per tick `k`:
 //!
 //! 1. **state**: build the state of tick `k` once ([`Sim::state_message_with`]; the wheels
-//!    only when a row is due or the peers read them, [`Peers::reads_wheels`]); **publish**:
-//!    hand it to the peers ([`Peers::publish`]);
+//!    only when a row is due to a recorder that keeps rows, [`Record::keeps_rows`], or the
+//!    peers read them, [`Peers::reads_wheels`]); **publish**: hand it to the peers
+//!    ([`Peers::publish`]);
 //! 2. **receive**: collect the pilot's and the gust's answers ([`Peers::receive`]; in lockstep
 //!    and in process those that echo `k`, in real time whatever has arrived, never waiting),
 //!    check them and apply the newest fresh ones under the [`FaultPolicy`];

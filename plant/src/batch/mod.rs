@@ -3,10 +3,14 @@
 //!
 //! The lanes hold the state and every parameter of each case as structure of arrays
 //! (`lanes::L`), and the step's arithmetic is the scalar step's, operation for operation in
-//! the same order ([`vec`] is glam's over lanes, [`fast`] the plant's `atan2`), so each lane
+//! the same order (`vec` is glam's over lanes, `fast` the plant's `atan2`), so each lane
 //! rounds as the scalar plant does. A branch of the scalar step becomes a per-lane select:
 //! both sides computed where the lanes disagree, one side where they agree. What has no lane
 //! form (a libm `tanh`, `sin_cos` or `cos`) is called lane by lane, as the scalar step calls it.
+//!
+//! A group's parameters stay gathered in lanes from one step to the next, under its plants'
+//! `params_key`s (a plant takes a new one whenever its parameters change); each step gathers
+//! only the inputs (wheel commands, wind, control surfaces) and the state.
 //!
 //! A case steps in lanes when its aircraft has the paper's tire law on every unit, no aero
 //! table and none of the landing's systems (engines, spoilers, autobrake, failures): see

@@ -34,7 +34,7 @@ pub struct RunMeta {
     pub crate_version: String,
     /// Whether the state channels keep every tick (else the row rate).
     pub states_every_tick: bool,
-    /// Ticks per file of the log ([`segment_path`]).
+    /// Ticks per file of the log ([`super::segment::segment_path`]).
     pub segment_ticks: u64,
     /// What every file of one run's log carries alike (the writer's pid and start time), so
     /// that a file of another run is never read as one of its segments.

@@ -170,8 +170,9 @@ fn prefault<T>(tx: &mut rtrb::Producer<T>, rx: &mut rtrb::Consumer<T>, item: imp
 }
 
 impl RunLogWriter {
-    /// Creates `path` (the first segment; later ones beside it, [`segment_path`]), writes the
-    /// metadata and starts the writer thread; `delivery`: [`DeliveryMode::Lockstep`] waits
+    /// Creates `path` (the first segment; later ones beside it,
+    /// [`super::segment::segment_path`]), writes the metadata and starts the writer thread;
+    /// `delivery`: [`DeliveryMode::Lockstep`] waits
     /// for room in the rings (in process, lockstep), [`DeliveryMode::RealTime`] drops an item
     /// that finds none and counts its tick (real time); `cpus`: the CPUs of the writer thread
     /// (empty: the caller's), so that a tick pinned to one CPU does not share it with the
