@@ -560,8 +560,7 @@ impl Sim {
 
     /// Steps the plant to the next tick and updates the summary.
     pub fn advance(&mut self) {
-        self.observe();
-        self.plant.step(self.dt_s);
+        self.advance_with_bank(self.plant.bank_rad());
     }
 
     /// [`Sim::advance`] with the tick's bank known ([`Sim::observe_with_bank`]).
@@ -571,13 +570,9 @@ impl Sim {
     }
 
     /// [`Sim::advance`] but the plant's step: the summary and the landing's record of the
-    /// state before it (a batched run steps the plants of several runs together next).
-    pub fn observe(&mut self) {
-        self.observe_with_bank(self.plant.bank_rad());
-    }
-
-    /// [`Sim::observe`] with the bank of the current state already worked out (the tick's
-    /// state message carries it: `bank_rad` is [`plant::dynamics::Plant::bank_rad`]).
+    /// state before it (a batched run steps the plants of several runs together next), the
+    /// bank of the current state already worked out (the tick's state message carries it:
+    /// `bank` is [`plant::dynamics::Plant::bank_rad`]).
     pub fn observe_with_bank(&mut self, bank: f64) {
         debug_assert_eq!(bank.to_bits(), self.plant.bank_rad().to_bits());
         let t = self.plant.time_s;

@@ -76,7 +76,7 @@ pub enum LaneWidth {
 
 impl LaneWidth {
     /// Lanes per instruction.
-    pub fn lanes(self) -> usize {
+    pub const fn lanes(self) -> usize {
         match self {
             LaneWidth::One => 1,
             LaneWidth::Four => 4,
@@ -150,16 +150,14 @@ pub fn step_all_with(plants: &mut [&mut Plant], dt_s: f64, w: LaneWidth) {
         }
     }
     order.sort();
-    let mut start = 0;
-    while start < order.len() {
-        let shape = order[start].0;
-        let mut end = start;
-        while end < order.len() && end - start < w.lanes() && order[end].0 == shape {
-            end += 1;
+    for same in order.chunk_by(|a, b| a.0 == b.0) {
+        for group in same.chunks(w.lanes()) {
+            let mut idx = [0; LaneWidth::Eight.lanes()];
+            for (slot, o) in idx.iter_mut().zip(group) {
+                *slot = o.1;
+            }
+            step_group(plants, &idx[..group.len()], &group[0].0, dt_s, w);
         }
-        let idx: Vec<usize> = order[start..end].iter().map(|o| o.1).collect();
-        step_group(plants, &idx, &shape, dt_s, w);
-        start = end;
     }
 }
 
@@ -192,9 +190,18 @@ const KEPT_GROUPS: usize = 8;
 /// gathers only its inputs.
 #[derive(Default)]
 struct ParamsCache<const N: usize> {
-    /// Shape, keys, the step it was last used at, and the parameters.
-    kept: Vec<(Shape, [u64; N], u64, Box<derivative::Params<N>>)>,
+    kept: Vec<Kept<N>>,
     steps: u64,
+}
+
+/// One group's parameters in [`ParamsCache`].
+struct Kept<const N: usize> {
+    shape: Shape,
+    /// The plants' `params_key`s, in lane order.
+    keys: [u64; N],
+    /// The cache's step count when the group was last stepped.
+    used: u64,
+    params: Box<derivative::Params<N>>,
 }
 
 impl<const N: usize> ParamsCache<N> {
@@ -203,15 +210,19 @@ impl<const N: usize> ParamsCache<N> {
     fn of(&mut self, ps: &[&Plant; N], shape: &Shape) -> &derivative::Params<N> {
         self.steps += 1;
         let keys: [u64; N] = std::array::from_fn(|j| ps[j].params_key);
-        let i = match self.kept.iter().position(|e| e.1 == keys && e.0 == *shape) {
+        let i = match self
+            .kept
+            .iter()
+            .position(|e| e.keys == keys && e.shape == *shape)
+        {
             Some(i) => {
                 // A debug build and the plant's own tests check every kept gather.
                 #[cfg(any(test, debug_assertions))]
                 {
-                    let mut fresh = (*self.kept[i].3).clone();
+                    let mut fresh = (*self.kept[i].params).clone();
                     fresh.gather_parameters(ps, shape);
                     assert!(
-                        fresh.same_bits(&self.kept[i].3),
+                        fresh.same_bits(&self.kept[i].params),
                         "a plant's parameters changed under its params_key"
                     );
                 }
@@ -219,24 +230,28 @@ impl<const N: usize> ParamsCache<N> {
             }
             None => {
                 let i = if self.kept.len() < KEPT_GROUPS {
-                    self.kept
-                        .push((*shape, keys, 0, Box::new(derivative::Params::ZERO)));
+                    self.kept.push(Kept {
+                        shape: *shape,
+                        keys,
+                        used: 0,
+                        params: Box::new(derivative::Params::ZERO),
+                    });
                     self.kept.len() - 1
                 } else {
-                    let oldest = self.kept.iter().enumerate().min_by_key(|e| e.1.2);
-                    oldest.map_or(0, |e| e.0)
+                    let oldest = self.kept.iter().enumerate().min_by_key(|(_, e)| e.used);
+                    oldest.map_or(0, |(i, _)| i)
                 };
                 let e = &mut self.kept[i];
-                e.0 = *shape;
-                e.1 = keys;
-                e.3.gather_parameters(ps, shape);
+                e.shape = *shape;
+                e.keys = keys;
+                e.params.gather_parameters(ps, shape);
                 i
             }
         };
         let e = &mut self.kept[i];
-        e.2 = self.steps;
-        e.3.gather_inputs(ps, shape);
-        &e.3
+        e.used = self.steps;
+        e.params.gather_inputs(ps, shape);
+        &e.params
     }
 }
 
