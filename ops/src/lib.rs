@@ -9,6 +9,7 @@ pub mod chaos;
 pub mod error;
 pub mod probe;
 pub mod soak;
+mod stats;
 pub mod targets;
 
 pub use error::{OpsError, OpsErrorKind};

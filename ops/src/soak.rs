@@ -27,13 +27,8 @@ fn ratio(a: f64, b: f64) -> f64 {
 }
 
 /// The median of the finite values, or NaN when there are none.
-fn median(mut v: Vec<f64>) -> f64 {
-    v.retain(|x| x.is_finite());
-    if v.is_empty() {
-        return f64::NAN;
-    }
-    v.sort_by(f64::total_cmp);
-    v[v.len() / 2]
+fn median(v: Vec<f64>) -> f64 {
+    crate::stats::median(v).unwrap_or(f64::NAN)
 }
 
 /// The soak's verdicts.

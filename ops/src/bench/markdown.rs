@@ -177,20 +177,9 @@ pub(crate) fn sweep_table(sweeps: &Result<Vec<SweepRun>>) -> String {
             .filter(|r| r.job == job && r.plant == plant && r.threads == threads)
             .collect()
     };
-    let median = |mut v: Vec<f64>| -> Option<f64> {
-        v.sort_by(f64::total_cmp);
-        let n = v.len();
-        (n > 0).then(|| {
-            if n % 2 == 1 {
-                v[n / 2]
-            } else {
-                0.5 * (v[n / 2 - 1] + v[n / 2])
-            }
-        })
-    };
     // The median rate over the rounds.
     let median_rate = |job: &str, plant: &str, threads: u32| {
-        median(of(job, plant, threads).into_iter().map(rate).collect())
+        crate::stats::median(of(job, plant, threads).into_iter().map(rate).collect())
     };
     // Each round's batched rate over its scalar one (the two ran one after the other).
     let pair_ratios = |job: &str, threads: u32| -> Vec<f64> {
@@ -222,7 +211,7 @@ pub(crate) fn sweep_table(sweeps: &Result<Vec<SweepRun>>) -> String {
             let (Some(s), Some(b), Some(q)) = (
                 median_rate(job, "scalar", t),
                 median_rate(job, "batched", t),
-                median(ratios.clone()),
+                crate::stats::median(ratios.clone()),
             ) else {
                 let _ = writeln!(
                     md,
