@@ -73,10 +73,11 @@ pub struct AeroLoads {
 ///
 /// `sin(beta) = v/V` exactly, as for the usual `asin(v/V)`, and `cos(beta)` has the sign of
 /// `u`: `beta = atan2(v, sign(u) sqrt(u^2 + w^2))`. With `w = 0` this is `atan2(v, u)`; for
-/// `u > 0` it is `asin(v/V)`. Zero for zero velocity.
+/// `u > 0` it is `asin(v/V)`. Zero for zero velocity. Worked out with the plant's
+/// [`fastmath::hypot`] and [`fastmath::atan2`] (each within 1.5 ulp of libm's).
 pub fn sideslip_rad(v_air: DVec3) -> f64 {
-    let along = v_air.x.hypot(v_air.z);
-    v_air.y.atan2(if v_air.x < 0.0 { -along } else { along })
+    let along = fastmath::hypot(v_air.x, v_air.z);
+    fastmath::atan2(v_air.y, if v_air.x < 0.0 { -along } else { along })
 }
 
 /// Angle of attack in the plane of symmetry, rad, in `[-pi/2, pi/2]`: `atan2(w, |u|)`,

@@ -1118,11 +1118,12 @@ impl Plant {
         self.heading_unwrapped
     }
 
-    /// (bank, pitch) in rad: the roll and pitch of the ZYX Euler angles, bit for bit what
-    /// `DQuat::to_euler(EulerRot::ZYX)` gives, without working out the heading's `atan2`.
+    /// (bank, pitch) in rad: the roll and pitch of the ZYX Euler angles, as
+    /// `DQuat::to_euler(EulerRot::ZYX)` works them out but with the plant's
+    /// [`fastmath::atan2`] (within 1.5 ulp of its libm ones), without the heading.
     pub fn bank_pitch_rad(&self) -> (f64, f64) {
         let (m, bank, cos_pitch) = self.bank_parts();
-        (bank, (-m.x_axis.z).atan2(cos_pitch))
+        (bank, fastmath::atan2(-m.x_axis.z, cos_pitch))
     }
 
     /// Bank, rad: [`Plant::bank_pitch_rad`]'s first half, one `atan2` less.
@@ -1137,7 +1138,7 @@ impl Plant {
         let m = DMat3::from_quat(self.state.att);
         let cos_pitch = (m.z_axis.z * m.z_axis.z + m.y_axis.z * m.y_axis.z).sqrt();
         let bank = if cos_pitch > 16.0 * f64::EPSILON {
-            m.y_axis.z.atan2(m.z_axis.z)
+            fastmath::atan2(m.y_axis.z, m.z_axis.z)
         } else {
             0.0
         };
@@ -1181,7 +1182,7 @@ impl Plant {
         if sp < V_REG_FPS {
             return 0.0;
         }
-        wrap_pi(v.y.atan2(v.x) - self.heading_unwrapped)
+        wrap_pi(fastmath::atan2(v.y, v.x) - self.heading_unwrapped)
     }
 }
 
@@ -1207,10 +1208,12 @@ mod tests {
     use super::*;
     use crate::surface::{Runway, Surface};
 
-    /// `bank_pitch_rad` and `bank_rad` skip the heading of glam's Euler conversion; they must
-    /// give its bank and pitch bit for bit, over the sphere of attitudes and at gimbal lock.
+    /// `bank_pitch_rad` and `bank_rad` skip the heading of glam's Euler conversion and take
+    /// the plant's `atan2`: they must give its bank and pitch within that `atan2`'s 1.5 ulp
+    /// (bit for bit at gimbal lock, where the bank is 0), over the sphere of attitudes, and
+    /// `bank_rad` exactly `bank_pitch_rad`'s bank.
     #[test]
-    fn bank_and_pitch_are_bit_for_bit_those_of_the_full_euler_conversion() {
+    fn bank_and_pitch_are_those_of_the_full_euler_conversion() {
         let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
             .join("../configs/aircraft/sgs_1_34.toml");
         let ac = Aircraft::load(&path).unwrap();
@@ -1251,12 +1254,19 @@ mod tests {
             plant.state.att = q;
             let (_, pitch, bank) = q.to_euler(EulerRot::ZYX);
             let (b, p) = plant.bank_pitch_rad();
-            assert_eq!(
-                (b.to_bits(), p.to_bits()),
-                (bank.to_bits(), pitch.to_bits()),
-                "{q:?}"
+            // Units in the last place of the reference, as `fastmath`'s tests count them.
+            let ulps = |a: f64, r: f64| {
+                let ulp = (r.abs().max(f64::MIN_POSITIVE) * f64::EPSILON).max(f64::from_bits(1));
+                (a - r).abs() / ulp
+            };
+            assert!(
+                ulps(b, bank) <= 1.5 && ulps(p, pitch) <= 1.5,
+                "{q:?}: bank {b} against {bank}, pitch {p} against {pitch}"
             );
-            assert_eq!(plant.bank_rad().to_bits(), bank.to_bits(), "{q:?}");
+            if bank == 0.0 {
+                assert_eq!(b.to_bits(), bank.to_bits(), "{q:?}");
+            }
+            assert_eq!(plant.bank_rad().to_bits(), b.to_bits(), "{q:?}");
             gimbal += usize::from(pitch.abs() > half_pi - 1e-9);
         }
         assert!(gimbal > 0, "no attitude reached gimbal lock");

@@ -7,7 +7,6 @@
 
 use pilot_model::{PilotConfig, PilotContext};
 
-use crate::arrival::Inbox;
 use crate::error::RuntimeError;
 use crate::faults::FaultPolicy;
 use crate::inproc::{self, InProcessPeers};
@@ -25,7 +24,7 @@ struct Slot {
     peers: InProcessPeers,
     policy: FaultPolicy,
     stats: TickStats,
-    inbox: Inbox,
+    kept: tick::Kept,
 }
 
 impl Slot {
@@ -38,7 +37,7 @@ impl Slot {
             peers: InProcessPeers::of(sc, pilot, PilotContext::of(&sc.aircraft)),
             policy,
             stats,
-            inbox: Inbox::new(),
+            kept: tick::Kept::new(),
         })
     }
 
@@ -131,7 +130,7 @@ where
                     &mut s.policy,
                     &mut s.stats,
                     &mut pace,
-                    &mut s.inbox,
+                    &mut s.kept,
                 ) {
                     Ok(Some(t)) => {
                         s.sim.observe_with_bank(t.bank_rad);

@@ -18,16 +18,19 @@ use crate::latency::{LatencyStats, LatencySummary};
 /// Publication times the plant remembers, by tick (ticks older than this are "unknown").
 pub const PUBLISH_MEMORY_TICKS: usize = 4096;
 
+// A tick's slot is its remainder by the memory's length, a mask when it is a power of two.
+const _: () = assert!(PUBLISH_MEMORY_TICKS.is_power_of_two());
+
 /// The publication time of each recent tick, as the plant stamped it.
 #[derive(Debug, Clone)]
 pub struct PublishTimes {
-    slots: Vec<Option<(u64, u64)>>,
+    slots: Box<[Option<(u64, u64)>; PUBLISH_MEMORY_TICKS]>,
 }
 
 impl Default for PublishTimes {
     fn default() -> Self {
         PublishTimes {
-            slots: vec![None; PUBLISH_MEMORY_TICKS],
+            slots: Box::new([None; PUBLISH_MEMORY_TICKS]),
         }
     }
 }
@@ -35,18 +38,21 @@ impl Default for PublishTimes {
 impl PublishTimes {
     /// Remembers that tick `tick` was published at `publish_ns` (0: not timed, in process).
     pub fn note(&mut self, tick: u64, publish_ns: u64) {
-        let n = self.slots.len() as u64;
-        self.slots[(tick % n) as usize] = Some((tick, publish_ns));
+        self.slots[slot(tick)] = Some((tick, publish_ns));
     }
 
     /// The publication time of `tick`, if it is one of the last [`PUBLISH_MEMORY_TICKS`]
     /// published.
     pub fn of(&self, tick: u64) -> Option<u64> {
-        let n = self.slots.len() as u64;
-        self.slots[(tick % n) as usize]
+        self.slots[slot(tick)]
             .filter(|(t, _)| *t == tick)
             .map(|(_, ns)| ns)
     }
+}
+
+/// The slot of `tick` in [`PublishTimes`]: `tick % PUBLISH_MEMORY_TICKS`.
+fn slot(tick: u64) -> usize {
+    (tick % PUBLISH_MEMORY_TICKS as u64) as usize
 }
 
 /// An answer's stamps as received: which tick it answers, its echo of that state's
@@ -128,6 +134,7 @@ impl PeerSeen {
 
     /// Accounts for one received answer; returns its response latency, ns, when its stamps
     /// are believable. `published` is the plant's memory of its publication times.
+    #[inline]
     pub fn note(&mut self, a: &AnswerStamps, published: &PublishTimes) -> Option<u64> {
         self.counts.received += 1;
         let Some(plant_publish_ns) = published.of(a.tick) else {
@@ -138,6 +145,12 @@ impl PeerSeen {
             // In process: nothing is timed.
             return None;
         }
+        self.note_timed(a, plant_publish_ns)
+    }
+
+    /// [`PeerSeen::note`] of an answer the plant timed, published at `plant_publish_ns`.
+    #[inline(never)]
+    fn note_timed(&mut self, a: &AnswerStamps, plant_publish_ns: u64) -> Option<u64> {
         self.loop_latency
             .record_ns(a.received_ns.saturating_sub(plant_publish_ns));
         let bad = &mut self.counts.bad_stamps;

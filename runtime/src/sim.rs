@@ -450,18 +450,38 @@ impl Sim {
     /// cost a derivative evaluation, a quarter of a step); without them every entry of
     /// `wheels` is zero, and `wheel_count` still counts the units.
     pub fn state_message_with(&self, with_wheels: bool) -> PlantState {
+        let mut s = PlantState::default();
+        self.write_state_message(&mut s, with_wheels);
+        s
+    }
+
+    /// [`Sim::state_message_with`] written over `out`, a state message built before (by any
+    /// sim, or a default one), without building a message anew: the tick loop keeps one and
+    /// writes each tick's over it. The wheels past `out`'s own `wheel_count` are taken to be
+    /// zero, as every state message leaves them.
+    pub fn write_state_message(&self, out: &mut PlantState, with_wheels: bool) {
         let p = &self.plant;
         let s = &p.state;
         let (bank, pitch) = p.bank_pitch_rad();
         let c = p.controls();
         let w = p.wind();
         let vg = p.ground_velocity_fps();
-        let mut wheels = [WheelState::default(); MAX_WHEELS];
+        let n = p.gear_count().min(MAX_WHEELS);
+        let before = (out.wheel_count as usize).clamp(n, MAX_WHEELS);
+        debug_assert!(
+            out.wheels[before..]
+                .iter()
+                .all(|w| *w == WheelState::default()),
+            "wheels past a state message's count"
+        );
         if with_wheels {
             let outs = p.wheel_outputs();
-            for (dst, o) in wheels.iter_mut().zip(outs.iter()).take(p.gear_count()) {
+            for (dst, o) in out.wheels.iter_mut().zip(outs.iter()).take(n) {
                 *dst = wheel_state(o);
             }
+            out.wheels[n..before].fill(WheelState::default());
+        } else {
+            out.wheels[..before].fill(WheelState::default());
         }
         let mut flags = 0;
         if s.pos_ft.y.abs() > self.half_width_ft {
@@ -503,59 +523,56 @@ impl Sim {
                 reverser_inop: u32::from(e.reverser_inop),
             };
         }
-        PlantState {
-            tick: p.tick,
-            time_s: p.time_s,
-            x_ft: s.pos_ft.x,
-            y_ft: s.pos_ft.y,
-            z_ft: s.pos_ft.z,
-            u_fps: s.vel_fps.x,
-            v_fps: s.vel_fps.y,
-            w_fps: s.vel_fps.z,
-            p_rps: s.omega_rps.x,
-            q_rps: s.omega_rps.y,
-            r_rps: s.omega_rps.z,
-            quat_w: s.att.w,
-            quat_x: s.att.x,
-            quat_y: s.att.y,
-            quat_z: s.att.z,
-            bank_rad: bank,
-            pitch_rad: pitch,
-            heading_rad: p.heading_rad(),
-            ground_speed_fps: vg.truncate().length(),
-            airspeed_fps: p.air_velocity_body_fps().length(),
-            sideslip_rad: p.ground_sideslip_rad(),
-            rudder_rad: c.rudder_rad,
-            aileron_rad: c.aileron_rad,
-            elevator_rad: c.elevator_rad,
-            nose_steer_rad: c.nose_steer_rad,
-            nose_wheel_steer_rad: p.nose_wheel_steer_rad(),
-            brake_left: c.brake_left,
-            brake_right: c.brake_right,
-            brake_center: c.brake_center,
-            throttle: c.throttle,
-            spoiler: c.spoiler,
-            spoiler_pos: p.spoiler_position(),
-            autobrake_pedal: ab.pedal,
-            wind_x_fps: w.x,
-            wind_y_fps: w.y,
-            wind_z_fps: w.z,
-            command_tick: self.command_tick,
-            wind_tick: self.wind_tick,
-            flags,
-            wheel_count: p.gear_count() as u32,
-            reverse_bits: (0..MAX_ENGINES)
-                .filter(|&i| c.reverse[i])
-                .map(|i| 1 << i)
-                .sum(),
-            spoilers_armed: u32::from(c.spoilers_armed),
-            autobrake: c.autobrake,
-            engine_count: p.engine_states().len().min(MAX_ENGINES) as u32,
-            wheels,
-            engines,
-            rejected_commands: self.rejected,
-            publish_ns: 0,
-        }
+        out.tick = p.tick;
+        out.time_s = p.time_s;
+        out.x_ft = s.pos_ft.x;
+        out.y_ft = s.pos_ft.y;
+        out.z_ft = s.pos_ft.z;
+        out.u_fps = s.vel_fps.x;
+        out.v_fps = s.vel_fps.y;
+        out.w_fps = s.vel_fps.z;
+        out.p_rps = s.omega_rps.x;
+        out.q_rps = s.omega_rps.y;
+        out.r_rps = s.omega_rps.z;
+        out.quat_w = s.att.w;
+        out.quat_x = s.att.x;
+        out.quat_y = s.att.y;
+        out.quat_z = s.att.z;
+        out.bank_rad = bank;
+        out.pitch_rad = pitch;
+        out.heading_rad = p.heading_rad();
+        out.ground_speed_fps = vg.truncate().length();
+        out.airspeed_fps = p.air_velocity_body_fps().length();
+        out.sideslip_rad = p.ground_sideslip_rad();
+        out.rudder_rad = c.rudder_rad;
+        out.aileron_rad = c.aileron_rad;
+        out.elevator_rad = c.elevator_rad;
+        out.nose_steer_rad = c.nose_steer_rad;
+        out.nose_wheel_steer_rad = p.nose_wheel_steer_rad();
+        out.brake_left = c.brake_left;
+        out.brake_right = c.brake_right;
+        out.brake_center = c.brake_center;
+        out.throttle = c.throttle;
+        out.spoiler = c.spoiler;
+        out.spoiler_pos = p.spoiler_position();
+        out.autobrake_pedal = ab.pedal;
+        out.wind_x_fps = w.x;
+        out.wind_y_fps = w.y;
+        out.wind_z_fps = w.z;
+        out.command_tick = self.command_tick;
+        out.wind_tick = self.wind_tick;
+        out.flags = flags;
+        out.wheel_count = p.gear_count() as u32;
+        out.reverse_bits = (0..MAX_ENGINES)
+            .filter(|&i| c.reverse[i])
+            .map(|i| 1 << i)
+            .sum();
+        out.spoilers_armed = u32::from(c.spoilers_armed);
+        out.autobrake = c.autobrake;
+        out.engine_count = p.engine_states().len().min(MAX_ENGINES) as u32;
+        out.engines = engines;
+        out.rejected_commands = self.rejected;
+        out.publish_ns = 0;
     }
 
     /// Steps the plant to the next tick and updates the summary.
@@ -1153,5 +1170,46 @@ mod tests {
             s.has_flag(state_flags::TOUCHED_DOWN),
             "a start on the wheels"
         );
+    }
+
+    /// A state message written over one kept from before is the message built anew, every
+    /// byte of it (compared as their `Debug` forms, which print every `f64` exactly): over the
+    /// message of an aircraft with more units, wheels and all, over the aircraft's own with
+    /// wheels when it writes none and the other way round, over a default message and over
+    /// one whose every byte is 0x55 (so that a field left unwritten shows).
+    #[test]
+    fn a_state_message_written_over_a_kept_one_is_the_message_built_anew() {
+        let mut big = sim_of("jsbsim_c172x_crosswind.toml", &[]);
+        let mut plane = sim_of("weick_tricycle.toml", &[]);
+        for _ in 0..300 {
+            big.advance();
+            plane.advance();
+        }
+        let old = big.state_message_with(true);
+        assert!(old.wheel_count as usize > plane.plant.gear_count());
+        assert!(old.wheels.iter().filter(|w| w.fz_lbf > 0.0).count() >= 3);
+        let fresh = |w: bool| format!("{:?}", plane.state_message_with(w));
+        let mut plane_old = plane.state_message_with(true);
+        plane_old.wheels[plane.plant.gear_count() - 1].fz_lbf = 1.0;
+        let mut poisoned = PlantState::default();
+        // SAFETY: `PlantState` is `repr(C)` of integers and floats only (the wire contract's
+        // `ZeroCopySend`), for which every bit pattern is a value.
+        unsafe { std::ptr::write_bytes(&mut poisoned as *mut PlantState, 0x55, 1) };
+        for (mut kept, with_wheels) in [
+            (poisoned, true),
+            (poisoned, false),
+            (old, true),
+            (old, false),
+            (plane_old, false),
+            (plane.state_message_with(false), true),
+            (PlantState::default(), false),
+        ] {
+            plane.write_state_message(&mut kept, with_wheels);
+            assert_eq!(
+                format!("{kept:?}"),
+                fresh(with_wheels),
+                "wheels {with_wheels}"
+            );
+        }
     }
 }

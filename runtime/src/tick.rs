@@ -77,13 +77,13 @@ pub fn run<P: Peers, R: Record>(
     stats: &mut TickStats,
     pace: &mut Pace,
 ) -> Result<(), RuntimeError> {
-    let mut inbox = Inbox::new();
+    let mut kept = Kept::new();
     start(policy, stats);
     while !sim.done() {
         let Some(UntilStep {
             mut phases,
             bank_rad,
-        }) = until_step(sim, peers, recorder, policy, stats, pace, &mut inbox)?
+        }) = until_step(sim, peers, recorder, policy, stats, pace, &mut kept)?
         else {
             break;
         };
@@ -106,6 +106,24 @@ pub(crate) fn end(stats: &mut TickStats) {
     stats.end_status();
 }
 
+/// What the tick loop keeps from one tick to the next, so that a tick builds nothing anew:
+/// the inbox of the answers and the state message, each tick's written over the last's
+/// ([`Sim::write_state_message`]).
+pub(crate) struct Kept {
+    inbox: Inbox,
+    state: PlantState,
+}
+
+impl Kept {
+    /// An empty inbox and a default state message.
+    pub(crate) fn new() -> Self {
+        Kept {
+            inbox: Inbox::new(),
+            state: PlantState::default(),
+        }
+    }
+}
+
 /// A tick run up to the plant's step ([`until_step`]).
 pub(crate) struct UntilStep {
     /// The lap times so far.
@@ -124,7 +142,7 @@ pub(crate) fn until_step<P: Peers, R: Record>(
     policy: &mut FaultPolicy,
     stats: &mut TickStats,
     pace: &mut Pace,
-    inbox: &mut Inbox,
+    kept: &mut Kept,
 ) -> Result<Option<UntilStep>, RuntimeError> {
     if let Pace::Deadlines(clock) = pace {
         let wake = clock.wait_next();
@@ -142,9 +160,10 @@ pub(crate) fn until_step<P: Peers, R: Record>(
     stats.maybe_show_status(sim, pace.missed_and_overruns().0, policy.in_fallback());
     let mut phases = PhaseClock::start(stats.measures_phases());
     let record_due = sim.record_due() && recorder.keeps_rows();
-    let mut state = sim.state_message_with(record_due || peers.reads_wheels());
+    let Kept { inbox, state } = kept;
+    sim.write_state_message(state, record_due || peers.reads_wheels());
     phases.lap(stats, Phase::State);
-    peers.publish(&mut state)?;
+    peers.publish(state)?;
     stats.note_published(k, state.publish_ns);
     phases.lap(stats, Phase::Publish);
     inbox.clear();
@@ -152,7 +171,7 @@ pub(crate) fn until_step<P: Peers, R: Record>(
     take_answers(sim, inbox, peers.pilot_alive(), policy, stats);
     phases.lap(stats, Phase::Receive);
     let row = if record_due {
-        let kept = recorder.record(&state);
+        let kept = recorder.record(state);
         stats.note_row(kept);
         if kept { Row::Kept } else { Row::Dropped }
     } else {
@@ -160,7 +179,7 @@ pub(crate) fn until_step<P: Peers, R: Record>(
     };
     if recorder.logs() {
         let inputs = sim.step_inputs();
-        stats.note_log(recorder.log_tick(&state, row, inbox, &inputs));
+        stats.note_log(recorder.log_tick(state, row, inbox, &inputs));
     }
     phases.lap(stats, Phase::Record);
     Ok(Some(UntilStep {
