@@ -201,6 +201,37 @@ pub struct Plant {
     pub(crate) params_key: u64,
     /// [`crate::batch::Shape::of`] this plant and the `params_key` it was worked out for.
     shape_memo: Option<(u64, Option<crate::batch::Shape>)>,
+    /// What a state message reports of the state, as the batched step worked it out for
+    /// every lane at once; read only while the state is still the one it was worked out for.
+    pub(crate) reported: Option<Reported>,
+}
+
+/// The angles and the ground velocity a state message reports of one state, each the bits
+/// [`Plant::bank_pitch_rad`], [`Plant::ground_velocity_fps`] and the track of
+/// [`Plant::ground_sideslip_rad`] give it, and the bits of the attitude and the velocity
+/// they were worked out from (they depend on nothing else).
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Reported {
+    pub(crate) key: [u64; 7],
+    pub(crate) bank_rad: f64,
+    pub(crate) pitch_rad: f64,
+    pub(crate) ground_velocity_fps: DVec3,
+    /// `atan2` of the ground velocity's y over its x.
+    pub(crate) track_rad: f64,
+}
+
+/// The bits of a state's attitude and velocity: a [`Reported`]'s key.
+pub(crate) fn reported_key(s: &State) -> [u64; 7] {
+    [
+        s.att.x,
+        s.att.y,
+        s.att.z,
+        s.att.w,
+        s.vel_fps.x,
+        s.vel_fps.y,
+        s.vel_fps.z,
+    ]
+    .map(f64::to_bits)
 }
 
 /// A number no plant's [`Plant::params_key`] has had.
@@ -375,6 +406,7 @@ impl Plant {
             rk: Some(RkScratch::new()),
             params_key: next_params_key(),
             shape_memo: None,
+            reported: None,
         };
         for i in 0..plant.n_gear {
             if let Some(GearData {
@@ -1122,13 +1154,28 @@ impl Plant {
     /// `DQuat::to_euler(EulerRot::ZYX)` works them out but with the plant's
     /// [`fastmath::atan2`] (within 1.5 ulp of its libm ones), without the heading.
     pub fn bank_pitch_rad(&self) -> (f64, f64) {
+        if let Some(r) = self.reported_now() {
+            return (r.bank_rad, r.pitch_rad);
+        }
         let (m, bank, cos_pitch) = self.bank_parts();
         (bank, fastmath::atan2(-m.x_axis.z, cos_pitch))
     }
 
     /// Bank, rad: [`Plant::bank_pitch_rad`]'s first half, one `atan2` less.
     pub fn bank_rad(&self) -> f64 {
+        if let Some(r) = self.reported_now() {
+            return r.bank_rad;
+        }
         self.bank_parts().1
+    }
+
+    /// What the batched step reported of the current state, if it is still the state it
+    /// stepped to.
+    #[inline]
+    fn reported_now(&self) -> Option<&Reported> {
+        self.reported
+            .as_ref()
+            .filter(|r| r.key == reported_key(&self.state))
     }
 
     /// The rotation matrix, the bank and the cosine of the pitch, as glam's matrix-to-Euler
@@ -1166,6 +1213,9 @@ impl Plant {
 
     /// Velocity of the c.g. over the runway, ft/s.
     pub fn ground_velocity_fps(&self) -> DVec3 {
+        if let Some(r) = self.reported_now() {
+            return r.ground_velocity_fps;
+        }
         self.state.att * self.state.vel_fps
     }
 
@@ -1177,12 +1227,16 @@ impl Plant {
     /// Sideslip of the body over the ground, rad: the angle from the body heading to the
     /// horizontal direction of motion (zero when stopped).
     pub fn ground_sideslip_rad(&self) -> f64 {
-        let v = self.ground_velocity_fps();
+        let (v, track) = match self.reported_now() {
+            Some(r) => (r.ground_velocity_fps, Some(r.track_rad)),
+            None => (self.state.att * self.state.vel_fps, None),
+        };
         let sp = v.truncate().length();
         if sp < V_REG_FPS {
             return 0.0;
         }
-        wrap_pi(fastmath::atan2(v.y, v.x) - self.heading_unwrapped)
+        let track = track.unwrap_or_else(|| fastmath::atan2(v.y, v.x));
+        wrap_pi(track - self.heading_unwrapped)
     }
 }
 

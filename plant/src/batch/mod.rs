@@ -30,10 +30,10 @@ mod vec;
 use glam::DVec2;
 
 use crate::aircraft::Mount;
-use crate::dynamics::Plant;
+use crate::dynamics::{Plant, Reported, reported_key};
 use crate::state::State;
 use lanes::L;
-use vec::{Q, V2, V3};
+use vec::{M3, Q, V2, V3};
 
 pub(crate) use derivative::Shape;
 
@@ -511,9 +511,46 @@ fn step_lanes<const N: usize>(
         2.0 * (q.w * q.z + q.x * q.y),
         1.0 - 2.0 * (q.y * q.y + q.z * q.z),
     );
+    let r = reported(s.att, s.vel);
     for (j, &p) in idx.iter().enumerate() {
         let plant = &mut *plants[p];
         s.scatter(j, n, &mut plant.state);
         plant.end_step_at(dt_s, yaw.0[j]);
+        plant.reported = Some(Reported {
+            key: reported_key(&plant.state),
+            bank_rad: r.bank.0[j],
+            pitch_rad: r.pitch.0[j],
+            ground_velocity_fps: r.ground_velocity.lane(j),
+            track_rad: r.track.0[j],
+        });
+    }
+}
+
+/// What the state messages report of `N` lanes' states, at once.
+struct LaneReported<const N: usize> {
+    bank: L<N>,
+    pitch: L<N>,
+    ground_velocity: V3<N>,
+    track: L<N>,
+}
+
+/// [`Plant::bank_pitch_rad`], [`Plant::ground_velocity_fps`] and the track of
+/// [`Plant::ground_sideslip_rad`] of the lanes' attitudes `att` and body velocities `vel`,
+/// each lane's the scalar functions' to the bit.
+#[inline(always)]
+fn reported<const N: usize>(att: Q<N>, vel: V3<N>) -> LaneReported<N> {
+    // `Plant::bank_parts`: glam's matrix-to-Euler conversion, the bank 0 at gimbal lock.
+    let m = M3::from_quat(att);
+    let cos_pitch = (m.z_axis.z * m.z_axis.z + m.y_axis.z * m.y_axis.z).sqrt();
+    let level = cos_pitch.gt_s(16.0 * f64::EPSILON);
+    let bank = level.select(fast::atan2(m.y_axis.z, m.z_axis.z), L::ZERO);
+    let pitch = fast::atan2(-m.x_axis.z, cos_pitch);
+    let ground_velocity = att.mul_vec3(vel);
+    let track = fast::atan2(ground_velocity.y, ground_velocity.x);
+    LaneReported {
+        bank,
+        pitch,
+        ground_velocity,
+        track,
     }
 }

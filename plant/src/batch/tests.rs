@@ -54,6 +54,24 @@ fn bits(s: &State) -> Vec<u64> {
     v
 }
 
+/// Every bit of what a state message reports of a plant's state: bank, pitch, ground
+/// velocity and sideslip over the ground.
+fn reported_bits(p: &Plant) -> Vec<u64> {
+    let (bank, pitch) = p.bank_pitch_rad();
+    let v = p.ground_velocity_fps();
+    [
+        bank,
+        pitch,
+        p.bank_rad(),
+        v.x,
+        v.y,
+        v.z,
+        p.ground_sideslip_rad(),
+    ]
+    .map(f64::to_bits)
+    .to_vec()
+}
+
 /// A small deterministic generator (no shared state between cases).
 struct Lcg(u64);
 
@@ -138,6 +156,7 @@ fn compare(ac: &Aircraft, name: &str, n: u64, steps: u64, w: LaneWidth) -> usize
     let mut scalar: Vec<Case> = (0..n).filter_map(|s| Case::new(ac, s)).collect();
     let mut batched: Vec<Case> = (0..n).filter_map(|s| Case::new(ac, s)).collect();
     let leave = 1;
+    let mut reported_by_lanes = 0;
     for k in 0..steps {
         for c in scalar.iter_mut().chain(batched.iter_mut()) {
             c.drive(k);
@@ -170,8 +189,25 @@ fn compare(ac: &Aircraft, name: &str, n: u64, steps: u64, w: LaneWidth) -> usize
                 a.plant.heading_rad().to_bits(),
                 b.plant.heading_rad().to_bits()
             );
+            // What a state message reports: worked out by the scalar plant on asking, by the
+            // batched step for every lane at once.
+            assert_eq!(
+                reported_bits(&a.plant),
+                reported_bits(&b.plant),
+                "{name}, case {i}, step {k}, {} lanes: the reported angles differ",
+                w.lanes()
+            );
+            reported_by_lanes += usize::from(
+                b.plant
+                    .reported
+                    .is_some_and(|r| r.key == crate::dynamics::reported_key(&b.plant.state)),
+            );
         }
     }
+    // The lanes' reports were read where there were lanes (else the comparison above
+    // compared the scalar plant with itself).
+    let lanes = w.lanes() > 1 && batched.iter().any(|c| c.plant.steps_in_lanes());
+    assert_eq!(reported_by_lanes > 0, lanes, "{name}, {} lanes", w.lanes());
     scalar.len()
 }
 

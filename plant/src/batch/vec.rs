@@ -294,6 +294,15 @@ impl<const N: usize> Q<N> {
         DQuat::from_xyzw(self.x.0[j], self.y.0[j], self.z.0[j], self.w.0[j])
     }
 
+    /// `DQuat::mul_vec3` (`DQuat * DVec3`): `v` rotated by the quaternion.
+    #[inline(always)]
+    pub fn mul_vec3(self, v: V3<N>) -> V3<N> {
+        let w = self.w;
+        let b = V3::new(self.x, self.y, self.z);
+        let b2 = b.dot(b);
+        v * (w * w - b2) + b * (v.dot(b) * 2.0) + b.cross(v) * (w * 2.0)
+    }
+
     /// `DQuat::mul_quat`.
     #[inline(always)]
     pub fn mul_quat(self, r: Q<N>) -> Q<N> {
