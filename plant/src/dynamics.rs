@@ -1173,9 +1173,11 @@ impl Plant {
     /// stepped to.
     #[inline]
     fn reported_now(&self) -> Option<&Reported> {
+        let key = reported_key(&self.state);
+        // Every bit compared, without the call to `memcmp` that `==` on arrays makes.
         self.reported
             .as_ref()
-            .filter(|r| r.key == reported_key(&self.state))
+            .filter(|r| r.key.iter().zip(&key).fold(0, |d, (a, b)| d | (a ^ b)) == 0)
     }
 
     /// The rotation matrix, the bank and the cosine of the pitch, as glam's matrix-to-Euler

@@ -21,33 +21,84 @@ pub const PUBLISH_MEMORY_TICKS: usize = 4096;
 // A tick's slot is its remainder by the memory's length, a mask when it is a power of two.
 const _: () = assert!(PUBLISH_MEMORY_TICKS.is_power_of_two());
 
-/// The publication time of each recent tick, as the plant stamped it.
-#[derive(Debug, Clone)]
+/// The publication time of each recent tick, as the plant stamped it: a ring of
+/// [`PUBLISH_MEMORY_TICKS`] slots, the slot of tick `t` holding the last tick noted with its
+/// remainder. Ticks noted untimed one after another from the first (an in-process run, a
+/// replay) are kept as their range alone, which answers as the ring would; the ring is
+/// filled from it at the first note that is timed or out of turn.
+#[derive(Debug, Clone, Default)]
 pub struct PublishTimes {
-    slots: Box<[Option<(u64, u64)>; PUBLISH_MEMORY_TICKS]>,
-}
-
-impl Default for PublishTimes {
-    fn default() -> Self {
-        PublishTimes {
-            slots: Box::new([None; PUBLISH_MEMORY_TICKS]),
-        }
-    }
+    /// Every tick noted so far, untimed and consecutive: the first and the last.
+    untimed: Option<(u64, u64)>,
+    /// The ring, once a note was timed or out of turn (or allocated ahead by
+    /// [`PublishTimes::allocated`]).
+    slots: Option<Box<[Option<(u64, u64)>; PUBLISH_MEMORY_TICKS]>>,
 }
 
 impl PublishTimes {
+    /// Memory whose ring is allocated now, so that noting allocates nothing (the plant
+    /// process, whose loop must not allocate).
+    pub fn allocated() -> Self {
+        PublishTimes {
+            untimed: None,
+            slots: Some(empty_ring()),
+        }
+    }
+
     /// Remembers that tick `tick` was published at `publish_ns` (0: not timed, in process).
     pub fn note(&mut self, tick: u64, publish_ns: u64) {
-        self.slots[slot(tick)] = Some((tick, publish_ns));
+        if self.slots.is_none() {
+            match self.untimed {
+                None if publish_ns == 0 => {
+                    self.untimed = Some((tick, tick));
+                    return;
+                }
+                Some((first, last)) if publish_ns == 0 && last.checked_add(1) == Some(tick) => {
+                    self.untimed = Some((first, tick));
+                    return;
+                }
+                _ => self.fill_ring(),
+            }
+        }
+        if let Some(ring) = self.slots.as_mut() {
+            ring[slot(tick)] = Some((tick, publish_ns));
+        }
+    }
+
+    /// The ring as the untimed ticks noted so far left it.
+    fn fill_ring(&mut self) {
+        let mut ring = self.slots.take().unwrap_or_else(empty_ring);
+        if let Some((first, last)) = self.untimed.take() {
+            let from = first.max(last.saturating_sub(PUBLISH_MEMORY_TICKS as u64 - 1));
+            for t in from..=last {
+                ring[slot(t)] = Some((t, 0));
+            }
+        }
+        self.slots = Some(ring);
     }
 
     /// The publication time of `tick`, if it is one of the last [`PUBLISH_MEMORY_TICKS`]
     /// published.
     pub fn of(&self, tick: u64) -> Option<u64> {
-        self.slots[slot(tick)]
-            .filter(|(t, _)| *t == tick)
-            .map(|(_, ns)| ns)
+        match (&self.slots, self.untimed) {
+            (Some(ring), _) => ring[slot(tick)]
+                .filter(|(t, _)| *t == tick)
+                .map(|(_, ns)| ns),
+            (None, Some((first, last))) => {
+                (first <= tick && tick <= last && last - tick < PUBLISH_MEMORY_TICKS as u64)
+                    .then_some(0)
+            }
+            (None, None) => None,
+        }
     }
+}
+
+/// A ring of [`PublishTimes`] with nothing in it.
+fn empty_ring() -> Box<[Option<(u64, u64)>; PUBLISH_MEMORY_TICKS]> {
+    vec![None; PUBLISH_MEMORY_TICKS]
+        .into_boxed_slice()
+        .try_into()
+        .expect("a slice of the ring's length")
 }
 
 /// The slot of `tick` in [`PublishTimes`]: `tick % PUBLISH_MEMORY_TICKS`.
@@ -195,6 +246,83 @@ mod tests {
     use super::*;
 
     const US: u64 = 1_000;
+
+    /// The ring alone, as the memory was before untimed ticks were kept as a range: the
+    /// reference the memory must answer as.
+    struct Ring(Vec<Option<(u64, u64)>>);
+
+    impl Ring {
+        fn note(&mut self, tick: u64, ns: u64) {
+            let n = self.0.len() as u64;
+            self.0[(tick % n) as usize] = Some((tick, ns));
+        }
+        fn of(&self, tick: u64) -> Option<u64> {
+            let n = self.0.len() as u64;
+            self.0[(tick % n) as usize]
+                .filter(|(t, _)| *t == tick)
+                .map(|(_, ns)| ns)
+        }
+    }
+
+    /// Untimed runs one tick after another (longer than the memory, from tick 0 and from
+    /// later), then a timed note, a repeated tick, a jump back or ahead: every tick near
+    /// what was noted answers as the plain ring does, before and after each note, on the
+    /// memory with its ring allocated ahead too.
+    #[test]
+    fn untimed_ticks_kept_as_a_range_answer_as_the_ring_does() {
+        let n = PUBLISH_MEMORY_TICKS as u64;
+        let mut seed = 0x2545_f491_4f6c_dd1d_u64;
+        let mut next = |m: u64| {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            seed % m
+        };
+        let mut filled = 0;
+        for case in 0..60 {
+            let mut mem = if case % 5 == 4 {
+                PublishTimes::allocated()
+            } else {
+                PublishTimes::default()
+            };
+            let mut reference = Ring(vec![None; PUBLISH_MEMORY_TICKS]);
+            let start = [0, 7, n - 3, 3 * n + 11][case % 4];
+            let run = [1, 5, n - 1, n, n + 1, 2 * n + 9][(case / 4) % 6];
+            let mut notes: Vec<(u64, u64)> = (start..start + run).map(|t| (t, 0)).collect();
+            let last = start + run - 1;
+            let after = match next(6) {
+                0 => vec![(last + 1, 5_000)],
+                1 => vec![(last, 0)],
+                2 => vec![(last.saturating_sub(next(2 * n)), 0)],
+                3 => vec![(last + 2 + next(2 * n), 0)],
+                4 => vec![(last + 1, 0), (last + 2, 9_000), (last + 3, 0)],
+                _ => vec![],
+            };
+            notes.extend(after);
+            let probes = |last: u64| {
+                let lo = last.saturating_sub(n + 3);
+                (lo..=last + 3).chain([0, 1, start, start.saturating_sub(1)])
+            };
+            for (i, &(t, ns)) in notes.iter().enumerate() {
+                mem.note(t, ns);
+                reference.note(t, ns);
+                if i + 3 >= notes.len() || i % 997 == 0 {
+                    for p in probes(t) {
+                        assert_eq!(
+                            mem.of(p),
+                            reference.of(p),
+                            "case {case}: tick {p} after {i}"
+                        );
+                    }
+                }
+            }
+            filled += usize::from(mem.slots.is_some() && case % 5 != 4);
+        }
+        assert!(
+            filled > 5,
+            "the ring was filled from a range only {filled} times"
+        );
+    }
 
     fn published(ticks: std::ops::Range<u64>) -> PublishTimes {
         let mut p = PublishTimes::default();

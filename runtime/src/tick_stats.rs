@@ -87,6 +87,7 @@ impl TickStats {
             wind_latency: LatencyStats::new(),
             pilot_seen: PeerSeen::new(),
             gust_seen: PeerSeen::new(),
+            published: PublishTimes::allocated(),
             ..TickStats::default()
         }
     }
