@@ -268,6 +268,7 @@ impl GearData {
     }
 
     /// What the controls `c` ask of this unit.
+    #[inline]
     pub(crate) fn command(&self, c: &Controls) -> WheelCommand {
         let steer_rad = match self.mount {
             Mount::Steerable {
@@ -293,6 +294,7 @@ impl GearData {
 
     /// `cmd` with the autobrake's pedal `autobrake` (the larger of it and the pilot's acts) and,
     /// for a failed brake (`inop`), no braking at all, under every law.
+    #[inline]
     pub(crate) fn with_brake_systems(
         &self,
         mut cmd: WheelCommand,
