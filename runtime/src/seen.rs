@@ -32,8 +32,11 @@ pub struct PublishTimes {
     untimed: Option<(u64, u64)>,
     /// The ring, once a note was timed or out of turn (or allocated ahead by
     /// [`PublishTimes::allocated`]).
-    slots: Option<Box<[Option<(u64, u64)>; PUBLISH_MEMORY_TICKS]>>,
+    slots: Option<Box<Ring>>,
 }
+
+/// The slots of [`PublishTimes`]: `(tick, publish_ns)` of the last tick noted in each.
+type Ring = [Option<(u64, u64)>; PUBLISH_MEMORY_TICKS];
 
 impl PublishTimes {
     /// Memory whose ring is allocated now, so that noting allocates nothing (the plant
@@ -94,7 +97,7 @@ impl PublishTimes {
 }
 
 /// A ring of [`PublishTimes`] with nothing in it.
-fn empty_ring() -> Box<[Option<(u64, u64)>; PUBLISH_MEMORY_TICKS]> {
+fn empty_ring() -> Box<Ring> {
     vec![None; PUBLISH_MEMORY_TICKS]
         .into_boxed_slice()
         .try_into()
@@ -249,9 +252,9 @@ mod tests {
 
     /// The ring alone, as the memory was before untimed ticks were kept as a range: the
     /// reference the memory must answer as.
-    struct Ring(Vec<Option<(u64, u64)>>);
+    struct PlainRing(Vec<Option<(u64, u64)>>);
 
-    impl Ring {
+    impl PlainRing {
         fn note(&mut self, tick: u64, ns: u64) {
             let n = self.0.len() as u64;
             self.0[(tick % n) as usize] = Some((tick, ns));
@@ -285,7 +288,7 @@ mod tests {
             } else {
                 PublishTimes::default()
             };
-            let mut reference = Ring(vec![None; PUBLISH_MEMORY_TICKS]);
+            let mut reference = PlainRing(vec![None; PUBLISH_MEMORY_TICKS]);
             let start = [0, 7, n - 3, 3 * n + 11][case % 4];
             let run = [1, 5, n - 1, n, n + 1, 2 * n + 9][(case / 4) % 6];
             let mut notes: Vec<(u64, u64)> = (start..start + run).map(|t| (t, 0)).collect();
