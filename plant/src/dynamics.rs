@@ -204,6 +204,8 @@ pub struct Plant {
     /// What a state message reports of the state, as the batched step worked it out for
     /// every lane at once; read only while the state is still the one it was worked out for.
     pub(crate) reported: Option<Reported>,
+    /// The first steerable unit of the aircraft, if any ([`Plant::nose_wheel_steer_rad`]).
+    steer_unit: Option<usize>,
 }
 
 /// The angles and the ground velocity a state message reports of one state, each the bits
@@ -218,6 +220,19 @@ pub(crate) struct Reported {
     pub(crate) ground_velocity_fps: DVec3,
     /// `atan2` of the ground velocity's y over its x.
     pub(crate) track_rad: f64,
+}
+
+/// What a state message reports of a plant's state ([`Plant::state_report`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StateReport {
+    /// Bank, rad ([`Plant::bank_pitch_rad`]).
+    pub bank_rad: f64,
+    /// Pitch, rad.
+    pub pitch_rad: f64,
+    /// Velocity of the c.g. over the runway, ft/s ([`Plant::ground_velocity_fps`]).
+    pub ground_velocity_fps: DVec3,
+    /// Sideslip over the ground, rad ([`Plant::ground_sideslip_rad`]).
+    pub ground_sideslip_rad: f64,
 }
 
 /// The bits of a state's attitude and velocity: a [`Reported`]'s key.
@@ -363,6 +378,10 @@ impl Plant {
         );
         let mut plant = Plant {
             ac: ac.clone(),
+            steer_unit: ac
+                .gear
+                .iter()
+                .position(|g| matches!(g.mount, Mount::Steerable { .. })),
             gear,
             n_gear: ac.gear.len(),
             inertia,
@@ -877,11 +896,7 @@ impl Plant {
     /// Angle of the (first) steerable wheel to the body under the applied controls, rad,
     /// positive right: tiller plus pedal interconnect within its limit; 0 without one.
     pub fn nose_wheel_steer_rad(&self) -> f64 {
-        self.ac
-            .gear
-            .iter()
-            .position(|g| matches!(g.mount, Mount::Steerable { .. }))
-            .map_or(0.0, |i| self.wheel_cmd[i].steer_rad)
+        self.steer_unit.map_or(0.0, |i| self.wheel_cmd[i].steer_rad)
     }
 
     /// Whether the applied controls hold a lockable castering wheel locked straight (false
@@ -1169,6 +1184,30 @@ impl Plant {
         self.bank_parts().1
     }
 
+    /// What a state message reports of the current state: [`Plant::bank_pitch_rad`],
+    /// [`Plant::ground_velocity_fps`] and [`Plant::ground_sideslip_rad`] together, each the
+    /// same bits (the batched step's report looked up once).
+    pub fn state_report(&self) -> StateReport {
+        let r = self.reported_now().copied();
+        let (bank_rad, pitch_rad) = match r {
+            Some(r) => (r.bank_rad, r.pitch_rad),
+            None => {
+                let (m, bank, cos_pitch) = self.bank_parts();
+                (bank, fastmath::atan2(-m.x_axis.z, cos_pitch))
+            }
+        };
+        let v = r.map_or_else(
+            || self.state.att * self.state.vel_fps,
+            |r| r.ground_velocity_fps,
+        );
+        StateReport {
+            bank_rad,
+            pitch_rad,
+            ground_velocity_fps: v,
+            ground_sideslip_rad: self.sideslip_of(v, r.map(|r| r.track_rad)),
+        }
+    }
+
     /// What the batched step reported of the current state, if it is still the state it
     /// stepped to.
     #[inline]
@@ -1233,6 +1272,11 @@ impl Plant {
             Some(r) => (r.ground_velocity_fps, Some(r.track_rad)),
             None => (self.state.att * self.state.vel_fps, None),
         };
+        self.sideslip_of(v, track)
+    }
+
+    /// [`Plant::ground_sideslip_rad`] of the ground velocity `v`, its track given or not.
+    fn sideslip_of(&self, v: DVec3, track: Option<f64>) -> f64 {
         let sp = v.truncate().length();
         if sp < V_REG_FPS {
             return 0.0;

@@ -462,10 +462,14 @@ impl Sim {
     pub fn write_state_message(&self, out: &mut PlantState, with_wheels: bool) {
         let p = &self.plant;
         let s = &p.state;
-        let (bank, pitch) = p.bank_pitch_rad();
+        let report = p.state_report();
+        let (bank, pitch, vg) = (
+            report.bank_rad,
+            report.pitch_rad,
+            report.ground_velocity_fps,
+        );
         let c = p.controls();
         let w = p.wind();
-        let vg = p.ground_velocity_fps();
         let n = p.gear_count().min(MAX_WHEELS);
         let before = (out.wheel_count as usize).clamp(n, MAX_WHEELS);
         debug_assert!(
@@ -543,7 +547,7 @@ impl Sim {
         out.heading_rad = p.heading_rad();
         out.ground_speed_fps = vg.truncate().length();
         out.airspeed_fps = p.air_velocity_body_fps().length();
-        out.sideslip_rad = p.ground_sideslip_rad();
+        out.sideslip_rad = report.ground_sideslip_rad;
         out.rudder_rad = c.rudder_rad;
         out.aileron_rad = c.aileron_rad;
         out.elevator_rad = c.elevator_rad;

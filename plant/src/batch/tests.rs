@@ -59,6 +59,16 @@ fn bits(s: &State) -> Vec<u64> {
 fn reported_bits(p: &Plant) -> Vec<u64> {
     let (bank, pitch) = p.bank_pitch_rad();
     let v = p.ground_velocity_fps();
+    // The state message's one look-up gives the same bits as the three functions.
+    let r = p.state_report();
+    assert_eq!(
+        [r.bank_rad, r.pitch_rad, r.ground_sideslip_rad].map(f64::to_bits),
+        [bank, pitch, p.ground_sideslip_rad()].map(f64::to_bits)
+    );
+    assert_eq!(
+        r.ground_velocity_fps.to_array().map(f64::to_bits),
+        v.to_array().map(f64::to_bits)
+    );
     [
         bank,
         pitch,
