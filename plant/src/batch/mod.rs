@@ -134,8 +134,9 @@ pub fn lane_width() -> LaneWidth {
 
 /// Steps every plant one RK4 step of `dt_s`, each exactly as [`Plant::step`] would: the
 /// plants that step in lanes ([`Plant::steps_in_lanes`]) in groups of one shape, as many per
-/// instruction as [`lane_width`] gives (a group short of a full batch fills its spare lanes
-/// with its last plant's data, whose results there are dropped); the others one by one.
+/// instruction as [`lane_width`] gives (a group short of a full batch steps at the narrowest
+/// width that holds it, [`group_width`], and fills its spare lanes with its last plant's data,
+/// whose results there are dropped); the others one by one.
 pub fn step_all(plants: &mut [&mut Plant], dt_s: f64) {
     step_all_with(plants, dt_s, lane_width());
 }
@@ -156,8 +157,22 @@ pub fn step_all_with(plants: &mut [&mut Plant], dt_s: f64, w: LaneWidth) {
             for (slot, o) in idx.iter_mut().zip(group) {
                 *slot = o.1;
             }
-            step_group(plants, &idx[..group.len()], &group[0].0, dt_s, w);
+            let gw = group_width(group.len(), w);
+            step_group(plants, &idx[..group.len()], &group[0].0, dt_s, gw);
         }
+    }
+}
+
+/// The width a group of `n` plants of one shape steps at, `w` at most: a step costs every
+/// lane of its width whatever the lanes hold, so a short group takes a narrower one. One plant
+/// steps alone (its scalar step costs less than four lanes'); two to four take four lanes
+/// where `w` is wider and the processor has them; more take `w`. Every width gives each plant
+/// the scalar step's bits, so the choice moves no result.
+pub fn group_width(n: usize, w: LaneWidth) -> LaneWidth {
+    match n {
+        0 | 1 => LaneWidth::One,
+        2..=4 if w == LaneWidth::Eight => LaneWidth::of(4).unwrap_or(w),
+        _ => w,
     }
 }
 
