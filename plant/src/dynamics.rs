@@ -1169,9 +1169,14 @@ impl Plant {
     /// `DQuat::to_euler(EulerRot::ZYX)` works them out but with the plant's
     /// [`fastmath::atan2`] (within 1.5 ulp of its libm ones), without the heading.
     pub fn bank_pitch_rad(&self) -> (f64, f64) {
-        if let Some(r) = self.reported_now() {
-            return (r.bank_rad, r.pitch_rad);
+        match self.reported_now() {
+            Some(r) => (r.bank_rad, r.pitch_rad),
+            None => self.bank_pitch_now(),
         }
+    }
+
+    /// [`Plant::bank_pitch_rad`] worked out from the attitude.
+    fn bank_pitch_now(&self) -> (f64, f64) {
         let (m, bank, cos_pitch) = self.bank_parts();
         (bank, fastmath::atan2(-m.x_axis.z, cos_pitch))
     }
@@ -1189,13 +1194,8 @@ impl Plant {
     /// same bits (the batched step's report looked up once).
     pub fn state_report(&self) -> StateReport {
         let r = self.reported_now().copied();
-        let (bank_rad, pitch_rad) = match r {
-            Some(r) => (r.bank_rad, r.pitch_rad),
-            None => {
-                let (m, bank, cos_pitch) = self.bank_parts();
-                (bank, fastmath::atan2(-m.x_axis.z, cos_pitch))
-            }
-        };
+        let (bank_rad, pitch_rad) =
+            r.map_or_else(|| self.bank_pitch_now(), |r| (r.bank_rad, r.pitch_rad));
         let v = r.map_or_else(
             || self.state.att * self.state.vel_fps,
             |r| r.ground_velocity_fps,
