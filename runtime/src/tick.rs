@@ -1,7 +1,8 @@
 //! The one tick loop, shared by `rollout simulate` (in-process peers), lockstep and real time
 //! (iceoryx2 peers). Per tick `k`:
 //!
-//! 1. **state**: build the state of tick `k` once ([`Sim::state_message_with`]; the wheels
+//! 1. **state**: write the state of tick `k` once, over the message kept from the tick
+//!    before ([`Sim::write_state_message`], `Kept`; the wheels
 //!    only when a row is due to a recorder that keeps rows, [`Record::keeps_rows`], or the
 //!    peers read them, [`Peers::reads_wheels`]); **publish**: hand it to the peers
 //!    ([`Peers::publish`]);

@@ -5,7 +5,7 @@ use super::lanes::{B, L};
 use crate::fastmath::{ATAN_POLY, OCTANT, TAN_PI_8};
 use crate::state::wrap_pi;
 
-/// [`fastmath::atan2`] lane by lane: its polynomial on every lane at once, the standard
+/// [`crate::fastmath::atan2`] lane by lane: its polynomial on every lane at once, the standard
 /// library's special cases (zeros, infinities, NaN) lane by lane where they occur.
 #[inline(always)]
 pub fn atan2<const N: usize>(y: L<N>, x: L<N>) -> L<N> {
@@ -52,7 +52,7 @@ pub fn atan2<const N: usize>(y: L<N>, x: L<N>) -> L<N> {
     out
 }
 
-/// [`fastmath::tanh`] lane by lane: `+/-1` from 20 on without the call, libm's between.
+/// [`crate::fastmath::tanh`] lane by lane: `+/-1` from 20 on without the call, libm's between.
 #[inline(always)]
 pub fn tanh<const N: usize>(x: L<N>) -> L<N> {
     let high = x.ge_s(20.0);
