@@ -1193,25 +1193,31 @@ impl Plant {
     /// [`Plant::ground_velocity_fps`] and [`Plant::ground_sideslip_rad`] together, each the
     /// same bits (the batched step's report looked up once).
     pub fn state_report(&self) -> StateReport {
-        let r = self.reported_now().copied();
+        let r = self.reported_now();
         let (bank_rad, pitch_rad) =
             r.map_or_else(|| self.bank_pitch_now(), |r| (r.bank_rad, r.pitch_rad));
-        let v = r.map_or_else(
-            || self.state.att * self.state.vel_fps,
-            |r| r.ground_velocity_fps,
-        );
+        let (v, track) = self.velocity_and_track(r);
         StateReport {
             bank_rad,
             pitch_rad,
             ground_velocity_fps: v,
-            ground_sideslip_rad: self.sideslip_of(v, r.map(|r| r.track_rad)),
+            ground_sideslip_rad: self.sideslip_of(v, track),
+        }
+    }
+
+    /// The ground velocity and its track as the batched step reported them (`r`), or the
+    /// velocity worked out from the state and no track.
+    fn velocity_and_track(&self, r: Option<&Reported>) -> (DVec3, Option<f64>) {
+        match r {
+            Some(r) => (r.ground_velocity_fps, Some(r.track_rad)),
+            None => (self.state.att * self.state.vel_fps, None),
         }
     }
 
     /// What the batched step reported of the current state, if it is still the state it
     /// stepped to.
     #[inline]
-    fn reported_now(&self) -> Option<&Reported> {
+    pub(crate) fn reported_now(&self) -> Option<&Reported> {
         let key = reported_key(&self.state);
         // Every bit compared, without the call to `memcmp` that `==` on arrays makes.
         self.reported
@@ -1254,10 +1260,7 @@ impl Plant {
 
     /// Velocity of the c.g. over the runway, ft/s.
     pub fn ground_velocity_fps(&self) -> DVec3 {
-        if let Some(r) = self.reported_now() {
-            return r.ground_velocity_fps;
-        }
-        self.state.att * self.state.vel_fps
+        self.velocity_and_track(self.reported_now()).0
     }
 
     /// Air velocity in body axes, ft/s.
@@ -1268,10 +1271,7 @@ impl Plant {
     /// Sideslip of the body over the ground, rad: the angle from the body heading to the
     /// horizontal direction of motion (zero when stopped).
     pub fn ground_sideslip_rad(&self) -> f64 {
-        let (v, track) = match self.reported_now() {
-            Some(r) => (r.ground_velocity_fps, Some(r.track_rad)),
-            None => (self.state.att * self.state.vel_fps, None),
-        };
+        let (v, track) = self.velocity_and_track(self.reported_now());
         self.sideslip_of(v, track)
     }
 
@@ -1354,13 +1354,8 @@ mod tests {
             plant.state.att = q;
             let (_, pitch, bank) = q.to_euler(EulerRot::ZYX);
             let (b, p) = plant.bank_pitch_rad();
-            // Units in the last place of the reference, as `fastmath`'s tests count them.
-            let ulps = |a: f64, r: f64| {
-                let ulp = (r.abs().max(f64::MIN_POSITIVE) * f64::EPSILON).max(f64::from_bits(1));
-                (a - r).abs() / ulp
-            };
             assert!(
-                ulps(b, bank) <= 1.5 && ulps(p, pitch) <= 1.5,
+                fastmath::ulps(b, bank) <= 1.5 && fastmath::ulps(p, pitch) <= 1.5,
                 "{q:?}: bank {b} against {bank}, pitch {p} against {pitch}"
             );
             if bank == 0.0 {

@@ -106,6 +106,17 @@ pub fn tanh(x: f64) -> f64 {
     }
 }
 
+/// Distance in units in the last place between `a` and the reference `b` (the measure of
+/// every error bound the tests hold these functions, and what is built on them, to).
+#[cfg(test)]
+pub(crate) fn ulps(a: f64, b: f64) -> f64 {
+    if a == b {
+        return 0.0;
+    }
+    let ulp = (b.abs().max(f64::MIN_POSITIVE) * f64::EPSILON).max(f64::from_bits(1));
+    (a - b).abs() / ulp
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -116,15 +127,6 @@ mod tests {
     /// Uniform in `[lo, hi)`.
     fn uniform(rng: &mut ChaCha8Rng, lo: f64, hi: f64) -> f64 {
         lo + (hi - lo) * ((rng.next_u64() >> 11) as f64 / (1u64 << 53) as f64)
-    }
-
-    /// Distance in units in the last place between `a` and the reference `b`.
-    fn ulps(a: f64, b: f64) -> f64 {
-        if a == b {
-            return 0.0;
-        }
-        let ulp = (b.abs().max(f64::MIN_POSITIVE) * f64::EPSILON).max(f64::from_bits(1));
-        (a - b).abs() / ulp
     }
 
     /// The worst error over a million random directions at random magnitudes (every octant,

@@ -207,11 +207,7 @@ fn compare(ac: &Aircraft, name: &str, n: u64, steps: u64, w: LaneWidth) -> usize
                 "{name}, case {i}, step {k}, {} lanes: the reported angles differ",
                 w.lanes()
             );
-            reported_by_lanes += usize::from(
-                b.plant
-                    .reported
-                    .is_some_and(|r| r.key == crate::dynamics::reported_key(&b.plant.state)),
-            );
+            reported_by_lanes += usize::from(b.plant.reported_now().is_some());
         }
     }
     // The lanes' reports were read where there were lanes (else the comparison above
