@@ -16,9 +16,10 @@ formatting (cargo fmt --all --check) and the lints (cargo clippy --release --wor
 
 The full tier runs `cargo test --release --workspace -- --include-ignored`: every test, the
 slow ones (#[ignore = "slow: ..."]: the one-minute soaks, the minute in real time, the fault
-tests that wait out a pilot's silence) too. --fast leaves out the slow tests and the package
-rollout-zenoh (no Zenoh is compiled, no two-host test runs: `cargo test --release --workspace
---exclude rollout-zenoh`), and the fuzzers run ROLLOUT_FUZZ_CASES=300 cases instead of their
+tests that wait out a pilot's silence) too, the three one-minute real-time runs
+(tests/tests/soaks.rs, module side_by_side) after the rest and side by side (--test-threads
+3). --fast leaves out the slow tests and the package rollout-zenoh (no Zenoh is compiled, no
+two-host test runs: `cargo test --release --workspace --exclude rollout-zenoh`), and the fuzzers run ROLLOUT_FUZZ_CASES=300 cases instead of their
 20,000 (an explicit ROLLOUT_FUZZ_CASES wins in both tiers).
 
 Tests that need root (#[ignore = "needs root: ..."], in modules named needs_root: the two-host
@@ -36,7 +37,8 @@ then installs ./python[test,jsbsim] into it (the distribution `rollout`: the ext
 rollout._rollout, built by maturin in the Cargo target directory so it reuses what cargo just
 built, the package rollout_pilot, and numpy, pandas, dask, distributed, pytest; pip skips what
 is already there, and the install is redone only when the package or the Rust it is built from
-changed), then `pytest python/tests` with the venv's python3 first on PATH, so the example
+changed; its third-party requirements are downloaded and installed in the background while
+cargo builds and tests, logged to TARGET/venv/pip-requirements.log), then `pytest python/tests` with the venv's python3 first on PATH, so the example
 Python pilot's `#!/usr/bin/env python3` finds rollout_pilot, and the type checker (mypy, pinned
 in the test extra) over python/rollout_pilot, python/rollout and examples/python. Exits 1 if
 fmt, clippy, a Rust test or mypy fails, if pytest fails or collects no tests (pytest's exit 5
@@ -69,6 +71,29 @@ uid="$(id -u)"
 if [ ! -x "$venv/bin/python3" ]; then
   echo "test: creating the virtual environment $venv" >&2
   "$python" -m venv "$venv" || fail "could not create the virtual environment $venv with $python"
+fi
+
+# The package is installed again only when it or the Rust it is built from changed since the
+# last install. Then its third-party requirements (the pyproject's own, its test and jsbsim
+# extras, its build backend maturin) are installed in the background while cargo works: they
+# are downloads and disk, cargo's two busy cores are not. The package itself is installed
+# after cargo's tests, without build isolation (maturin is already in the venv).
+stamp="$venv/.rollout.stamp"
+reinstall=0
+if [ ! -f "$stamp" ] || [ -n "$(find python bridge plant pilot_model runtime analysis Cargo.toml Cargo.lock \
+    -newer "$stamp" -not -path '*/__pycache__*' -not -path '*.egg-info*' -not -path 'python/build*' -print -quit)" ]; then
+  reinstall=1
+  pip_log="$venv/pip-requirements.log"
+  "$venv/bin/python3" - python/pyproject.toml >"$venv/requirements.txt" <<'EOT' || fail "could not read python/pyproject.toml's requirements"
+import sys, tomllib
+p = tomllib.load(open(sys.argv[1], "rb"))
+extras = p["project"]["optional-dependencies"]
+for r in p["build-system"]["requires"] + p["project"]["dependencies"] + extras["test"] + extras["jsbsim"]:
+    print(r)
+EOT
+  "$venv/bin/python3" -m pip install --quiet --disable-pip-version-check -r "$venv/requirements.txt" >"$pip_log" 2>&1 &
+  pip_pid=$!
+  trap 'kill "$pip_pid" 2>/dev/null || true' EXIT
 fi
 
 # What --fast leaves out of the workspace: rollout-zenoh (Zenoh, the two-host tests).
@@ -108,11 +133,18 @@ if [ "$fast" = 1 ]; then
   else
     echo "test: skipped the tests that need root (the real-time settings applied as root, needs_root::): running as uid $uid; --fast also leaves out rollout-zenoh's two-host tests and the slow tests" >&2
   fi
-elif [ "$uid" = 0 ]; then
-  cargo test --release "${scope[@]}" -- --include-ignored || fail "cargo test failed"
 else
-  echo "test: skipping the tests that need root (rollout-zenoh's two-host tests in network namespaces, the real-time settings applied as root: needs_root::): running as uid $uid" >&2
-  cargo test --release "${scope[@]}" -- --include-ignored --skip needs_root:: || fail "cargo test failed"
+  # The three one-minute real-time runs (tests/tests/soaks.rs, side_by_side::) are left out of
+  # the main pass and run after it, side by side: a fifth of a core each.
+  if [ "$uid" = 0 ]; then
+    cargo test --release "${scope[@]}" -- --include-ignored --skip side_by_side:: || fail "cargo test failed"
+  else
+    echo "test: skipping the tests that need root (rollout-zenoh's two-host tests in network namespaces, the real-time settings applied as root: needs_root::): running as uid $uid" >&2
+    cargo test --release "${scope[@]}" -- --include-ignored --skip needs_root:: --skip side_by_side:: || fail "cargo test failed"
+  fi
+  # Built by the pass above (the workspace's features are unified), so this compiles nothing.
+  cargo test --release -p rollout --test soaks -- --include-ignored --test-threads 3 side_by_side:: \
+    || fail "cargo test (the one-minute runs side by side) failed"
 fi
 
 # One build serves every command: the launcher's build of what the tests just built compiles
@@ -123,11 +155,11 @@ compiled="$(cargo build --release --bins 2>&1 | grep -E '^ +Compiling ' || true)
 $compiled
 the workspace's features are no longer unified: run cargo hakari generate && cargo hakari manage-deps (docs/architecture.md)"
 
-# Reinstall the package only when it or the Rust it is built from changed since the last install.
-stamp="$venv/.rollout.stamp"
-if [ ! -f "$stamp" ] || [ -n "$(find python bridge plant pilot_model runtime analysis Cargo.toml Cargo.lock \
-    -newer "$stamp" -not -path '*/__pycache__*' -not -path '*.egg-info*' -not -path 'python/build*' -print -quit)" ]; then
-  "$venv/bin/python3" -m pip install --quiet --disable-pip-version-check './python[test,jsbsim]'
+if [ "$reinstall" = 1 ]; then
+  wait "$pip_pid" || fail "pip could not install the Python package's requirements ($venv/requirements.txt):
+$(tail -20 "$pip_log")"
+  trap - EXIT
+  "$venv/bin/python3" -m pip install --quiet --disable-pip-version-check --no-build-isolation './python[test,jsbsim]'
   touch "$stamp"
 fi
 

@@ -181,6 +181,50 @@ pub fn json(path: &Path) -> serde_json::Value {
     serde_json::from_str(&t).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
 }
 
+/// Reads a JSON-lines file, a value per line.
+pub fn lines(path: &Path) -> Vec<serde_json::Value> {
+    std::fs::read_to_string(path)
+        .unwrap_or_else(|e| panic!("{}: {e}", path.display()))
+        .lines()
+        .map(|l| serde_json::from_str(l).unwrap_or_else(|e| panic!("{}: {e}", path.display())))
+        .collect()
+}
+
+/// The record of fault `kind` in a plant's timing report (`timing.json`'s `plant`).
+pub fn fault_record<'a>(plant: &'a serde_json::Value, kind: &str) -> Option<&'a serde_json::Value> {
+    plant["faults"]
+        .as_array()
+        .expect("the plant's faults")
+        .iter()
+        .find(|r| r["kind"] == kind)
+}
+
+/// How many faults of `kind` a plant's timing report counts (0 without a record).
+pub fn fault_count(plant: &serde_json::Value, kind: &str) -> u64 {
+    fault_record(plant, kind).map_or(0, |r| r["count"].as_u64().expect("a count"))
+}
+
+/// Panics unless every peer process's account in a plant's timing report holds each sequence
+/// number from 0 to its highest, once.
+pub fn assert_accounts_complete(plant: &serde_json::Value) {
+    for a in plant["processes"]
+        .as_array()
+        .expect("the plant's processes")
+    {
+        let s = &a["seq"];
+        assert_eq!(
+            (s["lost"].as_u64(), s["duplicates"].as_u64()),
+            (Some(0), Some(0)),
+            "{a}"
+        );
+        assert_eq!(
+            s["received"].as_u64(),
+            s["highest"].as_u64().map(|h| h + 1),
+            "{a}"
+        );
+    }
+}
+
 /// Sends a signal to a process.
 pub fn signal(pid: u32, sig: i32) {
     // SAFETY: kill(2) on a child process id.

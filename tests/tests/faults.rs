@@ -203,22 +203,6 @@ fn a_second_launch_of_a_running_namespace_is_refused() {
     assert_eq!(o.status.code(), Some(130), "{o:?}");
 }
 
-#[test]
-#[ignore = "slow: a one-minute soak; scripts/test.sh runs it, --fast leaves it out"]
-fn a_one_minute_soak_loses_nothing_crashes_nothing_and_does_not_grow() {
-    let out = out_dir(&run_id("soak"));
-    let o = rollout_tests::script_cmd("soak.sh")
-        .args(["--minutes", "1", "--window-s", "10", "--out"])
-        .arg(&out)
-        .output_within(Duration::from_secs(300));
-    assert_ok(&o);
-    let v = json(&out.join("soak_report.json"));
-    assert_eq!(v["failures"].as_array().unwrap().len(), 0, "{v}");
-    assert_eq!(v["lost_samples"], 0);
-    assert!(v["windows"].as_u64().unwrap() >= 5, "{v}");
-    assert!(out.join("soak.svg").exists() && out.join("soak.png").exists());
-}
-
 /// A plant stopped while it waits for its pilot and gust to connect ends then, not at its
 /// start timeout: SIGTERM gives exit 143 and names the wait. (It used to wait out
 /// `--start-timeout-ms`, here 60 s, so the 15 s deadline of the wait fails the old binary.)

@@ -6,7 +6,9 @@ use std::path::Path;
 use std::process::Command;
 use std::time::Duration;
 
-use rollout_tests::{Guarded, assert_ok, bin, json, launch_cmd, out_dir, root, run_id, scenario};
+use rollout_tests::{
+    Guarded, assert_ok, bin, fault_record, json, launch_cmd, out_dir, root, run_id, scenario,
+};
 
 /// Far longer than a 2 s lockstep run or a refused config takes; only a hang reaches it.
 const LIMIT: Duration = Duration::from_secs(120);
@@ -38,7 +40,7 @@ fn a_hostile_pilot_is_rejected_or_clamped_counted_and_never_integrated() {
     // 7 (infinity) and 9 (lock = 2) are refused, == 5 clamped.
     assert_eq!(p["rejected_commands"], 800, "{p}");
     assert_eq!(p["clamped_commands"], 200, "{p}");
-    let rejections = fault(p, "command_rejected");
+    let rejections = fault_record(p, "command_rejected").expect("a command_rejected record");
     assert_eq!(
         rejections["count"], 800,
         "every refusal counted in one record"
@@ -90,64 +92,6 @@ fn a_hostile_pilot_is_rejected_or_clamped_counted_and_never_integrated() {
         n += 1;
     }
     assert_eq!(n, 2000);
-    let s = json(&out.join("summary.json"));
-    assert!(s["final_speed_fps"].as_f64().unwrap().is_finite());
-}
-
-/// The plant's fault record of one kind.
-fn fault<'a>(plant: &'a serde_json::Value, kind: &str) -> &'a serde_json::Value {
-    plant["faults"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .find(|r| r["kind"] == kind)
-        .unwrap_or_else(|| panic!("no {kind} record in {plant}"))
-}
-
-/// How many of the commands `0..n` the hostile pilot made with `seq % 10` in `residues`.
-fn hostile_count(n: u64, residues: &[u64]) -> u64 {
-    (0..n).filter(|s| residues.contains(&(s % 10))).count() as u64
-}
-
-#[test]
-#[ignore = "slow: a minute in real time; scripts/test.sh runs it, --fast leaves it out"]
-fn a_hostile_pilot_for_a_minute_in_real_time_is_counted_exactly_in_a_small_report() {
-    let id = run_id("hr");
-    let out = out_dir(&id);
-    let o = launch_cmd(
-        "sgs_1_34_doublet",
-        &id,
-        &out,
-        &["--duration-s", "60", "--pilot", "pilot-hostile"],
-    )
-    .output_within(Duration::from_secs(300));
-    assert_ok(&o);
-    let t = json(&out.join("timing.json"));
-    let p = &t["plant"];
-    assert_eq!(p["ticks"], 60_000);
-    // Nothing lost, duplicated or reordered: the plant received commands 0..n exactly.
-    let c = &p["commands"];
-    let n = c["received"].as_u64().unwrap();
-    assert!(n > 30_000, "the pilot answered most ticks: {c}");
-    assert_eq!(
-        (c["lost"].as_u64(), c["duplicates"].as_u64()),
-        (Some(0), Some(0)),
-        "{c}"
-    );
-    assert_eq!(c["highest"].as_u64(), Some(n - 1), "{c}");
-    let (rejected, clamped) = (hostile_count(n, &[1, 3, 7, 9]), hostile_count(n, &[5]));
-    assert_eq!(p["rejected_commands"].as_u64(), Some(rejected), "{p}");
-    assert_eq!(p["clamped_commands"].as_u64(), Some(clamped), "{p}");
-    assert_eq!(
-        fault(p, "command_rejected")["count"].as_u64(),
-        Some(rejected)
-    );
-    assert_eq!(fault(p, "command_clamped")["count"].as_u64(), Some(clamped));
-    for r in p["faults"].as_array().unwrap() {
-        assert!(r["details"].as_array().unwrap().len() <= 5, "{r}");
-    }
-    let size = std::fs::metadata(out.join("timing.json")).unwrap().len();
-    assert!(size < 20_000, "timing.json is {size} bytes");
     let s = json(&out.join("summary.json"));
     assert!(s["final_speed_fps"].as_f64().unwrap().is_finite());
 }

@@ -1,12 +1,15 @@
 //! Supervised runs: the launcher's restart policies (a pilot killed and restarted, counted
 //! exactly by the launcher, the plant and the processes themselves), their strict config
-//! errors, and the 60-second chaos soak with its verdict rules.
+//! errors, and the chaos soak's verdict rules (the 60-second chaos soak itself is in `soaks.rs`).
 
 use std::path::Path;
 use std::process::Stdio;
 use std::time::{Duration, Instant};
 
-use rollout_tests::{Guarded, assert_ok, bin, json, launch_cmd, out_dir, run_id, scenario, signal};
+use rollout_tests::{
+    Guarded, assert_accounts_complete, assert_ok, bin, fault_count, json, launch_cmd, lines,
+    out_dir, run_id, scenario, signal,
+};
 use serde_json::Value;
 
 const SCENARIO: &str = "sgs_1_34_bank_into_swerve";
@@ -23,40 +26,6 @@ fn pid_of(out: &Path, role: &str, not: Option<u32>, limit: Duration) -> u32 {
         }
         assert!(t0.elapsed() < limit, "no new {role} pid within {limit:?}");
         std::thread::sleep(Duration::from_millis(20));
-    }
-}
-
-fn lines(path: &Path) -> Vec<Value> {
-    std::fs::read_to_string(path)
-        .unwrap_or_else(|e| panic!("{}: {e}", path.display()))
-        .lines()
-        .map(|l| serde_json::from_str(l).unwrap())
-        .collect()
-}
-
-fn fault_count(plant: &Value, kind: &str) -> u64 {
-    plant["faults"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .find(|r| r["kind"] == kind)
-        .map_or(0, |r| r["count"].as_u64().unwrap())
-}
-
-/// Every peer process's account: each sequence number from 0 to its highest, once.
-fn assert_accounts_complete(plant: &Value) {
-    for a in plant["processes"].as_array().unwrap() {
-        let s = &a["seq"];
-        assert_eq!(
-            (s["lost"].as_u64(), s["duplicates"].as_u64()),
-            (Some(0), Some(0)),
-            "{a}"
-        );
-        assert_eq!(
-            s["received"].as_u64(),
-            s["highest"].as_u64().map(|h| h + 1),
-            "{a}"
-        );
     }
 }
 
@@ -190,39 +159,4 @@ fn bad_restart_settings_are_refused_naming_the_file_the_key_and_the_range() {
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(err.contains("key `processes.pilot_restart`"), "{err}");
     assert!(!out.join("timing_plant.json").exists());
-}
-
-#[test]
-#[ignore = "slow: a one-minute chaos soak; scripts/test.sh runs it, --fast leaves it out"]
-fn a_one_minute_chaos_soak_detects_and_survives_every_fault_and_loses_nothing() {
-    let out = out_dir(&run_id("chaos"));
-    let o = rollout_tests::script_cmd("soak.sh")
-        .args(["--chaos", "--minutes", "1", "--seed", "7", "--out"])
-        .arg(&out)
-        .env("RUST_LOG", "error")
-        .output_within(Duration::from_secs(300));
-    assert_ok(&o);
-    let v = json(&out.join("chaos_report.json"));
-    assert_eq!(v["failures"].as_array().unwrap().len(), 0, "{v}");
-    // The injector's own log, beside the report's reading of it.
-    let log = lines(&out.join("chaos_log.jsonl"));
-    assert!(log.iter().all(|l| l["injected"] == true), "{log:?}");
-    let injected = |kind: &str| log.iter().filter(|l| l["kind"] == kind).count() as u64;
-    for k in v["kinds"].as_array().unwrap() {
-        let kind = k["kind"].as_str().unwrap();
-        assert!(k["injected"].as_u64().unwrap() >= 2, "{k}");
-        assert_eq!(k["injected"].as_u64(), Some(injected(kind)), "{k}");
-        assert_eq!(k["detected"], k["injected"], "{k}");
-        assert_eq!(k["recovered"], k["injected"], "{k}");
-    }
-    // Three parties count the kills: the injector, the launcher's restarts, the plant's
-    // handovers.
-    let t = json(&out.join("timing.json"));
-    let kills = injected("pilot_kill");
-    assert_eq!(lines(&out.join("restarts.jsonl")).len() as u64, kills);
-    assert_eq!(fault_count(&t["plant"], "pilot_handover"), kills);
-    assert_eq!(t["plant"]["ticks"], 60_000);
-    assert_eq!(v["rows"], serde_json::json!([600, 0]));
-    assert_accounts_complete(&t["plant"]);
-    assert!(out.join("chaos.svg").exists() && out.join("chaos.png").exists());
 }
