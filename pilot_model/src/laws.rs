@@ -88,7 +88,8 @@ pub struct Observation {
     /// Horizontal speed over the runway, ft/s (read by the `[landing]` reverse logic only).
     pub ground_speed_fps: f64,
     /// Aerodynamic sideslip, rad, positive with the air coming from the right
-    /// ([`plant::aero::sideslip_rad`]; read by the `[landing]` into-wind aileron only).
+    /// ([`plant::aero::sideslip_rad`]; read by the `[landing]` into-wind aileron only,
+    /// [`Pilot::reads_sideslip`], and a pilot's runtime may leave it 0 for the others).
     pub sideslip_rad: f64,
     /// Vertical tire force of each gear unit, lbf, positive carrying the aircraft, by the
     /// aircraft file's unit order (read by the `[landing]` technique only).
@@ -295,6 +296,12 @@ impl Pilot {
     /// Whether the pilot reads the wheels' loads ([`Observation::wheel_fz_lbf`]): only with a
     /// `[landing]` table.
     pub fn reads_wheels(&self) -> bool {
+        self.cfg.landing.is_some()
+    }
+
+    /// Whether the pilot reads the aerodynamic sideslip ([`Observation::sideslip_rad`]): only
+    /// with a `[landing]` table (its into-wind aileron).
+    pub fn reads_sideslip(&self) -> bool {
         self.cfg.landing.is_some()
     }
 
@@ -1166,6 +1173,7 @@ mod tests {
             aileron_into_wind_rad_per_rad: 0.5,
             ..landing()
         });
+        assert!(p.reads_sideslip());
         // Air from the left: negative sideslip; into the wind is a roll left (negative).
         let c = p.command(&Observation {
             sideslip_rad: -0.1,
@@ -1177,8 +1185,10 @@ mod tests {
     #[test]
     fn without_a_landing_table_the_new_observations_change_nothing() {
         // Wheels, ground speed and sideslip differ; the controls are the same, bit for bit,
-        // and carry no lever, spoiler or autobrake.
+        // and carry no lever, spoiler or autobrake: a runtime may leave what the pilot does not
+        // read unworked ([`Pilot::reads_sideslip`], [`Pilot::reads_wheels`]).
         let (mut a, mut b) = (pilot(true), pilot(true));
+        assert!(!a.reads_sideslip() && !a.reads_wheels());
         for k in 0..3000u64 {
             let base = stepped(k, 400, 0.3);
             let other = Observation {

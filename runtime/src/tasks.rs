@@ -11,14 +11,19 @@ use plant::wind::WindGenerator;
 
 use crate::scenario::Scenario;
 
-/// What the pilot sees of a state message. The aerodynamic sideslip is worked out from the
-/// body velocity over the ground, the attitude and the runway-frame wind the state carries (the
-/// state's own `sideslip_rad` is the sideslip over the ground, the angle from the heading to the
-/// track); the wheels' loads are those of the state's `wheel_count` units.
-pub fn observation(s: &PlantState) -> Observation {
-    let att = DQuat::from_xyzw(s.quat_x, s.quat_y, s.quat_z, s.quat_w);
-    let wind = DVec3::new(s.wind_x_fps, s.wind_y_fps, s.wind_z_fps);
-    let v_air = DVec3::new(s.u_fps, s.v_fps, s.w_fps) - att.inverse() * wind;
+/// What the pilot sees of a state message. The aerodynamic sideslip is worked out, `with_sideslip`
+/// (else it is 0: a pilot reads it only with a `[landing]` table, [`Pilot::reads_sideslip`]),
+/// from the body velocity over the ground, the attitude and the runway-frame wind the state
+/// carries (the state's own `sideslip_rad` is the sideslip over the ground, the angle from the
+/// heading to the track); the wheels' loads are those of the state's `wheel_count` units.
+pub fn observation(s: &PlantState, with_sideslip: bool) -> Observation {
+    let sideslip_rad = if with_sideslip {
+        let att = DQuat::from_xyzw(s.quat_x, s.quat_y, s.quat_z, s.quat_w);
+        let wind = DVec3::new(s.wind_x_fps, s.wind_y_fps, s.wind_z_fps);
+        plant::aero::sideslip_rad(DVec3::new(s.u_fps, s.v_fps, s.w_fps) - att.inverse() * wind)
+    } else {
+        0.0
+    };
     let mut wheel_fz_lbf = [0.0; MAX_GEAR];
     let n = (s.wheel_count as usize).min(MAX_GEAR);
     for (f, w) in wheel_fz_lbf.iter_mut().zip(&s.wheels).take(n) {
@@ -34,7 +39,7 @@ pub fn observation(s: &PlantState) -> Observation {
         q_rps: s.q_rps,
         airspeed_fps: s.airspeed_fps,
         ground_speed_fps: s.ground_speed_fps,
-        sideslip_rad: plant::aero::sideslip_rad(v_air),
+        sideslip_rad,
         wheel_fz_lbf,
         tick: s.tick,
     }
@@ -47,6 +52,8 @@ pub struct PilotTask {
     pilot: Pilot,
     seq: u64,
     pid: u32,
+    /// [`Pilot::reads_sideslip`], asked once.
+    reads_sideslip: bool,
 }
 
 impl PilotTask {
@@ -57,8 +64,10 @@ impl PilotTask {
 
     /// The same, with the pilot told `ctx` about the aircraft instead.
     pub fn with_context(sc: &Scenario, cfg: PilotConfig, ctx: PilotContext, pid: u32) -> Self {
+        let pilot = Pilot::new(cfg, ctx, sc.dt_s);
         PilotTask {
-            pilot: Pilot::new(cfg, ctx, sc.dt_s),
+            reads_sideslip: pilot.reads_sideslip(),
+            pilot,
             seq: 0,
             pid,
         }
@@ -72,7 +81,7 @@ impl PilotTask {
 
     /// The command answering a state.
     pub fn answer(&mut self, s: &PlantState) -> PilotCommand {
-        let c = self.pilot.command(&observation(s));
+        let c = self.pilot.command(&observation(s, self.reads_sideslip));
         let cmd = pilot_command(s, &c, self.seq, self.pid);
         self.seq += 1;
         cmd
@@ -156,7 +165,7 @@ mod tests {
             sim.advance();
         }
         let s = sim.state_message();
-        let o = observation(&s);
+        let o = observation(&s, true);
         assert_eq!(o, Observation::of_plant(&sim.plant));
         assert!(
             o.sideslip_rad < 0.0,
