@@ -143,7 +143,7 @@ else
     cargo test --release "${scope[@]}" -- --include-ignored --skip needs_root:: --skip side_by_side:: || fail "cargo test failed"
   fi
   # Built by the pass above (the workspace's features are unified), so this compiles nothing.
-  cargo test --release -p rollout --test soaks -- --include-ignored --test-threads 3 side_by_side:: \
+  cargo test --release "${scope[@]}" --test soaks -- --include-ignored --test-threads 3 side_by_side:: \
     || fail "cargo test (the one-minute runs side by side) failed"
 fi
 
@@ -159,7 +159,9 @@ if [ "$reinstall" = 1 ]; then
   wait "$pip_pid" || fail "pip could not install the Python package's requirements ($venv/requirements.txt):
 $(tail -20 "$pip_log")"
   trap - EXIT
-  "$venv/bin/python3" -m pip install --quiet --disable-pip-version-check --no-build-isolation './python[test,jsbsim]'
+  # maturin's Python front calls the maturin program, which is in the venv's bin.
+  PATH="$venv/bin:$PATH" "$venv/bin/python3" -m pip install --quiet --disable-pip-version-check \
+    --no-build-isolation './python[test,jsbsim]' || fail "pip could not install ./python[test,jsbsim]"
   touch "$stamp"
 fi
 
