@@ -19,8 +19,9 @@ slow ones (#[ignore = "slow: ..."]: the one-minute soaks, the minute in real tim
 tests that wait out a pilot's silence) too, the three one-minute real-time runs
 (tests/tests/soaks.rs, module side_by_side) after the rest and side by side (--test-threads
 3). --fast leaves out the slow tests and the package rollout-zenoh (no Zenoh is compiled, no
-two-host test runs: `cargo test --release --workspace --exclude rollout-zenoh`), and the fuzzers run ROLLOUT_FUZZ_CASES=300 cases instead of their
-20,000 (an explicit ROLLOUT_FUZZ_CASES wins in both tiers).
+two-host test runs: `cargo test --release --workspace --exclude rollout-zenoh`), and the
+fuzzers run ROLLOUT_FUZZ_CASES=300 cases instead of their 20,000 (an explicit
+ROLLOUT_FUZZ_CASES wins in both tiers).
 
 Tests that need root (#[ignore = "needs root: ..."], in modules named needs_root: the two-host
 tests of rollout-zenoh, in network and mount namespaces, and the real-time settings applied as
@@ -38,9 +39,10 @@ rollout._rollout, built by maturin in the Cargo target directory so it reuses wh
 built, the package rollout_pilot, and numpy, pandas, dask, distributed, pytest; pip skips what
 is already there, and the install is redone only when the package or the Rust it is built from
 changed; its third-party requirements are downloaded and installed in the background while
-cargo builds and tests, logged to TARGET/venv/pip-requirements.log), then `pytest python/tests` with the venv's python3 first on PATH, so the example
-Python pilot's `#!/usr/bin/env python3` finds rollout_pilot, and the type checker (mypy, pinned
-in the test extra) over python/rollout_pilot, python/rollout and examples/python. Exits 1 if
+cargo builds and tests, logged to TARGET/venv/pip-requirements.log), then `pytest
+python/tests` with the venv's python3 first on PATH, so the example Python pilot's
+`#!/usr/bin/env python3` finds rollout_pilot, and the type checker (mypy, pinned in the test
+extra) over python/rollout_pilot, python/rollout and examples/python. Exits 1 if
 fmt, clippy, a Rust test or mypy fails, if pytest fails or collects no tests (pytest's exit 5
 is an error: a suite that runs nothing proves nothing); 2 on a bad argument.
 
