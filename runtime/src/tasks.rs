@@ -52,8 +52,6 @@ pub struct PilotTask {
     pilot: Pilot,
     seq: u64,
     pid: u32,
-    /// [`Pilot::reads_sideslip`], asked once.
-    reads_sideslip: bool,
 }
 
 impl PilotTask {
@@ -64,10 +62,8 @@ impl PilotTask {
 
     /// The same, with the pilot told `ctx` about the aircraft instead.
     pub fn with_context(sc: &Scenario, cfg: PilotConfig, ctx: PilotContext, pid: u32) -> Self {
-        let pilot = Pilot::new(cfg, ctx, sc.dt_s);
         PilotTask {
-            reads_sideslip: pilot.reads_sideslip(),
-            pilot,
+            pilot: Pilot::new(cfg, ctx, sc.dt_s),
             seq: 0,
             pid,
         }
@@ -81,7 +77,9 @@ impl PilotTask {
 
     /// The command answering a state.
     pub fn answer(&mut self, s: &PlantState) -> PilotCommand {
-        let c = self.pilot.command(&observation(s, self.reads_sideslip));
+        let c = self
+            .pilot
+            .command(&observation(s, self.pilot.reads_sideslip()));
         let cmd = pilot_command(s, &c, self.seq, self.pid);
         self.seq += 1;
         cmd

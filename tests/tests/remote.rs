@@ -14,7 +14,7 @@ use std::time::{Duration, Instant};
 
 use rollout_tests::netns::{self, Hosts, LinkDelay, Relay};
 use rollout_tests::pty::Pty;
-use rollout_tests::{Guarded, Proc, json, root, run_id, scenario, target_dir};
+use rollout_tests::{Guarded, Proc, fault_count, json, root, run_id, scenario, target_dir};
 use serde_json::Value;
 
 const SCENARIO: &str = "sgs_1_34_bank_into_swerve";
@@ -170,15 +170,6 @@ fn args<'a>(mode: &'a str, side: &'a [&'a str], extra: &'a [&'a str]) -> Vec<&'a
     v.extend_from_slice(side);
     v.extend_from_slice(extra);
     v
-}
-
-fn fault_count(timing: &Value, kind: &str) -> u64 {
-    timing["faults"]
-        .as_array()
-        .expect("faults")
-        .iter()
-        .find(|f| f["kind"] == kind)
-        .map_or(0, |f| f["count"].as_u64().unwrap())
 }
 
 fn u(v: &Value, key: &str) -> u64 {
